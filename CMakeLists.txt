@@ -1,0 +1,89 @@
+cmake_minimum_required(VERSION 3.22)
+# C as well as CXX: PCL's VTK config (later components) fails without C.
+project(ris VERSION 0.1.0 LANGUAGES C CXX)
+
+option(RIS_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(RIS_BUILD_BENCHMARKS "Build the Google Benchmark programs under bench/" ON)
+option(RIS_BUILD_APP "Build the ris command-line program" ON)
+option(RIS_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(SQLite3 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(Threads REQUIRED)
+
+# Warnings live on one interface target that every ris target links privately.
+add_library(ris_warnings INTERFACE)
+target_compile_options(ris_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter
+                       $<$<BOOL:${RIS_WARNINGS_AS_ERRORS}>:-Werror>)
+install(TARGETS ris_warnings EXPORT risTargets)
+
+# ris_add_component(NAME SOURCES... [DEPS ...] [PRIVATE_DEPS ...])
+# One library per component (ris_<name>, alias ris::<name>), public headers under include/ris/<name>/.
+function(ris_add_component name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(ris_${name} ${ARG_SOURCES})
+  add_library(ris::${name} ALIAS ris_${name})
+  set_target_properties(ris_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME ris_${name})
+  target_include_directories(ris_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(ris_${name} PUBLIC ${ARG_DEPS} PRIVATE ris_warnings ${ARG_PRIVATE_DEPS})
+  install(TARGETS ris_${name} EXPORT risTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endfunction()
+
+# Perception → grounding → inference; experiments sit on top.
+ris_add_component(grounding
+  SOURCES src/grounding/feature_schema.cpp src/grounding/semantic_point_cloud.cpp src/grounding/store.cpp
+          src/grounding/exchange.cpp
+  DEPS Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE_DEPS SQLite::SQLite3 fmt::fmt)
+ris_add_component(inference
+  SOURCES src/inference/word_model.cpp src/inference/model_cache.cpp src/inference/affine.cpp src/inference/clustering.cpp
+          src/inference/prediction.cpp src/inference/basic_predictor.cpp src/inference/enhanced_predictor.cpp
+          src/inference/contextual_gaussian_predictor.cpp src/inference/recognition.cpp
+          src/inference/predictor_factory.cpp
+  DEPS ris::grounding
+  PRIVATE_DEPS fmt::fmt)
+ris_add_component(experiments
+  SOURCES src/experiments/spatial.cpp src/experiments/report.cpp
+  DEPS ris::inference opencv_core
+  PRIVATE_DEPS opencv_imgproc opencv_imgcodecs fmt::fmt)
+
+install(DIRECTORY include/ris DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT risTargets NAMESPACE ris:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ris)
+configure_package_config_file(cmake/risConfig.cmake.in ${PROJECT_BINARY_DIR}/risConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ris)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/risConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/risConfig.cmake ${PROJECT_BINARY_DIR}/risConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ris)
+
+if(RIS_BUILD_APP)
+  find_package(CLI11 REQUIRED)
+  add_subdirectory(app)
+endif()
+
+if(RIS_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(test)
+endif()
+
+if(RIS_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,40 @@
+// Shared pieces of the ris command-line program.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "ris/grounding/store.h"
+#include "ris/inference/predictor_factory.h"
+
+namespace ris::app {
+
+/// Options every store-using subcommand takes.
+struct StoreArgs {
+  std::string db;  ///< Path of the knowledge store.
+};
+
+/// The default store: $RIS_DB, else $XDG_DATA_HOME/ris/knowledge.db, else ~/.local/share/ris/knowledge.db.
+std::string default_db_path();
+/// Adds --db to a subcommand.
+void add_db_option(CLI::App& cmd, StoreArgs& args);
+
+/// Options of subcommands that predict.
+struct PredictArgs {
+  std::string algorithm = inference::kDefaultPredictor;
+  std::string config_file;  ///< Optional JSON PredictorConfig.
+};
+void add_predict_options(CLI::App& cmd, PredictArgs& args);
+std::unique_ptr<inference::Predictor> make_predictor(const PredictArgs& args);
+
+/// Reads a whole JSON file; throws InputError naming the file on failure.
+nlohmann::json read_json_file(const std::filesystem::path& path);
+
+// Registration of the subcommand groups (each file registers its own).
+void register_knowledge_commands(CLI::App& app);
+void register_inference_commands(CLI::App& app);
+void register_experiment_commands(CLI::App& app);
+
+}  // namespace ris::app

@@ -1,0 +1,102 @@
+// ris experiment spatial: the thesis' experiments.
+#include <fmt/format.h>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "common.h"
+#include "ris/core/error.h"
+#include "ris/experiments/report.h"
+#include "ris/experiments/spatial.h"
+
+namespace ris::app {
+
+namespace {
+
+struct SpatialCmd {
+  std::uint64_t seed = 1;
+  std::string seeds;  // "A-B" or "A,B,C"
+  bool json = false;
+  std::string out = "out/spatial";
+  std::vector<std::string> predictors;
+  std::string config_file;
+};
+
+std::vector<std::uint64_t> parse_seeds(const std::string& text) {
+  std::vector<std::uint64_t> seeds;
+  try {
+    if (const auto dash = text.find('-'); dash != std::string::npos) {
+      const std::uint64_t a = std::stoull(text.substr(0, dash)), b = std::stoull(text.substr(dash + 1));
+      if (b < a) throw InputError("");
+      for (std::uint64_t s = a; s <= b; ++s) seeds.push_back(s);
+    } else {
+      std::size_t start = 0;
+      while (start <= text.size()) {
+        const std::size_t end = std::min(text.find(',', start), text.size());
+        seeds.push_back(std::stoull(text.substr(start, end - start)));
+        start = end + 1;
+      }
+    }
+  } catch (const std::exception&) {
+    throw InputError("--seeds '" + text + "' is not a range A-B (A <= B) or a list A,B,C of seeds");
+  }
+  return seeds;
+}
+
+}  // namespace
+
+void register_experiment_commands(CLI::App& app) {
+  CLI::App* experiment = app.add_subcommand("experiment", "Run one of the thesis' experiments");
+  experiment->require_subcommand(1);
+
+  auto sa = std::make_shared<SpatialCmd>();
+  CLI::App* spatial = experiment->add_subcommand("spatial", "Spatial language, synthetic test (thesis 7.3.1)");
+  spatial->add_option("--seed", sa->seed, "Seed of the generated images and coin flips")->capture_default_str();
+  spatial->add_option("--seeds", sa->seeds, "Run several seeds (A-B or A,B,C) and report the cell scores' summary");
+  spatial->add_flag("--json", sa->json, "Print one JSON summary object instead of the tables");
+  spatial->add_option("--out", sa->out, "Folder for report.md and the figures (PNG)")->capture_default_str();
+  spatial->add_option("--predictors", sa->predictors, "Predictors to run (default: all)");
+  spatial->add_option("--config", sa->config_file,
+                      "JSON predictor parameters; default: the values documented for this experiment");
+  spatial->callback([sa] {
+    experiments::SpatialParams params;
+    params.seed = sa->seed;
+    params.config = sa->config_file.empty() ? experiments::spatial_thesis_config()
+                                            : inference::PredictorConfig::from_json(read_json_file(sa->config_file));
+    if (!sa->predictors.empty()) params.predictors = sa->predictors;
+    if (!sa->seeds.empty()) {
+      const auto seeds = parse_seeds(sa->seeds);
+      const auto sweep = experiments::run_spatial_sweep(params, seeds, [&](std::size_t done, std::size_t total) {
+        std::cerr << fmt::format("\rspatial: seed {}/{}", done, total) << (done == total ? "\n" : "") << std::flush;
+      });
+      if (sa->json) {
+        std::cout << sweep.to_json().dump(2) << "\n";
+      } else {
+        std::cout << sweep.to_markdown();
+      }
+      return;
+    }
+    const experiments::SpatialResult result = experiments::run_spatial(params);
+    const auto files = experiments::write_spatial_report(result, sa->out);
+    if (sa->json) {
+      nlohmann::json j = result.to_json();
+      j["report"] = (std::filesystem::path(sa->out) / "report.md").string();
+      std::cout << j.dump(2) << "\n";
+      return;
+    }
+    for (std::size_t i = 0; i < result.two_word.size(); ++i) {
+      for (const auto* v : {&result.two_word[i], &result.possessive[i]}) {
+        for (const auto& t : v->tables) {
+          std::cout << fmt::format("\n{} predictor, {} queries: predicted (x, y) [px]\n", v->predictor,
+                                   t.possessive.empty() ? "word-word" : t.possessive + "-word-word")
+                    << experiments::format_prediction_table(t);
+          if (!v->possessive) std::cout << "RSS (x, y) against the test set:\n" << experiments::format_rss_table(t);
+        }
+      }
+    }
+    std::cout << "\n" << experiments::format_cell_scores(result);
+    std::cout << fmt::format("\nReport and figures: {}/report.md ({} files, {:.2f} s)\n", sa->out, files.size(),
+                             result.seconds);
+  });
+}
+
+}  // namespace ris::app

@@ -1,0 +1,176 @@
+// ris predict | recognize: the Imagination Core.
+#include <fmt/format.h>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "common.h"
+#include "ris/core/error.h"
+#include "ris/inference/recognition.h"
+
+namespace ris::app {
+
+namespace {
+
+struct PredictCmd {
+  StoreArgs store;
+  PredictArgs predict;
+  std::vector<std::string> words;
+  bool json = false;
+};
+
+struct RecognizeCmd {
+  StoreArgs store;
+  PredictArgs predict;
+  std::vector<std::string> words;
+  std::string scene;
+  std::string metric = "predictor";
+  bool json = false;
+};
+
+void print_prediction(const inference::Prediction& p, const grounding::FeatureSchema& schema) {
+  std::cout << fmt::format("{} prediction", p.algorithm);
+  if (p.m_dimension >= 0) std::cout << fmt::format(" (dim M = {})", p.m_dimension);
+  std::cout << (p.low_confidence ? "  [LOW CONFIDENCE]" : "") << "\n";
+  for (std::size_t i = 0; i < schema.size(); ++i) {
+    std::cout << fmt::format("  {:<20} {:>12.4f} {}\n", schema[i].name, p.point[static_cast<Eigen::Index>(i)],
+                             schema[i].unit);
+  }
+  std::cout << "  words:\n";
+  for (const auto& w : p.words) {
+    std::cout << fmt::format("    {:<14} {:<8} {} of {} point(s)", w.word, w.model, w.points_used, w.points_total);
+    if (w.clusters > 1) std::cout << fmt::format(", cluster {} of {}", w.cluster, w.clusters);
+    if (w.normal_ambiguous) std::cout << fmt::format(", normal not unique (eigenspace dim {})", w.null_dimension);
+    std::cout << fmt::format(", residual {:.4g}\n", w.residual);
+  }
+  for (const std::string& d : p.duplicates) std::cout << "  note: '" << d << "' was given more than once\n";
+  for (const std::string& w : p.warnings) std::cout << "  warning: " << w << "\n";
+}
+
+// Scene: JSON [{"label", "features": [...], "position": [x, y, z]}] or CSV "label,<features...>[,x,y,z]".
+std::vector<inference::SceneObject> read_scene(const std::string& path, std::size_t n) {
+  std::vector<inference::SceneObject> scene;
+  const bool csv = path.size() >= 4 && path.substr(path.size() - 4) == ".csv";
+  if (!csv) {
+    const nlohmann::json j = read_json_file(path);
+    const nlohmann::json& arr = j.is_object() && j.contains("objects") ? j["objects"] : j;
+    if (!arr.is_array()) throw InputError("scene '" + path + "': expected a JSON array of objects");
+    for (std::size_t i = 0; i < arr.size(); ++i) {
+      const auto& o = arr[i];
+      inference::SceneObject s;
+      try {
+        s.label = o.value("label", fmt::format("object {}", i));
+        const auto f = o.at("features").get<std::vector<double>>();
+        s.features = Eigen::Map<const Eigen::VectorXd>(f.data(), static_cast<Eigen::Index>(f.size()));
+        if (o.contains("position")) {
+          const auto p = o["position"].get<std::vector<double>>();
+          if (p.size() != 3) throw InputError(fmt::format("scene '{}' object {}: position needs 3 values", path, i));
+          s.position = Eigen::Vector3d(p[0], p[1], p[2]);
+        }
+      } catch (const nlohmann::json::exception& e) {
+        throw InputError(fmt::format("scene '{}' object {}: {}", path, i, e.what()));
+      }
+      scene.push_back(std::move(s));
+    }
+    return scene;
+  }
+  std::ifstream in(path);
+  if (!in) throw InputError("cannot read scene '" + path + "'");
+  std::string line;
+  std::size_t line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty() || line[0] == '#' || (line_no == 1 && line.rfind("label", 0) == 0)) continue;
+    std::stringstream ss(line);
+    std::string cell;
+    std::vector<std::string> cells;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    if (cells.size() != n + 1 && cells.size() != n + 4) {
+      throw InputError(fmt::format("scene '{}' line {}: {} fields, expected label + {} features [+ x, y, z]", path,
+                                   line_no, cells.size(), n));
+    }
+    inference::SceneObject s;
+    s.label = cells[0];
+    std::vector<double> v;
+    for (std::size_t k = 1; k < cells.size(); ++k) {
+      try {
+        v.push_back(std::stod(cells[k]));
+      } catch (const std::exception&) {
+        throw InputError(fmt::format("scene '{}' line {}: field {} '{}' is not a number", path, line_no, k + 1, cells[k]));
+      }
+    }
+    s.features = Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(n));
+    if (v.size() == n + 3) s.position = Eigen::Vector3d(v[n], v[n + 1], v[n + 2]);
+    scene.push_back(std::move(s));
+  }
+  return scene;
+}
+
+}  // namespace
+
+void register_inference_commands(CLI::App& app) {
+  auto pa = std::make_shared<PredictCmd>();
+  CLI::App* predict = app.add_subcommand("predict", "Predict the features of an object described by words (I_1)");
+  add_db_option(*predict, pa->store);
+  add_predict_options(*predict, pa->predict);
+  predict->add_option("words", pa->words, "Query words, e.g. small black circle")->required();
+  predict->add_flag("--json", pa->json, "Print the prediction and its diagnostics as JSON");
+  predict->callback([pa] {
+    grounding::Store store(pa->store.db, {.create_if_missing = false, .read_only = true});
+    auto predictor = make_predictor(pa->predict);
+    const inference::Prediction p = predictor->predict(store.cloud(), pa->words);
+    if (pa->json) {
+      std::cout << p.to_json(store.cloud().schema()).dump(2) << "\n";
+    } else {
+      print_prediction(p, store.cloud().schema());
+    }
+  });
+
+  auto ra = std::make_shared<RecognizeCmd>();
+  CLI::App* recognize = app.add_subcommand("recognize", "Rank a scene's objects by how well they fit the words (I_2A)");
+  add_db_option(*recognize, ra->store);
+  add_predict_options(*recognize, ra->predict);
+  recognize->add_option("--scene", ra->scene, "Scene objects: JSON or CSV (label, features..., [x, y, z])")->required();
+  recognize->add_option("--metric", ra->metric, "predictor (the predictor's own metric) or euclidean (the thesis')")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"predictor", "euclidean"}));
+  recognize->add_option("words", ra->words, "Query words")->required();
+  recognize->add_flag("--json", ra->json, "Print JSON");
+  recognize->callback([ra] {
+    grounding::Store store(ra->store.db, {.create_if_missing = false, .read_only = true});
+    const auto scene = read_scene(ra->scene, store.cloud().dimension());
+    auto predictor = make_predictor(ra->predict);
+    const inference::Prediction p = predictor->predict(store.cloud(), ra->words);
+    const inference::Ranking r = inference::recognize(p, store.cloud().schema(), scene, inference::parse_metric(ra->metric));
+    if (ra->json) {
+      nlohmann::json ranked = nlohmann::json::array();
+      for (const auto& m : r.matches) {
+        nlohmann::json o = {{"index", m.index}, {"label", scene[m.index].label}, {"distance", m.distance}};
+        if (scene[m.index].position) {
+          const auto& x = *scene[m.index].position;
+          o["position"] = {x.x(), x.y(), x.z()};
+        }
+        ranked.push_back(o);
+      }
+      std::cout << nlohmann::json{{"metric", r.metric}, {"ranking", ranked}, {"prediction", p.to_json(store.cloud().schema())}}
+                       .dump(2)
+                << "\n";
+      return;
+    }
+    if (r.matches.empty()) {
+      std::cout << "The scene has no objects.\n";
+      return;
+    }
+    std::cout << fmt::format("{} objects ranked by {} distance to the {} prediction{}:\n", r.matches.size(), r.metric,
+                             p.algorithm, p.low_confidence ? " [LOW CONFIDENCE]" : "");
+    for (std::size_t i = 0; i < r.matches.size(); ++i) {
+      const auto& o = scene[r.matches[i].index];
+      std::cout << fmt::format("  {:>2}. {:<20} {:>10.4f}", i + 1, o.label, r.matches[i].distance);
+      if (o.position) std::cout << fmt::format("   at ({:.3f}, {:.3f}, {:.3f}) m", o.position->x(), o.position->y(), o.position->z());
+      std::cout << "\n";
+    }
+  });
+}
+
+}  // namespace ris::app

@@ -1,0 +1,31 @@
+// ris: the Robot Imagination System's command-line program.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "common.h"
+#include "ris/core/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"ris: teach a robot your words for objects, ask it for combinations it was never taught, and see "
+               "what it imagines"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "ris 0.1.0");
+  ris::app::register_knowledge_commands(app);
+  ris::app::register_inference_commands(app);
+  ris::app::register_experiment_commands(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const ris::StoreError& e) {
+    std::cerr << "ris: store error: " << e.what() << "\n";
+    return 3;
+  } catch (const ris::InputError& e) {
+    std::cerr << "ris: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "ris: internal error: " << e.what() << "\n";
+    return 4;
+  }
+  return 0;
+}

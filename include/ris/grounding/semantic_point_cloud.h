@@ -1,0 +1,142 @@
+// The Semantic Point Cloud S of thesis 4.2.3: the robot's grounded vocabulary.
+//
+// A push of (words w, features f) adds one labelled point per word, all at the coordinates f (thesis 4.2.4).
+// Each point s has
+//   R_F(s): its features (the push's feature vector, raw units of the schema, see feature_schema.h),
+//   R_D(s): its word (an entry of the dictionary D),
+//   R_A(s): its accompanying words, the other words of the same push (thesis 5.1.2, Eq. 5.17).
+// The points sharing a word form that word's Semantic Subspace.
+//
+// Feature Space dimension n: 0 until the first push, which sets it. A later push of another length is
+// rejected with an error naming both lengths, unless PushOptions::allow_growth is set and the push is
+// longer. Growth semantics: n becomes the new length and the schema gains identity entries for the new
+// features; old points keep the features they were measured with and their missing trailing features are
+// imputed, whenever a word's points are read (normalized_points()), with the mean of that feature over the
+// word's points that have it, or, when none has, over every push that has it.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "ris/grounding/feature_schema.h"
+
+namespace ris::grounding {
+
+/// Where a push came from.
+struct Provenance {
+  std::string source;      ///< Free text: "cli", "spatial-experiment", "camera:0", ...
+  std::string time_utc;    ///< ISO 8601 UTC time of the push; filled in with the current time when empty.
+  std::string image_path;  ///< Optional path of the image the features were measured on.
+};
+
+/// One push: the unit of teaching, and of persistence (one transaction per push in the store).
+struct Push {
+  std::int64_t id = 0;            ///< Positive, increasing in push order.
+  std::vector<std::string> words; ///< Descriptive words, in the order they were given (lower case).
+  Eigen::VectorXd features;       ///< Raw features; length = the dimension n at the time of the push.
+  Provenance provenance;
+};
+
+struct PushOptions {
+  bool allow_growth = false;  ///< Accept a push longer than the current dimension n (see the file comment).
+};
+
+/// Index of a word in the dictionary: dense, in order of first appearance.
+using WordId = std::uint32_t;
+
+/// One labelled point of S.
+struct SemanticPoint {
+  std::uint32_t push;  ///< Index into pushes() (not the push id).
+  WordId word;         ///< R_D.
+};
+
+class SemanticPointCloud {
+ public:
+  /// An empty cloud. With an empty schema, the first push defines an identity schema of its length.
+  explicit SemanticPointCloud(FeatureSchema schema = {});
+
+  /// Throws InputError if (words, features) cannot be pushed: no words, a word that is empty or contains
+  /// whitespace or control characters, a non-finite feature (naming its index and name), a length that
+  /// differs from the dimension n (naming both), or a schema length mismatch.
+  void check(const std::vector<std::string>& words, const Eigen::Ref<const Eigen::VectorXd>& features,
+             const PushOptions& options = {}) const;
+
+  /// Adds one point per word (thesis 4.2.4). Words are lower-cased. Returns the new push id.
+  std::int64_t push(const std::vector<std::string>& words, const Eigen::Ref<const Eigen::VectorXd>& features,
+                    Provenance provenance = {}, const PushOptions& options = {});
+
+  /// Re-adds a push read back from a store, keeping its id (which must exceed every id so far).
+  void restore(Push push, const PushOptions& options = {});
+
+  /// Dimension n of the Feature Space; 0 before the first push.
+  std::size_t dimension() const { return schema_.size(); }
+  const FeatureSchema& schema() const { return schema_; }
+  /// Replaces the schema; its length must equal dimension() unless the cloud is empty.
+  void set_schema(FeatureSchema schema);
+
+  const std::vector<Push>& pushes() const { return pushes_; }
+  const std::vector<SemanticPoint>& points() const { return points_; }
+  bool empty() const { return pushes_.empty(); }
+
+  // The dictionary D.
+  std::size_t word_count() const { return words_.size(); }
+  const std::string& word(WordId id) const { return words_.at(id).text; }
+  /// The id of `word` (lower-cased), or throws UnknownWordError suggesting the nearest known words.
+  WordId word_id(const std::string& word) const;
+  bool contains(const std::string& word) const;
+  /// Words sorted alphabetically with their point counts.
+  std::vector<std::pair<std::string, std::size_t>> dictionary() const;
+  /// Up to k known words nearest to `word` by edit distance, nearest first.
+  std::vector<std::string> nearest_words(const std::string& word, std::size_t k = 3) const;
+
+  /// The Semantic Subspace of a word: indices into points().
+  const std::vector<std::uint32_t>& points_of(WordId id) const { return words_.at(id).points; }
+  /// Increases every time a push adds a point to the word (for caches of per-word models).
+  std::uint64_t revision(WordId id) const { return words_.at(id).revision; }
+  /// Increases on every change of the cloud (push, restore, schema).
+  std::uint64_t revision() const { return revision_; }
+
+  /// R_F of a point in raw units, with missing features (after growth) imputed.
+  Eigen::VectorXd features(std::uint32_t point) const;
+  /// R_A of a point: the word ids of the other words of its push (a duplicate word counts once per
+  /// other occurrence).
+  std::vector<WordId> accompanying(std::uint32_t point) const;
+  /// Word ids of a push, aligned with its words.
+  const std::vector<WordId>& push_word_ids(std::uint32_t push) const { return push_word_ids_.at(push); }
+
+  /// The normalized coordinates of a word's points, one row per point, in points_of() order, with
+  /// missing features imputed (see the file comment).
+  Eigen::MatrixXd normalized_points(WordId id) const;
+  /// Normalized coordinates of every push (one row per push), imputed the same way with cloud means.
+  Eigen::MatrixXd normalized_pushes() const;
+
+  /// Lower-cases a word; throws InputError if it is empty or holds whitespace or control characters.
+  static std::string canonical_word(const std::string& word);
+
+ private:
+  struct WordEntry {
+    std::string text;
+    std::vector<std::uint32_t> points;
+    std::uint64_t revision = 0;
+  };
+  void append(Push push, const PushOptions& options);
+  // Raw features of push `i` with trailing features imputed by `means` (length dimension()).
+  Eigen::VectorXd completed(std::size_t i, const Eigen::VectorXd& fallback_means) const;
+  Eigen::VectorXd push_means(const std::vector<std::uint32_t>* pushes) const;
+
+  FeatureSchema schema_;
+  std::vector<Push> pushes_;
+  std::vector<std::vector<WordId>> push_word_ids_;
+  std::vector<SemanticPoint> points_;
+  std::vector<WordEntry> words_;
+  std::unordered_map<std::string, WordId> word_index_;
+  std::uint64_t revision_ = 0;
+};
+
+/// Current UTC time as ISO 8601 with milliseconds, e.g. "2026-12-13T07:34:14.123Z".
+std::string utc_now();
+
+}  // namespace ris::grounding

@@ -1,0 +1,72 @@
+// ris' own predictor: a product of contextual word Gaussians.
+//
+// Why (the thesis' limits it addresses, see also its future lines 8.2):
+//  - A hyperplane keeps one invariant per word and extends the word to infinity along every other
+//    direction. With few samples its normal is not even unique, and a word without one clear invariant
+//    ("middle", which is vertical *or* horizontal middle; "my", which is everywhere) gives an arbitrary
+//    normal, so intersections land outside the data (Table 7.1's -40.7 and 111.4).
+//  - The enhanced algorithm fixes some of this with two hand-set parameters (ω_max, Θ_min) whose right values
+//    change per experiment (Tables 7.5, 7.6).
+// The contextual predictor models each query word by a Gaussian in the normalized space: a word constrains
+// the features it varies little in (small variance, a soft invariant) and leaves free those it varies a lot
+// in. The predicted object is the most probable point under all the query words at once, the product of
+// their Gaussians: precision-weighted means, with no intersection that can fail to exist or run to infinity.
+//
+// Context: a word's meaning can depend on the words it comes with ("my left" vs "your left", thesis 5.1.2).
+// Instead of clustering with ω_max, the word's Gaussian is fitted on its points whose accompanying words
+// (R_A) share the most words with the rest of the query; when fewer than min_support points reach that
+// level, the next lower level is added, down to all of the word's points. This generalizes the Cluster
+// Bigram Co-Occurrence of Eq. 5.18 without a distance threshold.
+//
+// Small samples: each word's covariance is shrunk toward the cloud's per-feature variance by prior_weight
+// pseudo-points, so one sample, identical samples or fewer samples than dimensions still give a
+// well-defined, positive definite model (and never NaN).
+//
+// Recognition: the prediction carries its precision matrix, so objects are ranked by the Mahalanobis
+// distance it defines: features the query pins down count, features it leaves free count little.
+#pragma once
+
+#include <map>
+
+#include "ris/inference/model_cache.h"
+#include "ris/inference/prediction.h"
+
+namespace ris::inference {
+
+struct ContextualParams {
+  /// Fewest points a word's context level must have before lower levels are added [points].
+  std::size_t min_support = 1;
+  /// Weight of the prior covariance (the cloud's per-feature variance) [pseudo-points].
+  double prior_weight = 1.0;
+  bool cache_models = true;  ///< Keep the Gaussians of (word, context) pairs between queries.
+  /// Throws InputError naming a bad value.
+  void validate() const;
+};
+
+class ContextualGaussianPredictor : public Predictor {
+ public:
+  explicit ContextualGaussianPredictor(ContextualParams params = {});
+  std::string name() const override { return "contextual"; }
+  Prediction predict(const grounding::SemanticPointCloud& cloud, const std::vector<std::string>& words) override;
+  const ContextualParams& params() const { return params_; }
+
+ private:
+  /// A word's Gaussian in one context.
+  struct Model {
+    Eigen::VectorXd mean;
+    Eigen::MatrixXd precision;
+    Eigen::VectorXd precision_mean;  // precision * mean
+    std::size_t points_used = 0;
+    std::size_t level = 0;  // context words shared by the points used
+  };
+  const Model& model(const grounding::SemanticPointCloud& cloud, grounding::WordId word,
+                     const std::vector<grounding::WordId>& context);
+
+  ContextualParams params_;
+  WordStatsCache cache_;
+  std::uint64_t models_revision_ = 0;
+  const grounding::SemanticPointCloud* models_cloud_ = nullptr;
+  std::map<std::vector<grounding::WordId>, Model> models_;  // key: word, then its sorted context
+};
+
+}  // namespace ris::inference

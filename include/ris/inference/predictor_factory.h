@@ -1,0 +1,34 @@
+// Choosing a predictor by name, with its parameters from one config.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "ris/inference/basic_predictor.h"
+#include "ris/inference/contextual_gaussian_predictor.h"
+#include "ris/inference/enhanced_predictor.h"
+
+namespace ris::inference {
+
+/// Parameters of every predictor; one JSON object {"basic": {...}, "enhanced": {...}, "contextual": {...}}.
+struct PredictorConfig {
+  BasicParams basic;
+  EnhancedParams enhanced;
+  ContextualParams contextual;
+  void validate() const;
+  nlohmann::json to_json() const;
+  /// Missing fields keep their defaults; unknown fields or bad values throw InputError naming them.
+  static PredictorConfig from_json(const nlohmann::json& j);
+};
+
+/// "basic", "enhanced", "contextual" (the default, ris' own).
+const std::vector<std::string>& predictor_names();
+inline const char* kDefaultPredictor = "contextual";
+
+/// Throws InputError for an unknown name, listing the known ones.
+std::unique_ptr<Predictor> make_predictor(const std::string& name, const PredictorConfig& config = {});
+
+}  // namespace ris::inference

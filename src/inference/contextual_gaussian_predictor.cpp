@@ -1,0 +1,122 @@
+#include "ris/inference/contextual_gaussian_predictor.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+
+#include "ris/core/error.h"
+
+namespace ris::inference {
+
+using grounding::WordId;
+
+void ContextualParams::validate() const {
+  if (min_support < 1) throw InputError("min_support must be at least 1 point, got 0");
+  if (!std::isfinite(prior_weight) || prior_weight <= 0.0) {
+    throw InputError(fmt::format("prior_weight must be a finite number of pseudo-points > 0, got {}", prior_weight));
+  }
+}
+
+ContextualGaussianPredictor::ContextualGaussianPredictor(ContextualParams params)
+    : params_(params), cache_(params.cache_models) {
+  params_.validate();
+}
+
+const ContextualGaussianPredictor::Model& ContextualGaussianPredictor::model(
+    const grounding::SemanticPointCloud& cloud, WordId word, const std::vector<WordId>& context) {
+  if (!params_.cache_models || models_cloud_ != &cloud || models_revision_ != cloud.revision()) {
+    models_.clear();
+    models_cloud_ = &cloud;
+    models_revision_ = cloud.revision();
+  }
+  std::vector<WordId> key = context;
+  std::sort(key.begin(), key.end());
+  key.insert(key.begin(), word);
+  auto it = models_.find(key);
+  if (it != models_.end()) return it->second;
+
+  // Context level of each point: how many context words (as a multiset) its accompanying words hold.
+  const auto& points = cloud.points_of(word);
+  std::vector<std::size_t> level(points.size(), 0);
+  std::size_t top = 0;
+  if (!context.empty()) {
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      std::vector<WordId> acc = cloud.accompanying(points[i]);
+      for (WordId c : context) {
+        auto f = std::find(acc.begin(), acc.end(), c);
+        if (f != acc.end()) ++level[i], acc.erase(f);
+      }
+      top = std::max(top, level[i]);
+    }
+  }
+  // The most specific level with enough support.
+  const std::size_t support = std::min(params_.min_support, points.size());
+  std::size_t chosen = top;
+  auto count_at = [&](std::size_t l) {
+    return static_cast<std::size_t>(std::count_if(level.begin(), level.end(), [&](std::size_t v) { return v >= l; }));
+  };
+  while (chosen > 0 && count_at(chosen) < support) --chosen;
+
+  const Eigen::MatrixXd& x = cache_.points(cloud, word);
+  const Eigen::VectorXd& prior = cache_.prior_variance(cloud);
+  const Eigen::Index n = x.cols();
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(n);
+  std::size_t used = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (level[i] >= chosen) sum += x.row(static_cast<Eigen::Index>(i)).transpose(), ++used;
+  }
+  Model m;
+  m.mean = sum / static_cast<double>(used);
+  Eigen::MatrixXd scatter = Eigen::MatrixXd::Zero(n, n);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (level[i] < chosen) continue;
+    const Eigen::VectorXd d = x.row(static_cast<Eigen::Index>(i)).transpose() - m.mean;
+    scatter.selfadjointView<Eigen::Lower>().rankUpdate(d);
+  }
+  scatter = scatter.selfadjointView<Eigen::Lower>();
+  // Shrinkage toward the prior: (scatter + κ diag(prior)) / (used + κ).
+  Eigen::MatrixXd cov = scatter;
+  cov.diagonal() += params_.prior_weight * prior;
+  cov /= static_cast<double>(used) + params_.prior_weight;
+  m.precision = cov.llt().solve(Eigen::MatrixXd::Identity(n, n));
+  m.precision_mean = m.precision * m.mean;
+  m.points_used = used;
+  m.level = chosen;
+  return models_.emplace(std::move(key), std::move(m)).first->second;
+}
+
+Prediction ContextualGaussianPredictor::predict(const grounding::SemanticPointCloud& cloud,
+                                                const std::vector<std::string>& words) {
+  const Query query = resolve_query(cloud, words);
+  Prediction pred;
+  pred.algorithm = name();
+  const auto n = static_cast<Eigen::Index>(cloud.schema().normalized_size());
+  Eigen::MatrixXd precision = Eigen::MatrixXd::Zero(n, n);
+  Eigen::VectorXd information = Eigen::VectorXd::Zero(n);
+  std::vector<const Model*> models;
+  for (WordId w : query.words) {
+    const Model& m = model(cloud, w, query.context_of(w));
+    precision += m.precision;
+    information += m.precision_mean;
+    models.push_back(&m);
+  }
+  // The product of Gaussians: its mean maximizes the joint density of all the query words.
+  pred.normalized = precision.llt().solve(information);
+  pred.precision = precision;
+  for (std::size_t i = 0; i < models.size(); ++i) {
+    WordDiagnostics d;
+    d.word = cloud.word(query.words[i]);
+    d.model = "gaussian";
+    d.points_used = models[i]->points_used;
+    d.points_total = cloud.points_of(query.words[i]).size();
+    d.cluster = models[i]->level;
+    d.residual = (pred.normalized - models[i]->mean).norm();
+    d.centre = cloud.schema().denormalize(models[i]->mean);
+    pred.words.push_back(std::move(d));
+  }
+  finish_prediction(cloud, query, cache_, pred);
+  return pred;
+}
+
+}  // namespace ris::inference

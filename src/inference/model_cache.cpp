@@ -1,0 +1,60 @@
+#include "ris/inference/model_cache.h"
+
+namespace ris::inference {
+
+void WordStatsCache::sync(const grounding::SemanticPointCloud& cloud) {
+  if (cloud_ != &cloud || dimension_ != cloud.schema().normalized_size()) {
+    entries_.clear();
+    has_prior_ = false;
+    cloud_ = &cloud;
+    dimension_ = cloud.schema().normalized_size();
+  }
+}
+
+WordStatsCache::Entry& WordStatsCache::entry(const grounding::SemanticPointCloud& cloud, grounding::WordId word) {
+  sync(cloud);
+  Entry& e = entries_[word];
+  if (!enabled_ || e.revision != cloud.revision(word)) {
+    e.revision = cloud.revision(word);
+    e.has_points = e.has_stats = false;
+  }
+  return e;
+}
+
+const Eigen::MatrixXd& WordStatsCache::points(const grounding::SemanticPointCloud& cloud, grounding::WordId word) {
+  Entry& e = entry(cloud, word);
+  if (!e.has_points) {
+    e.points = cloud.normalized_points(word);
+    e.has_points = true;
+  }
+  return e.points;
+}
+
+const PointStats& WordStatsCache::stats(const grounding::SemanticPointCloud& cloud, grounding::WordId word) {
+  Entry& e = entry(cloud, word);
+  if (!e.has_stats) {
+    if (!e.has_points) {
+      e.points = cloud.normalized_points(word);
+      e.has_points = true;
+    }
+    e.stats = compute_stats(e.points);
+    e.has_stats = true;
+  }
+  return e.stats;
+}
+
+const Eigen::VectorXd& WordStatsCache::prior_variance(const grounding::SemanticPointCloud& cloud) {
+  sync(cloud);
+  if (!enabled_ || !has_prior_ || prior_revision_ != cloud.revision()) {
+    const Eigen::MatrixXd all = cloud.normalized_pushes();
+    const Eigen::RowVectorXd mean = all.colwise().mean();
+    prior_ = ((all.rowwise() - mean).array().square().colwise().sum() / static_cast<double>(all.rows()))
+                 .transpose()
+                 .cwiseMax(kVarianceFloor);
+    prior_revision_ = cloud.revision();
+    has_prior_ = true;
+  }
+  return prior_;
+}
+
+}  // namespace ris::inference

@@ -1,0 +1,31 @@
+# ris_add_test(NAME SOURCES... DEPS...): one GoogleTest executable, registered with CTest per test case.
+include(GoogleTest)
+function(ris_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main ris_warnings)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endfunction()
+
+ris_add_test(test_grounding
+  SOURCES grounding/feature_schema_test.cpp grounding/semantic_point_cloud_test.cpp grounding/store_test.cpp
+          grounding/exchange_test.cpp
+  DEPS ris::grounding SQLite::SQLite3)
+
+ris_add_test(test_inference
+  SOURCES inference/word_model_test.cpp inference/affine_test.cpp inference/clustering_test.cpp
+          inference/basic_predictor_test.cpp inference/enhanced_predictor_test.cpp
+          inference/contextual_gaussian_predictor_test.cpp inference/recognition_test.cpp
+          inference/predictor_factory_test.cpp
+  DEPS ris::inference GTest::gmock)
+
+ris_add_test(test_experiments
+  SOURCES experiments/spatial_test.cpp
+  DEPS ris::experiments opencv_imgcodecs GTest::gmock)
+
+if(RIS_BUILD_APP)
+  ris_add_test(test_cli SOURCES app/cli_test.cpp DEPS GTest::gmock)
+  target_compile_definitions(test_cli PRIVATE RIS_BINARY="$<TARGET_FILE:ris>")
+  add_dependencies(test_cli ris)
+endif()

@@ -1,0 +1,123 @@
+// End-to-end tests of the ris command-line program: exit codes and messages a user sees.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sys/wait.h>
+
+namespace {
+
+struct Run {
+  int code;
+  std::string out;  // stdout and stderr together
+};
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("ris_cli_" + std::to_string(::getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+    db_ = (dir_ / "k.db").string();
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  Run ris(const std::string& args) const {
+    const std::string cmd = std::string(RIS_BINARY) + " " + args + " 2>&1";
+    FILE* pipe = ::popen(cmd.c_str(), "r");
+    std::string out;
+    std::array<char, 4096> buf{};
+    while (pipe && std::fgets(buf.data(), buf.size(), pipe)) out += buf.data();
+    const int status = pipe ? ::pclose(pipe) : -1;
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  }
+  std::string db() const { return " --db " + db_; }
+
+  std::filesystem::path dir_;
+  std::string db_;
+};
+
+using ::testing::HasSubstr;
+
+TEST_F(Cli, TeachWordsPredictRecognize) {
+  ASSERT_EQ(ris("teach top left -f 20,80" + db()).code, 0);
+  ASSERT_EQ(ris("teach top right -f 80,82" + db()).code, 0);
+  ASSERT_EQ(ris("teach bottom left -f 18,20" + db()).code, 0);
+  const Run words = ris("words" + db());
+  EXPECT_EQ(words.code, 0);
+  EXPECT_THAT(words.out, HasSubstr("left"));
+  EXPECT_THAT(words.out, HasSubstr("5 words, 3 pushes"));
+  const Run predict = ris("predict bottom right --json" + db());
+  EXPECT_EQ(predict.code, 0) << predict.out;
+  EXPECT_THAT(predict.out, HasSubstr("\"algorithm\": \"contextual\""));
+  for (const char* a : {"basic", "enhanced"}) {
+    const Run r = ris(std::string("predict top left -a ") + a + db());
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_THAT(r.out, HasSubstr(std::string(a) + " prediction"));
+  }
+  std::ofstream(dir_ / "scene.json")
+      << R"([{"label": "a", "features": [80, 20], "position": [0.1, 0.2, 0.0]}, {"label": "b", "features": [20, 80]}])";
+  const Run rec = ris("recognize --scene " + (dir_ / "scene.json").string() + " top left" + db());
+  EXPECT_EQ(rec.code, 0) << rec.out;
+  EXPECT_THAT(rec.out, HasSubstr("1. b"));
+}
+
+TEST_F(Cli, ImportExportRoundTrip) {
+  ASSERT_EQ(ris("teach red square -f 0.9,1 --source camera" + db()).code, 0);
+  ASSERT_EQ(ris("export " + (dir_ / "k.json").string() + db()).code, 0);
+  ASSERT_EQ(ris("export " + (dir_ / "k.csv").string() + db()).code, 0);
+  const std::string other = " --db " + (dir_ / "other.db").string();
+  ASSERT_EQ(ris("import " + (dir_ / "k.json").string() + other).code, 0);
+  const Run r = ris("import " + (dir_ / "k.csv").string() + other);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_THAT(ris("words" + other).out, HasSubstr("2 pushes"));
+}
+
+TEST_F(Cli, BadInputGivesClearMessagesAndExitCodes) {
+  ASSERT_EQ(ris("teach top left -f 20,80" + db()).code, 0);
+  Run r = ris("predict top lefft" + db());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, HasSubstr("unknown word 'lefft'"));
+  EXPECT_THAT(r.out, HasSubstr("left"));
+  r = ris("teach top -f 1,2,3" + db());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, HasSubstr("3 features but the Feature Space has dimension 2"));
+  r = ris("teach top -f nan,2" + db());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, HasSubstr("feature 0"));
+  r = ris("predict top --db " + (dir_ / "missing.db").string());
+  EXPECT_NE(r.code, 0);
+  std::ofstream(dir_ / "corrupt.db") << "this is not a database, just text that is long enough to be a header....";
+  r = ris("words --db " + (dir_ / "corrupt.db").string());
+  EXPECT_EQ(r.code, 3);
+  EXPECT_THAT(r.out, HasSubstr("corrupt.db"));
+  r = ris("fly" + db());
+  EXPECT_NE(r.code, 0);
+  r = ris("predict top -a oracle" + db());
+  EXPECT_NE(r.code, 0);
+  EXPECT_THAT(r.out, HasSubstr("oracle"));
+}
+
+TEST_F(Cli, EmptyStoreIsExplained) {
+  ASSERT_EQ(ris("schema " + std::string("--help")).code, 0);
+  std::ofstream(dir_ / "schema.json") << R"([{"name": "x", "unit": "px", "lo": 0, "hi": 100}])";
+  ASSERT_EQ(ris("schema " + (dir_ / "schema.json").string() + db()).code, 0);
+  const Run r = ris("predict top" + db());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, HasSubstr("empty"));
+}
+
+TEST_F(Cli, SpatialExperimentJson) {
+  const Run r = ris("experiment spatial --seed 3 --json --out " + (dir_ / "spatial").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("\"cell_score\""));
+  EXPECT_THAT(r.out, HasSubstr("\"possessive\""));
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "spatial" / "report.md"));
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "spatial" / "fig7_7_contextual.png"));
+}
+
+}  // namespace

@@ -1,0 +1,146 @@
+#include "ris/experiments/spatial.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "ris/core/error.h"
+#include "ris/experiments/report.h"
+#include "support/test_util.h"
+
+using namespace ris;
+using namespace ris::experiments;
+
+TEST(SpatialDataset, SameSeedSameDataOtherSeedOtherData) {
+  SpatialParams p;
+  const SpatialDataset a = make_spatial_dataset(p, true), b = make_spatial_dataset(p, true);
+  ASSERT_EQ(a.train.size(), 210u);
+  ASSERT_EQ(a.test.size(), 90u);
+  for (std::size_t i = 0; i < a.train.size(); ++i) {
+    EXPECT_EQ(a.train[i].x, b.train[i].x);
+    EXPECT_EQ(a.train[i].words, b.train[i].words);
+  }
+  p.seed = 2;
+  EXPECT_NE(make_spatial_dataset(p, true).train[0].x, a.train[0].x);
+}
+
+TEST(SpatialDataset, WordsFollowTheMeasuredThirdsAndMirrorForYour) {
+  SpatialParams p;
+  const SpatialDataset d = make_spatial_dataset(p, true);
+  int mine = 0, yours = 0;
+  for (const SpatialSample& s : d.train) {
+    ASSERT_EQ(s.words.size(), 3u);
+    EXPECT_GE(s.x, p.circle_radius - 0.5);
+    EXPECT_LE(s.x, p.image_size - p.circle_radius + 0.5);
+    const char* vertical[3] = {"bottom", "middle", "top"};
+    const char* horizontal[3] = {"left", "middle", "right"};
+    EXPECT_EQ(s.row, std::min(2, static_cast<int>(3 * s.y / p.image_size)));
+    EXPECT_EQ(s.words[1], vertical[s.row]);
+    const int described = s.possessive == "your" ? 2 - s.column : s.column;
+    EXPECT_EQ(s.words[2], horizontal[described]);
+    (s.possessive == "my" ? mine : yours)++;
+  }
+  // A fair coin over 210 samples.
+  EXPECT_GT(mine, 70);
+  EXPECT_GT(yours, 70);
+}
+
+TEST(SpatialDataset, CentroidIsMeasuredFromThePixels) {
+  SpatialParams p;
+  const SpatialDataset d = make_spatial_dataset(p, false);
+  double worst = 0.0;
+  for (const SpatialSample& s : d.train) {
+    worst = std::max(worst, std::hypot(s.x - s.drawn_x, s.y - s.drawn_y));
+    EXPECT_EQ(s.words.size(), 2u);
+  }
+  // A rasterized radius-5 disc: its pixel centroid is within a fraction of a pixel of the drawn centre.
+  EXPECT_LT(worst, 0.35);
+  EXPECT_GT(worst, 0.0);  // measured, not copied
+}
+
+TEST(SpatialExperiment, PredictorsReachTheThesisFiguresOnTheseSeeds) {
+  SpatialParams p;
+  p.config = spatial_thesis_config();
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    p.seed = seed;
+    const SpatialResult r = run_spatial(p);
+    ASSERT_EQ(r.two_word.size(), 3u);
+    EXPECT_EQ(r.two_word[0].predictor, "basic");
+    EXPECT_EQ(r.two_word[0].of(), 9);
+    EXPECT_EQ(r.possessive[0].of(), 18);
+    EXPECT_GE(r.two_word[0].right(), 5) << "basic, seed " << seed;
+    EXPECT_GE(r.possessive[1].right(), 12) << "enhanced, seed " << seed;
+    EXPECT_EQ(r.two_word[2].right(), 9) << "contextual, seed " << seed;
+    EXPECT_EQ(r.possessive[2].right(), 18) << "contextual, seed " << seed;
+    EXPECT_EQ(r.novel[2].of(), 9);
+  }
+}
+
+TEST(SpatialExperiment, TablesHaveTheThesisLayout) {
+  SpatialParams p;
+  p.config = spatial_thesis_config();
+  p.predictors = {"basic"};
+  const SpatialResult r = run_spatial(p);
+  const SpatialTable& t = r.two_word[0].tables[0];
+  ASSERT_EQ(t.cells.size(), 5u);
+  // top-bottom and left-right are contradictory: "*".
+  EXPECT_FALSE(t.cells[0][1].defined);
+  EXPECT_FALSE(t.cells[2][3].defined);
+  EXPECT_TRUE(t.cells[0][2].defined);
+  // The table is symmetric for the basic predictor (the query is a set of words).
+  EXPECT_NEAR(t.cells[0][2].predicted.x(), t.cells[2][0].predicted.x(), 1e-9);
+  // The top-left RSS runs over the test samples described by both words.
+  EXPECT_TRUE(t.cells[0][2].has_rss);
+  EXPECT_GT(t.cells[0][2].test_samples, 0u);
+  const std::string text = format_prediction_table(t);
+  EXPECT_NE(text.find("middle"), std::string::npos);
+  EXPECT_NE(text.find("*"), std::string::npos);
+  ASSERT_EQ(r.possessive[0].tables.size(), 2u);
+  EXPECT_EQ(r.possessive[0].tables[1].possessive, "your");
+}
+
+TEST(SpatialExperiment, ReportWritesFiguresAndJsonScores) {
+  SpatialParams p;
+  p.config = spatial_thesis_config();
+  const SpatialResult r = run_spatial(p);
+  const auto dir = std::filesystem::temp_directory_path() / ("ris_spatial_" + std::to_string(::getpid()));
+  const auto files = write_spatial_report(r, dir);
+  EXPECT_EQ(files.size(), 3u * 4u + 1u);  // 7.5, 7.6, 7.7 and novel per predictor, report.md
+  const cv::Mat fig = cv::imread((dir / "fig7_5_basic.png").string());
+  ASSERT_FALSE(fig.empty());
+  EXPECT_GT(fig.cols, 3 * 2 * p.image_size);
+  const nlohmann::json j = r.to_json();
+  for (const char* name : {"basic", "enhanced", "contextual"}) {
+    ASSERT_TRUE(j["cell_score"].contains(name));
+    EXPECT_EQ(j["cell_score"][name]["two_word"][1], 9);
+    EXPECT_EQ(j["cell_score"][name]["possessive"][1], 18);
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(SpatialExperiment, BadParametersNameTheValue) {
+  SpatialParams p;
+  p.train_fraction = 1.5;
+  RIS_EXPECT_THROW_WITH(run_spatial(p), InputError, "train_fraction");
+  p = SpatialParams{};
+  p.predictors = {"magic"};
+  RIS_EXPECT_THROW_WITH(run_spatial(p), InputError, "unknown predictor 'magic'");
+}
+
+TEST(SpatialSweep, SummarizesEverySeed) {
+  SpatialParams p;
+  p.config = spatial_thesis_config();
+  p.predictors = {"contextual"};
+  std::size_t calls = 0;
+  const SpatialSweep s = run_spatial_sweep(p, {1, 2}, [&](std::size_t done, std::size_t total) {
+    ++calls;
+    EXPECT_EQ(total, 2u);
+    EXPECT_EQ(done, calls);
+  });
+  EXPECT_EQ(calls, 2u);
+  ASSERT_EQ(s.two_word[0].size(), 2u);
+  EXPECT_EQ(s.to_json()["predictors"]["contextual"]["possessive_perfect_seeds"], 2);
+  EXPECT_NE(s.to_markdown().find("contextual"), std::string::npos);
+}

@@ -1,0 +1,249 @@
+#include "ris/grounding/semantic_point_cloud.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <regex>
+
+#include "grounding/test_util.h"
+#include "ris/core/error.h"
+
+using ris::InputError;
+using ris::UnknownWordError;
+using ris::grounding::FeatureSchema;
+using ris::grounding::Provenance;
+using ris::grounding::PushOptions;
+using ris::grounding::SemanticPointCloud;
+using ris::grounding::WordId;
+
+namespace {
+
+std::vector<std::string> words_of(const SemanticPointCloud& cloud, const std::vector<WordId>& ids) {
+  std::vector<std::string> out;
+  for (WordId id : ids) out.push_back(cloud.word(id));
+  return out;
+}
+
+Eigen::VectorXd vec(std::initializer_list<double> values) {
+  Eigen::VectorXd v(static_cast<Eigen::Index>(values.size()));
+  Eigen::Index i = 0;
+  for (double x : values) v[i++] = x;
+  return v;
+}
+
+}  // namespace
+
+TEST(SemanticPointCloud, PushAddsOnePointPerWordAtThePushCoordinates) {
+  SemanticPointCloud cloud;
+  EXPECT_EQ(cloud.dimension(), 0u);
+  const Eigen::VectorXd f = vec({0.25, 3.5, -1.0});
+  EXPECT_EQ(cloud.push({"Red", "LARGE", "square"}, f), 1);
+  EXPECT_EQ(cloud.push({"blue", "square"}, vec({1, 2, 3})), 2);
+
+  EXPECT_EQ(cloud.dimension(), 3u);
+  EXPECT_TRUE(cloud.schema() == FeatureSchema::identity(3));
+  ASSERT_EQ(cloud.points().size(), 5u);
+  ASSERT_EQ(cloud.pushes().size(), 2u);
+  EXPECT_EQ(cloud.pushes()[0].words, (std::vector<std::string>{"red", "large", "square"}));  // lower-cased
+  for (std::uint32_t p = 0; p < 3; ++p) {
+    EXPECT_EQ(cloud.points()[p].push, 0u);
+    EXPECT_EQ(cloud.features(p), f) << "point " << p;
+  }
+  EXPECT_EQ(cloud.word(cloud.points()[1].word), "large");
+  EXPECT_EQ(cloud.points_of(cloud.word_id("square")), (std::vector<std::uint32_t>{2, 4}));
+  EXPECT_EQ(words_of(cloud, cloud.push_word_ids(1)), (std::vector<std::string>{"blue", "square"}));
+  EXPECT_EQ(cloud.dictionary(), (std::vector<std::pair<std::string, std::size_t>>{
+                                    {"blue", 1}, {"large", 1}, {"red", 1}, {"square", 2}}));
+  const Eigen::MatrixXd square = cloud.normalized_points(cloud.word_id("square"));
+  ASSERT_EQ(square.rows(), 2);
+  EXPECT_EQ(Eigen::VectorXd(square.row(0).transpose()), f);
+  EXPECT_EQ(Eigen::VectorXd(square.row(1).transpose()), vec({1, 2, 3}));
+}
+
+TEST(SemanticPointCloud, AccompanyingWordsAreTheOtherWordsOfThePush) {
+  SemanticPointCloud cloud;
+  cloud.push({"red", "large", "square"}, vec({1, 2}));
+  cloud.push({"red", "circle"}, vec({3, 4}));
+  EXPECT_EQ(words_of(cloud, cloud.accompanying(0)), (std::vector<std::string>{"large", "square"}));
+  EXPECT_EQ(words_of(cloud, cloud.accompanying(1)), (std::vector<std::string>{"red", "square"}));
+  EXPECT_EQ(words_of(cloud, cloud.accompanying(2)), (std::vector<std::string>{"red", "large"}));
+  EXPECT_EQ(words_of(cloud, cloud.accompanying(3)), (std::vector<std::string>{"circle"}));
+  EXPECT_EQ(words_of(cloud, cloud.accompanying(4)), (std::vector<std::string>{"red"}));
+}
+
+TEST(SemanticPointCloud, DuplicateWordGivesTwoPointsAndCountsOncePerOtherOccurrence) {
+  SemanticPointCloud cloud;
+  cloud.push({"big", "Big", "box"}, vec({1}));
+  ASSERT_EQ(cloud.points().size(), 3u);
+  const WordId big = cloud.word_id("big");
+  EXPECT_EQ(cloud.points_of(big).size(), 2u);
+  EXPECT_EQ(cloud.word_count(), 2u);
+  EXPECT_EQ(words_of(cloud, cloud.accompanying(0)), (std::vector<std::string>{"big", "box"}));
+  EXPECT_EQ(words_of(cloud, cloud.accompanying(1)), (std::vector<std::string>{"big", "box"}));
+  EXPECT_EQ(words_of(cloud, cloud.accompanying(2)), (std::vector<std::string>{"big", "big"}));
+  EXPECT_EQ(cloud.dictionary(), (std::vector<std::pair<std::string, std::size_t>>{{"big", 2}, {"box", 1}}));
+}
+
+TEST(SemanticPointCloud, DimensionMismatchNamesBothLengthsAndChangesNothing) {
+  SemanticPointCloud cloud;
+  cloud.push({"red"}, vec({1, 2, 3}));
+  const std::uint64_t revision = cloud.revision();
+  RIS_EXPECT_THROW_MSG(cloud.push({"blue"}, vec({1, 2})), InputError, "push has 2 features",
+                       "Feature Space has dimension 3");
+  RIS_EXPECT_THROW_MSG(cloud.push({"blue"}, vec({1, 2, 3, 4})), InputError, "push has 4 features",
+                       "dimension 3", "allow growth");
+  EXPECT_EQ(cloud.pushes().size(), 1u);
+  EXPECT_EQ(cloud.points().size(), 1u);
+  EXPECT_FALSE(cloud.contains("blue"));
+  EXPECT_EQ(cloud.revision(), revision);
+  EXPECT_EQ(cloud.dimension(), 3u);
+}
+
+TEST(SemanticPointCloud, DeclaredSchemaFixesTheFirstPushLength) {
+  SemanticPointCloud cloud(FeatureSchema({{"x", "px", 0, 100, false}, {"y", "px", 0, 100, false}}));
+  EXPECT_EQ(cloud.dimension(), 2u);
+  RIS_EXPECT_THROW_MSG(cloud.push({"red"}, vec({1, 2, 3})), InputError, "push has 3 features",
+                       "declared schema has 2");
+  EXPECT_EQ(cloud.push({"red"}, vec({50, 25})), 1);
+  EXPECT_EQ(cloud.normalized_points(0), Eigen::RowVector2d(0.5, 0.25));
+  RIS_EXPECT_THROW_MSG(cloud.set_schema(FeatureSchema::identity(3)), InputError, "schema has 3 features",
+                       "dimension 2");
+}
+
+TEST(SemanticPointCloud, GrowthImputesMissingFeaturesWithWordThenCloudMeans) {
+  SemanticPointCloud cloud(FeatureSchema({{"x", "px", 0, 10, false}, {"y", "px", 0, 10, false}}));
+  const PushOptions grow{.allow_growth = true};
+  cloud.push({"green"}, vec({7, 8}));              // push 0: before growth
+  cloud.push({"red"}, vec({1, 2}));                // push 1: before growth
+  cloud.push({"red"}, vec({3, 4, 5}), {}, grow);   // push 2: grows to n = 3
+  cloud.push({"blue", "red"}, vec({0, 0, 11}));    // push 3
+  cloud.push({"blue"}, vec({0, 0, 20}));           // push 4
+  RIS_EXPECT_THROW_MSG(cloud.push({"x"}, vec({1, 2, 3, 4})), InputError, "allow growth");
+
+  ASSERT_EQ(cloud.dimension(), 3u);
+  EXPECT_EQ(cloud.schema()[0].name, "x");
+  EXPECT_EQ(cloud.schema()[2].name, "f2");
+  EXPECT_EQ(cloud.schema()[0].hi, 10.0);  // the declared features keep their definition
+  EXPECT_EQ(cloud.pushes()[1].features.size(), 2);  // old points keep what they were measured with
+
+  // red's push 1 lacks feature 2: the mean over red's points that have it, (5 + 11) / 2.
+  const std::uint32_t red_old = cloud.points_of(cloud.word_id("red"))[0];
+  EXPECT_EQ(cloud.points()[red_old].push, 1u);
+  EXPECT_EQ(cloud.features(red_old), vec({1, 2, 8}));
+  // No green point has feature 2: the mean over every push that has it, (5 + 11 + 20) / 3.
+  const std::uint32_t green = cloud.points_of(cloud.word_id("green"))[0];
+  EXPECT_EQ(cloud.features(green), vec({7, 8, 12}));
+
+  const Eigen::MatrixXd red = cloud.normalized_points(cloud.word_id("red"));
+  ASSERT_EQ(red.rows(), 3);
+  ASSERT_EQ(red.cols(), 3);
+  EXPECT_TRUE(red.row(0).isApprox(Eigen::RowVector3d(0.1, 0.2, 8.0))) << red;
+  EXPECT_TRUE(red.row(1).isApprox(Eigen::RowVector3d(0.3, 0.4, 5.0))) << red;
+  // Pushes are imputed with cloud means.
+  const Eigen::MatrixXd all = cloud.normalized_pushes();
+  ASSERT_EQ(all.rows(), 5);
+  EXPECT_TRUE(all.row(0).isApprox(Eigen::RowVector3d(0.7, 0.8, 12.0))) << all;
+  EXPECT_TRUE(all.row(1).isApprox(Eigen::RowVector3d(0.1, 0.2, 12.0))) << all;
+  EXPECT_TRUE(all.row(4).isApprox(Eigen::RowVector3d(0.0, 0.0, 20.0))) << all;
+}
+
+TEST(SemanticPointCloud, NonFiniteFeatureErrorNamesItsIndexAndName) {
+  SemanticPointCloud named(FeatureSchema({{"x", "px", 0, 1, false}, {"hue", "deg", 0, 180, true}}));
+  RIS_EXPECT_THROW_MSG(named.push({"red"}, vec({1, std::nan("")})), InputError, "feature 1 ('hue')", "nan",
+                       "expected a finite number");
+  SemanticPointCloud anonymous;
+  RIS_EXPECT_THROW_MSG(anonymous.push({"red"}, vec({1, 2, std::numeric_limits<double>::infinity()})), InputError,
+                       "feature 2 is inf", "expected a finite number");
+  EXPECT_TRUE(named.empty());
+  EXPECT_TRUE(anonymous.empty());
+}
+
+TEST(SemanticPointCloud, RejectsMissingOrMalformedWords) {
+  SemanticPointCloud cloud;
+  RIS_EXPECT_THROW_MSG(cloud.push({}, vec({1})), InputError, "at least one word");
+  RIS_EXPECT_THROW_MSG(cloud.push({"red", ""}, vec({1})), InputError, "a word is empty");
+  RIS_EXPECT_THROW_MSG(cloud.push({"red square"}, vec({1})), InputError, "'red square'", "whitespace");
+  RIS_EXPECT_THROW_MSG(cloud.push({"tab\tword"}, vec({1})), InputError, "whitespace or a control character");
+  RIS_EXPECT_THROW_MSG(cloud.push({"red"}, Eigen::VectorXd()), InputError, "at least one feature");
+  EXPECT_TRUE(cloud.empty());
+}
+
+TEST(SemanticPointCloud, UnknownWordErrorSuggestsTheNearestWords) {
+  SemanticPointCloud cloud;
+  cloud.push({"red", "square"}, vec({1}));
+  cloud.push({"green", "circle"}, vec({2}));
+  cloud.push({"blue", "triangle"}, vec({3}));
+  try {
+    cloud.word_id("Gren");
+    FAIL() << "word_id did not throw";
+  } catch (const UnknownWordError& e) {
+    EXPECT_EQ(e.word(), "gren");
+    const std::string message = e.what();
+    EXPECT_PRED_FORMAT2(::testing::IsSubstring, "unknown word 'gren'", message);
+    EXPECT_PRED_FORMAT2(::testing::IsSubstring, "nearest known words: green", message);
+  }
+  EXPECT_EQ(cloud.nearest_words("gren", 1), std::vector<std::string>{"green"});
+  EXPECT_EQ(cloud.nearest_words("rad", 2), (std::vector<std::string>{"red", "blue"}));
+  EXPECT_EQ(cloud.nearest_words("x", 10).size(), 6u);
+  EXPECT_TRUE(cloud.contains("GREEN"));
+  EXPECT_FALSE(cloud.contains("gren"));
+  EXPECT_FALSE(cloud.contains("not a word"));
+}
+
+TEST(SemanticPointCloud, EmptyDictionaryMessageSaysNothingWasTaught) {
+  const SemanticPointCloud cloud;
+  RIS_EXPECT_THROW_MSG(cloud.word_id("red"), UnknownWordError, "unknown word 'red'", "the dictionary is empty");
+}
+
+TEST(SemanticPointCloud, RestoreKeepsIdsThatMustIncrease) {
+  SemanticPointCloud cloud;
+  ris::grounding::Push p;
+  p.id = 5;
+  p.words = {"Red"};
+  p.features = vec({1, 2});
+  p.provenance = {"store", "2026-01-02T03:04:05.678Z", "img.png"};
+  cloud.restore(p);
+  EXPECT_EQ(cloud.pushes()[0].id, 5);
+  EXPECT_EQ(cloud.pushes()[0].words, std::vector<std::string>{"red"});
+  EXPECT_EQ(cloud.pushes()[0].provenance.time_utc, "2026-01-02T03:04:05.678Z");  // kept, not refilled
+  EXPECT_EQ(cloud.push({"blue"}, vec({3, 4})), 6);
+  RIS_EXPECT_THROW_MSG(cloud.restore(p), InputError, "push id 5 is not above the last id 6");
+  SemanticPointCloud fresh;
+  p.id = 0;
+  RIS_EXPECT_THROW_MSG(fresh.restore(p), InputError, "push id 0 is not positive");
+}
+
+TEST(SemanticPointCloud, PushFillsAnEmptyTimeWithTheCurrentUtcTime) {
+  SemanticPointCloud cloud;
+  cloud.push({"red"}, vec({1}), Provenance{"cli", "", "a.png"});
+  cloud.push({"red"}, vec({1}), Provenance{"cli", "1999-12-31T23:59:59.000Z", ""});
+  const std::regex iso(R"(\d{4}-\d{2}-\d{2}T\d{2}:\d{2}:\d{2}\.\d{3}Z)");
+  EXPECT_TRUE(std::regex_match(cloud.pushes()[0].provenance.time_utc, iso)) << cloud.pushes()[0].provenance.time_utc;
+  EXPECT_EQ(cloud.pushes()[0].provenance.source, "cli");
+  EXPECT_EQ(cloud.pushes()[0].provenance.image_path, "a.png");
+  EXPECT_EQ(cloud.pushes()[1].provenance.time_utc, "1999-12-31T23:59:59.000Z");
+}
+
+TEST(SemanticPointCloud, RevisionsCountChanges) {
+  SemanticPointCloud cloud;
+  cloud.push({"red", "square"}, vec({1}));
+  const WordId red = cloud.word_id("red");
+  const WordId square = cloud.word_id("square");
+  const std::uint64_t r0 = cloud.revision(), red0 = cloud.revision(red), square0 = cloud.revision(square);
+  cloud.push({"red"}, vec({2}));
+  EXPECT_GT(cloud.revision(), r0);
+  EXPECT_GT(cloud.revision(red), red0);
+  EXPECT_EQ(cloud.revision(square), square0);  // no new point for "square"
+  const std::uint64_t r1 = cloud.revision(), square1 = cloud.revision(square);
+  cloud.set_schema(FeatureSchema({{"size", "px", 0, 2, false}}));
+  EXPECT_GT(cloud.revision(), r1);
+  EXPECT_GT(cloud.revision(square), square1);  // its normalized points changed
+  EXPECT_EQ(cloud.normalized_points(square), Eigen::MatrixXd::Constant(1, 1, 0.5));
+}
+
+TEST(SemanticPointCloud, CanonicalWordLowerCasesAndValidates) {
+  EXPECT_EQ(SemanticPointCloud::canonical_word("ReD"), "red");
+  EXPECT_EQ(SemanticPointCloud::canonical_word("your-front-right"), "your-front-right");
+  RIS_EXPECT_THROW_MSG(SemanticPointCloud::canonical_word("a\nb"), InputError, "control character");
+}

@@ -1,0 +1,106 @@
+#include "ris/inference/contextual_gaussian_predictor.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+
+#include "ris/core/error.h"
+#include "support/test_util.h"
+
+using namespace ris;
+using namespace ris::inference;
+using grounding::FeatureSchema;
+using grounding::SemanticPointCloud;
+
+TEST(ContextualPredictor, ProductOfTwoGaussiansIsPrecisionWeighted) {
+  // "top": y tight at 0.8, x spread; "left": x tight at 0.2, y spread. Never taught together.
+  SemanticPointCloud c(FeatureSchema::identity(2));
+  for (int i = 0; i < 20; ++i) {
+    const double t = i / 19.0, w = 0.01 * ((i % 3) - 1);
+    c.push({"top"}, Eigen::Vector2d(t, 0.8 + w));
+    c.push({"left"}, Eigen::Vector2d(0.2 + w, t));
+  }
+  ContextualGaussianPredictor p;
+  const Prediction r = p.predict(c, {"top", "left"});
+  EXPECT_NEAR(r.point[0], 0.2, 0.02);
+  EXPECT_NEAR(r.point[1], 0.8, 0.02);
+  ASSERT_TRUE(r.precision.has_value());
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(*r.precision);
+  EXPECT_GT(es.eigenvalues().minCoeff(), 0.0);
+  EXPECT_EQ(r.words[0].model, "gaussian");
+}
+
+TEST(ContextualPredictor, ContextSelectsThePointsTaughtWithTheOtherWords) {
+  SemanticPointCloud c(FeatureSchema::identity(2));
+  for (int i = 0; i < 10; ++i) {
+    const double t = 0.05 + 0.09 * i;
+    c.push({"my", "left"}, Eigen::Vector2d(0.15, t));
+    c.push({"your", "left"}, Eigen::Vector2d(0.85, t));
+  }
+  ContextualGaussianPredictor p;
+  EXPECT_NEAR(p.predict(c, {"my", "left"}).point[0], 0.15, 1e-6);
+  EXPECT_NEAR(p.predict(c, {"your", "left"}).point[0], 0.85, 1e-6);
+  // Without context every "left" point counts.
+  EXPECT_NEAR(p.predict(c, {"left"}).point[0], 0.5, 1e-6);
+  EXPECT_EQ(p.predict(c, {"my", "left"}).words[1].points_used, 10u);
+  EXPECT_EQ(p.predict(c, {"my", "left"}).words[1].cluster, 1u);  // context level 1
+}
+
+TEST(ContextualPredictor, DuplicateWordIsItsOwnContext) {
+  // "middle middle" means the centre cell: those points of "middle" taught with "middle" again.
+  SemanticPointCloud c(FeatureSchema::identity(2));
+  for (int i = 0; i < 6; ++i) {
+    c.push({"top", "middle"}, Eigen::Vector2d(0.5, 0.85));
+    c.push({"middle", "left"}, Eigen::Vector2d(0.15, 0.5));
+    c.push({"middle", "middle"}, Eigen::Vector2d(0.52, 0.48));
+  }
+  ContextualGaussianPredictor p;
+  const Prediction r = p.predict(c, {"middle", "middle"});
+  EXPECT_NEAR(r.point[0], 0.52, 1e-6);
+  EXPECT_NEAR(r.point[1], 0.48, 1e-6);
+  EXPECT_EQ(r.duplicates, std::vector<std::string>{"middle"});
+}
+
+TEST(ContextualPredictor, DegenerateWordsStayFiniteAndPositiveDefinite) {
+  SemanticPointCloud c(FeatureSchema::identity(5));
+  Eigen::VectorXd f(5);
+  f << 0.1, 0.2, 0.3, 0.4, 0.5;
+  c.push({"one"}, f);
+  for (int i = 0; i < 4; ++i) c.push({"same"}, Eigen::VectorXd::Constant(5, 0.7));
+  c.push({"two"}, Eigen::VectorXd::Zero(5));
+  c.push({"two"}, Eigen::VectorXd::Ones(5));
+  ContextualGaussianPredictor p;
+  for (const auto& q : std::vector<std::vector<std::string>>{{"one"}, {"same"}, {"one", "same", "two"}, {"two", "two"}}) {
+    const Prediction r = p.predict(c, q);
+    ASSERT_TRUE(r.point.allFinite());
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(*r.precision);
+    EXPECT_GT(es.eigenvalues().minCoeff(), 0.0);
+  }
+  // A single sample's word predicts that sample.
+  EXPECT_TRUE(p.predict(c, {"one"}).point.isApprox(f, 1e-9));
+}
+
+TEST(ContextualPredictor, CachedAndUncachedAgree) {
+  SemanticPointCloud c = test::random_cloud(4, 15, 300, 6);
+  ContextualGaussianPredictor cached, fresh({.cache_models = false});
+  for (int rep = 0; rep < 2; ++rep) {
+    EXPECT_TRUE(cached.predict(c, {"w1", "w2", "w3"}).point.isApprox(fresh.predict(c, {"w1", "w2", "w3"}).point, 1e-12));
+  }
+  c.push({"w1"}, Eigen::VectorXd::Constant(6, 0.9));
+  EXPECT_TRUE(cached.predict(c, {"w1", "w2", "w3"}).point.isApprox(fresh.predict(c, {"w1", "w2", "w3"}).point, 1e-12));
+}
+
+TEST(ContextualPredictor, BadParametersNameTheValue) {
+  RIS_EXPECT_THROW_WITH(ContextualGaussianPredictor({.min_support = 0}), InputError, "min_support");
+  RIS_EXPECT_THROW_WITH(ContextualGaussianPredictor({.prior_weight = 0.0}), InputError, "prior_weight");
+}
+
+TEST(ContextualPredictor, PeriodicHueAveragesAcrossZero) {
+  // "red" taught at hue 2 and 178 (period 180): the prediction is red (near 0/180), not cyan (90).
+  SemanticPointCloud c(FeatureSchema({{"hue", "deg", 0, 180, true}}));
+  c.push({"red"}, Eigen::VectorXd::Constant(1, 2.0));
+  c.push({"red"}, Eigen::VectorXd::Constant(1, 178.0));
+  ContextualGaussianPredictor p;
+  const double hue = p.predict(c, {"red"}).point[0];
+  EXPECT_TRUE(hue < 1.0 || hue > 179.0) << hue;
+}

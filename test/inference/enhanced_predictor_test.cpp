@@ -1,0 +1,99 @@
+#include "ris/inference/enhanced_predictor.h"
+
+#include <gtest/gtest.h>
+
+#include "ris/core/error.h"
+#include "support/test_util.h"
+
+using namespace ris;
+using namespace ris::inference;
+using grounding::FeatureSchema;
+using grounding::SemanticPointCloud;
+
+namespace {
+
+// "left" means x ≈ 0.15 with "my" and x ≈ 0.85 with "your"; "top" is y ≈ 0.85; "middle" is a cross.
+SemanticPointCloud possessive_cloud() {
+  SemanticPointCloud c(FeatureSchema::identity(2));
+  for (int i = 0; i < 8; ++i) {
+    const double t = 0.05 + 0.9 * i / 7.0, w = 0.02 * (i % 3);
+    c.push({"my", "left"}, Eigen::Vector2d(0.12 + w, t));
+    c.push({"your", "left"}, Eigen::Vector2d(0.86 + w, t));
+    c.push({"my", "top"}, Eigen::Vector2d(t, 0.84 + w));
+    c.push({"your", "top"}, Eigen::Vector2d(t, 0.86 + w));
+    c.push({"middle"}, Eigen::Vector2d(0.48 + w, t));
+    c.push({"middle"}, Eigen::Vector2d(t, 0.5 + w));
+  }
+  return c;
+}
+
+}  // namespace
+
+TEST(EnhancedPredictor, CoOccurrencePicksTheClusterOfTheContext) {
+  const SemanticPointCloud c = possessive_cloud();
+  EnhancedPredictor p({.omega_max = 0.2, .theta_min = 0.0});
+  const Prediction mine = p.predict(c, {"my", "left"});
+  const Prediction yours = p.predict(c, {"your", "left"});
+  ASSERT_EQ(mine.words.size(), 2u);
+  EXPECT_EQ(mine.words[1].clusters, 2u);
+  EXPECT_NE(mine.words[1].cluster, yours.words[1].cluster);
+  EXPECT_NEAR(mine.words[1].centre[0], 0.14, 0.02);
+  EXPECT_NEAR(yours.words[1].centre[0], 0.88, 0.02);
+}
+
+TEST(EnhancedPredictor, SphereWordOnlyProjectsItsCentre) {
+  const SemanticPointCloud c = possessive_cloud();
+  // Θ_min large enough for the cross-shaped "middle" (similar eigenvalues), small enough for "top".
+  EnhancedPredictor p({.omega_max = 0.2, .theta_min = 0.03});
+  const Prediction r = p.predict(c, {"top", "middle"});
+  ASSERT_EQ(r.words.size(), 2u);
+  EXPECT_EQ(r.words[0].model, "plane");
+  EXPECT_EQ(r.words[1].model, "sphere");
+  EXPECT_EQ(r.m_dimension, 1);  // M is the line of "top" alone
+  // Both centres are projected on y ≈ 0.85; x stays between them.
+  EXPECT_NEAR(r.point[1], 0.85, 0.03);
+  EXPECT_NEAR(r.point[0], 0.5, 0.05);
+  // With Θ_min = 0 every word is a plane.
+  EnhancedPredictor planes({.omega_max = 0.2, .theta_min = 0.0});
+  for (const WordDiagnostics& w : planes.predict(c, {"top", "middle"}).words) EXPECT_EQ(w.model, "plane");
+}
+
+TEST(EnhancedPredictor, AllSpheresAverageTheCentres) {
+  SemanticPointCloud c(FeatureSchema::identity(2));
+  c.push({"a"}, Eigen::Vector2d(0.0, 0.0));
+  c.push({"a"}, Eigen::Vector2d(0.2, 0.2));
+  c.push({"b"}, Eigen::Vector2d(0.8, 0.8));
+  c.push({"b"}, Eigen::Vector2d(1.0, 1.0));
+  EnhancedPredictor p({.omega_max = 1.0, .theta_min = 10.0});
+  const Prediction r = p.predict(c, {"a", "b"});
+  EXPECT_EQ(r.m_dimension, 2);
+  EXPECT_NEAR(r.point[0], 0.5, 1e-12);
+  EXPECT_NEAR(r.point[1], 0.5, 1e-12);
+}
+
+TEST(EnhancedPredictor, SingleWordUsesTheLargestCluster) {
+  SemanticPointCloud c(FeatureSchema::identity(1));
+  for (double v : {0.0, 0.01, 0.02}) c.push({"w"}, Eigen::VectorXd::Constant(1, v));
+  c.push({"w"}, Eigen::VectorXd::Constant(1, 0.9));
+  EnhancedPredictor p({.omega_max = 0.1});
+  EXPECT_NEAR(p.predict(c, {"w"}).point[0], 0.01, 1e-12);
+}
+
+TEST(EnhancedPredictor, CentroidLinkageIsSelectable) {
+  const SemanticPointCloud c = possessive_cloud();
+  EnhancedPredictor p({.omega_max = 0.2, .theta_min = 0.0, .linkage = Linkage::centroid});
+  EXPECT_TRUE(p.predict(c, {"my", "top", "left"}).point.allFinite());
+}
+
+TEST(EnhancedPredictor, BadParametersNameTheValue) {
+  RIS_EXPECT_THROW_WITH(EnhancedPredictor({.omega_max = -1.0}), InputError, "omega_max");
+  RIS_EXPECT_THROW_WITH(EnhancedPredictor({.theta_min = std::nan("")}), InputError, "theta_min");
+}
+
+TEST(EnhancedPredictor, SeededCloudsNeverGiveNaN) {
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const SemanticPointCloud c = test::random_cloud(seed, 10, 60, 5);
+    EnhancedPredictor p({.omega_max = 0.15, .theta_min = 0.001});
+    EXPECT_TRUE(p.predict(c, {"w0", "w1", "w2"}).point.allFinite()) << "seed " << seed;
+  }
+}

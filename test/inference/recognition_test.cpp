@@ -1,0 +1,88 @@
+#include "ris/inference/recognition.h"
+
+#include <gtest/gtest.h>
+
+#include "ris/core/error.h"
+#include "ris/inference/contextual_gaussian_predictor.h"
+#include "support/test_util.h"
+
+using namespace ris;
+using namespace ris::inference;
+using grounding::FeatureSchema;
+
+namespace {
+
+Prediction at(const Eigen::VectorXd& z) {
+  Prediction p;
+  p.normalized = z;
+  p.point = z;
+  return p;
+}
+
+}  // namespace
+
+TEST(Recognition, EuclideanRanksNearestFirstWithPositions) {
+  const FeatureSchema s = FeatureSchema::identity(2);
+  std::vector<SceneObject> scene{{"far", Eigen::Vector2d(0.9, 0.9), Eigen::Vector3d(1, 0, 0)},
+                                 {"near", Eigen::Vector2d(0.2, 0.1), Eigen::Vector3d(0, 1, 0)},
+                                 {"mid", Eigen::Vector2d(0.5, 0.5), std::nullopt}};
+  const Ranking r = recognize(at(Eigen::Vector2d(0.1, 0.1)), s, scene, Metric::euclidean);
+  ASSERT_EQ(r.matches.size(), 3u);
+  EXPECT_EQ(r.matches[0].index, 1u);
+  EXPECT_EQ(r.matches[1].index, 2u);
+  EXPECT_EQ(r.matches[2].index, 0u);
+  EXPECT_NEAR(r.matches[0].distance, 0.1, 1e-12);
+  EXPECT_EQ(r.metric, "euclidean");
+}
+
+TEST(Recognition, PredictorMetricDiscountsFreeFeatures) {
+  // The prediction pins feature 0 (precision 1e4) and leaves feature 1 free (precision 1).
+  Prediction p = at(Eigen::Vector2d(0.5, 0.5));
+  Eigen::Matrix2d precision;
+  precision << 1e4, 0, 0, 1;
+  p.precision = precision;
+  const FeatureSchema s = FeatureSchema::identity(2);
+  std::vector<SceneObject> scene{{"wrong colour, right size", Eigen::Vector2d(0.6, 0.5), std::nullopt},
+                                 {"right colour, other size", Eigen::Vector2d(0.5, 0.9), std::nullopt}};
+  EXPECT_EQ(recognize(p, s, scene, Metric::euclidean).matches[0].index, 0u);
+  const Ranking r = recognize(p, s, scene, Metric::predictor);
+  EXPECT_EQ(r.metric, "mahalanobis");
+  EXPECT_EQ(r.matches[0].index, 1u);
+}
+
+TEST(Recognition, PeriodicHueWrapsAround) {
+  const FeatureSchema s({{"hue", "deg", 0, 180, true}});
+  std::vector<SceneObject> scene{{"cyan", Eigen::VectorXd::Constant(1, 90.0), std::nullopt},
+                                 {"red", Eigen::VectorXd::Constant(1, 179.0), std::nullopt}};
+  const Ranking r = recognize(at(s.normalize(Eigen::VectorXd::Constant(1, 0.0))), s, scene);
+  EXPECT_EQ(r.matches[0].index, 1u);
+  EXPECT_LT(r.matches[0].distance, 0.01);
+}
+
+TEST(Recognition, EmptySceneIsAnEmptyRanking) {
+  EXPECT_TRUE(recognize(at(Eigen::Vector2d(0, 0)), FeatureSchema::identity(2), {}).matches.empty());
+}
+
+TEST(Recognition, BadObjectsNameThemselves) {
+  const FeatureSchema s = FeatureSchema::identity(2);
+  RIS_EXPECT_THROW_WITH(recognize(at(Eigen::Vector2d(0, 0)), s, {{"cup", Eigen::Vector3d(0, 0, 0), std::nullopt}}),
+                        InputError, "('cup') has 3 features, expected 2");
+  RIS_EXPECT_THROW_WITH(
+      recognize(at(Eigen::Vector2d(0, 0)), s, {{"pen", Eigen::Vector2d(std::nan(""), 0), std::nullopt}}), InputError,
+      "('pen') has a non-finite feature");
+  RIS_EXPECT_THROW_WITH(parse_metric("cosine"), InputError, "'cosine'");
+}
+
+TEST(Recognition, EndToEndWithTheContextualPredictor) {
+  grounding::SemanticPointCloud c(FeatureSchema({{"hue", "deg", 0, 180, true}, {"area", "px", 0, 1000, false}}));
+  c.push({"red", "large"}, Eigen::Vector2d(1, 900));
+  c.push({"red", "small"}, Eigen::Vector2d(178, 100));
+  c.push({"green", "large"}, Eigen::Vector2d(60, 880));
+  c.push({"green", "small"}, Eigen::Vector2d(62, 120));
+  ContextualGaussianPredictor p;
+  const Prediction pred = p.predict(c, {"small", "red"});
+  std::vector<SceneObject> scene{{"large red", Eigen::Vector2d(2, 910), std::nullopt},
+                                 {"small green", Eigen::Vector2d(61, 110), std::nullopt},
+                                 {"small red", Eigen::Vector2d(179, 105), std::nullopt}};
+  EXPECT_EQ(recognize(pred, c.schema(), scene).matches[0].index, 2u);
+}
