@@ -30,6 +30,11 @@ find_package(Threads REQUIRED)
 add_library(ris_warnings INTERFACE)
 target_compile_options(ris_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter
                        $<$<BOOL:${RIS_WARNINGS_AS_ERRORS}>:-Werror>)
+# GCC 12 reports -Warray-bounds / -Wrestrict false positives inside libstdc++'s std::string (GCC bugs 105329,
+# 105651); they say nothing about this code.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(ris_warnings INTERFACE -Wno-array-bounds -Wno-restrict)
+endif()
 install(TARGETS ris_warnings EXPORT risTargets)
 
 # ris_add_component(NAME SOURCES... [DEPS ...] [PRIVATE_DEPS ...])

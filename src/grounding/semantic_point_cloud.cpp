@@ -111,7 +111,8 @@ void SemanticPointCloud::restore(Push push, const PushOptions& options) {
 void SemanticPointCloud::append(Push push, const PushOptions& options) {
   (void)options;
   const auto len = static_cast<std::size_t>(push.features.size());
-  if (len > schema_.size()) schema_ = schema_.extended(len);
+  const bool grows = len > schema_.size();
+  if (grows) schema_ = schema_.extended(len);
   const auto push_index = static_cast<std::uint32_t>(pushes_.size());
   std::vector<WordId> ids;
   for (std::string& w : push.words) {
@@ -127,6 +128,23 @@ void SemanticPointCloud::append(Push push, const PushOptions& options) {
   push_word_ids_.push_back(std::move(ids));
   pushes_.push_back(std::move(push));
   ++revision_;
+  if (grows) {
+    renormalize();
+  } else {
+    const std::size_t n = schema_.normalized_size();
+    normalized_.resize(pushes_.size() * n);
+    schema_.normalize(pushes_.back().features, Eigen::Map<Eigen::VectorXd>(normalized_.data() + (pushes_.size() - 1) * n,
+                                                                            static_cast<Eigen::Index>(n)));
+  }
+}
+
+void SemanticPointCloud::renormalize() {
+  const std::size_t n = schema_.normalized_size();
+  normalized_.assign(pushes_.size() * n, 0.0);
+  for (std::size_t i = 0; i < pushes_.size(); ++i) {
+    if (static_cast<std::size_t>(pushes_[i].features.size()) != schema_.size()) continue;
+    schema_.normalize(pushes_[i].features, Eigen::Map<Eigen::VectorXd>(normalized_.data() + i * n, static_cast<Eigen::Index>(n)));
+  }
 }
 
 void SemanticPointCloud::set_schema(FeatureSchema schema) {
@@ -135,6 +153,7 @@ void SemanticPointCloud::set_schema(FeatureSchema schema) {
                                  dimension()));
   }
   schema_ = std::move(schema);
+  renormalize();
   ++revision_;
   for (WordEntry& w : words_) ++w.revision;
 }
@@ -194,6 +213,13 @@ std::vector<WordId> SemanticPointCloud::accompanying(std::uint32_t point) const 
   return out;
 }
 
+std::size_t SemanticPointCloud::accompanying_count(std::uint32_t point, WordId w) const {
+  const SemanticPoint& p = points_[point];
+  const std::vector<WordId>& ids = push_word_ids_[p.push];
+  const auto n = static_cast<std::size_t>(std::count(ids.begin(), ids.end(), w));
+  return w == p.word ? n - 1 : n;
+}
+
 Eigen::VectorXd SemanticPointCloud::push_means(const std::vector<std::uint32_t>* pushes) const {
   const std::size_t n = dimension();
   Eigen::VectorXd sum = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
@@ -246,9 +272,11 @@ Eigen::MatrixXd SemanticPointCloud::normalized_points(WordId id) const {
   for (std::uint32_t p : pts) complete = complete && pushes_[points_[p].push].features.size() == static_cast<Eigen::Index>(schema_.size());
   Eigen::VectorXd z(n);
   if (complete) {
-    for (std::size_t r = 0; r < pts.size(); ++r) {
-      schema_.normalize(pushes_[points_[pts[r]].push].features, z);
-      out.row(static_cast<Eigen::Index>(r)) = z.transpose();
+    double* dst = out.data();
+    const auto rows = static_cast<Eigen::Index>(pts.size());
+    for (Eigen::Index r = 0; r < rows; ++r) {
+      const double* src = normalized_.data() + points_[pts[static_cast<std::size_t>(r)]].push * n;
+      for (Eigen::Index c = 0; c < n; ++c) dst[c * rows + r] = src[c];
     }
     return out;
   }

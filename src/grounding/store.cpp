@@ -5,10 +5,13 @@
 #include <array>
 #include <bit>
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <fmt/format.h>
 #include <fstream>
+#include <optional>
 #include <system_error>
+#include <thread>
 #include <utility>
 
 #include "ris/core/error.h"
@@ -55,6 +58,11 @@ struct StmtCloser {
   void operator()(sqlite3_stmt* s) const { sqlite3_finalize(s); }
 };
 using Stmt = std::unique_ptr<sqlite3_stmt, StmtCloser>;
+
+std::string column_text(sqlite3_stmt* s, int i) {
+  const auto* t = reinterpret_cast<const char*>(sqlite3_column_text(s, i));
+  return t ? std::string(t, static_cast<std::size_t>(sqlite3_column_bytes(s, i))) : std::string();
+}
 
 // A connection paired with its file path, so that every error names the file.
 class Sql {
@@ -106,8 +114,7 @@ class Sql {
   std::string text(const char* sql) const {
     Stmt s = prepare(sql);
     if (!step(s.get(), sql)) throw_store(path_, fmt::format("{} returned no row", sql));
-    const auto* t = reinterpret_cast<const char*>(sqlite3_column_text(s.get(), 0));
-    return t ? std::string(t) : std::string();
+    return column_text(s.get(), 0);
   }
 
  private:
@@ -129,11 +136,6 @@ class Transaction {
  private:
   const Sql& sql_;
 };
-
-std::string column_text(sqlite3_stmt* s, int i) {
-  const auto* t = reinterpret_cast<const char*>(sqlite3_column_text(s, i));
-  return t ? std::string(t, static_cast<std::size_t>(sqlite3_column_bytes(s, i))) : std::string();
-}
 
 void bind_text(const Sql& sql, sqlite3_stmt* s, int i, const std::string& value) {
   sql.check_bind(sqlite3_bind_text(s, i, value.data(), static_cast<int>(value.size()), SQLITE_TRANSIENT),
@@ -228,11 +230,12 @@ FeatureSchema read_schema(const Sql& sql) {
   }
 }
 
-// Reads every push, in id order, and the schema; the caller holds a read transaction.
-SemanticPointCloud read_cloud(const Sql& sql) {
+// Reads the pushes with an id above `after`, in id order, with their words.
+std::vector<Push> read_pushes(const Sql& sql, std::int64_t after) {
   std::vector<Push> pushes;
   {
-    Stmt s = sql.prepare("SELECT id, time_utc, source, image_path, features FROM pushes ORDER BY id");
+    Stmt s = sql.prepare("SELECT id, time_utc, source, image_path, features FROM pushes WHERE id > ?1 ORDER BY id");
+    sql.check_bind(sqlite3_bind_int64(s.get(), 1, after), "binding a push id");
     while (sql.step(s.get(), "reading pushes")) {
       Push p;
       p.id = sqlite3_column_int64(s.get(), 0);
@@ -249,25 +252,28 @@ SemanticPointCloud read_cloud(const Sql& sql) {
       pushes.push_back(std::move(p));
     }
   }
-  {
-    Stmt s = sql.prepare("SELECT push_id, position, word FROM push_words ORDER BY push_id, position");
-    std::size_t i = 0;
-    while (sql.step(s.get(), "reading push words")) {
-      const std::int64_t id = sqlite3_column_int64(s.get(), 0);
-      const std::int64_t position = sqlite3_column_int64(s.get(), 1);
-      while (i < pushes.size() && pushes[i].id < id) ++i;
-      if (i == pushes.size() || pushes[i].id != id) {
-        sql.corrupt(fmt::format("a word belongs to push id {}, which does not exist", id));
-      }
-      if (position != static_cast<std::int64_t>(pushes[i].words.size())) {
-        sql.corrupt(fmt::format("push id {}: word position {} where {} was expected", id, position,
-                                pushes[i].words.size()));
-      }
-      pushes[i].words.push_back(column_text(s.get(), 2));
+  Stmt s = sql.prepare("SELECT push_id, position, word FROM push_words WHERE push_id > ?1 ORDER BY push_id, position");
+  sql.check_bind(sqlite3_bind_int64(s.get(), 1, after), "binding a push id");
+  std::size_t i = 0;
+  while (sql.step(s.get(), "reading push words")) {
+    const std::int64_t id = sqlite3_column_int64(s.get(), 0);
+    const std::int64_t position = sqlite3_column_int64(s.get(), 1);
+    while (i < pushes.size() && pushes[i].id < id) ++i;
+    if (i == pushes.size() || pushes[i].id != id) {
+      sql.corrupt(fmt::format("a word belongs to push id {}, which does not exist", id));
     }
+    if (position != static_cast<std::int64_t>(pushes[i].words.size())) {
+      sql.corrupt(fmt::format("push id {}: word position {} where {} was expected", id, position,
+                              pushes[i].words.size()));
+    }
+    pushes[i].words.push_back(column_text(s.get(), 2));
   }
-  SemanticPointCloud cloud;
-  for (Push& p : pushes) {
+  return pushes;
+}
+
+// Adds to `cloud` the pushes stored after its last one, then applies the stored schema.
+void read_into(const Sql& sql, SemanticPointCloud& cloud) {
+  for (Push& p : read_pushes(sql, cloud.empty() ? 0 : cloud.pushes().back().id)) {
     const std::int64_t id = p.id;
     try {
       cloud.restore(std::move(p), kRestoreOptions);
@@ -276,13 +282,19 @@ SemanticPointCloud read_cloud(const Sql& sql) {
     }
   }
   FeatureSchema schema = read_schema(sql);
-  if (!schema.empty()) {
+  if (!schema.empty() && !(schema == cloud.schema())) {
     try {
       cloud.set_schema(std::move(schema));
     } catch (const InputError& e) {
       sql.corrupt(fmt::format("the stored feature schema does not fit the pushes: {}", e.what()));
     }
   }
+}
+
+// Reads the whole cloud; the caller holds a read transaction.
+SemanticPointCloud read_cloud(const Sql& sql) {
+  SemanticPointCloud cloud;
+  read_into(sql, cloud);
   return cloud;
 }
 
@@ -295,6 +307,54 @@ bool holds(const Sql& sql, const SemanticPointCloud& cloud) {
          sqlite3_column_int64(s.get(), 1) == last && read_schema(sql) == cloud.schema();
 }
 
+// Inside a write transaction: when another connection has committed since `known_version` (PRAGMA
+// data_version), returns a copy of `cloud` brought up to date with the file; otherwise nothing. Sets
+// `version` to the current data_version.
+std::optional<SemanticPointCloud> catch_up(const Sql& sql, const SemanticPointCloud& cloud, std::int64_t known_version,
+                                           std::int64_t& version) {
+  version = sql.integer("PRAGMA data_version");
+  if (version == known_version) return std::nullopt;
+  // Another writer can only have appended pushes or replaced the schema; anything else needs a reopen.
+  const std::int64_t last = cloud.empty() ? 0 : cloud.pushes().back().id;
+  Stmt s = sql.prepare("SELECT count(*) FROM pushes WHERE id <= ?1");
+  sql.check_bind(sqlite3_bind_int64(s.get(), 1, last), "binding a push id");
+  if (!sql.step(s.get(), "counting pushes") ||
+      sqlite3_column_int64(s.get(), 0) != static_cast<std::int64_t>(cloud.pushes().size())) {
+    throw_store(sql.path(), "changed by another connection in a way this Store cannot follow (pushes were "
+                            "removed); reopen the store");
+  }
+  SemanticPointCloud fresh = cloud;
+  read_into(sql, fresh);
+  return fresh;
+}
+
+// Switches the file to the WAL journal. SQLite reports a concurrent switch (two processes creating the same
+// store) as SQLITE_BUSY without waiting, so retry until the busy timeout.
+void enable_wal(const Sql& sql, int busy_timeout_ms) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(busy_timeout_ms);
+  for (;;) {
+    std::string mode;
+    int code = SQLITE_OK;
+    {
+      Stmt s = sql.prepare("PRAGMA journal_mode = WAL");
+      const int rc = sqlite3_step(s.get());
+      if (rc == SQLITE_ROW) {
+        mode = column_text(s.get(), 0);
+      } else {
+        code = rc & 0xff;
+      }
+    }
+    if (mode == "wal") return;
+    const bool busy = code == SQLITE_BUSY || code == SQLITE_LOCKED || (code == SQLITE_OK && mode != "wal");
+    if (!busy) sql.fail("PRAGMA journal_mode = WAL");
+    if (std::chrono::steady_clock::now() >= deadline) {
+      throw_store(sql.path(), fmt::format("cannot switch to the WAL journal within {} ms (journal mode '{}'{})",
+                                          busy_timeout_ms, mode, code ? ": the database is locked" : ""));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+}
+
 // Creates the tables unless another connection has just done so; the file is known to hold no tables.
 void initialize(const Sql& sql) {
   Transaction tx(sql, "BEGIN IMMEDIATE");
@@ -305,14 +365,6 @@ void initialize(const Sql& sql) {
                  .c_str());
   }
   tx.commit();
-}
-
-// Starts the write transaction of one change, refusing if another connection wrote since we loaded.
-void expect_unchanged(const Sql& sql, std::int64_t data_version) {
-  if (sql.integer("PRAGMA data_version") != data_version) {
-    throw_store(sql.path(), "changed by another connection since it was opened; reopen the store to see the "
-                            "changes before writing");
-  }
 }
 
 void insert_push(const Sql& sql, const Push& p) {
@@ -385,7 +437,7 @@ Store::Store(const fs::path& path, const StoreOptions& options) : path_(path), o
 
   db_ = open_connection(path_, true, options_.busy_timeout_ms);
   const Sql sql(db_.get(), path_);
-  if (sql.text("PRAGMA journal_mode = WAL") != "wal") fail("cannot switch to the WAL journal mode");
+  if (sql.text("PRAGMA journal_mode") != "wal") enable_wal(sql, options_.busy_timeout_ms);
   sql.exec("PRAGMA synchronous = FULL; PRAGMA foreign_keys = ON;");
   if (!initialized) initialize(sql);
   // Reload if the file changed between the inspection and now (another writer, or a fresh store).
@@ -406,66 +458,79 @@ void Store::require_writable(const char* operation) const {
 std::int64_t Store::push(const std::vector<std::string>& words, const Eigen::Ref<const Eigen::VectorXd>& features,
                          Provenance provenance, const PushOptions& options) {
   require_writable("push");
+  if (provenance.time_utc.empty()) provenance.time_utc = utc_now();
+  const auto length = static_cast<std::size_t>(features.size());
+
+  const Sql sql(db_.get(), path_);
+  Transaction tx(sql, "BEGIN IMMEDIATE");
+  std::int64_t version = 0;
+  std::optional<SemanticPointCloud> fresh = catch_up(sql, cloud_, data_version_, version);
+  SemanticPointCloud& base = fresh ? *fresh : cloud_;
+  // Validated against the cloud as it is on disk now, before anything is written.
   try {
-    cloud_.check(words, features, options);
+    base.check(words, features, options);
   } catch (const InputError& e) {
     throw InputError(fmt::format("store '{}': cannot push: {}", path_.string(), e.what()));
   }
   Push p;
-  p.id = cloud_.empty() ? 1 : cloud_.pushes().back().id + 1;
+  p.id = base.empty() ? 1 : base.pushes().back().id + 1;
   for (const std::string& w : words) p.words.push_back(SemanticPointCloud::canonical_word(w));
   p.features = features;
   p.provenance = std::move(provenance);
-  if (p.provenance.time_utc.empty()) p.provenance.time_utc = utc_now();
-  const auto length = static_cast<std::size_t>(features.size());
+  insert_push(sql, p);
+  // The first push, or growth, extends the schema exactly as the cloud will.
+  if (length > base.dimension()) write_schema(sql, base.schema().extended(length));
+  tx.commit();
 
-  const Sql sql(db_.get(), path_);
-  {
-    Transaction tx(sql, "BEGIN IMMEDIATE");
-    expect_unchanged(sql, data_version_);
-    insert_push(sql, p);
-    // The first push, or growth, extends the schema exactly as the cloud will.
-    if (length > cloud_.dimension()) write_schema(sql, cloud_.schema().extended(length));
-    tx.commit();
-  }
-  cloud_.restore(std::move(p), options);  // cannot throw: check() passed on the same cloud
+  base.restore(std::move(p), options);  // cannot throw: check() passed on the same cloud
+  if (fresh) cloud_ = std::move(*fresh);
+  data_version_ = version;
   return cloud_.pushes().back().id;
 }
 
 void Store::set_schema(const FeatureSchema& schema) {
   require_writable("set the schema");
-  if (!cloud_.empty() && schema.size() != cloud_.dimension()) {
-    throw InputError(fmt::format("store '{}': the schema has {} features but the Feature Space has dimension {}",
-                                 path_.string(), schema.size(), cloud_.dimension()));
-  }
   const Sql sql(db_.get(), path_);
-  {
-    Transaction tx(sql, "BEGIN IMMEDIATE");
-    expect_unchanged(sql, data_version_);
-    write_schema(sql, schema);
-    tx.commit();
+  Transaction tx(sql, "BEGIN IMMEDIATE");
+  std::int64_t version = 0;
+  std::optional<SemanticPointCloud> fresh = catch_up(sql, cloud_, data_version_, version);
+  SemanticPointCloud& base = fresh ? *fresh : cloud_;
+  if (!base.empty() && schema.size() != base.dimension()) {
+    throw InputError(fmt::format("store '{}': the schema has {} features but the Feature Space has dimension {}",
+                                 path_.string(), schema.size(), base.dimension()));
   }
-  cloud_.set_schema(schema);
+  write_schema(sql, schema);
+  tx.commit();
+
+  base.set_schema(schema);
+  if (fresh) cloud_ = std::move(*fresh);
+  data_version_ = version;
 }
 
 std::size_t Store::append(const SemanticPointCloud& cloud, const PushOptions& options) {
   require_writable("append");
-  const FeatureSchema& mine = cloud_.schema();
+  const Sql sql(db_.get(), path_);
+  Transaction tx(sql, "BEGIN IMMEDIATE");
+  std::int64_t version = 0;
+  std::optional<SemanticPointCloud> fresh = catch_up(sql, cloud_, data_version_, version);
+  const SemanticPointCloud& base = fresh ? *fresh : cloud_;
+
+  const FeatureSchema& mine = base.schema();
   const FeatureSchema& theirs = cloud.schema();
-  const bool adopt = cloud_.empty() && !theirs.empty();
-  if (!cloud_.empty()) {
+  const bool adopt = base.empty() && !theirs.empty();
+  if (!base.empty()) {
     for (std::size_t i = 0; i < std::min(mine.size(), theirs.size()); ++i) {
-      if (theirs[i].name != mine[i].name && theirs[i].name != "f" + std::to_string(i)) {
+      if (theirs[i].name != mine[i].name && theirs[i].name != fmt::format("f{}", i)) {
         throw InputError(fmt::format("store '{}': cannot append: feature {} is named '{}' in the appended cloud but "
                                      "'{}' in the store",
                                      path_.string(), i, theirs[i].name, mine[i].name));
       }
     }
   }
-
   // Build the resulting cloud first: every push is validated before anything is written.
-  SemanticPointCloud next = adopt ? SemanticPointCloud() : cloud_;
-  std::int64_t id = cloud_.empty() ? 0 : cloud_.pushes().back().id;
+  SemanticPointCloud next = base;  // a copy continues the revision counters, which caches rely on
+  if (adopt) next.set_schema(FeatureSchema());  // the first appended push sets the dimension
+  std::int64_t id = base.empty() ? 0 : base.pushes().back().id;
   std::vector<Push> added;
   added.reserve(cloud.pushes().size());
   for (std::size_t i = 0; i < cloud.pushes().size(); ++i) {
@@ -482,15 +547,11 @@ std::size_t Store::append(const SemanticPointCloud& cloud, const PushOptions& op
   }
   if (adopt) next.set_schema(theirs);  // fits: the appended cloud's schema matches its own dimension
 
-  const Sql sql(db_.get(), path_);
-  {
-    Transaction tx(sql, "BEGIN IMMEDIATE");
-    expect_unchanged(sql, data_version_);
-    for (const Push& p : added) insert_push(sql, p);
-    if (!(next.schema() == cloud_.schema())) write_schema(sql, next.schema());
-    tx.commit();
-  }
+  for (const Push& p : added) insert_push(sql, p);
+  if (!(next.schema() == base.schema())) write_schema(sql, next.schema());
+  tx.commit();
   cloud_ = std::move(next);
+  data_version_ = version;
   return added.size();
 }
 

@@ -12,13 +12,14 @@ BasicPredictor::BasicPredictor(BasicParams params) : params_(params), cache_(par
 
 Prediction BasicPredictor::predict(const grounding::SemanticPointCloud& cloud, const std::vector<std::string>& words) {
   const Query query = resolve_query(cloud, words);
+  cache_.begin_query();
   Prediction pred;
   pred.algorithm = name();
   const auto n = static_cast<Eigen::Index>(cloud.schema().normalized_size());
   std::vector<Hyperplane> planes;
   for (grounding::WordId w : query.words) {
-    const PointStats& stats = cache_.stats(cloud, w);
-    planes.push_back(fit_hyperplane(stats));
+    const PointStats& stats = cache_.moments(cloud, w);
+    planes.push_back(cache_.hyperplane(cloud, w));
     WordDiagnostics d;
     d.word = cloud.word(w);
     d.model = query.words.size() == 1 ? "centre" : "plane";

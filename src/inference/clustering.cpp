@@ -22,8 +22,9 @@ std::vector<std::size_t> dense_labels(const std::vector<std::size_t>& roots) {
   return out;
 }
 
-std::vector<std::size_t> single_linkage(const Eigen::Ref<const Eigen::MatrixXd>& x, double omega_max) {
-  const auto p = static_cast<std::size_t>(x.rows());
+std::vector<std::size_t> single_linkage(const Eigen::Ref<const Eigen::MatrixXd>& rows, double omega_max) {
+  const Eigen::MatrixXd x = rows.transpose();  // one point per column: contiguous in memory
+  const auto p = static_cast<std::size_t>(x.cols());
   std::vector<std::size_t> parent(p);
   std::iota(parent.begin(), parent.end(), 0);
   auto find = [&](std::size_t a) {
@@ -33,7 +34,7 @@ std::vector<std::size_t> single_linkage(const Eigen::Ref<const Eigen::MatrixXd>&
   const double limit = omega_max * omega_max;
   for (std::size_t i = 0; i < p; ++i) {
     for (std::size_t j = i + 1; j < p; ++j) {
-      if ((x.row(static_cast<Eigen::Index>(i)) - x.row(static_cast<Eigen::Index>(j))).squaredNorm() <= limit) {
+      if ((x.col(static_cast<Eigen::Index>(i)) - x.col(static_cast<Eigen::Index>(j))).squaredNorm() <= limit) {
         const std::size_t a = find(i), b = find(j);
         if (a != b) parent[std::max(a, b)] = std::min(a, b);
       }

@@ -41,12 +41,18 @@ const ContextualGaussianPredictor::Model& ContextualGaussianPredictor::model(
   std::vector<std::size_t> level(points.size(), 0);
   std::size_t top = 0;
   if (!context.empty()) {
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      std::vector<WordId> acc = cloud.accompanying(points[i]);
-      for (WordId c : context) {
-        auto f = std::find(acc.begin(), acc.end(), c);
-        if (f != acc.end()) ++level[i], acc.erase(f);
+    // The context as distinct words with multiplicities.
+    std::vector<std::pair<WordId, std::size_t>> wanted;
+    for (WordId c : context) {
+      auto f = std::find_if(wanted.begin(), wanted.end(), [&](const auto& e) { return e.first == c; });
+      if (f == wanted.end()) {
+        wanted.emplace_back(c, 1);
+      } else {
+        ++f->second;
       }
+    }
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      for (const auto& [c, times] : wanted) level[i] += std::min(times, cloud.accompanying_count(points[i], c));
       top = std::max(top, level[i]);
     }
   }
@@ -89,6 +95,7 @@ const ContextualGaussianPredictor::Model& ContextualGaussianPredictor::model(
 Prediction ContextualGaussianPredictor::predict(const grounding::SemanticPointCloud& cloud,
                                                 const std::vector<std::string>& words) {
   const Query query = resolve_query(cloud, words);
+  cache_.begin_query();
   Prediction pred;
   pred.algorithm = name();
   const auto n = static_cast<Eigen::Index>(cloud.schema().normalized_size());

@@ -22,12 +22,12 @@ EnhancedPredictor::EnhancedPredictor(EnhancedParams params) : params_(params), c
   params_.validate();
 }
 
-const EnhancedPredictor::WordClusters& EnhancedPredictor::clusters(const grounding::SemanticPointCloud& cloud,
+EnhancedPredictor::WordClusters& EnhancedPredictor::clusters(const grounding::SemanticPointCloud& cloud,
                                                                    grounding::WordId word) {
   if (cloud_ != &cloud) clusters_.clear(), cloud_ = &cloud;
   WordClusters& wc = clusters_[word];
-  if (params_.cache_models && !wc.stats.empty() && wc.revision == cloud.revision(word) &&
-      wc.stats.front().mean.size() == static_cast<Eigen::Index>(cloud.schema().normalized_size())) {
+  if (params_.cache_models && !wc.members.empty() && wc.revision == cloud.revision(word) &&
+      wc.dimension == cloud.schema().normalized_size()) {
     return wc;
   }
   const Eigen::MatrixXd& x = cache_.points(cloud, word);
@@ -36,24 +36,22 @@ const EnhancedPredictor::WordClusters& EnhancedPredictor::clusters(const groundi
   const std::size_t k = *std::max_element(wc.labels.begin(), wc.labels.end()) + 1;
   wc.members.assign(k, {});
   for (std::size_t i = 0; i < wc.labels.size(); ++i) wc.members[wc.labels[i]].push_back(static_cast<std::uint32_t>(i));
-  wc.stats.clear();
-  for (const auto& m : wc.members) {
-    Eigen::MatrixXd rows(static_cast<Eigen::Index>(m.size()), x.cols());
-    for (std::size_t r = 0; r < m.size(); ++r) rows.row(static_cast<Eigen::Index>(r)) = x.row(m[r]);
-    wc.stats.push_back(compute_stats(rows));
-  }
+  wc.dimension = cloud.schema().normalized_size();
+  wc.stats.assign(k, std::nullopt);
+  wc.planes.assign(k, std::nullopt);
   return wc;
 }
 
 Prediction EnhancedPredictor::predict(const grounding::SemanticPointCloud& cloud,
                                       const std::vector<std::string>& words) {
   const Query query = resolve_query(cloud, words);
+  cache_.begin_query();
   Prediction pred;
   pred.algorithm = name();
   std::vector<Hyperplane> planes;
   std::vector<bool> use_plane;
   for (grounding::WordId w : query.words) {
-    const WordClusters& wc = clusters(cloud, w);
+    WordClusters& wc = clusters(cloud, w);
     // Cluster Bigram Co-Occurrence (Eq. 5.18): per cluster, how many of its points have each context word
     // among their accompanying words, summed over the context words.
     const std::vector<grounding::WordId> context = query.context_of(w);
@@ -61,9 +59,8 @@ Prediction EnhancedPredictor::predict(const grounding::SemanticPointCloud& cloud
     std::vector<std::size_t> score(wc.members.size(), 0);
     if (!context.empty()) {
       for (std::size_t i = 0; i < word_points.size(); ++i) {
-        const std::vector<grounding::WordId> acc = cloud.accompanying(word_points[i]);
         for (grounding::WordId c : context) {
-          if (std::find(acc.begin(), acc.end(), c) != acc.end()) ++score[wc.labels[i]];
+          if (cloud.accompanying_count(word_points[i], c) > 0) ++score[wc.labels[i]];
         }
       }
     }
@@ -71,8 +68,15 @@ Prediction EnhancedPredictor::predict(const grounding::SemanticPointCloud& cloud
     for (std::size_t c = 1; c < score.size(); ++c) {
       if (score[c] > score[best] || (score[c] == score[best] && wc.members[c].size() > wc.members[best].size())) best = c;
     }
-    const PointStats& stats = wc.stats[best];
-    planes.push_back(fit_hyperplane(stats));
+    if (!wc.stats[best]) {
+      const Eigen::MatrixXd& x = cache_.points(cloud, w);
+      Eigen::MatrixXd rows(static_cast<Eigen::Index>(wc.members[best].size()), x.cols());
+      for (std::size_t r = 0; r < wc.members[best].size(); ++r) rows.row(static_cast<Eigen::Index>(r)) = x.row(wc.members[best][r]);
+      wc.stats[best] = compute_stats(rows);
+      wc.planes[best] = fit_hyperplane(*wc.stats[best]);
+    }
+    const PointStats& stats = *wc.stats[best];
+    planes.push_back(*wc.planes[best]);
     const bool sphere = is_hypersphere(stats, params_.theta_min);
     use_plane.push_back(!sphere);
     WordDiagnostics d;

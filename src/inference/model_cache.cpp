@@ -14,9 +14,9 @@ void WordStatsCache::sync(const grounding::SemanticPointCloud& cloud) {
 WordStatsCache::Entry& WordStatsCache::entry(const grounding::SemanticPointCloud& cloud, grounding::WordId word) {
   sync(cloud);
   Entry& e = entries_[word];
-  if (!enabled_ || e.revision != cloud.revision(word)) {
+  if (e.revision != cloud.revision(word)) {
     e.revision = cloud.revision(word);
-    e.has_points = e.has_stats = false;
+    e.has_points = e.has_stats = e.has_plane = false;
   }
   return e;
 }
@@ -30,22 +30,32 @@ const Eigen::MatrixXd& WordStatsCache::points(const grounding::SemanticPointClou
   return e.points;
 }
 
-const PointStats& WordStatsCache::stats(const grounding::SemanticPointCloud& cloud, grounding::WordId word) {
+const PointStats& WordStatsCache::moments(const grounding::SemanticPointCloud& cloud, grounding::WordId word) {
   Entry& e = entry(cloud, word);
   if (!e.has_stats) {
     if (!e.has_points) {
       e.points = cloud.normalized_points(word);
       e.has_points = true;
     }
-    e.stats = compute_stats(e.points);
+    e.stats = compute_moments(e.points);
     e.has_stats = true;
   }
   return e.stats;
 }
 
+const Hyperplane& WordStatsCache::hyperplane(const grounding::SemanticPointCloud& cloud, grounding::WordId word) {
+  const PointStats& s = moments(cloud, word);
+  Entry& e = entries_[word];
+  if (!e.has_plane) {
+    e.plane = fit_hyperplane(s);
+    e.has_plane = true;
+  }
+  return e.plane;
+}
+
 const Eigen::VectorXd& WordStatsCache::prior_variance(const grounding::SemanticPointCloud& cloud) {
   sync(cloud);
-  if (!enabled_ || !has_prior_ || prior_revision_ != cloud.revision()) {
+  if (!has_prior_ || prior_revision_ != cloud.revision()) {
     const Eigen::MatrixXd all = cloud.normalized_pushes();
     const Eigen::RowVectorXd mean = all.colwise().mean();
     prior_ = ((all.rowwise() - mean).array().square().colwise().sum() / static_cast<double>(all.rows()))

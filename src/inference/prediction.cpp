@@ -81,8 +81,8 @@ void finish_prediction(const SemanticPointCloud& cloud, const Query& query, Word
       const WordId a = query.words[i], b = query.words[j];
       if (taught_together(cloud, a, b)) continue;
       const Eigen::VectorXd& prior = cache.prior_variance(cloud);
-      const PointStats& sa = cache.stats(cloud, a);
-      const PointStats& sb = cache.stats(cloud, b);
+      const PointStats& sa = cache.moments(cloud, a);
+      const PointStats& sb = cache.moments(cloud, b);
       const Eigen::MatrixXd sum = shrunk_covariance(sa, prior) + shrunk_covariance(sb, prior);
       const Eigen::VectorXd d = sa.mean - sb.mean;
       const double d2 = d.dot(sum.ldlt().solve(d));

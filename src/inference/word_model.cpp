@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
 
 namespace ris::inference {
 
@@ -18,15 +19,40 @@ void canonical_sign(Eigen::Ref<Eigen::VectorXd> v) {
   if (v[best] < 0) v = -v;
 }
 
+// Number of eigenvalues of the symmetric tridiagonal (a, b) below x (Sturm sequence).
+Eigen::Index sturm_count(const Eigen::VectorXd& a, const Eigen::VectorXd& b, double x) {
+  constexpr double kTiny = std::numeric_limits<double>::min();
+  Eigen::Index count = 0;
+  double q = a[0] - x;
+  for (Eigen::Index i = 0;; ++i) {
+    if (q < 0) ++count;
+    if (i + 1 == a.size()) break;
+    if (q == 0) q = kTiny;
+    q = a[i + 1] - x - b[i] * b[i] / q;
+  }
+  return count;
+}
+
 }  // namespace
 
-PointStats compute_stats(const Eigen::Ref<const Eigen::MatrixXd>& points) {
+PointStats compute_moments(const Eigen::Ref<const Eigen::MatrixXd>& points) {
   assert(points.rows() >= 1);
   PointStats s;
   s.count = static_cast<std::size_t>(points.rows());
   s.mean = points.colwise().mean().transpose();
   const Eigen::MatrixXd centred = points.rowwise() - s.mean.transpose();
-  s.covariance = (centred.transpose() * centred) / static_cast<double>(points.rows());
+  const Eigen::Index n = points.cols();
+  s.covariance.resize(n, n);
+  // Lower triangle by column dot products, mirrored: half the work of a general product at these sizes.
+  const double inv = 1.0 / static_cast<double>(points.rows());
+  for (Eigen::Index j = 0; j < n; ++j) {
+    for (Eigen::Index k = j; k < n; ++k) s.covariance(k, j) = s.covariance(j, k) = centred.col(k).dot(centred.col(j)) * inv;
+  }
+  return s;
+}
+
+PointStats compute_stats(const Eigen::Ref<const Eigen::MatrixXd>& points) {
+  PointStats s = compute_moments(points);
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(s.covariance);
   const Eigen::Index n = s.covariance.rows();
   // The solver sorts ascending; store descending.
@@ -39,33 +65,106 @@ PointStats compute_stats(const Eigen::Ref<const Eigen::MatrixXd>& points) {
   return s;
 }
 
+SmallestEigen smallest_eigen(const Eigen::Ref<const Eigen::MatrixXd>& c) {
+  const Eigen::Index n = c.rows();
+  SmallestEigen out;
+  if (n == 1) {
+    out.value = c(0, 0);
+    out.basis = Eigen::MatrixXd::Ones(1, 1);
+    return out;
+  }
+  Eigen::Tridiagonalization<Eigen::MatrixXd> tri(c);
+  const Eigen::VectorXd a = tri.diagonal();
+  const Eigen::VectorXd b = tri.subDiagonal();
+  // Gershgorin bounds of the spectrum.
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double r = (i > 0 ? std::abs(b[i - 1]) : 0.0) + (i + 1 < n ? std::abs(b[i]) : 0.0);
+    lo = std::min(lo, a[i] - r);
+    hi = std::max(hi, a[i] + r);
+  }
+  const double scale = std::max(std::abs(lo), std::abs(hi));
+  const double tol = std::max(kEigenTolerance * scale, 1e-15);
+  // Bisection for the smallest eigenvalue λ1 (the least x with one eigenvalue below it), first to a coarse
+  // width: enough to isolate it and to shift the inverse iteration below it.
+  double l = lo - tol, h = hi + tol;
+  auto bisect = [&](double width) {
+    while (h - l > width) {
+      const double m = 0.5 * (l + h);
+      if (m <= l || m >= h) break;
+      (sturm_count(a, b, m) >= 1 ? h : l) = m;
+    }
+  };
+  bisect(1e-6 * std::max(scale, 1e-300));
+  if (sturm_count(a, b, h + tol) > 1) {
+    // Another eigenvalue within the tolerance of λ1 may exist: locate λ1 to full precision and count.
+    bisect(4.0 * std::numeric_limits<double>::epsilon() * std::max(scale, 1e-300));
+    out.value = 0.5 * (l + h);
+    const Eigen::Index multiplicity = sturm_count(a, b, out.value + tol);
+    if (multiplicity > 1) {
+      // A multiple eigenvalue: its eigenspace from the full decomposition (ascending order).
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(c);
+      out.basis = solver.eigenvectors().leftCols(multiplicity);
+      return out;
+    }
+  }
+  // Inverse iteration on the tridiagonal T shifted to l < λ1: T − lI is positive definite, so its LDLᵀ needs
+  // no pivoting, and its inverse amplifies the wanted eigenvector by (λ2 − l) / (λ1 − l) per step, at least
+  // gap / (1e-6 · scale). The eigenvector of C is Q times that of T.
+  Eigen::VectorXd d(n), e(n > 1 ? n - 1 : 0);
+  d[0] = a[0] - l;
+  bool definite = d[0] > 0;
+  for (Eigen::Index i = 1; i < n && definite; ++i) {
+    e[i - 1] = b[i - 1] / d[i - 1];
+    d[i] = a[i] - l - e[i - 1] * b[i - 1];
+    definite = d[i] > 0;
+  }
+  Eigen::VectorXd y(n), previous(n);
+  for (Eigen::Index i = 0; i < n; ++i) y[i] = 1.0 + 0.37 * std::sin(1.3 * static_cast<double>(i) + 0.5);  // fixed, generic
+  y.normalize();
+  for (int iteration = 0; definite && iteration < 60; ++iteration) {
+    previous = y;
+    for (Eigen::Index i = 1; i < n; ++i) y[i] -= e[i - 1] * y[i - 1];  // L z = y
+    for (Eigen::Index i = 0; i < n; ++i) y[i] /= d[i];                 // D w = z
+    for (Eigen::Index i = n - 2; i >= 0; --i) y[i] -= e[i] * y[i + 1]; // Lᵀ x = w
+    y.normalize();
+    if (y.dot(previous) < 0) y = -y;
+    if ((y - previous).norm() < 1e-14) break;
+  }
+  Eigen::VectorXd v = tri.matrixQ() * y;
+  if (!definite || !v.allFinite()) {
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(c);
+    v = solver.eigenvectors().col(0);
+  }
+  out.value = v.dot(c * v);  // Rayleigh quotient
+  out.basis = v;
+  return out;
+}
+
 Hyperplane fit_hyperplane(const PointStats& stats) {
-  const Eigen::Index n = stats.eigenvalues.size();
+  const Eigen::Index n = stats.covariance.rows();
   Hyperplane h;
   h.centre = stats.mean;
-  const double smallest = stats.eigenvalues[n - 1];
-  const double tol = std::max(kEigenTolerance * stats.eigenvalues[0], 1e-15);
-  Eigen::Index k = 1;  // eigenvalues within tol of the smallest: its eigenspace is the last k columns
-  while (k < n && stats.eigenvalues[n - 1 - k] - smallest <= tol) ++k;
-  h.null_dimension = static_cast<std::size_t>(k);
-  if (k == 1) {
-    h.normal = stats.eigenvectors.col(n - 1);
+  const SmallestEigen e = smallest_eigen(stats.covariance);
+  h.null_dimension = static_cast<std::size_t>(e.basis.cols());
+  if (e.basis.cols() == 1) {
+    h.normal = e.basis.col(0);
   } else {
-    const Eigen::MatrixXd basis = stats.eigenvectors.rightCols(k);
     // The coordinate axis with the largest projection on the eigenspace (row norms of the basis).
     Eigen::Index axis = 0;
     for (Eigen::Index i = 1; i < n; ++i) {
-      if (basis.row(i).norm() > basis.row(axis).norm() + 1e-12) axis = i;
+      if (e.basis.row(i).norm() > e.basis.row(axis).norm() + 1e-12) axis = i;
     }
-    h.normal = basis * basis.row(axis).transpose();
+    h.normal = e.basis * e.basis.row(axis).transpose();
     h.normal.normalize();
-    canonical_sign(h.normal);
   }
+  canonical_sign(h.normal);
   h.offset = h.normal.dot(h.centre);
   return h;
 }
 
 bool is_hypersphere(const PointStats& stats, double theta_min) {
+  assert(stats.eigenvalues.size() > 0);
   if (!(theta_min > 0.0)) return false;
   Eigen::VectorXd v = stats.eigenvalues.cwiseAbs();
   std::sort(v.data(), v.data() + v.size(), std::greater<>());

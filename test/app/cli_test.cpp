@@ -10,7 +10,7 @@
 
 namespace {
 
-struct Run {
+struct Result {
   int code;
   std::string out;  // stdout and stderr together
 };
@@ -26,7 +26,7 @@ class Cli : public ::testing::Test {
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
 
-  Run ris(const std::string& args) const {
+  Result ris(const std::string& args) const {
     const std::string cmd = std::string(RIS_BINARY) + " " + args + " 2>&1";
     FILE* pipe = ::popen(cmd.c_str(), "r");
     std::string out;
@@ -47,21 +47,21 @@ TEST_F(Cli, TeachWordsPredictRecognize) {
   ASSERT_EQ(ris("teach top left -f 20,80" + db()).code, 0);
   ASSERT_EQ(ris("teach top right -f 80,82" + db()).code, 0);
   ASSERT_EQ(ris("teach bottom left -f 18,20" + db()).code, 0);
-  const Run words = ris("words" + db());
+  const Result words = ris("words" + db());
   EXPECT_EQ(words.code, 0);
   EXPECT_THAT(words.out, HasSubstr("left"));
-  EXPECT_THAT(words.out, HasSubstr("5 words, 3 pushes"));
-  const Run predict = ris("predict bottom right --json" + db());
+  EXPECT_THAT(words.out, HasSubstr("4 words, 3 pushes"));
+  const Result predict = ris("predict bottom right --json" + db());
   EXPECT_EQ(predict.code, 0) << predict.out;
   EXPECT_THAT(predict.out, HasSubstr("\"algorithm\": \"contextual\""));
   for (const char* a : {"basic", "enhanced"}) {
-    const Run r = ris(std::string("predict top left -a ") + a + db());
+    const Result r = ris(std::string("predict top left -a ") + a + db());
     EXPECT_EQ(r.code, 0) << r.out;
     EXPECT_THAT(r.out, HasSubstr(std::string(a) + " prediction"));
   }
   std::ofstream(dir_ / "scene.json")
       << R"([{"label": "a", "features": [80, 20], "position": [0.1, 0.2, 0.0]}, {"label": "b", "features": [20, 80]}])";
-  const Run rec = ris("recognize --scene " + (dir_ / "scene.json").string() + " top left" + db());
+  const Result rec = ris("recognize --scene " + (dir_ / "scene.json").string() + " top left" + db());
   EXPECT_EQ(rec.code, 0) << rec.out;
   EXPECT_THAT(rec.out, HasSubstr("1. b"));
 }
@@ -72,14 +72,14 @@ TEST_F(Cli, ImportExportRoundTrip) {
   ASSERT_EQ(ris("export " + (dir_ / "k.csv").string() + db()).code, 0);
   const std::string other = " --db " + (dir_ / "other.db").string();
   ASSERT_EQ(ris("import " + (dir_ / "k.json").string() + other).code, 0);
-  const Run r = ris("import " + (dir_ / "k.csv").string() + other);
+  const Result r = ris("import " + (dir_ / "k.csv").string() + other);
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_THAT(ris("words" + other).out, HasSubstr("2 pushes"));
 }
 
 TEST_F(Cli, BadInputGivesClearMessagesAndExitCodes) {
   ASSERT_EQ(ris("teach top left -f 20,80" + db()).code, 0);
-  Run r = ris("predict top lefft" + db());
+  Result r = ris("predict top lefft" + db());
   EXPECT_EQ(r.code, 1);
   EXPECT_THAT(r.out, HasSubstr("unknown word 'lefft'"));
   EXPECT_THAT(r.out, HasSubstr("left"));
@@ -106,13 +106,13 @@ TEST_F(Cli, EmptyStoreIsExplained) {
   ASSERT_EQ(ris("schema " + std::string("--help")).code, 0);
   std::ofstream(dir_ / "schema.json") << R"([{"name": "x", "unit": "px", "lo": 0, "hi": 100}])";
   ASSERT_EQ(ris("schema " + (dir_ / "schema.json").string() + db()).code, 0);
-  const Run r = ris("predict top" + db());
+  const Result r = ris("predict top" + db());
   EXPECT_EQ(r.code, 1);
   EXPECT_THAT(r.out, HasSubstr("empty"));
 }
 
 TEST_F(Cli, SpatialExperimentJson) {
-  const Run r = ris("experiment spatial --seed 3 --json --out " + (dir_ / "spatial").string());
+  const Result r = ris("experiment spatial --seed 3 --json --out " + (dir_ / "spatial").string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_THAT(r.out, HasSubstr("\"cell_score\""));
   EXPECT_THAT(r.out, HasSubstr("\"possessive\""));

@@ -53,7 +53,7 @@ SemanticPointCloud random_cloud(unsigned seed) {
       } while (!std::isfinite(x));
       f[k] = x;
     }
-    cloud.push({"w" + std::to_string(p % 5)}, f, Provenance{"sweep", "t" + std::to_string(p), ""});
+    cloud.push({ris::test::label("w", p % 5)}, f, Provenance{"sweep", ris::test::label("t", p), ""});
   }
   return cloud;
 }
@@ -232,6 +232,16 @@ TEST(Exchange, JsonImportErrorsNameThePushIndexAndTheField) {
                        InputError, "JSON schema", "'a' is used twice");
   RIS_EXPECT_THROW_MSG(from_json(head + ok + R"(], "schema": [{"name": "a"}]})"), InputError, "JSON schema",
                        "schema has 1 features but the Feature Space has dimension 2");
+}
+
+TEST(Exchange, JsonExportRejectsTextThatIsNotUtf8) {
+  SemanticPointCloud cloud;
+  cloud.push({"ok"}, vec({1}));
+  cloud.push({"caf\xe9"}, vec({2}));  // Latin-1, not UTF-8
+  std::ostringstream out;
+  RIS_EXPECT_THROW_MSG(ris::grounding::export_json(cloud, out), InputError, "JSON export", "push id 2", "UTF-8");
+  // CSV carries bytes as they are.
+  EXPECT_EQ(from_csv(to_csv(cloud)).pushes()[1].words, std::vector<std::string>{"caf\xe9"});
 }
 
 TEST(Exchange, FilesChooseTheFormatByExtension) {

@@ -202,7 +202,7 @@ TEST(Store, CorruptStoreIsRejectedAndLeftUntouched) {
   const fs::path path = dir / "store.db";
   {
     Store store(path);
-    for (int i = 0; i < 50; ++i) store.push({"red", "w" + std::to_string(i)}, vec({double(i), 2.0 * i}));
+    for (int i = 0; i < 50; ++i) store.push({"red", ris::test::label("w", i)}, vec({double(i), 2.0 * i}));
   }
   ASSERT_FALSE(fs::exists(dir / "store.db-wal")) << "closing the store should checkpoint its WAL";
   // Keep the 100-byte header (so SQLite reads it as a database) and scramble everything after it.
@@ -219,15 +219,25 @@ TEST(Store, CorruptStoreIsRejectedAndLeftUntouched) {
 
 TEST(Store, InvalidRowsAreReportedAsCorrupt) {
   const TempDir dir;
-  const fs::path path = dir / "store.db";
-  { Store(path).push({"red"}, vec({1, 2})); }
+  // A NaN feature (0x7ff8000000000000, little-endian), written behind the store's back.
+  const fs::path nan_path = dir / "nan.db";
+  { Store(nan_path).push({"red"}, vec({1, 2, 3})); }
   {
-    RawDb db(path);
-    db.exec("UPDATE pushes SET features = zeroblob(16) || x'000000000000F87F' WHERE id = 1");  // a NaN
+    RawDb db(nan_path);
+    db.exec("UPDATE pushes SET features = x'0000000000000000000000000000F03F000000000000F87F' WHERE id = 1");
   }
-  const std::string bytes = ris::test::read_bytes(path);
-  RIS_EXPECT_THROW_MSG(Store{path}, StoreError, path.string(), "corrupt", "push id 1", "feature 2 is nan");
-  EXPECT_EQ(ris::test::read_bytes(path), bytes);
+  const std::string nan_bytes = ris::test::read_bytes(nan_path);
+  RIS_EXPECT_THROW_MSG(Store{nan_path}, StoreError, nan_path.string(), "corrupt", "push id 1", "feature 2 is nan");
+  EXPECT_EQ(ris::test::read_bytes(nan_path), nan_bytes);
+
+  // A word whose push does not exist (this raw connection does not enforce foreign keys).
+  const fs::path ghost_path = dir / "ghost.db";
+  { Store(ghost_path).push({"red"}, vec({1})); }
+  {
+    RawDb db(ghost_path);
+    db.exec("INSERT INTO push_words(push_id, position, word) VALUES (99, 0, 'ghost')");
+  }
+  RIS_EXPECT_THROW_MSG(Store{ghost_path}, StoreError, ghost_path.string(), "corrupt", "push id 99");
 }
 
 TEST(Store, ForeignSqliteDatabaseIsRejectedAndLeftUntouched) {
@@ -354,18 +364,48 @@ TEST(Store, ReadOnlyStoreLoadsButRefusesWrites) {
   EXPECT_EQ(ris::test::read_bytes(path), bytes);
 }
 
-TEST(Store, WriterThatMissedAnotherConnectionsWriteRefusesToDiverge) {
+TEST(Store, WriterCatchesUpWithOtherConnectionsBeforeWriting) {
   const TempDir dir;
   const fs::path path = dir / "store.db";
   Store a(path);
   Store b(path);
-  EXPECT_EQ(a.push({"red"}, vec({1})), 1);
-  EXPECT_EQ(a.push({"red"}, vec({2})), 2);  // a's own commits do not count as foreign changes
-  RIS_EXPECT_THROW_MSG(b.push({"blue"}, vec({3})), StoreError, path.string(), "changed by another connection",
-                       "reopen");
-  EXPECT_TRUE(b.cloud().empty());
+  EXPECT_EQ(a.push({"red"}, vec({1, 2})), 1);
+  EXPECT_EQ(a.push({"red"}, vec({2, 3})), 2);
+  EXPECT_TRUE(b.cloud().empty());  // b has not written since a did
+  const std::uint64_t revision = b.cloud().revision();
+  // b's push lands after a's, and b's cloud now holds all three.
+  EXPECT_EQ(b.push({"blue"}, vec({3, 4})), 3);
+  ASSERT_EQ(b.cloud().pushes().size(), 3u);
+  EXPECT_EQ(b.cloud().pushes()[1].features, vec({2, 3}));
+  EXPECT_GT(b.cloud().revision(), revision);  // revisions only grow, for caches keyed on them
+  // b grows the Feature Space: a's 2-feature push fits a's stale cloud but not the file, so it fails and
+  // leaves a's cloud unchanged.
+  EXPECT_EQ(b.push({"big"}, vec({1, 2, 3}), {}, PushOptions{.allow_growth = true}), 4);
+  RIS_EXPECT_THROW_MSG(a.push({"green"}, vec({5, 6})), InputError, path.string(), "push has 2 features",
+                       "dimension 3");
+  EXPECT_EQ(a.cloud().pushes().size(), 2u);
+  b.set_schema(FeatureSchema({{"x", "px", 0, 10, false}, {"y", "px", 0, 10, false}, {"z", "px", 0, 10, false}}));
+  EXPECT_EQ(a.push({"green"}, vec({5, 6, 7})), 5);
+  EXPECT_EQ(a.cloud().pushes().size(), 5u);
+  EXPECT_EQ(a.cloud().schema()[2].name, "z");  // b's schema
   const Store c(path);
-  EXPECT_EQ(c.cloud().pushes().size(), 2u);
+  ris::test::expect_same_cloud(a.cloud(), c.cloud());
+}
+
+TEST(Store, ChangesThatCannotBeFollowedAskForAReopen) {
+  const TempDir dir;
+  const fs::path path = dir / "store.db";
+  Store store(path);
+  store.push({"red"}, vec({1}));
+  store.push({"blue"}, vec({2}));
+  {
+    RawDb db(path);
+    db.exec("DELETE FROM push_words WHERE push_id = 1; DELETE FROM pushes WHERE id = 1;");
+  }
+  RIS_EXPECT_THROW_MSG(store.push({"green"}, vec({3})), StoreError, path.string(), "changed by another connection",
+                       "reopen");
+  EXPECT_EQ(store.cloud().pushes().size(), 2u);
+  EXPECT_EQ(Store(path).cloud().pushes().size(), 1u);
 }
 
 TEST(Store, WriteLockHeldElsewhereTimesOutWithAStoreError) {
@@ -387,7 +427,7 @@ TEST(Store, AppendRenumbersAdoptsTheSchemaAndIsAtomic) {
   for (std::int64_t id : {10, 20, 30}) {
     ris::grounding::Push p;
     p.id = id;
-    p.words = {"w" + std::to_string(id)};
+    p.words = {ris::test::label("w", id)};
     p.features = vec({double(id), 1.0});
     p.provenance.source = "import";
     imported.restore(p);
@@ -433,7 +473,7 @@ namespace {
 
 // What push `id` holds, so that the parent can check what the child wrote.
 std::vector<std::string> kill_words(std::int64_t id) {
-  return {"w" + std::to_string(id % 7), "c" + std::to_string(id % 3)};
+  return {ris::test::label("w", id % 7), ris::test::label("c", id % 3)};
 }
 Eigen::VectorXd kill_features(std::int64_t id) {
   return vec({double(id), std::sin(double(id)), 1.0 / double(id + 1)});
@@ -518,9 +558,9 @@ class PushingChild {
 };
 
 std::string describe(int status) {
-  if (WIFSIGNALED(status)) return "killed by signal " + std::to_string(WTERMSIG(status));
-  if (WIFEXITED(status)) return "exited with status " + std::to_string(WEXITSTATUS(status));
-  return "status " + std::to_string(status);
+  if (WIFSIGNALED(status)) return ris::test::label("killed by signal ", WTERMSIG(status));
+  if (WIFEXITED(status)) return ris::test::label("exited with status ", WEXITSTATUS(status));
+  return ris::test::label("status ", status);
 }
 
 // Every acknowledged push is in the store, complete and exact; at most one more (pushed, not yet
@@ -571,7 +611,7 @@ TEST(StoreKillSafety, SurvivesKillsAtRandomMomentsAcrossReopens) {
   std::uniform_int_distribution<int> delay_us(0, 3000);
   std::vector<std::int64_t> acks;
   for (int round = 0; round < 6; ++round) {
-    SCOPED_TRACE("round " + std::to_string(round));
+    SCOPED_TRACE(ris::test::label("round ", round));
     {
       // Round 0 may kill the child while it creates the store; later rounds while it recovers the WAL.
       PushingChild child(path);
@@ -587,4 +627,48 @@ TEST(StoreKillSafety, SurvivesKillsAtRandomMomentsAcrossReopens) {
     for (const auto& p : store.cloud().pushes()) acks.push_back(p.id);
   }
   EXPECT_GT(acks.size(), 20u);
+}
+
+TEST(StoreConcurrency, ProcessesPushingTogetherLoseNothing) {
+  const TempDir dir;
+  const fs::path path = dir / "shared.db";  // created by whichever child gets there first
+  constexpr int kChildren = 3;
+  constexpr int kPushes = 60;
+  std::vector<pid_t> children;
+  for (int k = 0; k < kChildren; ++k) {
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0) << "fork failed";
+    if (pid == 0) {
+      try {
+        Store store(path);
+        for (int i = 0; i < kPushes; ++i) store.push({ris::test::label("p", k)}, vec({double(k), double(i)}));
+        _exit(0);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "concurrency child %d: %s\n", k, e.what());
+      }
+      _exit(2);
+    }
+    children.push_back(pid);
+  }
+  for (pid_t pid : children) {
+    int status = 0;
+    waitpid(pid, &status, 0);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << describe(status);
+  }
+  {
+    RawDb db(path);
+    EXPECT_EQ(db.text("PRAGMA integrity_check"), "ok");
+  }
+  const Store store(path);
+  ASSERT_EQ(store.cloud().pushes().size(), std::size_t{kChildren * kPushes});
+  std::vector<int> next(kChildren, 0);  // each child's pushes appear in its own order
+  for (std::size_t i = 0; i < store.cloud().pushes().size(); ++i) {
+    const ris::grounding::Push& p = store.cloud().pushes()[i];
+    EXPECT_EQ(p.id, static_cast<std::int64_t>(i) + 1);
+    const int k = static_cast<int>(p.features[0]);
+    ASSERT_TRUE(k >= 0 && k < kChildren) << "push " << p.id;
+    EXPECT_EQ(p.words, std::vector<std::string>{ris::test::label("p", k)});
+    EXPECT_EQ(p.features[1], next[k]++) << "push " << p.id;
+  }
+  for (int k = 0; k < kChildren; ++k) EXPECT_EQ(next[k], kPushes);
 }

@@ -21,6 +21,12 @@
 
 namespace ris::test {
 
+/// `prefix` followed by the decimal `n`, e.g. label("w", 3) == "w3".
+inline std::string label(std::string prefix, long long n) {
+  prefix += std::to_string(n);
+  return prefix;
+}
+
 /// A fresh directory under the system temporary directory, removed with its content on destruction.
 class TempDir {
  public:
@@ -28,10 +34,14 @@ class TempDir {
     static std::atomic<int> counter{0};
     std::string name = "ris_test";
     if (const auto* info = ::testing::UnitTest::GetInstance()->current_test_info()) {
-      name += std::string("_") + info->test_suite_name() + "_" + info->name();
+      ((name += "_") += info->test_suite_name()) += "_";
+      name += info->name();
     }
     const auto now = std::chrono::steady_clock::now().time_since_epoch().count();
-    name += "_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + "_" + std::to_string(now);
+    for (const long long part : {static_cast<long long>(::getpid()), static_cast<long long>(counter++),
+                                 static_cast<long long>(now)}) {
+      name += label("_", part);
+    }
     path_ = std::filesystem::temp_directory_path() / name;
     std::filesystem::create_directories(path_);
   }
@@ -92,7 +102,9 @@ inline bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(
 /// when `compare_schema`, the same schema.
 inline void expect_same_cloud(const grounding::SemanticPointCloud& expected, const grounding::SemanticPointCloud& actual,
                               bool compare_schema = true) {
-  if (compare_schema) EXPECT_TRUE(expected.schema() == actual.schema()) << "schemas differ";
+  if (compare_schema) {
+    EXPECT_TRUE(expected.schema() == actual.schema()) << "schemas differ";
+  }
   ASSERT_EQ(expected.pushes().size(), actual.pushes().size());
   for (std::size_t i = 0; i < expected.pushes().size(); ++i) {
     const grounding::Push& e = expected.pushes()[i];

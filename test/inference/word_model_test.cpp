@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/QR>
 #include <random>
 
 using namespace ris::inference;
@@ -95,4 +96,36 @@ TEST(WordModel, SignConventionMakesLargestComponentPositive) {
       EXPECT_GT(s.eigenvectors(i, c), 0.0);
     }
   }
+}
+
+TEST(WordModel, SmallestEigenMatchesTheFullDecomposition) {
+  std::mt19937_64 rng(13);
+  std::normal_distribution<double> g;
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 2 + trial % 23;
+    const int p = n + 1 + trial % 50;
+    // Anisotropic clouds: per-axis scales spread over two decades, then a random rotation.
+    Eigen::MatrixXd x = Eigen::MatrixXd::NullaryExpr(p, n, [&] { return g(rng); });
+    for (int k = 0; k < n; ++k) x.col(k) *= std::pow(10.0, -2.0 * k / n);
+    const Eigen::MatrixXd rot = Eigen::MatrixXd::NullaryExpr(n, n, [&] { return g(rng); }).householderQr().householderQ();
+    x = x * rot;
+    const PointStats s = compute_stats(x);
+    const SmallestEigen e = smallest_eigen(s.covariance);
+    ASSERT_EQ(e.basis.cols(), 1) << "trial " << trial;
+    EXPECT_NEAR(e.value, s.eigenvalues[n - 1], 1e-12 * s.eigenvalues[0]) << "trial " << trial;
+    const double gap = (s.eigenvalues[n - 2] - s.eigenvalues[n - 1]) / s.eigenvalues[0];
+    if (gap > 1e-3) {
+      EXPECT_NEAR(std::abs(e.basis.col(0).dot(s.eigenvectors.col(n - 1))), 1.0, 1e-9) << "trial " << trial;
+    }
+  }
+}
+
+TEST(WordModel, SmallestEigenFindsMultiplicity) {
+  Eigen::MatrixXd c = Eigen::MatrixXd::Zero(4, 4);
+  c.diagonal() << 3.0, 2.0, 0.5, 0.5;
+  const SmallestEigen e = smallest_eigen(c);
+  EXPECT_NEAR(e.value, 0.5, 1e-12);
+  ASSERT_EQ(e.basis.cols(), 2);
+  // The basis spans axes 2 and 3.
+  EXPECT_NEAR(e.basis.topRows(2).norm(), 0.0, 1e-12);
 }

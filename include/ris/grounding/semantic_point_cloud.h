@@ -104,6 +104,8 @@ class SemanticPointCloud {
   /// R_A of a point: the word ids of the other words of its push (a duplicate word counts once per
   /// other occurrence).
   std::vector<WordId> accompanying(std::uint32_t point) const;
+  /// How many times word `w` is in the point's R_A (without allocating it).
+  std::size_t accompanying_count(std::uint32_t point, WordId w) const;
   /// Word ids of a push, aligned with its words.
   const std::vector<WordId>& push_word_ids(std::uint32_t push) const { return push_word_ids_.at(push); }
 
@@ -127,7 +129,11 @@ class SemanticPointCloud {
   Eigen::VectorXd completed(std::size_t i, const Eigen::VectorXd& fallback_means) const;
   Eigen::VectorXd push_means(const std::vector<std::uint32_t>* pushes) const;
 
+  // Normalized coordinates of every push with all n features, row-major with stride N (stale rows of
+  // shorter, grown pushes are never read). Kept in step with pushes_ and the schema.
+  void renormalize();
   FeatureSchema schema_;
+  std::vector<double> normalized_;
   std::vector<Push> pushes_;
   std::vector<std::vector<WordId>> push_word_ids_;
   std::vector<SemanticPoint> points_;

@@ -7,9 +7,10 @@
 //  - The file carries an application id and a schema version; opening a corrupt file, a foreign SQLite
 //    database or a newer schema version throws StoreError naming the file and the problem, and never
 //    modifies the file.
-//  - One writer connection at a time holds the write lock (BEGIN IMMEDIATE, waiting up to busy_timeout_ms). A
-//    Store whose file was changed by another connection since it was opened refuses to write (StoreError)
-//    rather than diverge from the file: reopen it. A read-only Store shows the file as it was when opened.
+//  - Several processes may share a file: one writer at a time holds the write lock (BEGIN IMMEDIATE, waiting
+//    up to busy_timeout_ms). Each write first brings cloud() up to date with what other connections have
+//    committed (their later pushes, their schema), so ids never collide. A read-only Store shows the file as it
+//    was when opened.
 //
 // An empty file (0 bytes) or an SQLite database without tables is an uninitialized store: opening it
 // writable initializes it, opening it read-only throws.
@@ -59,14 +60,13 @@ class Store {
   Store(const Store&) = delete;
   Store& operator=(const Store&) = delete;
 
-  /// The in-memory cloud, always equal to what this Store committed on disk (see the file comment).
+  /// The in-memory cloud: what was committed on disk as of this Store's opening or its last write.
   const SemanticPointCloud& cloud() const { return cloud_; }
   const std::filesystem::path& path() const { return path_; }
 
   /// Validates like SemanticPointCloud::check (InputError), commits the push in one transaction, then adds it
   /// to cloud(). On any failure nothing is written and cloud() is unchanged. Returns the push id. Throws
-  /// StoreError when the store is read-only, locked past busy_timeout_ms, changed by another connection, or
-  /// the write fails.
+  /// StoreError when the store is read-only, locked past busy_timeout_ms, or the write fails.
   std::int64_t push(const std::vector<std::string>& words, const Eigen::Ref<const Eigen::VectorXd>& features,
                     Provenance provenance = {}, const PushOptions& options = {});
 
@@ -88,7 +88,7 @@ class Store {
   StoreOptions options_;
   std::unique_ptr<sqlite3, detail::SqliteCloser> db_;
   SemanticPointCloud cloud_;
-  // PRAGMA data_version after loading: a different value means another connection has written since.
+  // PRAGMA data_version as of cloud_: a different value means another connection has committed since.
   std::int64_t data_version_ = 0;
 };
 

@@ -1,6 +1,7 @@
 // The thesis' enhanced prediction algorithm (5.1.2), as the thesis describes it: the reference.
 #pragma once
 
+#include <optional>
 #include <unordered_map>
 
 #include "ris/inference/clustering.h"
@@ -36,11 +37,15 @@ class EnhancedPredictor : public Predictor {
  private:
   struct WordClusters {
     std::uint64_t revision = 0;
+    std::size_t dimension = 0;                   // normalized dimension the clusters were made in
     std::vector<std::size_t> labels;             // per point of the word
     std::vector<std::vector<std::uint32_t>> members;  // rows of the word's point matrix, per cluster
-    std::vector<PointStats> stats;               // per cluster
+    // Per cluster, computed when the cluster is first chosen: statistics with eigenvalues (Eq. 5.19) and
+    // the hyperplane.
+    std::vector<std::optional<PointStats>> stats;
+    std::vector<std::optional<Hyperplane>> planes;
   };
-  const WordClusters& clusters(const grounding::SemanticPointCloud& cloud, grounding::WordId word);
+  WordClusters& clusters(const grounding::SemanticPointCloud& cloud, grounding::WordId word);
 
   EnhancedParams params_;
   WordStatsCache cache_;

@@ -13,11 +13,20 @@ namespace ris::inference {
 
 class WordStatsCache {
  public:
-  /// With enabled = false every call recomputes (for benchmarks of the uncached path).
+  /// With enabled = false, begin_query() forgets every per-word model, so each query recomputes them from
+  /// the words' points (for benchmarks of the uncached path); the cloud-wide prior_variance() is always kept
+  /// until the cloud changes.
   explicit WordStatsCache(bool enabled = true) : enabled_(enabled) {}
 
-  /// Statistics of all the points of a word, in the normalized space.
-  const PointStats& stats(const grounding::SemanticPointCloud& cloud, grounding::WordId word);
+  /// Called by a predictor at the start of each query.
+  void begin_query() {
+    if (!enabled_) entries_.clear();
+  }
+
+  /// Mean and covariance of all the points of a word, in the normalized space (no eigen-decomposition).
+  const PointStats& moments(const grounding::SemanticPointCloud& cloud, grounding::WordId word);
+  /// The hyperplane of all the points of a word (fit_hyperplane of its moments).
+  const Hyperplane& hyperplane(const grounding::SemanticPointCloud& cloud, grounding::WordId word);
   /// A word's normalized points (rows), as SemanticPointCloud::normalized_points().
   const Eigen::MatrixXd& points(const grounding::SemanticPointCloud& cloud, grounding::WordId word);
   /// Per normalized dimension, the variance over every push of the cloud, floored at kVarianceFloor: the
@@ -32,9 +41,10 @@ class WordStatsCache {
  private:
   struct Entry {
     std::uint64_t revision = 0;
-    bool has_points = false, has_stats = false;
+    bool has_points = false, has_stats = false, has_plane = false;
     Eigen::MatrixXd points;
     PointStats stats;
+    Hyperplane plane;
   };
   // Forgets everything when another cloud, or a cloud of another dimension, is passed.
   void sync(const grounding::SemanticPointCloud& cloud);
