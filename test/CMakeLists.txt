@@ -29,3 +29,9 @@ if(RIS_BUILD_APP)
   target_compile_definitions(test_cli PRIVATE RIS_BINARY="$<TARGET_FILE:ris>")
   add_dependencies(test_cli ris)
 endif()
+
+# find_package(ris) from a downstream project, against an install of this build.
+add_test(NAME install.downstream_find_package
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${PROJECT_BINARY_DIR}/install_test -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+set_tests_properties(install.downstream_find_package PROPERTIES LABELS install TIMEOUT 300)

@@ -51,10 +51,13 @@ FeatureSchema FeatureSchema::extended(std::size_t n) const {
 }
 
 void FeatureSchema::normalize(const Eigen::Ref<const Eigen::VectorXd>& raw, Eigen::Ref<Eigen::VectorXd> out) const {
-  if (static_cast<std::size_t>(raw.size()) != defs_.size() ||
-      static_cast<std::size_t>(out.size()) != normalized_size_) {
+  if (static_cast<std::size_t>(raw.size()) != defs_.size()) {
     throw InputError("normalize: expected " + std::to_string(defs_.size()) + " raw features, got " +
                      std::to_string(raw.size()));
+  }
+  if (static_cast<std::size_t>(out.size()) != normalized_size_) {
+    throw InputError("normalize: the output holds " + std::to_string(out.size()) + " values, expected " +
+                     std::to_string(normalized_size_));
   }
   Eigen::Index k = 0;
   for (std::size_t i = 0; i < defs_.size(); ++i) {

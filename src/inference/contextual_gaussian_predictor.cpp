@@ -11,10 +11,29 @@ namespace ris::inference {
 
 using grounding::WordId;
 
+CovarianceModel parse_covariance_model(const std::string& name) {
+  if (name == "diagonal") return CovarianceModel::diagonal;
+  if (name == "shrunk") return CovarianceModel::shrunk;
+  if (name == "full") return CovarianceModel::full;
+  throw InputError("unknown covariance model '" + name + "', expected 'diagonal', 'shrunk' or 'full'");
+}
+
+std::string to_string(CovarianceModel model) {
+  switch (model) {
+    case CovarianceModel::diagonal: return "diagonal";
+    case CovarianceModel::shrunk: return "shrunk";
+    case CovarianceModel::full: return "full";
+  }
+  return "?";
+}
+
 void ContextualParams::validate() const {
   if (min_support < 1) throw InputError("min_support must be at least 1 point, got 0");
   if (!std::isfinite(prior_weight) || prior_weight <= 0.0) {
     throw InputError(fmt::format("prior_weight must be a finite number of pseudo-points > 0, got {}", prior_weight));
+  }
+  if (!std::isfinite(prior_scale) || prior_scale <= 0.0) {
+    throw InputError(fmt::format("prior_scale must be a finite fraction > 0, got {}", prior_scale));
   }
 }
 
@@ -83,8 +102,17 @@ const ContextualGaussianPredictor::Model& ContextualGaussianPredictor::model(
   scatter = scatter.selfadjointView<Eigen::Lower>();
   // Shrinkage toward the prior: (scatter + κ diag(prior)) / (used + κ).
   Eigen::MatrixXd cov = scatter;
-  cov.diagonal() += params_.prior_weight * prior;
+  cov.diagonal() += (params_.prior_weight * params_.prior_scale) * prior;
   cov /= static_cast<double>(used) + params_.prior_weight;
+  // Correlations: see CovarianceModel. The diagonal is kept in every model.
+  if (params_.covariance != CovarianceModel::full) {
+    const double keep = params_.covariance == CovarianceModel::diagonal
+                            ? 0.0
+                            : static_cast<double>(used) / (static_cast<double>(used) + static_cast<double>(n));
+    const Eigen::VectorXd diagonal = cov.diagonal();
+    cov *= keep;
+    cov.diagonal() = diagonal;
+  }
   m.precision = cov.llt().solve(Eigen::MatrixXd::Identity(n, n));
   m.precision_mean = m.precision * m.mean;
   m.points_used = used;

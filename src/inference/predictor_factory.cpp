@@ -45,6 +45,8 @@ nlohmann::json PredictorConfig::to_json() const {
           {"contextual",
            {{"min_support", contextual.min_support},
             {"prior_weight", contextual.prior_weight},
+            {"prior_scale", contextual.prior_scale},
+            {"covariance", to_string(contextual.covariance)},
             {"cache_models", contextual.cache_models}}}};
 }
 
@@ -68,9 +70,13 @@ PredictorConfig PredictorConfig::from_json(const nlohmann::json& j) {
   }
   if (j.contains("contextual")) {
     const auto& x = j["contextual"];
-    check_keys(x, "contextual", {"min_support", "prior_weight", "cache_models"});
+    check_keys(x, "contextual", {"min_support", "prior_weight", "prior_scale", "covariance", "cache_models"});
     read(x, "contextual", "min_support", c.contextual.min_support);
     read(x, "contextual", "prior_weight", c.contextual.prior_weight);
+    read(x, "contextual", "prior_scale", c.contextual.prior_scale);
+    std::string covariance = to_string(c.contextual.covariance);
+    read(x, "contextual", "covariance", covariance);
+    c.contextual.covariance = parse_covariance_model(covariance);
     read(x, "contextual", "cache_models", c.contextual.cache_models);
   }
   c.validate();

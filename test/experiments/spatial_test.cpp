@@ -123,10 +123,10 @@ TEST(SpatialExperiment, ReportWritesFiguresAndJsonScores) {
 TEST(SpatialExperiment, BadParametersNameTheValue) {
   SpatialParams p;
   p.train_fraction = 1.5;
-  RIS_EXPECT_THROW_WITH(run_spatial(p), InputError, "train_fraction");
+  RIS_EXPECT_THROW_MSG(run_spatial(p), InputError, "train_fraction");
   p = SpatialParams{};
   p.predictors = {"magic"};
-  RIS_EXPECT_THROW_WITH(run_spatial(p), InputError, "unknown predictor 'magic'");
+  RIS_EXPECT_THROW_MSG(run_spatial(p), InputError, "unknown predictor 'magic'");
 }
 
 TEST(SpatialSweep, SummarizesEverySeed) {

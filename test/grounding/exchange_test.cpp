@@ -8,7 +8,7 @@
 #include <random>
 #include <sstream>
 
-#include "grounding/test_util.h"
+#include "support/test_util.h"
 #include "ris/core/error.h"
 #include "ris/grounding/store.h"
 

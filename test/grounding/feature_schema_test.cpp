@@ -7,7 +7,7 @@
 #include <numbers>
 #include <random>
 
-#include "grounding/test_util.h"
+#include "support/test_util.h"
 #include "ris/core/error.h"
 
 using ris::InputError;

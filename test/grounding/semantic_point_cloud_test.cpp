@@ -6,7 +6,7 @@
 #include <limits>
 #include <regex>
 
-#include "grounding/test_util.h"
+#include "support/test_util.h"
 #include "ris/core/error.h"
 
 using ris::InputError;

@@ -13,7 +13,7 @@
 #include <random>
 #include <thread>
 
-#include "grounding/test_util.h"
+#include "support/test_util.h"
 #include "ris/core/error.h"
 
 namespace fs = std::filesystem;

@@ -126,8 +126,8 @@ TEST(BasicPredictor, DuplicateWordsCountOnceAndAreReported) {
 TEST(BasicPredictor, UnknownWordNamesItAndSuggestsNeighbours) {
   const SemanticPointCloud c = top_left_cloud();
   BasicPredictor p;
-  RIS_EXPECT_THROW_WITH(p.predict(c, {"top", "lefft"}), UnknownWordError, "unknown word 'lefft'");
-  RIS_EXPECT_THROW_WITH(p.predict(c, {"top", "lefft"}), UnknownWordError, "nearest known words: left");
+  RIS_EXPECT_THROW_MSG(p.predict(c, {"top", "lefft"}), UnknownWordError, "unknown word 'lefft'");
+  RIS_EXPECT_THROW_MSG(p.predict(c, {"top", "lefft"}), UnknownWordError, "nearest known words: left");
   try {
     p.predict(c, {"tpo"});
   } catch (const UnknownWordError& e) {
@@ -137,8 +137,8 @@ TEST(BasicPredictor, UnknownWordNamesItAndSuggestsNeighbours) {
 
 TEST(BasicPredictor, EmptyCloudAndEmptyQueryAreClearErrors) {
   BasicPredictor p;
-  RIS_EXPECT_THROW_WITH(p.predict(SemanticPointCloud(), {"red"}), InputError, "knowledge store is empty");
-  RIS_EXPECT_THROW_WITH(p.predict(top_left_cloud(), {}), InputError, "no words");
+  RIS_EXPECT_THROW_MSG(p.predict(SemanticPointCloud(), {"red"}), InputError, "knowledge store is empty");
+  RIS_EXPECT_THROW_MSG(p.predict(top_left_cloud(), {}), InputError, "no words");
 }
 
 TEST(BasicPredictor, CachedAndUncachedAgreeAndCacheFollowsNewPushes) {

@@ -90,9 +90,28 @@ TEST(ContextualPredictor, CachedAndUncachedAgree) {
   EXPECT_TRUE(cached.predict(c, {"w1", "w2", "w3"}).point.isApprox(fresh.predict(c, {"w1", "w2", "w3"}).point, 1e-12));
 }
 
+TEST(ContextualPredictor, TwoSamplesDoNotInventACorrelation) {
+  // "a" was seen twice, at (0.1, 0.1) and (0.9, 0.9): two samples always look perfectly correlated. "b" pins
+  // x at 0.8 and leaves y free. The diagonal model keeps "a"'s y at its mean; the full one slides along the
+  // accidental correlation.
+  SemanticPointCloud c(FeatureSchema::identity(2));
+  c.push({"a"}, Eigen::Vector2d(0.1, 0.1));
+  c.push({"a"}, Eigen::Vector2d(0.9, 0.9));
+  for (int i = 0; i < 20; ++i) c.push({"b"}, Eigen::Vector2d(0.8 + 0.005 * (i % 3), i / 19.0));
+  ContextualGaussianPredictor diagonal;
+  ContextualGaussianPredictor full({.covariance = CovarianceModel::full});
+  const Prediction d = diagonal.predict(c, {"a", "b"});
+  const Prediction f = full.predict(c, {"a", "b"});
+  EXPECT_NEAR(d.point[0], 0.8, 0.02);
+  EXPECT_NEAR(d.point[1], 0.5, 0.05);
+  EXPECT_GT(f.point[1], 0.7);
+}
+
 TEST(ContextualPredictor, BadParametersNameTheValue) {
-  RIS_EXPECT_THROW_WITH(ContextualGaussianPredictor({.min_support = 0}), InputError, "min_support");
-  RIS_EXPECT_THROW_WITH(ContextualGaussianPredictor({.prior_weight = 0.0}), InputError, "prior_weight");
+  RIS_EXPECT_THROW_MSG(ContextualGaussianPredictor({.min_support = 0}), InputError, "min_support");
+  RIS_EXPECT_THROW_MSG(ContextualGaussianPredictor({.prior_weight = 0.0}), InputError, "prior_weight");
+  RIS_EXPECT_THROW_MSG(ContextualGaussianPredictor({.prior_scale = -1.0}), InputError, "prior_scale");
+  RIS_EXPECT_THROW_MSG(parse_covariance_model("banded"), InputError, "'banded'");
 }
 
 TEST(ContextualPredictor, PeriodicHueAveragesAcrossZero) {

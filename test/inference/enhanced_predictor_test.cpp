@@ -86,8 +86,8 @@ TEST(EnhancedPredictor, CentroidLinkageIsSelectable) {
 }
 
 TEST(EnhancedPredictor, BadParametersNameTheValue) {
-  RIS_EXPECT_THROW_WITH(EnhancedPredictor({.omega_max = -1.0}), InputError, "omega_max");
-  RIS_EXPECT_THROW_WITH(EnhancedPredictor({.theta_min = std::nan("")}), InputError, "theta_min");
+  RIS_EXPECT_THROW_MSG(EnhancedPredictor({.omega_max = -1.0}), InputError, "omega_max");
+  RIS_EXPECT_THROW_MSG(EnhancedPredictor({.theta_min = std::nan("")}), InputError, "theta_min");
 }
 
 TEST(EnhancedPredictor, SeededCloudsNeverGiveNaN) {

@@ -65,12 +65,12 @@ TEST(Recognition, EmptySceneIsAnEmptyRanking) {
 
 TEST(Recognition, BadObjectsNameThemselves) {
   const FeatureSchema s = FeatureSchema::identity(2);
-  RIS_EXPECT_THROW_WITH(recognize(at(Eigen::Vector2d(0, 0)), s, {{"cup", Eigen::Vector3d(0, 0, 0), std::nullopt}}),
+  RIS_EXPECT_THROW_MSG(recognize(at(Eigen::Vector2d(0, 0)), s, {{"cup", Eigen::Vector3d(0, 0, 0), std::nullopt}}),
                         InputError, "('cup') has 3 features, expected 2");
-  RIS_EXPECT_THROW_WITH(
+  RIS_EXPECT_THROW_MSG(
       recognize(at(Eigen::Vector2d(0, 0)), s, {{"pen", Eigen::Vector2d(std::nan(""), 0), std::nullopt}}), InputError,
       "('pen') has a non-finite feature");
-  RIS_EXPECT_THROW_WITH(parse_metric("cosine"), InputError, "'cosine'");
+  RIS_EXPECT_THROW_MSG(parse_metric("cosine"), InputError, "'cosine'");
 }
 
 TEST(Recognition, EndToEndWithTheContextualPredictor) {

@@ -1,27 +1,130 @@
-// Helpers shared by the ris tests: exception-message checks and seeded random clouds.
+// Helpers shared by the ris tests: a temporary directory, exception-message checks, file bytes, an exact
+// comparison of two Semantic Point Clouds, and seeded random clouds.
 #pragma once
 
-#include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
-#include <Eigen/Core>
+#include <algorithm>
+#include <atomic>
+#include <bit>
+#include <chrono>
+#include <cstdint>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <random>
 #include <string>
+#include <typeinfo>
+#include <vector>
 
 #include "ris/grounding/semantic_point_cloud.h"
 
-/// Expects `statement` to throw `exception_type` whose what() contains `substring`.
-#define RIS_EXPECT_THROW_WITH(statement, exception_type, substring)                                   \
-  do {                                                                                                \
-    try {                                                                                             \
-      statement;                                                                                      \
-      ADD_FAILURE() << "expected " #exception_type " containing \"" << (substring) << "\"";           \
-    } catch (const exception_type& e) {                                                               \
-      EXPECT_THAT(std::string(e.what()), ::testing::HasSubstr(substring));                            \
-    }                                                                                                 \
-  } while (0)
-
 namespace ris::test {
+
+/// `prefix` followed by the decimal `n`, e.g. label("w", 3) == "w3".
+inline std::string label(std::string prefix, long long n) {
+  prefix += std::to_string(n);
+  return prefix;
+}
+
+/// A fresh directory under the system temporary directory, removed with its content on destruction.
+class TempDir {
+ public:
+  TempDir() {
+    static std::atomic<int> counter{0};
+    std::string name = "ris_test";
+    if (const auto* info = ::testing::UnitTest::GetInstance()->current_test_info()) {
+      ((name += "_") += info->test_suite_name()) += "_";
+      name += info->name();
+    }
+    const auto now = std::chrono::steady_clock::now().time_since_epoch().count();
+    for (const long long part : {static_cast<long long>(::getpid()), static_cast<long long>(counter++),
+                                 static_cast<long long>(now)}) {
+      name += label("_", part);
+    }
+    path_ = std::filesystem::temp_directory_path() / name;
+    std::filesystem::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+/// Runs `f`, expecting it to throw `E`; returns what(). Records a failure (and returns a marker that matches
+/// no expected text) when nothing or another exception type is thrown.
+template <class E, class F>
+std::string message_of(F&& f) {
+  try {
+    f();
+  } catch (const E& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "expected " << typeid(E).name() << ", got " << typeid(e).name() << ": " << e.what();
+    return "<wrong exception type>";
+  }
+  ADD_FAILURE() << "expected " << typeid(E).name() << ", nothing was thrown";
+  return "<nothing thrown>";
+}
+
+/// Expects `statement` to throw `Exception` whose message contains each of the following strings.
+#define RIS_EXPECT_THROW_MSG(statement, Exception, ...)                                                 \
+  do {                                                                                                  \
+    const std::string ris_message_ = ::ris::test::message_of<Exception>([&] { statement; });           \
+    for (const std::string& ris_part_ : std::vector<std::string>{__VA_ARGS__}) {                      \
+      EXPECT_PRED_FORMAT2(::testing::IsSubstring, ris_part_, ris_message_) << "thrown by: " #statement; \
+    }                                                                                                   \
+  } while (false)
+
+inline std::string read_bytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+inline void write_bytes(const std::filesystem::path& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  ASSERT_TRUE(out.good()) << "cannot write " << path;
+}
+
+/// Bitwise equality, so that -0.0 differs from 0.0 and every digit counts.
+inline bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+
+/// Expects the two clouds to hold the same pushes (ids, words, bit-identical features, provenance) and,
+/// when `compare_schema`, the same schema.
+inline void expect_same_cloud(const grounding::SemanticPointCloud& expected, const grounding::SemanticPointCloud& actual,
+                              bool compare_schema = true) {
+  if (compare_schema) {
+    EXPECT_TRUE(expected.schema() == actual.schema()) << "schemas differ";
+  }
+  ASSERT_EQ(expected.pushes().size(), actual.pushes().size());
+  for (std::size_t i = 0; i < expected.pushes().size(); ++i) {
+    const grounding::Push& e = expected.pushes()[i];
+    const grounding::Push& a = actual.pushes()[i];
+    EXPECT_EQ(e.id, a.id) << "push " << i;
+    EXPECT_EQ(e.words, a.words) << "push " << i;
+    EXPECT_EQ(e.provenance.source, a.provenance.source) << "push " << i;
+    EXPECT_EQ(e.provenance.time_utc, a.provenance.time_utc) << "push " << i;
+    EXPECT_EQ(e.provenance.image_path, a.provenance.image_path) << "push " << i;
+    ASSERT_EQ(e.features.size(), a.features.size()) << "push " << i;
+    for (Eigen::Index k = 0; k < e.features.size(); ++k) {
+      EXPECT_TRUE(same_bits(e.features[k], a.features[k]))
+          << "push " << i << " feature " << k << ": " << e.features[k] << " vs " << a.features[k];
+    }
+  }
+  EXPECT_EQ(expected.dictionary(), actual.dictionary());
+  EXPECT_EQ(expected.points().size(), actual.points().size());
+}
 
 /// A cloud of `words` words in `dim` identity-normalized dimensions: each push has `per_push` distinct
 /// random words and features drawn around a per-word centre (spread `spread`), so that words differ.

@@ -18,9 +18,12 @@
 // level, the next lower level is added, down to all of the word's points. This generalizes the Cluster
 // Bigram Co-Occurrence of Eq. 5.18 without a distance threshold.
 //
-// Small samples: each word's covariance is shrunk toward the cloud's per-feature variance by prior_weight
-// pseudo-points, so one sample, identical samples or fewer samples than dimensions still give a
-// well-defined, positive definite model (and never NaN).
+// Small samples: each word's variances are shrunk toward prior_scale times the cloud's per-feature variance
+// by prior_weight pseudo-points, so one sample, identical samples or fewer samples than dimensions still
+// give a well-defined, positive definite model (and never NaN). A person teaches a word with a handful of
+// samples, and correlations estimated from a handful of samples are mostly noise (two samples always look
+// perfectly correlated), so by default a word's Gaussian is diagonal: per feature, how much the word pins it
+// down. The shrunk and full covariance models keep correlations for users with many samples per word.
 //
 // Recognition: the prediction carries its precision matrix, so objects are ranked by the Mahalanobis
 // distance it defines: features the query pins down count, features it leaves free count little.
@@ -33,11 +36,24 @@
 
 namespace ris::inference {
 
+/// Which correlations between features a word's Gaussian keeps.
+enum class CovarianceModel {
+  diagonal,  ///< None: each feature on its own (the default).
+  shrunk,    ///< The sample correlations scaled by p / (p + N), p the points used, N the dimension.
+  full,      ///< The sample covariance as it is (still shrunk toward the prior).
+};
+CovarianceModel parse_covariance_model(const std::string& name);  ///< Throws InputError for an unknown name.
+std::string to_string(CovarianceModel model);
+
 struct ContextualParams {
   /// Fewest points a word's context level must have before lower levels are added [points].
   std::size_t min_support = 1;
-  /// Weight of the prior covariance (the cloud's per-feature variance) [pseudo-points].
+  /// Weight of the prior covariance [pseudo-points].
   double prior_weight = 1.0;
+  /// The prior covariance as a fraction of the cloud's per-feature variance [dimensionless]: the spread
+  /// assumed for a word along a feature before its samples say otherwise.
+  double prior_scale = 0.1;
+  CovarianceModel covariance = CovarianceModel::diagonal;
   bool cache_models = true;  ///< Keep the Gaussians of (word, context) pairs between queries.
   /// Throws InputError naming a bad value.
   void validate() const;
