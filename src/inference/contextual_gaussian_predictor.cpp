@@ -44,11 +44,6 @@ ContextualGaussianPredictor::ContextualGaussianPredictor(ContextualParams params
 
 const ContextualGaussianPredictor::Model& ContextualGaussianPredictor::model(
     const grounding::SemanticPointCloud& cloud, WordId word, const std::vector<WordId>& context) {
-  if (!params_.cache_models || models_cloud_ != &cloud || models_revision_ != cloud.revision()) {
-    models_.clear();
-    models_cloud_ = &cloud;
-    models_revision_ = cloud.revision();
-  }
   std::vector<WordId> key = context;
   std::sort(key.begin(), key.end());
   key.insert(key.begin(), word);
@@ -93,27 +88,35 @@ const ContextualGaussianPredictor::Model& ContextualGaussianPredictor::model(
   }
   Model m;
   m.mean = sum / static_cast<double>(used);
-  Eigen::MatrixXd scatter = Eigen::MatrixXd::Zero(n, n);
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    if (level[i] < chosen) continue;
-    const Eigen::VectorXd d = x.row(static_cast<Eigen::Index>(i)).transpose() - m.mean;
-    scatter.selfadjointView<Eigen::Lower>().rankUpdate(d);
+  // Shrinkage toward the prior: (scatter + κ s diag(prior)) / (used + κ), κ = prior_weight, s = prior_scale.
+  const double kappa = params_.prior_weight;
+  const Eigen::VectorXd prior_diagonal = (kappa * params_.prior_scale) * prior;
+  if (params_.covariance == CovarianceModel::diagonal) {
+    // Per-feature variances only: O(points × N).
+    Eigen::VectorXd squares = Eigen::VectorXd::Zero(n);
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (level[i] >= chosen) squares += (x.row(static_cast<Eigen::Index>(i)).transpose() - m.mean).cwiseAbs2();
+    }
+    const Eigen::VectorXd variance = (squares + prior_diagonal) / (static_cast<double>(used) + kappa);
+    m.precision = variance.cwiseInverse().asDiagonal();
+  } else {
+    Eigen::MatrixXd scatter = Eigen::MatrixXd::Zero(n, n);
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (level[i] < chosen) continue;
+      const Eigen::VectorXd d = x.row(static_cast<Eigen::Index>(i)).transpose() - m.mean;
+      scatter.selfadjointView<Eigen::Lower>().rankUpdate(d);
+    }
+    Eigen::MatrixXd cov = scatter.selfadjointView<Eigen::Lower>();
+    cov.diagonal() += prior_diagonal;
+    cov /= static_cast<double>(used) + kappa;
+    if (params_.covariance == CovarianceModel::shrunk) {
+      // Correlations scaled by used / (used + N); the variances stay.
+      const Eigen::VectorXd variance = cov.diagonal();
+      cov *= static_cast<double>(used) / (static_cast<double>(used) + static_cast<double>(n));
+      cov.diagonal() = variance;
+    }
+    m.precision = cov.llt().solve(Eigen::MatrixXd::Identity(n, n));
   }
-  scatter = scatter.selfadjointView<Eigen::Lower>();
-  // Shrinkage toward the prior: (scatter + κ diag(prior)) / (used + κ).
-  Eigen::MatrixXd cov = scatter;
-  cov.diagonal() += (params_.prior_weight * params_.prior_scale) * prior;
-  cov /= static_cast<double>(used) + params_.prior_weight;
-  // Correlations: see CovarianceModel. The diagonal is kept in every model.
-  if (params_.covariance != CovarianceModel::full) {
-    const double keep = params_.covariance == CovarianceModel::diagonal
-                            ? 0.0
-                            : static_cast<double>(used) / (static_cast<double>(used) + static_cast<double>(n));
-    const Eigen::VectorXd diagonal = cov.diagonal();
-    cov *= keep;
-    cov.diagonal() = diagonal;
-  }
-  m.precision = cov.llt().solve(Eigen::MatrixXd::Identity(n, n));
   m.precision_mean = m.precision * m.mean;
   m.points_used = used;
   m.level = chosen;
@@ -124,6 +127,12 @@ Prediction ContextualGaussianPredictor::predict(const grounding::SemanticPointCl
                                                 const std::vector<std::string>& words) {
   const Query query = resolve_query(cloud, words);
   cache_.begin_query();
+  // Models live until the cloud changes (or, uncached, for this query only); the pointers below rely on it.
+  if (!params_.cache_models || models_cloud_ != &cloud || models_revision_ != cloud.revision()) {
+    models_.clear();
+    models_cloud_ = &cloud;
+    models_revision_ = cloud.revision();
+  }
   Prediction pred;
   pred.algorithm = name();
   const auto n = static_cast<Eigen::Index>(cloud.schema().normalized_size());

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+#include <random>
+
 #include "ris/core/error.h"
 #include "ris/inference/contextual_gaussian_predictor.h"
 #include "support/test_util.h"
@@ -85,4 +88,68 @@ TEST(Recognition, EndToEndWithTheContextualPredictor) {
                                  {"small green", Eigen::Vector2d(61, 110), std::nullopt},
                                  {"small red", Eigen::Vector2d(179, 105), std::nullopt}};
   EXPECT_EQ(recognize(pred, c.schema(), scene).matches[0].index, 2u);
+}
+
+namespace {
+
+// A token set in the spirit of the Token Test (thesis 7.5): 2 sizes × 5 colours × 2 shapes, features
+// area ratio, rectangularity, hue (periodic), saturation, value, with measurement noise. Each token is
+// taught once with its three words, except the small black circle.
+struct Token {
+  std::string size, colour, shape;
+  Eigen::VectorXd features;
+};
+
+std::vector<Token> make_tokens(std::mt19937_64& rng) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  const std::map<std::string, Eigen::Vector3d> colours{{"red", {0, 255, 230}},   {"yellow", {30, 255, 240}},
+                                                       {"green", {60, 255, 200}}, {"white", {0, 5, 250}},
+                                                       {"black", {0, 5, 20}}};
+  std::vector<Token> tokens;
+  for (const char* size : {"large", "small"}) {
+    for (const auto& [colour, hsv] : colours) {
+      for (const char* shape : {"circle", "square"}) {
+        Eigen::VectorXd f(5);
+        f << (std::string(size) == "large" ? 1.0 : 0.3) * (1 + 0.05 * g(rng)),
+            (std::string(shape) == "circle" ? 0.785 : 0.98) + 0.01 * g(rng), std::fmod(hsv[0] + 3 * g(rng) + 180, 180),
+            std::clamp(hsv[1] + 5 * g(rng), 0.0, 255.0), std::clamp(hsv[2] + 5 * g(rng), 0.0, 255.0);
+        tokens.push_back({size, colour, shape, f});
+      }
+    }
+  }
+  return tokens;
+}
+
+}  // namespace
+
+TEST(Recognition, ContextualFindsTokensFromOneSampleEachIncludingOneNeverShown) {
+  const FeatureSchema schema({{"area_ratio", "", 0, 1.2, false},
+                              {"rectangularity", "", 0.5, 1.0, false},
+                              {"hue", "deg", 0, 180, true},
+                              {"saturation", "", 0, 255, false},
+                              {"value", "", 0, 255, false}});
+  const std::vector<std::vector<std::string>> queries{
+      {"circle"}, {"square"}, {"yellow"}, {"red"}, {"green"}, {"black"}, {"white"},
+      {"large", "yellow", "square"}, {"small", "white", "circle"}, {"large", "green", "square"},
+      {"small", "black", "circle"}};
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    std::mt19937_64 rng(seed);
+    grounding::SemanticPointCloud cloud(schema);
+    for (const Token& t : make_tokens(rng)) {
+      if (!(t.size == "small" && t.colour == "black" && t.shape == "circle")) cloud.push({t.size, t.colour, t.shape}, t.features);
+    }
+    // The scene: a fresh measurement of all 20 tokens.
+    const std::vector<Token> tokens = make_tokens(rng);
+    std::vector<SceneObject> scene;
+    for (const Token& t : tokens) scene.push_back({t.size + " " + t.colour + " " + t.shape, t.features, std::nullopt});
+    ContextualGaussianPredictor p;
+    for (const auto& q : queries) {
+      const Ranking r = recognize(p.predict(cloud, q), schema, scene);
+      const Token& first = tokens[r.matches.front().index];
+      for (const std::string& w : q) {
+        EXPECT_TRUE(w == first.size || w == first.colour || w == first.shape)
+            << "seed " << seed << ": '" << w << "' of the query picked " << scene[r.matches.front().index].label;
+      }
+    }
+  }
 }
