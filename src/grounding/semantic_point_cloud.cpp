@@ -247,10 +247,7 @@ Eigen::VectorXd SemanticPointCloud::completed(std::size_t i, const Eigen::Vector
   return out;
 }
 
-Eigen::VectorXd SemanticPointCloud::features(std::uint32_t point) const {
-  const std::size_t i = points_.at(point).push;
-  if (static_cast<std::size_t>(pushes_[i].features.size()) == dimension()) return pushes_[i].features;
-  const WordId w = points_[point].word;
+Eigen::VectorXd SemanticPointCloud::imputation_means(WordId w) const {
   std::vector<std::uint32_t> word_pushes;
   for (std::uint32_t p : words_[w].points) word_pushes.push_back(points_[p].push);
   Eigen::VectorXd means = push_means(&word_pushes);
@@ -261,7 +258,13 @@ Eigen::VectorXd SemanticPointCloud::features(std::uint32_t point) const {
     for (std::uint32_t p : word_pushes) any = any || pushes_[p].features.size() > j;
     if (!any) means[j] = cloud[j];
   }
-  return completed(i, means);
+  return means;
+}
+
+Eigen::VectorXd SemanticPointCloud::features(std::uint32_t point) const {
+  const std::size_t i = points_.at(point).push;
+  if (static_cast<std::size_t>(pushes_[i].features.size()) == dimension()) return pushes_[i].features;
+  return completed(i, imputation_means(points_[point].word));
 }
 
 Eigen::MatrixXd SemanticPointCloud::normalized_points(WordId id) const {
@@ -280,8 +283,9 @@ Eigen::MatrixXd SemanticPointCloud::normalized_points(WordId id) const {
     }
     return out;
   }
+  const Eigen::VectorXd means = imputation_means(id);
   for (std::size_t r = 0; r < pts.size(); ++r) {
-    schema_.normalize(features(pts[r]), z);
+    schema_.normalize(completed(points_[pts[r]].push, means), z);
     out.row(static_cast<Eigen::Index>(r)) = z.transpose();
   }
   return out;

@@ -96,9 +96,9 @@ TEST_F(Cli, BadInputGivesClearMessagesAndExitCodes) {
   EXPECT_EQ(r.code, 3);
   EXPECT_THAT(r.out, HasSubstr("corrupt.db"));
   r = ris("fly" + db());
-  EXPECT_NE(r.code, 0);
+  EXPECT_EQ(r.code, 2);
   r = ris("predict top -a oracle" + db());
-  EXPECT_NE(r.code, 0);
+  EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.out, HasSubstr("oracle"));
 }
 

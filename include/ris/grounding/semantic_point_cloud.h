@@ -128,6 +128,8 @@ class SemanticPointCloud {
   // Raw features of push `i` with trailing features imputed by `means` (length dimension()).
   Eigen::VectorXd completed(std::size_t i, const Eigen::VectorXd& fallback_means) const;
   Eigen::VectorXd push_means(const std::vector<std::uint32_t>* pushes) const;
+  // Per feature, the value missing features of word `w`'s points are imputed with (see the file comment).
+  Eigen::VectorXd imputation_means(WordId w) const;
 
   // Normalized coordinates of every push with all n features, row-major with stride N (stale rows of
   // shorter, grown pushes are never read). Kept in step with pushes_ and the schema.
