@@ -5,6 +5,7 @@
 
 #include "common.h"
 #include "ris/core/error.h"
+#include "ris/grounding/store.h"
 #include "ris/experiments/report.h"
 #include "ris/experiments/spatial.h"
 
@@ -77,6 +78,13 @@ void register_experiment_commands(CLI::App& app) {
     }
     const experiments::SpatialResult result = experiments::run_spatial(params);
     const auto files = experiments::write_spatial_report(result, sa->out);
+    // What the robot was taught, kept in knowledge stores that `ris predict --db` can query afterwards.
+    for (const auto& [name, cloud] : {std::pair{"two_word.db", &result.two_word_cloud},
+                                      std::pair{"possessive.db", &result.possessive_cloud}}) {
+      const std::filesystem::path db = std::filesystem::path(sa->out) / name;
+      for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(db.string() + suffix);
+      grounding::Store(db).append(*cloud);
+    }
     if (sa->json) {
       nlohmann::json j = result.to_json();
       j["report"] = (std::filesystem::path(sa->out) / "report.md").string();
@@ -96,6 +104,9 @@ void register_experiment_commands(CLI::App& app) {
     std::cout << "\n" << experiments::format_cell_scores(result);
     std::cout << fmt::format("\nReport and figures: {}/report.md ({} files, {:.2f} s)\n", sa->out, files.size(),
                              result.seconds);
+    std::cout << fmt::format("Taught knowledge: {0}/two_word.db and {0}/possessive.db, e.g. "
+                             "ris predict --db {0}/possessive.db your top left\n",
+                             sa->out);
   });
 }
 

@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev            # linear algebra
   libopencv-dev            # 2D vision, images and figures
   libsqlite3-dev sqlite3   # the knowledge store
-  nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
+  nlohmann-json3-dev libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 

@@ -198,7 +198,8 @@ SpatialResult run_spatial(const SpatialParams& params) {
   result.params = params;
   for (bool possessive : {false, true}) {
     const SpatialDataset data = make_spatial_dataset(params, possessive);
-    const grounding::SemanticPointCloud cloud = teach(data.train, params);
+    const grounding::SemanticPointCloud& cloud =
+        (possessive ? result.possessive_cloud : result.two_word_cloud) = teach(data.train, params);
     for (const std::string& name : params.predictors) {
       auto predictor = inference::make_predictor(name, params.config);
       (possessive ? result.possessive : result.two_word).push_back(

@@ -118,6 +118,10 @@ TEST_F(Cli, SpatialExperimentJson) {
   EXPECT_THAT(r.out, HasSubstr("\"possessive\""));
   EXPECT_TRUE(std::filesystem::exists(dir_ / "spatial" / "report.md"));
   EXPECT_TRUE(std::filesystem::exists(dir_ / "spatial" / "fig7_7_contextual.png"));
+  // The taught knowledge is kept in stores that answer queries afterwards.
+  const Result p = ris("predict your top left --db " + (dir_ / "spatial" / "possessive.db").string());
+  EXPECT_EQ(p.code, 0) << p.out;
+  EXPECT_THAT(p.out, HasSubstr("centroid_x"));
 }
 
 }  // namespace

@@ -107,6 +107,8 @@ struct SpatialResult {
   /// Beyond the thesis, per predictor: the 9 two-word area queries, each asked of a cloud taught without
   /// any sample of that word combination, so every answer combines words never taught together.
   std::vector<SpatialVariantResult> novel;
+  /// What was taught in each variant (the 70 % training samples), e.g. to keep in a store.
+  grounding::SemanticPointCloud two_word_cloud, possessive_cloud;
   double seconds = 0.0;                          ///< Wall time of the run.
   nlohmann::json to_json() const;
 };
