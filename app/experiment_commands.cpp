@@ -1,6 +1,8 @@
 // ris experiment spatial: the thesis' experiments.
 #include <fmt/format.h>
+#include <algorithm>
 #include <iostream>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "common.h"
@@ -22,23 +24,30 @@ struct SpatialCmd {
   std::string config_file;
 };
 
+// A whole decimal number, all of `text`, or nullopt.
+std::optional<std::uint64_t> whole_number(const std::string& text) {
+  if (text.empty() || text.size() > 18 || !std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+    return std::nullopt;
+  }
+  return std::stoull(text);
+}
+
 std::vector<std::uint64_t> parse_seeds(const std::string& text) {
+  const InputError bad("--seeds '" + text + "' is not a range A-B (A <= B, at most 100000 seeds) or a list A,B,C of seeds");
   std::vector<std::uint64_t> seeds;
-  try {
-    if (const auto dash = text.find('-'); dash != std::string::npos) {
-      const std::uint64_t a = std::stoull(text.substr(0, dash)), b = std::stoull(text.substr(dash + 1));
-      if (b < a) throw InputError("");
-      for (std::uint64_t s = a; s <= b; ++s) seeds.push_back(s);
-    } else {
-      std::size_t start = 0;
-      while (start <= text.size()) {
-        const std::size_t end = std::min(text.find(',', start), text.size());
-        seeds.push_back(std::stoull(text.substr(start, end - start)));
-        start = end + 1;
-      }
-    }
-  } catch (const std::exception&) {
-    throw InputError("--seeds '" + text + "' is not a range A-B (A <= B) or a list A,B,C of seeds");
+  if (const auto dash = text.find('-'); dash != std::string::npos) {
+    const auto a = whole_number(text.substr(0, dash)), b = whole_number(text.substr(dash + 1));
+    if (!a || !b || *b < *a || *b - *a >= 100000) throw bad;
+    for (std::uint64_t s = *a; s <= *b; ++s) seeds.push_back(s);
+    return seeds;
+  }
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t end = std::min(text.find(',', start), text.size());
+    const auto s = whole_number(text.substr(start, end - start));
+    if (!s) throw bad;
+    seeds.push_back(*s);
+    start = end + 1;
   }
   return seeds;
 }
@@ -61,8 +70,9 @@ void register_experiment_commands(CLI::App& app) {
   spatial->callback([sa] {
     experiments::SpatialParams params;
     params.seed = sa->seed;
-    params.config = sa->config_file.empty() ? experiments::spatial_thesis_config()
-                                            : inference::PredictorConfig::from_json(read_json_file(sa->config_file));
+    if (!sa->config_file.empty()) {
+      params.config = inference::PredictorConfig::from_json(read_json_file(sa->config_file), params.config);
+    }
     if (!sa->predictors.empty()) params.predictors = sa->predictors;
     if (!sa->seeds.empty()) {
       const auto seeds = parse_seeds(sa->seeds);
@@ -82,7 +92,11 @@ void register_experiment_commands(CLI::App& app) {
     for (const auto& [name, cloud] : {std::pair{"two_word.db", &result.two_word_cloud},
                                       std::pair{"possessive.db", &result.possessive_cloud}}) {
       const std::filesystem::path db = std::filesystem::path(sa->out) / name;
-      for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(db.string() + suffix);
+      for (const char* suffix : {"", "-wal", "-shm"}) {
+        std::error_code ec;
+        std::filesystem::remove(db.string() + suffix, ec);
+        if (ec) throw InputError("cannot replace '" + db.string() + suffix + "': " + ec.message());
+      }
       grounding::Store(db).append(*cloud);
     }
     if (sa->json) {

@@ -147,10 +147,14 @@ grounding::FeatureSchema spatial_schema(const SpatialParams& params) {
 
 SpatialDataset make_spatial_dataset(const SpatialParams& params, bool possessive) {
   params.validate();
-  std::mt19937_64 rng(params.seed);
+  // Positions and coin flips come from separate generators, so both variants share the same images (the
+  // thesis adds the coin flip to the same database). Raw 64-bit draws keep the data identical across standard
+  // libraries (their distributions are implementation-defined).
+  std::mt19937_64 rng(params.seed), coin_rng(params.seed ^ 0x9E3779B97F4A7C15ull);
   const int size = params.image_size, r = params.circle_radius;
-  std::uniform_real_distribution<double> position(r + 0.5, size - r - 0.5);
-  std::bernoulli_distribution coin(0.5);
+  const double low = r + 0.5, high = size - r - 0.5;
+  auto position = [&](std::mt19937_64& g) { return low + (high - low) * static_cast<double>(g() >> 11) * 0x1.0p-53; };
+  auto coin = [&](std::mt19937_64& g) { return (g() >> 63) != 0; };
   cv::Mat image(size, size, CV_8UC1);  // reused for every sample
   std::vector<SpatialSample> samples;
   samples.reserve(static_cast<std::size_t>(params.samples));
@@ -158,7 +162,8 @@ SpatialDataset make_spatial_dataset(const SpatialParams& params, bool possessive
     image.setTo(0);
     // Sub-pixel centre: cv::circle takes fixed-point coordinates with `shift` fractional bits.
     constexpr int kShift = 4;
-    const double cx = position(rng), cy_up = position(rng);
+    const double cx = position(rng);
+    const double cy_up = position(rng);
     // Drawing coordinates put pixel centres at integers; ours put pixel edges there (a pixel spans [j, j+1)).
     const cv::Point centre(static_cast<int>(std::lround((cx - 0.5) * (1 << kShift))),
                            static_cast<int>(std::lround((size - cy_up - 0.5) * (1 << kShift))));
@@ -172,7 +177,7 @@ SpatialDataset make_spatial_dataset(const SpatialParams& params, bool possessive
     s.drawn_y = size - (centre.y / double(1 << kShift) + 0.5);
     s.column = third(s.x, size);
     s.row = third(s.y, size);
-    const bool yours = possessive && coin(rng);
+    const bool yours = possessive && coin(coin_rng);
     const int described_column = yours ? 2 - s.column : s.column;
     if (possessive) s.possessive = yours ? "your" : "my";
     if (possessive) s.words.push_back(s.possessive);

@@ -1,6 +1,7 @@
 #include "ris/grounding/semantic_point_cloud.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -40,17 +41,46 @@ std::string utc_now() {
   return fmt::format("{}.{:03d}Z", buf, static_cast<int>(ms));
 }
 
+std::uint64_t SemanticPointCloud::InstanceId::next() {
+  static std::atomic<std::uint64_t> counter{0};
+  return ++counter;
+}
+
 SemanticPointCloud::SemanticPointCloud(FeatureSchema schema) : schema_(std::move(schema)) {}
+
+namespace {
+
+// Length of the UTF-8 sequence starting at s[i], or 0 when it is not valid UTF-8.
+std::size_t utf8_length(const std::string& s, std::size_t i) {
+  const auto c = static_cast<unsigned char>(s[i]);
+  std::size_t len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+  if (len == 0 || i + len > s.size()) return 0;
+  for (std::size_t k = 1; k < len; ++k) {
+    if ((static_cast<unsigned char>(s[i + k]) >> 6) != 0x2) return 0;
+  }
+  return len;
+}
+
+}  // namespace
 
 std::string SemanticPointCloud::canonical_word(const std::string& word) {
   if (word.empty()) throw InputError("a word is empty");
   std::string out;
   out.reserve(word.size());
-  for (unsigned char c : word) {
-    if (std::isspace(c) || std::iscntrl(c)) {
+  for (std::size_t i = 0; i < word.size();) {
+    const std::size_t len = utf8_length(word, i);
+    if (len == 0) throw InputError(fmt::format("word '{}' is not valid UTF-8 (byte {})", word, i));
+    const auto c = static_cast<unsigned char>(word[i]);
+    if (len == 1 && (std::isspace(c) || std::iscntrl(c))) {
       throw InputError("word '" + word + "' contains whitespace or a control character");
     }
-    out.push_back(static_cast<char>(std::tolower(c)));
+    // ASCII letters are lower-cased; other characters are kept as they are.
+    if (len == 1) {
+      out.push_back(static_cast<char>(std::tolower(c)));
+    } else {
+      out.append(word, i, len);
+    }
+    i += len;
   }
   return out;
 }
@@ -128,6 +158,16 @@ void SemanticPointCloud::append(Push push, const PushOptions& options) {
   push_word_ids_.push_back(std::move(ids));
   pushes_.push_back(std::move(push));
   ++revision_;
+  if (grows) {
+    // Every earlier push is now shorter than n: all words so far have imputed features.
+    incomplete_words_.clear();
+    for (WordId w = 0; w < words_.size(); ++w) {
+      bool old = false;
+      for (std::uint32_t p : words_[w].points) old = old || points_[p].push + 1 < pushes_.size();
+      if (old) incomplete_words_.push_back(w);
+    }
+  }
+  for (WordId w : incomplete_words_) ++words_[w].revision;
   if (grows) {
     renormalize();
   } else {

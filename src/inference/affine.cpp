@@ -43,7 +43,10 @@ AffineSubspace::AffineSubspace(const Eigen::Ref<const Eigen::MatrixXd>& normals,
   if (inconsistent) {
     // No common point: M is the least-squares solution set, x_LS + null(A), with the same row space U.
     least_squares_ = true;
-    const Eigen::VectorXd x_ls = normals.completeOrthogonalDecomposition().solve(offsets);
+    // The same rank decision as MGS: pivots below kDependenceTolerance count as zero.
+    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(normals);
+    cod.setThreshold(kDependenceTolerance);
+    const Eigen::VectorXd x_ls = cod.solve(offsets);
     gamma_ = basis_ * x_ls;
     inconsistency_ = (normals * x_ls - offsets).norm();
   }

@@ -43,6 +43,7 @@ Prediction BasicPredictor::predict(const grounding::SemanticPointCloud& cloud, c
       Eigen::VectorXd b(q);
       for (Eigen::Index i = 0; i < q; ++i) a.row(i) = planes[i].normal.transpose(), b[i] = planes[i].offset;
       Eigen::FullPivLU<Eigen::MatrixXd> lu(a);
+      lu.setThreshold(kDependenceTolerance);  // the rank decision of the general path's MGS
       if (lu.isInvertible()) {
         pred.normalized = lu.solve(b);
         pred.m_dimension = 0;

@@ -128,9 +128,9 @@ Prediction ContextualGaussianPredictor::predict(const grounding::SemanticPointCl
   const Query query = resolve_query(cloud, words);
   cache_.begin_query();
   // Models live until the cloud changes (or, uncached, for this query only); the pointers below rely on it.
-  if (!params_.cache_models || models_cloud_ != &cloud || models_revision_ != cloud.revision()) {
+  if (!params_.cache_models || models_cloud_ != cloud.instance() || models_revision_ != cloud.revision()) {
     models_.clear();
-    models_cloud_ = &cloud;
+    models_cloud_ = cloud.instance();
     models_revision_ = cloud.revision();
   }
   Prediction pred;

@@ -24,7 +24,7 @@ EnhancedPredictor::EnhancedPredictor(EnhancedParams params) : params_(params), c
 
 EnhancedPredictor::WordClusters& EnhancedPredictor::clusters(const grounding::SemanticPointCloud& cloud,
                                                                    grounding::WordId word) {
-  if (cloud_ != &cloud) clusters_.clear(), cloud_ = &cloud;
+  if (cloud_ != cloud.instance()) clusters_.clear(), cloud_ = cloud.instance();
   WordClusters& wc = clusters_[word];
   if (params_.cache_models && !wc.members.empty() && wc.revision == cloud.revision(word) &&
       wc.dimension == cloud.schema().normalized_size()) {
@@ -54,7 +54,10 @@ Prediction EnhancedPredictor::predict(const grounding::SemanticPointCloud& cloud
     WordClusters& wc = clusters(cloud, w);
     // Cluster Bigram Co-Occurrence (Eq. 5.18): per cluster, how many of its points have each context word
     // among their accompanying words, summed over the context words.
-    const std::vector<grounding::WordId> context = query.context_of(w);
+    // Each other query word counts once, however often it was said.
+    std::vector<grounding::WordId> context = query.context_of(w);
+    std::sort(context.begin(), context.end());
+    context.erase(std::unique(context.begin(), context.end()), context.end());
     const auto& word_points = cloud.points_of(w);
     std::vector<std::size_t> score(wc.members.size(), 0);
     if (!context.empty()) {

@@ -3,10 +3,10 @@
 namespace ris::inference {
 
 void WordStatsCache::sync(const grounding::SemanticPointCloud& cloud) {
-  if (cloud_ != &cloud || dimension_ != cloud.schema().normalized_size()) {
+  if (cloud_ != cloud.instance() || dimension_ != cloud.schema().normalized_size()) {
     entries_.clear();
     has_prior_ = false;
-    cloud_ = &cloud;
+    cloud_ = cloud.instance();
     dimension_ = cloud.schema().normalized_size();
   }
 }

@@ -50,8 +50,8 @@ nlohmann::json PredictorConfig::to_json() const {
             {"cache_models", contextual.cache_models}}}};
 }
 
-PredictorConfig PredictorConfig::from_json(const nlohmann::json& j) {
-  PredictorConfig c;
+PredictorConfig PredictorConfig::from_json(const nlohmann::json& j, const PredictorConfig& base) {
+  PredictorConfig c = base;
   check_keys(j, "root", {"basic", "enhanced", "contextual"});
   if (j.contains("basic")) {
     const auto& b = j["basic"];
@@ -71,7 +71,14 @@ PredictorConfig PredictorConfig::from_json(const nlohmann::json& j) {
   if (j.contains("contextual")) {
     const auto& x = j["contextual"];
     check_keys(x, "contextual", {"min_support", "prior_weight", "prior_scale", "covariance", "cache_models"});
-    read(x, "contextual", "min_support", c.contextual.min_support);
+    if (x.contains("min_support")) {
+      const auto& v = x["min_support"];
+      if (!v.is_number_integer() || v.get<long long>() < 1) {
+        throw InputError("predictor config 'contextual.min_support' must be a whole number of points >= 1, got " +
+                         v.dump());
+      }
+      c.contextual.min_support = v.get<std::size_t>();
+    }
     read(x, "contextual", "prior_weight", c.contextual.prior_weight);
     read(x, "contextual", "prior_scale", c.contextual.prior_scale);
     std::string covariance = to_string(c.contextual.covariance);

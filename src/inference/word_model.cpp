@@ -95,44 +95,59 @@ SmallestEigen smallest_eigen(const Eigen::Ref<const Eigen::MatrixXd>& c) {
       (sturm_count(a, b, m) >= 1 ? h : l) = m;
     }
   };
-  bisect(1e-6 * std::max(scale, 1e-300));
-  if (sturm_count(a, b, h + tol) > 1) {
-    // Another eigenvalue within the tolerance of λ1 may exist: locate λ1 to full precision and count.
+  // Locates λ1 to full precision; true when it is multiple (then out.basis is its eigenspace).
+  bool precise = false;
+  auto refine = [&]() {
+    precise = true;
     bisect(4.0 * std::numeric_limits<double>::epsilon() * std::max(scale, 1e-300));
     out.value = 0.5 * (l + h);
     const Eigen::Index multiplicity = sturm_count(a, b, out.value + tol);
-    if (multiplicity > 1) {
-      // A multiple eigenvalue: its eigenspace from the full decomposition (ascending order).
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(c);
-      out.basis = solver.eigenvectors().leftCols(multiplicity);
-      return out;
-    }
-  }
+    if (multiplicity <= 1) return false;
+    // A multiple eigenvalue: its eigenspace from the full decomposition (ascending order).
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(c);
+    out.basis = solver.eigenvectors().leftCols(multiplicity);
+    return true;
+  };
   // Inverse iteration on the tridiagonal T shifted to l < λ1: T − lI is positive definite, so its LDLᵀ needs
-  // no pivoting, and its inverse amplifies the wanted eigenvector by (λ2 − l) / (λ1 − l) per step, at least
-  // gap / (1e-6 · scale). The eigenvector of C is Q times that of T.
-  Eigen::VectorXd d(n), e(n > 1 ? n - 1 : 0);
-  d[0] = a[0] - l;
-  bool definite = d[0] > 0;
-  for (Eigen::Index i = 1; i < n && definite; ++i) {
-    e[i - 1] = b[i - 1] / d[i - 1];
-    d[i] = a[i] - l - e[i - 1] * b[i - 1];
-    definite = d[i] > 0;
-  }
-  Eigen::VectorXd y(n), previous(n);
-  for (Eigen::Index i = 0; i < n; ++i) y[i] = 1.0 + 0.37 * std::sin(1.3 * static_cast<double>(i) + 0.5);  // fixed, generic
-  y.normalize();
-  for (int iteration = 0; definite && iteration < 60; ++iteration) {
-    previous = y;
-    for (Eigen::Index i = 1; i < n; ++i) y[i] -= e[i - 1] * y[i - 1];  // L z = y
-    for (Eigen::Index i = 0; i < n; ++i) y[i] /= d[i];                 // D w = z
-    for (Eigen::Index i = n - 2; i >= 0; --i) y[i] -= e[i] * y[i + 1]; // Lᵀ x = w
+  // no pivoting, and its inverse amplifies the wanted eigenvector by (λ2 − l) / (λ1 − l) per step. Returns
+  // false when T − lI is not definite or the iteration does not converge in its budget.
+  Eigen::VectorXd d(n), e(n - 1), y(n), previous(n);
+  auto iterate = [&]() {
+    d[0] = a[0] - l;
+    if (!(d[0] > 0)) return false;
+    for (Eigen::Index i = 1; i < n; ++i) {
+      e[i - 1] = b[i - 1] / d[i - 1];
+      d[i] = a[i] - l - e[i - 1] * b[i - 1];
+      if (!(d[i] > 0)) return false;
+    }
+    for (Eigen::Index i = 0; i < n; ++i) y[i] = 1.0 + 0.37 * std::sin(1.3 * static_cast<double>(i) + 0.5);  // fixed, generic
     y.normalize();
-    if (y.dot(previous) < 0) y = -y;
-    if ((y - previous).norm() < 1e-14) break;
+    for (int iteration = 0; iteration < 40; ++iteration) {
+      previous = y;
+      for (Eigen::Index i = 1; i < n; ++i) y[i] -= e[i - 1] * y[i - 1];  // L z = y
+      for (Eigen::Index i = 0; i < n; ++i) y[i] /= d[i];                 // D w = z
+      for (Eigen::Index i = n - 2; i >= 0; --i) y[i] -= e[i] * y[i + 1]; // Lᵀ x = w
+      y.normalize();
+      if (!y.allFinite()) return false;
+      if (y.dot(previous) < 0) y = -y;
+      if ((y - previous).norm() < 1e-14) return true;
+    }
+    return false;
+  };
+  // First a coarse λ1, enough to isolate it when its gap is not tiny: one step then gains at least
+  // gap / (1e-6 · scale). A possible second eigenvalue nearby, or an iteration that does not converge (a gap
+  // under ~1e-5 · scale), asks for λ1 to full precision, which makes the shift nearly exact.
+  bisect(1e-6 * std::max(scale, 1e-300));
+  if (sturm_count(a, b, h + tol) > 1 && refine()) return out;
+  bool converged = iterate();
+  if (!converged && !precise) {
+    if (refine()) return out;
+    converged = iterate();
   }
-  Eigen::VectorXd v = tri.matrixQ() * y;
-  if (!definite || !v.allFinite()) {
+  Eigen::VectorXd v;
+  if (converged) {
+    v = tri.matrixQ() * y;
+  } else {
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(c);
     v = solver.eigenvectors().col(0);
   }

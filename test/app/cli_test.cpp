@@ -90,7 +90,12 @@ TEST_F(Cli, BadInputGivesClearMessagesAndExitCodes) {
   EXPECT_EQ(r.code, 1);
   EXPECT_THAT(r.out, HasSubstr("feature 0"));
   r = ris("predict top --db " + (dir_ / "missing.db").string());
-  EXPECT_NE(r.code, 0);
+  EXPECT_EQ(r.code, 3);
+  EXPECT_THAT(r.out, HasSubstr("missing.db"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "missing.db"));
+  r = ris("experiment spatial --seeds 3,-5");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, HasSubstr("--seeds '3,-5'"));
   std::ofstream(dir_ / "corrupt.db") << "this is not a database, just text that is long enough to be a header....";
   r = ris("words --db " + (dir_ / "corrupt.db").string());
   EXPECT_EQ(r.code, 3);

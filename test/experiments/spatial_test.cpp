@@ -47,6 +47,15 @@ TEST(SpatialDataset, WordsFollowTheMeasuredThirdsAndMirrorForYour) {
   EXPECT_GT(yours, 70);
 }
 
+TEST(SpatialDataset, BothVariantsShareTheImages) {
+  const SpatialParams p;
+  const SpatialDataset two = make_spatial_dataset(p, false), mine = make_spatial_dataset(p, true);
+  for (std::size_t i = 0; i < two.train.size(); ++i) {
+    EXPECT_EQ(two.train[i].x, mine.train[i].x);
+    EXPECT_EQ(two.train[i].y, mine.train[i].y);
+  }
+}
+
 TEST(SpatialDataset, CentroidIsMeasuredFromThePixels) {
   SpatialParams p;
   const SpatialDataset d = make_spatial_dataset(p, false);
@@ -60,22 +69,30 @@ TEST(SpatialDataset, CentroidIsMeasuredFromThePixels) {
   EXPECT_GT(worst, 0.0);  // measured, not copied
 }
 
-TEST(SpatialExperiment, PredictorsReachTheThesisFiguresOnTheseSeeds) {
-  SpatialParams p;
-  p.config = spatial_thesis_config();
-  for (std::uint64_t seed : {1u, 2u, 3u}) {
-    p.seed = seed;
-    const SpatialResult r = run_spatial(p);
-    ASSERT_EQ(r.two_word.size(), 3u);
-    EXPECT_EQ(r.two_word[0].predictor, "basic");
-    EXPECT_EQ(r.two_word[0].of(), 9);
-    EXPECT_EQ(r.possessive[0].of(), 18);
-    EXPECT_GE(r.two_word[0].right(), 5) << "basic, seed " << seed;
-    EXPECT_GE(r.possessive[1].right(), 12) << "enhanced, seed " << seed;
-    EXPECT_EQ(r.two_word[2].right(), 9) << "contextual, seed " << seed;
-    EXPECT_EQ(r.possessive[2].right(), 18) << "contextual, seed " << seed;
-    EXPECT_EQ(r.novel[2].of(), 9);
+TEST(SpatialExperiment, CellScoresOverTwentySeedsReachTheIssueFigures) {
+  // The foundation issue's figures, seeds 1..20 at the documented parameters: basic median >= 7/9 (the
+  // thesis), enhanced median >= 12/18 (the thesis), contextual 18/18 in at least 19 seeds and 9/9.
+  std::vector<std::uint64_t> seeds;
+  for (std::uint64_t s = 1; s <= 20; ++s) seeds.push_back(s);
+  const SpatialSweep sweep = run_spatial_sweep(SpatialParams{}, seeds);
+  ASSERT_EQ(sweep.predictors, (std::vector<std::string>{"basic", "enhanced", "contextual"}));
+  const nlohmann::json j = sweep.to_json()["predictors"];
+  EXPECT_GE(j["basic"]["two_word_median"].get<double>(), 7.0);
+  EXPECT_GE(j["enhanced"]["possessive_median"].get<double>(), 12.0);
+  EXPECT_GE(j["contextual"]["possessive_perfect_seeds"].get<int>(), 19);
+  EXPECT_EQ(j["contextual"]["two_word_perfect_seeds"].get<int>(), 20);
+}
+
+TEST(SpatialExperiment, EveryVariantHasItsQueries) {
+  const SpatialResult r = run_spatial(SpatialParams{});
+  ASSERT_EQ(r.two_word.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(r.two_word[i].of(), 9);
+    EXPECT_EQ(r.possessive[i].of(), 18);
+    EXPECT_EQ(r.novel[i].of(), 9);
   }
+  EXPECT_EQ(r.two_word_cloud.pushes().size(), 210u);
+  EXPECT_EQ(r.possessive_cloud.pushes().size(), 210u);
 }
 
 TEST(SpatialExperiment, TablesHaveTheThesisLayout) {

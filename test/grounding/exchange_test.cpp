@@ -237,11 +237,13 @@ TEST(Exchange, JsonImportErrorsNameThePushIndexAndTheField) {
 TEST(Exchange, JsonExportRejectsTextThatIsNotUtf8) {
   SemanticPointCloud cloud;
   cloud.push({"ok"}, vec({1}));
-  cloud.push({"caf\xe9"}, vec({2}));  // Latin-1, not UTF-8
+  // Words must be UTF-8 to be taught at all; provenance text is free, and may not be.
+  RIS_EXPECT_THROW_MSG(cloud.push({"caf\xe9"}, vec({2})), InputError, "not valid UTF-8");
+  cloud.push({"cafe"}, vec({2}), {"caf\xe9", "", ""});  // Latin-1 source, not UTF-8
   std::ostringstream out;
   RIS_EXPECT_THROW_MSG(ris::grounding::export_json(cloud, out), InputError, "JSON export", "push id 2", "UTF-8");
   // CSV carries bytes as they are.
-  EXPECT_EQ(from_csv(to_csv(cloud)).pushes()[1].words, std::vector<std::string>{"caf\xe9"});
+  EXPECT_EQ(from_csv(to_csv(cloud)).pushes()[1].provenance.source, "caf\xe9");
 }
 
 TEST(Exchange, FilesChooseTheFormatByExtension) {

@@ -246,4 +246,7 @@ TEST(SemanticPointCloud, CanonicalWordLowerCasesAndValidates) {
   EXPECT_EQ(SemanticPointCloud::canonical_word("ReD"), "red");
   EXPECT_EQ(SemanticPointCloud::canonical_word("your-front-right"), "your-front-right");
   RIS_EXPECT_THROW_MSG(SemanticPointCloud::canonical_word("a\nb"), InputError, "control character");
+  EXPECT_EQ(SemanticPointCloud::canonical_word("Gr\xc3\xbcn"), "gr\xc3\xbcn");  // UTF-8 kept
+  RIS_EXPECT_THROW_MSG(SemanticPointCloud::canonical_word("caf\xe9"), InputError, "not valid UTF-8");
+  RIS_EXPECT_THROW_MSG(SemanticPointCloud::canonical_word("\xc3"), InputError, "not valid UTF-8");
 }

@@ -130,6 +130,7 @@ TEST(BasicPredictor, UnknownWordNamesItAndSuggestsNeighbours) {
   RIS_EXPECT_THROW_MSG(p.predict(c, {"top", "lefft"}), UnknownWordError, "nearest known words: left");
   try {
     p.predict(c, {"tpo"});
+    ADD_FAILURE() << "an unknown word must throw";
   } catch (const UnknownWordError& e) {
     EXPECT_EQ(e.word(), "tpo");
   }
@@ -163,4 +164,30 @@ TEST(BasicPredictor, ContradictoryWordsAreLowConfidence) {
   for (const std::string& w : bad.warnings) named = named || w.find("'left' and 'right'") != std::string::npos;
   EXPECT_TRUE(named);
   EXPECT_FALSE(p.predict(c, {"top", "left"}).low_confidence);
+}
+
+TEST(BasicPredictor, CacheFollowsImputationAfterGrowth) {
+  // "a" was taught before the Feature Space grew: its third feature is imputed from the pushes that have it,
+  // which later pushes of another word change.
+  SemanticPointCloud c(FeatureSchema::identity(2));
+  c.push({"a"}, Eigen::Vector2d(0.1, 0.2));
+  c.push({"a"}, Eigen::Vector2d(0.3, 0.2));
+  c.push({"b"}, Eigen::Vector3d(0.5, 0.5, 0.2), {}, {.allow_growth = true});
+  BasicPredictor cached, fresh({.cache_models = false});
+  EXPECT_NEAR(cached.predict(c, {"a"}).point[2], 0.2, 1e-12);
+  c.push({"b"}, Eigen::Vector3d(0.5, 0.5, 0.8));
+  EXPECT_NEAR(fresh.predict(c, {"a"}).point[2], 0.5, 1e-12);
+  EXPECT_NEAR(cached.predict(c, {"a"}).point[2], 0.5, 1e-12);
+}
+
+TEST(BasicPredictor, CacheNeverConfusesTwoClouds) {
+  SemanticPointCloud c(FeatureSchema::identity(2));
+  c.push({"w"}, Eigen::Vector2d(0.1, 0.1));
+  BasicPredictor p;
+  EXPECT_NEAR(p.predict(c, {"w"}).point[0], 0.1, 1e-12);
+  // Another cloud at the same address, with the same word ids and revisions.
+  SemanticPointCloud other(FeatureSchema::identity(2));
+  other.push({"w"}, Eigen::Vector2d(0.9, 0.9));
+  c = other;
+  EXPECT_NEAR(p.predict(c, {"w"}).point[0], 0.9, 1e-12);
 }

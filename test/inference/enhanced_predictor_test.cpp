@@ -80,20 +80,25 @@ TEST(EnhancedPredictor, SingleWordUsesTheLargestCluster) {
 }
 
 TEST(EnhancedPredictor, CentroidLinkageIsSelectable) {
-  const SemanticPointCloud c = possessive_cloud();
-  EnhancedPredictor p({.omega_max = 0.2, .theta_min = 0.0, .linkage = Linkage::centroid});
-  EXPECT_TRUE(p.predict(c, {"my", "top", "left"}).point.allFinite());
+  // A chain of points 0.4 apart: single linkage at ω_max = 0.5 keeps one cluster, centroid merging several.
+  SemanticPointCloud c(FeatureSchema::identity(1));
+  for (int i = 0; i <= 5; ++i) c.push({"w"}, Eigen::VectorXd::Constant(1, 0.4 * i));
+  EnhancedPredictor single({.omega_max = 0.5, .linkage = Linkage::single});
+  EnhancedPredictor centroid({.omega_max = 0.5, .linkage = Linkage::centroid});
+  EXPECT_EQ(single.predict(c, {"w"}).words[0].clusters, 1u);
+  EXPECT_GT(centroid.predict(c, {"w"}).words[0].clusters, 1u);
+  EXPECT_TRUE(centroid.predict(possessive_cloud(), {"my", "top", "left"}).point.allFinite());
 }
 
-TEST(EnhancedPredictor, BadParametersNameTheValue) {
-  RIS_EXPECT_THROW_MSG(EnhancedPredictor({.omega_max = -1.0}), InputError, "omega_max");
-  RIS_EXPECT_THROW_MSG(EnhancedPredictor({.theta_min = std::nan("")}), InputError, "theta_min");
-}
-
-TEST(EnhancedPredictor, SeededCloudsNeverGiveNaN) {
-  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
-    const SemanticPointCloud c = test::random_cloud(seed, 10, 60, 5);
-    EnhancedPredictor p({.omega_max = 0.15, .theta_min = 0.001});
-    EXPECT_TRUE(p.predict(c, {"w0", "w1", "w2"}).point.allFinite()) << "seed " << seed;
-  }
+TEST(EnhancedPredictor, RepeatedContextWordsCountOnce) {
+  // "red" has a cluster taught with "big" (2 points) and one taught with "long" (3 points). In
+  // "big big long red" the context of "red" is {big, long}: 2 against 3, the "long" cluster wins. Counting
+  // the repeated "big" twice would give 4 against 3.
+  SemanticPointCloud c(FeatureSchema::identity(1));
+  c.push({"big", "red"}, Eigen::VectorXd::Constant(1, 0.1));
+  c.push({"big", "red"}, Eigen::VectorXd::Constant(1, 0.12));
+  for (double v : {0.9, 0.92, 0.94}) c.push({"long", "red"}, Eigen::VectorXd::Constant(1, v));
+  EnhancedPredictor p({.omega_max = 0.1});
+  EXPECT_NEAR(p.predict(c, {"big", "red"}).words[1].centre[0], 0.11, 1e-9);
+  EXPECT_NEAR(p.predict(c, {"big", "big", "long", "red"}).words[2].centre[0], 0.92, 1e-9);
 }

@@ -129,3 +129,24 @@ TEST(WordModel, SmallestEigenFindsMultiplicity) {
   // The basis spans axes 2 and 3.
   EXPECT_NEAR(e.basis.topRows(2).norm(), 0.0, 1e-12);
 }
+
+TEST(WordModel, SmallestEigenIsRightForTinyGaps) {
+  // λ2 − λ1 between 1e-9 and 1e-6 of the largest eigenvalue: close enough to defeat a coarse shift, too far
+  // apart to count as one multiple eigenvalue (tolerance 1e-9).
+  std::mt19937_64 rng(17);
+  std::normal_distribution<double> g;
+  for (int trial = 0; trial < 300; ++trial) {
+    const int n = 3 + trial % 6;
+    const double gap = std::pow(10.0, -6.0 - 2.9 * (trial % 30) / 29.0);  // 1e-6 .. ~1.3e-9
+    Eigen::VectorXd values = Eigen::VectorXd::LinSpaced(n, 1.0, 0.5);
+    values[n - 1] = 0.1;
+    values[n - 2] = 0.1 + 2.0 * gap;
+    const Eigen::MatrixXd q = Eigen::MatrixXd::NullaryExpr(n, n, [&] { return g(rng); }).householderQr().householderQ();
+    const Eigen::MatrixXd c = q * values.asDiagonal() * q.transpose();
+    const SmallestEigen e = smallest_eigen(c);
+    ASSERT_EQ(e.basis.cols(), 1) << "trial " << trial;
+    EXPECT_NEAR(e.value, 0.1, 1e-12) << "trial " << trial;
+    // The eigenvector's conditioning is ~ε / gap.
+    EXPECT_NEAR(std::abs(e.basis.col(0).dot(q.col(n - 1))), 1.0, 1e-6) << "trial " << trial << " gap " << gap;
+  }
+}

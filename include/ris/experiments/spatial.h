@@ -25,6 +25,10 @@
 
 namespace ris::experiments {
 
+/// The thesis predictors' parameters for this experiment: enhanced ω_max = 0.25, Θ_min = 0.03
+/// (normalized units, the image side being 1), chosen as the README explains.
+inference::PredictorConfig spatial_thesis_config();
+
 struct SpatialParams {
   std::uint64_t seed = 1;
   int samples = 300;            ///< Images generated [count].
@@ -35,14 +39,10 @@ struct SpatialParams {
   std::vector<std::string> predictors = {"basic", "enhanced", "contextual"};
   /// Their parameters. The thesis' predictors take this experiment's documented values (see
   /// spatial_thesis_config()); ris' own predictor keeps its defaults everywhere.
-  inference::PredictorConfig config;
+  inference::PredictorConfig config = spatial_thesis_config();
   /// Throws InputError naming a bad value.
   void validate() const;
 };
-
-/// The thesis predictors' parameters for this experiment: enhanced ω_max = 0.25, Θ_min = 0.03
-/// (normalized units, the image side being 1), chosen as the README explains.
-inference::PredictorConfig spatial_thesis_config();
 
 /// One generated image, described.
 struct SpatialSample {

@@ -98,6 +98,9 @@ class SemanticPointCloud {
   std::uint64_t revision(WordId id) const { return words_.at(id).revision; }
   /// Increases on every change of the cloud (push, restore, schema).
   std::uint64_t revision() const { return revision_; }
+  /// Unique per cloud object in this process, and renewed when a cloud is copied or assigned, so that caches
+  /// keyed by (instance, revision) never confuse two clouds.
+  std::uint64_t instance() const { return instance_.value; }
 
   /// R_F of a point in raw units, with missing features (after growth) imputed.
   Eigen::VectorXd features(std::uint32_t point) const;
@@ -115,7 +118,8 @@ class SemanticPointCloud {
   /// Normalized coordinates of every push (one row per push), imputed the same way with cloud means.
   Eigen::MatrixXd normalized_pushes() const;
 
-  /// Lower-cases a word; throws InputError if it is empty or holds whitespace or control characters.
+  /// Lower-cases a word's ASCII letters; throws InputError if it is empty, not valid UTF-8, or holds whitespace or
+  /// control characters.
   static std::string canonical_word(const std::string& word);
 
  private:
@@ -142,6 +146,20 @@ class SemanticPointCloud {
   std::vector<WordEntry> words_;
   std::unordered_map<std::string, WordId> word_index_;
   std::uint64_t revision_ = 0;
+  // Words with points measured before a growth: their imputed features depend on later pushes of any word,
+  // so every push bumps their revision.
+  std::vector<WordId> incomplete_words_;
+  struct InstanceId {
+    static std::uint64_t next();
+    std::uint64_t value = next();
+    InstanceId() = default;
+    InstanceId(const InstanceId&) : value(next()) {}
+    InstanceId& operator=(const InstanceId&) {
+      value = next();
+      return *this;
+    }
+  };
+  InstanceId instance_;
 };
 
 /// Current UTC time as ISO 8601 with milliseconds, e.g. "2026-12-13T07:34:14.123Z".

@@ -81,7 +81,7 @@ class ContextualGaussianPredictor : public Predictor {
   ContextualParams params_;
   WordStatsCache cache_;
   std::uint64_t models_revision_ = 0;
-  const grounding::SemanticPointCloud* models_cloud_ = nullptr;
+  std::uint64_t models_cloud_ = 0;  // SemanticPointCloud::instance() the models belong to
   std::map<std::vector<grounding::WordId>, Model> models_;  // key: word, then its sorted context
 };
 

@@ -49,7 +49,7 @@ class EnhancedPredictor : public Predictor {
 
   EnhancedParams params_;
   WordStatsCache cache_;
-  const grounding::SemanticPointCloud* cloud_ = nullptr;
+  std::uint64_t cloud_ = 0;  // SemanticPointCloud::instance() the clusters belong to
   std::unordered_map<grounding::WordId, WordClusters> clusters_;
 };
 

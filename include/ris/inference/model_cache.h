@@ -51,7 +51,7 @@ class WordStatsCache {
   Entry& entry(const grounding::SemanticPointCloud& cloud, grounding::WordId word);
 
   bool enabled_;
-  const grounding::SemanticPointCloud* cloud_ = nullptr;
+  std::uint64_t cloud_ = 0;  // SemanticPointCloud::instance() of the cached cloud
   std::size_t dimension_ = 0;
   std::unordered_map<grounding::WordId, Entry> entries_;
   std::uint64_t prior_revision_ = 0;

@@ -20,8 +20,9 @@ struct PredictorConfig {
   ContextualParams contextual;
   void validate() const;
   nlohmann::json to_json() const;
-  /// Missing fields keep their defaults; unknown fields or bad values throw InputError naming them.
-  static PredictorConfig from_json(const nlohmann::json& j);
+  /// Fields missing from `j` keep their value in `base`; unknown fields or bad values throw InputError naming
+  /// them.
+  static PredictorConfig from_json(const nlohmann::json& j, const PredictorConfig& base = {});
 };
 
 /// "basic", "enhanced", "contextual" (the default, ris' own).
