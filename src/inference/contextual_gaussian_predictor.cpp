@@ -98,6 +98,7 @@ const ContextualGaussianPredictor::Model& ContextualGaussianPredictor::model(
       if (level[i] >= chosen) squares += (x.row(static_cast<Eigen::Index>(i)).transpose() - m.mean).cwiseAbs2();
     }
     const Eigen::VectorXd variance = (squares + prior_diagonal) / (static_cast<double>(used) + kappa);
+    m.covariance = variance.asDiagonal();
     m.precision = variance.cwiseInverse().asDiagonal();
   } else {
     Eigen::MatrixXd scatter = Eigen::MatrixXd::Zero(n, n);
@@ -116,6 +117,7 @@ const ContextualGaussianPredictor::Model& ContextualGaussianPredictor::model(
       cov.diagonal() = variance;
     }
     m.precision = cov.llt().solve(Eigen::MatrixXd::Identity(n, n));
+    m.covariance = std::move(cov);
   }
   m.precision_mean = m.precision * m.mean;
   m.points_used = used;
@@ -159,7 +161,10 @@ Prediction ContextualGaussianPredictor::predict(const grounding::SemanticPointCl
     d.centre = cloud.schema().denormalize(models[i]->mean);
     pred.words.push_back(std::move(d));
   }
-  finish_prediction(cloud, query, cache_, pred);
+  // Contradictions are judged on the words' models in this context ("my left" against "my right").
+  std::vector<WordGaussian> gaussians;
+  for (const Model* m : models) gaussians.push_back({m->mean, m->covariance});
+  finish_prediction(cloud, query, cache_, pred, &gaussians);
   return pred;
 }
 

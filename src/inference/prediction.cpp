@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -66,7 +67,8 @@ Eigen::MatrixXd shrunk_covariance(const PointStats& s, const Eigen::VectorXd& pr
 }  // namespace
 
 void finish_prediction(const SemanticPointCloud& cloud, const Query& query, WordStatsCache& cache,
-                       Prediction& prediction) {
+                       Prediction& prediction, const std::vector<WordGaussian>* models) {
+  assert(!models || models->size() == query.words.size());
   prediction.undefined_angles.clear();
   prediction.point = cloud.schema().denormalize(prediction.normalized, &prediction.undefined_angles);
   prediction.duplicates = query.duplicates;
@@ -76,16 +78,18 @@ void finish_prediction(const SemanticPointCloud& cloud, const Query& query, Word
   }
   // Contradiction check over pairs of distinct words never taught together.
   const double n = static_cast<double>(cloud.schema().normalized_size());
+  auto gaussian = [&](std::size_t i) {
+    if (models) return (*models)[i];
+    const PointStats& s = cache.moments(cloud, query.words[i]);
+    return WordGaussian{s.mean, shrunk_covariance(s, cache.prior_variance(cloud))};
+  };
   for (std::size_t i = 0; i < query.words.size(); ++i) {
     for (std::size_t j = i + 1; j < query.words.size(); ++j) {
       const WordId a = query.words[i], b = query.words[j];
       if (taught_together(cloud, a, b)) continue;
-      const Eigen::VectorXd& prior = cache.prior_variance(cloud);
-      const PointStats& sa = cache.moments(cloud, a);
-      const PointStats& sb = cache.moments(cloud, b);
-      const Eigen::MatrixXd sum = shrunk_covariance(sa, prior) + shrunk_covariance(sb, prior);
-      const Eigen::VectorXd d = sa.mean - sb.mean;
-      const double d2 = d.dot(sum.ldlt().solve(d));
+      const WordGaussian ga = gaussian(i), gb = gaussian(j);
+      const Eigen::VectorXd d = ga.mean - gb.mean;
+      const double d2 = d.dot((ga.covariance + gb.covariance).ldlt().solve(d));
       const double z = (std::cbrt(d2 / n) - (1.0 - 2.0 / (9.0 * n))) / std::sqrt(2.0 / (9.0 * n));
       if (z > kContradictionZ) {
         prediction.low_confidence = true;

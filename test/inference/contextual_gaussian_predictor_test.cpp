@@ -46,6 +46,26 @@ TEST(ContextualPredictor, ContextSelectsThePointsTaughtWithTheOtherWords) {
   EXPECT_EQ(p.predict(c, {"my", "left"}).words[1].cluster, 1u);  // context level 1
 }
 
+TEST(ContextualPredictor, ContradictionIsJudgedInContext) {
+  // Over all its points "left" overlaps "right" (the robot's left is the demonstrator's right), but "my left"
+  // and "my right" do not: the contextual predictor flags "my left right", and not "my left".
+  SemanticPointCloud c(FeatureSchema::identity(2));
+  for (int i = 0; i < 10; ++i) {
+    const double t = 0.05 + 0.09 * i, w = 0.01 * (i % 3);
+    c.push({"my", "left"}, Eigen::Vector2d(0.15 + w, t));
+    c.push({"your", "left"}, Eigen::Vector2d(0.85 - w, t));
+    c.push({"my", "right"}, Eigen::Vector2d(0.85 - w, t));
+    c.push({"your", "right"}, Eigen::Vector2d(0.15 + w, t));
+  }
+  ContextualGaussianPredictor p;
+  const Prediction bad = p.predict(c, {"my", "left", "right"});
+  EXPECT_TRUE(bad.low_confidence);
+  ASSERT_FALSE(bad.warnings.empty());
+  EXPECT_NE(bad.warnings.front().find("'left' and 'right'"), std::string::npos);
+  EXPECT_FALSE(p.predict(c, {"my", "left"}).low_confidence);
+  EXPECT_FALSE(p.predict(c, {"your", "right"}).low_confidence);
+}
+
 TEST(ContextualPredictor, DuplicateWordIsItsOwnContext) {
   // "middle middle" means the centre cell: those points of "middle" taught with "middle" again.
   SemanticPointCloud c(FeatureSchema::identity(2));

@@ -70,6 +70,7 @@ class ContextualGaussianPredictor : public Predictor {
   /// A word's Gaussian in one context.
   struct Model {
     Eigen::VectorXd mean;
+    Eigen::MatrixXd covariance;
     Eigen::MatrixXd precision;
     Eigen::VectorXd precision_mean;  // precision * mean
     std::size_t points_used = 0;

@@ -33,7 +33,6 @@ class WordStatsCache {
   /// spread of everything the robot has seen, used as a prior.
   const Eigen::VectorXd& prior_variance(const grounding::SemanticPointCloud& cloud);
 
-  bool enabled() const { return enabled_; }
 
   /// Smallest variance of the prior, normalized units squared (a 0.001-wide feature).
   static constexpr double kVarianceFloor = 1e-6;

@@ -85,14 +85,22 @@ Query resolve_query(const grounding::SemanticPointCloud& cloud, const std::vecto
 
 class WordStatsCache;
 
+/// A query word's Gaussian as a predictor modelled it, in the normalized space.
+struct WordGaussian {
+  Eigen::VectorXd mean;
+  Eigen::MatrixXd covariance;
+};
+
 /// Fills the shared parts of a prediction from its normalized point (used by every predictor): the raw
 /// point, undefined angles, duplicates, and the contradiction check. Two distinct query words are
-/// contradictory when no push ever had both and the Mahalanobis distance between their word Gaussians
-/// (covariances shrunk toward the cloud's prior variance by one pseudo-point) is improbable under a
-/// chi-square law with N degrees of freedom (Wilson–Hilferty z > kContradictionZ); "left right" is the
-/// typical case. Such a prediction is flagged low_confidence with a warning naming the words.
+/// contradictory when no push ever had both and the Mahalanobis distance between their Gaussians is
+/// improbable under a chi-square law with N degrees of freedom (Wilson–Hilferty z > kContradictionZ);
+/// "left right" is the typical case. The Gaussians are `models` (one per distinct query word, in query order)
+/// when the predictor has its own, else each word's whole cloud with its covariance shrunk toward the cloud's
+/// prior variance by one pseudo-point. Such a prediction is flagged low_confidence with a warning naming the
+/// words.
 void finish_prediction(const grounding::SemanticPointCloud& cloud, const Query& query, WordStatsCache& cache,
-                       Prediction& prediction);
+                       Prediction& prediction, const std::vector<WordGaussian>* models = nullptr);
 
 /// One-sided z of the contradiction test (p < 0.001).
 inline constexpr double kContradictionZ = 3.09;
