@@ -32,7 +32,19 @@ bool described_by(const SpatialSample& s, const std::vector<std::string>& words)
 }
 
 SpatialQuery ask(inference::Predictor& predictor, const grounding::SemanticPointCloud& cloud, std::vector<std::string> words,
-                 int row, int column, double size);
+                 int row, int column, double size) {
+  SpatialQuery q;
+  q.words = std::move(words);
+  q.row = row;
+  q.column = column;
+  const inference::Prediction p = predictor.predict(cloud, q.words);
+  q.predicted = Eigen::Vector2d(p.point[0], p.point[1]);
+  q.low_confidence = p.low_confidence;
+  q.right = std::isfinite(q.predicted.x()) && std::isfinite(q.predicted.y()) && q.predicted.x() >= 0 &&
+            q.predicted.x() <= size && q.predicted.y() >= 0 && q.predicted.y() <= size &&
+            third(q.predicted.x(), size) == q.column && third(q.predicted.y(), size) == q.row;
+  return q;
+}
 
 SpatialVariantResult run_variant(inference::Predictor& predictor, const grounding::SemanticPointCloud& cloud,
                                  const SpatialDataset& data, const SpatialParams& params, bool possessive) {
@@ -85,21 +97,6 @@ SpatialVariantResult run_variant(inference::Predictor& predictor, const groundin
     }
   }
   return out;
-}
-
-SpatialQuery ask(inference::Predictor& predictor, const grounding::SemanticPointCloud& cloud, std::vector<std::string> words,
-                 int row, int column, double size) {
-  SpatialQuery q;
-  q.words = std::move(words);
-  q.row = row;
-  q.column = column;
-  const inference::Prediction p = predictor.predict(cloud, q.words);
-  q.predicted = Eigen::Vector2d(p.point[0], p.point[1]);
-  q.low_confidence = p.low_confidence;
-  q.right = std::isfinite(q.predicted.x()) && std::isfinite(q.predicted.y()) && q.predicted.x() >= 0 &&
-            q.predicted.x() <= size && q.predicted.y() >= 0 && q.predicted.y() <= size &&
-            third(q.predicted.x(), size) == q.column && third(q.predicted.y(), size) == q.row;
-  return q;
 }
 
 grounding::SemanticPointCloud teach(const std::vector<SpatialSample>& samples, const SpatialParams& params,

@@ -166,9 +166,6 @@ void SemanticPointCloud::append(Push push, const PushOptions& options) {
       for (std::uint32_t p : words_[w].points) old = old || points_[p].push + 1 < pushes_.size();
       if (old) incomplete_words_.push_back(w);
     }
-  }
-  for (WordId w : incomplete_words_) ++words_[w].revision;
-  if (grows) {
     renormalize();
   } else {
     const std::size_t n = schema_.normalized_size();
@@ -176,6 +173,7 @@ void SemanticPointCloud::append(Push push, const PushOptions& options) {
     schema_.normalize(pushes_.back().features, Eigen::Map<Eigen::VectorXd>(normalized_.data() + (pushes_.size() - 1) * n,
                                                                             static_cast<Eigen::Index>(n)));
   }
+  for (WordId w : incomplete_words_) ++words_[w].revision;
 }
 
 void SemanticPointCloud::renormalize() {

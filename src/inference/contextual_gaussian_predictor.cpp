@@ -11,6 +11,18 @@ namespace ris::inference {
 
 using grounding::WordId;
 
+namespace {
+
+// The model cache key: the word, then its context as sorted (word, times) pairs.
+std::vector<WordId> query_context_key(WordId word, std::vector<std::pair<WordId, std::size_t>> context) {
+  std::sort(context.begin(), context.end());
+  std::vector<WordId> key{word};
+  for (const auto& [c, times] : context) key.insert(key.end(), times, c);
+  return key;
+}
+
+}  // namespace
+
 CovarianceModel parse_covariance_model(const std::string& name) {
   if (name == "diagonal") return CovarianceModel::diagonal;
   if (name == "shrunk") return CovarianceModel::shrunk;
@@ -43,10 +55,9 @@ ContextualGaussianPredictor::ContextualGaussianPredictor(ContextualParams params
 }
 
 const ContextualGaussianPredictor::Model& ContextualGaussianPredictor::model(
-    const grounding::SemanticPointCloud& cloud, WordId word, const std::vector<WordId>& context) {
-  std::vector<WordId> key = context;
-  std::sort(key.begin(), key.end());
-  key.insert(key.begin(), word);
+    const grounding::SemanticPointCloud& cloud, WordId word,
+    const std::vector<std::pair<WordId, std::size_t>>& context) {
+  std::vector<WordId> key = query_context_key(word, context);
   auto it = models_.find(key);
   if (it != models_.end()) return it->second;
 
@@ -55,18 +66,8 @@ const ContextualGaussianPredictor::Model& ContextualGaussianPredictor::model(
   std::vector<std::size_t> level(points.size(), 0);
   std::size_t top = 0;
   if (!context.empty()) {
-    // The context as distinct words with multiplicities.
-    std::vector<std::pair<WordId, std::size_t>> wanted;
-    for (WordId c : context) {
-      auto f = std::find_if(wanted.begin(), wanted.end(), [&](const auto& e) { return e.first == c; });
-      if (f == wanted.end()) {
-        wanted.emplace_back(c, 1);
-      } else {
-        ++f->second;
-      }
-    }
     for (std::size_t i = 0; i < points.size(); ++i) {
-      for (const auto& [c, times] : wanted) level[i] += std::min(times, cloud.accompanying_count(points[i], c));
+      for (const auto& [c, times] : context) level[i] += std::min(times, cloud.accompanying_count(points[i], c));
       top = std::max(top, level[i]);
     }
   }
@@ -142,7 +143,7 @@ Prediction ContextualGaussianPredictor::predict(const grounding::SemanticPointCl
   Eigen::VectorXd information = Eigen::VectorXd::Zero(n);
   std::vector<const Model*> models;
   for (WordId w : query.words) {
-    const Model& m = model(cloud, w, query.context_of(w));
+    const Model& m = model(cloud, w, query.context_counts(w));
     precision += m.precision;
     information += m.precision_mean;
     models.push_back(&m);
@@ -163,7 +164,7 @@ Prediction ContextualGaussianPredictor::predict(const grounding::SemanticPointCl
   }
   // Contradictions are judged on the words' models in this context ("my left" against "my right").
   std::vector<WordGaussian> gaussians;
-  for (const Model* m : models) gaussians.push_back({m->mean, m->covariance});
+  for (const Model* m : models) gaussians.push_back({&m->mean, &m->covariance});
   finish_prediction(cloud, query, cache_, pred, &gaussians);
   return pred;
 }

@@ -55,15 +55,13 @@ Prediction EnhancedPredictor::predict(const grounding::SemanticPointCloud& cloud
     // Cluster Bigram Co-Occurrence (Eq. 5.18): per cluster, how many of its points have each context word
     // among their accompanying words, summed over the context words.
     // Each other query word counts once, however often it was said.
-    std::vector<grounding::WordId> context = query.context_of(w);
-    std::sort(context.begin(), context.end());
-    context.erase(std::unique(context.begin(), context.end()), context.end());
+    const auto context = query.context_counts(w);
     const auto& word_points = cloud.points_of(w);
     std::vector<std::size_t> score(wc.members.size(), 0);
     if (!context.empty()) {
       for (std::size_t i = 0; i < word_points.size(); ++i) {
-        for (grounding::WordId c : context) {
-          if (cloud.accompanying_count(word_points[i], c) > 0) ++score[wc.labels[i]];
+        for (const auto& said : context) {
+          if (cloud.accompanying_count(word_points[i], said.first) > 0) ++score[wc.labels[i]];
         }
       }
     }

@@ -44,10 +44,9 @@ const PointStats& WordStatsCache::moments(const grounding::SemanticPointCloud& c
 }
 
 const Hyperplane& WordStatsCache::hyperplane(const grounding::SemanticPointCloud& cloud, grounding::WordId word) {
-  const PointStats& s = moments(cloud, word);
-  Entry& e = entries_[word];
+  Entry& e = entry(cloud, word);
   if (!e.has_plane) {
-    e.plane = fit_hyperplane(s);
+    e.plane = fit_hyperplane(moments(cloud, word));
     e.has_plane = true;
   }
   return e.plane;

@@ -28,6 +28,19 @@ std::vector<WordId> Query::context_of(WordId w) const {
   return out;
 }
 
+std::vector<std::pair<WordId, std::size_t>> Query::context_counts(WordId w) const {
+  std::vector<std::pair<WordId, std::size_t>> counts;
+  for (WordId c : context_of(w)) {
+    auto f = std::find_if(counts.begin(), counts.end(), [&](const auto& e) { return e.first == c; });
+    if (f == counts.end()) {
+      counts.emplace_back(c, 1);
+    } else {
+      ++f->second;
+    }
+  }
+  return counts;
+}
+
 Query resolve_query(const SemanticPointCloud& cloud, const std::vector<std::string>& words) {
   if (words.empty()) throw InputError("the query has no words");
   if (cloud.empty()) throw InputError("the knowledge store is empty: teach some words before asking for a prediction");
@@ -78,18 +91,21 @@ void finish_prediction(const SemanticPointCloud& cloud, const Query& query, Word
   }
   // Contradiction check over pairs of distinct words never taught together.
   const double n = static_cast<double>(cloud.schema().normalized_size());
+  // Without the predictor's own models: the word's whole cloud, shrunk (kept here for the views below).
+  std::vector<Eigen::MatrixXd> shrunk(query.words.size());
   auto gaussian = [&](std::size_t i) {
     if (models) return (*models)[i];
     const PointStats& s = cache.moments(cloud, query.words[i]);
-    return WordGaussian{s.mean, shrunk_covariance(s, cache.prior_variance(cloud))};
+    if (shrunk[i].size() == 0) shrunk[i] = shrunk_covariance(s, cache.prior_variance(cloud));
+    return WordGaussian{&s.mean, &shrunk[i]};
   };
   for (std::size_t i = 0; i < query.words.size(); ++i) {
     for (std::size_t j = i + 1; j < query.words.size(); ++j) {
       const WordId a = query.words[i], b = query.words[j];
       if (taught_together(cloud, a, b)) continue;
       const WordGaussian ga = gaussian(i), gb = gaussian(j);
-      const Eigen::VectorXd d = ga.mean - gb.mean;
-      const double d2 = d.dot((ga.covariance + gb.covariance).ldlt().solve(d));
+      const Eigen::VectorXd d = *ga.mean - *gb.mean;
+      const double d2 = d.dot((*ga.covariance + *gb.covariance).ldlt().solve(d));
       const double z = (std::cbrt(d2 / n) - (1.0 - 2.0 / (9.0 * n))) / std::sqrt(2.0 / (9.0 * n));
       if (z > kContradictionZ) {
         prediction.low_confidence = true;

@@ -76,8 +76,9 @@ class ContextualGaussianPredictor : public Predictor {
     std::size_t points_used = 0;
     std::size_t level = 0;  // context words shared by the points used
   };
+  /// `context`: Query::context_counts() of the word.
   const Model& model(const grounding::SemanticPointCloud& cloud, grounding::WordId word,
-                     const std::vector<grounding::WordId>& context);
+                     const std::vector<std::pair<grounding::WordId, std::size_t>>& context);
 
   ContextualParams params_;
   WordStatsCache cache_;

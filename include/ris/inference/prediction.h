@@ -78,6 +78,8 @@ struct Query {
   std::vector<std::string> duplicates;
   /// The query minus one occurrence of `w`: the context words of w (Eq. 5.18).
   std::vector<grounding::WordId> context_of(grounding::WordId w) const;
+  /// context_of(w) as distinct words, in query order, each with how often it was said.
+  std::vector<std::pair<grounding::WordId, std::size_t>> context_counts(grounding::WordId w) const;
 };
 
 /// Resolves words, throwing as Predictor::predict documents.
@@ -85,10 +87,11 @@ Query resolve_query(const grounding::SemanticPointCloud& cloud, const std::vecto
 
 class WordStatsCache;
 
-/// A query word's Gaussian as a predictor modelled it, in the normalized space.
+/// A query word's Gaussian as a predictor modelled it, in the normalized space; a view of the predictor's
+/// own model, which must outlive the call it is passed to.
 struct WordGaussian {
-  Eigen::VectorXd mean;
-  Eigen::MatrixXd covariance;
+  const Eigen::VectorXd* mean;
+  const Eigen::MatrixXd* covariance;
 };
 
 /// Fills the shared parts of a prediction from its normalized point (used by every predictor): the raw
