@@ -19,7 +19,7 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(SQLite3 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
@@ -50,12 +50,16 @@ function(ris_add_component name)
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endfunction()
 
-# Perception → grounding → inference; experiments sit on top.
+# Perception (vision) → grounding → inference; experiments sit on top.
 ris_add_component(grounding
   SOURCES src/grounding/feature_schema.cpp src/grounding/semantic_point_cloud.cpp src/grounding/store.cpp
           src/grounding/exchange.cpp
   DEPS Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE_DEPS SQLite::SQLite3 fmt::fmt)
+ris_add_component(vision
+  SOURCES src/vision/camera.cpp src/vision/color.cpp src/vision/image_features.cpp src/vision/image_segmentation.cpp
+  DEPS ris::grounding opencv_core opencv_imgproc
+  PRIVATE_DEPS opencv_imgcodecs opencv_videoio fmt::fmt)
 ris_add_component(inference
   SOURCES src/inference/word_model.cpp src/inference/model_cache.cpp src/inference/affine.cpp src/inference/clustering.cpp
           src/inference/prediction.cpp src/inference/basic_predictor.cpp src/inference/enhanced_predictor.cpp

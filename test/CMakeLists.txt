@@ -13,6 +13,10 @@ ris_add_test(test_grounding
           grounding/exchange_test.cpp
   DEPS ris::grounding SQLite::SQLite3)
 
+ris_add_test(test_vision
+  SOURCES vision/image_segmentation_test.cpp
+  DEPS ris::vision opencv_imgcodecs GTest::gmock)
+
 ris_add_test(test_inference
   SOURCES inference/word_model_test.cpp inference/affine_test.cpp inference/clustering_test.cpp
           inference/basic_predictor_test.cpp inference/enhanced_predictor_test.cpp

@@ -1,0 +1,62 @@
+// Colour statistics over the pixels (2D) or points (3D) of one object: the RGB and HSV features of
+// thesis 4.1.3.
+//
+// Units: R, G, B, S and V in [0, 255] (the 8-bit scale of the camera); H in degrees [0, 360), red at 0,
+// green at 120, blue at 240. HSV is computed from the 8-bit RGB values in double precision, so a flat colour
+// gives its exact hue rather than OpenCV's 2-degree bins.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+namespace ris::vision {
+
+/// How the hue mean and standard deviation are taken.
+enum class HueStatistics {
+  circular,  ///< ris' default: mean direction and circular standard deviation sqrt(-2 ln R) [deg], so an
+             ///< object whose hues straddle red (359° and 1°) has mean 0°, not 180°.
+  linear,    ///< The thesis' plain arithmetic mean and standard deviation of the hue values.
+};
+
+/// "circular" or "linear"; throws InputError otherwise.
+HueStatistics parse_hue_statistics(const std::string& name);
+std::string to_string(HueStatistics s);
+
+struct Hsv {
+  double h = 0.0;  ///< [deg] in [0, 360); 0 for greys, whose hue is undefined.
+  double s = 0.0;  ///< [0, 255]
+  double v = 0.0;  ///< [0, 255]
+};
+
+/// HSV of an 8-bit RGB colour (the hexcone model OpenCV uses).
+Hsv rgb_to_hsv(double r, double g, double b);
+
+/// Mean and standard deviation of R, G, B, H, S, V, in that order: {r_mean, r_std, g_mean, g_std, ...}.
+using ColorFeatures = std::array<double, 12>;
+
+/// Accumulates colours one pixel or point at a time. Standard deviations are population ones (divide by N).
+class ColorAccumulator {
+ public:
+  explicit ColorAccumulator(HueStatistics hue = HueStatistics::circular) : hue_mode_(hue) {}
+  void reset() { *this = ColorAccumulator(hue_mode_); }
+  void add(std::uint8_t r, std::uint8_t g, std::uint8_t b);
+  std::size_t count() const { return n_; }
+  /// The 12 colour features; all zero when nothing was added.
+  ColorFeatures finish() const;
+
+ private:
+  HueStatistics hue_mode_;
+  std::size_t n_ = 0;
+  // Sums are taken about the first colour added, so a flat colour gives exactly zero deviation.
+  std::array<double, 6> ref_{};     // r, g, b, h, s, v of the first colour
+  std::array<double, 6> sum_{};     // of (x - ref)
+  std::array<double, 6> sum_sq_{};  // of (x - ref)^2
+  double sum_cos_ = 0.0, sum_sin_ = 0.0;  // of the hue angle relative to ref h
+  std::uint32_t last_key_ = 0xffffffffu;  // cache of the last colour's conversion
+  Hsv last_;
+  double last_cos_ = 1.0, last_sin_ = 0.0;
+};
+
+}  // namespace ris::vision

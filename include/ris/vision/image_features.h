@@ -1,0 +1,74 @@
+// The features of one object segmented in a 2D image (thesis 4.1.3), in a named, ordered schema.
+//
+// The thesis lists, per contour: centroid (x, y), area, rotation, maximum and minimum axis, aspect ratio,
+// rectangularity, solidity, arc and radius, then mean and standard deviation of R, G, B and of H, S, V. That
+// list holds 23 scalars; the thesis' count of 22 (4.2.2) leaves one out without naming it. ris computes all 23
+// and an experiment picks the subset it uses by name (select_features()).
+//
+// Measurement conventions (pixel-extent, so that a one-pixel-wide object has axis 1):
+//  - area: the number of pixels inside the contour, boundary included (M00 of the filled region); for Canny,
+//    whose edge pixels straddle the boundary, each edge pixel counts one half;
+//  - centroid: M10/M00, M01/M00 of that region, in OpenCV pixel coordinates (u right, v down) [px];
+//  - max/min axis: the sides of the minimum-area rectangle of the contour's pixel centres, plus one pixel
+//    (ContourPlacement);
+//  - rotation: the direction of the maximum axis, counter-clockwise from the image's +u axis as seen on the
+//    screen, in [0, 180) degrees (periodic);
+//  - rectangularity: area / (max axis · min axis), at most 1;
+//  - solidity: contour polygon area / convex hull area (both through the pixel centres), 1 for degenerate
+//    (zero-area) contours;
+//  - arc: the closed contour's length through the boundary pixel centres [px];
+//  - radius: the minimum enclosing circle of the contour's pixel centres [px] (ContourPlacement);
+//  - colour: see color.h (R, G, B, S, V in [0, 255]; H in degrees).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core/types.hpp>
+
+#include "ris/grounding/feature_schema.h"
+#include "ris/vision/color.h"
+
+namespace ris::vision {
+
+/// Positions in the feature vector of image_feature_schema().
+enum ImageFeature : std::size_t {
+  kCentroidX, kCentroidY, kArea, kRotation, kMaxAxis, kMinAxis, kAspectRatio, kRectangularity, kSolidity, kArc,
+  kRadius, kRMean, kRStd, kGMean, kGStd, kBMean, kBStd, kHMean, kHStd, kSMean, kSStd, kVMean, kVStd,
+  kImageFeatureCount
+};
+
+/// The feature names in schema order ("centroid_x", ..., "v_std").
+const std::array<std::string, kImageFeatureCount>& image_feature_names();
+
+/// The schema of the 23 image features for images of `width` × `height` pixels: units, and the ranges the
+/// Grounding Core normalizes by (centroid over the image, area over the image area, axes, arc and radius over
+/// the image diagonal, colours over [0, 255], hue and rotation periodic). Throws InputError on a non-positive size.
+grounding::FeatureSchema image_feature_schema(int width, int height);
+
+/// The sub-schema of the named features, in the order given. Throws InputError naming an unknown feature.
+grounding::FeatureSchema select_schema(const grounding::FeatureSchema& schema, const std::vector<std::string>& names);
+/// The values of the named features of `features` (laid out by `schema`), in the order given.
+Eigen::VectorXd select_features(const grounding::FeatureSchema& schema, const Eigen::Ref<const Eigen::VectorXd>& features,
+                                const std::vector<std::string>& names);
+
+/// Where a contour runs relative to the object's true boundary.
+enum class ContourPlacement {
+  inner_pixels,  ///< Through the centres of the object's outermost pixels, half a pixel inside the boundary
+                 ///< on straight sides (contours of a filled mask): axes get +1 px.
+  on_boundary,   ///< On the boundary on average (Canny's edge pixels lie outside on two sides of an object
+                 ///< and inside on the other two): axes as measured, radius −0.5 px.
+};
+
+/// The geometric features (centroid to radius) of a contour whose region has `area_px` pixels with centroid
+/// `centroid_px`; writes entries kCentroidX..kRadius of `out`.
+void contour_geometry(const std::vector<cv::Point>& contour, double area_px, const cv::Point2d& centroid_px,
+                      ContourPlacement placement, Eigen::Ref<Eigen::VectorXd> out);
+
+/// Writes the 12 colour features into entries kRMean..kVStd of `out`.
+void put_color(const ColorFeatures& color, Eigen::Ref<Eigen::VectorXd> out);
+
+}  // namespace ris::vision

@@ -1,0 +1,147 @@
+// Object segmentation in 2D camera images (thesis 4.1.1) and feature extraction per object (4.1.3).
+//
+// Pipeline: binary mask by one of three methods → morphological closing sized as a percentage of the image →
+// external contours → minimum area and maximum count → per object, the filled contour's pixels give the
+// area, centroid and colour statistics, the contour gives the geometry (image_features.h). With depth and
+// intrinsics the centroid is lifted to the camera frame, and with O_H_CCD to the robot frame (camera.h).
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json_fwd.hpp>
+#include <opencv2/core/mat.hpp>
+#include <opencv2/core/types.hpp>
+
+#include "ris/grounding/feature_schema.h"
+#include "ris/vision/color.h"
+#include "ris/vision/frame.h"
+
+namespace ris::vision {
+
+enum class SegmentationMethod {
+  rgb_subtraction,  ///< (1) one RGB layer minus another (e.g. B − G for blue), then a band pass or reject.
+  hsv_hue,          ///< (2) band pass or reject on the hue layer.
+  canny,            ///< (3) Canny edges: hollow objects whose external contours are filled.
+};
+/// "rgb", "hsv" or "canny"; throws InputError otherwise.
+SegmentationMethod parse_segmentation_method(const std::string& name);
+std::string to_string(SegmentationMethod m);
+
+enum class Band {
+  pass,    ///< Keep the pixels inside [lo, hi] (the objects' colour is known).
+  reject,  ///< Keep the pixels outside [lo, hi] (the background's colour is known).
+};
+
+enum class Channel { red, green, blue };
+
+struct RgbSubtractionParams {
+  Channel plus = Channel::blue;    ///< The layer of highest relevance (blue to find blue).
+  Channel minus = Channel::green;  ///< The layer subtracted from it; the difference saturates at 0.
+  double lo = 50.0;                ///< Lower band edge of the difference, in 8-bit levels [0, 255].
+  double hi = 255.0;               ///< Upper band edge [0, 255], >= lo.
+  Band band = Band::pass;
+};
+
+struct HsvHueParams {
+  double lo_deg = 200.0;        ///< Lower hue edge [deg, 0..360]. lo > hi wraps through red (e.g. 340..20).
+  double hi_deg = 260.0;        ///< Upper hue edge [deg, 0..360].
+  Band band = Band::pass;
+  double min_saturation = 0.0;  ///< Pixels below this saturation [0, 255] are background whatever their hue.
+                                ///< The thesis filters on hue alone (0); greys and white have no hue, so a
+                                ///< real photograph usually wants ~60.
+  double min_value = 0.0;       ///< Pixels below this value [0, 255] are background (hue is noise in the dark).
+};
+
+struct CannyParams {
+  double low_threshold = 50.0;    ///< Hysteresis thresholds on the gradient magnitude [8-bit levels].
+  double high_threshold = 150.0;
+  int aperture = 3;               ///< Sobel aperture: 3, 5 or 7.
+  double blur_sigma_px = 1.0;     ///< Gaussian pre-blur [px]; 0 disables it.
+};
+
+enum class Morphology {
+  closing,  ///< Dilation then erosion: fills gaps and closes Canny's edge rings. ris' default.
+  opening,  ///< Erosion then dilation: removes specks. (The thesis says "closing (an erosion followed by
+            ///< a dilation)"; the parenthesis describes this operation, so both exist.)
+  none,
+};
+
+struct SegmentationParams {
+  SegmentationMethod method = SegmentationMethod::rgb_subtraction;
+  RgbSubtractionParams rgb;
+  HsvHueParams hsv;
+  CannyParams canny;
+  Morphology morphology = Morphology::closing;
+  double kernel_percent = 1.0;   ///< Structuring element width/height as a percentage of the image width/height
+                                 ///< (thesis 4.1.1), rounded to the nearest odd pixel count (at least 1).
+  double min_area_px = 50.0;     ///< Objects with fewer pixels are dropped [px].
+  std::size_t max_objects = 0;   ///< Keep at most this many, the largest first; 0 keeps all.
+  HueStatistics hue_statistics = HueStatistics::circular;
+
+  /// Throws InputError naming the first bad field and its value.
+  void validate() const;
+  nlohmann::json to_json() const;
+  /// Reads the fields present, keeps the defaults of the others; throws InputError on an unknown or bad field.
+  static SegmentationParams from_json(const nlohmann::json& j);
+};
+
+/// One segmented object.
+struct ImageObject {
+  Eigen::VectorXd features;          ///< The 23 features in image_feature_schema() order and units.
+  std::vector<cv::Point> contour;    ///< External contour, every boundary pixel [px].
+  cv::RotatedRect box;               ///< Minimum-area rectangle of the contour [px, deg as OpenCV gives it].
+  Eigen::Vector2d pixel;             ///< Centroid (u, v) [px]; equals features[kCentroidX], [kCentroidY].
+  std::optional<double> depth_m;     ///< Median depth of the object's pixels with a reading [m].
+  std::optional<Eigen::Vector3d> camera;  ///< Centroid in the camera frame [m] (depth + intrinsics).
+  std::optional<Eigen::Vector3d> robot;   ///< Centroid in the robot frame [m] (+ robot_from_camera).
+  bool touches_border = false;       ///< The object reaches the image edge, so it may be cut off.
+};
+
+/// The objects of one frame, largest first.
+struct ImageSegmentation {
+  int width = 0, height = 0;
+  std::vector<ImageObject> objects;  ///< Empty when the frame shows no object: a normal result.
+  /// The object at the centre of the gaze: the one whose centroid is nearest the image centre. This is the
+  /// object a "this is ..." push grounds.
+  std::optional<std::size_t> gaze;
+};
+
+/// Segments frames one after another, reusing its working images (the masks, the HSV and grey images), so a
+/// stream does not allocate per frame.
+class ImageSegmenter {
+ public:
+  /// Throws InputError when `params` is invalid.
+  explicit ImageSegmenter(SegmentationParams params = {});
+  const SegmentationParams& params() const { return params_; }
+
+  /// Segments one frame. Throws InputError on an empty image, a type other than CV_8UC3, or a depth image whose
+  /// size or type does not fit.
+  ImageSegmentation segment(const Frame& frame);
+  ImageSegmentation segment(const cv::Mat& bgr);
+  void segment(const Frame& frame, ImageSegmentation& out);
+
+  /// The binary mask of the last frame, after morphology (CV_8UC1, 255 = foreground).
+  const cv::Mat& mask() const { return mask_; }
+
+ private:
+  void make_mask(const cv::Mat& bgr);
+  SegmentationParams params_;
+  cv::Mat mask_, work_, hsv_, gray_, region_, kernel_;
+  cv::Size kernel_for_;
+  std::vector<std::vector<cv::Point>> contours_;
+  std::vector<float> depths_;
+};
+
+/// JSON of one frame's result: {"width", "height", "gaze", "objects": [{"index", "features": {name: value},
+/// "pixel", "depth_m", "camera", "robot", "touches_border", "box": {...}}]}.
+nlohmann::json to_json(const ImageSegmentation& seg);
+
+/// Reads an image file into a CV_8UC3 BGR frame (greyscale and alpha images are converted). Throws InputError
+/// naming the path when it is missing, unreadable or empty.
+cv::Mat read_image(const std::string& path);
+
+}  // namespace ris::vision

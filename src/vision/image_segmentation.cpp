@@ -1,0 +1,441 @@
+#include "ris/vision/image_segmentation.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <set>
+
+#include "ris/core/error.h"
+#include "ris/vision/image_features.h"
+
+namespace ris::vision {
+
+// ---- names ---------------------------------------------------------------------------------------------------
+
+SegmentationMethod parse_segmentation_method(const std::string& name) {
+  if (name == "rgb") return SegmentationMethod::rgb_subtraction;
+  if (name == "hsv") return SegmentationMethod::hsv_hue;
+  if (name == "canny") return SegmentationMethod::canny;
+  throw InputError("unknown segmentation method '" + name + "': expected rgb, hsv or canny");
+}
+
+std::string to_string(SegmentationMethod m) {
+  switch (m) {
+    case SegmentationMethod::rgb_subtraction: return "rgb";
+    case SegmentationMethod::hsv_hue: return "hsv";
+    case SegmentationMethod::canny: return "canny";
+  }
+  return "?";
+}
+
+namespace {
+
+template <typename E, std::size_t N>
+E parse_enum(const std::string& what, const std::string& name, const std::array<std::pair<const char*, E>, N>& table) {
+  std::string expected;
+  for (const auto& [n, e] : table) {
+    if (name == n) return e;
+    expected += (expected.empty() ? "" : ", ") + std::string(n);
+  }
+  throw InputError(fmt::format("unknown {} '{}': expected one of {}", what, name, expected));
+}
+template <typename E, std::size_t N>
+std::string enum_name(E e, const std::array<std::pair<const char*, E>, N>& table) {
+  for (const auto& [n, v] : table)
+    if (v == e) return n;
+  return "?";
+}
+
+constexpr std::array<std::pair<const char*, Band>, 2> kBands = {{{"pass", Band::pass}, {"reject", Band::reject}}};
+constexpr std::array<std::pair<const char*, Channel>, 3> kChannels = {
+    {{"red", Channel::red}, {"green", Channel::green}, {"blue", Channel::blue}}};
+constexpr std::array<std::pair<const char*, Morphology>, 3> kMorphology = {
+    {{"closing", Morphology::closing}, {"opening", Morphology::opening}, {"none", Morphology::none}}};
+
+// Reads JSON objects field by field, rejecting unknown keys, so a typo in a config file is an error.
+class FieldReader {
+ public:
+  FieldReader(const nlohmann::json& j, std::string where) : j_(j), where_(std::move(where)) {
+    if (!j.is_object()) throw InputError(fmt::format("{}: expected a JSON object, got {}", where_, j.dump()));
+  }
+  void number(const char* key, double& out) {
+    if (const auto* v = get(key)) {
+      if (!v->is_number()) throw InputError(fmt::format("{}.{}: expected a number, got {}", where_, key, v->dump()));
+      out = v->get<double>();
+    }
+  }
+  void integer(const char* key, auto& out) {
+    if (const auto* v = get(key)) {
+      if (!v->is_number_integer() || v->get<long long>() < 0)
+        throw InputError(fmt::format("{}.{}: expected a non-negative integer, got {}", where_, key, v->dump()));
+      out = static_cast<std::remove_reference_t<decltype(out)>>(v->get<long long>());
+    }
+  }
+  template <typename E, std::size_t N>
+  void choice(const char* key, E& out, const std::array<std::pair<const char*, E>, N>& table) {
+    if (const auto* v = get(key)) {
+      if (!v->is_string()) throw InputError(fmt::format("{}.{}: expected a string, got {}", where_, key, v->dump()));
+      out = parse_enum(fmt::format("{}.{}", where_, key), v->get<std::string>(), table);
+    }
+  }
+  const nlohmann::json* get(const char* key) {
+    seen_.insert(key);
+    return j_.contains(key) ? &j_.at(key) : nullptr;
+  }
+  void finish() const {
+    for (const auto& [k, v] : j_.items())
+      if (!seen_.count(k)) throw InputError(fmt::format("{}: unknown field '{}'", where_, k));
+  }
+
+ private:
+  const nlohmann::json& j_;
+  std::string where_;
+  std::set<std::string> seen_;
+};
+
+}  // namespace
+
+// ---- parameters ----------------------------------------------------------------------------------------------
+
+void SegmentationParams::validate() const {
+  auto level = [](const char* name, double v) {
+    if (!std::isfinite(v) || v < 0.0 || v > 255.0)
+      throw InputError(fmt::format("segmentation: {} = {} must be an 8-bit level in [0, 255]", name, v));
+  };
+  level("rgb.lo", rgb.lo);
+  level("rgb.hi", rgb.hi);
+  if (rgb.lo > rgb.hi) throw InputError(fmt::format("segmentation: rgb.lo = {} exceeds rgb.hi = {}", rgb.lo, rgb.hi));
+  if (rgb.plus == rgb.minus)
+    throw InputError("segmentation: rgb.plus and rgb.minus are the same layer (" + enum_name(rgb.plus, kChannels) +
+                     "); their difference is always 0");
+  for (const auto& [name, v] : {std::pair{"hsv.lo_deg", hsv.lo_deg}, std::pair{"hsv.hi_deg", hsv.hi_deg}})
+    if (!std::isfinite(v) || v < 0.0 || v > 360.0)
+      throw InputError(fmt::format("segmentation: {} = {} must be a hue in [0, 360] degrees", name, v));
+  level("hsv.min_saturation", hsv.min_saturation);
+  level("hsv.min_value", hsv.min_value);
+  if (!std::isfinite(canny.low_threshold) || !std::isfinite(canny.high_threshold) || canny.low_threshold < 0.0 ||
+      canny.high_threshold < canny.low_threshold)
+    throw InputError(fmt::format("segmentation: canny thresholds {} / {} must satisfy 0 <= low <= high",
+                                 canny.low_threshold, canny.high_threshold));
+  if (canny.aperture != 3 && canny.aperture != 5 && canny.aperture != 7)
+    throw InputError(fmt::format("segmentation: canny.aperture = {} must be 3, 5 or 7", canny.aperture));
+  if (!std::isfinite(canny.blur_sigma_px) || canny.blur_sigma_px < 0.0)
+    throw InputError(fmt::format("segmentation: canny.blur_sigma_px = {} must be >= 0", canny.blur_sigma_px));
+  if (!std::isfinite(kernel_percent) || kernel_percent < 0.0 || kernel_percent > 50.0)
+    throw InputError(fmt::format("segmentation: kernel_percent = {} must be in [0, 50] percent of the image", kernel_percent));
+  if (!std::isfinite(min_area_px) || min_area_px < 0.0)
+    throw InputError(fmt::format("segmentation: min_area_px = {} must be >= 0 pixels", min_area_px));
+}
+
+nlohmann::json SegmentationParams::to_json() const {
+  return {{"method", to_string(method)},
+          {"rgb", {{"plus", enum_name(rgb.plus, kChannels)}, {"minus", enum_name(rgb.minus, kChannels)}, {"lo", rgb.lo},
+                   {"hi", rgb.hi}, {"band", enum_name(rgb.band, kBands)}}},
+          {"hsv", {{"lo_deg", hsv.lo_deg}, {"hi_deg", hsv.hi_deg}, {"band", enum_name(hsv.band, kBands)},
+                   {"min_saturation", hsv.min_saturation}, {"min_value", hsv.min_value}}},
+          {"canny", {{"low_threshold", canny.low_threshold}, {"high_threshold", canny.high_threshold},
+                     {"aperture", canny.aperture}, {"blur_sigma_px", canny.blur_sigma_px}}},
+          {"morphology", enum_name(morphology, kMorphology)},
+          {"kernel_percent", kernel_percent},
+          {"min_area_px", min_area_px},
+          {"max_objects", max_objects},
+          {"hue_statistics", to_string(hue_statistics)}};
+}
+
+SegmentationParams SegmentationParams::from_json(const nlohmann::json& j) {
+  SegmentationParams p;
+  FieldReader top(j, "segmentation");
+  if (const auto* m = top.get("method")) {
+    if (!m->is_string()) throw InputError("segmentation.method: expected a string, got " + m->dump());
+    p.method = parse_segmentation_method(m->get<std::string>());
+  }
+  if (const auto* r = top.get("rgb")) {
+    FieldReader f(*r, "segmentation.rgb");
+    f.choice("plus", p.rgb.plus, kChannels);
+    f.choice("minus", p.rgb.minus, kChannels);
+    f.number("lo", p.rgb.lo);
+    f.number("hi", p.rgb.hi);
+    f.choice("band", p.rgb.band, kBands);
+    f.finish();
+  }
+  if (const auto* h = top.get("hsv")) {
+    FieldReader f(*h, "segmentation.hsv");
+    f.number("lo_deg", p.hsv.lo_deg);
+    f.number("hi_deg", p.hsv.hi_deg);
+    f.choice("band", p.hsv.band, kBands);
+    f.number("min_saturation", p.hsv.min_saturation);
+    f.number("min_value", p.hsv.min_value);
+    f.finish();
+  }
+  if (const auto* c = top.get("canny")) {
+    FieldReader f(*c, "segmentation.canny");
+    f.number("low_threshold", p.canny.low_threshold);
+    f.number("high_threshold", p.canny.high_threshold);
+    f.integer("aperture", p.canny.aperture);
+    f.number("blur_sigma_px", p.canny.blur_sigma_px);
+    f.finish();
+  }
+  top.choice("morphology", p.morphology, kMorphology);
+  top.number("kernel_percent", p.kernel_percent);
+  top.number("min_area_px", p.min_area_px);
+  top.integer("max_objects", p.max_objects);
+  if (const auto* h = top.get("hue_statistics")) {
+    if (!h->is_string()) throw InputError("segmentation.hue_statistics: expected a string, got " + h->dump());
+    p.hue_statistics = parse_hue_statistics(h->get<std::string>());
+  }
+  top.finish();
+  p.validate();
+  return p;
+}
+
+// ---- segmentation --------------------------------------------------------------------------------------------
+
+ImageSegmenter::ImageSegmenter(SegmentationParams params) : params_(std::move(params)) { params_.validate(); }
+
+ImageSegmentation ImageSegmenter::segment(const cv::Mat& bgr) {
+  Frame f;
+  f.bgr = bgr;
+  return segment(f);
+}
+
+ImageSegmentation ImageSegmenter::segment(const Frame& frame) {
+  ImageSegmentation out;
+  segment(frame, out);
+  return out;
+}
+
+namespace {
+
+int channel_offset(Channel c) { return c == Channel::blue ? 0 : c == Channel::green ? 1 : 2; }  // BGR order
+
+bool in_band(double x, double lo, double hi, Band band) {
+  const bool inside = x >= lo && x <= hi;
+  return band == Band::pass ? inside : !inside;
+}
+
+}  // namespace
+
+void ImageSegmenter::make_mask(const cv::Mat& bgr) {
+  const int rows = bgr.rows, cols = bgr.cols;
+  mask_.create(rows, cols, CV_8UC1);
+  switch (params_.method) {
+    case SegmentationMethod::rgb_subtraction: {
+      // One pass: saturating difference of two layers, then the band as a 256-entry table.
+      std::array<std::uint8_t, 256> lut{};
+      for (int d = 0; d < 256; ++d) lut[d] = in_band(d, params_.rgb.lo, params_.rgb.hi, params_.rgb.band) ? 255 : 0;
+      const int plus = channel_offset(params_.rgb.plus), minus = channel_offset(params_.rgb.minus);
+      for (int y = 0; y < rows; ++y) {
+        const std::uint8_t* p = bgr.ptr<std::uint8_t>(y);
+        std::uint8_t* m = mask_.ptr<std::uint8_t>(y);
+        for (int x = 0; x < cols; ++x, p += 3) {
+          const int d = int(p[plus]) - int(p[minus]);
+          m[x] = lut[d > 0 ? d : 0];
+        }
+      }
+      break;
+    }
+    case SegmentationMethod::hsv_hue: {
+      // OpenCV's 8-bit hue is in 2-degree steps (0..179); each step is tested at its degree value.
+      cv::cvtColor(bgr, hsv_, cv::COLOR_BGR2HSV);
+      const auto& h = params_.hsv;
+      std::array<std::uint8_t, 256> hue_lut{}, s_lut{}, v_lut{};
+      for (int k = 0; k < 256; ++k) {
+        const double deg = 2.0 * k;
+        const bool inside = h.lo_deg <= h.hi_deg ? (deg >= h.lo_deg && deg <= h.hi_deg) : (deg >= h.lo_deg || deg <= h.hi_deg);
+        hue_lut[k] = (h.band == Band::pass ? inside : !inside) ? 255 : 0;
+        s_lut[k] = k >= h.min_saturation ? 255 : 0;
+        v_lut[k] = k >= h.min_value ? 255 : 0;
+      }
+      for (int y = 0; y < rows; ++y) {
+        const std::uint8_t* p = hsv_.ptr<std::uint8_t>(y);
+        std::uint8_t* m = mask_.ptr<std::uint8_t>(y);
+        for (int x = 0; x < cols; ++x, p += 3) m[x] = hue_lut[p[0]] & s_lut[p[1]] & v_lut[p[2]];
+      }
+      break;
+    }
+    case SegmentationMethod::canny: {
+      cv::cvtColor(bgr, gray_, cv::COLOR_BGR2GRAY);
+      if (params_.canny.blur_sigma_px > 0.0) cv::GaussianBlur(gray_, gray_, cv::Size(0, 0), params_.canny.blur_sigma_px);
+      cv::Canny(gray_, mask_, params_.canny.low_threshold, params_.canny.high_threshold, params_.canny.aperture);
+      break;
+    }
+  }
+  if (params_.morphology == Morphology::none) return;
+  // The structuring element is a percentage of the image's width and height (thesis 4.1.1).
+  if (kernel_for_ != bgr.size() || kernel_.empty()) {
+    // Odd sides keep the element centred: OpenCV's closing with an even element shifts the mask by a pixel.
+    auto odd = [&](int extent) { return 2 * int(std::lround(std::max(0.0, params_.kernel_percent / 100.0 * extent - 1.0) / 2.0)) + 1; };
+    const int kw = odd(cols), kh = odd(rows);
+    kernel_ = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(kw, kh));
+    kernel_for_ = bgr.size();
+  }
+  if (kernel_.rows == 1 && kernel_.cols == 1) return;  // a 1-pixel element changes nothing
+  cv::morphologyEx(mask_, work_, params_.morphology == Morphology::closing ? cv::MORPH_CLOSE : cv::MORPH_OPEN, kernel_);
+  std::swap(mask_, work_);
+}
+
+void ImageSegmenter::segment(const Frame& frame, ImageSegmentation& out) {
+  const cv::Mat& bgr = frame.bgr;
+  if (bgr.empty()) throw InputError(fmt::format("segmentation: the image from '{}' is empty", frame.source));
+  if (bgr.type() != CV_8UC3)
+    throw InputError(fmt::format("segmentation: the image from '{}' has OpenCV type {}; expected CV_8UC3 (BGR)",
+                                 frame.source, bgr.type()));
+  const bool has_depth = !frame.depth.empty();
+  if (has_depth) {
+    if (frame.depth.size() != bgr.size())
+      throw InputError(fmt::format("segmentation: depth image {}x{} does not match the colour image {}x{}",
+                                   frame.depth.cols, frame.depth.rows, bgr.cols, bgr.rows));
+    if (frame.depth.type() != CV_32FC1 && frame.depth.type() != CV_16UC1)
+      throw InputError(fmt::format("segmentation: depth image type {} must be CV_32FC1 (m) or CV_16UC1 (mm)",
+                                   frame.depth.type()));
+  }
+  if (frame.intrinsics) frame.intrinsics->validate();
+
+  make_mask(bgr);
+  out.width = bgr.cols;
+  out.height = bgr.rows;
+  out.objects.clear();
+  out.gaze.reset();
+
+  contours_.clear();
+  cv::findContours(mask_, contours_, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  region_.create(bgr.size(), CV_8UC1);
+  ColorAccumulator color(params_.hue_statistics), ring_color(params_.hue_statistics);
+  const bool edges = params_.method == SegmentationMethod::canny;
+
+  for (std::size_t i = 0; i < contours_.size(); ++i) {
+    const cv::Rect r = cv::boundingRect(contours_[i]);
+    if (double(r.area()) < params_.min_area_px) continue;  // an upper bound of the pixel count
+    // The object's pixels: its contour filled into a scratch region of the bounding box, the contour itself
+    // marked 128. Canny's edge pixels straddle the boundary, so they weigh one half and give no colour.
+    cv::Mat roi = region_(r);
+    roi.setTo(0);
+    cv::drawContours(roi, contours_, int(i), cv::Scalar(255), cv::FILLED, cv::LINE_8, cv::noArray(), 0, -r.tl());
+    if (edges) cv::drawContours(roi, contours_, int(i), cv::Scalar(128), 1, cv::LINE_8, cv::noArray(), 0, -r.tl());
+    color.reset();
+    ring_color.reset();
+    double weight = 0.0, sum_u = 0.0, sum_v = 0.0;
+    depths_.clear();
+    for (int y = 0; y < r.height; ++y) {
+      const std::uint8_t* m = roi.ptr<std::uint8_t>(y);
+      const std::uint8_t* p = bgr.ptr<std::uint8_t>(r.y + y) + 3 * r.x;
+      double row_w = 0.0, row_u = 0.0;
+      for (int x = 0; x < r.width; ++x) {
+        if (!m[x]) continue;
+        const double w = m[x] == 255 ? 1.0 : 0.5;
+        (m[x] == 255 ? color : ring_color).add(p[3 * x + 2], p[3 * x + 1], p[3 * x]);
+        row_w += w;
+        row_u += w * x;
+      }
+      weight += row_w;
+      sum_u += row_u + row_w * r.x;
+      sum_v += row_w * (r.y + y);
+      if (has_depth && row_w > 0.0) {
+        for (int x = 0; x < r.width; ++x) {
+          if (!m[x]) continue;
+          const float d = frame.depth.type() == CV_32FC1 ? frame.depth.at<float>(r.y + y, r.x + x)
+                                                          : 0.001f * frame.depth.at<std::uint16_t>(r.y + y, r.x + x);
+          if (std::isfinite(d) && d > 0.0f) depths_.push_back(d);
+        }
+      }
+    }
+    const double area = weight;
+    if (area < params_.min_area_px || area == 0.0) continue;
+
+    ImageObject obj;
+    obj.features.resize(kImageFeatureCount);
+    const cv::Point2d centroid(sum_u / area, sum_v / area);
+    contour_geometry(contours_[i], area, centroid,
+                     edges ? ContourPlacement::on_boundary : ContourPlacement::inner_pixels, obj.features);
+    put_color((color.count() > 0 ? color : ring_color).finish(), obj.features);
+    obj.contour = contours_[i];
+    obj.box = cv::minAreaRect(obj.contour);
+    obj.pixel = {centroid.x, centroid.y};
+    obj.touches_border = r.x == 0 || r.y == 0 || r.x + r.width == bgr.cols || r.y + r.height == bgr.rows;
+    if (!depths_.empty()) {
+      auto mid = depths_.begin() + static_cast<std::ptrdiff_t>(depths_.size() / 2);
+      std::nth_element(depths_.begin(), mid, depths_.end());
+      obj.depth_m = *mid;
+      if (frame.intrinsics) {
+        obj.camera = frame.intrinsics->deproject(centroid.x, centroid.y, *obj.depth_m);
+        if (frame.robot_from_camera) obj.robot = *frame.robot_from_camera * *obj.camera;
+      }
+    }
+    out.objects.push_back(std::move(obj));
+  }
+
+  // Largest first (ties broken by position, so the order never depends on contour discovery).
+  std::sort(out.objects.begin(), out.objects.end(), [](const ImageObject& a, const ImageObject& b) {
+    if (a.features[kArea] != b.features[kArea]) return a.features[kArea] > b.features[kArea];
+    if (a.pixel.y() != b.pixel.y()) return a.pixel.y() < b.pixel.y();
+    return a.pixel.x() < b.pixel.x();
+  });
+  if (params_.max_objects > 0 && out.objects.size() > params_.max_objects) out.objects.resize(params_.max_objects);
+
+  const Eigen::Vector2d centre(0.5 * (bgr.cols - 1), 0.5 * (bgr.rows - 1));
+  double best = 0.0;
+  for (std::size_t k = 0; k < out.objects.size(); ++k) {
+    const double d = (out.objects[k].pixel - centre).squaredNorm();
+    if (!out.gaze || d < best) {
+      out.gaze = k;
+      best = d;
+    }
+  }
+}
+
+// ---- output --------------------------------------------------------------------------------------------------
+
+namespace {
+nlohmann::json vec_json(const Eigen::Ref<const Eigen::VectorXd>& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
+  return a;
+}
+}  // namespace
+
+nlohmann::json to_json(const ImageSegmentation& seg) {
+  nlohmann::json objects = nlohmann::json::array();
+  const auto& names = image_feature_names();
+  for (std::size_t k = 0; k < seg.objects.size(); ++k) {
+    const ImageObject& o = seg.objects[k];
+    nlohmann::json features = nlohmann::json::object();
+    for (std::size_t i = 0; i < names.size(); ++i) features[names[i]] = o.features[static_cast<Eigen::Index>(i)];
+    nlohmann::json j = {{"index", k},
+                        {"features", features},
+                        {"pixel", vec_json(o.pixel)},
+                        {"touches_border", o.touches_border},
+                        {"gaze", seg.gaze && *seg.gaze == k},
+                        {"box", {{"center", {o.box.center.x, o.box.center.y}},
+                                 {"size", {o.box.size.width, o.box.size.height}},
+                                 {"angle_deg", o.box.angle}}}};
+    if (o.depth_m) j["depth_m"] = *o.depth_m;
+    if (o.camera) j["camera"] = vec_json(*o.camera);
+    if (o.robot) j["robot"] = vec_json(*o.robot);
+    objects.push_back(std::move(j));
+  }
+  nlohmann::json out = {{"width", seg.width}, {"height", seg.height}, {"objects", objects}};
+  out["gaze"] = seg.gaze ? nlohmann::json(*seg.gaze) : nlohmann::json(nullptr);
+  return out;
+}
+
+cv::Mat read_image(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(fmt::format("image '{}' does not exist", path));
+  if (std::filesystem::is_directory(path, ec)) throw InputError(fmt::format("image '{}' is a directory", path));
+  cv::Mat img;
+  try {
+    img = cv::imread(path, cv::IMREAD_COLOR);
+  } catch (const cv::Exception& e) {
+    throw InputError(fmt::format("image '{}' could not be decoded: {}", path, e.what()));
+  }
+  if (img.empty())
+    throw InputError(fmt::format("image '{}' is empty or not an image format OpenCV can read", path));
+  return img;
+}
+
+}  // namespace ris::vision

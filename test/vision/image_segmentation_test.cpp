@@ -1,0 +1,441 @@
+#include "ris/vision/image_segmentation.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <opencv2/imgcodecs.hpp>
+
+#include "ris/core/error.h"
+#include "ris/vision/image_features.h"
+#include "support/synthetic_images.h"
+#include "support/test_util.h"
+
+namespace ris::vision {
+namespace {
+
+using test::draw_disc;
+using test::draw_rect;
+
+const cv::Scalar kWhite(235, 235, 235);
+const cv::Scalar kBlue(200, 80, 30);  // BGR: B − G = 120, hue ≈ 215°
+
+SegmentationParams params_for(SegmentationMethod m) {
+  SegmentationParams p;
+  p.method = m;
+  p.hsv.lo_deg = 190;
+  p.hsv.hi_deg = 250;
+  p.hsv.min_saturation = 60;
+  return p;
+}
+
+const SegmentationMethod kMethods[] = {SegmentationMethod::rgb_subtraction, SegmentationMethod::hsv_hue,
+                                       SegmentationMethod::canny};
+
+double angle_diff_deg(double a, double b, double period) {
+  const double d = std::fmod(std::abs(a - b), period);
+  return std::min(d, period - d);
+}
+
+// ---- geometry on synthetic images with known truth -------------------------------------------------------------
+
+TEST(ImageSegmentation, DiscsMatchTheirGeometryWithEveryMethod) {
+  for (const SegmentationMethod m : kMethods) {
+    for (const double r : {20.0, 33.3, 61.7}) {
+      cv::Mat img(360, 480, CV_8UC3, kWhite);
+      const double cx = 241.37, cy = 170.81;
+      draw_disc(img, cx, cy, r, kBlue);
+      ImageSegmenter seg(params_for(m));
+      const ImageSegmentation out = seg.segment(img);
+      ASSERT_EQ(out.objects.size(), 1u) << to_string(m) << " r=" << r;
+      const Eigen::VectorXd& f = out.objects[0].features;
+      SCOPED_TRACE(to_string(m) + " r=" + std::to_string(r));
+      EXPECT_NEAR(f[kArea], std::numbers::pi * r * r, 0.02 * std::numbers::pi * r * r);
+      EXPECT_NEAR(f[kRectangularity], std::numbers::pi / 4.0, 0.03);
+      EXPECT_GT(f[kSolidity], 0.97);
+      EXPECT_NEAR(f[kRadius], r, 0.02 * r);
+      EXPECT_NEAR(f[kCentroidX], cx, 0.1);
+      EXPECT_NEAR(f[kCentroidY], cy, 0.1);
+      EXPECT_NEAR(f[kAspectRatio], 1.0, 0.05);
+      EXPECT_NEAR(f[kArc], 2.0 * std::numbers::pi * r, 0.1 * 2.0 * std::numbers::pi * r);
+      EXPECT_FALSE(out.objects[0].touches_border);
+    }
+  }
+}
+
+TEST(ImageSegmentation, RotatedRectanglesGiveAngleAndAxes) {
+  for (const SegmentationMethod m : kMethods) {
+    for (const double angle : {0.0, 7.5, 30.0, 45.0, 61.0, 90.0, 118.0, 151.0, 179.0}) {
+      cv::Mat img(400, 400, CV_8UC3, kWhite);
+      const double a = 160.0, b = 70.0;
+      draw_rect(img, 200.4, 199.7, a, b, angle, kBlue);
+      ImageSegmenter seg(params_for(m));
+      const ImageSegmentation out = seg.segment(img);
+      ASSERT_EQ(out.objects.size(), 1u);
+      const Eigen::VectorXd& f = out.objects[0].features;
+      SCOPED_TRACE(to_string(m) + " angle=" + std::to_string(angle));
+      EXPECT_LE(angle_diff_deg(f[kRotation], angle, 180.0), 1.0) << f[kRotation];
+      EXPECT_GE(f[kRotation], 0.0);
+      EXPECT_LT(f[kRotation], 180.0);
+      EXPECT_NEAR(f[kMaxAxis], a, 0.02 * a);
+      EXPECT_NEAR(f[kMinAxis], b, 0.02 * b);
+      EXPECT_NEAR(f[kArea], a * b, 0.02 * a * b);
+      EXPECT_NEAR(f[kRectangularity], 1.0, 0.03);
+      EXPECT_GT(f[kSolidity], 0.98);
+      EXPECT_NEAR(f[kAspectRatio], b / a, 0.02);
+    }
+  }
+}
+
+TEST(ImageSegmentation, FlatColoursGiveExactMeansAndZeroDeviation) {
+  struct Case {
+    cv::Scalar bgr;
+    double h, s, v;
+  };
+  // HSV by hand: V = max, S = 255 (max − min) / max, H from the hexcone.
+  const Case cases[] = {{{50, 100, 200}, 20.0, 255.0 * 150 / 200, 200.0},
+                        {{200, 80, 30}, 240.0 - 60.0 * 50 / 170, 255.0 * 170 / 200, 200.0},
+                        {{60, 180, 20}, 120.0 + 60.0 * 40 / 160, 255.0 * 160 / 180, 180.0},
+                        {{255, 0, 255}, 300.0, 255.0, 255.0}};
+  for (const Case& c : cases) {
+    cv::Mat img(200, 200, CV_8UC3, cv::Scalar(0, 0, 0));
+    draw_rect(img, 100, 100, 80, 50, 20, c.bgr);
+    SegmentationParams p;
+    p.method = SegmentationMethod::canny;
+    ImageSegmenter seg(p);
+    const ImageSegmentation out = seg.segment(img);
+    ASSERT_EQ(out.objects.size(), 1u);
+    const Eigen::VectorXd& f = out.objects[0].features;
+    EXPECT_DOUBLE_EQ(f[kRMean], c.bgr[2]);
+    EXPECT_DOUBLE_EQ(f[kGMean], c.bgr[1]);
+    EXPECT_DOUBLE_EQ(f[kBMean], c.bgr[0]);
+    EXPECT_NEAR(f[kHMean], c.h, 1e-9);
+    EXPECT_NEAR(f[kSMean], c.s, 1e-9);
+    EXPECT_NEAR(f[kVMean], c.v, 1e-9);
+    for (const auto i : {kRStd, kGStd, kBStd, kHStd, kSStd, kVStd}) EXPECT_EQ(f[i], 0.0) << image_feature_names()[i];
+  }
+}
+
+TEST(ImageSegmentation, HueStatisticsAcrossRedAreCircularByDefaultAndLinearOnRequest) {
+  // Left half hue 350°, right half hue 10°: one object straddling red.
+  cv::Mat img(100, 200, CV_8UC3, cv::Scalar(0, 0, 0));
+  cv::rectangle(img, cv::Rect(50, 30, 50, 40), cv::Scalar(43, 0, 255), cv::FILLED);   // H = 360 − 60·43/255
+  cv::rectangle(img, cv::Rect(100, 30, 50, 40), cv::Scalar(0, 43, 255), cv::FILLED);  // H = 60·43/255
+  SegmentationParams p;
+  p.rgb = {Channel::red, Channel::green, 100, 255, Band::pass};
+  const double h = 60.0 * 43 / 255;
+  {
+    const auto out = ImageSegmenter(p).segment(img);
+    ASSERT_EQ(out.objects.size(), 1u);
+    EXPECT_NEAR(angle_diff_deg(out.objects[0].features[kHMean], 0.0, 360.0), 0.0, 1e-9);
+    EXPECT_NEAR(out.objects[0].features[kHStd], std::sqrt(-2.0 * std::log(std::cos(h * std::numbers::pi / 180))) * 180 / std::numbers::pi, 1e-6);
+  }
+  p.hue_statistics = HueStatistics::linear;
+  {
+    const auto out = ImageSegmenter(p).segment(img);
+    ASSERT_EQ(out.objects.size(), 1u);
+    EXPECT_NEAR(out.objects[0].features[kHMean], 180.0, 1e-9);
+    EXPECT_NEAR(out.objects[0].features[kHStd], 180.0 - h, 1e-9);
+  }
+}
+
+// ---- the three methods -------------------------------------------------------------------------------------------
+
+cv::Mat three_colour_scene() {
+  cv::Mat img(300, 400, CV_8UC3, kWhite);
+  draw_disc(img, 80, 80, 30, cv::Scalar(200, 80, 30));    // blue
+  draw_disc(img, 200, 150, 35, cv::Scalar(40, 180, 40));  // green
+  draw_rect(img, 320, 200, 80, 40, 20, cv::Scalar(30, 30, 210));  // red
+  return img;
+}
+
+TEST(ImageSegmentation, RgbSubtractionBandPassFindsTheColourAndBandRejectRemovesTheBackground) {
+  const cv::Mat img = three_colour_scene();
+  SegmentationParams p;  // default: B − G, pass [50, 255]
+  auto out = ImageSegmenter(p).segment(img);
+  ASSERT_EQ(out.objects.size(), 1u);
+  EXPECT_NEAR(out.objects[0].pixel.x(), 80.0, 0.5);
+  p.rgb.plus = Channel::red;
+  p.rgb.minus = Channel::green;
+  out = ImageSegmenter(p).segment(img);
+  ASSERT_EQ(out.objects.size(), 1u);
+  EXPECT_NEAR(out.objects[0].pixel.x(), 320.0, 0.5);
+  // Background known: |B − G| of white is ~0, so rejecting [0, 20] of G − R keeps... only green here; use R − B
+  // reject to drop the background (R − B = 0 on white) and keep the red object only.
+  p.rgb.plus = Channel::green;
+  p.rgb.minus = Channel::blue;
+  p.rgb.lo = 0;
+  p.rgb.hi = 20;
+  p.rgb.band = Band::reject;
+  out = ImageSegmenter(p).segment(img);
+  ASSERT_EQ(out.objects.size(), 1u);
+  EXPECT_NEAR(out.objects[0].pixel.x(), 200.0, 0.5);
+}
+
+TEST(ImageSegmentation, HsvHueBandsPassRejectAndWrapThroughRed) {
+  const cv::Mat img = three_colour_scene();
+  SegmentationParams p;
+  p.method = SegmentationMethod::hsv_hue;
+  p.hsv.min_saturation = 60;
+  p.hsv.lo_deg = 90;
+  p.hsv.hi_deg = 150;
+  auto out = ImageSegmenter(p).segment(img);
+  ASSERT_EQ(out.objects.size(), 1u);
+  EXPECT_NEAR(out.objects[0].pixel.x(), 200.0, 0.5);
+  p.hsv.lo_deg = 340;  // wraps: 340..360 and 0..20
+  p.hsv.hi_deg = 20;
+  out = ImageSegmenter(p).segment(img);
+  ASSERT_EQ(out.objects.size(), 1u);
+  EXPECT_NEAR(out.objects[0].pixel.x(), 320.0, 0.5);
+  p.hsv.band = Band::reject;  // everything saturated but red
+  out = ImageSegmenter(p).segment(img);
+  ASSERT_EQ(out.objects.size(), 2u);
+  // Without the saturation guard, the white background (hue 0) is red to a pure hue filter.
+  p.hsv.band = Band::pass;
+  p.hsv.min_saturation = 0;
+  out = ImageSegmenter(p).segment(img);
+  ASSERT_FALSE(out.objects.empty());
+  EXPECT_GT(out.objects[0].features[kArea], 0.5 * img.total());
+}
+
+TEST(ImageSegmentation, CannyFindsEveryObjectAndFillsItsContour) {
+  const cv::Mat img = three_colour_scene();
+  SegmentationParams p;
+  p.method = SegmentationMethod::canny;
+  const auto out = ImageSegmenter(p).segment(img);
+  ASSERT_EQ(out.objects.size(), 3u);
+  EXPECT_NEAR(out.objects[0].features[kArea], std::numbers::pi * 35 * 35, 0.02 * std::numbers::pi * 35 * 35);
+  EXPECT_NEAR(out.objects[1].features[kArea], 80.0 * 40.0, 0.02 * 80 * 40);
+}
+
+TEST(ImageSegmentation, ClosingKernelIsAPercentageOfTheImageAndJoinsNearbyPieces) {
+  cv::Mat img(400, 600, CV_8UC3, kWhite);
+  cv::rectangle(img, cv::Rect(100, 100, 100, 60), kBlue, cv::FILLED);
+  cv::rectangle(img, cv::Rect(204, 100, 100, 60), kBlue, cv::FILLED);  // a 4-pixel gap
+  SegmentationParams p;
+  p.morphology = Morphology::none;
+  EXPECT_EQ(ImageSegmenter(p).segment(img).objects.size(), 2u);
+  p.morphology = Morphology::closing;
+  p.kernel_percent = 1.0;  // 6 × 4 px: bridges the 4-pixel horizontal gap
+  EXPECT_EQ(ImageSegmenter(p).segment(img).objects.size(), 1u);
+  p.kernel_percent = 0.5;  // 3 × 2 px: does not
+  EXPECT_EQ(ImageSegmenter(p).segment(img).objects.size(), 2u);
+  // Opening removes specks smaller than the element.
+  cv::rectangle(img, cv::Rect(400, 300, 3, 3), kBlue, cv::FILLED);
+  p.min_area_px = 0;
+  p.kernel_percent = 1.0;
+  EXPECT_EQ(ImageSegmenter(p).segment(img).objects.size(), 2u);
+  p.morphology = Morphology::opening;
+  EXPECT_EQ(ImageSegmenter(p).segment(img).objects.size(), 2u);  // the 3×3 speck is gone, the rects stay apart
+}
+
+TEST(ImageSegmentation, MinimumAreaAndMaximumCountKeepTheLargest) {
+  cv::Mat img(300, 400, CV_8UC3, kWhite);
+  draw_disc(img, 60, 60, 10, kBlue);    // ~314 px
+  draw_disc(img, 200, 100, 30, kBlue);  // ~2827 px
+  draw_disc(img, 300, 200, 20, kBlue);  // ~1257 px
+  SegmentationParams p;
+  p.min_area_px = 500;
+  auto out = ImageSegmenter(p).segment(img);
+  ASSERT_EQ(out.objects.size(), 2u);
+  EXPECT_GT(out.objects[0].features[kArea], out.objects[1].features[kArea]);
+  p.min_area_px = 0;
+  p.max_objects = 1;
+  out = ImageSegmenter(p).segment(img);
+  ASSERT_EQ(out.objects.size(), 1u);
+  EXPECT_NEAR(out.objects[0].pixel.x(), 200.0, 0.5);
+}
+
+TEST(ImageSegmentation, BorderObjectsAreFlaggedAndGazeIsNearestTheCentre) {
+  cv::Mat img(300, 400, CV_8UC3, kWhite);
+  draw_disc(img, 10, 150, 30, kBlue);   // cut by the left edge
+  draw_disc(img, 210, 140, 20, kBlue);  // near the centre (199.5, 149.5)
+  draw_disc(img, 330, 60, 40, kBlue);
+  const auto out = ImageSegmenter().segment(img);
+  ASSERT_EQ(out.objects.size(), 3u);
+  ASSERT_TRUE(out.gaze.has_value());
+  EXPECT_NEAR(out.objects[*out.gaze].pixel.x(), 210.0, 0.5);
+  int flagged = 0;
+  for (const auto& o : out.objects) {
+    flagged += o.touches_border;
+    EXPECT_EQ(o.touches_border, o.pixel.x() < 50.0);
+  }
+  EXPECT_EQ(flagged, 1);
+}
+
+TEST(ImageSegmentation, AFrameWithoutObjectsIsAnEmptyResult) {
+  const cv::Mat img(240, 320, CV_8UC3, kWhite);
+  for (const SegmentationMethod m : kMethods) {
+    ImageSegmenter seg(params_for(m));
+    const auto out = seg.segment(img);
+    EXPECT_TRUE(out.objects.empty());
+    EXPECT_FALSE(out.gaze.has_value());
+    EXPECT_EQ(out.width, 320);
+    EXPECT_TRUE(to_json(out)["gaze"].is_null());
+  }
+}
+
+TEST(ImageSegmentation, DepthAndIntrinsicsGiveCameraAndRobotFramePositions) {
+  cv::Mat img(480, 640, CV_8UC3, kWhite);
+  draw_disc(img, 400.0, 300.0, 25.0, kBlue);
+  Frame frame;
+  frame.bgr = img;
+  frame.depth = cv::Mat(480, 640, CV_16UC1, cv::Scalar(1500));  // table at 1.5 m
+  cv::circle(frame.depth, cv::Point(400, 300), 25, cv::Scalar(1200), cv::FILLED);  // object at 1.2 m
+  frame.depth.at<std::uint16_t>(300, 400) = 0;  // a missing reading is ignored
+  const PinholeIntrinsics k{525.0, 525.0, 319.5, 239.5};
+  frame.intrinsics = k;
+  Eigen::Isometry3d robot_from_camera = Eigen::Isometry3d::Identity();
+  robot_from_camera.translate(Eigen::Vector3d(0.1, 0.0, 1.0));
+  robot_from_camera.rotate(Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitX()));
+  frame.robot_from_camera = robot_from_camera;
+  const auto out = ImageSegmenter().segment(frame);
+  ASSERT_EQ(out.objects.size(), 1u);
+  const ImageObject& o = out.objects[0];
+  ASSERT_TRUE(o.depth_m && o.camera && o.robot);
+  EXPECT_NEAR(*o.depth_m, 1.2, 1e-6);
+  const Eigen::Vector3d expected_cam((o.pixel.x() - 319.5) * 1.2 / 525.0, (o.pixel.y() - 239.5) * 1.2 / 525.0, 1.2);
+  EXPECT_LT((*o.camera - expected_cam).norm(), 1e-6);
+  EXPECT_NEAR(o.camera->x(), (400.0 - 319.5) * 1.2 / 525.0, 1e-3);
+  EXPECT_LT((*o.robot - robot_from_camera * expected_cam).norm(), 1e-6);
+  EXPECT_NEAR(o.robot->z(), 1.0 - 1.2, 1e-6);  // the camera looks down from 1 m
+  // Without intrinsics: depth but no camera point.
+  frame.intrinsics.reset();
+  const auto no_k = ImageSegmenter().segment(frame);
+  EXPECT_TRUE(no_k.objects[0].depth_m.has_value());
+  EXPECT_FALSE(no_k.objects[0].camera.has_value());
+}
+
+// ---- bad input -----------------------------------------------------------------------------------------------------
+
+TEST(ImageSegmentation, BadFramesGetClearErrors) {
+  ImageSegmenter seg;
+  Frame f;
+  f.source = "cam.png";
+  RIS_EXPECT_THROW_MSG(seg.segment(f), InputError, "cam.png", "empty");
+  f.bgr = cv::Mat(10, 10, CV_8UC1, cv::Scalar(0));
+  RIS_EXPECT_THROW_MSG(seg.segment(f), InputError, "CV_8UC3");
+  f.bgr = cv::Mat(10, 10, CV_8UC3, cv::Scalar(0, 0, 0));
+  f.depth = cv::Mat(5, 5, CV_32FC1, cv::Scalar(1.0f));
+  RIS_EXPECT_THROW_MSG(seg.segment(f), InputError, "5x5", "10x10");
+  f.depth = cv::Mat(10, 10, CV_8UC1, cv::Scalar(1));
+  RIS_EXPECT_THROW_MSG(seg.segment(f), InputError, "CV_32FC1");
+}
+
+TEST(ImageSegmentation, UnreadableImagesNameThePath) {
+  test::TempDir dir;
+  RIS_EXPECT_THROW_MSG(read_image((dir / "missing.png").string()), InputError, "missing.png", "does not exist");
+  {
+    std::ofstream(dir / "garbage.png") << "this is not a PNG";
+  }
+  RIS_EXPECT_THROW_MSG(read_image((dir / "garbage.png").string()), InputError, "garbage.png", "not an image");
+  {
+    std::ofstream(dir / "empty.jpg");
+  }
+  RIS_EXPECT_THROW_MSG(read_image((dir / "empty.jpg").string()), InputError, "empty.jpg");
+  RIS_EXPECT_THROW_MSG(read_image(dir.path().string()), InputError, "directory");
+  // A greyscale PNG is read as BGR.
+  cv::imwrite((dir / "grey.png").string(), cv::Mat(8, 8, CV_8UC1, cv::Scalar(7)));
+  const cv::Mat grey = read_image((dir / "grey.png").string());
+  EXPECT_EQ(grey.type(), CV_8UC3);
+  EXPECT_EQ(grey.at<cv::Vec3b>(3, 3), cv::Vec3b(7, 7, 7));
+}
+
+TEST(SegmentationParams, ValidateNamesTheBadField) {
+  SegmentationParams p;
+  p.rgb.lo = 300;
+  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "rgb.lo", "300");
+  p = {};
+  p.rgb.minus = Channel::blue;
+  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "same layer", "blue");
+  p = {};
+  p.hsv.hi_deg = 400;
+  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "hsv.hi_deg", "400");
+  p = {};
+  p.canny.aperture = 4;
+  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "canny.aperture", "4");
+  p = {};
+  p.kernel_percent = std::nan("");
+  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "kernel_percent", "nan");
+  p = {};
+  p.min_area_px = -1;
+  RIS_EXPECT_THROW_MSG(ImageSegmenter{p}, InputError, "min_area_px", "-1");
+}
+
+TEST(SegmentationParams, JsonRoundTripsAndRejectsUnknownFields) {
+  SegmentationParams p;
+  p.method = SegmentationMethod::hsv_hue;
+  p.rgb = {Channel::red, Channel::blue, 10, 200, Band::reject};
+  p.hsv = {340, 20, Band::reject, 50, 30};
+  p.canny = {20, 90, 5, 0.0};
+  p.morphology = Morphology::opening;
+  p.kernel_percent = 2.5;
+  p.min_area_px = 12;
+  p.max_objects = 4;
+  p.hue_statistics = HueStatistics::linear;
+  const SegmentationParams q = SegmentationParams::from_json(p.to_json());
+  EXPECT_EQ(q.to_json(), p.to_json());
+  EXPECT_EQ(q.rgb.plus, Channel::red);
+  EXPECT_EQ(q.max_objects, 4u);
+  // Fields left out keep their defaults.
+  EXPECT_EQ(SegmentationParams::from_json({{"method", "canny"}}).to_json()["rgb"], SegmentationParams{}.to_json()["rgb"]);
+  RIS_EXPECT_THROW_MSG(SegmentationParams::from_json({{"methd", "canny"}}), InputError, "unknown field", "methd");
+  RIS_EXPECT_THROW_MSG(SegmentationParams::from_json({{"method", "sobel"}}), InputError, "sobel", "rgb, hsv or canny");
+  RIS_EXPECT_THROW_MSG(SegmentationParams::from_json({{"rgb", {{"plus", "violet"}}}}), InputError, "violet",
+                       "red, green, blue");
+  RIS_EXPECT_THROW_MSG(SegmentationParams::from_json({{"hsv", {{"lo_deg", "low"}}}}), InputError, "hsv.lo_deg",
+                       "number");
+  RIS_EXPECT_THROW_MSG(SegmentationParams::from_json({{"max_objects", -2}}), InputError, "max_objects");
+}
+
+// ---- schema ------------------------------------------------------------------------------------------------------
+
+TEST(ImageFeatureSchema, HasTheThesisFeaturesInOrderWithUnitsAndPeriodicAngles) {
+  const grounding::FeatureSchema s = image_feature_schema(640, 480);
+  ASSERT_EQ(s.size(), std::size_t{kImageFeatureCount});
+  EXPECT_EQ(s[kCentroidX].name, "centroid_x");
+  EXPECT_EQ(s[kCentroidX].hi, 640.0);
+  EXPECT_EQ(s[kArea].hi, 640.0 * 480.0);
+  EXPECT_TRUE(s[kRotation].periodic);
+  EXPECT_EQ(s[kRotation].hi, 180.0);
+  EXPECT_TRUE(s[kHMean].periodic);
+  EXPECT_EQ(s[kHMean].unit, "deg");
+  EXPECT_FALSE(s[kSMean].periodic);
+  EXPECT_EQ(s[kVStd].name, "v_std");
+  RIS_EXPECT_THROW_MSG(image_feature_schema(0, 480), InputError, "0x480");
+}
+
+TEST(ImageFeatureSchema, SubsetsAreChosenByName) {
+  const grounding::FeatureSchema s = image_feature_schema(100, 100);
+  const std::vector<std::string> names = {"centroid_y", "centroid_x", "h_mean"};
+  const grounding::FeatureSchema sub = select_schema(s, names);
+  ASSERT_EQ(sub.size(), 3u);
+  EXPECT_EQ(sub[0].name, "centroid_y");
+  EXPECT_TRUE(sub[2].periodic);
+  Eigen::VectorXd f = Eigen::VectorXd::LinSpaced(kImageFeatureCount, 0, kImageFeatureCount - 1);
+  EXPECT_EQ(select_features(s, f, names), Eigen::Vector3d(1, 0, kHMean));
+  RIS_EXPECT_THROW_MSG(select_schema(s, {"hue"}), InputError, "unknown feature 'hue'", "h_mean");
+}
+
+TEST(Color, RgbToHsvMatchesTheHexconeModel) {
+  const Hsv red = rgb_to_hsv(255, 0, 0);
+  EXPECT_EQ(red.h, 0.0);
+  EXPECT_EQ(red.s, 255.0);
+  EXPECT_EQ(rgb_to_hsv(0, 255, 0).h, 120.0);
+  EXPECT_EQ(rgb_to_hsv(0, 0, 255).h, 240.0);
+  EXPECT_EQ(rgb_to_hsv(255, 0, 1).h, 360.0 - 60.0 / 255.0);
+  const Hsv grey = rgb_to_hsv(90, 90, 90);
+  EXPECT_EQ(grey.h, 0.0);
+  EXPECT_EQ(grey.s, 0.0);
+  EXPECT_EQ(grey.v, 90.0);
+  EXPECT_EQ(rgb_to_hsv(0, 0, 0).s, 0.0);
+  ColorAccumulator none;
+  for (double x : none.finish()) EXPECT_EQ(x, 0.0);
+  RIS_EXPECT_THROW_MSG(parse_hue_statistics("polar"), InputError, "polar", "circular or linear");
+}
+
+}  // namespace
+}  // namespace ris::vision
