@@ -36,5 +36,6 @@ nlohmann::json read_json_file(const std::filesystem::path& path);
 void register_knowledge_commands(CLI::App& app);
 void register_inference_commands(CLI::App& app);
 void register_experiment_commands(CLI::App& app);
+void register_vision_commands(CLI::App& app);
 
 }  // namespace ris::app

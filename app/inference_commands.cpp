@@ -8,6 +8,8 @@
 #include "common.h"
 #include "ris/core/error.h"
 #include "ris/inference/recognition.h"
+#include "ris/vision/overlay.h"
+#include "vision_options.h"
 
 namespace ris::app {
 
@@ -25,6 +27,9 @@ struct RecognizeCmd {
   PredictArgs predict;
   std::vector<std::string> words;
   std::string scene;
+  std::string image;
+  std::string overlay;
+  VisionArgs vision;
   std::string metric = "predictor";
   bool json = false;
 };
@@ -131,18 +136,44 @@ void register_inference_commands(CLI::App& app) {
   CLI::App* recognize = app.add_subcommand("recognize", "Rank a scene's objects by how well they fit the words (I_2A)");
   add_db_option(*recognize, ra->store);
   add_predict_options(*recognize, ra->predict);
-  recognize->add_option("--scene", ra->scene, "Scene objects: JSON or CSV (label, features..., [x, y, z])")->required();
+  recognize->add_option("--scene", ra->scene, "Scene objects: JSON or CSV (label, features..., [x, y, z])");
+  recognize->add_option("--image", ra->image, "Or: segment this image and rank its objects");
+  recognize->add_option("--overlay", ra->overlay, "With --image: write an overlay PNG with the winner marked");
+  add_vision_options(*recognize, ra->vision);
   recognize->add_option("--metric", ra->metric, "predictor (the predictor's own metric) or euclidean (the thesis')")
       ->capture_default_str()
       ->check(CLI::IsMember({"predictor", "euclidean"}));
   recognize->add_option("words", ra->words, "Query words")->required();
   recognize->add_flag("--json", ra->json, "Print JSON");
   recognize->callback([ra] {
+    if (ra->scene.empty() == ra->image.empty())
+      throw InputError("ris recognize: give the scene either with --scene or with --image, exactly one of them");
+    if (!ra->overlay.empty() && ra->image.empty()) throw InputError("ris recognize: --overlay needs --image");
     grounding::Store store(ra->store.db, {.create_if_missing = false, .read_only = true});
-    const auto scene = read_scene(ra->scene, store.cloud().dimension());
+    std::vector<inference::SceneObject> scene;
+    vision::Frame frame;
+    vision::ImageSegmentation seg;
+    if (!ra->image.empty()) {
+      frame.bgr = vision::read_image(ra->image);
+      frame.source = ra->image;
+      attach_geometry(ra->vision, frame);
+      seg = vision::ImageSegmenter(segmentation_params(ra->vision)).segment(frame);
+      scene = scene_from_image(seg, image_feature_subset(store.cloud().schema()));
+    } else {
+      scene = read_scene(ra->scene, store.cloud().dimension());
+    }
     auto predictor = make_predictor(ra->predict);
     const inference::Prediction p = predictor->predict(store.cloud(), ra->words);
     const inference::Ranking r = inference::recognize(p, store.cloud().schema(), scene, inference::parse_metric(ra->metric));
+    if (!ra->overlay.empty()) {
+      std::vector<std::string> labels;
+      for (std::size_t k = 0; k < scene.size(); ++k) labels.push_back(scene[k].label);
+      for (std::size_t i = 0; i < r.matches.size(); ++i)
+        labels[r.matches[i].index] += fmt::format(" {}. d={:.2f}", i + 1, r.matches[i].distance);
+      std::optional<std::size_t> winner;
+      if (!r.matches.empty()) winner = r.matches[0].index;
+      vision::write_image(ra->overlay, vision::draw_overlay(frame.bgr, seg, labels, winner));
+    }
     if (ra->json) {
       nlohmann::json ranked = nlohmann::json::array();
       for (const auto& m : r.matches) {

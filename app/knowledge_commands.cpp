@@ -6,6 +6,8 @@
 #include "common.h"
 #include "ris/core/error.h"
 #include "ris/grounding/exchange.h"
+#include "ris/vision/image_features.h"
+#include "vision_options.h"
 
 namespace ris::app {
 
@@ -18,6 +20,9 @@ struct TeachArgs {
   std::string source = "cli";
   std::string image_path;
   bool allow_growth = false;
+  std::string image;                       // teach from an image: ground the gazed object
+  std::vector<std::string> feature_names;  // which image features a new store keeps
+  VisionArgs vision;
 };
 
 struct ListArgs {
@@ -39,19 +44,56 @@ void register_knowledge_commands(CLI::App& app) {
   add_db_option(*teach, teach_args->store);
   teach->add_option("words", teach_args->words, "Descriptive words, e.g. red large square")->required();
   teach->add_option("-f,--features", teach_args->features, "Feature values in schema order, comma separated")
-      ->required()
+      ->delimiter(',');
+  teach->add_option("--image", teach_args->image,
+                    "Measure the features on this image instead: the object at the centre of the gaze is grounded");
+  teach->add_option("--feature-names", teach_args->feature_names,
+                    "With --image into a new store: the image features to keep (default all 23), e.g. "
+                    "centroid_x,centroid_y,h_mean")
       ->delimiter(',');
   teach->add_option("--source", teach_args->source, "Provenance: where the features came from")->capture_default_str();
   teach->add_option("--image-path", teach_args->image_path, "Provenance: the image the features were measured on");
   teach->add_flag("--allow-growth", teach_args->allow_growth, "Accept more features than the store's dimension");
+  add_vision_options(*teach, teach_args->vision);
   teach->callback([teach_args] {
-    grounding::Store store(teach_args->store.db);
-    const Eigen::VectorXd f = Eigen::Map<const Eigen::VectorXd>(teach_args->features.data(),
-                                                               static_cast<Eigen::Index>(teach_args->features.size()));
-    const std::int64_t id = store.push(teach_args->words, f, {teach_args->source, "", teach_args->image_path},
-                                       {teach_args->allow_growth});
-    std::cout << fmt::format("push {}: {} point(s) in a {}-dimensional Feature Space ({})\n", id,
-                             teach_args->words.size(), store.cloud().dimension(), store.path().string());
+    const TeachArgs& a = *teach_args;
+    if (a.image.empty() == a.features.empty())
+      throw InputError("ris teach: give the features either with --features or with --image, exactly one of them");
+    grounding::Store store(a.store.db);
+    Eigen::VectorXd f;
+    grounding::Provenance provenance{a.source, "", a.image_path};
+    if (a.features.empty()) {
+      // Perception: segment the image, take the gazed object, keep the store's image features.
+      vision::Frame frame;
+      frame.bgr = vision::read_image(a.image);
+      frame.source = a.image;
+      attach_geometry(a.vision, frame);
+      const vision::SegmentationParams params = segmentation_params(a.vision);
+      const vision::ImageSegmentation seg = vision::ImageSegmenter(params).segment(frame);
+      if (!seg.gaze)
+        throw InputError(fmt::format("ris teach: no object found in '{}' with the {} method; nothing was taught",
+                                     a.image, vision::to_string(params.method)));
+      const vision::ImageObject& obj = seg.objects[*seg.gaze];
+      const grounding::FeatureSchema full = vision::image_feature_schema(seg.width, seg.height);
+      std::vector<std::string> names = image_feature_subset(store.cloud().schema());
+      if (store.cloud().schema().empty()) {
+        if (!a.feature_names.empty()) names = a.feature_names;
+        store.set_schema(vision::select_schema(full, names));
+      } else if (!a.feature_names.empty() && a.feature_names != names) {
+        throw InputError("ris teach: --feature-names differs from the store's schema; a store keeps one schema");
+      }
+      f = vision::select_features(full, obj.features, names);
+      provenance.source = a.source == "cli" ? "vision:" + vision::to_string(params.method) : a.source;
+      provenance.image_path = a.image_path.empty() ? a.image : a.image_path;
+      std::cout << fmt::format("object #{} of {} at the centre of the gaze, pixel ({:.1f}, {:.1f}){}\n", *seg.gaze,
+                               seg.objects.size(), obj.pixel.x(), obj.pixel.y(),
+                               obj.touches_border ? "; it touches the image border, so it may be cut off" : "");
+    } else {
+      f = Eigen::Map<const Eigen::VectorXd>(a.features.data(), static_cast<Eigen::Index>(a.features.size()));
+    }
+    const std::int64_t id = store.push(a.words, f, provenance, {a.allow_growth});
+    std::cout << fmt::format("push {}: {} point(s) in a {}-dimensional Feature Space ({})\n", id, a.words.size(),
+                             store.cloud().dimension(), store.path().string());
   });
 
   auto words_args = std::make_shared<ListArgs>();

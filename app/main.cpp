@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "ris 0.1.0");
   ris::app::register_knowledge_commands(app);
+  ris::app::register_vision_commands(app);
   ris::app::register_inference_commands(app);
   ris::app::register_experiment_commands(app);
   try {

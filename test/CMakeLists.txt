@@ -29,7 +29,8 @@ ris_add_test(test_experiments
   DEPS ris::experiments opencv_imgcodecs GTest::gmock)
 
 if(RIS_BUILD_APP)
-  ris_add_test(test_cli SOURCES app/cli_test.cpp DEPS GTest::gmock)
+  ris_add_test(test_cli SOURCES app/cli_test.cpp app/vision_cli_test.cpp
+               DEPS GTest::gmock nlohmann_json::nlohmann_json opencv_imgcodecs opencv_videoio opencv_imgproc)
   target_compile_definitions(test_cli PRIVATE RIS_BINARY="$<TARGET_FILE:ris>")
   add_dependencies(test_cli ris)
 endif()

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <numbers>
 #include <numeric>
 #include <string>
 #include <utility>
@@ -301,9 +302,9 @@ std::shared_ptr<pcl::PolygonMesh> build_mesh(const ColorCloud& cloud, const pcl:
   gp3.setSearchRadius(params.mesh_radius * resolution);
   gp3.setMu(params.mesh_mu);
   gp3.setMaximumNearestNeighbors(params.mesh_max_neighbours);
-  gp3.setMaximumSurfaceAngle(M_PI / 4.0);  // 45°: neighbours whose normals deviate more are not connected
-  gp3.setMinimumAngle(M_PI / 18.0);        // 10°
-  gp3.setMaximumAngle(2.0 * M_PI / 3.0);   // 120°
+  gp3.setMaximumSurfaceAngle(std::numbers::pi / 4.0);  // 45°: neighbours whose normals deviate more are not connected
+  gp3.setMinimumAngle(std::numbers::pi / 18.0);        // 10°
+  gp3.setMaximumAngle(2.0 * std::numbers::pi / 3.0);   // 120°
   gp3.setNormalConsistency(false);
   gp3.setInputCloud(with_normals);
   gp3.setSearchMethod(std::make_shared<pcl::search::KdTree<pcl::PointXYZRGBNormal>>());
@@ -556,7 +557,7 @@ void CloudSegmenter::segment(const ColorCloud& cloud, CloudSegmentation& out,
   std::iota(w.remaining->begin(), w.remaining->end(), 0);
   const std::size_t min_for_plane = static_cast<std::size_t>(p.min_plane_points);
   for (int plane = 0; plane < p.max_planes && w.remaining->size() >= min_for_plane; ++plane) {
-    w.model->setInputCloud(w.voxels);
+    // The model was built on `voxels` (the same object, refilled every frame); only its indices change.
     w.model->setIndices(w.remaining);
     if (!fit_plane(w.model, w.ransac, p, plane, w.coefficients, w.inliers)) break;
     if (!dominant(w.inliers.size(), w.remaining->size(), p)) break;

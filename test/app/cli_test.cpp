@@ -8,39 +8,12 @@
 #include <fstream>
 #include <sys/wait.h>
 
+#include "support/cli_fixture.h"
+
 namespace {
 
-struct Result {
-  int code;
-  std::string out;  // stdout and stderr together
-};
-
-class Cli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("ris_cli_" + std::to_string(::getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-    db_ = (dir_ / "k.db").string();
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
-  Result ris(const std::string& args) const {
-    const std::string cmd = std::string(RIS_BINARY) + " " + args + " 2>&1";
-    FILE* pipe = ::popen(cmd.c_str(), "r");
-    std::string out;
-    std::array<char, 4096> buf{};
-    while (pipe && std::fgets(buf.data(), buf.size(), pipe)) out += buf.data();
-    const int status = pipe ? ::pclose(pipe) : -1;
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-  }
-  std::string db() const { return " --db " + db_; }
-
-  std::filesystem::path dir_;
-  std::string db_;
-};
-
+using ris::test::Cli;
+using ris::test::Result;
 using ::testing::HasSubstr;
 
 TEST_F(Cli, TeachWordsPredictRecognize) {

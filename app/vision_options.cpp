@@ -1,0 +1,133 @@
+#include "vision_options.h"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "common.h"
+#include "ris/core/error.h"
+#include "ris/vision/image_features.h"
+
+namespace ris::app {
+
+void add_vision_options(CLI::App& cmd, VisionArgs& a) {
+  const std::string g = "Segmentation";
+  cmd.add_option("--method", a.method, "rgb (layer subtraction), hsv (hue band) or canny (edges); default rgb")
+      ->check(CLI::IsMember({"rgb", "hsv", "canny"}))
+      ->group(g);
+  cmd.add_option("--seg-config", a.config_file, "JSON segmentation parameters (see README)")->group(g);
+  cmd.add_option("--channels", a.channels, "rgb: layers to subtract, e.g. B-G (find blue), R-G (find red)")->group(g);
+  cmd.add_option("--band", a.band, "rgb: band of the difference, lo,hi in [0,255]")->delimiter(',')->expected(2)->group(g);
+  cmd.add_option("--hue", a.hue, "hsv: hue band lo,hi in degrees (lo > hi wraps through red)")
+      ->delimiter(',')
+      ->expected(2)
+      ->group(g);
+  cmd.add_flag("--reject", a.reject, "rgb/hsv: band reject (the background's colour is known) instead of band pass")
+      ->group(g);
+  cmd.add_option("--min-saturation", a.min_saturation, "hsv: ignore pixels less saturated than this [0,255]")->group(g);
+  cmd.add_option("--min-value", a.min_value, "hsv: ignore pixels darker than this [0,255]")->group(g);
+  cmd.add_option("--canny", a.canny, "canny: hysteresis thresholds low,high")->delimiter(',')->expected(2)->group(g);
+  cmd.add_option("--kernel", a.kernel_percent, "morphology element, percent of the image size (default 1)")->group(g);
+  cmd.add_option("--morphology", a.morphology, "closing (default), opening or none")
+      ->check(CLI::IsMember({"closing", "opening", "none"}))
+      ->group(g);
+  cmd.add_option("--min-area", a.min_area, "drop objects smaller than this many pixels (default 50)")->group(g);
+  cmd.add_option("--max-objects", a.max_objects, "keep at most this many objects, largest first")->group(g);
+  const std::string p = "Positions";
+  cmd.add_option("--depth", a.depth, "depth image registered to the colour image (16-bit PNG in mm)")->group(p);
+  cmd.add_option("--intrinsics", a.intrinsics, "camera intrinsics fx,fy,cx,cy [px]")->delimiter(',')->expected(4)->group(p);
+  cmd.add_option("--transform", a.transform_file, "JSON 4x4 robot-from-camera transform O_H_CCD")->group(p);
+}
+
+namespace {
+vision::Channel parse_channel(char c, const std::string& spec) {
+  switch (c) {
+    case 'R': case 'r': return vision::Channel::red;
+    case 'G': case 'g': return vision::Channel::green;
+    case 'B': case 'b': return vision::Channel::blue;
+    default: throw InputError(fmt::format("--channels '{}': layers are R, G or B, e.g. B-G", spec));
+  }
+}
+}  // namespace
+
+vision::SegmentationParams segmentation_params(const VisionArgs& a) {
+  vision::SegmentationParams p =
+      a.config_file.empty() ? vision::SegmentationParams{} : vision::SegmentationParams::from_json(read_json_file(a.config_file));
+  if (!a.method.empty()) p.method = vision::parse_segmentation_method(a.method);
+  if (!a.channels.empty()) {
+    if (a.channels.size() != 3 || a.channels[1] != '-')
+      throw InputError(fmt::format("--channels '{}': expected two layers joined by '-', e.g. B-G", a.channels));
+    p.rgb.plus = parse_channel(a.channels[0], a.channels);
+    p.rgb.minus = parse_channel(a.channels[2], a.channels);
+  }
+  if (!a.band.empty()) {
+    p.rgb.lo = a.band[0];
+    p.rgb.hi = a.band[1];
+  }
+  if (!a.hue.empty()) {
+    p.hsv.lo_deg = a.hue[0];
+    p.hsv.hi_deg = a.hue[1];
+  }
+  if (a.reject) p.rgb.band = p.hsv.band = vision::Band::reject;
+  if (a.min_saturation) p.hsv.min_saturation = *a.min_saturation;
+  if (a.min_value) p.hsv.min_value = *a.min_value;
+  if (!a.canny.empty()) {
+    p.canny.low_threshold = a.canny[0];
+    p.canny.high_threshold = a.canny[1];
+  }
+  if (a.kernel_percent) p.kernel_percent = *a.kernel_percent;
+  if (!a.morphology.empty())
+    p.morphology = a.morphology == "closing" ? vision::Morphology::closing
+                   : a.morphology == "opening" ? vision::Morphology::opening
+                                               : vision::Morphology::none;
+  if (a.min_area) p.min_area_px = *a.min_area;
+  if (a.max_objects) p.max_objects = *a.max_objects;
+  p.validate();
+  return p;
+}
+
+void attach_geometry(const VisionArgs& a, vision::Frame& frame) {
+  if (!a.depth.empty()) {
+    frame.depth = cv::imread(a.depth, cv::IMREAD_ANYDEPTH);
+    if (frame.depth.empty()) throw InputError(fmt::format("depth image '{}' is missing or unreadable", a.depth));
+    if (frame.depth.type() != CV_16UC1 && frame.depth.type() != CV_32FC1)
+      throw InputError(fmt::format("depth image '{}' must be 16-bit (mm) or 32-bit float (m), single channel", a.depth));
+  }
+  if (!a.intrinsics.empty()) {
+    frame.intrinsics = vision::PinholeIntrinsics{a.intrinsics[0], a.intrinsics[1], a.intrinsics[2], a.intrinsics[3]};
+    frame.intrinsics->validate();
+  }
+  if (!a.transform_file.empty()) frame.robot_from_camera = vision::transform_from_json(read_json_file(a.transform_file));
+}
+
+std::vector<std::string> image_feature_subset(const grounding::FeatureSchema& store_schema) {
+  const auto& all = vision::image_feature_names();
+  if (store_schema.empty()) return {all.begin(), all.end()};
+  std::vector<std::string> names;
+  for (const auto& d : store_schema.defs()) {
+    if (std::find(all.begin(), all.end(), d.name) == all.end()) {
+      throw InputError(fmt::format(
+          "the store's feature '{}' is not an image feature: this store was not taught from images (its schema: "
+          "'ris schema'); use another --db",
+          d.name));
+    }
+    names.push_back(d.name);
+  }
+  return names;
+}
+
+std::vector<inference::SceneObject> scene_from_image(const vision::ImageSegmentation& seg,
+                                                     const std::vector<std::string>& names) {
+  const grounding::FeatureSchema full = vision::image_feature_schema(std::max(1, seg.width), std::max(1, seg.height));
+  std::vector<inference::SceneObject> scene;
+  for (std::size_t k = 0; k < seg.objects.size(); ++k) {
+    inference::SceneObject s;
+    s.label = fmt::format("#{}", k);
+    s.features = vision::select_features(full, seg.objects[k].features, names);
+    s.position = seg.objects[k].robot;  // robot frame only: recognition reports positions the arm can use
+    scene.push_back(std::move(s));
+  }
+  return scene;
+}
+
+}  // namespace ris::app

@@ -1,0 +1,50 @@
+// Command-line options shared by the subcommands that look at images (see, teach --image, recognize --image).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ris/grounding/feature_schema.h"
+#include "ris/inference/recognition.h"
+#include "ris/vision/frame.h"
+#include "ris/vision/image_segmentation.h"
+
+namespace ris::app {
+
+struct VisionArgs {
+  std::string config_file;              ///< JSON SegmentationParams; flags given override its fields.
+  std::string method;                   ///< rgb | hsv | canny
+  std::string channels;                 ///< e.g. "B-G": plus and minus RGB layers
+  std::vector<double> band;             ///< lo,hi of the RGB difference [0..255]
+  std::vector<double> hue;              ///< lo,hi [deg]
+  bool reject = false;                  ///< band reject instead of band pass (rgb and hsv)
+  std::optional<double> min_saturation; ///< [0..255]
+  std::optional<double> min_value;      ///< [0..255]
+  std::vector<double> canny;            ///< low,high thresholds
+  std::optional<double> kernel_percent;
+  std::string morphology;               ///< closing | opening | none
+  std::optional<double> min_area;
+  std::optional<std::size_t> max_objects;
+  std::string depth;                    ///< depth image (16-bit PNG in mm, or a 32-bit float EXR/TIFF in m)
+  std::vector<double> intrinsics;       ///< fx,fy,cx,cy [px]
+  std::string transform_file;           ///< JSON 4x4 O_H_CCD
+};
+
+void add_vision_options(CLI::App& cmd, VisionArgs& args);
+/// The segmentation parameters: the config file's (or the defaults), then each flag given.
+vision::SegmentationParams segmentation_params(const VisionArgs& args);
+/// Depth, intrinsics and transform from the options, attached to `frame`.
+void attach_geometry(const VisionArgs& args, vision::Frame& frame);
+
+/// The names of the image features a store works in: its schema's names when they are all image features,
+/// every image feature when the store has no schema yet. Throws InputError when the store's schema is not an
+/// image schema (e.g. it was taught from another sensor).
+std::vector<std::string> image_feature_subset(const grounding::FeatureSchema& store_schema);
+
+/// The objects of a segmented frame as recognition candidates, in the store's feature subset.
+std::vector<inference::SceneObject> scene_from_image(const vision::ImageSegmentation& seg,
+                                                     const std::vector<std::string>& names);
+
+}  // namespace ris::app

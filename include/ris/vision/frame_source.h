@@ -1,0 +1,108 @@
+// Where frames come from: image files, a folder of images, a video file, a V4L2 camera, or memory (the
+// simulated camera, or any caller that already holds images).
+#pragma once
+
+#include <deque>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "ris/vision/frame.h"
+
+namespace ris::vision {
+
+/// A stream of frames. next() fills `out` and returns true, or returns false at the end of the stream (a
+/// normal outcome); it throws InputError when a frame cannot be read (the message names the file or device).
+class FrameSource {
+ public:
+  virtual ~FrameSource() = default;
+  virtual bool next(Frame& out) = 0;
+  /// What the source reads, e.g. "3 image files", "video clip.avi", "camera /dev/video0".
+  virtual std::string describe() const = 0;
+};
+
+/// Still images, in the order given. A file that cannot be read is an InputError when its turn comes.
+class ImageFileSource : public FrameSource {
+ public:
+  explicit ImageFileSource(std::vector<std::filesystem::path> files);
+  bool next(Frame& out) override;
+  std::string describe() const override;
+
+ private:
+  std::vector<std::filesystem::path> files_;
+  std::size_t i_ = 0;
+};
+
+/// The image files of a folder (png, jpg, jpeg, bmp, tif, tiff, ppm, pgm, webp; not recursive), in name order.
+/// Throws InputError when the folder does not exist or holds no image file.
+std::unique_ptr<FrameSource> open_image_folder(const std::filesystem::path& folder);
+
+/// A video file read with OpenCV's videoio (FFmpeg). Throws InputError naming the file when it cannot be opened.
+class VideoFileSource : public FrameSource {
+ public:
+  explicit VideoFileSource(const std::filesystem::path& file);
+  ~VideoFileSource() override;
+  bool next(Frame& out) override;
+  std::string describe() const override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// A V4L2 camera (/dev/videoN). Throws InputError when no such camera is present or it cannot be opened.
+class CameraSource : public FrameSource {
+ public:
+  /// `device` is an index (0 for /dev/video0) or a path such as "/dev/video2".
+  explicit CameraSource(const std::string& device, int width = 640, int height = 480);
+  ~CameraSource() override;
+  bool next(Frame& out) override;
+  std::string describe() const override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Frames handed over in memory: a producer (e.g. the simulated camera) push()es them, a consumer calls
+/// next(). Thread-safe. next() returns false when no frame is waiting.
+class MemoryFrameSource : public FrameSource {
+ public:
+  explicit MemoryFrameSource(std::string name = "memory") : name_(std::move(name)) {}
+  /// Queues a frame; it gets the next index and, when empty, this source's name as its `source`.
+  void push(Frame frame);
+  bool next(Frame& out) override;
+  std::size_t pending() const;
+  std::string describe() const override { return name_; }
+
+ private:
+  std::string name_;
+  mutable std::mutex mutex_;
+  std::deque<Frame> queue_;
+  std::size_t pushed_ = 0;
+};
+
+/// Frames produced on demand by a function (e.g. "render the simulated camera now"), which returns false at
+/// the end of its stream.
+class CallbackFrameSource : public FrameSource {
+ public:
+  CallbackFrameSource(std::function<bool(Frame&)> produce, std::string name)
+      : produce_(std::move(produce)), name_(std::move(name)) {}
+  bool next(Frame& out) override { return produce_(out); }
+  std::string describe() const override { return name_; }
+
+ private:
+  std::function<bool(Frame&)> produce_;
+  std::string name_;
+};
+
+/// Opens a source by specification: "camera:N" or "/dev/videoN" → CameraSource; a folder → its images; a
+/// video extension (avi, mp4, mkv, mov, webm, mjpeg) → VideoFileSource; anything else → one image file.
+std::unique_ptr<FrameSource> open_source(const std::string& spec);
+/// Several image/video/folder specifications one after another.
+std::unique_ptr<FrameSource> open_sources(const std::vector<std::string>& specs);
+
+}  // namespace ris::vision

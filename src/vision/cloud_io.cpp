@@ -1,0 +1,198 @@
+#include "ris/vision/cloud_io.h"
+
+#include <cmath>
+#include <cstdint>
+#include <exception>
+#include <limits>
+#include <string>
+#include <system_error>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <pcl/PCLPointCloud2.h>
+#include <pcl/conversions.h>
+#include <pcl/exceptions.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/io/ply_io.h>
+
+#include "ris/core/error.h"
+#include "ris/vision/cloud_features.h"
+
+namespace ris::vision {
+
+namespace {
+
+const pcl::PCLPointField* find_field(const pcl::PCLPointCloud2& blob, const std::string& name) {
+  for (const pcl::PCLPointField& f : blob.fields) {
+    if (f.name == name) return &f;
+  }
+  return nullptr;
+}
+
+std::string quoted(const std::filesystem::path& path) { return "\"" + path.string() + "\""; }
+
+}  // namespace
+
+ColorCloud load_pcd(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw InputError("cannot read point cloud " + quoted(path) + ": no such file");
+  }
+  pcl::PCLPointCloud2 blob;
+  Eigen::Vector4f origin;
+  Eigen::Quaternionf orientation;
+  int version = 0;
+  int status = -1;
+  try {
+    pcl::PCDReader reader;
+    status = reader.read(path.string(), blob, origin, orientation, version);
+  } catch (const std::exception& e) {
+    throw InputError("cannot read point cloud " + quoted(path) + ": " + e.what());
+  }
+  if (status < 0) throw InputError("cannot read point cloud " + quoted(path) + ": not a valid PCD file");
+  for (const char* axis : {"x", "y", "z"}) {
+    const pcl::PCLPointField* f = find_field(blob, axis);
+    if (f == nullptr || f->datatype != pcl::PCLPointField::FLOAT32 || f->count != 1) {
+      throw InputError("point cloud " + quoted(path) + " has no float32 field \"" + axis + "\"");
+    }
+  }
+  if (static_cast<std::uint64_t>(blob.width) * blob.height == 0) {
+    throw InputError("point cloud " + quoted(path) + " has no points");
+  }
+  ColorCloud cloud;
+  if (find_field(blob, "rgb") != nullptr || find_field(blob, "rgba") != nullptr) {
+    pcl::fromPCLPointCloud2(blob, cloud);
+  } else {
+    pcl::PointCloud<pcl::PointXYZ> xyz;
+    pcl::fromPCLPointCloud2(blob, xyz);
+    cloud.resize(xyz.width, xyz.height);
+    for (std::size_t i = 0; i < xyz.size(); ++i) {
+      pcl::PointXYZRGB& p = cloud[i];
+      p.x = xyz[i].x;
+      p.y = xyz[i].y;
+      p.z = xyz[i].z;
+      p.r = p.g = p.b = 0;
+    }
+    cloud.is_dense = xyz.is_dense;
+  }
+  return cloud;
+}
+
+void save_pcd(const std::filesystem::path& path, const ColorCloud& cloud, bool binary) {
+  if (cloud.empty()) throw InputError("cannot write point cloud " + quoted(path) + ": the cloud has no points");
+  int status = -1;
+  try {
+    pcl::PCDWriter writer;
+    status = binary ? writer.writeBinary(path.string(), cloud) : writer.writeASCII(path.string(), cloud);
+  } catch (const std::exception& e) {
+    throw InputError("cannot write point cloud " + quoted(path) + ": " + e.what());
+  }
+  if (status < 0) throw InputError("cannot write point cloud " + quoted(path));
+}
+
+void save_mesh_ply(const std::filesystem::path& path, const pcl::PolygonMesh& mesh) {
+  if (static_cast<std::uint64_t>(mesh.cloud.width) * mesh.cloud.height == 0) {
+    throw InputError("cannot write mesh " + quoted(path) + ": the mesh has no vertices");
+  }
+  int status = -1;
+  try {
+    status = pcl::io::savePLYFile(path.string(), mesh);
+  } catch (const std::exception& e) {
+    throw InputError("cannot write mesh " + quoted(path) + ": " + e.what());
+  }
+  if (status < 0) throw InputError("cannot write mesh " + quoted(path));
+}
+
+ColorCloud cloud_from_depth(const cv::Mat& depth, const PinholeIntrinsics& intrinsics, const cv::Mat& color) {
+  intrinsics.validate();
+  if (depth.empty()) throw InputError("cloud_from_depth: the depth image is empty");
+  const int type = depth.type();
+  if (type != CV_16UC1 && type != CV_32FC1) {
+    throw InputError("cloud_from_depth: depth image of type " + cv::typeToString(type) +
+                     ", expected CV_16UC1 (millimetres) or CV_32FC1 (metres)");
+  }
+  if (!color.empty()) {
+    if (color.type() != CV_8UC3) {
+      throw InputError("cloud_from_depth: colour image of type " + cv::typeToString(color.type()) +
+                       ", expected CV_8UC3 (BGR)");
+    }
+    if (color.size() != depth.size()) {
+      throw InputError("cloud_from_depth: colour image of " + std::to_string(color.cols) + "x" +
+                       std::to_string(color.rows) + " px, expected the depth image's " + std::to_string(depth.cols) +
+                       "x" + std::to_string(depth.rows));
+    }
+  }
+  ColorCloud cloud;
+  cloud.resize(static_cast<pcl::uindex_t>(depth.cols), static_cast<pcl::uindex_t>(depth.rows));
+  cloud.is_dense = true;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int v = 0; v < depth.rows; ++v) {
+    for (int u = 0; u < depth.cols; ++u) {
+      double z = 0.0;
+      if (type == CV_16UC1) {
+        z = depth.at<std::uint16_t>(v, u) * 1e-3;
+      } else {
+        z = depth.at<float>(v, u);
+      }
+      pcl::PointXYZRGB& p = cloud[static_cast<std::size_t>(v) * static_cast<std::size_t>(depth.cols) +
+                                  static_cast<std::size_t>(u)];
+      if (!color.empty()) {
+        const cv::Vec3b& bgr = color.at<cv::Vec3b>(v, u);
+        p.b = bgr[0];
+        p.g = bgr[1];
+        p.r = bgr[2];
+      } else {
+        p.r = p.g = p.b = 0;
+      }
+      if (!(std::isfinite(z) && z > 0.0)) {
+        p.x = p.y = p.z = nan;
+        cloud.is_dense = false;
+        continue;
+      }
+      const Eigen::Vector3d q = intrinsics.deproject(u, v, z);
+      p.x = static_cast<float>(q.x());
+      p.y = static_cast<float>(q.y());
+      p.z = static_cast<float>(q.z());
+    }
+  }
+  return cloud;
+}
+
+nlohmann::json to_json(const CloudSegmentation& s) {
+  const grounding::FeatureSchema schema = cloud_feature_schema();
+  const auto vec = [](const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); };
+  nlohmann::json planes = nlohmann::json::array();
+  for (const RemovedPlane& p : s.planes) {
+    planes.push_back({{"coefficients", {p.coefficients[0], p.coefficients[1], p.coefficients[2], p.coefficients[3]}},
+                      {"inliers", p.inliers}});
+  }
+  nlohmann::json objects = nlohmann::json::array();
+  for (const CloudObject& o : s.objects) {
+    nlohmann::json features = nlohmann::json::object();
+    for (std::size_t k = 0; k < schema.size() && static_cast<Eigen::Index>(k) < o.features.size(); ++k) {
+      features[schema[k].name] = o.features[static_cast<Eigen::Index>(k)];
+    }
+    nlohmann::json rotation = nlohmann::json::array();
+    for (int r = 0; r < 3; ++r) rotation.push_back({o.box.rotation(r, 0), o.box.rotation(r, 1), o.box.rotation(r, 2)});
+    objects.push_back({{"index", o.index},
+                       {"points", o.points},
+                       {"voxels", o.voxels},
+                       {"features", features},
+                       {"centroid", vec(o.centroid)},
+                       {"obb", {{"centre", vec(o.box.centre)}, {"rotation", rotation}, {"extents", vec(o.box.extents)}}},
+                       {"at_gaze", o.at_gaze},
+                       {"gaze_angle_rad", o.gaze_angle_rad},
+                       {"mesh_triangles", o.mesh ? nlohmann::json(o.mesh->polygons.size()) : nlohmann::json(nullptr)}});
+  }
+  return {{"input_points", s.input_points},
+          {"finite_points", s.finite_points},
+          {"voxel_points", s.voxel_points},
+          {"planes", planes},
+          {"remaining_points", s.remaining_points},
+          {"resolution_m", s.resolution_m},
+          {"cluster_tolerance_m", s.cluster_tolerance_m},
+          {"gaze_index", s.gaze_index ? nlohmann::json(*s.gaze_index) : nlohmann::json(nullptr)},
+          {"objects", objects}};
+}
+
+}  // namespace ris::vision

@@ -1,0 +1,187 @@
+// End-to-end tests of ris see, teach --image and recognize --image on synthetic images.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+#include <sstream>
+
+#include "support/cli_fixture.h"
+#include "support/synthetic_images.h"
+
+namespace {
+
+using ::testing::HasSubstr;
+using ris::test::Result;
+
+const cv::Scalar kRed(40, 40, 210), kBlue(210, 90, 40), kTable(235, 235, 235);
+// Every saturated object on the white table, whatever its hue.
+const std::string kSeg = " --method hsv --hue 0,360 --min-saturation 80";
+
+class VisionCli : public ris::test::Cli {
+ protected:
+  std::string image(const std::string& name, const cv::Mat& img) const {
+    const std::string path = (dir_ / name).string();
+    EXPECT_TRUE(cv::imwrite(path, img));
+    return path;
+  }
+  // One object at the centre of the gaze, and a distractor in a corner.
+  std::string teaching_image(const std::string& name, bool red, bool large, bool round) const {
+    cv::Mat img(240, 320, CV_8UC3, kTable);
+    const cv::Scalar c = red ? kRed : kBlue;
+    const double size = large ? 80.0 : 30.0;
+    if (round) ris::test::draw_disc(img, 160, 120, size / 2, c);
+    else ris::test::draw_rect(img, 160, 120, size, size, 0, c);
+    ris::test::draw_disc(img, 30, 30, 12, red ? kBlue : kRed);
+    return image(name, img);
+  }
+  static std::vector<nlohmann::json> json_lines(const std::string& out) {
+    std::vector<nlohmann::json> lines;
+    std::istringstream in(out);
+    for (std::string line; std::getline(in, line);)
+      if (!line.empty() && line[0] == '{') lines.push_back(nlohmann::json::parse(line));
+    return lines;
+  }
+};
+
+TEST_F(VisionCli, SeeReportsObjectsAsTextJsonAndOverlay) {
+  cv::Mat img(240, 320, CV_8UC3, kTable);
+  ris::test::draw_disc(img, 160, 120, 30, kBlue);
+  ris::test::draw_rect(img, 250, 60, 60, 30, 30, kRed);
+  ris::test::draw_disc(img, 5, 200, 20, kRed);  // cut by the border
+  const std::string path = image("scene.png", img);
+  const Result text = ris("see " + path + kSeg + " --overlay " + (dir_ / "ov.png").string());
+  ASSERT_EQ(text.code, 0) << text.out;
+  EXPECT_THAT(text.out, HasSubstr("3 object(s)"));
+  EXPECT_THAT(text.out, HasSubstr("gaze"));
+  EXPECT_THAT(text.out, HasSubstr("border"));
+  const cv::Mat ov = cv::imread((dir_ / "ov.png").string());
+  ASSERT_FALSE(ov.empty());
+  EXPECT_EQ(ov.size(), img.size());
+  EXPECT_NE(cv::norm(ov, img, cv::NORM_L1), 0.0);  // something was drawn
+
+  const Result json = ris("see " + path + kSeg + " --json");
+  ASSERT_EQ(json.code, 0) << json.out;
+  const auto lines = json_lines(json.out);
+  ASSERT_EQ(lines.size(), 1u);
+  const auto& objects = lines[0]["objects"];
+  ASSERT_EQ(objects.size(), 3u);
+  EXPECT_EQ(lines[0]["gaze"], 0);
+  EXPECT_NEAR(objects[0]["features"]["centroid_x"].get<double>(), 160.0, 0.1);
+  EXPECT_NEAR(objects[0]["features"]["h_mean"].get<double>(), 240.0 - 60.0 * 50 / 170, 1e-6);
+  EXPECT_EQ(objects[0]["features"].size(), 23u);
+  int border = 0;
+  for (const auto& o : objects) border += o["touches_border"].get<bool>();
+  EXPECT_EQ(border, 1);
+}
+
+TEST_F(VisionCli, SeeReadsFoldersAndVideosFrameByFrame) {
+  std::filesystem::create_directories(dir_ / "frames");
+  cv::VideoWriter video((dir_ / "clip.avi").string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10, cv::Size(320, 240));
+  ASSERT_TRUE(video.isOpened());
+  for (int i = 0; i < 4; ++i) {
+    cv::Mat img(240, 320, CV_8UC3, kTable);
+    for (int k = 0; k <= i % 3; ++k) ris::test::draw_disc(img, 60 + 90 * k, 120, 25, kBlue);
+    image("frames/f" + std::to_string(i) + ".png", img);
+    video.write(img);
+  }
+  video.release();
+  const Result folder = ris("see " + (dir_ / "frames").string() + kSeg + " --json");
+  ASSERT_EQ(folder.code, 0) << folder.out;
+  auto lines = json_lines(folder.out);
+  ASSERT_EQ(lines.size(), 4u);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(lines[i]["objects"].size(), std::size_t(i % 3 + 1)) << i;
+  EXPECT_THAT(lines[3]["source"].get<std::string>(), HasSubstr("f3.png"));
+
+  const Result clip = ris("see " + (dir_ / "clip.avi").string() + kSeg + " --json --max-frames 3");
+  ASSERT_EQ(clip.code, 0) << clip.out;
+  lines = json_lines(clip.out);
+  ASSERT_EQ(lines.size(), 3u);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(lines[i]["objects"].size(), std::size_t(i + 1)) << i;
+}
+
+TEST_F(VisionCli, DepthIntrinsicsAndTransformGiveRobotFramePositions) {
+  cv::Mat img(240, 320, CV_8UC3, kTable);
+  ris::test::draw_disc(img, 200, 100, 20, kBlue);
+  cv::Mat depth(240, 320, CV_16UC1, cv::Scalar(1000));
+  const std::string color = image("c.png", img), d = image("d.png", depth);
+  std::ofstream((dir_ / "T.json").string()) << "[[1,0,0,0.5],[0,1,0,0],[0,0,1,0.2],[0,0,0,1]]";
+  const Result r = ris("see " + color + kSeg + " --json --depth " + d + " --intrinsics 300,300,159.5,119.5 --transform " +
+                       (dir_ / "T.json").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto lines = json_lines(r.out);
+  ASSERT_EQ(lines.size(), 1u);
+  const auto& o = lines[0]["objects"][0];
+  EXPECT_NEAR(o["depth_m"].get<double>(), 1.0, 1e-9);
+  EXPECT_NEAR(o["camera"][0].get<double>(), (200 - 159.5) / 300.0, 1e-3);
+  EXPECT_NEAR(o["robot"][0].get<double>(), 0.5 + (200 - 159.5) / 300.0, 1e-3);
+  EXPECT_NEAR(o["robot"][2].get<double>(), 1.2, 1e-9);
+}
+
+TEST_F(VisionCli, TeachFromImagesThenRecognizeANovelCombinationInAScene) {
+  const std::string names = " --feature-names area,h_mean,rectangularity";
+  int i = 0;
+  for (const auto& [red, large, round, words] :
+       {std::tuple{true, false, true, "red small circle"}, std::tuple{true, true, false, "red large square"},
+        std::tuple{false, false, false, "blue small square"}, std::tuple{true, true, true, "red large circle"},
+        std::tuple{false, false, true, "blue small circle"}, std::tuple{false, true, false, "blue large square"}}) {
+    const std::string img = teaching_image("t" + std::to_string(i++) + ".png", red, large, round);
+    const Result t = ris(std::string("teach ") + words + " --image " + img + kSeg + names + db());
+    ASSERT_EQ(t.code, 0) << t.out;
+    EXPECT_THAT(t.out, HasSubstr("centre of the gaze"));
+  }
+  const Result schema = ris("schema" + db());
+  EXPECT_THAT(schema.out, HasSubstr("rectangularity"));
+  // A scene with the never-taught "blue large circle" among distractors.
+  cv::Mat scene(240, 320, CV_8UC3, kTable);
+  ris::test::draw_disc(scene, 60, 60, 15, kBlue);
+  ris::test::draw_rect(scene, 240, 70, 80, 80, 0, kBlue);
+  ris::test::draw_disc(scene, 230, 180, 40, kBlue);  // the answer
+  ris::test::draw_disc(scene, 80, 180, 40, kRed);
+  const std::string path = image("scene.png", scene);
+  const std::string overlay = (dir_ / "winner.png").string();
+  const Result r = ris("recognize blue large circle --json --image " + path + kSeg + " --overlay " + overlay + db());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["ranking"].size(), 4u);
+  const int winner = j["ranking"][0]["index"];
+  const Result seen = ris("see " + path + kSeg + " --json");
+  const auto objects = json_lines(seen.out)[0]["objects"];
+  EXPECT_NEAR(objects[winner]["features"]["centroid_x"].get<double>(), 230.0, 0.5) << r.out;
+  EXPECT_FALSE(cv::imread(overlay).empty());
+}
+
+TEST_F(VisionCli, BadImagesAndEmptyFramesAreExplainedAndLoseNothing) {
+  Result r = ris("see " + (dir_ / "missing.png").string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, HasSubstr("missing.png"));
+  EXPECT_THAT(r.out, HasSubstr("does not exist"));
+  std::ofstream((dir_ / "bad.jpg").string()) << "not a jpeg";
+  r = ris("see " + (dir_ / "bad.jpg").string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, HasSubstr("bad.jpg"));
+  r = ris("see " + (dir_ / "x.png").string() + " --method sobel");
+  EXPECT_EQ(r.code, 2);
+  r = ris("see --channels B+G " + (dir_ / "x.png").string());
+  EXPECT_NE(r.code, 0);
+  // A frame without objects is a normal result.
+  const std::string blank = image("blank.png", cv::Mat(120, 160, CV_8UC3, kTable));
+  r = ris("see " + blank + kSeg);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("0 object(s)"));
+  // Teaching from it fails clearly and leaves the store as it was.
+  ASSERT_EQ(ris("teach blue small circle --image " + teaching_image("t.png", false, false, true) + kSeg + db()).code, 0);
+  r = ris("teach red thing --image " + blank + kSeg + db());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, HasSubstr("no object found"));
+  const Result words = ris("words" + db());
+  EXPECT_THAT(words.out, HasSubstr("3 words, 1 pushes"));
+  EXPECT_THAT(words.out, ::testing::Not(HasSubstr("thing")));
+  r = ris("teach red thing -f 1,2 --image " + blank + db());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, HasSubstr("exactly one"));
+}
+
+}  // namespace
