@@ -58,7 +58,7 @@ ris_add_component(grounding
   PRIVATE_DEPS SQLite::SQLite3 fmt::fmt)
 ris_add_component(vision
   SOURCES src/vision/camera.cpp src/vision/color.cpp src/vision/image_features.cpp src/vision/image_segmentation.cpp
-          src/vision/overlay.cpp src/vision/frame_source.cpp
+          src/vision/image_segmentation_reference.cpp src/vision/overlay.cpp src/vision/frame_source.cpp
   DEPS ris::grounding opencv_core opencv_imgproc
   PRIVATE_DEPS opencv_imgcodecs opencv_videoio fmt::fmt)
 ris_add_component(inference

@@ -14,7 +14,7 @@ ris_add_test(test_grounding
   DEPS ris::grounding SQLite::SQLite3)
 
 ris_add_test(test_vision
-  SOURCES vision/image_segmentation_test.cpp
+  SOURCES vision/image_segmentation_test.cpp vision/real_images_test.cpp vision/frame_source_test.cpp
   DEPS ris::vision opencv_imgcodecs GTest::gmock)
 
 ris_add_test(test_inference

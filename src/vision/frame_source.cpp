@@ -96,7 +96,7 @@ VideoFileSource::VideoFileSource(const std::filesystem::path& file) : impl_(std:
   impl_->path = file.string();
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) throw InputError(fmt::format("video '{}' does not exist", impl_->path));
-  if (!impl_->capture.open(impl_->path, cv::CAP_ANY) || !impl_->capture.isOpened())
+  if (!impl_->capture.open(impl_->path, cv::CAP_FFMPEG) || !impl_->capture.isOpened())
     throw InputError(fmt::format("video '{}' cannot be opened (not a video format FFmpeg reads?)", impl_->path));
 }
 

@@ -12,6 +12,7 @@
 
 #include "ris/core/error.h"
 #include "ris/vision/image_features.h"
+#include "segmentation_detail.h"
 
 namespace ris::vision {
 
@@ -268,10 +269,7 @@ void ImageSegmenter::make_mask(const cv::Mat& bgr) {
   if (params_.morphology == Morphology::none) return;
   // The structuring element is a percentage of the image's width and height (thesis 4.1.1).
   if (kernel_for_ != bgr.size() || kernel_.empty()) {
-    // Odd sides keep the element centred: OpenCV's closing with an even element shifts the mask by a pixel.
-    auto odd = [&](int extent) { return 2 * int(std::lround(std::max(0.0, params_.kernel_percent / 100.0 * extent - 1.0) / 2.0)) + 1; };
-    const int kw = odd(cols), kh = odd(rows);
-    kernel_ = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(kw, kh));
+    kernel_ = cv::getStructuringElement(cv::MORPH_RECT, detail::kernel_size(params_, bgr.size()));
     kernel_for_ = bgr.size();
   }
   if (kernel_.rows == 1 && kernel_.cols == 1) return;  // a 1-pixel element changes nothing
@@ -356,7 +354,7 @@ void ImageSegmenter::segment(const Frame& frame, ImageSegmentation& out) {
     obj.contour = contours_[i];
     obj.box = cv::minAreaRect(obj.contour);
     obj.pixel = {centroid.x, centroid.y};
-    obj.touches_border = r.x == 0 || r.y == 0 || r.x + r.width == bgr.cols || r.y + r.height == bgr.rows;
+    obj.touches_border = detail::touches_border(r, bgr.size());
     if (!depths_.empty()) {
       auto mid = depths_.begin() + static_cast<std::ptrdiff_t>(depths_.size() / 2);
       std::nth_element(depths_.begin(), mid, depths_.end());
@@ -369,24 +367,38 @@ void ImageSegmenter::segment(const Frame& frame, ImageSegmentation& out) {
     out.objects.push_back(std::move(obj));
   }
 
-  // Largest first (ties broken by position, so the order never depends on contour discovery).
-  std::sort(out.objects.begin(), out.objects.end(), [](const ImageObject& a, const ImageObject& b) {
+  detail::order_and_gaze(out, params_.max_objects);
+}
+
+namespace detail {
+
+cv::Size kernel_size(const SegmentationParams& params, cv::Size image) {
+  auto odd = [&](int extent) {
+    return 2 * int(std::lround(std::max(0.0, params.kernel_percent / 100.0 * extent - 1.0) / 2.0)) + 1;
+  };
+  return {odd(image.width), odd(image.height)};
+}
+
+void order_and_gaze(ImageSegmentation& seg, std::size_t max_objects) {
+  std::sort(seg.objects.begin(), seg.objects.end(), [](const ImageObject& a, const ImageObject& b) {
     if (a.features[kArea] != b.features[kArea]) return a.features[kArea] > b.features[kArea];
     if (a.pixel.y() != b.pixel.y()) return a.pixel.y() < b.pixel.y();
     return a.pixel.x() < b.pixel.x();
   });
-  if (params_.max_objects > 0 && out.objects.size() > params_.max_objects) out.objects.resize(params_.max_objects);
-
-  const Eigen::Vector2d centre(0.5 * (bgr.cols - 1), 0.5 * (bgr.rows - 1));
+  if (max_objects > 0 && seg.objects.size() > max_objects) seg.objects.resize(max_objects);
+  const Eigen::Vector2d centre(0.5 * (seg.width - 1), 0.5 * (seg.height - 1));
+  seg.gaze.reset();
   double best = 0.0;
-  for (std::size_t k = 0; k < out.objects.size(); ++k) {
-    const double d = (out.objects[k].pixel - centre).squaredNorm();
-    if (!out.gaze || d < best) {
-      out.gaze = k;
+  for (std::size_t k = 0; k < seg.objects.size(); ++k) {
+    const double d = (seg.objects[k].pixel - centre).squaredNorm();
+    if (!seg.gaze || d < best) {
+      seg.gaze = k;
       best = d;
     }
   }
 }
+
+}  // namespace detail
 
 // ---- output --------------------------------------------------------------------------------------------------
 

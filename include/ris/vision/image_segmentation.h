@@ -145,3 +145,13 @@ nlohmann::json to_json(const ImageSegmentation& seg);
 cv::Mat read_image(const std::string& path);
 
 }  // namespace ris::vision
+
+namespace ris::vision {
+
+/// The same pipeline written the straightforward way, as a reference for tests and the benchmark's baseline:
+/// OpenCV's split/subtract/inRange for the mask, a full-frame mask per object, cv::moments, and
+/// cv::meanStdDev over full-frame float RGB and HSV images. Allocates everything per call; Canny's edge
+/// pixels count fully and hue statistics are linear (as the thesis measured them), whatever `params` says.
+ImageSegmentation segment_reference(const cv::Mat& bgr, const SegmentationParams& params);
+
+}  // namespace ris::vision

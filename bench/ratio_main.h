@@ -1,0 +1,60 @@
+// A Google Benchmark main() that also prints, after the run, how many times faster each optimized benchmark
+// is than its naive counterpart measured in the same run ("BM_X/naive" against "BM_X/optimized"). The ratios
+// go to stderr, so --benchmark_format=json on stdout stays valid JSON.
+#pragma once
+
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <string>
+
+namespace ris::bench {
+
+class RatioReporter : public benchmark::BenchmarkReporter {
+ public:
+  explicit RatioReporter(std::unique_ptr<benchmark::BenchmarkReporter> inner) : inner_(std::move(inner)) {
+    inner_->SetOutputStream(&GetOutputStream());
+    inner_->SetErrorStream(&GetErrorStream());
+  }
+  bool ReportContext(const Context& context) override { return inner_->ReportContext(context); }
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& r : runs)
+      if (r.run_type == Run::RT_Iteration && !r.error_occurred) times_[r.benchmark_name()] = r.GetAdjustedRealTime();
+    inner_->ReportRuns(runs);
+  }
+  void Finalize() override {
+    inner_->Finalize();
+    for (const auto& [name, t] : times_) {
+      const auto pos = name.find("/optimized");
+      if (pos == std::string::npos) continue;
+      std::string naive = name;
+      naive.replace(pos, std::strlen("/optimized"), "/naive");
+      const auto it = times_.find(naive);
+      if (it != times_.end() && t > 0.0)
+        std::fprintf(stderr, "ratio %s: naive / optimized = %.2f\n", name.substr(0, pos).c_str(), it->second / t);
+    }
+  }
+
+ private:
+  std::unique_ptr<benchmark::BenchmarkReporter> inner_;
+  std::map<std::string, double> times_;
+};
+
+inline int ratio_main(int argc, char** argv) {
+  bool json = false;
+  for (int i = 1; i < argc; ++i) json = json || std::strcmp(argv[i], "--benchmark_format=json") == 0;
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  std::unique_ptr<benchmark::BenchmarkReporter> inner;
+  if (json) inner = std::make_unique<benchmark::JSONReporter>();
+  else inner = std::make_unique<benchmark::ConsoleReporter>();
+  RatioReporter reporter(std::move(inner));
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  return 0;
+}
+
+}  // namespace ris::bench

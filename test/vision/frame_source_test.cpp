@@ -1,0 +1,100 @@
+#include "ris/vision/frame_source.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+#include <thread>
+
+#include "ris/core/error.h"
+#include "support/test_util.h"
+
+namespace ris::vision {
+namespace {
+
+cv::Mat solid(int value) { return cv::Mat(48, 64, CV_8UC3, cv::Scalar(value, value, value)); }
+
+TEST(FrameSource, MemorySourceHandsFramesOverInOrderAcrossThreads) {
+  MemoryFrameSource src("sim");
+  std::thread producer([&] {
+    for (int i = 0; i < 50; ++i) {
+      Frame f;
+      f.bgr = solid(i);
+      src.push(std::move(f));
+    }
+  });
+  producer.join();
+  EXPECT_EQ(src.pending(), 50u);
+  Frame f;
+  for (int i = 0; i < 50; ++i) {
+    ASSERT_TRUE(src.next(f));
+    EXPECT_EQ(f.index, std::size_t(i));
+    EXPECT_EQ(f.source, "sim");
+    EXPECT_EQ(f.bgr.at<cv::Vec3b>(0, 0)[0], i);
+  }
+  EXPECT_FALSE(src.next(f));  // nothing waiting is a normal outcome
+}
+
+TEST(FrameSource, CallbackSourceProducesOnDemand) {
+  int calls = 0;
+  CallbackFrameSource src(
+      [&](Frame& f) {
+        if (calls == 3) return false;
+        f = Frame{};
+        f.bgr = solid(calls);
+        f.index = std::size_t(calls++);
+        return true;
+      },
+      "sim camera");
+  Frame f;
+  int n = 0;
+  while (src.next(f)) ++n;
+  EXPECT_EQ(n, 3);
+  EXPECT_EQ(src.describe(), "sim camera");
+}
+
+TEST(FrameSource, FoldersListImagesInNameOrderAndExplainProblems) {
+  test::TempDir dir;
+  for (const char* name : {"b.png", "a.jpg", "c.bmp"}) ASSERT_TRUE(cv::imwrite((dir / name).string(), solid(9)));
+  std::ofstream(dir / "notes.txt") << "not an image";
+  auto src = open_source(dir.path().string());
+  Frame f;
+  std::vector<std::string> seen;
+  while (src->next(f)) seen.push_back(std::filesystem::path(f.source).filename().string());
+  EXPECT_EQ(seen, (std::vector<std::string>{"a.jpg", "b.png", "c.bmp"}));
+  std::filesystem::create_directories(dir / "empty");
+  RIS_EXPECT_THROW_MSG(open_source((dir / "empty").string()), InputError, "empty", "no image file");
+  // A broken file in a sequence is an error naming it when its turn comes.
+  std::ofstream(dir / "d.png") << "broken";
+  auto again = open_source(dir.path().string());
+  for (int i = 0; i < 3; ++i) ASSERT_TRUE(again->next(f));
+  RIS_EXPECT_THROW_MSG(again->next(f), InputError, "d.png");
+}
+
+TEST(FrameSource, VideosAndCamerasExplainWhatIsMissing) {
+  test::TempDir dir;
+  RIS_EXPECT_THROW_MSG(open_source((dir / "clip.mp4").string()), InputError, "clip.mp4", "does not exist");
+  std::ofstream(dir / "fake.avi") << "no video here";
+  RIS_EXPECT_THROW_MSG(open_source((dir / "fake.avi").string()), InputError, "fake.avi", "cannot be opened");
+  RIS_EXPECT_THROW_MSG(open_source("/dev/video97"), InputError, "/dev/video97", "no camera");
+  RIS_EXPECT_THROW_MSG(open_source("camera:97"), InputError, "/dev/video97");
+  RIS_EXPECT_THROW_MSG(open_sources({}), InputError, "no image");
+  // A real clip plays frame by frame with timestamps.
+  cv::VideoWriter w((dir / "ok.avi").string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 5, cv::Size(64, 48));
+  ASSERT_TRUE(w.isOpened());
+  for (int i = 0; i < 3; ++i) w.write(solid(40 * i));
+  w.release();
+  auto src = open_source((dir / "ok.avi").string());
+  Frame f;
+  int n = 0;
+  while (src->next(f)) {
+    EXPECT_EQ(f.index, std::size_t(n));
+    EXPECT_NEAR(f.bgr.at<cv::Vec3b>(10, 10)[1], 40 * n, 6);
+    ++n;
+  }
+  EXPECT_EQ(n, 3);
+}
+
+}  // namespace
+}  // namespace ris::vision
