@@ -7,6 +7,8 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev            # linear algebra
   libopencv-dev            # 2D vision, images and figures
+  opencv-doc               # real photographs (examples/data) the vision tests segment
+  libpcl-dev               # 3D vision: point clouds
   libsqlite3-dev sqlite3   # the knowledge store
   nlohmann-json3-dev libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev

@@ -80,23 +80,51 @@ Eigen::VectorXd select_features(const grounding::FeatureSchema& schema, const Ei
 
 void contour_geometry(const std::vector<cv::Point>& contour, double area_px, const cv::Point2d& centroid_px,
                       ContourPlacement placement, Eigen::Ref<Eigen::VectorXd> out) {
-  // Pixel-centre contours lie half a pixel inside a straight boundary (so +1 per axis); their farthest pixel
-  // from the centre lies on a round boundary (radius +0). Canny's contour lies on straight boundaries on
-  // average, but up to a pixel outside a round one on two sides (radius −0.5).
-  const bool inner = placement == ContourPlacement::inner_pixels;
-  const double pad = inner ? 1.0 : 0.0, radius_pad = inner ? 0.0 : -0.5;
   out[kCentroidX] = centroid_px.x;
   out[kCentroidY] = centroid_px.y;
   out[kArea] = area_px;
 
-  // Minimum-area rectangle: axes in the pixel-extent convention, rotation of the long side.
+  // Minimum-area rectangle of the contour's pixel centres. For a mask's contour the true boundary lies beyond
+  // the outermost pixel centres: on average halfway to the next lattice line of pixel centres parallel to the
+  // side (half a pixel for an axis-aligned side, 0.35 px at 45°, almost nothing for a long side at a generic
+  // angle, whose pixels sample every offset). That spacing is read off the contour: the smallest positive
+  // distance of a contour pixel to the side. Canny's closed edge region reaches one pixel further out (its edge
+  // pixels lie outside the object on generic sides, and outside on two and inside on two axis-aligned sides),
+  // so its axes are one pixel shorter than that.
+  const bool inner = placement == ContourPlacement::inner_pixels;
   const cv::RotatedRect box = cv::minAreaRect(contour);
   cv::Point2f corners[4];
   box.points(corners);
+  double side_gap[4] = {0, 0, 0, 0};
+  {
+    const cv::Point2f centre = box.center;
+    for (int k = 0; k < 4; ++k) {
+      const cv::Point2f a = corners[k], b = corners[(k + 1) % 4];
+      const double len = std::hypot(b.x - a.x, b.y - a.y);
+      if (len <= 0.0) {
+        side_gap[k] = 0.5;  // a degenerate (one-pixel) side: an axis-aligned pixel
+        continue;
+      }
+      // Inward unit normal of side k.
+      double nx = -(b.y - a.y) / len, ny = (b.x - a.x) / len;
+      if ((centre.x - a.x) * nx + (centre.y - a.y) * ny < 0) nx = -nx, ny = -ny;
+      double spacing = 1.0;
+      for (const cv::Point& q : contour) {
+        const double d = (q.x - a.x) * nx + (q.y - a.y) * ny;
+        if (d > 1e-3 && d < spacing) spacing = d;
+      }
+      side_gap[k] = 0.5 * spacing;
+    }
+  }
   const cv::Point2f e1 = corners[1] - corners[0], e2 = corners[2] - corners[1];
-  const double l1 = std::hypot(e1.x, e1.y), l2 = std::hypot(e2.x, e2.y);
+  // Side k joins corners k and k+1: e1 is side 0 (opposite side 2), e2 is side 1 (opposite side 3). The length
+  // along e1 is bounded by sides 1 and 3, the length along e2 by sides 0 and 2.
+  const double edge_offset = inner ? 0.0 : 1.0;
+  const double l1 = std::max(0.0, std::hypot(e1.x, e1.y) + side_gap[1] + side_gap[3] - edge_offset);
+  const double l2 = std::max(0.0, std::hypot(e2.x, e2.y) + side_gap[0] + side_gap[2] - edge_offset);
   const cv::Point2f longer = l1 >= l2 ? e1 : e2;
-  const double max_axis = std::max(l1, l2) + pad, min_axis = std::max(1.0, std::min(l1, l2) + pad);
+  const double max_axis = std::max(l1, l2), min_axis = std::max(inner ? 1.0 : 0.0, std::min(l1, l2));
+  const double radius_pad = inner ? 0.0 : -0.5;
   // Counter-clockwise on screen: v grows downwards, so the angle is taken against -v.
   double rotation = std::atan2(-double(longer.y), double(longer.x)) * 180.0 / std::numbers::pi;
   rotation = std::fmod(rotation + 360.0, 180.0);

@@ -349,7 +349,7 @@ void ImageSegmenter::segment(const Frame& frame, ImageSegmentation& out) {
     obj.features.resize(kImageFeatureCount);
     const cv::Point2d centroid(sum_u / area, sum_v / area);
     contour_geometry(contours_[i], area, centroid,
-                     edges ? ContourPlacement::on_boundary : ContourPlacement::inner_pixels, obj.features);
+                     edges ? ContourPlacement::edge_pixels : ContourPlacement::inner_pixels, obj.features);
     put_color((color.count() > 0 ? color : ring_color).finish(), obj.features);
     obj.contour = contours_[i];
     obj.box = cv::minAreaRect(obj.contour);

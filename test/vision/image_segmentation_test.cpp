@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <fstream>
+#include <iostream>
+#include <random>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <opencv2/imgcodecs.hpp>
@@ -87,6 +89,47 @@ TEST(ImageSegmentation, RotatedRectanglesGiveAngleAndAxes) {
       EXPECT_GT(f[kSolidity], 0.98);
       EXPECT_NEAR(f[kAspectRatio], b / a, 0.02);
     }
+  }
+}
+
+// Seeded sweep: random radii, centres, sizes and angles; prints the worst error of each figure per method.
+TEST(ImageSegmentation, SeededSweepOfDiscsAndRectanglesStaysWithinTheFigures) {
+  std::mt19937_64 rng(20261213);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (const SegmentationMethod m : kMethods) {
+    ImageSegmenter seg(params_for(m));
+    double area = 0, rect = 0, solid = 1, radius = 0, angle = 0, axes = 0;
+    cv::Mat img(400, 400, CV_8UC3);
+    for (int trial = 0; trial < 40; ++trial) {
+      img.setTo(kWhite);
+      const double r = 20.0 + 60.0 * unit(rng), cx = 150 + 100 * unit(rng), cy = 150 + 100 * unit(rng);
+      draw_disc(img, cx, cy, r, kBlue);
+      const auto disc = seg.segment(img);
+      ASSERT_EQ(disc.objects.size(), 1u) << "r=" << r;
+      const Eigen::VectorXd& f = disc.objects[0].features;
+      area = std::max(area, std::abs(f[kArea] / (std::numbers::pi * r * r) - 1.0));
+      rect = std::max(rect, std::abs(f[kRectangularity] - std::numbers::pi / 4.0));
+      solid = std::min(solid, f[kSolidity]);
+      radius = std::max(radius, std::abs(f[kRadius] / r - 1.0));
+
+      img.setTo(kWhite);
+      const double a = 60.0 + 140.0 * unit(rng), b = 30.0 + (a - 30.0) * 0.8 * unit(rng), t = 180.0 * unit(rng);
+      draw_rect(img, 200 + 5 * unit(rng), 200 + 5 * unit(rng), a, b, t, kBlue);
+      const auto box = seg.segment(img);
+      ASSERT_EQ(box.objects.size(), 1u);
+      const Eigen::VectorXd& g = box.objects[0].features;
+      if (a / b > 1.05) angle = std::max(angle, angle_diff_deg(g[kRotation], t, 180.0));  // a square has no long side
+      axes = std::max({axes, std::abs(g[kMaxAxis] / a - 1.0), std::abs(g[kMinAxis] / b - 1.0)});
+    }
+    std::cout << to_string(m) << ": discs r 20..80 px: worst area error " << 100 * area << " %, rectangularity "
+              << rect << " from pi/4, solidity >= " << solid << ", radius error " << 100 * radius
+              << " %; rectangles: worst angle error " << angle << " deg, axes " << 100 * axes << " %\n";
+    EXPECT_LE(area, 0.02);
+    EXPECT_LE(rect, 0.03);
+    EXPECT_GT(solid, 0.97);
+    EXPECT_LE(radius, 0.02);
+    EXPECT_LE(angle, 1.0);
+    EXPECT_LE(axes, 0.02);
   }
 }
 

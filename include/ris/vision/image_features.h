@@ -9,8 +9,9 @@
 //  - area: the number of pixels inside the contour, boundary included (M00 of the filled region); for Canny,
 //    whose edge pixels straddle the boundary, each edge pixel counts one half;
 //  - centroid: M10/M00, M01/M00 of that region, in OpenCV pixel coordinates (u right, v down) [px];
-//  - max/min axis: the sides of the minimum-area rectangle of the contour's pixel centres, plus one pixel
-//    (ContourPlacement);
+//  - max/min axis: the sides of the minimum-area rectangle of the contour's pixel centres, each side moved out
+//    to where the boundary lies on average: halfway to the next lattice line of pixel centres parallel to it
+//    (0.5 px for an axis-aligned side, 0.35 px at 45°, ~0 for a long side at a generic angle);
 //  - rotation: the direction of the maximum axis, counter-clockwise from the image's +u axis as seen on the
 //    screen, in [0, 180) degrees (periodic);
 //  - rectangularity: area / (max axis · min axis), at most 1;
@@ -58,9 +59,9 @@ Eigen::VectorXd select_features(const grounding::FeatureSchema& schema, const Ei
 /// Where a contour runs relative to the object's true boundary.
 enum class ContourPlacement {
   inner_pixels,  ///< Through the centres of the object's outermost pixels, half a pixel inside the boundary
-                 ///< on straight sides (contours of a filled mask): axes get +1 px.
-  on_boundary,   ///< On the boundary on average (Canny's edge pixels lie outside on two sides of an object
-                 ///< and inside on the other two): axes as measured, radius −0.5 px.
+                 ///< (contours of a filled mask): the box's sides move out to the boundary.
+  edge_pixels,   ///< Around Canny's closed edge pixels, which reach about one pixel beyond the object: the
+                 ///< box's sides move out to the lattice line and the axes lose one pixel; radius −0.5 px.
 };
 
 /// The geometric features (centroid to radius) of a contour whose region has `area_px` pixels with centroid
