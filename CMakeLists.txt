@@ -20,6 +20,7 @@ include(CMakePackageConfigHelpers)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(PCL 1.13 REQUIRED COMPONENTS common filters sample_consensus segmentation search kdtree io surface features)
 find_package(SQLite3 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
@@ -59,7 +60,10 @@ ris_add_component(grounding
 ris_add_component(vision
   SOURCES src/vision/camera.cpp src/vision/color.cpp src/vision/image_features.cpp src/vision/image_segmentation.cpp
           src/vision/image_segmentation_reference.cpp src/vision/overlay.cpp src/vision/frame_source.cpp
-  DEPS ris::grounding opencv_core opencv_imgproc
+          src/vision/cloud_features.cpp src/vision/cloud_segmentation.cpp src/vision/cloud_io.cpp
+          src/vision/synthetic_tabletop.cpp src/vision/cloud_overlay.cpp
+  DEPS ris::grounding opencv_core opencv_imgproc pcl_common pcl_filters pcl_sample_consensus pcl_segmentation
+       pcl_search pcl_kdtree pcl_io pcl_surface pcl_features
   PRIVATE_DEPS opencv_imgcodecs opencv_videoio fmt::fmt)
 ris_add_component(inference
   SOURCES src/inference/word_model.cpp src/inference/model_cache.cpp src/inference/affine.cpp src/inference/clustering.cpp

@@ -2,10 +2,15 @@
 #include <fmt/format.h>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "common.h"
 #include "ris/core/error.h"
+#include "ris/vision/cloud_io.h"
+#include "ris/vision/cloud_overlay.h"
+#include "ris/vision/cloud_segmentation.h"
 #include "ris/vision/frame_source.h"
+#include "ris/vision/synthetic_tabletop.h"
 #include "ris/vision/image_features.h"
 #include "ris/vision/overlay.h"
 #include "vision_options.h"
@@ -16,6 +21,10 @@ namespace {
 
 struct SeeCmd {
   std::vector<std::string> sources;
+  std::string cloud;         // PCD file, depth image (with --intrinsics), or synthetic[:SEED]
+  std::string cloud_config;  // JSON CloudSegmentationParams
+  std::string color;         // colour image registered to a depth --cloud
+  std::string mesh;          // PLY path for the objects' meshes
   VisionArgs vision;
   std::string overlay;
   bool json = false;
@@ -49,6 +58,73 @@ void print_frame(const vision::Frame& frame, const vision::ImageSegmentation& se
   }
 }
 
+// Loads the cloud named by --cloud: "synthetic[:SEED]" (the built-in tabletop scene), a .pcd file, or a depth
+// image deprojected with --intrinsics.
+vision::ColorCloud load_cloud(const SeeCmd& a, std::optional<vision::PinholeIntrinsics>& intrinsics) {
+  if (a.cloud.rfind("synthetic", 0) == 0) {
+    vision::SyntheticTabletopParams p;
+    if (a.cloud.size() > 9) {
+      if (a.cloud[9] != ':') throw InputError("--cloud '" + a.cloud + "': expected synthetic or synthetic:SEED");
+      try {
+        p.seed = std::stoull(a.cloud.substr(10));
+      } catch (const std::exception&) {
+        throw InputError("--cloud '" + a.cloud + "': the seed after 'synthetic:' must be a non-negative integer");
+      }
+    }
+    vision::SyntheticTabletop scene = vision::make_synthetic_tabletop(p);
+    intrinsics = scene.intrinsics;
+    return std::move(scene.cloud);
+  }
+  if (std::filesystem::path(a.cloud).extension() == ".pcd") return vision::load_pcd(a.cloud);
+  if (!intrinsics) throw InputError("--cloud '" + a.cloud + "' is not a .pcd file: a depth image needs --intrinsics fx,fy,cx,cy");
+  const cv::Mat depth = cv::imread(a.cloud, cv::IMREAD_ANYDEPTH);
+  if (depth.empty()) throw InputError("depth image '" + a.cloud + "' is missing or unreadable");
+  return vision::cloud_from_depth(depth, *intrinsics, a.color.empty() ? cv::Mat() : vision::read_image(a.color));
+}
+
+void run_cloud(const SeeCmd& a) {
+  vision::CloudSegmentationParams params;
+  if (!a.cloud_config.empty()) params = vision::CloudSegmentationParams::from_json(read_json_file(a.cloud_config));
+  if (!a.mesh.empty()) params.mesh = true;
+  std::optional<vision::PinholeIntrinsics> intrinsics;
+  if (!a.vision.intrinsics.empty()) {
+    intrinsics = vision::PinholeIntrinsics{a.vision.intrinsics[0], a.vision.intrinsics[1], a.vision.intrinsics[2],
+                                           a.vision.intrinsics[3]};
+    intrinsics->validate();
+  }
+  const vision::ColorCloud cloud = load_cloud(a, intrinsics);
+  const vision::CloudSegmentation seg = vision::CloudSegmenter(params).segment(cloud, intrinsics);
+  if (a.json) {
+    nlohmann::json j = vision::to_json(seg);
+    j["source"] = a.cloud;
+    std::cout << j.dump() << "\n";
+  } else {
+    std::cout << fmt::format("{}: {} points, {} finite, {} after the voxel grid, {} plane(s) removed, {} object(s)\n",
+                             a.cloud, seg.input_points, seg.finite_points, seg.voxel_points, seg.planes.size(),
+                             seg.objects.size());
+    for (const auto& o : seg.objects) {
+      std::cout << fmt::format("  #{} {:>6} points  centroid ({:.3f}, {:.3f}, {:.3f}) m  box {:.3f} x {:.3f} x {:.3f} m{}\n",
+                               o.index, o.points, o.centroid.x(), o.centroid.y(), o.centroid.z(), o.box.extents.x(),
+                               o.box.extents.y(), o.box.extents.z(), o.at_gaze ? "  gaze" : "");
+    }
+  }
+  if (!a.overlay.empty()) {
+    if (!intrinsics) throw InputError("--overlay of a --cloud needs --intrinsics fx,fy,cx,cy to project it");
+    const int w = cloud.height > 1 ? int(cloud.width) : int(std::lround(2 * intrinsics->cx + 1));
+    const int h = cloud.height > 1 ? int(cloud.height) : int(std::lround(2 * intrinsics->cy + 1));
+    vision::write_image(a.overlay, vision::draw_cloud_overlay(cloud, seg, *intrinsics, w, h));
+    if (!a.json) std::cout << "  overlay: " << a.overlay << "\n";
+  }
+  if (!a.mesh.empty()) {
+    for (const auto& o : seg.objects) {
+      if (!o.mesh || o.mesh->polygons.empty()) continue;
+      const std::string path = overlay_path(a.mesh, o.index, seg.objects.size() > 1);
+      vision::save_mesh_ply(path, *o.mesh);
+      if (!a.json) std::cout << "  mesh: " << path << "\n";
+    }
+  }
+}
+
 }  // namespace
 
 void register_vision_commands(CLI::App& app) {
@@ -59,7 +135,19 @@ void register_vision_commands(CLI::App& app) {
   see->add_option("--overlay", sa->overlay, "Write an overlay PNG (Figure 4.2 style); out_NNNN.png per frame for several");
   see->add_flag("--json", sa->json, "Print one JSON line per frame");
   see->add_option("--max-frames", sa->max_frames, "Stop after this many frames (0: all; a camera needs a limit)");
+  see->add_option("--cloud", sa->cloud,
+                  "Segment a point cloud instead (thesis 4.1.2): FILE.pcd, a depth image with --intrinsics, or "
+                  "synthetic[:SEED] (the built-in tabletop scene)")
+      ->group("3D");
+  see->add_option("--cloud-config", sa->cloud_config, "JSON 3D segmentation parameters")->group("3D");
+  see->add_option("--color", sa->color, "Colour image registered to a depth --cloud")->group("3D");
+  see->add_option("--mesh", sa->mesh, "Triangulate each object and write PLY meshes (out_N.ply for several)")->group("3D");
   see->callback([sa] {
+    if (!sa->cloud.empty()) {
+      if (!sa->sources.empty()) throw InputError("ris see: give either images or --cloud, not both");
+      run_cloud(*sa);
+      return;
+    }
     if (sa->sources.empty()) throw InputError("ris see: no image given (an image, a folder, a video, camera:N, or --cloud FILE.pcd)");
     vision::ImageSegmenter segmenter(segmentation_params(sa->vision));
     auto source = vision::open_sources(sa->sources);

@@ -33,8 +33,10 @@ class RatioReporter : public benchmark::BenchmarkReporter {
       std::string naive = name;
       naive.replace(pos, std::strlen("/optimized"), "/naive");
       const auto it = times_.find(naive);
+      std::string label = name;
+      label.erase(pos, std::strlen("/optimized"));
       if (it != times_.end() && t > 0.0)
-        std::fprintf(stderr, "ratio %s: naive / optimized = %.2f\n", name.substr(0, pos).c_str(), it->second / t);
+        std::fprintf(stderr, "ratio %s: naive / optimized = %.2f\n", label.c_str(), it->second / t);
     }
   }
 

@@ -15,6 +15,7 @@ ris_add_test(test_grounding
 
 ris_add_test(test_vision
   SOURCES vision/image_segmentation_test.cpp vision/real_images_test.cpp vision/frame_source_test.cpp
+          vision/cloud_segmentation_test.cpp
   DEPS ris::vision opencv_imgcodecs GTest::gmock)
 
 ris_add_test(test_inference

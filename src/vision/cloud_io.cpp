@@ -3,7 +3,10 @@
 #include <cmath>
 #include <cstdint>
 #include <exception>
+#include <fstream>
 #include <limits>
+#include <set>
+#include <sstream>
 #include <string>
 #include <system_error>
 
@@ -31,6 +34,41 @@ const pcl::PCLPointField* find_field(const pcl::PCLPointCloud2& blob, const std:
 
 std::string quoted(const std::filesystem::path& path) { return "\"" + path.string() + "\""; }
 
+// Checks the PCD header before pcl::PCDReader sees the file: PCL 1.13 crashes on some files that are not PCD
+// (a header without FIELDS or POINTS). Returns the declared number of points.
+std::uint64_t check_pcd_header(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError("cannot read point cloud " + quoted(path) + ": cannot open the file");
+  const std::set<std::string> keys = {"VERSION", "FIELDS", "SIZE",      "TYPE",   "COUNT",
+                                      "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+  std::set<std::string> seen;
+  std::uint64_t points = 0;
+  std::string line;
+  for (int n = 0; n < 64 && std::getline(in, line); ++n) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream words(line);
+    std::string key;
+    words >> key;
+    if (keys.count(key) == 0) {
+      throw InputError("cannot read point cloud " + quoted(path) + ": not a PCD file (unexpected header line \"" +
+                       line.substr(0, 40) + "\")");
+    }
+    seen.insert(key);
+    if (key == "POINTS" && !(words >> points)) {
+      throw InputError("cannot read point cloud " + quoted(path) + ": bad POINTS line \"" + line.substr(0, 40) + "\"");
+    }
+    if (key == "DATA") break;
+  }
+  for (const char* required : {"FIELDS", "SIZE", "TYPE", "WIDTH", "POINTS", "DATA"}) {
+    if (seen.count(required) == 0) {
+      throw InputError("cannot read point cloud " + quoted(path) + ": not a PCD file (no " + required +
+                       " line in its header)");
+    }
+  }
+  return points;
+}
+
 }  // namespace
 
 ColorCloud load_pcd(const std::filesystem::path& path) {
@@ -38,6 +76,7 @@ ColorCloud load_pcd(const std::filesystem::path& path) {
   if (!std::filesystem::is_regular_file(path, ec)) {
     throw InputError("cannot read point cloud " + quoted(path) + ": no such file");
   }
+  if (check_pcd_header(path) == 0) throw InputError("point cloud " + quoted(path) + " has no points");
   pcl::PCLPointCloud2 blob;
   Eigen::Vector4f origin;
   Eigen::Quaternionf orientation;

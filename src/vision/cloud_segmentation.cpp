@@ -10,6 +10,7 @@
 #include <utility>
 
 #include <nlohmann/json.hpp>
+#include <pcl/common/common.h>
 #include <pcl/common/io.h>
 #include <pcl/features/normal_3d.h>
 #include <pcl/filters/extract_indices.h>
@@ -34,9 +35,11 @@ namespace {
   throw InputError("CloudSegmentationParams." + field + " = " + value + ": expected " + expected);
 }
 
+// The shortest text that reads back as `v` ("nan", "inf", "-inf" for the non-finite values).
 std::string num(double v) {
-  nlohmann::json j = v;  // shortest round-trip text, "NaN"-safe through the check below
-  return std::isfinite(v) ? j.dump() : (std::isnan(v) ? std::string("nan") : (v > 0 ? "inf" : "-inf"));
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return nlohmann::json(v).dump();
 }
 
 }  // namespace
@@ -250,13 +253,18 @@ double resolution_for(const ColorCloud& cloud, std::size_t finite_points, const 
       }
     }
     spacing = median(samples) / std::min(intrinsics->fx, intrinsics->fy);
-  } else if (cloud.isOrganized() && cloud.width > 1) {
-    // The median distance between horizontally adjacent finite pixels.
-    for (std::size_t i = 0; i + 1 < n; i += stride) {
-      if ((i + 1) % cloud.width == 0) continue;
+  } else if (cloud.isOrganized() && cloud.width > 1 && cloud.height > 1) {
+    // The nearest neighbour among the pixel grid's: the median distance from a finite pixel to the nearer of its
+    // finite right and lower neighbours.
+    const std::size_t w = cloud.width;
+    for (std::size_t i = 0; i + w + 1 < n; i += stride) {
       const Point& a = cloud[i];
-      const Point& b = cloud[i + 1];
-      if (finite_xyz(a) && finite_xyz(b)) samples.push_back((a.getVector3fMap() - b.getVector3fMap()).norm());
+      if ((i + 1) % w == 0 || !finite_xyz(a)) continue;
+      double d = std::numeric_limits<double>::infinity();
+      for (const std::size_t j : {i + 1, i + w}) {
+        if (finite_xyz(cloud[j])) d = std::min<double>(d, (a.getVector3fMap() - cloud[j].getVector3fMap()).norm());
+      }
+      if (std::isfinite(d)) samples.push_back(d);
     }
     spacing = median(samples);
   }
@@ -649,8 +657,13 @@ CloudSegmentation segment_cloud_naive(const ColorCloud& cloud, const CloudSegmen
     grid.setLeafSize(leaf, leaf, leaf);
     grid.setSaveLeafLayout(true);
     grid.filter(*voxels);
-    // pcl::VoxelGrid keeps the cloud as it is when its voxel indices would overflow 32 bits.
-    downsampled = !grid.getLeafLayout().empty();
+    // pcl::VoxelGrid keeps the cloud as it is when its voxel indices would overflow 32 bits (the same test).
+    Eigen::Vector4f lo, hi;
+    pcl::getMinMax3D(*finite, lo, hi);
+    const float inv = 1.0f / leaf;
+    std::int64_t cells = 1;
+    for (int k = 0; k < 3; ++k) cells *= static_cast<std::int64_t>((hi[k] - lo[k]) * inv) + 1;
+    downsampled = cells <= static_cast<std::int64_t>(std::numeric_limits<std::int32_t>::max());
     if (downsampled) {
       for (std::size_t k = 0; k < finite->size(); ++k) point_voxel[k] = grid.getCentroidIndex((*finite)[k]);
     }

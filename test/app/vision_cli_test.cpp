@@ -184,4 +184,40 @@ TEST_F(VisionCli, BadImagesAndEmptyFramesAreExplainedAndLoseNothing) {
   EXPECT_THAT(r.out, HasSubstr("exactly one"));
 }
 
+TEST_F(VisionCli, SeeCloudSegmentsTheBuiltInTabletopAndExplainsBadClouds) {
+  const std::string overlay = (dir_ / "cloud.png").string();
+  Result r = ris("see --cloud synthetic:2 --json --overlay " + overlay + " --mesh " + (dir_ / "m.ply").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto lines = json_lines(r.out);
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_EQ(lines[0]["objects"].size(), 3u);
+  EXPECT_EQ(lines[0]["planes"].size(), 1u);
+  EXPECT_FALSE(lines[0]["gaze_index"].is_null());
+  EXPECT_EQ(cv::imread(overlay).size(), cv::Size(640, 480));
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "m_0000.ply"));
+  // A PCD of NaNs only is a cloud without objects, not an error.
+  {
+    std::ofstream pcd((dir_ / "nan.pcd").string());
+    pcd << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 1\n"
+           "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\nnan nan nan\nnan nan nan\nnan nan nan\n";
+  }
+  r = ris("see --cloud " + (dir_ / "nan.pcd").string());
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("0 finite"));
+  EXPECT_THAT(r.out, HasSubstr("0 object(s)"));
+  r = ris("see --cloud " + (dir_ / "missing.pcd").string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, HasSubstr("missing.pcd"));
+  std::ofstream((dir_ / "junk.pcd").string()) << "garbage";
+  r = ris("see --cloud " + (dir_ / "junk.pcd").string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, HasSubstr("junk.pcd"));
+  r = ris("see --cloud " + image("d.png", cv::Mat(10, 10, CV_16UC1, cv::Scalar(900))));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, HasSubstr("--intrinsics"));
+  r = ris("see --cloud synthetic:x");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, HasSubstr("seed"));
+}
+
 }  // namespace

@@ -46,14 +46,17 @@ struct CloudSegmentationParams {
   double plane_probability = 0.99;  ///< RANSAC's wanted probability of drawing one outlier-free sample, in (0, 1).
   double min_plane_fraction = 0.3;  ///< A plane is background when it holds at least this fraction of the points
                                     ///< still remaining [0, 1] ...
-  int min_plane_points = 500;       ///< ... and at least this many of them [points].
-  int max_planes = 3;               ///< At most this many planes are removed per frame [planes]; 0 keeps all.
+  int min_plane_points = 500;       ///< ... and at least this many of them [points of the voxelized cloud: with
+                                    ///< 1 cm voxels, 0.05 m²; raise it with the voxel grid off, or the faces
+                                    ///< of large objects count as background].
+  int max_planes = 3;               ///< At most this many planes are removed per frame [planes]; 0 removes none.
 
   // Euclidean clustering.
   double resolution_m = 0.0;       ///< Sensor resolution [m]; 0 estimates it per frame: the larger of the voxel
                                    ///< leaf and the sensor's spacing at the median depth (median z / min(fx, fy)
-                                   ///< with intrinsics, else the median spacing of horizontally adjacent pixels
-                                   ///< of an organized cloud, else the median nearest-neighbour distance).
+                                   ///< with intrinsics; else the median nearest-neighbour distance, taken on an
+                                   ///< organized cloud as the distance from each pixel to the nearer of its right
+                                   ///< and lower neighbours).
   double cluster_tolerance = 2.0;  ///< Clustering distance threshold as a multiple of the resolution [-].
   int min_cluster_points = 20;     ///< Smaller clusters are dropped as noise [points].
   int max_cluster_points = 100000;  ///< Larger clusters are dropped [points].
@@ -66,10 +69,13 @@ struct CloudSegmentationParams {
   int mesh_normal_neighbours = 20;   ///< Neighbours used to estimate each vertex normal [points].
 
   HueStatistics hue_statistics = HueStatistics::circular;  ///< How the hue features are averaged.
-  std::uint64_t seed = 1;  ///< RANSAC seed: the same cloud and seed give the same result.
+  std::uint64_t seed = 1;  ///< RANSAC seed: the same cloud and seed give the same result. Plane k of a frame
+                           ///< draws its samples from PCL's boost::mt19937 reseeded with SplitMix64(seed, k)
+                           ///< (PCL 1.13 itself always seeds it with 12345 and has no setter).
 
   /// Throws InputError naming the first field out of range and its value.
   void validate() const;
+  /// Every field by name; hue_statistics as "circular" or "linear".
   nlohmann::json to_json() const;
   /// Reads any subset of the fields (the rest keep their defaults); throws InputError naming an unknown field,
   /// a field of the wrong type, or (through validate()) a value out of range.
@@ -112,19 +118,27 @@ struct CloudSegmentation {
   std::optional<std::size_t> gaze_index;  ///< Index of the object at the centre of the gaze; none without objects.
 };
 
-/// The segmentation pipeline. It keeps its working buffers (voxel table, index lists, RANSAC model, search tree)
-/// between calls, so that a stream of frames of similar size does not reallocate. Not thread-safe: use one
-/// segmenter per thread.
+/// The segmentation pipeline. It works on index lists into one voxelized cloud instead of copying the cloud
+/// between stages: one pass drops the NaN points and finds the bounds, a hash table groups the points into
+/// voxels (the same voxels, in the same order, as pcl::VoxelGrid; centroids summed in double), RANSAC
+/// (pcl::RandomSampleConsensus with pcl::SampleConsensusModelPlane) runs on the remaining indices and Euclidean
+/// clustering (pcl::extractEuclideanClusters) on what is left. It keeps its working buffers (voxel table, index
+/// lists, RANSAC model, search tree) between calls, so that a stream of frames of similar size does not
+/// reallocate. Estimating the resolution of an unorganized cloud without intrinsics builds a k-d tree of all its
+/// finite points (about 40 ms for 250k points on a slow machine): give intrinsics or resolution_m on a stream.
+/// Not thread-safe: use one segmenter per thread.
 class CloudSegmenter {
  public:
   /// Throws InputError when `params` does not validate.
   explicit CloudSegmenter(const CloudSegmentationParams& params = {});
   ~CloudSegmenter();
+  /// Moves the buffers; a moved-from segmenter may only be assigned to or destroyed.
   CloudSegmenter(CloudSegmenter&&) noexcept;
   CloudSegmenter& operator=(CloudSegmenter&&) noexcept;
   CloudSegmenter(const CloudSegmenter&) = delete;
   CloudSegmenter& operator=(const CloudSegmenter&) = delete;
 
+  /// The validated parameters it was built with.
   const CloudSegmentationParams& params() const { return params_; }
 
   /// Segments one frame into `out`, reusing its storage. `intrinsics` of the camera that produced the cloud,
@@ -143,8 +157,10 @@ class CloudSegmenter {
 /// The same pipeline written the straightforward way, as with stock PCL at the time of the thesis: a copy of the
 /// cloud per stage (pcl::removeNaNFromPointCloud, pcl::VoxelGrid, pcl::ExtractIndices after each plane,
 /// pcl::EuclideanClusterExtraction on the remaining cloud), fresh allocations on every call. It gives the same
-/// result as CloudSegmenter up to the floating-point rounding of the voxel centroids (the reference of the tests
-/// and the baseline of bench/vision_cloud_bench.cpp). Throws InputError when `params` does not validate.
+/// result as CloudSegmenter up to the floating-point rounding of the voxel centroids (pcl::VoxelGrid sums in
+/// float), except for leaves so small that pcl::VoxelGrid's 32-bit voxel index would overflow, where it keeps every
+/// point and CloudSegmenter still downsamples. It is the reference of the tests and the baseline of
+/// bench/vision_cloud_bench.cpp. Throws InputError when `params` does not validate.
 CloudSegmentation segment_cloud_naive(const ColorCloud& cloud, const CloudSegmentationParams& params,
                                       const std::optional<PinholeIntrinsics>& intrinsics = std::nullopt);
 
