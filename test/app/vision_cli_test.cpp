@@ -75,6 +75,17 @@ TEST_F(VisionCli, SeeReportsObjectsAsTextJsonAndOverlay) {
   int border = 0;
   for (const auto& o : objects) border += o["touches_border"].get<bool>();
   EXPECT_EQ(border, 1);
+
+  // The same from a parameter file; flags override it; a typo in it is named.
+  std::ofstream((dir_ / "seg.json").string()) << R"({"method": "hsv", "hsv": {"lo_deg": 0, "hi_deg": 360, "min_saturation": 80}})";
+  const Result file = ris("see " + path + " --seg-config " + (dir_ / "seg.json").string());
+  EXPECT_THAT(file.out, HasSubstr("3 object(s)"));
+  const Result only_largest = ris("see " + path + " --seg-config " + (dir_ / "seg.json").string() + " --max-objects 1");
+  EXPECT_THAT(only_largest.out, HasSubstr("1 object(s)"));
+  std::ofstream((dir_ / "typo.json").string()) << R"({"methd": "hsv"})";
+  const Result typo = ris("see " + path + " --seg-config " + (dir_ / "typo.json").string());
+  EXPECT_EQ(typo.code, 1);
+  EXPECT_THAT(typo.out, HasSubstr("unknown field 'methd'"));
 }
 
 TEST_F(VisionCli, SeeReadsFoldersAndVideosFrameByFrame) {
