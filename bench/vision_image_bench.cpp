@@ -17,14 +17,7 @@ using ris::vision::ImageSegmenter;
 using ris::vision::SegmentationMethod;
 using ris::vision::SegmentationParams;
 
-SegmentationParams params_for(SegmentationMethod m) {
-  SegmentationParams p;
-  p.method = m;
-  p.hsv.lo_deg = 190;
-  p.hsv.hi_deg = 250;
-  p.hsv.min_saturation = 60;
-  return p;
-}
+SegmentationParams params_for(SegmentationMethod m) { return ris::test::blue_object_params(m); }
 
 void run_optimized(benchmark::State& state, SegmentationMethod m) {
   const cv::Mat frame = ris::test::six_object_frame();

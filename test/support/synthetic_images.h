@@ -10,6 +10,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "ris/vision/image_segmentation.h"
+
 namespace ris::test {
 
 /// Sets every pixel whose centre satisfies `inside(u, v)` within the box [u0, u1] × [v0, v1] (clipped).
@@ -40,6 +42,17 @@ inline void draw_rect(cv::Mat& img, double cx, double cy, double a, double b, do
     const double along = (u - cx) * ux + (v - cy) * uy, across = -(u - cx) * uy + (v - cy) * ux;
     return std::abs(along) <= 0.5 * a && std::abs(across) <= 0.5 * b;
   });
+}
+
+/// Parameters that segment the blue objects of these images (BGR 200..210, 80..90, 30..40 on a light
+/// background) with `method`: the default B − G band for rgb, hue 190–250° with a saturation guard for hsv.
+inline vision::SegmentationParams blue_object_params(vision::SegmentationMethod method) {
+  vision::SegmentationParams p;
+  p.method = method;
+  p.hsv.lo_deg = 190;
+  p.hsv.hi_deg = 250;
+  p.hsv.min_saturation = 60;
+  return p;
 }
 
 /// A 640×480 frame on a grey-white table with six blue objects (three discs, three rectangles) that the default

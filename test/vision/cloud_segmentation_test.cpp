@@ -28,6 +28,15 @@
 namespace ris::vision {
 namespace {
 
+// The default 640 × 480 tabletop shrunk by `factor`: the same field of view at 1/factor of the resolution.
+SyntheticTabletopParams small_tabletop_params(int factor) {
+  SyntheticTabletopParams sp;
+  sp.width = 640 / factor;
+  sp.height = 480 / factor;
+  sp.intrinsics = {525.0 / factor, 525.0 / factor, 0.5 * (640 / factor - 1), 0.5 * (480 / factor - 1)};
+  return sp;
+}
+
 using test::TempDir;
 
 // One scene per seed, generated once for the whole file.
@@ -306,10 +315,7 @@ TEST(CloudSegmenter, AgreesWithTheNaivePipeline) {
 
 TEST(CloudSegmenter, NaiveAgreesWithoutVoxelGridAndOnUnorganizedClouds) {
   // A small frame (160 × 120, a quarter of the focal length) without voxel grid, organized then shuffled.
-  SyntheticTabletopParams sp;
-  sp.width = 160;
-  sp.height = 120;
-  sp.intrinsics = {131.25, 131.25, 79.5, 59.5};
+  SyntheticTabletopParams sp = small_tabletop_params(4);
   sp.seed = 3;
   const SyntheticTabletop s = make_synthetic_tabletop(sp);
   CloudSegmentationParams p;
@@ -337,10 +343,7 @@ TEST(CloudSegmenter, NaiveAgreesWithoutVoxelGridAndOnUnorganizedClouds) {
 }
 
 TEST(CloudSegmenter, ResolutionFromIntrinsicsIsTheMedianDepthOverFocalLength) {
-  SyntheticTabletopParams sp;
-  sp.width = 160;
-  sp.height = 120;
-  sp.intrinsics = {131.25, 131.25, 79.5, 59.5};
+  SyntheticTabletopParams sp = small_tabletop_params(4);
   const SyntheticTabletop s = make_synthetic_tabletop(sp);
   std::vector<double> z;
   for (const auto& q : s.cloud) {
@@ -665,10 +668,7 @@ TEST(CloudFeatures, BadIndicesAreInputErrors) {
 // ---------------------------------------------------------------------------------------------------------------
 
 TEST(CloudIo, PcdRoundTripKeepsOrganizationNansAndColour) {
-  SyntheticTabletopParams sp;
-  sp.width = 64;
-  sp.height = 48;
-  sp.intrinsics = {52.5, 52.5, 31.5, 23.5};
+  SyntheticTabletopParams sp = small_tabletop_params(10);
   const SyntheticTabletop s = make_synthetic_tabletop(sp);
   TempDir dir;
   for (const bool binary : {true, false}) {

@@ -25,14 +25,7 @@ using test::draw_rect;
 const cv::Scalar kWhite(235, 235, 235);
 const cv::Scalar kBlue(200, 80, 30);  // BGR: B − G = 120, hue ≈ 215°
 
-SegmentationParams params_for(SegmentationMethod m) {
-  SegmentationParams p;
-  p.method = m;
-  p.hsv.lo_deg = 190;
-  p.hsv.hi_deg = 250;
-  p.hsv.min_saturation = 60;
-  return p;
-}
+SegmentationParams params_for(SegmentationMethod m) { return ris::test::blue_object_params(m); }
 
 const SegmentationMethod kMethods[] = {SegmentationMethod::rgb_subtraction, SegmentationMethod::hsv_hue,
                                        SegmentationMethod::canny};

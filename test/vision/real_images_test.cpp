@@ -29,6 +29,14 @@ SegmentationParams hue_band(double lo, double hi) {
   return p;
 }
 
+// Canny with objects of at least 500 pixels: desk photographs.
+ImageSegmentation segment_by_canny(const cv::Mat& img) {
+  SegmentationParams p;
+  p.method = SegmentationMethod::canny;
+  p.min_area_px = 500;
+  return ImageSegmenter(p).segment(img);
+}
+
 // smarties.png: sweets on white: 3 blue, 3 green, 2 orange; a green on the right edge, a green in the bottom-left
 // corner and an orange on the bottom edge are cut by the image border.
 TEST(RealImages, SmartiesByHueGiveTheSweetsOfEachColour) {
@@ -68,10 +76,7 @@ TEST(RealImages, SmartiesByHueGiveTheSweetsOfEachColour) {
 TEST(RealImages, StuffByCannyGivesTheFiveObjectsOnTheDesk) {
   const cv::Mat img = photo("stuff.jpg");
   ASSERT_FALSE(img.empty());
-  SegmentationParams p;
-  p.method = SegmentationMethod::canny;
-  p.min_area_px = 500;
-  const ImageSegmentation seg = ImageSegmenter(p).segment(img);
+  const ImageSegmentation seg = segment_by_canny(img);
   ASSERT_EQ(seg.objects.size(), 5u);
   const ImageObject& disc = seg.objects[0];  // the largest
   EXPECT_NEAR(disc.pixel.x(), 395, 10);
@@ -90,10 +95,7 @@ TEST(RealImages, StuffByCannyGivesTheFiveObjectsOnTheDesk) {
 TEST(RealImages, PcaBarsByCannyHaveTheirOrientations) {
   const cv::Mat img = photo("pca_test1.jpg");
   ASSERT_FALSE(img.empty());
-  SegmentationParams p;
-  p.method = SegmentationMethod::canny;
-  p.min_area_px = 500;
-  const ImageSegmentation seg = ImageSegmenter(p).segment(img);
+  const ImageSegmentation seg = segment_by_canny(img);
   int horizontal = 0, vertical = 0;
   for (const ImageObject& o : seg.objects) {
     if (o.features[kAspectRatio] > 0.3 || o.touches_border) continue;  // the panel's frame is not a bar
