@@ -148,7 +148,11 @@ void register_inference_commands(CLI::App& app) {
   recognize->callback([ra] {
     if (ra->scene.empty() == ra->image.empty())
       throw InputError("ris recognize: give the scene either with --scene or with --image, exactly one of them");
-    if (!ra->overlay.empty() && ra->image.empty()) throw InputError("ris recognize: --overlay needs --image");
+    if (ra->image.empty()) {
+      if (!ra->overlay.empty()) throw InputError("ris recognize: --overlay needs --image");
+      const std::string flag = first_image_option(ra->vision);
+      if (!flag.empty()) throw InputError("ris recognize: " + flag + " needs --image");
+    }
     grounding::Store store(ra->store.db, {.create_if_missing = false, .read_only = true});
     std::vector<inference::SceneObject> scene;
     vision::Frame frame;
@@ -156,7 +160,7 @@ void register_inference_commands(CLI::App& app) {
     if (!ra->image.empty()) {
       frame.bgr = vision::read_image(ra->image);
       frame.source = ra->image;
-      attach_geometry(ra->vision, frame);
+      load_geometry(ra->vision).apply(frame);
       seg = vision::ImageSegmenter(segmentation_params(ra->vision)).segment(frame);
       scene = scene_from_image(seg, image_feature_subset(store.cloud().schema()));
     } else {

@@ -59,34 +59,56 @@ void register_knowledge_commands(CLI::App& app) {
     const TeachArgs& a = *teach_args;
     if (a.image.empty() == a.features.empty())
       throw InputError("ris teach: give the features either with --features or with --image, exactly one of them");
-    grounding::Store store(a.store.db);
-    Eigen::VectorXd f;
-    grounding::Provenance provenance{a.source, "", a.image_path};
-    if (a.features.empty()) {
-      // Perception: segment the image, take the gazed object, keep the store's image features.
+    if (a.image.empty()) {
+      const std::string flag = !a.feature_names.empty() ? "--feature-names" : first_image_option(a.vision);
+      if (!flag.empty()) throw InputError("ris teach: " + flag + " needs --image");
+    }
+    // Perception first, so that an image without an object leaves no trace, not even an empty store.
+    std::optional<vision::ImageSegmentation> seg;
+    std::string method;
+    if (!a.image.empty()) {
       vision::Frame frame;
       frame.bgr = vision::read_image(a.image);
       frame.source = a.image;
-      attach_geometry(a.vision, frame);
+      load_geometry(a.vision).apply(frame);
       const vision::SegmentationParams params = segmentation_params(a.vision);
-      const vision::ImageSegmentation seg = vision::ImageSegmenter(params).segment(frame);
-      if (!seg.gaze)
+      method = vision::to_string(params.method);
+      seg = vision::ImageSegmenter(params).segment(frame);
+      if (!seg->gaze)
         throw InputError(fmt::format("ris teach: no object found in '{}' with the {} method; nothing was taught",
-                                     a.image, vision::to_string(params.method)));
-      const vision::ImageObject& obj = seg.objects[*seg.gaze];
-      const grounding::FeatureSchema full = vision::image_feature_schema(seg.width, seg.height);
-      std::vector<std::string> names = image_feature_subset(store.cloud().schema());
-      if (store.cloud().schema().empty()) {
+                                     a.image, method));
+    }
+    grounding::Store store(a.store.db);
+    Eigen::VectorXd f;
+    grounding::Provenance provenance{a.source, "", a.image_path};
+    if (seg) {
+      // Keep the store's image features of the object at the centre of the gaze.
+      const vision::ImageObject& obj = seg->objects[*seg->gaze];
+      const grounding::FeatureSchema full = vision::image_feature_schema(seg->width, seg->height);
+      const grounding::FeatureSchema& stored = store.cloud().schema();
+      std::vector<std::string> names = image_feature_subset(stored);
+      if (stored.empty()) {
         if (!a.feature_names.empty()) names = a.feature_names;
         store.set_schema(vision::select_schema(full, names));
       } else if (!a.feature_names.empty() && a.feature_names != names) {
-        throw InputError("ris teach: --feature-names differs from the store's schema; a store keeps one schema");
+        std::string kept;
+        for (const auto& n : names) kept += (kept.empty() ? "" : ",") + n;
+        throw InputError("ris teach: --feature-names differs from the store's schema (" + kept +
+                         "); a store keeps one schema");
+      }
+      // The pixel ranges of the schema come from the image size it was declared with.
+      for (const auto& [name, extent] : {std::pair{"centroid_x", seg->width}, std::pair{"centroid_y", seg->height}}) {
+        const auto i = store.cloud().schema().index_of(name);
+        if (i && store.cloud().schema()[*i].hi != extent)
+          std::cerr << fmt::format("warning: '{}' is {} px along {}, the store's schema was declared for {} px; "
+                                   "pixel features of different image sizes are not comparable\n",
+                                   a.image, extent, name, store.cloud().schema()[*i].hi);
       }
       f = vision::select_features(full, obj.features, names);
-      provenance.source = a.source == "cli" ? "vision:" + vision::to_string(params.method) : a.source;
+      provenance.source = a.source == "cli" ? "vision:" + method : a.source;
       provenance.image_path = a.image_path.empty() ? a.image : a.image_path;
-      std::cout << fmt::format("object #{} of {} at the centre of the gaze, pixel ({:.1f}, {:.1f}){}\n", *seg.gaze,
-                               seg.objects.size(), obj.pixel.x(), obj.pixel.y(),
+      std::cout << fmt::format("object #{} of {} at the centre of the gaze, pixel ({:.1f}, {:.1f}){}\n", *seg->gaze,
+                               seg->objects.size(), obj.pixel.x(), obj.pixel.y(),
                                obj.touches_border ? "; it touches the image border, so it may be cut off" : "");
     } else {
       f = Eigen::Map<const Eigen::VectorXd>(a.features.data(), static_cast<Eigen::Index>(a.features.size()));

@@ -1,4 +1,6 @@
 // ris see: the Computer Vision component on images, folders, videos, cameras and (see --cloud) point clouds.
+#include <algorithm>
+#include <cctype>
 #include <fmt/format.h>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -75,11 +77,17 @@ vision::ColorCloud load_cloud(const SeeCmd& a, std::optional<vision::PinholeIntr
     intrinsics = scene.intrinsics;
     return std::move(scene.cloud);
   }
-  if (std::filesystem::path(a.cloud).extension() == ".pcd") return vision::load_pcd(a.cloud);
+  std::string ext = std::filesystem::path(a.cloud).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  if (ext == ".pcd") return vision::load_pcd(a.cloud);
   if (!intrinsics) throw InputError("--cloud '" + a.cloud + "' is not a .pcd file: a depth image needs --intrinsics fx,fy,cx,cy");
   const cv::Mat depth = cv::imread(a.cloud, cv::IMREAD_ANYDEPTH);
   if (depth.empty()) throw InputError("depth image '" + a.cloud + "' is missing or unreadable");
-  return vision::cloud_from_depth(depth, *intrinsics, a.color.empty() ? cv::Mat() : vision::read_image(a.color));
+  try {
+    return vision::cloud_from_depth(depth, *intrinsics, a.color.empty() ? cv::Mat() : vision::read_image(a.color));
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("--cloud '{}': {}", a.cloud, e.what()));
+  }
 }
 
 void run_cloud(const SeeCmd& a) {
@@ -134,7 +142,8 @@ void register_vision_commands(CLI::App& app) {
   add_vision_options(*see, sa->vision);
   see->add_option("--overlay", sa->overlay, "Write an overlay PNG (Figure 4.2 style); out_NNNN.png per frame for several");
   see->add_flag("--json", sa->json, "Print one JSON line per frame");
-  see->add_option("--max-frames", sa->max_frames, "Stop after this many frames (0: all; a camera needs a limit)");
+  see->add_option("--max-frames", sa->max_frames, "Stop after this many frames (0: all; a camera gives 1 without it)")
+      ->check(CLI::NonNegativeNumber);
   see->add_option("--cloud", sa->cloud,
                   "Segment a point cloud instead (thesis 4.1.2): FILE.pcd, a depth image with --intrinsics, or "
                   "synthetic[:SEED] (the built-in tabletop scene)")
@@ -143,25 +152,33 @@ void register_vision_commands(CLI::App& app) {
   see->add_option("--color", sa->color, "Colour image registered to a depth --cloud")->group("3D");
   see->add_option("--mesh", sa->mesh, "Triangulate each object and write PLY meshes (out_N.ply for several)")->group("3D");
   see->callback([sa] {
-    if (!sa->cloud.empty()) {
-      if (!sa->sources.empty()) throw InputError("ris see: give either images or --cloud, not both");
-      run_cloud(*sa);
+    const SeeCmd& a = *sa;
+    if (!a.cloud.empty()) {
+      if (!a.sources.empty()) throw InputError("ris see: give either images or --cloud, not both");
+      const std::string flag = a.max_frames > 0 ? "--max-frames" : first_image_option(a.vision);
+      if (!flag.empty()) throw InputError("ris see: " + flag + " applies to images, not to --cloud");
+      run_cloud(a);
       return;
     }
-    if (sa->sources.empty()) throw InputError("ris see: no image given (an image, a folder, a video, camera:N, or --cloud FILE.pcd)");
-    vision::ImageSegmenter segmenter(segmentation_params(sa->vision));
-    auto source = vision::open_sources(sa->sources);
-    const bool camera = source->describe().rfind("camera", 0) == 0;
-    const std::size_t limit = sa->max_frames > 0 ? sa->max_frames : (camera ? 1 : 0);
-    const bool several = sa->sources.size() > 1 || source->describe().find("image files") != std::string::npos ||
-                         source->describe().rfind("video", 0) == 0 || limit > 1;
+    for (const auto& [given, flag] : {std::pair{!a.cloud_config.empty(), "--cloud-config"},
+                                      std::pair{!a.color.empty(), "--color"}, std::pair{!a.mesh.empty(), "--mesh"}})
+      if (given) throw InputError(std::string("ris see: ") + flag + " applies to --cloud, not to images");
+    if (a.sources.empty()) throw InputError("ris see: no image given (an image, a folder, a video, camera:N, or --cloud FILE.pcd)");
+    vision::ImageSegmenter segmenter(segmentation_params(a.vision));
+    const FrameGeometry geometry = load_geometry(a.vision);
+    // A camera streams forever: without --max-frames each one gives a single frame.
+    auto source = vision::open_sources(a.sources, a.max_frames > 0 ? 0 : 1);
+    const auto count = source->frame_count();
+    const bool several = !(count && *count == 1) || a.max_frames > 1;
+    if (!geometry.depth.empty() && several)
+      throw InputError("ris see: --depth belongs to one image, but the sources give several frames");
     vision::Frame frame;
     vision::ImageSegmentation seg;
     std::size_t n = 0;
-    while ((limit == 0 || n < limit) && source->next(frame)) {
-      attach_geometry(sa->vision, frame);
+    while ((a.max_frames == 0 || n < a.max_frames) && source->next(frame)) {
+      geometry.apply(frame);
       segmenter.segment(frame, seg);
-      if (sa->json) {
+      if (a.json) {
         nlohmann::json j = vision::to_json(seg);
         j["frame"] = n;
         j["source"] = frame.source;
@@ -170,10 +187,10 @@ void register_vision_commands(CLI::App& app) {
       } else {
         print_frame(frame, seg);
       }
-      if (!sa->overlay.empty()) {
-        const std::string path = overlay_path(sa->overlay, n, several);
+      if (!a.overlay.empty()) {
+        const std::string path = overlay_path(a.overlay, n, several);
         vision::write_image(path, vision::draw_overlay(frame.bgr, seg));
-        if (!sa->json) std::cout << "  overlay: " << path << "\n";
+        if (!a.json) std::cout << "  overlay: " << path << "\n";
       }
       ++n;
     }

@@ -27,12 +27,18 @@ void add_vision_options(CLI::App& cmd, VisionArgs& a) {
   cmd.add_option("--min-saturation", a.min_saturation, "hsv: ignore pixels less saturated than this [0,255]")->group(g);
   cmd.add_option("--min-value", a.min_value, "hsv: ignore pixels darker than this [0,255]")->group(g);
   cmd.add_option("--canny", a.canny, "canny: hysteresis thresholds low,high")->delimiter(',')->expected(2)->group(g);
-  cmd.add_option("--kernel", a.kernel_percent, "morphology element, percent of the image size (default 1)")->group(g);
+  cmd.add_option("--kernel", a.kernel_percent, "morphology element, percent of the image size (default 1; 0: none)")
+      ->check(CLI::NonNegativeNumber)
+      ->group(g);
   cmd.add_option("--morphology", a.morphology, "closing (default), opening or none")
       ->check(CLI::IsMember({"closing", "opening", "none"}))
       ->group(g);
-  cmd.add_option("--min-area", a.min_area, "drop objects smaller than this many pixels (default 50)")->group(g);
-  cmd.add_option("--max-objects", a.max_objects, "keep at most this many objects, largest first")->group(g);
+  cmd.add_option("--min-area", a.min_area, "drop objects smaller than this many pixels (default 50)")
+      ->check(CLI::NonNegativeNumber)
+      ->group(g);
+  cmd.add_option("--max-objects", a.max_objects, "keep at most this many objects, largest first (0: all)")
+      ->check(CLI::NonNegativeNumber)
+      ->group(g);
   const std::string p = "Positions";
   cmd.add_option("--depth", a.depth, "depth image registered to the colour image (16-bit PNG in mm)")->group(p);
   cmd.add_option("--intrinsics", a.intrinsics, "camera intrinsics fx,fy,cx,cy [px]")->delimiter(',')->expected(4)->group(p);
@@ -82,22 +88,69 @@ vision::SegmentationParams segmentation_params(const VisionArgs& a) {
                                                : vision::Morphology::none;
   if (a.min_area) p.min_area_px = *a.min_area;
   if (a.max_objects) p.max_objects = *a.max_objects;
+  // A flag of another method would be silently ignored: say so instead.
+  const std::string m = vision::to_string(p.method);
+  auto only_for = [&](bool given, const char* flag, vision::SegmentationMethod method) {
+    if (given && p.method != method)
+      throw InputError(fmt::format("{} applies to --method {}, but the method is {}", flag, vision::to_string(method), m));
+  };
+  only_for(!a.channels.empty(), "--channels", vision::SegmentationMethod::rgb_subtraction);
+  only_for(!a.band.empty(), "--band", vision::SegmentationMethod::rgb_subtraction);
+  only_for(!a.hue.empty(), "--hue", vision::SegmentationMethod::hsv_hue);
+  only_for(a.min_saturation.has_value(), "--min-saturation", vision::SegmentationMethod::hsv_hue);
+  only_for(a.min_value.has_value(), "--min-value", vision::SegmentationMethod::hsv_hue);
+  only_for(!a.canny.empty(), "--canny", vision::SegmentationMethod::canny);
+  if (a.reject && p.method == vision::SegmentationMethod::canny)
+    throw InputError("--reject applies to --method rgb or hsv, but the method is canny");
   p.validate();
   return p;
 }
 
-void attach_geometry(const VisionArgs& a, vision::Frame& frame) {
+std::string first_image_option(const VisionArgs& a) {
+  const std::pair<bool, const char*> given[] = {
+      {!a.method.empty(), "--method"},   {!a.config_file.empty(), "--seg-config"}, {!a.channels.empty(), "--channels"},
+      {!a.band.empty(), "--band"},       {!a.hue.empty(), "--hue"},                {a.reject, "--reject"},
+      {a.min_saturation.has_value(), "--min-saturation"}, {a.min_value.has_value(), "--min-value"},
+      {!a.canny.empty(), "--canny"},     {a.kernel_percent.has_value(), "--kernel"}, {!a.morphology.empty(), "--morphology"},
+      {a.min_area.has_value(), "--min-area"}, {a.max_objects.has_value(), "--max-objects"},
+      {!a.depth.empty(), "--depth"},     {!a.transform_file.empty(), "--transform"}};
+  for (const auto& [set, name] : given)
+    if (set) return name;
+  return "";
+}
+
+void FrameGeometry::apply(vision::Frame& frame) const {
+  if (!depth.empty() && depth.size() != frame.bgr.size())
+    throw InputError(fmt::format("--depth is {}x{} but the frame from '{}' is {}x{}", depth.cols, depth.rows,
+                                 frame.source, frame.bgr.cols, frame.bgr.rows));
+  frame.depth = depth;
+  frame.intrinsics = intrinsics;
+  frame.robot_from_camera = robot_from_camera;
+}
+
+FrameGeometry load_geometry(const VisionArgs& a) {
+  FrameGeometry g;
   if (!a.depth.empty()) {
-    frame.depth = cv::imread(a.depth, cv::IMREAD_ANYDEPTH);
-    if (frame.depth.empty()) throw InputError(fmt::format("depth image '{}' is missing or unreadable", a.depth));
-    if (frame.depth.type() != CV_16UC1 && frame.depth.type() != CV_32FC1)
-      throw InputError(fmt::format("depth image '{}' must be 16-bit (mm) or 32-bit float (m), single channel", a.depth));
+    g.depth = cv::imread(a.depth, cv::IMREAD_ANYDEPTH);
+    if (g.depth.empty()) throw InputError(fmt::format("depth image '{}' is missing or unreadable", a.depth));
+    if (g.depth.type() != CV_16UC1 && g.depth.type() != CV_32FC1)
+      throw InputError(fmt::format("depth image '{}' has type {}; it must be 16-bit (mm) or 32-bit float (m), one channel",
+                                   a.depth, cv::typeToString(g.depth.type())));
   }
   if (!a.intrinsics.empty()) {
-    frame.intrinsics = vision::PinholeIntrinsics{a.intrinsics[0], a.intrinsics[1], a.intrinsics[2], a.intrinsics[3]};
-    frame.intrinsics->validate();
+    g.intrinsics = vision::PinholeIntrinsics{a.intrinsics[0], a.intrinsics[1], a.intrinsics[2], a.intrinsics[3]};
+    g.intrinsics->validate();
   }
-  if (!a.transform_file.empty()) frame.robot_from_camera = vision::transform_from_json(read_json_file(a.transform_file));
+  if (!a.transform_file.empty()) {
+    if (a.depth.empty() || !g.intrinsics)
+      throw InputError("--transform needs --depth and --intrinsics: a robot-frame position needs a camera-frame one");
+    try {
+      g.robot_from_camera = vision::transform_from_json(read_json_file(a.transform_file));
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("--transform '{}': {}", a.transform_file, e.what()));
+    }
+  }
+  return g;
 }
 
 std::vector<std::string> image_feature_subset(const grounding::FeatureSchema& store_schema) {

@@ -33,10 +33,24 @@ struct VisionArgs {
 };
 
 void add_vision_options(CLI::App& cmd, VisionArgs& args);
-/// The segmentation parameters: the config file's (or the defaults), then each flag given.
+/// The segmentation parameters: the config file's (or the defaults), then each flag given. Throws InputError
+/// naming a flag that does not apply to the resulting method (e.g. --hue with --method canny).
 vision::SegmentationParams segmentation_params(const VisionArgs& args);
-/// Depth, intrinsics and transform from the options, attached to `frame`.
-void attach_geometry(const VisionArgs& args, vision::Frame& frame);
+/// The first segmentation or positions flag given other than --intrinsics, e.g. "--hue"; empty when none (for
+/// commands where they do not apply).
+std::string first_image_option(const VisionArgs& args);
+
+/// Depth, intrinsics and transform from the options, read once.
+struct FrameGeometry {
+  cv::Mat depth;
+  std::optional<vision::PinholeIntrinsics> intrinsics;
+  std::optional<Eigen::Isometry3d> robot_from_camera;
+  /// Attaches them to a frame; throws InputError when the depth image's size differs from the frame's.
+  void apply(vision::Frame& frame) const;
+};
+/// Throws InputError naming the file on an unreadable depth image or transform, and when --transform comes
+/// without --depth and --intrinsics (it could not be used).
+FrameGeometry load_geometry(const VisionArgs& args);
 
 /// The names of the image features a store works in: its schema's names when they are all image features,
 /// every image feature when the store has no schema yet. Throws InputError when the store's schema is not an

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 #include <map>
+#include <set>
 #include <memory>
 #include <string>
 
@@ -21,8 +22,17 @@ class RatioReporter : public benchmark::BenchmarkReporter {
   }
   bool ReportContext(const Context& context) override { return inner_->ReportContext(context); }
   void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs)
-      if (r.run_type == Run::RT_Iteration && !r.error_occurred) times_[r.benchmark_name()] = r.GetAdjustedRealTime();
+    // The mean of the repetitions when there are several (--benchmark_repetitions), else the one run.
+    for (const Run& r : runs) {
+      if (r.error_occurred) continue;
+      const std::string name = r.run_name.str();
+      if (r.run_type == Run::RT_Aggregate && r.aggregate_name == "mean") {
+        times_[name] = r.GetAdjustedRealTime();
+        means_.insert(name);
+      } else if (r.run_type == Run::RT_Iteration && !means_.count(name)) {
+        times_[name] = r.GetAdjustedRealTime();
+      }
+    }
     inner_->ReportRuns(runs);
   }
   void Finalize() override {
@@ -43,6 +53,7 @@ class RatioReporter : public benchmark::BenchmarkReporter {
  private:
   std::unique_ptr<benchmark::BenchmarkReporter> inner_;
   std::map<std::string, double> times_;
+  std::set<std::string> means_;
 };
 
 inline int ratio_main(int argc, char** argv) {

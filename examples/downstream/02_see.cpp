@@ -49,6 +49,7 @@ int main() {
     f.bgr = img;
     camera.push(std::move(f));
   }
+  camera.close();  // the end of the lesson: next() returns false once the frames are taken
   vision::Frame frame;
   for (std::size_t k = 0; camera.next(frame); ++k) {
     const vision::ImageSegmentation seg = segmenter.segment(frame);

@@ -19,18 +19,8 @@ grounding::FeatureSchema cloud_feature_schema() {
       {"axis_mid", "m", 0.0, 1.0, false},    {"axis_min", "m", 0.0, 1.0, false},
       {"volume", "m^3", 0.0, 0.05, false},
   };
-  // The colour features, in ColorFeatures order.
-  const std::array<const char*, 6> channels = {"r", "g", "b", "h", "s", "v"};
-  for (const char* c : channels) {
-    const std::string name = c;
-    if (name == "h") {
-      defs.push_back({"h_mean", "deg", 0.0, 360.0, true});
-      defs.push_back({"h_std", "deg", 0.0, 180.0, false});
-    } else {
-      defs.push_back({name + "_mean", "", 0.0, 255.0, false});
-      defs.push_back({name + "_std", "", 0.0, 127.5, false});
-    }
-  }
+  const auto color = color_feature_defs();  // in ColorFeatures order
+  defs.insert(defs.end(), color.begin(), color.end());
   return grounding::FeatureSchema(std::move(defs));
 }
 

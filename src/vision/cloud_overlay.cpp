@@ -26,6 +26,7 @@ cv::Mat draw_cloud_overlay(const ColorCloud& cloud, const CloudSegmentation& seg
     const auto& p = cloud[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z) || p.z <= 0.0f) continue;
     const Eigen::Vector2d px = intrinsics.project(Eigen::Vector3d(p.x, p.y, p.z));
+    if (!(px.x() > -1.0 && px.x() < width && px.y() > -1.0 && px.y() < height)) continue;  // also NaN, huge
     const int u = static_cast<int>(std::lround(px.x())), v = static_cast<int>(std::lround(px.y()));
     if (u < 0 || v < 0 || u >= width || v >= height || p.z >= depth.at<float>(v, u)) continue;
     depth.at<float>(v, u) = p.z;
@@ -41,6 +42,7 @@ cv::Mat draw_cloud_overlay(const ColorCloud& cloud, const CloudSegmentation& seg
   for (const CloudObject& o : seg.objects) {
     if (o.centroid.z() <= 0.0) continue;
     const Eigen::Vector2d px = intrinsics.project(o.centroid);
+    if (!(std::abs(px.x()) < 1e6 && std::abs(px.y()) < 1e6)) continue;
     const std::string text = fmt::format("#{} {:.2f} m{}", o.index, o.centroid.z(), o.at_gaze ? " gaze" : "");
     const cv::Point org(static_cast<int>(px.x()) - 30, static_cast<int>(px.y()) - 10);
     cv::putText(out, text, org, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);

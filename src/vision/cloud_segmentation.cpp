@@ -1,6 +1,7 @@
 #include "ris/vision/cloud_segmentation.h"
 
 #include <algorithm>
+#include <fmt/format.h>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -349,6 +350,19 @@ void reset(CloudSegmentation& out, std::size_t input_points) {
   out.gaze_index.reset();
 }
 
+// Throws InputError when a voxel grid of `leaf` over the box [lo, hi] would need more voxels than pcl::VoxelGrid's
+// 32-bit index holds (PCL would then silently keep every point), naming the leaf and the extent.
+void check_voxel_count(double leaf, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
+  const double inv = static_cast<double>(1.0f / static_cast<float>(leaf));
+  double cells = 1.0;
+  for (int k = 0; k < 3; ++k) cells *= std::floor((double(hi[k]) - double(lo[k])) * inv) + 1.0;
+  if (!(cells <= static_cast<double>(std::numeric_limits<std::int32_t>::max())))
+    throw InputError(fmt::format(
+        "voxel_leaf_m = {} m is too small for this cloud ({:.3g} x {:.3g} x {:.3g} m): {:.3g} voxels exceed 2^31; use a "
+        "larger leaf, or 0 to turn the voxel grid off",
+        leaf, hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], cells));
+}
+
 // The voxel geometry of pcl::VoxelGrid, computed exactly as it does (in float), so that both pipelines put every
 // point in the same voxel and order the voxels alike.
 struct VoxelFrame {
@@ -481,6 +495,7 @@ void CloudSegmenter::Work::voxelize(const ColorCloud& cloud, double leaf) {
     voxels->clear();
     return;
   }
+  check_voxel_count(leaf, lo, hi);
   VoxelFrame frame;
   frame.init(static_cast<float>(leaf), lo, hi);
 
@@ -651,22 +666,17 @@ CloudSegmentation segment_cloud_naive(const ColorCloud& cloud, const CloudSegmen
   std::vector<int> point_voxel(finite->size());
   bool downsampled = false;
   if (params.voxel_leaf_m > 0.0 && !finite->empty()) {
+    Eigen::Vector4f lo, hi;
+    pcl::getMinMax3D(*finite, lo, hi);
+    check_voxel_count(params.voxel_leaf_m, lo.head<3>(), hi.head<3>());
     pcl::VoxelGrid<Point> grid;
     grid.setInputCloud(finite);
     const auto leaf = static_cast<float>(params.voxel_leaf_m);
     grid.setLeafSize(leaf, leaf, leaf);
     grid.setSaveLeafLayout(true);
     grid.filter(*voxels);
-    // pcl::VoxelGrid keeps the cloud as it is when its voxel indices would overflow 32 bits (the same test).
-    Eigen::Vector4f lo, hi;
-    pcl::getMinMax3D(*finite, lo, hi);
-    const float inv = 1.0f / leaf;
-    std::int64_t cells = 1;
-    for (int k = 0; k < 3; ++k) cells *= static_cast<std::int64_t>((hi[k] - lo[k]) * inv) + 1;
-    downsampled = cells <= static_cast<std::int64_t>(std::numeric_limits<std::int32_t>::max());
-    if (downsampled) {
-      for (std::size_t k = 0; k < finite->size(); ++k) point_voxel[k] = grid.getCentroidIndex((*finite)[k]);
-    }
+    for (std::size_t k = 0; k < finite->size(); ++k) point_voxel[k] = grid.getCentroidIndex((*finite)[k]);
+    downsampled = true;
   } else {
     *voxels = *finite;
   }

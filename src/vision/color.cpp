@@ -16,6 +16,16 @@ HueStatistics parse_hue_statistics(const std::string& name) {
 
 std::string to_string(HueStatistics s) { return s == HueStatistics::circular ? "circular" : "linear"; }
 
+std::vector<grounding::FeatureDef> color_feature_defs() {
+  std::vector<grounding::FeatureDef> defs;
+  for (const std::string c : {"r", "g", "b", "h", "s", "v"}) {
+    const bool hue = c == "h";
+    defs.push_back({c + "_mean", hue ? "deg" : "", 0.0, hue ? 360.0 : 255.0, hue});
+    defs.push_back({c + "_std", hue ? "deg" : "", 0.0, hue ? 180.0 : 127.5, false});
+  }
+  return defs;
+}
+
 Hsv rgb_to_hsv(double r, double g, double b) {
   const double v = std::max({r, g, b});
   const double delta = v - std::min({r, g, b});
@@ -68,13 +78,13 @@ ColorFeatures ColorAccumulator::finish() const {
     f[2 * i + 1] = std::sqrt(std::max(0.0, sum_sq_[i] / n - mean_d * mean_d));
   }
   if (hue_mode_ == HueStatistics::circular) {
-    // Mean direction and circular standard deviation sqrt(-2 ln R), about the first hue.
+    // Mean direction and angular deviation sqrt(2 (1 - R)), about the first hue.
     const double c = sum_cos_ / n, s = sum_sin_ / n;
     const double resultant = std::min(1.0, std::hypot(c, s));
     double mean = ref_[3] + (resultant > 1e-12 ? std::atan2(s, c) * (180.0 / std::numbers::pi) : 0.0);
     mean = std::fmod(mean + 360.0, 360.0);
     f[6] = mean >= 360.0 ? 0.0 : mean;
-    f[7] = std::sqrt(-2.0 * std::log(std::max(resultant, 1e-300))) * (180.0 / std::numbers::pi);
+    f[7] = std::sqrt(std::max(0.0, 2.0 * (1.0 - resultant))) * (180.0 / std::numbers::pi);
   }
   return f;
 }

@@ -46,6 +46,18 @@ class ChainSource : public FrameSource {
     for (const auto& p : parts_) d += (d.empty() ? "" : ", ") + p->describe();
     return d;
   }
+  std::optional<std::size_t> frame_count() const override {
+    std::size_t n = 0;
+    for (const auto& p : parts_) {
+      const auto c = p->frame_count();
+      if (!c) return std::nullopt;
+      n += *c;
+    }
+    return n;
+  }
+  bool live() const override {
+    return std::any_of(parts_.begin(), parts_.end(), [](const auto& p) { return p->live(); });
+  }
 
  private:
   std::vector<std::unique_ptr<FrameSource>> parts_;
@@ -108,8 +120,8 @@ bool VideoFileSource::next(Frame& out) {
   out = Frame{};
   out.timestamp_s = impl_->capture.get(cv::CAP_PROP_POS_MSEC) / 1000.0;
   if (img.type() != CV_8UC3) {
-    throw InputError(fmt::format("video '{}': frame {} has OpenCV type {}, expected 8-bit colour", impl_->path,
-                                 impl_->index, img.type()));
+    throw InputError(fmt::format("video '{}': frame {} has type {}, expected 8-bit colour", impl_->path,
+                                 impl_->index, cv::typeToString(img.type())));
   }
   out.bgr = std::move(img);
   out.source = impl_->path;
@@ -123,12 +135,16 @@ struct CameraSource::Impl {
   cv::VideoCapture capture;
   std::string device;
   std::size_t index = 0;
+  std::size_t max_frames = 0;
 };
 
-CameraSource::CameraSource(const std::string& device, int width, int height) : impl_(std::make_unique<Impl>()) {
+CameraSource::CameraSource(const std::string& device, int width, int height, std::size_t max_frames)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->max_frames = max_frames;
   std::string path = device;
   int number = -1;
   if (!device.empty() && std::all_of(device.begin(), device.end(), [](unsigned char c) { return std::isdigit(c); })) {
+    if (device.size() > 6) throw InputError(fmt::format("no camera '{}': device numbers are small integers", device));
     number = std::stoi(device);
     path = "/dev/video" + device;
   }
@@ -145,6 +161,7 @@ CameraSource::CameraSource(const std::string& device, int width, int height) : i
 CameraSource::~CameraSource() = default;
 
 bool CameraSource::next(Frame& out) {
+  if (impl_->max_frames > 0 && impl_->index >= impl_->max_frames) return false;
   cv::Mat img;
   if (!impl_->capture.read(img) || img.empty())
     throw InputError(fmt::format("camera '{}' delivered no frame", impl_->device));
@@ -161,13 +178,34 @@ std::string CameraSource::describe() const { return "camera " + impl_->device; }
 // ---- memory --------------------------------------------------------------------------------------------------
 
 void MemoryFrameSource::push(Frame frame) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  frame.index = pushed_++;
-  if (frame.source.empty()) frame.source = name_;
-  queue_.push_back(std::move(frame));
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (closed_) throw InputError(fmt::format("frame source '{}' is closed: no frame can be pushed", name_));
+    frame.index = pushed_++;
+    if (frame.source.empty()) frame.source = name_;
+    queue_.push_back(std::move(frame));
+  }
+  ready_.notify_one();
+}
+
+void MemoryFrameSource::close() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    closed_ = true;
+  }
+  ready_.notify_all();
 }
 
 bool MemoryFrameSource::next(Frame& out) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  ready_.wait(lock, [this] { return !queue_.empty() || closed_; });
+  if (queue_.empty()) return false;
+  out = std::move(queue_.front());
+  queue_.pop_front();
+  return true;
+}
+
+bool MemoryFrameSource::try_next(Frame& out) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (queue_.empty()) return false;
   out = std::move(queue_.front());
@@ -182,9 +220,9 @@ std::size_t MemoryFrameSource::pending() const {
 
 // ---- by specification ----------------------------------------------------------------------------------------
 
-std::unique_ptr<FrameSource> open_source(const std::string& spec) {
-  if (spec.rfind("camera:", 0) == 0) return std::make_unique<CameraSource>(spec.substr(7));
-  if (spec.rfind("/dev/video", 0) == 0) return std::make_unique<CameraSource>(spec);
+std::unique_ptr<FrameSource> open_source(const std::string& spec, std::size_t camera_frames) {
+  if (spec.rfind("camera:", 0) == 0) return std::make_unique<CameraSource>(spec.substr(7), 640, 480, camera_frames);
+  if (spec.rfind("/dev/video", 0) == 0) return std::make_unique<CameraSource>(spec, 640, 480, camera_frames);
   const std::filesystem::path p(spec);
   std::error_code ec;
   if (std::filesystem::is_directory(p, ec)) return open_image_folder(p);
@@ -192,10 +230,10 @@ std::unique_ptr<FrameSource> open_source(const std::string& spec) {
   return std::make_unique<ImageFileSource>(std::vector<std::filesystem::path>{p});
 }
 
-std::unique_ptr<FrameSource> open_sources(const std::vector<std::string>& specs) {
+std::unique_ptr<FrameSource> open_sources(const std::vector<std::string>& specs, std::size_t camera_frames) {
   if (specs.empty()) throw InputError("no image, folder, video or camera given");
   std::vector<std::unique_ptr<FrameSource>> parts;
-  for (const auto& s : specs) parts.push_back(open_source(s));
+  for (const auto& s : specs) parts.push_back(open_source(s, camera_frames));
   if (parts.size() == 1) return std::move(parts[0]);
   return std::make_unique<ChainSource>(std::move(parts));
 }

@@ -36,13 +36,8 @@ grounding::FeatureSchema image_feature_schema(int width, int height) {
       {n[kArc], "px", 0.0, 2.0 * (w + h), false},
       {n[kRadius], "px", 0.0, 0.5 * diag, false},
   };
-  // Colour: means over the 8-bit range, standard deviations over half of it (the largest a [0, 255] variable
-  // can have); hue in degrees, periodic, and its standard deviation over [0, 180].
-  for (std::size_t i = kRMean; i <= kVStd; i += 2) {
-    const bool hue = i == kHMean;
-    defs.push_back({n[i], hue ? "deg" : "", 0.0, hue ? 360.0 : 255.0, hue});
-    defs.push_back({n[i + 1], hue ? "deg" : "", 0.0, hue ? 180.0 : 127.5, false});
-  }
+  const auto color = color_feature_defs();  // in ColorFeatures order, kRMean..kVStd
+  defs.insert(defs.end(), color.begin(), color.end());
   return grounding::FeatureSchema(std::move(defs));
 }
 
@@ -123,7 +118,8 @@ void contour_geometry(const std::vector<cv::Point>& contour, double area_px, con
   const double l1 = std::max(0.0, std::hypot(e1.x, e1.y) + side_gap[1] + side_gap[3] - edge_offset);
   const double l2 = std::max(0.0, std::hypot(e2.x, e2.y) + side_gap[0] + side_gap[2] - edge_offset);
   const cv::Point2f longer = l1 >= l2 ? e1 : e2;
-  const double max_axis = std::max(l1, l2), min_axis = std::max(inner ? 1.0 : 0.0, std::min(l1, l2));
+  // An object is at least one pixel across, whatever the correction.
+  const double max_axis = std::max({1.0, l1, l2}), min_axis = std::max(1.0, std::min(l1, l2));
   const double radius_pad = inner ? 0.0 : -0.5;
   // Counter-clockwise on screen: v grows downwards, so the angle is taken against -v.
   double rotation = std::atan2(-double(longer.y), double(longer.x)) * 180.0 / std::numbers::pi;

@@ -281,8 +281,8 @@ void ImageSegmenter::segment(const Frame& frame, ImageSegmentation& out) {
   const cv::Mat& bgr = frame.bgr;
   if (bgr.empty()) throw InputError(fmt::format("segmentation: the image from '{}' is empty", frame.source));
   if (bgr.type() != CV_8UC3)
-    throw InputError(fmt::format("segmentation: the image from '{}' has OpenCV type {}; expected CV_8UC3 (BGR)",
-                                 frame.source, bgr.type()));
+    throw InputError(fmt::format("segmentation: the image from '{}' has type {}; expected CV_8UC3 (BGR)",
+                                 frame.source, cv::typeToString(bgr.type())));
   const bool has_depth = !frame.depth.empty();
   if (has_depth) {
     if (frame.depth.size() != bgr.size())
@@ -290,7 +290,7 @@ void ImageSegmenter::segment(const Frame& frame, ImageSegmentation& out) {
                                    frame.depth.cols, frame.depth.rows, bgr.cols, bgr.rows));
     if (frame.depth.type() != CV_32FC1 && frame.depth.type() != CV_16UC1)
       throw InputError(fmt::format("segmentation: depth image type {} must be CV_32FC1 (m) or CV_16UC1 (mm)",
-                                   frame.depth.type()));
+                                   cv::typeToString(frame.depth.type())));
   }
   if (frame.intrinsics) frame.intrinsics->validate();
 

@@ -175,8 +175,10 @@ TEST_F(VisionCli, BadImagesAndEmptyFramesAreExplainedAndLoseNothing) {
   EXPECT_THAT(r.out, HasSubstr("bad.jpg"));
   r = ris("see " + (dir_ / "x.png").string() + " --method sobel");
   EXPECT_EQ(r.code, 2);
-  r = ris("see --channels B+G " + (dir_ / "x.png").string());
-  EXPECT_NE(r.code, 0);
+  const std::string blank_for_flags = image("flags.png", cv::Mat(60, 80, CV_8UC3, kTable));
+  r = ris("see --channels B+G " + blank_for_flags);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, HasSubstr("B+G"));
   // A frame without objects is a normal result.
   const std::string blank = image("blank.png", cv::Mat(120, 160, CV_8UC3, kTable));
   r = ris("see " + blank + kSeg);
@@ -193,6 +195,36 @@ TEST_F(VisionCli, BadImagesAndEmptyFramesAreExplainedAndLoseNothing) {
   r = ris("teach red thing -f 1,2 --image " + blank + db());
   EXPECT_EQ(r.code, 1);
   EXPECT_THAT(r.out, HasSubstr("exactly one"));
+}
+
+TEST_F(VisionCli, FlagsThatWouldBeIgnoredAreErrorsNamingThem) {
+  const std::string img = image("one.png", cv::Mat(60, 80, CV_8UC3, kTable));
+  const std::pair<std::string, std::string> cases[] = {
+      {"see " + img + " --method canny --hue 10,20", "--hue applies to --method hsv"},
+      {"see " + img + " --band 10,200 --method hsv", "--band applies to --method rgb"},
+      {"see " + img + " --method canny --reject", "--reject"},
+      {"see " + img + " --mesh m.ply", "--mesh applies to --cloud"},
+      {"see --cloud synthetic --method canny", "--method applies to images"},
+      {"see --cloud synthetic --max-frames 3", "--max-frames"},
+      {"see " + img + " --transform T.json", "--transform needs --depth and --intrinsics"},
+      {"teach red --features 1,2 --method hsv" + db(), "--method needs --image"},
+      {"recognize red --scene s.json --hue 1,2" + db(), "--hue needs --image"}};
+  for (const auto& [args, message] : cases) {
+    const Result r = ris(args);
+    EXPECT_EQ(r.code, 1) << args << "\n" << r.out;
+    EXPECT_THAT(r.out, HasSubstr(message)) << args;
+  }
+  EXPECT_EQ(ris("see " + img + " --max-objects -1").code, 2);
+  EXPECT_EQ(ris("see " + img + " --max-frames -1").code, 2);
+  // Two images whose names say nothing about what they are: both are read.
+  const std::string named_camera = image("camera.png", cv::Mat(60, 80, CV_8UC3, kTable));
+  const Result both = ris("see " + named_camera + " " + img + " --json");
+  ASSERT_EQ(both.code, 0) << both.out;
+  EXPECT_EQ(json_lines(both.out).size(), 2u);
+  // A failed teach leaves no store behind.
+  const Result failed = ris("teach red thing --image " + img + kSeg + db());
+  EXPECT_EQ(failed.code, 1);
+  EXPECT_FALSE(std::filesystem::exists(db_));
 }
 
 TEST_F(VisionCli, SeeCloudSegmentsTheBuiltInTabletopAndExplainsBadClouds) {

@@ -2,6 +2,8 @@
 // naive reference and the ground truth), the 3D features, and cloud I/O.
 #include <gtest/gtest.h>
 
+#include <iostream>
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -212,9 +214,14 @@ TEST(SyntheticTabletop, BadParamsNameTheField) {
 
 TEST(CloudSegmenter, ThreeObjectsWithinOneCentimetreOverSeeds) {
   CloudSegmenter segmenter;  // reused over the frames, as on a stream
-  for (const std::uint64_t seed : {1u, 2u, 3u, 4u, 5u}) {
+  double worst = 0.0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     SCOPED_TRACE("scene seed " + std::to_string(seed));
-    const SyntheticTabletop& s = scene(seed);
+    // Seeds 1..5 are shared with other tests (cached); the others are made here and dropped.
+    SyntheticTabletopParams params;
+    params.seed = seed;
+    const SyntheticTabletop fresh = seed > 5 ? make_synthetic_tabletop(params) : SyntheticTabletop{};
+    const SyntheticTabletop& s = seed > 5 ? fresh : scene(seed);
     const CloudSegmentation r = segmenter.segment(s.cloud, s.intrinsics);
     EXPECT_EQ(r.input_points, 640u * 480u);
     EXPECT_LT(r.voxel_points, r.finite_points / 10);
@@ -231,6 +238,7 @@ TEST(CloudSegmenter, ThreeObjectsWithinOneCentimetreOverSeeds) {
       ASSERT_GE(m[k], 0) << s.objects[k].name << " has no object within 1 cm of its visible centroid";
       const CloudObject& o = r.objects[static_cast<std::size_t>(m[k])];
       EXPECT_LT((o.centroid - s.objects[k].visible_centroid).norm(), 0.01) << s.objects[k].name;
+      worst = std::max(worst, (o.centroid - s.objects[k].visible_centroid).norm());
       // Most of what the sensor measured of the object is in it, and nothing else.
       std::size_t own = 0;
       for (const pcl::index_t i : o.indices) own += s.labels[static_cast<std::size_t>(i)] == s.objects[k].label;
@@ -243,6 +251,16 @@ TEST(CloudSegmenter, ThreeObjectsWithinOneCentimetreOverSeeds) {
     EXPECT_NE(m[0], m[2]);
     for (std::size_t i = 1; i < r.objects.size(); ++i) EXPECT_GE(r.objects[i - 1].points, r.objects[i].points);
   }
+  std::cout << "seeds 1..20: worst centroid error " << 1000.0 * worst << " mm\n";
+}
+
+TEST(CloudSegmenter, ALeafTooSmallForTheCloudIsNamed) {
+  CloudSegmentationParams p;
+  p.voxel_leaf_m = 1e-30;
+  CloudSegmenter segmenter(p);
+  const SyntheticTabletop& s = scene(1);
+  RIS_EXPECT_THROW_MSG(segmenter.segment(s.cloud, s.intrinsics), InputError, "voxel_leaf_m = 1e-30", "2^31");
+  RIS_EXPECT_THROW_MSG(segment_cloud_naive(s.cloud, p, s.intrinsics), InputError, "voxel_leaf_m");
 }
 
 TEST(CloudSegmenter, FeaturesDescribeTheObjects) {

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
+#include <chrono>
 #include <thread>
 
 #include "ris/core/error.h"
@@ -17,23 +18,33 @@ cv::Mat solid(int value) { return cv::Mat(48, 64, CV_8UC3, cv::Scalar(value, val
 
 TEST(FrameSource, MemorySourceHandsFramesOverInOrderAcrossThreads) {
   MemoryFrameSource src("sim");
-  std::thread producer([&] {
-    for (int i = 0; i < 50; ++i) {
-      Frame f;
-      f.bgr = solid(i);
-      src.push(std::move(f));
-    }
-  });
-  producer.join();
-  EXPECT_EQ(src.pending(), 50u);
   Frame f;
-  for (int i = 0; i < 50; ++i) {
-    ASSERT_TRUE(src.next(f));
-    EXPECT_EQ(f.index, std::size_t(i));
+  EXPECT_FALSE(src.try_next(f));  // nothing queued yet: try_next does not wait
+  constexpr int kFrames = 200;
+  // The consumer runs while the producer pushes (with pauses, so next() really waits), then closes.
+  std::thread producer([&] {
+    for (int i = 0; i < kFrames; ++i) {
+      Frame g;
+      g.bgr = solid(i % 256);
+      src.push(std::move(g));
+      if (i % 50 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    src.close();
+  });
+  int n = 0;
+  while (src.next(f)) {
+    EXPECT_EQ(f.index, std::size_t(n));
     EXPECT_EQ(f.source, "sim");
-    EXPECT_EQ(f.bgr.at<cv::Vec3b>(0, 0)[0], i);
+    EXPECT_EQ(f.bgr.at<cv::Vec3b>(0, 0)[0], n % 256);
+    ++n;
   }
-  EXPECT_FALSE(src.next(f));  // nothing waiting is a normal outcome
+  producer.join();
+  EXPECT_EQ(n, kFrames);
+  EXPECT_FALSE(src.next(f));  // closed and drained: the end of the stream
+  EXPECT_EQ(src.pending(), 0u);
+  Frame late;
+  late.bgr = solid(1);
+  RIS_EXPECT_THROW_MSG(src.push(std::move(late)), InputError, "sim", "closed");
 }
 
 TEST(FrameSource, CallbackSourceProducesOnDemand) {
@@ -80,6 +91,7 @@ TEST(FrameSource, VideosAndCamerasExplainWhatIsMissing) {
   RIS_EXPECT_THROW_MSG(open_source("/dev/video97"), InputError, "/dev/video97", "no camera");
   RIS_EXPECT_THROW_MSG(open_source("camera:97"), InputError, "/dev/video97");
   RIS_EXPECT_THROW_MSG(open_sources({}), InputError, "no image");
+  RIS_EXPECT_THROW_MSG(open_source("camera:99999999999999"), InputError, "99999999999999");
   // A real clip plays frame by frame with timestamps.
   cv::VideoWriter w((dir / "ok.avi").string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 5, cv::Size(64, 48));
   ASSERT_TRUE(w.isOpened());

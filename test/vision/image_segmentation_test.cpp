@@ -136,11 +136,19 @@ TEST(ImageSegmentation, FlatColoursGiveExactMeansAndZeroDeviation) {
                         {{200, 80, 30}, 240.0 - 60.0 * 50 / 170, 255.0 * 170 / 200, 200.0},
                         {{60, 180, 20}, 120.0 + 60.0 * 40 / 160, 255.0 * 160 / 180, 180.0},
                         {{255, 0, 255}, 300.0, 255.0, 255.0}};
-  for (const Case& c : cases) {
+  for (const Case& c : cases)
+  for (const SegmentationMethod m : kMethods) {
+    SCOPED_TRACE(to_string(m));
     cv::Mat img(200, 200, CV_8UC3, cv::Scalar(0, 0, 0));
     draw_rect(img, 100, 100, 80, 50, 20, c.bgr);
+    // Each colour on black: rgb keeps what its strongest layer has over its weakest, hsv every saturated pixel.
     SegmentationParams p;
-    p.method = SegmentationMethod::canny;
+    p.method = m;
+    const int hi = c.bgr[0] >= c.bgr[1] && c.bgr[0] >= c.bgr[2] ? 0 : c.bgr[1] >= c.bgr[2] ? 1 : 2;
+    const int lo = c.bgr[0] <= c.bgr[1] && c.bgr[0] <= c.bgr[2] ? 0 : c.bgr[1] <= c.bgr[2] ? 1 : 2;
+    const Channel bgr_channel[3] = {Channel::blue, Channel::green, Channel::red};
+    p.rgb = {bgr_channel[hi], bgr_channel[lo], 1, 255, Band::pass};
+    p.hsv = {0, 360, Band::pass, 1, 0};
     ImageSegmenter seg(p);
     const ImageSegmentation out = seg.segment(img);
     ASSERT_EQ(out.objects.size(), 1u);
@@ -167,7 +175,7 @@ TEST(ImageSegmentation, HueStatisticsAcrossRedAreCircularByDefaultAndLinearOnReq
     const auto out = ImageSegmenter(p).segment(img);
     ASSERT_EQ(out.objects.size(), 1u);
     EXPECT_NEAR(angle_diff_deg(out.objects[0].features[kHMean], 0.0, 360.0), 0.0, 1e-9);
-    EXPECT_NEAR(out.objects[0].features[kHStd], std::sqrt(-2.0 * std::log(std::cos(h * std::numbers::pi / 180))) * 180 / std::numbers::pi, 1e-6);
+    EXPECT_NEAR(out.objects[0].features[kHStd], std::sqrt(2.0 * (1.0 - std::cos(h * std::numbers::pi / 180))) * 180 / std::numbers::pi, 1e-9);
   }
   p.hue_statistics = HueStatistics::linear;
   {
@@ -176,6 +184,38 @@ TEST(ImageSegmentation, HueStatisticsAcrossRedAreCircularByDefaultAndLinearOnReq
     EXPECT_NEAR(out.objects[0].features[kHMean], 180.0, 1e-9);
     EXPECT_NEAR(out.objects[0].features[kHStd], 180.0 - h, 1e-9);
   }
+}
+
+TEST(ImageSegmentation, TinyCannyObjectsHaveFiniteFeatures) {
+  cv::Mat img(60, 60, CV_8UC3, cv::Scalar(0, 0, 0));
+  img.at<cv::Vec3b>(20, 20) = cv::Vec3b(255, 255, 255);                            // one pixel
+  cv::line(img, cv::Point(35, 10), cv::Point(50, 40), cv::Scalar(255, 255, 255));  // a one-pixel line
+  SegmentationParams p;
+  p.method = SegmentationMethod::canny;
+  p.canny.blur_sigma_px = 0;
+  p.morphology = Morphology::none;
+  p.min_area_px = 0;
+  const auto out = ImageSegmenter(p).segment(img);
+  ASSERT_FALSE(out.objects.empty());
+  for (const auto& o : out.objects) {
+    EXPECT_TRUE(o.features.allFinite()) << o.features.transpose();
+    EXPECT_GE(o.features[kMinAxis], 1.0);
+    EXPECT_LE(o.features[kAspectRatio], 1.0);
+  }
+}
+
+TEST(ImageSegmentation, HueDeviationStaysBoundedWhenHuesAreOpposite) {
+  // Half red (0°), half cyan (180°): no mean direction; the deviation is at its bound, not unbounded.
+  cv::Mat img(100, 200, CV_8UC3, cv::Scalar(0, 0, 0));
+  cv::rectangle(img, cv::Rect(50, 30, 50, 40), cv::Scalar(0, 0, 255), cv::FILLED);
+  cv::rectangle(img, cv::Rect(100, 30, 50, 40), cv::Scalar(255, 255, 0), cv::FILLED);
+  SegmentationParams p;
+  p.method = SegmentationMethod::hsv_hue;
+  p.hsv = {0, 360, Band::pass, 80, 0};
+  const auto out = ImageSegmenter(p).segment(img);
+  ASSERT_EQ(out.objects.size(), 1u);
+  EXPECT_NEAR(out.objects[0].features[kHStd], std::sqrt(2.0) * 180.0 / std::numbers::pi, 1e-6);  // R = 0
+  EXPECT_LE(out.objects[0].features[kHStd], image_feature_schema(200, 100)[kHStd].hi);
 }
 
 // ---- the three methods -------------------------------------------------------------------------------------------
@@ -255,9 +295,9 @@ TEST(ImageSegmentation, ClosingKernelIsAPercentageOfTheImageAndJoinsNearbyPieces
   p.morphology = Morphology::none;
   EXPECT_EQ(ImageSegmenter(p).segment(img).objects.size(), 2u);
   p.morphology = Morphology::closing;
-  p.kernel_percent = 1.0;  // 6 × 4 px: bridges the 4-pixel horizontal gap
+  p.kernel_percent = 1.0;  // 7 × 5 px (6 × 4 rounded to odd): bridges the 4-pixel horizontal gap
   EXPECT_EQ(ImageSegmenter(p).segment(img).objects.size(), 1u);
-  p.kernel_percent = 0.5;  // 3 × 2 px: does not
+  p.kernel_percent = 0.5;  // 3 × 3 px: does not
   EXPECT_EQ(ImageSegmenter(p).segment(img).objects.size(), 2u);
   // Opening removes specks smaller than the element.
   cv::rectangle(img, cv::Rect(400, 300, 3, 3), kBlue, cv::FILLED);
@@ -353,7 +393,7 @@ TEST(ImageSegmentation, BadFramesGetClearErrors) {
   f.source = "cam.png";
   RIS_EXPECT_THROW_MSG(seg.segment(f), InputError, "cam.png", "empty");
   f.bgr = cv::Mat(10, 10, CV_8UC1, cv::Scalar(0));
-  RIS_EXPECT_THROW_MSG(seg.segment(f), InputError, "CV_8UC3");
+  RIS_EXPECT_THROW_MSG(seg.segment(f), InputError, "CV_8UC1", "CV_8UC3");
   f.bgr = cv::Mat(10, 10, CV_8UC3, cv::Scalar(0, 0, 0));
   f.depth = cv::Mat(5, 5, CV_32FC1, cv::Scalar(1.0f));
   RIS_EXPECT_THROW_MSG(seg.segment(f), InputError, "5x5", "10x10");

@@ -142,7 +142,9 @@ class CloudSegmenter {
   const CloudSegmentationParams& params() const { return params_; }
 
   /// Segments one frame into `out`, reusing its storage. `intrinsics` of the camera that produced the cloud,
-  /// when known, sets the estimated resolution (see CloudSegmentationParams::resolution_m).
+  /// when known, sets the estimated resolution (see CloudSegmentationParams::resolution_m). Throws InputError
+  /// naming voxel_leaf_m when the grid over the cloud's extent would need more than 2^31 voxels (pcl::VoxelGrid's
+  /// index limit).
   void segment(const ColorCloud& cloud, CloudSegmentation& out,
                const std::optional<PinholeIntrinsics>& intrinsics = std::nullopt);
   /// The same, returning a fresh result.
@@ -158,9 +160,8 @@ class CloudSegmenter {
 /// cloud per stage (pcl::removeNaNFromPointCloud, pcl::VoxelGrid, pcl::ExtractIndices after each plane,
 /// pcl::EuclideanClusterExtraction on the remaining cloud), fresh allocations on every call. It gives the same
 /// result as CloudSegmenter up to the floating-point rounding of the voxel centroids (pcl::VoxelGrid sums in
-/// float), except for leaves so small that pcl::VoxelGrid's 32-bit voxel index would overflow, where it keeps every
-/// point and CloudSegmenter still downsamples. It is the reference of the tests and the baseline of
-/// bench/vision_cloud_bench.cpp. Throws InputError when `params` does not validate.
+/// float). It is the reference of the tests and the baseline of bench/vision_cloud_bench.cpp. Throws InputError when
+/// `params` does not validate or voxel_leaf_m is too small for the cloud (as CloudSegmenter::segment).
 CloudSegmentation segment_cloud_naive(const ColorCloud& cloud, const CloudSegmentationParams& params,
                                       const std::optional<PinholeIntrinsics>& intrinsics = std::nullopt);
 

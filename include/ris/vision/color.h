@@ -10,13 +10,19 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
+
+#include "ris/grounding/feature_schema.h"
 
 namespace ris::vision {
 
 /// How the hue mean and standard deviation are taken.
 enum class HueStatistics {
-  circular,  ///< ris' default: mean direction and circular standard deviation sqrt(-2 ln R) [deg], so an
-             ///< object whose hues straddle red (359° and 1°) has mean 0°, not 180°.
+  circular,  ///< ris' default: mean direction and angular deviation sqrt(2 (1 − R)) [deg] of the hue angles
+             ///< (R: mean resultant length), so an object whose hues straddle red (359° and 1°) has mean 0°,
+             ///< not 180°. The deviation equals the standard deviation for small spreads and is bounded
+             ///< (at most √2 rad = 81.0°, for hues spread evenly around the circle, where the mean is undefined
+             ///< and reported as the first pixel's hue).
   linear,    ///< The thesis' plain arithmetic mean and standard deviation of the hue values.
 };
 
@@ -35,6 +41,11 @@ Hsv rgb_to_hsv(double r, double g, double b);
 
 /// Mean and standard deviation of R, G, B, H, S, V, in that order: {r_mean, r_std, g_mean, g_std, ...}.
 using ColorFeatures = std::array<double, 12>;
+
+/// The schema entries of the 12 colour features (r_mean, r_std, ..., v_std): means over [0, 255], standard
+/// deviations over [0, 127.5] (the largest a [0, 255] variable can have); h_mean periodic over [0, 360) degrees,
+/// h_std over [0, 180] degrees (the linear deviation's bound; the circular one stays below 81.0).
+std::vector<grounding::FeatureDef> color_feature_defs();
 
 /// Accumulates colours one pixel or point at a time. Standard deviations are population ones (divide by N).
 class ColorAccumulator {

@@ -105,17 +105,22 @@ struct ImageObject {
 struct ImageSegmentation {
   int width = 0, height = 0;
   std::vector<ImageObject> objects;  ///< Empty when the frame shows no object: a normal result.
-  /// The object at the centre of the gaze: the one whose centroid is nearest the image centre. This is the
-  /// object a "this is ..." push grounds.
+  /// The object at the centre of the gaze: of the objects kept (after max_objects), the one whose centroid is
+  /// nearest the image centre. This is the object a "this is ..." push grounds.
   std::optional<std::size_t> gaze;
 };
 
 /// Segments frames one after another, reusing its working images (the masks, the HSV and grey images), so a
-/// stream does not allocate per frame.
+/// stream does not allocate per frame. Not thread-safe: use one segmenter per thread. Movable, not copyable
+/// (copies would share the working images).
 class ImageSegmenter {
  public:
   /// Throws InputError when `params` is invalid.
   explicit ImageSegmenter(SegmentationParams params = {});
+  ImageSegmenter(const ImageSegmenter&) = delete;
+  ImageSegmenter& operator=(const ImageSegmenter&) = delete;
+  ImageSegmenter(ImageSegmenter&&) = default;
+  ImageSegmenter& operator=(ImageSegmenter&&) = default;
   const SegmentationParams& params() const { return params_; }
 
   /// Segments one frame. Throws InputError on an empty image, a type other than CV_8UC3, or a depth image whose
@@ -140,8 +145,9 @@ class ImageSegmenter {
 /// "pixel", "depth_m", "camera", "robot", "touches_border", "box": {...}}]}.
 nlohmann::json to_json(const ImageSegmentation& seg);
 
-/// Reads an image file into a CV_8UC3 BGR frame (greyscale and alpha images are converted). Throws InputError
-/// naming the path when it is missing, unreadable or empty.
+/// Reads an image file into a CV_8UC3 BGR frame (greyscale images are converted; an alpha channel is dropped,
+/// so transparent pixels keep their colour). Throws InputError naming the path when it is missing, unreadable or
+/// empty.
 cv::Mat read_image(const std::string& path);
 
 }  // namespace ris::vision
