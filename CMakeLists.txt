@@ -21,6 +21,7 @@ include(CMakePackageConfigHelpers)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(PCL 1.13 REQUIRED COMPONENTS common filters sample_consensus segmentation search kdtree io surface features)
+find_package(Pagmo 2.18 REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
@@ -65,6 +66,11 @@ ris_add_component(vision
   DEPS ris::grounding opencv_core opencv_imgproc pcl_common pcl_filters pcl_sample_consensus pcl_segmentation
        pcl_search pcl_kdtree pcl_io pcl_surface pcl_features
   PRIVATE_DEPS opencv_imgcodecs opencv_videoio fmt::fmt)
+ris_add_component(reconstruction
+  SOURCES src/reconstruction/steady_state_ga.cpp src/reconstruction/shape_problem.cpp
+          src/reconstruction/reconstruction.cpp
+  DEPS ris::vision Pagmo::pagmo
+  PRIVATE_DEPS fmt::fmt opencv_imgproc)
 ris_add_component(inference
   SOURCES src/inference/word_model.cpp src/inference/model_cache.cpp src/inference/affine.cpp src/inference/clustering.cpp
           src/inference/prediction.cpp src/inference/basic_predictor.cpp src/inference/enhanced_predictor.cpp

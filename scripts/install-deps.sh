@@ -9,6 +9,7 @@ packages=(
   libopencv-dev            # 2D vision, images and figures
   opencv-doc               # real photographs (examples/data) the vision tests segment
   libpcl-dev               # 3D vision: point clouds
+  libpagmo-dev             # evolutionary computation (object reconstruction)
   libsqlite3-dev sqlite3   # the knowledge store
   nlohmann-json3-dev libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev

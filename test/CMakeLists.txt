@@ -18,6 +18,10 @@ ris_add_test(test_vision
           vision/cloud_segmentation_test.cpp
   DEPS ris::vision opencv_imgcodecs GTest::gmock)
 
+ris_add_test(test_reconstruction
+  SOURCES reconstruction/steady_state_ga_test.cpp reconstruction/reconstruction_test.cpp
+  DEPS ris::reconstruction)
+
 ris_add_test(test_inference
   SOURCES inference/word_model_test.cpp inference/affine_test.cpp inference/clustering_test.cpp
           inference/basic_predictor_test.cpp inference/enhanced_predictor_test.cpp

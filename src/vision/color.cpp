@@ -46,6 +46,22 @@ Hsv rgb_to_hsv(double r, double g, double b) {
   return out;
 }
 
+std::array<double, 3> hsv_to_rgb(double h, double s, double v) {
+  if (!std::isfinite(h)) h = 0.0;
+  h = std::fmod(std::fmod(h, 360.0) + 360.0, 360.0);
+  s = std::clamp(s, 0.0, 255.0) / 255.0;
+  v = std::clamp(v, 0.0, 255.0);
+  const double c = v * s, hp = h / 60.0, x = c * (1.0 - std::abs(std::fmod(hp, 2.0) - 1.0)), m = v - c;
+  double r = 0, g = 0, b = 0;
+  if (hp < 1) r = c, g = x;
+  else if (hp < 2) r = x, g = c;
+  else if (hp < 3) g = c, b = x;
+  else if (hp < 4) g = x, b = c;
+  else if (hp < 5) r = x, b = c;
+  else r = c, b = x;
+  return {r + m, g + m, b + m};
+}
+
 void ColorAccumulator::add(std::uint8_t r, std::uint8_t g, std::uint8_t b) {
   // Neighbouring pixels of an object are often the same colour: reuse the last conversion.
   const std::uint32_t key = (std::uint32_t{r} << 16) | (std::uint32_t{g} << 8) | b;

@@ -39,6 +39,10 @@ struct Hsv {
 /// HSV of an 8-bit RGB colour (the hexcone model OpenCV uses).
 Hsv rgb_to_hsv(double r, double g, double b);
 
+/// The inverse: R, G, B in [0, 255] of a colour with hue h [deg, any real, taken modulo 360], saturation s and
+/// value v in [0, 255] (clamped).
+std::array<double, 3> hsv_to_rgb(double h, double s, double v);
+
 /// Mean and standard deviation of R, G, B, H, S, V, in that order: {r_mean, r_std, g_mean, g_std, ...}.
 using ColorFeatures = std::array<double, 12>;
 

@@ -1,0 +1,90 @@
+// Object Reconstruction (thesis 5.1.3, I_2B): from predicted features to a mental image, by evolution.
+//
+// Two-level scheme (after Logie's visual cache and inner scribe): the shape is first evolved on a small canvas
+// against the non-spatial features (the centroid left out; sizes scaled to the small canvas), then its points
+// are scaled up and placed on the large canvas at the predicted centroid, where the final drawing is measured.
+// With `two_level` off, the shape is evolved on the large canvas against every feature.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json_fwd.hpp>
+#include <opencv2/core/mat.hpp>
+
+#include "ris/reconstruction/shape_problem.h"
+#include "ris/reconstruction/steady_state_ga.h"
+
+namespace ris::reconstruction {
+
+enum class Optimizer {
+  thesis_ga,  ///< SteadyStateGA, the thesis' algorithm.
+  cmaes,      ///< pagmo's CMA-ES on the same problem.
+};
+/// "ga" or "cmaes"; throws InputError otherwise.
+Optimizer parse_optimizer(const std::string& name);
+std::string to_string(Optimizer o);
+
+struct ReconstructionParams {
+  int points = 8;                 ///< Corners of the shape (the genome has 2 × points genes).
+  bool two_level = true;          ///< The 5.1.3 scheme; off evolves on the large canvas directly.
+  int small_canvas_px = 64;       ///< Side of the small (visual cache) canvas [px].
+  int population = 30;            ///< Individuals.
+  Optimizer optimizer = Optimizer::thesis_ga;
+  SteadyStateGAParams ga;         ///< Thesis values by default: tournament 3, mutation 0.7, stall 50.
+  int cmaes_max_generations = 400;  ///< CMA-ES: at most this many generations [generations].
+  double cmaes_sigma0 = 0.3;      ///< CMA-ES: initial step, relative to the bounds.
+  int threads = 1;                ///< Fitness evaluations in parallel: 1 = the calling thread; 0 = all cores.
+  std::uint64_t seed = 1;         ///< Seeds the initial population and the optimizer.
+
+  /// Throws InputError naming the bad field.
+  void validate() const;
+  nlohmann::json to_json() const;
+  static ReconstructionParams from_json(const nlohmann::json& j);
+};
+
+/// Where a drawing goes in the world, for the stroke trajectory in metres: the canvas spans a rectangle of the
+/// surface; surface x runs along canvas +u, surface y along canvas −v (up), from the canvas' bottom-left corner.
+struct DrawingSurface {
+  double width_m = 0.2;   ///< Width the canvas covers on the surface [m].
+  double height_m = 0.2;  ///< Height the canvas covers [m].
+  double z_m = 0.0;       ///< Height of the surface in its frame [m] (constant along the stroke).
+};
+
+struct Reconstruction {
+  std::vector<std::string> names;       ///< The target's features.
+  Eigen::VectorXd target;               ///< Target values (names order).
+  Eigen::VectorXd achieved;             ///< Measured on the final drawing (names order); empty if nothing drawn.
+  Eigen::VectorXd errors;               ///< Normalized absolute errors per feature (large-canvas schema).
+  double mean_error = 0.0;              ///< Mean of `errors`.
+  std::vector<Eigen::Vector2d> points;  ///< The shape's corners on the large canvas [px].
+  cv::Scalar fill;                      ///< BGR fill colour (from the target's hue, saturation, value).
+  Canvas canvas;                        ///< The large canvas.
+  cv::Mat image;                        ///< The mental image: the shape drawn on the large canvas.
+  unsigned long long evaluations = 0;   ///< Fitness evaluations, initial population included.
+  int generations = 0;
+  double seconds = 0.0;                 ///< Wall time of the evolution.
+  std::vector<GenerationLog> log;       ///< Best fitness per generation.
+  Optimizer optimizer = Optimizer::thesis_ga;
+};
+
+/// Reconstructs a shape whose features approach `target` on `canvas`. Progress (per generation) goes to
+/// `progress` when given. Throws InputError on a bad target or parameters.
+Reconstruction reconstruct(const ShapeTarget& target, const Canvas& canvas, const ReconstructionParams& params,
+                           const std::function<void(const GenerationLog&)>& progress = {});
+
+/// The fill colour for a target: HSV from its h_mean, s_mean, v_mean when present (s defaults to 255 and v to 255).
+cv::Scalar fill_colour(const ShapeTarget& target);
+
+/// The mental model as SVG (a filled polygon on the canvas' background), as PNG, the stroke as JSON (closed
+/// polyline in canvas pixels and in metres on `surface`), and target vs achieved features as JSON.
+std::string to_svg(const Reconstruction& r);
+nlohmann::json stroke_json(const Reconstruction& r, const DrawingSurface& surface);
+nlohmann::json features_json(const Reconstruction& r);
+/// Writes <stem>.png, <stem>.svg, <stem>_stroke.json and <stem>_features.json; throws InputError on I/O failure.
+void write_reconstruction(const Reconstruction& r, const std::string& png_path, const DrawingSurface& surface = {});
+
+}  // namespace ris::reconstruction

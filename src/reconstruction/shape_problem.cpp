@@ -1,0 +1,125 @@
+#include "ris/reconstruction/shape_problem.h"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <opencv2/imgproc.hpp>
+
+#include "ris/core/error.h"
+#include "ris/vision/image_features.h"
+#include "ris/vision/image_segmentation.h"
+
+namespace ris::reconstruction {
+
+void ShapeTarget::validate() const {
+  if (names.empty()) throw InputError("shape target: no feature named");
+  if (static_cast<std::size_t>(values.size()) != names.size())
+    throw InputError(fmt::format("shape target: {} values for {} feature names", values.size(), names.size()));
+  if (weights.size() != 0 && weights.size() != values.size())
+    throw InputError(fmt::format("shape target: {} weights for {} features", weights.size(), values.size()));
+  const auto& all = vision::image_feature_names();
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (std::find(all.begin(), all.end(), names[i]) == all.end())
+      throw InputError(fmt::format("shape target: '{}' is not an image feature", names[i]));
+    if (!std::isfinite(values[static_cast<Eigen::Index>(i)]))
+      throw InputError(fmt::format("shape target: {} = {} is not finite", names[i], values[static_cast<Eigen::Index>(i)]));
+    if (weights.size() != 0 && !(weights[static_cast<Eigen::Index>(i)] >= 0.0))
+      throw InputError(fmt::format("shape target: weight of {} = {} must be >= 0", names[i], weights[static_cast<Eigen::Index>(i)]));
+  }
+}
+
+Eigen::VectorXd normalized_errors(const grounding::FeatureSchema& schema, const std::vector<std::string>& names,
+                                  const Eigen::Ref<const Eigen::VectorXd>& achieved,
+                                  const Eigen::Ref<const Eigen::VectorXd>& target) {
+  Eigen::VectorXd e(static_cast<Eigen::Index>(names.size()));
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const auto k = schema.index_of(names[i]);
+    if (!k) throw InputError(fmt::format("normalized_errors: the schema has no feature '{}'", names[i]));
+    const grounding::FeatureDef& d = schema[*k];
+    const double range = d.hi - d.lo;
+    double diff = std::abs(achieved[static_cast<Eigen::Index>(i)] - target[static_cast<Eigen::Index>(i)]);
+    if (d.periodic) {
+      diff = std::fmod(diff, range);
+      diff = std::min(diff, range - diff);
+    }
+    e[static_cast<Eigen::Index>(i)] = diff / range;
+  }
+  return e;
+}
+
+void render_shape(const pagmo::vector_double& points, const Canvas& canvas, const cv::Scalar& bgr, cv::Mat& out) {
+  out.create(canvas.height, canvas.width, CV_8UC3);
+  out.setTo(canvas.background);
+  // Sub-pixel corners (8 fractional bits), so small moves of a point change the drawing.
+  constexpr int kShift = 8;
+  std::vector<cv::Point> poly(points.size() / 2);
+  for (std::size_t i = 0; i < poly.size(); ++i)
+    poly[i] = {static_cast<int>(std::lround(points[2 * i] * (1 << kShift))),
+               static_cast<int>(std::lround(points[2 * i + 1] * (1 << kShift)))};
+  const cv::Point* pts = poly.data();
+  const int n = static_cast<int>(poly.size());
+  cv::fillPoly(out, &pts, &n, 1, bgr, cv::LINE_8, kShift);
+}
+
+namespace {
+// Everything that is not the background is the shape: HSV hue band over the whole circle, value >= 1 on black.
+vision::SegmentationParams shape_segmentation() {
+  vision::SegmentationParams p;
+  p.method = vision::SegmentationMethod::hsv_hue;
+  p.hsv = {0.0, 360.0, vision::Band::pass, 0.0, 1.0};
+  p.morphology = vision::Morphology::none;
+  p.min_area_px = 1.0;
+  p.max_objects = 1;
+  return p;
+}
+}  // namespace
+
+Eigen::VectorXd measure_shape(const cv::Mat& image, const Canvas& canvas) {
+  if (canvas.background != cv::Scalar(0, 0, 0))
+    throw InputError("measure_shape: only a black background is supported (the drawing experiment's)");
+  thread_local vision::ImageSegmenter segmenter(shape_segmentation());
+  thread_local vision::ImageSegmentation seg;
+  vision::Frame frame;
+  frame.bgr = image;
+  segmenter.segment(frame, seg);
+  if (seg.objects.empty()) return {};
+  return seg.objects[0].features;
+}
+
+ShapeProblem::ShapeProblem(ShapeTarget target, Canvas canvas, int points, cv::Scalar fill_bgr)
+    : target_(std::move(target)), canvas_(canvas), points_(points), fill_(fill_bgr) {
+  target_.validate();
+  if (canvas_.width < 8 || canvas_.height < 8)
+    throw InputError(fmt::format("shape problem: canvas {}x{} must be at least 8x8 pixels", canvas_.width, canvas_.height));
+  if (points_ < 3) throw InputError(fmt::format("shape problem: {} points cannot enclose a shape (at least 3)", points_));
+  if (target_.weights.size() == 0) target_.weights = Eigen::VectorXd::Ones(target_.values.size());
+  const grounding::FeatureSchema full = vision::image_feature_schema(canvas_.width, canvas_.height);
+  schema_ = vision::select_schema(full, target_.names);
+  for (const auto& n : target_.names) index_.push_back(*full.index_of(n));
+}
+
+std::pair<pagmo::vector_double, pagmo::vector_double> ShapeProblem::get_bounds() const {
+  pagmo::vector_double lb(2 * static_cast<std::size_t>(points_), 0.0), ub(lb.size());
+  for (std::size_t i = 0; i < ub.size(); i += 2) {
+    ub[i] = canvas_.width - 1;
+    ub[i + 1] = canvas_.height - 1;
+  }
+  return {lb, ub};
+}
+
+Eigen::VectorXd ShapeProblem::measure(const pagmo::vector_double& x) const {
+  thread_local cv::Mat image;
+  render_shape(x, canvas_, fill_, image);
+  const Eigen::VectorXd all = measure_shape(image, canvas_);
+  if (all.size() == 0) return {};
+  Eigen::VectorXd f(static_cast<Eigen::Index>(index_.size()));
+  for (std::size_t i = 0; i < index_.size(); ++i) f[static_cast<Eigen::Index>(i)] = all[static_cast<Eigen::Index>(index_[i])];
+  return f;
+}
+
+pagmo::vector_double ShapeProblem::fitness(const pagmo::vector_double& x) const {
+  const Eigen::VectorXd f = measure(x);
+  if (f.size() == 0) return {target_.weights.sum()};  // nothing drawn: every feature off by its whole range
+  return {target_.weights.dot(normalized_errors(schema_, target_.names, f, target_.values))};
+}
+
+}  // namespace ris::reconstruction

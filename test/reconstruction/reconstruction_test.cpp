@@ -1,0 +1,132 @@
+#include "ris/reconstruction/reconstruction.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "ris/core/error.h"
+#include "ris/vision/image_features.h"
+#include "ris/vision/image_segmentation.h"
+#include "support/test_util.h"
+
+namespace ris::reconstruction {
+namespace {
+
+const std::vector<std::string> kDrawing = {"centroid_y", "centroid_x", "h_mean", "v_mean", "aspect_ratio",
+                                           "area", "rectangularity", "max_axis", "min_axis", "solidity", "arc", "radius"};
+
+// The drawing experiment's 12 features of a polygon drawn on a black 100×100 canvas.
+ShapeTarget target_of(const pagmo::vector_double& polygon, const cv::Scalar& bgr) {
+  const Canvas canvas;
+  cv::Mat img;
+  render_shape(polygon, canvas, bgr, img);
+  const Eigen::VectorXd all = measure_shape(img, canvas);
+  ShapeTarget t;
+  t.names = kDrawing;
+  t.values = vision::select_features(vision::image_feature_schema(100, 100), all, kDrawing);
+  return t;
+}
+
+TEST(ShapeProblem, RenderedShapesRoundTripThroughThePerceptionCode) {
+  const Canvas canvas{120, 90};
+  cv::Mat img;
+  const pagmo::vector_double square = {30, 20, 70, 20, 70, 60, 30, 60};
+  render_shape(square, canvas, cv::Scalar(200, 60, 20), img);
+  const Eigen::VectorXd f = measure_shape(img, canvas);
+  ASSERT_EQ(f.size(), Eigen::Index{vision::kImageFeatureCount});
+  // The same image through the perception segmenter gives the same features.
+  vision::SegmentationParams p;
+  p.method = vision::SegmentationMethod::hsv_hue;
+  p.hsv = {0, 360, vision::Band::pass, 0, 1};
+  p.morphology = vision::Morphology::none;
+  const auto seen = vision::ImageSegmenter(p).segment(img);
+  ASSERT_EQ(seen.objects.size(), 1u);
+  EXPECT_EQ(f, seen.objects[0].features);
+  EXPECT_NEAR(f[vision::kArea], 41.0 * 41.0, 1.0);  // corners at pixel centres 30..70
+  EXPECT_NEAR(f[vision::kCentroidX], 50.0, 1e-9);
+  EXPECT_NEAR(f[vision::kRectangularity], 1.0, 0.03);
+  EXPECT_NEAR(f[vision::kHMean], vision::rgb_to_hsv(20, 60, 200).h, 1e-9);
+  // The problem's fitness of the shape that made the target is 0.
+  const ShapeProblem prob(target_of(square, cv::Scalar(200, 60, 20)), Canvas{}, 4, cv::Scalar(200, 60, 20));
+  EXPECT_NEAR(prob.fitness(square)[0], 0.0, 1e-12);
+  EXPECT_GT(prob.fitness({10, 10, 90, 10, 90, 30, 10, 30})[0], 0.1);
+  // All points on one spot draw a single pixel: far from the target, but measured.
+  EXPECT_GT(prob.fitness(pagmo::vector_double(8, 5.0))[0], 1.0);
+  // A canvas without a shape measures as nothing.
+  EXPECT_EQ(measure_shape(cv::Mat(90, 120, CV_8UC3, cv::Scalar(0, 0, 0)), canvas).size(), 0);
+}
+
+TEST(Reconstruction, ReachesAShapesFeaturesWithTheThesisGA) {
+  // A blue rectangle at the bottom right of the canvas: its measured features are the target.
+  const ShapeTarget target = target_of({55, 60, 90, 60, 90, 85, 55, 85}, cv::Scalar(220, 90, 20));
+  ReconstructionParams params;
+  params.seed = 3;
+  const Reconstruction r = reconstruct(target, Canvas{}, params);
+  EXPECT_LT(r.mean_error, 0.05) << features_json(r).dump(2);
+  ASSERT_EQ(r.achieved.size(), Eigen::Index(kDrawing.size()));
+  EXPECT_NEAR(r.achieved[1], target.values[1], 5.0);  // centroid x [px]
+  EXPECT_NEAR(r.achieved[0], target.values[0], 5.0);  // centroid y
+  EXPECT_GT(r.evaluations, 0u);
+  EXPECT_EQ(r.image.size(), cv::Size(100, 100));
+  // Same seed, same drawing.
+  const Reconstruction again = reconstruct(target, Canvas{}, params);
+  EXPECT_EQ(r.points, again.points);
+}
+
+TEST(Reconstruction, CmaesSolvesTheSameProblem) {
+  const ShapeTarget target = target_of({20, 15, 45, 15, 45, 40, 20, 40}, cv::Scalar(30, 200, 40));
+  ReconstructionParams params;
+  params.optimizer = Optimizer::cmaes;
+  const Reconstruction r = reconstruct(target, Canvas{}, params);
+  EXPECT_LT(r.mean_error, 0.08) << features_json(r).dump(2);
+  EXPECT_EQ(r.optimizer, Optimizer::cmaes);
+}
+
+TEST(Reconstruction, WritesTheMentalModelTheStrokeAndTheFeatures) {
+  const ShapeTarget target = target_of({30, 30, 70, 30, 50, 70}, cv::Scalar(0, 0, 255));
+  ReconstructionParams params;
+  params.ga.max_generations = 20;
+  const Reconstruction r = reconstruct(target, Canvas{}, params);
+  test::TempDir dir;
+  const std::string png = (dir / "model.png").string();
+  write_reconstruction(r, png, DrawingSurface{0.3, 0.3, 0.05});
+  EXPECT_FALSE(vision::read_image(png).empty());
+  std::ifstream svg(dir / "model.svg");
+  const std::string text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("<polygon points="), std::string::npos);
+  EXPECT_NE(text.find("fill=\"rgb(255,0,0)\""), std::string::npos);
+  std::ifstream stroke_file(dir / "model_stroke.json");
+  const auto stroke = nlohmann::json::parse(stroke_file);
+  ASSERT_EQ(stroke["pixels"].size(), r.points.size() + 1);
+  EXPECT_EQ(stroke["pixels"].front(), stroke["pixels"].back());  // closed
+  const double u = stroke["pixels"][0][0], v = stroke["pixels"][0][1];
+  EXPECT_NEAR(stroke["metres"][0][0].get<double>(), u / 100.0 * 0.3, 1e-12);
+  EXPECT_NEAR(stroke["metres"][0][1].get<double>(), (100.0 - v) / 100.0 * 0.3, 1e-12);
+  EXPECT_EQ(stroke["metres"][0][2].get<double>(), 0.05);
+  std::ifstream features_file(dir / "model_features.json");
+  const auto features = nlohmann::json::parse(features_file);
+  EXPECT_EQ(features["features"].size(), kDrawing.size());
+  EXPECT_EQ(features["features"][0]["name"], "centroid_y");
+}
+
+TEST(Reconstruction, BadTargetsAndParametersAreNamed) {
+  ShapeTarget t;
+  t.names = {"hue"};
+  t.values = Eigen::VectorXd::Constant(1, 3.0);
+  RIS_EXPECT_THROW_MSG(reconstruct(t, Canvas{}, {}), InputError, "'hue' is not an image feature");
+  t.names = {"area"};
+  t.values = Eigen::VectorXd::Constant(1, std::nan(""));
+  RIS_EXPECT_THROW_MSG(reconstruct(t, Canvas{}, {}), InputError, "area", "not finite");
+  ReconstructionParams p;
+  p.points = 2;
+  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "points = 2");
+  RIS_EXPECT_THROW_MSG(parse_optimizer("de"), InputError, "'de'", "ga", "cmaes");
+  RIS_EXPECT_THROW_MSG(ReconstructionParams::from_json({{"pop", 3}}), InputError, "unknown field 'pop'");
+  const ReconstructionParams q = ReconstructionParams::from_json(ReconstructionParams{}.to_json());
+  EXPECT_EQ(q.to_json(), ReconstructionParams{}.to_json());
+}
+
+}  // namespace
+}  // namespace ris::reconstruction

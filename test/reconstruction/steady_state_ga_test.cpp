@@ -1,0 +1,117 @@
+#include "ris/reconstruction/steady_state_ga.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <pagmo/batch_evaluators/thread_bfe.hpp>
+#include <pagmo/problem.hpp>
+#include <pagmo/problems/rosenbrock.hpp>
+
+#include "ris/core/error.h"
+#include "support/test_util.h"
+
+namespace ris::reconstruction {
+namespace {
+
+// Sphere in `dim` dimensions on [-5, 5], minimum 0 at the origin.
+struct Sphere {
+  unsigned dim = 5;
+  pagmo::vector_double fitness(const pagmo::vector_double& x) const {
+    double s = 0.0;
+    for (double v : x) s += v * v;
+    return {s};
+  }
+  std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
+    return {pagmo::vector_double(dim, -5.0), pagmo::vector_double(dim, 5.0)};
+  }
+  pagmo::thread_safety get_thread_safety() const { return pagmo::thread_safety::constant; }
+};
+
+pagmo::population run(const SteadyStateGA& ga, const pagmo::problem& p, unsigned pop_size = 30, unsigned seed = 7) {
+  return ga.evolve(pagmo::population{p, pop_size, seed});
+}
+
+TEST(SteadyStateGA, MinimizesTheSphere) {
+  SteadyStateGAParams params;  // thesis values: tournament 3, mutation 0.7, stall 50
+  params.min_improvement = 1e-12;
+  SteadyStateGA ga(params);
+  const pagmo::population out = run(ga, pagmo::problem{Sphere{}});
+  EXPECT_LT(out.champion_f()[0], 1e-3);
+  for (double v : out.champion_x()) EXPECT_LT(std::abs(v), 0.05);
+  // The best is never lost (the worst of a tournament is replaced, never a winner) and the run ends by stalling.
+  const auto& log = ga.get_log();
+  ASSERT_FALSE(log.empty());
+  for (std::size_t i = 1; i < log.size(); ++i) EXPECT_LE(log[i].best_fitness, log[i - 1].best_fitness);
+  EXPECT_EQ(log.back().stall, params.stall_generations);
+  EXPECT_EQ(log.back().evaluations, static_cast<unsigned long long>(30 * log.size()));
+}
+
+TEST(SteadyStateGA, ApproachesTheRosenbrockMinimum) {
+  SteadyStateGAParams params;
+  params.stall_generations = 200;
+  params.mutation_sigma = 0.05;
+  SteadyStateGA ga(params);
+  const pagmo::population out = run(ga, pagmo::problem{pagmo::rosenbrock{2}}, 40);
+  EXPECT_LT(out.champion_f()[0], 1e-2);
+  EXPECT_NEAR(out.champion_x()[0], 1.0, 0.15);
+  EXPECT_NEAR(out.champion_x()[1], 1.0, 0.3);
+}
+
+TEST(SteadyStateGA, SameSeedSameRunAlsoWithThreads) {
+  SteadyStateGAParams params;
+  params.seed = 42;
+  params.max_generations = 60;
+  SteadyStateGA serial(params), threaded(params);
+  threaded.set_bfe(pagmo::bfe{pagmo::thread_bfe{}});
+  const pagmo::problem p{Sphere{8}};
+  const auto a = run(serial, p), b = run(serial, p), c = run(threaded, p);
+  EXPECT_EQ(a.get_x(), b.get_x());
+  EXPECT_EQ(a.get_x(), c.get_x());
+  EXPECT_EQ(a.champion_f(), c.champion_f());
+  params.seed = 43;
+  const auto d = run(SteadyStateGA(params), p);
+  EXPECT_NE(a.get_x(), d.get_x());
+}
+
+TEST(SteadyStateGA, ProgressIsReportedEveryGenerationAndTargetsStopEarly) {
+  SteadyStateGAParams params;
+  params.target_fitness = 0.5;
+  SteadyStateGA ga(params);
+  int calls = 0;
+  ga.set_progress([&](const GenerationLog& g) { EXPECT_EQ(g.generation, ++calls); });
+  const auto out = run(ga, pagmo::problem{Sphere{}});
+  EXPECT_EQ(calls, static_cast<int>(ga.get_log().size()));
+  EXPECT_LE(out.champion_f()[0], 0.5);
+  EXPECT_LT(ga.get_log().back().stall, params.stall_generations);
+}
+
+TEST(SteadyStateGA, RejectsWhatItCannotSolve) {
+  SteadyStateGA ga;
+  EXPECT_THROW(run(ga, pagmo::problem{Sphere{}}, 2), std::invalid_argument);  // fewer than the tournament
+  SteadyStateGAParams p;
+  p.tournament = 2;
+  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "tournament = 2");
+  p = {};
+  p.mutation_probability = 1.5;
+  RIS_EXPECT_THROW_MSG(SteadyStateGA{p}, InputError, "mutation_probability = 1.5");
+  p = {};
+  p.stall_generations = 0;
+  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "stall_generations = 0");
+}
+
+TEST(SteadyStateGAParams, JsonRoundTripsAndNamesBadFields) {
+  SteadyStateGAParams p;
+  p.tournament = 5;
+  p.crossover = Crossover::uniform;
+  p.target_fitness = 0.25;
+  p.seed = 99;
+  const SteadyStateGAParams q = SteadyStateGAParams::from_json(p.to_json());
+  EXPECT_EQ(q.to_json(), p.to_json());
+  RIS_EXPECT_THROW_MSG(SteadyStateGAParams::from_json({{"tournamnet", 3}}), InputError, "unknown field 'tournamnet'");
+  RIS_EXPECT_THROW_MSG(SteadyStateGAParams::from_json({{"crossover", "one-point"}}), InputError, "one-point");
+  RIS_EXPECT_THROW_MSG(SteadyStateGAParams::from_json({{"seed", "x"}}), InputError, "seed");
+}
+
+}  // namespace
+}  // namespace ris::reconstruction
