@@ -79,8 +79,8 @@ ris_add_component(inference
   DEPS ris::grounding
   PRIVATE_DEPS fmt::fmt)
 ris_add_component(experiments
-  SOURCES src/experiments/spatial.cpp src/experiments/report.cpp
-  DEPS ris::inference opencv_core
+  SOURCES src/experiments/spatial.cpp src/experiments/report.cpp src/experiments/drawing.cpp
+  DEPS ris::inference ris::reconstruction opencv_core
   PRIVATE_DEPS opencv_imgproc opencv_imgcodecs fmt::fmt)
 
 install(DIRECTORY include/ris DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

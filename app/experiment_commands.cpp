@@ -8,6 +8,7 @@
 #include "common.h"
 #include "ris/core/error.h"
 #include "ris/grounding/store.h"
+#include "ris/experiments/drawing.h"
 #include "ris/experiments/report.h"
 #include "ris/experiments/spatial.h"
 
@@ -52,11 +53,66 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text) {
   return seeds;
 }
 
+struct DrawingCmd {
+  std::uint64_t seed = 1;
+  bool json = false;
+  bool no_grid = false;
+  int comparison_seeds = 3;
+  std::string out = "out/drawing";
+  std::vector<std::string> predictors;
+  int threads = 1;
+};
+
+void register_drawing(CLI::App& experiment) {
+  auto da = std::make_shared<DrawingCmd>();
+  CLI::App* drawing = experiment.add_subcommand("drawing", "Thesis 7.2: imagine and draw objects never seen (Figure 7.2)");
+  drawing->add_option("--seed", da->seed, "Seed of the dataset")->capture_default_str();
+  drawing->add_option("--out", da->out, "Folder of the report, figures, mental models and drawing.db")->capture_default_str();
+  drawing->add_option("--predictors", da->predictors, "Predictors to compare (default: basic, contextual)")->delimiter(',');
+  drawing->add_flag("--no-grid", da->no_grid, "Skip the grid of every valid 2-word query");
+  drawing->add_option("--comparison-seeds", da->comparison_seeds, "Seeds of the GA vs CMA-ES table (0 skips it)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  drawing->add_option("--threads", da->threads, "Fitness evaluations in parallel: 1 (default) or 0 for all cores")
+      ->check(CLI::Range(0, 1));
+  drawing->add_flag("--json", da->json, "Print a JSON summary");
+  drawing->callback([da] {
+    experiments::DrawingParams params;
+    params.seed = da->seed;
+    if (!da->predictors.empty()) params.predictors = da->predictors;
+    params.grid = !da->no_grid;
+    params.comparison_seeds = da->comparison_seeds;
+    params.reconstruction.threads = da->threads;
+    const experiments::DrawingResult result =
+        experiments::run_drawing(params, [](const std::string& line) { std::cerr << "drawing: " << line << "\n"; });
+    const auto samples = experiments::make_drawing_dataset(params);
+    const auto files =
+        experiments::write_drawing_report(result, experiments::drawing_cloud(samples, params.image_size), da->out);
+    if (da->json) {
+      nlohmann::json j = experiments::drawing_summary_json(result);
+      j["report"] = (std::filesystem::path(da->out) / "report.md").string();
+      std::cout << j.dump(2) << "\n";
+      return;
+    }
+    std::cout << fmt::format("{:<12} {:<16} {:>10} {:>9} {:>8}\n", "predictor", "query", "mean error", "in region", "bounded");
+    for (const auto& q : result.thesis_queries) {
+      std::string words;
+      for (const auto& w : q.words) words += (words.empty() ? "" : " ") + w;
+      std::cout << fmt::format("{:<12} {:<16} {:>10.4f} {:>9} {:>8}\n", q.predictor, words, q.result.mean_error,
+                               q.in_region ? "yes" : "no", q.bounded ? "yes" : "no");
+    }
+    std::cout << fmt::format("\nReport and figures: {}/report.md ({} files, {:.1f} s)\n", da->out, files.size(), result.seconds);
+    std::cout << fmt::format("Taught knowledge: {0}/drawing.db, e.g. ris imagine --db {0}/drawing.db top blue -o blue.png\n",
+                             da->out);
+  });
+}
+
 }  // namespace
 
 void register_experiment_commands(CLI::App& app) {
   CLI::App* experiment = app.add_subcommand("experiment", "Run one of the thesis' experiments");
   experiment->require_subcommand(1);
+  register_drawing(*experiment);
 
   auto sa = std::make_shared<SpatialCmd>();
   CLI::App* spatial = experiment->add_subcommand("spatial", "Spatial language, synthetic test (thesis 7.3.1)");

@@ -117,6 +117,7 @@ Evolved evolve(const ShapeProblem& udp, const ReconstructionParams& params,
     pagmo::cmaes cm(1, -1, -1, -1, -1, params.cmaes_sigma0, 1e-300, 1e-300, true, true, static_cast<unsigned>(params.seed));
     double best = pop.champion_f()[0];
     int stall = 0;
+    const auto start = std::chrono::steady_clock::now();
     for (int g = 1; g <= params.cmaes_max_generations; ++g) {
       pop = cm.evolve(pop);
       const double now = pop.champion_f()[0];
@@ -126,7 +127,8 @@ Evolved evolve(const ShapeProblem& udp, const ReconstructionParams& params,
       } else {
         ++stall;
       }
-      out.log.push_back({g, pop.get_problem().get_fevals() - static_cast<unsigned long long>(params.population), best, stall});
+      out.log.push_back({g, pop.get_problem().get_fevals() - static_cast<unsigned long long>(params.population), best,
+                         stall, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
       if (progress) progress(out.log.back());
       if (stall >= params.ga.stall_generations) break;
       if (params.ga.target_fitness && best <= *params.ga.target_fitness) break;

@@ -1,6 +1,7 @@
 #include "ris/reconstruction/steady_state_ga.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -109,6 +110,7 @@ pagmo::population SteadyStateGA::evolve(pagmo::population pop) const {
   std::vector<std::size_t> replaced;
   pagmo::vector_double dvs;
 
+  const auto start = std::chrono::steady_clock::now();
   double best = pop.get_f()[pop.best_idx()][0];
   unsigned long long evaluations = 0;
   int stall = 0;
@@ -168,7 +170,8 @@ pagmo::population SteadyStateGA::evolve(pagmo::population pop) const {
       best = std::min(best, now);
       ++stall;
     }
-    log_.push_back({gen, evaluations, best, stall});
+    log_.push_back({gen, evaluations, best, stall,
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
     if (progress_) progress_(log_.back());
     if (stall >= params_.stall_generations) break;
     if (params_.target_fitness && best <= *params_.target_fitness) break;

@@ -54,6 +54,7 @@ struct GenerationLog {
   unsigned long long evaluations = 0;   ///< Fitness evaluations so far, initial population excluded.
   double best_fitness = 0.0;
   int stall = 0;                        ///< Generations since the last improvement.
+  double seconds = 0.0;                 ///< Wall time since the start of the run [s].
 };
 
 class SteadyStateGA {

@@ -1,0 +1,97 @@
+// ris imagine: Object Reconstruction (I_2B), the robot's mental image of an object described by words.
+#include <fmt/format.h>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "common.h"
+#include "ris/core/error.h"
+#include "ris/experiments/drawing.h"
+#include "ris/reconstruction/reconstruction.h"
+#include "vision_options.h"
+
+namespace ris::app {
+
+namespace {
+
+struct ImagineCmd {
+  StoreArgs store;
+  PredictArgs predict;
+  std::vector<std::string> words;
+  std::string out = "imagined.png";
+  std::string optimizer = "ga";
+  std::uint64_t seed = 1;
+  int points = 8;
+  bool single_level = false;
+  int threads = 1;
+  std::vector<double> surface = {0.2, 0.2, 0.0};
+  bool json = false;
+};
+
+}  // namespace
+
+void register_reconstruction_commands(CLI::App& app) {
+  auto ia = std::make_shared<ImagineCmd>();
+  CLI::App* imagine = app.add_subcommand("imagine", "Draw the mental image of an object described by words (I_2B)");
+  add_db_option(*imagine, ia->store);
+  add_predict_options(*imagine, ia->predict);
+  imagine->add_option("words", ia->words, "Query words, e.g. top blue")->required();
+  imagine->add_option("-o,--out", ia->out, "The mental image (PNG); .svg, _stroke.json and _features.json go next to it")
+      ->capture_default_str();
+  imagine->add_option("--optimizer", ia->optimizer, "ga (the thesis' steady-state GA) or cmaes")
+      ->check(CLI::IsMember({"ga", "cmaes"}))
+      ->capture_default_str();
+  imagine->add_option("--seed", ia->seed, "Seed of the evolution")->capture_default_str();
+  imagine->add_option("--points", ia->points, "Corners of the shape")->check(CLI::Range(3, 64))->capture_default_str();
+  imagine->add_flag("--single-level", ia->single_level, "Evolve on the full canvas, without the two-level scheme");
+  imagine->add_option("--threads", ia->threads, "Fitness evaluations in parallel: 1 (default) or 0 for all cores")
+      ->check(CLI::Range(0, 1));
+  imagine->add_option("--surface", ia->surface, "Drawing surface width,height,z [m] for the stroke in metres")
+      ->delimiter(',')
+      ->expected(3);
+  imagine->add_flag("--json", ia->json, "Print target and achieved features as JSON");
+  imagine->callback([ia] {
+    const ImagineCmd& a = *ia;
+    grounding::Store store(a.store.db, {.create_if_missing = false, .read_only = true});
+    const grounding::FeatureSchema& schema = store.cloud().schema();
+    image_feature_subset(schema);  // names a store that was not taught from images
+    if (store.cloud().pushes().empty()) throw InputError("ris imagine: the store '" + a.store.db + "' is empty");
+    // The canvas is the image size the store's pixel features were declared for.
+    int width = 0, height = 0;
+    for (const auto& d : schema.defs()) {
+      if (d.name == "centroid_x") width = static_cast<int>(std::lround(d.hi));
+      if (d.name == "centroid_y") height = static_cast<int>(std::lround(d.hi));
+    }
+    if (width < 8 || height < 8)
+      throw InputError("ris imagine: the store's schema has no centroid_x and centroid_y, so the canvas size is unknown");
+    reconstruction::ReconstructionParams params;
+    params.optimizer = reconstruction::parse_optimizer(a.optimizer);
+    params.seed = a.seed;
+    params.points = a.points;
+    params.two_level = !a.single_level;
+    params.threads = a.threads;
+    for (double v : a.surface)
+      if (!(v >= 0.0) || !std::isfinite(v)) throw InputError(fmt::format("--surface: {} is not a size in metres", v));
+    auto predictor = make_predictor(a.predict);
+    const auto q = experiments::imagine_query(store.cloud(), a.words, *predictor, width, height, params);
+    reconstruction::write_reconstruction(q.result, a.out, {a.surface[0], a.surface[1], a.surface[2]});
+    if (a.json) {
+      nlohmann::json j = reconstruction::features_json(q.result);
+      j["in_region"] = q.in_region;
+      j["bounded"] = q.bounded;
+      j["image"] = a.out;
+      std::cout << j.dump(2) << "\n";
+      return;
+    }
+    std::cout << fmt::format("{} prediction, {} optimizer: {} evaluations, {} generations, {:.2f} s\n", q.predictor,
+                             a.optimizer, q.result.evaluations, q.result.generations, q.result.seconds);
+    std::cout << fmt::format("  {:<16} {:>10} {:>10} {:>8}\n", "feature", "target", "drawn", "error");
+    for (std::size_t i = 0; i < q.result.names.size(); ++i) {
+      const auto k = static_cast<Eigen::Index>(i);
+      std::cout << fmt::format("  {:<16} {:>10.2f} {:>10.2f} {:>8.4f}\n", q.result.names[i], q.result.target[k],
+                               q.result.achieved.size() ? q.result.achieved[k] : NAN, q.result.errors[k]);
+    }
+    std::cout << fmt::format("mean normalized error {:.4f}; mental image {}\n", q.result.mean_error, a.out);
+  });
+}
+
+}  // namespace ris::app
