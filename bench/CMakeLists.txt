@@ -6,3 +6,5 @@ target_include_directories(bench_vision_image PRIVATE ${PROJECT_SOURCE_DIR}/test
 target_link_libraries(bench_vision_image PRIVATE ris::vision benchmark::benchmark ris_warnings)
 add_executable(bench_vision_cloud vision_cloud_bench.cpp)
 target_link_libraries(bench_vision_cloud PRIVATE ris::vision benchmark::benchmark ris_warnings)
+add_executable(bench_reconstruction reconstruction_bench.cpp)
+target_link_libraries(bench_reconstruction PRIVATE ris::experiments benchmark::benchmark ris_warnings)

@@ -264,3 +264,34 @@ TEST_F(VisionCli, SeeCloudSegmentsTheBuiltInTabletopAndExplainsBadClouds) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST_F(VisionCli, ImagineDrawsAQueryFromTheDrawingExperimentsStore) {
+  const std::string out = (dir_ / "drawing").string();
+  Result r = ris("experiment drawing --no-grid --comparison-seeds 0 --predictors contextual --out " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("top blue"));
+  const std::string png = (dir_ / "blue.png").string();
+  r = ris("imagine top blue --json --db " + out + "/drawing.db -o " + png);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_LT(j["mean_normalized_error"].get<double>(), 0.05);
+  EXPECT_TRUE(j["in_region"].get<bool>());
+  EXPECT_EQ(cv::imread(png).size(), cv::Size(100, 100));
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "blue.svg"));
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "blue_stroke.json"));
+  // CMA-ES on the same query; unknown words and stores not taught from images are explained.
+  r = ris("imagine top blue --optimizer cmaes --db " + out + "/drawing.db -o " + png);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("mean normalized error"));
+  r = ris("imagine top purple --db " + out + "/drawing.db -o " + png);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, HasSubstr("purple"));
+  ASSERT_EQ(ris("teach top left -f 20,80" + db()).code, 0);
+  r = ris("imagine top" + db() + " -o " + png);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, HasSubstr("not an image feature"));
+}
+
+}  // namespace

@@ -1,0 +1,116 @@
+#include "ris/experiments/drawing.h"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "ris/core/error.h"
+#include "ris/grounding/store.h"
+#include "support/test_util.h"
+
+namespace ris::experiments {
+namespace {
+
+DrawingParams quick() {
+  DrawingParams p;
+  p.grid = false;
+  p.comparison_seeds = 0;
+  return p;
+}
+
+TEST(DrawingDataset, SevenWordsFromThreeValuesEachAndTheTwelveMeasuredFeatures) {
+  const auto samples = make_drawing_dataset(quick());
+  ASSERT_EQ(samples.size(), 300u);
+  std::set<std::string> seen;
+  for (const auto& s : samples) {
+    ASSERT_EQ(s.words.size(), 7u);
+    for (std::size_t slot = 0; slot < 7; ++slot) {
+      const auto& values = drawing_slots()[slot];
+      EXPECT_NE(std::find(values.begin(), values.end(), s.words[slot]), values.end()) << s.words[slot];
+      seen.insert(s.words[slot]);
+    }
+    ASSERT_EQ(s.features.size(), 12);
+    EXPECT_TRUE(s.features.allFinite());
+    // The position words match the measured centroid (1 % noise keeps each figure in its third).
+    const double y = s.features[0], x = s.features[1];
+    if (s.words[0] == "top") {
+      EXPECT_LT(y, 100.0 / 3) << y;
+    }
+    if (s.words[0] == "bottom") {
+      EXPECT_GT(y, 200.0 / 3) << y;
+    }
+    if (s.words[1] == "left") {
+      EXPECT_LT(x, 100.0 / 3) << x;
+    }
+    if (s.words[1] == "right") {
+      EXPECT_GT(x, 200.0 / 3) << x;
+    }
+    if (s.words[3] == "green") {
+      EXPECT_NEAR(s.features[2], 120.0, 15.0);
+    }
+    if (s.words[6] == "box" && s.words[5] == "fat") {
+      EXPECT_GT(s.features[6], 0.9) << "a fat box is nearly square";
+    }
+  }
+  EXPECT_EQ(seen.size(), 21u);  // every word used
+  // Same seed, same data; another seed, other data.
+  const auto again = make_drawing_dataset(quick());
+  EXPECT_EQ(again[17].features, samples[17].features);
+  DrawingParams other = quick();
+  other.seed = 2;
+  EXPECT_NE(make_drawing_dataset(other)[17].features, samples[17].features);
+}
+
+TEST(DrawingExperiment, TheFourThesisQueriesAreDrawnWithinTheFigures) {
+  DrawingParams p = quick();
+  p.predictors = {"contextual"};
+  const DrawingResult r = run_drawing(p);
+  ASSERT_EQ(r.thesis_queries.size(), 4u);
+  for (const auto& q : r.thesis_queries) {
+    SCOPED_TRACE(q.words[0] + " " + q.words[1]);
+    EXPECT_LT(q.result.mean_error, 0.05);
+    EXPECT_TRUE(q.in_region);
+    EXPECT_TRUE(q.bounded);
+  }
+  const auto j = drawing_summary_json(r);
+  EXPECT_EQ(j["thesis_queries"].size(), 4u);
+}
+
+TEST(DrawingExperiment, ReportWritesFiguresModelsAndTheStore) {
+  DrawingParams p = quick();
+  p.predictors = {"basic"};
+  p.samples = 60;
+  p.comparison_seeds = 1;
+  const DrawingResult r = run_drawing(p);
+  ASSERT_EQ(r.comparison.size(), 4u);
+  for (const auto& c : r.comparison) {
+    EXPECT_GT(c.ga_evaluations, 0u);
+    EXPECT_GT(c.cmaes_evaluations, 0u);
+    EXPECT_GE(c.threshold, std::min(c.ga_final, c.cmaes_final));
+  }
+  test::TempDir dir;
+  const auto samples = make_drawing_dataset(p);
+  const auto files = write_drawing_report(r, drawing_cloud(samples, p.image_size), dir.path());
+  for (const char* name : {"report.md", "fig7_2_basic.png", "basic_top_blue.png", "basic_top_blue.svg",
+                           "basic_top_blue_stroke.json", "basic_top_blue_features.json", "drawing.db"})
+    EXPECT_TRUE(std::filesystem::exists(dir / name)) << name;
+  grounding::Store store(dir / "drawing.db", {.create_if_missing = false, .read_only = true});
+  EXPECT_EQ(store.cloud().pushes().size(), 60u);
+  EXPECT_EQ(store.cloud().schema()[0].name, "centroid_y");
+}
+
+TEST(DrawingParams, BadValuesAreNamed) {
+  DrawingParams p;
+  p.samples = 3;
+  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "samples = 3");
+  p = {};
+  p.predictors = {"oracle"};
+  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "oracle");
+  p = {};
+  p.noise = 0.5;
+  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "noise = 0.5");
+}
+
+}  // namespace
+}  // namespace ris::experiments
