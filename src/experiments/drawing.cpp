@@ -150,6 +150,7 @@ DrawingQuery imagine_query(const grounding::SemanticPointCloud& cloud, const std
     const double extent = slot == 0 ? height : width;
     for (std::size_t k = 0; k < 3; ++k) {
       if (!named(words, slot, drawing_slots()[slot][k])) continue;
+      q.positional = true;
       q.in_region = q.in_region && value && *value >= extent * k / 3.0 && *value <= extent * (k + 1) / 3.0;
     }
   }
@@ -289,16 +290,19 @@ nlohmann::json drawing_summary_json(const DrawingResult& r) {
                           {"ga_final", c.ga_final}, {"cmaes_final", c.cmaes_final}});
   nlohmann::json grid = nlohmann::json::object();
   for (const auto& name : r.params.predictors) {
-    int n = 0, region = 0, bounded = 0;
+    int n = 0, positional = 0, region = 0, bounded = 0;
     double err = 0.0;
     for (const auto& q : r.grid) {
       if (q.predictor != name) continue;
       ++n;
-      region += q.in_region;
+      positional += q.positional;
+      region += q.positional && q.in_region;
       bounded += q.bounded;
       err += q.result.mean_error;
     }
-    if (n) grid[name] = {{"queries", n}, {"in_region", region}, {"bounded", bounded}, {"mean_normalized_error", err / n}};
+    if (n)
+      grid[name] = {{"queries", n}, {"positional", positional}, {"in_region", region}, {"bounded", bounded},
+                    {"mean_normalized_error", err / n}};
   }
   return {{"seed", r.params.seed}, {"thesis_queries", queries}, {"grid", grid}, {"comparison", comparison},
           {"seconds", r.seconds}};
@@ -340,16 +344,17 @@ std::vector<std::filesystem::path> write_drawing_report(const DrawingResult& r, 
       const auto g = dir / fmt::format("grid_{}.png", name);
       vision::write_image(g.string(), tile(grid, 14, size, 1, fmt::format("{} predictor: every valid 2-word query (red caption: outside the named region)", name)));
       files.push_back(g);
-      int region = 0, bounded = 0;
+      int positional = 0, region = 0, bounded = 0;
       double err = 0.0;
       for (const auto* q : grid) {
-        region += q->in_region;
+        positional += q->positional;
+        region += q->positional && q->in_region;
         bounded += q->bounded;
         err += q->result.mean_error;
       }
-      md += fmt::format("\nEvery valid 2-word query ({}): in region {}/{}, bounded {}/{}, mean error {:.4f}. "
-                        "![grid](grid_{}.png)\n", grid.size(), region, grid.size(), bounded, grid.size(),
-                        err / grid.size(), name);
+      md += fmt::format("\n{} predictor, every valid 2-word query ({}): in the named region {} of the {} that name a "
+                        "position, bounded {}/{}, mean error {:.4f}.\n\n![grid](grid_{}.png)\n", name, grid.size(),
+                        region, positional, bounded, grid.size(), err / grid.size(), name);
     }
   }
   if (!r.comparison.empty()) {

@@ -64,7 +64,9 @@ struct DrawingQuery {
   std::vector<std::string> words;
   std::string predictor;
   reconstruction::Reconstruction result;  ///< Its target is the prediction.
-  bool in_region = true;   ///< The drawing's centroid lies in the thirds its position words name.
+  bool positional = false; ///< The query names a vertical or horizontal position.
+  bool in_region = true;   ///< The drawing's centroid lies in the thirds its position words name (true when
+                           ///< it names none).
   bool bounded = true;     ///< Every feature the words leave unnamed lies within the training data's range.
 };
 
