@@ -70,9 +70,13 @@ TEST(Reconstruction, ReachesAShapesFeaturesWithTheThesisGA) {
   EXPECT_NEAR(r.achieved[0], target.values[0], 5.0);  // centroid y
   EXPECT_GT(r.evaluations, 0u);
   EXPECT_EQ(r.image.size(), cv::Size(100, 100));
-  // Same seed, same drawing.
+  // Same seed, same drawing, also with the fitness evaluated on every core.
   const Reconstruction again = reconstruct(target, Canvas{}, params);
   EXPECT_EQ(r.points, again.points);
+  params.threads = 0;
+  const Reconstruction threaded = reconstruct(target, Canvas{}, params);
+  EXPECT_EQ(r.points, threaded.points);
+  EXPECT_EQ(r.evaluations, threaded.evaluations);
 }
 
 TEST(Reconstruction, CmaesSolvesTheSameProblem) {
