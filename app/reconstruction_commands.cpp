@@ -1,4 +1,5 @@
 // ris imagine: Object Reconstruction (I_2B), the robot's mental image of an object described by words.
+#include <filesystem>
 #include <fmt/format.h>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -7,6 +8,7 @@
 #include "ris/core/error.h"
 #include "ris/experiments/drawing.h"
 #include "ris/reconstruction/reconstruction.h"
+#include "ris/vision/image_features.h"
 #include "vision_options.h"
 
 namespace ris::app {
@@ -63,20 +65,51 @@ void register_reconstruction_commands(CLI::App& app) {
     }
     if (width < 8 || height < 8)
       throw InputError("ris imagine: the store's schema has no centroid_x and centroid_y, so the canvas size is unknown");
+    // The drawing is measured in image conventions (v down, ranges of a width × height image): the store must
+    // have been taught in them, not merely with the same names (the spatial experiment's y points up).
+    {
+      std::vector<std::string> names;
+      for (const auto& d : schema.defs()) names.push_back(d.name);
+      const grounding::FeatureSchema expected =
+          vision::select_schema(vision::image_feature_schema(width, height), names);
+      for (std::size_t i = 0; i < names.size(); ++i)
+        if (!(expected[i].lo == schema[i].lo && expected[i].hi == schema[i].hi &&
+              expected[i].periodic == schema[i].periodic && expected[i].unit == schema[i].unit))
+          throw InputError(fmt::format(
+              "ris imagine: the store's feature '{}' ({}, range {}..{}) is not the image feature of a {}x{} image ({}, "
+              "range {}..{}); imagine needs a store taught from images (ris teach --image, or ris experiment drawing)",
+              names[i], schema[i].unit, schema[i].lo, schema[i].hi, width, height, expected[i].unit, expected[i].lo,
+              expected[i].hi));
+    }
+    const std::string ext = std::filesystem::path(a.out).extension().string();
+    if (ext != ".png" && ext != ".PNG") throw InputError("ris imagine: -o '" + a.out + "' must name a .png file");
     reconstruction::ReconstructionParams params;
     params.optimizer = reconstruction::parse_optimizer(a.optimizer);
     params.seed = a.seed;
     params.points = a.points;
     params.two_level = !a.single_level;
     params.threads = a.threads;
-    for (double v : a.surface)
-      if (!(v >= 0.0) || !std::isfinite(v)) throw InputError(fmt::format("--surface: {} is not a size in metres", v));
+    if (!(a.surface[0] > 0.0 && a.surface[1] > 0.0 && std::isfinite(a.surface[0]) && std::isfinite(a.surface[1]) &&
+          std::isfinite(a.surface[2])))
+      throw InputError(fmt::format("--surface {},{},{}: width and height must be positive and z finite [m]",
+                                   a.surface[0], a.surface[1], a.surface[2]));
     auto predictor = make_predictor(a.predict);
-    const auto q = experiments::imagine_query(store.cloud(), a.words, *predictor, width, height, params);
+    // Progress on stderr every 25 generations.
+    const bool quiet = a.json;  // --json keeps stderr clean too: warnings go into the JSON
+    const auto progress = [quiet](const reconstruction::GenerationLog& g) {
+      if (!quiet && g.generation % 25 == 0)
+        std::cerr << fmt::format("imagine: generation {}, {} evaluations, best {:.4f}, stall {}\n", g.generation,
+                                 g.evaluations, g.best_fitness, g.stall);
+    };
+    const auto q = experiments::imagine_query(store.cloud(), a.words, *predictor, width, height, params, progress);
+    if (!quiet && q.low_confidence) std::cerr << "warning: the prediction has low confidence (contradictory words?)\n";
+    for (const auto& c : q.result.clipped)
+      if (!quiet) std::cerr << "warning: the predicted " << c << " lies outside what can be drawn; it was clipped to its range\n";
     reconstruction::write_reconstruction(q.result, a.out, {a.surface[0], a.surface[1], a.surface[2]});
     if (a.json) {
       nlohmann::json j = reconstruction::features_json(q.result);
       j["in_region"] = q.in_region;
+      j["low_confidence"] = q.low_confidence;
       j["bounded"] = q.bounded;
       j["image"] = a.out;
       std::cout << j.dump(2) << "\n";

@@ -36,7 +36,7 @@ ris_add_test(test_experiments
 if(RIS_BUILD_APP)
   ris_add_test(test_cli SOURCES app/cli_test.cpp app/vision_cli_test.cpp
                DEPS GTest::gmock ris::vision opencv_imgcodecs opencv_videoio)
-  target_compile_definitions(test_cli PRIVATE RIS_BINARY="$<TARGET_FILE:ris>")
+  target_compile_definitions(test_cli PRIVATE RIS_BINARY="$<TARGET_FILE:ris>" RIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_cli ris)
 endif()
 

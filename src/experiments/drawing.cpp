@@ -82,6 +82,20 @@ pagmo::vector_double figure(int shape, double cx, double cy, double a, double b,
   return x;
 }
 
+// Whether a word of `words` names `feature` (its slot is the one that varies it when generating).
+bool names_feature(const std::vector<std::string>& words, const std::string& feature) {
+  static const std::vector<std::pair<std::size_t, std::vector<std::string>>> slot_features = {
+      {0, {"centroid_y"}}, {1, {"centroid_x"}}, {2, {"v_mean"}}, {3, {"h_mean"}},
+      {4, {"area", "max_axis", "min_axis", "arc", "radius"}}, {5, {"aspect_ratio", "min_axis", "area", "arc", "radius"}},
+      {6, {"rectangularity", "solidity", "area", "arc", "radius"}}};
+  for (const auto& [slot, features] : slot_features) {
+    if (std::find(features.begin(), features.end(), feature) == features.end()) continue;
+    for (const auto& w : words)
+      if (std::find(drawing_slots()[slot].begin(), drawing_slots()[slot].end(), w) != drawing_slots()[slot].end()) return true;
+  }
+  return false;
+}
+
 bool named(const std::vector<std::string>& words, std::size_t slot, const std::string& w) {
   return std::find(words.begin(), words.end(), w) != words.end() &&
          std::find(drawing_slots()[slot].begin(), drawing_slots()[slot].end(), w) != drawing_slots()[slot].end();
@@ -130,7 +144,8 @@ grounding::SemanticPointCloud drawing_cloud(const std::vector<DrawingSample>& sa
 
 DrawingQuery imagine_query(const grounding::SemanticPointCloud& cloud, const std::vector<std::string>& words,
                            inference::Predictor& predictor, int width, int height,
-                           const rc::ReconstructionParams& params) {
+                           const rc::ReconstructionParams& params,
+                           const std::function<void(const rc::GenerationLog&)>& progress) {
   const inference::Prediction p = predictor.predict(cloud, words);
   rc::ShapeTarget target;
   for (const auto& d : cloud.schema().defs()) target.names.push_back(d.name);
@@ -138,7 +153,7 @@ DrawingQuery imagine_query(const grounding::SemanticPointCloud& cloud, const std
   DrawingQuery q;
   q.words = words;
   q.predictor = p.algorithm;
-  q.result = rc::reconstruct(target, rc::Canvas{width, height}, params);
+  q.result = rc::reconstruct(target, rc::Canvas{width, height}, params, progress);
   // In the named region: position words against the thirds of the canvas.
   const auto at = [&](const std::string& name) -> std::optional<double> {
     for (std::size_t i = 0; i < q.result.names.size(); ++i)
@@ -154,19 +169,22 @@ DrawingQuery imagine_query(const grounding::SemanticPointCloud& cloud, const std
       q.in_region = q.in_region && value && *value >= extent * k / 3.0 && *value <= extent * (k + 1) / 3.0;
     }
   }
-  // Bounded: every feature within the range the training data spans (periodic hue: always).
+  // Bounded (the thesis' note under Figure 7.2): every predicted feature the words leave unnamed lies within
+  // the training data's range (± 10 % of it); a hue is always a colour.
   for (std::size_t i = 0; i < q.result.names.size(); ++i) {
+    if (names_feature(words, q.result.names[i])) continue;
     const auto& def = cloud.schema()[i];
-    if (def.periodic) continue;
+    const double predicted = p.point[static_cast<Eigen::Index>(i)];
+    if (def.periodic) continue;  // every hue on the circle is a colour; intermediate ones are the thesis' point
     double lo = INFINITY, hi = -INFINITY;
     for (const auto& push : cloud.pushes()) {
       lo = std::min(lo, push.features[static_cast<Eigen::Index>(i)]);
       hi = std::max(hi, push.features[static_cast<Eigen::Index>(i)]);
     }
     const double margin = 0.1 * (hi - lo);
-    const double v = q.result.achieved.size() ? q.result.achieved[static_cast<Eigen::Index>(i)] : NAN;
-    q.bounded = q.bounded && v >= lo - margin && v <= hi + margin;
+    q.bounded = q.bounded && predicted >= lo - margin && predicted <= hi + margin;
   }
+  q.low_confidence = p.low_confidence;
   return q;
 }
 
@@ -221,8 +239,10 @@ DrawingResult run_drawing(const DrawingParams& params, const std::function<void(
       for (const auto& d : cloud.schema().defs()) target.names.push_back(d.name);
       target.values = p.point;
       for (int k = 1; k <= params.comparison_seeds; ++k) {
+        // Single level, so that the fitness the optimizers see is the final drawing's error on the canvas.
         rc::ReconstructionParams ga = params.reconstruction, cm = params.reconstruction;
         ga.seed = cm.seed = static_cast<std::uint64_t>(k);
+        ga.two_level = cm.two_level = false;
         ga.optimizer = rc::Optimizer::thesis_ga;
         cm.optimizer = rc::Optimizer::cmaes;
         const rc::Reconstruction a = rc::reconstruct(target, rc::Canvas{size, size}, ga);
@@ -230,8 +250,8 @@ DrawingResult run_drawing(const DrawingParams& params, const std::function<void(
         OptimizerComparison c;
         c.words = words;
         c.seed = static_cast<std::uint64_t>(k);
-        c.ga_final = a.log.empty() ? 0.0 : a.log.back().best_fitness;
-        c.cmaes_final = b.log.empty() ? 0.0 : b.log.back().best_fitness;
+        c.ga_final = a.fitness;
+        c.cmaes_final = b.fitness;
         c.threshold = std::max(c.ga_final, c.cmaes_final);
         std::tie(c.ga_evaluations, c.ga_seconds) = reach(a.log, c.threshold);
         std::tie(c.cmaes_evaluations, c.cmaes_seconds) = reach(b.log, c.threshold);
@@ -279,6 +299,8 @@ nlohmann::json drawing_summary_json(const DrawingResult& r) {
     queries.push_back({{"words", q.words},
                        {"predictor", q.predictor},
                        {"mean_normalized_error", q.result.mean_error},
+                       {"mean_shape_error", q.result.mean_shape_error},
+                       {"clipped_targets", q.result.clipped},
                        {"in_region", q.in_region},
                        {"bounded", q.bounded},
                        {"evaluations", q.result.evaluations},
@@ -319,10 +341,15 @@ std::vector<std::filesystem::path> write_drawing_report(const DrawingResult& r, 
   md += "Mental models of the four queries of Figure 7.2, per predictor: mean normalized absolute error of the drawing's "
         "12 measured features against the prediction (target ≤ 0.05), whether the drawing lies in the named region, "
         "and whether every feature stays within the training data's range (± 10 %).\n\n"
-        "| predictor | query | mean error | in region | bounded | evaluations | seconds |\n|---|---|---|---|---|---|---|\n";
-  for (const auto& q : r.thesis_queries)
-    md += fmt::format("| {} | {} | {:.4f} | {} | {} | {} | {:.2f} |\n", q.predictor, joined(q.words), q.result.mean_error,
-                      q.in_region ? "yes" : "no", q.bounded ? "yes" : "no", q.result.evaluations, q.result.seconds);
+        "| predictor | query | mean error | shape error | in region | bounded | clipped targets | evaluations | seconds |\n"
+        "|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& q : r.thesis_queries) {
+    std::string clipped;
+    for (const auto& c : q.result.clipped) clipped += (clipped.empty() ? "" : ", ") + c;
+    md += fmt::format("| {} | {} | {:.4f} | {:.4f} | {} | {} | {} | {} | {:.2f} |\n", q.predictor, joined(q.words),
+                      q.result.mean_error, q.result.mean_shape_error, q.in_region ? "yes" : "no",
+                      q.bounded ? "yes" : "no", clipped.empty() ? "-" : clipped, q.result.evaluations, q.result.seconds);
+  }
   for (const auto& name : r.params.predictors) {
     std::vector<const DrawingQuery*> four, grid;
     for (const auto& q : r.thesis_queries)
@@ -358,8 +385,8 @@ std::vector<std::filesystem::path> write_drawing_report(const DrawingResult& r, 
     }
   }
   if (!r.comparison.empty()) {
-    md += "\n## Thesis GA vs CMA-ES\n\nSame queries, targets and seeds; the threshold is the worse of the two final "
-          "fitnesses, so both reach it.\n\n| query | seed | threshold | GA evaluations | GA s | CMA-ES evaluations | "
+    md += "\n## Thesis GA vs CMA-ES\n\nSame queries, targets and seeds, single level (the fitness is the drawing's "
+          "weighted feature error on the canvas); the threshold is the worse of the two final fitnesses, so both reach it.\n\n| query | seed | threshold | GA evaluations | GA s | CMA-ES evaluations | "
           "CMA-ES s | GA final | CMA-ES final |\n|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& c : r.comparison)
       md += fmt::format("| {} | {} | {:.4f} | {} | {:.3f} | {} | {:.3f} | {:.4f} | {:.4f} |\n", joined(c.words), c.seed,

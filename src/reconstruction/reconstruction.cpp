@@ -1,6 +1,7 @@
 #include "ris/reconstruction/reconstruction.h"
 
 #include <chrono>
+#include <random>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
@@ -33,6 +34,8 @@ void ReconstructionParams::validate() const {
   if (!(cmaes_sigma0 > 0.0 && cmaes_sigma0 <= 1.0))
     throw InputError(fmt::format("reconstruction: cmaes_sigma0 = {} must be in (0, 1]", cmaes_sigma0));
   if (threads < 0) throw InputError(fmt::format("reconstruction: threads = {} must be >= 0", threads));
+  if (refine_stall_generations < 0)
+    throw InputError(fmt::format("reconstruction: refine_stall_generations = {} must be >= 0", refine_stall_generations));
   ga.validate();
   if (population < ga.tournament)
     throw InputError(fmt::format("reconstruction: population = {} is smaller than the tournament of {}", population,
@@ -43,6 +46,7 @@ nlohmann::json ReconstructionParams::to_json() const {
   return {{"points", points},
           {"two_level", two_level},
           {"small_canvas_px", small_canvas_px},
+          {"refine_stall_generations", refine_stall_generations},
           {"population", population},
           {"optimizer", to_string(optimizer)},
           {"ga", ga.to_json()},
@@ -60,6 +64,7 @@ ReconstructionParams ReconstructionParams::from_json(const nlohmann::json& j) {
       if (k == "points") p.points = v.get<int>();
       else if (k == "two_level") p.two_level = v.get<bool>();
       else if (k == "small_canvas_px") p.small_canvas_px = v.get<int>();
+      else if (k == "refine_stall_generations") p.refine_stall_generations = v.get<int>();
       else if (k == "population") p.population = v.get<int>();
       else if (k == "optimizer") p.optimizer = parse_optimizer(v.get<std::string>());
       else if (k == "ga") p.ga = SteadyStateGAParams::from_json(v);
@@ -98,15 +103,33 @@ struct Evolved {
   std::vector<GenerationLog> log;
 };
 
-Evolved evolve(const ShapeProblem& udp, const ReconstructionParams& params,
-               const std::function<void(const GenerationLog&)>& progress) {
+// Evolves `udp` from a random population, or, with `start`, from `start` and copies of it moved by Gaussian
+// steps of `step` pixels (the refinement of the two-level scheme), until `stall` generations bring no improvement.
+Evolved evolve(const ShapeProblem& udp, const ReconstructionParams& params, int stall_generations,
+               const std::function<void(const GenerationLog&)>& progress, const pagmo::vector_double* start = nullptr,
+               double step = 0.0) {
   pagmo::problem prob{udp};
-  pagmo::population pop{prob, static_cast<pagmo::population::size_type>(params.population),
-                        static_cast<unsigned>(params.seed)};
+  pagmo::population pop{prob, 0u, static_cast<unsigned>(params.seed)};
+  if (start) {
+    const auto [lb, ub] = prob.get_bounds();
+    std::mt19937_64 rng(params.seed ^ 0x9e3779b97f4a7c15ULL);
+    std::normal_distribution<double> gauss(0.0, step);
+    pop.push_back(*start);
+    for (int i = 1; i < params.population; ++i) {
+      pagmo::vector_double x = *start;
+      for (std::size_t g = 0; g < x.size(); ++g) x[g] = std::clamp(x[g] + gauss(rng), lb[g], ub[g]);
+      pop.push_back(x);
+    }
+  } else {
+    pop = pagmo::population{prob, static_cast<pagmo::population::size_type>(params.population),
+                            static_cast<unsigned>(params.seed)};
+  }
   Evolved out;
   if (params.optimizer == Optimizer::thesis_ga) {
     SteadyStateGAParams gp = params.ga;
     gp.seed = params.seed;
+    gp.stall_generations = stall_generations;
+    if (start) gp.mutation_sigma = std::min(gp.mutation_sigma, step / std::max(1.0, prob.get_bounds().second[0]));
     SteadyStateGA ga(gp);
     if (params.threads != 1) ga.set_bfe(pagmo::bfe{pagmo::thread_bfe{}});
     ga.set_progress(progress);
@@ -114,24 +137,27 @@ Evolved evolve(const ShapeProblem& udp, const ReconstructionParams& params,
     out.log = ga.get_log();
   } else {
     // One CMA-ES generation at a time (memory kept), stopped by the same stall rule as the GA.
-    pagmo::cmaes cm(1, -1, -1, -1, -1, params.cmaes_sigma0, 1e-300, 1e-300, true, true, static_cast<unsigned>(params.seed));
-    double best = pop.champion_f()[0];
+    const double sigma0 = start ? std::min(params.cmaes_sigma0, step / std::max(1.0, prob.get_bounds().second[0]))
+                                : params.cmaes_sigma0;
+    pagmo::cmaes cm(1, -1, -1, -1, -1, sigma0, 1e-300, 1e-300, true, true, static_cast<unsigned>(params.seed));
+    double reference = pop.champion_f()[0];
     int stall = 0;
-    const auto start = std::chrono::steady_clock::now();
+    const unsigned long long initial = pop.get_problem().get_fevals();
+    const auto t0 = std::chrono::steady_clock::now();
     for (int g = 1; g <= params.cmaes_max_generations; ++g) {
       pop = cm.evolve(pop);
       const double now = pop.champion_f()[0];
-      if (now < best - params.ga.min_improvement) {
-        best = now;
+      if (now < reference - params.ga.min_improvement) {
+        reference = now;
         stall = 0;
       } else {
         ++stall;
       }
-      out.log.push_back({g, pop.get_problem().get_fevals() - static_cast<unsigned long long>(params.population), best,
-                         stall, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
+      out.log.push_back({g, pop.get_problem().get_fevals() - initial, now, stall,
+                         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()});
       if (progress) progress(out.log.back());
-      if (stall >= params.ga.stall_generations) break;
-      if (params.ga.target_fitness && best <= *params.ga.target_fitness) break;
+      if (stall >= stall_generations) break;
+      if (params.ga.target_fitness && now <= *params.ga.target_fitness) break;
     }
   }
   out.x = pop.champion_x();
@@ -149,6 +175,34 @@ int size_power(const std::string& name) {
   return 0;
 }
 
+bool colour(const std::string& name) {
+  return name.size() > 5 && (name[0] == 'r' || name[0] == 'g' || name[0] == 'b' || name[0] == 'h' || name[0] == 's' ||
+                             name[0] == 'v') && name[1] == '_';
+}
+
+// Moves the shape `x` (canvas pixels) as a whole so that it lies inside the canvas, then clamps what is still
+// outside (a shape larger than the canvas).
+void fit_inside(pagmo::vector_double& x, const Canvas& canvas) {
+  for (int axis = 0; axis < 2; ++axis) {
+    const double extent = (axis == 0 ? canvas.width : canvas.height) - 1.0;
+    double lo = INFINITY, hi = -INFINITY;
+    for (std::size_t i = axis; i < x.size(); i += 2) lo = std::min(lo, x[i]), hi = std::max(hi, x[i]);
+    const double shift = lo < 0.0 ? -lo : hi > extent ? extent - hi : 0.0;
+    for (std::size_t i = axis; i < x.size(); i += 2) x[i] = std::clamp(x[i] + shift, 0.0, extent);
+  }
+}
+
+void append_log(std::vector<GenerationLog>& log, const std::vector<GenerationLog>& more, unsigned long long evaluations,
+                double seconds) {
+  const int g0 = log.empty() ? 0 : log.back().generation;
+  for (GenerationLog g : more) {
+    g.generation += g0;
+    g.evaluations += evaluations;
+    g.seconds += seconds;
+    log.push_back(g);
+  }
+}
+
 }  // namespace
 
 Reconstruction reconstruct(const ShapeTarget& target_in, const Canvas& canvas, const ReconstructionParams& params,
@@ -157,13 +211,29 @@ Reconstruction reconstruct(const ShapeTarget& target_in, const Canvas& canvas, c
   ShapeTarget target = target_in;
   target.validate();
   if (target.weights.size() == 0) target.weights = Eigen::VectorXd::Ones(target.values.size());
+  if (params.two_level && params.small_canvas_px > std::max(canvas.width, canvas.height))
+    throw InputError(fmt::format("reconstruction: small_canvas_px = {} exceeds the canvas {}x{}", params.small_canvas_px,
+                                 canvas.width, canvas.height));
   Reconstruction r;
   r.names = target.names;
-  r.target = target.values;
   r.canvas = canvas;
-  r.fill = fill_colour(target);
   r.optimizer = params.optimizer;
+  // A prediction can leave the space of drawable values (a negative area): such targets are clipped to the
+  // schema's range, and named.
+  const grounding::FeatureSchema schema =
+      vision::select_schema(vision::image_feature_schema(canvas.width, canvas.height), target.names);
+  for (std::size_t i = 0; i < target.names.size(); ++i) {
+    const auto& d = schema[i];
+    double& v = target.values[static_cast<Eigen::Index>(i)];
+    if (!d.periodic && (v < d.lo || v > d.hi)) {
+      r.clipped.push_back(d.name);
+      v = std::clamp(v, d.lo, d.hi);
+    }
+  }
+  r.target = target.values;
+  r.fill = fill_colour(target);
   const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
 
   std::optional<double> cx, cy;
   for (std::size_t i = 0; i < target.names.size(); ++i) {
@@ -184,20 +254,19 @@ Reconstruction reconstruct(const ShapeTarget& target_in, const Canvas& canvas, c
       values.push_back(target.values[static_cast<Eigen::Index>(i)] * std::pow(f, size_power(target.names[i])));
       weights.push_back(target.weights[static_cast<Eigen::Index>(i)]);
     }
-    if (t.names.empty()) {  // only a position: any compact shape will do; a small square
-      t.names = {"rectangularity"};
-      values = {1.0};
-      weights = {1.0};
+    if (t.names.empty()) {  // only a position: a compact square covering 2 % of the canvas
+      t.names = {"rectangularity", "area"};
+      values = {1.0, 0.02 * small.width * small.height};
+      weights = {1.0, 1.0};
     }
     t.values = Eigen::Map<Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
     t.weights = Eigen::Map<Eigen::VectorXd>(weights.data(), static_cast<Eigen::Index>(weights.size()));
     const ShapeProblem udp(t, small, params.points, r.fill);
-    Evolved e = evolve(udp, params, progress);
+    Evolved e = evolve(udp, params, params.ga.stall_generations, progress);
     r.evaluations = e.evaluations;
-    r.generations = e.generations;
-    r.log = std::move(e.log);
-    // Level 2, the inner scribe: scale the shape up about its centroid and place it at the predicted one.
-    const Eigen::VectorXd m = udp.measure(e.x);
+    r.log = e.log;
+    r.cache_fitness = e.log.empty() ? udp.fitness(e.x)[0] : e.log.back().best_fitness;
+    // Level 2, the inner scribe: scale the shape up about its centroid and place it at the predicted one...
     cv::Mat img;
     render_shape(e.x, small, r.fill, img);
     const Eigen::VectorXd all = measure_shape(img, small);
@@ -206,33 +275,51 @@ Reconstruction reconstruct(const ShapeTarget& target_in, const Canvas& canvas, c
     const double tx = cx.value_or(sx / f), ty = cy.value_or(sy / f);
     x.resize(e.x.size());
     for (std::size_t i = 0; i < e.x.size(); i += 2) {
-      x[i] = std::clamp(tx + (e.x[i] - sx) / f, 0.0, canvas.width - 1.0);
-      x[i + 1] = std::clamp(ty + (e.x[i + 1] - sy) / f, 0.0, canvas.height - 1.0);
+      x[i] = tx + (e.x[i] - sx) / f;
+      x[i + 1] = ty + (e.x[i + 1] - sy) / f;
+    }
+    fit_inside(x, canvas);
+    // ... then refine it there against every feature: scaling up changes what pixels made of the small drawing.
+    if (params.refine_stall_generations > 0) {
+      const ShapeProblem large(target, canvas, params.points, r.fill);
+      Evolved g = evolve(large, params, params.refine_stall_generations, progress, &x, 0.5 / f);
+      append_log(r.log, g.log, r.evaluations, r.log.empty() ? 0.0 : r.log.back().seconds);
+      r.evaluations += g.evaluations;
+      if (large.fitness(g.x)[0] <= large.fitness(x)[0]) x = g.x;
     }
   } else {
     const ShapeProblem udp(target, canvas, params.points, r.fill);
-    Evolved e = evolve(udp, params, progress);
+    Evolved e = evolve(udp, params, params.ga.stall_generations, progress);
     r.evaluations = e.evaluations;
-    r.generations = e.generations;
     r.log = std::move(e.log);
     x = e.x;
   }
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.generations = static_cast<int>(r.log.size());
+  r.seconds = elapsed();
 
   // The final drawing, measured with the perception code on the large canvas.
+  x = simple_polygon(x);
   for (std::size_t i = 0; i < x.size(); i += 2) r.points.emplace_back(x[i], x[i + 1]);
   render_shape(x, canvas, r.fill, r.image);
   const ShapeProblem large(target, canvas, params.points, r.fill);
   r.achieved = large.measure(x);
-  const grounding::FeatureSchema schema =
-      vision::select_schema(vision::image_feature_schema(canvas.width, canvas.height), target.names);
   if (r.achieved.size() > 0) {
     r.errors = normalized_errors(schema, target.names, r.achieved, target.values);
-    r.mean_error = r.errors.mean();
+    r.fitness = large.fitness(x)[0];
   } else {
     r.errors = Eigen::VectorXd::Ones(target.values.size());
-    r.mean_error = 1.0;
+    r.fitness = target.weights.sum();
   }
+  r.mean_error = r.errors.mean();
+  // The shape alone: without the centroid (placed directly) and the colour (the fill).
+  double sum = 0.0;
+  int n = 0;
+  for (std::size_t i = 0; i < target.names.size(); ++i) {
+    if (spatial(target.names[i]) || colour(target.names[i])) continue;
+    sum += r.errors[static_cast<Eigen::Index>(i)];
+    ++n;
+  }
+  r.mean_shape_error = n ? sum / n : 0.0;
   return r;
 }
 
@@ -276,6 +363,10 @@ nlohmann::json features_json(const Reconstruction& r) {
   }
   return {{"features", rows},
           {"mean_normalized_error", r.mean_error},
+          {"mean_shape_error", r.mean_shape_error},
+          {"fitness", r.fitness},
+          {"cache_fitness", r.cache_fitness},
+          {"clipped_targets", r.clipped},
           {"optimizer", to_string(r.optimizer)},
           {"evaluations", r.evaluations},
           {"generations", r.generations},

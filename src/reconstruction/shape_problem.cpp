@@ -46,15 +46,39 @@ Eigen::VectorXd normalized_errors(const grounding::FeatureSchema& schema, const 
   return e;
 }
 
+pagmo::vector_double simple_polygon(const pagmo::vector_double& points) {
+  const std::size_t n = points.size() / 2;
+  double mx = 0.0, my = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    mx += points[2 * i];
+    my += points[2 * i + 1];
+  }
+  mx /= std::max<std::size_t>(n, 1);
+  my /= std::max<std::size_t>(n, 1);
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return std::atan2(points[2 * a + 1] - my, points[2 * a] - mx) < std::atan2(points[2 * b + 1] - my, points[2 * b] - mx);
+  });
+  pagmo::vector_double out(points.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    out[2 * i] = points[2 * order[i]];
+    out[2 * i + 1] = points[2 * order[i] + 1];
+  }
+  return out;
+}
+
 void render_shape(const pagmo::vector_double& points, const Canvas& canvas, const cv::Scalar& bgr, cv::Mat& out) {
   out.create(canvas.height, canvas.width, CV_8UC3);
   out.setTo(canvas.background);
-  // Sub-pixel corners (8 fractional bits), so small moves of a point change the drawing.
+  // Corners in angular order (a simple outline), at sub-pixel precision (8 fractional bits) so that small
+  // moves of a point change the drawing.
   constexpr int kShift = 8;
-  std::vector<cv::Point> poly(points.size() / 2);
+  const pagmo::vector_double ordered = simple_polygon(points);
+  std::vector<cv::Point> poly(ordered.size() / 2);
   for (std::size_t i = 0; i < poly.size(); ++i)
-    poly[i] = {static_cast<int>(std::lround(points[2 * i] * (1 << kShift))),
-               static_cast<int>(std::lround(points[2 * i + 1] * (1 << kShift)))};
+    poly[i] = {static_cast<int>(std::lround(ordered[2 * i] * (1 << kShift))),
+               static_cast<int>(std::lround(ordered[2 * i + 1] * (1 << kShift)))};
   const cv::Point* pts = poly.data();
   const int n = static_cast<int>(poly.size());
   cv::fillPoly(out, &pts, &n, 1, bgr, cv::LINE_8, kShift);

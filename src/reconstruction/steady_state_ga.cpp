@@ -111,7 +111,7 @@ pagmo::population SteadyStateGA::evolve(pagmo::population pop) const {
   pagmo::vector_double dvs;
 
   const auto start = std::chrono::steady_clock::now();
-  double best = pop.get_f()[pop.best_idx()][0];
+  double best = pop.get_f()[pop.best_idx()][0], reference = best;
   unsigned long long evaluations = 0;
   int stall = 0;
   for (int gen = 1; gen <= params_.max_generations; ++gen) {
@@ -162,12 +162,13 @@ pagmo::population SteadyStateGA::evolve(pagmo::population pop) const {
       for (std::size_t t = 0; t < count; ++t) pop.set_xf(replaced[t], children[t], {fitness[t]});
       done += count;
     }
-    const double now = pop.get_f()[pop.best_idx()][0];
-    if (now < best - params_.min_improvement) {
-      best = now;
+    // Stall counts generations since the best last improved on `reference` (the best at the last reset) by more
+    // than min_improvement, so slow steady progress below the threshold still ends the run.
+    best = std::min(best, pop.get_f()[pop.best_idx()][0]);
+    if (best < reference - params_.min_improvement) {
+      reference = best;
       stall = 0;
     } else {
-      best = std::min(best, now);
       ++stall;
     }
     log_.push_back({gen, evaluations, best, stall,

@@ -25,7 +25,7 @@ grounding::FeatureSchema image_feature_schema(int width, int height) {
   const auto& n = image_feature_names();
   std::vector<grounding::FeatureDef> defs = {
       {n[kCentroidX], "px", 0.0, w, false},
-      {n[kCentroidY], "px", 0.0, h, false},
+      {n[kCentroidY], "px down", 0.0, h, false},  // image rows: v grows downwards
       {n[kArea], "px^2", 0.0, w * h, false},
       {n[kRotation], "deg", 0.0, 180.0, true},
       {n[kMaxAxis], "px", 0.0, diag, false},

@@ -288,10 +288,25 @@ TEST_F(VisionCli, ImagineDrawsAQueryFromTheDrawingExperimentsStore) {
   r = ris("imagine top purple --db " + out + "/drawing.db -o " + png);
   EXPECT_EQ(r.code, 1);
   EXPECT_THAT(r.out, HasSubstr("purple"));
+  r = ris("imagine top blue --surface 0.3,0.3,-0.1 --db " + out + "/drawing.db -o " + png);
+  EXPECT_EQ(r.code, 0) << r.out;  // a surface below the robot's origin is fine
+  r = ris("imagine top blue --surface 0,0.3,0 --db " + out + "/drawing.db -o " + png);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, HasSubstr("--surface"));
+  r = ris("imagine top blue --db " + out + "/drawing.db -o " + (dir_ / "noext").string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, HasSubstr(".png"));
   ASSERT_EQ(ris("teach top left -f 20,80" + db()).code, 0);
   r = ris("imagine top" + db() + " -o " + png);
   EXPECT_EQ(r.code, 1);
   EXPECT_THAT(r.out, HasSubstr("not an image feature"));
+  // Same names, other conventions (the spatial experiment's y points up): refused, not drawn upside down.
+  const std::string spatial = " --db " + (dir_ / "spatial.db").string();
+  ASSERT_EQ(ris("schema " + std::string(RIS_SOURCE_DIR) + "/examples/spatial_schema.json" + spatial).code, 0);
+  ASSERT_EQ(ris("teach top right -f 80,80" + spatial).code, 0);
+  r = ris("imagine top right" + spatial + " -o " + png);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, HasSubstr("not the image feature"));
 }
 
 }  // namespace

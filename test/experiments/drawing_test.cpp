@@ -64,17 +64,22 @@ TEST(DrawingDataset, SevenWordsFromThreeValuesEachAndTheTwelveMeasuredFeatures) 
 
 TEST(DrawingExperiment, TheFourThesisQueriesAreDrawnWithinTheFigures) {
   DrawingParams p = quick();
-  p.predictors = {"contextual"};
-  const DrawingResult r = run_drawing(p);
-  ASSERT_EQ(r.thesis_queries.size(), 4u);
+  const DrawingResult r = run_drawing(p);  // basic (the thesis') and contextual (ris')
+  ASSERT_EQ(r.thesis_queries.size(), 8u);
   for (const auto& q : r.thesis_queries) {
-    SCOPED_TRACE(q.words[0] + " " + q.words[1]);
+    SCOPED_TRACE(q.predictor + ": " + q.words[0] + " " + q.words[1]);
+    // The drawing matches the prediction, whichever predictor made it.
     EXPECT_LT(q.result.mean_error, 0.05);
-    EXPECT_TRUE(q.in_region);
-    EXPECT_TRUE(q.bounded);
+    EXPECT_LT(q.result.mean_shape_error, 0.05);
+    // ris' predictor puts every query in its region with bounded unnamed features; the basic one's
+    // predictions fall on the thirds' borders (README).
+    if (q.predictor == "contextual") {
+      EXPECT_TRUE(q.in_region);
+      EXPECT_TRUE(q.bounded);
+    }
   }
   const auto j = drawing_summary_json(r);
-  EXPECT_EQ(j["thesis_queries"].size(), 4u);
+  EXPECT_EQ(j["thesis_queries"].size(), 8u);
 }
 
 TEST(DrawingExperiment, ReportWritesFiguresModelsAndTheStore) {
@@ -85,9 +90,12 @@ TEST(DrawingExperiment, ReportWritesFiguresModelsAndTheStore) {
   const DrawingResult r = run_drawing(p);
   ASSERT_EQ(r.comparison.size(), 4u);
   for (const auto& c : r.comparison) {
-    EXPECT_GT(c.ga_evaluations, 0u);
-    EXPECT_GT(c.cmaes_evaluations, 0u);
-    EXPECT_GE(c.threshold, std::min(c.ga_final, c.cmaes_final));
+    EXPECT_EQ(c.threshold, std::max(c.ga_final, c.cmaes_final));
+    EXPECT_LT(c.threshold, 1.0) << "both optimizers draw something close to the target";
+    // At least one generation of the population (30) past the initial one to get there.
+    EXPECT_GE(c.ga_evaluations, 30u);
+    EXPECT_GE(c.cmaes_evaluations, 30u);
+    EXPECT_GT(c.ga_seconds, 0.0);
   }
   test::TempDir dir;
   const auto samples = make_drawing_dataset(p);

@@ -4,7 +4,9 @@
 
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <pagmo/algorithm.hpp>
 #include <pagmo/batch_evaluators/thread_bfe.hpp>
+#include <pagmo/island.hpp>
 #include <pagmo/problem.hpp>
 #include <pagmo/problems/rosenbrock.hpp>
 
@@ -45,6 +47,22 @@ TEST(SteadyStateGA, MinimizesTheSphere) {
   for (std::size_t i = 1; i < log.size(); ++i) EXPECT_LE(log[i].best_fitness, log[i - 1].best_fitness);
   EXPECT_EQ(log.back().stall, params.stall_generations);
   EXPECT_EQ(log.back().evaluations, static_cast<unsigned long long>(30 * log.size()));
+}
+
+TEST(SteadyStateGA, RunsAsAPagmoAlgorithm) {
+  // Wrapped in pagmo::algorithm, as any pagmo user would: the UDA requirements hold.
+  SteadyStateGAParams params;
+  params.seed = 5;
+  pagmo::algorithm algo{SteadyStateGA(params)};
+  EXPECT_EQ(algo.get_name(), "Steady-state GA (thesis 5.1.3)");
+  EXPECT_NE(algo.get_extra_info().find("\"tournament\":3"), std::string::npos);
+  const pagmo::population out = algo.evolve(pagmo::population{pagmo::problem{Sphere{3}}, 20u, 1u});
+  EXPECT_LT(out.champion_f()[0], 1e-2);
+  // The same through a pagmo island.
+  pagmo::island isl{algo, pagmo::population{pagmo::problem{Sphere{3}}, 20u, 1u}};
+  isl.evolve();
+  isl.wait_check();
+  EXPECT_EQ(isl.get_population().champion_f(), out.champion_f());
 }
 
 TEST(SteadyStateGA, ApproachesTheRosenbrockMinimum) {

@@ -67,14 +67,17 @@ struct DrawingQuery {
   bool positional = false; ///< The query names a vertical or horizontal position.
   bool in_region = true;   ///< The drawing's centroid lies in the thirds its position words name (true when
                            ///< it names none).
-  bool bounded = true;     ///< Every feature the words leave unnamed lies within the training data's range.
+  bool bounded = true;     ///< Every predicted feature the words leave unnamed lies within the training data's
+                           ///< range ± 10 % (hue, periodic, is always bounded).
+  bool low_confidence = false;  ///< The prediction was flagged (contradictory words).
 };
 
 /// Evaluations and wall time of each optimizer to reach the same error on one query and seed.
 struct OptimizerComparison {
   std::vector<std::string> words;
   std::uint64_t seed = 0;
-  double threshold = 0.0;  ///< The fitness both reached: the worse of the two final fitnesses.
+  double threshold = 0.0;  ///< The fitness both reached: the worse of the two final fitnesses (single level: the
+                           ///< drawing's weighted feature error on the canvas).
   unsigned long long ga_evaluations = 0, cmaes_evaluations = 0;
   double ga_seconds = 0.0, cmaes_seconds = 0.0;
   double ga_final = 0.0, cmaes_final = 0.0;
@@ -94,7 +97,8 @@ DrawingResult run_drawing(const DrawingParams& params, const std::function<void(
 /// Imagines one query against `cloud` (any image-feature subset schema) on a `width` × `height` canvas.
 DrawingQuery imagine_query(const grounding::SemanticPointCloud& cloud, const std::vector<std::string>& words,
                            inference::Predictor& predictor, int width, int height,
-                           const reconstruction::ReconstructionParams& params);
+                           const reconstruction::ReconstructionParams& params,
+                           const std::function<void(const reconstruction::GenerationLog&)>& progress = {});
 
 /// report.md with the tables, fig7_2_<predictor>.png (the four queries), grid_<predictor>.png, the four
 /// queries' mental models (png, svg, stroke and features JSON) and drawing.db (the training cloud). Returns the

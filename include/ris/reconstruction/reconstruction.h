@@ -2,7 +2,8 @@
 //
 // Two-level scheme (after Logie's visual cache and inner scribe): the shape is first evolved on a small canvas
 // against the non-spatial features (the centroid left out; sizes scaled to the small canvas), then its points
-// are scaled up and placed on the large canvas at the predicted centroid, where the final drawing is measured.
+// are scaled up and placed on the large canvas at the predicted centroid, and refined there against every
+// feature (scaling changes the pixels a small drawing is made of); the final drawing is measured there.
 // With `two_level` off, the shape is evolved on the large canvas against every feature.
 #pragma once
 
@@ -31,13 +32,16 @@ std::string to_string(Optimizer o);
 struct ReconstructionParams {
   int points = 8;                 ///< Corners of the shape (the genome has 2 × points genes).
   bool two_level = true;          ///< The 5.1.3 scheme; off evolves on the large canvas directly.
-  int small_canvas_px = 64;       ///< Side of the small (visual cache) canvas [px].
+  int small_canvas_px = 64;       ///< Side of the small (visual cache) canvas [px], at most the large one's.
+  int refine_stall_generations = 20;  ///< Two-level: refine the placed shape on the large canvas against every
+                                      ///< feature until this many generations bring nothing; 0 skips it.
   int population = 30;            ///< Individuals.
   Optimizer optimizer = Optimizer::thesis_ga;
   SteadyStateGAParams ga;         ///< Thesis values by default: tournament 3, mutation 0.7, stall 50.
   int cmaes_max_generations = 400;  ///< CMA-ES: at most this many generations [generations].
   double cmaes_sigma0 = 0.3;      ///< CMA-ES: initial step, relative to the bounds.
-  int threads = 1;                ///< Fitness evaluations in parallel: 1 = the calling thread; 0 = all cores.
+  int threads = 1;                ///< GA fitness evaluations in parallel: 1 = the calling thread; any other value =
+                                  ///< all cores (pagmo's thread_bfe). pagmo 2.18's CMA-ES has no batch evaluator.
   std::uint64_t seed = 1;         ///< Seeds the initial population and the optimizer.
 
   /// Throws InputError naming the bad field.
@@ -56,10 +60,15 @@ struct DrawingSurface {
 
 struct Reconstruction {
   std::vector<std::string> names;       ///< The target's features.
-  Eigen::VectorXd target;               ///< Target values (names order).
+  Eigen::VectorXd target;               ///< Target values (names order), clipped to the schema's ranges.
+  std::vector<std::string> clipped;     ///< Features whose predicted value lay outside the schema's range.
   Eigen::VectorXd achieved;             ///< Measured on the final drawing (names order); empty if nothing drawn.
   Eigen::VectorXd errors;               ///< Normalized absolute errors per feature (large-canvas schema).
   double mean_error = 0.0;              ///< Mean of `errors`.
+  double mean_shape_error = 0.0;        ///< Mean of `errors` without the centroid and the colour features (which
+                                        ///< the placement and the fill set directly).
+  double fitness = 0.0;                 ///< The final drawing's fitness on the large canvas (weighted sum).
+  double cache_fitness = 0.0;           ///< Two-level: the best fitness on the small canvas (level 1).
   std::vector<Eigen::Vector2d> points;  ///< The shape's corners on the large canvas [px].
   cv::Scalar fill;                      ///< BGR fill colour (from the target's hue, saturation, value).
   Canvas canvas;                        ///< The large canvas.

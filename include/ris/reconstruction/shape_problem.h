@@ -1,5 +1,5 @@
 // Object Reconstruction's search problem (thesis 5.1.3, I_2B) as a pagmo user-defined problem: the genome is
-// k points on a canvas forming a closed shape filled with one colour; the fitness renders the shape with OpenCV,
+// k points on a canvas forming a closed shape (joined in angular order around their mean) filled with one colour; the fitness renders the shape with OpenCV,
 // measures it with the vision component (the same feature code as perception) and sums the weighted, normalized
 // absolute errors of its features against the target's.
 #pragma once
@@ -41,8 +41,12 @@ Eigen::VectorXd normalized_errors(const grounding::FeatureSchema& schema, const 
                                   const Eigen::Ref<const Eigen::VectorXd>& achieved,
                                   const Eigen::Ref<const Eigen::VectorXd>& target);
 
-/// Draws the closed polygon of `points` (x0, y0, x1, y1, ... in canvas pixels) filled with `bgr` on `canvas`,
-/// into `out` (reused when it has the right size and type).
+/// The corners `points` (x0, y0, x1, y1, ...) joined in angular order around their mean: a star-shaped outline
+/// that never crosses itself, so the drawing has no holes and its stroke is its outline.
+pagmo::vector_double simple_polygon(const pagmo::vector_double& points);
+
+/// Draws the closed outline simple_polygon(points) (canvas pixels) filled with `bgr` on `canvas`, into `out`
+/// (reused when it has the right size and type).
 void render_shape(const pagmo::vector_double& points, const Canvas& canvas, const cv::Scalar& bgr, cv::Mat& out);
 
 /// The image features of the largest object of a rendered canvas (everything that is not the background),

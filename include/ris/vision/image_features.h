@@ -45,7 +45,8 @@ enum ImageFeature : std::size_t {
 /// The feature names in schema order ("centroid_x", ..., "v_std").
 const std::array<std::string, kImageFeatureCount>& image_feature_names();
 
-/// The schema of the 23 image features for images of `width` × `height` pixels: units, and the ranges the
+/// The schema of the 23 image features for images of `width` × `height` pixels: units (centroid_y's is "px down",
+/// marking the image convention, so a store taught with y up is told apart), and the ranges the
 /// Grounding Core normalizes by (centroid over the image, area over the image area, axes, arc and radius over
 /// the image diagonal, colours over [0, 255], hue and rotation periodic). Throws InputError on a non-positive size.
 grounding::FeatureSchema image_feature_schema(int width, int height);
