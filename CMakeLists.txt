@@ -22,6 +22,8 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(PCL 1.13 REQUIRED COMPONENTS common filters sample_consensus segmentation search kdtree io surface features)
 find_package(Pagmo 2.18 REQUIRED)
+find_package(mujoco 2.2 REQUIRED)
+find_package(OpenGL REQUIRED COMPONENTS EGL)
 find_package(SQLite3 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
@@ -66,6 +68,10 @@ ris_add_component(vision
   DEPS ris::grounding opencv_core opencv_imgproc pcl_common pcl_filters pcl_sample_consensus pcl_segmentation
        pcl_search pcl_kdtree pcl_io pcl_surface pcl_features
   PRIVATE_DEPS opencv_imgcodecs opencv_videoio fmt::fmt)
+ris_add_component(sim
+  SOURCES src/sim/mujoco.cpp src/sim/offscreen_camera.cpp src/sim/tabletop_scene.cpp
+  DEPS ris::vision mujoco::mujoco
+  PRIVATE_DEPS OpenGL::EGL fmt::fmt)
 ris_add_component(reconstruction
   SOURCES src/reconstruction/steady_state_ga.cpp src/reconstruction/shape_problem.cpp
           src/reconstruction/reconstruction.cpp

@@ -18,6 +18,10 @@ ris_add_test(test_vision
           vision/cloud_segmentation_test.cpp
   DEPS ris::vision opencv_imgcodecs GTest::gmock)
 
+ris_add_test(test_sim
+  SOURCES sim/tabletop_test.cpp
+  DEPS ris::sim)
+
 ris_add_test(test_reconstruction
   SOURCES reconstruction/steady_state_ga_test.cpp reconstruction/reconstruction_test.cpp
   DEPS ris::reconstruction)

@@ -1,0 +1,114 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <opencv2/imgproc.hpp>
+#include <nlohmann/json.hpp>
+
+#include "ris/core/error.h"
+#include "ris/sim/offscreen_camera.h"
+#include "ris/sim/tabletop_scene.h"
+#include "ris/vision/image_segmentation.h"
+#include "sim/sim_fixture.h"
+#include "support/test_util.h"
+
+namespace ris::sim {
+namespace {
+
+using test::MujocoTest;
+
+TEST(TabletopScene, JsonRoundTripsAndBadScenesAreNamed) {
+  const TabletopScene s = random_token_layout(4, 8);
+  ASSERT_EQ(s.tokens.size(), 8u);
+  const TabletopScene t = TabletopScene::from_json(s.to_json());
+  EXPECT_EQ(t.to_json(), s.to_json());
+  EXPECT_EQ(random_token_layout(4, 8).to_json(), s.to_json());  // seeded
+  EXPECT_NE(random_token_layout(5, 8).to_json(), s.to_json());
+  nlohmann::json j = s.to_json();
+  j["tokens"][0]["colour"] = "purple";
+  RIS_EXPECT_THROW_MSG(TabletopScene::from_json(j), InputError, "purple");
+  j = s.to_json();
+  j["tokens"][1]["x"] = 2.0;
+  RIS_EXPECT_THROW_MSG(TabletopScene::from_json(j), InputError, "not on the table");
+  j = s.to_json();
+  j["camera"] = 1;
+  RIS_EXPECT_THROW_MSG(TabletopScene::from_json(j), InputError, "unknown field 'camera'");
+  RIS_EXPECT_THROW_MSG(random_token_layout(1, 40), InputError, "40 tokens");
+}
+
+TEST_F(MujocoTest, BadMjcfGetsMujocosMessage) {
+  RIS_EXPECT_THROW_MSG(Model::from_xml("<mujoco><worldbody><geom type=\"sphere\" size=\"-1\"/></worldbody></mujoco>"),
+                       InputError, "MJCF");
+  RIS_EXPECT_THROW_MSG(Model::from_file("/nonexistent/arm.xml"), InputError, "/nonexistent/arm.xml");
+  const Model m = Model::from_xml(TabletopScene{}.mjcf());
+  RIS_EXPECT_THROW_MSG(m.id(mjOBJ_CAMERA, "eye"), InputError, "camera", "'eye'");
+}
+
+TEST_F(MujocoTest, TheCameraSeesTheTableAtItsDistanceInMetres) {
+  TabletopScene scene;
+  const Model model = Model::from_xml(scene.mjcf());
+  Data data(model);
+  mj_forward(model.get(), data.get());
+  OffscreenCamera camera(model, "rgbd", 640, 480);
+  vision::Frame frame;
+  camera.render(model, data, frame);
+  ASSERT_EQ(frame.bgr.size(), cv::Size(640, 480));
+  ASSERT_EQ(frame.depth.type(), CV_32FC1);
+  EXPECT_NEAR(frame.depth.at<float>(240, 320), scene.camera_height, 1e-3);
+  EXPECT_NEAR(frame.depth.at<float>(10, 10), scene.camera_height, 1e-3);  // the table fills the view
+  ASSERT_TRUE(frame.intrinsics && frame.robot_from_camera);
+  EXPECT_NEAR(frame.intrinsics->fy, 240.0 / std::tan(22.5 * M_PI / 180.0), 1e-9);
+  // The optical axis points down at the table; image right is world +x, image down is world −y.
+  const Eigen::Isometry3d& t = *frame.robot_from_camera;
+  EXPECT_LT((t.linear() * Eigen::Vector3d::UnitZ() - Eigen::Vector3d(0, 0, -1)).norm(), 1e-9);
+  EXPECT_LT((t.linear() * Eigen::Vector3d::UnitX() - Eigen::Vector3d(1, 0, 0)).norm(), 1e-9);
+  EXPECT_LT((t.linear() * Eigen::Vector3d::UnitY() - Eigen::Vector3d(0, -1, 0)).norm(), 1e-9);
+  RIS_EXPECT_THROW_MSG(OffscreenCamera(model, "rgbd", 1280, 960), InputError, "1280x960", "640x480");
+}
+
+// Perception in the loop: rendered tokens, segmented by the vision component, deprojected with the camera's
+// depth, intrinsics and pose, against the simulator's ground truth.
+TEST_F(MujocoTest, PerceivedTokenCentresAreWithinFiveMillimetresOfTheTruth) {
+  // The table is a light grey: coloured tokens stand out by saturation, white ones by value.
+  vision::SegmentationParams coloured, white;
+  coloured.method = white.method = vision::SegmentationMethod::hsv_hue;
+  coloured.hsv = {0, 360, vision::Band::pass, 80, 0};
+  white.hsv = {0, 360, vision::Band::pass, 0, 230};
+  coloured.min_area_px = white.min_area_px = 100;
+  vision::ImageSegmenter find_coloured(coloured), find_white(white);
+  double worst = 0.0;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const TabletopScene scene = random_token_layout(seed, 6);
+    const Model model = Model::from_xml(scene.mjcf());
+    Data data(model);
+    mj_forward(model.get(), data.get());
+    OffscreenCamera camera(model, "rgbd");
+    vision::Frame frame;
+    camera.render(model, data, frame);
+    std::vector<vision::ImageObject> seen = find_coloured.segment(frame).objects;
+    // Bright coloured tokens (yellow) pass the value test too: keep a bright object only where no coloured one is.
+    for (auto& o : find_white.segment(frame).objects) {
+      const cv::Point2f at(float(o.pixel.x()), float(o.pixel.y()));
+      const bool known = std::any_of(seen.begin(), seen.end(), [&](const auto& c) {
+        return cv::pointPolygonTest(c.contour, at, false) >= 0;
+      });
+      if (!known) seen.push_back(std::move(o));
+    }
+    ASSERT_EQ(seen.size(), scene.tokens.size()) << "seed " << seed;
+    for (const Token& t : scene.tokens) {
+      const Eigen::Vector3d truth = scene.token_top(t);
+      double best = INFINITY;
+      for (const auto& o : seen) {
+        ASSERT_TRUE(o.robot.has_value());
+        best = std::min(best, (*o.robot - truth).norm());
+      }
+      EXPECT_LT(best, 0.005) << t.name << " seed " << seed;
+      worst = std::max(worst, best);
+    }
+  }
+  std::cout << "worst perceived token centre error over 5 layouts: " << 1000.0 * worst << " mm\n";
+}
+
+}  // namespace
+}  // namespace ris::sim
