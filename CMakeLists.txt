@@ -69,7 +69,7 @@ ris_add_component(vision
        pcl_search pcl_kdtree pcl_io pcl_surface pcl_features
   PRIVATE_DEPS opencv_imgcodecs opencv_videoio fmt::fmt)
 ris_add_component(sim
-  SOURCES src/sim/mujoco.cpp src/sim/offscreen_camera.cpp src/sim/tabletop_scene.cpp
+  SOURCES src/sim/mujoco.cpp src/sim/offscreen_camera.cpp src/sim/tabletop_scene.cpp src/sim/arm.cpp
   DEPS ris::vision mujoco::mujoco
   PRIVATE_DEPS OpenGL::EGL fmt::fmt)
 ris_add_component(reconstruction

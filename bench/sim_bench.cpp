@@ -1,6 +1,6 @@
 // The simulated world: RGB-D frames per second at 640×480 through EGL (Mesa, surfaceless; on this VM the
 // llvmpipe software rasterizer), render + read-back + flip + metric depth, and physics steps per second of the
-// tabletop scene with 10 tokens. (The arm joins the scene with the acting part of the simulation issue.)
+// tabletop scene with 10 tokens and the arm.
 //
 // Run: build/bench/bench_sim --benchmark_format=json (frames/s and steps/s are the items_per_second counters)
 #include <benchmark/benchmark.h>

@@ -27,6 +27,44 @@ const char* rgba(const std::string& colour) {
 }
 }  // namespace
 
+std::string TabletopScene::arm_xml() const {
+  // A 5-DOF arm in the spirit of ASIBOT: base yaw, three pitch joints, a roll at the wrist, and a finger whose
+  // tip is the site "tip". Lengths [m]: column 0.10, upper arm 0.35, forearm 0.35, wrist 0.10, finger 0.08.
+  return fmt::format(R"(    <body name="arm_base" pos="0 {0} {1}">
+      <geom type="cylinder" size="0.06 0.05" pos="0 0 0.05" rgba="0.3 0.3 0.32 1" material="matte"/>
+      <body name="link1" pos="0 0 0.10">
+        <joint name="j1" type="hinge" axis="0 0 1" range="-170 170" damping="2"/>
+        <geom type="capsule" fromto="0 0 0 0 0 0.05" size="0.045" rgba="0.35 0.35 0.38 1" material="matte"/>
+        <body name="link2" pos="0 0 0.05">
+          <joint name="j2" type="hinge" axis="1 0 0" range="-120 120" damping="2"/>
+          <geom type="capsule" fromto="0 0 0 0 0 0.35" size="0.035" rgba="0.35 0.35 0.38 1" material="matte"/>
+          <body name="link3" pos="0 0 0.35">
+            <joint name="j3" type="hinge" axis="1 0 0" range="-150 150" damping="2"/>
+            <geom type="capsule" fromto="0 0 0 0 0 0.35" size="0.03" rgba="0.35 0.35 0.38 1" material="matte"/>
+            <body name="link4" pos="0 0 0.35">
+              <joint name="j4" type="hinge" axis="1 0 0" range="-120 120" damping="1"/>
+              <geom type="capsule" fromto="0 0 0 0 0 0.10" size="0.025" rgba="0.35 0.35 0.38 1" material="matte"/>
+              <body name="link5" pos="0 0 0.10">
+                <joint name="j5" type="hinge" axis="0 0 1" range="-170 170" damping="1"/>
+                <geom name="finger" type="capsule" fromto="0 0 0 0 0 0.07" size="0.008" rgba="0.2 0.2 0.2 1" material="matte"/>
+                <site name="tip" pos="0 0 0.08" size="0.005"/>
+              </body>
+            </body>
+          </body>
+        </body>
+      </body>
+    </body>
+)",
+                     arm_base_y, table_height);
+}
+
+std::string TabletopScene::arm_actuators_xml() const {
+  std::string a = "  <actuator>\n";
+  for (const char* j : {"j1", "j2", "j3", "j4", "j5"})
+    a += fmt::format("    <position name=\"{0}\" joint=\"{0}\" kp=\"200\" ctrlrange=\"-3 3\"/>\n", j);
+  return a + "  </actuator>\n";
+}
+
 double Token::radius_m() const { return size == TokenSize::small ? 0.02 : 0.03; }
 
 void TabletopScene::validate() const {
@@ -83,11 +121,12 @@ std::string TabletopScene::mjcf() const {
       <geom name="table_top" type="box" size="{3} {4} 0.01" pos="0 0 -0.01" rgba="0.62 0.6 0.58 1" material="matte"/>
     </body>
     <camera name="rgbd" pos="0 0 {5}" fovy="{6}"/>
-{8}  </worldbody>
-</mujoco>
+{8}{9}  </worldbody>
+{10}</mujoco>
 )",
                      image_width, image_height, table_height, table_half_x, table_half_y, table_height + camera_height,
-                     camera_fovy_deg, table_height + camera_height + 0.5, tokens_xml);
+                     camera_fovy_deg, table_height + camera_height + 0.5, tokens_xml, arm ? arm_xml() : "",
+                     arm ? arm_actuators_xml() : "");
 }
 
 nlohmann::json TabletopScene::to_json() const {

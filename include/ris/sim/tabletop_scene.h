@@ -39,6 +39,8 @@ struct TabletopScene {
   double camera_height = 0.80;      ///< Camera above the table top, looking straight down [m].
   double camera_fovy_deg = 45.0;    ///< Vertical field of view [deg].
   int image_width = 640, image_height = 480;
+  bool arm = true;                  ///< Include the 5-DOF arm (base at (0, arm_base_y) on the table top).
+  double arm_base_y = -0.45;        ///< [m], outside the camera's view of the table.
   std::vector<Token> tokens;
 
   /// Throws InputError naming a bad value, an unknown colour, a duplicate name or a token off the table.
@@ -47,6 +49,9 @@ struct TabletopScene {
   std::string mjcf() const;
   nlohmann::json to_json() const;
   static TabletopScene from_json(const nlohmann::json& j);
+  /// The MJCF of the arm alone (a <body> tree) and of its position actuators.
+  std::string arm_xml() const;
+  std::string arm_actuators_xml() const;
   /// The world position of a token's top centre [m].
   Eigen::Vector3d token_top(const Token& t) const { return {t.x, t.y, table_height + Token::kThickness}; }
 };

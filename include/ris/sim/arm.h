@@ -1,0 +1,58 @@
+// The simulated arm's kinematics: inverse kinematics of the tool tip by damped least squares on MuJoCo's
+// Jacobians, within the joint limits. Positions in the world (= robot base) frame [m], angles [rad].
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "ris/sim/mujoco.h"
+
+namespace ris::sim {
+
+struct IkParams {
+  double damping_m = 0.02;      ///< λ of damped least squares [m]: larger is steadier near singularities.
+  double tolerance_m = 1e-4;    ///< Converged when the tip is this close to the target [m].
+  int max_iterations = 300;     ///< Per start [iterations].
+  double max_step_rad = 0.2;    ///< Largest joint change per iteration (norm) [rad].
+  int restarts = 4;             ///< Further starts from spread-out postures when one gets stuck.
+  void validate() const;        ///< Throws InputError naming the bad field.
+};
+
+enum class IkStatus {
+  converged,    ///< The tip reaches the target within the tolerance.
+  unreachable,  ///< No start got there: the target is out of reach or outside the joint limits' workspace.
+};
+std::string to_string(IkStatus s);
+
+struct IkResult {
+  IkStatus status = IkStatus::unreachable;
+  Eigen::VectorXd q;          ///< Joint angles of the best posture found [rad], the arm's joint order.
+  double residual_m = 0.0;    ///< Distance from the tip to the target at `q` [m].
+  int iterations = 0;         ///< Over all starts.
+};
+
+/// The arm of a model: hinge joints named `joints` and the tool-tip site `tip` (by default the tabletop's arm).
+class Arm {
+ public:
+  explicit Arm(const Model& model, std::vector<std::string> joints = {"j1", "j2", "j3", "j4", "j5"},
+               const std::string& tip = "tip");
+  std::size_t dof() const { return qpos_.size(); }
+  /// Joint limits [rad].
+  const Eigen::VectorXd& lower() const { return lower_; }
+  const Eigen::VectorXd& upper() const { return upper_; }
+  /// The tip's world position at joint angles `q`.
+  Eigen::Vector3d tip(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q) const;
+  /// Joint angles that put the tip at `target`, starting from `q0` (the arm's current posture). Never throws for
+  /// an unreachable target: that is a status. Throws InputError on a non-finite target or a wrong-size q0.
+  IkResult solve(const Model& model, const Eigen::Vector3d& target, const Eigen::Ref<const Eigen::VectorXd>& q0,
+                 const IkParams& params = {}) const;
+
+ private:
+  std::vector<int> qpos_, dof_;
+  int site_ = -1;
+  Eigen::VectorXd lower_, upper_;
+};
+
+}  // namespace ris::sim
