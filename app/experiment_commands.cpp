@@ -85,9 +85,7 @@ void register_drawing(CLI::App& experiment) {
     params.reconstruction.threads = da->threads;
     const experiments::DrawingResult result =
         experiments::run_drawing(params, [](const std::string& line) { std::cerr << "drawing: " << line << "\n"; });
-    const auto samples = experiments::make_drawing_dataset(params);
-    const auto files =
-        experiments::write_drawing_report(result, experiments::drawing_cloud(samples, params.image_size), da->out);
+    const auto files = experiments::write_drawing_report(result, da->out);
     if (da->json) {
       nlohmann::json j = experiments::drawing_summary_json(result);
       j["report"] = (std::filesystem::path(da->out) / "report.md").string();

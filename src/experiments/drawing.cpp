@@ -210,8 +210,8 @@ DrawingResult run_drawing(const DrawingParams& params, const std::function<void(
   const auto start = std::chrono::steady_clock::now();
   DrawingResult r;
   r.params = params;
-  const auto samples = make_drawing_dataset(params);
-  const grounding::SemanticPointCloud cloud = drawing_cloud(samples, params.image_size);
+  r.cloud = drawing_cloud(make_drawing_dataset(params), params.image_size);
+  const grounding::SemanticPointCloud& cloud = r.cloud;
   const int size = params.image_size;
   for (const auto& name : params.predictors) {
     const auto predictor = inference::make_predictor(name, params.config);
@@ -330,8 +330,7 @@ nlohmann::json drawing_summary_json(const DrawingResult& r) {
           {"seconds", r.seconds}};
 }
 
-std::vector<std::filesystem::path> write_drawing_report(const DrawingResult& r, const grounding::SemanticPointCloud& cloud,
-                                                        const std::filesystem::path& dir) {
+std::vector<std::filesystem::path> write_drawing_report(const DrawingResult& r, const std::filesystem::path& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw InputError("cannot create '" + dir.string() + "': " + ec.message());
@@ -365,7 +364,7 @@ std::vector<std::filesystem::path> write_drawing_report(const DrawingResult& r, 
       for (const auto& w : q->words) stem += "_" + w;
       const auto png = dir / (stem + ".png");
       rc::write_reconstruction(q->result, png.string());
-      files.push_back(png);
+      for (const char* suffix : {".png", ".svg", "_stroke.json", "_features.json"}) files.push_back(dir / (stem + suffix));
     }
     if (!grid.empty()) {
       const auto g = dir / fmt::format("grid_{}.png", name);
@@ -399,7 +398,7 @@ std::vector<std::filesystem::path> write_drawing_report(const DrawingResult& r, 
   files.push_back(report);
   const auto db = dir / "drawing.db";
   for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(db.string() + suffix, ec);
-  grounding::Store(db).append(cloud);
+  grounding::Store(db).append(r.cloud);
   files.push_back(db);
   return files;
 }

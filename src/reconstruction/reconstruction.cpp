@@ -301,15 +301,14 @@ Reconstruction reconstruct(const ShapeTarget& target_in, const Canvas& canvas, c
   x = simple_polygon(x);
   for (std::size_t i = 0; i < x.size(); i += 2) r.points.emplace_back(x[i], x[i + 1]);
   render_shape(x, canvas, r.fill, r.image);
-  const ShapeProblem large(target, canvas, params.points, r.fill);
-  r.achieved = large.measure(x);
-  if (r.achieved.size() > 0) {
+  const Eigen::VectorXd all = measure_shape(r.image, canvas);
+  if (all.size() > 0) {
+    r.achieved = vision::select_features(vision::image_feature_schema(canvas.width, canvas.height), all, target.names);
     r.errors = normalized_errors(schema, target.names, r.achieved, target.values);
-    r.fitness = large.fitness(x)[0];
   } else {
-    r.errors = Eigen::VectorXd::Ones(target.values.size());
-    r.fitness = target.weights.sum();
+    r.errors = Eigen::VectorXd::Ones(target.values.size());  // nothing drawn: every feature off by its range
   }
+  r.fitness = target.weights.dot(r.errors);  // ShapeProblem::fitness of the drawing, without rendering it again
   r.mean_error = r.errors.mean();
   // The shape alone: without the centroid (placed directly) and the colour (the fill).
   double sum = 0.0;

@@ -73,7 +73,7 @@ Eigen::VectorXd select_features(const grounding::FeatureSchema& schema, const Ei
   return out;
 }
 
-void contour_geometry(const std::vector<cv::Point>& contour, double area_px, const cv::Point2d& centroid_px,
+cv::RotatedRect contour_geometry(const std::vector<cv::Point>& contour, double area_px, const cv::Point2d& centroid_px,
                       ContourPlacement placement, Eigen::Ref<Eigen::VectorXd> out) {
   out[kCentroidX] = centroid_px.x;
   out[kCentroidY] = centroid_px.y;
@@ -141,6 +141,7 @@ void contour_geometry(const std::vector<cv::Point>& contour, double area_px, con
   float radius = 0.0f;
   cv::minEnclosingCircle(contour, centre, radius);
   out[kRadius] = std::max(0.0, double(radius) + radius_pad);
+  return box;
 }
 
 void put_color(const ColorFeatures& color, Eigen::Ref<Eigen::VectorXd> out) {

@@ -348,11 +348,10 @@ void ImageSegmenter::segment(const Frame& frame, ImageSegmentation& out) {
     ImageObject obj;
     obj.features.resize(kImageFeatureCount);
     const cv::Point2d centroid(sum_u / area, sum_v / area);
-    contour_geometry(contours_[i], area, centroid,
-                     edges ? ContourPlacement::edge_pixels : ContourPlacement::inner_pixels, obj.features);
+    obj.box = contour_geometry(contours_[i], area, centroid,
+                               edges ? ContourPlacement::edge_pixels : ContourPlacement::inner_pixels, obj.features);
     put_color((color.count() > 0 ? color : ring_color).finish(), obj.features);
     obj.contour = contours_[i];
-    obj.box = cv::minAreaRect(obj.contour);
     obj.pixel = {centroid.x, centroid.y};
     obj.touches_border = detail::touches_border(r, bgr.size());
     if (!depths_.empty()) {

@@ -79,7 +79,7 @@ ImageSegmentation segment_reference(const cv::Mat& bgr, const SegmentationParams
     ImageObject obj;
     obj.features.resize(kImageFeatureCount);
     const cv::Point2d centroid(m.m10 / m.m00, m.m01 / m.m00);
-    contour_geometry(contours[i], m.m00, centroid, ContourPlacement::inner_pixels, obj.features);
+    obj.box = contour_geometry(contours[i], m.m00, centroid, ContourPlacement::inner_pixels, obj.features);
     cv::Scalar rgb_mean, rgb_std, hsv_mean, hsv_std;
     cv::meanStdDev(bgr_f, rgb_mean, rgb_std, object_mask);
     cv::meanStdDev(hsv_f, hsv_mean, hsv_std, object_mask);
@@ -87,7 +87,6 @@ ImageSegmentation segment_reference(const cv::Mat& bgr, const SegmentationParams
                              hsv_mean[0], hsv_std[0], hsv_mean[1], hsv_std[1], hsv_mean[2], hsv_std[2]};
     put_color(c, obj.features);
     obj.contour = contours[i];
-    obj.box = cv::minAreaRect(contours[i]);
     obj.pixel = {centroid.x, centroid.y};
     obj.touches_border = detail::touches_border(cv::boundingRect(contours[i]), bgr.size());
     out.objects.push_back(std::move(obj));

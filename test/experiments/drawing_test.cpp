@@ -98,8 +98,7 @@ TEST(DrawingExperiment, ReportWritesFiguresModelsAndTheStore) {
     EXPECT_GT(c.ga_seconds, 0.0);
   }
   test::TempDir dir;
-  const auto samples = make_drawing_dataset(p);
-  const auto files = write_drawing_report(r, drawing_cloud(samples, p.image_size), dir.path());
+  const auto files = write_drawing_report(r, dir.path());
   for (const char* name : {"report.md", "fig7_2_basic.png", "basic_top_blue.png", "basic_top_blue.svg",
                            "basic_top_blue_stroke.json", "basic_top_blue_features.json", "drawing.db"})
     EXPECT_TRUE(std::filesystem::exists(dir / name)) << name;

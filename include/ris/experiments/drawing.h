@@ -85,6 +85,7 @@ struct OptimizerComparison {
 
 struct DrawingResult {
   DrawingParams params;
+  grounding::SemanticPointCloud cloud;       ///< What the robot was taught (the training images).
   std::vector<DrawingQuery> thesis_queries;  ///< Per predictor, the four thesis queries.
   std::vector<DrawingQuery> grid;            ///< Per predictor, every valid 2-word query.
   std::vector<OptimizerComparison> comparison;
@@ -101,11 +102,9 @@ DrawingQuery imagine_query(const grounding::SemanticPointCloud& cloud, const std
                            const std::function<void(const reconstruction::GenerationLog&)>& progress = {});
 
 /// report.md with the tables, fig7_2_<predictor>.png (the four queries), grid_<predictor>.png, the four
-/// queries' mental models (png, svg, stroke and features JSON) and drawing.db (the training cloud). Returns the
+/// queries' mental models (png, svg, stroke and features JSON) and drawing.db (result.cloud). Returns the
 /// files written.
-std::vector<std::filesystem::path> write_drawing_report(const DrawingResult& result,
-                                                        const grounding::SemanticPointCloud& cloud,
-                                                        const std::filesystem::path& dir);
+std::vector<std::filesystem::path> write_drawing_report(const DrawingResult& result, const std::filesystem::path& dir);
 nlohmann::json drawing_summary_json(const DrawingResult& result);
 
 }  // namespace ris::experiments

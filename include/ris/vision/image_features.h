@@ -66,8 +66,9 @@ enum class ContourPlacement {
 };
 
 /// The geometric features (centroid to radius) of a contour whose region has `area_px` pixels with centroid
-/// `centroid_px`; writes entries kCentroidX..kRadius of `out`.
-void contour_geometry(const std::vector<cv::Point>& contour, double area_px, const cv::Point2d& centroid_px,
+/// `centroid_px`; writes entries kCentroidX..kRadius of `out` and returns the minimum-area rectangle they were
+/// measured on (of the contour's pixel centres, as OpenCV gives it).
+cv::RotatedRect contour_geometry(const std::vector<cv::Point>& contour, double area_px, const cv::Point2d& centroid_px,
                       ContourPlacement placement, Eigen::Ref<Eigen::VectorXd> out);
 
 /// Writes the 12 colour features into entries kRMean..kVStd of `out`.
