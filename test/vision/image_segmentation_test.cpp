@@ -303,9 +303,17 @@ TEST(ImageSegmentation, ClosingKernelIsAPercentageOfTheImageAndJoinsNearbyPieces
   cv::rectangle(img, cv::Rect(400, 300, 3, 3), kBlue, cv::FILLED);
   p.min_area_px = 0;
   p.kernel_percent = 1.0;
-  EXPECT_EQ(ImageSegmenter(p).segment(img).objects.size(), 2u);
+  const auto closed = ImageSegmenter(p).segment(img);
+  EXPECT_EQ(closed.objects.size(), 2u);  // the rects joined, the speck kept
+  auto near_speck = [](const ImageSegmentation& seg) {
+    return std::count_if(seg.objects.begin(), seg.objects.end(),
+                         [](const ImageObject& o) { return (o.pixel - Eigen::Vector2d(401, 301)).norm() < 3.0; });
+  };
+  EXPECT_EQ(near_speck(closed), 1);
   p.morphology = Morphology::opening;
-  EXPECT_EQ(ImageSegmenter(p).segment(img).objects.size(), 2u);  // the 3×3 speck is gone, the rects stay apart
+  const auto opened = ImageSegmenter(p).segment(img);
+  EXPECT_EQ(opened.objects.size(), 2u);  // the 3×3 speck is gone, the rects stay apart
+  EXPECT_EQ(near_speck(opened), 0);
 }
 
 TEST(ImageSegmentation, MinimumAreaAndMaximumCountKeepTheLargest) {
