@@ -70,8 +70,9 @@ ris_add_component(vision
   PRIVATE_DEPS opencv_imgcodecs opencv_videoio fmt::fmt)
 ris_add_component(sim
   SOURCES src/sim/mujoco.cpp src/sim/offscreen_camera.cpp src/sim/tabletop_scene.cpp src/sim/arm.cpp
+          src/sim/trajectory.cpp src/sim/world.cpp
   DEPS ris::vision mujoco::mujoco
-  PRIVATE_DEPS OpenGL::EGL fmt::fmt)
+  PRIVATE_DEPS OpenGL::EGL fmt::fmt opencv_imgproc)
 ris_add_component(reconstruction
   SOURCES src/reconstruction/steady_state_ga.cpp src/reconstruction/shape_problem.cpp
           src/reconstruction/reconstruction.cpp

@@ -19,7 +19,7 @@ ris_add_test(test_vision
   DEPS ris::vision opencv_imgcodecs GTest::gmock)
 
 ris_add_test(test_sim
-  SOURCES sim/tabletop_test.cpp sim/arm_test.cpp
+  SOURCES sim/tabletop_test.cpp sim/arm_test.cpp sim/world_test.cpp
   DEPS ris::sim)
 
 ris_add_test(test_reconstruction

@@ -1,6 +1,7 @@
 #include "ris/sim/arm.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 #include <cmath>
 #include <fmt/format.h>
 
@@ -14,6 +15,8 @@ void IkParams::validate() const {
   if (max_iterations < 1) throw InputError(fmt::format("IK: max_iterations = {} must be at least 1", max_iterations));
   if (!(max_step_rad > 0.0)) throw InputError(fmt::format("IK: max_step_rad = {} must be positive", max_step_rad));
   if (restarts < 0) throw InputError(fmt::format("IK: restarts = {} must be >= 0", restarts));
+  if (!(axis_tolerance_deg > 0.0)) throw InputError(fmt::format("IK: axis_tolerance_deg = {} must be positive", axis_tolerance_deg));
+  if (!(axis_weight_m > 0.0)) throw InputError(fmt::format("IK: axis_weight_m = {} must be positive", axis_weight_m));
 }
 
 std::string to_string(IkStatus s) { return s == IkStatus::converged ? "converged" : "unreachable"; }
@@ -55,18 +58,35 @@ Eigen::Vector3d Arm::tip(const Model& model, const Eigen::Ref<const Eigen::Vecto
   return {d->site_xpos[3 * site_], d->site_xpos[3 * site_ + 1], d->site_xpos[3 * site_ + 2]};
 }
 
-IkResult Arm::solve(const Model& model, const Eigen::Vector3d& target, const Eigen::Ref<const Eigen::VectorXd>& q0,
+Eigen::Vector3d Arm::tip_axis(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q) const {
+  tip(model, q);
+  const mjData* d = scratch(model.get());
+  const mjtNum* r = d->site_xmat + 9 * site_;
+  return {r[2], r[5], r[8]};
+}
+
+IkResult Arm::solve(const Model& model, const IkTarget& target, const Eigen::Ref<const Eigen::VectorXd>& q0,
                     const IkParams& params) const {
   params.validate();
-  if (!target.allFinite()) throw InputError("IK: the target position is not finite");
+  if (!target.position.allFinite()) throw InputError("IK: the target position is not finite");
+  std::optional<Eigen::Vector3d> axis = target.axis;
+  if (axis) {
+    if (!axis->allFinite() || axis->norm() < 1e-9) throw InputError("IK: the target axis is zero or not finite");
+    axis->normalize();
+  }
   if (static_cast<std::size_t>(q0.size()) != dof())
     throw InputError(fmt::format("IK: {} start angles for an arm of {} joints", q0.size(), dof()));
+  if (!q0.allFinite()) throw InputError("IK: the start angles are not finite");
   const mjModel* m = model.get();
   mjData* d = scratch(m);
   const Eigen::Index n = static_cast<Eigen::Index>(dof());
-  std::vector<double> jacp(3 * static_cast<std::size_t>(m->nv));
+  const int rows = axis ? 6 : 3;
+  std::vector<double> jacp(3 * static_cast<std::size_t>(m->nv)), jacr(jacp.size());
+  const double axis_tol = params.axis_tolerance_deg * M_PI / 180.0, w = params.axis_weight_m;
   IkResult best;
-  best.residual_m = INFINITY;
+  double best_cost = INFINITY;
+  Eigen::MatrixXd j(rows, n);
+  Eigen::VectorXd e(rows);
   for (int start = 0; start <= params.restarts; ++start) {
     // Start 0: the given posture; then postures spread over the joint ranges (deterministic).
     Eigen::VectorXd q = q0;
@@ -78,22 +98,36 @@ IkResult Arm::solve(const Model& model, const Eigen::Vector3d& target, const Eig
       for (Eigen::Index i = 0; i < n; ++i) d->qpos[qpos_[static_cast<std::size_t>(i)]] = q[i];
       mj_kinematics(m, d);
       mj_comPos(m, d);
-      const Eigen::Vector3d e = target - Eigen::Vector3d(d->site_xpos[3 * site_], d->site_xpos[3 * site_ + 1],
-                                                         d->site_xpos[3 * site_ + 2]);
-      if (e.norm() < best.residual_m) {
-        best.residual_m = e.norm();
+      const mjtNum* x = d->site_xpos + 3 * site_;
+      e.head<3>() = target.position - Eigen::Vector3d(x[0], x[1], x[2]);
+      double angle = 0.0;
+      if (axis) {
+        const mjtNum* r = d->site_xmat + 9 * site_;
+        const Eigen::Vector3d a(r[2], r[5], r[8]);
+        e.tail<3>() = w * a.cross(*axis);
+        angle = std::atan2(a.cross(*axis).norm(), a.dot(*axis));
+      }
+      const double pos_err = e.head<3>().norm();
+      const double cost = pos_err + w * angle;
+      if (cost < best_cost) {
+        best_cost = cost;
+        best.residual_m = pos_err;
+        best.axis_error_deg = angle * 180.0 / M_PI;
         best.q = q;
       }
-      if (e.norm() < params.tolerance_m) {
+      if (pos_err < params.tolerance_m && angle < axis_tol) {
         best.status = IkStatus::converged;
         return best;
       }
-      mj_jacSite(m, d, jacp.data(), nullptr, site_);
-      Eigen::MatrixXd j(3, n);
+      mj_jacSite(m, d, jacp.data(), axis ? jacr.data() : nullptr, site_);
       for (int r = 0; r < 3; ++r)
-        for (Eigen::Index c = 0; c < n; ++c) j(r, c) = jacp[static_cast<std::size_t>(r * m->nv + dof_[static_cast<std::size_t>(c)])];
+        for (Eigen::Index c = 0; c < n; ++c) {
+          const auto col = static_cast<std::size_t>(r * m->nv + dof_[static_cast<std::size_t>(c)]);
+          j(r, c) = jacp[col];
+          if (axis) j(3 + r, c) = w * jacr[col];
+        }
       // Damped least squares: dq = Jᵀ (J Jᵀ + λ² I)⁻¹ e.
-      const Eigen::Matrix3d a = j * j.transpose() + params.damping_m * params.damping_m * Eigen::Matrix3d::Identity();
+      const Eigen::MatrixXd a = j * j.transpose() + params.damping_m * params.damping_m * Eigen::MatrixXd::Identity(rows, rows);
       Eigen::VectorXd dq = j.transpose() * a.ldlt().solve(e);
       if (dq.norm() > params.max_step_rad) dq *= params.max_step_rad / dq.norm();
       q = (q + dq).cwiseMax(lower_).cwiseMin(upper_);

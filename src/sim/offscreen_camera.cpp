@@ -84,7 +84,7 @@ OffscreenCamera::OffscreenCamera(const Model& model, const std::string& camera, 
     throw InputError(fmt::format("offscreen camera: {}x{} must be positive and within the model's offscreen buffer "
                                  "{}x{} (<visual><global offwidth offheight>)",
                                  width, height, m->vis.global.offwidth, m->vis.global.offheight));
-  mjv_makeScene(m, &impl_->scene, 2000);
+  mjv_makeScene(m, &impl_->scene, 20000);  // room for the model and a drawing's ink
   mjr_makeContext(m, &impl_->context, mjFONTSCALE_100);
   mjr_setBuffer(mjFB_OFFSCREEN, &impl_->context);
   impl_->camera.type = mjCAMERA_FIXED;
@@ -96,11 +96,23 @@ OffscreenCamera::OffscreenCamera(const Model& model, const std::string& camera, 
 
 OffscreenCamera::~OffscreenCamera() = default;
 
-void OffscreenCamera::render(const Model& model, const Data& data, vision::Frame& out) {
+void OffscreenCamera::render(const Model& model, const Data& data, vision::Frame& out, const SceneLines& lines) {
   const mjModel* m = model.get();
   const mjData* d = data.get();
   impl_->egl.make_current();
   mjv_updateScene(m, const_cast<mjData*>(d), &impl_->option, nullptr, &impl_->camera, mjCAT_ALL, &impl_->scene);
+  if (lines.polylines) {
+    mjvScene& scn = impl_->scene;
+    for (const auto& line : *lines.polylines)
+      for (std::size_t k = 1; k < line.size() && scn.ngeom < scn.maxgeom; ++k) {
+        const Eigen::Vector3d &a = line[k - 1], &b = line[k];
+        if ((b - a).norm() < 1e-6) continue;
+        mjvGeom* g = scn.geoms + scn.ngeom++;
+        mjv_initGeom(g, mjGEOM_CAPSULE, nullptr, nullptr, nullptr, lines.rgba.data());
+        mjv_makeConnector(g, mjGEOM_CAPSULE, lines.radius_m, a.x(), a.y(), a.z(), b.x(), b.y(), b.z());
+        g->category = mjCAT_DECOR;
+      }
+  }
   const mjrRect viewport{0, 0, width_, height_};
   mjr_render(viewport, &impl_->scene, &impl_->context);
   mjr_readPixels(impl_->rgb.data(), impl_->depth.data(), viewport, &impl_->context);

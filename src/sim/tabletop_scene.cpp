@@ -13,7 +13,7 @@
 namespace ris::sim {
 
 const std::vector<std::string>& token_colours() {
-  static const std::vector<std::string> c = {"red", "green", "blue", "yellow", "white"};
+  static const std::vector<std::string> c = {"red", "green", "blue", "yellow", "white", "black"};
   return c;
 }
 
@@ -23,31 +23,34 @@ const char* rgba(const std::string& colour) {
   if (colour == "green") return "0.1 0.7 0.15 1";
   if (colour == "blue") return "0.1 0.2 0.85 1";
   if (colour == "yellow") return "0.9 0.8 0.1 1";
+  if (colour == "black") return "0.06 0.06 0.06 1";
   return "0.95 0.95 0.95 1";
 }
 }  // namespace
 
 std::string TabletopScene::arm_xml() const {
   // A 5-DOF arm in the spirit of ASIBOT: base yaw, three pitch joints, a roll at the wrist, and a finger whose
-  // tip is the site "tip". Lengths [m]: column 0.10, upper arm 0.35, forearm 0.35, wrist 0.10, finger 0.08.
+  // tip is the site "tip". Lengths [m]: column 0.10 + 0.05, upper arm 0.45, forearm 0.45, wrist 0.10, finger 0.078 (the site is the
+  // finger capsule's end). Joint damping and armature (reflected rotor inertia) keep the position servos stable
+  // and near critically damped at the physics step.
   return fmt::format(R"(    <body name="arm_base" pos="0 {0} {1}">
-      <geom type="cylinder" size="0.06 0.05" pos="0 0 0.05" rgba="0.3 0.3 0.32 1" material="matte"/>
+      <geom name="pedestal" type="cylinder" fromto="0 0 -{1} 0 0 0.10" size="0.06" rgba="0.3 0.3 0.32 1" material="matte"/>
       <body name="link1" pos="0 0 0.10">
-        <joint name="j1" type="hinge" axis="0 0 1" range="-170 170" damping="2"/>
+        <joint name="j1" type="hinge" axis="0 0 1" range="-170 170" damping="25" armature="0.3"/>
         <geom type="capsule" fromto="0 0 0 0 0 0.05" size="0.045" rgba="0.35 0.35 0.38 1" material="matte"/>
         <body name="link2" pos="0 0 0.05">
-          <joint name="j2" type="hinge" axis="1 0 0" range="-120 120" damping="2"/>
-          <geom type="capsule" fromto="0 0 0 0 0 0.35" size="0.035" rgba="0.35 0.35 0.38 1" material="matte"/>
-          <body name="link3" pos="0 0 0.35">
-            <joint name="j3" type="hinge" axis="1 0 0" range="-150 150" damping="2"/>
-            <geom type="capsule" fromto="0 0 0 0 0 0.35" size="0.03" rgba="0.35 0.35 0.38 1" material="matte"/>
-            <body name="link4" pos="0 0 0.35">
-              <joint name="j4" type="hinge" axis="1 0 0" range="-120 120" damping="1"/>
+          <joint name="j2" type="hinge" axis="1 0 0" range="-120 120" damping="25" armature="0.3"/>
+          <geom type="capsule" fromto="0 0 0 0 0 0.45" size="0.035" rgba="0.35 0.35 0.38 1" material="matte"/>
+          <body name="link3" pos="0 0 0.45">
+            <joint name="j3" type="hinge" axis="1 0 0" range="-150 150" damping="15" armature="0.2"/>
+            <geom type="capsule" fromto="0 0 0 0 0 0.45" size="0.03" rgba="0.35 0.35 0.38 1" material="matte"/>
+            <body name="link4" pos="0 0 0.45">
+              <joint name="j4" type="hinge" axis="1 0 0" range="-120 120" damping="5" armature="0.05"/>
               <geom type="capsule" fromto="0 0 0 0 0 0.10" size="0.025" rgba="0.35 0.35 0.38 1" material="matte"/>
               <body name="link5" pos="0 0 0.10">
-                <joint name="j5" type="hinge" axis="0 0 1" range="-170 170" damping="1"/>
-                <geom name="finger" type="capsule" fromto="0 0 0 0 0 0.07" size="0.008" rgba="0.2 0.2 0.2 1" material="matte"/>
-                <site name="tip" pos="0 0 0.08" size="0.005"/>
+                <joint name="j5" type="hinge" axis="0 0 1" range="-170 170" damping="2" armature="0.02"/>
+                <geom name="finger" type="capsule" friction="0.3" fromto="0 0 0 0 0 0.07" size="0.008" rgba="0.2 0.2 0.2 1" material="matte"/>
+                <site name="tip" pos="0 0 0.078" size="0.005"/>
               </body>
             </body>
           </body>
@@ -65,6 +68,14 @@ std::string TabletopScene::arm_actuators_xml() const {
   return a + "  </actuator>\n";
 }
 
+const Token* TabletopScene::nearest_token(const Eigen::Vector2d& xy) const {
+  const Token* best = nullptr;
+  double d = INFINITY;
+  for (const Token& t : tokens)
+    if (const double e = std::hypot(t.x - xy.x(), t.y - xy.y()); e < d) d = e, best = &t;
+  return best;
+}
+
 double Token::radius_m() const { return size == TokenSize::small ? 0.02 : 0.03; }
 
 void TabletopScene::validate() const {
@@ -79,15 +90,39 @@ void TabletopScene::validate() const {
     throw InputError(fmt::format("scene: camera_fovy_deg = {} must be in (1, 170)", camera_fovy_deg));
   if (image_width < 16 || image_height < 16 || image_width > 4096 || image_height > 4096)
     throw InputError(fmt::format("scene: image {}x{} must be within 16..4096 px", image_width, image_height));
+  if (!(lighting.intensity > 0.0 && lighting.intensity <= 2.0))
+    throw InputError(fmt::format("scene: lighting.intensity = {} must be in (0, 2]", lighting.intensity));
+  if (!(lighting.tilt_deg >= 0.0 && lighting.tilt_deg <= 60.0) || !std::isfinite(lighting.azimuth_deg))
+    throw InputError(fmt::format("scene: lighting.tilt_deg = {} must be in [0, 60] and azimuth_deg ({}) finite",
+                                 lighting.tilt_deg, lighting.azimuth_deg));
   std::set<std::string> names;
+  auto check_object = [&](const char* kind, const std::string& name, const std::string& colour) {
+    if (name.empty() || !names.insert(name).second)
+      throw InputError(fmt::format("scene: {} name '{}' is empty or used twice", kind, name));
+    if (std::find(token_colours().begin(), token_colours().end(), colour) == token_colours().end())
+      throw InputError(fmt::format("scene: {} '{}' has colour '{}'; expected one of red, green, blue, yellow, white, "
+                                   "black", kind, name, colour));
+  };
+  auto on_table = [&](const char* kind, const std::string& name, double x, double y, double r) {
+    if (!(std::isfinite(x) && std::isfinite(y) && std::abs(x) + r <= table_half_x && std::abs(y) + r <= table_half_y))
+      throw InputError(fmt::format("scene: {} '{}' at ({}, {}) m is not on the table", kind, name, x, y));
+  };
   for (const Token& t : tokens) {
-    if (t.name.empty() || !names.insert(t.name).second)
-      throw InputError(fmt::format("scene: token name '{}' is empty or used twice", t.name));
-    if (std::find(token_colours().begin(), token_colours().end(), t.colour) == token_colours().end())
-      throw InputError(fmt::format("scene: token '{}' has colour '{}'; expected red, green, blue, yellow or white", t.name,
-                                   t.colour));
-    if (!(std::abs(t.x) + t.radius_m() <= table_half_x && std::abs(t.y) + t.radius_m() <= table_half_y))
-      throw InputError(fmt::format("scene: token '{}' at ({}, {}) m is not on the table", t.name, t.x, t.y));
+    check_object("token", t.name, t.colour);
+    on_table("token", t.name, t.x, t.y, t.radius_m());
+  }
+  for (const Box& b : boxes) {
+    check_object("box", b.name, b.colour);
+    for (const double h : {b.half_x, b.half_y, b.half_z})
+      if (!(h > 0.001 && h < 0.5)) throw InputError(fmt::format("scene: box '{}' half extent {} m must be in (0.001, 0.5)", b.name, h));
+    on_table("box", b.name, b.x, b.y, std::hypot(b.half_x, b.half_y));
+  }
+  for (const Marker& mk : markers) {
+    check_object("marker", mk.name, mk.colour);
+    if (!(mk.radius_m > 0.001 && mk.radius_m < 0.2))
+      throw InputError(fmt::format("scene: marker '{}' radius {} m must be in (0.001, 0.2)", mk.name, mk.radius_m));
+    if (!(std::isfinite(mk.x) && std::isfinite(mk.y) && std::isfinite(mk.z)))
+      throw InputError(fmt::format("scene: marker '{}' position is not finite", mk.name));
   }
 }
 
@@ -104,11 +139,27 @@ std::string TabletopScene::mjcf() const {
         "      <geom name=\"{0}\" {5} rgba=\"{6}\" material=\"matte\"/>\n    </body>\n",
         t.name, t.x, t.y, table_height + h, t.yaw_deg, geom, rgba(t.colour));
   }
+  for (const Box& b : boxes)
+    tokens_xml += fmt::format(
+        "    <body name=\"{0}\" pos=\"{1} {2} {3}\" euler=\"0 0 {4}\">\n{8}"
+        "      <geom name=\"{0}\" type=\"box\" size=\"{5} {6} {7}\" rgba=\"{9}\" density=\"300\" material=\"matte\"/>\n"
+        "    </body>\n",
+        b.name, b.x, b.y, table_height + b.half_z, b.yaw_deg, b.half_x, b.half_y, b.half_z,
+        b.movable ? fmt::format("      <freejoint name=\"{}\"/>\n", b.name) : std::string(), rgba(b.colour));
+  for (const Marker& mk : markers)
+    tokens_xml += fmt::format(
+        "    <body name=\"{0}\" mocap=\"true\" pos=\"{1} {2} {3}\">\n"
+        "      <geom name=\"{0}\" type=\"sphere\" size=\"{4}\" rgba=\"{5}\" contype=\"0\" conaffinity=\"0\" "
+        "material=\"matte\"/>\n    </body>\n",
+        mk.name, mk.x, mk.y, mk.z, mk.radius_m, rgba(mk.colour));
+  const double li = lighting.intensity, tilt = lighting.tilt_deg * std::numbers::pi / 180.0,
+               az = lighting.azimuth_deg * std::numbers::pi / 180.0;
+  const std::string light_dir = fmt::format("{} {} {}", std::sin(tilt) * std::cos(az), std::sin(tilt) * std::sin(az), -std::cos(tilt));
   return fmt::format(R"(<mujoco model="ris tabletop">
   <compiler autolimits="true" angle="degree"/>
   <visual>
     <global offwidth="{0}" offheight="{1}"/>
-    <headlight ambient="0.45 0.45 0.45" diffuse="0.5 0.5 0.5" specular="0 0 0"/>
+    <headlight ambient="{11} {11} {11}" diffuse="{12} {12} {12}" specular="0 0 0"/>
     <map znear="0.01" zfar="50"/>
   </visual>
   <asset>
@@ -116,9 +167,11 @@ std::string TabletopScene::mjcf() const {
   </asset>
   <worldbody>
     <geom name="floor" type="plane" size="3 3 0.1" rgba="0.25 0.25 0.28 1" material="matte"/>
-    <light name="top" pos="0 0 {7}" dir="0 0 -1" diffuse="0.4 0.4 0.4" specular="0 0 0" castshadow="false"/>
+    <light name="top" pos="0 0 {7}" dir="{13}" diffuse="{14} {14} {14}" specular="0 0 0" castshadow="false"/>
+    <geom name="table_top" type="plane" pos="0 0 {2}" size="{3} {4} 0.01" rgba="0.62 0.6 0.58 1" material="matte"/>
     <body name="table" pos="0 0 {2}">
-      <geom name="table_top" type="box" size="{3} {4} 0.01" pos="0 0 -0.01" rgba="0.62 0.6 0.58 1" material="matte"/>
+      <geom name="table_edge" type="box" size="{3} {4} 0.01" pos="0 0 -0.0102" rgba="0.5 0.48 0.46 1" material="matte"
+            contype="0" conaffinity="0"/>
     </body>
     <camera name="rgbd" pos="0 0 {5}" fovy="{6}"/>
 {8}{9}  </worldbody>
@@ -126,7 +179,7 @@ std::string TabletopScene::mjcf() const {
 )",
                      image_width, image_height, table_height, table_half_x, table_half_y, table_height + camera_height,
                      camera_fovy_deg, table_height + camera_height + 0.5, tokens_xml, arm ? arm_xml() : "",
-                     arm ? arm_actuators_xml() : "");
+                     arm ? arm_actuators_xml() : "", 0.45 * li, 0.5 * li, light_dir, 0.4 * li);
 }
 
 nlohmann::json TabletopScene::to_json() const {
@@ -139,9 +192,19 @@ nlohmann::json TabletopScene::to_json() const {
                         {"x", t.x},
                         {"y", t.y},
                         {"yaw_deg", t.yaw_deg}});
+  nlohmann::json boxes_j = nlohmann::json::array(), markers_j = nlohmann::json::array();
+  for (const Box& b : boxes)
+    boxes_j.push_back({{"name", b.name}, {"colour", b.colour}, {"x", b.x}, {"y", b.y}, {"yaw_deg", b.yaw_deg},
+                       {"half_x", b.half_x}, {"half_y", b.half_y}, {"half_z", b.half_z}, {"movable", b.movable}});
+  for (const Marker& mk : markers)
+    markers_j.push_back({{"name", mk.name}, {"colour", mk.colour}, {"x", mk.x}, {"y", mk.y}, {"z", mk.z},
+                         {"radius_m", mk.radius_m}});
   return {{"table_height", table_height}, {"table_half_x", table_half_x}, {"table_half_y", table_half_y},
           {"camera_height", camera_height}, {"camera_fovy_deg", camera_fovy_deg}, {"image_width", image_width},
-          {"image_height", image_height}, {"tokens", tokens_j}};
+          {"image_height", image_height}, {"arm", arm}, {"arm_base_y", arm_base_y}, {"tokens", tokens_j},
+          {"boxes", boxes_j}, {"markers", markers_j},
+          {"lighting", {{"intensity", lighting.intensity}, {"tilt_deg", lighting.tilt_deg},
+                        {"azimuth_deg", lighting.azimuth_deg}}}};
 }
 
 TabletopScene TabletopScene::from_json(const nlohmann::json& j) {
@@ -173,6 +236,42 @@ TabletopScene TabletopScene::from_json(const nlohmann::json& j) {
           tok.yaw_deg = t.value("yaw_deg", 0.0);
           s.tokens.push_back(tok);
         }
+      } else if (k == "boxes") {
+        for (const auto& b : v) {
+          Box box;
+          box.name = b.at("name").get<std::string>();
+          box.colour = b.value("colour", box.colour);
+          box.x = b.at("x").get<double>();
+          box.y = b.at("y").get<double>();
+          box.yaw_deg = b.value("yaw_deg", 0.0);
+          box.half_x = b.value("half_x", box.half_x);
+          box.half_y = b.value("half_y", box.half_y);
+          box.half_z = b.value("half_z", box.half_z);
+          box.movable = b.value("movable", true);
+          s.boxes.push_back(box);
+        }
+      } else if (k == "markers") {
+        for (const auto& b : v) {
+          Marker mk;
+          mk.name = b.at("name").get<std::string>();
+          mk.colour = b.value("colour", mk.colour);
+          mk.x = b.at("x").get<double>();
+          mk.y = b.at("y").get<double>();
+          mk.z = b.at("z").get<double>();
+          mk.radius_m = b.value("radius_m", mk.radius_m);
+          s.markers.push_back(mk);
+        }
+      } else if (k == "lighting") {
+        for (const auto& [lk, lv] : v.items()) {
+          if (lk == "intensity") s.lighting.intensity = lv.get<double>();
+          else if (lk == "tilt_deg") s.lighting.tilt_deg = lv.get<double>();
+          else if (lk == "azimuth_deg") s.lighting.azimuth_deg = lv.get<double>();
+          else throw InputError("scene: unknown field 'lighting." + lk + "'");
+        }
+      } else if (k == "arm") {
+        s.arm = v.get<bool>();
+      } else if (k == "arm_base_y") {
+        s.arm_base_y = v.get<double>();
       } else {
         throw InputError("scene: unknown field '" + k + "'");
       }
@@ -183,6 +282,34 @@ TabletopScene TabletopScene::from_json(const nlohmann::json& j) {
   s.validate();
   return s;
 }
+
+void ViewRandomization::validate() const {
+  if (!(camera_height_min_m > 0.1 && camera_height_max_m >= camera_height_min_m))
+    throw InputError(fmt::format("view randomization: camera heights {} .. {} m must satisfy 0.1 < min <= max",
+                                 camera_height_min_m, camera_height_max_m));
+  if (!(intensity_min > 0.0 && intensity_max >= intensity_min && intensity_max <= 2.0))
+    throw InputError(fmt::format("view randomization: intensities {} .. {} must satisfy 0 < min <= max <= 2",
+                                 intensity_min, intensity_max));
+  if (!(tilt_max_deg >= 0.0 && tilt_max_deg <= 60.0))
+    throw InputError(fmt::format("view randomization: tilt_max_deg = {} must be in [0, 60]", tilt_max_deg));
+}
+
+TabletopScene randomize_view(TabletopScene base, std::uint64_t seed, const ViewRandomization& r) {
+  r.validate();
+  std::mt19937_64 rng(seed ^ 0x9e3779b97f4a7c15ULL);
+  auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  base.camera_height = uniform(r.camera_height_min_m, r.camera_height_max_m);
+  base.lighting.intensity = uniform(r.intensity_min, r.intensity_max);
+  base.lighting.tilt_deg = uniform(0.0, r.tilt_max_deg);
+  base.lighting.azimuth_deg = uniform(0.0, 360.0);
+  base.validate();
+  return base;
+}
+
+namespace {
+// Where the arm's finger reaches the table pointing straight down: horizontal distance from its base [m].
+constexpr double kArmReachMin = 0.27, kArmReachMax = 0.85;
+}  // namespace
 
 TabletopScene random_token_layout(std::uint64_t seed, int count, TabletopScene base) {
   std::mt19937_64 rng(seed);
@@ -214,6 +341,8 @@ TabletopScene random_token_layout(std::uint64_t seed, int count, TabletopScene b
     for (int attempt = 0; attempt < 1000 && !placed; ++attempt) {
       t.x = ux(rng);
       t.y = uy(rng);
+      const double from_arm = std::hypot(t.x, t.y - base.arm_base_y);
+      if (base.arm && (from_arm < kArmReachMin || from_arm > kArmReachMax)) continue;
       placed = std::all_of(base.tokens.begin(), base.tokens.end(), [&](const Token& o) {
         return std::hypot(o.x - t.x, o.y - t.y) > 1.5 * (o.radius_m() + t.radius_m()) + 0.01;
       });

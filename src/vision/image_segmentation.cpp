@@ -8,7 +8,10 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <random>
 #include <set>
+
+#include <Eigen/Eigenvalues>
 
 #include "ris/core/error.h"
 #include "ris/vision/image_features.h"
@@ -22,7 +25,8 @@ SegmentationMethod parse_segmentation_method(const std::string& name) {
   if (name == "rgb") return SegmentationMethod::rgb_subtraction;
   if (name == "hsv") return SegmentationMethod::hsv_hue;
   if (name == "canny") return SegmentationMethod::canny;
-  throw InputError("unknown segmentation method '" + name + "': expected rgb, hsv or canny");
+  if (name == "depth") return SegmentationMethod::depth;
+  throw InputError("unknown segmentation method '" + name + "': expected rgb, hsv, canny or depth");
 }
 
 std::string to_string(SegmentationMethod m) {
@@ -30,6 +34,7 @@ std::string to_string(SegmentationMethod m) {
     case SegmentationMethod::rgb_subtraction: return "rgb";
     case SegmentationMethod::hsv_hue: return "hsv";
     case SegmentationMethod::canny: return "canny";
+    case SegmentationMethod::depth: return "depth";
   }
   return "?";
 }
@@ -127,6 +132,13 @@ void SegmentationParams::validate() const {
     throw InputError(fmt::format("segmentation: canny.aperture = {} must be 3, 5 or 7", canny.aperture));
   if (!std::isfinite(canny.blur_sigma_px) || canny.blur_sigma_px < 0.0)
     throw InputError(fmt::format("segmentation: canny.blur_sigma_px = {} must be >= 0", canny.blur_sigma_px));
+  if (!(std::isfinite(depth.min_height_m) && depth.min_height_m > 0.0 && depth.max_height_m > depth.min_height_m))
+    throw InputError(fmt::format("segmentation: depth heights {} / {} m must satisfy 0 < min_height_m < max_height_m",
+                                 depth.min_height_m, depth.max_height_m));
+  if (!(std::isfinite(depth.inlier_m) && depth.inlier_m > 0.0))
+    throw InputError(fmt::format("segmentation: depth.inlier_m = {} must be positive", depth.inlier_m));
+  if (depth.iterations < 1) throw InputError(fmt::format("segmentation: depth.iterations = {} must be at least 1", depth.iterations));
+  if (depth.stride_px < 1) throw InputError(fmt::format("segmentation: depth.stride_px = {} must be at least 1", depth.stride_px));
   if (!std::isfinite(kernel_percent) || kernel_percent < 0.0 || kernel_percent > 50.0)
     throw InputError(fmt::format("segmentation: kernel_percent = {} must be in [0, 50] percent of the image", kernel_percent));
   if (!std::isfinite(min_area_px) || min_area_px < 0.0)
@@ -141,6 +153,9 @@ nlohmann::json SegmentationParams::to_json() const {
                    {"min_saturation", hsv.min_saturation}, {"min_value", hsv.min_value}}},
           {"canny", {{"low_threshold", canny.low_threshold}, {"high_threshold", canny.high_threshold},
                      {"aperture", canny.aperture}, {"blur_sigma_px", canny.blur_sigma_px}}},
+          {"depth", {{"min_height_m", depth.min_height_m}, {"max_height_m", depth.max_height_m},
+                     {"inlier_m", depth.inlier_m}, {"iterations", depth.iterations}, {"stride_px", depth.stride_px},
+                     {"seed", depth.seed}}},
           {"morphology", enum_name(morphology, kMorphology)},
           {"kernel_percent", kernel_percent},
           {"min_area_px", min_area_px},
@@ -179,6 +194,16 @@ SegmentationParams SegmentationParams::from_json(const nlohmann::json& j) {
     f.number("high_threshold", p.canny.high_threshold);
     f.integer("aperture", p.canny.aperture);
     f.number("blur_sigma_px", p.canny.blur_sigma_px);
+    f.finish();
+  }
+  if (const auto* d = top.get("depth")) {
+    FieldReader f(*d, "segmentation.depth");
+    f.number("min_height_m", p.depth.min_height_m);
+    f.number("max_height_m", p.depth.max_height_m);
+    f.number("inlier_m", p.depth.inlier_m);
+    f.integer("iterations", p.depth.iterations);
+    f.integer("stride_px", p.depth.stride_px);
+    f.integer("seed", p.depth.seed);
     f.finish();
   }
   top.choice("morphology", p.morphology, kMorphology);
@@ -221,10 +246,80 @@ bool in_band(double x, double lo, double hi, Band band) {
 
 }  // namespace
 
-void ImageSegmenter::make_mask(const cv::Mat& bgr) {
+namespace {
+// Depth in metres at (x, y) of a CV_32FC1 [m] or CV_16UC1 [mm] image; 0 for no reading.
+inline double depth_at(const cv::Mat& depth, int y, int x) {
+  const double z = depth.type() == CV_32FC1 ? double(depth.ptr<float>(y)[x]) : 0.001 * depth.ptr<std::uint16_t>(y)[x];
+  return std::isfinite(z) && z > 0.0 ? z : 0.0;
+}
+}  // namespace
+
+void ImageSegmenter::make_depth_mask(const Frame& frame) {
+  if (frame.depth.empty() || !frame.intrinsics)
+    throw InputError(fmt::format("segmentation: the depth method needs a depth image and intrinsics, and the frame "
+                                 "from '{}' has {}", frame.source,
+                                 frame.depth.empty() ? "no depth image" : "no intrinsics"));
+  const auto& dp = params_.depth;
+  const PinholeIntrinsics& k = *frame.intrinsics;
+  const int rows = frame.depth.rows, cols = frame.depth.cols;
+  // The support plane: RANSAC over a grid of pixels, then least squares on its inliers.
+  samples_.clear();
+  for (int y = 0; y < rows; y += dp.stride_px)
+    for (int x = 0; x < cols; x += dp.stride_px)
+      if (const double z = depth_at(frame.depth, y, x); z > 0.0) samples_.push_back(k.deproject(x, y, z));
+  mask_.setTo(0);
+  plane_.reset();
+  if (samples_.size() < 3) return;
+  std::mt19937_64 rng(dp.seed);
+  std::uniform_int_distribution<std::size_t> pick(0, samples_.size() - 1);
+  Eigen::Vector4d best(0, 0, 0, 0);
+  std::size_t best_inliers = 0;
+  for (int it = 0; it < dp.iterations; ++it) {
+    const Eigen::Vector3d &a = samples_[pick(rng)], &b = samples_[pick(rng)], &c = samples_[pick(rng)];
+    Eigen::Vector3d n = (b - a).cross(c - a);
+    if (n.norm() < 1e-12) continue;
+    n.normalize();
+    const double d = -n.dot(a);
+    std::size_t inliers = 0;
+    for (const auto& p : samples_) inliers += std::abs(n.dot(p) + d) <= dp.inlier_m;
+    if (inliers > best_inliers) {
+      best_inliers = inliers;
+      best << n, d;
+    }
+  }
+  if (best_inliers < 3) return;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  std::size_t count = 0;
+  for (const auto& p : samples_)
+    if (std::abs(best.head<3>().dot(p) + best[3]) <= dp.inlier_m) mean += p, ++count;
+  mean /= double(count);
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& p : samples_)
+    if (std::abs(best.head<3>().dot(p) + best[3]) <= dp.inlier_m) cov += (p - mean) * (p - mean).transpose();
+  Eigen::Vector3d n = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(0);
+  double d = -n.dot(mean);
+  if (d < 0) n = -n, d = -d;  // the camera (the origin) on the positive side
+  plane_ = Eigen::Vector4d(n.x(), n.y(), n.z(), d);
+  for (int y = 0; y < rows; ++y) {
+    std::uint8_t* m = mask_.ptr<std::uint8_t>(y);
+    for (int x = 0; x < cols; ++x) {
+      const double z = depth_at(frame.depth, y, x);
+      if (z <= 0.0) continue;
+      const double h = n.dot(k.deproject(x, y, z)) + d;
+      m[x] = h >= dp.min_height_m && h <= dp.max_height_m ? 255 : 0;
+    }
+  }
+}
+
+void ImageSegmenter::make_mask(const Frame& frame) {
+  const cv::Mat& bgr = frame.bgr;
   const int rows = bgr.rows, cols = bgr.cols;
   mask_.create(rows, cols, CV_8UC1);
   switch (params_.method) {
+    case SegmentationMethod::depth: {
+      make_depth_mask(frame);
+      break;
+    }
     case SegmentationMethod::rgb_subtraction: {
       // One pass: saturating difference of two layers, then the band as a 256-entry table.
       std::array<std::uint8_t, 256> lut{};
@@ -294,7 +389,7 @@ void ImageSegmenter::segment(const Frame& frame, ImageSegmentation& out) {
   }
   if (frame.intrinsics) frame.intrinsics->validate();
 
-  make_mask(bgr);
+  make_mask(frame);
   out.width = bgr.cols;
   out.height = bgr.rows;
   out.objects.clear();

@@ -53,6 +53,8 @@ ImageSegmentation segment_reference(const cv::Mat& bgr, const SegmentationParams
       cv::Canny(gray, mask, params.canny.low_threshold, params.canny.high_threshold, params.canny.aperture);
       break;
     }
+    case SegmentationMethod::depth:
+      throw InputError("segment_reference: the reference covers the thesis' methods (rgb, hsv, canny), not depth");
   }
   if (params.morphology != Morphology::none) {
     const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, detail::kernel_size(params, bgr.size()));

@@ -9,6 +9,7 @@
 #include "ris/core/error.h"
 #include "ris/sim/offscreen_camera.h"
 #include "ris/sim/tabletop_scene.h"
+#include "ris/sim/world.h"
 #include "ris/vision/image_segmentation.h"
 #include "sim/sim_fixture.h"
 #include "support/test_util.h"
@@ -67,34 +68,21 @@ TEST_F(MujocoTest, TheCameraSeesTheTableAtItsDistanceInMetres) {
   RIS_EXPECT_THROW_MSG(OffscreenCamera(model, "rgbd", 1280, 960), InputError, "1280x960", "640x480");
 }
 
-// Perception in the loop: rendered tokens, segmented by the vision component, deprojected with the camera's
-// depth, intrinsics and pose, against the simulator's ground truth.
+// Perception in the loop: rendered tokens, segmented by the vision component (what stands on the table, from
+// depth), deprojected with the camera's depth, intrinsics and pose, against the simulator's ground truth, over
+// layouts with random camera heights and lighting.
 TEST_F(MujocoTest, PerceivedTokenCentresAreWithinFiveMillimetresOfTheTruth) {
-  // The table is a light grey: coloured tokens stand out by saturation, white ones by value.
-  vision::SegmentationParams coloured, white;
-  coloured.method = white.method = vision::SegmentationMethod::hsv_hue;
-  coloured.hsv = {0, 360, vision::Band::pass, 80, 0};
-  white.hsv = {0, 360, vision::Band::pass, 0, 230};
-  coloured.min_area_px = white.min_area_px = 100;
-  vision::ImageSegmenter find_coloured(coloured), find_white(white);
+  vision::ImageSegmenter segmenter(tabletop_segmentation());
   double worst = 0.0;
-  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    const TabletopScene scene = random_token_layout(seed, 6);
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const TabletopScene scene = random_token_layout(seed, 8, randomize_view(TabletopScene{}, seed));
     const Model model = Model::from_xml(scene.mjcf());
     Data data(model);
     mj_forward(model.get(), data.get());
     OffscreenCamera camera(model, "rgbd");
     vision::Frame frame;
     camera.render(model, data, frame);
-    std::vector<vision::ImageObject> seen = find_coloured.segment(frame).objects;
-    // Bright coloured tokens (yellow) pass the value test too: keep a bright object only where no coloured one is.
-    for (auto& o : find_white.segment(frame).objects) {
-      const cv::Point2f at(float(o.pixel.x()), float(o.pixel.y()));
-      const bool known = std::any_of(seen.begin(), seen.end(), [&](const auto& c) {
-        return cv::pointPolygonTest(c.contour, at, false) >= 0;
-      });
-      if (!known) seen.push_back(std::move(o));
-    }
+    const std::vector<vision::ImageObject> seen = segmenter.segment(frame).objects;
     ASSERT_EQ(seen.size(), scene.tokens.size()) << "seed " << seed;
     for (const Token& t : scene.tokens) {
       const Eigen::Vector3d truth = scene.token_top(t);
@@ -107,7 +95,28 @@ TEST_F(MujocoTest, PerceivedTokenCentresAreWithinFiveMillimetresOfTheTruth) {
       worst = std::max(worst, best);
     }
   }
-  std::cout << "worst perceived token centre error over 5 layouts: " << 1000.0 * worst << " mm\n";
+  std::cout << "worst perceived token centre error over 10 layouts: " << 1000.0 * worst << " mm\n";
+}
+
+// The thesis' colour methods see the coloured tokens too: an HSV saturation pass finds every token but the
+// white and black ones.
+TEST_F(MujocoTest, ColourSegmentationFindsTheColouredTokens) {
+  vision::SegmentationParams coloured;
+  coloured.method = vision::SegmentationMethod::hsv_hue;
+  coloured.hsv = {0, 360, vision::Band::pass, 80, 40};
+  coloured.min_area_px = 100;
+  vision::ImageSegmenter segmenter(coloured);
+  const TabletopScene scene = random_token_layout(3, 10);
+  const Model model = Model::from_xml(scene.mjcf());
+  Data data(model);
+  mj_forward(model.get(), data.get());
+  OffscreenCamera camera(model, "rgbd");
+  vision::Frame frame;
+  camera.render(model, data, frame);
+  const auto seen = segmenter.segment(frame).objects;
+  const auto expected = std::count_if(scene.tokens.begin(), scene.tokens.end(),
+                                      [](const Token& t) { return t.colour != "white" && t.colour != "black"; });
+  EXPECT_EQ(seen.size(), std::size_t(expected));
 }
 
 }  // namespace

@@ -467,7 +467,7 @@ TEST(SegmentationParams, JsonRoundTripsAndRejectsUnknownFields) {
   // Fields left out keep their defaults.
   EXPECT_EQ(SegmentationParams::from_json({{"method", "canny"}}).to_json()["rgb"], SegmentationParams{}.to_json()["rgb"]);
   RIS_EXPECT_THROW_MSG(SegmentationParams::from_json({{"methd", "canny"}}), InputError, "unknown field", "methd");
-  RIS_EXPECT_THROW_MSG(SegmentationParams::from_json({{"method", "sobel"}}), InputError, "sobel", "rgb, hsv or canny");
+  RIS_EXPECT_THROW_MSG(SegmentationParams::from_json({{"method", "sobel"}}), InputError, "sobel", "rgb, hsv, canny or depth");
   RIS_EXPECT_THROW_MSG(SegmentationParams::from_json({{"rgb", {{"plus", "violet"}}}}), InputError, "violet",
                        "red, green, blue");
   RIS_EXPECT_THROW_MSG(SegmentationParams::from_json({{"hsv", {{"lo_deg", "low"}}}}), InputError, "hsv.lo_deg",
@@ -519,6 +519,70 @@ TEST(Color, RgbToHsvMatchesTheHexconeModel) {
   ColorAccumulator none;
   for (double x : none.finish()) EXPECT_EQ(x, 0.0);
   RIS_EXPECT_THROW_MSG(parse_hue_statistics("polar"), InputError, "polar", "circular or linear");
+}
+
+}  // namespace
+}  // namespace ris::vision
+
+namespace ris::vision {
+namespace {
+
+// The depth method on a synthetic RGB-D frame: a plane tilted 20° away from the camera with a 3 cm high block
+// and a 1 mm sticker on it; uniform colour everywhere, so colour methods could not tell them apart.
+TEST(DepthSegmentation, FindsWhatStandsOnATiltedPlaneWhateverItsColour) {
+  const int w = 320, h = 240;
+  const PinholeIntrinsics k = PinholeIntrinsics::from_fovy(w, h, 50.0);
+  Frame frame;
+  frame.bgr = cv::Mat(h, w, CV_8UC3, cv::Scalar(128, 128, 128));
+  frame.depth = cv::Mat(h, w, CV_32FC1);
+  frame.intrinsics = k;
+  // Plane n·p + d = 0 with the camera 0.8 m away along its normal.
+  const double tilt = 20.0 * std::numbers::pi / 180.0;
+  const Eigen::Vector3d n(0.0, -std::sin(tilt), -std::cos(tilt));
+  const double d = 0.8;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const Eigen::Vector3d ray = k.deproject(x, y, 1.0);
+      double z = -d / n.dot(ray);  // on the plane
+      const bool block = x >= 100 && x < 140 && y >= 100 && y < 140;
+      const bool sticker = x >= 200 && x < 230 && y >= 60 && y < 90;
+      if (block) z = -(d - 0.03) / n.dot(ray);  // 3 cm above the plane
+      if (sticker) z = -(d - 0.001) / n.dot(ray);
+      frame.depth.at<float>(y, x) = float(z);
+    }
+  SegmentationParams p;
+  p.method = SegmentationMethod::depth;
+  p.min_area_px = 20;
+  ImageSegmenter segmenter(p);
+  const ImageSegmentation seg = segmenter.segment(frame);
+  ASSERT_EQ(seg.objects.size(), 1u) << "the 1 mm sticker is below min_height_m (2 mm)";
+  EXPECT_NEAR(seg.objects[0].pixel.x(), 119.5, 0.6);
+  EXPECT_NEAR(seg.objects[0].pixel.y(), 119.5, 0.6);
+  EXPECT_NEAR(seg.objects[0].features[kArea], 1600.0, 80.0);
+  ASSERT_TRUE(segmenter.support_plane());
+  EXPECT_NEAR(segmenter.support_plane()->head<3>().dot(n), 1.0, 1e-6);  // the camera on the positive side
+  EXPECT_NEAR((*segmenter.support_plane())[3], 0.8, 1e-4);
+  // With a 0.5 mm threshold the sticker counts too.
+  p.depth.min_height_m = 0.0005;
+  EXPECT_EQ(ImageSegmenter(p).segment(frame).objects.size(), 2u);
+  // A frame without depth is an error that says what is missing; one without any reading has no objects.
+  Frame colour_only;
+  colour_only.bgr = frame.bgr;
+  colour_only.source = "photo.png";
+  RIS_EXPECT_THROW_MSG(segmenter.segment(colour_only), InputError, "depth method", "photo.png", "no depth image");
+  Frame no_k = frame;
+  no_k.intrinsics.reset();
+  RIS_EXPECT_THROW_MSG(segmenter.segment(no_k), InputError, "no intrinsics");
+  Frame blind = frame;
+  blind.depth = cv::Mat::zeros(h, w, CV_32FC1);
+  EXPECT_TRUE(segmenter.segment(blind).objects.empty());
+  EXPECT_FALSE(segmenter.support_plane());
+  p.depth.min_height_m = -1;
+  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "min_height_m");
+  // JSON round trip of the depth fields.
+  p.depth.min_height_m = 0.004;
+  p.depth.seed = 7;
+  EXPECT_EQ(SegmentationParams::from_json(p.to_json()).to_json(), p.to_json());
 }
 
 }  // namespace

@@ -8,8 +8,12 @@
 // along their −z with y up).
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string>
+#include <vector>
+
+#include <Eigen/Core>
 
 #include "ris/sim/mujoco.h"
 #include "ris/vision/frame.h"
@@ -32,6 +36,14 @@ class EglContext {
   void* context_ = nullptr;
 };
 
+/// Lines drawn into the rendered scene that are not part of the model (e.g. the pen's ink on the table): flat
+/// capsules through consecutive points (world frame, m).
+struct SceneLines {
+  const std::vector<std::vector<Eigen::Vector3d>>* polylines = nullptr;
+  std::array<float, 4> rgba{0.15f, 0.15f, 0.15f, 1.0f};
+  double radius_m = 0.001;
+};
+
 class OffscreenCamera {
  public:
   /// Renders `camera` (a camera name of `model`) at `width` × `height`, at most the model's
@@ -42,7 +54,7 @@ class OffscreenCamera {
   OffscreenCamera& operator=(const OffscreenCamera&) = delete;
 
   /// Renders the current state of `data` (after mj_forward) into `out`, reusing its images.
-  void render(const Model& model, const Data& data, vision::Frame& out);
+  void render(const Model& model, const Data& data, vision::Frame& out, const SceneLines& lines = {});
   const vision::PinholeIntrinsics& intrinsics() const { return intrinsics_; }
   int width() const { return width_; }
   int height() const { return height_; }

@@ -17,8 +17,8 @@ namespace ris::sim {
 enum class TokenShape { disc, square };
 enum class TokenSize { small, large };
 
-/// The five colours of the tokens, by name: red, green, blue, yellow, white (black is the thesis' sixth, left
-/// out because it is invisible against the dark floor of some layouts).
+/// The colours of tokens, boxes and markers, by name: red, green, blue, yellow, white and black (the Token
+/// Test's five are red, black, yellow, white and green).
 const std::vector<std::string>& token_colours();
 
 struct Token {
@@ -33,6 +33,32 @@ struct Token {
   static constexpr double kThickness = 0.004;  ///< [m]
 };
 
+/// A box standing on the table: movable (a free body, e.g. the waxing experiment's green box) or fixed.
+struct Box {
+  std::string name;                 ///< Unique among all objects.
+  std::string colour = "green";     ///< One of token_colours().
+  double x = 0.0, y = 0.0;          ///< Centre on the table [m].
+  double yaw_deg = 0.0;             ///< [deg]
+  double half_x = 0.03, half_y = 0.03, half_z = 0.03;  ///< Half extents [m].
+  bool movable = true;
+};
+
+/// A coloured ball that floats where it is put (a mocap body that collides with nothing): the marker a person
+/// shows the robot in the spatial-language experiment.
+struct Marker {
+  std::string name;
+  std::string colour = "blue";
+  double x = 0.0, y = 0.0, z = 0.6; ///< Centre, world frame [m].
+  double radius_m = 0.02;
+};
+
+/// The lights: a headlight at the camera and a light above the table.
+struct Lighting {
+  double intensity = 1.0;           ///< Scales both lights' ambient and diffuse parts [×], in (0, 2].
+  double tilt_deg = 0.0;            ///< The top light's direction away from straight down [deg], in [0, 60].
+  double azimuth_deg = 0.0;         ///< ... toward this azimuth about z [deg].
+};
+
 struct TabletopScene {
   double table_height = 0.40;       ///< Table top above the floor (world z) [m].
   double table_half_x = 0.50, table_half_y = 0.40;  ///< Half extents of the table top [m] (wider than the view).
@@ -40,10 +66,13 @@ struct TabletopScene {
   double camera_fovy_deg = 45.0;    ///< Vertical field of view [deg].
   int image_width = 640, image_height = 480;
   bool arm = true;                  ///< Include the 5-DOF arm (base at (0, arm_base_y) on the table top).
-  double arm_base_y = -0.45;        ///< [m], outside the camera's view of the table.
+  double arm_base_y = -0.50;        ///< [m], outside the camera's view of the table.
   std::vector<Token> tokens;
+  std::vector<Box> boxes;
+  std::vector<Marker> markers;
+  Lighting lighting;
 
-  /// Throws InputError naming a bad value, an unknown colour, a duplicate name or a token off the table.
+  /// Throws InputError naming a bad value, an unknown colour, a duplicate name or an object off the table.
   void validate() const;
   /// The MJCF model of the scene (offscreen buffer sized for the image).
   std::string mjcf() const;
@@ -52,12 +81,26 @@ struct TabletopScene {
   /// The MJCF of the arm alone (a <body> tree) and of its position actuators.
   std::string arm_xml() const;
   std::string arm_actuators_xml() const;
+  /// The token whose centre is nearest `xy` (world, m), or nullptr without tokens.
+  const Token* nearest_token(const Eigen::Vector2d& xy) const;
   /// The world position of a token's top centre [m].
   Eigen::Vector3d token_top(const Token& t) const { return {t.x, t.y, table_height + Token::kThickness}; }
 };
 
+/// How a seed varies the view: the camera's distance to the table and the lights.
+struct ViewRandomization {
+  double camera_height_min_m = 0.70, camera_height_max_m = 0.95;  ///< Camera above the table top [m].
+  double intensity_min = 0.75, intensity_max = 1.25;              ///< Lighting intensity [×].
+  double tilt_max_deg = 35.0;                                     ///< Top light tilt [deg], any azimuth.
+  void validate() const;
+};
+
+/// `base` with the camera height and the lighting drawn from `ranges`, seeded.
+TabletopScene randomize_view(TabletopScene base, std::uint64_t seed, const ViewRandomization& ranges = {});
+
 /// `count` tokens of distinct shape/size/colour at random non-overlapping positions within the camera's view,
-/// seeded. Throws InputError when they cannot all be placed.
+/// and, with the arm, within its reach (0.27 to 0.85 m from its base, where the finger can come down
+/// vertically), seeded. Throws InputError when they cannot all be placed.
 TabletopScene random_token_layout(std::uint64_t seed, int count = 6, TabletopScene base = {});
 
 }  // namespace ris::sim

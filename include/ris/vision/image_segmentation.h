@@ -26,8 +26,10 @@ enum class SegmentationMethod {
   rgb_subtraction,  ///< (1) one RGB layer minus another (e.g. B − G for blue), then a band pass or reject.
   hsv_hue,          ///< (2) band pass or reject on the hue layer.
   canny,            ///< (3) Canny edges: hollow objects whose external contours are filled.
+  depth,            ///< Beyond the thesis, for RGB-D frames: the pixels standing above the dominant plane of
+                    ///< the depth image (the table), found by RANSAC. Independent of colour and lighting.
 };
-/// "rgb", "hsv" or "canny"; throws InputError otherwise.
+/// "rgb", "hsv", "canny" or "depth"; throws InputError otherwise.
 SegmentationMethod parse_segmentation_method(const std::string& name);
 std::string to_string(SegmentationMethod m);
 
@@ -63,6 +65,17 @@ struct CannyParams {
   double blur_sigma_px = 1.0;     ///< Gaussian pre-blur [px]; 0 disables it.
 };
 
+/// The depth method: objects are what stands on the support plane. Needs a depth image and intrinsics.
+struct DepthPlaneParams {
+  double min_height_m = 0.002;     ///< Pixels at least this far above the plane are foreground [m].
+  double max_height_m = 2.0;       ///< ... and at most this far [m] (drops what hangs near the camera).
+  double inlier_m = 0.001;         ///< RANSAC inlier distance to the plane [m] (rendered depth is exact; a Kinect
+                                   ///< wants ~0.01 with min_height_m ~0.015).
+  int iterations = 200;            ///< RANSAC hypotheses [count].
+  int stride_px = 4;               ///< The plane is fitted on every stride-th pixel in both directions [px].
+  unsigned long long seed = 1;     ///< RANSAC's random draws.
+};
+
 enum class Morphology {
   closing,  ///< Dilation then erosion: fills gaps and closes Canny's edge rings. ris' default.
   opening,  ///< Erosion then dilation: removes specks. (The thesis says "closing (an erosion followed by
@@ -75,6 +88,7 @@ struct SegmentationParams {
   RgbSubtractionParams rgb;
   HsvHueParams hsv;
   CannyParams canny;
+  DepthPlaneParams depth;
   Morphology morphology = Morphology::closing;
   double kernel_percent = 1.0;   ///< Structuring element width/height as a percentage of the image width/height
                                  ///< (thesis 4.1.1), rounded to the nearest odd pixel count (at least 1).
@@ -124,21 +138,28 @@ class ImageSegmenter {
   const SegmentationParams& params() const { return params_; }
 
   /// Segments one frame. Throws InputError on an empty image, a type other than CV_8UC3, or a depth image whose
-  /// size or type does not fit.
+  /// size or type does not fit; the depth method also on a frame without depth or intrinsics.
   ImageSegmentation segment(const Frame& frame);
   ImageSegmentation segment(const cv::Mat& bgr);
   void segment(const Frame& frame, ImageSegmentation& out);
 
   /// The binary mask of the last frame, after morphology (CV_8UC1, 255 = foreground).
   const cv::Mat& mask() const { return mask_; }
+  /// The depth method's support plane of the last frame in the camera frame: n·p + d = 0, |n| = 1, the camera
+  /// on the positive side (so n·p + d is the height above the plane) [m]. Empty before a depth segmentation or
+  /// when no plane was found (then the frame has no objects).
+  const std::optional<Eigen::Vector4d>& support_plane() const { return plane_; }
 
  private:
-  void make_mask(const cv::Mat& bgr);
+  void make_mask(const Frame& frame);
+  void make_depth_mask(const Frame& frame);
   SegmentationParams params_;
   cv::Mat mask_, work_, hsv_, gray_, region_, kernel_;
   cv::Size kernel_for_;
   std::vector<std::vector<cv::Point>> contours_;
   std::vector<float> depths_;
+  std::vector<Eigen::Vector3d> samples_;
+  std::optional<Eigen::Vector4d> plane_;
 };
 
 /// JSON of one frame's result: {"width", "height", "gaze", "objects": [{"index", "features": {name: value},

@@ -1,0 +1,223 @@
+// The simulated robot in its world: the tabletop scene in MuJoCo, the arm under joint-space control, the RGB-D
+// camera, and the actions the robot performs with its finger: touch, point and draw.
+//
+// Control: each physics step the position servos get the trajectory's joint angles; the controller adds
+// gravity compensation (MuJoCo's bias forces on the arm's joints) and the damping of the commanded velocity as
+// feed-forward torques, so the arm tracks slow motions without sagging or lagging. Physics is stepped with
+// mj_step1 / mj_step2 so the feed-forward uses the current state.
+//
+// Frames: world = robot base frame, metres, z up (tabletop_scene.h). Contacts are reported by MuJoCo geom name.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core/mat.hpp>
+
+#include "ris/sim/arm.h"
+#include "ris/sim/mujoco.h"
+#include "ris/sim/tabletop_scene.h"
+#include "ris/sim/trajectory.h"
+#include "ris/vision/frame.h"
+#include "ris/vision/image_segmentation.h"
+
+namespace ris::sim {
+
+class OffscreenCamera;
+
+struct ControlParams {
+  double max_velocity_rad_s = 1.5;      ///< Joint speed limit of every planned motion [rad/s].
+  double max_acceleration_rad_s2 = 4.0; ///< Joint acceleration limit of point-to-point motions [rad/s²].
+  double settle_tolerance_rad = 1e-3;   ///< A motion has settled when every joint is this close to its goal...
+  double settle_timeout_s = 1.5;        ///< ... or after this long past the trajectory's end [s].
+  IkParams ik;
+  void validate() const;
+};
+
+/// One contact between the arm and something else.
+struct Contact {
+  std::string arm_geom;            ///< The arm's geom ("finger" for the fingertip).
+  std::string geom;                ///< What it touched: a token's, box's or marker's name, "table_top", ...
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< Contact point, world frame [m].
+  double time_s = 0.0;             ///< Simulation time [s].
+};
+
+enum class MotionStatus {
+  completed,  ///< The trajectory ran to its end and the arm settled.
+  contact,    ///< Stopped at the first contact (when asked to).
+  not_settled,  ///< Ran to its end but did not settle within the timeout (blocked, e.g. pressing on something).
+};
+std::string to_string(MotionStatus s);
+
+struct MotionResult {
+  MotionStatus status = MotionStatus::completed;
+  std::optional<Contact> first_contact;
+  double duration_s = 0.0;          ///< Simulated time the motion took [s].
+  double max_tracking_error_rad = 0.0;  ///< Largest |commanded − actual| joint angle while moving [rad].
+};
+
+enum class ActionStatus {
+  done,         ///< touch: the finger touched something; point: the finger points at the target; draw: drawn.
+  unreachable,  ///< No posture reaches the target (IK): the arm did not move.
+  no_contact,   ///< touch: the finger went down past the target and met nothing.
+  blocked,      ///< Something other than the target stopped the arm on its way.
+};
+std::string to_string(ActionStatus s);
+
+struct TouchParams {
+  double approach_height_m = 0.05;  ///< The finger comes down vertically from this far above the target [m].
+  double overshoot_m = 0.01;        ///< ... and goes at most this far below it before giving up [m].
+  double descent_speed_m_s = 0.03;  ///< [m/s]
+  double step_m = 0.002;            ///< Cartesian path resolution [m].
+  bool retract = true;              ///< Go back up after touching.
+};
+
+struct TouchResult {
+  ActionStatus status = ActionStatus::unreachable;
+  std::optional<Contact> contact;   ///< What the fingertip met first (status done or blocked).
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();
+  double miss_m = 0.0;              ///< Horizontal distance from the contact point to the target [m] (done).
+  std::string message;              ///< Why, for statuses other than done.
+};
+
+struct PointParams {
+  double standoff_m = 0.10;         ///< The fingertip stops this far short of the target, aiming at it [m].
+};
+
+struct PointResult {
+  ActionStatus status = ActionStatus::unreachable;
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();
+  Eigen::Vector3d tip = Eigen::Vector3d::Zero();    ///< Where the fingertip ended [m].
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< The finger's direction [unit].
+  /// The position pointed at: the point on the finger's ray at the commanded standoff from the tip [m].
+  Eigen::Vector3d pointed = Eigen::Vector3d::Zero();
+  double miss_m = 0.0;              ///< Distance from the target to the finger's ray [m].
+  std::string message;
+};
+
+/// A rectangle of the table top to draw on, axis-aligned with the world: sheet coordinates (x right = world +x,
+/// y up = world +y, origin at the bottom-left corner) [m]. The camera sees it as a canvas (right = +x, down = −y).
+struct DrawingSheet {
+  double centre_x = 0.0, centre_y = 0.0;  ///< World position of the sheet's centre [m].
+  double width_m = 0.2, height_m = 0.2;
+  Eigen::Vector2d to_world(const Eigen::Vector2d& sheet) const {
+    return {centre_x - width_m / 2 + sheet.x(), centre_y - height_m / 2 + sheet.y()};
+  }
+  Eigen::Vector2d to_sheet(const Eigen::Vector2d& world) const {
+    return {world.x() - centre_x + width_m / 2, world.y() - centre_y + height_m / 2};
+  }
+  void validate() const;
+};
+
+struct DrawParams {
+  double pen_up_m = 0.02;           ///< Height of the pen between strokes [m].
+  double press_m = 0.001;           ///< The pen is commanded this far below the surface while drawing [m].
+  double speed_m_s = 0.03;          ///< Drawing speed [m/s].
+  double step_m = 0.002;            ///< Cartesian path resolution [m].
+};
+
+/// The pen's trace: what the fingertip drew on the table, as polylines of contact points (world frame, m).
+using Ink = std::vector<std::vector<Eigen::Vector3d>>;
+
+struct DrawResult {
+  ActionStatus status = ActionStatus::unreachable;
+  Ink ink;                          ///< The trace of this drawing.
+  double duration_s = 0.0;          ///< Simulated time [s].
+  std::string message;
+};
+
+/// The trace rasterized onto its sheet, as a scan of the paper: `width_px` × `height_px` (the sheet's x to the
+/// right, y up), `pen_width_m` wide lines of `bgr` on `background`.
+cv::Mat capture_ink(const Ink& ink, const DrawingSheet& sheet, int width_px, int height_px, double pen_width_m,
+                    const cv::Scalar& bgr = {255, 255, 255}, const cv::Scalar& background = {0, 0, 0});
+
+/// The segmentation that finds the scene's objects in the simulated camera's frames: the depth method (what stands
+/// on the table), closing over 0.5 % of the image, objects of at least 60 px.
+vision::SegmentationParams tabletop_segmentation();
+
+class SimWorld {
+ public:
+  /// Builds the scene's model (it must have the arm) and puts the arm at home. Throws InputError on a bad scene.
+  explicit SimWorld(TabletopScene scene, ControlParams control = {});
+  ~SimWorld();
+  SimWorld(const SimWorld&) = delete;
+  SimWorld& operator=(const SimWorld&) = delete;
+
+  const TabletopScene& scene() const { return scene_; }
+  const Model& model() const { return model_; }
+  Data& data() { return data_; }
+  const Arm& arm() const { return arm_; }
+  const JointLimits& limits() const { return limits_; }
+  double time_s() const;
+
+  /// The arm's current joint angles [rad] and the fingertip's world position [m].
+  Eigen::VectorXd joints() const;
+  Eigen::Vector3d tip() const;
+  /// The home posture: upright, out of the camera's view.
+  Eigen::VectorXd home() const;
+
+  /// Renders the RGB-D camera (created on first use; throws std::runtime_error without EGL). The frame shows the
+  /// ink drawn so far.
+  const vision::Frame& render();
+  /// Calls `sink` with a rendered frame every 1/fps of simulated time while the arm moves; nullptr stops.
+  void record(std::function<void(const vision::Frame&)> sink, double fps = 25.0);
+
+  /// Moves a marker (by name) to `position` [m].
+  void set_marker(const std::string& name, const Eigen::Vector3d& position);
+  /// Advances the simulation `seconds` holding the arm's current command.
+  void wait(double seconds);
+
+  /// Runs a joint trajectory from the arm's current posture; with `stop_on_contact`, halts at the first contact
+  /// between the arm and anything else. Throws InputError when the trajectory violates the limits.
+  MotionResult execute(const JointTrajectory& trajectory, bool stop_on_contact = false);
+  /// A point-to-point motion to `q`.
+  MotionResult move_to(const Eigen::VectorXd& q, bool stop_on_contact = false);
+
+  /// Reaches down vertically onto `position` (e.g. a token's top centre) and reports what the fingertip met.
+  TouchResult touch(const Eigen::Vector3d& position, const TouchParams& params = {});
+  /// Points the finger at `position` from `standoff_m` away, along the line from the shoulder.
+  PointResult point(const Eigen::Vector3d& position, const PointParams& params = {});
+  /// Draws `strokes` (polylines in sheet coordinates [m]) with the fingertip as a pen on `sheet`.
+  DrawResult draw(const std::vector<std::vector<Eigen::Vector2d>>& strokes, const DrawingSheet& sheet,
+                  const DrawParams& params = {});
+  /// Everything drawn since the world was made.
+  const Ink& ink() const { return ink_; }
+  void set_ink_colour(const cv::Scalar& bgr) { ink_bgr_ = bgr; }
+
+ private:
+  void step(const Eigen::VectorXd& command, const Eigen::VectorXd& command_velocity);
+  std::optional<Contact> arm_contact() const;
+  std::optional<Eigen::VectorXd> closed_form(const IkTarget& target, bool elbow_up) const;
+  std::optional<Eigen::VectorXd> solve(const IkTarget& target, const Eigen::VectorXd& from, std::string* why) const;
+  std::optional<std::vector<Eigen::VectorXd>> line(const Eigen::Vector3d& from, const Eigen::Vector3d& to,
+                                                   const Eigen::Vector3d& axis, double step_m, Eigen::VectorXd q,
+                                                   std::string* why) const;
+  MotionResult follow(const std::vector<Eigen::VectorXd>& path, double speed_m_s, double step_m, bool stop_on_contact);
+  void maybe_record();
+
+  TabletopScene scene_;
+  ControlParams control_;
+  Model model_;
+  Data data_;
+  Arm arm_;
+  JointLimits limits_;
+  Eigen::Vector3d shoulder_ = Eigen::Vector3d::Zero();  ///< j2's position [m]
+  double upper_m_ = 0.0, fore_m_ = 0.0, hand_m_ = 0.0;  ///< Link lengths: j2→j3, j3→j4, j4→tip [m]
+  std::vector<int> actuators_;
+  std::vector<bool> arm_geom_;      ///< Per geom: part of the arm.
+  int finger_geom_ = -1, table_geom_ = -1;
+  std::unique_ptr<OffscreenCamera> camera_;
+  vision::Frame frame_;
+  std::function<void(const vision::Frame&)> recorder_;
+  double record_period_s_ = 0.04, next_record_s_ = 0.0;
+  Ink ink_;
+  Ink* drawing_ = nullptr;          ///< The trace being drawn (during draw()).
+  bool pen_down_ = false;
+  cv::Scalar ink_bgr_{40, 40, 40};
+};
+
+}  // namespace ris::sim

@@ -1,0 +1,487 @@
+#include "ris/sim/world.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <opencv2/imgproc.hpp>
+
+#include "ris/core/error.h"
+#include "ris/sim/offscreen_camera.h"
+
+namespace ris::sim {
+
+std::string to_string(MotionStatus s) {
+  switch (s) {
+    case MotionStatus::completed: return "completed";
+    case MotionStatus::contact: return "contact";
+    case MotionStatus::not_settled: return "not_settled";
+  }
+  return "?";
+}
+
+std::string to_string(ActionStatus s) {
+  switch (s) {
+    case ActionStatus::done: return "done";
+    case ActionStatus::unreachable: return "unreachable";
+    case ActionStatus::no_contact: return "no_contact";
+    case ActionStatus::blocked: return "blocked";
+  }
+  return "?";
+}
+
+void ControlParams::validate() const {
+  if (!(max_velocity_rad_s > 0.0 && max_velocity_rad_s < 20.0))
+    throw InputError(fmt::format("control: max_velocity_rad_s = {} must be in (0, 20)", max_velocity_rad_s));
+  if (!(max_acceleration_rad_s2 > 0.0 && max_acceleration_rad_s2 < 100.0))
+    throw InputError(fmt::format("control: max_acceleration_rad_s2 = {} must be in (0, 100)", max_acceleration_rad_s2));
+  if (!(settle_tolerance_rad > 0.0)) throw InputError(fmt::format("control: settle_tolerance_rad = {} must be positive", settle_tolerance_rad));
+  if (!(settle_timeout_s >= 0.0)) throw InputError(fmt::format("control: settle_timeout_s = {} must be >= 0", settle_timeout_s));
+  ik.validate();
+}
+
+void DrawingSheet::validate() const {
+  if (!(width_m > 0.0 && height_m > 0.0 && std::isfinite(centre_x) && std::isfinite(centre_y)))
+    throw InputError(fmt::format("drawing sheet: {} x {} m at ({}, {}) must have a positive size and a finite centre",
+                                 width_m, height_m, centre_x, centre_y));
+}
+
+cv::Mat capture_ink(const Ink& ink, const DrawingSheet& sheet, int width_px, int height_px, double pen_width_m,
+                    const cv::Scalar& bgr, const cv::Scalar& background) {
+  sheet.validate();
+  if (width_px < 1 || height_px < 1) throw InputError(fmt::format("capture: {}x{} px must be positive", width_px, height_px));
+  cv::Mat image(height_px, width_px, CV_8UC3, background);
+  const double sx = width_px / sheet.width_m, sy = height_px / sheet.height_m;
+  constexpr int kShift = 4;  // sub-pixel coordinates
+  auto px = [&](const Eigen::Vector3d& w) {
+    const Eigen::Vector2d s = sheet.to_sheet(w.head<2>());
+    return cv::Point(int(std::lround((s.x() * sx - 0.5) * (1 << kShift))),
+                     int(std::lround(((sheet.height_m - s.y()) * sy - 0.5) * (1 << kShift))));
+  };
+  const int thickness = std::max(1, int(std::lround(pen_width_m * 0.5 * (sx + sy))));
+  for (const auto& line : ink) {
+    if (line.size() == 1) cv::circle(image, px(line[0]), (thickness << kShift) / 2, bgr, cv::FILLED, cv::LINE_AA, kShift);
+    for (std::size_t k = 1; k < line.size(); ++k)
+      cv::line(image, px(line[k - 1]), px(line[k]), bgr, thickness, cv::LINE_AA, kShift);
+  }
+  return image;
+}
+
+vision::SegmentationParams tabletop_segmentation() {
+  vision::SegmentationParams p;
+  p.method = vision::SegmentationMethod::depth;
+  p.kernel_percent = 0.5;
+  p.min_area_px = 60;
+  return p;
+}
+
+// ---- the world -----------------------------------------------------------------------------------------------
+
+SimWorld::SimWorld(TabletopScene scene, ControlParams control)
+    : scene_(std::move(scene)),
+      control_(control),
+      model_([&] {
+        if (!scene_.arm) throw InputError("sim world: the scene has no arm (set \"arm\": true)");
+        return Model::from_xml(scene_.mjcf());
+      }()),
+      data_(model_),
+      arm_(model_) {
+  control_.validate();
+  limits_ = JointLimits::of(arm_, control_.max_velocity_rad_s, control_.max_acceleration_rad_s2);
+  const mjModel* m = model_.get();
+  for (const char* j : {"j1", "j2", "j3", "j4", "j5"}) actuators_.push_back(model_.id(mjOBJ_ACTUATOR, j));
+  const int base = model_.id(mjOBJ_BODY, "arm_base");
+  arm_geom_.assign(std::size_t(m->ngeom), false);
+  for (int g = 0; g < m->ngeom; ++g)
+    for (int b = m->geom_bodyid[g]; b > 0; b = m->body_parentid[b])
+      if (b == base) arm_geom_[std::size_t(g)] = true;
+  finger_geom_ = model_.id(mjOBJ_GEOM, "finger");
+  table_geom_ = model_.id(mjOBJ_GEOM, "table_top");
+  // The arm's geometry, measured upright (q = 0): shoulder (j2), elbow (j3), wrist (j4) and the tip.
+  {
+    mjData* d = data_.get();
+    mj_kinematics(m, d);
+    auto body = [&](const char* name) {
+      const mjtNum* x = d->xpos + 3 * model_.id(mjOBJ_BODY, name);
+      return Eigen::Vector3d(x[0], x[1], x[2]);
+    };
+    shoulder_ = body("link2");
+    const mjtNum* t = d->site_xpos + 3 * arm_.tip_site();
+    upper_m_ = (body("link3") - shoulder_).norm();
+    fore_m_ = (body("link4") - body("link3")).norm();
+    hand_m_ = (Eigen::Vector3d(t[0], t[1], t[2]) - body("link4")).norm();
+  }
+  // Home: upright, commanded there, settled.
+  const Eigen::VectorXd q = home();
+  mjData* d = data_.get();
+  for (std::size_t i = 0; i < actuators_.size(); ++i) {
+    d->qpos[arm_.qpos_addresses()[i]] = q[Eigen::Index(i)];
+    d->ctrl[actuators_[i]] = q[Eigen::Index(i)];
+  }
+  mj_forward(m, d);
+  wait(0.2);
+}
+
+SimWorld::~SimWorld() = default;
+
+double SimWorld::time_s() const { return data_.get()->time; }
+
+Eigen::VectorXd SimWorld::joints() const {
+  Eigen::VectorXd q(Eigen::Index(arm_.dof()));
+  for (std::size_t i = 0; i < arm_.dof(); ++i) q[Eigen::Index(i)] = data_.get()->qpos[arm_.qpos_addresses()[i]];
+  return q;
+}
+
+Eigen::Vector3d SimWorld::tip() const {
+  const mjtNum* x = data_.get()->site_xpos + 3 * arm_.tip_site();
+  return {x[0], x[1], x[2]};
+}
+
+Eigen::VectorXd SimWorld::home() const { return Eigen::VectorXd::Zero(Eigen::Index(arm_.dof())); }
+
+const vision::Frame& SimWorld::render() {
+  if (!camera_) camera_ = std::make_unique<OffscreenCamera>(model_, "rgbd", scene_.image_width, scene_.image_height);
+  SceneLines lines;
+  lines.polylines = &ink_;
+  lines.rgba = {float(ink_bgr_[2] / 255.0), float(ink_bgr_[1] / 255.0), float(ink_bgr_[0] / 255.0), 1.0f};
+  camera_->render(model_, data_, frame_, lines);
+  return frame_;
+}
+
+void SimWorld::record(std::function<void(const vision::Frame&)> sink, double fps) {
+  if (sink && !(fps > 0.0 && fps <= 1000.0)) throw InputError(fmt::format("record: fps = {} must be in (0, 1000]", fps));
+  recorder_ = std::move(sink);
+  record_period_s_ = 1.0 / fps;
+  next_record_s_ = time_s();
+}
+
+void SimWorld::maybe_record() {
+  if (!recorder_ || time_s() + 1e-9 < next_record_s_) return;
+  next_record_s_ += record_period_s_;
+  recorder_(render());
+}
+
+void SimWorld::set_marker(const std::string& name, const Eigen::Vector3d& position) {
+  if (!position.allFinite()) throw InputError(fmt::format("marker '{}': the position is not finite", name));
+  const mjModel* m = model_.get();
+  const int body = model_.id(mjOBJ_BODY, name);
+  const int mocap = m->body_mocapid[body];
+  if (mocap < 0) throw InputError(fmt::format("'{}' is not a marker (a mocap body)", name));
+  for (int k = 0; k < 3; ++k) data_.get()->mocap_pos[3 * mocap + k] = position[k];
+  mj_forward(m, data_.get());
+}
+
+void SimWorld::step(const Eigen::VectorXd& command, const Eigen::VectorXd& command_velocity) {
+  const mjModel* m = model_.get();
+  mjData* d = data_.get();
+  mj_step1(m, d);
+  for (std::size_t i = 0; i < actuators_.size(); ++i) {
+    const int dof = arm_.dof_addresses()[i];
+    d->ctrl[actuators_[i]] = command[Eigen::Index(i)];
+    // Feed-forward: gravity and Coriolis (MuJoCo's bias force) and the joint damping at the commanded speed.
+    d->qfrc_applied[dof] = d->qfrc_bias[dof] + m->dof_damping[dof] * command_velocity[Eigen::Index(i)];
+  }
+  mj_step2(m, d);
+  if (drawing_) {
+    // The pen's trace: where the fingertip touches the table (a contact), or all but touches it (within
+    // kInkGap, a felt tip's give), so a bouncing pen still draws a line.
+    constexpr double kInkGap = 0.0005;  // [m]
+    std::optional<Eigen::Vector3d> at;
+    for (int c = 0; c < d->ncon && !at; ++c) {
+      const mjContact& con = d->contact[c];
+      if ((con.geom1 == finger_geom_ && con.geom2 == table_geom_) || (con.geom2 == finger_geom_ && con.geom1 == table_geom_))
+        at = Eigen::Vector3d(con.pos[0], con.pos[1], scene_.table_height);
+    }
+    const Eigen::Vector3d t = tip();
+    if (!at && t.z() <= scene_.table_height + kInkGap) at = Eigen::Vector3d(t.x(), t.y(), scene_.table_height);
+    if (at) {
+      at->z() += 0.0005;  // the ink lies on the paper
+      if (!pen_down_) drawing_->emplace_back();
+      if (drawing_->back().empty() || (drawing_->back().back() - *at).norm() > 2e-4) drawing_->back().push_back(*at);
+    }
+    pen_down_ = at.has_value();
+  }
+  maybe_record();
+}
+
+void SimWorld::wait(double seconds) {
+  const Eigen::VectorXd hold = [&] {
+    Eigen::VectorXd q(Eigen::Index(actuators_.size()));
+    for (std::size_t i = 0; i < actuators_.size(); ++i) q[Eigen::Index(i)] = data_.get()->ctrl[actuators_[i]];
+    return q;
+  }();
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(hold.size());
+  const double end = time_s() + seconds;
+  while (time_s() < end) step(hold, zero);
+}
+
+std::optional<Contact> SimWorld::arm_contact() const {
+  const mjModel* m = model_.get();
+  const mjData* d = data_.get();
+  for (int c = 0; c < d->ncon; ++c) {
+    const mjContact& con = d->contact[c];
+    const bool a1 = arm_geom_[std::size_t(con.geom1)], a2 = arm_geom_[std::size_t(con.geom2)];
+    if (a1 == a2) continue;  // arm-arm (or neither)
+    const int arm_g = a1 ? con.geom1 : con.geom2, other = a1 ? con.geom2 : con.geom1;
+    Contact out;
+    const char* an = mj_id2name(m, mjOBJ_GEOM, arm_g);
+    const char* on = mj_id2name(m, mjOBJ_GEOM, other);
+    out.arm_geom = an ? an : fmt::format("geom {}", arm_g);
+    out.geom = on ? on : fmt::format("geom {}", other);
+    out.position = Eigen::Vector3d(con.pos[0], con.pos[1], con.pos[2]);
+    out.time_s = d->time;
+    return out;
+  }
+  return std::nullopt;
+}
+
+MotionResult SimWorld::execute(const JointTrajectory& trajectory, bool stop_on_contact) {
+  if (trajectory.empty()) throw InputError("execute: the trajectory is empty");
+  if (const std::string v = trajectory.violation(limits_); !v.empty())
+    throw InputError("execute: the trajectory leaves the arm's limits: " + v);
+  MotionResult r;
+  const double start = time_s(), t0 = trajectory.times().front();
+  const double dt = model_.get()->opt.timestep;
+  auto commanded = [&](double t) { return trajectory.at(t0 + t); };
+  while (true) {
+    const double t = time_s() - start;
+    const bool moving = t <= trajectory.duration();
+    const Eigen::VectorXd q = commanded(t);
+    const Eigen::VectorXd v = moving ? Eigen::VectorXd((commanded(t + dt) - q) / dt) : Eigen::VectorXd::Zero(q.size());
+    step(q, v);
+    const Eigen::VectorXd err = (joints() - q).cwiseAbs();
+    if (moving) r.max_tracking_error_rad = std::max(r.max_tracking_error_rad, err.maxCoeff());
+    if (stop_on_contact) {
+      if (auto c = arm_contact()) {
+        r.status = MotionStatus::contact;
+        r.first_contact = c;
+        // Hold where the arm is now.
+        const Eigen::VectorXd here = joints();
+        for (std::size_t i = 0; i < actuators_.size(); ++i) data_.get()->ctrl[actuators_[i]] = here[Eigen::Index(i)];
+        break;
+      }
+    }
+    if (!moving) {
+      if (err.maxCoeff() < control_.settle_tolerance_rad) break;
+      if (t > trajectory.duration() + control_.settle_timeout_s) {
+        r.status = MotionStatus::not_settled;
+        break;
+      }
+    }
+  }
+  r.duration_s = time_s() - start;
+  return r;
+}
+
+MotionResult SimWorld::move_to(const Eigen::VectorXd& q, bool stop_on_contact) {
+  return execute(plan_point_to_point(joints(), q, limits_), stop_on_contact);
+}
+
+std::optional<Eigen::VectorXd> SimWorld::solve(const IkTarget& target, const Eigen::VectorXd& from, std::string* why) const {
+  // From the current posture first (the nearest solution), then from the arm's closed-form solution (elbow up,
+  // then down), which gradient steps from the upright home's singularity often cannot reach.
+  IkResult r = arm_.solve(model_, target, from, control_.ik);
+  if (r.status == IkStatus::converged) return r.q;
+  for (const bool elbow_up : {true, false}) {
+    const auto seed = closed_form(target, elbow_up);
+    if (!seed) continue;
+    const IkResult again = arm_.solve(model_, target, *seed, control_.ik);
+    if (again.status == IkStatus::converged) return again.q;
+    if (again.residual_m < r.residual_m) r = again;
+  }
+  if (why)
+    *why = fmt::format("no posture puts the fingertip at ({:.3f}, {:.3f}, {:.3f}) m{}: the closest is {:.1f} mm away{}",
+                       target.position.x(), target.position.y(), target.position.z(),
+                       target.axis ? " with the finger along the asked axis" : "", 1000.0 * r.residual_m,
+                       target.axis ? fmt::format(", {:.1f}° off the axis", r.axis_error_deg) : std::string());
+  return std::nullopt;
+}
+
+std::optional<Eigen::VectorXd> SimWorld::closed_form(const IkTarget& target, bool elbow_up) const {
+  // j1 turns the arm's plane (the y-z plane at j1 = 0) toward the target; j2..j4 pitch within it: a link at
+  // cumulative pitch θ points (forward, up) = (−sin θ, cos θ). The hand (wrist to tip) follows the target axis
+  // (projected on the plane), or points down without one.
+  const Eigen::Vector3d rel = target.position - shoulder_;
+  const double j1 = std::atan2(-rel.x(), rel.y());
+  const Eigen::Vector2d forward_dir(-std::sin(j1), std::cos(j1));
+  Eigen::Vector3d axis = target.axis ? target.axis->normalized() : Eigen::Vector3d(0, 0, -1);
+  const double a_f = axis.head<2>().dot(forward_dir), a_u = axis.z();
+  if (std::hypot(a_f, a_u) < 1e-6) return std::nullopt;
+  const double pitch_hand = -std::atan2(a_f, a_u);
+  const double f = rel.head<2>().dot(forward_dir) - hand_m_ * (-std::sin(pitch_hand));
+  const double u = rel.z() - hand_m_ * std::cos(pitch_hand);
+  const double d = std::hypot(f, u);
+  if (d > upper_m_ + fore_m_ || d < std::abs(upper_m_ - fore_m_) || d < 1e-9) return std::nullopt;
+  const double pitch_wrist = -std::atan2(f, u);
+  const double alpha = std::acos(std::clamp((upper_m_ * upper_m_ + d * d - fore_m_ * fore_m_) / (2 * upper_m_ * d), -1.0, 1.0));
+  // Elbow up: the upper arm turned back toward the vertical (a pitch nearer 0 than the wrist's direction).
+  const double j2 = pitch_wrist + ((pitch_wrist < 0) == elbow_up ? alpha : -alpha);
+  const Eigen::Vector2d elbow(-upper_m_ * std::sin(j2), upper_m_ * std::cos(j2));
+  const double pitch_fore = -std::atan2(f - elbow.x(), u - elbow.y());
+  Eigen::VectorXd q(5);
+  q << j1, j2, pitch_fore - j2, pitch_hand - pitch_fore, 0.0;
+  for (Eigen::Index i = 0; i < 5; ++i) q[i] = std::remainder(q[i], 2 * M_PI);
+  q = q.cwiseMax(arm_.lower()).cwiseMin(arm_.upper());
+  return q;
+}
+
+std::optional<std::vector<Eigen::VectorXd>> SimWorld::line(const Eigen::Vector3d& from, const Eigen::Vector3d& to,
+                                                           const Eigen::Vector3d& axis, double step_m, Eigen::VectorXd q,
+                                                           std::string* why) const {
+  const int steps = std::max(1, int(std::ceil((to - from).norm() / step_m)));
+  std::vector<Eigen::VectorXd> path{q};
+  for (int k = 1; k <= steps; ++k) {
+    const auto next = solve({from + (to - from) * (double(k) / steps), axis}, q, why);
+    if (!next) return std::nullopt;
+    q = *next;
+    path.push_back(q);
+  }
+  return path;
+}
+
+MotionResult SimWorld::follow(const std::vector<Eigen::VectorXd>& path, double speed_m_s, double step_m,
+                              bool stop_on_contact) {
+  const std::vector<double> seg(path.size() - 1, step_m / speed_m_s);
+  return execute(plan_through(path, limits_, seg), stop_on_contact);
+}
+
+TouchResult SimWorld::touch(const Eigen::Vector3d& position, const TouchParams& p) {
+  if (!position.allFinite()) throw InputError("touch: the target position is not finite");
+  if (!(p.approach_height_m > 0 && p.overshoot_m >= 0 && p.descent_speed_m_s > 0 && p.step_m > 0))
+    throw InputError(fmt::format("touch: approach {} m, overshoot {} m, speed {} m/s and step {} m must be positive",
+                                 p.approach_height_m, p.overshoot_m, p.descent_speed_m_s, p.step_m));
+  TouchResult r;
+  r.target = position;
+  const Eigen::Vector3d down(0, 0, -1), above = position + Eigen::Vector3d(0, 0, p.approach_height_m),
+                        below = position - Eigen::Vector3d(0, 0, p.overshoot_m);
+  // Plan everything before moving, so an unreachable target leaves the arm where it was.
+  const auto q_above = solve({above, down}, joints(), &r.message);
+  if (!q_above) return r;
+  const auto descent = line(above, below, down, p.step_m, *q_above, &r.message);
+  if (!descent) return r;
+  MotionResult approach = move_to(*q_above, true);
+  if (approach.status == MotionStatus::contact) {
+    r.status = ActionStatus::blocked;
+    r.contact = approach.first_contact;
+    r.message = fmt::format("the {} hit '{}' on the way above the target", r.contact->arm_geom, r.contact->geom);
+    return r;
+  }
+  const MotionResult down_r = follow(*descent, p.descent_speed_m_s, p.step_m, true);
+  if (down_r.status == MotionStatus::contact) {
+    r.contact = down_r.first_contact;
+    r.status = r.contact->arm_geom == "finger" ? ActionStatus::done : ActionStatus::blocked;
+    r.miss_m = (r.contact->position - position).head<2>().norm();
+    if (r.status == ActionStatus::blocked)
+      r.message = fmt::format("the {} hit '{}' before the fingertip reached the target", r.contact->arm_geom, r.contact->geom);
+  } else {
+    r.status = ActionStatus::no_contact;
+    r.message = fmt::format("the fingertip went {:.0f} mm below the target and touched nothing", 1000.0 * p.overshoot_m);
+  }
+  if (p.retract) {
+    wait(0.1);
+    if (const auto up = line(tip(), above, down, p.step_m, joints(), nullptr)) follow(*up, 2 * p.descent_speed_m_s, p.step_m, false);
+  }
+  return r;
+}
+
+PointResult SimWorld::point(const Eigen::Vector3d& position, const PointParams& p) {
+  if (!position.allFinite()) throw InputError("point: the target position is not finite");
+  if (!(p.standoff_m > 0.0)) throw InputError(fmt::format("point: standoff_m = {} must be positive", p.standoff_m));
+  PointResult r;
+  r.target = position;
+  const mjtNum* s = data_.get()->xpos + 3 * model_.id(mjOBJ_BODY, "link2");
+  const Eigen::Vector3d shoulder(s[0], s[1], s[2]);
+  Eigen::Vector3d u = position - shoulder;
+  if (u.norm() <= p.standoff_m + 0.05) {
+    r.message = fmt::format("the target is {:.0f} mm from the shoulder, too close to point at", 1000.0 * u.norm());
+    return r;
+  }
+  u.normalize();
+  const auto q = solve({position - p.standoff_m * u, u}, joints(), &r.message);
+  if (!q) return r;
+  const MotionResult m = move_to(*q, true);
+  r.tip = tip();
+  const mjtNum* x = data_.get()->site_xmat + 9 * arm_.tip_site();
+  r.axis = Eigen::Vector3d(x[2], x[5], x[8]);
+  r.pointed = r.tip + p.standoff_m * r.axis;
+  const Eigen::Vector3d w = position - r.tip;
+  r.miss_m = (w - w.dot(r.axis) * r.axis).norm();
+  if (m.status == MotionStatus::contact) {
+    r.status = ActionStatus::blocked;
+    r.message = fmt::format("the {} hit '{}' on the way", m.first_contact->arm_geom, m.first_contact->geom);
+  } else {
+    r.status = ActionStatus::done;
+  }
+  return r;
+}
+
+DrawResult SimWorld::draw(const std::vector<std::vector<Eigen::Vector2d>>& strokes, const DrawingSheet& sheet,
+                          const DrawParams& p) {
+  sheet.validate();
+  if (!(p.pen_up_m > 0 && p.press_m >= 0 && p.speed_m_s > 0 && p.step_m > 0))
+    throw InputError(fmt::format("draw: pen_up {} m, press {} m, speed {} m/s and step {} m must be positive", p.pen_up_m,
+                                 p.press_m, p.speed_m_s, p.step_m));
+  DrawResult r;
+  const Eigen::Vector3d down(0, 0, -1);
+  const double z_paper = scene_.table_height, z_pen = z_paper - p.press_m, z_up = z_paper + p.pen_up_m;
+  auto world = [&](const Eigen::Vector2d& s, double z) {
+    const Eigen::Vector2d w = sheet.to_world(s);
+    return Eigen::Vector3d(w.x(), w.y(), z);
+  };
+  for (const auto& stroke : strokes)
+    for (const auto& pt : stroke)
+      if (!pt.allFinite() || pt.x() < -1e-9 || pt.y() < -1e-9 || pt.x() > sheet.width_m + 1e-9 || pt.y() > sheet.height_m + 1e-9)
+        throw InputError(fmt::format("draw: stroke point ({}, {}) m lies off the {} x {} m sheet", pt.x(), pt.y(),
+                                     sheet.width_m, sheet.height_m));
+  // Plan every stroke first (pen up above its start, down, along, up), so an unreachable drawing does not start.
+  struct Planned {
+    Eigen::VectorXd above;
+    std::vector<Eigen::VectorXd> down, along, up;
+  };
+  std::vector<Planned> plans;
+  Eigen::VectorXd q = joints();
+  for (const auto& stroke : strokes) {
+    if (stroke.empty()) continue;
+    Planned pl;
+    const auto above = solve({world(stroke.front(), z_up), down}, q, &r.message);
+    if (!above) return r;
+    pl.above = *above;
+    auto d = line(world(stroke.front(), z_up), world(stroke.front(), z_pen), down, p.step_m, *above, &r.message);
+    if (!d) return r;
+    pl.down = *d;
+    std::vector<Eigen::VectorXd> along{pl.down.back()};
+    for (std::size_t k = 1; k < stroke.size(); ++k) {
+      auto seg = line(world(stroke[k - 1], z_pen), world(stroke[k], z_pen), down, p.step_m, along.back(), &r.message);
+      if (!seg) return r;
+      along.insert(along.end(), seg->begin() + 1, seg->end());
+    }
+    pl.along = along;
+    auto u = line(world(stroke.back(), z_pen), world(stroke.back(), z_up), down, p.step_m, along.back(), &r.message);
+    if (!u) return r;
+    pl.up = *u;
+    q = pl.up.back();
+    plans.push_back(std::move(pl));
+  }
+  const double start = time_s();
+  drawing_ = &r.ink;
+  pen_down_ = false;
+  for (const Planned& pl : plans) {
+    const MotionResult a = move_to(pl.above, true);
+    if (a.status == MotionStatus::contact) {
+      r.status = ActionStatus::blocked;
+      r.message = fmt::format("the {} hit '{}' on the way to the sheet", a.first_contact->arm_geom, a.first_contact->geom);
+      break;
+    }
+    follow(pl.down, p.speed_m_s, p.step_m, false);
+    follow(pl.along, p.speed_m_s, p.step_m, false);
+    follow(pl.up, p.speed_m_s, p.step_m, false);
+    r.status = ActionStatus::done;
+  }
+  drawing_ = nullptr;
+  pen_down_ = false;
+  if (plans.empty()) r.status = ActionStatus::done;
+  r.duration_s = time_s() - start;
+  ink_.insert(ink_.end(), r.ink.begin(), r.ink.end());
+  return r;
+}
+
+}  // namespace ris::sim

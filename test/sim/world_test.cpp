@@ -1,0 +1,189 @@
+#include "ris/sim/world.h"
+
+#include <gtest/gtest.h>
+
+#include <iostream>
+#include <opencv2/imgproc.hpp>
+
+#include "ris/core/error.h"
+#include "ris/vision/image_features.h"
+#include "sim/sim_fixture.h"
+#include "support/test_util.h"
+
+namespace ris::sim {
+namespace {
+
+using test::MujocoTest;
+
+TEST_F(MujocoTest, PointToPointTrajectoriesStayWithinLimitsAndStartAndEndAtRest) {
+  const TabletopScene scene;
+  const Model model = Model::from_xml(scene.mjcf());
+  const Arm arm(model);
+  const JointLimits limits = JointLimits::of(arm, 1.0, 3.0);
+  Eigen::VectorXd q0(5), q1(5);
+  q0 << 0.1, -0.5, 1.0, 0.3, 0.0;
+  q1 << -1.2, 0.4, -0.8, 1.0, 2.0;
+  const JointTrajectory t = plan_point_to_point(q0, q1, limits, 0.005);
+  EXPECT_EQ(t.violation(limits), "");
+  EXPECT_LT((t.at(0.0) - q0).norm(), 1e-12);
+  EXPECT_LT((t.at(t.duration()) - q1).norm(), 1e-12);
+  // The slowest joint (j5, 2 rad) sets the time: peak speed 1.875 Δ/T within 1 rad/s.
+  EXPECT_NEAR(t.duration(), 1.875 * 2.0 / 1.0, 0.01);
+  const double dt = 0.005;
+  EXPECT_LT((t.at(dt) - q0).norm() / dt, 0.01);                     // starts at rest
+  EXPECT_LT((t.at(t.duration()) - t.at(t.duration() - dt)).norm() / dt, 0.01);  // ends at rest
+  // A hand-made trajectory that is too fast or leaves the range is caught, naming the joint.
+  JointTrajectory fast;
+  fast.append(0.0, q0);
+  fast.append(0.1, q1);
+  EXPECT_NE(fast.violation(limits).find("joint 0"), std::string::npos);
+  Eigen::VectorXd out = q1;
+  out[2] = 3.0;
+  RIS_EXPECT_THROW_MSG(plan_point_to_point(q0, out, limits), InputError, "joint 2", "outside");
+  RIS_EXPECT_THROW_MSG(fast.append(0.05, q0), InputError, "does not follow");
+  const JointTrajectory through = plan_through({q0, q1, q0}, limits, {0.5, 10.0});
+  EXPECT_EQ(through.violation(limits), "");
+  EXPECT_NEAR(through.times()[2] - through.times()[1], 10.0, 1e-12);
+}
+
+TEST_F(MujocoTest, TheArmTracksItsTrajectoriesAndSettles) {
+  SimWorld world(TabletopScene{});
+  Eigen::VectorXd goal(5);
+  goal << 0.6, -0.7, -1.2, -0.9, 0.5;
+  const MotionResult r = world.move_to(goal);
+  EXPECT_EQ(r.status, MotionStatus::completed);
+  EXPECT_LT((world.joints() - goal).cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_LT(r.max_tracking_error_rad, 0.05) << "gravity and damping feed-forward keep the lag small";
+  // Holding still: no drift under gravity.
+  world.wait(1.0);
+  EXPECT_LT((world.joints() - goal).cwiseAbs().maxCoeff(), 1e-3);
+}
+
+// The touching figure: perceive the tokens with the simulated camera, touch each at its perceived top centre;
+// the fingertip must meet that very token within 5 mm of its true centre.
+TEST_F(MujocoTest, TouchesEveryPerceivedTokenWithinFiveMillimetresOverTwentyLayouts) {
+  vision::ImageSegmenter segmenter(tabletop_segmentation());
+  double worst = 0.0;
+  int touches = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    SimWorld world(random_token_layout(seed, 5, randomize_view(TabletopScene{}, seed)));
+    const vision::ImageSegmentation seen = segmenter.segment(world.render());
+    ASSERT_EQ(seen.objects.size(), world.scene().tokens.size()) << "seed " << seed;
+    for (const auto& object : seen.objects) {
+      ASSERT_TRUE(object.robot);
+      const Token* intended = world.scene().nearest_token(object.robot->head<2>());
+      const TouchResult r = world.touch(*object.robot);
+      ASSERT_EQ(r.status, ActionStatus::done) << "seed " << seed << " " << intended->name << ": " << r.message;
+      EXPECT_EQ(r.contact->geom, intended->name) << "seed " << seed;
+      EXPECT_EQ(r.contact->arm_geom, "finger");
+      const double miss = (r.contact->position.head<2>() - Eigen::Vector2d(intended->x, intended->y)).norm();
+      EXPECT_LT(miss, 0.005) << "seed " << seed << " " << intended->name;
+      worst = std::max(worst, miss);
+      ++touches;
+    }
+  }
+  std::cout << touches << " touches over 20 layouts, worst contact " << 1000.0 * worst
+            << " mm from the token's centre\n";
+}
+
+TEST_F(MujocoTest, UnreachableAndEmptyTouchesAreStatusesAndTheArmStaysPut) {
+  SimWorld world(TabletopScene{});
+  const Eigen::VectorXd before = world.joints();
+  const TouchResult far = world.touch(Eigen::Vector3d(1.5, 1.2, 0.4));
+  EXPECT_EQ(far.status, ActionStatus::unreachable);
+  EXPECT_NE(far.message.find("no posture"), std::string::npos) << far.message;
+  EXPECT_LT((world.joints() - before).norm(), 1e-6);
+  // Touching the air 20 cm above the table meets nothing.
+  const TouchResult air = world.touch(Eigen::Vector3d(0.1, 0.0, world.scene().table_height + 0.2));
+  EXPECT_EQ(air.status, ActionStatus::no_contact) << air.message;
+  // Touching the bare table meets the table.
+  const TouchResult table = world.touch(Eigen::Vector3d(0.0, 0.1, world.scene().table_height));
+  ASSERT_EQ(table.status, ActionStatus::done) << table.message;
+  EXPECT_EQ(table.contact->geom, "table_top");
+  RIS_EXPECT_THROW_MSG(world.touch(Eigen::Vector3d(NAN, 0, 0)), InputError, "not finite");
+}
+
+TEST_F(MujocoTest, PointsAtPositionsInSpace) {
+  SimWorld world(TabletopScene{});
+  for (const Eigen::Vector3d& target : {Eigen::Vector3d(0.2, 0.15, 0.75), Eigen::Vector3d(-0.2, 0.1, 0.55),
+                                       Eigen::Vector3d(0.0, -0.1, 0.9)}) {
+    const PointResult r = world.point(target);
+    ASSERT_EQ(r.status, ActionStatus::done) << target.transpose() << ": " << r.message;
+    EXPECT_LT(r.miss_m, 0.005) << target.transpose();
+    EXPECT_LT((r.pointed - target).norm(), 0.005) << target.transpose();
+  }
+  EXPECT_EQ(world.point(Eigen::Vector3d(3.0, 3.0, 3.0)).status, ActionStatus::unreachable);
+}
+
+TEST_F(MujocoTest, DrawsASquareThatTheCapturedInkShows) {
+  SimWorld world(TabletopScene{});
+  const DrawingSheet sheet{0.0, 0.05, 0.2, 0.2};
+  const std::vector<std::vector<Eigen::Vector2d>> square = {
+      {{0.05, 0.05}, {0.15, 0.05}, {0.15, 0.15}, {0.05, 0.15}, {0.05, 0.05}}};
+  const DrawResult r = world.draw(square, sheet);
+  ASSERT_EQ(r.status, ActionStatus::done) << r.message;
+  ASSERT_FALSE(r.ink.empty());
+  // Every ink point lies on the square's outline (within 2 mm).
+  double worst = 0.0;
+  for (const auto& line : r.ink)
+    for (const auto& p : line) {
+      const Eigen::Vector2d s = sheet.to_sheet(p.head<2>());
+      const double d = std::min({std::abs(s.x() - 0.05), std::abs(s.x() - 0.15), std::abs(s.y() - 0.05), std::abs(s.y() - 0.15)});
+      worst = std::max(worst, d);
+    }
+  EXPECT_LT(worst, 0.002);
+  // The scan of the sheet: one closed square outline; filled, 10 × 10 cm = 100 × 100 px at 1 mm/px.
+  const cv::Mat scan = capture_ink(r.ink, sheet, 200, 200, 0.002);
+  cv::Mat gray;
+  cv::cvtColor(scan, gray, cv::COLOR_BGR2GRAY);
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(gray > 0, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  ASSERT_EQ(contours.size(), 1u);
+  const cv::RotatedRect box = cv::minAreaRect(contours[0]);
+  EXPECT_NEAR(box.size.width, 102.0, 4.0);
+  EXPECT_NEAR(box.size.height, 102.0, 4.0);
+  EXPECT_GT(cv::contourArea(contours[0]) / box.size.area(), 0.95);
+  // The camera sees the ink on the table (the square's bottom edge runs through the image centre).
+  world.move_to(world.home());
+  const vision::Frame& frame = world.render();
+  int darkest = 3 * 255;
+  for (int row = 236; row <= 243; ++row) {
+    const cv::Vec3b px = frame.bgr.at<cv::Vec3b>(row, 320);
+    darkest = std::min(darkest, px[0] + px[1] + px[2]);
+  }
+  EXPECT_LT(darkest, 3 * 100) << "the ink is dark on the light table";
+  EXPECT_GT(frame.bgr.at<cv::Vec3b>(200, 320)[0], 150) << "inside the square the table shows";
+  RIS_EXPECT_THROW_MSG(world.draw({{{0.3, 0.1}}}, sheet), InputError, "off the");
+}
+
+TEST_F(MujocoTest, BoxesRestOnTheTableMarkersFloatAndFramesAreRecorded) {
+  TabletopScene scene;
+  scene.boxes.push_back(Box{"green_box", "green", 0.1, 0.0, 20.0, 0.03, 0.03, 0.03, true});
+  scene.markers.push_back(Marker{"marker", "blue", 0.0, 0.0, 0.7, 0.02});
+  SimWorld world(scene);
+  world.wait(1.0);
+  const int box = world.model().id(mjOBJ_BODY, "green_box");
+  EXPECT_NEAR(world.data().get()->xpos[3 * box + 2], scene.table_height + 0.03, 1e-3);
+  world.set_marker("marker", Eigen::Vector3d(-0.1, 0.05, 0.65));
+  vision::ImageSegmenter segmenter(tabletop_segmentation());
+  const vision::ImageSegmentation seen = segmenter.segment(world.render());
+  ASSERT_EQ(seen.objects.size(), 2u);
+  bool marker_seen = false;
+  for (const auto& o : seen.objects) {
+    // The marker's visible surface is its top: its centre is a radius lower.
+    if (std::abs(o.robot->x() + 0.1) < 0.01) {
+      marker_seen = true;
+      EXPECT_NEAR(o.robot->z(), 0.65 + 0.02, 0.01);
+    }
+  }
+  EXPECT_TRUE(marker_seen);
+  RIS_EXPECT_THROW_MSG(world.set_marker("green_box", Eigen::Vector3d(0, 0, 1)), InputError, "not a marker");
+  int frames = 0;
+  world.record([&](const vision::Frame& f) { frames += !f.bgr.empty(); }, 10.0);
+  world.wait(1.0);
+  world.record(nullptr);
+  EXPECT_NEAR(frames, 10, 1);
+}
+
+}  // namespace
+}  // namespace ris::sim
