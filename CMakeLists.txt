@@ -64,7 +64,7 @@ ris_add_component(vision
   SOURCES src/vision/camera.cpp src/vision/color.cpp src/vision/image_features.cpp src/vision/image_segmentation.cpp
           src/vision/image_segmentation_reference.cpp src/vision/overlay.cpp src/vision/frame_source.cpp
           src/vision/cloud_features.cpp src/vision/cloud_segmentation.cpp src/vision/cloud_io.cpp
-          src/vision/synthetic_tabletop.cpp src/vision/cloud_overlay.cpp
+          src/vision/synthetic_tabletop.cpp src/vision/cloud_overlay.cpp src/vision/frame_recorder.cpp
   DEPS ris::grounding opencv_core opencv_imgproc pcl_common pcl_filters pcl_sample_consensus pcl_segmentation
        pcl_search pcl_kdtree pcl_io pcl_surface pcl_features
   PRIVATE_DEPS opencv_imgcodecs opencv_videoio fmt::fmt)
@@ -87,7 +87,8 @@ ris_add_component(inference
   PRIVATE_DEPS fmt::fmt)
 ris_add_component(experiments
   SOURCES src/experiments/spatial.cpp src/experiments/report.cpp src/experiments/drawing.cpp
-  DEPS ris::inference ris::reconstruction opencv_core
+          src/experiments/robot_drawing.cpp src/experiments/spatial3d.cpp
+  DEPS ris::inference ris::reconstruction ris::sim opencv_core
   PRIVATE_DEPS opencv_imgproc opencv_imgcodecs fmt::fmt)
 
 install(DIRECTORY include/ris DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -38,5 +38,6 @@ void register_inference_commands(CLI::App& app);
 void register_experiment_commands(CLI::App& app);
 void register_vision_commands(CLI::App& app);
 void register_reconstruction_commands(CLI::App& app);
+void register_sim_commands(CLI::App& app);
 
 }  // namespace ris::app

@@ -10,7 +10,9 @@
 #include "ris/grounding/store.h"
 #include "ris/experiments/drawing.h"
 #include "ris/experiments/report.h"
+#include "ris/experiments/robot_drawing.h"
 #include "ris/experiments/spatial.h"
+#include "ris/experiments/spatial3d.h"
 
 namespace ris::app {
 
@@ -105,12 +107,100 @@ void register_drawing(CLI::App& experiment) {
   });
 }
 
+struct Spatial3dCmd {
+  std::uint64_t seed = 1;
+  std::string seeds;
+  std::string out = "out/spatial3d";
+  std::vector<std::string> predictors;
+  std::string config_file;
+  bool json = false;
+};
+
+void register_spatial3d(CLI::App& experiment) {
+  auto a = std::make_shared<Spatial3dCmd>();
+  CLI::App* c = experiment.add_subcommand("spatial3d", "Spatial language in 3D (thesis 7.3.2): show a marker, then point "
+                                                       "where the words say, in the simulated world");
+  c->add_option("--seed", a->seed, "Seed of the marker positions and coin flips")->capture_default_str();
+  c->add_option("--seeds", a->seeds, "Run several seeds (A-B or A,B,C); the report shows the first");
+  c->add_option("--out", a->out, "Folder for report.md, the figures (PNG) and spatial3d.db")->capture_default_str();
+  c->add_option("--predictors", a->predictors, "Predictors to run (default: all)")->delimiter(',');
+  c->add_option("--config", a->config_file, "JSON predictor parameters; default: the spatial experiment's documented values");
+  c->add_flag("--json", a->json, "Print a JSON summary");
+  c->callback([a] {
+    experiments::Spatial3dParams params;
+    params.seed = a->seed;
+    if (!a->config_file.empty()) params.config = inference::PredictorConfig::from_json(read_json_file(a->config_file), params.config);
+    if (!a->predictors.empty()) params.predictors = a->predictors;
+    params.validate();
+    const std::vector<std::uint64_t> seeds = a->seeds.empty() ? std::vector<std::uint64_t>{a->seed} : parse_seeds(a->seeds);
+    experiments::Spatial3dResult first;
+    const auto sweep = experiments::run_spatial3d_sweep(params, seeds, [](std::size_t done, std::size_t total) {
+      std::cerr << fmt::format("spatial3d: seed {}/{} done\n", done, total);
+    }, &first);
+    const auto files = experiments::write_spatial3d_report(first, &sweep, a->out);
+    const std::filesystem::path db = std::filesystem::path(a->out) / "spatial3d.db";
+    for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(db.string() + suffix);
+    grounding::Store(db).append(first.cloud);
+    if (a->json) {
+      nlohmann::json j = sweep.to_json();
+      j["report"] = (std::filesystem::path(a->out) / "report.md").string();
+      j["perception_rms_m"] = first.perception_rms_m;
+      std::cout << j.dump(2) << "\n";
+      return;
+    }
+    std::cout << sweep.to_markdown();
+    std::cout << fmt::format("\nPerception (B - G and depth): {:.1f} mm RMS from the marker's centre.\n", 1000 * first.perception_rms_m);
+    std::cout << fmt::format("Report and figures: {}/report.md ({} files, {:.1f} s); taught knowledge: {}\n", a->out,
+                             files.size(), sweep.seconds, db.string());
+  });
+}
+
+struct RobotDrawingCmd {
+  std::uint64_t seed = 1;
+  std::string out = "out/robot_drawing";
+  std::string predictor = "contextual";
+  bool json = false;
+};
+
+void register_robot_drawing(CLI::App& experiment) {
+  auto a = std::make_shared<RobotDrawingCmd>();
+  CLI::App* c = experiment.add_subcommand("robot-drawing", "Thesis 7.2 in the simulated world: the arm draws the four "
+                                                           "mental models of Figure 7.2");
+  c->add_option("--seed", a->seed, "Seed of the dataset and the imagination")->capture_default_str();
+  c->add_option("--predictor", a->predictor, "Who imagines")->capture_default_str();
+  c->add_option("--out", a->out, "Folder for report.md and the figures (PNG)")->capture_default_str();
+  c->add_flag("--json", a->json, "Print a JSON summary");
+  c->callback([a] {
+    experiments::RobotDrawingParams params;
+    params.drawing.seed = a->seed;
+    params.drawing.reconstruction.seed = a->seed;
+    params.predictor = a->predictor;
+    const auto r = experiments::run_robot_drawing(params, [](const std::string& line) { std::cerr << "robot-drawing: " << line << "\n"; });
+    const auto files = experiments::write_robot_drawing_report(r, a->out);
+    if (a->json) {
+      nlohmann::json j = r.to_json();
+      j["report"] = (std::filesystem::path(a->out) / "report.md").string();
+      std::cout << j.dump(2) << "\n";
+      return;
+    }
+    std::cout << fmt::format("{:<14} {:>22} {:>22} {:>22}\n", "query", "aspect (mental/drawn)", "rectangularity", "solidity");
+    for (const auto& q : r.queries)
+      std::cout << fmt::format("{:<14} {:>13.3f} / {:<6.3f} {:>13.3f} / {:<6.3f} {:>13.3f} / {:<6.3f} {}\n",
+                               q.words[0] + " " + q.words[1], q.mental_shape[0], q.drawn_shape[0], q.mental_shape[1],
+                               q.drawn_shape[1], q.mental_shape[2], q.drawn_shape[2], q.within ? "within" : "OUTSIDE");
+    std::cout << fmt::format("{} of {} within {:.0f} %. Report and figures: {}/report.md ({} files, {:.1f} s)\n", r.within(),
+                             r.queries.size(), 100 * params.tolerance, a->out, files.size(), r.seconds);
+  });
+}
+
 }  // namespace
 
 void register_experiment_commands(CLI::App& app) {
   CLI::App* experiment = app.add_subcommand("experiment", "Run one of the thesis' experiments");
   experiment->require_subcommand(1);
   register_drawing(*experiment);
+  register_spatial3d(*experiment);
+  register_robot_drawing(*experiment);
 
   auto sa = std::make_shared<SpatialCmd>();
   CLI::App* spatial = experiment->add_subcommand("spatial", "Spatial language, synthetic test (thesis 7.3.1)");

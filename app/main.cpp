@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   ris::app::register_vision_commands(app);
   ris::app::register_inference_commands(app);
   ris::app::register_reconstruction_commands(app);
+  ris::app::register_sim_commands(app);
   ris::app::register_experiment_commands(app);
   try {
     app.parse(argc, argv);

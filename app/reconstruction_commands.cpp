@@ -54,33 +54,9 @@ void register_reconstruction_commands(CLI::App& app) {
   imagine->callback([ia] {
     const ImagineCmd& a = *ia;
     grounding::Store store(a.store.db, {.create_if_missing = false, .read_only = true});
-    const grounding::FeatureSchema& schema = store.cloud().schema();
-    image_feature_subset(schema);  // names a store that was not taught from images
+    image_feature_subset(store.cloud().schema());  // names a store that was not taught from images
     if (store.cloud().pushes().empty()) throw InputError("ris imagine: the store '" + a.store.db + "' is empty");
-    // The canvas is the image size the store's pixel features were declared for.
-    int width = 0, height = 0;
-    for (const auto& d : schema.defs()) {
-      if (d.name == "centroid_x") width = static_cast<int>(std::lround(d.hi));
-      if (d.name == "centroid_y") height = static_cast<int>(std::lround(d.hi));
-    }
-    if (width < 8 || height < 8)
-      throw InputError("ris imagine: the store's schema has no centroid_x and centroid_y, so the canvas size is unknown");
-    // The drawing is measured in image conventions (v down, ranges of a width × height image): the store must
-    // have been taught in them, not merely with the same names (the spatial experiment's y points up).
-    {
-      std::vector<std::string> names;
-      for (const auto& d : schema.defs()) names.push_back(d.name);
-      const grounding::FeatureSchema expected =
-          vision::select_schema(vision::image_feature_schema(width, height), names);
-      for (std::size_t i = 0; i < names.size(); ++i)
-        if (!(expected[i].lo == schema[i].lo && expected[i].hi == schema[i].hi &&
-              expected[i].periodic == schema[i].periodic && expected[i].unit == schema[i].unit))
-          throw InputError(fmt::format(
-              "ris imagine: the store's feature '{}' ({}, range {}..{}) is not the image feature of a {}x{} image ({}, "
-              "range {}..{}); imagine needs a store taught from images (ris teach --image, or ris experiment drawing)",
-              names[i], schema[i].unit, schema[i].lo, schema[i].hi, width, height, expected[i].unit, expected[i].lo,
-              expected[i].hi));
-    }
+    const auto [width, height] = image_canvas(store.cloud().schema(), "ris imagine");
     const std::string ext = std::filesystem::path(a.out).extension().string();
     if (ext != ".png" && ext != ".PNG") throw InputError("ris imagine: -o '" + a.out + "' must name a .png file");
     reconstruction::ReconstructionParams params;

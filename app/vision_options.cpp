@@ -184,3 +184,32 @@ std::vector<inference::SceneObject> scene_from_image(const vision::ImageSegmenta
 }
 
 }  // namespace ris::app
+
+namespace ris::app {
+
+std::pair<int, int> image_canvas(const grounding::FeatureSchema& schema, const std::string& command) {
+  image_feature_subset(schema);  // names a store that was not taught from images
+  int width = 0, height = 0;
+  for (const auto& d : schema.defs()) {
+    if (d.name == "centroid_x") width = static_cast<int>(std::lround(d.hi));
+    if (d.name == "centroid_y") height = static_cast<int>(std::lround(d.hi));
+  }
+  if (width < 8 || height < 8)
+    throw InputError(command + ": the store's schema has no centroid_x and centroid_y, so the canvas size is unknown");
+  // Drawings are measured in image conventions (v down, ranges of a width × height image): the store must have
+  // been taught in them, not merely with the same names.
+  std::vector<std::string> names;
+  for (const auto& d : schema.defs()) names.push_back(d.name);
+  const grounding::FeatureSchema expected = vision::select_schema(vision::image_feature_schema(width, height), names);
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (!(expected[i].lo == schema[i].lo && expected[i].hi == schema[i].hi && expected[i].periodic == schema[i].periodic &&
+          expected[i].unit == schema[i].unit))
+      throw InputError(fmt::format(
+          "{}: the store's feature '{}' ({}, range {}..{}) is not the image feature of a {}x{} image ({}, range {}..{}); "
+          "it needs a store taught from images (ris teach --image, ris sim teach, or ris experiment drawing)",
+          command, names[i], schema[i].unit, schema[i].lo, schema[i].hi, width, height, expected[i].unit, expected[i].lo,
+          expected[i].hi));
+  return {width, height};
+}
+
+}  // namespace ris::app

@@ -57,6 +57,11 @@ FrameGeometry load_geometry(const VisionArgs& args);
 /// image schema (e.g. it was taught from another sensor).
 std::vector<std::string> image_feature_subset(const grounding::FeatureSchema& store_schema);
 
+/// The canvas (width, height) [px] of a store taught from images: the image size its pixel features were
+/// declared for. Throws InputError (prefixed by `command`) when the store's features are not the image features
+/// of one image size (e.g. the spatial experiment's y points up).
+std::pair<int, int> image_canvas(const grounding::FeatureSchema& schema, const std::string& command);
+
 /// The objects of a segmented frame as recognition candidates, in the store's feature subset.
 std::vector<inference::SceneObject> scene_from_image(const vision::ImageSegmentation& seg,
                                                      const std::vector<std::string>& names);

@@ -34,7 +34,8 @@ ris_add_test(test_inference
   DEPS ris::inference GTest::gmock)
 
 ris_add_test(test_experiments
-  SOURCES experiments/spatial_test.cpp experiments/drawing_test.cpp
+  SOURCES experiments/spatial_test.cpp experiments/drawing_test.cpp experiments/robot_drawing_test.cpp
+          experiments/spatial3d_test.cpp
   DEPS ris::experiments opencv_imgcodecs GTest::gmock)
 
 if(RIS_BUILD_APP)

@@ -1,5 +1,6 @@
 #include "ris/sim/tabletop_scene.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
@@ -74,6 +75,10 @@ const Token* TabletopScene::nearest_token(const Eigen::Vector2d& xy) const {
   for (const Token& t : tokens)
     if (const double e = std::hypot(t.x - xy.x(), t.y - xy.y()); e < d) d = e, best = &t;
   return best;
+}
+
+std::vector<std::string> token_words(const Token& t) {
+  return {t.colour, t.size == TokenSize::small ? "small" : "large", t.shape == TokenShape::disc ? "circle" : "square"};
 }
 
 double Token::radius_m() const { return size == TokenSize::small ? 0.02 : 0.03; }
@@ -155,6 +160,13 @@ std::string TabletopScene::mjcf() const {
   const double li = lighting.intensity, tilt = lighting.tilt_deg * std::numbers::pi / 180.0,
                az = lighting.azimuth_deg * std::numbers::pi / 180.0;
   const std::string light_dir = fmt::format("{} {} {}", std::sin(tilt) * std::cos(az), std::sin(tilt) * std::sin(az), -std::cos(tilt));
+  // A second camera for figures (not used by perception): from the person's side of the table, looking at the
+  // space above it.
+  const Eigen::Vector3d side_pos(0.95, 0.85, table_height + 0.75), side_at(0.0, -0.1, table_height + 0.2);
+  const Eigen::Vector3d forward = (side_at - side_pos).normalized();
+  const Eigen::Vector3d right = forward.cross(Eigen::Vector3d::UnitZ()).normalized(), up = right.cross(forward);
+  const std::string side_xyaxes = fmt::format("{} {} {} {} {} {}", right.x(), right.y(), right.z(), up.x(), up.y(), up.z());
+  const std::string side_at_pos = fmt::format("{} {} {}", side_pos.x(), side_pos.y(), side_pos.z());
   return fmt::format(R"(<mujoco model="ris tabletop">
   <compiler autolimits="true" angle="degree"/>
   <visual>
@@ -174,12 +186,14 @@ std::string TabletopScene::mjcf() const {
             contype="0" conaffinity="0"/>
     </body>
     <camera name="rgbd" pos="0 0 {5}" fovy="{6}"/>
+    <camera name="side" pos="{15}" xyaxes="{16}" fovy="50"/>
 {8}{9}  </worldbody>
 {10}</mujoco>
 )",
                      image_width, image_height, table_height, table_half_x, table_half_y, table_height + camera_height,
                      camera_fovy_deg, table_height + camera_height + 0.5, tokens_xml, arm ? arm_xml() : "",
-                     arm ? arm_actuators_xml() : "", 0.45 * li, 0.5 * li, light_dir, 0.4 * li);
+                     arm ? arm_actuators_xml() : "", 0.45 * li, 0.5 * li, light_dir, 0.4 * li, side_at_pos,
+                     side_xyaxes);
 }
 
 nlohmann::json TabletopScene::to_json() const {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <Eigen/Geometry>
 #include <opencv2/imgproc.hpp>
 
 #include "ris/core/error.h"
@@ -130,6 +131,8 @@ Eigen::VectorXd SimWorld::joints() const {
   for (std::size_t i = 0; i < arm_.dof(); ++i) q[Eigen::Index(i)] = data_.get()->qpos[arm_.qpos_addresses()[i]];
   return q;
 }
+
+Eigen::VectorXd SimWorld::posture() const { return joints().cwiseMax(limits_.lower).cwiseMin(limits_.upper); }
 
 Eigen::Vector3d SimWorld::tip() const {
   const mjtNum* x = data_.get()->site_xpos + 3 * arm_.tip_site();
@@ -273,7 +276,9 @@ MotionResult SimWorld::execute(const JointTrajectory& trajectory, bool stop_on_c
 }
 
 MotionResult SimWorld::move_to(const Eigen::VectorXd& q, bool stop_on_contact) {
-  return execute(plan_point_to_point(joints(), q, limits_), stop_on_contact);
+  // The measured posture may sit a hair past a limit the arm is resting against (MuJoCo's limits are soft).
+  const Eigen::VectorXd from = posture();
+  return execute(plan_point_to_point(from, q, limits_), stop_on_contact);
 }
 
 std::optional<Eigen::VectorXd> SimWorld::solve(const IkTarget& target, const Eigen::VectorXd& from, std::string* why) const {
@@ -354,7 +359,7 @@ TouchResult SimWorld::touch(const Eigen::Vector3d& position, const TouchParams& 
   const Eigen::Vector3d down(0, 0, -1), above = position + Eigen::Vector3d(0, 0, p.approach_height_m),
                         below = position - Eigen::Vector3d(0, 0, p.overshoot_m);
   // Plan everything before moving, so an unreachable target leaves the arm where it was.
-  const auto q_above = solve({above, down}, joints(), &r.message);
+  const auto q_above = solve({above, down}, posture(), &r.message);
   if (!q_above) return r;
   const auto descent = line(above, below, down, p.step_m, *q_above, &r.message);
   if (!descent) return r;
@@ -378,7 +383,7 @@ TouchResult SimWorld::touch(const Eigen::Vector3d& position, const TouchParams& 
   }
   if (p.retract) {
     wait(0.1);
-    if (const auto up = line(tip(), above, down, p.step_m, joints(), nullptr)) follow(*up, 2 * p.descent_speed_m_s, p.step_m, false);
+    if (const auto up = line(tip(), above, down, p.step_m, posture(), nullptr)) follow(*up, 2 * p.descent_speed_m_s, p.step_m, false);
   }
   return r;
 }
@@ -396,8 +401,18 @@ PointResult SimWorld::point(const Eigen::Vector3d& position, const PointParams& 
     return r;
   }
   u.normalize();
-  const auto q = solve({position - p.standoff_m * u, u}, joints(), &r.message);
+  // Aim along the line from the shoulder when the arm can; a target near the shoulder would fold the arm on
+  // itself, so then tilt the aim within the arm's plane (the plane of the base axis and the target), nearest
+  // first, until a posture exists.
+  const Eigen::Vector3d normal = Eigen::Vector3d::UnitZ().cross(u).normalized();
+  std::optional<Eigen::VectorXd> q;
+  for (int k = 0; k <= 12 && !q; ++k) {
+    const double angle = (k % 2 ? 1.0 : -1.0) * ((k + 1) / 2) * 7.5 * M_PI / 180.0;  // 0, +7.5°, −7.5°, ...
+    const Eigen::Vector3d aim = Eigen::AngleAxisd(angle, normal) * u;
+    q = solve({position - p.standoff_m * aim, aim}, posture(), k == 0 ? &r.message : nullptr);
+  }
   if (!q) return r;
+  r.message.clear();
   const MotionResult m = move_to(*q, true);
   r.tip = tip();
   const mjtNum* x = data_.get()->site_xmat + 9 * arm_.tip_site();
@@ -438,7 +453,7 @@ DrawResult SimWorld::draw(const std::vector<std::vector<Eigen::Vector2d>>& strok
     std::vector<Eigen::VectorXd> down, along, up;
   };
   std::vector<Planned> plans;
-  Eigen::VectorXd q = joints();
+  Eigen::VectorXd q = posture();
   for (const auto& stroke : strokes) {
     if (stroke.empty()) continue;
     Planned pl;

@@ -59,6 +59,9 @@ struct Lighting {
   double azimuth_deg = 0.0;         ///< ... toward this azimuth about z [deg].
 };
 
+/// How a person names a token: colour, size ("small", "large") and shape ("circle", "square").
+std::vector<std::string> token_words(const Token& t);
+
 struct TabletopScene {
   double table_height = 0.40;       ///< Table top above the floor (world z) [m].
   double table_half_x = 0.50, table_half_y = 0.40;  ///< Half extents of the table top [m] (wider than the view).

@@ -179,7 +179,8 @@ class SimWorld {
 
   /// Reaches down vertically onto `position` (e.g. a token's top centre) and reports what the fingertip met.
   TouchResult touch(const Eigen::Vector3d& position, const TouchParams& params = {});
-  /// Points the finger at `position` from `standoff_m` away, along the line from the shoulder.
+  /// Points the finger at `position` from `standoff_m` away: along the line from the shoulder, or, where that
+  /// would fold the arm, along the nearest direction in the arm's plane (steps of 7.5°, up to 45°) it reaches.
   PointResult point(const Eigen::Vector3d& position, const PointParams& params = {});
   /// Draws `strokes` (polylines in sheet coordinates [m]) with the fingertip as a pen on `sheet`.
   DrawResult draw(const std::vector<std::vector<Eigen::Vector2d>>& strokes, const DrawingSheet& sheet,
@@ -191,6 +192,8 @@ class SimWorld {
  private:
   void step(const Eigen::VectorXd& command, const Eigen::VectorXd& command_velocity);
   std::optional<Contact> arm_contact() const;
+  /// joints() within the limits (MuJoCo's limits are soft: a resting arm may sit a hair past one).
+  Eigen::VectorXd posture() const;
   std::optional<Eigen::VectorXd> closed_form(const IkTarget& target, bool elbow_up) const;
   std::optional<Eigen::VectorXd> solve(const IkTarget& target, const Eigen::VectorXd& from, std::string* why) const;
   std::optional<std::vector<Eigen::VectorXd>> line(const Eigen::Vector3d& from, const Eigen::Vector3d& to,

@@ -1,0 +1,325 @@
+// ris sim: the simulated world. render (the camera's RGB-D frame), teach (name the tokens a scene shows),
+// touch (recognize, then touch) and draw (imagine, then draw on the table).
+#include <filesystem>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "common.h"
+#include "ris/core/error.h"
+#include "ris/experiments/drawing.h"
+#include "ris/experiments/robot_drawing.h"
+#include "ris/inference/recognition.h"
+#include "ris/sim/offscreen_camera.h"
+#include "ris/sim/world.h"
+#include "ris/vision/cloud_io.h"
+#include "ris/vision/frame_recorder.h"
+#include "ris/vision/image_features.h"
+#include "ris/vision/overlay.h"
+#include "vision_options.h"
+
+namespace ris::app {
+
+namespace {
+
+constexpr const char* kSceneHelp =
+    "Scene: a JSON file (see docs; ris sim render --save-scene writes one) or random[:SEED] (6 tokens; default random:1)";
+
+// "random[:SEED]" or a JSON file.
+sim::TabletopScene load_scene(const std::string& spec) {
+  if (spec.rfind("random", 0) == 0) {
+    std::uint64_t seed = 1;
+    if (spec.size() > 6) {
+      if (spec[6] != ':' || spec.size() == 7 || spec.find_first_not_of("0123456789", 7) != std::string::npos)
+        throw InputError("scene '" + spec + "': expected random or random:SEED with a non-negative integer seed");
+      seed = std::stoull(spec.substr(7));
+    }
+    return sim::random_token_layout(seed, 6);
+  }
+  return sim::TabletopScene::from_json(read_json_file(spec));
+}
+
+// Perceives the scene through the camera; each object labelled by the token the simulator has there.
+struct Perceived {
+  vision::ImageSegmentation seg;
+  std::vector<std::string> truth;  // nearest token's name per object
+};
+Perceived perceive(sim::SimWorld& world) {
+  Perceived p;
+  p.seg = vision::ImageSegmenter(sim::tabletop_segmentation()).segment(world.render());
+  for (const auto& o : p.seg.objects) {
+    const sim::Token* t = o.robot ? world.scene().nearest_token(o.robot->head<2>()) : nullptr;
+    p.truth.push_back(t ? t->name : "?");
+  }
+  return p;
+}
+
+void check_png(const std::string& path, const char* flag) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext != ".png" && ext != ".PNG") throw InputError(fmt::format("{} '{}' must name a .png file", flag, path));
+}
+
+// Frames while the arm moves, to --record.
+struct Recording {
+  std::unique_ptr<vision::FrameRecorder> recorder;
+  Recording(sim::SimWorld& world, const std::string& path, double fps) {
+    if (path.empty()) return;
+    recorder = std::make_unique<vision::FrameRecorder>(path, fps);
+    world.record([this](const vision::Frame& f) { recorder->write(f); }, fps);
+  }
+  std::string summary(const std::string& path) const {
+    return recorder ? fmt::format("; {} frames recorded to {}", recorder->frames(), path) : "";
+  }
+};
+
+struct RenderCmd {
+  std::string scene = "random:1";
+  std::string out = "frame.png";
+  std::string depth, cloud, overlay, save_scene;
+  std::string camera = "rgbd";
+  std::uint64_t view_seed = 0;
+  bool json = false;
+};
+
+struct TeachCmd {
+  StoreArgs store;
+  std::string scene = "random:1";
+  bool json = false;
+};
+
+struct TouchCmd {
+  StoreArgs store;
+  PredictArgs predict;
+  std::string scene;
+  std::vector<std::string> words;
+  std::string out, record;
+  double fps = 25.0;
+  bool json = false;
+};
+
+struct DrawCmd {
+  StoreArgs store;
+  PredictArgs predict;
+  std::string scene;
+  std::vector<std::string> words;
+  std::string out = "drawing.png";
+  std::string record;
+  double fps = 25.0;
+  std::uint64_t seed = 1;
+  std::vector<double> sheet = {0.0, 0.05, 0.2, 0.2};
+  bool json = false;
+};
+
+void register_render(CLI::App& sim) {
+  auto a = std::make_shared<RenderCmd>();
+  CLI::App* c = sim.add_subcommand("render", "Render the simulated RGB-D camera: colour, depth and point cloud");
+  c->add_option("scene", a->scene, kSceneHelp)->capture_default_str();
+  c->add_option("-o,--out", a->out, "Colour image (PNG)")->capture_default_str();
+  c->add_option("--depth", a->depth, "Also write the depth as a 16-bit PNG in millimetres");
+  c->add_option("--cloud", a->cloud, "Also write the point cloud (PCD, camera frame, coloured)");
+  c->add_option("--overlay", a->overlay, "Also write the perceived objects over the image (PNG)");
+  c->add_option("--camera", a->camera, "rgbd (the robot's) or side (a view for figures)")
+      ->check(CLI::IsMember({"rgbd", "side"}))
+      ->capture_default_str();
+  c->add_option("--view-seed", a->view_seed, "Randomize the camera height and the lighting with this seed (0: as the scene says)");
+  c->add_option("--save-scene", a->save_scene, "Write the scene as JSON (to edit and reuse)");
+  c->add_flag("--json", a->json, "Print the perceived objects as JSON");
+  c->callback([a] {
+    sim::TabletopScene scene = load_scene(a->scene);
+    if (a->view_seed) scene = sim::randomize_view(scene, a->view_seed);
+    check_png(a->out, "-o");
+    if (!a->depth.empty()) check_png(a->depth, "--depth");
+    if (!a->overlay.empty()) check_png(a->overlay, "--overlay");
+    sim::SimWorld world(scene);
+    vision::Frame frame;
+    if (a->camera == "rgbd") {
+      frame = world.render();
+    } else {
+      sim::OffscreenCamera side(world.model(), a->camera, scene.image_width, scene.image_height);
+      side.render(world.model(), world.data(), frame);
+    }
+    vision::write_image(a->out, frame.bgr);
+    if (!a->depth.empty()) {
+      cv::Mat mm;
+      frame.depth.convertTo(mm, CV_16UC1, 1000.0);
+      vision::write_image(a->depth, mm);
+    }
+    if (!a->cloud.empty()) vision::save_pcd(a->cloud, vision::cloud_from_depth(frame.depth, *frame.intrinsics, frame.bgr));
+    if (!a->save_scene.empty()) {
+      std::ofstream f(a->save_scene);
+      if (!(f << scene.to_json().dump(2) << "\n")) throw InputError("cannot write '" + a->save_scene + "'");
+    }
+    const Perceived seen = a->camera == "rgbd" ? perceive(world) : Perceived{};
+    if (!a->overlay.empty()) vision::write_image(a->overlay, vision::draw_overlay(frame.bgr, seen.seg, seen.truth, seen.seg.gaze));
+    if (a->json) {
+      nlohmann::json j = vision::to_json(seen.seg);
+      for (std::size_t i = 0; i < seen.truth.size(); ++i) j["objects"][i]["token"] = seen.truth[i];
+      std::cout << j.dump(2) << "\n";
+      return;
+    }
+    std::cout << fmt::format("{}: {}x{} from the '{}' camera; {} objects seen", a->out, frame.bgr.cols, frame.bgr.rows,
+                             a->camera, seen.seg.objects.size());
+    if (!a->depth.empty()) std::cout << "; depth " << a->depth;
+    if (!a->cloud.empty()) std::cout << "; cloud " << a->cloud;
+    std::cout << "\n";
+    for (std::size_t i = 0; i < seen.seg.objects.size(); ++i) {
+      const auto& o = seen.seg.objects[i];
+      std::cout << fmt::format("  {:<20} at ({:.3f}, {:.3f}, {:.3f}) m\n", seen.truth[i], o.robot->x(), o.robot->y(), o.robot->z());
+    }
+  });
+}
+
+void register_teach(CLI::App& sim) {
+  auto a = std::make_shared<TeachCmd>();
+  CLI::App* c = sim.add_subcommand("teach", "Name every token a scene shows (colour, size, shape) from the camera's view");
+  add_db_option(*c, a->store);
+  c->add_option("scene", a->scene, kSceneHelp)->capture_default_str();
+  c->add_flag("--json", a->json, "Print what was taught as JSON");
+  c->callback([a] {
+    const sim::TabletopScene scene = load_scene(a->scene);
+    sim::SimWorld world(scene);
+    const Perceived seen = perceive(world);
+    if (seen.seg.objects.empty()) throw InputError("ris sim teach: the camera sees no object in the scene");
+    const grounding::FeatureSchema full = vision::image_feature_schema(scene.image_width, scene.image_height);
+    grounding::Store store(a->store.db);
+    if (store.cloud().schema().empty()) store.set_schema(full);
+    const std::vector<std::string> names = image_feature_subset(store.cloud().schema());
+    if (!(vision::select_schema(full, names) == store.cloud().schema()))
+      throw InputError(fmt::format("ris sim teach: the store '{}' holds image features of another image size than the "
+                                   "camera's {}x{}; use another --db", a->store.db, scene.image_width, scene.image_height));
+    nlohmann::json taught = nlohmann::json::array();
+    for (std::size_t i = 0; i < seen.seg.objects.size(); ++i) {
+      const sim::Token* t = scene.nearest_token(seen.seg.objects[i].robot->head<2>());
+      const auto words = sim::token_words(*t);
+      store.push(words, vision::select_features(full, seen.seg.objects[i].features, names), {"ris sim teach", a->scene, ""});
+      taught.push_back({{"token", t->name}, {"words", words}});
+      if (!a->json)
+        std::cout << fmt::format("this is a {} {} {}\n", words[0], words[1], words[2]);
+    }
+    if (a->json) std::cout << nlohmann::json{{"db", a->store.db}, {"taught", taught}}.dump(2) << "\n";
+    else std::cout << fmt::format("{} tokens taught to {}\n", taught.size(), a->store.db);
+  });
+}
+
+void register_touch(CLI::App& sim) {
+  auto a = std::make_shared<TouchCmd>();
+  CLI::App* c = sim.add_subcommand("touch", "Recognize the object the words describe, then touch it with the arm");
+  add_db_option(*c, a->store);
+  add_predict_options(*c, a->predict);
+  c->add_option("scene", a->scene, kSceneHelp)->required();
+  c->add_option("words", a->words, "What to touch, e.g. red large circle")->required();
+  c->add_option("-o,--out", a->out, "Write the camera's view after touching (PNG)");
+  c->add_option("--record", a->record, "Record the arm's motion: a folder of PNG frames, or a .mp4/.avi video");
+  c->add_option("--fps", a->fps, "Frames per simulated second for --record")->capture_default_str();
+  c->add_flag("--json", a->json, "Print the ranking and the touch as JSON");
+  c->callback([a] {
+    if (!a->out.empty()) check_png(a->out, "-o");
+    grounding::Store store(a->store.db, {.create_if_missing = false, .read_only = true});
+    if (store.cloud().pushes().empty()) throw InputError("ris sim touch: the store '" + a->store.db + "' is empty");
+    sim::SimWorld world(load_scene(a->scene));
+    const Perceived seen = perceive(world);
+    const auto candidates = scene_from_image(seen.seg, image_feature_subset(store.cloud().schema()));
+    auto predictor = make_predictor(a->predict);
+    const inference::Prediction p = predictor->predict(store.cloud(), a->words);
+    const inference::Ranking ranking = inference::recognize(p, store.cloud().schema(), candidates);
+    if (ranking.matches.empty()) throw InputError("ris sim touch: the camera sees no object in the scene");
+    const std::size_t best = ranking.matches[0].index;
+    Recording rec(world, a->record, a->fps);
+    const sim::TouchResult t = world.touch(*seen.seg.objects[best].robot);
+    world.move_to(world.home());
+    world.record(nullptr);
+    if (!a->out.empty()) vision::write_image(a->out, world.render().bgr);
+    const std::string touched = t.contact ? t.contact->geom : "";
+    if (a->json) {
+      nlohmann::json ranked = nlohmann::json::array();
+      for (const auto& m : ranking.matches) ranked.push_back({{"token", seen.truth[m.index]}, {"distance", m.distance}});
+      nlohmann::json j = {{"words", a->words}, {"ranking", ranked}, {"status", sim::to_string(t.status)},
+                          {"touched", touched}, {"message", t.message}};
+      if (t.contact) j["contact"] = {t.contact->position.x(), t.contact->position.y(), t.contact->position.z()};
+      std::cout << j.dump(2) << "\n";
+    } else {
+      std::cout << fmt::format("'{}' → {} (distance {:.3f}{})\n", fmt::join(a->words, " "), seen.truth[best],
+                               ranking.matches[0].distance, p.low_confidence ? ", low confidence" : "");
+      if (t.status == sim::ActionStatus::done)
+        std::cout << fmt::format("touched {} at ({:.3f}, {:.3f}, {:.3f}) m, {:.1f} mm from the aimed point{}\n", touched,
+                                 t.contact->position.x(), t.contact->position.y(), t.contact->position.z(),
+                                 1000 * t.miss_m, rec.summary(a->record));
+      else
+        std::cout << fmt::format("touch {}: {}{}\n", sim::to_string(t.status), t.message, rec.summary(a->record));
+    }
+    if (t.status != sim::ActionStatus::done) throw InputError("ris sim touch: " + sim::to_string(t.status) + ": " + t.message);
+  });
+}
+
+void register_draw(CLI::App& sim) {
+  auto a = std::make_shared<DrawCmd>();
+  CLI::App* c = sim.add_subcommand("draw", "Imagine the object the words describe, then draw it on the table");
+  add_db_option(*c, a->store);
+  add_predict_options(*c, a->predict);
+  c->add_option("scene", a->scene, kSceneHelp)->required();
+  c->add_option("words", a->words, "What to draw, e.g. top blue")->required();
+  c->add_option("-o,--out", a->out, "The scan of the drawing (PNG); _mental.png and _camera.png go next to it")
+      ->capture_default_str();
+  c->add_option("--sheet", a->sheet, "Sheet on the table: centre x,y and width,height [m]")->delimiter(',')->expected(4);
+  c->add_option("--seed", a->seed, "Seed of the imagination")->capture_default_str();
+  c->add_option("--record", a->record, "Record the arm's motion: a folder of PNG frames, or a .mp4/.avi video");
+  c->add_option("--fps", a->fps, "Frames per simulated second for --record")->capture_default_str();
+  c->add_flag("--json", a->json, "Print the shape comparison as JSON");
+  c->callback([a] {
+    check_png(a->out, "-o");
+    grounding::Store store(a->store.db, {.create_if_missing = false, .read_only = true});
+    if (store.cloud().pushes().empty()) throw InputError("ris sim draw: the store '" + a->store.db + "' is empty");
+    const auto [width, height] = image_canvas(store.cloud().schema(), "ris sim draw");
+    experiments::RobotDrawingParams params;
+    params.sheet = {a->sheet[0], a->sheet[1], a->sheet[2], a->sheet[3]};
+    params.validate();
+    reconstruction::ReconstructionParams rp;
+    rp.seed = a->seed;
+    auto predictor = make_predictor(a->predict);
+    const auto imagined = experiments::imagine_query(store.cloud(), a->words, *predictor, width, height, rp);
+    sim::SimWorld world(load_scene(a->scene));
+    Recording rec(world, a->record, a->fps);
+    const experiments::RobotDrawingQuery q = experiments::draw_mental_model(world, imagined.result, params);
+    world.record(nullptr);
+    const std::filesystem::path out(a->out);
+    const std::string stem = (out.parent_path() / out.stem()).string();
+    vision::write_image(a->out, q.capture);
+    vision::write_image(stem + "_mental.png", q.mental.image);
+    vision::write_image(stem + "_camera.png", q.camera);
+    if (a->json) {
+      nlohmann::json f = nlohmann::json::object();
+      for (std::size_t i = 0; i < 3; ++i)
+        f[experiments::drawn_shape_features()[i]] = {{"mental", q.mental_shape[Eigen::Index(i)]},
+                                                     {"drawn", q.drawn_shape[Eigen::Index(i)]},
+                                                     {"relative_error", q.relative_error[Eigen::Index(i)]}};
+      std::cout << nlohmann::json{{"words", a->words}, {"features", f}, {"simulated_s", q.drawn.duration_s},
+                                  {"capture", a->out}}
+                       .dump(2)
+                << "\n";
+      return;
+    }
+    std::cout << fmt::format("drew '{}' in {:.1f} s of simulated time{}\n", fmt::join(a->words, " "), q.drawn.duration_s,
+                             rec.summary(a->record));
+    for (std::size_t i = 0; i < 3; ++i)
+      std::cout << fmt::format("  {:<16} mental {:.3f}  drawn {:.3f}  ({:+.1f} %)\n", experiments::drawn_shape_features()[i],
+                               q.mental_shape[Eigen::Index(i)], q.drawn_shape[Eigen::Index(i)],
+                               100 * (q.drawn_shape[Eigen::Index(i)] / q.mental_shape[Eigen::Index(i)] - 1));
+    std::cout << fmt::format("scan {}, mental model {}_mental.png, camera view {}_camera.png\n", a->out, stem, stem);
+  });
+}
+
+}  // namespace
+
+void register_sim_commands(CLI::App& app) {
+  CLI::App* sim = app.add_subcommand("sim", "The simulated world: camera, arm, touching and drawing (MuJoCo)");
+  sim->require_subcommand(1);
+  register_render(*sim);
+  register_teach(*sim);
+  register_touch(*sim);
+  register_draw(*sim);
+}
+
+}  // namespace ris::app

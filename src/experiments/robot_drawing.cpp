@@ -1,0 +1,198 @@
+#include "ris/experiments/robot_drawing.h"
+
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "ris/core/error.h"
+#include "ris/reconstruction/shape_problem.h"
+#include "ris/vision/image_features.h"
+#include "ris/vision/overlay.h"
+
+namespace ris::experiments {
+
+namespace {
+std::string joined(const std::vector<std::string>& words, const char* sep = " ") {
+  std::string s;
+  for (const auto& w : words) s += (s.empty() ? "" : sep) + w;
+  return s;
+}
+
+Eigen::Vector3d shape_of(const Eigen::VectorXd& features) {
+  return {features[vision::kAspectRatio], features[vision::kRectangularity], features[vision::kSolidity]};
+}
+}  // namespace
+
+void RobotDrawingParams::validate() const {
+  drawing.validate();
+  inference::make_predictor(predictor, drawing.config);  // names an unknown predictor
+  sheet.validate();
+  if (!(pen_width_m > 0.0 && pen_width_m < 0.05))
+    throw InputError(fmt::format("robot drawing: pen_width_m = {} must be in (0, 0.05)", pen_width_m));
+  if (capture_scale < 1 || capture_scale > 16)
+    throw InputError(fmt::format("robot drawing: capture_scale = {} must be in 1..16", capture_scale));
+  if (!(tolerance > 0.0)) throw InputError(fmt::format("robot drawing: tolerance = {} must be positive", tolerance));
+}
+
+const std::vector<std::string>& drawn_shape_features() {
+  static const std::vector<std::string> n = {"aspect_ratio", "rectangularity", "solidity"};
+  return n;
+}
+
+std::vector<Eigen::Vector2d> stroke_on_sheet(const reconstruction::Reconstruction& mental, const sim::DrawingSheet& sheet) {
+  const double w = mental.canvas.width, h = mental.canvas.height;
+  std::vector<Eigen::Vector2d> s;
+  // Pixel centres: u ∈ [0, w−1] → x ∈ [0.5, w−0.5] / w of the sheet's width.
+  for (const auto& p : mental.points) s.emplace_back((p.x() + 0.5) / w * sheet.width_m, (h - p.y() - 0.5) / h * sheet.height_m);
+  if (!s.empty()) s.push_back(s.front());
+  return s;
+}
+
+RobotDrawingQuery draw_mental_model(sim::SimWorld& world, const reconstruction::Reconstruction& mental,
+                                    const RobotDrawingParams& params) {
+  RobotDrawingQuery q;
+  q.mental = mental;
+  world.set_ink_colour(mental.fill);
+  q.drawn = world.draw({stroke_on_sheet(mental, params.sheet)}, params.sheet, params.draw);
+  if (q.drawn.status != sim::ActionStatus::done)
+    throw InputError(fmt::format("robot drawing: the arm could not draw ({}): {}", sim::to_string(q.drawn.status),
+                                 q.drawn.message));
+  world.move_to(world.home());
+  // The camera's view of the sheet (its corners projected, with a margin).
+  const vision::Frame& frame = world.render();
+  const Eigen::Isometry3d camera_from_robot = frame.robot_from_camera->inverse();
+  cv::Rect2d box;
+  for (const double fx : {-0.1, 1.1})
+    for (const double fy : {-0.1, 1.1}) {
+      const Eigen::Vector2d w = params.sheet.to_world({fx * params.sheet.width_m, fy * params.sheet.height_m});
+      const Eigen::Vector2d px =
+          frame.intrinsics->project(camera_from_robot * Eigen::Vector3d(w.x(), w.y(), world.scene().table_height));
+      box = box.area() == 0 ? cv::Rect2d(px.x(), px.y(), 1e-6, 1e-6) : (box | cv::Rect2d(px.x(), px.y(), 1e-6, 1e-6));
+    }
+  const cv::Rect crop = cv::Rect(box) & cv::Rect(0, 0, frame.bgr.cols, frame.bgr.rows);
+  q.camera = (crop.area() > 0 ? frame.bgr(crop) : frame.bgr).clone();
+  const int cw = mental.canvas.width * params.capture_scale, ch = mental.canvas.height * params.capture_scale;
+  q.capture = sim::capture_ink(q.drawn.ink, params.sheet, cw, ch, params.pen_width_m, mental.fill);
+  // Both measured by the same pipeline: the mental image on its canvas, the capture on its larger one.
+  const Eigen::VectorXd m = reconstruction::measure_shape(mental.image, mental.canvas);
+  reconstruction::Canvas capture_canvas = mental.canvas;
+  capture_canvas.width = cw;
+  capture_canvas.height = ch;
+  const Eigen::VectorXd d = reconstruction::measure_shape(q.capture, capture_canvas);
+  if (m.size() == 0) throw InputError("robot drawing: the mental image shows no shape");
+  q.mental_shape = shape_of(m);
+  if (d.size() == 0) {
+    q.drawn_shape.setZero();
+    q.relative_error.setConstant(1.0);
+  } else {
+    q.drawn_shape = shape_of(d);
+    q.relative_error = (q.drawn_shape - q.mental_shape).cwiseAbs().cwiseQuotient(q.mental_shape);
+  }
+  q.within = (q.relative_error.array() <= params.tolerance).all();
+  return q;
+}
+
+int RobotDrawingResult::within() const {
+  int n = 0;
+  for (const auto& q : queries) n += q.within;
+  return n;
+}
+
+RobotDrawingResult run_robot_drawing(const RobotDrawingParams& params,
+                                     const std::function<void(const std::string&)>& progress) {
+  params.validate();
+  const auto start = std::chrono::steady_clock::now();
+  RobotDrawingResult r;
+  r.params = params;
+  const grounding::SemanticPointCloud cloud = drawing_cloud(make_drawing_dataset(params.drawing), params.drawing.image_size);
+  const auto predictor = inference::make_predictor(params.predictor, params.drawing.config);
+  for (const auto& words : drawing_thesis_queries()) {
+    const DrawingQuery imagined = imagine_query(cloud, words, *predictor, params.drawing.image_size,
+                                                params.drawing.image_size, params.drawing.reconstruction);
+    sim::SimWorld world(sim::TabletopScene{});
+    RobotDrawingQuery q = draw_mental_model(world, imagined.result, params);
+    q.words = words;
+    if (progress)
+      progress(fmt::format("'{}': drawn in {:.1f} s simulated; aspect {:.3f}/{:.3f}, rectangularity {:.3f}/{:.3f}, "
+                           "solidity {:.3f}/{:.3f} (drawn/mental)",
+                           joined(words), q.drawn.duration_s, q.drawn_shape[0], q.mental_shape[0], q.drawn_shape[1],
+                           q.mental_shape[1], q.drawn_shape[2], q.mental_shape[2]));
+    r.queries.push_back(std::move(q));
+  }
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+nlohmann::json RobotDrawingResult::to_json() const {
+  nlohmann::json qs = nlohmann::json::array();
+  for (const auto& q : queries) {
+    nlohmann::json f = nlohmann::json::object();
+    for (std::size_t i = 0; i < 3; ++i)
+      f[drawn_shape_features()[i]] = {{"mental", q.mental_shape[Eigen::Index(i)]},
+                                      {"drawn", q.drawn_shape[Eigen::Index(i)]},
+                                      {"relative_error", q.relative_error[Eigen::Index(i)]}};
+    qs.push_back({{"words", q.words}, {"features", f}, {"within", q.within}, {"simulated_s", q.drawn.duration_s},
+                  {"ink_polylines", q.drawn.ink.size()}});
+  }
+  return {{"predictor", params.predictor}, {"seed", params.drawing.seed}, {"tolerance", params.tolerance},
+          {"queries", qs}, {"within", within()}, {"of", queries.size()}, {"seconds", seconds}};
+}
+
+std::vector<std::filesystem::path> write_robot_drawing_report(const RobotDrawingResult& r, const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw InputError("cannot create '" + dir.string() + "': " + ec.message());
+  std::vector<std::filesystem::path> files;
+  std::string md = fmt::format(
+      "# The robot draws its mental models (thesis 7.2 in the simulated world), {} predictor, seed {}\n\n"
+      "Each query is imagined, then drawn on a {:.0f} × {:.0f} cm sheet of the table with the fingertip as a pen. The "
+      "pen's trace is scanned and measured like the mental image. Relative differences, tolerance {:.0f} %.\n\n"
+      "| query | aspect ratio (mental / drawn) | rectangularity | solidity | worst difference | within |\n"
+      "|---|---|---|---|---|---|\n",
+      r.params.predictor, r.params.drawing.seed, 100 * r.params.sheet.width_m, 100 * r.params.sheet.height_m,
+      100 * r.params.tolerance);
+  for (const auto& q : r.queries)
+    md += fmt::format("| {} | {:.3f} / {:.3f} | {:.3f} / {:.3f} | {:.3f} / {:.3f} | {:.1f} % | {} |\n", joined(q.words),
+                      q.mental_shape[0], q.drawn_shape[0], q.mental_shape[1], q.drawn_shape[1], q.mental_shape[2],
+                      q.drawn_shape[2], 100 * q.relative_error.maxCoeff(), q.within ? "yes" : "no");
+  md += fmt::format("\n{} of {} drawings within {:.0f} %; {:.1f} s wall time.\n\n![mental, drawn, camera](robot_drawing.png)\n",
+                    r.within(), r.queries.size(), 100 * r.params.tolerance, r.seconds);
+  // The figure: one row per query, mental model | scan of the drawing | camera view (cropped to the sheet).
+  const int cell = 240, caption = 22;
+  cv::Mat fig(int(r.queries.size()) * (cell + caption), 3 * cell, CV_8UC3, cv::Scalar(255, 255, 255));
+  for (std::size_t i = 0; i < r.queries.size(); ++i) {
+    const auto& q = r.queries[i];
+    const int y = int(i) * (cell + caption);
+    cv::Mat panel;
+    cv::resize(q.mental.image, panel, {cell, cell}, 0, 0, cv::INTER_NEAREST);
+    panel.copyTo(fig(cv::Rect(0, y, cell, cell)));
+    cv::resize(q.capture, panel, {cell, cell}, 0, 0, cv::INTER_AREA);
+    panel.copyTo(fig(cv::Rect(cell, y, cell, cell)));
+    cv::resize(q.camera, panel, {cell, cell}, 0, 0, cv::INTER_AREA);
+    panel.copyTo(fig(cv::Rect(2 * cell, y, cell, cell)));
+    const std::string text = fmt::format("{}: mental | drawn (scan) | camera   worst diff {:.1f} %", joined(q.words),
+                                         100 * q.relative_error.maxCoeff());
+    cv::putText(fig, text, {4, y + cell + 15}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
+                q.within ? cv::Scalar(0, 110, 0) : cv::Scalar(0, 0, 200), 1, cv::LINE_AA);
+    const std::string stem = joined(q.words, "_");
+    for (const auto& [suffix, image] : {std::pair{"mental", &q.mental.image}, std::pair{"capture", &q.capture},
+                                        std::pair{"camera", &q.camera}}) {
+      const auto p = dir / fmt::format("{}_{}.png", stem, suffix);
+      vision::write_image(p.string(), *image);
+      files.push_back(p);
+    }
+  }
+  const auto figure = dir / "robot_drawing.png";
+  vision::write_image(figure.string(), fig);
+  files.push_back(figure);
+  const auto report = dir / "report.md";
+  std::ofstream out(report);
+  if (!(out << md)) throw InputError("cannot write '" + report.string() + "'");
+  files.push_back(report);
+  return files;
+}
+
+}  // namespace ris::experiments

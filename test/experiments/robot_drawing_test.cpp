@@ -1,0 +1,57 @@
+#include "ris/experiments/robot_drawing.h"
+
+#include <gtest/gtest.h>
+
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "ris/core/error.h"
+#include "sim/sim_fixture.h"
+#include "support/test_util.h"
+
+namespace ris::experiments {
+namespace {
+
+using test::MujocoTest;
+
+// The drawing figure: the four mental models of Figure 7.2, drawn by the arm, keep their shape within 10 %.
+TEST_F(MujocoTest, TheArmDrawsTheFourMentalModelsWithinTenPercentOfTheirShape) {
+  RobotDrawingParams params;
+  const RobotDrawingResult r = run_robot_drawing(params);
+  ASSERT_EQ(r.queries.size(), 4u);
+  for (const auto& q : r.queries) {
+    EXPECT_TRUE(q.within) << q.words[0] << " " << q.words[1] << ": relative errors " << q.relative_error.transpose();
+    EXPECT_EQ(q.drawn.status, sim::ActionStatus::done);
+    EXPECT_EQ(q.drawn.ink.size(), 1u) << "one closed stroke, the pen never lifted";
+    std::cout << q.words[0] << " " << q.words[1] << ": worst relative shape difference "
+              << 100.0 * q.relative_error.maxCoeff() << " %\n";
+  }
+  EXPECT_EQ(r.to_json()["within"], 4);
+  const test::TempDir dir;
+  const auto files = write_robot_drawing_report(r, dir.path());
+  EXPECT_EQ(files.size(), 4u * 3u + 2u);
+  for (const auto& f : files) EXPECT_TRUE(std::filesystem::exists(f)) << f;
+}
+
+TEST(RobotDrawing, StrokesMapTheCanvasOntoTheSheetAndBadParamsAreNamed) {
+  reconstruction::Reconstruction mental;
+  mental.canvas = {100, 50};
+  mental.points = {{0, 0}, {99, 0}, {99, 49}};
+  const sim::DrawingSheet sheet{0.0, 0.0, 0.2, 0.1};
+  const auto s = stroke_on_sheet(mental, sheet);
+  ASSERT_EQ(s.size(), 4u);  // closed
+  EXPECT_NEAR(s[0].x(), 0.001, 1e-12);   // top-left pixel centre
+  EXPECT_NEAR(s[0].y(), 0.099, 1e-12);   // v down → y up
+  EXPECT_NEAR(s[1].x(), 0.199, 1e-12);
+  EXPECT_NEAR(s[2].y(), 0.001, 1e-12);
+  EXPECT_EQ(s[3], s[0]);
+  RobotDrawingParams p;
+  p.tolerance = 0;
+  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "tolerance");
+  p = {};
+  p.predictor = "oracle";
+  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "oracle");
+}
+
+}  // namespace
+}  // namespace ris::experiments
