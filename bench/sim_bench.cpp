@@ -1,12 +1,14 @@
 // The simulated world: RGB-D frames per second at 640×480 through EGL (Mesa, surfaceless; on this VM the
 // llvmpipe software rasterizer), render + read-back + flip + metric depth, and physics steps per second of the
-// tabletop scene with 10 tokens and the arm.
+// tabletop scene with 10 tokens and the arm (raw mj_step, and through the robot's controller), and the wall
+// time of one touch.
 //
 // Run: build/bench/bench_sim --benchmark_format=json (frames/s and steps/s are the items_per_second counters)
 #include <benchmark/benchmark.h>
 
 #include "ris/sim/offscreen_camera.h"
 #include "ris/sim/tabletop_scene.h"
+#include "ris/sim/world.h"
 
 namespace {
 
@@ -34,6 +36,27 @@ void BM_PhysicsStepTokens(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_PhysicsStepTokens)->Unit(benchmark::kMicrosecond);
+
+// The same scene stepped by the robot's controller (servo commands with gravity and damping feed-forward, the
+// pen/contact bookkeeping): what touch, point and draw run on.
+void BM_ControlledStepsArmAndTokens(benchmark::State& state) {
+  SimWorld world(random_token_layout(1, 10));
+  const double dt = world.model().get()->opt.timestep;
+  for (auto _ : state) world.wait(100 * dt);
+  state.SetItemsProcessed(100 * state.iterations());
+}
+BENCHMARK(BM_ControlledStepsArmAndTokens)->Unit(benchmark::kMicrosecond);
+
+// One whole touch (plan, approach, descent to contact, retract) in wall time.
+void BM_TouchAToken(benchmark::State& state) {
+  SimWorld world(random_token_layout(1, 10));
+  const Token& t = world.scene().tokens.front();
+  for (auto _ : state) {
+    const TouchResult r = world.touch(world.scene().token_top(t));
+    benchmark::DoNotOptimize(r.status);
+  }
+}
+BENCHMARK(BM_TouchAToken)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -39,7 +39,7 @@ ris_add_test(test_experiments
   DEPS ris::experiments opencv_imgcodecs GTest::gmock)
 
 if(RIS_BUILD_APP)
-  ris_add_test(test_cli SOURCES app/cli_test.cpp app/vision_cli_test.cpp
+  ris_add_test(test_cli SOURCES app/cli_test.cpp app/vision_cli_test.cpp app/sim_cli_test.cpp
                DEPS GTest::gmock ris::vision opencv_imgcodecs opencv_videoio)
   target_compile_definitions(test_cli PRIVATE RIS_BINARY="$<TARGET_FILE:ris>" RIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_cli ris)

@@ -6,6 +6,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include "ris/core/error.h"
+#include "ris/vision/cloud_io.h"
+#include "ris/vision/cloud_segmentation.h"
+#include "ris/vision/frame_recorder.h"
 #include "ris/vision/image_features.h"
 #include "sim/sim_fixture.h"
 #include "support/test_util.h"
@@ -183,6 +186,61 @@ TEST_F(MujocoTest, BoxesRestOnTheTableMarkersFloatAndFramesAreRecorded) {
   world.wait(1.0);
   world.record(nullptr);
   EXPECT_NEAR(frames, 10, 1);
+}
+
+}  // namespace
+}  // namespace ris::sim
+
+namespace ris::sim {
+namespace {
+
+using test::MujocoTest;
+
+// The rendered depth as a point cloud through the vision component's 3D pipeline: the table plane removed,
+// one cluster per box, each centroid on the box's visible surface.
+TEST_F(MujocoTest, TheRenderedDepthGoesThroughThe3dPipeline) {
+  TabletopScene scene;
+  scene.boxes = {Box{"a", "green", -0.15, 0.10, 0, 0.03, 0.03, 0.03, false}, Box{"b", "red", 0.12, -0.08, 30, 0.04, 0.02, 0.025, false},
+                 Box{"c", "black", 0.2, 0.15, 0, 0.02, 0.02, 0.05, false}};
+  SimWorld world(scene);
+  const vision::Frame& frame = world.render();
+  const vision::ColorCloud cloud = vision::cloud_from_depth(frame.depth, *frame.intrinsics, frame.bgr);
+  vision::CloudSegmentationParams params;
+  params.voxel_leaf_m = 0.005;
+  params.plane_distance_m = 0.005;
+  vision::CloudSegmenter segmenter(params);
+  const vision::CloudSegmentation seg = segmenter.segment(cloud, frame.intrinsics);
+  ASSERT_EQ(seg.objects.size(), 3u);
+  for (const Box& b : scene.boxes) {
+    double best = INFINITY;
+    for (const auto& o : seg.objects) {
+      const Eigen::Vector3d robot = *frame.robot_from_camera * o.centroid;
+      best = std::min(best, (robot.head<2>() - Eigen::Vector2d(b.x, b.y)).norm());
+    }
+    EXPECT_LT(best, 0.01) << b.name;  // the sides seen in perspective pull the centroid a little
+  }
+}
+
+TEST(FrameRecorder, WritesNumberedFramesOrAVideo) {
+  const test::TempDir dir;
+  vision::Frame f;
+  f.bgr = cv::Mat(48, 64, CV_8UC3, cv::Scalar(10, 200, 30));
+  {
+    vision::FrameRecorder folder(dir / "frames");
+    for (int i = 0; i < 3; ++i) folder.write(f);
+    EXPECT_EQ(folder.frames(), 3u);
+    EXPECT_FALSE(folder.is_video());
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir / "frames/frame_00002.png"));
+  {
+    vision::FrameRecorder video(dir / "motion.avi", 10);
+    for (int i = 0; i < 5; ++i) video.write(f);
+    vision::Frame other;
+    other.bgr = cv::Mat(10, 10, CV_8UC3);
+    RIS_EXPECT_THROW_MSG(video.write(other), InputError, "10x10", "64x48");
+  }
+  EXPECT_GT(std::filesystem::file_size(dir / "motion.avi"), 0u);
+  RIS_EXPECT_THROW_MSG(vision::FrameRecorder(dir / "x", 0.0), InputError, "fps = 0");
 }
 
 }  // namespace

@@ -1,0 +1,103 @@
+// End-to-end tests of ris sim render, teach, touch and draw.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "support/cli_fixture.h"
+
+namespace {
+
+using ::testing::HasSubstr;
+using ris::test::Result;
+
+class SimCli : public ris::test::Cli {
+ protected:
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+};
+
+TEST_F(SimCli, RendersColourDepthCloudAndTheSceneItSaw) {
+  const Result r = ris("sim render random:3 -o " + path("f.png") + " --depth " + path("d.png") + " --cloud " +
+                       path("c.pcd") + " --overlay " + path("o.png") + " --save-scene " + path("s.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("6 objects seen"));
+  const cv::Mat colour = cv::imread(path("f.png"), cv::IMREAD_UNCHANGED), depth = cv::imread(path("d.png"), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(colour.size(), cv::Size(640, 480));
+  ASSERT_EQ(depth.type(), CV_16UC1);
+  EXPECT_NEAR(depth.at<std::uint16_t>(10, 10), 800, 1) << "the table 0.8 m below the camera, in mm";
+  EXPECT_GT(std::filesystem::file_size(path("c.pcd")), 100000u);
+  // The saved scene renders the same objects, and --json reports them with the simulator's names.
+  const Result j = ris("sim render " + path("s.json") + " -o " + path("g.png") + " --json");
+  ASSERT_EQ(j.code, 0) << j.out;
+  const auto seen = nlohmann::json::parse(j.out);
+  ASSERT_EQ(seen["objects"].size(), 6u);
+  EXPECT_THAT(seen["objects"][0]["token"].get<std::string>(), HasSubstr("_"));
+  const Result side = ris("sim render " + path("s.json") + " --camera side -o " + path("side.png"));
+  EXPECT_EQ(side.code, 0) << side.out;
+}
+
+TEST_F(SimCli, TeachesTheTokensThenTouchesTheOneTheWordsDescribe) {
+  ASSERT_EQ(ris("sim render random:5 -o " + path("f.png") + " --save-scene " + path("s.json")).code, 0);
+  const Result taught = ris("sim teach " + path("s.json") + db() + " --json");
+  ASSERT_EQ(taught.code, 0) << taught.out;
+  const auto t = nlohmann::json::parse(taught.out)["taught"];
+  ASSERT_EQ(t.size(), 6u);
+  // Touch each taught token by its words: the arm must touch that very token.
+  for (const auto& item : {t[0], t[3]}) {
+    std::string words;
+    for (const auto& w : item["words"]) words += " " + w.get<std::string>();
+    const Result r = ris("sim touch " + path("s.json") + words + db() + " --json");
+    ASSERT_EQ(r.code, 0) << r.out;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["status"], "done");
+    EXPECT_EQ(j["touched"], item["token"]) << words;
+  }
+  // Recording the motion to a folder of frames, and the view after touching.
+  std::string words;
+  for (const auto& w : t[1]["words"]) words += " " + w.get<std::string>();
+  const Result rec = ris("sim touch " + path("s.json") + words + db() + " --record " + path("frames") + " --fps 5 -o " + path("after.png"));
+  ASSERT_EQ(rec.code, 0) << rec.out;
+  EXPECT_THAT(rec.out, HasSubstr("frames recorded"));
+  EXPECT_TRUE(std::filesystem::exists(path("frames/frame_00000.png")));
+  EXPECT_TRUE(std::filesystem::exists(path("after.png")));
+}
+
+TEST_F(SimCli, DrawsWhatItImagines) {
+  ASSERT_EQ(ris("experiment drawing --no-grid --comparison-seeds 0 --predictors contextual --out " + path("drawing")).code, 0);
+  const Result r = ris("sim draw random:1 top blue --db " + path("drawing/drawing.db") + " -o " + path("blue.png") + " --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* f : {"aspect_ratio", "rectangularity", "solidity"})
+    EXPECT_LT(j["features"][f]["relative_error"].get<double>(), 0.10) << f;
+  for (const char* f : {"blue.png", "blue_mental.png", "blue_camera.png"}) EXPECT_TRUE(std::filesystem::exists(path(f))) << f;
+}
+
+TEST_F(SimCli, BadScenesStoresAndUnreachableAsksAreExplained) {
+  std::ofstream(path("bad.json")) << R"({"tokens": [{"name": "t", "colour": "purple", "x": 0, "y": 0}]})";
+  Result r = ris("sim render " + path("bad.json") + " -o " + path("f.png"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, HasSubstr("purple"));
+  r = ris("sim render random:x -o " + path("f.png"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, HasSubstr("random:SEED"));
+  r = ris("sim render random:1 -o " + path("f.jpg"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, HasSubstr(".png"));
+  r = ris("sim touch random:1 red large circle" + db());
+  EXPECT_NE(r.code, 0);
+  EXPECT_THAT(r.out, HasSubstr("k.db"));
+  // A store taught from the camera, asked for a word it never heard.
+  ASSERT_EQ(ris("sim teach random:1" + db()).code, 0);
+  r = ris("sim touch random:1 purple circle" + db());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, HasSubstr("purple"));
+  // A store not taught from images cannot be drawn from.
+  ASSERT_EQ(ris("teach red -f 1,2 --db " + path("plain.db")).code, 0);
+  r = ris("sim draw random:1 red --db " + path("plain.db"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, HasSubstr("image"));
+}
+
+}  // namespace
