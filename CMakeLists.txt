@@ -24,6 +24,7 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common filters sample_consensus segmen
 find_package(Pagmo 2.18 REQUIRED)
 find_package(mujoco 2.2 REQUIRED)
 find_package(OpenGL REQUIRED COMPONENTS EGL)
+find_package(glfw3 3.3 REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
@@ -70,9 +71,9 @@ ris_add_component(vision
   PRIVATE_DEPS opencv_imgcodecs opencv_videoio fmt::fmt)
 ris_add_component(sim
   SOURCES src/sim/mujoco.cpp src/sim/offscreen_camera.cpp src/sim/tabletop_scene.cpp src/sim/arm.cpp
-          src/sim/trajectory.cpp src/sim/world.cpp
+          src/sim/trajectory.cpp src/sim/world.cpp src/sim/viewer.cpp
   DEPS ris::vision mujoco::mujoco
-  PRIVATE_DEPS OpenGL::EGL fmt::fmt opencv_imgproc)
+  PRIVATE_DEPS OpenGL::EGL glfw fmt::fmt opencv_imgproc)
 ris_add_component(reconstruction
   SOURCES src/reconstruction/steady_state_ga.cpp src/reconstruction/shape_problem.cpp
           src/reconstruction/reconstruction.cpp

@@ -14,6 +14,7 @@
 #include "ris/experiments/robot_drawing.h"
 #include "ris/inference/recognition.h"
 #include "ris/sim/offscreen_camera.h"
+#include "ris/sim/viewer.h"
 #include "ris/sim/world.h"
 #include "ris/vision/cloud_io.h"
 #include "ris/vision/frame_recorder.h"
@@ -62,13 +63,33 @@ void check_png(const std::string& path, const char* flag) {
   if (ext != ".png" && ext != ".PNG") throw InputError(fmt::format("{} '{}' must name a .png file", flag, path));
 }
 
-// Frames while the arm moves, to --record.
-struct Recording {
+// While the arm moves: frames to --record, and the --view window.
+struct Watching {
+  sim::SimWorld& world;
   std::unique_ptr<vision::FrameRecorder> recorder;
-  Recording(sim::SimWorld& world, const std::string& path, double fps) {
-    if (path.empty()) return;
-    recorder = std::make_unique<vision::FrameRecorder>(path, fps);
-    world.record([this](const vision::Frame& f) { recorder->write(f); }, fps);
+  std::unique_ptr<sim::Viewer> viewer;
+  std::vector<int> ids;
+  Watching(sim::SimWorld& w, const std::string& path, double fps, bool view) : world(w) {
+    if (view) {
+      viewer = std::make_unique<sim::Viewer>(w.model(), "ris: the simulated world");
+      ids.push_back(w.watch([this](sim::SimWorld& s) { viewer->show(s.model(), s.data(), s.ink_lines()); }, 60.0));
+    }
+    if (!path.empty()) {
+      recorder = std::make_unique<vision::FrameRecorder>(path, fps);
+      ids.push_back(w.record([this](const vision::Frame& f) { recorder->write(f); }, fps));
+    }
+  }
+  ~Watching() {
+    for (const int id : ids) world.unwatch(id);
+  }
+  /// Stops recording and viewing the motion.
+  void finish() {
+    for (const int id : ids) world.unwatch(id);
+    ids.clear();
+  }
+  /// The window stays on the last state until the person closes it.
+  void hold() {
+    if (viewer) viewer->hold(world.model(), world.data(), world.ink_lines());
   }
   std::string summary(const std::string& path) const {
     return recorder ? fmt::format("; {} frames recorded to {}", recorder->frames(), path) : "";
@@ -97,6 +118,7 @@ struct TouchCmd {
   std::vector<std::string> words;
   std::string out, record;
   double fps = 25.0;
+  bool view = false;
   bool json = false;
 };
 
@@ -108,6 +130,7 @@ struct DrawCmd {
   std::string out = "drawing.png";
   std::string record;
   double fps = 25.0;
+  bool view = false;
   std::uint64_t seed = 1;
   std::vector<double> sheet = {0.0, 0.05, 0.2, 0.2};
   bool json = false;
@@ -214,6 +237,7 @@ void register_touch(CLI::App& sim) {
   c->add_option("-o,--out", a->out, "Write the camera's view after touching (PNG)");
   c->add_option("--record", a->record, "Record the arm's motion: a folder of PNG frames, or a .mp4/.avi video");
   c->add_option("--fps", a->fps, "Frames per simulated second for --record")->capture_default_str();
+  c->add_flag("--view", a->view, "Watch in a window (needs a display), in real time");
   c->add_flag("--json", a->json, "Print the ranking and the touch as JSON");
   c->callback([a] {
     if (!a->out.empty()) check_png(a->out, "-o");
@@ -227,10 +251,10 @@ void register_touch(CLI::App& sim) {
     const inference::Ranking ranking = inference::recognize(p, store.cloud().schema(), candidates);
     if (ranking.matches.empty()) throw InputError("ris sim touch: the camera sees no object in the scene");
     const std::size_t best = ranking.matches[0].index;
-    Recording rec(world, a->record, a->fps);
+    Watching rec(world, a->record, a->fps, a->view);
     const sim::TouchResult t = world.touch(*seen.seg.objects[best].robot);
     world.move_to(world.home());
-    world.record(nullptr);
+    rec.finish();
     if (!a->out.empty()) vision::write_image(a->out, world.render().bgr);
     const std::string touched = t.contact ? t.contact->geom : "";
     if (a->json) {
@@ -250,6 +274,8 @@ void register_touch(CLI::App& sim) {
       else
         std::cout << fmt::format("touch {}: {}{}\n", sim::to_string(t.status), t.message, rec.summary(a->record));
     }
+    std::cout << std::flush;
+    rec.hold();
     if (t.status != sim::ActionStatus::done) throw InputError("ris sim touch: " + sim::to_string(t.status) + ": " + t.message);
   });
 }
@@ -267,6 +293,7 @@ void register_draw(CLI::App& sim) {
   c->add_option("--seed", a->seed, "Seed of the imagination")->capture_default_str();
   c->add_option("--record", a->record, "Record the arm's motion: a folder of PNG frames, or a .mp4/.avi video");
   c->add_option("--fps", a->fps, "Frames per simulated second for --record")->capture_default_str();
+  c->add_flag("--view", a->view, "Watch in a window (needs a display), in real time");
   c->add_flag("--json", a->json, "Print the shape comparison as JSON");
   c->callback([a] {
     check_png(a->out, "-o");
@@ -281,9 +308,9 @@ void register_draw(CLI::App& sim) {
     auto predictor = make_predictor(a->predict);
     const auto imagined = experiments::imagine_query(store.cloud(), a->words, *predictor, width, height, rp);
     sim::SimWorld world(load_scene(a->scene));
-    Recording rec(world, a->record, a->fps);
+    Watching rec(world, a->record, a->fps, a->view);
     const experiments::RobotDrawingQuery q = experiments::draw_mental_model(world, imagined.result, params);
-    world.record(nullptr);
+    rec.finish();
     const std::filesystem::path out(a->out);
     const std::string stem = (out.parent_path() / out.stem()).string();
     vision::write_image(a->out, q.capture);
@@ -298,7 +325,8 @@ void register_draw(CLI::App& sim) {
       std::cout << nlohmann::json{{"words", a->words}, {"features", f}, {"simulated_s", q.drawn.duration_s},
                                   {"capture", a->out}}
                        .dump(2)
-                << "\n";
+                << "\n" << std::flush;
+      rec.hold();
       return;
     }
     std::cout << fmt::format("drew '{}' in {:.1f} s of simulated time{}\n", fmt::join(a->words, " "), q.drawn.duration_s,
@@ -307,7 +335,9 @@ void register_draw(CLI::App& sim) {
       std::cout << fmt::format("  {:<16} mental {:.3f}  drawn {:.3f}  ({:+.1f} %)\n", experiments::drawn_shape_features()[i],
                                q.mental_shape[Eigen::Index(i)], q.drawn_shape[Eigen::Index(i)],
                                100 * (q.drawn_shape[Eigen::Index(i)] / q.mental_shape[Eigen::Index(i)] - 1));
-    std::cout << fmt::format("scan {}, mental model {}_mental.png, camera view {}_camera.png\n", a->out, stem, stem);
+    std::cout << fmt::format("scan {}, mental model {}_mental.png, camera view {}_camera.png\n", a->out, stem, stem)
+              << std::flush;
+    rec.hold();
   });
 }
 

@@ -54,6 +54,19 @@ void EglContext::make_current() const {
     throw std::runtime_error(fmt::format("EGL: cannot make the context current (error 0x{:x})", eglGetError()));
 }
 
+void add_lines(mjvScene& scn, const SceneLines& lines) {
+  if (!lines.polylines) return;
+  for (const auto& line : *lines.polylines)
+    for (std::size_t k = 1; k < line.size() && scn.ngeom < scn.maxgeom; ++k) {
+      const Eigen::Vector3d &a = line[k - 1], &b = line[k];
+      if ((b - a).norm() < 1e-6) continue;
+      mjvGeom* g = scn.geoms + scn.ngeom++;
+      mjv_initGeom(g, mjGEOM_CAPSULE, nullptr, nullptr, nullptr, lines.rgba.data());
+      mjv_makeConnector(g, mjGEOM_CAPSULE, lines.radius_m, a.x(), a.y(), a.z(), b.x(), b.y(), b.z());
+      g->category = mjCAT_DECOR;
+    }
+}
+
 // ---- camera --------------------------------------------------------------------------------------------------
 
 struct OffscreenCamera::Impl {
@@ -101,18 +114,7 @@ void OffscreenCamera::render(const Model& model, const Data& data, vision::Frame
   const mjData* d = data.get();
   impl_->egl.make_current();
   mjv_updateScene(m, const_cast<mjData*>(d), &impl_->option, nullptr, &impl_->camera, mjCAT_ALL, &impl_->scene);
-  if (lines.polylines) {
-    mjvScene& scn = impl_->scene;
-    for (const auto& line : *lines.polylines)
-      for (std::size_t k = 1; k < line.size() && scn.ngeom < scn.maxgeom; ++k) {
-        const Eigen::Vector3d &a = line[k - 1], &b = line[k];
-        if ((b - a).norm() < 1e-6) continue;
-        mjvGeom* g = scn.geoms + scn.ngeom++;
-        mjv_initGeom(g, mjGEOM_CAPSULE, nullptr, nullptr, nullptr, lines.rgba.data());
-        mjv_makeConnector(g, mjGEOM_CAPSULE, lines.radius_m, a.x(), a.y(), a.z(), b.x(), b.y(), b.z());
-        g->category = mjCAT_DECOR;
-      }
-  }
+  add_lines(impl_->scene, lines);
   const mjrRect viewport{0, 0, width_, height_};
   mjr_render(viewport, &impl_->scene, &impl_->context);
   mjr_readPixels(impl_->rgb.data(), impl_->depth.data(), viewport, &impl_->context);

@@ -141,26 +141,43 @@ Eigen::Vector3d SimWorld::tip() const {
 
 Eigen::VectorXd SimWorld::home() const { return Eigen::VectorXd::Zero(Eigen::Index(arm_.dof())); }
 
-const vision::Frame& SimWorld::render() {
-  if (!camera_) camera_ = std::make_unique<OffscreenCamera>(model_, "rgbd", scene_.image_width, scene_.image_height);
+SceneLines SimWorld::ink_lines() const {
   SceneLines lines;
   lines.polylines = &ink_;
   lines.rgba = {float(ink_bgr_[2] / 255.0), float(ink_bgr_[1] / 255.0), float(ink_bgr_[0] / 255.0), 1.0f};
-  camera_->render(model_, data_, frame_, lines);
+  return lines;
+}
+
+const vision::Frame& SimWorld::render() {
+  if (!camera_) camera_ = std::make_unique<OffscreenCamera>(model_, "rgbd", scene_.image_width, scene_.image_height);
+  camera_->render(model_, data_, frame_, ink_lines());
   return frame_;
 }
 
-void SimWorld::record(std::function<void(const vision::Frame&)> sink, double fps) {
-  if (sink && !(fps > 0.0 && fps <= 1000.0)) throw InputError(fmt::format("record: fps = {} must be in (0, 1000]", fps));
-  recorder_ = std::move(sink);
-  record_period_s_ = 1.0 / fps;
-  next_record_s_ = time_s();
+int SimWorld::watch(std::function<void(SimWorld&)> callback, double hz) {
+  if (!callback) throw InputError("watch: no callback");
+  if (!(hz > 0.0 && hz <= 1000.0)) throw InputError(fmt::format("watch: rate {} Hz must be in (0, 1000]", hz));
+  watchers_.push_back({next_watch_id_, std::move(callback), 1.0 / hz, time_s()});
+  return next_watch_id_++;
 }
 
-void SimWorld::maybe_record() {
-  if (!recorder_ || time_s() + 1e-9 < next_record_s_) return;
-  next_record_s_ += record_period_s_;
-  recorder_(render());
+void SimWorld::unwatch(int id) {
+  std::erase_if(watchers_, [id](const Watcher& w) { return w.id == id; });
+}
+
+int SimWorld::record(std::function<void(const vision::Frame&)> sink, double fps) {
+  if (!sink) throw InputError("record: no frame sink");
+  if (!(fps > 0.0 && fps <= 1000.0)) throw InputError(fmt::format("record: fps = {} must be in (0, 1000]", fps));
+  return watch([sink = std::move(sink)](SimWorld& w) { sink(w.render()); }, fps);
+}
+
+void SimWorld::run_watchers() {
+  for (std::size_t i = 0; i < watchers_.size(); ++i) {
+    Watcher& w = watchers_[i];
+    if (time_s() + 1e-9 < w.next_s) continue;
+    w.next_s += w.period_s;
+    w.callback(*this);
+  }
 }
 
 void SimWorld::set_marker(const std::string& name, const Eigen::Vector3d& position) {
@@ -203,7 +220,7 @@ void SimWorld::step(const Eigen::VectorXd& command, const Eigen::VectorXd& comma
     }
     pen_down_ = at.has_value();
   }
-  maybe_record();
+  run_watchers();
 }
 
 void SimWorld::wait(double seconds) {

@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "ris/core/error.h"
+#include "ris/sim/viewer.h"
 #include "ris/vision/cloud_io.h"
 #include "ris/vision/cloud_segmentation.h"
 #include "ris/vision/frame_recorder.h"
@@ -182,10 +183,15 @@ TEST_F(MujocoTest, BoxesRestOnTheTableMarkersFloatAndFramesAreRecorded) {
   EXPECT_TRUE(marker_seen);
   RIS_EXPECT_THROW_MSG(world.set_marker("green_box", Eigen::Vector3d(0, 0, 1)), InputError, "not a marker");
   int frames = 0;
-  world.record([&](const vision::Frame& f) { frames += !f.bgr.empty(); }, 10.0);
+  const int id = world.record([&](const vision::Frame& f) { frames += !f.bgr.empty(); }, 10.0);
+  int steps = 0;
+  const int every = world.watch([&](SimWorld&) { ++steps; }, 100.0);
   world.wait(1.0);
-  world.record(nullptr);
+  world.unwatch(id);
+  world.wait(1.0);
+  world.unwatch(every);
   EXPECT_NEAR(frames, 10, 1);
+  EXPECT_NEAR(steps, 200, 2);
 }
 
 }  // namespace
@@ -241,6 +247,19 @@ TEST(FrameRecorder, WritesNumberedFramesOrAVideo) {
   }
   EXPECT_GT(std::filesystem::file_size(dir / "motion.avi"), 0u);
   RIS_EXPECT_THROW_MSG(vision::FrameRecorder(dir / "x", 0.0), InputError, "fps = 0");
+}
+
+}  // namespace
+}  // namespace ris::sim
+
+namespace ris::sim {
+namespace {
+
+// Headless here: the viewer says what is missing instead of crashing (a display is tested by hand).
+TEST(Viewer, WithoutADisplayItExplainsWhatIsMissing) {
+  if (Viewer::display_available()) GTEST_SKIP() << "a display exists";
+  const Model model = Model::from_xml(TabletopScene{}.mjcf());
+  RIS_EXPECT_THROW_MSG(Viewer(model, "test"), InputError, "no display", "--record");
 }
 
 }  // namespace

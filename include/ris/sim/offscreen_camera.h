@@ -44,6 +44,9 @@ struct SceneLines {
   double radius_m = 0.001;
 };
 
+/// Appends `lines` to a scene made by mjv_updateScene (as many as it has room for).
+void add_lines(mjvScene& scene, const SceneLines& lines);
+
 class OffscreenCamera {
  public:
   /// Renders `camera` (a camera name of `model`) at `width` × `height`, at most the model's

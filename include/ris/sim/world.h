@@ -20,6 +20,7 @@
 
 #include "ris/sim/arm.h"
 #include "ris/sim/mujoco.h"
+#include "ris/sim/offscreen_camera.h"
 #include "ris/sim/tabletop_scene.h"
 #include "ris/sim/trajectory.h"
 #include "ris/vision/frame.h"
@@ -27,7 +28,6 @@
 
 namespace ris::sim {
 
-class OffscreenCamera;
 
 struct ControlParams {
   double max_velocity_rad_s = 1.5;      ///< Joint speed limit of every planned motion [rad/s].
@@ -163,8 +163,12 @@ class SimWorld {
   /// Renders the RGB-D camera (created on first use; throws std::runtime_error without EGL). The frame shows the
   /// ink drawn so far.
   const vision::Frame& render();
-  /// Calls `sink` with a rendered frame every 1/fps of simulated time while the arm moves; nullptr stops.
-  void record(std::function<void(const vision::Frame&)> sink, double fps = 25.0);
+  /// Calls `callback` every 1/hz of simulated time while the simulation runs (e.g. a Viewer's show); returns
+  /// the id unwatch() takes.
+  int watch(std::function<void(SimWorld&)> callback, double hz);
+  void unwatch(int id);
+  /// A watch that renders the camera into `sink` every 1/fps of simulated time.
+  int record(std::function<void(const vision::Frame&)> sink, double fps = 25.0);
 
   /// Moves a marker (by name) to `position` [m].
   void set_marker(const std::string& name, const Eigen::Vector3d& position);
@@ -188,6 +192,8 @@ class SimWorld {
   /// Everything drawn since the world was made.
   const Ink& ink() const { return ink_; }
   void set_ink_colour(const cv::Scalar& bgr) { ink_bgr_ = bgr; }
+  /// The ink as lines for a renderer (the camera, a Viewer).
+  SceneLines ink_lines() const;
 
  private:
   void step(const Eigen::VectorXd& command, const Eigen::VectorXd& command_velocity);
@@ -200,7 +206,7 @@ class SimWorld {
                                                    const Eigen::Vector3d& axis, double step_m, Eigen::VectorXd q,
                                                    std::string* why) const;
   MotionResult follow(const std::vector<Eigen::VectorXd>& path, double speed_m_s, double step_m, bool stop_on_contact);
-  void maybe_record();
+  void run_watchers();
 
   TabletopScene scene_;
   ControlParams control_;
@@ -215,8 +221,13 @@ class SimWorld {
   int finger_geom_ = -1, table_geom_ = -1;
   std::unique_ptr<OffscreenCamera> camera_;
   vision::Frame frame_;
-  std::function<void(const vision::Frame&)> recorder_;
-  double record_period_s_ = 0.04, next_record_s_ = 0.0;
+  struct Watcher {
+    int id;
+    std::function<void(SimWorld&)> callback;
+    double period_s, next_s;
+  };
+  std::vector<Watcher> watchers_;
+  int next_watch_id_ = 1;
   Ink ink_;
   Ink* drawing_ = nullptr;          ///< The trace being drawn (during draw()).
   bool pen_down_ = false;
