@@ -126,7 +126,8 @@ void register_spatial3d(CLI::App& experiment) {
   c->add_option("--predictors", a->predictors, "Predictors to run (default: all)")->delimiter(',');
   c->add_option("--config", a->config_file, "JSON predictor parameters; default: the spatial experiment's documented values");
   c->add_flag("--json", a->json, "Print a JSON summary");
-  c->callback([a] {
+  c->callback([a, c] {
+    if (c->count("--seed") && !a->seeds.empty()) throw InputError("ris experiment spatial3d: give --seed or --seeds, not both");
     experiments::Spatial3dParams params;
     params.seed = a->seed;
     if (!a->config_file.empty()) params.config = inference::PredictorConfig::from_json(read_json_file(a->config_file), params.config);

@@ -4,6 +4,7 @@
 
 #include "common.h"
 #include "ris/core/error.h"
+#include "ris/sim/mujoco.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"ris: teach a robot your words for objects, ask it for combinations it was never taught, and see "
@@ -16,6 +17,12 @@ int main(int argc, char** argv) {
   ris::app::register_reconstruction_commands(app);
   ris::app::register_sim_commands(app);
   ris::app::register_experiment_commands(app);
+  // MuJoCo's warnings (instability, full contact buffers) are collected, not printed: show them at the end.
+  struct MujocoWarnings {
+    ~MujocoWarnings() {
+      for (const auto& w : ris::sim::MujocoMessages::warnings()) std::cerr << "warning: MuJoCo: " << w << "\n";
+    }
+  } mujoco_warnings;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -27,7 +27,8 @@ namespace ris::app {
 namespace {
 
 constexpr const char* kSceneHelp =
-    "Scene: a JSON file (see docs; ris sim render --save-scene writes one) or random[:SEED] (6 tokens; default random:1)";
+    "Scene: a JSON file (ris sim render --save-scene writes one) or random[:SEED]: 6 tokens, the camera height and the "
+    "lighting drawn from the seed (default random:1)";
 
 // "random[:SEED]" or a JSON file.
 sim::TabletopScene load_scene(const std::string& spec) {
@@ -38,22 +39,29 @@ sim::TabletopScene load_scene(const std::string& spec) {
         throw InputError("scene '" + spec + "': expected random or random:SEED with a non-negative integer seed");
       seed = std::stoull(spec.substr(7));
     }
-    return sim::random_token_layout(seed, 6);
+    return sim::random_token_layout(seed, 6, sim::randomize_view(sim::TabletopScene{}, seed));
   }
   return sim::TabletopScene::from_json(read_json_file(spec));
 }
 
-// Perceives the scene through the camera; each object labelled by the token the simulator has there.
+// Perceives the scene through the camera; each object labelled by the simulator's object there.
 struct Perceived {
   vision::ImageSegmentation seg;
-  std::vector<std::string> truth;  // nearest token's name per object
+  std::vector<std::optional<sim::TabletopScene::Named>> truth;  // nearest object per seen object
+  std::vector<std::string> names() const {
+    std::vector<std::string> n;
+    for (const auto& t : truth) n.push_back(t ? t->name : "?");
+    return n;
+  }
 };
 Perceived perceive(sim::SimWorld& world) {
   Perceived p;
   p.seg = vision::ImageSegmenter(sim::tabletop_segmentation()).segment(world.render());
   for (const auto& o : p.seg.objects) {
-    const sim::Token* t = o.robot ? world.scene().nearest_token(o.robot->head<2>()) : nullptr;
-    p.truth.push_back(t ? t->name : "?");
+    // The simulator's object there: the nearest centre seen from above, if it is within 5 cm.
+    auto near = o.robot ? world.scene().nearest_object(o.robot->head<2>()) : std::nullopt;
+    if (near && (near->centre.head<2>() - o.robot->head<2>()).norm() > 0.05) near.reset();
+    p.truth.push_back(std::move(near));
   }
   return p;
 }
@@ -176,10 +184,11 @@ void register_render(CLI::App& sim) {
       if (!(f << scene.to_json().dump(2) << "\n")) throw InputError("cannot write '" + a->save_scene + "'");
     }
     const Perceived seen = a->camera == "rgbd" ? perceive(world) : Perceived{};
-    if (!a->overlay.empty()) vision::write_image(a->overlay, vision::draw_overlay(frame.bgr, seen.seg, seen.truth, seen.seg.gaze));
+    const std::vector<std::string> names = seen.names();
+    if (!a->overlay.empty()) vision::write_image(a->overlay, vision::draw_overlay(frame.bgr, seen.seg, names, seen.seg.gaze));
     if (a->json) {
       nlohmann::json j = vision::to_json(seen.seg);
-      for (std::size_t i = 0; i < seen.truth.size(); ++i) j["objects"][i]["token"] = seen.truth[i];
+      for (std::size_t i = 0; i < names.size(); ++i) j["objects"][i]["name"] = names[i];
       std::cout << j.dump(2) << "\n";
       return;
     }
@@ -190,14 +199,15 @@ void register_render(CLI::App& sim) {
     std::cout << "\n";
     for (std::size_t i = 0; i < seen.seg.objects.size(); ++i) {
       const auto& o = seen.seg.objects[i];
-      std::cout << fmt::format("  {:<20} at ({:.3f}, {:.3f}, {:.3f}) m\n", seen.truth[i], o.robot->x(), o.robot->y(), o.robot->z());
+      std::cout << fmt::format("  {:<20} at ({:.3f}, {:.3f}, {:.3f}) m\n", names[i], o.robot->x(), o.robot->y(), o.robot->z());
     }
   });
 }
 
 void register_teach(CLI::App& sim) {
   auto a = std::make_shared<TeachCmd>();
-  CLI::App* c = sim.add_subcommand("teach", "Name every token a scene shows (colour, size, shape) from the camera's view");
+  CLI::App* c = sim.add_subcommand("teach", "Name every object a scene shows from the camera's view (tokens: colour, size, "
+                                            "shape; boxes: colour box; markers: colour ball)");
   add_db_option(*c, a->store);
   c->add_option("scene", a->scene, kSceneHelp)->capture_default_str();
   c->add_flag("--json", a->json, "Print what was taught as JSON");
@@ -215,15 +225,18 @@ void register_teach(CLI::App& sim) {
                                    "camera's {}x{}; use another --db", a->store.db, scene.image_width, scene.image_height));
     nlohmann::json taught = nlohmann::json::array();
     for (std::size_t i = 0; i < seen.seg.objects.size(); ++i) {
-      const sim::Token* t = scene.nearest_token(seen.seg.objects[i].robot->head<2>());
-      const auto words = sim::token_words(*t);
+      if (!seen.truth[i]) {
+        std::cerr << fmt::format("warning: object {} seen at ({:.3f}, {:.3f}) m matches no object of the scene; not taught\n",
+                                 i, seen.seg.objects[i].robot->x(), seen.seg.objects[i].robot->y());
+        continue;
+      }
+      const auto& words = seen.truth[i]->words;
       store.push(words, vision::select_features(full, seen.seg.objects[i].features, names), {"ris sim teach", a->scene, ""});
-      taught.push_back({{"token", t->name}, {"words", words}});
-      if (!a->json)
-        std::cout << fmt::format("this is a {} {} {}\n", words[0], words[1], words[2]);
+      taught.push_back({{"name", seen.truth[i]->name}, {"words", words}});
+      if (!a->json) std::cout << fmt::format("this is a {}\n", fmt::join(words, " "));
     }
     if (a->json) std::cout << nlohmann::json{{"db", a->store.db}, {"taught", taught}}.dump(2) << "\n";
-    else std::cout << fmt::format("{} tokens taught to {}\n", taught.size(), a->store.db);
+    else std::cout << fmt::format("{} objects taught to {}\n", taught.size(), a->store.db);
   });
 }
 
@@ -239,8 +252,9 @@ void register_touch(CLI::App& sim) {
   c->add_option("--fps", a->fps, "Frames per simulated second for --record")->capture_default_str();
   c->add_flag("--view", a->view, "Watch in a window (needs a display), in real time");
   c->add_flag("--json", a->json, "Print the ranking and the touch as JSON");
-  c->callback([a] {
+  c->callback([a, c] {
     if (!a->out.empty()) check_png(a->out, "-o");
+    if (c->count("--fps") && a->record.empty()) throw InputError("ris sim touch: --fps applies to --record");
     grounding::Store store(a->store.db, {.create_if_missing = false, .read_only = true});
     if (store.cloud().pushes().empty()) throw InputError("ris sim touch: the store '" + a->store.db + "' is empty");
     sim::SimWorld world(load_scene(a->scene));
@@ -259,13 +273,14 @@ void register_touch(CLI::App& sim) {
     const std::string touched = t.contact ? t.contact->geom : "";
     if (a->json) {
       nlohmann::json ranked = nlohmann::json::array();
-      for (const auto& m : ranking.matches) ranked.push_back({{"token", seen.truth[m.index]}, {"distance", m.distance}});
+      const auto names = seen.names();
+      for (const auto& m : ranking.matches) ranked.push_back({{"name", names[m.index]}, {"distance", m.distance}});
       nlohmann::json j = {{"words", a->words}, {"ranking", ranked}, {"status", sim::to_string(t.status)},
                           {"touched", touched}, {"message", t.message}};
       if (t.contact) j["contact"] = {t.contact->position.x(), t.contact->position.y(), t.contact->position.z()};
       std::cout << j.dump(2) << "\n";
     } else {
-      std::cout << fmt::format("'{}' → {} (distance {:.3f}{})\n", fmt::join(a->words, " "), seen.truth[best],
+      std::cout << fmt::format("'{}' → {} (distance {:.3f}{})\n", fmt::join(a->words, " "), seen.names()[best],
                                ranking.matches[0].distance, p.low_confidence ? ", low confidence" : "");
       if (t.status == sim::ActionStatus::done)
         std::cout << fmt::format("touched {} at ({:.3f}, {:.3f}, {:.3f}) m, {:.1f} mm from the aimed point{}\n", touched,
@@ -295,8 +310,9 @@ void register_draw(CLI::App& sim) {
   c->add_option("--fps", a->fps, "Frames per simulated second for --record")->capture_default_str();
   c->add_flag("--view", a->view, "Watch in a window (needs a display), in real time");
   c->add_flag("--json", a->json, "Print the shape comparison as JSON");
-  c->callback([a] {
+  c->callback([a, c] {
     check_png(a->out, "-o");
+    if (c->count("--fps") && a->record.empty()) throw InputError("ris sim draw: --fps applies to --record");
     grounding::Store store(a->store.db, {.create_if_missing = false, .read_only = true});
     if (store.cloud().pushes().empty()) throw InputError("ris sim draw: the store '" + a->store.db + "' is empty");
     const auto [width, height] = image_canvas(store.cloud().schema(), "ris sim draw");

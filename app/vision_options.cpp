@@ -12,8 +12,10 @@ namespace ris::app {
 
 void add_vision_options(CLI::App& cmd, VisionArgs& a) {
   const std::string g = "Segmentation";
-  cmd.add_option("--method", a.method, "rgb (layer subtraction), hsv (hue band) or canny (edges); default rgb")
-      ->check(CLI::IsMember({"rgb", "hsv", "canny"}))
+  cmd.add_option("--method", a.method,
+                 "rgb (layer subtraction), hsv (hue band), canny (edges) or depth (what stands on the support plane "
+                 "of --depth); default rgb")
+      ->check(CLI::IsMember({"rgb", "hsv", "canny", "depth"}))
       ->group(g);
   cmd.add_option("--seg-config", a.config_file, "JSON segmentation parameters (see README)")->group(g);
   cmd.add_option("--channels", a.channels, "rgb: layers to subtract, e.g. B-G (find blue), R-G (find red)")->group(g);
@@ -27,6 +29,9 @@ void add_vision_options(CLI::App& cmd, VisionArgs& a) {
   cmd.add_option("--min-saturation", a.min_saturation, "hsv: ignore pixels less saturated than this [0,255]")->group(g);
   cmd.add_option("--min-value", a.min_value, "hsv: ignore pixels darker than this [0,255]")->group(g);
   cmd.add_option("--canny", a.canny, "canny: hysteresis thresholds low,high")->delimiter(',')->expected(2)->group(g);
+  cmd.add_option("--min-height", a.min_height, "depth: objects stand at least this far above the plane [m] (default 0.002)")
+      ->check(CLI::PositiveNumber)
+      ->group(g);
   cmd.add_option("--kernel", a.kernel_percent, "morphology element, percent of the image size (default 1; 0: none)")
       ->check(CLI::NonNegativeNumber)
       ->group(g);
@@ -81,6 +86,7 @@ vision::SegmentationParams segmentation_params(const VisionArgs& a) {
     p.canny.low_threshold = a.canny[0];
     p.canny.high_threshold = a.canny[1];
   }
+  if (a.min_height) p.depth.min_height_m = *a.min_height;
   if (a.kernel_percent) p.kernel_percent = *a.kernel_percent;
   if (!a.morphology.empty())
     p.morphology = a.morphology == "closing" ? vision::Morphology::closing
@@ -100,8 +106,11 @@ vision::SegmentationParams segmentation_params(const VisionArgs& a) {
   only_for(a.min_saturation.has_value(), "--min-saturation", vision::SegmentationMethod::hsv_hue);
   only_for(a.min_value.has_value(), "--min-value", vision::SegmentationMethod::hsv_hue);
   only_for(!a.canny.empty(), "--canny", vision::SegmentationMethod::canny);
-  if (a.reject && p.method == vision::SegmentationMethod::canny)
-    throw InputError("--reject applies to --method rgb or hsv, but the method is canny");
+  only_for(a.min_height.has_value(), "--min-height", vision::SegmentationMethod::depth);
+  if (p.method == vision::SegmentationMethod::depth && (a.depth.empty() || a.intrinsics.empty()))
+    throw InputError("--method depth needs --depth and --intrinsics");
+  if (a.reject && (p.method == vision::SegmentationMethod::canny || p.method == vision::SegmentationMethod::depth))
+    throw InputError("--reject applies to --method rgb or hsv, but the method is " + m);
   p.validate();
   return p;
 }
@@ -111,7 +120,7 @@ std::string first_image_option(const VisionArgs& a) {
       {!a.method.empty(), "--method"},   {!a.config_file.empty(), "--seg-config"}, {!a.channels.empty(), "--channels"},
       {!a.band.empty(), "--band"},       {!a.hue.empty(), "--hue"},                {a.reject, "--reject"},
       {a.min_saturation.has_value(), "--min-saturation"}, {a.min_value.has_value(), "--min-value"},
-      {!a.canny.empty(), "--canny"},     {a.kernel_percent.has_value(), "--kernel"}, {!a.morphology.empty(), "--morphology"},
+      {!a.canny.empty(), "--canny"},     {a.min_height.has_value(), "--min-height"},     {a.kernel_percent.has_value(), "--kernel"}, {!a.morphology.empty(), "--morphology"},
       {a.min_area.has_value(), "--min-area"}, {a.max_objects.has_value(), "--max-objects"},
       {!a.depth.empty(), "--depth"},     {!a.transform_file.empty(), "--transform"}};
   for (const auto& [set, name] : given)

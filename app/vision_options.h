@@ -15,7 +15,7 @@ namespace ris::app {
 
 struct VisionArgs {
   std::string config_file;              ///< JSON SegmentationParams; flags given override its fields.
-  std::string method;                   ///< rgb | hsv | canny
+  std::string method;                   ///< rgb | hsv | canny | depth
   std::string channels;                 ///< e.g. "B-G": plus and minus RGB layers
   std::vector<double> band;             ///< lo,hi of the RGB difference [0..255]
   std::vector<double> hue;              ///< lo,hi [deg]
@@ -23,6 +23,7 @@ struct VisionArgs {
   std::optional<double> min_saturation; ///< [0..255]
   std::optional<double> min_value;      ///< [0..255]
   std::vector<double> canny;            ///< low,high thresholds
+  std::optional<double> min_height;     ///< depth: [m] above the support plane
   std::optional<double> kernel_percent;
   std::string morphology;               ///< closing | opening | none
   std::optional<double> min_area;

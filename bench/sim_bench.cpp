@@ -47,13 +47,17 @@ void BM_ControlledStepsArmAndTokens(benchmark::State& state) {
 }
 BENCHMARK(BM_ControlledStepsArmAndTokens)->Unit(benchmark::kMicrosecond);
 
-// One whole touch (plan, approach, descent to contact, retract) in wall time.
+// One whole touch from the home posture (plan, approach, descent to contact, retract) in wall time; going back
+// home is not timed.
 void BM_TouchAToken(benchmark::State& state) {
   SimWorld world(random_token_layout(1, 10));
   const Token& t = world.scene().tokens.front();
   for (auto _ : state) {
     const TouchResult r = world.touch(world.scene().token_top(t));
-    benchmark::DoNotOptimize(r.status);
+    if (r.status != ActionStatus::done) state.SkipWithError(("touch: " + r.message).c_str());
+    state.PauseTiming();
+    world.move_to(world.home());
+    state.ResumeTiming();
   }
 }
 BENCHMARK(BM_TouchAToken)->Unit(benchmark::kMillisecond);

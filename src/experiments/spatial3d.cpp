@@ -180,6 +180,12 @@ Spatial3dResult run_spatial3d(const Spatial3dParams& params, const std::function
       }
       run.queries.push_back(std::move(q));
     }
+    double test_sq = 0.0;
+    for (const auto& t : r.test) {
+      const inference::Prediction p = predictor->predict(r.cloud, t.words);
+      test_sq += (Eigen::Vector3d(p.point[0], p.point[1], p.point[2]) - t.perceived).squaredNorm();
+    }
+    run.test_rms_m = r.test.empty() ? 0.0 : std::sqrt(test_sq / double(r.test.size()));
     world.move_to(world.home());
     if (progress) progress(fmt::format("{}: {}/{} queries pointed into their region", run.predictor, run.right(), run.queries.size()));
     r.runs.push_back(std::move(run));
@@ -200,7 +206,8 @@ nlohmann::json Spatial3dResult::to_json() const {
                     {"miss_m", q.pointed.miss_m},
                     {"right", q.right},
                     {"low_confidence", q.low_confidence}});
-    runs_j.push_back({{"predictor", run.predictor}, {"right", run.right()}, {"of", run.queries.size()}, {"queries", qs}});
+    runs_j.push_back({{"predictor", run.predictor}, {"right", run.right()}, {"of", run.queries.size()},
+                      {"test_rms_m", run.test_rms_m}, {"queries", qs}});
   }
   return {{"seed", params.seed}, {"samples", params.samples}, {"taught", train.size()},
           {"perception_rms_m", perception_rms_m}, {"runs", runs_j}, {"seconds", seconds}};
@@ -267,8 +274,10 @@ std::vector<std::filesystem::path> write_spatial3d_report(const Spatial3dResult&
       p.seed, p.samples, r.train.size(), 1000 * r.perception_rms_m, p.box_lo.x(), p.box_hi.x(), p.box_lo.y(),
       p.box_hi.y(), p.box_lo.z(), p.box_hi.z());
   if (sweep) md += fmt::format("## Over {} seeds\n\n{}\n", sweep->seeds.size(), sweep->to_markdown());
-  md += "## This seed\n\n| predictor | right |\n|---|---|\n";
-  for (const auto& run : r.runs) md += fmt::format("| {} | {}/{} |\n", run.predictor, run.right(), run.queries.size());
+  md += fmt::format("## This seed\n\n| predictor | right | RMS to the {} test samples' own descriptions |\n|---|---|---|\n",
+                    r.test.size());
+  for (const auto& run : r.runs)
+    md += fmt::format("| {} | {}/{} | {:.1f} mm |\n", run.predictor, run.right(), run.queries.size(), 1000 * run.test_rms_m);
   // Figures: per predictor, top view (x right, y up) and front view (x right, z up) of the box's cells with every
   // pointed position.
   const int cell = 90, pad = 30, side = 3 * cell;

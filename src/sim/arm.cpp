@@ -38,13 +38,15 @@ Arm::Arm(const Model& model, std::vector<std::string> joints, const std::string&
 }
 
 namespace {
-// Scratch data for kinematics, one per thread and model size.
-mjData* scratch(const mjModel* m) {
+// Scratch data for kinematics, one per thread, remade for each other model (by serial: a new model may be
+// compiled at a freed one's address).
+mjData* scratch(const Model& model) {
   thread_local std::unique_ptr<mjData, void (*)(mjData*)> d(nullptr, mj_deleteData);
-  thread_local const mjModel* for_model = nullptr;
-  if (!d || for_model != m) {
-    d.reset(mj_makeData(m));
-    for_model = m;
+  thread_local std::uint64_t for_model = 0;
+  if (!d || for_model != model.serial()) {
+    d.reset(mj_makeData(model.get()));
+    if (!d) throw std::runtime_error("MuJoCo could not allocate kinematics data");
+    for_model = model.serial();
   }
   return d.get();
 }
@@ -52,7 +54,7 @@ mjData* scratch(const mjModel* m) {
 
 Eigen::Vector3d Arm::tip(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q) const {
   const mjModel* m = model.get();
-  mjData* d = scratch(m);
+  mjData* d = scratch(model);
   for (std::size_t i = 0; i < qpos_.size(); ++i) d->qpos[qpos_[i]] = q[static_cast<Eigen::Index>(i)];
   mj_kinematics(m, d);
   return {d->site_xpos[3 * site_], d->site_xpos[3 * site_ + 1], d->site_xpos[3 * site_ + 2]};
@@ -60,7 +62,7 @@ Eigen::Vector3d Arm::tip(const Model& model, const Eigen::Ref<const Eigen::Vecto
 
 Eigen::Vector3d Arm::tip_axis(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q) const {
   tip(model, q);
-  const mjData* d = scratch(model.get());
+  const mjData* d = scratch(model);
   const mjtNum* r = d->site_xmat + 9 * site_;
   return {r[2], r[5], r[8]};
 }
@@ -69,18 +71,19 @@ IkResult Arm::solve(const Model& model, const IkTarget& target, const Eigen::Ref
                     const IkParams& params) const {
   params.validate();
   if (!target.position.allFinite()) throw InputError("IK: the target position is not finite");
-  std::optional<Eigen::Vector3d> axis = target.axis;
-  if (axis) {
-    if (!axis->allFinite() || axis->norm() < 1e-9) throw InputError("IK: the target axis is zero or not finite");
-    axis->normalize();
+  const bool has_axis = target.axis.has_value();
+  Eigen::Vector3d axis = target.axis.value_or(Eigen::Vector3d::UnitZ());
+  if (has_axis) {
+    if (!axis.allFinite() || axis.norm() < 1e-9) throw InputError("IK: the target axis is zero or not finite");
+    axis.normalize();
   }
   if (static_cast<std::size_t>(q0.size()) != dof())
     throw InputError(fmt::format("IK: {} start angles for an arm of {} joints", q0.size(), dof()));
   if (!q0.allFinite()) throw InputError("IK: the start angles are not finite");
   const mjModel* m = model.get();
-  mjData* d = scratch(m);
+  mjData* d = scratch(model);
   const Eigen::Index n = static_cast<Eigen::Index>(dof());
-  const int rows = axis ? 6 : 3;
+  const int rows = has_axis ? 6 : 3;
   std::vector<double> jacp(3 * static_cast<std::size_t>(m->nv)), jacr(jacp.size());
   const double axis_tol = params.axis_tolerance_deg * M_PI / 180.0, w = params.axis_weight_m;
   IkResult best;
@@ -101,11 +104,11 @@ IkResult Arm::solve(const Model& model, const IkTarget& target, const Eigen::Ref
       const mjtNum* x = d->site_xpos + 3 * site_;
       e.head<3>() = target.position - Eigen::Vector3d(x[0], x[1], x[2]);
       double angle = 0.0;
-      if (axis) {
+      if (has_axis) {
         const mjtNum* r = d->site_xmat + 9 * site_;
         const Eigen::Vector3d a(r[2], r[5], r[8]);
-        e.tail<3>() = w * a.cross(*axis);
-        angle = std::atan2(a.cross(*axis).norm(), a.dot(*axis));
+        e.tail<3>() = w * a.cross(axis);
+        angle = std::atan2(a.cross(axis).norm(), a.dot(axis));
       }
       const double pos_err = e.head<3>().norm();
       const double cost = pos_err + w * angle;
@@ -119,12 +122,12 @@ IkResult Arm::solve(const Model& model, const IkTarget& target, const Eigen::Ref
         best.status = IkStatus::converged;
         return best;
       }
-      mj_jacSite(m, d, jacp.data(), axis ? jacr.data() : nullptr, site_);
+      mj_jacSite(m, d, jacp.data(), has_axis ? jacr.data() : nullptr, site_);
       for (int r = 0; r < 3; ++r)
         for (Eigen::Index c = 0; c < n; ++c) {
           const auto col = static_cast<std::size_t>(r * m->nv + dof_[static_cast<std::size_t>(c)]);
           j(r, c) = jacp[col];
-          if (axis) j(3 + r, c) = w * jacr[col];
+          if (has_axis) j(3 + r, c) = w * jacr[col];
         }
       // Damped least squares: dq = Jᵀ (J Jᵀ + λ² I)⁻¹ e.
       const Eigen::MatrixXd a = j * j.transpose() + params.damping_m * params.damping_m * Eigen::MatrixXd::Identity(rows, rows);

@@ -1,5 +1,6 @@
 #include "ris/sim/mujoco.h"
 
+#include <atomic>
 #include <cstring>
 #include <filesystem>
 #include <fmt/format.h>
@@ -47,6 +48,11 @@ void MujocoMessages::clear() {
   install_handlers();
   std::lock_guard<std::mutex> lock(messages_mutex());
   messages().clear();
+}
+
+Model::Model(mjModel* m) : m_(m, mj_deleteModel) {
+  static std::atomic<std::uint64_t> next{1};
+  serial_ = next++;
 }
 
 Model Model::from_xml(const std::string& xml) {

@@ -43,9 +43,10 @@ EglContext::EglContext() {
 
 EglContext::~EglContext() {
   if (display_) {
-    eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    if (eglGetCurrentContext() == context_) eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     if (context_) eglDestroyContext(display_, context_);
-    eglTerminate(display_);
+    // The display is not terminated: Mesa hands every surfaceless context the same one, and terminating it
+    // would end every other camera's context too.
   }
 }
 
@@ -84,6 +85,10 @@ struct OffscreenCamera::Impl {
     mjr_defaultContext(&context);
   }
   ~Impl() {
+    try {
+      egl.make_current();  // free the GL objects of this context, not of whichever is current
+    } catch (...) {
+    }
     mjr_freeContext(&context);
     mjv_freeScene(&scene);
   }

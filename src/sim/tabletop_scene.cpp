@@ -77,6 +77,22 @@ const Token* TabletopScene::nearest_token(const Eigen::Vector2d& xy) const {
   return best;
 }
 
+std::vector<TabletopScene::Named> TabletopScene::objects() const {
+  std::vector<Named> out;
+  for (const Token& t : tokens) out.push_back({t.name, token_words(t), token_top(t)});
+  for (const Box& b : boxes) out.push_back({b.name, {b.colour, "box"}, {b.x, b.y, table_height + b.half_z}});
+  for (const Marker& m : markers) out.push_back({m.name, {m.colour, "ball"}, {m.x, m.y, m.z}});
+  return out;
+}
+
+std::optional<TabletopScene::Named> TabletopScene::nearest_object(const Eigen::Vector2d& xy) const {
+  std::optional<Named> best;
+  double d = INFINITY;
+  for (auto& o : objects())
+    if (const double e = (o.centre.head<2>() - xy).norm(); e < d) d = e, best = std::move(o);
+  return best;
+}
+
 std::vector<std::string> token_words(const Token& t) {
   return {t.colour, t.size == TokenSize::small ? "small" : "large", t.shape == TokenShape::disc ? "circle" : "square"};
 }
@@ -326,6 +342,7 @@ constexpr double kArmReachMin = 0.27, kArmReachMax = 0.85;
 }  // namespace
 
 TabletopScene random_token_layout(std::uint64_t seed, int count, TabletopScene base) {
+  base.validate();
   std::mt19937_64 rng(seed);
   // Every shape × size × colour once, in random order.
   std::vector<Token> kinds;
@@ -347,6 +364,9 @@ TabletopScene random_token_layout(std::uint64_t seed, int count, TabletopScene b
   const double half_h = base.camera_height * std::tan(base.camera_fovy_deg * std::numbers::pi / 360.0);
   const double half_w = half_h * base.image_width / base.image_height;
   const double reach_x = std::min(base.table_half_x, half_w) - 0.05, reach_y = std::min(base.table_half_y, half_h) - 0.05;
+  if (!(reach_x > 0.0 && reach_y > 0.0))
+    throw InputError(fmt::format("random layout: the table's visible part ({:.3f} x {:.3f} m) leaves no room for tokens",
+                                 2 * (reach_x + 0.05), 2 * (reach_y + 0.05)));
   std::uniform_real_distribution<double> ux(-reach_x, reach_x), uy(-reach_y, reach_y), yaw(0.0, 90.0);
   base.tokens.clear();
   for (int i = 0; i < count; ++i) {

@@ -31,17 +31,29 @@ std::string to_string(ActionStatus s) {
 }
 
 void ControlParams::validate() const {
-  if (!(max_velocity_rad_s > 0.0 && max_velocity_rad_s < 20.0))
-    throw InputError(fmt::format("control: max_velocity_rad_s = {} must be in (0, 20)", max_velocity_rad_s));
-  if (!(max_acceleration_rad_s2 > 0.0 && max_acceleration_rad_s2 < 100.0))
-    throw InputError(fmt::format("control: max_acceleration_rad_s2 = {} must be in (0, 100)", max_acceleration_rad_s2));
-  if (!(settle_tolerance_rad > 0.0)) throw InputError(fmt::format("control: settle_tolerance_rad = {} must be positive", settle_tolerance_rad));
-  if (!(settle_timeout_s >= 0.0)) throw InputError(fmt::format("control: settle_timeout_s = {} must be >= 0", settle_timeout_s));
+  if (!(max_velocity_rad_s >= 0.01 && max_velocity_rad_s < 20.0))
+    throw InputError(fmt::format("control: max_velocity_rad_s = {} must be in [0.01, 20)", max_velocity_rad_s));
+  if (!(max_acceleration_rad_s2 >= 0.01 && max_acceleration_rad_s2 < 100.0))
+    throw InputError(fmt::format("control: max_acceleration_rad_s2 = {} must be in [0.01, 100)", max_acceleration_rad_s2));
+  if (!(settle_tolerance_rad > 0.0 && settle_tolerance_rad < 0.5))
+    throw InputError(fmt::format("control: settle_tolerance_rad = {} must be in (0, 0.5)", settle_tolerance_rad));
+  if (!(settle_timeout_s >= 0.0 && settle_timeout_s <= 60.0))
+    throw InputError(fmt::format("control: settle_timeout_s = {} must be in [0, 60]", settle_timeout_s));
   ik.validate();
 }
 
+namespace {
+// Cartesian motion parameters: speeds and steps within bounds that keep plans finite and small.
+void check_motion(const char* what, double speed_m_s, double step_m) {
+  if (!(speed_m_s >= 1e-3 && speed_m_s <= 2.0))
+    throw InputError(fmt::format("{}: speed {} m/s must be in [0.001, 2]", what, speed_m_s));
+  if (!(step_m >= 1e-4 && step_m <= 0.05)) throw InputError(fmt::format("{}: step {} m must be in [0.0001, 0.05]", what, step_m));
+}
+}  // namespace
+
 void DrawingSheet::validate() const {
-  if (!(width_m > 0.0 && height_m > 0.0 && std::isfinite(centre_x) && std::isfinite(centre_y)))
+  if (!(width_m > 0.0 && height_m > 0.0 && std::isfinite(width_m) && std::isfinite(height_m) && std::isfinite(centre_x) &&
+        std::isfinite(centre_y)))
     throw InputError(fmt::format("drawing sheet: {} x {} m at ({}, {}) must have a positive size and a finite centre",
                                  width_m, height_m, centre_x, centre_y));
 }
@@ -156,7 +168,9 @@ const vision::Frame& SimWorld::render() {
 
 int SimWorld::watch(std::function<void(SimWorld&)> callback, double hz) {
   if (!callback) throw InputError("watch: no callback");
-  if (!(hz > 0.0 && hz <= 1000.0)) throw InputError(fmt::format("watch: rate {} Hz must be in (0, 1000]", hz));
+  if (!(hz > 0.0 && hz <= 1.0 / model_.get()->opt.timestep))
+    throw InputError(fmt::format("watch: rate {} Hz must be in (0, {}] (once per physics step at most)", hz,
+                                 1.0 / model_.get()->opt.timestep));
   watchers_.push_back({next_watch_id_, std::move(callback), 1.0 / hz, time_s()});
   return next_watch_id_++;
 }
@@ -167,16 +181,19 @@ void SimWorld::unwatch(int id) {
 
 int SimWorld::record(std::function<void(const vision::Frame&)> sink, double fps) {
   if (!sink) throw InputError("record: no frame sink");
-  if (!(fps > 0.0 && fps <= 1000.0)) throw InputError(fmt::format("record: fps = {} must be in (0, 1000]", fps));
+  const double max_fps = 1.0 / model_.get()->opt.timestep;
+  if (!(fps > 0.0 && fps <= max_fps))
+    throw InputError(fmt::format("record: fps = {} must be in (0, {}] (one frame per physics step at most)", fps, max_fps));
   return watch([sink = std::move(sink)](SimWorld& w) { sink(w.render()); }, fps);
 }
 
 void SimWorld::run_watchers() {
+  // A callback may watch or unwatch (even itself): call a copy, and re-read the list after each call.
   for (std::size_t i = 0; i < watchers_.size(); ++i) {
-    Watcher& w = watchers_[i];
-    if (time_s() + 1e-9 < w.next_s) continue;
-    w.next_s += w.period_s;
-    w.callback(*this);
+    if (time_s() + 1e-9 < watchers_[i].next_s) continue;
+    watchers_[i].next_s += watchers_[i].period_s;
+    const auto callback = watchers_[i].callback;
+    callback(*this);
   }
 }
 
@@ -193,6 +210,7 @@ void SimWorld::set_marker(const std::string& name, const Eigen::Vector3d& positi
 void SimWorld::step(const Eigen::VectorXd& command, const Eigen::VectorXd& command_velocity) {
   const mjModel* m = model_.get();
   mjData* d = data_.get();
+  const double before = d->time;
   mj_step1(m, d);
   for (std::size_t i = 0; i < actuators_.size(); ++i) {
     const int dof = arm_.dof_addresses()[i];
@@ -201,6 +219,8 @@ void SimWorld::step(const Eigen::VectorXd& command, const Eigen::VectorXd& comma
     d->qfrc_applied[dof] = d->qfrc_bias[dof] + m->dof_damping[dof] * command_velocity[Eigen::Index(i)];
   }
   mj_step2(m, d);
+  if (d->time <= before)
+    throw std::runtime_error(fmt::format("the simulation became unstable at t = {:.3f} s and MuJoCo reset it", before));
   if (drawing_) {
     // The pen's trace: where the fingertip touches the table (a contact), or all but touches it (within
     // kInkGap, a felt tip's give), so a bouncing pen still draws a line.
@@ -215,8 +235,8 @@ void SimWorld::step(const Eigen::VectorXd& command, const Eigen::VectorXd& comma
     if (!at && t.z() <= scene_.table_height + kInkGap) at = Eigen::Vector3d(t.x(), t.y(), scene_.table_height);
     if (at) {
       at->z() += 0.0005;  // the ink lies on the paper
-      if (!pen_down_) drawing_->emplace_back();
-      if (drawing_->back().empty() || (drawing_->back().back() - *at).norm() > 2e-4) drawing_->back().push_back(*at);
+      if (!pen_down_) ink_.emplace_back();
+      if (ink_.back().empty() || (ink_.back().back() - *at).norm() > 2e-4) ink_.back().push_back(*at);
     }
     pen_down_ = at.has_value();
   }
@@ -229,12 +249,34 @@ void SimWorld::wait(double seconds) {
     for (std::size_t i = 0; i < actuators_.size(); ++i) q[Eigen::Index(i)] = data_.get()->ctrl[actuators_[i]];
     return q;
   }();
+  if (!(seconds >= 0.0 && seconds <= 3600.0)) throw InputError(fmt::format("wait: {} s must be in [0, 3600]", seconds));
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(hold.size());
   const double end = time_s() + seconds;
   while (time_s() < end) step(hold, zero);
 }
 
-std::optional<Contact> SimWorld::arm_contact() const {
+std::vector<std::pair<int, int>> SimWorld::arm_contact_pairs() const {
+  std::vector<std::pair<int, int>> pairs;
+  const mjData* d = data_.get();
+  for (int c = 0; c < d->ncon; ++c) {
+    const mjContact& con = d->contact[c];
+    const bool a1 = arm_geom_[std::size_t(con.geom1)], a2 = arm_geom_[std::size_t(con.geom2)];
+    if (a1 != a2) pairs.emplace_back(a1 ? con.geom1 : con.geom2, a1 ? con.geom2 : con.geom1);
+  }
+  return pairs;
+}
+
+std::vector<std::pair<std::string, std::string>> SimWorld::arm_contacts() const {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& [a, o] : arm_contact_pairs()) {
+    const char* an = mj_id2name(model_.get(), mjOBJ_GEOM, a);
+    const char* on = mj_id2name(model_.get(), mjOBJ_GEOM, o);
+    out.emplace_back(an ? an : "?", on ? on : "?");
+  }
+  return out;
+}
+
+std::optional<Contact> SimWorld::arm_contact(const std::vector<std::pair<int, int>>& ignore) const {
   const mjModel* m = model_.get();
   const mjData* d = data_.get();
   for (int c = 0; c < d->ncon; ++c) {
@@ -242,6 +284,7 @@ std::optional<Contact> SimWorld::arm_contact() const {
     const bool a1 = arm_geom_[std::size_t(con.geom1)], a2 = arm_geom_[std::size_t(con.geom2)];
     if (a1 == a2) continue;  // arm-arm (or neither)
     const int arm_g = a1 ? con.geom1 : con.geom2, other = a1 ? con.geom2 : con.geom1;
+    if (std::find(ignore.begin(), ignore.end(), std::pair{arm_g, other}) != ignore.end()) continue;
     Contact out;
     const char* an = mj_id2name(m, mjOBJ_GEOM, arm_g);
     const char* on = mj_id2name(m, mjOBJ_GEOM, other);
@@ -255,9 +298,18 @@ std::optional<Contact> SimWorld::arm_contact() const {
 }
 
 MotionResult SimWorld::execute(const JointTrajectory& trajectory, bool stop_on_contact) {
+  return execute(trajectory, stop_on_contact, {});
+}
+
+MotionResult SimWorld::execute(const JointTrajectory& trajectory, bool stop_on_contact,
+                               std::vector<std::pair<int, int>> ignore) {
   if (trajectory.empty()) throw InputError("execute: the trajectory is empty");
   if (const std::string v = trajectory.violation(limits_); !v.empty())
     throw InputError("execute: the trajectory leaves the arm's limits: " + v);
+  if (const double gap = (trajectory.points().front() - posture()).cwiseAbs().maxCoeff(); gap > 0.05)
+    throw InputError(fmt::format("execute: the trajectory starts {:.3f} rad away from the arm's posture (at most 0.05)", gap));
+  // Contacts the arm already has when it starts (e.g. resting where a touch stopped it) do not stop it.
+  for (const auto& p : arm_contact_pairs()) ignore.push_back(p);
   MotionResult r;
   const double start = time_s(), t0 = trajectory.times().front();
   const double dt = model_.get()->opt.timestep;
@@ -271,7 +323,7 @@ MotionResult SimWorld::execute(const JointTrajectory& trajectory, bool stop_on_c
     const Eigen::VectorXd err = (joints() - q).cwiseAbs();
     if (moving) r.max_tracking_error_rad = std::max(r.max_tracking_error_rad, err.maxCoeff());
     if (stop_on_contact) {
-      if (auto c = arm_contact()) {
+      if (auto c = arm_contact(ignore)) {
         r.status = MotionStatus::contact;
         r.first_contact = c;
         // Hold where the arm is now.
@@ -361,16 +413,17 @@ std::optional<std::vector<Eigen::VectorXd>> SimWorld::line(const Eigen::Vector3d
 }
 
 MotionResult SimWorld::follow(const std::vector<Eigen::VectorXd>& path, double speed_m_s, double step_m,
-                              bool stop_on_contact) {
+                              bool stop_on_contact, const std::vector<std::pair<int, int>>& ignore) {
   const std::vector<double> seg(path.size() - 1, step_m / speed_m_s);
-  return execute(plan_through(path, limits_, seg), stop_on_contact);
+  return execute(plan_through(path, limits_, seg), stop_on_contact, ignore);
 }
 
 TouchResult SimWorld::touch(const Eigen::Vector3d& position, const TouchParams& p) {
   if (!position.allFinite()) throw InputError("touch: the target position is not finite");
-  if (!(p.approach_height_m > 0 && p.overshoot_m >= 0 && p.descent_speed_m_s > 0 && p.step_m > 0))
-    throw InputError(fmt::format("touch: approach {} m, overshoot {} m, speed {} m/s and step {} m must be positive",
-                                 p.approach_height_m, p.overshoot_m, p.descent_speed_m_s, p.step_m));
+  if (!(p.approach_height_m > 0.005 && p.approach_height_m <= 0.5 && p.overshoot_m >= 0 && p.overshoot_m <= 0.1))
+    throw InputError(fmt::format("touch: approach {} m must be in (0.005, 0.5] and overshoot {} m in [0, 0.1]",
+                                 p.approach_height_m, p.overshoot_m));
+  check_motion("touch", p.descent_speed_m_s, p.step_m);
   TouchResult r;
   r.target = position;
   const Eigen::Vector3d down(0, 0, -1), above = position + Eigen::Vector3d(0, 0, p.approach_height_m),
@@ -407,7 +460,8 @@ TouchResult SimWorld::touch(const Eigen::Vector3d& position, const TouchParams& 
 
 PointResult SimWorld::point(const Eigen::Vector3d& position, const PointParams& p) {
   if (!position.allFinite()) throw InputError("point: the target position is not finite");
-  if (!(p.standoff_m > 0.0)) throw InputError(fmt::format("point: standoff_m = {} must be positive", p.standoff_m));
+  if (!(p.standoff_m > 0.0 && p.standoff_m <= 1.0))
+    throw InputError(fmt::format("point: standoff_m = {} must be in (0, 1]", p.standoff_m));
   PointResult r;
   r.target = position;
   const mjtNum* s = data_.get()->xpos + 3 * model_.id(mjOBJ_BODY, "link2");
@@ -421,7 +475,8 @@ PointResult SimWorld::point(const Eigen::Vector3d& position, const PointParams& 
   // Aim along the line from the shoulder when the arm can; a target near the shoulder would fold the arm on
   // itself, so then tilt the aim within the arm's plane (the plane of the base axis and the target), nearest
   // first, until a posture exists.
-  const Eigen::Vector3d normal = Eigen::Vector3d::UnitZ().cross(u).normalized();
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ().cross(u);
+  normal = normal.norm() > 1e-6 ? normal.normalized() : Eigen::Vector3d::UnitX();  // straight above or below
   std::optional<Eigen::VectorXd> q;
   for (int k = 0; k <= 12 && !q; ++k) {
     const double angle = (k % 2 ? 1.0 : -1.0) * ((k + 1) / 2) * 7.5 * M_PI / 180.0;  // 0, +7.5°, −7.5°, ...
@@ -449,9 +504,10 @@ PointResult SimWorld::point(const Eigen::Vector3d& position, const PointParams& 
 DrawResult SimWorld::draw(const std::vector<std::vector<Eigen::Vector2d>>& strokes, const DrawingSheet& sheet,
                           const DrawParams& p) {
   sheet.validate();
-  if (!(p.pen_up_m > 0 && p.press_m >= 0 && p.speed_m_s > 0 && p.step_m > 0))
-    throw InputError(fmt::format("draw: pen_up {} m, press {} m, speed {} m/s and step {} m must be positive", p.pen_up_m,
-                                 p.press_m, p.speed_m_s, p.step_m));
+  if (!(p.pen_up_m > 0.002 && p.pen_up_m <= 0.3 && p.press_m >= 0 && p.press_m <= 0.01))
+    throw InputError(fmt::format("draw: pen_up {} m must be in (0.002, 0.3] and press {} m in [0, 0.01]", p.pen_up_m,
+                                 p.press_m));
+  check_motion("draw", p.speed_m_s, p.step_m);
   DrawResult r;
   const Eigen::Vector3d down(0, 0, -1);
   const double z_paper = scene_.table_height, z_pen = z_paper - p.press_m, z_up = z_paper + p.pen_up_m;
@@ -494,25 +550,35 @@ DrawResult SimWorld::draw(const std::vector<std::vector<Eigen::Vector2d>>& strok
     plans.push_back(std::move(pl));
   }
   const double start = time_s();
-  drawing_ = &r.ink;
-  pen_down_ = false;
-  for (const Planned& pl : plans) {
-    const MotionResult a = move_to(pl.above, true);
-    if (a.status == MotionStatus::contact) {
-      r.status = ActionStatus::blocked;
-      r.message = fmt::format("the {} hit '{}' on the way to the sheet", a.first_contact->arm_geom, a.first_contact->geom);
-      break;
+  // The trace goes straight into ink_ (so cameras and viewers show it as it is drawn); the guard ends the
+  // drawing whatever happens, keeping the ink drawn so far.
+  const std::size_t first_line = ink_.size();
+  struct Guard {
+    SimWorld& w;
+    ~Guard() {
+      w.drawing_ = false;
+      w.pen_down_ = false;
     }
-    follow(pl.down, p.speed_m_s, p.step_m, false);
-    follow(pl.along, p.speed_m_s, p.step_m, false);
-    follow(pl.up, p.speed_m_s, p.step_m, false);
-    r.status = ActionStatus::done;
-  }
-  drawing_ = nullptr;
+  } guard{*this};
+  drawing_ = true;
   pen_down_ = false;
-  if (plans.empty()) r.status = ActionStatus::done;
+  // While the pen is down only the fingertip on the table is expected; anything else blocks the drawing.
+  const std::vector<std::pair<int, int>> paper{{finger_geom_, table_geom_}};
+  auto blocked = [&](const MotionResult& m, const char* where) {
+    if (m.status != MotionStatus::contact) return false;
+    r.status = ActionStatus::blocked;
+    r.message = fmt::format("the {} hit '{}' {}", m.first_contact->arm_geom, m.first_contact->geom, where);
+    return true;
+  };
+  r.status = ActionStatus::done;
+  for (const Planned& pl : plans) {
+    if (blocked(move_to(pl.above, true), "on the way to the sheet")) break;
+    if (blocked(follow(pl.down, p.speed_m_s, p.step_m, true, paper), "while the pen went down")) break;
+    if (blocked(follow(pl.along, p.speed_m_s, p.step_m, true, paper), "while drawing")) break;
+    if (blocked(follow(pl.up, p.speed_m_s, p.step_m, true, paper), "while the pen went up")) break;
+  }
+  r.ink.assign(ink_.begin() + std::ptrdiff_t(first_line), ink_.end());
   r.duration_s = time_s() - start;
-  ink_.insert(ink_.end(), r.ink.begin(), r.ink.end());
   return r;
 }
 

@@ -1,5 +1,6 @@
 #include "ris/vision/frame_recorder.h"
 
+#include <cctype>
 #include <fmt/format.h>
 #include <opencv2/videoio.hpp>
 
@@ -20,12 +21,15 @@ FrameRecorder::FrameRecorder(const std::filesystem::path& path, double fps) : im
   if (!(fps > 0.0 && fps <= 1000.0)) throw InputError(fmt::format("recorder: fps = {} must be in (0, 1000]", fps));
   impl_->path = path;
   impl_->fps = fps;
-  const std::string ext = path.extension().string();
+  std::string ext = path.extension().string();
+  for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
   impl_->video = ext == ".mp4" || ext == ".avi" || ext == ".mkv";
   std::error_code ec;
   const std::filesystem::path folder = impl_->video ? path.parent_path() : path;
   if (!folder.empty()) std::filesystem::create_directories(folder, ec);
   if (ec) throw InputError(fmt::format("recorder: cannot create '{}': {}", folder.string(), ec.message()));
+  if (!impl_->video && std::filesystem::exists(path / "frame_00000.png"))
+    throw InputError(fmt::format("recorder: '{}' already holds recorded frames; choose an empty folder", path.string()));
 }
 
 FrameRecorder::~FrameRecorder() = default;
@@ -40,7 +44,8 @@ void FrameRecorder::write(const Frame& frame) {
     return;
   }
   if (!impl_->writer.isOpened()) {
-    const std::string ext = impl_->path.extension().string();
+    std::string ext = impl_->path.extension().string();
+    for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
     const int fourcc = ext == ".avi" ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G') : cv::VideoWriter::fourcc('m', 'p', '4', 'v');
     impl_->size = frame.bgr.size();
     if (!impl_->writer.open(impl_->path.string(), cv::CAP_FFMPEG, fourcc, impl_->fps, impl_->size))

@@ -26,16 +26,27 @@ TEST_F(SimCli, RendersColourDepthCloudAndTheSceneItSaw) {
   const cv::Mat colour = cv::imread(path("f.png"), cv::IMREAD_UNCHANGED), depth = cv::imread(path("d.png"), cv::IMREAD_UNCHANGED);
   ASSERT_EQ(colour.size(), cv::Size(640, 480));
   ASSERT_EQ(depth.type(), CV_16UC1);
-  EXPECT_NEAR(depth.at<std::uint16_t>(10, 10), 800, 1) << "the table 0.8 m below the camera, in mm";
+  const auto scene = nlohmann::json::parse(std::ifstream(path("s.json")));
+  EXPECT_NEAR(depth.at<std::uint16_t>(10, 10), 1000 * scene["camera_height"].get<double>(), 1)
+      << "the table, camera_height below the camera, in mm";
+  EXPECT_NE(scene["camera_height"].get<double>(), 0.8) << "random:SEED draws the camera height";
   EXPECT_GT(std::filesystem::file_size(path("c.pcd")), 100000u);
   // The saved scene renders the same objects, and --json reports them with the simulator's names.
   const Result j = ris("sim render " + path("s.json") + " -o " + path("g.png") + " --json");
   ASSERT_EQ(j.code, 0) << j.out;
   const auto seen = nlohmann::json::parse(j.out);
   ASSERT_EQ(seen["objects"].size(), 6u);
-  EXPECT_THAT(seen["objects"][0]["token"].get<std::string>(), HasSubstr("_"));
+  EXPECT_THAT(seen["objects"][0]["name"].get<std::string>(), HasSubstr("_"));
   const Result side = ris("sim render " + path("s.json") + " --camera side -o " + path("side.png"));
   EXPECT_EQ(side.code, 0) << side.out;
+  // The rendered colour and depth images through ris see's depth method: the same six objects.
+  const std::string k = " --intrinsics 579.4112549695428,579.4112549695428,319.5,239.5";
+  const Result see = ris("see " + path("f.png") + " --method depth --depth " + path("d.png") + k + " --json");
+  ASSERT_EQ(see.code, 0) << see.out;
+  EXPECT_EQ(nlohmann::json::parse(see.out)["objects"].size(), 6u);
+  const Result no_depth = ris("see " + path("f.png") + " --method depth");
+  EXPECT_EQ(no_depth.code, 1);
+  EXPECT_THAT(no_depth.out, HasSubstr("--depth and --intrinsics"));
 }
 
 TEST_F(SimCli, TeachesTheTokensThenTouchesTheOneTheWordsDescribe) {
@@ -52,7 +63,7 @@ TEST_F(SimCli, TeachesTheTokensThenTouchesTheOneTheWordsDescribe) {
     ASSERT_EQ(r.code, 0) << r.out;
     const auto j = nlohmann::json::parse(r.out);
     EXPECT_EQ(j["status"], "done");
-    EXPECT_EQ(j["touched"], item["token"]) << words;
+    EXPECT_EQ(j["touched"], item["name"]) << words;
   }
   // Recording the motion to a folder of frames, and the view after touching.
   std::string words;
@@ -74,7 +85,7 @@ TEST_F(SimCli, DrawsWhatItImagines) {
   for (const char* f : {"blue.png", "blue_mental.png", "blue_camera.png"}) EXPECT_TRUE(std::filesystem::exists(path(f))) << f;
 }
 
-TEST_F(SimCli, BadScenesStoresAndUnreachableAsksAreExplained) {
+TEST_F(SimCli, BadScenesStoresAndFlagsAreExplained) {
   std::ofstream(path("bad.json")) << R"({"tokens": [{"name": "t", "colour": "purple", "x": 0, "y": 0}]})";
   Result r = ris("sim render " + path("bad.json") + " -o " + path("f.png"));
   EXPECT_EQ(r.code, 1);
@@ -85,6 +96,9 @@ TEST_F(SimCli, BadScenesStoresAndUnreachableAsksAreExplained) {
   r = ris("sim render random:1 -o " + path("f.jpg"));
   EXPECT_EQ(r.code, 1);
   EXPECT_THAT(r.out, HasSubstr(".png"));
+  r = ris("sim touch random:1 red large circle --fps 5" + db());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, HasSubstr("--fps applies to --record"));
   r = ris("sim touch random:1 red large circle" + db());
   EXPECT_NE(r.code, 0);
   EXPECT_THAT(r.out, HasSubstr("k.db"));

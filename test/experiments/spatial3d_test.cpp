@@ -47,6 +47,9 @@ TEST_F(MujocoTest, PointsIntoTheNamedRegionForAtLeast95PercentOfQueries) {
   std::cout << sweep.to_markdown();
   std::cout << "perception RMS " << 1000 * first.perception_rms_m << " mm\n";
   EXPECT_LT(first.perception_rms_m, 0.03);
+  ASSERT_EQ(first.test.size(), 90u);
+  for (const auto& run : first.runs) std::cout << run.predictor << " test RMS " << 1000 * run.test_rms_m << " mm\n";
+  EXPECT_LT(first.runs.back().test_rms_m, 0.08) << "a third of the box is 10 cm";
   ASSERT_EQ(sweep.predictors.back(), "contextual");
   for (int right : sweep.right.back()) EXPECT_GE(right, 0.95 * sweep.of);
   const test::TempDir dir;

@@ -107,6 +107,55 @@ TEST_F(MujocoTest, UnreachableAndEmptyTouchesAreStatusesAndTheArmStaysPut) {
   RIS_EXPECT_THROW_MSG(world.touch(Eigen::Vector3d(NAN, 0, 0)), InputError, "not finite");
 }
 
+TEST_F(MujocoTest, AContactTheArmRestsOnDoesNotBlockItsNextMotion) {
+  SimWorld world(random_token_layout(2, 3));
+  TouchParams stay;
+  stay.retract = false;  // the finger stays on the token
+  const Token& a = world.scene().tokens[0];
+  const TouchResult first = world.touch(world.scene().token_top(a), stay);
+  ASSERT_EQ(first.status, ActionStatus::done) << first.message;
+  ASSERT_FALSE(world.arm_contacts().empty());
+  const Token& b = world.scene().tokens[1];
+  const TouchResult second = world.touch(world.scene().token_top(b));
+  ASSERT_EQ(second.status, ActionStatus::done) << second.message;
+  EXPECT_EQ(second.contact->geom, b.name);
+}
+
+TEST_F(MujocoTest, BadMotionParametersAreNamedAndUnreachableDrawingsDoNotStart) {
+  ControlParams c;
+  c.max_velocity_rad_s = 1e-9;
+  RIS_EXPECT_THROW_MSG(c.validate(), InputError, "max_velocity_rad_s");
+  SimWorld world(TabletopScene{});
+  TouchParams t;
+  t.step_m = 1e-9;
+  RIS_EXPECT_THROW_MSG(world.touch(Eigen::Vector3d(0, 0, 0.4), t), InputError, "step");
+  DrawParams d;
+  d.speed_m_s = 0;
+  RIS_EXPECT_THROW_MSG(world.draw({{{0.1, 0.1}}}, DrawingSheet{}, d), InputError, "speed");
+  RIS_EXPECT_THROW_MSG(world.wait(NAN), InputError, "wait");
+  RIS_EXPECT_THROW_MSG(world.draw({{{0.1, 0.1}}}, DrawingSheet{0, 0, INFINITY, 0.2}), InputError, "sheet");
+  // A sheet beyond the arm's reach: nothing is drawn and the arm does not move.
+  const Eigen::VectorXd before = world.joints();
+  const DrawResult far = world.draw({{{0.0, 0.0}, {0.1, 0.0}}}, DrawingSheet{0.0, 1.6, 0.2, 0.2});
+  EXPECT_EQ(far.status, ActionStatus::unreachable);
+  EXPECT_TRUE(far.ink.empty());
+  EXPECT_LT((world.joints() - before).norm(), 1e-6);
+  // A trajectory that does not start where the arm is would make the servos jump.
+  JointTrajectory jump;
+  jump.append(0.0, Eigen::VectorXd::Constant(5, 0.5));
+  jump.append(1.0, Eigen::VectorXd::Constant(5, 0.6));
+  RIS_EXPECT_THROW_MSG(world.execute(jump), InputError, "starts", "rad away");
+}
+
+TEST_F(MujocoTest, ADrawingThatRunsIntoAnObjectIsBlocked) {
+  TabletopScene scene;
+  scene.boxes.push_back(Box{"obstacle", "red", 0.0, 0.05, 0, 0.03, 0.03, 0.03, false});
+  SimWorld world(scene);
+  const DrawResult r = world.draw({{{0.02, 0.1}, {0.18, 0.1}}}, DrawingSheet{0.0, 0.05, 0.2, 0.2});
+  EXPECT_EQ(r.status, ActionStatus::blocked);
+  EXPECT_NE(r.message.find("obstacle"), std::string::npos) << r.message;
+}
+
 TEST_F(MujocoTest, PointsAtPositionsInSpace) {
   SimWorld world(TabletopScene{});
   for (const Eigen::Vector3d& target : {Eigen::Vector3d(0.2, 0.15, 0.75), Eigen::Vector3d(-0.2, 0.1, 0.55),
@@ -238,6 +287,7 @@ TEST(FrameRecorder, WritesNumberedFramesOrAVideo) {
     EXPECT_FALSE(folder.is_video());
   }
   EXPECT_TRUE(std::filesystem::exists(dir / "frames/frame_00002.png"));
+  RIS_EXPECT_THROW_MSG(vision::FrameRecorder(dir / "frames"), InputError, "already holds recorded frames");
   {
     vision::FrameRecorder video(dir / "motion.avi", 10);
     for (int i = 0; i < 5; ++i) video.write(f);

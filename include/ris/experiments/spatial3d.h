@@ -32,7 +32,7 @@ namespace ris::experiments {
 struct Spatial3dParams {
   std::uint64_t seed = 1;
   int samples = 300;            ///< Marker positions shown [count].
-  double train_fraction = 0.7;  ///< Share taught (the rest measures the perception error).
+  double train_fraction = 0.7;  ///< Share taught; the rest are test samples (the RSS-like error of each run).
   /// The box of space the marker moves in, world frame [m] (z above the floor); the thirds of each axis are
   /// the regions.
   Eigen::Vector3d box_lo{-0.21, -0.15, 0.45}, box_hi{0.21, 0.15, 0.75};
@@ -62,6 +62,9 @@ struct Spatial3dQuery {
 struct Spatial3dRun {
   std::string predictor;
   std::vector<Spatial3dQuery> queries;
+  /// RMS distance between each test sample's perceived position and the prediction for its own description
+  /// (Eq. 7.1's residuals, pooled over x, y, z) [m]; 0 without test samples.
+  double test_rms_m = 0.0;
   int right() const;
 };
 

@@ -5,6 +5,7 @@
 // <compiler autolimits="true"/>.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -26,10 +27,13 @@ class Model {
   mjModel* get() { return m_.get(); }
   /// The id of a named element, or throws InputError naming it and its type.
   int id(mjtObj type, const std::string& name) const;
+  /// A number unique to this compiled model in the process (addresses of freed models are reused).
+  std::uint64_t serial() const { return serial_; }
 
  private:
-  explicit Model(mjModel* m) : m_(m, mj_deleteModel) {}
+  explicit Model(mjModel* m);
   std::unique_ptr<mjModel, void (*)(mjModel*)> m_;
+  std::uint64_t serial_ = 0;
 };
 
 /// The simulation state of a Model. Movable, not copyable.

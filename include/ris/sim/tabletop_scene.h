@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -86,6 +87,16 @@ struct TabletopScene {
   std::string arm_actuators_xml() const;
   /// The token whose centre is nearest `xy` (world, m), or nullptr without tokens.
   const Token* nearest_token(const Eigen::Vector2d& xy) const;
+  /// Every object by name with how a person names it (tokens: token_words; boxes: colour "box"; markers:
+  /// colour "ball") and its centre [m].
+  struct Named {
+    std::string name;
+    std::vector<std::string> words;
+    Eigen::Vector3d centre;
+  };
+  std::vector<Named> objects() const;
+  /// The object whose centre is nearest `xy` seen from above, or nullopt in an empty scene.
+  std::optional<Named> nearest_object(const Eigen::Vector2d& xy) const;
   /// The world position of a token's top centre [m].
   Eigen::Vector3d token_top(const Token& t) const { return {t.x, t.y, table_height + Token::kThickness}; }
 };

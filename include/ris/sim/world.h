@@ -32,8 +32,9 @@ namespace ris::sim {
 struct ControlParams {
   double max_velocity_rad_s = 1.5;      ///< Joint speed limit of every planned motion [rad/s].
   double max_acceleration_rad_s2 = 4.0; ///< Joint acceleration limit of point-to-point motions [rad/s²].
-  double settle_tolerance_rad = 1e-3;   ///< A motion has settled when every joint is this close to its goal...
-  double settle_timeout_s = 1.5;        ///< ... or after this long past the trajectory's end [s].
+  double settle_tolerance_rad = 1e-3;   ///< A motion has settled when every joint is this close to its goal.
+  double settle_timeout_s = 1.5;        ///< A motion not settled this long after the trajectory's end [s] stops
+                                        ///< as not_settled (e.g. pressing on something).
   IkParams ik;
   void validate() const;
 };
@@ -175,8 +176,10 @@ class SimWorld {
   /// Advances the simulation `seconds` holding the arm's current command.
   void wait(double seconds);
 
-  /// Runs a joint trajectory from the arm's current posture; with `stop_on_contact`, halts at the first contact
-  /// between the arm and anything else. Throws InputError when the trajectory violates the limits.
+  /// Runs a joint trajectory from the arm's current posture; with `stop_on_contact`, halts at the first new
+  /// contact between the arm and anything else (contacts it already has at the start do not count). Throws
+  /// InputError when the trajectory violates the limits or starts more than 0.05 rad from the current posture,
+  /// and std::runtime_error when the simulation becomes unstable (MuJoCo resets it).
   MotionResult execute(const JointTrajectory& trajectory, bool stop_on_contact = false);
   /// A point-to-point motion to `q`.
   MotionResult move_to(const Eigen::VectorXd& q, bool stop_on_contact = false);
@@ -189,6 +192,8 @@ class SimWorld {
   /// Draws `strokes` (polylines in sheet coordinates [m]) with the fingertip as a pen on `sheet`.
   DrawResult draw(const std::vector<std::vector<Eigen::Vector2d>>& strokes, const DrawingSheet& sheet,
                   const DrawParams& params = {});
+  /// The contacts the arm has now, by (arm geom, other geom) name.
+  std::vector<std::pair<std::string, std::string>> arm_contacts() const;
   /// Everything drawn since the world was made.
   const Ink& ink() const { return ink_; }
   void set_ink_colour(const cv::Scalar& bgr) { ink_bgr_ = bgr; }
@@ -197,7 +202,10 @@ class SimWorld {
 
  private:
   void step(const Eigen::VectorXd& command, const Eigen::VectorXd& command_velocity);
-  std::optional<Contact> arm_contact() const;
+  /// The first contact between the arm and something else, skipping the (arm geom, other geom) pairs `ignore`.
+  std::optional<Contact> arm_contact(const std::vector<std::pair<int, int>>& ignore = {}) const;
+  std::vector<std::pair<int, int>> arm_contact_pairs() const;
+  MotionResult execute(const JointTrajectory& trajectory, bool stop_on_contact, std::vector<std::pair<int, int>> ignore);
   /// joints() within the limits (MuJoCo's limits are soft: a resting arm may sit a hair past one).
   Eigen::VectorXd posture() const;
   std::optional<Eigen::VectorXd> closed_form(const IkTarget& target, bool elbow_up) const;
@@ -205,7 +213,8 @@ class SimWorld {
   std::optional<std::vector<Eigen::VectorXd>> line(const Eigen::Vector3d& from, const Eigen::Vector3d& to,
                                                    const Eigen::Vector3d& axis, double step_m, Eigen::VectorXd q,
                                                    std::string* why) const;
-  MotionResult follow(const std::vector<Eigen::VectorXd>& path, double speed_m_s, double step_m, bool stop_on_contact);
+  MotionResult follow(const std::vector<Eigen::VectorXd>& path, double speed_m_s, double step_m, bool stop_on_contact,
+                      const std::vector<std::pair<int, int>>& ignore = {});
   void run_watchers();
 
   TabletopScene scene_;
@@ -229,7 +238,7 @@ class SimWorld {
   std::vector<Watcher> watchers_;
   int next_watch_id_ = 1;
   Ink ink_;
-  Ink* drawing_ = nullptr;          ///< The trace being drawn (during draw()).
+  bool drawing_ = false;            ///< During draw(): the pen's trace goes into ink_.
   bool pen_down_ = false;
   cv::Scalar ink_bgr_{40, 40, 40};
 };

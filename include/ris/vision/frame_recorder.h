@@ -12,13 +12,15 @@ namespace ris::vision {
 
 class FrameRecorder {
  public:
-  /// Opens the folder (created) or the video (at `fps`, sized by the first frame). Throws InputError naming the
-  /// path when it cannot be created.
+  /// Creates the folder (it must not hold recorded frames already) or prepares the video (at `fps`; the file is
+  /// opened by the first frame, which sets its size). Throws InputError naming the path when it cannot be
+  /// created.
   explicit FrameRecorder(const std::filesystem::path& path, double fps = 25.0);
   ~FrameRecorder();
   FrameRecorder(const FrameRecorder&) = delete;
   FrameRecorder& operator=(const FrameRecorder&) = delete;
-  /// Appends a frame's colour image. Throws InputError when it cannot be written or its size changes in a video.
+  /// Appends a frame's colour image. Throws InputError when it cannot be written (a video that cannot be opened
+  /// fails here, at the first frame) or its size changes in a video.
   void write(const Frame& frame);
   std::size_t frames() const { return count_; }
   bool is_video() const;
