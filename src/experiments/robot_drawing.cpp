@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
@@ -15,12 +16,6 @@
 namespace ris::experiments {
 
 namespace {
-std::string joined(const std::vector<std::string>& words, const char* sep = " ") {
-  std::string s;
-  for (const auto& w : words) s += (s.empty() ? "" : sep) + w;
-  return s;
-}
-
 Eigen::Vector3d shape_of(const Eigen::VectorXd& features) {
   return {features[vision::kAspectRatio], features[vision::kRectangularity], features[vision::kSolidity]};
 }
@@ -118,7 +113,7 @@ RobotDrawingResult run_robot_drawing(const RobotDrawingParams& params,
     if (progress)
       progress(fmt::format("'{}': drawn in {:.1f} s simulated; aspect {:.3f}/{:.3f}, rectangularity {:.3f}/{:.3f}, "
                            "solidity {:.3f}/{:.3f} (drawn/mental)",
-                           joined(words), q.drawn.duration_s, q.drawn_shape[0], q.mental_shape[0], q.drawn_shape[1],
+                           fmt::format("{}", fmt::join(words, " ")), q.drawn.duration_s, q.drawn_shape[0], q.mental_shape[0], q.drawn_shape[1],
                            q.mental_shape[1], q.drawn_shape[2], q.mental_shape[2]));
     r.queries.push_back(std::move(q));
   }
@@ -155,7 +150,7 @@ std::vector<std::filesystem::path> write_robot_drawing_report(const RobotDrawing
       r.params.predictor, r.params.drawing.seed, 100 * r.params.sheet.width_m, 100 * r.params.sheet.height_m,
       100 * r.params.tolerance);
   for (const auto& q : r.queries)
-    md += fmt::format("| {} | {:.3f} / {:.3f} | {:.3f} / {:.3f} | {:.3f} / {:.3f} | {:.1f} % | {} |\n", joined(q.words),
+    md += fmt::format("| {} | {:.3f} / {:.3f} | {:.3f} / {:.3f} | {:.3f} / {:.3f} | {:.1f} % | {} |\n", fmt::format("{}", fmt::join(q.words, " ")),
                       q.mental_shape[0], q.drawn_shape[0], q.mental_shape[1], q.drawn_shape[1], q.mental_shape[2],
                       q.drawn_shape[2], 100 * q.relative_error.maxCoeff(), q.within ? "yes" : "no");
   md += fmt::format("\n{} of {} drawings within {:.0f} %; {:.1f} s wall time.\n\n![mental, drawn, camera](robot_drawing.png)\n",
@@ -173,11 +168,11 @@ std::vector<std::filesystem::path> write_robot_drawing_report(const RobotDrawing
     panel.copyTo(fig(cv::Rect(cell, y, cell, cell)));
     cv::resize(q.camera, panel, {cell, cell}, 0, 0, cv::INTER_AREA);
     panel.copyTo(fig(cv::Rect(2 * cell, y, cell, cell)));
-    const std::string text = fmt::format("{}: mental | drawn (scan) | camera   worst diff {:.1f} %", joined(q.words),
+    const std::string text = fmt::format("{}: mental | drawn (scan) | camera   worst diff {:.1f} %", fmt::format("{}", fmt::join(q.words, " ")),
                                          100 * q.relative_error.maxCoeff());
     cv::putText(fig, text, {4, y + cell + 15}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
                 q.within ? cv::Scalar(0, 110, 0) : cv::Scalar(0, 0, 200), 1, cv::LINE_AA);
-    const std::string stem = joined(q.words, "_");
+    const std::string stem = fmt::format("{}", fmt::join(q.words, "_"));
     for (const auto& [suffix, image] : {std::pair{"mental", &q.mental.image}, std::pair{"capture", &q.capture},
                                         std::pair{"camera", &q.camera}}) {
       const auto p = dir / fmt::format("{}_{}.png", stem, suffix);

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -28,12 +29,6 @@ const char* kDepth[3] = {"back", "middle", "front"};       // y low (near the ro
 const char* kVertical[3] = {"bottom", "middle", "top"};
 
 int third(double v, double lo, double hi) { return std::clamp(int(std::floor(3.0 * (v - lo) / (hi - lo))), 0, 2); }
-
-std::string joined(const std::vector<std::string>& words) {
-  std::string s;
-  for (const auto& w : words) s += (s.empty() ? "" : " ") + w;
-  return s;
-}
 
 bool contains(std::vector<std::string> described, const std::vector<std::string>& query) {
   for (const auto& w : query) {
@@ -333,7 +328,7 @@ std::vector<std::filesystem::path> write_spatial3d_report(const Spatial3dResult&
   md += "\n## Queries\n\n| predictor | query | predicted (m) | pointed (m) | right |\n|---|---|---|---|---|\n";
   for (const auto& run : r.runs)
     for (const auto& q : run.queries)
-      md += fmt::format("| {} | {} | {:.3f}, {:.3f}, {:.3f} | {} | {} |\n", run.predictor, joined(q.words), q.predicted.x(),
+      md += fmt::format("| {} | {} | {:.3f}, {:.3f}, {:.3f} | {} | {} |\n", run.predictor, fmt::format("{}", fmt::join(q.words, " ")), q.predicted.x(),
                         q.predicted.y(), q.predicted.z(),
                         q.pointed.status == sim::ActionStatus::done
                             ? fmt::format("{:.3f}, {:.3f}, {:.3f}", q.pointed.pointed.x(), q.pointed.pointed.y(), q.pointed.pointed.z())

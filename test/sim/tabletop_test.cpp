@@ -19,6 +19,17 @@ namespace {
 
 using test::MujocoTest;
 
+// One frame of the scene's camera, the simulation at rest.
+vision::Frame render_scene(const TabletopScene& scene) {
+  const Model model = Model::from_xml(scene.mjcf());
+  Data data(model);
+  mj_forward(model.get(), data.get());
+  OffscreenCamera camera(model, "rgbd");
+  vision::Frame frame;
+  camera.render(model, data, frame);
+  return frame;
+}
+
 TEST(TabletopScene, JsonRoundTripsAndBadScenesAreNamed) {
   const TabletopScene s = random_token_layout(4, 8);
   ASSERT_EQ(s.tokens.size(), 8u);
@@ -76,13 +87,7 @@ TEST_F(MujocoTest, PerceivedTokenCentresAreWithinFiveMillimetresOfTheTruth) {
   double worst = 0.0;
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
     const TabletopScene scene = random_token_layout(seed, 8, randomize_view(TabletopScene{}, seed));
-    const Model model = Model::from_xml(scene.mjcf());
-    Data data(model);
-    mj_forward(model.get(), data.get());
-    OffscreenCamera camera(model, "rgbd");
-    vision::Frame frame;
-    camera.render(model, data, frame);
-    const std::vector<vision::ImageObject> seen = segmenter.segment(frame).objects;
+    const std::vector<vision::ImageObject> seen = segmenter.segment(render_scene(scene)).objects;
     ASSERT_EQ(seen.size(), scene.tokens.size()) << "seed " << seed;
     for (const Token& t : scene.tokens) {
       const Eigen::Vector3d truth = scene.token_top(t);
@@ -107,13 +112,7 @@ TEST_F(MujocoTest, ColourSegmentationFindsTheColouredTokens) {
   coloured.min_area_px = 100;
   vision::ImageSegmenter segmenter(coloured);
   const TabletopScene scene = random_token_layout(3, 10);
-  const Model model = Model::from_xml(scene.mjcf());
-  Data data(model);
-  mj_forward(model.get(), data.get());
-  OffscreenCamera camera(model, "rgbd");
-  vision::Frame frame;
-  camera.render(model, data, frame);
-  const auto seen = segmenter.segment(frame).objects;
+  const auto seen = segmenter.segment(render_scene(scene)).objects;
   const auto expected = std::count_if(scene.tokens.begin(), scene.tokens.end(),
                                       [](const Token& t) { return t.colour != "white" && t.colour != "black"; });
   EXPECT_EQ(seen.size(), std::size_t(expected));
