@@ -86,6 +86,11 @@ ris_add_component(inference
           src/inference/predictor_factory.cpp
   DEPS ris::grounding
   PRIVATE_DEPS fmt::fmt)
+ris_add_component(execution
+  SOURCES src/execution/feature_trajectory.cpp src/execution/generalization.cpp src/execution/dtw.cpp
+          src/execution/action_library.cpp
+  DEPS ris::sim ris::reconstruction
+  PRIVATE_DEPS fmt::fmt)
 ris_add_component(experiments
   SOURCES src/experiments/spatial.cpp src/experiments/report.cpp src/experiments/drawing.cpp
           src/experiments/robot_drawing.cpp src/experiments/spatial3d.cpp

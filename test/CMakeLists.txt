@@ -33,6 +33,9 @@ ris_add_test(test_inference
           inference/predictor_factory_test.cpp
   DEPS ris::inference GTest::gmock)
 
+ris_add_test(test_execution
+  SOURCES execution/cgda_math_test.cpp
+  DEPS ris::execution)
 ris_add_test(test_experiments
   SOURCES experiments/spatial_test.cpp experiments/drawing_test.cpp experiments/robot_drawing_test.cpp
           experiments/spatial3d_test.cpp

@@ -1,0 +1,53 @@
+// Action generalization (thesis 6.1.1): time rescaling of each repetition to [0, 1], averaging in temporal
+// intervals (one per second of the repetitions' mean duration), and interpolation through the interval means
+// with the linear radial basis function φ(r) = r: f(t) = Σ w_i |t − t_i|, the weights solving the N × N
+// system of Eq. 6.5 (one right-hand side per feature).
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json_fwd.hpp>
+
+#include "ris/execution/feature_trajectory.h"
+
+namespace ris::execution {
+
+struct GeneralizeParams {
+  double interval_s = 1.0;   ///< One temporal interval per this many seconds of mean duration (thesis: 1 s).
+  int min_intervals = 2;     ///< At least this many intervals, so short actions still have a start and an end.
+  void validate() const;
+};
+
+class Generalization {
+ public:
+  Generalization() = default;
+  /// Interpolates through `centres` (normalized times in [0, 1], increasing) and `means` (one row each).
+  Generalization(std::vector<double> centres, Eigen::MatrixXd means, double mean_duration_s);
+
+  /// The generalized features at normalized time t ∈ [0, 1] (Eq. 6.4).
+  Eigen::VectorXd operator()(double t) const;
+  /// `count` samples at uniform normalized times over [0, 1].
+  FeatureTrajectory sample(int count) const;
+
+  const std::vector<double>& centres() const { return centres_; }  ///< Interval centres, normalized time.
+  const Eigen::MatrixXd& means() const { return means_; }          ///< Interval means (rows), the known points.
+  const Eigen::MatrixXd& weights() const { return weights_; }      ///< w_i per feature (rows i, columns features).
+  double mean_duration_s() const { return mean_duration_s_; }
+  Eigen::Index features() const { return means_.cols(); }
+  bool empty() const { return centres_.empty(); }
+
+  nlohmann::json to_json() const;
+  static Generalization from_json(const nlohmann::json& j);
+
+ private:
+  std::vector<double> centres_;
+  Eigen::MatrixXd means_, weights_;
+  double mean_duration_s_ = 0.0;
+};
+
+/// Generalizes the repetitions of one action (at least one; all with the same features). Throws InputError on
+/// inconsistent or invalid repetitions, or an interval that no repetition has a sample in.
+Generalization generalize(const std::vector<FeatureTrajectory>& repetitions, const GeneralizeParams& params = {});
+
+}  // namespace ris::execution

@@ -1,0 +1,96 @@
+#include "ris/execution/dtw.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+#include <vector>
+
+#include "ris/core/error.h"
+
+namespace ris::execution {
+
+void DtwParams::validate() const {
+  if (!(window > 0.0 && window <= 1.0)) throw InputError(fmt::format("dtw: window = {} must be in (0, 1]", window));
+}
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Columns j of row i inside the Sakoe–Chiba band: |i/(n−1) − j/(m−1)| ≤ window, widened so that a path exists.
+std::pair<std::size_t, std::size_t> band(std::size_t i, std::size_t n, std::size_t m, double window) {
+  if (window >= 1.0) return {0, m - 1};
+  const double centre = n > 1 ? double(i) * double(m - 1) / double(n - 1) : 0.0;
+  const double half = window * double(std::max(n, m)) + std::max(double(m) / double(n), 1.0);
+  const auto lo = std::size_t(std::max(0.0, std::floor(centre - half)));
+  const auto hi = std::size_t(std::min(double(m - 1), std::ceil(centre + half)));
+  return {lo, hi};
+}
+
+// The accumulated-cost recurrence over two rows, with the local cost `cost(i, j)`.
+template <typename Cost>
+double accumulate(std::size_t n, std::size_t m, double window, Cost cost) {
+  thread_local std::vector<double> prev, curr;
+  prev.assign(m, kInf);
+  curr.assign(m, kInf);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto [lo, hi] = band(i, n, m, window);
+    std::fill(curr.begin(), curr.end(), kInf);
+    for (std::size_t j = lo; j <= hi; ++j) {
+      double best;
+      if (i == 0 && j == 0) best = 0.0;
+      else {
+        best = kInf;
+        if (i > 0) best = std::min(best, prev[j]);
+        if (j > 0) best = std::min(best, curr[j - 1]);
+        if (i > 0 && j > 0) best = std::min(best, prev[j - 1]);
+      }
+      curr[j] = best + cost(i, j);
+    }
+    std::swap(prev, curr);
+  }
+  return prev[m - 1] / double(n + m);
+}
+}  // namespace
+
+double dtw(const double* x, std::size_t n, const double* y, std::size_t m, double window) {
+  if (n == 0 || m == 0) throw InputError("dtw: an empty sequence");
+  return accumulate(n, m, window, [&](std::size_t i, std::size_t j) { return std::abs(x[i] - y[j]); });
+}
+
+double dtw_reference(const double* x, std::size_t n, const double* y, std::size_t m) {
+  if (n == 0 || m == 0) throw InputError("dtw: an empty sequence");
+  // D(i, j) = d(x_i, y_j) + min(D(i−1, j), D(i, j−1), D(i−1, j−1)), D(0, 0) = d(x_0, y_0).
+  std::vector<std::vector<double>> d(n, std::vector<double>(m, kInf));
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < m; ++j) {
+      const double c = std::abs(x[i] - y[j]);
+      if (i == 0 && j == 0) d[i][j] = c;
+      else if (i == 0) d[i][j] = c + d[i][j - 1];
+      else if (j == 0) d[i][j] = c + d[i - 1][j];
+      else d[i][j] = c + std::min({d[i - 1][j], d[i][j - 1], d[i - 1][j - 1]});
+    }
+  return d[n - 1][m - 1] / double(n + m);
+}
+
+double discrepancy(const FeatureTrajectory& a, const FeatureTrajectory& b, const DtwParams& params) {
+  params.validate();
+  if (a.samples() == 0 || b.samples() == 0) throw InputError("discrepancy: an empty trajectory");
+  if (a.features() != b.features())
+    throw InputError(fmt::format("discrepancy: {} features against {}", a.features(), b.features()));
+  const std::size_t n = a.samples(), m = b.samples();
+  if (params.mode == DtwMode::joint)
+    return accumulate(n, m, params.window, [&](std::size_t i, std::size_t j) {
+      return (a.values.row(Eigen::Index(i)) - b.values.row(Eigen::Index(j))).norm();
+    });
+  double d = 0.0;
+  thread_local std::vector<double> x, y;
+  for (Eigen::Index f = 0; f < a.features(); ++f) {
+    x.assign(a.values.col(f).begin(), a.values.col(f).end());
+    y.assign(b.values.col(f).begin(), b.values.col(f).end());
+    d += dtw(x.data(), n, y.data(), m, params.window);
+  }
+  return d;
+}
+
+}  // namespace ris::execution
