@@ -88,7 +88,7 @@ ris_add_component(inference
   PRIVATE_DEPS fmt::fmt)
 ris_add_component(execution
   SOURCES src/execution/feature_trajectory.cpp src/execution/generalization.cpp src/execution/dtw.cpp
-          src/execution/action_library.cpp
+          src/execution/action_library.cpp src/execution/execution.cpp src/execution/demonstrations.cpp
   DEPS ris::sim ris::reconstruction
   PRIVATE_DEPS fmt::fmt)
 ris_add_component(experiments

@@ -34,7 +34,7 @@ ris_add_test(test_inference
   DEPS ris::inference GTest::gmock)
 
 ris_add_test(test_execution
-  SOURCES execution/cgda_math_test.cpp
+  SOURCES execution/cgda_math_test.cpp execution/execution_test.cpp
   DEPS ris::execution)
 ris_add_test(test_experiments
   SOURCES experiments/spatial_test.cpp experiments/drawing_test.cpp experiments/robot_drawing_test.cpp

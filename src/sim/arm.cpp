@@ -52,9 +52,20 @@ mjData* scratch(const Model& model) {
 }
 }  // namespace
 
+void Arm::hold(const Model& model, const std::vector<std::pair<std::string, double>>& joint_angles) {
+  held_.clear();
+  for (const auto& [name, angle] : joint_angles) {
+    const int j = model.id(mjOBJ_JOINT, name);
+    if (model.get()->jnt_type[j] != mjJNT_HINGE) throw InputError(fmt::format("arm: joint '{}' is not a hinge", name));
+    if (!std::isfinite(angle)) throw InputError(fmt::format("arm: held angle of '{}' is not finite", name));
+    held_.emplace_back(model.get()->jnt_qposadr[j], angle);
+  }
+}
+
 Eigen::Vector3d Arm::tip(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q) const {
   const mjModel* m = model.get();
   mjData* d = scratch(model);
+  for (const auto& [adr, angle] : held_) d->qpos[adr] = angle;
   for (std::size_t i = 0; i < qpos_.size(); ++i) d->qpos[qpos_[i]] = q[static_cast<Eigen::Index>(i)];
   mj_kinematics(m, d);
   return {d->site_xpos[3 * site_], d->site_xpos[3 * site_ + 1], d->site_xpos[3 * site_ + 2]};
@@ -82,6 +93,7 @@ IkResult Arm::solve(const Model& model, const IkTarget& target, const Eigen::Ref
   if (!q0.allFinite()) throw InputError("IK: the start angles are not finite");
   const mjModel* m = model.get();
   mjData* d = scratch(model);
+  for (const auto& [adr, angle] : held_) d->qpos[adr] = angle;
   const Eigen::Index n = static_cast<Eigen::Index>(dof());
   const int rows = has_axis ? 6 : 3;
   std::vector<double> jacp(3 * static_cast<std::size_t>(m->nv)), jacr(jacp.size());

@@ -52,6 +52,7 @@ std::string TabletopScene::arm_xml() const {
                 <joint name="j5" type="hinge" axis="0 0 1" range="-170 170" damping="2" armature="0.02"/>
                 <geom name="finger" type="capsule" friction="0.3" fromto="0 0 0 0 0 0.07" size="0.008" rgba="0.2 0.2 0.2 1" material="matte"/>
                 <site name="tip" pos="0 0 0.078" size="0.005"/>
+{2}
               </body>
             </body>
           </body>
@@ -59,7 +60,15 @@ std::string TabletopScene::arm_xml() const {
       </body>
     </body>
 )",
-                     arm_base_y, table_height);
+                     arm_base_y, table_height,
+                     held ? fmt::format("                <body name=\"{0}\" pos=\"0 0 {1}\">\n"
+                                        "                  <geom name=\"{0}\" type=\"box\" size=\"{2} {3} {4}\" rgba=\"{5}\" "
+                                        "mass=\"0.05\" contype=\"0\" conaffinity=\"0\" material=\"matte\"/>\n"
+                                        "                  <site name=\"{0}_centre\" size=\"0.003\"/>\n"
+                                        "                </body>\n",
+                                        held->name, 0.078 + held->half_z, held->half_x, held->half_y, held->half_z,
+                                        rgba(held->colour))
+                          : std::string());
 }
 
 std::string TabletopScene::arm_actuators_xml() const {
@@ -138,6 +147,14 @@ void TabletopScene::validate() const {
       if (!(h > 0.001 && h < 0.5)) throw InputError(fmt::format("scene: box '{}' half extent {} m must be in (0.001, 0.5)", b.name, h));
     on_table("box", b.name, b.x, b.y, std::hypot(b.half_x, b.half_y));
   }
+  if (!(timestep_s >= 0.0005 && timestep_s <= 0.01))
+    throw InputError(fmt::format("scene: timestep_s = {} must be in [0.0005, 0.01] s", timestep_s));
+  if (held) {
+    if (!arm) throw InputError("scene: a held box needs the arm");
+    check_object("held box", held->name, held->colour);
+    for (const double h : {held->half_x, held->half_y, held->half_z})
+      if (!(h > 0.001 && h < 0.1)) throw InputError(fmt::format("scene: held box '{}' half extent {} m must be in (0.001, 0.1)", held->name, h));
+  }
   for (const Marker& mk : markers) {
     check_object("marker", mk.name, mk.colour);
     if (!(mk.radius_m > 0.001 && mk.radius_m < 0.2))
@@ -162,11 +179,12 @@ std::string TabletopScene::mjcf() const {
   }
   for (const Box& b : boxes)
     tokens_xml += fmt::format(
-        "    <body name=\"{0}\" pos=\"{1} {2} {3}\" euler=\"0 0 {4}\">\n{8}"
+        "    <body name=\"{0}\" pos=\"{1} {2} {3}\" euler=\"0 0 {4}\"{10}>\n{8}"
         "      <geom name=\"{0}\" type=\"box\" size=\"{5} {6} {7}\" rgba=\"{9}\" density=\"300\" material=\"matte\"/>\n"
         "    </body>\n",
         b.name, b.x, b.y, table_height + b.half_z, b.yaw_deg, b.half_x, b.half_y, b.half_z,
-        b.movable ? fmt::format("      <freejoint name=\"{}\"/>\n", b.name) : std::string(), rgba(b.colour));
+        b.movable && !b.carried ? fmt::format("      <freejoint name=\"{}\"/>\n", b.name) : std::string(), rgba(b.colour),
+        b.carried ? " mocap=\"true\"" : "");
   for (const Marker& mk : markers)
     tokens_xml += fmt::format(
         "    <body name=\"{0}\" mocap=\"true\" pos=\"{1} {2} {3}\">\n"
@@ -185,6 +203,7 @@ std::string TabletopScene::mjcf() const {
   const std::string side_at_pos = fmt::format("{} {} {}", side_pos.x(), side_pos.y(), side_pos.z());
   return fmt::format(R"(<mujoco model="ris tabletop">
   <compiler autolimits="true" angle="degree"/>
+  <option timestep="{17}"/>
   <visual>
     <global offwidth="{0}" offheight="{1}"/>
     <headlight ambient="{11} {11} {11}" diffuse="{12} {12} {12}" specular="0 0 0"/>
@@ -209,7 +228,7 @@ std::string TabletopScene::mjcf() const {
                      image_width, image_height, table_height, table_half_x, table_half_y, table_height + camera_height,
                      camera_fovy_deg, table_height + camera_height + 0.5, tokens_xml, arm ? arm_xml() : "",
                      arm ? arm_actuators_xml() : "", 0.45 * li, 0.5 * li, light_dir, 0.4 * li, side_at_pos,
-                     side_xyaxes);
+                     side_xyaxes, timestep_s);
 }
 
 nlohmann::json TabletopScene::to_json() const {
@@ -225,14 +244,18 @@ nlohmann::json TabletopScene::to_json() const {
   nlohmann::json boxes_j = nlohmann::json::array(), markers_j = nlohmann::json::array();
   for (const Box& b : boxes)
     boxes_j.push_back({{"name", b.name}, {"colour", b.colour}, {"x", b.x}, {"y", b.y}, {"yaw_deg", b.yaw_deg},
-                       {"half_x", b.half_x}, {"half_y", b.half_y}, {"half_z", b.half_z}, {"movable", b.movable}});
+                       {"half_x", b.half_x}, {"half_y", b.half_y}, {"half_z", b.half_z}, {"movable", b.movable},
+                       {"carried", b.carried}});
   for (const Marker& mk : markers)
     markers_j.push_back({{"name", mk.name}, {"colour", mk.colour}, {"x", mk.x}, {"y", mk.y}, {"z", mk.z},
                          {"radius_m", mk.radius_m}});
   return {{"table_height", table_height}, {"table_half_x", table_half_x}, {"table_half_y", table_half_y},
           {"camera_height", camera_height}, {"camera_fovy_deg", camera_fovy_deg}, {"image_width", image_width},
           {"image_height", image_height}, {"arm", arm}, {"arm_base_y", arm_base_y}, {"tokens", tokens_j},
-          {"boxes", boxes_j}, {"markers", markers_j},
+          {"boxes", boxes_j}, {"markers", markers_j}, {"timestep_s", timestep_s},
+          {"held", held ? nlohmann::json{{"name", held->name}, {"colour", held->colour}, {"half_x", held->half_x},
+                                         {"half_y", held->half_y}, {"half_z", held->half_z}}
+                        : nlohmann::json(nullptr)},
           {"lighting", {{"intensity", lighting.intensity}, {"tilt_deg", lighting.tilt_deg},
                         {"azimuth_deg", lighting.azimuth_deg}}}};
 }
@@ -278,6 +301,7 @@ TabletopScene TabletopScene::from_json(const nlohmann::json& j) {
           box.half_y = b.value("half_y", box.half_y);
           box.half_z = b.value("half_z", box.half_z);
           box.movable = b.value("movable", true);
+          box.carried = b.value("carried", false);
           s.boxes.push_back(box);
         }
       } else if (k == "markers") {
@@ -298,6 +322,18 @@ TabletopScene TabletopScene::from_json(const nlohmann::json& j) {
           else if (lk == "azimuth_deg") s.lighting.azimuth_deg = lv.get<double>();
           else throw InputError("scene: unknown field 'lighting." + lk + "'");
         }
+      } else if (k == "held") {
+        if (!v.is_null()) {
+          Box h;
+          h.name = v.at("name").get<std::string>();
+          h.colour = v.value("colour", h.colour);
+          h.half_x = v.value("half_x", h.half_x);
+          h.half_y = v.value("half_y", h.half_y);
+          h.half_z = v.value("half_z", h.half_z);
+          s.held = h;
+        }
+      } else if (k == "timestep_s") {
+        s.timestep_s = v.get<double>();
       } else if (k == "arm") {
         s.arm = v.get<bool>();
       } else if (k == "arm_base_y") {

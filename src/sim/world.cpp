@@ -207,6 +207,38 @@ void SimWorld::set_marker(const std::string& name, const Eigen::Vector3d& positi
   mj_forward(m, data_.get());
 }
 
+void SimWorld::set_colour(const std::string& geom, const Eigen::Vector4d& rgba) {
+  if (!((rgba.array() >= 0.0).all() && (rgba.array() <= 1.0).all()))
+    throw InputError(fmt::format("colour of '{}': RGBA components must be in [0, 1]", geom));
+  const int g = model_.id(mjOBJ_GEOM, geom);
+  for (int k = 0; k < 4; ++k) model_.get()->geom_rgba[4 * g + k] = float(rgba[k]);
+}
+
+Eigen::Vector3d SimWorld::body_position(const std::string& name) const {
+  const mjtNum* x = data_.get()->xpos + 3 * model_.id(mjOBJ_BODY, name);
+  return {x[0], x[1], x[2]};
+}
+
+Eigen::Vector3d SimWorld::site_position(const std::string& name) const {
+  const mjtNum* x = data_.get()->site_xpos + 3 * model_.id(mjOBJ_SITE, name);
+  return {x[0], x[1], x[2]};
+}
+
+void SimWorld::reset(const Eigen::VectorXd& q) {
+  if (q.size() != Eigen::Index(arm_.dof()) || !q.allFinite())
+    throw InputError(fmt::format("reset: {} joint angles for an arm of {} joints (all finite)", q.size(), arm_.dof()));
+  const mjModel* m = model_.get();
+  mjData* d = data_.get();
+  mj_resetData(m, d);
+  const Eigen::VectorXd c = q.cwiseMax(limits_.lower).cwiseMin(limits_.upper);
+  for (std::size_t i = 0; i < actuators_.size(); ++i) {
+    d->qpos[arm_.qpos_addresses()[i]] = c[Eigen::Index(i)];
+    d->ctrl[actuators_[i]] = c[Eigen::Index(i)];
+  }
+  mj_forward(m, d);
+  for (auto& w : watchers_) w.next_s = 0.0;
+}
+
 void SimWorld::step(const Eigen::VectorXd& command, const Eigen::VectorXd& command_velocity) {
   const mjModel* m = model_.get();
   mjData* d = data_.get();

@@ -68,6 +68,9 @@ class Arm {
   /// a × a*, weighted by axis_weight_m), with MuJoCo's translational and rotational site Jacobians.
   IkResult solve(const Model& model, const IkTarget& target, const Eigen::Ref<const Eigen::VectorXd>& q0,
                  const IkParams& params = {}) const;
+  /// Holds other joints of the model (not this Arm's) at these angles [rad] in tip() and solve(), e.g. the
+  /// wrist while IK moves only the first three joints. Throws InputError for an unknown or non-hinge joint.
+  void hold(const Model& model, const std::vector<std::pair<std::string, double>>& joint_angles);
   /// The joints' qpos and dof addresses in the model, the arm's joint order.
   const std::vector<int>& qpos_addresses() const { return qpos_; }
   const std::vector<int>& dof_addresses() const { return dof_; }
@@ -75,6 +78,7 @@ class Arm {
 
  private:
   std::vector<int> qpos_, dof_;
+  std::vector<std::pair<int, double>> held_;  ///< (qpos address, angle) of joints held still
   int site_ = -1;
   Eigen::VectorXd lower_, upper_;
 };

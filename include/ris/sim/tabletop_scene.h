@@ -41,7 +41,9 @@ struct Box {
   double x = 0.0, y = 0.0;          ///< Centre on the table [m].
   double yaw_deg = 0.0;             ///< [deg]
   double half_x = 0.03, half_y = 0.03, half_z = 0.03;  ///< Half extents [m].
-  bool movable = true;
+  bool movable = true;              ///< A free body (pushed, falls); else fixed to the table.
+  bool carried = false;             ///< A mocap body moved by the program (a person's hand): SimWorld::set_marker
+                                    ///< moves it; overrides movable.
 };
 
 /// A coloured ball that floats where it is put (a mocap body that collides with nothing): the marker a person
@@ -74,7 +76,11 @@ struct TabletopScene {
   std::vector<Token> tokens;
   std::vector<Box> boxes;
   std::vector<Marker> markers;
+  /// A box the arm holds (rigidly, below the fingertip, colliding with nothing): its centre is the site
+  /// "<name>_centre". Used to execute actions on an object (thesis 6.1.3).
+  std::optional<Box> held;
   Lighting lighting;
+  double timestep_s = 0.002;        ///< Physics step [s], in [0.0005, 0.01].
 
   /// Throws InputError naming a bad value, an unknown colour, a duplicate name or an object off the table.
   void validate() const;

@@ -171,8 +171,15 @@ class SimWorld {
   /// A watch that renders the camera into `sink` every 1/fps of simulated time.
   int record(std::function<void(const vision::Frame&)> sink, double fps = 25.0);
 
-  /// Moves a marker (by name) to `position` [m].
+  /// Moves a marker or a carried box (a mocap body, by name) to `position` [m].
   void set_marker(const std::string& name, const Eigen::Vector3d& position);
+  /// Recolours a geom (by name) [0, 1] RGBA, e.g. an object being painted.
+  void set_colour(const std::string& geom, const Eigen::Vector4d& rgba);
+  /// A body's or a site's world position [m] (the simulator's ground truth).
+  Eigen::Vector3d body_position(const std::string& name) const;
+  Eigen::Vector3d site_position(const std::string& name) const;
+  /// Restarts the simulation at time 0 with the arm at rest at `q` (commanded there), the ink kept.
+  void reset(const Eigen::VectorXd& q);
   /// Advances the simulation `seconds` holding the arm's current command.
   void wait(double seconds);
 
@@ -184,6 +191,11 @@ class SimWorld {
   /// A point-to-point motion to `q`.
   MotionResult move_to(const Eigen::VectorXd& q, bool stop_on_contact = false);
 
+  /// Joint angles that put the tip at `target` (with its axis), from the current posture first, then the arm's
+  /// closed form; nullopt when none exists (`why` says how close it got).
+  std::optional<Eigen::VectorXd> inverse_kinematics(const IkTarget& target, std::string* why = nullptr) const {
+    return solve(target, posture(), why);
+  }
   /// Reaches down vertically onto `position` (e.g. a token's top centre) and reports what the fingertip met.
   TouchResult touch(const Eigen::Vector3d& position, const TouchParams& params = {});
   /// Points the finger at `position` from `standoff_m` away: along the line from the shoulder, or, where that

@@ -1,0 +1,42 @@
+// Demonstrations of actions in the simulated world: a person moves (or paints) a box on the table, never the
+// arm; the robot watches the box (the simulator's ground truth, or its camera through the vision component)
+// and keeps the box's feature trajectory. Tempo and the hand's path vary from one repetition to the next.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "ris/execution/execution.h"
+#include "ris/execution/feature_trajectory.h"
+
+namespace ris::execution {
+
+/// The actions a person can show: "wax" (two circles on the table), "push" (a straight slide), "lift" (up and
+/// back down), "paint" (the box stays and turns from green to red).
+const std::vector<std::string>& demonstrable_actions();
+
+struct DemoParams {
+  double mean_duration_s = 5.0;   ///< Mean duration of a repetition [s].
+  double tempo_spread = 0.2;      ///< Durations vary uniformly within ± this fraction.
+  double path_spread = 0.08;      ///< Sizes (radius, length, height) vary within ± this fraction, start phases too.
+  double noise_m = 0.002;         ///< Gaussian tremor of the hand [m].
+  double sample_hz = 10.0;        ///< The robot's observation rate [Hz].
+  Eigen::Vector2d centre{0.0, 0.0};  ///< Where on the table the action happens (world x, y) [m].
+  double size_m = 0.07;           ///< Circle radius, half the push length, lift height / 2 [m].
+  Sensor sensor = Sensor::ground_truth;
+  bool colour_feature = false;    ///< Add the box's red chromaticity r / (r + g + b) as a fourth feature.
+  std::uint64_t seed = 1;
+  void validate() const;
+};
+
+/// The box the demonstrations move (green, 3 cm half extent, carried) and that execution holds.
+sim::Box demonstration_box();
+
+/// `count` repetitions of `action`, features x, y, z [m] of the box's centre (and the red chromaticity).
+/// Throws InputError for an unknown action (naming the known ones).
+std::vector<FeatureTrajectory> demonstrate(const std::string& action, int count, const DemoParams& params);
+
+}  // namespace ris::execution

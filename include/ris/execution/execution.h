@@ -1,0 +1,133 @@
+// Execution (thesis 6.1.3): joint trajectories that reproduce an action's effects on an object, found by
+// evolution. The genome is k time steps × the joints used, as joint positions; each candidate is executed in
+// the simulated world by the arm holding the object, the object's feature trajectory is measured (by the
+// simulator's ground truth, or by the simulated camera through the vision component), and its discrepancy d
+// to the generalized action (Eq. 6.9) is the fitness.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json_fwd.hpp>
+#include <pagmo/problem.hpp>
+#include <pagmo/types.hpp>
+
+#include "ris/execution/dtw.h"
+#include "ris/execution/generalization.h"
+#include "ris/reconstruction/reconstruction.h"
+#include "ris/reconstruction/steady_state_ga.h"
+#include "ris/sim/world.h"
+
+namespace ris::execution {
+
+enum class Sensor {
+  ground_truth,  ///< The held object's centre from the simulator (fast).
+  camera,        ///< The simulated RGB-D camera: the object segmented by colour, its centroid in the robot frame.
+};
+Sensor parse_sensor(const std::string& name);  ///< "ground-truth" or "camera"
+std::string to_string(Sensor s);
+
+struct RolloutParams {
+  std::vector<std::string> joints = {"j1", "j2", "j3"};  ///< The joints that evolve; the others stay put.
+  int steps = 10;                ///< k: time steps of the genome (thesis: 10).
+  int samples = 40;              ///< Object samples per rollout, compared at this many points.
+  Sensor sensor = Sensor::ground_truth;
+  double timestep_s = 0.005;     ///< Physics step of rollouts [s].
+  int camera_width = 160;        ///< The camera sensor renders at this size [px] (4:3).
+  void validate() const;
+};
+
+/// The simulated world an action is executed in: the tabletop with the arm holding `object` (a box).
+sim::TabletopScene execution_scene(const sim::Box& object, double timestep_s);
+
+/// Executes joint-trajectory genomes for one target action. Thread-safe: each thread runs its own world.
+class Rollout {
+ public:
+  /// `object` is held by the arm; `duration_s` is the action's duration; `fixed` the angles [rad] of every arm
+  /// joint (the evolving ones are overwritten by the genome).
+  Rollout(sim::Box object, RolloutParams params, double duration_s, Eigen::VectorXd fixed);
+  /// The object's features (x, y, z of its centre [m]) over the execution of `genome` (k × joints, time-major:
+  /// the joints of step 0, then step 1, ...), time rescaled to [0, 1]. With `record`, frames of the main camera
+  /// go there as the arm moves.
+  FeatureTrajectory run(const pagmo::vector_double& genome,
+                        const std::function<void(const vision::Frame&)>& record = {}) const;
+  /// The full joint vectors of the genome's time steps.
+  std::vector<Eigen::VectorXd> waypoints(const pagmo::vector_double& genome) const;
+  const RolloutParams& params() const { return params_; }
+  double duration_s() const { return duration_s_; }
+  std::size_t dimension() const { return std::size_t(params_.steps) * params_.joints.size(); }
+  const std::vector<int>& joint_indices() const { return joint_index_; }
+  /// Rollouts run so far (all threads).
+  unsigned long long count() const;
+
+ private:
+  sim::SimWorld& world() const;
+  sim::Box object_;
+  RolloutParams params_;
+  double duration_s_;
+  Eigen::VectorXd fixed_;
+  std::vector<int> joint_index_;
+  std::uint64_t serial_;
+  std::shared_ptr<std::atomic<unsigned long long>> count_;
+};
+
+/// pagmo UDP: minimize d(rollout(genome), target) over joint bounds.
+class ExecutionProblem {
+ public:
+  ExecutionProblem() = default;
+  ExecutionProblem(std::shared_ptr<const Rollout> rollout, FeatureTrajectory target, DtwParams dtw,
+                   pagmo::vector_double lower, pagmo::vector_double upper);
+  pagmo::vector_double fitness(const pagmo::vector_double& x) const;
+  std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const { return {lower_, upper_}; }
+  pagmo::thread_safety get_thread_safety() const { return pagmo::thread_safety::constant; }
+  std::string get_name() const { return "CGDA execution (thesis 6.1.3)"; }
+
+ private:
+  std::shared_ptr<const Rollout> rollout_;
+  FeatureTrajectory target_;
+  DtwParams dtw_;
+  pagmo::vector_double lower_, upper_;
+};
+
+struct ExecuteParams {
+  RolloutParams rollout;
+  reconstruction::Optimizer optimizer = reconstruction::Optimizer::cmaes;
+  reconstruction::SteadyStateGAParams ga;  ///< The thesis' GA (tournament 3, mutation 0.7, stall 50).
+  int population = 20;                     ///< Individuals (GA) / λ (CMA-ES, 0 = its default) [count].
+  int max_evaluations = 3000;              ///< Budget [rollouts].
+  double cmaes_sigma0 = 0.3;               ///< CMA-ES initial step, a fraction of the bounds' width.
+  /// The search box: the joint limits, or (when > 0) this far around the inverse-kinematics seed [rad].
+  double search_radius_rad = 0.5;
+  /// Start the population at the IK seed (ris' improvement; the thesis starts from random genomes).
+  bool seed_with_ik = true;
+  int threads = 0;                         ///< Parallel rollouts (GA): 0 = all cores, 1 = the calling thread.
+  std::uint64_t seed = 1;
+  DtwParams dtw;
+  void validate() const;
+};
+
+struct ExecuteResult {
+  pagmo::vector_double genome;           ///< The winner.
+  double discrepancy = 0.0;              ///< Its d.
+  FeatureTrajectory executed;            ///< The object's trajectory when the winner is replayed (normalized time).
+  FeatureTrajectory target;              ///< The generalized action at the same samples.
+  Eigen::Vector3d rms_m{0, 0, 0};        ///< Time-normalized RMS of executed − target per x, y, z [m].
+  unsigned long long evaluations = 0;
+  double seconds = 0.0;
+  std::vector<reconstruction::GenerationLog> log;  ///< Best d per generation (Figure 6.3).
+  std::vector<Eigen::VectorXd> waypoints;          ///< The winner's joint vectors per time step [rad].
+  double ik_seed_discrepancy = 0.0;      ///< d of the IK seed itself (when seeded).
+  nlohmann::json to_json() const;
+};
+
+/// Evolves a joint trajectory whose execution moves `object` like `action` (features x, y, z [m]).
+ExecuteResult execute_action(const Generalization& action, const sim::Box& object, const ExecuteParams& params,
+                             const std::function<void(const reconstruction::GenerationLog&)>& progress = {});
+
+/// Per feature: RMS of a − b over their common samples (both sampled alike).
+Eigen::VectorXd rms_difference(const FeatureTrajectory& a, const FeatureTrajectory& b);
+
+}  // namespace ris::execution

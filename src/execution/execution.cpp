@@ -1,0 +1,290 @@
+#include "ris/execution/execution.h"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <pagmo/algorithms/cmaes.hpp>
+#include <pagmo/batch_evaluators/thread_bfe.hpp>
+#include <pagmo/bfe.hpp>
+#include <pagmo/population.hpp>
+#include <random>
+
+#include "ris/core/error.h"
+#include "ris/vision/image_segmentation.h"
+
+namespace ris::execution {
+
+Sensor parse_sensor(const std::string& name) {
+  if (name == "ground-truth") return Sensor::ground_truth;
+  if (name == "camera") return Sensor::camera;
+  throw InputError("unknown sensor '" + name + "': expected ground-truth or camera");
+}
+std::string to_string(Sensor s) { return s == Sensor::ground_truth ? "ground-truth" : "camera"; }
+
+void RolloutParams::validate() const {
+  if (joints.empty()) throw InputError("rollout: no joints to evolve");
+  if (steps < 2 || steps > 100) throw InputError(fmt::format("rollout: steps = {} must be in 2..100", steps));
+  if (samples < 4 || samples > 1000) throw InputError(fmt::format("rollout: samples = {} must be in 4..1000", samples));
+  if (!(timestep_s >= 0.0005 && timestep_s <= 0.01))
+    throw InputError(fmt::format("rollout: timestep_s = {} must be in [0.0005, 0.01]", timestep_s));
+  if (camera_width < 64 || camera_width > 1280)
+    throw InputError(fmt::format("rollout: camera_width = {} must be in 64..1280 px", camera_width));
+}
+
+sim::TabletopScene execution_scene(const sim::Box& object, double timestep_s) {
+  sim::TabletopScene s;
+  s.held = object;
+  s.timestep_s = timestep_s;
+  s.validate();
+  return s;
+}
+
+namespace {
+std::atomic<std::uint64_t> next_serial{1};
+
+// The object seen by the camera: the largest region of its colour (any saturated hue band around it).
+vision::SegmentationParams object_segmentation(const std::string& colour) {
+  vision::SegmentationParams p;
+  p.method = vision::SegmentationMethod::hsv_hue;
+  const std::pair<double, double> band = colour == "green" ? std::pair{90.0, 150.0}
+                                         : colour == "blue" ? std::pair{200.0, 260.0}
+                                         : colour == "yellow" ? std::pair{40.0, 70.0}
+                                                              : std::pair{340.0, 20.0};  // red
+  p.hsv = {band.first, band.second, vision::Band::pass, 80, 40};
+  p.kernel_percent = 0;
+  p.min_area_px = 8;
+  p.max_objects = 1;
+  return p;
+}
+}  // namespace
+
+Rollout::Rollout(sim::Box object, RolloutParams params, double duration_s, Eigen::VectorXd fixed)
+    : object_(std::move(object)),
+      params_(std::move(params)),
+      duration_s_(duration_s),
+      fixed_(std::move(fixed)),
+      serial_(next_serial++),
+      count_(std::make_shared<std::atomic<unsigned long long>>(0)) {
+  params_.validate();
+  if (object_.colour != "green" && object_.colour != "blue" && object_.colour != "yellow" && object_.colour != "red")
+    throw InputError("rollout: the held object's colour must be green, blue, yellow or red (the camera finds it by hue), got '" +
+                     object_.colour + "'");
+  if (!(duration_s_ > 0.1 && duration_s_ < 120.0))
+    throw InputError(fmt::format("rollout: duration {} s must be in (0.1, 120)", duration_s_));
+  const sim::SimWorld& w = world();
+  if (fixed_.size() != Eigen::Index(w.arm().dof()))
+    throw InputError(fmt::format("rollout: {} fixed angles for an arm of {} joints", fixed_.size(), w.arm().dof()));
+  static const std::vector<std::string> names = {"j1", "j2", "j3", "j4", "j5"};
+  for (const auto& j : params_.joints) {
+    const auto it = std::find(names.begin(), names.end(), j);
+    if (it == names.end()) throw InputError("rollout: unknown joint '" + j + "'; the arm has j1..j5");
+    joint_index_.push_back(int(it - names.begin()));
+  }
+}
+
+sim::SimWorld& Rollout::world() const {
+  // One world per thread, remade for another rollout configuration.
+  thread_local std::unique_ptr<sim::SimWorld> w;
+  thread_local std::uint64_t for_serial = 0;
+  if (!w || for_serial != serial_) {
+    sim::TabletopScene scene = execution_scene(object_, params_.timestep_s);
+    if (params_.sensor == Sensor::camera) {
+      scene.image_width = params_.camera_width;
+      scene.image_height = params_.camera_width * 3 / 4;
+    }
+    sim::ControlParams control;
+    control.settle_timeout_s = 0.0;  // sample the motion itself, not a wait at its end
+    w = std::make_unique<sim::SimWorld>(scene, control);
+    for_serial = serial_;
+  }
+  return *w;
+}
+
+unsigned long long Rollout::count() const { return count_->load(); }
+
+std::vector<Eigen::VectorXd> Rollout::waypoints(const pagmo::vector_double& genome) const {
+  if (genome.size() != dimension())
+    throw InputError(fmt::format("rollout: a genome of {} values for {} steps × {} joints", genome.size(), params_.steps,
+                                 params_.joints.size()));
+  std::vector<Eigen::VectorXd> out;
+  const std::size_t nj = params_.joints.size();
+  for (int s = 0; s < params_.steps; ++s) {
+    Eigen::VectorXd q = fixed_;
+    for (std::size_t j = 0; j < nj; ++j) q[joint_index_[j]] = genome[std::size_t(s) * nj + j];
+    out.push_back(q);
+  }
+  return out;
+}
+
+FeatureTrajectory Rollout::run(const pagmo::vector_double& genome, const std::function<void(const vision::Frame&)>& record) const {
+  sim::SimWorld& w = world();
+  std::vector<Eigen::VectorXd> path = waypoints(genome);
+  for (auto& q : path) q = q.cwiseMax(w.limits().lower).cwiseMin(w.limits().upper);
+  w.reset(path.front());
+  const std::vector<double> segment_s(path.size() - 1, duration_s_ / double(path.size() - 1));
+  const sim::JointTrajectory traj = sim::plan_through(path, w.limits(), segment_s);
+  const std::string site = object_.name + "_centre";
+  FeatureTrajectory out;
+  std::vector<Eigen::Vector3d> points;
+  thread_local std::unique_ptr<vision::ImageSegmenter> segmenter;
+  if (params_.sensor == Sensor::camera && !segmenter)
+    segmenter = std::make_unique<vision::ImageSegmenter>(object_segmentation(object_.colour));
+  Eigen::Vector3d last = w.site_position(site);
+  const double rate = std::min((params_.samples - 1) / traj.duration(), 1.0 / params_.timestep_s);
+  const int id = w.watch(
+      [&](sim::SimWorld& s) {
+        Eigen::Vector3d p;
+        if (params_.sensor == Sensor::ground_truth) {
+          p = s.site_position(site);
+        } else {
+          const vision::Frame& f = s.render();
+          const vision::ImageSegmentation seg = segmenter->segment(f);
+          p = !seg.objects.empty() && seg.objects[0].robot ? *seg.objects[0].robot : last;  // hidden: hold
+        }
+        last = p;
+        out.times.push_back(s.time_s());
+        points.push_back(p);
+        if (record) record(s.render());
+      },
+      rate);
+  try {
+    w.execute(traj);
+  } catch (...) {
+    w.unwatch(id);
+    throw;
+  }
+  w.unwatch(id);
+  ++*count_;
+  out.values.resize(Eigen::Index(points.size()), 3);
+  for (std::size_t k = 0; k < points.size(); ++k) out.values.row(Eigen::Index(k)) = points[k].transpose();
+  return out.rescaled();
+}
+
+ExecutionProblem::ExecutionProblem(std::shared_ptr<const Rollout> rollout, FeatureTrajectory target, DtwParams dtw,
+                                   pagmo::vector_double lower, pagmo::vector_double upper)
+    : rollout_(std::move(rollout)), target_(std::move(target)), dtw_(dtw), lower_(std::move(lower)), upper_(std::move(upper)) {}
+
+pagmo::vector_double ExecutionProblem::fitness(const pagmo::vector_double& x) const {
+  return {discrepancy(rollout_->run(x).resampled(int(target_.samples())), target_, dtw_)};
+}
+
+void ExecuteParams::validate() const {
+  rollout.validate();
+  ga.validate();
+  if (population < 4 || population > 500) throw InputError(fmt::format("execute: population = {} must be in 4..500", population));
+  if (max_evaluations < population) throw InputError(fmt::format("execute: max_evaluations = {} is less than the population", max_evaluations));
+  if (!(cmaes_sigma0 > 0.0 && cmaes_sigma0 <= 1.0)) throw InputError(fmt::format("execute: cmaes_sigma0 = {} must be in (0, 1]", cmaes_sigma0));
+  if (!(search_radius_rad >= 0.0 && search_radius_rad <= 6.3))
+    throw InputError(fmt::format("execute: search_radius_rad = {} must be in [0, 6.3]", search_radius_rad));
+  if (threads < 0) throw InputError(fmt::format("execute: threads = {} must be >= 0", threads));
+  dtw.validate();
+}
+
+Eigen::VectorXd rms_difference(const FeatureTrajectory& a, const FeatureTrajectory& b) {
+  if (a.samples() != b.samples() || a.features() != b.features())
+    throw InputError("rms: the trajectories are not sampled alike");
+  return (a.values - b.values).array().square().colwise().mean().sqrt().transpose();
+}
+
+nlohmann::json ExecuteResult::to_json() const {
+  nlohmann::json log_j = nlohmann::json::array();
+  for (const auto& g : log) log_j.push_back({{"generation", g.generation}, {"evaluations", g.evaluations}, {"best", g.best_fitness}, {"seconds", g.seconds}});
+  return {{"discrepancy", discrepancy}, {"rms_m", {rms_m.x(), rms_m.y(), rms_m.z()}}, {"evaluations", evaluations},
+          {"seconds", seconds}, {"ik_seed_discrepancy", ik_seed_discrepancy}, {"genome", genome},
+          {"executed", executed.to_json()}, {"target", target.to_json()}, {"log", log_j}};
+}
+
+ExecuteResult execute_action(const Generalization& action, const sim::Box& object, const ExecuteParams& params,
+                             const std::function<void(const reconstruction::GenerationLog&)>& progress) {
+  params.validate();
+  if (action.features() != 3) throw InputError(fmt::format("execute: the action has {} features; execution reproduces x, y, z", action.features()));
+  const auto start_time = std::chrono::steady_clock::now();
+  ExecuteResult r;
+  const RolloutParams& rp = params.rollout;
+  r.target = action.sample(rp.samples);
+  // The inverse-kinematics seed: the object's centre at each time step, the finger pointing down; the joints
+  // that do not evolve keep the first step's angles, and the others are solved again with those held.
+  sim::SimWorld planner(execution_scene(object, rp.timestep_s));
+  const Eigen::Vector3d hang(0, 0, object.half_z);
+  std::string why;
+  const auto first = planner.inverse_kinematics({action(0.0) + hang, Eigen::Vector3d(0, 0, -1)}, &why);
+  if (!first) throw InputError("execute: the action starts where the arm cannot hold the object: " + why);
+  Eigen::VectorXd fixed = *first;
+  auto rollout = std::make_shared<Rollout>(object, rp, action.mean_duration_s(), fixed);
+  sim::Arm moving(planner.model(), rp.joints, object.name + "_centre");
+  std::vector<std::pair<std::string, double>> others;
+  for (int j = 0; j < 5; ++j)
+    if (std::find(rollout->joint_indices().begin(), rollout->joint_indices().end(), j) == rollout->joint_indices().end())
+      others.emplace_back(fmt::format("j{}", j + 1), fixed[j]);
+  moving.hold(planner.model(), others);
+  pagmo::vector_double seed;
+  Eigen::VectorXd q(Eigen::Index(rp.joints.size()));
+  for (std::size_t j = 0; j < rp.joints.size(); ++j) q[Eigen::Index(j)] = fixed[rollout->joint_indices()[j]];
+  for (int s = 0; s < rp.steps; ++s) {
+    const sim::IkResult ik = moving.solve(planner.model(), action(double(s) / (rp.steps - 1)), q);
+    q = ik.q;  // the closest posture even when not converged: the evolution corrects it
+    seed.insert(seed.end(), q.begin(), q.end());
+  }
+  // Bounds: the joint limits, or a box around the seed.
+  pagmo::vector_double lo(seed.size()), hi(seed.size());
+  for (std::size_t i = 0; i < seed.size(); ++i) {
+    const int joint = rollout->joint_indices()[i % rp.joints.size()];
+    const double l = planner.limits().lower[joint], u = planner.limits().upper[joint];
+    lo[i] = params.search_radius_rad > 0 ? std::max(l, seed[i] - params.search_radius_rad) : l;
+    hi[i] = params.search_radius_rad > 0 ? std::min(u, seed[i] + params.search_radius_rad) : u;
+  }
+  pagmo::problem prob{ExecutionProblem(rollout, r.target, params.dtw, lo, hi)};
+  r.ik_seed_discrepancy = prob.fitness(seed)[0];
+  // The population: around the seed (ris) or uniformly random in the bounds (the thesis).
+  pagmo::population pop{prob};
+  std::mt19937_64 rng(params.seed);
+  for (int i = 0; i < params.population; ++i) {
+    pagmo::vector_double x(seed.size());
+    for (std::size_t g = 0; g < x.size(); ++g) {
+      if (params.seed_with_ik) {
+        x[g] = i == 0 ? seed[g] : std::clamp(seed[g] + std::normal_distribution<double>(0, 0.05 * (hi[g] - lo[g]))(rng), lo[g], hi[g]);
+      } else {
+        x[g] = std::uniform_real_distribution<double>(lo[g], hi[g])(rng);
+      }
+    }
+    pop.push_back(x);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  if (params.optimizer == reconstruction::Optimizer::thesis_ga) {
+    reconstruction::SteadyStateGAParams gp = params.ga;
+    gp.seed = params.seed;
+    gp.max_generations = std::max(1, (params.max_evaluations - params.population) / params.population);
+    reconstruction::SteadyStateGA ga(gp);
+    if (params.threads != 1) ga.set_bfe(pagmo::bfe{pagmo::thread_bfe{}});
+    ga.set_progress(progress);
+    pop = ga.evolve(pop);
+    r.log = ga.get_log();
+  } else {
+    pagmo::cmaes cm(1, -1, -1, -1, -1, params.cmaes_sigma0, 1e-300, 1e-300, true, true, unsigned(params.seed));
+    double best = pop.champion_f()[0];
+    int stall = 0;
+    for (int g = 1; pop.get_problem().get_fevals() < unsigned(params.max_evaluations); ++g) {
+      pop = cm.evolve(pop);
+      const double now = pop.champion_f()[0];
+      stall = now < best - params.ga.min_improvement ? 0 : stall + 1;
+      best = std::min(best, now);
+      r.log.push_back({g, pop.get_problem().get_fevals(), now, stall,
+                       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()});
+      if (progress) progress(r.log.back());
+      if (stall >= params.ga.stall_generations) break;
+      if (params.ga.target_fitness && now <= *params.ga.target_fitness) break;
+    }
+  }
+  r.genome = pop.champion_x();
+  r.discrepancy = pop.champion_f()[0];
+  r.evaluations = pop.get_problem().get_fevals();
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+  r.waypoints = rollout->waypoints(r.genome);
+  r.executed = rollout->run(r.genome).resampled(rp.samples);
+  r.rms_m = rms_difference(r.executed, r.target);
+  return r;
+}
+
+}  // namespace ris::execution
