@@ -93,8 +93,9 @@ ris_add_component(execution
   PRIVATE_DEPS fmt::fmt)
 ris_add_component(experiments
   SOURCES src/experiments/spatial.cpp src/experiments/report.cpp src/experiments/drawing.cpp
-          src/experiments/robot_drawing.cpp src/experiments/spatial3d.cpp
-  DEPS ris::inference ris::reconstruction ris::sim opencv_core
+          src/experiments/robot_drawing.cpp src/experiments/spatial3d.cpp src/experiments/plot.cpp
+          src/experiments/waxing.cpp
+  DEPS ris::inference ris::reconstruction ris::sim ris::execution opencv_core
   PRIVATE_DEPS opencv_imgproc opencv_imgcodecs fmt::fmt)
 
 install(DIRECTORY include/ris DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -39,5 +39,6 @@ void register_experiment_commands(CLI::App& app);
 void register_vision_commands(CLI::App& app);
 void register_reconstruction_commands(CLI::App& app);
 void register_sim_commands(CLI::App& app);
+void register_action_commands(CLI::App& app);
 
 }  // namespace ris::app

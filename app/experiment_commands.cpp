@@ -13,6 +13,7 @@
 #include "ris/experiments/robot_drawing.h"
 #include "ris/experiments/spatial.h"
 #include "ris/experiments/spatial3d.h"
+#include "ris/experiments/waxing.h"
 
 namespace ris::app {
 
@@ -194,6 +195,56 @@ void register_robot_drawing(CLI::App& experiment) {
   });
 }
 
+struct WaxingCmd {
+  std::uint64_t seed = 1;
+  std::string out = "out/waxing";
+  std::string sensor = "ground-truth";
+  int evaluations = 3000;
+  bool no_compare = false, json = false;
+};
+
+void register_waxing(CLI::App& experiment) {
+  auto a = std::make_shared<WaxingCmd>();
+  CLI::App* c = experiment.add_subcommand("waxing", "Thesis 7.4: learn waxing from ten demonstrations, execute it with the arm; "
+                                                    "and recognize four actions");
+  c->add_option("--seed", a->seed, "Seed of the demonstrations and the evolutions")->capture_default_str();
+  c->add_option("--out", a->out, "Folder for report.md, the figures, actions.json and winner.avi")->capture_default_str();
+  c->add_option("--sensor", a->sensor, "How the robot watches the demonstrations: ground-truth or camera")
+      ->check(CLI::IsMember({"ground-truth", "camera"}))
+      ->capture_default_str();
+  c->add_option("--evaluations", a->evaluations, "Rollout budget of each search")->check(CLI::Range(20, 1000000))->capture_default_str();
+  c->add_flag("--no-compare", a->no_compare, "Skip the GA run on ris' problem (the GA vs CMA-ES comparison)");
+  c->add_flag("--json", a->json, "Print a JSON summary");
+  c->callback([a] {
+    experiments::WaxingParams params;
+    params.seed = a->seed;
+    params.demo.sensor = execution::parse_sensor(a->sensor);
+    params.ours.max_evaluations = params.thesis.max_evaluations = a->evaluations;
+    params.compare = !a->no_compare;
+    const auto r = experiments::run_waxing(params, [](const std::string& line) { std::cerr << "waxing: " << line << "\n"; });
+    const auto files = experiments::write_waxing_report(r, a->out);
+    if (a->json) {
+      nlohmann::json j = r.to_json();
+      j["report"] = (std::filesystem::path(a->out) / "report.md").string();
+      std::cout << j.dump(2) << "\n";
+      return;
+    }
+    auto line = [](const char* name, const execution::ExecuteResult& e) {
+      if (e.evaluations == 0) return;
+      std::cout << fmt::format("{:<34} d {:.5f}  RMS x {:5.1f}  y {:5.1f}  z {:5.1f} mm  {:>5} rollouts {:6.1f} s\n", name, e.discrepancy,
+                               1000 * e.rms_m.x(), 1000 * e.rms_m.y(), 1000 * e.rms_m.z(), e.evaluations, e.seconds);
+    };
+    line("ris: CMA-ES from the IK seed", r.ours);
+    line("GA from the same seed", r.ga_same_start);
+    line("thesis: GA from random genomes", r.thesis);
+    if (params.compare)
+      std::cout << fmt::format("to d {:.5f}: CMA-ES {} rollouts / {:.1f} s, GA {} rollouts / {:.1f} s\n", r.race.threshold,
+                               r.race.cmaes_evaluations, r.race.cmaes_seconds, r.race.ga_evaluations, r.race.ga_seconds);
+    std::cout << fmt::format("recognition (leave-one-out, 4 actions): {}/{}\n", r.recognition.right, r.recognition.total);
+    std::cout << fmt::format("Report and figures: {}/report.md ({} files, {:.1f} s)\n", a->out, files.size(), r.seconds);
+  });
+}
+
 }  // namespace
 
 void register_experiment_commands(CLI::App& app) {
@@ -202,6 +253,7 @@ void register_experiment_commands(CLI::App& app) {
   register_drawing(*experiment);
   register_spatial3d(*experiment);
   register_robot_drawing(*experiment);
+  register_waxing(*experiment);
 
   auto sa = std::make_shared<SpatialCmd>();
   CLI::App* spatial = experiment->add_subcommand("spatial", "Spatial language, synthetic test (thesis 7.3.1)");

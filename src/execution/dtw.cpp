@@ -55,7 +55,23 @@ double accumulate(std::size_t n, std::size_t m, double window, Cost cost) {
 
 double dtw(const double* x, std::size_t n, const double* y, std::size_t m, double window) {
   if (n == 0 || m == 0) throw InputError("dtw: an empty sequence");
-  return accumulate(n, m, window, [&](std::size_t i, std::size_t j) { return std::abs(x[i] - y[j]); });
+  if (window < 1.0) return accumulate(n, m, window, [&](std::size_t i, std::size_t j) { return std::abs(x[i] - y[j]); });
+  // No band: one row updated in place, the diagonal predecessor carried in a register, no branches inside.
+  thread_local std::vector<double> row;
+  row.resize(m);
+  row[0] = std::abs(x[0] - y[0]);
+  for (std::size_t j = 1; j < m; ++j) row[j] = row[j - 1] + std::abs(x[0] - y[j]);
+  for (std::size_t i = 1; i < n; ++i) {
+    const double xi = x[i];
+    double diag = row[0];
+    row[0] += std::abs(xi - y[0]);
+    for (std::size_t j = 1; j < m; ++j) {
+      const double up = row[j];
+      row[j] = std::abs(xi - y[j]) + std::min(std::min(up, row[j - 1]), diag);
+      diag = up;
+    }
+  }
+  return row[m - 1] / double(n + m);
 }
 
 double dtw_reference(const double* x, std::size_t n, const double* y, std::size_t m) {

@@ -1,6 +1,7 @@
 #include "ris/execution/generalization.h"
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -15,8 +16,8 @@ void GeneralizeParams::validate() const {
   if (min_intervals < 2) throw InputError(fmt::format("generalize: min_intervals = {} must be at least 2", min_intervals));
 }
 
-Generalization::Generalization(std::vector<double> centres, Eigen::MatrixXd means, double mean_duration_s)
-    : centres_(std::move(centres)), means_(std::move(means)), mean_duration_s_(mean_duration_s) {
+Generalization::Generalization(std::vector<double> centres, Eigen::MatrixXd means, double mean_duration_s, Ends ends)
+    : centres_(std::move(centres)), means_(std::move(means)), mean_duration_s_(mean_duration_s), ends_(ends) {
   const auto n = Eigen::Index(centres_.size());
   if (n < 2 || means_.rows() != n)
     throw InputError(fmt::format("generalization: {} centres for {} interval means (at least 2)", n, means_.rows()));
@@ -33,6 +34,7 @@ Generalization::Generalization(std::vector<double> centres, Eigen::MatrixXd mean
 
 Eigen::VectorXd Generalization::operator()(double t) const {
   if (empty()) throw InputError("generalization: empty");
+  if (ends_ == Ends::hold) t = std::clamp(t, centres_.front(), centres_.back());
   Eigen::VectorXd f = Eigen::VectorXd::Zero(means_.cols());
   for (std::size_t i = 0; i < centres_.size(); ++i) f += std::abs(t - centres_[i]) * weights_.row(Eigen::Index(i)).transpose();
   return f;
@@ -53,7 +55,8 @@ FeatureTrajectory Generalization::sample(int count) const {
 nlohmann::json Generalization::to_json() const {
   nlohmann::json rows = nlohmann::json::array();
   for (Eigen::Index r = 0; r < means_.rows(); ++r) rows.push_back(std::vector<double>(means_.row(r).begin(), means_.row(r).end()));
-  return {{"centres", centres_}, {"means", rows}, {"mean_duration_s", mean_duration_s_}};
+  return {{"centres", centres_}, {"means", rows}, {"mean_duration_s", mean_duration_s_},
+          {"ends", ends_ == Ends::hold ? "hold" : "rbf"}};
 }
 
 Generalization Generalization::from_json(const nlohmann::json& j) {
@@ -67,7 +70,9 @@ Generalization Generalization::from_json(const nlohmann::json& j) {
       if (row.size() != n) throw InputError(fmt::format("generalization: mean {} has {} features, mean 0 has {}", r, row.size(), n));
       for (std::size_t c = 0; c < n; ++c) means(Eigen::Index(r), Eigen::Index(c)) = row[c];
     }
-    return Generalization(centres, means, j.at("mean_duration_s").get<double>());
+    const std::string ends = j.value("ends", "hold");
+    if (ends != "hold" && ends != "rbf") throw InputError("generalization: 'ends' must be hold or rbf, got '" + ends + "'");
+    return Generalization(centres, means, j.at("mean_duration_s").get<double>(), ends == "hold" ? Ends::hold : Ends::rbf);
   } catch (const nlohmann::json::exception& e) {
     throw InputError(std::string("generalization: ") + e.what());
   }
@@ -106,7 +111,7 @@ Generalization generalize(const std::vector<FeatureTrajectory>& repetitions, con
     sums.row(b) /= counts[std::size_t(b)];
     centres.push_back((b + 0.5) / k);
   }
-  return Generalization(centres, sums, mean_duration);
+  return Generalization(centres, sums, mean_duration, params.ends);
 }
 
 }  // namespace ris::execution

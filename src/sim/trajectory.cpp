@@ -46,13 +46,23 @@ void JointTrajectory::append(double time_s, const Eigen::VectorXd& q) {
 }
 
 Eigen::VectorXd JointTrajectory::at(double t) const {
+  Eigen::VectorXd out;
+  at(t, out);
+  return out;
+}
+
+void JointTrajectory::at(double t, Eigen::VectorXd& out) const {
   if (times_.empty()) throw InputError("trajectory: empty");
-  if (t <= times_.front()) return points_.front();
-  if (t >= times_.back()) return points_.back();
-  const auto it = std::upper_bound(times_.begin(), times_.end(), t);
-  const std::size_t k = static_cast<std::size_t>(it - times_.begin());
-  const double a = (t - times_[k - 1]) / (times_[k] - times_[k - 1]);
-  return (1.0 - a) * points_[k - 1] + a * points_[k];
+  if (t <= times_.front()) {
+    out = points_.front();
+  } else if (t >= times_.back()) {
+    out = points_.back();
+  } else {
+    const auto it = std::upper_bound(times_.begin(), times_.end(), t);
+    const std::size_t k = static_cast<std::size_t>(it - times_.begin());
+    const double a = (t - times_[k - 1]) / (times_[k] - times_[k - 1]);
+    out = (1.0 - a) * points_[k - 1] + a * points_[k];
+  }
 }
 
 std::string JointTrajectory::violation(const JointLimits& limits, double slack) const {

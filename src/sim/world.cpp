@@ -345,15 +345,22 @@ MotionResult SimWorld::execute(const JointTrajectory& trajectory, bool stop_on_c
   MotionResult r;
   const double start = time_s(), t0 = trajectory.times().front();
   const double dt = model_.get()->opt.timestep;
-  auto commanded = [&](double t) { return trajectory.at(t0 + t); };
+  Eigen::VectorXd q, q_next, v;  // reused every step: the control loop does not allocate
+  const std::vector<int>& qpos = arm_.qpos_addresses();
   while (true) {
     const double t = time_s() - start;
     const bool moving = t <= trajectory.duration();
-    const Eigen::VectorXd q = commanded(t);
-    const Eigen::VectorXd v = moving ? Eigen::VectorXd((commanded(t + dt) - q) / dt) : Eigen::VectorXd::Zero(q.size());
+    trajectory.at(t0 + t, q);
+    if (moving) {
+      trajectory.at(t0 + t + dt, q_next);
+      v = (q_next - q) / dt;
+    } else {
+      v.setZero(q.size());
+    }
     step(q, v);
-    const Eigen::VectorXd err = (joints() - q).cwiseAbs();
-    if (moving) r.max_tracking_error_rad = std::max(r.max_tracking_error_rad, err.maxCoeff());
+    double err = 0.0;
+    for (std::size_t i = 0; i < qpos.size(); ++i) err = std::max(err, std::abs(data_.get()->qpos[qpos[i]] - q[Eigen::Index(i)]));
+    if (moving) r.max_tracking_error_rad = std::max(r.max_tracking_error_rad, err);
     if (stop_on_contact) {
       if (auto c = arm_contact(ignore)) {
         r.status = MotionStatus::contact;
@@ -365,7 +372,7 @@ MotionResult SimWorld::execute(const JointTrajectory& trajectory, bool stop_on_c
       }
     }
     if (!moving) {
-      if (err.maxCoeff() < control_.settle_tolerance_rad) break;
+      if (err < control_.settle_tolerance_rad) break;
       if (t > trajectory.duration() + control_.settle_timeout_s) {
         r.status = MotionStatus::not_settled;
         break;

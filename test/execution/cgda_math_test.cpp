@@ -43,9 +43,17 @@ TEST(Generalization, OneIntervalPerSecondAndTheInterpolationPassesThroughTheMean
   const double shrink = std::sin(M_PI / 5) / (M_PI / 5);
   EXPECT_NEAR(g.means()(1, 0), 0.1 * shrink * std::cos(a), 0.006);
   EXPECT_NEAR(g.means()(1, 1), 0.1 * shrink * std::sin(a), 0.006);
+  // Outside the interval centres the thesis' RBF extrapolates; ris holds the end means.
+  GeneralizeParams thesis;
+  thesis.ends = Ends::rbf;
+  const Generalization t = generalize(reps, thesis);
+  EXPECT_LT((g(0.0) - g.means().row(0).transpose()).norm(), 1e-12);
+  EXPECT_LT((t(g.centres()[2]) - g(g.centres()[2])).norm(), 1e-12) << "the same inside";
+  const Eigen::VectorXd slope = -t.weights().colwise().sum().transpose();
+  EXPECT_LT((t(0.0) - (t(g.centres()[0]) - g.centres()[0] * slope)).norm(), 1e-9) << "linear beyond the first centre";
   // The JSON round trip keeps the function.
-  const Generalization back = Generalization::from_json(g.to_json());
-  EXPECT_LT((back(0.37) - g(0.37)).norm(), 1e-12);
+  const Generalization back = Generalization::from_json(t.to_json());
+  EXPECT_LT((back(0.02) - t(0.02)).norm(), 1e-12);
   RIS_EXPECT_THROW_MSG(generalize({}), InputError, "no repetitions");
   FeatureTrajectory bad = reps[0];
   bad.times[3] = bad.times[2];

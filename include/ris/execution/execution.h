@@ -35,7 +35,7 @@ struct RolloutParams {
   int steps = 10;                ///< k: time steps of the genome (thesis: 10).
   int samples = 40;              ///< Object samples per rollout, compared at this many points.
   Sensor sensor = Sensor::ground_truth;
-  double timestep_s = 0.005;     ///< Physics step of rollouts [s].
+  double timestep_s = 0.008;     ///< Physics step of rollouts [s] (125 Hz servo updates: stable for this arm).
   int camera_width = 160;        ///< The camera sensor renders at this size [px] (4:3).
   void validate() const;
 };

@@ -13,9 +13,14 @@
 
 namespace ris::execution {
 
+/// Before the first interval centre and after the last, the linear RBF extrapolates with the slope −Σw_i
+/// (the thesis' f, which can run far from the data near t = 0 and 1), or ris holds the end means.
+enum class Ends { rbf, hold };
+
 struct GeneralizeParams {
   double interval_s = 1.0;   ///< One temporal interval per this many seconds of mean duration (thesis: 1 s).
   int min_intervals = 2;     ///< At least this many intervals, so short actions still have a start and an end.
+  Ends ends = Ends::hold;    ///< ris' default; Ends::rbf is the thesis' Eq. 6.4 everywhere.
   void validate() const;
 };
 
@@ -23,9 +28,9 @@ class Generalization {
  public:
   Generalization() = default;
   /// Interpolates through `centres` (normalized times in [0, 1], increasing) and `means` (one row each).
-  Generalization(std::vector<double> centres, Eigen::MatrixXd means, double mean_duration_s);
+  Generalization(std::vector<double> centres, Eigen::MatrixXd means, double mean_duration_s, Ends ends = Ends::hold);
 
-  /// The generalized features at normalized time t ∈ [0, 1] (Eq. 6.4).
+  /// The generalized features at normalized time t ∈ [0, 1] (Eq. 6.4; outside the centres as `ends` says).
   Eigen::VectorXd operator()(double t) const;
   /// `count` samples at uniform normalized times over [0, 1].
   FeatureTrajectory sample(int count) const;
@@ -34,6 +39,7 @@ class Generalization {
   const Eigen::MatrixXd& means() const { return means_; }          ///< Interval means (rows), the known points.
   const Eigen::MatrixXd& weights() const { return weights_; }      ///< w_i per feature (rows i, columns features).
   double mean_duration_s() const { return mean_duration_s_; }
+  Ends ends() const { return ends_; }
   Eigen::Index features() const { return means_.cols(); }
   bool empty() const { return centres_.empty(); }
 
@@ -44,6 +50,7 @@ class Generalization {
   std::vector<double> centres_;
   Eigen::MatrixXd means_, weights_;
   double mean_duration_s_ = 0.0;
+  Ends ends_ = Ends::hold;
 };
 
 /// Generalizes the repetitions of one action (at least one; all with the same features). Throws InputError on

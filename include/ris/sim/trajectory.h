@@ -33,6 +33,8 @@ class JointTrajectory {
   void append(double time_s, const Eigen::VectorXd& q);
   /// Joint angles at `time_s`, interpolated linearly between knots and held before the first and after the last.
   Eigen::VectorXd at(double time_s) const;
+  /// The same into `out` (resized once), for control loops that should not allocate.
+  void at(double time_s, Eigen::VectorXd& out) const;
   double duration() const { return times_.empty() ? 0.0 : times_.back() - times_.front(); }
   bool empty() const { return times_.empty(); }
   const std::vector<double>& times() const { return times_; }

@@ -1,0 +1,214 @@
+// ris action: the Execution Core (CGDA, thesis 6.1). teach (generalize repetitions into a library), recognize
+// (rank a demonstration against the library) and execute (evolve a joint trajectory that reproduces an action).
+#include <filesystem>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "common.h"
+#include "ris/core/error.h"
+#include "ris/execution/action_library.h"
+#include "ris/execution/demonstrations.h"
+#include "ris/execution/execution.h"
+#include "ris/experiments/plot.h"
+#include "ris/vision/frame_recorder.h"
+#include "ris/vision/overlay.h"
+
+namespace ris::app {
+
+namespace {
+
+namespace ex = ris::execution;
+
+// Trajectories from JSON files ({"times": [...], "values": [[...], ...]}) or shown in the simulated world.
+std::vector<ex::FeatureTrajectory> repetitions(const std::vector<std::string>& files, const std::string& shown, int count,
+                                               std::uint64_t seed, const std::string& sensor, bool colour) {
+  if (files.empty() == shown.empty())
+    throw InputError("give the repetitions either as JSON files or with --demonstrate ACTION, exactly one of them");
+  std::vector<ex::FeatureTrajectory> out;
+  for (const auto& f : files) {
+    try {
+      out.push_back(ex::FeatureTrajectory::from_json(read_json_file(f)));
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("'{}': {}", f, e.what()));
+    }
+  }
+  if (!shown.empty()) {
+    ex::DemoParams p;
+    p.seed = seed;
+    p.sensor = ex::parse_sensor(sensor);
+    p.colour_feature = colour;
+    out = ex::demonstrate(shown, count, p);
+  }
+  return out;
+}
+
+struct TeachCmd {
+  std::string name, library = "actions.json", demonstrate, sensor = "ground-truth";
+  std::vector<std::string> files, features;
+  int count = 10;
+  std::uint64_t seed = 1;
+};
+
+struct RecognizeCmd {
+  std::string library = "actions.json", demonstrate, sensor = "ground-truth", mode = "per-dimension";
+  std::vector<std::string> files;
+  std::uint64_t seed = 1000;
+  double window = 1.0;
+  bool json = false;
+};
+
+struct ExecuteCmd {
+  std::string name, library = "actions.json", optimizer = "cmaes", sensor = "ground-truth", out = "out/execute", record;
+  int evaluations = 3000, threads = 0;
+  std::uint64_t seed = 1;
+  bool from_random = false, json = false;
+};
+
+void add_demo_options(CLI::App* c, std::string& demonstrate, int* count, std::uint64_t& seed, std::string& sensor) {
+  c->add_option("--demonstrate", demonstrate, "Show the action in the simulated world instead: wax, push, lift or paint");
+  if (count) c->add_option("--count", *count, "Repetitions shown")->check(CLI::Range(1, 1000))->capture_default_str();
+  c->add_option("--seed", seed, "Seed of the shown repetitions")->capture_default_str();
+  c->add_option("--sensor", sensor, "How the robot watches: ground-truth or camera")
+      ->check(CLI::IsMember({"ground-truth", "camera"}))
+      ->capture_default_str();
+}
+
+}  // namespace
+
+void register_action_commands(CLI::App& app) {
+  CLI::App* action = app.add_subcommand("action", "Actions by their effects on objects (CGDA, thesis 6.1)");
+  action->require_subcommand(1);
+
+  auto t = std::make_shared<TeachCmd>();
+  CLI::App* teach = action->add_subcommand("teach", "Generalize repetitions of an action and keep it in a library");
+  teach->add_option("name", t->name, "The action's name")->required();
+  teach->add_option("files", t->files, "Repetitions: JSON feature trajectories");
+  teach->add_option("--library", t->library, "The library (JSON), created when missing")->capture_default_str();
+  teach->add_option("--features", t->features, "Feature names of a new library (default x,y,z[,red])")->delimiter(',');
+  add_demo_options(teach, t->demonstrate, &t->count, t->seed, t->sensor);
+  teach->callback([t] {
+    const bool exists = std::filesystem::exists(t->library);
+    ex::ActionLibrary lib = exists ? ex::ActionLibrary::load(t->library) : ex::ActionLibrary(t->features);
+    const bool colour = exists ? lib.features().size() == 4 : t->features.size() == 4 || t->features.empty();
+    if (!exists && t->features.empty()) lib = ex::ActionLibrary({"x", "y", "z", "red"});
+    const auto reps = repetitions(t->files, t->demonstrate, t->count, t->seed, t->sensor, colour);
+    lib.teach(t->name, reps);
+    lib.save(t->library);
+    const auto& g = lib.get(t->name);
+    std::cout << fmt::format("'{}' taught from {} repetitions ({:.1f} s on average, {} intervals) into {} ({} actions: {})\n",
+                             t->name, reps.size(), g.mean_duration_s(), g.centres().size(), t->library, lib.size(),
+                             fmt::join(lib.names(), ", "));
+  });
+
+  auto r = std::make_shared<RecognizeCmd>();
+  CLI::App* recognize = action->add_subcommand("recognize", "Rank the library's actions by discrepancy to a demonstration");
+  recognize->add_option("files", r->files, "The demonstration: one JSON feature trajectory");
+  recognize->add_option("--library", r->library, "The library (JSON)")->capture_default_str();
+  recognize->add_option("--dtw", r->mode, "per-dimension (the thesis' Eq. 6.9) or joint")
+      ->check(CLI::IsMember({"per-dimension", "joint"}))
+      ->capture_default_str();
+  recognize->add_option("--window", r->window, "Sakoe-Chiba band, a fraction of the sequence (1: none)")
+      ->check(CLI::Range(0.01, 1.0))
+      ->capture_default_str();
+  recognize->add_flag("--json", r->json, "Print the ranking as JSON");
+  add_demo_options(recognize, r->demonstrate, nullptr, r->seed, r->sensor);
+  recognize->callback([r] {
+    if (r->files.size() > 1) throw InputError("ris action recognize: one demonstration at a time");
+    const ex::ActionLibrary lib = ex::ActionLibrary::load(r->library);
+    const auto query = repetitions(r->files, r->demonstrate, 1, r->seed, r->sensor, lib.features().size() == 4).front();
+    ex::RecognizeParams p;
+    p.dtw.mode = r->mode == "joint" ? ex::DtwMode::joint : ex::DtwMode::per_dimension;
+    p.dtw.window = r->window;
+    const auto ranking = lib.recognize(query, p);
+    if (r->json) {
+      nlohmann::json j = nlohmann::json::array();
+      for (const auto& m : ranking) j.push_back({{"action", m.name}, {"discrepancy", m.discrepancy}});
+      std::cout << j.dump(2) << "\n";
+      return;
+    }
+    std::cout << fmt::format("recognized: {}\n", ranking.front().name);
+    for (std::size_t i = 0; i < ranking.size(); ++i)
+      std::cout << fmt::format("  {}. {:<12} d = {:.5f}\n", i + 1, ranking[i].name, ranking[i].discrepancy);
+  });
+
+  auto e = std::make_shared<ExecuteCmd>();
+  CLI::App* execute = action->add_subcommand("execute", "Evolve a joint trajectory whose execution moves the held box as the action does");
+  execute->add_option("name", e->name, "The action (its x, y, z)")->required();
+  execute->add_option("--library", e->library, "The library (JSON)")->capture_default_str();
+  execute->add_option("--optimizer", e->optimizer, "cmaes or ga (the thesis' steady-state GA)")
+      ->check(CLI::IsMember({"cmaes", "ga"}))
+      ->capture_default_str();
+  execute->add_option("--evaluations", e->evaluations, "Rollout budget")->check(CLI::Range(10, 1000000))->capture_default_str();
+  execute->add_option("--sensor", e->sensor, "How rollouts are measured: ground-truth or camera")
+      ->check(CLI::IsMember({"ground-truth", "camera"}))
+      ->capture_default_str();
+  execute->add_flag("--from-random", e->from_random, "Start from random genomes over the joint limits (the thesis) instead of the IK seed");
+  execute->add_option("--threads", e->threads, "Parallel rollouts for the GA: 0 all cores, 1 none")->check(CLI::Range(0, 64));
+  execute->add_option("--seed", e->seed, "Seed of the evolution")->capture_default_str();
+  execute->add_option("--out", e->out, "Folder for the plots and the winner")->capture_default_str();
+  execute->add_option("--record", e->record, "Record the winner's replay: a .mp4/.avi video or a folder of PNG frames");
+  execute->add_flag("--json", e->json, "Print the result as JSON");
+  execute->callback([e] {
+    const ex::ActionLibrary lib = ex::ActionLibrary::load(e->library);
+    ex::Generalization target = lib.get(e->name);
+    if (target.features() == 4) {  // executed on x, y, z; the colour is not the arm's to change
+      target = ex::Generalization(target.centres(), target.means().leftCols(3), target.mean_duration_s(), target.ends());
+    }
+    ex::ExecuteParams p;
+    p.optimizer = reconstruction::parse_optimizer(e->optimizer);
+    p.max_evaluations = e->evaluations;
+    p.rollout.sensor = ex::parse_sensor(e->sensor);
+    p.seed = e->seed;
+    p.threads = e->threads;
+    if (e->from_random) {
+      p.seed_with_ik = false;
+      p.search_radius_rad = 0;
+    } else if (p.optimizer == reconstruction::Optimizer::cmaes) {
+      p.cmaes_sigma0 = 0.05;
+    }
+    auto last = std::chrono::steady_clock::now();
+    const auto res = ex::execute_action(target, ex::demonstration_box(), p, [&](const reconstruction::GenerationLog& g) {
+      if (!e->json && std::chrono::steady_clock::now() - last > std::chrono::seconds(3)) {
+        last = std::chrono::steady_clock::now();
+        std::cerr << fmt::format("execute: {} rollouts, best d {:.5f}\n", g.evaluations, g.best_fitness);
+      }
+    });
+    std::filesystem::create_directories(e->out);
+    const auto dir = std::filesystem::path(e->out);
+    std::vector<cv::Mat> dims;
+    const char* axes[3] = {"x", "y", "z"};
+    for (int d = 0; d < 3; ++d)
+      dims.push_back(experiments::line_plot(
+          {{res.target.times, std::vector<double>(res.target.values.col(d).begin(), res.target.values.col(d).end()), {200, 80, 0}, 2, "generalized"},
+           {res.executed.times, std::vector<double>(res.executed.values.col(d).begin(), res.executed.values.col(d).end()), {40, 40, 220}, 2, "executed"}},
+          {fmt::format("{}: RMS {:.1f} mm", axes[d], 1000 * res.rms_m[d]), "normalized time", "m"}));
+    vision::write_image((dir / "execution.png").string(), experiments::hstack(dims));
+    experiments::Series fit{{}, {}, {200, 80, 0}, 2, e->optimizer};
+    for (const auto& l : res.log) fit.x.push_back(double(l.evaluations)), fit.y.push_back(l.best_fitness);
+    vision::write_image((dir / "fitness.png").string(), experiments::line_plot({fit}, {"fitness through evolution", "rollouts", "d"}));
+    std::ofstream(dir / "result.json") << res.to_json().dump(2) << "\n";
+    if (!e->record.empty()) {
+      vision::FrameRecorder rec(e->record, 20);
+      ex::RolloutParams rp = p.rollout;
+      rp.sensor = ex::Sensor::ground_truth;
+      ex::Rollout(ex::demonstration_box(), rp, target.mean_duration_s(), res.waypoints.front())
+          .run(res.genome, [&](const vision::Frame& f) { rec.write(f); });
+    }
+    if (e->json) {
+      std::cout << nlohmann::json{{"discrepancy", res.discrepancy}, {"rms_m", {res.rms_m.x(), res.rms_m.y(), res.rms_m.z()}},
+                                  {"evaluations", res.evaluations}, {"seconds", res.seconds}, {"out", e->out}}
+                       .dump(2)
+                << "\n";
+      return;
+    }
+    std::cout << fmt::format("'{}' executed: d {:.5f} after {} rollouts in {:.1f} s (IK seed {:.5f}); RMS x {:.1f}, y {:.1f}, "
+                             "z {:.1f} mm\nplots and the winner: {}/execution.png, fitness.png, result.json\n",
+                             e->name, res.discrepancy, res.evaluations, res.seconds, res.ik_seed_discrepancy, 1000 * res.rms_m.x(),
+                             1000 * res.rms_m.y(), 1000 * res.rms_m.z(), e->out);
+  });
+}
+
+}  // namespace ris::app

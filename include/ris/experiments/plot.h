@@ -1,0 +1,31 @@
+// Line plots as PNG-ready images (OpenCV), for the experiments' figures: axes with ticks, labelled series,
+// a legend. Enough for the thesis' figures (trajectories per dimension, fitness through evolution).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <opencv2/core/mat.hpp>
+
+namespace ris::experiments {
+
+struct Series {
+  std::vector<double> x, y;
+  cv::Scalar bgr{0, 0, 0};
+  int thickness = 1;
+  std::string label;  ///< Shown in the legend when not empty.
+  bool markers = false;  ///< Draw a dot at every point.
+};
+
+struct PlotLabels {
+  std::string title, x, y;
+};
+
+/// Throws InputError for series whose x and y sizes differ; empty series are skipped.
+cv::Mat line_plot(const std::vector<Series>& series, const PlotLabels& labels, int width = 480, int height = 300);
+
+/// Images side by side (same height) or stacked (same width), on white.
+cv::Mat hstack(const std::vector<cv::Mat>& images);
+cv::Mat vstack(const std::vector<cv::Mat>& images);
+
+}  // namespace ris::experiments
