@@ -209,7 +209,9 @@ void register_waxing(CLI::App& experiment) {
                                                     "and recognize four actions");
   c->add_option("--seed", a->seed, "Seed of the demonstrations and the evolutions")->capture_default_str();
   c->add_option("--out", a->out, "Folder for report.md, the figures, actions.json and winner.avi")->capture_default_str();
-  c->add_option("--sensor", a->sensor, "How the robot watches the demonstrations: ground-truth or camera")
+  c->add_option("--sensor", a->sensor,
+                 "How the robot watches the demonstrations and its rollouts: ground-truth or camera (~6 rollouts/s: lower "
+                 "--evaluations)")
       ->check(CLI::IsMember({"ground-truth", "camera"}))
       ->capture_default_str();
   c->add_option("--evaluations", a->evaluations, "Rollout budget of each search")->check(CLI::Range(20, 1000000))->capture_default_str();
@@ -218,7 +220,9 @@ void register_waxing(CLI::App& experiment) {
   c->callback([a] {
     experiments::WaxingParams params;
     params.seed = a->seed;
-    params.demo.sensor = execution::parse_sensor(a->sensor);
+    // The robot watches the demonstrations and its own rollouts with the same sensor, so both measure the same
+    // point of the box (the camera sees its top face, the ground truth is its centre).
+    params.demo.sensor = params.ours.rollout.sensor = params.thesis.rollout.sensor = execution::parse_sensor(a->sensor);
     params.ours.max_evaluations = params.thesis.max_evaluations = a->evaluations;
     params.compare = !a->no_compare;
     const auto r = experiments::run_waxing(params, [](const std::string& line) { std::cerr << "waxing: " << line << "\n"; });

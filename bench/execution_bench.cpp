@@ -1,6 +1,6 @@
-// The Execution Core's costs: DTW cells per second (the two-row recurrence against the full-matrix reference),
-// rollouts per second of a waxing genome with the ground-truth sensor and with the camera sensor, and a whole
-// 3000-rollout evolution on every core.
+// The Execution Core's costs: DTW cells per second (the one-row recurrence against the full-matrix reference),
+// rollouts per second of the waxing experiment's genome with the ground-truth sensor (as evolved: no contact
+// dynamics; and with them) and with the camera sensor, and a whole 3000-rollout evolution on every core.
 //
 // Run: build/bench/bench_execution --benchmark_format=json (items_per_second: cells/s, rollouts/s)
 #include <benchmark/benchmark.h>
@@ -42,9 +42,14 @@ void BM_DtwNaive(benchmark::State& state) {
 BENCHMARK(BM_DtwNaive)->Arg(50)->Name("BM_Dtw50/naive");
 BENCHMARK(BM_DtwNaive)->Arg(500)->Name("BM_Dtw500/naive");
 
-// The waxing action and its IK-seeded genome, shared by the rollout benchmarks.
+// The waxing experiment's action (10 s) and its IK-seeded genome, shared by the rollout benchmarks.
 struct Waxing {
-  ex::Generalization action = ex::generalize(ex::demonstrate("wax", 10, ex::DemoParams{}));
+  ex::Generalization action = ex::generalize(ex::demonstrate("wax", 10, [] {
+    ex::DemoParams d;  // as the waxing experiment shows them: 10 s, two circles
+    d.mean_duration_s = 10.0;
+    d.size_m = 0.06;
+    return d;
+  }()));
   ex::ExecuteResult seeded = [this] {
     ex::ExecuteParams p;
     p.max_evaluations = 20;
@@ -58,17 +63,20 @@ const Waxing& waxing() {
   return w;
 }
 
-void rollouts(benchmark::State& state, ex::Sensor sensor) {
+void rollouts(benchmark::State& state, ex::Sensor sensor, bool contacts = false) {
   const Waxing& w = waxing();
   ex::RolloutParams p;
   p.sensor = sensor;
+  p.contacts = contacts;
   const ex::Rollout rollout(ex::demonstration_box(), p, w.action.mean_duration_s(), w.seeded.waypoints.front());
   for (auto _ : state) benchmark::DoNotOptimize(rollout.run(w.seeded.genome));
   state.SetItemsProcessed(state.iterations());
 }
 void BM_RolloutGroundTruth(benchmark::State& state) { rollouts(state, ex::Sensor::ground_truth); }
 void BM_RolloutCamera(benchmark::State& state) { rollouts(state, ex::Sensor::camera); }
+void BM_RolloutGroundTruthWithContacts(benchmark::State& state) { rollouts(state, ex::Sensor::ground_truth, true); }
 BENCHMARK(BM_RolloutGroundTruth)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RolloutGroundTruthWithContacts)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RolloutCamera)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // 3000 rollouts of the thesis' GA from random genomes, rollouts in parallel on every core (wall time).

@@ -38,7 +38,7 @@ ris_add_test(test_execution
   DEPS ris::execution)
 ris_add_test(test_experiments
   SOURCES experiments/spatial_test.cpp experiments/drawing_test.cpp experiments/robot_drawing_test.cpp
-          experiments/spatial3d_test.cpp
+          experiments/spatial3d_test.cpp experiments/waxing_test.cpp
   DEPS ris::experiments opencv_imgcodecs GTest::gmock)
 
 if(RIS_BUILD_APP)

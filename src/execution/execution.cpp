@@ -33,10 +33,11 @@ void RolloutParams::validate() const {
     throw InputError(fmt::format("rollout: camera_width = {} must be in 64..1280 px", camera_width));
 }
 
-sim::TabletopScene execution_scene(const sim::Box& object, double timestep_s) {
+sim::TabletopScene execution_scene(const sim::Box& object, double timestep_s, bool contacts) {
   sim::TabletopScene s;
   s.held = object;
   s.timestep_s = timestep_s;
+  s.contacts = contacts;
   s.validate();
   return s;
 }
@@ -89,7 +90,7 @@ sim::SimWorld& Rollout::world() const {
   thread_local std::unique_ptr<sim::SimWorld> w;
   thread_local std::uint64_t for_serial = 0;
   if (!w || for_serial != serial_) {
-    sim::TabletopScene scene = execution_scene(object_, params_.timestep_s);
+    sim::TabletopScene scene = execution_scene(object_, params_.timestep_s, params_.contacts);
     if (params_.sensor == Sensor::camera) {
       scene.image_width = params_.camera_width;
       scene.image_height = params_.camera_width * 3 / 4;
@@ -193,6 +194,7 @@ nlohmann::json ExecuteResult::to_json() const {
   for (const auto& g : log) log_j.push_back({{"generation", g.generation}, {"evaluations", g.evaluations}, {"best", g.best_fitness}, {"seconds", g.seconds}});
   return {{"discrepancy", discrepancy}, {"rms_m", {rms_m.x(), rms_m.y(), rms_m.z()}}, {"evaluations", evaluations},
           {"seconds", seconds}, {"ik_seed_discrepancy", ik_seed_discrepancy}, {"genome", genome},
+          {"contact_replay_difference_m", contact_replay_difference_m},
           {"executed", executed.to_json()}, {"target", target.to_json()}, {"log", log_j}};
 }
 
@@ -207,9 +209,11 @@ ExecuteResult execute_action(const Generalization& action, const sim::Box& objec
   // The inverse-kinematics seed: the object's centre at each time step, the finger pointing down; the joints
   // that do not evolve keep the first step's angles, and the others are solved again with those held.
   sim::SimWorld planner(execution_scene(object, rp.timestep_s));
-  const Eigen::Vector3d hang(0, 0, object.half_z);
+  // The point the sensor measures: the box's centre (ground truth) or its top face, which the camera above sees.
+  const Eigen::Vector3d measured_to_centre = rp.sensor == Sensor::camera ? Eigen::Vector3d(0, 0, -object.half_z) : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d hang(0, 0, object.half_z);  // the box hangs below the fingertip
   std::string why;
-  const auto first = planner.inverse_kinematics({action(0.0) + hang, Eigen::Vector3d(0, 0, -1)}, &why);
+  const auto first = planner.inverse_kinematics({action(0.0) + measured_to_centre + hang, Eigen::Vector3d(0, 0, -1)}, &why);
   if (!first) throw InputError("execute: the action starts where the arm cannot hold the object: " + why);
   Eigen::VectorXd fixed = *first;
   auto rollout = std::make_shared<Rollout>(object, rp, action.mean_duration_s(), fixed);
@@ -223,7 +227,7 @@ ExecuteResult execute_action(const Generalization& action, const sim::Box& objec
   Eigen::VectorXd q(Eigen::Index(rp.joints.size()));
   for (std::size_t j = 0; j < rp.joints.size(); ++j) q[Eigen::Index(j)] = fixed[rollout->joint_indices()[j]];
   for (int s = 0; s < rp.steps; ++s) {
-    const sim::IkResult ik = moving.solve(planner.model(), action(double(s) / (rp.steps - 1)), q);
+    const sim::IkResult ik = moving.solve(planner.model(), action(double(s) / (rp.steps - 1)) + measured_to_centre, q);
     q = ik.q;  // the closest posture even when not converged: the evolution corrects it
     seed.insert(seed.end(), q.begin(), q.end());
   }
@@ -282,7 +286,12 @@ ExecuteResult execute_action(const Generalization& action, const sim::Box& objec
   r.evaluations = pop.get_problem().get_fevals();
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
   r.waypoints = rollout->waypoints(r.genome);
-  r.executed = rollout->run(r.genome).resampled(rp.samples);
+  // The winner replayed with contact dynamics on (what the robot would really do).
+  RolloutParams physical = rp;
+  physical.contacts = true;
+  r.executed = Rollout(object, physical, action.mean_duration_s(), fixed).run(r.genome).resampled(rp.samples);
+  if (!rp.contacts)
+    r.contact_replay_difference_m = rms_difference(r.executed, rollout->run(r.genome).resampled(rp.samples)).maxCoeff();
   r.rms_m = rms_difference(r.executed, r.target);
   return r;
 }

@@ -222,7 +222,10 @@ std::vector<std::filesystem::path> write_waxing_report(const WaxingResult& r, co
   row("ris: CMA-ES from the IK seed", r.ours);
   row("GA from the same seed", r.ga_same_start);
   row("thesis: GA from random genomes", r.thesis);
-  md += fmt::format("\nThe IK seed alone: d {:.5f}. Target: RMS within 20 mm on each axis.\n", r.ours.ik_seed_discrepancy);
+  md += fmt::format("\nThe IK seed alone: d {:.5f}. Target: RMS within 20 mm on each axis. Rollouts ran without contact "
+                    "dynamics; the winners replayed with them differ by at most {:.2f} mm (ris) and {:.2f} mm (thesis), and "
+                    "the RMS above is of those replays.\n",
+                    r.ours.ik_seed_discrepancy, 1000 * r.ours.contact_replay_difference_m, 1000 * r.thesis.contact_replay_difference_m);
   if (r.params.compare)
     md += fmt::format("\nTo the same discrepancy ({:.5f}): CMA-ES {} rollouts in {:.1f} s, GA {} rollouts in {:.1f} s.\n",
                       r.race.threshold, r.race.cmaes_evaluations, r.race.cmaes_seconds, r.race.ga_evaluations, r.race.ga_seconds);

@@ -203,7 +203,7 @@ std::string TabletopScene::mjcf() const {
   const std::string side_at_pos = fmt::format("{} {} {}", side_pos.x(), side_pos.y(), side_pos.z());
   return fmt::format(R"(<mujoco model="ris tabletop">
   <compiler autolimits="true" angle="degree"/>
-  <option timestep="{17}"/>
+  <option timestep="{17}">{18}</option>
   <visual>
     <global offwidth="{0}" offheight="{1}"/>
     <headlight ambient="{11} {11} {11}" diffuse="{12} {12} {12}" specular="0 0 0"/>
@@ -228,7 +228,7 @@ std::string TabletopScene::mjcf() const {
                      image_width, image_height, table_height, table_half_x, table_half_y, table_height + camera_height,
                      camera_fovy_deg, table_height + camera_height + 0.5, tokens_xml, arm ? arm_xml() : "",
                      arm ? arm_actuators_xml() : "", 0.45 * li, 0.5 * li, light_dir, 0.4 * li, side_at_pos,
-                     side_xyaxes, timestep_s);
+                     side_xyaxes, timestep_s, contacts ? "" : "<flag contact=\"disable\"/>");
 }
 
 nlohmann::json TabletopScene::to_json() const {
@@ -252,7 +252,7 @@ nlohmann::json TabletopScene::to_json() const {
   return {{"table_height", table_height}, {"table_half_x", table_half_x}, {"table_half_y", table_half_y},
           {"camera_height", camera_height}, {"camera_fovy_deg", camera_fovy_deg}, {"image_width", image_width},
           {"image_height", image_height}, {"arm", arm}, {"arm_base_y", arm_base_y}, {"tokens", tokens_j},
-          {"boxes", boxes_j}, {"markers", markers_j}, {"timestep_s", timestep_s},
+          {"boxes", boxes_j}, {"markers", markers_j}, {"timestep_s", timestep_s}, {"contacts", contacts},
           {"held", held ? nlohmann::json{{"name", held->name}, {"colour", held->colour}, {"half_x", held->half_x},
                                          {"half_y", held->half_y}, {"half_z", held->half_z}}
                         : nlohmann::json(nullptr)},
@@ -332,6 +332,8 @@ TabletopScene TabletopScene::from_json(const nlohmann::json& j) {
           h.half_z = v.value("half_z", h.half_z);
           s.held = h;
         }
+      } else if (k == "contacts") {
+        s.contacts = v.get<bool>();
       } else if (k == "timestep_s") {
         s.timestep_s = v.get<double>();
       } else if (k == "arm") {

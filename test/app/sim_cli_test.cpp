@@ -115,3 +115,40 @@ TEST_F(SimCli, BadScenesStoresAndFlagsAreExplained) {
 }
 
 }  // namespace
+
+namespace {
+
+class ActionCli : public ris::test::Cli {};
+
+TEST_F(ActionCli, TeachesRecognizesAndExecutesActions) {
+  const std::string lib = " --library " + (dir_ / "actions.json").string();
+  for (const char* a : {"wax", "push", "lift"}) {
+    const Result r = ris(std::string("action teach ") + a + " --demonstrate " + a + " --count 6" + lib);
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_THAT(r.out, HasSubstr("taught from 6 repetitions"));
+  }
+  const Result rec = ris("action recognize --demonstrate push --seed 77 --json" + lib);
+  ASSERT_EQ(rec.code, 0) << rec.out;
+  EXPECT_EQ(nlohmann::json::parse(rec.out)[0]["action"], "push");
+  const Result ex = ris("action execute wax --evaluations 40 --threads 1 --json --out " + (dir_ / "exec").string() + lib);
+  ASSERT_EQ(ex.code, 0) << ex.out;
+  const auto j = nlohmann::json::parse(ex.out);
+  EXPECT_LT(j["rms_m"][0].get<double>(), 0.03);
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "exec" / "execution.png"));
+  // Bad input: an unknown action, a missing library, demonstrations given twice, a corrupt trajectory file.
+  Result bad = ris("action execute juggle" + lib);
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_THAT(bad.out, HasSubstr("'juggle'"));
+  bad = ris("action recognize --demonstrate wax --library " + (dir_ / "none.json").string());
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_THAT(bad.out, HasSubstr("none.json"));
+  std::ofstream(dir_ / "demo.json") << R"({"times": [0, 1, 1], "values": [[0, 0, 0, 0], [1, 1, 1, 0], [2, 2, 2, 0]]})";
+  bad = ris("action teach slide " + (dir_ / "demo.json").string() + lib);
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_THAT(bad.out, HasSubstr("demo.json"));
+  bad = ris("action teach slide " + (dir_ / "demo.json").string() + " --demonstrate push" + lib);
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_THAT(bad.out, HasSubstr("exactly one"));
+}
+
+}  // namespace

@@ -37,11 +37,14 @@ struct RolloutParams {
   Sensor sensor = Sensor::ground_truth;
   double timestep_s = 0.008;     ///< Physics step of rollouts [s] (125 Hz servo updates: stable for this arm).
   int camera_width = 160;        ///< The camera sensor renders at this size [px] (4:3).
+  /// Contact dynamics in the evolution's rollouts. Off by default (2.5× faster): the held box collides with
+  /// nothing, and execute_action replays the winner with contacts on and reports any difference.
+  bool contacts = false;
   void validate() const;
 };
 
 /// The simulated world an action is executed in: the tabletop with the arm holding `object` (a box).
-sim::TabletopScene execution_scene(const sim::Box& object, double timestep_s);
+sim::TabletopScene execution_scene(const sim::Box& object, double timestep_s, bool contacts = true);
 
 /// Executes joint-trajectory genomes for one target action. Thread-safe: each thread runs its own world.
 class Rollout {
@@ -112,7 +115,10 @@ struct ExecuteParams {
 struct ExecuteResult {
   pagmo::vector_double genome;           ///< The winner.
   double discrepancy = 0.0;              ///< Its d.
-  FeatureTrajectory executed;            ///< The object's trajectory when the winner is replayed (normalized time).
+  FeatureTrajectory executed;            ///< The object's trajectory when the winner is replayed with contact
+                                         ///< dynamics on (normalized time).
+  double contact_replay_difference_m = 0.0;  ///< Largest per-axis RMS between that replay and the rollout as
+                                             ///< evolved (0 when the evolution had contacts on) [m].
   FeatureTrajectory target;              ///< The generalized action at the same samples.
   Eigen::Vector3d rms_m{0, 0, 0};        ///< Time-normalized RMS of executed − target per x, y, z [m].
   unsigned long long evaluations = 0;

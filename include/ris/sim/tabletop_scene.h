@@ -81,6 +81,7 @@ struct TabletopScene {
   std::optional<Box> held;
   Lighting lighting;
   double timestep_s = 0.002;        ///< Physics step [s], in [0.0005, 0.01].
+  bool contacts = true;             ///< Contact dynamics; off, bodies pass through each other (fast rollouts).
 
   /// Throws InputError naming a bad value, an unknown colour, a duplicate name or an object off the table.
   void validate() const;
