@@ -167,7 +167,7 @@ void register_action_commands(CLI::App& app) {
       p.seed_with_ik = false;
       p.search_radius_rad = 0;
     } else if (p.optimizer == reconstruction::Optimizer::cmaes) {
-      p.cmaes_sigma0 = 0.05;
+      p.cmaes_sigma0 = 0.01;  // as the waxing experiment: small steps around a seed that is already close
     }
     auto last = std::chrono::steady_clock::now();
     const auto res = ex::execute_action(target, ex::demonstration_box(), p, [&](const reconstruction::GenerationLog& g) {
