@@ -94,7 +94,7 @@ ris_add_component(execution
 ris_add_component(experiments
   SOURCES src/experiments/spatial.cpp src/experiments/report.cpp src/experiments/drawing.cpp
           src/experiments/robot_drawing.cpp src/experiments/spatial3d.cpp src/experiments/plot.cpp
-          src/experiments/waxing.cpp
+          src/experiments/waxing.cpp src/experiments/report_files.cpp
   DEPS ris::inference ris::reconstruction ris::sim ris::execution opencv_core
   PRIVATE_DEPS opencv_imgproc opencv_imgcodecs fmt::fmt)
 

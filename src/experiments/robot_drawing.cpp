@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "ris/core/error.h"
+#include "ris/experiments/report_files.h"
 #include "ris/reconstruction/shape_problem.h"
 #include "ris/vision/image_features.h"
 #include "ris/vision/overlay.h"
@@ -137,10 +138,7 @@ nlohmann::json RobotDrawingResult::to_json() const {
 }
 
 std::vector<std::filesystem::path> write_robot_drawing_report(const RobotDrawingResult& r, const std::filesystem::path& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw InputError("cannot create '" + dir.string() + "': " + ec.message());
-  std::vector<std::filesystem::path> files;
+  ReportFolder folder(dir);
   std::string md = fmt::format(
       "# The robot draws its mental models (thesis 7.2 in the simulated world), {} predictor, seed {}\n\n"
       "Each query is imagined, then drawn on a {:.0f} × {:.0f} cm sheet of the table with the fingertip as a pen. The "
@@ -174,20 +172,12 @@ std::vector<std::filesystem::path> write_robot_drawing_report(const RobotDrawing
                 q.within ? cv::Scalar(0, 110, 0) : cv::Scalar(0, 0, 200), 1, cv::LINE_AA);
     const std::string stem = fmt::format("{}", fmt::join(q.words, "_"));
     for (const auto& [suffix, image] : {std::pair{"mental", &q.mental.image}, std::pair{"capture", &q.capture},
-                                        std::pair{"camera", &q.camera}}) {
-      const auto p = dir / fmt::format("{}_{}.png", stem, suffix);
-      vision::write_image(p.string(), *image);
-      files.push_back(p);
-    }
+                                        std::pair{"camera", &q.camera}})
+      folder.image(fmt::format("{}_{}.png", stem, suffix), *image);
   }
-  const auto figure = dir / "robot_drawing.png";
-  vision::write_image(figure.string(), fig);
-  files.push_back(figure);
-  const auto report = dir / "report.md";
-  std::ofstream out(report);
-  if (!(out << md)) throw InputError("cannot write '" + report.string() + "'");
-  files.push_back(report);
-  return files;
+  folder.image("robot_drawing.png", fig);
+  folder.text("report.md", md);
+  return folder.files();
 }
 
 }  // namespace ris::experiments

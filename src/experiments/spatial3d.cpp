@@ -13,6 +13,7 @@
 #include <set>
 
 #include "ris/core/error.h"
+#include "ris/experiments/report_files.h"
 #include "ris/experiments/spatial.h"
 #include "ris/sim/offscreen_camera.h"
 #include "ris/vision/image_segmentation.h"
@@ -255,10 +256,7 @@ std::string Spatial3dSweep::to_markdown() const {
 
 std::vector<std::filesystem::path> write_spatial3d_report(const Spatial3dResult& r, const Spatial3dSweep* sweep,
                                                           const std::filesystem::path& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw InputError("cannot create '" + dir.string() + "': " + ec.message());
-  std::vector<std::filesystem::path> files;
+  ReportFolder folder(dir);
   const Spatial3dParams& p = r.params;
   std::string md = fmt::format(
       "# Spatial language in 3D (thesis 7.3.2), simulated world, seed {}\n\n"
@@ -299,9 +297,7 @@ std::vector<std::filesystem::path> write_spatial3d_report(const Spatial3dResult&
     cv::putText(fig, fmt::format("{} predictor: {}/{} pointed into the named region (green right, red wrong)",
                                  run.predictor, run.right(), run.queries.size()),
                 {pad, side + 2 * pad - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-    const auto f = dir / fmt::format("spatial3d_{}.png", run.predictor);
-    vision::write_image(f.string(), fig);
-    files.push_back(f);
+    folder.image(fmt::format("spatial3d_{}.png", run.predictor), fig);
     md += fmt::format("\n![{0}](spatial3d_{0}.png)\n", run.predictor);
   }
   // Figure 7.10: the arm answering "your front right" (ris' predictor, else the last), seen from the side, with
@@ -320,9 +316,7 @@ std::vector<std::filesystem::path> write_spatial3d_report(const Spatial3dResult&
     side_camera.render(world.model(), world.data(), frame);
     cv::putText(frame.bgr, fmt::format("\"your front right\" ({} predictor)", shown.predictor), {10, 24},
                 cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-    const auto f = dir / "pointing.png";
-    vision::write_image(f.string(), frame.bgr);
-    files.push_back(f);
+    folder.image("pointing.png", frame.bgr);
     md += "\n![the arm pointing at \"your front right\"](pointing.png)\n";
   }
   md += "\n## Queries\n\n| predictor | query | predicted (m) | pointed (m) | right |\n|---|---|---|---|---|\n";
@@ -334,11 +328,8 @@ std::vector<std::filesystem::path> write_spatial3d_report(const Spatial3dResult&
                             ? fmt::format("{:.3f}, {:.3f}, {:.3f}", q.pointed.pointed.x(), q.pointed.pointed.y(), q.pointed.pointed.z())
                             : sim::to_string(q.pointed.status),
                         q.right ? "yes" : "no");
-  const auto report = dir / "report.md";
-  std::ofstream out(report);
-  if (!(out << md)) throw InputError("cannot write '" + report.string() + "'");
-  files.push_back(report);
-  return files;
+  folder.text("report.md", md);
+  return folder.files();
 }
 
 }  // namespace ris::experiments

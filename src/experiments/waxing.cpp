@@ -8,6 +8,7 @@
 
 #include "ris/core/error.h"
 #include "ris/experiments/plot.h"
+#include "ris/experiments/report_files.h"
 #include "ris/vision/frame_recorder.h"
 #include "ris/vision/overlay.h"
 
@@ -138,15 +139,8 @@ nlohmann::json WaxingResult::to_json() const {
 }
 
 std::vector<std::filesystem::path> write_waxing_report(const WaxingResult& r, const std::filesystem::path& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw InputError("cannot create '" + dir.string() + "': " + ec.message());
-  std::vector<std::filesystem::path> files;
-  auto save = [&](const std::string& name, const cv::Mat& img) {
-    const auto p = dir / name;
-    vision::write_image(p.string(), img);
-    files.push_back(p);
-  };
+  ReportFolder folder(dir);
+  auto save = [&](const std::string& name, const cv::Mat& img) { folder.image(name, img); };
   const char* axes[3] = {"x", "y", "z"};
   const cv::Scalar black(0, 0, 0), blue(200, 80, 0), red(40, 40, 220), green(0, 150, 0), grey(150, 150, 150);
   // Figure 6.1: the repetitions (black) and their generalization (blue), per dimension.
@@ -196,7 +190,7 @@ std::vector<std::filesystem::path> write_waxing_report(const WaxingResult& r, co
   // The library and the winner's replay on camera.
   const auto lib = dir / "actions.json";
   r.library.save(lib);
-  files.push_back(lib);
+  folder.add(lib);
   {
     const auto video = dir / "winner.avi";
     vision::FrameRecorder rec(video, 20);
@@ -204,7 +198,7 @@ std::vector<std::filesystem::path> write_waxing_report(const WaxingResult& r, co
     rp.sensor = ex::Sensor::ground_truth;
     const ex::Rollout replay(ex::demonstration_box(), rp, r.action.mean_duration_s(), r.ours.waypoints.front());
     replay.run(r.ours.genome, [&](const vision::Frame& f) { rec.write(f); });
-    files.push_back(video);
+    folder.add(video);
   }
   std::string md = fmt::format(
       "# Waxing (thesis 7.4) and action recognition, simulated world, seed {}\n\n"
@@ -240,11 +234,8 @@ std::vector<std::filesystem::path> write_waxing_report(const WaxingResult& r, co
   }
   md += "\n![Figure 6.1](fig6_1_generalization.png)\n\n![Figure 6.3](fig6_3_fitness.png)\n\n![Figure 7.12](fig7_12_execution.png)\n\n"
         "The winner replayed on the robot's camera: winner.avi. The four actions: actions.json (`ris action recognize`).\n";
-  const auto report = dir / "report.md";
-  std::ofstream out(report);
-  if (!(out << md)) throw InputError("cannot write '" + report.string() + "'");
-  files.push_back(report);
-  return files;
+  folder.text("report.md", md);
+  return folder.files();
 }
 
 }  // namespace ris::experiments
