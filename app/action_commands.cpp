@@ -89,12 +89,35 @@ void register_action_commands(CLI::App& app) {
   teach->add_option("--library", t->library, "The library (JSON), created when missing")->capture_default_str();
   teach->add_option("--features", t->features, "Feature names of a new library (default x,y,z[,red])")->delimiter(',');
   add_demo_options(teach, t->demonstrate, &t->count, t->seed, t->sensor);
-  teach->callback([t] {
+  teach->callback([t, teach] {
     const bool exists = std::filesystem::exists(t->library);
-    ex::ActionLibrary lib = exists ? ex::ActionLibrary::load(t->library) : ex::ActionLibrary(t->features);
-    const bool colour = exists ? lib.features().size() == 4 : t->features.size() == 4 || t->features.empty();
-    if (!exists && t->features.empty()) lib = ex::ActionLibrary({"x", "y", "z", "red"});
+    ex::ActionLibrary lib;
+    if (exists) {
+      lib = ex::ActionLibrary::load(t->library);
+      if (!t->features.empty() && t->features != lib.features())
+        throw InputError(fmt::format("ris action teach: --features {} differs from the library's {}", fmt::join(t->features, ","),
+                                     fmt::join(lib.features(), ",")));
+    }
+    // How the repetitions were measured: the library keeps one way, so execution measures the same point.
+    const std::string sensor = t->demonstrate.empty() ? "" : t->sensor;
+    if (t->demonstrate.empty() && teach->count("--sensor"))
+      throw InputError("ris action teach: --sensor applies to --demonstrate");
+    if (exists && !lib.sensor().empty() && lib.sensor() != sensor)
+      throw InputError(fmt::format("ris action teach: the library '{}' was taught with the {} sensor, these repetitions {}",
+                                   t->library, lib.sensor(), sensor.empty() ? "come from files" : "with the " + sensor));
+    const bool colour = exists ? lib.features().size() == 4 : (t->features.empty() ? t->files.empty() : t->features.size() == 4);
     const auto reps = repetitions(t->files, t->demonstrate, t->count, t->seed, t->sensor, colour);
+    if (!exists) {
+      std::vector<std::string> features = t->features;
+      if (features.empty()) {  // from the repetitions: x, y, z and, with a fourth column, the red chromaticity
+        features = {"x", "y", "z"};
+        if (reps.front().features() == 4) features.push_back("red");
+        if (reps.front().features() != Eigen::Index(features.size()))
+          throw InputError(fmt::format("ris action teach: the repetitions have {} features; name them with --features",
+                                       reps.front().features()));
+      }
+      lib = ex::ActionLibrary(features, sensor);
+    }
     lib.teach(t->name, reps);
     lib.save(t->library);
     const auto& g = lib.get(t->name);
@@ -115,9 +138,10 @@ void register_action_commands(CLI::App& app) {
       ->capture_default_str();
   recognize->add_flag("--json", r->json, "Print the ranking as JSON");
   add_demo_options(recognize, r->demonstrate, nullptr, r->seed, r->sensor);
-  recognize->callback([r] {
+  recognize->callback([r, recognize] {
     if (r->files.size() > 1) throw InputError("ris action recognize: one demonstration at a time");
     const ex::ActionLibrary lib = ex::ActionLibrary::load(r->library);
+    if (!recognize->count("--sensor") && !lib.sensor().empty()) r->sensor = lib.sensor();  // watch as it was taught
     const auto query = repetitions(r->files, r->demonstrate, 1, r->seed, r->sensor, lib.features().size() == 4).front();
     ex::RecognizeParams p;
     p.dtw.mode = r->mode == "joint" ? ex::DtwMode::joint : ex::DtwMode::per_dimension;
@@ -151,8 +175,13 @@ void register_action_commands(CLI::App& app) {
   execute->add_option("--out", e->out, "Folder for the plots and the winner")->capture_default_str();
   execute->add_option("--record", e->record, "Record the winner's replay: a .mp4/.avi video or a folder of PNG frames");
   execute->add_flag("--json", e->json, "Print the result as JSON");
-  execute->callback([e] {
+  execute->callback([e, execute] {
     const ex::ActionLibrary lib = ex::ActionLibrary::load(e->library);
+    // Measure what the library's actions measured: the box's centre (ground truth) or the face the camera sees.
+    if (!execute->count("--sensor") && lib.sensor() == "camera") e->sensor = "camera";
+    if (!lib.sensor().empty() && e->sensor != lib.sensor())
+      throw InputError(fmt::format("ris action execute: the library was taught with the {} sensor; execute with --sensor {}",
+                                   lib.sensor(), lib.sensor()));
     ex::Generalization target = lib.get(e->name);
     if (target.features() == 4) {  // executed on x, y, z; the colour is not the arm's to change
       target = ex::Generalization(target.centres(), target.means().leftCols(3), target.mean_duration_s(), target.ends());
@@ -189,11 +218,17 @@ void register_action_commands(CLI::App& app) {
     experiments::Series fit{{}, {}, {200, 80, 0}, 2, e->optimizer};
     for (const auto& l : res.log) fit.x.push_back(double(l.evaluations)), fit.y.push_back(l.best_fitness);
     vision::write_image((dir / "fitness.png").string(), experiments::line_plot({fit}, {"fitness through evolution", "rollouts", "d"}));
-    std::ofstream(dir / "result.json") << res.to_json().dump(2) << "\n";
+    {
+      std::ofstream out(dir / "result.json");
+      out << res.to_json().dump(2) << "\n";
+      out.close();
+      if (!out) throw InputError("cannot write '" + (dir / "result.json").string() + "'");
+    }
     if (!e->record.empty()) {
       vision::FrameRecorder rec(e->record, 20);
       ex::RolloutParams rp = p.rollout;
       rp.sensor = ex::Sensor::ground_truth;
+      rp.contacts = true;
       ex::Rollout(ex::demonstration_box(), rp, target.mean_duration_s(), res.waypoints.front())
           .run(res.genome, [&](const vision::Frame& f) { rec.write(f); });
     }

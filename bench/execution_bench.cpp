@@ -44,12 +44,7 @@ BENCHMARK(BM_DtwNaive)->Arg(500)->Name("BM_Dtw500/naive");
 
 // The waxing experiment's action (10 s) and its IK-seeded genome, shared by the rollout benchmarks.
 struct Waxing {
-  ex::Generalization action = ex::generalize(ex::demonstrate("wax", 10, [] {
-    ex::DemoParams d;  // as the waxing experiment shows them: 10 s, two circles
-    d.mean_duration_s = 10.0;
-    d.size_m = 0.06;
-    return d;
-  }()));
+  ex::Generalization action = ex::generalize(ex::demonstrate("wax", 10, ex::DemoParams{}));  // as the experiment
   ex::ExecuteResult seeded = [this] {
     ex::ExecuteParams p;
     p.max_evaluations = 20;

@@ -10,7 +10,8 @@
 
 namespace ris::execution {
 
-ActionLibrary::ActionLibrary(std::vector<std::string> features) : features_(std::move(features)) {}
+ActionLibrary::ActionLibrary(std::vector<std::string> features, std::string sensor)
+    : features_(std::move(features)), sensor_(std::move(sensor)) {}
 
 void ActionLibrary::add(const std::string& name, Generalization action) {
   if (name.empty()) throw InputError("action library: an action needs a name");
@@ -66,12 +67,16 @@ void ActionLibrary::save(const std::filesystem::path& path) const {
   for (const auto& [name, a] : actions_) actions.push_back({{"name", name}, {"action", a.to_json()}});
   // Write next to the target, then rename: a failed save never leaves a half-written library.
   const std::filesystem::path tmp = path.string() + ".tmp";
+  std::error_code ec;
   {
     std::ofstream out(tmp);
-    if (!(out << nlohmann::json{{"features", features_}, {"actions", actions}}.dump(2) << "\n"))
+    out << nlohmann::json{{"features", features_}, {"sensor", sensor_}, {"actions", actions}}.dump(2) << "\n";
+    out.close();
+    if (!out) {
+      std::filesystem::remove(tmp, ec);
       throw InputError("action library: cannot write '" + tmp.string() + "'");
+    }
   }
-  std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec) throw InputError(fmt::format("action library: cannot replace '{}': {}", path.string(), ec.message()));
 }
@@ -86,7 +91,7 @@ ActionLibrary ActionLibrary::load(const std::filesystem::path& path) {
     throw InputError(fmt::format("action library '{}': not JSON ({})", path.string(), e.what()));
   }
   try {
-    ActionLibrary lib(j.at("features").get<std::vector<std::string>>());
+    ActionLibrary lib(j.at("features").get<std::vector<std::string>>(), j.value("sensor", std::string()));
     for (const auto& a : j.at("actions")) lib.add(a.at("name").get<std::string>(), Generalization::from_json(a.at("action")));
     return lib;
   } catch (const nlohmann::json::exception& e) {

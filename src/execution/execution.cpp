@@ -10,6 +10,7 @@
 #include <pagmo/bfe.hpp>
 #include <pagmo/population.hpp>
 #include <random>
+#include <tbb/task_arena.h>
 
 #include "ris/core/error.h"
 #include "ris/vision/image_segmentation.h"
@@ -119,7 +120,8 @@ std::vector<Eigen::VectorXd> Rollout::waypoints(const pagmo::vector_double& geno
   return out;
 }
 
-FeatureTrajectory Rollout::run(const pagmo::vector_double& genome, const std::function<void(const vision::Frame&)>& record) const {
+FeatureTrajectory Rollout::run(const pagmo::vector_double& genome, const std::function<void(const vision::Frame&)>& record,
+                               double record_fps) const {
   sim::SimWorld& w = world();
   std::vector<Eigen::VectorXd> path = waypoints(genome);
   for (auto& q : path) q = q.cwiseMax(w.limits().lower).cwiseMin(w.limits().upper);
@@ -130,9 +132,14 @@ FeatureTrajectory Rollout::run(const pagmo::vector_double& genome, const std::fu
   FeatureTrajectory out;
   std::vector<Eigen::Vector3d> points;
   thread_local std::unique_ptr<vision::ImageSegmenter> segmenter;
-  if (params_.sensor == Sensor::camera && !segmenter)
+  thread_local std::string segmenter_colour;
+  if (params_.sensor == Sensor::camera && (!segmenter || segmenter_colour != object_.colour)) {
     segmenter = std::make_unique<vision::ImageSegmenter>(object_segmentation(object_.colour));
-  Eigen::Vector3d last = w.site_position(site);
+    segmenter_colour = object_.colour;
+  }
+  // Until the camera first sees the box: the point it would see (the top face, above the centre).
+  Eigen::Vector3d last = w.site_position(site) +
+                         (params_.sensor == Sensor::camera ? Eigen::Vector3d(0, 0, object_.half_z) : Eigen::Vector3d::Zero());
   const double rate = std::min((params_.samples - 1) / traj.duration(), 1.0 / params_.timestep_s);
   const int id = w.watch(
       [&](sim::SimWorld& s) {
@@ -147,16 +154,18 @@ FeatureTrajectory Rollout::run(const pagmo::vector_double& genome, const std::fu
         last = p;
         out.times.push_back(s.time_s());
         points.push_back(p);
-        if (record) record(s.render());
       },
       rate);
+  const int recording = record ? w.record(record, record_fps) : 0;
   try {
     w.execute(traj);
   } catch (...) {
     w.unwatch(id);
+    if (recording) w.unwatch(recording);
     throw;
   }
   w.unwatch(id);
+  if (recording) w.unwatch(recording);
   ++*count_;
   out.values.resize(Eigen::Index(points.size()), 3);
   for (std::size_t k = 0; k < points.size(); ++k) out.values.row(Eigen::Index(k)) = points[k].transpose();
@@ -174,8 +183,10 @@ pagmo::vector_double ExecutionProblem::fitness(const pagmo::vector_double& x) co
 void ExecuteParams::validate() const {
   rollout.validate();
   ga.validate();
-  if (population < 4 || population > 500) throw InputError(fmt::format("execute: population = {} must be in 4..500", population));
-  if (max_evaluations < population) throw InputError(fmt::format("execute: max_evaluations = {} is less than the population", max_evaluations));
+  if (population < 5 || population > 500) throw InputError(fmt::format("execute: population = {} must be in 5..500", population));
+  if (max_evaluations < 2 * population + 1)
+    throw InputError(fmt::format("execute: max_evaluations = {} must be at least 2 × population + 1 = {}", max_evaluations,
+                                 2 * population + 1));
   if (!(cmaes_sigma0 > 0.0 && cmaes_sigma0 <= 1.0)) throw InputError(fmt::format("execute: cmaes_sigma0 = {} must be in (0, 1]", cmaes_sigma0));
   if (!(search_radius_rad >= 0.0 && search_radius_rad <= 6.3))
     throw InputError(fmt::format("execute: search_radius_rad = {} must be in [0, 6.3]", search_radius_rad));
@@ -263,18 +274,25 @@ ExecuteResult execute_action(const Generalization& action, const sim::Box& objec
     reconstruction::SteadyStateGA ga(gp);
     if (params.threads != 1) ga.set_bfe(pagmo::bfe{pagmo::thread_bfe{}});
     ga.set_progress(progress);
-    pop = ga.evolve(pop);
+    if (params.threads > 1) {
+      tbb::task_arena arena(params.threads);  // pagmo's thread_bfe runs on TBB: at most `threads` of them
+      arena.execute([&] { pop = ga.evolve(pop); });
+    } else {
+      pop = ga.evolve(pop);
+    }
     r.log = ga.get_log();
   } else {
     pagmo::cmaes cm(1, -1, -1, -1, -1, params.cmaes_sigma0, 1e-300, 1e-300, true, true, unsigned(params.seed));
     double best = pop.champion_f()[0];
     int stall = 0;
+    // Evaluations as the GA logs them: after the initial population.
+    const unsigned long long initial = pop.get_problem().get_fevals();
     for (int g = 1; pop.get_problem().get_fevals() < unsigned(params.max_evaluations); ++g) {
       pop = cm.evolve(pop);
       const double now = pop.champion_f()[0];
       stall = now < best - params.ga.min_improvement ? 0 : stall + 1;
       best = std::min(best, now);
-      r.log.push_back({g, pop.get_problem().get_fevals(), now, stall,
+      r.log.push_back({g, pop.get_problem().get_fevals() - initial, now, stall,
                        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()});
       if (progress) progress(r.log.back());
       if (stall >= params.ga.stall_generations) break;

@@ -92,7 +92,11 @@ Generalization generalize(const std::vector<FeatureTrajectory>& repetitions, con
   }
   // One interval per interval_s of mean duration; each holds every repetition's samples in the same share of
   // the execution, and its representative point is their mean (thesis 6.1.1).
-  const int k = std::max(params.min_intervals, int(std::lround(mean_duration / params.interval_s)));
+  const double wanted = mean_duration / params.interval_s;
+  if (!(wanted <= 10000.0))
+    throw InputError(fmt::format("generalize: a mean duration of {} s makes {} intervals of {} s (at most 10000); check the "
+                                 "trajectories' time unit (seconds)", mean_duration, wanted, params.interval_s));
+  const int k = std::max(params.min_intervals, int(std::lround(wanted)));
   Eigen::MatrixXd sums = Eigen::MatrixXd::Zero(k, n);
   std::vector<int> counts(std::size_t(k), 0);
   for (const auto& rep : repetitions) {

@@ -17,8 +17,6 @@ namespace ris::experiments {
 namespace ex = ris::execution;
 
 WaxingParams::WaxingParams() {
-  demo.mean_duration_s = 10.0;  // two circles: ten one-second intervals
-  demo.size_m = 0.06;
   ours.optimizer = reconstruction::Optimizer::cmaes;
   ours.cmaes_sigma0 = 0.01;  // of the ±0.5 rad box: steps of ~0.01 rad around a seed that is already close
   thesis.optimizer = reconstruction::Optimizer::thesis_ga;
@@ -109,7 +107,7 @@ WaxingResult run_waxing(const WaxingParams& params, const std::function<void(con
   std::vector<std::vector<ex::FeatureTrajectory>> all;
   for (const auto& a : ex::demonstrable_actions()) all.push_back(ex::demonstrate(a, params.demonstrations, demo));
   const std::vector<std::string> features = {"x", "y", "z", "red"};
-  r.library = ex::ActionLibrary(features);
+  r.library = ex::ActionLibrary(features, ex::to_string(demo.sensor));
   for (std::size_t a = 0; a < all.size(); ++a) r.library.teach(ex::demonstrable_actions()[a], all[a]);
   if (params.recognition) {
     r.recognition = leave_one_out(ex::demonstrable_actions(), all, features);
@@ -196,6 +194,7 @@ std::vector<std::filesystem::path> write_waxing_report(const WaxingResult& r, co
     vision::FrameRecorder rec(video, 20);
     ex::RolloutParams rp = r.params.ours.rollout;
     rp.sensor = ex::Sensor::ground_truth;
+    rp.contacts = true;  // the replay the report's RMS is of
     const ex::Rollout replay(ex::demonstration_box(), rp, r.action.mean_duration_s(), r.ours.waypoints.front());
     replay.run(r.ours.genome, [&](const vision::Frame& f) { rec.write(f); });
     folder.add(video);

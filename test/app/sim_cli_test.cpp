@@ -130,7 +130,7 @@ TEST_F(ActionCli, TeachesRecognizesAndExecutesActions) {
   const Result rec = ris("action recognize --demonstrate push --seed 77 --json" + lib);
   ASSERT_EQ(rec.code, 0) << rec.out;
   EXPECT_EQ(nlohmann::json::parse(rec.out)[0]["action"], "push");
-  const Result ex = ris("action execute wax --evaluations 40 --threads 1 --json --out " + (dir_ / "exec").string() + lib);
+  const Result ex = ris("action execute wax --evaluations 60 --threads 1 --json --out " + (dir_ / "exec").string() + lib);
   ASSERT_EQ(ex.code, 0) << ex.out;
   const auto j = nlohmann::json::parse(ex.out);
   EXPECT_LT(j["rms_m"][0].get<double>(), 0.03);
@@ -143,9 +143,23 @@ TEST_F(ActionCli, TeachesRecognizesAndExecutesActions) {
   EXPECT_EQ(bad.code, 1);
   EXPECT_THAT(bad.out, HasSubstr("none.json"));
   std::ofstream(dir_ / "demo.json") << R"({"times": [0, 1, 1], "values": [[0, 0, 0, 0], [1, 1, 1, 0], [2, 2, 2, 0]]})";
-  bad = ris("action teach slide " + (dir_ / "demo.json").string() + lib);
+  const std::string other = " --library " + (dir_ / "other.json").string();
+  bad = ris("action teach slide " + (dir_ / "demo.json").string() + other);
   EXPECT_EQ(bad.code, 1);
   EXPECT_THAT(bad.out, HasSubstr("demo.json"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "other.json")) << "a failed teach writes nothing";
+  // A library keeps one way of measuring: files (unknown sensor) do not go into a ground-truth library, and a
+  // camera-taught library is not executed with the ground truth.
+  std::ofstream(dir_ / "good.json") << R"({"times": [0, 1, 2], "values": [[0, 0, 0], [1, 1, 1], [2, 2, 2]]})";
+  bad = ris("action teach slide " + (dir_ / "good.json").string() + lib);
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_THAT(bad.out, HasSubstr("ground-truth sensor"));
+  const Result files_ok = ris("action teach slide " + (dir_ / "good.json").string() + other);
+  ASSERT_EQ(files_ok.code, 0) << files_ok.out;
+  EXPECT_THAT(files_ok.out, HasSubstr("taught from 1 repetitions"));
+  bad = ris("action execute wax --sensor camera --evaluations 60" + lib);
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_THAT(bad.out, HasSubstr("--sensor ground-truth"));
   bad = ris("action teach slide " + (dir_ / "demo.json").string() + " --demonstrate push" + lib);
   EXPECT_EQ(bad.code, 1);
   EXPECT_THAT(bad.out, HasSubstr("exactly one"));

@@ -81,9 +81,18 @@ TEST(Dtw, TheTwoRowRecurrenceEqualsTheFullMatrixReference) {
   EXPECT_LT(dtw(a.data(), a.size(), b.data(), b.size()), 0.03);  // the in-between samples of b cost a little
   std::vector<double> flat(80, 0.0);
   EXPECT_GT(dtw(a.data(), a.size(), flat.data(), flat.size()), 0.15);  // a flat line cannot be warped into a sine
-  // A band never lowers the cost, and a full band changes nothing.
-  EXPECT_GE(dtw(a.data(), a.size(), b.data(), b.size(), 0.1), dtw(a.data(), a.size(), b.data(), b.size()) - 1e-15);
-  EXPECT_EQ(dtw(a.data(), a.size(), b.data(), b.size(), 1.0), dtw(a.data(), a.size(), b.data(), b.size()));
+  // With a band: the same as the full-matrix reference with the band, finite, never below the unbanded cost.
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<double> x(std::size_t(len(rng))), y(std::size_t(len(rng)));
+    for (auto& v : x) v = u(rng);
+    for (auto& v : y) v = u(rng);
+    for (const double w : {0.05, 0.2, 0.5}) {
+      const double banded = dtw(x.data(), x.size(), y.data(), y.size(), w);
+      ASSERT_TRUE(std::isfinite(banded)) << x.size() << "x" << y.size() << " w " << w;
+      EXPECT_NEAR(banded, dtw_reference(x.data(), x.size(), y.data(), y.size(), w), 1e-12);
+      EXPECT_GE(banded, dtw(x.data(), x.size(), y.data(), y.size()) - 1e-12);
+    }
+  }
   RIS_EXPECT_THROW_MSG(dtw(a.data(), 0, b.data(), b.size()), InputError, "empty");
 }
 
@@ -101,6 +110,17 @@ TEST(Dtw, DiscrepancySumsTheFeaturesAndTheJointModeKeepsThemTogether) {
   DtwParams joint;
   joint.mode = DtwMode::joint;
   EXPECT_GT(discrepancy(p, q, joint), 0.0) << "one path for both: the order of the moves matters";
+  EXPECT_NEAR(discrepancy(p, q, joint), dtw_joint_reference(p, q), 1e-15);
+  std::mt19937_64 rng(2);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 50; ++trial) {
+    FeatureTrajectory a, b;
+    a.values = Eigen::MatrixXd::NullaryExpr(10 + trial % 7, 3, [&] { return u(rng); });
+    b.values = Eigen::MatrixXd::NullaryExpr(5 + trial % 11, 3, [&] { return u(rng); });
+    for (Eigen::Index k = 0; k < a.values.rows(); ++k) a.times.push_back(double(k));
+    for (Eigen::Index k = 0; k < b.values.rows(); ++k) b.times.push_back(double(k));
+    EXPECT_NEAR(discrepancy(a, b, joint), dtw_joint_reference(a, b), 1e-12);
+  }
   FeatureTrajectory r = p;
   r.values.conservativeResize(Eigen::NoChange, 1);
   RIS_EXPECT_THROW_MSG(discrepancy(p, r), InputError, "2 features against 1");

@@ -42,13 +42,18 @@ TEST_F(MujocoTest, ARolloutMovesTheHeldBoxAndTheIkSeedIsAlreadyClose) {
   const Generalization g = generalize(demos);
   ExecuteParams params;
   params.max_evaluations = 60;
-  params.population = 10;
+  params.population = 10;  // 2 × 10 + 1 <= 60
   params.threads = 1;
   const ExecuteResult r = execute_action(g, demonstration_box(), params);
   std::cout << "IK seed d " << r.ik_seed_discrepancy << ", after " << r.evaluations << " rollouts d " << r.discrepancy
             << ", RMS " << r.rms_m.transpose() * 1000 << " mm\n";
-  EXPECT_LE(r.discrepancy, r.ik_seed_discrepancy + 1e-12);
-  EXPECT_LT(r.rms_m.maxCoeff(), 0.03);
+  EXPECT_LT(r.rms_m.maxCoeff(), 0.02);
+  // Seeded: the same run again gives the same winner.
+  const ExecuteResult again = execute_action(g, demonstration_box(), params);
+  EXPECT_EQ(again.genome, r.genome);
+  EXPECT_EQ(again.discrepancy, r.discrepancy);
+  params.population = 4;
+  RIS_EXPECT_THROW_MSG(execute_action(g, demonstration_box(), params), InputError, "population = 4");
   ASSERT_EQ(r.waypoints.size(), 10u);
   EXPECT_EQ(r.genome.size(), 30u);
 }

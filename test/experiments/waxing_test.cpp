@@ -17,14 +17,17 @@ using test::MujocoTest;
 // reproduces the generalized action within 2 cm RMS on every axis; recognition of four actions is ≥ 95 %.
 TEST_F(MujocoTest, WaxingIsExecutedWithinTwoCentimetresAndActionsAreRecognized) {
   WaxingParams p;
-  p.ours.max_evaluations = p.thesis.max_evaluations = 300;
+  p.ours.max_evaluations = p.thesis.max_evaluations = 900;
   const WaxingResult r = run_waxing(p);
   std::cout << "ris RMS " << 1000 * r.ours.rms_m.transpose() << " mm; thesis GA " << 1000 * r.thesis.rms_m.transpose()
             << " mm; recognition " << r.recognition.right << "/" << r.recognition.total << "\n";
   ASSERT_EQ(r.action.centres().size(), 10u) << "10 s demonstrations: ten one-second intervals";
   for (int d = 0; d < 3; ++d) EXPECT_LT(r.ours.rms_m[d], 0.02) << "axis " << d;
-  EXPECT_LE(r.ours.discrepancy, r.ours.ik_seed_discrepancy + 1e-12);
-  EXPECT_GT(r.race.threshold, 0.0);
+  EXPECT_LT(std::min(r.ours.discrepancy, r.ga_same_start.discrepancy), 0.95 * r.ours.ik_seed_discrepancy)
+      << "the evolution improves on the IK seed";
+  EXPECT_GT(r.thesis.rms_m.maxCoeff(), r.ours.rms_m.maxCoeff()) << "the thesis' random start does worse";
+  EXPECT_LE(r.race.cmaes_evaluations, 900u);
+  EXPECT_LE(r.race.ga_evaluations, 900u);
   EXPECT_GE(r.recognition.right, 0.95 * r.recognition.total);
   EXPECT_EQ(r.recognition.total, 40);
   EXPECT_EQ(r.library.names(), (std::vector<std::string>{"wax", "push", "lift", "paint"}));

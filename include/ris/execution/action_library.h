@@ -26,8 +26,11 @@ struct RecognizeParams {
 class ActionLibrary {
  public:
   /// The features every action of this library describes (names, e.g. {"x", "y", "z"}).
-  explicit ActionLibrary(std::vector<std::string> features = {});
+  /// `sensor` says how the robot measured the actions ("ground-truth": the object's centre; "camera": the
+  /// face the camera sees; "" when unknown, e.g. taught from files), so execution measures the same point.
+  explicit ActionLibrary(std::vector<std::string> features = {}, std::string sensor = "");
   const std::vector<std::string>& features() const { return features_; }
+  const std::string& sensor() const { return sensor_; }
 
   /// Adds or replaces an action. Throws InputError when its features do not match the library's.
   void add(const std::string& name, Generalization action);
@@ -43,13 +46,14 @@ class ActionLibrary {
   /// query with other features.
   std::vector<ActionMatch> recognize(const FeatureTrajectory& query, const RecognizeParams& params = {}) const;
 
-  /// JSON file: {"features": [...], "actions": [{"name", "action": generalization}, ...]}, written to a temporary
-  /// file and renamed over the old one. load throws InputError naming the file.
+  /// JSON file: {"features": [...], "sensor", "actions": [{"name", "action": generalization}, ...]}, written to a
+  /// temporary file and renamed over the old one only once complete. load throws InputError naming the file.
   void save(const std::filesystem::path& path) const;
   static ActionLibrary load(const std::filesystem::path& path);
 
  private:
   std::vector<std::string> features_;
+  std::string sensor_;
   std::vector<std::pair<std::string, Generalization>> actions_;
 };
 

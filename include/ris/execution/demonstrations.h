@@ -19,13 +19,13 @@ namespace ris::execution {
 const std::vector<std::string>& demonstrable_actions();
 
 struct DemoParams {
-  double mean_duration_s = 5.0;   ///< Mean duration of a repetition [s].
+  double mean_duration_s = 10.0;  ///< Mean duration of a repetition [s] (waxing's two circles: ten 1-s intervals).
   double tempo_spread = 0.2;      ///< Durations vary uniformly within ± this fraction.
   double path_spread = 0.08;      ///< Sizes (radius, length, height) vary within ± this fraction, start phases too.
   double noise_m = 0.002;         ///< Gaussian tremor of the hand [m].
   double sample_hz = 10.0;        ///< The robot's observation rate [Hz].
   Eigen::Vector2d centre{0.0, 0.0};  ///< Where on the table the action happens (world x, y) [m].
-  double size_m = 0.07;           ///< Circle radius, half the push length, lift height / 2 [m].
+  double size_m = 0.06;           ///< Circle radius, half the push length, lift height / 2 [m].
   Sensor sensor = Sensor::ground_truth;
   bool colour_feature = false;    ///< Add the box's red chromaticity r / (r + g + b) as a fourth feature.
   std::uint64_t seed = 1;

@@ -52,11 +52,11 @@ class Rollout {
   /// `object` is held by the arm; `duration_s` is the action's duration; `fixed` the angles [rad] of every arm
   /// joint (the evolving ones are overwritten by the genome).
   Rollout(sim::Box object, RolloutParams params, double duration_s, Eigen::VectorXd fixed);
-  /// The object's features (x, y, z of its centre [m]) over the execution of `genome` (k × joints, time-major:
-  /// the joints of step 0, then step 1, ...), time rescaled to [0, 1]. With `record`, frames of the main camera
-  /// go there as the arm moves.
-  FeatureTrajectory run(const pagmo::vector_double& genome,
-                        const std::function<void(const vision::Frame&)>& record = {}) const;
+  /// The object's features (x, y, z of its centre [m], or of its top face with the camera) over the execution of
+  /// `genome` (k × joints, time-major: the joints of step 0, then step 1, ...), time rescaled to [0, 1]. With
+  /// `record`, frames of the main camera go there `record_fps` times per simulated second as the arm moves.
+  FeatureTrajectory run(const pagmo::vector_double& genome, const std::function<void(const vision::Frame&)>& record = {},
+                        double record_fps = 20.0) const;
   /// The full joint vectors of the genome's time steps.
   std::vector<Eigen::VectorXd> waypoints(const pagmo::vector_double& genome) const;
   const RolloutParams& params() const { return params_; }
@@ -99,14 +99,15 @@ struct ExecuteParams {
   RolloutParams rollout;
   reconstruction::Optimizer optimizer = reconstruction::Optimizer::cmaes;
   reconstruction::SteadyStateGAParams ga;  ///< The thesis' GA (tournament 3, mutation 0.7, stall 50).
-  int population = 20;                     ///< Individuals (GA) / λ (CMA-ES, 0 = its default) [count].
-  int max_evaluations = 3000;              ///< Budget [rollouts].
+  int population = 20;                     ///< Individuals of the GA, λ of CMA-ES [count], >= 5.
+  int max_evaluations = 3000;              ///< Budget [rollouts], at least 2 × population + 1.
   double cmaes_sigma0 = 0.3;               ///< CMA-ES initial step, a fraction of the bounds' width.
   /// The search box: the joint limits, or (when > 0) this far around the inverse-kinematics seed [rad].
   double search_radius_rad = 0.5;
   /// Start the population at the IK seed (ris' improvement; the thesis starts from random genomes).
   bool seed_with_ik = true;
-  int threads = 0;                         ///< Parallel rollouts (GA): 0 = all cores, 1 = the calling thread.
+  int threads = 0;                         ///< Parallel rollouts of the GA: 0 = all cores, n = at most n threads.
+                                           ///< CMA-ES evaluates one by one (pagmo's cmaes has no batch evaluator).
   std::uint64_t seed = 1;
   DtwParams dtw;
   void validate() const;

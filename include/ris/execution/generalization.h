@@ -13,8 +13,9 @@
 
 namespace ris::execution {
 
-/// Before the first interval centre and after the last, the linear RBF extrapolates with the slope −Σw_i
-/// (the thesis' f, which can run far from the data near t = 0 and 1), or ris holds the end means.
+/// Before the first interval centre and after the last, the linear RBF extrapolates linearly (slope −Σw_i
+/// before, +Σw_i after: the thesis' f, which can run far from the data near t = 0 and 1), or ris holds the end
+/// means.
 enum class Ends { rbf, hold };
 
 struct GeneralizeParams {
