@@ -25,6 +25,16 @@ find_package(Pagmo 2.18 REQUIRED)
 find_package(mujoco 2.2 REQUIRED)
 find_package(OpenGL REQUIRED COMPONENTS EGL)
 find_package(glfw3 3.3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+# Speech: PocketSphinx 0.8 and espeak-ng by pkg-config. Debian's sphinxbase.pc names /usr/include/sphinxbase,
+# which does not exist (its headers are under the multiarch path), so only existing folders are used.
+pkg_check_modules(RIS_SPEECH REQUIRED pocketsphinx sphinxbase espeak-ng)
+set(RIS_SPEECH_INCLUDES "")
+foreach(dir IN LISTS RIS_SPEECH_INCLUDE_DIRS)
+  if(EXISTS "${dir}")
+    list(APPEND RIS_SPEECH_INCLUDES "${dir}")
+  endif()
+endforeach()
 find_package(SQLite3 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
@@ -86,6 +96,10 @@ ris_add_component(inference
           src/inference/predictor_factory.cpp
   DEPS ris::grounding
   PRIVATE_DEPS fmt::fmt)
+ris_add_component(speech
+  SOURCES src/speech/audio.cpp src/speech/synthesizer.cpp src/speech/grammar.cpp src/speech/recognizer.cpp
+  PRIVATE_DEPS ${RIS_SPEECH_LINK_LIBRARIES} fmt::fmt)
+target_include_directories(ris_speech PRIVATE ${RIS_SPEECH_INCLUDES})
 ris_add_component(execution
   SOURCES src/execution/feature_trajectory.cpp src/execution/generalization.cpp src/execution/dtw.cpp
           src/execution/action_library.cpp src/execution/execution.cpp src/execution/demonstrations.cpp

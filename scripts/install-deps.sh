@@ -13,6 +13,8 @@ packages=(
   libmujoco-dev libqhull-dev                    # the simulated world (MuJoCo 2.2; its CMake config needs qhull)
   libegl-dev libegl-mesa0 libgl1-mesa-dri       # offscreen rendering through EGL on Mesa, headless
   libglfw3-dev                                  # the optional viewer window (ris sim ... --view)
+  libpocketsphinx-dev libsphinxbase-dev pocketsphinx-en-us   # speech in (PocketSphinx 0.8, en-us model)
+  espeak-ng libespeak-ng-dev                    # speech out
   libsqlite3-dev sqlite3   # the knowledge store
   nlohmann-json3-dev libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev

@@ -1,0 +1,63 @@
+// Speech in: PocketSphinx (0.8, the en-us acoustic model) constrained by a JSGF grammar. Audio is checked
+// (silence, clipping, rate, length: rejection statuses, never a guess), resampled to 16 kHz, decoded; a
+// decoding that matches nothing in the grammar is rejected too.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ris/speech/audio.h"
+
+namespace ris::speech {
+
+struct RecognizerParams {
+  std::string model_dir = "/usr/share/pocketsphinx/model/en-us/en-us";           ///< Acoustic model.
+  std::string dictionary = "/usr/share/pocketsphinx/model/en-us/cmudict-en-us.dict";  ///< Pronunciations.
+  AudioCheckParams audio;
+};
+
+enum class RecognitionStatus {
+  recognized,
+  rejected_audio,   ///< The audio check failed (see `audio`).
+  no_match,         ///< The decoder found nothing in the grammar (noise, speech out of the grammar).
+};
+std::string to_string(RecognitionStatus s);
+
+struct Recognition {
+  RecognitionStatus status = RecognitionStatus::no_match;
+  std::string text;          ///< The words heard (recognized only).
+  AudioCheck audio;
+  double audio_seconds = 0.0;
+  double decode_seconds = 0.0;  ///< Wall time of decoding [s].
+  double real_time_factor() const { return audio_seconds > 0 ? decode_seconds / audio_seconds : 0.0; }
+  std::string message;       ///< Why, when not recognized.
+};
+
+class Recognizer {
+ public:
+  /// Throws InputError naming the model or dictionary when PocketSphinx cannot load them.
+  explicit Recognizer(RecognizerParams params = {});
+  ~Recognizer();
+  Recognizer(const Recognizer&) = delete;
+  Recognizer& operator=(const Recognizer&) = delete;
+
+  /// Uses `jsgf` from now on. Every word must have a pronunciation (has_word / add_word first); throws
+  /// InputError naming the words that have none.
+  void set_grammar(const std::string& jsgf, const std::vector<std::string>& words);
+  bool has_word(const std::string& word) const;
+  /// Adds a pronunciation in the model's phones (e.g. "T AH CH"); throws InputError when PocketSphinx refuses it.
+  void add_word(const std::string& word, const std::string& phones);
+  /// A pronunciation for a word the dictionary lacks, derived from espeak-ng's phonemes mapped to the model's
+  /// phones; nullopt when a phoneme has no counterpart.
+  static std::optional<std::string> pronounce(const std::string& word);
+
+  Recognition recognize(const Audio& audio);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ris::speech

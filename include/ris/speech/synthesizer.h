@@ -1,0 +1,30 @@
+// Speech out: espeak-ng, to audio samples (and so to WAV files; to the sound card by the caller's choice).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ris/speech/audio.h"
+
+namespace ris::speech {
+
+struct Voice {
+  std::string name = "en-us+f2";  ///< An espeak-ng voice, e.g. "en-us", "en", "en-us+f2" (a variant).
+  int rate_wpm = 175;          ///< Speaking rate [words per minute], 80..450.
+  int pitch = 50;              ///< 0..100.
+  void validate() const;
+};
+
+/// The voices the WER figure is measured with: two voices × two rates.
+std::vector<Voice> evaluation_voices();
+
+/// espeak-ng is process-wide: every Synthesizer shares it under a lock.
+class Synthesizer {
+ public:
+  /// Throws std::runtime_error when espeak-ng cannot start (its data missing).
+  Synthesizer();
+  /// `text` spoken by `voice`, at espeak-ng's rate (22050 Hz). Throws InputError for an unknown voice or empty text.
+  Audio speak(const std::string& text, const Voice& voice = {}) const;
+};
+
+}  // namespace ris::speech
