@@ -96,6 +96,9 @@ ris_add_component(inference
           src/inference/predictor_factory.cpp
   DEPS ris::grounding
   PRIVATE_DEPS fmt::fmt)
+ris_add_component(dialogue
+  SOURCES src/dialogue/state_machine.cpp
+  PRIVATE_DEPS fmt::fmt)
 ris_add_component(speech
   SOURCES src/speech/audio.cpp src/speech/synthesizer.cpp src/speech/grammar.cpp src/speech/recognizer.cpp
   PRIVATE_DEPS ${RIS_SPEECH_LINK_LIBRARIES} fmt::fmt)

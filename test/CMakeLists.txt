@@ -33,6 +33,9 @@ ris_add_test(test_inference
           inference/predictor_factory_test.cpp
   DEPS ris::inference GTest::gmock)
 
+ris_add_test(test_dialogue
+  SOURCES dialogue/state_machine_test.cpp
+  DEPS ris::dialogue)
 ris_add_test(test_speech
   SOURCES speech/speech_test.cpp
   DEPS ris::speech ris::grounding)

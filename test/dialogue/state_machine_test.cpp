@@ -1,0 +1,99 @@
+#include "ris/dialogue/state_machine.h"
+
+#include <gtest/gtest.h>
+
+namespace ris::dialogue {
+namespace {
+
+using Words = std::vector<std::string>;
+
+TEST(Command, ParsesTheTemplatesAndDropsArticlesAndGenericNouns) {
+  Command c = parse_command("Touch the red circle and the green square.");
+  EXPECT_EQ(c.kind, CommandKind::touch);
+  EXPECT_EQ(c.descriptions, (std::vector<Words>{{"red", "circle"}, {"green", "square"}}));
+  EXPECT_EQ(c.text, "touch the red circle and the green square");
+  EXPECT_EQ(parse_command("touch a red one").descriptions, (std::vector<Words>{{"red"}}));
+  EXPECT_EQ(parse_command("touch a yellow token").descriptions, (std::vector<Words>{{"yellow"}}));
+  c = parse_command("this is a small black circle");
+  EXPECT_EQ(c.kind, CommandKind::teach);
+  EXPECT_EQ(c.descriptions, (std::vector<Words>{{"small", "black", "circle"}}));
+  EXPECT_EQ(parse_command("imagine a blue square").kind, CommandKind::imagine);
+  EXPECT_EQ(parse_command("yes").kind, CommandKind::yes);
+  EXPECT_EQ(parse_command("NO").kind, CommandKind::no);
+  for (const char* bad : {"", "touch", "touch red circle", "touch the", "touch a token", "this is", "this is red",
+                          "put the red circle on the green square", "touch the red circle and", "imagine", "yes no"})
+    EXPECT_EQ(parse_command(bad).kind, CommandKind::unknown) << "'" << bad << "'";
+}
+
+// A test double that records what the State Machine asked for.
+class RecordingRobot : public Robot {
+ public:
+  std::vector<std::string> calls;
+  Outcome teach(const Words& w) override { return record("teach", {w}); }
+  Outcome touch(const std::vector<Words>& d) override { return record("touch", d); }
+  Outcome imagine(const Words& w) override { return record("imagine", {w}); }
+
+ private:
+  Outcome record(const std::string& what, const std::vector<Words>& d) {
+    std::string s = what;
+    for (const auto& words : d) {
+      s += " |";
+      for (const auto& x : words) s += " " + x;
+    }
+    calls.push_back(s);
+    return {true, "done: " + s};
+  }
+};
+
+TEST(StateMachine, ConfirmsBeforeActingAndReturnsToTheInitialStateOnAnythingElse) {
+  RecordingRobot robot;
+  StateMachine sm(robot);
+  Turn t = sm.hear("touch the red circle");
+  EXPECT_EQ(t.state, State::confirming);
+  EXPECT_EQ(t.reply, "Did you say: touch the red circle?");
+  EXPECT_FALSE(t.acted);
+  EXPECT_TRUE(robot.calls.empty());
+  t = sm.hear("yes");
+  EXPECT_TRUE(t.acted);
+  EXPECT_EQ(t.state, State::initial);
+  EXPECT_EQ(robot.calls, (std::vector<std::string>{"touch | red circle"}));
+  // "no" cancels.
+  sm.hear("this is a green square");
+  t = sm.hear("no");
+  EXPECT_FALSE(t.acted);
+  EXPECT_EQ(t.state, State::initial);
+  EXPECT_EQ(robot.calls.size(), 1u);
+  // Anything else while confirming: back to the initial state, nothing done.
+  sm.hear("imagine a small black circle");
+  t = sm.hear("touch the white square");
+  EXPECT_EQ(t.state, State::initial);
+  EXPECT_NE(t.reply.find("expected yes or no"), std::string::npos);
+  EXPECT_EQ(robot.calls.size(), 1u);
+  // Not understood in the initial state: a reply naming it, and the state stays.
+  t = sm.hear("dance for me");
+  EXPECT_EQ(t.state, State::initial);
+  EXPECT_EQ(t.reply, "I did not understand 'dance for me'.");
+  t = sm.hear("yes");
+  EXPECT_FALSE(t.acted) << "a yes with nothing to confirm does nothing";
+  // Bad audio: back to the initial state from anywhere.
+  sm.hear("touch the red circle");
+  ASSERT_EQ(sm.state(), State::confirming);
+  t = sm.rejected("silence");
+  EXPECT_EQ(t.state, State::initial);
+  EXPECT_NE(t.reply.find("silence"), std::string::npos);
+  EXPECT_EQ(sm.hear("yes").acted, false);
+}
+
+TEST(StateMachine, WithoutConfirmationEveryCommandActsAtOnce) {
+  RecordingRobot robot;
+  StateMachine sm(robot, {.confirm = false});
+  EXPECT_TRUE(sm.hear("this is a small red circle").acted);
+  EXPECT_TRUE(sm.hear("touch the red circle and the green square").acted);
+  EXPECT_TRUE(sm.hear("imagine a small black circle").acted);
+  EXPECT_EQ(robot.calls, (std::vector<std::string>{"teach | small red circle", "touch | red circle | green square",
+                                                   "imagine | small black circle"}));
+  EXPECT_EQ(sm.state(), State::initial);
+}
+
+}  // namespace
+}  // namespace ris::dialogue
