@@ -13,8 +13,8 @@
 #include "ris/execution/demonstrations.h"
 #include "ris/execution/execution.h"
 #include "ris/experiments/plot.h"
-#include "ris/vision/frame_recorder.h"
-#include "ris/vision/overlay.h"
+#include "ris/experiments/report_files.h"
+#include "ris/experiments/waxing.h"
 
 namespace ris::app {
 
@@ -205,33 +205,13 @@ void register_action_commands(CLI::App& app) {
         std::cerr << fmt::format("execute: {} rollouts, best d {:.5f}\n", g.evaluations, g.best_fitness);
       }
     });
-    std::filesystem::create_directories(e->out);
-    const auto dir = std::filesystem::path(e->out);
-    std::vector<cv::Mat> dims;
-    const char* axes[3] = {"x", "y", "z"};
-    for (int d = 0; d < 3; ++d)
-      dims.push_back(experiments::line_plot(
-          {{res.target.times, std::vector<double>(res.target.values.col(d).begin(), res.target.values.col(d).end()), {200, 80, 0}, 2, "generalized"},
-           {res.executed.times, std::vector<double>(res.executed.values.col(d).begin(), res.executed.values.col(d).end()), {40, 40, 220}, 2, "executed"}},
-          {fmt::format("{}: RMS {:.1f} mm", axes[d], 1000 * res.rms_m[d]), "normalized time", "m"}));
-    vision::write_image((dir / "execution.png").string(), experiments::hstack(dims));
+    experiments::ReportFolder folder(e->out);
+    folder.image("execution.png", experiments::execution_figure(res, ""));
     experiments::Series fit{{}, {}, {200, 80, 0}, 2, e->optimizer};
     for (const auto& l : res.log) fit.x.push_back(double(l.evaluations)), fit.y.push_back(l.best_fitness);
-    vision::write_image((dir / "fitness.png").string(), experiments::line_plot({fit}, {"fitness through evolution", "rollouts", "d"}));
-    {
-      std::ofstream out(dir / "result.json");
-      out << res.to_json().dump(2) << "\n";
-      out.close();
-      if (!out) throw InputError("cannot write '" + (dir / "result.json").string() + "'");
-    }
-    if (!e->record.empty()) {
-      vision::FrameRecorder rec(e->record, 20);
-      ex::RolloutParams rp = p.rollout;
-      rp.sensor = ex::Sensor::ground_truth;
-      rp.contacts = true;
-      ex::Rollout(ex::demonstration_box(), rp, target.mean_duration_s(), res.waypoints.front())
-          .run(res.genome, [&](const vision::Frame& f) { rec.write(f); });
-    }
+    folder.image("fitness.png", experiments::line_plot({fit}, {"fitness through evolution", "rollouts", "d"}));
+    folder.text("result.json", res.to_json().dump(2) + "\n");
+    if (!e->record.empty()) ex::record_replay(res, ex::demonstration_box(), p.rollout, target.mean_duration_s(), e->record);
     if (e->json) {
       std::cout << nlohmann::json{{"discrepancy", res.discrepancy}, {"rms_m", {res.rms_m.x(), res.rms_m.y(), res.rms_m.z()}},
                                   {"evaluations", res.evaluations}, {"seconds", res.seconds}, {"out", e->out}}

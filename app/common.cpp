@@ -44,4 +44,9 @@ std::unique_ptr<inference::Predictor> make_predictor(const PredictArgs& args) {
   return inference::make_predictor(args.algorithm, config);
 }
 
+void require_png(const std::string& path, const std::string& flag) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext != ".png" && ext != ".PNG") throw InputError(flag + " '" + path + "' must name a .png file");
+}
+
 }  // namespace ris::app

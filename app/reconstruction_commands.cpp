@@ -57,8 +57,7 @@ void register_reconstruction_commands(CLI::App& app) {
     image_feature_subset(store.cloud().schema());  // names a store that was not taught from images
     if (store.cloud().pushes().empty()) throw InputError("ris imagine: the store '" + a.store.db + "' is empty");
     const auto [width, height] = image_canvas(store.cloud().schema(), "ris imagine");
-    const std::string ext = std::filesystem::path(a.out).extension().string();
-    if (ext != ".png" && ext != ".PNG") throw InputError("ris imagine: -o '" + a.out + "' must name a .png file");
+    require_png(a.out, "ris imagine: -o");
     reconstruction::ReconstructionParams params;
     params.optimizer = reconstruction::parse_optimizer(a.optimizer);
     params.seed = a.seed;

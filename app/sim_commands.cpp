@@ -66,10 +66,6 @@ Perceived perceive(sim::SimWorld& world) {
   return p;
 }
 
-void check_png(const std::string& path, const char* flag) {
-  const std::string ext = std::filesystem::path(path).extension().string();
-  if (ext != ".png" && ext != ".PNG") throw InputError(fmt::format("{} '{}' must name a .png file", flag, path));
-}
 
 // While the arm moves: frames to --record, and the --view window.
 struct Watching {
@@ -161,9 +157,9 @@ void register_render(CLI::App& sim) {
   c->callback([a] {
     sim::TabletopScene scene = load_scene(a->scene);
     if (a->view_seed) scene = sim::randomize_view(scene, a->view_seed);
-    check_png(a->out, "-o");
-    if (!a->depth.empty()) check_png(a->depth, "--depth");
-    if (!a->overlay.empty()) check_png(a->overlay, "--overlay");
+    require_png(a->out, "-o");
+    if (!a->depth.empty()) require_png(a->depth, "--depth");
+    if (!a->overlay.empty()) require_png(a->overlay, "--overlay");
     sim::SimWorld world(scene);
     vision::Frame frame;
     if (a->camera == "rgbd") {
@@ -253,7 +249,7 @@ void register_touch(CLI::App& sim) {
   c->add_flag("--view", a->view, "Watch in a window (needs a display), in real time");
   c->add_flag("--json", a->json, "Print the ranking and the touch as JSON");
   c->callback([a, c] {
-    if (!a->out.empty()) check_png(a->out, "-o");
+    if (!a->out.empty()) require_png(a->out, "-o");
     if (c->count("--fps") && a->record.empty()) throw InputError("ris sim touch: --fps applies to --record");
     grounding::Store store(a->store.db, {.create_if_missing = false, .read_only = true});
     if (store.cloud().pushes().empty()) throw InputError("ris sim touch: the store '" + a->store.db + "' is empty");
@@ -311,7 +307,7 @@ void register_draw(CLI::App& sim) {
   c->add_flag("--view", a->view, "Watch in a window (needs a display), in real time");
   c->add_flag("--json", a->json, "Print the shape comparison as JSON");
   c->callback([a, c] {
-    check_png(a->out, "-o");
+    require_png(a->out, "-o");
     if (c->count("--fps") && a->record.empty()) throw InputError("ris sim draw: --fps applies to --record");
     grounding::Store store(a->store.db, {.create_if_missing = false, .read_only = true});
     if (store.cloud().pushes().empty()) throw InputError("ris sim draw: the store '" + a->store.db + "' is empty");

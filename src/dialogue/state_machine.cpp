@@ -1,9 +1,10 @@
 #include "ris/dialogue/state_machine.h"
 
 #include <algorithm>
-#include <cctype>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+
+#include "ris/core/text.h"
 
 namespace ris::dialogue {
 
@@ -22,22 +23,6 @@ std::string to_string(CommandKind k) {
 std::string to_string(State s) { return s == State::initial ? "initial" : "confirming"; }
 
 namespace {
-std::vector<std::string> split(const std::string& text) {
-  std::vector<std::string> out;
-  std::string w;
-  for (const char ch : text) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (std::isalnum(c) || c == '\'' || c == '-') {
-      w += char(std::tolower(c));
-    } else if (!w.empty()) {
-      out.push_back(w);
-      w.clear();
-    }
-  }
-  if (!w.empty()) out.push_back(w);
-  return out;
-}
-
 bool article(const std::string& w) { return w == "a" || w == "an" || w == "the"; }
 bool generic(const std::string& w) { return w == "token" || w == "one"; }
 
@@ -56,7 +41,7 @@ std::vector<std::string> description(const std::vector<std::string>& w, std::siz
 
 Command parse_command(const std::string& text) {
   Command c;
-  const std::vector<std::string> w = split(text);
+  const std::vector<std::string> w = lowercase_words(text, "'-", true);
   c.text = fmt::format("{}", fmt::join(w, " "));
   if (w.size() == 1 && (w[0] == "yes" || w[0] == "no")) {
     c.kind = w[0] == "yes" ? CommandKind::yes : CommandKind::no;

@@ -13,6 +13,7 @@
 #include <tbb/task_arena.h>
 
 #include "ris/core/error.h"
+#include "ris/vision/frame_recorder.h"
 #include "ris/vision/image_segmentation.h"
 
 namespace ris::execution {
@@ -192,6 +193,16 @@ void ExecuteParams::validate() const {
     throw InputError(fmt::format("execute: search_radius_rad = {} must be in [0, 6.3]", search_radius_rad));
   if (threads < 0) throw InputError(fmt::format("execute: threads = {} must be >= 0", threads));
   dtw.validate();
+}
+
+void record_replay(const ExecuteResult& result, const sim::Box& object, RolloutParams params, double duration_s,
+                   const std::filesystem::path& path, double fps) {
+  if (result.waypoints.empty()) throw InputError("record: the execution has no winner to replay");
+  vision::FrameRecorder recorder(path, fps);
+  params.sensor = Sensor::ground_truth;
+  params.contacts = true;  // the replay the reported RMS is of
+  Rollout(object, params, duration_s, result.waypoints.front())
+      .run(result.genome, [&](const vision::Frame& f) { recorder.write(f); }, fps);
 }
 
 Eigen::VectorXd rms_difference(const FeatureTrajectory& a, const FeatureTrajectory& b) {

@@ -11,6 +11,7 @@
 #include <random>
 
 #include "ris/core/error.h"
+#include "ris/experiments/report_files.h"
 #include "ris/grounding/store.h"
 #include "ris/vision/color.h"
 #include "ris/vision/image_features.h"
@@ -331,10 +332,7 @@ nlohmann::json drawing_summary_json(const DrawingResult& r) {
 }
 
 std::vector<std::filesystem::path> write_drawing_report(const DrawingResult& r, const std::filesystem::path& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw InputError("cannot create '" + dir.string() + "': " + ec.message());
-  std::vector<std::filesystem::path> files;
+  ReportFolder folder(dir);
   const int size = r.params.image_size;
   std::string md = fmt::format("# Drawing experiment (thesis 7.2), seed {}\n\n", r.params.seed);
   md += "Mental models of the four queries of Figure 7.2, per predictor: mean normalized absolute error of the drawing's "
@@ -355,21 +353,19 @@ std::vector<std::filesystem::path> write_drawing_report(const DrawingResult& r, 
       if (q.predictor == name) four.push_back(&q);
     for (const auto& q : r.grid)
       if (q.predictor == name) grid.push_back(&q);
-    const auto fig = dir / fmt::format("fig7_2_{}.png", name);
-    vision::write_image(fig.string(), tile(four, 4, size, 2, fmt::format("Figure 7.2 layout, {} predictor (red caption: outside the named region)", name)));
-    files.push_back(fig);
+    folder.image(fmt::format("fig7_2_{}.png", name),
+                 tile(four, 4, size, 2, fmt::format("Figure 7.2 layout, {} predictor (red caption: outside the named region)", name)));
     md += fmt::format("\n![{0}](fig7_2_{0}.png)\n", name);
     for (const auto* q : four) {
       std::string stem = name;
       for (const auto& w : q->words) stem += "_" + w;
       const auto png = dir / (stem + ".png");
       rc::write_reconstruction(q->result, png.string());
-      for (const char* suffix : {".png", ".svg", "_stroke.json", "_features.json"}) files.push_back(dir / (stem + suffix));
+      for (const char* suffix : {".png", ".svg", "_stroke.json", "_features.json"}) folder.add(dir / (stem + suffix));
     }
     if (!grid.empty()) {
-      const auto g = dir / fmt::format("grid_{}.png", name);
-      vision::write_image(g.string(), tile(grid, 14, size, 1, fmt::format("{} predictor: every valid 2-word query (red caption: outside the named region)", name)));
-      files.push_back(g);
+      folder.image(fmt::format("grid_{}.png", name),
+                   tile(grid, 14, size, 1, fmt::format("{} predictor: every valid 2-word query (red caption: outside the named region)", name)));
       int positional = 0, region = 0, bounded = 0;
       double err = 0.0;
       for (const auto* q : grid) {
@@ -393,14 +389,13 @@ std::vector<std::filesystem::path> write_drawing_report(const DrawingResult& r, 
                         c.cmaes_final);
   }
   md += fmt::format("\nTotal time {:.1f} s.\n", r.seconds);
-  const auto report = dir / "report.md";
-  std::ofstream(report) << md;
-  files.push_back(report);
+  folder.text("report.md", md);
   const auto db = dir / "drawing.db";
+  std::error_code ec;
   for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(db.string() + suffix, ec);
   grounding::Store(db).append(r.cloud);
-  files.push_back(db);
-  return files;
+  folder.add(db);
+  return folder.files();
 }
 
 }  // namespace ris::experiments

@@ -86,28 +86,27 @@ cv::Mat line_plot(const std::vector<Series>& series, const PlotLabels& labels, i
   return img;
 }
 
-cv::Mat hstack(const std::vector<cv::Mat>& images) {
-  int w = 0, h = 0;
-  for (const auto& m : images) w += m.cols, h = std::max(h, m.rows);
-  cv::Mat out(std::max(h, 1), std::max(w, 1), CV_8UC3, cv::Scalar(255, 255, 255));
-  int x = 0;
+namespace {
+// Images one after another, along x (side by side) or y (stacked), on white.
+cv::Mat stack(const std::vector<cv::Mat>& images, bool along_x) {
+  int along = 0, across = 0;
   for (const auto& m : images) {
-    m.copyTo(out(cv::Rect(x, 0, m.cols, m.rows)));
-    x += m.cols;
+    along += along_x ? m.cols : m.rows;
+    across = std::max(across, along_x ? m.rows : m.cols);
+  }
+  along = std::max(along, 1), across = std::max(across, 1);
+  cv::Mat out = along_x ? cv::Mat(across, along, CV_8UC3, cv::Scalar(255, 255, 255))
+                        : cv::Mat(along, across, CV_8UC3, cv::Scalar(255, 255, 255));
+  int at = 0;
+  for (const auto& m : images) {
+    m.copyTo(out(along_x ? cv::Rect(at, 0, m.cols, m.rows) : cv::Rect(0, at, m.cols, m.rows)));
+    at += along_x ? m.cols : m.rows;
   }
   return out;
 }
+}  // namespace
 
-cv::Mat vstack(const std::vector<cv::Mat>& images) {
-  int w = 0, h = 0;
-  for (const auto& m : images) h += m.rows, w = std::max(w, m.cols);
-  cv::Mat out(std::max(h, 1), std::max(w, 1), CV_8UC3, cv::Scalar(255, 255, 255));
-  int y = 0;
-  for (const auto& m : images) {
-    m.copyTo(out(cv::Rect(0, y, m.cols, m.rows)));
-    y += m.rows;
-  }
-  return out;
-}
+cv::Mat hstack(const std::vector<cv::Mat>& images) { return stack(images, true); }
+cv::Mat vstack(const std::vector<cv::Mat>& images) { return stack(images, false); }
 
 }  // namespace ris::experiments

@@ -136,6 +136,18 @@ nlohmann::json WaxingResult::to_json() const {
           {"seconds", seconds}};
 }
 
+cv::Mat execution_figure(const ex::ExecuteResult& e, const std::string& label) {
+  const char* axes[3] = {"x", "y", "z"};
+  std::vector<cv::Mat> dims;
+  for (int d = 0; d < 3; ++d) {
+    auto column = [&](const ex::FeatureTrajectory& t) { return std::vector<double>(t.values.col(d).begin(), t.values.col(d).end()); };
+    dims.push_back(line_plot({{e.target.times, column(e.target), {200, 80, 0}, 2, "generalized"},
+                              {e.executed.times, column(e.executed), {40, 40, 220}, 2, "executed"}},
+                             {fmt::format("{}{} (RMS {:.1f} mm)", label, axes[d], 1000 * e.rms_m[d]), "normalized time", "m"}));
+  }
+  return hstack(dims);
+}
+
 std::vector<std::filesystem::path> write_waxing_report(const WaxingResult& r, const std::filesystem::path& dir) {
   ReportFolder folder(dir);
   auto save = [&](const std::string& name, const cv::Mat& img) { folder.image(name, img); };
@@ -172,33 +184,15 @@ std::vector<std::filesystem::path> write_waxing_report(const WaxingResult& r, co
   save("fig6_3_fitness.png", line_plot(fit, {"Figure 6.3: fitness (discrepancy d) through evolution", "rollouts", "d"}, 640, 340));
   // Figure 7.12: per dimension, the generalized action (blue) and the winner's executed trajectory (red).
   std::vector<cv::Mat> rows;
-  for (const auto* e : {&r.ours, &r.thesis}) {
-    if (e->executed.samples() == 0) continue;
-    std::vector<cv::Mat> dims;
-    for (int d = 0; d < 3; ++d) {
-      std::vector<Series> s = {
-          {e->target.times, std::vector<double>(e->target.values.col(d).begin(), e->target.values.col(d).end()), blue, 2, "generalized"},
-          {e->executed.times, std::vector<double>(e->executed.values.col(d).begin(), e->executed.values.col(d).end()), red, 2, "executed"}};
-      dims.push_back(line_plot(s, {fmt::format("{}: {} (RMS {:.1f} mm)", e == &r.ours ? "ris" : "thesis", axes[d], 1000 * e->rms_m[d]),
-                                   "normalized time", "m"}));
-    }
-    rows.push_back(hstack(dims));
-  }
+  for (const auto* e : {&r.ours, &r.thesis})
+    if (e->executed.samples() > 0) rows.push_back(execution_figure(*e, e == &r.ours ? "ris: " : "thesis: "));
   save("fig7_12_execution.png", vstack(rows));
   // The library and the winner's replay on camera.
   const auto lib = dir / "actions.json";
   r.library.save(lib);
   folder.add(lib);
-  {
-    const auto video = dir / "winner.avi";
-    vision::FrameRecorder rec(video, 20);
-    ex::RolloutParams rp = r.params.ours.rollout;
-    rp.sensor = ex::Sensor::ground_truth;
-    rp.contacts = true;  // the replay the report's RMS is of
-    const ex::Rollout replay(ex::demonstration_box(), rp, r.action.mean_duration_s(), r.ours.waypoints.front());
-    replay.run(r.ours.genome, [&](const vision::Frame& f) { rec.write(f); });
-    folder.add(video);
-  }
+  ex::record_replay(r.ours, ex::demonstration_box(), r.params.ours.rollout, r.action.mean_duration_s(), dir / "winner.avi");
+  folder.add(dir / "winner.avi");
   std::string md = fmt::format(
       "# Waxing (thesis 7.4) and action recognition, simulated world, seed {}\n\n"
       "{} waxing demonstrations of the green box (watched by the {}), generalized in {} one-second intervals "

@@ -71,13 +71,6 @@ Eigen::Vector3d Arm::tip(const Model& model, const Eigen::Ref<const Eigen::Vecto
   return {d->site_xpos[3 * site_], d->site_xpos[3 * site_ + 1], d->site_xpos[3 * site_ + 2]};
 }
 
-Eigen::Vector3d Arm::tip_axis(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q) const {
-  tip(model, q);
-  const mjData* d = scratch(model);
-  const mjtNum* r = d->site_xmat + 9 * site_;
-  return {r[2], r[5], r[8]};
-}
-
 IkResult Arm::solve(const Model& model, const IkTarget& target, const Eigen::Ref<const Eigen::VectorXd>& q0,
                     const IkParams& params) const {
   params.validate();

@@ -78,14 +78,6 @@ std::string TabletopScene::arm_actuators_xml() const {
   return a + "  </actuator>\n";
 }
 
-const Token* TabletopScene::nearest_token(const Eigen::Vector2d& xy) const {
-  const Token* best = nullptr;
-  double d = INFINITY;
-  for (const Token& t : tokens)
-    if (const double e = std::hypot(t.x - xy.x(), t.y - xy.y()); e < d) d = e, best = &t;
-  return best;
-}
-
 std::vector<TabletopScene::Named> TabletopScene::objects() const {
   std::vector<Named> out;
   for (const Token& t : tokens) out.push_back({t.name, token_words(t), token_top(t)});

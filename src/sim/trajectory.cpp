@@ -84,12 +84,6 @@ std::string JointTrajectory::violation(const JointLimits& limits, double slack) 
   return "";
 }
 
-void JointTrajectory::extend(const JointTrajectory& other, double gap_s) {
-  if (other.empty()) return;
-  const double shift = (times_.empty() ? 0.0 : times_.back() + gap_s) - other.times_.front();
-  for (std::size_t k = 0; k < other.times_.size(); ++k) append(other.times_[k] + shift, other.points_[k]);
-}
-
 namespace {
 void check_within(const Eigen::VectorXd& q, const JointLimits& limits, const char* what) {
   if (static_cast<std::size_t>(q.size()) != limits.dof())

@@ -169,7 +169,7 @@ const vision::Frame& SimWorld::render() {
 int SimWorld::watch(std::function<void(SimWorld&)> callback, double hz) {
   if (!callback) throw InputError("watch: no callback");
   if (!(hz > 0.0 && hz <= 1.0 / model_.get()->opt.timestep))
-    throw InputError(fmt::format("watch: rate {} Hz must be in (0, {}] (once per physics step at most)", hz,
+    throw InputError(fmt::format("watch/record: rate {} Hz must be in (0, {}] (once per physics step at most)", hz,
                                  1.0 / model_.get()->opt.timestep));
   watchers_.push_back({next_watch_id_, std::move(callback), 1.0 / hz, time_s()});
   return next_watch_id_++;
@@ -181,10 +181,7 @@ void SimWorld::unwatch(int id) {
 
 int SimWorld::record(std::function<void(const vision::Frame&)> sink, double fps) {
   if (!sink) throw InputError("record: no frame sink");
-  const double max_fps = 1.0 / model_.get()->opt.timestep;
-  if (!(fps > 0.0 && fps <= max_fps))
-    throw InputError(fmt::format("record: fps = {} must be in (0, {}] (one frame per physics step at most)", fps, max_fps));
-  return watch([sink = std::move(sink)](SimWorld& w) { sink(w.render()); }, fps);
+  return watch([sink = std::move(sink)](SimWorld& w) { sink(w.render()); }, fps);  // watch() checks the rate
 }
 
 void SimWorld::run_watchers() {

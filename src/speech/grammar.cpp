@@ -6,6 +6,7 @@
 #include <set>
 
 #include "ris/core/error.h"
+#include "ris/core/text.h"
 
 namespace ris::speech {
 
@@ -14,21 +15,7 @@ const std::vector<std::string>& command_words() {
   return w;
 }
 
-std::vector<std::string> words_of(const std::string& text) {
-  std::vector<std::string> out;
-  std::string w;
-  for (const char ch : text) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (std::isalpha(c) || c == '\'') {
-      w += char(std::tolower(c));
-    } else if (!w.empty()) {
-      out.push_back(w);
-      w.clear();
-    }
-  }
-  if (!w.empty()) out.push_back(w);
-  return out;
-}
+std::vector<std::string> words_of(const std::string& text) { return lowercase_words(text, "'"); }
 
 std::string CommandGrammar::jsgf() const {
   if (max_description_words < 1 || max_description_words > 8)

@@ -75,12 +75,13 @@ TEST_F(MujocoTest, TouchesEveryPerceivedTokenWithinFiveMillimetresOverTwentyLayo
     ASSERT_EQ(seen.objects.size(), world.scene().tokens.size()) << "seed " << seed;
     for (const auto& object : seen.objects) {
       ASSERT_TRUE(object.robot);
-      const Token* intended = world.scene().nearest_token(object.robot->head<2>());
+      const auto intended = world.scene().nearest_object(object.robot->head<2>());
+      ASSERT_TRUE(intended);
       const TouchResult r = world.touch(*object.robot);
       ASSERT_EQ(r.status, ActionStatus::done) << "seed " << seed << " " << intended->name << ": " << r.message;
       EXPECT_EQ(r.contact->geom, intended->name) << "seed " << seed;
       EXPECT_EQ(r.contact->arm_geom, "finger");
-      const double miss = (r.contact->position.head<2>() - Eigen::Vector2d(intended->x, intended->y)).norm();
+      const double miss = (r.contact->position.head<2>() - intended->centre.head<2>()).norm();
       EXPECT_LT(miss, 0.005) << "seed " << seed << " " << intended->name;
       worst = std::max(worst, miss);
       ++touches;
@@ -215,8 +216,7 @@ TEST_F(MujocoTest, BoxesRestOnTheTableMarkersFloatAndFramesAreRecorded) {
   scene.markers.push_back(Marker{"marker", "blue", 0.0, 0.0, 0.7, 0.02});
   SimWorld world(scene);
   world.wait(1.0);
-  const int box = world.model().id(mjOBJ_BODY, "green_box");
-  EXPECT_NEAR(world.data().get()->xpos[3 * box + 2], scene.table_height + 0.03, 1e-3);
+  EXPECT_NEAR(world.body_position("green_box").z(), scene.table_height + 0.03, 1e-3);
   world.set_marker("marker", Eigen::Vector3d(-0.1, 0.05, 0.65));
   vision::ImageSegmenter segmenter(tabletop_segmentation());
   const vision::ImageSegmentation seen = segmenter.segment(world.render());

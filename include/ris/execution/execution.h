@@ -5,6 +5,7 @@
 // to the generalized action (Eq. 6.9) is the fitness.
 #pragma once
 
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <string>
@@ -133,6 +134,12 @@ struct ExecuteResult {
 /// Evolves a joint trajectory whose execution moves `object` like `action` (features x, y, z [m]).
 ExecuteResult execute_action(const Generalization& action, const sim::Box& object, const ExecuteParams& params,
                              const std::function<void(const reconstruction::GenerationLog&)>& progress = {});
+
+/// Replays `result`'s winner (an execution of an action lasting `duration_s`, rolled out with `params`) with
+/// contact dynamics on, recording the main camera `fps` times per simulated second to `path` (a .mp4/.avi video
+/// or a folder of PNG frames). Throws InputError when the recording cannot be written.
+void record_replay(const ExecuteResult& result, const sim::Box& object, RolloutParams params, double duration_s,
+                   const std::filesystem::path& path, double fps = 20.0);
 
 /// Per feature: RMS of a − b over their common samples (both sampled alike).
 Eigen::VectorXd rms_difference(const FeatureTrajectory& a, const FeatureTrajectory& b);

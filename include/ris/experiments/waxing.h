@@ -18,6 +18,7 @@
 #include <vector>
 
 #include <nlohmann/json_fwd.hpp>
+#include <opencv2/core/mat.hpp>
 
 #include "ris/execution/action_library.h"
 #include "ris/execution/demonstrations.h"
@@ -67,6 +68,10 @@ WaxingResult run_waxing(const WaxingParams& params, const std::function<void(con
 RecognitionResult leave_one_out(const std::vector<std::string>& actions,
                                 const std::vector<std::vector<execution::FeatureTrajectory>>& demos,
                                 const std::vector<std::string>& features);
+
+/// One row of Figure 7.12: per dimension x, y, z, the generalized action (blue) and the winner's executed
+/// trajectory (red), each titled "<label>x (RMS … mm)".
+cv::Mat execution_figure(const execution::ExecuteResult& result, const std::string& label);
 
 /// report.md, fig6_1_generalization.png, fig6_3_fitness.png, fig7_12_execution.png, actions.json (the
 /// library), winner.avi (the camera during the winner's replay). Returns the files written.

@@ -56,8 +56,6 @@ class Arm {
   const Eigen::VectorXd& upper() const { return upper_; }
   /// The tip's world position at joint angles `q`.
   Eigen::Vector3d tip(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q) const;
-  /// The tip site's z axis (the tool's direction) at joint angles `q`, a unit vector.
-  Eigen::Vector3d tip_axis(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q) const;
   /// Joint angles that put the tip at `target`, starting from `q0` (the arm's current posture). Never throws for
   /// an unreachable target: that is a status. Throws InputError on a non-finite target or a wrong-size q0.
   IkResult solve(const Model& model, const Eigen::Vector3d& target, const Eigen::Ref<const Eigen::VectorXd>& q0,

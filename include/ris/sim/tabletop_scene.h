@@ -92,8 +92,6 @@ struct TabletopScene {
   /// The MJCF of the arm alone (a <body> tree) and of its position actuators.
   std::string arm_xml() const;
   std::string arm_actuators_xml() const;
-  /// The token whose centre is nearest `xy` (world, m), or nullptr without tokens.
-  const Token* nearest_token(const Eigen::Vector2d& xy) const;
   /// Every object by name with how a person names it (tokens: token_words; boxes: colour "box"; markers:
   /// colour "ball") and its centre [m].
   struct Named {

@@ -42,8 +42,6 @@ class JointTrajectory {
   /// The first violation of `limits` (a knot outside the position limits, a segment faster than the velocity
   /// limit, with `slack` relative tolerance), described with joint, time and value; empty when there is none.
   std::string violation(const JointLimits& limits, double slack = 1e-6) const;
-  /// Appends `other` after this trajectory's end (its times shifted so it starts `gap_s` after the last knot).
-  void extend(const JointTrajectory& other, double gap_s);
 
  private:
   std::vector<double> times_;
