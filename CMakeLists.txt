@@ -26,9 +26,9 @@ find_package(mujoco 2.2 REQUIRED)
 find_package(OpenGL REQUIRED COMPONENTS EGL)
 find_package(glfw3 3.3 REQUIRED)
 find_package(PkgConfig REQUIRED)
-# Speech: PocketSphinx 0.8 and espeak-ng by pkg-config. Debian's sphinxbase.pc names /usr/include/sphinxbase,
+# Speech: PocketSphinx 0.8, espeak-ng and ALSA (the sound card) by pkg-config. Debian's sphinxbase.pc names /usr/include/sphinxbase,
 # which does not exist (its headers are under the multiarch path), so only existing folders are used.
-pkg_check_modules(RIS_SPEECH REQUIRED pocketsphinx sphinxbase espeak-ng)
+pkg_check_modules(RIS_SPEECH REQUIRED pocketsphinx sphinxbase espeak-ng alsa)
 set(RIS_SPEECH_INCLUDES "")
 foreach(dir IN LISTS RIS_SPEECH_INCLUDE_DIRS)
   if(EXISTS "${dir}")
@@ -96,23 +96,30 @@ ris_add_component(inference
           src/inference/predictor_factory.cpp
   DEPS ris::grounding
   PRIVATE_DEPS fmt::fmt)
-ris_add_component(dialogue
-  SOURCES src/dialogue/state_machine.cpp
-  PRIVATE_DEPS fmt::fmt)
 ris_add_component(speech
   SOURCES src/speech/audio.cpp src/speech/synthesizer.cpp src/speech/grammar.cpp src/speech/recognizer.cpp
+          src/speech/endpointer.cpp src/speech/audio_device.cpp
   PRIVATE_DEPS ${RIS_SPEECH_LINK_LIBRARIES} fmt::fmt)
 target_include_directories(ris_speech PRIVATE ${RIS_SPEECH_INCLUDES})
+ris_add_component(dialogue
+  SOURCES src/dialogue/state_machine.cpp src/dialogue/voice.cpp
+  DEPS ris::speech
+  PRIVATE_DEPS fmt::fmt)
 ris_add_component(execution
   SOURCES src/execution/feature_trajectory.cpp src/execution/generalization.cpp src/execution/dtw.cpp
           src/execution/action_library.cpp src/execution/execution.cpp src/execution/demonstrations.cpp
   DEPS ris::sim ris::reconstruction
   PRIVATE_DEPS fmt::fmt)
+# The whole robot: the State Machine's Robot on the simulated world, from perception to the arm.
+ris_add_component(robot
+  SOURCES src/robot/arm_drawing.cpp src/robot/sim_robot.cpp
+  DEPS ris::dialogue ris::inference ris::reconstruction ris::sim
+  PRIVATE_DEPS fmt::fmt)
 ris_add_component(experiments
   SOURCES src/experiments/spatial.cpp src/experiments/report.cpp src/experiments/drawing.cpp
           src/experiments/robot_drawing.cpp src/experiments/spatial3d.cpp src/experiments/plot.cpp
-          src/experiments/waxing.cpp src/experiments/report_files.cpp
-  DEPS ris::inference ris::reconstruction ris::sim ris::execution opencv_core
+          src/experiments/waxing.cpp src/experiments/report_files.cpp src/experiments/token_test.cpp
+  DEPS ris::inference ris::reconstruction ris::sim ris::execution ris::robot opencv_core
   PRIVATE_DEPS opencv_imgproc opencv_imgcodecs fmt::fmt)
 
 install(DIRECTORY include/ris DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -1,12 +1,59 @@
 #include "common.h"
 
 #include <cstdlib>
+#include <fmt/format.h>
+#include <optional>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "ris/core/error.h"
+#include "ris/experiments/token_test.h"
 
 namespace ris::app {
+
+std::optional<std::uint64_t> whole_number(const std::string& text) {
+  if (text.empty() || text.size() > 18 || !std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+    return std::nullopt;
+  }
+  return std::stoull(text);
+}
+
+std::vector<std::uint64_t> parse_seeds(const std::string& text) {
+  const InputError bad("--seeds '" + text + "' is not a range A-B (A <= B, at most 100000 seeds) or a list A,B,C of seeds");
+  std::vector<std::uint64_t> seeds;
+  if (const auto dash = text.find('-'); dash != std::string::npos) {
+    const auto a = whole_number(text.substr(0, dash)), b = whole_number(text.substr(dash + 1));
+    if (!a || !b || *b < *a || *b - *a >= 100000) throw bad;
+    for (std::uint64_t s = *a; s <= *b; ++s) seeds.push_back(s);
+    return seeds;
+  }
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t end = std::min(text.find(',', start), text.size());
+    const auto s = whole_number(text.substr(start, end - start));
+    if (!s) throw bad;
+    seeds.push_back(*s);
+    start = end + 1;
+  }
+  return seeds;
+}
+
+// "random[:SEED]", "token-test[:SEED]" or a JSON file.
+sim::TabletopScene load_scene(const std::string& spec) {
+  for (const std::string kind : {"random", "token-test"}) {
+    if (spec.rfind(kind, 0) != 0) continue;
+    std::uint64_t seed = 1;
+    if (spec.size() > kind.size()) {
+      const auto s = spec[kind.size()] == ':' ? whole_number(spec.substr(kind.size() + 1)) : std::nullopt;
+      if (!s) throw InputError(fmt::format("scene '{}': expected {} or {}:SEED with a non-negative integer seed", spec, kind, kind));
+      seed = *s;
+    }
+    if (kind == "token-test") return experiments::token_test_scene(seed);
+    return sim::random_token_layout(seed, 6, sim::randomize_view(sim::TabletopScene{}, seed));
+  }
+  return sim::TabletopScene::from_json(read_json_file(spec));
+}
+
 
 std::string default_db_path() {
   if (const char* env = std::getenv("RIS_DB"); env && *env) return env;

@@ -29,32 +29,7 @@ struct SpatialCmd {
 };
 
 // A whole decimal number, all of `text`, or nullopt.
-std::optional<std::uint64_t> whole_number(const std::string& text) {
-  if (text.empty() || text.size() > 18 || !std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; })) {
-    return std::nullopt;
-  }
-  return std::stoull(text);
-}
 
-std::vector<std::uint64_t> parse_seeds(const std::string& text) {
-  const InputError bad("--seeds '" + text + "' is not a range A-B (A <= B, at most 100000 seeds) or a list A,B,C of seeds");
-  std::vector<std::uint64_t> seeds;
-  if (const auto dash = text.find('-'); dash != std::string::npos) {
-    const auto a = whole_number(text.substr(0, dash)), b = whole_number(text.substr(dash + 1));
-    if (!a || !b || *b < *a || *b - *a >= 100000) throw bad;
-    for (std::uint64_t s = *a; s <= *b; ++s) seeds.push_back(s);
-    return seeds;
-  }
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const std::size_t end = std::min(text.find(',', start), text.size());
-    const auto s = whole_number(text.substr(start, end - start));
-    if (!s) throw bad;
-    seeds.push_back(*s);
-    start = end + 1;
-  }
-  return seeds;
-}
 
 struct DrawingCmd {
   std::uint64_t seed = 1;

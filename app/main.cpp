@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   ris::app::register_sim_commands(app);
   ris::app::register_action_commands(app);
   ris::app::register_experiment_commands(app);
+  ris::app::register_robot_commands(app);
   // MuJoCo's warnings (instability, full contact buffers) are collected, not printed: show them at the end.
   struct MujocoWarnings {
     ~MujocoWarnings() {

@@ -11,7 +11,7 @@
 #include "common.h"
 #include "ris/core/error.h"
 #include "ris/experiments/drawing.h"
-#include "ris/experiments/robot_drawing.h"
+#include "ris/robot/arm_drawing.h"
 #include "ris/inference/recognition.h"
 #include "ris/sim/offscreen_camera.h"
 #include "ris/sim/viewer.h"
@@ -26,23 +26,6 @@ namespace ris::app {
 
 namespace {
 
-constexpr const char* kSceneHelp =
-    "Scene: a JSON file (ris sim render --save-scene writes one) or random[:SEED]: 6 tokens, the camera height and the "
-    "lighting drawn from the seed (default random:1)";
-
-// "random[:SEED]" or a JSON file.
-sim::TabletopScene load_scene(const std::string& spec) {
-  if (spec.rfind("random", 0) == 0) {
-    std::uint64_t seed = 1;
-    if (spec.size() > 6) {
-      if (spec[6] != ':' || spec.size() == 7 || spec.find_first_not_of("0123456789", 7) != std::string::npos)
-        throw InputError("scene '" + spec + "': expected random or random:SEED with a non-negative integer seed");
-      seed = std::stoull(spec.substr(7));
-    }
-    return sim::random_token_layout(seed, 6, sim::randomize_view(sim::TabletopScene{}, seed));
-  }
-  return sim::TabletopScene::from_json(read_json_file(spec));
-}
 
 // Perceives the scene through the camera; each object labelled by the simulator's object there.
 struct Perceived {
@@ -312,7 +295,7 @@ void register_draw(CLI::App& sim) {
     grounding::Store store(a->store.db, {.create_if_missing = false, .read_only = true});
     if (store.cloud().pushes().empty()) throw InputError("ris sim draw: the store '" + a->store.db + "' is empty");
     const auto [width, height] = image_canvas(store.cloud().schema(), "ris sim draw");
-    experiments::RobotDrawingParams params;
+    robot::ArmDrawingParams params;
     params.sheet = {a->sheet[0], a->sheet[1], a->sheet[2], a->sheet[3]};
     params.validate();
     reconstruction::ReconstructionParams rp;
@@ -321,7 +304,7 @@ void register_draw(CLI::App& sim) {
     const auto imagined = experiments::imagine_query(store.cloud(), a->words, *predictor, width, height, rp);
     sim::SimWorld world(load_scene(a->scene));
     Watching rec(world, a->record, a->fps, a->view);
-    const experiments::RobotDrawingQuery q = experiments::draw_mental_model(world, imagined.result, params);
+    const robot::ArmDrawing q = robot::draw_mental_model(world, imagined.result, params);
     rec.finish();
     const std::filesystem::path out(a->out);
     const std::string stem = (out.parent_path() / out.stem()).string();
@@ -331,7 +314,7 @@ void register_draw(CLI::App& sim) {
     if (a->json) {
       nlohmann::json f = nlohmann::json::object();
       for (std::size_t i = 0; i < 3; ++i)
-        f[experiments::drawn_shape_features()[i]] = {{"mental", q.mental_shape[Eigen::Index(i)]},
+        f[robot::drawn_shape_features()[i]] = {{"mental", q.mental_shape[Eigen::Index(i)]},
                                                      {"drawn", q.drawn_shape[Eigen::Index(i)]},
                                                      {"relative_error", q.relative_error[Eigen::Index(i)]}};
       std::cout << nlohmann::json{{"words", a->words}, {"features", f}, {"simulated_s", q.drawn.duration_s},
@@ -344,7 +327,7 @@ void register_draw(CLI::App& sim) {
     std::cout << fmt::format("drew '{}' in {:.1f} s of simulated time{}\n", fmt::join(a->words, " "), q.drawn.duration_s,
                              rec.summary(a->record));
     for (std::size_t i = 0; i < 3; ++i)
-      std::cout << fmt::format("  {:<16} mental {:.3f}  drawn {:.3f}  ({:+.1f} %)\n", experiments::drawn_shape_features()[i],
+      std::cout << fmt::format("  {:<16} mental {:.3f}  drawn {:.3f}  ({:+.1f} %)\n", robot::drawn_shape_features()[i],
                                q.mental_shape[Eigen::Index(i)], q.drawn_shape[Eigen::Index(i)],
                                100 * (q.drawn_shape[Eigen::Index(i)] / q.mental_shape[Eigen::Index(i)] - 1));
     std::cout << fmt::format("scan {}, mental model {}_mental.png, camera view {}_camera.png\n", a->out, stem, stem)

@@ -10,85 +10,16 @@
 
 #include "ris/core/error.h"
 #include "ris/experiments/report_files.h"
-#include "ris/reconstruction/shape_problem.h"
 #include "ris/vision/image_features.h"
 #include "ris/vision/overlay.h"
 
 namespace ris::experiments {
 
-namespace {
-Eigen::Vector3d shape_of(const Eigen::VectorXd& features) {
-  return {features[vision::kAspectRatio], features[vision::kRectangularity], features[vision::kSolidity]};
-}
-}  // namespace
-
 void RobotDrawingParams::validate() const {
   drawing.validate();
   inference::make_predictor(predictor, drawing.config);  // names an unknown predictor
-  sheet.validate();
-  if (!(pen_width_m > 0.0 && pen_width_m < 0.05))
-    throw InputError(fmt::format("robot drawing: pen_width_m = {} must be in (0, 0.05)", pen_width_m));
-  if (capture_scale < 1 || capture_scale > 16)
-    throw InputError(fmt::format("robot drawing: capture_scale = {} must be in 1..16", capture_scale));
+  arm.validate();
   if (!(tolerance > 0.0)) throw InputError(fmt::format("robot drawing: tolerance = {} must be positive", tolerance));
-}
-
-const std::vector<std::string>& drawn_shape_features() {
-  static const std::vector<std::string> n = {"aspect_ratio", "rectangularity", "solidity"};
-  return n;
-}
-
-std::vector<Eigen::Vector2d> stroke_on_sheet(const reconstruction::Reconstruction& mental, const sim::DrawingSheet& sheet) {
-  const double w = mental.canvas.width, h = mental.canvas.height;
-  std::vector<Eigen::Vector2d> s;
-  // Pixel centres: u ∈ [0, w−1] → x ∈ [0.5, w−0.5] / w of the sheet's width.
-  for (const auto& p : mental.points) s.emplace_back((p.x() + 0.5) / w * sheet.width_m, (h - p.y() - 0.5) / h * sheet.height_m);
-  if (!s.empty()) s.push_back(s.front());
-  return s;
-}
-
-RobotDrawingQuery draw_mental_model(sim::SimWorld& world, const reconstruction::Reconstruction& mental,
-                                    const RobotDrawingParams& params) {
-  RobotDrawingQuery q;
-  q.mental = mental;
-  world.set_ink_colour(mental.fill);
-  q.drawn = world.draw({stroke_on_sheet(mental, params.sheet)}, params.sheet, params.draw);
-  if (q.drawn.status != sim::ActionStatus::done)
-    throw InputError(fmt::format("robot drawing: the arm could not draw ({}): {}", sim::to_string(q.drawn.status),
-                                 q.drawn.message));
-  world.move_to(world.home());
-  // The camera's view of the sheet (its corners projected, with a margin).
-  const vision::Frame& frame = world.render();
-  const Eigen::Isometry3d camera_from_robot = frame.robot_from_camera->inverse();
-  cv::Rect2d box;
-  for (const double fx : {-0.1, 1.1})
-    for (const double fy : {-0.1, 1.1}) {
-      const Eigen::Vector2d w = params.sheet.to_world({fx * params.sheet.width_m, fy * params.sheet.height_m});
-      const Eigen::Vector2d px =
-          frame.intrinsics->project(camera_from_robot * Eigen::Vector3d(w.x(), w.y(), world.scene().table_height));
-      box = box.area() == 0 ? cv::Rect2d(px.x(), px.y(), 1e-6, 1e-6) : (box | cv::Rect2d(px.x(), px.y(), 1e-6, 1e-6));
-    }
-  const cv::Rect crop = cv::Rect(box) & cv::Rect(0, 0, frame.bgr.cols, frame.bgr.rows);
-  q.camera = (crop.area() > 0 ? frame.bgr(crop) : frame.bgr).clone();
-  const int cw = mental.canvas.width * params.capture_scale, ch = mental.canvas.height * params.capture_scale;
-  q.capture = sim::capture_ink(q.drawn.ink, params.sheet, cw, ch, params.pen_width_m, mental.fill);
-  // Both measured by the same pipeline: the mental image on its canvas, the capture on its larger one.
-  const Eigen::VectorXd m = reconstruction::measure_shape(mental.image, mental.canvas);
-  reconstruction::Canvas capture_canvas = mental.canvas;
-  capture_canvas.width = cw;
-  capture_canvas.height = ch;
-  const Eigen::VectorXd d = reconstruction::measure_shape(q.capture, capture_canvas);
-  if (m.size() == 0) throw InputError("robot drawing: the mental image shows no shape");
-  q.mental_shape = shape_of(m);
-  if (d.size() == 0) {
-    q.drawn_shape.setZero();
-    q.relative_error.setConstant(1.0);
-  } else {
-    q.drawn_shape = shape_of(d);
-    q.relative_error = (q.drawn_shape - q.mental_shape).cwiseAbs().cwiseQuotient(q.mental_shape);
-  }
-  q.within = (q.relative_error.array() <= params.tolerance).all();
-  return q;
 }
 
 int RobotDrawingResult::within() const {
@@ -109,7 +40,9 @@ RobotDrawingResult run_robot_drawing(const RobotDrawingParams& params,
     const DrawingQuery imagined = imagine_query(cloud, words, *predictor, params.drawing.image_size,
                                                 params.drawing.image_size, params.drawing.reconstruction);
     sim::SimWorld world(sim::TabletopScene{});
-    RobotDrawingQuery q = draw_mental_model(world, imagined.result, params);
+    RobotDrawingQuery q;
+    static_cast<robot::ArmDrawing&>(q) = robot::draw_mental_model(world, imagined.result, params.arm);
+    q.within = (q.relative_error.array() <= params.tolerance).all();
     q.words = words;
     if (progress)
       progress(fmt::format("'{}': drawn in {:.1f} s simulated; aspect {:.3f}/{:.3f}, rectangularity {:.3f}/{:.3f}, "
@@ -145,7 +78,7 @@ std::vector<std::filesystem::path> write_robot_drawing_report(const RobotDrawing
       "pen's trace is scanned and measured like the mental image. Relative differences, tolerance {:.0f} %.\n\n"
       "| query | aspect ratio (mental / drawn) | rectangularity | solidity | worst difference | within |\n"
       "|---|---|---|---|---|---|\n",
-      r.params.predictor, r.params.drawing.seed, 100 * r.params.sheet.width_m, 100 * r.params.sheet.height_m,
+      r.params.predictor, r.params.drawing.seed, 100 * r.params.arm.sheet.width_m, 100 * r.params.arm.sheet.height_m,
       100 * r.params.tolerance);
   for (const auto& q : r.queries)
     md += fmt::format("| {} | {:.3f} / {:.3f} | {:.3f} / {:.3f} | {:.3f} / {:.3f} | {:.1f} % | {} |\n", fmt::format("{}", fmt::join(q.words, " ")),

@@ -455,6 +455,7 @@ void ImageSegmenter::segment(const Frame& frame, ImageSegmentation& out) {
       obj.depth_m = *mid;
       if (frame.intrinsics) {
         obj.camera = frame.intrinsics->deproject(centroid.x, centroid.y, *obj.depth_m);
+        obj.metric_area_m2 = area * *obj.depth_m * *obj.depth_m / (frame.intrinsics->fx * frame.intrinsics->fy);
         if (frame.robot_from_camera) obj.robot = *frame.robot_from_camera * *obj.camera;
       }
     }
@@ -504,6 +505,28 @@ nlohmann::json vec_json(const Eigen::Ref<const Eigen::VectorXd>& v) {
 }
 }  // namespace
 
+grounding::FeatureSchema object_feature_schema(int width, int height) {
+  std::vector<grounding::FeatureDef> defs = image_feature_schema(width, height).defs();
+  defs.push_back({kMetricArea, "m^2", 0.0, 0.01, false});
+  return grounding::FeatureSchema(std::move(defs));
+}
+
+Eigen::VectorXd object_features(const ImageSegmentation& seg, std::size_t k, const std::vector<std::string>& names) {
+  if (k >= seg.objects.size())
+    throw InputError(fmt::format("object_features: object {} of a segmentation with {} objects", k, seg.objects.size()));
+  const ImageObject& o = seg.objects[k];
+  const grounding::FeatureSchema schema = object_feature_schema(std::max(1, seg.width), std::max(1, seg.height));
+  Eigen::VectorXd all(static_cast<Eigen::Index>(schema.size()));
+  all.head(kImageFeatureCount) = o.features;
+  const bool wants_area = std::find(names.begin(), names.end(), kMetricArea) != names.end();
+  if (wants_area && !o.metric_area_m2)
+    throw InputError(fmt::format("object_features: '{}' needs the object's depth and the camera intrinsics; object {} "
+                                 "was seen without them",
+                                 kMetricArea, k));
+  all[kImageFeatureCount] = o.metric_area_m2.value_or(0.0);
+  return select_features(schema, all, names);
+}
+
 nlohmann::json to_json(const ImageSegmentation& seg) {
   nlohmann::json objects = nlohmann::json::array();
   const auto& names = image_feature_names();
@@ -520,6 +543,7 @@ nlohmann::json to_json(const ImageSegmentation& seg) {
                                  {"size", {o.box.size.width, o.box.size.height}},
                                  {"angle_deg", o.box.angle}}}};
     if (o.depth_m) j["depth_m"] = *o.depth_m;
+    if (o.metric_area_m2) j["metric_area_m2"] = *o.metric_area_m2;
     if (o.camera) j["camera"] = vec_json(*o.camera);
     if (o.robot) j["robot"] = vec_json(*o.robot);
     objects.push_back(std::move(j));

@@ -38,7 +38,7 @@ TEST(RobotDrawing, StrokesMapTheCanvasOntoTheSheetAndBadParamsAreNamed) {
   mental.canvas = {100, 50};
   mental.points = {{0, 0}, {99, 0}, {99, 49}};
   const sim::DrawingSheet sheet{0.0, 0.0, 0.2, 0.1};
-  const auto s = stroke_on_sheet(mental, sheet);
+  const auto s = robot::stroke_on_sheet(mental, sheet);
   ASSERT_EQ(s.size(), 4u);  // closed
   EXPECT_NEAR(s[0].x(), 0.001, 1e-12);   // top-left pixel centre
   EXPECT_NEAR(s[0].y(), 0.099, 1e-12);   // v down → y up

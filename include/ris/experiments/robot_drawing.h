@@ -13,6 +13,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include "ris/experiments/drawing.h"
+#include "ris/robot/arm_drawing.h"
 #include "ris/sim/world.h"
 
 namespace ris::experiments {
@@ -20,28 +21,15 @@ namespace ris::experiments {
 struct RobotDrawingParams {
   DrawingParams drawing;                    ///< Training data and reconstruction (the drawing experiment's).
   std::string predictor = "contextual";     ///< Who imagines.
-  sim::DrawingSheet sheet{0.0, 0.05, 0.2, 0.2};  ///< Where on the table the canvas is drawn [m].
-  sim::DrawParams draw;
-  double pen_width_m = 0.002;               ///< Width of the pen's line in the capture [m].
-  int capture_scale = 4;                    ///< The capture has capture_scale × the canvas' pixels.
+  robot::ArmDrawingParams arm;              ///< The sheet, the pen and the capture.
   double tolerance = 0.10;                  ///< Relative shape-feature difference allowed.
   void validate() const;
 };
 
-/// The mental model's corners as a closed stroke in sheet coordinates [m] (canvas u → x, v down → y up).
-std::vector<Eigen::Vector2d> stroke_on_sheet(const reconstruction::Reconstruction& mental, const sim::DrawingSheet& sheet);
+using robot::drawn_shape_features;
 
-/// The shape features compared: aspect ratio, rectangularity, solidity.
-const std::vector<std::string>& drawn_shape_features();
-
-struct RobotDrawingQuery {
+struct RobotDrawingQuery : robot::ArmDrawing {
   std::vector<std::string> words;
-  reconstruction::Reconstruction mental;
-  sim::DrawResult drawn;
-  cv::Mat capture;                 ///< The scan of the sheet (capture_scale × the canvas), ink of the fill colour.
-  cv::Mat camera;                  ///< The camera's view of the sheet after drawing (arm at home).
-  Eigen::Vector3d mental_shape{0, 0, 0}, drawn_shape{0, 0, 0};  ///< drawn_shape_features() order.
-  Eigen::Vector3d relative_error{0, 0, 0};                       ///< |drawn − mental| / mental.
   bool within = false;             ///< Every relative error within the tolerance.
 };
 
@@ -56,10 +44,6 @@ struct RobotDrawingResult {
 /// Imagines and draws the four queries, each in a fresh world (an empty table). Progress lines go to `progress`.
 RobotDrawingResult run_robot_drawing(const RobotDrawingParams& params,
                                      const std::function<void(const std::string&)>& progress = {});
-
-/// Draws one mental model in `world` and measures the capture.
-RobotDrawingQuery draw_mental_model(sim::SimWorld& world, const reconstruction::Reconstruction& mental,
-                                    const RobotDrawingParams& params);
 
 /// report.md (the table), robot_drawing.png (per query: mental model, captured drawing, camera view) and
 /// per query <words>_{mental,capture,camera}.png. Returns the files written.

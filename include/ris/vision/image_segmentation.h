@@ -110,6 +110,9 @@ struct ImageObject {
   cv::RotatedRect box;               ///< Minimum-area rectangle of the contour [px, deg as OpenCV gives it].
   Eigen::Vector2d pixel;             ///< Centroid (u, v) [px]; equals features[kCentroidX], [kCentroidY].
   std::optional<double> depth_m;     ///< Median depth of the object's pixels with a reading [m].
+  /// The object's area on the plane facing the camera at depth_m: area · depth_m² / (fx · fy) [m²] (depth +
+  /// intrinsics). Unlike the pixel area it does not change with the distance to the camera.
+  std::optional<double> metric_area_m2;
   std::optional<Eigen::Vector3d> camera;  ///< Centroid in the camera frame [m] (depth + intrinsics).
   std::optional<Eigen::Vector3d> robot;   ///< Centroid in the robot frame [m] (+ robot_from_camera).
   bool touches_border = false;       ///< The object reaches the image edge, so it may be cut off.
@@ -123,6 +126,17 @@ struct ImageSegmentation {
   /// nearest the image centre. This is the object a "this is ..." push grounds.
   std::optional<std::size_t> gaze;
 };
+
+/// The features an object can be grounded on: the 23 image features (image_feature_schema()) and, beyond the
+/// thesis, "metric_area" [m², range 0 to 0.01: tabletop objects up to 10 cm × 10 cm]. That one is the thesis'
+/// "area/distance ratio" of the Token Test (7.5) made exact for a pinhole camera, whose apparent area falls with
+/// the square of the distance: a token shown at any distance keeps its size.
+grounding::FeatureSchema object_feature_schema(int width, int height);
+inline constexpr const char* kMetricArea = "metric_area";
+
+/// The named features (object_feature_schema() names, in the order given) of object `k` of `seg`. Throws
+/// InputError naming an unknown feature, or metric_area for an object seen without depth and intrinsics.
+Eigen::VectorXd object_features(const ImageSegmentation& seg, std::size_t k, const std::vector<std::string>& names);
 
 /// Segments frames one after another, reusing its working images (the masks, the HSV and grey images), so a
 /// stream does not allocate per frame. Not thread-safe: use one segmenter per thread. Movable, not copyable

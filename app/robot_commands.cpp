@@ -1,0 +1,247 @@
+// The whole robot: ris token-test (the main job), ris shell (a text session), ris listen (speech from WAV files,
+// a raw stream or the microphone).
+#include <algorithm>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "common.h"
+#include "ris/core/error.h"
+#include "ris/dialogue/voice.h"
+#include "ris/experiments/token_test.h"
+#include "ris/robot/sim_robot.h"
+#include "ris/speech/audio.h"
+#include "ris/speech/audio_device.h"
+#include "ris/vision/image_features.h"
+
+namespace ris::app {
+
+namespace {
+
+struct TokenTestCmd {
+  std::uint64_t seed = 1;
+  std::string seeds;
+  bool text = false, no_confirm = false, no_sweep = false, no_audio = false, json = false, quiet = false;
+  int items = 23;
+  std::string out = "out/token_test";
+  PredictArgs predict;
+};
+
+void remove_store(const std::filesystem::path& db) {
+  for (const char* suffix : {"", "-wal", "-shm"}) {
+    std::error_code ec;
+    std::filesystem::remove(db.string() + suffix, ec);
+    if (ec) throw InputError("cannot replace '" + db.string() + suffix + "': " + ec.message());
+  }
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n == 0 ? 0.0 : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+void register_token_test(CLI::App& app) {
+  auto a = std::make_shared<TokenTestCmd>();
+  CLI::App* c = app.add_subcommand("token-test", "Thesis 7.5: the Token Test end to end in the simulated world (speech, "
+                                                 "State Machine, camera, arm); writes a report");
+  c->add_option("--seed", a->seed, "Seed of the layout, the view, the training distances and the voices")->capture_default_str();
+  c->add_option("--seeds", a->seeds, "Run several seeds (A-B or A,B,C): the report shows the first with the sweeps, and "
+                                     "the scores of all");
+  c->add_flag("--text", a->text, "Skip speech: commands go to the State Machine as text");
+  c->add_flag("--no-confirm", a->no_confirm, "Act without repeating each command and waiting for yes");
+  c->add_option("--items", a->items, "Ask items 1..N")->check(CLI::Range(1, 23))->capture_default_str();
+  c->add_flag("--no-sweep", a->no_sweep, "Skip the parameter sweeps (Tables 7.5 and 7.6)");
+  c->add_flag("--no-audio", a->no_audio, "Do not keep the utterances as WAV files");
+  c->add_option("--out", a->out, "Folder of report.md, the figures, audio/ and knowledge.db")->capture_default_str();
+  c->add_option("-a,--algorithm", a->predict.algorithm, "Who answers: contextual (ris, default), enhanced or basic")
+      ->capture_default_str();
+  c->add_option("--config", a->predict.config_file, "JSON predictor parameters (PredictorConfig)");
+  c->add_flag("--json", a->json, "Print a JSON summary");
+  c->add_flag("-q,--quiet", a->quiet, "No progress lines");
+  c->callback([a, c] {
+    if (c->count("--seed") && !a->seeds.empty()) throw InputError("ris token-test: give --seed or --seeds, not both");
+    const std::vector<std::uint64_t> seeds = a->seeds.empty() ? std::vector<std::uint64_t>{a->seed} : parse_seeds(a->seeds);
+    experiments::TokenTestParams params;
+    params.speech = !a->text;
+    params.confirm = !a->no_confirm;
+    params.items = a->items;
+    params.predictor = a->predict.algorithm;
+    if (!a->predict.config_file.empty())
+      params.config = inference::PredictorConfig::from_json(read_json_file(a->predict.config_file), params.config);
+    const std::filesystem::path out(a->out);
+    std::error_code ec;
+    std::filesystem::create_directories(out, ec);
+    if (ec) throw InputError(fmt::format("ris token-test: cannot create '{}': {}", a->out, ec.message()));
+    const auto progress = [a](const std::string& line) {
+      if (!a->quiet) std::cerr << line << "\n";
+    };
+    std::optional<experiments::TokenTestResult> first;
+    std::vector<double> ours, thesis;
+    std::vector<nlohmann::json> per_seed;
+    for (std::size_t k = 0; k < seeds.size(); ++k) {
+      experiments::TokenTestParams p = params;
+      p.seed = seeds[k];
+      if (k > 0) {  // the sweeps, the audio and the drawing once, for the report's seed
+        p.theta_mins.clear(), p.omega_maxs.clear(), p.prior_scales.clear(), p.prior_weights.clear();
+        p.imagine = false;
+      } else {
+        if (a->no_sweep) p.theta_mins.clear(), p.omega_maxs.clear(), p.prior_scales.clear(), p.prior_weights.clear();
+        if (p.speech && !a->no_audio) {
+          p.audio_dir = out / "audio";
+          std::filesystem::remove_all(p.audio_dir, ec);
+        }
+      }
+      const std::filesystem::path db = k == 0 ? out / "knowledge.db" : out / fmt::format("knowledge_seed{}.db", p.seed);
+      remove_store(db);
+      if (seeds.size() > 1) progress(fmt::format("seed {} ({}/{})", p.seed, k + 1, seeds.size()));
+      experiments::TokenTestResult r = experiments::run_token_test(p, db, progress);
+      if (k > 0) remove_store(db);
+      ours.push_back(r.ours.score());
+      thesis.push_back(r.thesis.score());
+      per_seed.push_back({{"seed", p.seed}, {"ours", r.ours.score()}, {"thesis", r.thesis.score()}, {"seconds", r.seconds}});
+      if (k == 0) first = std::move(r);
+    }
+    const double of = double(first->ours.answers.size());
+    std::string seeds_md;
+    if (seeds.size() > 1) {
+      seeds_md = fmt::format("## Over {} seeds\n\n| seed | {} | {} |\n|---|---|---|\n", seeds.size(), first->ours.predictor,
+                             first->thesis.predictor);
+      for (std::size_t k = 0; k < seeds.size(); ++k) seeds_md += fmt::format("| {} | {:g} | {:g} |\n", seeds[k], ours[k], thesis[k]);
+      seeds_md += fmt::format("| median | {:g} | {:g} |\n| lowest | {:g} | {:g} |\n", median(ours), median(thesis),
+                              *std::min_element(ours.begin(), ours.end()), *std::min_element(thesis.begin(), thesis.end()));
+    }
+    const auto files = experiments::write_token_test_report(*first, out, seeds_md);
+    if (a->json) {
+      nlohmann::json j = first->to_json();
+      j["report"] = (out / "report.md").string();
+      j["seeds"] = per_seed;
+      j["median_ours"] = median(ours);
+      j["median_thesis"] = median(thesis);
+      std::cout << j.dump(2) << "\n";
+      return;
+    }
+    for (std::size_t k = 0; k < seeds.size(); ++k)
+      std::cout << fmt::format("seed {}: {} {:g}/{:g}, {} {:g}/{:g}\n", seeds[k], first->ours.predictor, ours[k], of,
+                               first->thesis.predictor, thesis[k], of);
+    if (seeds.size() > 1)
+      std::cout << fmt::format("median {:g} (lowest {:g}) vs {:g} (lowest {:g})\n", median(ours),
+                               *std::min_element(ours.begin(), ours.end()), median(thesis),
+                               *std::min_element(thesis.begin(), thesis.end()));
+    if (first->params.speech && first->recognized_words > 0)
+      std::cout << fmt::format("speech: WER {:.2f} % over {} words, real-time factor {:.3f}\n",
+                               100.0 * first->word_errors / first->recognized_words, first->recognized_words,
+                               first->audio_seconds > 0 ? first->decode_seconds / first->audio_seconds : 0.0);
+    std::cout << fmt::format("seed {} took {:.1f} s; report {} ({} files)\n", seeds[0], first->seconds,
+                             (out / "report.md").string(), files.size());
+  });
+}
+
+// ---- ris shell and ris listen: the robot in a scene, with a knowledge store ----------------------------------
+
+struct SessionArgs {
+  StoreArgs store;
+  PredictArgs predict;
+  std::string scene = "token-test:1";
+  bool confirm = false;
+  std::string say_dir;  // WAV of each reply
+  std::string out = "out/shell";  // imagined images
+  bool speak = false;   // replies to the sound card
+};
+
+void add_session_options(CLI::App& c, SessionArgs& a) {
+  add_db_option(c, a.store);
+  add_predict_options(c, a.predict);
+  c.add_option("--scene", a.scene, kSceneHelp)->capture_default_str();
+  c.add_option("--out", a.out, "Folder for the images of what the robot imagines")->capture_default_str();
+  c.add_option("--say-dir", a.say_dir, "Write each reply, spoken by espeak-ng, as a WAV file in this folder");
+  c.add_flag("--speak", a.speak, "Play each reply on the sound card (ALSA 'default')");
+}
+
+// A robot in its world, its State Machine, and the replies' voice.
+struct Session {
+  grounding::Store store;
+  std::unique_ptr<inference::Predictor> predictor;
+  sim::SimWorld world;
+  robot::SimRobot robot;
+  dialogue::StateMachine machine;
+  const SessionArgs& args;
+  speech::Synthesizer synth;
+  std::optional<speech::AudioOutput> output;
+  int replies = 0;
+
+  explicit Session(const SessionArgs& a)
+      : store(a.store.db),
+        predictor(make_predictor(a.predict)),
+        world(load_scene(a.scene)),
+        robot(world, store, *predictor, [&] {
+          robot::SimRobotParams p;
+          p.image_dir = a.out;
+          return p;
+        }()),
+        machine(robot, {.confirm = a.confirm}),
+        args(a) {
+    if (!a.say_dir.empty()) {
+      std::error_code ec;
+      std::filesystem::create_directories(a.say_dir, ec);
+      if (ec) throw InputError(fmt::format("--say-dir '{}': {}", a.say_dir, ec.message()));
+    }
+    if (a.speak) output.emplace();
+  }
+  // Prints the reply, and speaks it where asked.
+  void reply(const dialogue::Turn& t) {
+    std::cout << "robot: " << t.reply << "\n" << std::flush;
+    if (args.say_dir.empty() && !output) return;
+    const speech::Audio audio = synth.speak(t.reply);
+    if (!args.say_dir.empty())
+      speech::write_wav(std::filesystem::path(args.say_dir) / fmt::format("reply_{:03d}.wav", replies), audio);
+    if (output) output->play(audio);
+    ++replies;
+  }
+};
+
+void register_shell(CLI::App& app) {
+  auto a = std::make_shared<SessionArgs>();
+  auto file = std::make_shared<std::string>();
+  CLI::App* c = app.add_subcommand("shell", "A text session with the robot in the simulated world: this is a ..., touch "
+                                            "the ... [and the ...], imagine a ..., yes, no");
+  add_session_options(*c, *a);
+  c->add_flag("--confirm", a->confirm, "Repeat each command and wait for yes or no (the thesis' dialogue)");
+  c->add_option("--file", *file, "Read the commands from this file (one per line, # comments) instead of the terminal");
+  c->callback([a, file] {
+    Session s(*a);
+    std::ifstream in;
+    if (!file->empty()) {
+      in.open(*file);
+      if (!in) throw InputError(fmt::format("--file '{}' cannot be read", *file));
+    }
+    std::istream& lines = file->empty() ? std::cin : in;
+    const bool interactive = file->empty();
+    if (interactive)
+      std::cout << fmt::format("ris shell: {} words known in {}; the camera sees the scene '{}'. Ctrl-D ends.\n",
+                               s.store.cloud().word_count(), a->store.db, a->scene);
+    std::string line;
+    while (true) {
+      if (interactive) std::cout << "you: " << std::flush;
+      if (!std::getline(lines, line)) break;
+      const auto hash = line.find('#');
+      if (hash != std::string::npos) line.erase(hash);
+      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+      if (!interactive) std::cout << "you: " << line << "\n";
+      s.reply(s.machine.hear(line));
+    }
+    if (interactive) std::cout << "\n";
+  });
+}
+
+}  // namespace
+
+void register_robot_commands(CLI::App& app) {
+  register_token_test(app);
+  register_shell(app);
+}
+
+}  // namespace ris::app

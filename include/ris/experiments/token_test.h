@@ -1,0 +1,142 @@
+// The Token Test (thesis 7.5, protocol in the brief), end to end in the simulated world.
+//
+// 20 tokens (circle/square × large/small × red, black, yellow, white, green) lie on the table in four rows as in
+// Figure 7.13: large circles, large squares, small circles, small squares, the colours shuffled per row by the
+// seed, with a little jitter and yaw; the seed also draws the camera height and the lighting.
+//
+// Training: each token but the small black circle is shown once, alone, at a random distance from the camera,
+// and described with three words ("this is a red large square"). Test: items 1 to 23 of the Shortened Token
+// Test; the small tokens are removed for parts 2 and 4. Every utterance goes espeak-ng → WAV → PocketSphinx →
+// State Machine (with its confirmation, answered "yes" the same way), or straight to the State Machine as text.
+// The robot perceives with its camera, predicts, recognizes and touches with the arm; an item is scored from the
+// tokens the fingertip actually met: 1 when the first touch (of each token the item names) is right, 0.5 when
+// only the examiner's second presentation is (the robot then touches its next-ranked object for each wrong
+// token), else 0. A touch is right when the token touched has every word of the description.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+#include <opencv2/core/mat.hpp>
+
+#include "ris/inference/predictor_factory.h"
+#include "ris/robot/sim_robot.h"
+#include "ris/sim/tabletop_scene.h"
+#include "ris/speech/synthesizer.h"
+
+namespace ris::experiments {
+
+struct TokenTestItem {
+  int number = 0;  ///< 1..23
+  int part = 0;    ///< 1..5
+  std::string text;
+  bool small_removed() const { return part == 2 || part == 4; }
+};
+/// Items 1 to 23 of the Shortened Token Test.
+const std::vector<TokenTestItem>& token_test_items();
+
+/// The 20 tokens laid out as in Figure 7.13, shuffled and jittered by `seed`, the view randomized by it too.
+sim::TabletopScene token_test_scene(std::uint64_t seed);
+/// `scene` without its small tokens (parts 2 and 4).
+sim::TabletopScene without_small_tokens(sim::TabletopScene scene);
+
+struct TokenTestParams {
+  std::uint64_t seed = 1;
+  bool speech = true;        ///< espeak-ng → WAV → PocketSphinx; off: the commands go in as text.
+  bool confirm = true;       ///< The State Machine repeats each command and waits for "yes".
+  int items = 23;            ///< Items 1..items are asked.
+  /// Who answers: ris' own predictor (the default); the thesis' enhanced predictor at the thesis' best
+  /// parameters (Θ_min 0, ω_max 0.75) always answers the same commands beside it.
+  std::string predictor = inference::kDefaultPredictor;
+  inference::PredictorConfig config;  ///< Enhanced: Θ_min 0, ω_max 0.75 (the thesis' best) by default.
+  robot::SimRobotParams robot;
+  /// Tables 7.5 and 7.6: the enhanced predictor over Θ_min × ω_max (on the thesis' five features), and ris'
+  /// over prior_scale × prior_weight (on params.robot.features), answering the commands as heard. Empty lists
+  /// skip a sweep.
+  std::vector<double> theta_mins = {0.0, 0.01, 0.05, 0.1};
+  std::vector<double> omega_maxs = {0.25, 0.5, 0.75, 1.0};
+  std::vector<double> prior_scales = {0.02, 0.05, 0.1, 0.5};
+  std::vector<double> prior_weights = {0.25, 1.0, 4.0, 16.0};
+  int threads = 0;           ///< Sweep threads, each with worlds of its own; 0: every core.
+  /// Training: the camera's height above the token when it is shown [m].
+  double show_distance_min_m = 0.55, show_distance_max_m = 1.0;
+  /// The person's voices, taken in turn per utterance.
+  std::vector<speech::Voice> voices = speech::evaluation_voices();
+  /// When not empty, every utterance (the person's and the robot's replies) is written here as WAV.
+  std::filesystem::path audio_dir;
+  /// Imagine the small black circle at the end (the tokens put away) and draw it.
+  bool imagine = true;
+  /// Throws InputError naming the bad value.
+  void validate() const;
+};
+
+/// One command's touch for one token named.
+struct TokenTouch {
+  std::vector<std::string> words;
+  std::string predicted;                ///< The scene object the recognizer ranked first ("" if none there).
+  double distance = 0.0;                ///< Its distance to the prediction.
+  std::string first, second;            ///< Tokens touched on the first and the second presentation ("" none).
+  bool first_right = false, second_right = false;
+};
+
+struct TokenTestAnswer {
+  TokenTestItem item;
+  std::string heard;                    ///< What the State Machine acted on.
+  std::string reply;                    ///< The robot's reply.
+  std::vector<TokenTouch> touches;      ///< Per token named.
+  double score = 0.0;                   ///< 1, 0.5 or 0.
+};
+
+struct TokenTestRun {
+  std::string predictor;                ///< E.g. "contextual", "enhanced (Θ_min 0, ω_max 0.75)".
+  std::vector<TokenTestAnswer> answers;
+  double score() const;
+};
+
+struct TokenTestTraining {
+  std::vector<std::string> said, heard;
+  std::string token;                    ///< The token shown.
+  double distance_m = 0.0;              ///< Camera to token.
+  bool taught = false;
+  cv::Mat view;                         ///< The camera's crop around the token.
+};
+
+struct SweepTable {
+  std::string row_name, column_name;    ///< E.g. "Θ_min", "ω_max".
+  std::vector<double> rows, columns;
+  std::vector<std::vector<double>> score;  ///< [row][column]
+  std::string to_markdown(double of) const;
+};
+
+struct TokenTestResult {
+  TokenTestParams params;
+  sim::TabletopScene scene;
+  std::vector<TokenTestTraining> training;
+  TokenTestRun ours;                    ///< params.predictor, with speech when on.
+  TokenTestRun thesis;                  ///< Enhanced at Θ_min 0, ω_max 0.75, on the commands as heard and the
+                                        ///< thesis' five features of the same teachings.
+  SweepTable enhanced_sweep, ours_sweep;
+  std::optional<robot::ArmDrawing> imagined;  ///< The small black circle.
+  std::string imagine_reply;
+  int utterances = 0, recognized_words = 0, word_errors = 0;
+  double audio_seconds = 0.0, decode_seconds = 0.0;
+  cv::Mat scene_view, side_view;        ///< The camera's view of the full layout; the side camera's.
+  double seconds = 0.0;
+  nlohmann::json to_json() const;
+};
+
+/// Runs one seed with a fresh knowledge store at `db` (it must not hold pushes). Progress lines go to
+/// `progress`.
+TokenTestResult run_token_test(const TokenTestParams& params, const std::filesystem::path& db,
+                               const std::function<void(const std::string&)>& progress = {});
+
+/// report.md (scene, training, per item the command heard, the prediction, the token touched and the score,
+/// the sweep tables, the imagined small black circle) with scene.png, setup.png, training.png, imagined.png.
+std::vector<std::filesystem::path> write_token_test_report(const TokenTestResult& result, const std::filesystem::path& dir,
+                                                           const std::string& seeds_markdown = "");
+
+}  // namespace ris::experiments

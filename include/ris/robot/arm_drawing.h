@@ -1,0 +1,46 @@
+// Drawing a mental image with the arm (thesis 7.2 in the simulated world): the reconstruction's outline becomes
+// a pen stroke on a sheet of the table, the fingertip draws it, and the scan of the ink is measured by the same
+// vision pipeline as the mental image, so the two can be compared.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core/mat.hpp>
+
+#include "ris/reconstruction/reconstruction.h"
+#include "ris/sim/world.h"
+
+namespace ris::robot {
+
+struct ArmDrawingParams {
+  sim::DrawingSheet sheet{0.0, 0.05, 0.2, 0.2};  ///< Where on the table the canvas is drawn [m].
+  sim::DrawParams draw;
+  double pen_width_m = 0.002;  ///< Width of the pen's line in the capture [m].
+  int capture_scale = 4;       ///< The capture has capture_scale × the canvas' pixels.
+  /// Throws InputError naming the bad value.
+  void validate() const;
+};
+
+/// The shape features compared between the mental image and the drawing: aspect ratio, rectangularity, solidity.
+const std::vector<std::string>& drawn_shape_features();
+
+/// The mental model's corners as a closed stroke in sheet coordinates [m] (canvas u → x, v down → y up).
+std::vector<Eigen::Vector2d> stroke_on_sheet(const reconstruction::Reconstruction& mental, const sim::DrawingSheet& sheet);
+
+struct ArmDrawing {
+  reconstruction::Reconstruction mental;
+  sim::DrawResult drawn;
+  cv::Mat capture;  ///< The scan of the sheet (capture_scale × the canvas), ink of the fill colour.
+  cv::Mat camera;   ///< The camera's view of the sheet after drawing (arm at home).
+  Eigen::Vector3d mental_shape{0, 0, 0}, drawn_shape{0, 0, 0};  ///< drawn_shape_features() order.
+  Eigen::Vector3d relative_error{0, 0, 0};                       ///< |drawn − mental| / mental.
+};
+
+/// Draws `mental` on the sheet, returns the arm home and measures the capture. Throws InputError when the arm
+/// cannot draw (the status and its message) or the mental image shows no shape.
+ArmDrawing draw_mental_model(sim::SimWorld& world, const reconstruction::Reconstruction& mental,
+                             const ArmDrawingParams& params);
+
+}  // namespace ris::robot

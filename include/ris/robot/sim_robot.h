@@ -1,0 +1,130 @@
+// The whole robot in the simulated world: what the State Machine acts on (dialogue::Robot), built from the
+// components in their data-flow order. The camera's frame is segmented (vision), "this is ..." pushes the words
+// with the gazed object's features into the knowledge store (grounding), "touch ..." predicts the described
+// object's features and ranks what the camera sees against them (inference), then the arm touches the best one
+// (sim), and "imagine ..." evolves a mental image from the prediction (reconstruction) that the arm draws on the
+// table.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ris/dialogue/state_machine.h"
+#include "ris/grounding/store.h"
+#include "ris/inference/prediction.h"
+#include "ris/inference/recognition.h"
+#include "ris/reconstruction/reconstruction.h"
+#include "ris/robot/arm_drawing.h"
+#include "ris/sim/world.h"
+#include "ris/vision/image_segmentation.h"
+
+namespace ris::robot {
+
+/// The Token Test's five features (thesis 7.5): size (metric_area, the exact form of its area/distance ratio),
+/// rectangularity, and mean hue, saturation and value.
+const std::vector<std::string>& thesis_token_features();
+/// ris' default grounding: the thesis' five, and aspect ratio and solidity, so that an imagined object has the
+/// described shape (with area and rectangularity alone, a thin sliver is as "rectangular" as a circle).
+/// Recognition keeps to the thesis' five: circles and squares have the same aspect ratio and almost the same
+/// solidity, so those two only add pixel noise to the distances.
+const std::vector<std::string>& token_features();
+
+struct SimRobotParams {
+  /// What is grounded and recognized on: vision::object_feature_schema() names.
+  std::vector<std::string> features = token_features();
+  /// What "touch" predicts and recognizes on: a subset of `features` (empty: all of them).
+  std::vector<std::string> recognition_features = thesis_token_features();
+  vision::SegmentationParams segmentation = sim::tabletop_segmentation();
+  inference::Metric metric = inference::Metric::predictor;  ///< Recognition's distance.
+  sim::TouchParams touch;
+  ArmDrawingParams drawing;                      ///< Where "imagine" draws.
+  reconstruction::ReconstructionParams imagination;
+  /// Canvas of a mental image without image positions: the drawing sheet at this resolution [px/m]; a metric
+  /// area becomes pixels at this scale.
+  double canvas_px_per_m = 500.0;
+  /// When not empty, "imagine" writes imagined_<words>.png (the mental image), _drawing.png (the scan of the
+  /// arm's drawing) and _camera.png (the camera's view of the sheet) here.
+  std::filesystem::path image_dir;
+  /// Throws InputError naming the bad value (an unknown feature, a scale out of 100..5000 px/m).
+  void validate() const;
+};
+
+/// What the camera sees, with the simulator's object at each seen object (for reports and scoring only; the
+/// robot never uses it to decide).
+struct Perception {
+  vision::ImageSegmentation seg;
+  std::vector<std::string> truth;  ///< Per seen object: the scene object within 5 cm of it, or "".
+};
+Perception perceive(sim::SimWorld& world, vision::ImageSegmenter& segmenter);
+
+/// One description of a touch command, and what was done for it.
+struct TouchAttempt {
+  std::vector<std::string> words;
+  inference::Prediction prediction;
+  inference::Ranking ranking;     ///< Over perception.seg.objects.
+  Perception perception;
+  std::size_t rank = 0;           ///< The rank touched (0: the best match).
+  sim::TouchResult touch;
+  std::string touched;            ///< The geom the fingertip met, "" when none.
+};
+
+class SimRobot : public dialogue::Robot {
+ public:
+  /// The store's schema must be `params.features` of object_feature_schema(); an empty store gets it. Throws
+  /// InputError otherwise, naming both.
+  SimRobot(sim::SimWorld& world, grounding::Store& store, inference::Predictor& predictor, SimRobotParams params = {});
+  /// A robot that knows `knowledge` and cannot learn more ("this is ..." is refused): for answering the same
+  /// commands with other predictors or features.
+  SimRobot(sim::SimWorld& world, const grounding::SemanticPointCloud& knowledge, inference::Predictor& predictor,
+           SimRobotParams params = {});
+
+  dialogue::Outcome teach(const std::vector<std::string>& words) override;
+  dialogue::Outcome touch(const std::vector<std::vector<std::string>>& descriptions) override;
+  dialogue::Outcome imagine(const std::vector<std::string>& words) override;
+
+  /// The examiner's second presentation: touches the next-ranked object for description `i` of the last touch.
+  /// Throws InputError when there was no such touch.
+  dialogue::Outcome touch_next(std::size_t i);
+
+  /// A different world from now on (e.g. the small tokens removed). Its camera must have the same image size.
+  void set_world(sim::SimWorld& world);
+  void set_predictor(inference::Predictor& predictor) { predictor_ = &predictor; }
+
+  const std::vector<TouchAttempt>& last_touch() const { return last_touch_; }
+  const std::optional<ArmDrawing>& last_drawing() const { return last_drawing_; }
+  const grounding::SemanticPointCloud& knowledge() const { return *cloud_; }
+  const SimRobotParams& params() const { return params_; }
+
+ private:
+  std::optional<dialogue::Outcome> touch_rank(TouchAttempt& a, std::size_t rank);
+  void check_schema(const std::string& where) const;
+  /// The knowledge on the recognition features (a cached projection when they are a proper subset).
+  const grounding::SemanticPointCloud& recognition_knowledge();
+  std::vector<std::string> recognition_features() const;
+  sim::SimWorld* world_;
+  grounding::Store* store_ = nullptr;  // null: read-only knowledge
+  const grounding::SemanticPointCloud* cloud_;
+  inference::Predictor* predictor_;
+  SimRobotParams params_;
+  vision::ImageSegmenter segmenter_;
+  std::optional<grounding::SemanticPointCloud> recognition_cloud_;
+  std::uint64_t recognition_revision_ = 0;
+  std::vector<TouchAttempt> last_touch_;
+  std::optional<ArmDrawing> last_drawing_;
+};
+
+/// `cloud`'s teachings on the named features only (a sub-schema), for comparing feature sets on the same
+/// teachings. Throws InputError naming an unknown feature.
+grounding::SemanticPointCloud project(const grounding::SemanticPointCloud& cloud, const std::vector<std::string>& names);
+
+/// The features of a prediction as a drawing target on a canvas: image features as they are (the canvas is then
+/// the image the store was taught from, sized by centroid_x and centroid_y's ranges), metric_area as pixels at
+/// `px_per_m` on a canvas the size of `sheet`. Features that cannot be drawn are left out.
+std::pair<reconstruction::ShapeTarget, reconstruction::Canvas> drawing_target(const grounding::FeatureSchema& schema,
+                                                                              const Eigen::VectorXd& features,
+                                                                              const sim::DrawingSheet& sheet,
+                                                                              double px_per_m);
+
+}  // namespace ris::robot

@@ -1,0 +1,44 @@
+// The sound card, through ALSA: the robot's replies played, the microphone recorded. A machine without one
+// (a server, this project's CI) gets an InputError naming the device and ALSA's reason.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "ris/speech/audio.h"
+
+namespace ris::speech {
+
+class AudioOutput {
+ public:
+  /// Opens `device` for playback ("default": the system's). Throws InputError when it cannot.
+  explicit AudioOutput(const std::string& device = "default");
+  ~AudioOutput();
+  AudioOutput(const AudioOutput&) = delete;
+  AudioOutput& operator=(const AudioOutput&) = delete;
+  /// Plays `audio` to the end (blocking). Throws InputError on a device error.
+  void play(const Audio& audio);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+class AudioInput {
+ public:
+  /// Opens `device` for capture, 16-bit mono at `sample_rate` [Hz]. Throws InputError when it cannot.
+  explicit AudioInput(const std::string& device = "default", int sample_rate = 16000);
+  ~AudioInput();
+  AudioInput(const AudioInput&) = delete;
+  AudioInput& operator=(const AudioInput&) = delete;
+  /// Blocks until `samples` samples are read (fewer on an interrupted stream); appends them to `out`.
+  void read(std::size_t samples, std::vector<std::int16_t>& out);
+  int sample_rate() const { return rate_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  int rate_ = 16000;
+};
+
+}  // namespace ris::speech

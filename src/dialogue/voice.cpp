@@ -1,0 +1,75 @@
+#include "ris/dialogue/voice.h"
+
+#include <algorithm>
+#include <fmt/format.h>
+#include <set>
+
+#include "ris/core/error.h"
+#include "ris/speech/grammar.h"
+
+namespace ris::dialogue {
+
+const std::vector<std::string>& default_vocabulary() {
+  static const std::vector<std::string> v = {
+      "red",    "green",  "blue",   "yellow", "white",  "black",    "orange", "purple", "pink",  "brown", "grey",
+      "small",  "large",  "big",    "little", "circle", "square",   "ball",   "box",    "cup",   "token", "one",
+      "top",    "middle", "bottom", "left",   "right",  "front",    "back",   "my",     "your"};
+  return v;
+}
+
+VoiceSession::VoiceSession(StateMachine& machine, std::function<std::vector<std::string>()> known_words, VoiceParams params)
+    : machine_(machine), known_words_(std::move(known_words)), params_(std::move(params)), recognizer_(params_.recognizer) {
+  params_.voice.validate();
+  refresh_grammar();
+}
+
+void VoiceSession::refresh_grammar() {
+  std::set<std::string> words(params_.vocabulary.begin(), params_.vocabulary.end());
+  if (known_words_) known_ = known_words_();
+  words.insert(known_.begin(), known_.end());
+  const auto& templates = speech::command_words();
+  grammar_words_.clear();
+  unpronounceable_.clear();
+  for (const auto& w : words) {
+    if (std::find(templates.begin(), templates.end(), w) != templates.end()) continue;
+    // Only words that can be spoken: lower-case letters (the grammar's rule) with a pronunciation.
+    if (w.empty() || !std::all_of(w.begin(), w.end(), [](char c) { return (c >= 'a' && c <= 'z') || c == '\''; })) {
+      unpronounceable_.push_back(w);
+      continue;
+    }
+    if (!recognizer_.has_word(w)) {
+      const auto phones = speech::Recognizer::pronounce(w);
+      if (!phones) {
+        unpronounceable_.push_back(w);
+        continue;
+      }
+      recognizer_.add_word(w, *phones);
+    }
+    grammar_words_.push_back(w);
+  }
+  std::vector<std::string> all = grammar_words_;
+  all.insert(all.end(), templates.begin(), templates.end());
+  jsgf_ = speech::CommandGrammar{grammar_words_, params_.max_description_words}.jsgf();
+  recognizer_.set_grammar(jsgf_, all);
+}
+
+Exchange VoiceSession::hear(const speech::Audio& audio) {
+  Exchange x;
+  x.recognition = recognizer_.recognize(audio);
+  switch (x.recognition.status) {
+    case speech::RecognitionStatus::recognized: x.turn = machine_.hear(x.recognition.text); break;
+    case speech::RecognitionStatus::rejected_audio: x.turn = machine_.rejected(x.recognition.message); break;
+    case speech::RecognitionStatus::no_match: x.turn = machine_.rejected("I heard no command I know"); break;
+  }
+  // A teaching (the command itself, or the "yes" confirming it) may have added words.
+  if (x.turn.acted && x.turn.outcome.ok && known_words_ && known_words_() != known_) refresh_grammar();
+  x.reply = say(x.turn.reply);
+  return x;
+}
+
+speech::Audio VoiceSession::say(const std::string& text) const {
+  if (text.empty()) return {};
+  return synthesizer_.speak(text, params_.voice);
+}
+
+}  // namespace ris::dialogue

@@ -1,0 +1,629 @@
+#include "ris/experiments/token_test.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <random>
+#include <thread>
+
+#include "ris/core/error.h"
+#include "ris/dialogue/voice.h"
+#include "ris/experiments/plot.h"
+#include "ris/experiments/report_files.h"
+#include "ris/sim/offscreen_camera.h"
+#include "ris/speech/grammar.h"
+
+namespace ris::experiments {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+std::string joined(const std::vector<std::string>& w) { return fmt::format("{}", fmt::join(w, " ")); }
+
+// The token the fingertip met, if it has every word of the description.
+bool right_touch(const sim::TabletopScene& scene, const std::vector<std::string>& words, const std::string& geom) {
+  for (const auto& t : scene.tokens) {
+    if (t.name != geom) continue;
+    const auto have = sim::token_words(t);
+    return std::all_of(words.begin(), words.end(),
+                       [&](const std::string& w) { return std::find(have.begin(), have.end(), w) != have.end(); });
+  }
+  return false;
+}
+
+// A `side` × `side` crop of `image` centred on `box` (the apparent size kept).
+cv::Mat thumbnail(const cv::Mat& image, const cv::Rect& box, int side) {
+  const int m = side / 2;
+  const cv::Point c(box.x + box.width / 2, box.y + box.height / 2);
+  const cv::Rect crop = cv::Rect(c.x - m, c.y - m, 2 * m, 2 * m) & cv::Rect(0, 0, image.cols, image.rows);
+  cv::Mat out;
+  cv::resize(image(crop.area() > 0 ? crop : cv::Rect(0, 0, image.cols, image.rows)), out, {side, side}, 0, 0,
+             cv::INTER_AREA);
+  return out;
+}
+
+// The person (and examiner): says each utterance by voice or as text, and answers the robot's confirmations.
+class Person {
+ public:
+  Person(const TokenTestParams& p, dialogue::StateMachine& machine, dialogue::VoiceSession* voice, TokenTestResult& r)
+      : p_(p), machine_(machine), voice_(voice), r_(r) {}
+
+  // Says one utterance; returns the State Machine's turn.
+  dialogue::Turn say(const std::string& text) {
+    const int k = r_.utterances++;
+    if (!voice_) return machine_.hear(text);
+    speech::Audio audio = synth_.speak(text, p_.voices[std::size_t(k) % p_.voices.size()]);
+    if (!p_.audio_dir.empty()) {
+      const auto path = p_.audio_dir / fmt::format("{:03d}_person.wav", k);
+      speech::write_wav(path, audio);
+      audio = speech::read_wav(path);
+    }
+    const dialogue::Exchange x = voice_->hear(audio);
+    const auto ref = speech::words_of(text);
+    r_.recognized_words += int(ref.size());
+    r_.word_errors += speech::word_errors(ref, speech::words_of(x.recognition.text));
+    r_.audio_seconds += x.recognition.audio_seconds;
+    r_.decode_seconds += x.recognition.decode_seconds;
+    if (!p_.audio_dir.empty() && !x.reply.samples.empty())
+      speech::write_wav(p_.audio_dir / fmt::format("{:03d}_robot.wav", k), x.reply);
+    return x.turn;
+  }
+
+  // A command: said, confirmed with "yes" when the robot repeats it right, else "no" and said again (three
+  // tries). Returns the turn the robot acted on (acted false if it never did) and what it acted on.
+  std::pair<dialogue::Turn, std::string> command(const std::string& text) {
+    const std::string expected = joined(speech::words_of(text));
+    dialogue::Turn t;
+    for (int attempt = 0; attempt < 3; ++attempt) {
+      t = say(text);
+      if (t.state == dialogue::State::confirming) {
+        if (t.heard.text != expected) {
+          say("no");
+          continue;
+        }
+        const std::string heard = t.heard.text;
+        t = say("yes");
+        if (t.acted) return {t, heard};
+        continue;
+      }
+      if (t.acted) return {t, t.heard.text};
+    }
+    return {t, ""};
+  }
+
+ private:
+  const TokenTestParams& p_;
+  dialogue::StateMachine& machine_;
+  dialogue::VoiceSession* voice_;
+  TokenTestResult& r_;
+  speech::Synthesizer synth_;
+};
+
+// Scores the robot's last touch against what the item asked, giving the second presentation when needed.
+TokenTestAnswer score_item(robot::SimRobot& robot, const sim::TabletopScene& scene, const TokenTestItem& item,
+                           const std::string& heard, const dialogue::Outcome& outcome, bool acted) {
+  TokenTestAnswer a;
+  a.item = item;
+  a.heard = heard;
+  a.reply = outcome.report;
+  const auto asked = dialogue::parse_command(item.text).descriptions;
+  const auto& attempts = robot.last_touch();
+  bool first_all = acted, second_all = acted;
+  for (std::size_t i = 0; i < asked.size(); ++i) {
+    TokenTouch t;
+    t.words = asked[i];
+    if (acted && i < attempts.size()) {
+      const auto& at = attempts[i];
+      if (!at.ranking.matches.empty()) {
+        t.predicted = at.perception.truth[at.ranking.matches[0].index];
+        t.distance = at.ranking.matches[0].distance;
+      }
+      t.first = at.touched;
+      t.first_right = right_touch(scene, asked[i], t.first);
+    }
+    first_all = first_all && t.first_right;
+    a.touches.push_back(t);
+  }
+  if (!first_all && acted) {
+    for (std::size_t i = 0; i < a.touches.size(); ++i) {
+      TokenTouch& t = a.touches[i];
+      if (t.first_right) continue;
+      if (i < robot.last_touch().size()) {
+        robot.touch_next(i);
+        t.second = robot.last_touch()[i].touched;
+        t.second_right = right_touch(scene, asked[i], t.second);
+      }
+      second_all = second_all && t.second_right;
+    }
+  }
+  a.score = first_all ? 1.0 : second_all && acted ? 0.5 : 0.0;
+  return a;
+}
+
+// The test phase on commands given as text (the heard ones), for a predictor: no confirmation.
+TokenTestRun answer_as_text(robot::SimRobot& robot, inference::Predictor& predictor, const std::string& name,
+                            const std::vector<TokenTestItem>& items, const std::vector<std::string>& heard,
+                            sim::SimWorld& full, sim::SimWorld& large) {
+  TokenTestRun run;
+  run.predictor = name;
+  robot.set_predictor(predictor);
+  dialogue::StateMachine machine(robot, {.confirm = false});
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    sim::SimWorld& world = items[k].small_removed() ? large : full;
+    robot.set_world(world);
+    const dialogue::Turn t = machine.hear(heard[k]);
+    run.answers.push_back(score_item(robot, world.scene(), items[k], heard[k], t.outcome, t.acted));
+  }
+  return run;
+}
+
+// Each parameter set answers the heard commands in worlds of its own; the sets are shared out over threads.
+// A parameter set: the predictor, its parameters, and the features it answers on.
+struct SweepPoint {
+  std::string predictor;
+  inference::PredictorConfig config;
+  bool thesis_features = false;
+};
+
+std::vector<double> sweep(const std::vector<SweepPoint>& configs, const grounding::SemanticPointCloud& knowledge,
+                          const grounding::SemanticPointCloud& thesis_knowledge, const TokenTestParams& params,
+                          const std::vector<TokenTestItem>& items, const std::vector<std::string>& heard,
+                          const sim::TabletopScene& scene) {
+  std::vector<double> scores(configs.size(), 0.0);
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto work = [&] {
+    try {
+      sim::SimWorld full(scene), large(without_small_tokens(scene));
+      std::optional<robot::SimRobot> ours, thesis;  // on each feature set
+      robot::SimRobotParams thesis_params = params.robot;
+      thesis_params.features = thesis_params.recognition_features = robot::thesis_token_features();
+      for (std::size_t k = next++; k < configs.size(); k = next++) {
+        auto p = inference::make_predictor(configs[k].predictor, configs[k].config);
+        auto& robot = configs[k].thesis_features ? thesis : ours;
+        if (!robot) {
+          if (configs[k].thesis_features) robot.emplace(full, thesis_knowledge, *p, thesis_params);
+          else robot.emplace(full, knowledge, *p, params.robot);
+        }
+        scores[k] = answer_as_text(*robot, *p, configs[k].predictor, items, heard, full, large).score();
+      }
+    } catch (...) {
+      std::lock_guard lock(failure_mutex);
+      if (!failure) failure = std::current_exception();
+      next = configs.size();
+    }
+  };
+  const unsigned n = std::max(1u, std::min<unsigned>(unsigned(params.threads), unsigned(configs.size())));
+  std::vector<std::thread> threads;
+  for (unsigned t = 1; t < n; ++t) threads.emplace_back(work);
+  work();
+  for (auto& t : threads) t.join();
+  if (failure) std::rethrow_exception(failure);
+  return scores;
+}
+
+std::string sweep_cell(double v) { return fmt::format("{:g}", v); }
+
+}  // namespace
+
+const std::vector<TokenTestItem>& token_test_items() {
+  static const std::vector<TokenTestItem> items = {
+      {1, 1, "touch a circle"},
+      {2, 1, "touch a square"},
+      {3, 1, "touch a yellow token"},
+      {4, 1, "touch a red one"},
+      {5, 1, "touch a green one"},
+      {6, 1, "touch a black one"},
+      {7, 1, "touch a white one"},
+      {8, 2, "touch the yellow square"},
+      {9, 2, "touch the black circle"},
+      {10, 2, "touch the green circle"},
+      {11, 2, "touch the white square"},
+      {12, 3, "touch the small white circle"},
+      {13, 3, "touch the large yellow square"},
+      {14, 3, "touch the large green square"},
+      {15, 3, "touch the small black circle"},
+      {16, 4, "touch the red circle and the green square"},
+      {17, 4, "touch the yellow square and the black square"},
+      {18, 4, "touch the white square and the green circle"},
+      {19, 4, "touch the white circle and the red circle"},
+      {20, 5, "touch the large white circle and the small green square"},
+      {21, 5, "touch the small black circle and the large yellow square"},
+      {22, 5, "touch the large green square and the large red square"},
+      {23, 5, "touch the large white square and the small green circle"},
+  };
+  return items;
+}
+
+sim::TabletopScene token_test_scene(std::uint64_t seed) {
+  sim::TabletopScene scene;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> jitter(-0.01, 0.01), yaw(0.0, 90.0);
+  const std::vector<std::string> colours = {"red", "black", "yellow", "white", "green"};
+  // Rows away from the arm (its base is at y = -0.5): large circles, large squares, small circles, small squares.
+  const std::array<std::pair<sim::TokenShape, sim::TokenSize>, 4> rows = {{{sim::TokenShape::disc, sim::TokenSize::large},
+                                                                          {sim::TokenShape::square, sim::TokenSize::large},
+                                                                          {sim::TokenShape::disc, sim::TokenSize::small},
+                                                                          {sim::TokenShape::square, sim::TokenSize::small}}};
+  const std::array<double, 4> row_y = {0.15, 0.05, -0.05, -0.14};
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    std::vector<std::string> order = colours;
+    std::shuffle(order.begin(), order.end(), rng);
+    for (std::size_t c = 0; c < order.size(); ++c) {
+      sim::Token t;
+      t.shape = rows[r].first;
+      t.size = rows[r].second;
+      t.colour = order[c];
+      t.name = fmt::format("{}_{}_{}", t.colour, t.size == sim::TokenSize::small ? "small" : "large",
+                           t.shape == sim::TokenShape::disc ? "disc" : "square");
+      t.x = -0.2 + 0.1 * double(c) + jitter(rng);
+      t.y = row_y[r] + jitter(rng);
+      t.yaw_deg = t.shape == sim::TokenShape::square ? yaw(rng) : 0.0;
+      scene.tokens.push_back(t);
+    }
+  }
+  scene = sim::randomize_view(scene, seed);
+  scene.validate();
+  return scene;
+}
+
+sim::TabletopScene without_small_tokens(sim::TabletopScene scene) {
+  std::erase_if(scene.tokens, [](const sim::Token& t) { return t.size == sim::TokenSize::small; });
+  return scene;
+}
+
+void TokenTestParams::validate() const {
+  if (items < 1 || items > int(token_test_items().size()))
+    throw InputError(fmt::format("token test: items = {} must be in 1..{}", items, token_test_items().size()));
+  inference::make_predictor(predictor, config);  // names an unknown predictor
+  config.validate();
+  robot.validate();
+  if (!(show_distance_min_m >= 0.3 && show_distance_max_m <= 1.5 && show_distance_min_m <= show_distance_max_m))
+    throw InputError(fmt::format("token test: show distances {}..{} m must lie within 0.3..1.5 m, min first",
+                                 show_distance_min_m, show_distance_max_m));
+  if (threads < 0 || threads > 64) throw InputError(fmt::format("token test: threads = {} must be in 0..64", threads));
+  if (speech && voices.empty()) throw InputError("token test: speech needs at least one voice");
+  for (const auto& v : voices) v.validate();
+  auto positive = [](const std::vector<double>& v, const char* name, bool zero_ok) {
+    for (const double x : v)
+      if (!(std::isfinite(x) && (zero_ok ? x >= 0 : x > 0)))
+        throw InputError(fmt::format("token test: {} value {} must be {}", name, x, zero_ok ? "non-negative" : "positive"));
+  };
+  positive(theta_mins, "theta_mins", true);
+  positive(omega_maxs, "omega_maxs", false);
+  positive(prior_scales, "prior_scales", false);
+  positive(prior_weights, "prior_weights", false);
+}
+
+double TokenTestRun::score() const {
+  double s = 0.0;
+  for (const auto& a : answers) s += a.score;
+  return s;
+}
+
+std::string SweepTable::to_markdown(double of) const {
+  std::string md = fmt::format("| {} \\ {} |", row_name, column_name);
+  for (const double c : columns) md += " " + sweep_cell(c) + " |";
+  md += "\n|---|";
+  for (std::size_t c = 0; c < columns.size(); ++c) md += "---|";
+  md += "\n";
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    md += "| " + sweep_cell(rows[r]) + " |";
+    for (std::size_t c = 0; c < columns.size(); ++c)
+      md += score[r][c] == of ? fmt::format(" **{:g}** |", score[r][c]) : fmt::format(" {:g} |", score[r][c]);
+    md += "\n";
+  }
+  return md;
+}
+
+TokenTestResult run_token_test(const TokenTestParams& params, const std::filesystem::path& db,
+                               const std::function<void(const std::string&)>& progress) {
+  params.validate();
+  const auto start = Clock::now();
+  auto say = [&](const std::string& s) {
+    if (progress) progress(fmt::format("[{:5.1f} s] {}", since(start), s));
+  };
+  TokenTestResult r;
+  r.params = params;
+  r.scene = token_test_scene(params.seed);
+  if (!params.audio_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(params.audio_dir, ec);
+    if (ec) throw InputError(fmt::format("token test: cannot create '{}': {}", params.audio_dir.string(), ec.message()));
+  }
+  grounding::Store store(db);
+  if (!store.cloud().empty())
+    throw InputError(fmt::format("token test: the store '{}' already holds {} teachings; the test starts from a fresh one",
+                                 db.string(), store.cloud().pushes().size()));
+
+  auto predictor = inference::make_predictor(params.predictor, params.config);
+  std::optional<sim::SimWorld> shown;  // the training view of one token
+  sim::SimWorld full(r.scene), large(without_small_tokens(r.scene));
+  robot::SimRobot robot(full, store, *predictor, params.robot);
+  dialogue::StateMachine machine(robot, {.confirm = params.confirm});
+  std::optional<dialogue::VoiceSession> voice;
+  if (params.speech) {
+    dialogue::VoiceParams vp;
+    vp.vocabulary = {"red", "black", "yellow", "white", "green", "small", "large", "circle", "square", "token", "one"};
+    vp.max_description_words = 3;
+    voice.emplace(machine, [&store] {
+      std::vector<std::string> w;
+      for (const auto& [word, n] : store.cloud().dictionary()) w.push_back(word);
+      return w;
+    }, vp);
+  }
+  Person person(params, machine, voice ? &*voice : nullptr, r);
+
+  // Training: each token but the small black circle, alone, at a random distance, in random order.
+  std::mt19937_64 rng(params.seed * 7919 + 17);
+  std::vector<sim::Token> tokens = r.scene.tokens;
+  std::shuffle(tokens.begin(), tokens.end(), rng);
+  std::uniform_real_distribution<double> distance(params.show_distance_min_m, params.show_distance_max_m), offset(-0.04, 0.04);
+  for (std::size_t k = 0; k < tokens.size(); ++k) {
+    sim::Token t = tokens[k];
+    if (t.colour == "black" && t.size == sim::TokenSize::small && t.shape == sim::TokenShape::disc) continue;
+    sim::TabletopScene view = sim::randomize_view(sim::TabletopScene{}, params.seed * 1000 + k);
+    view.camera_height = distance(rng);
+    t.x = offset(rng);
+    t.y = offset(rng);
+    view.tokens = {t};
+    shown.reset();
+    shown.emplace(view);
+    robot.set_world(*shown);
+    TokenTestTraining tr;
+    tr.token = t.name;
+    tr.distance_m = view.camera_height - sim::Token::kThickness;
+    const std::string text = "this is a " + joined(sim::token_words(t));
+    const auto [turn, heard] = person.command(text);
+    tr.said = speech::words_of(text);
+    tr.heard = speech::words_of(heard);
+    tr.taught = turn.acted && turn.outcome.ok;
+    const cv::Mat& bgr = shown->render().bgr;
+    vision::ImageSegmenter seg(params.robot.segmentation);
+    const vision::ImageSegmentation s = seg.segment(shown->render());
+    tr.view = thumbnail(bgr, s.gaze ? s.objects[*s.gaze].box.boundingRect() : cv::Rect(0, 0, bgr.cols, bgr.rows), 96);
+    r.training.push_back(std::move(tr));
+    say(fmt::format("shown {} at {:.2f} m: {}", t.name, r.training.back().distance_m, turn.reply));
+  }
+  shown.reset();
+
+  // Test: items 1..N, spoken (or typed), confirmed, touched and scored.
+  std::vector<TokenTestItem> items(token_test_items().begin(), token_test_items().begin() + params.items);
+  r.ours.predictor = predictor->name();
+  std::vector<std::string> heard;
+  for (const auto& item : items) {
+    sim::SimWorld& world = item.small_removed() ? large : full;
+    robot.set_world(world);
+    const auto [turn, as_heard] = person.command(item.text);
+    heard.push_back(as_heard.empty() ? item.text : as_heard);
+    r.ours.answers.push_back(score_item(robot, world.scene(), item, as_heard, turn.outcome, turn.acted));
+    const auto& a = r.ours.answers.back();
+    say(fmt::format("item {:2d} '{}': heard '{}', {} → score {:g}", item.number, item.text, as_heard, a.reply, a.score));
+  }
+  say(fmt::format("{}: {:g}/{}", r.ours.predictor, r.ours.score(), items.size()));
+
+  // The thesis' enhanced predictor at its best parameters, on the same commands as heard and the thesis' five
+  // features of the same teachings; ris' predictor on those five too; then Tables 7.5 / 7.6: Θ_min × ω_max for
+  // the enhanced predictor and prior_scale × prior_weight for ris'.
+  const grounding::SemanticPointCloud thesis_knowledge = robot::project(store.cloud(), robot::thesis_token_features());
+  r.enhanced_sweep = {"Θ_min", "ω_max", params.theta_mins, params.omega_maxs, {}};
+  r.ours_sweep = {"prior_scale", "prior_weight", params.prior_scales, params.prior_weights, {}};
+  std::vector<SweepPoint> configs = {{"enhanced", params.config, true}};
+  for (const double theta : params.theta_mins)
+    for (const double omega : params.omega_maxs) {
+      inference::PredictorConfig c = params.config;
+      c.enhanced.theta_min = theta;
+      c.enhanced.omega_max = omega;
+      configs.push_back({"enhanced", c, true});
+    }
+  for (const double scale : params.prior_scales)
+    for (const double weight : params.prior_weights) {
+      inference::PredictorConfig c = params.config;
+      c.contextual.prior_scale = scale;
+      c.contextual.prior_weight = weight;
+      configs.push_back({"contextual", c, false});
+    }
+  const unsigned threads = params.threads ? unsigned(params.threads) : std::max(1u, std::thread::hardware_concurrency());
+  say(fmt::format("answering with {} other predictors and parameter sets on {} threads", configs.size(), threads));
+  {
+    // The two single runs keep their answers; the sweep cells only their scores.
+    sim::SimWorld full2(r.scene), large2(without_small_tokens(r.scene));
+    robot::SimRobotParams tp = params.robot;
+    tp.features = tp.recognition_features = robot::thesis_token_features();
+    auto thesis_predictor = inference::make_predictor("enhanced", params.config);
+    robot::SimRobot thesis_robot(full2, thesis_knowledge, *thesis_predictor, tp);
+    r.thesis = answer_as_text(thesis_robot, *thesis_predictor, "enhanced", items, heard, full2, large2);
+    r.thesis.predictor = fmt::format("enhanced (Θ_min {:g}, ω_max {:g}; the thesis' 5 features)",
+                                     params.config.enhanced.theta_min, params.config.enhanced.omega_max);
+    say(fmt::format("{}: {:g}/{}", r.thesis.predictor, r.thesis.score(), items.size()));
+  }
+  configs.erase(configs.begin());
+  if (!configs.empty()) {
+    TokenTestParams p = params;
+    p.threads = int(threads);
+    const std::vector<double> scores = sweep(configs, store.cloud(), thesis_knowledge, p, items, heard, r.scene);
+    std::size_t k = 0;
+    for (auto* table : {&r.enhanced_sweep, &r.ours_sweep})
+      for (std::size_t i = 0; i < table->rows.size(); ++i) {
+        table->score.emplace_back();
+        for (std::size_t j = 0; j < table->columns.size(); ++j) table->score.back().push_back(scores[k++]);
+      }
+    say("sweeps done");
+  }
+  robot.set_predictor(*predictor);
+
+  // Figures 7.13 and 7.15: the layout seen by the robot's camera, and the arm touching from the side.
+  r.scene_view = full.render().bgr.clone();
+  {
+    const auto& target = *std::find_if(r.scene.tokens.begin(), r.scene.tokens.end(), [](const sim::Token& t) {
+      return t.colour == "black" && t.size == sim::TokenSize::small && t.shape == sim::TokenShape::disc;
+    });
+    sim::TouchParams tp = params.robot.touch;
+    tp.retract = false;
+    full.touch(r.scene.token_top(target), tp);
+    sim::OffscreenCamera side(full.model(), "side", r.scene.image_width, r.scene.image_height);
+    vision::Frame f;
+    side.render(full.model(), full.data(), f);
+    r.side_view = f.bgr.clone();
+    full.move_to(full.home());
+  }
+
+  // The tokens put away, the robot imagines the one it was never shown and draws it.
+  if (params.imagine) {
+    sim::TabletopScene empty = r.scene;
+    empty.tokens.clear();
+    sim::SimWorld table(empty);
+    robot.set_world(table);
+    const auto [turn, as_heard] = person.command("imagine a small black circle");
+    r.imagine_reply = turn.reply;
+    if (robot.last_drawing()) r.imagined = *robot.last_drawing();
+    say(fmt::format("imagine '{}': {}", as_heard, turn.reply));
+  }
+  r.seconds = since(start);
+  return r;
+}
+
+nlohmann::json TokenTestResult::to_json() const {
+  auto run_json = [](const TokenTestRun& run) {
+    nlohmann::json items = nlohmann::json::array();
+    for (const auto& a : run.answers) {
+      nlohmann::json touches = nlohmann::json::array();
+      for (const auto& t : a.touches)
+        touches.push_back({{"words", t.words}, {"predicted", t.predicted}, {"distance", t.distance}, {"first", t.first},
+                           {"second", t.second}, {"first_right", t.first_right}, {"second_right", t.second_right}});
+      items.push_back({{"item", a.item.number}, {"text", a.item.text}, {"heard", a.heard}, {"reply", a.reply},
+                       {"touches", touches}, {"score", a.score}});
+    }
+    return nlohmann::json{{"predictor", run.predictor}, {"score", run.score()}, {"items", items}};
+  };
+  auto sweep_json = [](const SweepTable& s) {
+    return nlohmann::json{{"rows", s.row_name}, {"columns", s.column_name}, {"row_values", s.rows},
+                          {"column_values", s.columns}, {"score", s.score}};
+  };
+  nlohmann::json j = {{"seed", params.seed},
+                      {"speech", params.speech},
+                      {"items", ours.answers.size()},
+                      {"ours", run_json(ours)},
+                      {"thesis", run_json(thesis)},
+                      {"enhanced_sweep", sweep_json(enhanced_sweep)},
+                      {"ours_sweep", sweep_json(ours_sweep)},
+                      {"utterances", utterances},
+                      {"seconds", seconds}};
+  if (params.speech && recognized_words > 0) {
+    j["word_error_rate"] = double(word_errors) / recognized_words;
+    j["real_time_factor"] = audio_seconds > 0 ? decode_seconds / audio_seconds : 0.0;
+  }
+  if (!imagine_reply.empty()) j["imagine_reply"] = imagine_reply;
+  return j;
+}
+
+std::vector<std::filesystem::path> write_token_test_report(const TokenTestResult& r, const std::filesystem::path& dir,
+                                                           const std::string& seeds_markdown) {
+  ReportFolder out(dir);
+  const double of = double(r.ours.answers.size());
+  out.image("scene.png", r.scene_view);
+  if (!r.side_view.empty()) out.image("setup.png", r.side_view);
+  // The training views, labelled with what was heard.
+  std::vector<cv::Mat> rows, row;
+  for (const auto& t : r.training) {
+    cv::Mat cell(96 + 34, 150, CV_8UC3, cv::Scalar(255, 255, 255));
+    t.view.copyTo(cell(cv::Rect((150 - 96) / 2, 0, 96, 96)));
+    const std::vector<std::string> described(t.heard.begin() + std::min<std::ptrdiff_t>(3, std::ssize(t.heard)), t.heard.end());
+    cv::putText(cell, joined(described), {3, 112}, cv::FONT_HERSHEY_SIMPLEX, 0.36, t.taught ? cv::Scalar(0, 0, 0) : cv::Scalar(0, 0, 220), 1, cv::LINE_AA);
+    cv::putText(cell, fmt::format("at {:.2f} m", t.distance_m), {3, 126}, cv::FONT_HERSHEY_SIMPLEX, 0.36, cv::Scalar(90, 90, 90), 1, cv::LINE_AA);
+    row.push_back(cell);
+    if (row.size() == 5) rows.push_back(hstack(row)), row.clear();
+  }
+  while (!row.empty() && row.size() < 5) row.push_back(cv::Mat(130, 150, CV_8UC3, cv::Scalar(255, 255, 255)));
+  if (!row.empty()) rows.push_back(hstack(row));
+  if (!rows.empty()) out.image("training.png", vstack(rows));
+  if (r.imagined) {
+    // The mental image on a light background (a black token is drawn dark), the scan of the arm's drawing, and the
+    // camera's view of the table.
+    cv::Mat mental = r.imagined->mental.image.clone();
+    cv::Mat mask;
+    cv::inRange(mental, cv::Scalar(0, 0, 0), cv::Scalar(0, 0, 0), mask);
+    mental.setTo(cv::Scalar(235, 235, 235), mask);
+    cv::Mat capture = r.imagined->capture.clone();
+    cv::inRange(capture, cv::Scalar(0, 0, 0), cv::Scalar(0, 0, 0), mask);
+    capture.setTo(cv::Scalar(235, 235, 235), mask);
+    const int h = 240;
+    auto sized = [&](const cv::Mat& m) {
+      cv::Mat o;
+      cv::resize(m, o, {std::max(1, m.cols * h / std::max(1, m.rows)), h}, 0, 0, cv::INTER_NEAREST);
+      return o;
+    };
+    out.image("imagined.png", hstack({sized(mental), sized(capture), sized(r.imagined->camera)}));
+  }
+
+  std::string md = fmt::format("# The Token Test (thesis 7.5), seed {}\n\n", r.params.seed);
+  md += fmt::format("**ris ({}): {:g}/{:g}**; the thesis' {}: {:g}/{:g}. {} utterances{}; {:.1f} s.\n\n",
+                    r.ours.predictor, r.ours.score(), of, r.thesis.predictor, r.thesis.score(), of, r.utterances,
+                    r.params.speech ? " by espeak-ng → WAV → PocketSphinx → State Machine" : " as text", r.seconds);
+  if (r.params.speech && r.recognized_words > 0)
+    md += fmt::format("Speech: {} word errors in {} words (WER {:.2f} %), real-time factor {:.3f}.\n\n", r.word_errors,
+                      r.recognized_words, 100.0 * r.word_errors / r.recognized_words,
+                      r.audio_seconds > 0 ? r.decode_seconds / r.audio_seconds : 0.0);
+  if (!seeds_markdown.empty()) md += seeds_markdown + "\n";
+  md += "## The scene (Figure 7.13) and the setup (Figure 7.15)\n\n![scene](scene.png)\n\n";
+  if (!r.side_view.empty()) md += "![setup](setup.png)\n\n";
+  md += fmt::format("## Training\n\nEach token but the small black circle was shown once, alone, {:.2f} to {:.2f} m from the "
+                    "camera, and described in three words. Features grounded: {}; recognized on: {} (the thesis' five; the shape features serve the imagination).\n\n"
+                    "![training](training.png)\n\n",
+                    r.params.show_distance_min_m, r.params.show_distance_max_m, fmt::join(r.params.robot.features, ", "),
+                    fmt::join(r.params.robot.recognition_features, ", "));
+  md += "| token | said | heard | distance [m] |\n|---|---|---|---|\n";
+  for (const auto& t : r.training)
+    md += fmt::format("| {} | {} | {} | {:.2f} |\n", t.token, joined(t.said), t.taught ? joined(t.heard) : "(not taught)", t.distance_m);
+  for (const TokenTestRun* run : {&r.ours, &r.thesis}) {
+    if (run->answers.empty()) continue;
+    md += fmt::format("\n## Test: {} ({:g}/{:g})\n\n", run->predictor, run->score(), of);
+    md += "| item | part | command | heard | predicted | touched | second | score |\n|---|---|---|---|---|---|---|---|\n";
+    for (const auto& a : run->answers) {
+      std::vector<std::string> predicted, first, second;
+      for (const auto& t : a.touches) {
+        predicted.push_back(t.predicted.empty() ? "—" : t.predicted);
+        first.push_back((t.first.empty() ? "nothing" : t.first) + (t.first_right ? " ✓" : " ✗"));
+        if (!t.second.empty() || !t.first_right) second.push_back(t.first_right ? "" : (t.second.empty() ? "nothing" : t.second) + (t.second_right ? " ✓" : " ✗"));
+      }
+      md += fmt::format("| {} | {}{} | {} | {} | {} | {} | {} | {:g} |\n", a.item.number, a.item.part,
+                        a.item.small_removed() ? " (large only)" : "", a.item.text, a.heard.empty() ? "(nothing)" : a.heard,
+                        fmt::join(predicted, " + "), fmt::join(first, " + "), fmt::join(second, " + "), a.score);
+    }
+  }
+  if (!r.enhanced_sweep.rows.empty()) {
+    md += fmt::format("\n## Tables 7.5 and 7.6: the enhanced predictor over Θ_min × ω_max (the thesis' 5 features; score of "
+                      "{:g})\n\n", of);
+    md += r.enhanced_sweep.to_markdown(of);
+  }
+  if (!r.ours_sweep.rows.empty()) {
+    md += fmt::format("\n## ris' contextual predictor over prior_scale × prior_weight (score of {:g})\n\n", of);
+    md += r.ours_sweep.to_markdown(of);
+  }
+  if (r.imagined || !r.imagine_reply.empty()) {
+    md += fmt::format("\n## The small black circle, never shown\n\n\"imagine a small black circle\": {}\n\n", r.imagine_reply);
+    if (r.imagined) {
+      md += "Mental image, the arm's drawing (scanned), and the camera's view of the table:\n\n![imagined](imagined.png)\n\n";
+      md += "| feature | target | mental image |\n|---|---|---|\n";
+      const auto& m = r.imagined->mental;
+      for (std::size_t i = 0; i < m.names.size(); ++i)
+        md += fmt::format("| {} | {:.3f} | {} |\n", m.names[i], m.target[Eigen::Index(i)],
+                          m.achieved.size() ? fmt::format("{:.3f}", m.achieved[Eigen::Index(i)]) : "—");
+    }
+  }
+  out.text("report.md", md);
+  out.text("token_test.json", r.to_json().dump(2) + "\n");
+  return out.files();
+}
+
+}  // namespace ris::experiments

@@ -1,0 +1,281 @@
+#include "ris/robot/sim_robot.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "ris/core/error.h"
+#include "ris/reconstruction/shape_problem.h"
+#include "ris/vision/image_features.h"
+#include "ris/vision/overlay.h"
+
+namespace ris::robot {
+
+namespace {
+
+std::string joined(const std::vector<std::string>& words) { return fmt::format("{}", fmt::join(words, " ")); }
+
+// The pixel-measured image features: meaningless on a canvas other than the image they were taught from.
+bool pixel_measured(const std::string& name) {
+  return name == "centroid_x" || name == "centroid_y" || name == "area" || name == "max_axis" || name == "min_axis" ||
+         name == "arc" || name == "radius";
+}
+
+}  // namespace
+
+const std::vector<std::string>& thesis_token_features() {
+  static const std::vector<std::string> f = {vision::kMetricArea, "rectangularity", "h_mean", "s_mean", "v_mean"};
+  return f;
+}
+
+const std::vector<std::string>& token_features() {
+  static const std::vector<std::string> f = {vision::kMetricArea, "rectangularity", "h_mean",      "s_mean",
+                                             "v_mean",            "aspect_ratio",   "solidity"};
+  return f;
+}
+
+grounding::SemanticPointCloud project(const grounding::SemanticPointCloud& cloud, const std::vector<std::string>& names) {
+  grounding::SemanticPointCloud out;
+  out.set_schema(vision::select_schema(cloud.schema(), names));
+  for (const auto& p : cloud.pushes()) out.push(p.words, vision::select_features(cloud.schema(), p.features, names), p.provenance);
+  return out;
+}
+
+void SimRobotParams::validate() const {
+  if (features.empty()) throw InputError("sim robot: no features to ground on");
+  vision::select_schema(vision::object_feature_schema(64, 48), features);  // names an unknown feature
+  for (const auto& f : recognition_features)
+    if (std::find(features.begin(), features.end(), f) == features.end())
+      throw InputError(fmt::format("sim robot: the recognition feature '{}' is not among the features grounded ({})", f,
+                                   fmt::join(features, ", ")));
+  segmentation.validate();
+  drawing.validate();
+  imagination.validate();
+  if (!(canvas_px_per_m >= 100.0 && canvas_px_per_m <= 5000.0))
+    throw InputError(fmt::format("sim robot: canvas_px_per_m = {} must be in 100..5000 px/m", canvas_px_per_m));
+}
+
+Perception perceive(sim::SimWorld& world, vision::ImageSegmenter& segmenter) {
+  Perception p;
+  segmenter.segment(world.render(), p.seg);
+  for (const auto& o : p.seg.objects) {
+    auto near = o.robot ? world.scene().nearest_object(o.robot->head<2>()) : std::nullopt;
+    p.truth.push_back(near && (near->centre.head<2>() - o.robot->head<2>()).norm() <= 0.05 ? near->name : "");
+  }
+  return p;
+}
+
+SimRobot::SimRobot(sim::SimWorld& world, grounding::Store& store, inference::Predictor& predictor, SimRobotParams params)
+    : world_(&world), store_(&store), cloud_(&store.cloud()), predictor_(&predictor), params_(std::move(params)),
+      segmenter_([&] {
+        params_.validate();
+        return params_.segmentation;
+      }()) {
+  if (store.cloud().schema().empty())
+    store.set_schema(vision::select_schema(
+        vision::object_feature_schema(world.scene().image_width, world.scene().image_height), params_.features));
+  check_schema(store.path().string());
+}
+
+SimRobot::SimRobot(sim::SimWorld& world, const grounding::SemanticPointCloud& knowledge, inference::Predictor& predictor,
+                   SimRobotParams params)
+    : world_(&world), cloud_(&knowledge), predictor_(&predictor), params_(std::move(params)), segmenter_([&] {
+        params_.validate();
+        return params_.segmentation;
+      }()) {
+  check_schema("the knowledge given");
+}
+
+void SimRobot::check_schema(const std::string& where) const {
+  const auto& scene = world_->scene();
+  const grounding::FeatureSchema wanted =
+      vision::select_schema(vision::object_feature_schema(scene.image_width, scene.image_height), params_.features);
+  if (cloud_->schema() == wanted) return;
+  std::vector<std::string> have;
+  for (const auto& d : cloud_->schema().defs()) have.push_back(d.name);
+  throw InputError(fmt::format("sim robot: '{}' holds the features {} but the robot grounds on {} of a {}x{} camera; "
+                               "use another store",
+                               where, fmt::join(have, ", "), fmt::join(params_.features, ", "), scene.image_width,
+                               scene.image_height));
+}
+
+void SimRobot::set_world(sim::SimWorld& world) {
+  if (world.scene().image_width != world_->scene().image_width || world.scene().image_height != world_->scene().image_height)
+    throw InputError(fmt::format("sim robot: the new world's camera is {}x{}, the robot's {}x{}", world.scene().image_width,
+                                 world.scene().image_height, world_->scene().image_width, world_->scene().image_height));
+  world_ = &world;
+  last_touch_.clear();
+}
+
+dialogue::Outcome SimRobot::teach(const std::vector<std::string>& words) {
+  if (!store_) return {false, "I cannot learn in this session: my knowledge is read-only"};
+  const Perception seen = perceive(*world_, segmenter_);
+  if (!seen.seg.gaze) return {false, "I see nothing to name"};
+  try {
+    const Eigen::VectorXd f = vision::object_features(seen.seg, *seen.seg.gaze, params_.features);
+    store_->push(words, f, {"ris robot: this is", "", ""});
+  } catch (const InputError& e) {
+    return {false, fmt::format("I could not learn that: {}", e.what())};
+  }
+  return {true, fmt::format("I learned: {}", joined(words))};
+}
+
+std::optional<dialogue::Outcome> SimRobot::touch_rank(TouchAttempt& a, std::size_t rank) {
+  if (rank >= a.ranking.matches.size())
+    return dialogue::Outcome{false, fmt::format("I see no other object for '{}'", joined(a.words))};
+  const auto& object = a.perception.seg.objects[a.ranking.matches[rank].index];
+  if (!object.robot) return dialogue::Outcome{false, "I do not know where that object is (no depth)"};
+  a.rank = rank;
+  a.touch = world_->touch(*object.robot, params_.touch);
+  world_->move_to(world_->home());
+  a.touched = a.touch.contact ? a.touch.contact->geom : "";
+  if (a.touch.status != sim::ActionStatus::done)
+    return dialogue::Outcome{false, fmt::format("I could not touch it ({}): {}", sim::to_string(a.touch.status),
+                                                a.touch.message)};
+  return std::nullopt;
+}
+
+std::vector<std::string> SimRobot::recognition_features() const {
+  return params_.recognition_features.empty() ? params_.features : params_.recognition_features;
+}
+
+const grounding::SemanticPointCloud& SimRobot::recognition_knowledge() {
+  if (params_.recognition_features.empty() || params_.recognition_features == params_.features) return *cloud_;
+  if (!recognition_cloud_ || recognition_revision_ != cloud_->revision()) {
+    recognition_cloud_ = project(*cloud_, params_.recognition_features);
+    recognition_revision_ = cloud_->revision();
+  }
+  return *recognition_cloud_;
+}
+
+dialogue::Outcome SimRobot::touch(const std::vector<std::vector<std::string>>& descriptions) {
+  last_touch_.clear();
+  if (cloud_->empty()) return {false, "I know no words yet: show me something first (this is a ...)"};
+  const Perception seen = perceive(*world_, segmenter_);
+  if (seen.seg.objects.empty()) return {false, "I see nothing to touch"};
+  std::vector<inference::SceneObject> candidates;
+  try {
+    for (std::size_t k = 0; k < seen.seg.objects.size(); ++k)
+      candidates.push_back({fmt::format("#{}", k), vision::object_features(seen.seg, k, recognition_features()),
+                            seen.seg.objects[k].robot});
+  } catch (const InputError& e) {
+    return {false, fmt::format("I cannot measure what I see: {}", e.what())};
+  }
+  const grounding::SemanticPointCloud& knowledge = recognition_knowledge();
+  std::vector<TouchAttempt> attempts;
+  for (const auto& words : descriptions) {
+    TouchAttempt a;
+    a.words = words;
+    try {
+      a.prediction = predictor_->predict(knowledge, words);
+      a.ranking = inference::recognize(a.prediction, knowledge.schema(), candidates, params_.metric);
+    } catch (const InputError& e) {
+      return {false, e.what()};
+    }
+    a.perception = seen;
+    attempts.push_back(std::move(a));
+  }
+  std::vector<std::string> done;
+  for (auto& a : attempts) {
+    const auto failed = touch_rank(a, 0);
+    last_touch_.push_back(a);
+    if (failed) return *failed;
+    done.push_back(a.touched);
+  }
+  return {true, fmt::format("I touched {}", fmt::join(done, " and "))};
+}
+
+dialogue::Outcome SimRobot::touch_next(std::size_t i) {
+  if (i >= last_touch_.size())
+    throw InputError(fmt::format("sim robot: touch_next({}) after a touch of {} descriptions", i, last_touch_.size()));
+  TouchAttempt& a = last_touch_[i];
+  if (const auto failed = touch_rank(a, a.rank + 1)) return *failed;
+  return {true, fmt::format("I touched {}", a.touched)};
+}
+
+std::pair<reconstruction::ShapeTarget, reconstruction::Canvas> drawing_target(const grounding::FeatureSchema& schema,
+                                                                              const Eigen::VectorXd& features,
+                                                                              const sim::DrawingSheet& sheet,
+                                                                              double px_per_m) {
+  const auto& image_names = vision::image_feature_names();
+  const auto cx = schema.index_of("centroid_x"), cy = schema.index_of("centroid_y");
+  const bool image_canvas = cx && cy;
+  reconstruction::Canvas canvas;
+  if (image_canvas) {
+    canvas.width = static_cast<int>(std::lround(schema[*cx].hi));
+    canvas.height = static_cast<int>(std::lround(schema[*cy].hi));
+  } else {
+    canvas.width = static_cast<int>(std::lround(sheet.width_m * px_per_m));
+    canvas.height = static_cast<int>(std::lround(sheet.height_m * px_per_m));
+  }
+  std::vector<std::string> names;
+  std::vector<double> values;
+  for (std::size_t i = 0; i < schema.size(); ++i) {
+    const std::string& n = schema[i].name;
+    const double v = features[static_cast<Eigen::Index>(i)];
+    if (n == vision::kMetricArea) {
+      if (!image_canvas && !schema.index_of("area")) {
+        names.push_back("area");
+        values.push_back(v * px_per_m * px_per_m);
+      }
+    } else if (std::find(image_names.begin(), image_names.end(), n) != image_names.end() &&
+               (image_canvas || !pixel_measured(n))) {
+      names.push_back(n);
+      values.push_back(v);
+    }
+  }
+  if (names.empty()) throw InputError("imagine: the store's features say nothing a drawing can show");
+  reconstruction::ShapeTarget target;
+  target.names = names;
+  target.values = Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
+  // The area's error is normalized by the canvas' area, of which a tabletop object is a few per cent: weighted
+  // up to count relative to the object's own size (a quarter of the canvas weighs 1), or the search keeps the
+  // shape and misses the size (a small circle drawn 4.5 times too large).
+  target.weights = Eigen::VectorXd::Ones(target.values.size());
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == "area" && values[i] > 0)
+      target.weights[Eigen::Index(i)] = std::clamp(0.25 * canvas.width * canvas.height / values[i], 1.0, 50.0);
+  return {target, canvas};
+}
+
+dialogue::Outcome SimRobot::imagine(const std::vector<std::string>& words) {
+  last_drawing_.reset();
+  if (cloud_->empty()) return {false, "I know no words yet: show me something first (this is a ...)"};
+  inference::Prediction p;
+  try {
+    p = predictor_->predict(*cloud_, words);
+  } catch (const InputError& e) {
+    return {false, e.what()};
+  }
+  try {
+    const auto [target, canvas] = drawing_target(cloud_->schema(), p.point, params_.drawing.sheet,
+                                                 params_.canvas_px_per_m);
+    const reconstruction::Reconstruction mental = reconstruction::reconstruct(target, canvas, params_.imagination);
+    if (mental.points.size() < 3) return {false, fmt::format("I cannot imagine '{}'", joined(words))};
+    last_drawing_ = ArmDrawing{};
+    last_drawing_->mental = mental;
+    last_drawing_ = draw_mental_model(*world_, mental, params_.drawing);
+  } catch (const InputError& e) {
+    return {false, fmt::format("I imagined '{}' but {}", joined(words), e.what())};
+  }
+  std::string where;
+  if (!params_.image_dir.empty()) {
+    try {
+      std::filesystem::create_directories(params_.image_dir);
+      std::string stem = "imagined";
+      for (const auto& w : words) stem += "_" + w;
+      const auto path = [&](const char* suffix) { return (params_.image_dir / (stem + suffix)).string(); };
+      vision::write_image(path(".png"), last_drawing_->mental.image);
+      vision::write_image(path("_drawing.png"), last_drawing_->capture);
+      vision::write_image(path("_camera.png"), last_drawing_->camera);
+      where = fmt::format("; see {}", path(".png"));
+    } catch (const std::exception& e) {
+      where = fmt::format("; the images could not be written: {}", e.what());
+    }
+  }
+  return {true, fmt::format("I imagined {} and drew it ({:.1f} s of drawing){}", joined(words),
+                            last_drawing_->drawn.duration_s, where)};
+}
+
+}  // namespace ris::robot
