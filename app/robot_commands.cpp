@@ -15,6 +15,7 @@
 #include "ris/robot/sim_robot.h"
 #include "ris/speech/audio.h"
 #include "ris/speech/audio_device.h"
+#include "ris/speech/endpointer.h"
 #include "ris/vision/image_features.h"
 
 namespace ris::app {
@@ -237,11 +238,108 @@ void register_shell(CLI::App& app) {
   });
 }
 
+struct ListenArgs {
+  std::vector<std::string> wavs;
+  std::string raw;          // raw 16-bit mono PCM: a file or "-" (stdin)
+  int rate = 16000;
+  std::string mic;          // ALSA capture device
+  bool use_mic = false;
+  double seconds = 0.0;     // microphone: stop after this long (0: until interrupted)
+};
+
+void register_listen(CLI::App& app) {
+  auto a = std::make_shared<SessionArgs>();
+  auto l = std::make_shared<ListenArgs>();
+  CLI::App* c = app.add_subcommand("listen", "Speak to the robot: WAV files (one utterance each), a raw PCM stream, or "
+                                             "the microphone; it recognizes (PocketSphinx), acts and replies");
+  add_session_options(*c, *a);
+  c->add_option("wavs", l->wavs, "WAV files, one utterance each, in order");
+  c->add_option("--raw", l->raw, "Raw 16-bit little-endian mono PCM, a file or - for stdin, cut into utterances");
+  c->add_option("--rate", l->rate, "Sample rate of --raw and of the microphone [Hz]")->capture_default_str();
+  c->add_option("--mic", l->mic, "Listen to this ALSA capture device (e.g. default, hw:1)")->expected(0, 1)
+      ->default_str("default");
+  c->add_option("--seconds", l->seconds, "Stop listening to the microphone after this long [s] (0: until Ctrl-C)")
+      ->check(CLI::NonNegativeNumber);
+  c->add_flag("--confirm", a->confirm, "Repeat each command and wait for yes or no (the thesis' dialogue)");
+  c->callback([a, l, c] {
+    l->use_mic = c->count("--mic") > 0;
+    if (l->mic.empty()) l->mic = "default";
+    const int sources = int(!l->wavs.empty()) + int(!l->raw.empty()) + int(l->use_mic);
+    if (sources != 1) throw InputError("ris listen: give WAV files, --raw or --mic (one of them)");
+    Session s(*a);
+    dialogue::VoiceSession voice(s.machine, [&s] {
+      std::vector<std::string> w;
+      for (const auto& [word, n] : s.store.cloud().dictionary()) w.push_back(word);
+      return w;
+    });
+    std::cout << fmt::format("ris listen: the grammar has {} words{}\n", voice.grammar_words().size(),
+                             voice.unpronounceable().empty()
+                                 ? ""
+                                 : fmt::format(" ({} left out, no pronunciation: {})", voice.unpronounceable().size(),
+                                               fmt::join(voice.unpronounceable(), ", ")));
+    auto utterance = [&](const speech::Audio& audio, const std::string& from) {
+      const dialogue::Exchange x = voice.hear(audio);
+      const auto& r = x.recognition;
+      if (r.status == speech::RecognitionStatus::recognized)
+        std::cout << fmt::format("{}: heard '{}' ({:.2f} s of audio, decoded in {:.3f} s)\n", from, r.text, r.audio_seconds,
+                                 r.decode_seconds);
+      else
+        std::cout << fmt::format("{}: {} ({})\n", from, speech::to_string(r.status), r.message);
+      s.reply(x.turn);
+    };
+    for (const auto& w : l->wavs) {
+      speech::Audio audio;
+      try {
+        audio = speech::read_wav(w);
+      } catch (const InputError& e) {  // one unreadable file does not end the session
+        std::cout << fmt::format("{}: {}\n", w, e.what());
+        s.reply(s.machine.rejected("the file could not be read"));
+        continue;
+      }
+      utterance(audio, w);
+    }
+    if (!l->raw.empty() || l->use_mic) {
+      speech::Endpointer endpointer(l->rate);
+      std::ifstream file;
+      std::optional<speech::AudioInput> mic;
+      if (l->use_mic) mic.emplace(l->mic, l->rate);
+      else if (l->raw != "-") {
+        file.open(l->raw, std::ios::binary);
+        if (!file) throw InputError(fmt::format("--raw '{}' cannot be read", l->raw));
+      }
+      std::istream& in = l->raw == "-" ? std::cin : file;
+      const std::size_t chunk = std::size_t(l->rate) / 10;  // 0.1 s
+      std::vector<std::int16_t> samples;
+      std::size_t read = 0;
+      int count = 0;
+      if (mic) std::cout << "listening... (Ctrl-C ends)\n" << std::flush;
+      while (true) {
+        samples.clear();
+        if (mic) {
+          if (l->seconds > 0 && double(read) / l->rate >= l->seconds) break;
+          mic->read(chunk, samples);
+        } else {
+          samples.resize(chunk);
+          in.read(reinterpret_cast<char*>(samples.data()), std::streamsize(chunk * sizeof(std::int16_t)));
+          samples.resize(std::size_t(in.gcount()) / sizeof(std::int16_t));
+        }
+        if (samples.empty()) break;
+        read += samples.size();
+        for (const auto& u : endpointer.feed(samples.data(), samples.size()))
+          utterance(u, fmt::format("utterance {} (ends at {:.1f} s)", ++count, double(read) / l->rate));
+      }
+      if (auto u = endpointer.finish()) utterance(*u, fmt::format("utterance {} (at the end)", ++count));
+      if (count == 0) std::cout << "no speech found in the stream\n";
+    }
+  });
+}
+
 }  // namespace
 
 void register_robot_commands(CLI::App& app) {
   register_token_test(app);
   register_shell(app);
+  register_listen(app);
 }
 
 }  // namespace ris::app

@@ -34,8 +34,11 @@ ris_add_test(test_inference
   DEPS ris::inference GTest::gmock)
 
 ris_add_test(test_dialogue
-  SOURCES dialogue/state_machine_test.cpp
+  SOURCES dialogue/state_machine_test.cpp dialogue/voice_test.cpp
   DEPS ris::dialogue)
+ris_add_test(test_robot
+  SOURCES robot/sim_robot_test.cpp
+  DEPS ris::robot)
 ris_add_test(test_speech
   SOURCES speech/speech_test.cpp
   DEPS ris::speech ris::grounding)
@@ -44,11 +47,12 @@ ris_add_test(test_execution
   DEPS ris::execution)
 ris_add_test(test_experiments
   SOURCES experiments/spatial_test.cpp experiments/drawing_test.cpp experiments/robot_drawing_test.cpp
-          experiments/spatial3d_test.cpp experiments/waxing_test.cpp
+          experiments/spatial3d_test.cpp experiments/waxing_test.cpp experiments/token_test_test.cpp
   DEPS ris::experiments opencv_imgcodecs GTest::gmock)
 
 if(RIS_BUILD_APP)
   ris_add_test(test_cli SOURCES app/cli_test.cpp app/vision_cli_test.cpp app/sim_cli_test.cpp
+               app/robot_cli_test.cpp
                DEPS GTest::gmock ris::vision opencv_imgcodecs opencv_videoio)
   target_compile_definitions(test_cli PRIVATE RIS_BINARY="$<TARGET_FILE:ris>" RIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_cli ris)

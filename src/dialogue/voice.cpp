@@ -54,6 +54,8 @@ void VoiceSession::refresh_grammar() {
 }
 
 Exchange VoiceSession::hear(const speech::Audio& audio) {
+  // A word taught since the last utterance (by voice, by text, by another program) joins the grammar first.
+  if (known_words_ && known_words_() != known_) refresh_grammar();
   Exchange x;
   x.recognition = recognizer_.recognize(audio);
   switch (x.recognition.status) {
@@ -61,8 +63,6 @@ Exchange VoiceSession::hear(const speech::Audio& audio) {
     case speech::RecognitionStatus::rejected_audio: x.turn = machine_.rejected(x.recognition.message); break;
     case speech::RecognitionStatus::no_match: x.turn = machine_.rejected("I heard no command I know"); break;
   }
-  // A teaching (the command itself, or the "yes" confirming it) may have added words.
-  if (x.turn.acted && x.turn.outcome.ok && known_words_ && known_words_() != known_) refresh_grammar();
   x.reply = say(x.turn.reply);
   return x;
 }

@@ -194,6 +194,41 @@ dialogue::Outcome SimRobot::touch_next(std::size_t i) {
   return {true, fmt::format("I touched {}", a.touched)};
 }
 
+std::optional<sim::DrawingSheet> free_sheet(const Perception& seen, const sim::DrawingSheet& wanted,
+                                            const sim::TabletopScene& scene, double margin_m) {
+  constexpr double kReachMin = 0.27, kReachMax = 0.85;  // where the finger comes down vertically [m]
+  const Eigen::Vector2d base(0.0, scene.arm_base_y);
+  auto free = [&](const sim::DrawingSheet& s) {
+    const double hx = s.width_m / 2, hy = s.height_m / 2;
+    if (std::abs(s.centre_x) + hx > scene.table_half_x || std::abs(s.centre_y) + hy > scene.table_half_y) return false;
+    for (const double cx : {-hx, hx})
+      for (const double cy : {-hy, hy}) {
+        const double d = (Eigen::Vector2d(s.centre_x + cx, s.centre_y + cy) - base).norm();
+        if (d < kReachMin || d > kReachMax) return false;
+      }
+    for (const auto& o : seen.seg.objects) {
+      if (!o.robot) continue;
+      // The object's extent: a disc of its measured area (a square's half diagonal is 25 % more).
+      const double r = o.metric_area_m2 ? 0.8 * std::sqrt(*o.metric_area_m2) : 0.05;
+      const double dx = std::max(0.0, std::abs(o.robot->x() - s.centre_x) - hx);
+      const double dy = std::max(0.0, std::abs(o.robot->y() - s.centre_y) - hy);
+      if (std::hypot(dx, dy) < r + margin_m) return false;
+    }
+    return true;
+  };
+  if (free(wanted)) return wanted;
+  std::optional<sim::DrawingSheet> best;
+  double best_d = INFINITY;
+  for (double x = -scene.table_half_x; x <= scene.table_half_x; x += 0.01)
+    for (double y = -scene.table_half_y; y <= scene.table_half_y; y += 0.01) {
+      sim::DrawingSheet s = wanted;
+      s.centre_x = x, s.centre_y = y;
+      const double d = std::hypot(x - wanted.centre_x, y - wanted.centre_y);
+      if (d < best_d && free(s)) best = s, best_d = d;
+    }
+  return best;
+}
+
 std::pair<reconstruction::ShapeTarget, reconstruction::Canvas> drawing_target(const grounding::FeatureSchema& schema,
                                                                               const Eigen::VectorXd& features,
                                                                               const sim::DrawingSheet& sheet,
@@ -255,7 +290,11 @@ dialogue::Outcome SimRobot::imagine(const std::vector<std::string>& words) {
     if (mental.points.size() < 3) return {false, fmt::format("I cannot imagine '{}'", joined(words))};
     last_drawing_ = ArmDrawing{};
     last_drawing_->mental = mental;
-    last_drawing_ = draw_mental_model(*world_, mental, params_.drawing);
+    ArmDrawingParams drawing = params_.drawing;
+    const auto sheet = free_sheet(perceive(*world_, segmenter_), drawing.sheet, world_->scene());
+    if (!sheet) return {false, fmt::format("I imagined '{}' but the table has no free space to draw it", joined(words))};
+    drawing.sheet = *sheet;
+    last_drawing_ = draw_mental_model(*world_, mental, drawing);
   } catch (const InputError& e) {
     return {false, fmt::format("I imagined '{}' but {}", joined(words), e.what())};
   }

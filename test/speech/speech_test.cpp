@@ -8,6 +8,8 @@
 
 #include "ris/core/error.h"
 #include "ris/speech/audio.h"
+#include "ris/speech/audio_device.h"
+#include "ris/speech/endpointer.h"
 #include "ris/speech/grammar.h"
 #include "ris/speech/recognizer.h"
 #include "ris/speech/synthesizer.h"
@@ -142,6 +144,61 @@ TEST(Speech, AWordWithoutAPronunciationIsNamedOrGetsOneFromEspeak) {
   recognizer.set_grammar(CommandGrammar{{"blicket", "red"}, 2}.jsgf(), all);
   const Recognition r = recognizer.recognize(Synthesizer().speak("touch the red blicket"));
   EXPECT_EQ(r.text, "touch the red blicket") << r.message;
+}
+
+// A stream: quiet noise, a command, a pause, "yes", a click, and quiet again.
+TEST(Endpointing, CutsAStreamIntoItsUtterances) {
+  const Synthesizer synth;
+  const Audio command = resample(synth.speak("touch the red circle"), 16000), yes = resample(synth.speak("yes"), 16000);
+  std::mt19937 rng(2);
+  std::normal_distribution<double> hiss(0.0, 20.0);
+  std::vector<std::int16_t> stream;
+  auto quiet = [&](double s) {
+    for (int i = 0; i < int(s * 16000); ++i) stream.push_back(std::int16_t(hiss(rng)));
+  };
+  quiet(0.6);
+  stream.insert(stream.end(), command.samples.begin(), command.samples.end());
+  quiet(1.0);
+  stream.insert(stream.end(), yes.samples.begin(), yes.samples.end());
+  quiet(1.0);
+  for (int i = 0; i < 480; ++i) stream.push_back(std::int16_t(i % 2 ? 20000 : -20000));  // a 30 ms click
+  quiet(1.0);
+  Endpointer e(16000);
+  std::vector<Audio> found;
+  for (std::size_t at = 0; at < stream.size(); at += 1000) {
+    auto u = e.feed(stream.data() + at, std::min<std::size_t>(1000, stream.size() - at));
+    found.insert(found.end(), u.begin(), u.end());
+  }
+  if (auto last = e.finish()) found.push_back(*last);
+  ASSERT_EQ(found.size(), 2u) << "the click is too short to be speech";
+  EXPECT_NEAR(found[0].seconds(), command.seconds(), 0.8);
+  EXPECT_GT(found[0].seconds(), command.seconds() - 0.3);
+  Recognizer recognizer;
+  std::vector<std::string> all = {"red", "circle"};
+  all.insert(all.end(), command_words().begin(), command_words().end());
+  recognizer.set_grammar(CommandGrammar{{"red", "circle"}, 2}.jsgf(), all);
+  EXPECT_EQ(recognizer.recognize(found[0]).text, "touch the red circle");
+  EXPECT_EQ(recognizer.recognize(found[1]).text, "yes");
+  // An utterance still going at the end of the stream comes out of finish(); a long one is cut.
+  Endpointer open(16000);
+  EXPECT_TRUE(open.feed(command.samples.data(), command.samples.size() / 2).empty());
+  ASSERT_TRUE(open.finish());
+  EndpointParams p;
+  p.max_utterance_s = 0.5;
+  Endpointer cut(16000, p);
+  const auto pieces = cut.feed(command.samples.data(), command.samples.size());
+  EXPECT_GE(pieces.size(), 2u) << "a 1.5 s command in pieces of at most 0.5 s";
+  for (const auto& piece : pieces) EXPECT_LE(piece.seconds(), 0.5 + 1e-9);
+  p = {};
+  p.frame_s = 1.0;
+  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "frame_s");
+  RIS_EXPECT_THROW_MSG(Endpointer(4000), InputError, "4000 Hz");
+}
+
+TEST(SoundCard, AMissingDeviceIsNamed) {
+  RIS_EXPECT_THROW_MSG(AudioOutput("ris_no_such_device"), InputError, "sound card 'ris_no_such_device'");
+  RIS_EXPECT_THROW_MSG(AudioInput("ris_no_such_device"), InputError, "'ris_no_such_device'");
+  RIS_EXPECT_THROW_MSG(AudioInput("default", 4000), InputError, "4000 Hz");
 }
 
 }  // namespace

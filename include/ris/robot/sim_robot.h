@@ -115,6 +115,12 @@ class SimRobot : public dialogue::Robot {
   std::optional<ArmDrawing> last_drawing_;
 };
 
+/// Where to draw: `wanted` if no perceived object lies on it (with `margin_m`), else the nearest placement of
+/// the same size on a 1 cm grid that is free, on the table and within the arm's vertical reach (0.27 to
+/// 0.85 m from its base); nullopt when there is none.
+std::optional<sim::DrawingSheet> free_sheet(const Perception& seen, const sim::DrawingSheet& wanted,
+                                            const sim::TabletopScene& scene, double margin_m = 0.02);
+
 /// `cloud`'s teachings on the named features only (a sub-schema), for comparing feature sets on the same
 /// teachings. Throws InputError naming an unknown feature.
 grounding::SemanticPointCloud project(const grounding::SemanticPointCloud& cloud, const std::vector<std::string>& names);

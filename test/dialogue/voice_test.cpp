@@ -1,0 +1,92 @@
+// Speech around the State Machine: the grammar follows the dictionary, bad audio sends it back to the start.
+#include "ris/dialogue/voice.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace ris::dialogue {
+namespace {
+
+using Words = std::vector<std::string>;
+
+class Recorder : public Robot {
+ public:
+  std::vector<std::string> calls;
+  Outcome teach(const Words& w) override { return note("teach", w); }
+  Outcome touch(const std::vector<Words>& d) override { return note("touch", d.at(0)); }
+  Outcome imagine(const Words& w) override { return note("imagine", w); }
+
+ private:
+  Outcome note(const std::string& what, const Words& w) {
+    std::string s = what;
+    for (const auto& x : w) s += " " + x;
+    calls.push_back(s);
+    return {true, "done: " + s};
+  }
+};
+
+TEST(Voice, TheGrammarFollowsTheDictionaryAndTheRobotActsOnWhatItHears) {
+  Recorder robot;
+  StateMachine machine(robot, {.confirm = false});
+  Words known;
+  VoiceParams p;
+  p.vocabulary = {"red", "green", "circle", "square"};
+  VoiceSession voice(machine, [&] { return known; }, p);
+  EXPECT_EQ(voice.grammar_words(), (Words{"circle", "green", "red", "square"}));
+  EXPECT_NE(voice.jsgf().find("<word> = circle | green | red | square;"), std::string::npos) << voice.jsgf();
+  const speech::Synthesizer person;
+  const speech::Voice v{"en-us+m6", 160, 50};
+  Exchange x = voice.hear(person.speak("touch the red circle", v));
+  EXPECT_EQ(x.recognition.text, "touch the red circle");
+  ASSERT_EQ(robot.calls, (Words{"touch red circle"}));
+  EXPECT_TRUE(x.turn.acted);
+  EXPECT_GT(x.reply.seconds(), 0.5) << "the reply is spoken";
+  // "yellow" is not in the grammar: it cannot be heard until it is a known word.
+  x = voice.hear(person.speak("touch the yellow square", v));
+  EXPECT_NE(x.recognition.text, "touch the yellow square");
+  known = {"yellow"};  // taught meanwhile (by text, say)
+  x = voice.hear(person.speak("touch the yellow square", v));
+  EXPECT_EQ(x.recognition.text, "touch the yellow square");
+  EXPECT_EQ(robot.calls.back(), "touch yellow square");
+  EXPECT_NE(std::find(voice.grammar_words().begin(), voice.grammar_words().end(), "yellow"), voice.grammar_words().end());
+  // A word that cannot be spoken is left out and named, not fatal.
+  known = {"yellow", "r2d2"};
+  voice.refresh_grammar();
+  EXPECT_EQ(voice.grammar_words().size(), 5u);
+  EXPECT_EQ(voice.unpronounceable(), (Words{"r2d2"}));
+}
+
+TEST(Voice, BadAudioReturnsToTheInitialStateWithAReply) {
+  Recorder robot;
+  StateMachine machine(robot, {.confirm = true});
+  VoiceParams p;
+  p.vocabulary = {"red", "circle"};
+  VoiceSession voice(machine, {}, p);
+  const speech::Synthesizer person;
+  Exchange x = voice.hear(person.speak("touch the red circle"));
+  ASSERT_EQ(x.turn.state, State::confirming) << x.turn.reply;
+  EXPECT_EQ(x.turn.reply, "Did you say: touch the red circle?");
+  // Silence instead of yes: back to the start, nothing done.
+  x = voice.hear(speech::Audio{16000, std::vector<std::int16_t>(16000, 0)});
+  EXPECT_EQ(x.recognition.status, speech::RecognitionStatus::rejected_audio);
+  EXPECT_EQ(x.turn.state, State::initial);
+  EXPECT_NE(x.turn.reply.find("could not hear"), std::string::npos) << x.turn.reply;
+  EXPECT_TRUE(robot.calls.empty());
+  // Noise decodes to nothing in the grammar: rejected too.
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n(0.0, 3000.0);
+  speech::Audio noise{16000, {}};
+  for (int i = 0; i < 24000; ++i) noise.samples.push_back(std::int16_t(std::clamp(n(rng), -30000.0, 30000.0)));
+  x = voice.hear(noise);
+  EXPECT_NE(x.recognition.status, speech::RecognitionStatus::recognized) << x.recognition.text;
+  EXPECT_EQ(x.turn.state, State::initial);
+  // And the full exchange with "yes".
+  voice.hear(person.speak("touch the red circle"));
+  x = voice.hear(person.speak("yes"));
+  EXPECT_TRUE(x.turn.acted);
+  EXPECT_EQ(robot.calls, (Words{"touch red circle"}));
+}
+
+}  // namespace
+}  // namespace ris::dialogue

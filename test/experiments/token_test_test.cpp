@@ -1,0 +1,108 @@
+// The Token Test end to end: the layout, the protocol, the scores read from the fingertip, and the report.
+#include "ris/experiments/token_test.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "ris/core/error.h"
+#include "sim/sim_fixture.h"
+#include "support/test_util.h"
+
+namespace ris::experiments {
+namespace {
+
+using test::TempDir;
+
+class TokenTest : public test::MujocoTest {};
+
+TEST_F(TokenTest, TheLayoutHasTheTwentyTokensInFourRowsAndTheItemsTheirParts) {
+  const sim::TabletopScene a = token_test_scene(1), b = token_test_scene(2);
+  ASSERT_EQ(a.tokens.size(), 20u);
+  std::set<std::string> names;
+  for (const auto& t : a.tokens) {
+    names.insert(t.name);
+    const double reach = std::hypot(t.x, t.y - a.arm_base_y);
+    EXPECT_GT(reach, 0.27) << t.name;
+    EXPECT_LT(reach, 0.85) << t.name;
+  }
+  EXPECT_EQ(names.size(), 20u);
+  EXPECT_NE(a.tokens[0].colour + a.tokens[1].colour, b.tokens[0].colour + b.tokens[1].colour) << "shuffled by seed";
+  EXPECT_NE(a.camera_height, b.camera_height) << "the view too";
+  EXPECT_EQ(without_small_tokens(a).tokens.size(), 10u);
+  const auto& items = token_test_items();
+  ASSERT_EQ(items.size(), 23u);
+  EXPECT_EQ(items[7].text, "touch the yellow square");
+  EXPECT_TRUE(items[7].small_removed());
+  EXPECT_FALSE(items[11].small_removed());
+  EXPECT_EQ(items[22].part, 5);
+  TokenTestParams p;
+  p.items = 0;
+  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "items = 0");
+  p = {};
+  p.theta_mins = {-1};
+  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "theta_mins");
+  p = {};
+  p.show_distance_min_m = 2;
+  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "show distances");
+}
+
+// The figure CI keeps: every item, spoken and confirmed, at the default parameters (no seed below 22 of 23).
+TEST_F(TokenTest, ByVoiceTheRobotPassesTheTestAndImaginesTheTokenItNeverSaw) {
+  const TempDir dir;
+  TokenTestParams p;
+  p.theta_mins.clear(), p.omega_maxs.clear(), p.prior_scales.clear(), p.prior_weights.clear();
+  p.audio_dir = dir.path() / "audio";
+  const TokenTestResult r = run_token_test(p, dir.path() / "k.db");
+  ASSERT_EQ(r.training.size(), 19u) << "all but the small black circle";
+  for (const auto& t : r.training) EXPECT_TRUE(t.taught) << t.token;
+  ASSERT_EQ(r.ours.answers.size(), 23u);
+  std::cout << "Token Test seed 1 by voice: " << r.ours.predictor << " " << r.ours.score() << "/23, " << r.thesis.predictor
+            << " " << r.thesis.score() << "/23, WER " << 100.0 * r.word_errors / r.recognized_words << " %, "
+            << r.seconds << " s\n";
+  EXPECT_GE(r.ours.score(), 22.0);
+  EXPECT_EQ(r.thesis.answers.size(), 23u);
+  for (const auto& a : r.thesis.answers) EXPECT_TRUE(a.score == 0 || a.score == 0.5 || a.score == 1) << a.score;
+  EXPECT_LE(double(r.word_errors) / r.recognized_words, 0.02);
+  EXPECT_GT(r.utterances, 2 * (19 + 23)) << "every command and its yes";
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "audio" / "000_person.wav"));
+  // Items with the small tokens removed are answered among the large ones.
+  for (const auto& a : r.ours.answers) {
+    if (!a.item.small_removed()) continue;
+    for (const auto& t : a.touches) EXPECT_NE(t.first.find("large"), std::string::npos) << t.first;
+  }
+  ASSERT_TRUE(r.imagined);
+  EXPECT_EQ(r.imagined->drawn.status, sim::ActionStatus::done);
+  const auto files = write_token_test_report(r, dir.path() / "report");
+  for (const char* f : {"report.md", "scene.png", "setup.png", "training.png", "imagined.png", "token_test.json"})
+    EXPECT_TRUE(std::filesystem::exists(dir.path() / "report" / f)) << f;
+  // A store that already holds teachings is not a fresh start.
+  RIS_EXPECT_THROW_MSG(run_token_test(p, dir.path() / "k.db"), InputError, "already holds");
+}
+
+TEST_F(TokenTest, TheSweepsFillTheirTables) {
+  const TempDir dir;
+  TokenTestParams p;
+  p.speech = false;
+  p.confirm = false;
+  p.items = 4;
+  p.imagine = false;
+  p.theta_mins = {0.0, 0.1};
+  p.omega_maxs = {0.75};
+  p.prior_scales = {0.1};
+  p.prior_weights = {1.0, 4.0};
+  const TokenTestResult r = run_token_test(p, dir.path() / "k.db");
+  EXPECT_EQ(r.utterances, 19 + 4) << "as text, no confirmation asked";
+  ASSERT_EQ(r.enhanced_sweep.score.size(), 2u);
+  ASSERT_EQ(r.enhanced_sweep.score[0].size(), 1u);
+  EXPECT_EQ(r.enhanced_sweep.score[0][0], r.thesis.score()) << "the same parameters, the same commands";
+  ASSERT_EQ(r.ours_sweep.score.size(), 1u);
+  ASSERT_EQ(r.ours_sweep.score[0].size(), 2u);
+  EXPECT_EQ(r.ours_sweep.score[0][0], r.ours.score()) << "the defaults";
+  EXPECT_NE(r.enhanced_sweep.to_markdown(4).find("| Θ_min \\ ω_max | 0.75 |"), std::string::npos)
+      << r.enhanced_sweep.to_markdown(4);
+}
+
+}  // namespace
+}  // namespace ris::experiments

@@ -1,0 +1,187 @@
+// The whole robot in the simulated world: grounding from the gaze, touching by prediction and recognition,
+// imagining and drawing, and the errors a person can cause.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "ris/core/error.h"
+#include "ris/inference/predictor_factory.h"
+#include "ris/robot/sim_robot.h"
+#include "ris/vision/image_features.h"
+#include "sim/sim_fixture.h"
+#include "support/test_util.h"
+
+namespace ris::robot {
+namespace {
+
+using test::TempDir;
+
+class SimRobotTest : public test::MujocoTest {};
+
+sim::Token token(const std::string& colour, sim::TokenSize size, sim::TokenShape shape, double x, double y) {
+  sim::Token t;
+  t.colour = colour;
+  t.size = size;
+  t.shape = shape;
+  t.name = colour + (size == sim::TokenSize::small ? "_small_" : "_large_") + (shape == sim::TokenShape::disc ? "disc" : "square");
+  t.x = x;
+  t.y = y;
+  return t;
+}
+
+// A scene with one token under the camera (what "this is ..." grounds), at the given camera height.
+sim::TabletopScene shown(const sim::Token& t, double camera_height) {
+  sim::TabletopScene s;
+  s.camera_height = camera_height;
+  sim::Token u = t;
+  u.x = 0.01, u.y = -0.02;
+  s.tokens = {u};
+  return s;
+}
+
+TEST_F(SimRobotTest, MetricAreaKeepsATokensSizeAtAnyDistance) {
+  const sim::Token t = token("green", sim::TokenSize::large, sim::TokenShape::square, 0, 0);
+  for (const double h : {0.55, 0.8, 1.0}) {
+    sim::SimWorld world(shown(t, h));
+    vision::ImageSegmenter seg(sim::tabletop_segmentation());
+    const Perception p = perceive(world, seg);
+    ASSERT_TRUE(p.seg.gaze);
+    const auto& o = p.seg.objects[*p.seg.gaze];
+    ASSERT_TRUE(o.metric_area_m2);
+    EXPECT_NEAR(*o.metric_area_m2, 0.06 * 0.06, 0.06 * 0.06 * 0.04) << "camera at " << h << " m";
+    EXPECT_EQ(p.truth[*p.seg.gaze], t.name);
+    const Eigen::VectorXd f = vision::object_features(p.seg, *p.seg.gaze, token_features());
+    ASSERT_EQ(f.size(), 7);
+    EXPECT_NEAR(f[1], 1.0, 0.03) << "a square's rectangularity";
+  }
+  vision::ImageSegmentation none;
+  none.width = 64, none.height = 48;
+  none.objects.resize(1);
+  none.objects[0].features = Eigen::VectorXd::Zero(vision::kImageFeatureCount);
+  RIS_EXPECT_THROW_MSG(vision::object_features(none, 0, {"metric_area"}), InputError, "depth");
+  RIS_EXPECT_THROW_MSG(vision::object_features(none, 0, {"weight"}), InputError, "'weight'");
+  RIS_EXPECT_THROW_MSG(vision::object_features(none, 3, {"area"}), InputError, "object 3");
+}
+
+TEST_F(SimRobotTest, LearnsFromTheGazeTouchesWhatTheWordsDescribeAndSaysWhyNot) {
+  const TempDir dir;
+  grounding::Store store(dir.path() / "k.db");
+  auto predictor = inference::make_predictor("contextual");
+  const std::vector<sim::Token> tokens = {
+      token("red", sim::TokenSize::large, sim::TokenShape::disc, -0.12, 0.05),
+      token("red", sim::TokenSize::small, sim::TokenShape::square, 0.0, 0.05),
+      token("green", sim::TokenSize::large, sim::TokenShape::square, 0.12, 0.05),
+      token("green", sim::TokenSize::small, sim::TokenShape::disc, 0.0, -0.08),
+  };
+  sim::TabletopScene table;
+  table.tokens = tokens;
+  sim::SimWorld world(table);
+  SimRobot robot(world, store, *predictor);
+  // Nothing known yet.
+  EXPECT_FALSE(robot.touch({{"red"}}).ok);
+  EXPECT_FALSE(robot.imagine({"red"}).ok);
+  // Each token shown alone at its own distance.
+  double h = 0.6;
+  for (const auto& t : tokens) {
+    sim::SimWorld view(shown(t, h += 0.1));
+    robot.set_world(view);
+    const dialogue::Outcome o = robot.teach(sim::token_words(t));
+    EXPECT_TRUE(o.ok) << o.report;
+  }
+  EXPECT_EQ(store.cloud().pushes().size(), tokens.size());
+  EXPECT_EQ(store.cloud().word_count(), 6u);  // red green large small circle square
+  robot.set_world(world);
+  // Combinations never shown together: "red circle" (only the large one), "small circle" and "green square".
+  const dialogue::Outcome o = robot.touch({{"red", "circle"}, {"green", "square"}});
+  ASSERT_TRUE(o.ok) << o.report;
+  ASSERT_EQ(robot.last_touch().size(), 2u);
+  EXPECT_EQ(robot.last_touch()[0].touched, "red_large_disc");
+  EXPECT_EQ(robot.last_touch()[1].touched, "green_large_square");
+  EXPECT_EQ(robot.last_touch()[0].perception.truth[robot.last_touch()[0].ranking.matches[0].index], "red_large_disc");
+  // The second presentation touches the next-ranked object.
+  const dialogue::Outcome again = robot.touch_next(0);
+  EXPECT_TRUE(again.ok) << again.report;
+  EXPECT_NE(robot.last_touch()[0].touched, "red_large_disc");
+  EXPECT_EQ(robot.last_touch()[0].rank, 1u);
+  RIS_EXPECT_THROW_MSG(robot.touch_next(5), InputError, "touch_next(5)");
+  // An unknown word is said, with the nearest known ones; nothing moves.
+  const dialogue::Outcome unknown = robot.touch({{"blue", "circle"}});
+  EXPECT_FALSE(unknown.ok);
+  EXPECT_NE(unknown.report.find("blue"), std::string::npos) << unknown.report;
+  EXPECT_TRUE(robot.last_touch().empty());
+  // An empty table: nothing to touch or name.
+  sim::SimWorld empty{sim::TabletopScene{}};
+  robot.set_world(empty);
+  EXPECT_EQ(robot.touch({{"red"}}).report, "I see nothing to touch");
+  EXPECT_EQ(robot.teach({"red"}).report, "I see nothing to name");
+  EXPECT_EQ(store.cloud().pushes().size(), tokens.size()) << "a failed teaching pushes nothing";
+  // It imagines the one it was never shown and draws it there.
+  const dialogue::Outcome imagined = robot.imagine({"small", "green", "square"});
+  ASSERT_TRUE(imagined.ok) << imagined.report;
+  ASSERT_TRUE(robot.last_drawing());
+  const auto& m = robot.last_drawing()->mental;
+  EXPECT_EQ(robot.last_drawing()->drawn.status, sim::ActionStatus::done);
+  const auto area = std::find(m.names.begin(), m.names.end(), "area") - m.names.begin();
+  ASSERT_LT(std::size_t(area), m.names.size());
+  EXPECT_NEAR(m.achieved[area], m.target[area], 0.25 * m.target[area]) << "the imagined size";
+  EXPECT_NEAR(m.target[area], 0.04 * 0.04 * 500 * 500, 0.3 * 0.04 * 0.04 * 500 * 500) << "a small square at 500 px/m";
+}
+
+TEST_F(SimRobotTest, ReadOnlyKnowledgeAndSchemasAreChecked) {
+  const TempDir dir;
+  grounding::Store store(dir.path() / "k.db");
+  store.set_schema(grounding::FeatureSchema({{"x", "m", 0, 1, false}}));
+  auto predictor = inference::make_predictor("contextual");
+  sim::SimWorld world{sim::TabletopScene{}};
+  RIS_EXPECT_THROW_MSG(SimRobot(world, store, *predictor), InputError, "holds the features x");
+  SimRobotParams bad;
+  bad.recognition_features = {"area"};
+  RIS_EXPECT_THROW_MSG(bad.validate(), InputError, "'area' is not among");
+  bad = {};
+  bad.canvas_px_per_m = 5;
+  RIS_EXPECT_THROW_MSG(bad.validate(), InputError, "canvas_px_per_m");
+  const grounding::SemanticPointCloud knowledge = [&] {
+    grounding::SemanticPointCloud c;
+    c.set_schema(vision::select_schema(vision::object_feature_schema(640, 480), token_features()));
+    return c;
+  }();
+  SimRobot reader(world, knowledge, *predictor);
+  EXPECT_EQ(reader.teach({"red"}).report, "I cannot learn in this session: my knowledge is read-only");
+}
+
+TEST_F(SimRobotTest, DrawingsGoWhereTheTableIsFreeAndTargetsFitTheCanvas) {
+  sim::TabletopScene scene;
+  Perception seen;
+  seen.seg.objects.resize(1);
+  seen.seg.objects[0].robot = Eigen::Vector3d(0.0, 0.05, scene.table_height);
+  seen.seg.objects[0].metric_area_m2 = 0.0036;
+  const sim::DrawingSheet wanted{0.0, 0.05, 0.2, 0.2};
+  const auto moved = free_sheet(seen, wanted, scene);
+  ASSERT_TRUE(moved);
+  EXPECT_GT(std::hypot(moved->centre_x, moved->centre_y - 0.05), 0.1) << "off the object";
+  const Perception nothing;
+  const auto stays = free_sheet(nothing, wanted, scene);
+  ASSERT_TRUE(stays);
+  EXPECT_EQ(stays->centre_y, 0.05);
+  EXPECT_FALSE(free_sheet(nothing, {0, 0, 2.0, 2.0}, scene)) << "larger than the table";
+  // Image features keep the image's canvas; a metric area becomes pixels on the sheet's.
+  const auto schema = vision::select_schema(vision::object_feature_schema(640, 480), {"metric_area", "rectangularity", "arc"});
+  const auto [target, canvas] = drawing_target(schema, Eigen::Vector3d(0.0016, 0.8, 50.0), wanted, 500.0);
+  EXPECT_EQ(canvas.width, 100);
+  EXPECT_EQ(target.names, (std::vector<std::string>{"area", "rectangularity"})) << "the arc is in image pixels";
+  EXPECT_NEAR(target.values[0], 400.0, 1e-9);
+  const auto image = vision::select_schema(vision::image_feature_schema(320, 240), {"centroid_x", "centroid_y", "area"});
+  EXPECT_EQ(drawing_target(image, Eigen::Vector3d(1, 2, 3), wanted, 500.0).second.width, 320);
+  const auto projected = [&] {
+    grounding::SemanticPointCloud c;
+    c.set_schema(vision::select_schema(vision::object_feature_schema(640, 480), {"metric_area", "v_mean"}));
+    c.push({"dark"}, Eigen::Vector2d(0.001, 20.0));
+    return project(c, {"v_mean"});
+  }();
+  ASSERT_EQ(projected.pushes().size(), 1u);
+  EXPECT_EQ(projected.pushes()[0].features[0], 20.0);
+  EXPECT_EQ(projected.schema()[0].name, "v_mean");
+}
+
+}  // namespace
+}  // namespace ris::robot
