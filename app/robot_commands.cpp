@@ -82,6 +82,8 @@ void register_token_test(CLI::App& app) {
     };
     std::optional<experiments::TokenTestResult> first;
     std::vector<double> ours, thesis;
+    std::vector<std::string> wer;  // per seed, "" as text
+    int words = 0, word_errors = 0;
     std::vector<nlohmann::json> per_seed;
     for (std::size_t k = 0; k < seeds.size(); ++k) {
       experiments::TokenTestParams p = params;
@@ -103,17 +105,24 @@ void register_token_test(CLI::App& app) {
       if (k > 0) remove_store(db);
       ours.push_back(r.ours.score());
       thesis.push_back(r.thesis.score());
-      per_seed.push_back({{"seed", p.seed}, {"ours", r.ours.score()}, {"thesis", r.thesis.score()}, {"seconds", r.seconds}});
+      words += r.recognized_words, word_errors += r.word_errors;
+      wer.push_back(r.recognized_words ? fmt::format("{}/{}", r.word_errors, r.recognized_words) : "");
+      per_seed.push_back({{"seed", p.seed}, {"ours", r.ours.score()}, {"thesis", r.thesis.score()}, {"seconds", r.seconds},
+                          {"word_errors", r.word_errors}, {"words", r.recognized_words}});
       if (k == 0) first = std::move(r);
     }
     const double of = double(first->ours.answers.size());
     std::string seeds_md;
     if (seeds.size() > 1) {
-      seeds_md = fmt::format("## Over {} seeds\n\n| seed | {} | {} |\n|---|---|---|\n", seeds.size(), first->ours.predictor,
-                             first->thesis.predictor);
-      for (std::size_t k = 0; k < seeds.size(); ++k) seeds_md += fmt::format("| {} | {:g} | {:g} |\n", seeds[k], ours[k], thesis[k]);
-      seeds_md += fmt::format("| median | {:g} | {:g} |\n| lowest | {:g} | {:g} |\n", median(ours), median(thesis),
+      seeds_md = fmt::format("## Over {} seeds\n\n| seed | {} | {} | words misheard |\n|---|---|---|---|\n", seeds.size(),
+                             first->ours.predictor, first->thesis.predictor);
+      for (std::size_t k = 0; k < seeds.size(); ++k)
+        seeds_md += fmt::format("| {} | {:g} | {:g} | {} |\n", seeds[k], ours[k], thesis[k], wer[k]);
+      seeds_md += fmt::format("| median | {:g} | {:g} | |\n| lowest | {:g} | {:g} | |\n", median(ours), median(thesis),
                               *std::min_element(ours.begin(), ours.end()), *std::min_element(thesis.begin(), thesis.end()));
+      if (words > 0)
+        seeds_md += fmt::format("\nSpeech over all seeds: {} word errors in {} words (WER {:.2f} %).\n", word_errors, words,
+                                100.0 * word_errors / words);
     }
     const auto files = experiments::write_token_test_report(*first, out, seeds_md);
     if (a->json) {
@@ -128,10 +137,14 @@ void register_token_test(CLI::App& app) {
     for (std::size_t k = 0; k < seeds.size(); ++k)
       std::cout << fmt::format("seed {}: {} {:g}/{:g}, {} {:g}/{:g}\n", seeds[k], first->ours.predictor, ours[k], of,
                                first->thesis.predictor, thesis[k], of);
-    if (seeds.size() > 1)
+    if (seeds.size() > 1) {
       std::cout << fmt::format("median {:g} (lowest {:g}) vs {:g} (lowest {:g})\n", median(ours),
                                *std::min_element(ours.begin(), ours.end()), median(thesis),
                                *std::min_element(thesis.begin(), thesis.end()));
+      if (words > 0)
+        std::cout << fmt::format("speech over all seeds: WER {:.2f} % ({} of {} words)\n", 100.0 * word_errors / words,
+                                 word_errors, words);
+    }
     if (first->params.speech && first->recognized_words > 0)
       std::cout << fmt::format("speech: WER {:.2f} % over {} words, real-time factor {:.3f}\n",
                                100.0 * first->word_errors / first->recognized_words, first->recognized_words,
@@ -150,7 +163,7 @@ struct SessionArgs {
   bool confirm = false;
   std::string say_dir;  // WAV of each reply
   std::string out = "out/shell";  // imagined images
-  bool speak = false;   // replies to the sound card
+  std::string speak = "off";      // replies to the sound card: on, off, auto (when there is one)
 };
 
 void add_session_options(CLI::App& c, SessionArgs& a) {
@@ -158,8 +171,11 @@ void add_session_options(CLI::App& c, SessionArgs& a) {
   add_predict_options(c, a.predict);
   c.add_option("--scene", a.scene, kSceneHelp)->capture_default_str();
   c.add_option("--out", a.out, "Folder for the images of what the robot imagines")->capture_default_str();
-  c.add_option("--say-dir", a.say_dir, "Write each reply, spoken by espeak-ng, as a WAV file in this folder");
-  c.add_flag("--speak", a.speak, "Play each reply on the sound card (ALSA 'default')");
+  c.add_option("--say-dir", a.say_dir, "Write each reply, spoken by espeak-ng, as a WAV file in this folder")
+      ->capture_default_str();
+  c.add_option("--speak", a.speak, "Play each reply on the sound card (ALSA 'default'): on, off, or auto (when there is one)")
+      ->check(CLI::IsMember({"on", "off", "auto"}))
+      ->capture_default_str();
 }
 
 // A robot in its world, its State Machine, and the replies' voice.
@@ -190,7 +206,14 @@ struct Session {
       std::filesystem::create_directories(a.say_dir, ec);
       if (ec) throw InputError(fmt::format("--say-dir '{}': {}", a.say_dir, ec.message()));
     }
-    if (a.speak) output.emplace();
+    if (a.speak == "on") output.emplace();
+    if (a.speak == "auto") {
+      try {
+        output.emplace();
+      } catch (const InputError& e) {
+        std::cerr << "no sound card, the replies are not played: " << e.what() << "\n";
+      }
+    }
   }
   // Prints the reply, and speaks it where asked.
   void reply(const dialogue::Turn& t) {
@@ -249,6 +272,9 @@ struct ListenArgs {
 
 void register_listen(CLI::App& app) {
   auto a = std::make_shared<SessionArgs>();
+  a->out = "out/listen";
+  a->say_dir = "out/listen/replies";
+  a->speak = "auto";
   auto l = std::make_shared<ListenArgs>();
   CLI::App* c = app.add_subcommand("listen", "Speak to the robot: WAV files (one utterance each), a raw PCM stream, or "
                                              "the microphone; it recognizes (PocketSphinx), acts and replies");
@@ -266,6 +292,8 @@ void register_listen(CLI::App& app) {
     if (l->mic.empty()) l->mic = "default";
     const int sources = int(!l->wavs.empty()) + int(!l->raw.empty()) + int(l->use_mic);
     if (sources != 1) throw InputError("ris listen: give WAV files, --raw or --mic (one of them)");
+    std::optional<speech::AudioInput> mic;
+    if (l->use_mic) mic.emplace(l->mic, l->rate);  // a missing microphone is said before anything else
     Session s(*a);
     dialogue::VoiceSession voice(s.machine, [&s] {
       std::vector<std::string> w;
@@ -301,9 +329,7 @@ void register_listen(CLI::App& app) {
     if (!l->raw.empty() || l->use_mic) {
       speech::Endpointer endpointer(l->rate);
       std::ifstream file;
-      std::optional<speech::AudioInput> mic;
-      if (l->use_mic) mic.emplace(l->mic, l->rate);
-      else if (l->raw != "-") {
+      if (!mic && l->raw != "-") {
         file.open(l->raw, std::ios::binary);
         if (!file) throw InputError(fmt::format("--raw '{}' cannot be read", l->raw));
       }

@@ -418,21 +418,25 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
   const grounding::SemanticPointCloud thesis_knowledge = robot::project(store.cloud(), robot::thesis_token_features());
   r.enhanced_sweep = {"Θ_min", "ω_max", params.theta_mins, params.omega_maxs, {}};
   r.ours_sweep = {"prior_scale", "prior_weight", params.prior_scales, params.prior_weights, {}};
-  std::vector<SweepPoint> configs = {{"enhanced", params.config, true}};
-  for (const double theta : params.theta_mins)
-    for (const double omega : params.omega_maxs) {
-      inference::PredictorConfig c = params.config;
-      c.enhanced.theta_min = theta;
-      c.enhanced.omega_max = omega;
-      configs.push_back({"enhanced", c, true});
-    }
-  for (const double scale : params.prior_scales)
-    for (const double weight : params.prior_weights) {
-      inference::PredictorConfig c = params.config;
-      c.contextual.prior_scale = scale;
-      c.contextual.prior_weight = weight;
-      configs.push_back({"contextual", c, false});
-    }
+  std::vector<SweepPoint> configs;
+  // Row-major cells of a table, each the defaults with its row and column values set.
+  auto grid = [&](const SweepTable& table, const std::string& name, bool thesis_features,
+                  const std::function<void(inference::PredictorConfig&, double, double)>& set) {
+    for (const double row : table.rows)
+      for (const double column : table.columns) {
+        inference::PredictorConfig c = params.config;
+        set(c, row, column);
+        configs.push_back({name, c, thesis_features});
+      }
+  };
+  grid(r.enhanced_sweep, "enhanced", true, [](inference::PredictorConfig& c, double theta, double omega) {
+    c.enhanced.theta_min = theta;
+    c.enhanced.omega_max = omega;
+  });
+  grid(r.ours_sweep, "contextual", false, [](inference::PredictorConfig& c, double scale, double weight) {
+    c.contextual.prior_scale = scale;
+    c.contextual.prior_weight = weight;
+  });
   const unsigned threads = params.threads ? unsigned(params.threads) : std::max(1u, std::thread::hardware_concurrency());
   say(fmt::format("answering with {} other predictors and parameter sets on {} threads", configs.size(), threads));
   {
@@ -447,7 +451,6 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
                                      params.config.enhanced.theta_min, params.config.enhanced.omega_max);
     say(fmt::format("{}: {:g}/{}", r.thesis.predictor, r.thesis.score(), items.size()));
   }
-  configs.erase(configs.begin());
   if (!configs.empty()) {
     TokenTestParams p = params;
     p.threads = int(threads);
