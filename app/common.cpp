@@ -41,7 +41,7 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text) {
 // "random[:SEED]", "token-test[:SEED]" or a JSON file.
 sim::TabletopScene load_scene(const std::string& spec) {
   for (const std::string kind : {"random", "token-test"}) {
-    if (spec.rfind(kind, 0) != 0) continue;
+    if (spec != kind && spec.rfind(kind + ":", 0) != 0) continue;  // "token-test-scene.json" is a file
     std::uint64_t seed = 1;
     if (spec.size() > kind.size()) {
       const auto s = spec[kind.size()] == ':' ? whole_number(spec.substr(kind.size() + 1)) : std::nullopt;

@@ -28,9 +28,6 @@ struct SpatialCmd {
   std::string config_file;
 };
 
-// A whole decimal number, all of `text`, or nullopt.
-
-
 struct DrawingCmd {
   std::uint64_t seed = 1;
   bool json = false;

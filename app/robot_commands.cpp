@@ -286,7 +286,8 @@ void register_listen(CLI::App& app) {
       ->default_str("default");
   c->add_option("--seconds", l->seconds, "Stop listening to the microphone after this long [s] (0: until Ctrl-C)")
       ->check(CLI::NonNegativeNumber);
-  c->add_flag("--confirm", a->confirm, "Repeat each command and wait for yes or no (the thesis' dialogue)");
+  a->confirm = true;  // a recognizer bound to a grammar always finds its nearest sentence: check before acting
+  c->add_flag("!--no-confirm", a->confirm, "Act without repeating each command and waiting for yes or no");
   c->callback([a, l, c] {
     l->use_mic = c->count("--mic") > 0;
     if (l->mic.empty()) l->mic = "default";

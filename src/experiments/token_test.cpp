@@ -87,7 +87,11 @@ class Person {
       t = say(text);
       if (t.state == dialogue::State::confirming) {
         if (t.heard.text != expected) {
-          say("no");
+          // Heard wrong: "no", and say it again. A "no" misheard as "yes" makes the robot act on what it
+          // misheard; that is what happened, and it is what gets scored.
+          const std::string misheard = t.heard.text;
+          const dialogue::Turn refused = say("no");
+          if (refused.acted) return {refused, misheard};
           continue;
         }
         const std::string heard = t.heard.text;
@@ -106,6 +110,15 @@ class Person {
   dialogue::VoiceSession* voice_;
   TokenTestResult& r_;
   speech::Synthesizer synth_;
+};
+
+// The State Machine's robot: the learning one during the training, the read-only one during the test.
+struct Forward : dialogue::Robot {
+  dialogue::Robot* to;
+  explicit Forward(dialogue::Robot* r) : to(r) {}
+  dialogue::Outcome teach(const std::vector<std::string>& w) override { return to->teach(w); }
+  dialogue::Outcome touch(const std::vector<std::vector<std::string>>& d) override { return to->touch(d); }
+  dialogue::Outcome imagine(const std::vector<std::string>& w) override { return to->imagine(w); }
 };
 
 // Scores the robot's last touch against what the item asked, giving the second presentation when needed.
@@ -137,8 +150,7 @@ TokenTestAnswer score_item(robot::SimRobot& robot, const sim::TabletopScene& sce
     for (std::size_t i = 0; i < a.touches.size(); ++i) {
       TokenTouch& t = a.touches[i];
       if (t.first_right) continue;
-      if (i < robot.last_touch().size()) {
-        robot.touch_next(i);
+      if (i < robot.last_touch().size() && robot.touch_next(i).ok) {
         t.second = robot.last_touch()[i].touched;
         t.second_right = right_touch(scene, asked[i], t.second);
       }
@@ -166,7 +178,7 @@ TokenTestRun answer_as_text(robot::SimRobot& robot, inference::Predictor& predic
   return run;
 }
 
-// Each parameter set answers the heard commands in worlds of its own; the sets are shared out over threads.
+// Each thread answers its share of the parameter sets in worlds of its own, reset for every set.
 // A parameter set: the predictor, its parameters, and the features it answers on.
 struct SweepPoint {
   std::string predictor;
@@ -190,6 +202,7 @@ std::vector<double> sweep(const std::vector<SweepPoint>& configs, const groundin
       thesis_params.features = thesis_params.recognition_features = robot::thesis_token_features();
       for (std::size_t k = next++; k < configs.size(); k = next++) {
         auto p = inference::make_predictor(configs[k].predictor, configs[k].config);
+        full.reset(full.home()), large.reset(large.home());  // every cell starts from the same state
         auto& robot = configs[k].thesis_features ? thesis : ours;
         if (!robot) {
           if (configs[k].thesis_features) robot.emplace(full, thesis_knowledge, *p, thesis_params);
@@ -204,10 +217,11 @@ std::vector<double> sweep(const std::vector<SweepPoint>& configs, const groundin
     }
   };
   const unsigned n = std::max(1u, std::min<unsigned>(unsigned(params.threads), unsigned(configs.size())));
-  std::vector<std::thread> threads;
-  for (unsigned t = 1; t < n; ++t) threads.emplace_back(work);
-  work();
-  for (auto& t : threads) t.join();
+  {
+    std::vector<std::jthread> threads;
+    for (unsigned t = 1; t < n; ++t) threads.emplace_back(work);
+    work();
+  }
   if (failure) std::rethrow_exception(failure);
   return scores;
 }
@@ -349,8 +363,9 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
   auto predictor = inference::make_predictor(params.predictor, params.config);
   std::optional<sim::SimWorld> shown;  // the training view of one token
   sim::SimWorld full(r.scene), large(without_small_tokens(r.scene));
-  robot::SimRobot robot(full, store, *predictor, params.robot);
-  dialogue::StateMachine machine(robot, {.confirm = params.confirm});
+  robot::SimRobot teacher(full, store, *predictor, params.robot);  // learns during the training
+  Forward acting{&teacher};
+  dialogue::StateMachine machine(acting, {.confirm = params.confirm});
   std::optional<dialogue::VoiceSession> voice;
   if (params.speech) {
     dialogue::VoiceParams vp;
@@ -379,7 +394,7 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
     view.tokens = {t};
     shown.reset();
     shown.emplace(view);
-    robot.set_world(*shown);
+    teacher.set_world(*shown);
     TokenTestTraining tr;
     tr.token = t.name;
     tr.distance_m = view.camera_height - sim::Token::kThickness;
@@ -397,7 +412,11 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
   }
   shown.reset();
 
-  // Test: items 1..N, spoken (or typed), confirmed, touched and scored.
+  // Test: items 1..N, spoken (or typed), confirmed, touched and scored, by a robot that knows what the training
+  // taught and learns nothing more (a misheard "this is ..." changes nothing).
+  const grounding::SemanticPointCloud trained = store.cloud();
+  robot::SimRobot robot(full, trained, *predictor, params.robot);
+  acting.to = &robot;
   std::vector<TokenTestItem> items(token_test_items().begin(), token_test_items().begin() + params.items);
   r.ours.predictor = predictor->name();
   std::vector<std::string> heard;
@@ -405,7 +424,7 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
     sim::SimWorld& world = item.small_removed() ? large : full;
     robot.set_world(world);
     const auto [turn, as_heard] = person.command(item.text);
-    heard.push_back(as_heard.empty() ? item.text : as_heard);
+    heard.push_back(as_heard);  // "" when never understood: the other predictors get nothing either
     r.ours.answers.push_back(score_item(robot, world.scene(), item, as_heard, turn.outcome, turn.acted));
     const auto& a = r.ours.answers.back();
     say(fmt::format("item {:2d} '{}': heard '{}', {} → score {:g}", item.number, item.text, as_heard, a.reply, a.score));
@@ -415,7 +434,7 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
   // The thesis' enhanced predictor at its best parameters, on the same commands as heard and the thesis' five
   // features of the same teachings; ris' predictor on those five too; then Tables 7.5 / 7.6: Θ_min × ω_max for
   // the enhanced predictor and prior_scale × prior_weight for ris'.
-  const grounding::SemanticPointCloud thesis_knowledge = robot::project(store.cloud(), robot::thesis_token_features());
+  const grounding::SemanticPointCloud thesis_knowledge = robot::project(trained, robot::thesis_token_features());
   r.enhanced_sweep = {"Θ_min", "ω_max", params.theta_mins, params.omega_maxs, {}};
   r.ours_sweep = {"prior_scale", "prior_weight", params.prior_scales, params.prior_weights, {}};
   std::vector<SweepPoint> configs;
@@ -454,7 +473,7 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
   if (!configs.empty()) {
     TokenTestParams p = params;
     p.threads = int(threads);
-    const std::vector<double> scores = sweep(configs, store.cloud(), thesis_knowledge, p, items, heard, r.scene);
+    const std::vector<double> scores = sweep(configs, trained, thesis_knowledge, p, items, heard, r.scene);
     std::size_t k = 0;
     for (auto* table : {&r.enhanced_sweep, &r.ours_sweep})
       for (std::size_t i = 0; i < table->rows.size(); ++i) {
@@ -490,6 +509,7 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
     const auto [turn, as_heard] = person.command("imagine a small black circle");
     r.imagine_reply = turn.reply;
     if (robot.last_drawing()) r.imagined = *robot.last_drawing();
+    if (robot.last_mental()) r.imagined_mental = *robot.last_mental();
     say(fmt::format("imagine '{}': {}", as_heard, turn.reply));
   }
   r.seconds = since(start);
@@ -513,7 +533,12 @@ nlohmann::json TokenTestResult::to_json() const {
     return nlohmann::json{{"rows", s.row_name}, {"columns", s.column_name}, {"row_values", s.rows},
                           {"column_values", s.columns}, {"score", s.score}};
   };
+  nlohmann::json shown = nlohmann::json::array();
+  for (const auto& t : training)
+    shown.push_back({{"token", t.token}, {"said", t.said}, {"heard", t.heard}, {"taught", t.taught},
+                     {"distance_m", t.distance_m}});
   nlohmann::json j = {{"seed", params.seed},
+                      {"training", shown},
                       {"speech", params.speech},
                       {"items", ours.answers.size()},
                       {"ours", run_json(ours)},
@@ -550,23 +575,21 @@ std::vector<std::filesystem::path> write_token_test_report(const TokenTestResult
   while (!row.empty() && row.size() < 5) row.push_back(cv::Mat(130, 150, CV_8UC3, cv::Scalar(255, 255, 255)));
   if (!row.empty()) rows.push_back(hstack(row));
   if (!rows.empty()) out.image("training.png", vstack(rows));
-  if (r.imagined) {
+  if (r.imagined || r.imagined_mental) {
     // The mental image on a light background (a black token is drawn dark), the scan of the arm's drawing, and the
     // camera's view of the table.
-    cv::Mat mental = r.imagined->mental.image.clone();
-    cv::Mat mask;
-    cv::inRange(mental, cv::Scalar(0, 0, 0), cv::Scalar(0, 0, 0), mask);
-    mental.setTo(cv::Scalar(235, 235, 235), mask);
-    cv::Mat capture = r.imagined->capture.clone();
-    cv::inRange(capture, cv::Scalar(0, 0, 0), cv::Scalar(0, 0, 0), mask);
-    capture.setTo(cv::Scalar(235, 235, 235), mask);
     const int h = 240;
-    auto sized = [&](const cv::Mat& m) {
-      cv::Mat o;
-      cv::resize(m, o, {std::max(1, m.cols * h / std::max(1, m.rows)), h}, 0, 0, cv::INTER_NEAREST);
-      return o;
-    };
-    out.image("imagined.png", hstack({sized(mental), sized(capture), sized(r.imagined->camera)}));
+    std::vector<cv::Mat> panels;
+    for (const cv::Mat* m : {&(r.imagined ? r.imagined->mental : *r.imagined_mental).image,
+                             r.imagined ? &r.imagined->capture : nullptr, r.imagined ? &r.imagined->camera : nullptr}) {
+      if (!m || m->empty()) continue;
+      cv::Mat panel = m->clone(), mask;
+      cv::inRange(panel, cv::Scalar(0, 0, 0), cv::Scalar(0, 0, 0), mask);  // the black canvas made light
+      panel.setTo(cv::Scalar(235, 235, 235), mask);
+      cv::resize(panel, panel, {std::max(1, panel.cols * h / std::max(1, panel.rows)), h}, 0, 0, cv::INTER_NEAREST);
+      panels.push_back(panel);
+    }
+    if (!panels.empty()) out.image("imagined.png", hstack(panels));
   }
 
   std::string md = fmt::format("# The Token Test (thesis 7.5), seed {}\n\n", r.params.seed);
@@ -613,12 +636,13 @@ std::vector<std::filesystem::path> write_token_test_report(const TokenTestResult
     md += fmt::format("\n## ris' contextual predictor over prior_scale × prior_weight (score of {:g})\n\n", of);
     md += r.ours_sweep.to_markdown(of);
   }
-  if (r.imagined || !r.imagine_reply.empty()) {
+  if (r.imagined_mental || !r.imagine_reply.empty()) {
     md += fmt::format("\n## The small black circle, never shown\n\n\"imagine a small black circle\": {}\n\n", r.imagine_reply);
-    if (r.imagined) {
-      md += "Mental image, the arm's drawing (scanned), and the camera's view of the table:\n\n![imagined](imagined.png)\n\n";
-      md += "| feature | target | mental image |\n|---|---|---|\n";
-      const auto& m = r.imagined->mental;
+    if (r.imagined_mental) {
+      md += r.imagined ? "Mental image, the arm's drawing (scanned), and the camera's view of the table:\n\n"
+                       : "Mental image (the arm could not draw it):\n\n";
+      md += "![imagined](imagined.png)\n\n| feature | target | mental image |\n|---|---|---|\n";
+      const auto& m = *r.imagined_mental;
       for (std::size_t i = 0; i < m.names.size(); ++i)
         md += fmt::format("| {} | {:.3f} | {} |\n", m.names[i], m.target[Eigen::Index(i)],
                           m.achieved.size() ? fmt::format("{:.3f}", m.achieved[Eigen::Index(i)]) : "—");

@@ -42,9 +42,11 @@ ArmDrawing draw_mental_model(sim::SimWorld& world, const reconstruction::Reconst
   q.mental = mental;
   world.set_ink_colour(mental.fill);
   q.drawn = world.draw({stroke_on_sheet(mental, params.sheet)}, params.sheet, params.draw);
-  if (q.drawn.status != sim::ActionStatus::done)
+  if (q.drawn.status != sim::ActionStatus::done) {
+    world.move_to(world.home());
     throw InputError(fmt::format("drawing: the arm could not draw ({}): {}", sim::to_string(q.drawn.status),
                                  q.drawn.message));
+  }
   world.move_to(world.home());
   // The camera's view of the sheet (its corners projected, with a margin).
   const vision::Frame& frame = world.render();

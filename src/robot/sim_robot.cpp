@@ -115,21 +115,28 @@ dialogue::Outcome SimRobot::teach(const std::vector<std::string>& words) {
   try {
     const Eigen::VectorXd f = vision::object_features(seen.seg, *seen.seg.gaze, params_.features);
     store_->push(words, f, {"ris robot: this is", "", ""});
-  } catch (const InputError& e) {
+  } catch (const std::exception& e) {  // bad features, or the store refused (nothing was committed)
     return {false, fmt::format("I could not learn that: {}", e.what())};
   }
   return {true, fmt::format("I learned: {}", joined(words))};
 }
 
 std::optional<dialogue::Outcome> SimRobot::touch_rank(TouchAttempt& a, std::size_t rank) {
+  a.rank = rank;
+  a.touch = {};
+  a.touched.clear();
+  a.executed = true;
   if (rank >= a.ranking.matches.size())
     return dialogue::Outcome{false, fmt::format("I see no other object for '{}'", joined(a.words))};
   const auto& object = a.perception.seg.objects[a.ranking.matches[rank].index];
-  if (!object.robot) return dialogue::Outcome{false, "I do not know where that object is (no depth)"};
-  a.rank = rank;
-  a.touch = world_->touch(*object.robot, params_.touch);
-  world_->move_to(world_->home());
-  a.touched = a.touch.contact ? a.touch.contact->geom : "";
+  try {
+    a.touch = world_->touch(*object.robot, params_.touch);
+    world_->move_to(world_->home());
+  } catch (const std::exception& e) {  // the simulation refused or went unstable: said, not fatal
+    return dialogue::Outcome{false, fmt::format("my arm failed: {}", e.what())};
+  }
+  // Only what the fingertip met is touched; a bump of the forearm or a block on the way is not.
+  if (a.touch.status == sim::ActionStatus::done && a.touch.contact) a.touched = a.touch.contact->geom;
   if (a.touch.status != sim::ActionStatus::done)
     return dialogue::Outcome{false, fmt::format("I could not touch it ({}): {}", sim::to_string(a.touch.status),
                                                 a.touch.message)};
@@ -153,15 +160,20 @@ dialogue::Outcome SimRobot::touch(const std::vector<std::vector<std::string>>& d
   last_touch_.clear();
   if (cloud_->empty()) return {false, "I know no words yet: show me something first (this is a ...)"};
   const Perception seen = perceive(*world_, segmenter_);
-  if (seen.seg.objects.empty()) return {false, "I see nothing to touch"};
+  // Candidates: the objects seen with a position to touch and every feature measured (an object without depth
+  // is left out, not fatal).
   std::vector<inference::SceneObject> candidates;
-  try {
-    for (std::size_t k = 0; k < seen.seg.objects.size(); ++k)
+  std::vector<std::size_t> seen_index;
+  for (std::size_t k = 0; k < seen.seg.objects.size(); ++k) {
+    if (!seen.seg.objects[k].robot) continue;
+    try {
       candidates.push_back({fmt::format("#{}", k), vision::object_features(seen.seg, k, recognition_features()),
                             seen.seg.objects[k].robot});
-  } catch (const InputError& e) {
-    return {false, fmt::format("I cannot measure what I see: {}", e.what())};
+      seen_index.push_back(k);
+    } catch (const InputError&) {
+    }
   }
+  if (candidates.empty()) return {false, "I see nothing to touch"};
   const grounding::SemanticPointCloud& knowledge = recognition_knowledge();
   std::vector<TouchAttempt> attempts;
   for (const auto& words : descriptions) {
@@ -173,14 +185,15 @@ dialogue::Outcome SimRobot::touch(const std::vector<std::vector<std::string>>& d
     } catch (const InputError& e) {
       return {false, e.what()};
     }
+    for (auto& m : a.ranking.matches) m.index = seen_index[m.index];  // into perception.seg.objects
     a.perception = seen;
     attempts.push_back(std::move(a));
   }
+  // Every description is kept, touched or not, so a second presentation can try the ones never reached.
+  last_touch_ = std::move(attempts);
   std::vector<std::string> done;
-  for (auto& a : attempts) {
-    const auto failed = touch_rank(a, 0);
-    last_touch_.push_back(a);
-    if (failed) return *failed;
+  for (auto& a : last_touch_) {
+    if (const auto failed = touch_rank(a, 0)) return *failed;
     done.push_back(a.touched);
   }
   return {true, fmt::format("I touched {}", fmt::join(done, " and "))};
@@ -190,7 +203,7 @@ dialogue::Outcome SimRobot::touch_next(std::size_t i) {
   if (i >= last_touch_.size())
     throw InputError(fmt::format("sim robot: touch_next({}) after a touch of {} descriptions", i, last_touch_.size()));
   TouchAttempt& a = last_touch_[i];
-  if (const auto failed = touch_rank(a, a.rank + 1)) return *failed;
+  if (const auto failed = touch_rank(a, a.executed ? a.rank + 1 : 0)) return *failed;
   return {true, fmt::format("I touched {}", a.touched)};
 }
 
@@ -201,11 +214,13 @@ std::optional<sim::DrawingSheet> free_sheet(const Perception& seen, const sim::D
   auto free = [&](const sim::DrawingSheet& s) {
     const double hx = s.width_m / 2, hy = s.height_m / 2;
     if (std::abs(s.centre_x) + hx > scene.table_half_x || std::abs(s.centre_y) + hy > scene.table_half_y) return false;
+    // The farthest point of the sheet from the base is a corner; the nearest may lie on an edge.
     for (const double cx : {-hx, hx})
-      for (const double cy : {-hy, hy}) {
-        const double d = (Eigen::Vector2d(s.centre_x + cx, s.centre_y + cy) - base).norm();
-        if (d < kReachMin || d > kReachMax) return false;
-      }
+      for (const double cy : {-hy, hy})
+        if ((Eigen::Vector2d(s.centre_x + cx, s.centre_y + cy) - base).norm() > kReachMax) return false;
+    const Eigen::Vector2d nearest(std::clamp(base.x(), s.centre_x - hx, s.centre_x + hx),
+                                  std::clamp(base.y(), s.centre_y - hy, s.centre_y + hy));
+    if ((nearest - base).norm() < kReachMin) return false;
     for (const auto& o : seen.seg.objects) {
       if (!o.robot) continue;
       // The object's extent: a disc of its measured area (a square's half diagonal is 25 % more).
@@ -276,6 +291,7 @@ std::pair<reconstruction::ShapeTarget, reconstruction::Canvas> drawing_target(co
 
 dialogue::Outcome SimRobot::imagine(const std::vector<std::string>& words) {
   last_drawing_.reset();
+  last_mental_.reset();
   if (cloud_->empty()) return {false, "I know no words yet: show me something first (this is a ...)"};
   inference::Prediction p;
   try {
@@ -283,36 +299,47 @@ dialogue::Outcome SimRobot::imagine(const std::vector<std::string>& words) {
   } catch (const InputError& e) {
     return {false, e.what()};
   }
+  std::string stem = "imagined";
+  for (const auto& w : words) stem += "_" + w;
+  const auto path = [&](const char* suffix) { return (params_.image_dir / (stem + suffix)).string(); };
+  // Writes what there is to show; says where, or why not.
+  const auto show = [&](const std::vector<std::pair<const char*, const cv::Mat*>>& images) -> std::string {
+    if (params_.image_dir.empty()) return "";
+    try {
+      std::filesystem::create_directories(params_.image_dir);
+      for (const auto& [suffix, image] : images) vision::write_image(path(suffix), *image);
+      return fmt::format("; see {}", path(".png"));
+    } catch (const std::exception& e) {
+      return fmt::format("; the images could not be written: {}", e.what());
+    }
+  };
   try {
     const auto [target, canvas] = drawing_target(cloud_->schema(), p.point, params_.drawing.sheet,
                                                  params_.canvas_px_per_m);
-    const reconstruction::Reconstruction mental = reconstruction::reconstruct(target, canvas, params_.imagination);
-    if (mental.points.size() < 3) return {false, fmt::format("I cannot imagine '{}'", joined(words))};
-    last_drawing_ = ArmDrawing{};
-    last_drawing_->mental = mental;
+    last_mental_ = reconstruction::reconstruct(target, canvas, params_.imagination);
+  } catch (const InputError& e) {
+    return {false, fmt::format("I cannot imagine '{}': {}", joined(words), e.what())};
+  }
+  if (last_mental_->points.size() < 3) return {false, fmt::format("I cannot imagine '{}'", joined(words))};
+  try {
     ArmDrawingParams drawing = params_.drawing;
     const auto sheet = free_sheet(perceive(*world_, segmenter_), drawing.sheet, world_->scene());
-    if (!sheet) return {false, fmt::format("I imagined '{}' but the table has no free space to draw it", joined(words))};
+    if (!sheet)
+      return {false, fmt::format("I imagined {} but the table has no free space to draw it{}", joined(words),
+                                 show({{".png", &last_mental_->image}}))};
     drawing.sheet = *sheet;
-    last_drawing_ = draw_mental_model(*world_, mental, drawing);
-  } catch (const InputError& e) {
-    return {false, fmt::format("I imagined '{}' but {}", joined(words), e.what())};
-  }
-  std::string where;
-  if (!params_.image_dir.empty()) {
+    last_drawing_ = draw_mental_model(*world_, *last_mental_, drawing);
+  } catch (const std::exception& e) {  // the arm could not draw, or the simulation failed: the arm goes home
     try {
-      std::filesystem::create_directories(params_.image_dir);
-      std::string stem = "imagined";
-      for (const auto& w : words) stem += "_" + w;
-      const auto path = [&](const char* suffix) { return (params_.image_dir / (stem + suffix)).string(); };
-      vision::write_image(path(".png"), last_drawing_->mental.image);
-      vision::write_image(path("_drawing.png"), last_drawing_->capture);
-      vision::write_image(path("_camera.png"), last_drawing_->camera);
-      where = fmt::format("; see {}", path(".png"));
-    } catch (const std::exception& e) {
-      where = fmt::format("; the images could not be written: {}", e.what());
+      world_->move_to(world_->home());
+    } catch (const std::exception&) {
     }
+    return {false, fmt::format("I imagined {} but could not draw it: {}{}", joined(words), e.what(),
+                               show({{".png", &last_mental_->image}}))};
   }
+  const std::string where = show({{".png", &last_drawing_->mental.image},
+                                  {"_drawing.png", &last_drawing_->capture},
+                                  {"_camera.png", &last_drawing_->camera}});
   return {true, fmt::format("I imagined {} and drew it ({:.1f} s of drawing){}", joined(words),
                             last_drawing_->drawn.duration_s, where)};
 }

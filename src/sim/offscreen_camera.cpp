@@ -4,6 +4,7 @@
 #include <EGL/eglext.h>
 
 #include <fmt/format.h>
+#include <mutex>
 #include <opencv2/core.hpp>
 #include <stdexcept>
 #include <vector>
@@ -103,7 +104,13 @@ OffscreenCamera::OffscreenCamera(const Model& model, const std::string& camera, 
                                  "{}x{} (<visual><global offwidth offheight>)",
                                  width, height, m->vis.global.offwidth, m->vis.global.offheight));
   mjv_makeScene(m, &impl_->scene, 20000);  // room for the model and a drawing's ink
-  mjr_makeContext(m, &impl_->context, mjFONTSCALE_100);
+  {
+    // mjr_makeContext loads the GL entry points into process-wide pointers: one camera at a time (threads
+    // with worlds of their own create theirs concurrently).
+    static std::mutex making;
+    std::lock_guard lock(making);
+    mjr_makeContext(m, &impl_->context, mjFONTSCALE_100);
+  }
   mjr_setBuffer(mjFB_OFFSCREEN, &impl_->context);
   impl_->camera.type = mjCAMERA_FIXED;
   impl_->camera.fixedcamid = camera_;

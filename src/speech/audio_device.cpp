@@ -50,9 +50,10 @@ AudioOutput::~AudioOutput() = default;
 
 void AudioOutput::play(const Audio& audio) {
   if (audio.samples.empty()) return;
-  if (audio.sample_rate != impl_->rate) {
-    snd_pcm_close(impl_->pcm);
+  if (audio.sample_rate != impl_->rate || !impl_->pcm) {
+    if (impl_->pcm) snd_pcm_close(impl_->pcm);
     impl_->pcm = nullptr;
+    impl_->rate = 0;  // reopened on the next play if this open fails
     impl_->pcm = open_pcm(impl_->device, SND_PCM_STREAM_PLAYBACK, audio.sample_rate);
     impl_->rate = audio.sample_rate;
   }
@@ -91,10 +92,14 @@ void AudioInput::read(std::size_t samples, std::vector<std::int16_t>& out) {
   out.resize(start + samples);
   std::size_t got = 0;
   while (got < samples) {
-    snd_pcm_sframes_t n = snd_pcm_readi(impl_->pcm, out.data() + start + got, samples - got);
-    if (n < 0) n = snd_pcm_recover(impl_->pcm, static_cast<int>(n), 1);
-    if (n < 0) throw InputError(fmt::format("microphone '{}': capture failed: {}", impl_->device, snd_strerror(int(n))));
-    if (n == 0) break;
+    const snd_pcm_sframes_t n = snd_pcm_readi(impl_->pcm, out.data() + start + got, samples - got);
+    if (n < 0) {
+      // An overrun (the program was busy, e.g. while the arm moved): recovered, the samples lost, reading goes on.
+      if (const int e = snd_pcm_recover(impl_->pcm, static_cast<int>(n), 1); e < 0)
+        throw InputError(fmt::format("microphone '{}': capture failed: {}", impl_->device, snd_strerror(e)));
+      ++overruns_;
+      continue;
+    }
     got += static_cast<std::size_t>(n);
   }
   out.resize(start + got);

@@ -8,6 +8,10 @@
 
 namespace ris::speech {
 
+namespace {
+constexpr double kFloorMinDbfs = -90.0;
+}  // namespace
+
 void EndpointParams::validate() const {
   auto in = [](double v, double lo, double hi, const char* name) {
     if (!(v >= lo && v <= hi)) throw InputError(fmt::format("endpointing: {} = {} must be in {}..{}", name, v, lo, hi));
@@ -42,9 +46,12 @@ void Endpointer::frame(const std::int16_t* f, std::vector<Audio>& done) {
   for (std::size_t i = 0; i < frame_len_; ++i) energy += double(f[i]) * f[i];
   const double rms = std::sqrt(energy / double(frame_len_));
   const double db = 20.0 * std::log10(std::max(rms, 1e-3) / 32768.0);
-  // The floor drops at once to a quieter frame and creeps up slowly (0.5 dB per second) otherwise.
-  if (!floor_set_ || db < floor_db_) floor_db_ = db, floor_set_ = true;
-  else if (!in_utterance_) floor_db_ += 0.5 * p_.frame_s;
+  // The floor drops at once to a quieter frame (but not below -90 dBFS: digital silence would leave only
+  // min_level_dbfs as the gate) and creeps up otherwise, 0.5 dB per second, during speech too, so that noise
+  // that grows louder is followed rather than heard as one endless utterance.
+  const double quiet = std::max(db, kFloorMinDbfs);
+  if (!floor_set_ || quiet < floor_db_) floor_db_ = quiet, floor_set_ = true;
+  else floor_db_ += 0.5 * p_.frame_s;
   const bool speech = db >= floor_db_ + p_.speech_above_floor_db && db >= p_.min_level_dbfs;
   const std::size_t pre = static_cast<std::size_t>(p_.pre_roll_s * rate_);
   const int min_speech = static_cast<int>(std::ceil(p_.min_speech_s / p_.frame_s));

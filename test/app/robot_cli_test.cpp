@@ -31,7 +31,7 @@ TEST_F(RobotCli, TokenTestAsTextWritesItsReportAndStore) {
   ASSERT_EQ(s.code, 0) << s.out;
   EXPECT_THAT(s.out, HasSubstr("robot: I touched black_small_disc"));
   EXPECT_THAT(s.out, HasSubstr("robot: I did not understand 'put the red circle on the green square'."));
-  EXPECT_THAT(s.out, HasSubstr("blue"));
+  EXPECT_THAT(s.out, HasSubstr("robot: unknown word 'blue'"));
   EXPECT_THAT(s.out, HasSubstr("robot: I learned: gold disc"));
   const Result bad = ris("token-test --seed 2 --seeds 1-2 --out " + path("tt2"));
   EXPECT_EQ(bad.code, 1);
@@ -40,17 +40,29 @@ TEST_F(RobotCli, TokenTestAsTextWritesItsReportAndStore) {
 }
 
 TEST_F(RobotCli, ListenHearsWavFilesAndARawStream) {
-  // A store taught by the shell, then spoken to.
+  // A store taught by the shell (the square at the centre of the camera's gaze), then spoken to.
+  std::ofstream(path("scene.json"))
+      << R"({"tokens": [{"name": "green_large_square", "shape": "square", "size": "large", "colour": "green", "x": 0, "y": 0},
+                        {"name": "red_large_disc", "shape": "disc", "size": "large", "colour": "red", "x": 0.15, "y": 0.1}]})";
   std::ofstream(path("teach.txt")) << "this is a green large square\n";
-  ASSERT_EQ(ris("shell --db " + db_ + " --scene token-test:1 --file " + path("teach.txt")).code, 0);
+  const Result taught = ris("shell --db " + db_ + " --scene " + path("scene.json") + " --file " + path("teach.txt"));
+  ASSERT_EQ(taught.code, 0) << taught.out;
+  EXPECT_THAT(taught.out, HasSubstr("robot: I learned: green large square"));
   ASSERT_EQ(std::system(("espeak-ng -v en-us+f2 -w " + path("touch.wav") + " 'touch the green square'").c_str()), 0);
-  const Result r = ris("listen --db " + db_ + " " + path("touch.wav") + " " + path("missing.wav") + " --say-dir " + path("say"));
+  ASSERT_EQ(std::system(("espeak-ng -v en-us+f2 -w " + path("yes.wav") + " 'yes'").c_str()), 0);
+  // It repeats the command and waits for yes (the default when listening), then acts.
+  const Result r = ris("listen --db " + db_ + " --scene " + path("scene.json") + " " + path("touch.wav") + " " + path("yes.wav") + " " + path("missing.wav") +
+                       " --say-dir " + path("say") + " --out " + path("img"));
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_THAT(r.out, HasSubstr("heard 'touch the green square'"));
-  EXPECT_THAT(r.out, HasSubstr("robot: I touched"));
+  EXPECT_THAT(r.out, HasSubstr("robot: Did you say: touch the green square?"));
+  EXPECT_THAT(r.out, HasSubstr("robot: I touched green_large_square"));
   EXPECT_THAT(r.out, HasSubstr("missing.wav"));
-  EXPECT_THAT(r.out, HasSubstr("I could not hear that"));
-  EXPECT_TRUE(std::filesystem::exists(path("say/reply_000.wav")));
+  EXPECT_THAT(r.out, HasSubstr("robot: I could not hear that"));
+  EXPECT_TRUE(std::filesystem::exists(path("say/reply_002.wav")));
+  const Result direct = ris("listen --no-confirm --db " + db_ + " --scene " + path("scene.json") + " " + path("touch.wav") + " --say-dir " + path("say2"));
+  ASSERT_EQ(direct.code, 0) << direct.out;
+  EXPECT_THAT(direct.out, HasSubstr("robot: I touched green_large_square"));
   // Silence as a raw stream holds no utterance.
   std::ofstream(path("silence.raw"), std::ios::binary) << std::string(32000, '\0');
   const Result quiet = ris("listen --db " + db_ + " --raw " + path("silence.raw"));

@@ -42,9 +42,10 @@ TEST(Voice, TheGrammarFollowsTheDictionaryAndTheRobotActsOnWhatItHears) {
   ASSERT_EQ(robot.calls, (Words{"touch red circle"}));
   EXPECT_TRUE(x.turn.acted);
   EXPECT_GT(x.reply.seconds(), 0.5) << "the reply is spoken";
-  // "yellow" is not in the grammar: it cannot be heard until it is a known word.
+  // "yellow" is not in the grammar: it cannot be heard until it is a known word (the recognizer forces the
+  // nearest sentence it knows, or nothing).
   x = voice.hear(person.speak("touch the yellow square", v));
-  EXPECT_NE(x.recognition.text, "touch the yellow square");
+  EXPECT_EQ(x.recognition.text.find("yellow"), std::string::npos) << x.recognition.text;
   known = {"yellow"};  // taught meanwhile (by text, say)
   x = voice.hear(person.speak("touch the yellow square", v));
   EXPECT_EQ(x.recognition.text, "touch the yellow square");

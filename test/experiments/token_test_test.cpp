@@ -63,7 +63,27 @@ TEST_F(TokenTest, ByVoiceTheRobotPassesTheTestAndImaginesTheTokenItNeverSaw) {
             << r.seconds << " s\n";
   EXPECT_GE(r.ours.score(), 22.0);
   EXPECT_EQ(r.thesis.answers.size(), 23u);
-  for (const auto& a : r.thesis.answers) EXPECT_TRUE(a.score == 0 || a.score == 0.5 || a.score == 1) << a.score;
+  // The scores follow the touches: 1 when every first touch is right, 0.5 when every token is right by its second
+  // touch at the latest, else 0; and a right touch is a token with every word asked (the thesis' predictor,
+  // which misses some on this seed, gives every case).
+  int halves = 0;
+  for (const auto* run : {&r.ours, &r.thesis})
+    for (const auto& a : run->answers) {
+      bool first = true, second = true;
+      for (const auto& t : a.touches) {
+        first = first && t.first_right;
+        second = second && (t.first_right || t.second_right);
+        EXPECT_EQ(t.first_right, !t.first.empty() && std::all_of(t.words.begin(), t.words.end(), [&](const std::string& w) {
+                    return t.first.find(w == "circle" ? "disc" : w) != std::string::npos;
+                  })) << a.item.text << ": " << t.first;
+        if (t.first_right) {
+          EXPECT_TRUE(t.second.empty()) << "no second presentation after a right touch";
+        }
+      }
+      EXPECT_EQ(a.score, first ? 1.0 : second ? 0.5 : 0.0) << a.item.text;
+      halves += a.score == 0.5;
+    }
+  EXPECT_GT(halves, 0) << "seed 1's thesis run has second-presentation points";
   EXPECT_LE(double(r.word_errors) / r.recognized_words, 0.02);
   EXPECT_GT(r.utterances, 2 * (19 + 23)) << "every command and its yes";
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "audio" / "000_person.wav"));

@@ -102,6 +102,7 @@ TEST_F(SimRobotTest, LearnsFromTheGazeTouchesWhatTheWordsDescribeAndSaysWhyNot) 
   const dialogue::Outcome again = robot.touch_next(0);
   EXPECT_TRUE(again.ok) << again.report;
   EXPECT_NE(robot.last_touch()[0].touched, "red_large_disc");
+  EXPECT_FALSE(robot.last_touch()[0].touched.empty()) << "the fingertip met the next-ranked token";
   EXPECT_EQ(robot.last_touch()[0].rank, 1u);
   RIS_EXPECT_THROW_MSG(robot.touch_next(5), InputError, "touch_next(5)");
   // An unknown word is said, with the nearest known ones; nothing moves.

@@ -179,6 +179,14 @@ TEST(Endpointing, CutsAStreamIntoItsUtterances) {
   recognizer.set_grammar(CommandGrammar{{"red", "circle"}, 2}.jsgf(), all);
   EXPECT_EQ(recognizer.recognize(found[0]).text, "touch the red circle");
   EXPECT_EQ(recognizer.recognize(found[1]).text, "yes");
+  // Digital silence first (the floor is held at -90 dBFS), then hiss, then the command: one utterance.
+  Endpointer silent_start(16000);
+  std::vector<std::int16_t> zeros(16000, 0);
+  EXPECT_TRUE(silent_start.feed(zeros.data(), zeros.size()).empty());
+  EXPECT_GE(silent_start.noise_floor_dbfs(), -90.0);
+  const std::size_t hiss_and_command = std::size_t(0.6 * 16000) + command.samples.size() + 16000;
+  const auto after = silent_start.feed(stream.data(), hiss_and_command);
+  EXPECT_EQ(after.size(), 1u);
   // An utterance still going at the end of the stream comes out of finish(); a long one is cut.
   Endpointer open(16000);
   EXPECT_TRUE(open.feed(command.samples.data(), command.samples.size() / 2).empty());

@@ -120,7 +120,8 @@ struct TokenTestResult {
   TokenTestRun thesis;                  ///< Enhanced at Θ_min 0, ω_max 0.75, on the commands as heard and the
                                         ///< thesis' five features of the same teachings.
   SweepTable enhanced_sweep, ours_sweep;
-  std::optional<robot::ArmDrawing> imagined;  ///< The small black circle.
+  std::optional<reconstruction::Reconstruction> imagined_mental;  ///< The small black circle imagined ...
+  std::optional<robot::ArmDrawing> imagined;                      ///< ... and drawn by the arm.
   std::string imagine_reply;
   int utterances = 0, recognized_words = 0, word_errors = 0;
   double audio_seconds = 0.0, decode_seconds = 0.0;

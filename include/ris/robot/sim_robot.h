@@ -65,9 +65,10 @@ struct TouchAttempt {
   inference::Prediction prediction;
   inference::Ranking ranking;     ///< Over perception.seg.objects.
   Perception perception;
-  std::size_t rank = 0;           ///< The rank touched (0: the best match).
+  bool executed = false;          ///< The arm went for it (a failed earlier description stops the rest).
+  std::size_t rank = 0;           ///< The rank gone for (0: the best match).
   sim::TouchResult touch;
-  std::string touched;            ///< The geom the fingertip met, "" when none.
+  std::string touched;            ///< The geom the fingertip met (status done), "" otherwise.
 };
 
 class SimRobot : public dialogue::Robot {
@@ -84,8 +85,8 @@ class SimRobot : public dialogue::Robot {
   dialogue::Outcome touch(const std::vector<std::vector<std::string>>& descriptions) override;
   dialogue::Outcome imagine(const std::vector<std::string>& words) override;
 
-  /// The examiner's second presentation: touches the next-ranked object for description `i` of the last touch.
-  /// Throws InputError when there was no such touch.
+  /// The examiner's second presentation: touches the next-ranked object for description `i` of the last touch
+  /// (its best one if the arm never went for it). Throws InputError when there was no such description.
   dialogue::Outcome touch_next(std::size_t i);
 
   /// A different world from now on (e.g. the small tokens removed). Its camera must have the same image size.
@@ -93,6 +94,8 @@ class SimRobot : public dialogue::Robot {
   void set_predictor(inference::Predictor& predictor) { predictor_ = &predictor; }
 
   const std::vector<TouchAttempt>& last_touch() const { return last_touch_; }
+  /// The last "imagine": the mental image (when one was evolved), and the arm's drawing of it (when drawn).
+  const std::optional<reconstruction::Reconstruction>& last_mental() const { return last_mental_; }
   const std::optional<ArmDrawing>& last_drawing() const { return last_drawing_; }
   const grounding::SemanticPointCloud& knowledge() const { return *cloud_; }
   const SimRobotParams& params() const { return params_; }
@@ -112,6 +115,7 @@ class SimRobot : public dialogue::Robot {
   std::optional<grounding::SemanticPointCloud> recognition_cloud_;
   std::uint64_t recognition_revision_ = 0;
   std::vector<TouchAttempt> last_touch_;
+  std::optional<reconstruction::Reconstruction> last_mental_;
   std::optional<ArmDrawing> last_drawing_;
 };
 

@@ -31,14 +31,17 @@ class AudioInput {
   ~AudioInput();
   AudioInput(const AudioInput&) = delete;
   AudioInput& operator=(const AudioInput&) = delete;
-  /// Blocks until `samples` samples are read (fewer on an interrupted stream); appends them to `out`.
+  /// Blocks until `samples` samples are read; appends them to `out`. An overrun (audio lost while the program
+  /// was busy) is recovered and counted. Throws InputError when the device fails.
   void read(std::size_t samples, std::vector<std::int16_t>& out);
   int sample_rate() const { return rate_; }
+  int overruns() const { return overruns_; }
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   int rate_ = 16000;
+  int overruns_ = 0;
 };
 
 }  // namespace ris::speech
