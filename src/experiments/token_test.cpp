@@ -457,7 +457,8 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
     c.contextual.prior_weight = weight;
   });
   const unsigned threads = params.threads ? unsigned(params.threads) : std::max(1u, std::thread::hardware_concurrency());
-  say(fmt::format("answering with {} other predictors and parameter sets on {} threads", configs.size(), threads));
+  say(fmt::format("the same commands as heard: the thesis' predictor, then {} sweep cells on {} threads", configs.size(),
+                  threads));
   {
     // The two single runs keep their answers; the sweep cells only their scores.
     sim::SimWorld full2(r.scene), large2(without_small_tokens(r.scene));
