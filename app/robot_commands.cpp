@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common.h"
+#include "watching.h"
 #include "ris/core/error.h"
 #include "ris/dialogue/voice.h"
 #include "ris/experiments/token_test.h"
@@ -164,6 +165,8 @@ struct SessionArgs {
   std::string say_dir;  // WAV of each reply
   std::string out = "out/shell";  // imagined images
   std::string speak = "off";      // replies to the sound card: on, off, auto (when there is one)
+  std::string record;             // every motion of the session, as a video or PNG folder
+  double fps = 25.0;
 };
 
 void add_session_options(CLI::App& c, SessionArgs& a) {
@@ -171,6 +174,8 @@ void add_session_options(CLI::App& c, SessionArgs& a) {
   add_predict_options(c, a.predict);
   c.add_option("--scene", a.scene, kSceneHelp)->capture_default_str();
   c.add_option("--out", a.out, "Folder for the images of what the robot imagines")->capture_default_str();
+  c.add_option("--record", a.record, "Record every motion of the arm in the session: a .mp4/.avi video or a folder of PNG frames");
+  c.add_option("--fps", a.fps, "Frames per simulated second for --record")->capture_default_str();
   c.add_option("--say-dir", a.say_dir, "Write each reply, spoken by espeak-ng, as a WAV file in this folder")
       ->capture_default_str();
   c.add_option("--speak", a.speak, "Play each reply on the sound card (ALSA 'default'): on, off, or auto (when there is one)")
@@ -188,6 +193,7 @@ struct Session {
   const SessionArgs& args;
   speech::Synthesizer synth;
   std::optional<speech::AudioOutput> output;
+  std::unique_ptr<Watching> recording;
   int replies = 0;
 
   explicit Session(const SessionArgs& a)
@@ -206,6 +212,7 @@ struct Session {
       std::filesystem::create_directories(a.say_dir, ec);
       if (ec) throw InputError(fmt::format("--say-dir '{}': {}", a.say_dir, ec.message()));
     }
+    if (!a.record.empty()) recording = std::make_unique<Watching>(world, a.record, a.fps, false);
     if (a.speak == "on") output.emplace();
     if (a.speak == "auto") {
       try {
@@ -258,6 +265,7 @@ void register_shell(CLI::App& app) {
       s.reply(s.machine.hear(line));
     }
     if (interactive) std::cout << "\n";
+    if (s.recording) std::cout << fmt::format("the session's motions: {}\n", s.recording->summary(a->record).substr(2));
   });
 }
 
@@ -358,6 +366,7 @@ void register_listen(CLI::App& app) {
       if (auto u = endpointer.finish()) utterance(*u, fmt::format("utterance {} (at the end)", ++count));
       if (count == 0) std::cout << "no speech found in the stream\n";
     }
+    if (s.recording) std::cout << fmt::format("the session's motions: {}\n", s.recording->summary(a->record).substr(2));
   });
 }
 
