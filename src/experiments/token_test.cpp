@@ -92,6 +92,7 @@ class Person {
           const std::string misheard = t.heard.text;
           const dialogue::Turn refused = say("no");
           if (refused.acted) return {refused, misheard};
+          ++r_.repeats;
           continue;
         }
         const std::string heard = t.heard.text;
@@ -100,6 +101,7 @@ class Person {
         continue;
       }
       if (t.acted) return {t, t.heard.text};
+      ++r_.repeats;  // not understood (or no match): said again
     }
     return {t, ""};
   }
@@ -547,6 +549,7 @@ nlohmann::json TokenTestResult::to_json() const {
                       {"enhanced_sweep", sweep_json(enhanced_sweep)},
                       {"ours_sweep", sweep_json(ours_sweep)},
                       {"utterances", utterances},
+                      {"repeats", repeats},
                       {"seconds", seconds}};
   if (params.speech && recognized_words > 0) {
     j["word_error_rate"] = double(word_errors) / recognized_words;
@@ -598,9 +601,10 @@ std::vector<std::filesystem::path> write_token_test_report(const TokenTestResult
                     r.ours.predictor, r.ours.score(), of, r.thesis.predictor, r.thesis.score(), of, r.utterances,
                     r.params.speech ? " by espeak-ng → WAV → PocketSphinx → State Machine" : " as text", r.seconds);
   if (r.params.speech && r.recognized_words > 0)
-    md += fmt::format("Speech: {} word errors in {} words (WER {:.2f} %), real-time factor {:.3f}.\n\n", r.word_errors,
-                      r.recognized_words, 100.0 * r.word_errors / r.recognized_words,
-                      r.audio_seconds > 0 ? r.decode_seconds / r.audio_seconds : 0.0);
+    md += fmt::format("Speech: {} word errors in {} words (WER {:.2f} %), real-time factor {:.3f}; {} commands said "
+                      "again after a wrong repetition or none.\n\n",
+                      r.word_errors, r.recognized_words, 100.0 * r.word_errors / r.recognized_words,
+                      r.audio_seconds > 0 ? r.decode_seconds / r.audio_seconds : 0.0, r.repeats);
   if (!seeds_markdown.empty()) md += seeds_markdown + "\n";
   md += "## The scene (Figure 7.13) and the setup (Figure 7.15)\n\n![scene](scene.png)\n\n";
   if (!r.side_view.empty()) md += "![setup](setup.png)\n\n";

@@ -101,6 +101,33 @@ TEST_F(TokenTest, ByVoiceTheRobotPassesTheTestAndImaginesTheTokenItNeverSaw) {
   RIS_EXPECT_THROW_MSG(run_token_test(p, dir.path() / "k.db"), InputError, "already holds");
 }
 
+// A voice the recognizer often mishears (espeak-ng's plain en-us, slow): the person says "no" to a wrong
+// repetition and says the command again, and the robot acts only on what it repeated and was told yes to.
+TEST_F(TokenTest, AMisheardCommandIsRefusedAndSaidAgain) {
+  const TempDir dir;
+  TokenTestParams p;
+  p.items = 7;
+  p.imagine = false;
+  p.theta_mins.clear(), p.omega_maxs.clear(), p.prior_scales.clear(), p.prior_weights.clear();
+  p.voices = {speech::Voice{"en-us", 140, 50}};
+  const TokenTestResult r = run_token_test(p, dir.path() / "k.db");
+  const int commands = int(r.training.size()) + p.items;
+  std::cout << r.utterances << " utterances for " << commands << " commands, " << r.word_errors << " word errors\n";
+  EXPECT_GT(r.utterances, 2 * commands) << "some commands were said again";
+  EXPECT_GT(r.repeats, 0);
+  int taught = 0;
+  for (const auto& t : r.training) {
+    if (!t.taught) continue;
+    ++taught;
+    EXPECT_EQ(t.heard, t.said) << t.token << ": taught only what was confirmed";
+  }
+  EXPECT_GE(taught, 15);
+  for (const auto& a : r.ours.answers) {
+    if (a.heard.empty()) continue;
+    EXPECT_EQ(a.heard, a.item.text) << "acted only on what was confirmed";
+  }
+}
+
 TEST_F(TokenTest, TheSweepsFillTheirTables) {
   const TempDir dir;
   TokenTestParams p;

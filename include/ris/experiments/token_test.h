@@ -124,6 +124,7 @@ struct TokenTestResult {
   std::optional<robot::ArmDrawing> imagined;                      ///< ... and drawn by the arm.
   std::string imagine_reply;
   int utterances = 0, recognized_words = 0, word_errors = 0;
+  int repeats = 0;                      ///< Commands said again (repeated back wrong, or not understood).
   double audio_seconds = 0.0, decode_seconds = 0.0;
   cv::Mat scene_view, side_view;        ///< The camera's view of the full layout; the side camera's.
   double seconds = 0.0;

@@ -16,6 +16,7 @@ struct RecognizerParams {
   std::string model_dir = "/usr/share/pocketsphinx/model/en-us/en-us";           ///< Acoustic model.
   std::string dictionary = "/usr/share/pocketsphinx/model/en-us/cmudict-en-us.dict";  ///< Pronunciations.
   AudioCheckParams audio;
+  int dither_seed = 1;  ///< Seeds the dither (noise PocketSphinx adds to the samples), so recognition is repeatable.
 };
 
 enum class RecognitionStatus {
