@@ -113,7 +113,7 @@ void register_spatial3d(CLI::App& experiment) {
     }, &first);
     const auto files = experiments::write_spatial3d_report(first, &sweep, a->out);
     const std::filesystem::path db = std::filesystem::path(a->out) / "spatial3d.db";
-    for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(db.string() + suffix);
+    grounding::remove_store(db);
     grounding::Store(db).append(first.cloud);
     if (a->json) {
       nlohmann::json j = sweep.to_json();
@@ -265,11 +265,7 @@ void register_experiment_commands(CLI::App& app) {
     for (const auto& [name, cloud] : {std::pair{"two_word.db", &result.two_word_cloud},
                                       std::pair{"possessive.db", &result.possessive_cloud}}) {
       const std::filesystem::path db = std::filesystem::path(sa->out) / name;
-      for (const char* suffix : {"", "-wal", "-shm"}) {
-        std::error_code ec;
-        std::filesystem::remove(db.string() + suffix, ec);
-        if (ec) throw InputError("cannot replace '" + db.string() + suffix + "': " + ec.message());
-      }
+      grounding::remove_store(db);
       grounding::Store(db).append(*cloud);
     }
     if (sa->json) {

@@ -32,14 +32,6 @@ struct TokenTestCmd {
   PredictArgs predict;
 };
 
-void remove_store(const std::filesystem::path& db) {
-  for (const char* suffix : {"", "-wal", "-shm"}) {
-    std::error_code ec;
-    std::filesystem::remove(db.string() + suffix, ec);
-    if (ec) throw InputError("cannot replace '" + db.string() + suffix + "': " + ec.message());
-  }
-}
-
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
@@ -100,10 +92,10 @@ void register_token_test(CLI::App& app) {
         }
       }
       const std::filesystem::path db = k == 0 ? out / "knowledge.db" : out / fmt::format("knowledge_seed{}.db", p.seed);
-      remove_store(db);
+      grounding::remove_store(db);
       if (seeds.size() > 1) progress(fmt::format("seed {} ({}/{})", p.seed, k + 1, seeds.size()));
       experiments::TokenTestResult r = experiments::run_token_test(p, db, progress);
-      if (k > 0) remove_store(db);
+      if (k > 0) grounding::remove_store(db);
       ours.push_back(r.ours.score());
       thesis.push_back(r.thesis.score());
       words += r.recognized_words, word_errors += r.word_errors;
@@ -304,11 +296,7 @@ void register_listen(CLI::App& app) {
     std::optional<speech::AudioInput> mic;
     if (l->use_mic) mic.emplace(l->mic, l->rate);  // a missing microphone is said before anything else
     Session s(*a);
-    dialogue::VoiceSession voice(s.machine, [&s] {
-      std::vector<std::string> w;
-      for (const auto& [word, n] : s.store.cloud().dictionary()) w.push_back(word);
-      return w;
-    });
+    dialogue::VoiceSession voice(s.machine, [&s] { return s.store.cloud().words(); });
     std::cout << fmt::format("ris listen: the grammar has {} words{}\n", voice.grammar_words().size(),
                              voice.unpronounceable().empty()
                                  ? ""

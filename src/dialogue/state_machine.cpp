@@ -42,7 +42,7 @@ std::vector<std::string> description(const std::vector<std::string>& w, std::siz
 Command parse_command(const std::string& text) {
   Command c;
   const std::vector<std::string> w = lowercase_words(text, "'-", true);
-  c.text = fmt::format("{}", fmt::join(w, " "));
+  c.text = join_words(w);
   if (w.size() == 1 && (w[0] == "yes" || w[0] == "no")) {
     c.kind = w[0] == "yes" ? CommandKind::yes : CommandKind::no;
     return c;

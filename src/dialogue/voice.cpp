@@ -32,8 +32,8 @@ void VoiceSession::refresh_grammar() {
   unpronounceable_.clear();
   for (const auto& w : words) {
     if (std::find(templates.begin(), templates.end(), w) != templates.end()) continue;
-    // Only words that can be spoken: lower-case letters (the grammar's rule) with a pronunciation.
-    if (w.empty() || !std::all_of(w.begin(), w.end(), [](char c) { return (c >= 'a' && c <= 'z') || c == '\''; })) {
+    // Only words that can be spoken: the grammar's letters, with a pronunciation.
+    if (!speech::speakable(w)) {
       unpronounceable_.push_back(w);
       continue;
     }

@@ -11,6 +11,7 @@
 #include <random>
 
 #include "ris/core/error.h"
+#include "ris/core/text.h"
 #include "ris/experiments/report_files.h"
 #include "ris/grounding/store.h"
 #include "ris/vision/color.h"
@@ -189,23 +190,6 @@ DrawingQuery imagine_query(const grounding::SemanticPointCloud& cloud, const std
   return q;
 }
 
-namespace {
-
-std::string joined(const std::vector<std::string>& words) {
-  std::string s;
-  for (const auto& w : words) s += (s.empty() ? "" : " ") + w;
-  return s;
-}
-
-// The fitness reached first at or below `threshold`: evaluations and seconds (the last entry when never).
-std::pair<unsigned long long, double> reach(const std::vector<rc::GenerationLog>& log, double threshold) {
-  for (const auto& g : log)
-    if (g.best_fitness <= threshold) return {g.evaluations, g.seconds};
-  return log.empty() ? std::pair<unsigned long long, double>{0, 0.0} : std::pair{log.back().evaluations, log.back().seconds};
-}
-
-}  // namespace
-
 DrawingResult run_drawing(const DrawingParams& params, const std::function<void(const std::string&)>& progress) {
   params.validate();
   const auto start = std::chrono::steady_clock::now();
@@ -218,7 +202,7 @@ DrawingResult run_drawing(const DrawingParams& params, const std::function<void(
     const auto predictor = inference::make_predictor(name, params.config);
     for (const auto& words : drawing_thesis_queries()) {
       r.thesis_queries.push_back(imagine_query(cloud, words, *predictor, size, size, params.reconstruction));
-      if (progress) progress(fmt::format("{} '{}': mean error {:.3f}", name, joined(words), r.thesis_queries.back().result.mean_error));
+      if (progress) progress(fmt::format("{} '{}': mean error {:.3f}", name, join_words(words), r.thesis_queries.back().result.mean_error));
     }
     if (!params.grid) continue;
     const auto& slots = drawing_slots();
@@ -254,10 +238,10 @@ DrawingResult run_drawing(const DrawingParams& params, const std::function<void(
         c.ga_final = a.fitness;
         c.cmaes_final = b.fitness;
         c.threshold = std::max(c.ga_final, c.cmaes_final);
-        std::tie(c.ga_evaluations, c.ga_seconds) = reach(a.log, c.threshold);
-        std::tie(c.cmaes_evaluations, c.cmaes_seconds) = reach(b.log, c.threshold);
+        std::tie(c.ga_evaluations, c.ga_seconds) = reconstruction::first_reaching(a.log, c.threshold);
+        std::tie(c.cmaes_evaluations, c.cmaes_seconds) = reconstruction::first_reaching(b.log, c.threshold);
         r.comparison.push_back(c);
-        if (progress) progress(fmt::format("GA vs CMA-ES '{}' seed {}: {} vs {} evaluations", joined(words), k,
+        if (progress) progress(fmt::format("GA vs CMA-ES '{}' seed {}: {} vs {} evaluations", join_words(words), k,
                                            c.ga_evaluations, c.cmaes_evaluations));
       }
     }
@@ -285,7 +269,7 @@ cv::Mat tile(const std::vector<const DrawingQuery*>& queries, int columns, int i
     cv::resize(queries[i]->result.image, big, cv::Size(size, size), 0, 0, cv::INTER_NEAREST);
     big.copyTo(fig(cell));
     cv::rectangle(fig, cell, cv::Scalar(128, 128, 128), 1);
-    const std::string text = joined(queries[i]->words);
+    const std::string text = join_words(queries[i]->words);
     cv::putText(fig, text, {cell.x + 2, cell.y + size + 12}, cv::FONT_HERSHEY_SIMPLEX, 0.33,
                 queries[i]->in_region ? cv::Scalar(0, 0, 0) : cv::Scalar(0, 0, 200), 1, cv::LINE_AA);
   }
@@ -343,7 +327,7 @@ std::vector<std::filesystem::path> write_drawing_report(const DrawingResult& r, 
   for (const auto& q : r.thesis_queries) {
     std::string clipped;
     for (const auto& c : q.result.clipped) clipped += (clipped.empty() ? "" : ", ") + c;
-    md += fmt::format("| {} | {} | {:.4f} | {:.4f} | {} | {} | {} | {} | {:.2f} |\n", q.predictor, joined(q.words),
+    md += fmt::format("| {} | {} | {:.4f} | {:.4f} | {} | {} | {} | {} | {:.2f} |\n", q.predictor, join_words(q.words),
                       q.result.mean_error, q.result.mean_shape_error, q.in_region ? "yes" : "no",
                       q.bounded ? "yes" : "no", clipped.empty() ? "-" : clipped, q.result.evaluations, q.result.seconds);
   }
@@ -384,15 +368,14 @@ std::vector<std::filesystem::path> write_drawing_report(const DrawingResult& r, 
           "weighted feature error on the canvas); the threshold is the worse of the two final fitnesses, so both reach it.\n\n| query | seed | threshold | GA evaluations | GA s | CMA-ES evaluations | "
           "CMA-ES s | GA final | CMA-ES final |\n|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& c : r.comparison)
-      md += fmt::format("| {} | {} | {:.4f} | {} | {:.3f} | {} | {:.3f} | {:.4f} | {:.4f} |\n", joined(c.words), c.seed,
+      md += fmt::format("| {} | {} | {:.4f} | {} | {:.3f} | {} | {:.3f} | {:.4f} | {:.4f} |\n", join_words(c.words), c.seed,
                         c.threshold, c.ga_evaluations, c.ga_seconds, c.cmaes_evaluations, c.cmaes_seconds, c.ga_final,
                         c.cmaes_final);
   }
   md += fmt::format("\nTotal time {:.1f} s.\n", r.seconds);
   folder.text("report.md", md);
   const auto db = dir / "drawing.db";
-  std::error_code ec;
-  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(db.string() + suffix, ec);
+  grounding::remove_store(db);
   grounding::Store(db).append(r.cloud);
   folder.add(db);
   return folder.files();

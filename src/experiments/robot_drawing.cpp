@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "ris/core/error.h"
+#include "ris/core/text.h"
 #include "ris/experiments/report_files.h"
 #include "ris/vision/image_features.h"
 #include "ris/vision/overlay.h"
@@ -47,7 +48,7 @@ RobotDrawingResult run_robot_drawing(const RobotDrawingParams& params,
     if (progress)
       progress(fmt::format("'{}': drawn in {:.1f} s simulated; aspect {:.3f}/{:.3f}, rectangularity {:.3f}/{:.3f}, "
                            "solidity {:.3f}/{:.3f} (drawn/mental)",
-                           fmt::format("{}", fmt::join(words, " ")), q.drawn.duration_s, q.drawn_shape[0], q.mental_shape[0], q.drawn_shape[1],
+                           join_words(words), q.drawn.duration_s, q.drawn_shape[0], q.mental_shape[0], q.drawn_shape[1],
                            q.mental_shape[1], q.drawn_shape[2], q.mental_shape[2]));
     r.queries.push_back(std::move(q));
   }
@@ -81,7 +82,7 @@ std::vector<std::filesystem::path> write_robot_drawing_report(const RobotDrawing
       r.params.predictor, r.params.drawing.seed, 100 * r.params.arm.sheet.width_m, 100 * r.params.arm.sheet.height_m,
       100 * r.params.tolerance);
   for (const auto& q : r.queries)
-    md += fmt::format("| {} | {:.3f} / {:.3f} | {:.3f} / {:.3f} | {:.3f} / {:.3f} | {:.1f} % | {} |\n", fmt::format("{}", fmt::join(q.words, " ")),
+    md += fmt::format("| {} | {:.3f} / {:.3f} | {:.3f} / {:.3f} | {:.3f} / {:.3f} | {:.1f} % | {} |\n", join_words(q.words),
                       q.mental_shape[0], q.drawn_shape[0], q.mental_shape[1], q.drawn_shape[1], q.mental_shape[2],
                       q.drawn_shape[2], 100 * q.relative_error.maxCoeff(), q.within ? "yes" : "no");
   md += fmt::format("\n{} of {} drawings within {:.0f} %; {:.1f} s wall time.\n\n![mental, drawn, camera](robot_drawing.png)\n",
@@ -99,7 +100,7 @@ std::vector<std::filesystem::path> write_robot_drawing_report(const RobotDrawing
     panel.copyTo(fig(cv::Rect(cell, y, cell, cell)));
     cv::resize(q.camera, panel, {cell, cell}, 0, 0, cv::INTER_AREA);
     panel.copyTo(fig(cv::Rect(2 * cell, y, cell, cell)));
-    const std::string text = fmt::format("{}: mental | drawn (scan) | camera   worst diff {:.1f} %", fmt::format("{}", fmt::join(q.words, " ")),
+    const std::string text = fmt::format("{}: mental | drawn (scan) | camera   worst diff {:.1f} %", join_words(q.words),
                                          100 * q.relative_error.maxCoeff());
     cv::putText(fig, text, {4, y + cell + 15}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
                 q.within ? cv::Scalar(0, 110, 0) : cv::Scalar(0, 0, 200), 1, cv::LINE_AA);

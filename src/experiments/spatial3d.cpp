@@ -13,6 +13,7 @@
 #include <set>
 
 #include "ris/core/error.h"
+#include "ris/core/text.h"
 #include "ris/experiments/report_files.h"
 #include "ris/experiments/spatial.h"
 #include "ris/sim/offscreen_camera.h"
@@ -322,7 +323,7 @@ std::vector<std::filesystem::path> write_spatial3d_report(const Spatial3dResult&
   md += "\n## Queries\n\n| predictor | query | predicted (m) | pointed (m) | right |\n|---|---|---|---|---|\n";
   for (const auto& run : r.runs)
     for (const auto& q : run.queries)
-      md += fmt::format("| {} | {} | {:.3f}, {:.3f}, {:.3f} | {} | {} |\n", run.predictor, fmt::format("{}", fmt::join(q.words, " ")), q.predicted.x(),
+      md += fmt::format("| {} | {} | {:.3f}, {:.3f}, {:.3f} | {} | {} |\n", run.predictor, join_words(q.words), q.predicted.x(),
                         q.predicted.y(), q.predicted.z(),
                         q.pointed.status == sim::ActionStatus::done
                             ? fmt::format("{:.3f}, {:.3f}, {:.3f}", q.pointed.pointed.x(), q.pointed.pointed.y(), q.pointed.pointed.z())

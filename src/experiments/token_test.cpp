@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "ris/core/error.h"
+#include "ris/core/text.h"
 #include "ris/dialogue/voice.h"
 #include "ris/experiments/plot.h"
 #include "ris/experiments/report_files.h"
@@ -26,8 +27,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-std::string joined(const std::vector<std::string>& w) { return fmt::format("{}", fmt::join(w, " ")); }
 
 // The token the fingertip met, if it has every word of the description.
 bool right_touch(const sim::TabletopScene& scene, const std::vector<std::string>& words, const std::string& geom) {
@@ -81,7 +80,7 @@ class Person {
   // A command: said, confirmed with "yes" when the robot repeats it right, else "no" and said again (three
   // tries). Returns the turn the robot acted on (acted false if it never did) and what it acted on.
   std::pair<dialogue::Turn, std::string> command(const std::string& text) {
-    const std::string expected = joined(speech::words_of(text));
+    const std::string expected = join_words(speech::words_of(text));
     dialogue::Turn t;
     for (int attempt = 0; attempt < 3; ++attempt) {
       t = say(text);
@@ -280,8 +279,7 @@ sim::TabletopScene token_test_scene(std::uint64_t seed) {
       t.shape = rows[r].first;
       t.size = rows[r].second;
       t.colour = order[c];
-      t.name = fmt::format("{}_{}_{}", t.colour, t.size == sim::TokenSize::small ? "small" : "large",
-                           t.shape == sim::TokenShape::disc ? "disc" : "square");
+      t.name = sim::default_token_name(t);
       t.x = -0.2 + 0.1 * double(c) + jitter(rng);
       t.y = row_y[r] + jitter(rng);
       t.yaw_deg = t.shape == sim::TokenShape::square ? yaw(rng) : 0.0;
@@ -373,11 +371,7 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
     dialogue::VoiceParams vp;
     vp.vocabulary = {"red", "black", "yellow", "white", "green", "small", "large", "circle", "square", "token", "one"};
     vp.max_description_words = 3;
-    voice.emplace(machine, [&store] {
-      std::vector<std::string> w;
-      for (const auto& [word, n] : store.cloud().dictionary()) w.push_back(word);
-      return w;
-    }, vp);
+    voice.emplace(machine, [&store] { return store.cloud().words(); }, vp);
   }
   Person person(params, machine, voice ? &*voice : nullptr, r);
 
@@ -400,7 +394,7 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
     TokenTestTraining tr;
     tr.token = t.name;
     tr.distance_m = view.camera_height - sim::Token::kThickness;
-    const std::string text = "this is a " + joined(sim::token_words(t));
+    const std::string text = "this is a " + join_words(sim::token_words(t));
     const auto [turn, heard] = person.command(text);
     tr.said = speech::words_of(text);
     tr.heard = speech::words_of(heard);
@@ -571,7 +565,7 @@ std::vector<std::filesystem::path> write_token_test_report(const TokenTestResult
     cv::Mat cell(96 + 34, 150, CV_8UC3, cv::Scalar(255, 255, 255));
     t.view.copyTo(cell(cv::Rect((150 - 96) / 2, 0, 96, 96)));
     const std::vector<std::string> described(t.heard.begin() + std::min<std::ptrdiff_t>(3, std::ssize(t.heard)), t.heard.end());
-    cv::putText(cell, joined(described), {3, 112}, cv::FONT_HERSHEY_SIMPLEX, 0.36, t.taught ? cv::Scalar(0, 0, 0) : cv::Scalar(0, 0, 220), 1, cv::LINE_AA);
+    cv::putText(cell, join_words(described), {3, 112}, cv::FONT_HERSHEY_SIMPLEX, 0.36, t.taught ? cv::Scalar(0, 0, 0) : cv::Scalar(0, 0, 220), 1, cv::LINE_AA);
     cv::putText(cell, fmt::format("at {:.2f} m", t.distance_m), {3, 126}, cv::FONT_HERSHEY_SIMPLEX, 0.36, cv::Scalar(90, 90, 90), 1, cv::LINE_AA);
     row.push_back(cell);
     if (row.size() == 5) rows.push_back(hstack(row)), row.clear();
@@ -615,7 +609,7 @@ std::vector<std::filesystem::path> write_token_test_report(const TokenTestResult
                     fmt::join(r.params.robot.recognition_features, ", "));
   md += "| token | said | heard | distance [m] |\n|---|---|---|---|\n";
   for (const auto& t : r.training)
-    md += fmt::format("| {} | {} | {} | {:.2f} |\n", t.token, joined(t.said), t.taught ? joined(t.heard) : "(not taught)", t.distance_m);
+    md += fmt::format("| {} | {} | {} | {:.2f} |\n", t.token, join_words(t.said), t.taught ? join_words(t.heard) : "(not taught)", t.distance_m);
   for (const TokenTestRun* run : {&r.ours, &r.thesis}) {
     if (run->answers.empty()) continue;
     md += fmt::format("\n## Test: {} ({:g}/{:g})\n\n", run->predictor, run->score(), of);

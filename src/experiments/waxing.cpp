@@ -55,15 +55,6 @@ RecognitionResult leave_one_out(const std::vector<std::string>& actions,
   return r;
 }
 
-namespace {
-// Evaluations and seconds at which a log first reaches `threshold` (its end when never).
-std::pair<unsigned long long, double> reach(const std::vector<reconstruction::GenerationLog>& log, double threshold) {
-  for (const auto& g : log)
-    if (g.best_fitness <= threshold) return {g.evaluations, g.seconds};
-  return log.empty() ? std::pair<unsigned long long, double>{0, 0.0} : std::pair{log.back().evaluations, log.back().seconds};
-}
-}  // namespace
-
 WaxingResult run_waxing(const WaxingParams& params, const std::function<void(const std::string&)>& progress) {
   params.validate();
   const auto start = std::chrono::steady_clock::now();
@@ -98,8 +89,8 @@ WaxingResult run_waxing(const WaxingParams& params, const std::function<void(con
     ga.optimizer = reconstruction::Optimizer::thesis_ga;
     r.ga_same_start = run(ga, "GA from the same start");
     r.race.threshold = std::max(r.ours.discrepancy, r.ga_same_start.discrepancy);
-    std::tie(r.race.cmaes_evaluations, r.race.cmaes_seconds) = reach(r.ours.log, r.race.threshold);
-    std::tie(r.race.ga_evaluations, r.race.ga_seconds) = reach(r.ga_same_start.log, r.race.threshold);
+    std::tie(r.race.cmaes_evaluations, r.race.cmaes_seconds) = reconstruction::first_reaching(r.ours.log, r.race.threshold);
+    std::tie(r.race.ga_evaluations, r.race.ga_seconds) = reconstruction::first_reaching(r.ga_same_start.log, r.race.threshold);
   }
   r.thesis = run(params.thesis, "thesis (GA from random genomes)");
   // Recognition of four actions, and the library of all of them.

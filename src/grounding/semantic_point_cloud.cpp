@@ -227,6 +227,14 @@ std::vector<std::pair<std::string, std::size_t>> SemanticPointCloud::dictionary(
   return out;
 }
 
+std::vector<std::string> SemanticPointCloud::words() const {
+  std::vector<std::string> out;
+  out.reserve(words_.size());
+  for (const WordEntry& w : words_) out.push_back(w.text);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 std::vector<std::string> SemanticPointCloud::nearest_words(const std::string& word, std::size_t k) const {
   std::vector<std::pair<std::size_t, std::string>> scored;
   for (const WordEntry& w : words_) scored.emplace_back(edit_distance(word, w.text), w.text);

@@ -555,4 +555,12 @@ std::size_t Store::append(const SemanticPointCloud& cloud, const PushOptions& op
   return added.size();
 }
 
+void remove_store(const std::filesystem::path& path) {
+  for (const char* suffix : {"", "-wal", "-shm"}) {
+    std::error_code ec;
+    std::filesystem::remove(path.string() + suffix, ec);
+    if (ec) throw InputError("cannot replace '" + path.string() + suffix + "': " + ec.message());
+  }
+}
+
 }  // namespace ris::grounding

@@ -180,4 +180,10 @@ pagmo::population SteadyStateGA::evolve(pagmo::population pop) const {
   return pop;
 }
 
+std::pair<unsigned long long, double> first_reaching(const std::vector<GenerationLog>& log, double threshold) {
+  for (const auto& g : log)
+    if (g.best_fitness <= threshold) return {g.evaluations, g.seconds};
+  return log.empty() ? std::pair<unsigned long long, double>{0, 0.0} : std::pair{log.back().evaluations, log.back().seconds};
+}
+
 }  // namespace ris::reconstruction

@@ -6,6 +6,7 @@
 #include <fmt/ranges.h>
 
 #include "ris/core/error.h"
+#include "ris/core/text.h"
 #include "ris/reconstruction/shape_problem.h"
 #include "ris/vision/image_features.h"
 #include "ris/vision/overlay.h"
@@ -13,8 +14,6 @@
 namespace ris::robot {
 
 namespace {
-
-std::string joined(const std::vector<std::string>& words) { return fmt::format("{}", fmt::join(words, " ")); }
 
 // The pixel-measured image features: meaningless on a canvas other than the image they were taught from.
 bool pixel_measured(const std::string& name) {
@@ -118,7 +117,7 @@ dialogue::Outcome SimRobot::teach(const std::vector<std::string>& words) {
   } catch (const std::exception& e) {  // bad features, or the store refused (nothing was committed)
     return {false, fmt::format("I could not learn that: {}", e.what())};
   }
-  return {true, fmt::format("I learned: {}", joined(words))};
+  return {true, fmt::format("I learned: {}", join_words(words))};
 }
 
 std::optional<dialogue::Outcome> SimRobot::touch_rank(TouchAttempt& a, std::size_t rank) {
@@ -127,7 +126,7 @@ std::optional<dialogue::Outcome> SimRobot::touch_rank(TouchAttempt& a, std::size
   a.touched.clear();
   a.executed = true;
   if (rank >= a.ranking.matches.size())
-    return dialogue::Outcome{false, fmt::format("I see no other object for '{}'", joined(a.words))};
+    return dialogue::Outcome{false, fmt::format("I see no other object for '{}'", join_words(a.words))};
   const auto& object = a.perception.seg.objects[a.ranking.matches[rank].index];
   try {
     a.touch = world_->touch(*object.robot, params_.touch);
@@ -209,7 +208,6 @@ dialogue::Outcome SimRobot::touch_next(std::size_t i) {
 
 std::optional<sim::DrawingSheet> free_sheet(const Perception& seen, const sim::DrawingSheet& wanted,
                                             const sim::TabletopScene& scene, double margin_m) {
-  constexpr double kReachMin = 0.27, kReachMax = 0.85;  // where the finger comes down vertically [m]
   const Eigen::Vector2d base(0.0, scene.arm_base_y);
   auto free = [&](const sim::DrawingSheet& s) {
     const double hx = s.width_m / 2, hy = s.height_m / 2;
@@ -217,10 +215,10 @@ std::optional<sim::DrawingSheet> free_sheet(const Perception& seen, const sim::D
     // The farthest point of the sheet from the base is a corner; the nearest may lie on an edge.
     for (const double cx : {-hx, hx})
       for (const double cy : {-hy, hy})
-        if ((Eigen::Vector2d(s.centre_x + cx, s.centre_y + cy) - base).norm() > kReachMax) return false;
+        if ((Eigen::Vector2d(s.centre_x + cx, s.centre_y + cy) - base).norm() > sim::kArmReachMax_m) return false;
     const Eigen::Vector2d nearest(std::clamp(base.x(), s.centre_x - hx, s.centre_x + hx),
                                   std::clamp(base.y(), s.centre_y - hy, s.centre_y + hy));
-    if ((nearest - base).norm() < kReachMin) return false;
+    if ((nearest - base).norm() < sim::kArmReachMin_m) return false;
     for (const auto& o : seen.seg.objects) {
       if (!o.robot) continue;
       // The object's extent: a disc of its measured area (a square's half diagonal is 25 % more).
@@ -318,14 +316,14 @@ dialogue::Outcome SimRobot::imagine(const std::vector<std::string>& words) {
                                                  params_.canvas_px_per_m);
     last_mental_ = reconstruction::reconstruct(target, canvas, params_.imagination);
   } catch (const InputError& e) {
-    return {false, fmt::format("I cannot imagine '{}': {}", joined(words), e.what())};
+    return {false, fmt::format("I cannot imagine '{}': {}", join_words(words), e.what())};
   }
-  if (last_mental_->points.size() < 3) return {false, fmt::format("I cannot imagine '{}'", joined(words))};
+  if (last_mental_->points.size() < 3) return {false, fmt::format("I cannot imagine '{}'", join_words(words))};
   try {
     ArmDrawingParams drawing = params_.drawing;
     const auto sheet = free_sheet(perceive(*world_, segmenter_), drawing.sheet, world_->scene());
     if (!sheet)
-      return {false, fmt::format("I imagined {} but the table has no free space to draw it{}", joined(words),
+      return {false, fmt::format("I imagined {} but the table has no free space to draw it{}", join_words(words),
                                  show({{".png", &last_mental_->image}}))};
     drawing.sheet = *sheet;
     last_drawing_ = draw_mental_model(*world_, *last_mental_, drawing);
@@ -334,13 +332,13 @@ dialogue::Outcome SimRobot::imagine(const std::vector<std::string>& words) {
       world_->move_to(world_->home());
     } catch (const std::exception&) {
     }
-    return {false, fmt::format("I imagined {} but could not draw it: {}{}", joined(words), e.what(),
+    return {false, fmt::format("I imagined {} but could not draw it: {}{}", join_words(words), e.what(),
                                show({{".png", &last_mental_->image}}))};
   }
   const std::string where = show({{".png", &last_drawing_->mental.image},
                                   {"_drawing.png", &last_drawing_->capture},
                                   {"_camera.png", &last_drawing_->camera}});
-  return {true, fmt::format("I imagined {} and drew it ({:.1f} s of drawing){}", joined(words),
+  return {true, fmt::format("I imagined {} and drew it ({:.1f} s of drawing){}", join_words(words),
                             last_drawing_->drawn.duration_s, where)};
 }
 

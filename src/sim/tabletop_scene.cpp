@@ -94,6 +94,11 @@ std::optional<TabletopScene::Named> TabletopScene::nearest_object(const Eigen::V
   return best;
 }
 
+std::string default_token_name(const Token& t) {
+  return fmt::format("{}_{}_{}", t.colour, t.size == TokenSize::small ? "small" : "large",
+                     t.shape == TokenShape::disc ? "disc" : "square");
+}
+
 std::vector<std::string> token_words(const Token& t) {
   return {t.colour, t.size == TokenSize::small ? "small" : "large", t.shape == TokenShape::disc ? "circle" : "square"};
 }
@@ -366,11 +371,6 @@ TabletopScene randomize_view(TabletopScene base, std::uint64_t seed, const ViewR
   return base;
 }
 
-namespace {
-// Where the arm's finger reaches the table pointing straight down: horizontal distance from its base [m].
-constexpr double kArmReachMin = 0.27, kArmReachMax = 0.85;
-}  // namespace
-
 TabletopScene random_token_layout(std::uint64_t seed, int count, TabletopScene base) {
   base.validate();
   std::mt19937_64 rng(seed);
@@ -383,8 +383,7 @@ TabletopScene random_token_layout(std::uint64_t seed, int count, TabletopScene b
         t.shape = shape;
         t.size = size;
         t.colour = colour;
-        t.name = fmt::format("{}_{}_{}", colour, size == TokenSize::small ? "small" : "large",
-                             shape == TokenShape::disc ? "disc" : "square");
+        t.name = default_token_name(t);
         kinds.push_back(t);
       }
   if (count < 0 || count > int(kinds.size()))
@@ -406,7 +405,7 @@ TabletopScene random_token_layout(std::uint64_t seed, int count, TabletopScene b
       t.x = ux(rng);
       t.y = uy(rng);
       const double from_arm = std::hypot(t.x, t.y - base.arm_base_y);
-      if (base.arm && (from_arm < kArmReachMin || from_arm > kArmReachMax)) continue;
+      if (base.arm && (from_arm < kArmReachMin_m || from_arm > kArmReachMax_m)) continue;
       placed = std::all_of(base.tokens.begin(), base.tokens.end(), [&](const Token& o) {
         return std::hypot(o.x - t.x, o.y - t.y) > 1.5 * (o.radius_m() + t.radius_m()) + 0.01;
       });

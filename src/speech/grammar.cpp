@@ -15,6 +15,10 @@ const std::vector<std::string>& command_words() {
   return w;
 }
 
+bool speakable(const std::string& word) {
+  return !word.empty() && std::all_of(word.begin(), word.end(), [](char c) { return (c >= 'a' && c <= 'z') || c == '\''; });
+}
+
 std::vector<std::string> words_of(const std::string& text) { return lowercase_words(text, "'"); }
 
 std::string CommandGrammar::jsgf() const {
@@ -22,7 +26,7 @@ std::string CommandGrammar::jsgf() const {
     throw InputError(fmt::format("grammar: max_description_words = {} must be in 1..8", max_description_words));
   std::set<std::string> dict;
   for (const auto& w : words) {
-    if (w.empty() || !std::all_of(w.begin(), w.end(), [](char c) { return (c >= 'a' && c <= 'z') || c == '\''; }))
+    if (!speakable(w))
       throw InputError(fmt::format("grammar: the word '{}' must be lower-case letters to be spoken", w));
     dict.insert(w);
   }

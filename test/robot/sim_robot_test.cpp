@@ -23,7 +23,7 @@ sim::Token token(const std::string& colour, sim::TokenSize size, sim::TokenShape
   t.colour = colour;
   t.size = size;
   t.shape = shape;
-  t.name = colour + (size == sim::TokenSize::small ? "_small_" : "_large_") + (shape == sim::TokenShape::disc ? "disc" : "square");
+  t.name = sim::default_token_name(t);
   t.x = x;
   t.y = y;
   return t;

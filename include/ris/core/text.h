@@ -26,4 +26,11 @@ inline std::vector<std::string> lowercase_words(const std::string& text, std::st
   return out;
 }
 
+/// `words` joined by single spaces ("red large circle").
+inline std::string join_words(const std::vector<std::string>& words) {
+  std::string out;
+  for (const auto& w : words) (out += out.empty() ? "" : " ") += w;
+  return out;
+}
+
 }  // namespace ris

@@ -89,6 +89,8 @@ class SemanticPointCloud {
   bool contains(const std::string& word) const;
   /// Words sorted alphabetically with their point counts.
   std::vector<std::pair<std::string, std::size_t>> dictionary() const;
+  /// The words alone, sorted.
+  std::vector<std::string> words() const;
   /// Up to k known words nearest to `word` by edit distance, nearest first.
   std::vector<std::string> nearest_words(const std::string& word, std::size_t k = 3) const;
 

@@ -45,6 +45,10 @@ struct StoreOptions {
   int busy_timeout_ms = 5000;     ///< How long to wait for another process holding the write lock [ms].
 };
 
+/// Removes the store file at `path` and SQLite's companions (-wal, -shm), for an experiment that rewrites its own
+/// store; a missing file is not an error. Throws InputError naming the file that cannot be removed.
+void remove_store(const std::filesystem::path& path);
+
 class Store {
  public:
   /// The store's format version, written in PRAGMA user_version.

@@ -57,6 +57,10 @@ struct GenerationLog {
   double seconds = 0.0;                 ///< Wall time since the start of the run [s].
 };
 
+/// Where a search's log first reaches `threshold` (best fitness at or below it): evaluations and seconds then
+/// (the last entry's when it never does; zeros for an empty log).
+std::pair<unsigned long long, double> first_reaching(const std::vector<GenerationLog>& log, double threshold);
+
 class SteadyStateGA {
  public:
   explicit SteadyStateGA(SteadyStateGAParams params = {});

@@ -64,6 +64,11 @@ struct Lighting {
 
 /// How a person names a token: colour, size ("small", "large") and shape ("circle", "square").
 std::vector<std::string> token_words(const Token& t);
+/// The name a generated token gets: colour_size_shape, e.g. "red_large_disc".
+std::string default_token_name(const Token& t);
+
+/// Where the arm's finger reaches the table pointing straight down: horizontal distance from its base [m].
+inline constexpr double kArmReachMin_m = 0.27, kArmReachMax_m = 0.85;
 
 struct TabletopScene {
   double table_height = 0.40;       ///< Table top above the floor (world z) [m].

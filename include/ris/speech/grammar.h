@@ -16,6 +16,9 @@ struct CommandGrammar {
   std::string jsgf() const;
 };
 
+/// A word the grammar can hold: lower-case letters, apostrophes allowed ("don't").
+bool speakable(const std::string& word);
+
 /// Words of `text` (lower-cased, split on spaces and punctuation).
 std::vector<std::string> words_of(const std::string& text);
 /// The template words every grammar has ("this", "is", "a", "the", "touch", "and", "imagine", "yes", "no").
