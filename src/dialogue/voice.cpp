@@ -23,9 +23,11 @@ VoiceSession::VoiceSession(StateMachine& machine, std::function<std::vector<std:
   refresh_grammar();
 }
 
-void VoiceSession::refresh_grammar() {
+void VoiceSession::refresh_grammar() { rebuild(known_words_ ? known_words_() : std::vector<std::string>{}); }
+
+void VoiceSession::rebuild(std::vector<std::string> known) {
+  known_ = std::move(known);
   std::set<std::string> words(params_.vocabulary.begin(), params_.vocabulary.end());
-  if (known_words_) known_ = known_words_();
   words.insert(known_.begin(), known_.end());
   const auto& templates = speech::command_words();
   grammar_words_.clear();
@@ -55,7 +57,8 @@ void VoiceSession::refresh_grammar() {
 
 Exchange VoiceSession::hear(const speech::Audio& audio) {
   // A word taught since the last utterance (by voice, by text, by another program) joins the grammar first.
-  if (known_words_ && known_words_() != known_) refresh_grammar();
+  if (known_words_)
+    if (auto now = known_words_(); now != known_) rebuild(std::move(now));
   Exchange x;
   x.recognition = recognizer_.recognize(audio);
   switch (x.recognition.status) {

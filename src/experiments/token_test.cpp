@@ -5,11 +5,11 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <nlohmann/json.hpp>
-#include <opencv2/imgproc.hpp>
 #include <atomic>
 #include <exception>
 #include <mutex>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
 #include <random>
 #include <thread>
 
@@ -27,6 +27,11 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// The token never shown in training, left for the robot to infer (thesis 7.5).
+bool never_shown(const sim::Token& t) {
+  return t.colour == "black" && t.size == sim::TokenSize::small && t.shape == sim::TokenShape::disc;
+}
 
 // The token the fingertip met, if it has every word of the description.
 bool right_touch(const sim::TabletopScene& scene, const std::vector<std::string>& words, const std::string& geom) {
@@ -90,22 +95,26 @@ class Person {
           // misheard; that is what happened, and it is what gets scored.
           const std::string misheard = t.heard.text;
           const dialogue::Turn refused = say("no");
-          if (refused.acted) return {refused, misheard};
-          ++r_.repeats;
+          if (refused.acted) return done(attempt, refused, misheard);
           continue;
         }
         const std::string heard = t.heard.text;
         t = say("yes");
-        if (t.acted) return {t, heard};
+        if (t.acted) return done(attempt, t, heard);
         continue;
       }
-      if (t.acted) return {t, t.heard.text};
-      ++r_.repeats;  // not understood (or no match): said again
+      if (t.acted) return done(attempt, t, t.heard.text);
     }
-    return {t, ""};
+    return done(2, t, "");
   }
 
  private:
+  // The command's outcome after `attempt` + 1 tries: every try but the first was a repeat.
+  std::pair<dialogue::Turn, std::string> done(int attempt, dialogue::Turn t, std::string heard) {
+    r_.repeats += attempt;
+    return {std::move(t), std::move(heard)};
+  }
+
   const TokenTestParams& p_;
   dialogue::StateMachine& machine_;
   dialogue::VoiceSession* voice_;
@@ -179,7 +188,6 @@ TokenTestRun answer_as_text(robot::SimRobot& robot, inference::Predictor& predic
   return run;
 }
 
-// Each thread answers its share of the parameter sets in worlds of its own, reset for every set.
 // A parameter set: the predictor, its parameters, and the features it answers on.
 struct SweepPoint {
   std::string predictor;
@@ -187,11 +195,13 @@ struct SweepPoint {
   bool thesis_features = false;
 };
 
-std::vector<double> sweep(const std::vector<SweepPoint>& configs, const grounding::SemanticPointCloud& knowledge,
-                          const grounding::SemanticPointCloud& thesis_knowledge, const TokenTestParams& params,
-                          const std::vector<TokenTestItem>& items, const std::vector<std::string>& heard,
-                          const sim::TabletopScene& scene) {
-  std::vector<double> scores(configs.size(), 0.0);
+// Each thread answers its share of the parameter sets in worlds of its own, reset for every set.
+
+std::vector<TokenTestRun> sweep(const std::vector<SweepPoint>& configs, const grounding::SemanticPointCloud& knowledge,
+                                 const grounding::SemanticPointCloud& thesis_knowledge, const TokenTestParams& params,
+                                 unsigned threads, const std::vector<TokenTestItem>& items,
+                                 const std::vector<std::string>& heard, const sim::TabletopScene& scene) {
+  std::vector<TokenTestRun> runs(configs.size());
   std::atomic<std::size_t> next{0};
   std::exception_ptr failure;
   std::mutex failure_mutex;
@@ -209,7 +219,7 @@ std::vector<double> sweep(const std::vector<SweepPoint>& configs, const groundin
           if (configs[k].thesis_features) robot.emplace(full, thesis_knowledge, *p, thesis_params);
           else robot.emplace(full, knowledge, *p, params.robot);
         }
-        scores[k] = answer_as_text(*robot, *p, configs[k].predictor, items, heard, full, large).score();
+        runs[k] = answer_as_text(*robot, *p, configs[k].predictor, items, heard, full, large);
       }
     } catch (...) {
       std::lock_guard lock(failure_mutex);
@@ -217,14 +227,14 @@ std::vector<double> sweep(const std::vector<SweepPoint>& configs, const groundin
       next = configs.size();
     }
   };
-  const unsigned n = std::max(1u, std::min<unsigned>(unsigned(params.threads), unsigned(configs.size())));
+  const unsigned n = std::max(1u, std::min<unsigned>(threads, unsigned(configs.size())));
   {
-    std::vector<std::jthread> threads;
-    for (unsigned t = 1; t < n; ++t) threads.emplace_back(work);
+    std::vector<std::jthread> workers;
+    for (unsigned t = 1; t < n; ++t) workers.emplace_back(work);
     work();
   }
   if (failure) std::rethrow_exception(failure);
-  return scores;
+  return runs;
 }
 
 std::string sweep_cell(double v) { return fmt::format("{:g}", v); }
@@ -369,7 +379,10 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
   std::optional<dialogue::VoiceSession> voice;
   if (params.speech) {
     dialogue::VoiceParams vp;
-    vp.vocabulary = {"red", "black", "yellow", "white", "green", "small", "large", "circle", "square", "token", "one"};
+    // What the person will say: the tokens' words, and the generic "token" and "one" of items 3 to 7.
+    vp.vocabulary = {"token", "one"};
+    for (const auto& t : r.scene.tokens)
+      for (const auto& w : sim::token_words(t)) vp.vocabulary.push_back(w);
     vp.max_description_words = 3;
     voice.emplace(machine, [&store] { return store.cloud().words(); }, vp);
   }
@@ -380,9 +393,10 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
   std::vector<sim::Token> tokens = r.scene.tokens;
   std::shuffle(tokens.begin(), tokens.end(), rng);
   std::uniform_real_distribution<double> distance(params.show_distance_min_m, params.show_distance_max_m), offset(-0.04, 0.04);
+  vision::ImageSegmenter view_segmenter(params.robot.segmentation);  // for the report's crops
   for (std::size_t k = 0; k < tokens.size(); ++k) {
     sim::Token t = tokens[k];
-    if (t.colour == "black" && t.size == sim::TokenSize::small && t.shape == sim::TokenShape::disc) continue;
+    if (never_shown(t)) continue;
     sim::TabletopScene view = sim::randomize_view(sim::TabletopScene{}, params.seed * 1000 + k);
     view.camera_height = distance(rng);
     t.x = offset(rng);
@@ -399,10 +413,9 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
     tr.said = speech::words_of(text);
     tr.heard = speech::words_of(heard);
     tr.taught = turn.acted && turn.outcome.ok;
-    const cv::Mat& bgr = shown->render().bgr;
-    vision::ImageSegmenter seg(params.robot.segmentation);
-    const vision::ImageSegmentation s = seg.segment(shown->render());
-    tr.view = thumbnail(bgr, s.gaze ? s.objects[*s.gaze].box.boundingRect() : cv::Rect(0, 0, bgr.cols, bgr.rows), 96);
+    const vision::Frame& frame = shown->render();
+    const vision::ImageSegmentation s = view_segmenter.segment(frame);
+    tr.view = thumbnail(frame.bgr, s.gaze ? s.objects[*s.gaze].box.boundingRect() : cv::Rect(0, 0, frame.bgr.cols, frame.bgr.rows), 96);
     r.training.push_back(std::move(tr));
     say(fmt::format("shown {} at {:.2f} m: {}", t.name, r.training.back().distance_m, turn.reply));
   }
@@ -427,9 +440,9 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
   }
   say(fmt::format("{}: {:g}/{}", r.ours.predictor, r.ours.score(), items.size()));
 
-  // The thesis' enhanced predictor at its best parameters, on the same commands as heard and the thesis' five
-  // features of the same teachings; ris' predictor on those five too; then Tables 7.5 / 7.6: Θ_min × ω_max for
-  // the enhanced predictor and prior_scale × prior_weight for ris'.
+  // On the same commands as heard: the thesis' enhanced predictor at its best parameters, on the thesis' five
+  // features of the same teachings, and Tables 7.5 / 7.6: Θ_min × ω_max for the enhanced predictor (those five
+  // features) and prior_scale × prior_weight for ris'.
   const grounding::SemanticPointCloud thesis_knowledge = robot::project(trained, robot::thesis_token_features());
   r.enhanced_sweep = {"Θ_min", "ω_max", params.theta_mins, params.omega_maxs, {}};
   r.ours_sweep = {"prior_scale", "prior_weight", params.prior_scales, params.prior_weights, {}};
@@ -452,41 +465,32 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
     c.contextual.prior_scale = scale;
     c.contextual.prior_weight = weight;
   });
+  // The thesis' run is its grid cell (added when the grid lacks the thesis' values).
+  const std::size_t cells = configs.size();
+  const auto thesis_cell = std::size_t(std::find_if(configs.begin(), configs.end(), [&](const SweepPoint& c) {
+                                         return c.predictor == "enhanced" &&
+                                                c.config.enhanced.theta_min == params.config.enhanced.theta_min &&
+                                                c.config.enhanced.omega_max == params.config.enhanced.omega_max;
+                                       }) - configs.begin());
+  if (thesis_cell == cells) configs.push_back({"enhanced", params.config, true});
   const unsigned threads = params.threads ? unsigned(params.threads) : std::max(1u, std::thread::hardware_concurrency());
-  say(fmt::format("the same commands as heard: the thesis' predictor, then {} sweep cells on {} threads", configs.size(),
-                  threads));
-  {
-    // The two single runs keep their answers; the sweep cells only their scores.
-    sim::SimWorld full2(r.scene), large2(without_small_tokens(r.scene));
-    robot::SimRobotParams tp = params.robot;
-    tp.features = tp.recognition_features = robot::thesis_token_features();
-    auto thesis_predictor = inference::make_predictor("enhanced", params.config);
-    robot::SimRobot thesis_robot(full2, thesis_knowledge, *thesis_predictor, tp);
-    r.thesis = answer_as_text(thesis_robot, *thesis_predictor, "enhanced", items, heard, full2, large2);
-    r.thesis.predictor = fmt::format("enhanced (Θ_min {:g}, ω_max {:g}; the thesis' 5 features)",
-                                     params.config.enhanced.theta_min, params.config.enhanced.omega_max);
-    say(fmt::format("{}: {:g}/{}", r.thesis.predictor, r.thesis.score(), items.size()));
-  }
-  if (!configs.empty()) {
-    TokenTestParams p = params;
-    p.threads = int(threads);
-    const std::vector<double> scores = sweep(configs, trained, thesis_knowledge, p, items, heard, r.scene);
-    std::size_t k = 0;
-    for (auto* table : {&r.enhanced_sweep, &r.ours_sweep})
-      for (std::size_t i = 0; i < table->rows.size(); ++i) {
-        table->score.emplace_back();
-        for (std::size_t j = 0; j < table->columns.size(); ++j) table->score.back().push_back(scores[k++]);
-      }
-    say("sweeps done");
-  }
-  robot.set_predictor(*predictor);
+  say(fmt::format("the same commands as heard: the thesis' predictor and {} sweep cells on {} threads", cells, threads));
+  const std::vector<TokenTestRun> runs = sweep(configs, trained, thesis_knowledge, params, threads, items, heard, r.scene);
+  r.thesis = runs[thesis_cell];
+  r.thesis.predictor = fmt::format("enhanced (Θ_min {:g}, ω_max {:g}; the thesis' 5 features)",
+                                   params.config.enhanced.theta_min, params.config.enhanced.omega_max);
+  say(fmt::format("{}: {:g}/{}", r.thesis.predictor, r.thesis.score(), items.size()));
+  std::size_t k = 0;
+  for (auto* table : {&r.enhanced_sweep, &r.ours_sweep})
+    for (std::size_t i = 0; i < table->rows.size(); ++i) {
+      table->score.emplace_back();
+      for (std::size_t j = 0; j < table->columns.size(); ++j) table->score.back().push_back(runs[k++].score());
+    }
 
   // Figures 7.13 and 7.15: the layout seen by the robot's camera, and the arm touching from the side.
   r.scene_view = full.render().bgr.clone();
   {
-    const auto& target = *std::find_if(r.scene.tokens.begin(), r.scene.tokens.end(), [](const sim::Token& t) {
-      return t.colour == "black" && t.size == sim::TokenSize::small && t.shape == sim::TokenShape::disc;
-    });
+    const auto& target = *std::find_if(r.scene.tokens.begin(), r.scene.tokens.end(), never_shown);
     sim::TouchParams tp = params.robot.touch;
     tp.retract = false;
     full.touch(r.scene.token_top(target), tp);
@@ -573,13 +577,13 @@ std::vector<std::filesystem::path> write_token_test_report(const TokenTestResult
   while (!row.empty() && row.size() < 5) row.push_back(cv::Mat(130, 150, CV_8UC3, cv::Scalar(255, 255, 255)));
   if (!row.empty()) rows.push_back(hstack(row));
   if (!rows.empty()) out.image("training.png", vstack(rows));
-  if (r.imagined || r.imagined_mental) {
+  if (r.imagined_mental) {
     // The mental image on a light background (a black token is drawn dark), the scan of the arm's drawing, and the
     // camera's view of the table.
     const int h = 240;
     std::vector<cv::Mat> panels;
-    for (const cv::Mat* m : {&(r.imagined ? r.imagined->mental : *r.imagined_mental).image,
-                             r.imagined ? &r.imagined->capture : nullptr, r.imagined ? &r.imagined->camera : nullptr}) {
+    for (const cv::Mat* m : {&r.imagined_mental->image, r.imagined ? &r.imagined->capture : nullptr,
+                             r.imagined ? &r.imagined->camera : nullptr}) {
       if (!m || m->empty()) continue;
       cv::Mat panel = m->clone(), mask;
       cv::inRange(panel, cv::Scalar(0, 0, 0), cv::Scalar(0, 0, 0), mask);  // the black canvas made light

@@ -161,12 +161,13 @@ dialogue::Outcome SimRobot::touch(const std::vector<std::vector<std::string>>& d
   const Perception seen = perceive(*world_, segmenter_);
   // Candidates: the objects seen with a position to touch and every feature measured (an object without depth
   // is left out, not fatal).
+  const std::vector<std::string> features = recognition_features();
   std::vector<inference::SceneObject> candidates;
   std::vector<std::size_t> seen_index;
   for (std::size_t k = 0; k < seen.seg.objects.size(); ++k) {
     if (!seen.seg.objects[k].robot) continue;
     try {
-      candidates.push_back({fmt::format("#{}", k), vision::object_features(seen.seg, k, recognition_features()),
+      candidates.push_back({fmt::format("#{}", k), vision::object_features(seen.seg, k, features),
                             seen.seg.objects[k].robot});
       seen_index.push_back(k);
     } catch (const InputError&) {

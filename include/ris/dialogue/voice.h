@@ -54,6 +54,7 @@ class VoiceSession {
   std::string jsgf() const { return jsgf_; }
 
  private:
+  void rebuild(std::vector<std::string> known);
   StateMachine& machine_;
   std::function<std::vector<std::string>()> known_words_;
   VoiceParams params_;

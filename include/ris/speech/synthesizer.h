@@ -18,7 +18,9 @@ struct Voice {
 /// The voices the WER figure is measured with: two voices × two rates.
 std::vector<Voice> evaluation_voices();
 
-/// espeak-ng is process-wide: every Synthesizer shares it under a lock.
+/// espeak-ng is process-wide: every Synthesizer shares it under a lock. It also keeps state from one utterance
+/// to the next, so the same text can come out a few milliseconds different after other speech; the same
+/// sequence of utterances in a fresh process is always the same audio.
 class Synthesizer {
  public:
   /// Throws std::runtime_error when espeak-ng cannot start (its data missing).
