@@ -11,8 +11,8 @@
 #include "common.h"
 #include "ris/core/error.h"
 #include "ris/experiments/drawing.h"
+#include "ris/robot/sim_robot.h"
 #include "ris/robot/arm_drawing.h"
-#include "ris/inference/recognition.h"
 #include "ris/sim/offscreen_camera.h"
 #include "ris/sim/viewer.h"
 #include "ris/sim/world.h"
@@ -28,28 +28,19 @@ namespace ris::app {
 namespace {
 
 
-// Perceives the scene through the camera; each object labelled by the simulator's object there.
+// What the camera sees, each object labelled by the simulator's object there ("?" for none).
 struct Perceived {
-  vision::ImageSegmentation seg;
-  std::vector<std::optional<sim::TabletopScene::Named>> truth;  // nearest object per seen object
+  robot::Perception seen;
   std::vector<std::string> names() const {
     std::vector<std::string> n;
-    for (const auto& t : truth) n.push_back(t ? t->name : "?");
+    for (const auto& t : seen.truth) n.push_back(t.empty() ? "?" : t);
     return n;
   }
 };
 Perceived perceive(sim::SimWorld& world) {
-  Perceived p;
-  p.seg = vision::ImageSegmenter(sim::tabletop_segmentation()).segment(world.render());
-  for (const auto& o : p.seg.objects) {
-    // The simulator's object there: the nearest centre seen from above, if it is within 5 cm.
-    auto near = o.robot ? world.scene().nearest_object(o.robot->head<2>()) : std::nullopt;
-    if (near && (near->centre.head<2>() - o.robot->head<2>()).norm() > 0.05) near.reset();
-    p.truth.push_back(std::move(near));
-  }
-  return p;
+  vision::ImageSegmenter segmenter(sim::tabletop_segmentation());
+  return {robot::perceive(world, segmenter)};
 }
-
 
 struct RenderCmd {
   std::string scene = "random:1";
@@ -130,22 +121,23 @@ void register_render(CLI::App& sim) {
       std::ofstream f(a->save_scene);
       if (!(f << scene.to_json().dump(2) << "\n")) throw InputError("cannot write '" + a->save_scene + "'");
     }
-    const Perceived seen = a->camera == "rgbd" ? perceive(world) : Perceived{};
-    const std::vector<std::string> names = seen.names();
-    if (!a->overlay.empty()) vision::write_image(a->overlay, vision::draw_overlay(frame.bgr, seen.seg, names, seen.seg.gaze));
+    const Perceived perceived = a->camera == "rgbd" ? perceive(world) : Perceived{};
+    const vision::ImageSegmentation& seen = perceived.seen.seg;
+    const std::vector<std::string> names = perceived.names();
+    if (!a->overlay.empty()) vision::write_image(a->overlay, vision::draw_overlay(frame.bgr, seen, names, seen.gaze));
     if (a->json) {
-      nlohmann::json j = vision::to_json(seen.seg);
+      nlohmann::json j = vision::to_json(seen);
       for (std::size_t i = 0; i < names.size(); ++i) j["objects"][i]["name"] = names[i];
       std::cout << j.dump(2) << "\n";
       return;
     }
     std::cout << fmt::format("{}: {}x{} from the '{}' camera; {} objects seen", a->out, frame.bgr.cols, frame.bgr.rows,
-                             a->camera, seen.seg.objects.size());
+                             a->camera, seen.objects.size());
     if (!a->depth.empty()) std::cout << "; depth " << a->depth;
     if (!a->cloud.empty()) std::cout << "; cloud " << a->cloud;
     std::cout << "\n";
-    for (std::size_t i = 0; i < seen.seg.objects.size(); ++i) {
-      const auto& o = seen.seg.objects[i];
+    for (std::size_t i = 0; i < seen.objects.size(); ++i) {
+      const auto& o = seen.objects[i];
       std::cout << fmt::format("  {:<20} at ({:.3f}, {:.3f}, {:.3f}) m\n", names[i], o.robot->x(), o.robot->y(), o.robot->z());
     }
   });
@@ -161,8 +153,9 @@ void register_teach(CLI::App& sim) {
   c->callback([a] {
     const sim::TabletopScene scene = load_scene(a->scene);
     sim::SimWorld world(scene);
-    const Perceived seen = perceive(world);
+    const robot::Perception seen = perceive(world).seen;
     if (seen.seg.objects.empty()) throw InputError("ris sim teach: the camera sees no object in the scene");
+    const auto objects = scene.objects();
     const grounding::FeatureSchema full = vision::image_feature_schema(scene.image_width, scene.image_height);
     grounding::Store store(a->store.db);
     if (store.cloud().schema().empty()) store.set_schema(full);
@@ -172,14 +165,14 @@ void register_teach(CLI::App& sim) {
                                    "camera's {}x{}; use another --db", a->store.db, scene.image_width, scene.image_height));
     nlohmann::json taught = nlohmann::json::array();
     for (std::size_t i = 0; i < seen.seg.objects.size(); ++i) {
-      if (!seen.truth[i]) {
+      if (seen.truth[i].empty()) {
         std::cerr << fmt::format("warning: object {} seen at ({:.3f}, {:.3f}) m matches no object of the scene; not taught\n",
                                  i, seen.seg.objects[i].robot->x(), seen.seg.objects[i].robot->y());
         continue;
       }
-      const auto& words = seen.truth[i]->words;
+      const auto& words = std::find_if(objects.begin(), objects.end(), [&](const auto& o) { return o.name == seen.truth[i]; })->words;
       store.push(words, vision::select_features(full, seen.seg.objects[i].features, names), {"ris sim teach", a->scene, ""});
-      taught.push_back({{"name", seen.truth[i]->name}, {"words", words}});
+      taught.push_back({{"name", seen.truth[i]}, {"words", words}});
       if (!a->json) std::cout << fmt::format("this is a {}\n", fmt::join(words, " "));
     }
     if (a->json) std::cout << nlohmann::json{{"db", a->store.db}, {"taught", taught}}.dump(2) << "\n";
@@ -205,30 +198,34 @@ void register_touch(CLI::App& sim) {
     grounding::Store store(a->store.db, {.create_if_missing = false, .read_only = true});
     if (store.cloud().pushes().empty()) throw InputError("ris sim touch: the store '" + a->store.db + "' is empty");
     sim::SimWorld world(load_scene(a->scene));
-    const Perceived seen = perceive(world);
-    const auto candidates = scene_from_image(seen.seg, image_feature_subset(store.cloud().schema()));
+    // The robot that recognizes and touches, on the store's image features.
+    robot::SimRobotParams rp;
+    rp.features = image_feature_subset(store.cloud().schema());
+    rp.recognition_features.clear();
     auto predictor = make_predictor(a->predict);
-    const inference::Prediction p = predictor->predict(store.cloud(), a->words);
-    const inference::Ranking ranking = inference::recognize(p, store.cloud().schema(), candidates);
-    if (ranking.matches.empty()) throw InputError("ris sim touch: the camera sees no object in the scene");
-    const std::size_t best = ranking.matches[0].index;
+    robot::SimRobot robot(world, store.cloud(), *predictor, rp);
     Watching rec(world, a->record, a->fps, a->view);
-    const sim::TouchResult t = world.touch(*seen.seg.objects[best].robot);
-    world.move_to(world.home());
+    const dialogue::Outcome outcome = robot.touch({a->words});
     rec.finish();
+    if (robot.last_touch().empty() || !robot.last_touch()[0].executed)  // it could not tell what to touch
+      throw InputError("ris sim touch: " + outcome.report);
+    const robot::TouchAttempt& attempt = robot.last_touch()[0];
+    const sim::TouchResult& t = attempt.touch;
     if (!a->out.empty()) vision::write_image(a->out, world.render().bgr);
+    std::vector<std::string> names;
+    for (const auto& n : attempt.perception.truth) names.push_back(n.empty() ? "?" : n);
     const std::string touched = t.contact ? t.contact->geom : "";
+    const auto& best = attempt.ranking.matches[0];
     if (a->json) {
       nlohmann::json ranked = nlohmann::json::array();
-      const auto names = seen.names();
-      for (const auto& m : ranking.matches) ranked.push_back({{"name", names[m.index]}, {"distance", m.distance}});
+      for (const auto& m : attempt.ranking.matches) ranked.push_back({{"name", names[m.index]}, {"distance", m.distance}});
       nlohmann::json j = {{"words", a->words}, {"ranking", ranked}, {"status", sim::to_string(t.status)},
                           {"touched", touched}, {"message", t.message}};
       if (t.contact) j["contact"] = {t.contact->position.x(), t.contact->position.y(), t.contact->position.z()};
       std::cout << j.dump(2) << "\n";
     } else {
-      std::cout << fmt::format("'{}' → {} (distance {:.3f}{})\n", fmt::join(a->words, " "), seen.names()[best],
-                               ranking.matches[0].distance, p.low_confidence ? ", low confidence" : "");
+      std::cout << fmt::format("'{}' → {} (distance {:.3f}{})\n", fmt::join(a->words, " "), names[best.index], best.distance,
+                               attempt.prediction.low_confidence ? ", low confidence" : "");
       if (t.status == sim::ActionStatus::done)
         std::cout << fmt::format("touched {} at ({:.3f}, {:.3f}, {:.3f}) m, {:.1f} mm from the aimed point{}\n", touched,
                                  t.contact->position.x(), t.contact->position.y(), t.contact->position.z(),
