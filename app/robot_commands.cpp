@@ -32,12 +32,6 @@ struct TokenTestCmd {
   PredictArgs predict;
 };
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n == 0 ? 0.0 : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 void register_token_test(CLI::App& app) {
   auto a = std::make_shared<TokenTestCmd>();
   CLI::App* c = app.add_subcommand("token-test", "Thesis 7.5: the Token Test end to end in the simulated world (speech, "
@@ -73,70 +67,34 @@ void register_token_test(CLI::App& app) {
     const auto progress = [a](const std::string& line) {
       if (!a->quiet) std::cerr << line << "\n";
     };
-    std::optional<experiments::TokenTestResult> first;
-    std::vector<double> ours, thesis;
-    std::vector<std::string> wer;  // per seed, "" as text
-    int words = 0, word_errors = 0;
-    std::vector<nlohmann::json> per_seed;
-    for (std::size_t k = 0; k < seeds.size(); ++k) {
-      experiments::TokenTestParams p = params;
-      p.seed = seeds[k];
-      if (k > 0) {  // the sweeps, the audio and the drawing once, for the report's seed
-        p.theta_mins.clear(), p.omega_maxs.clear(), p.prior_scales.clear(), p.prior_weights.clear();
-        p.imagine = false;
-      } else {
-        if (a->no_sweep) p.theta_mins.clear(), p.omega_maxs.clear(), p.prior_scales.clear(), p.prior_weights.clear();
-        if (p.speech && !a->no_audio) {
-          p.audio_dir = out / "audio";
-          std::filesystem::remove_all(p.audio_dir, ec);
-        }
-      }
-      const std::filesystem::path db = k == 0 ? out / "knowledge.db" : out / fmt::format("knowledge_seed{}.db", p.seed);
-      grounding::remove_store(db);
-      if (seeds.size() > 1) progress(fmt::format("seed {} ({}/{})", p.seed, k + 1, seeds.size()));
-      experiments::TokenTestResult r = experiments::run_token_test(p, db, progress);
-      if (k > 0) grounding::remove_store(db);
-      ours.push_back(r.ours.score());
-      thesis.push_back(r.thesis.score());
-      words += r.recognized_words, word_errors += r.word_errors;
-      wer.push_back(r.recognized_words ? fmt::format("{}/{}", r.word_errors, r.recognized_words) : "");
-      per_seed.push_back({{"seed", p.seed}, {"ours", r.ours.score()}, {"thesis", r.thesis.score()}, {"seconds", r.seconds},
-                          {"word_errors", r.word_errors}, {"words", r.recognized_words}});
-      if (k == 0) first = std::move(r);
+    if (a->no_sweep) params.skip_sweeps();
+    if (params.speech && !a->no_audio) {
+      params.audio_dir = out / "audio";
+      std::filesystem::remove_all(params.audio_dir, ec);
     }
-    const double of = double(first->ours.answers.size());
-    std::string seeds_md;
-    if (seeds.size() > 1) {
-      seeds_md = fmt::format("## Over {} seeds\n\n| seed | {} | {} | words misheard |\n|---|---|---|---|\n", seeds.size(),
-                             first->ours.predictor, first->thesis.predictor);
-      for (std::size_t k = 0; k < seeds.size(); ++k)
-        seeds_md += fmt::format("| {} | {:g} | {:g} | {} |\n", seeds[k], ours[k], thesis[k], wer[k]);
-      seeds_md += fmt::format("| median | {:g} | {:g} | |\n| lowest | {:g} | {:g} | |\n", median(ours), median(thesis),
-                              *std::min_element(ours.begin(), ours.end()), *std::min_element(thesis.begin(), thesis.end()));
-      if (words > 0)
-        seeds_md += fmt::format("\nSpeech over all seeds: {} word errors in {} words (WER {:.2f} %).\n", word_errors, words,
-                                100.0 * word_errors / words);
-    }
-    const auto files = experiments::write_token_test_report(*first, out, seeds_md);
+    grounding::remove_store(out / "knowledge.db");
+    experiments::TokenTestResult first_result;
+    const experiments::TokenTestSeeds runs =
+        experiments::run_token_test_seeds(params, seeds, out / "knowledge.db", out, first_result, progress);
+    const experiments::TokenTestResult* first = &first_result;
+    const auto files = experiments::write_token_test_report(*first, out, seeds.size() > 1 ? runs.to_markdown() : "");
     if (a->json) {
       nlohmann::json j = first->to_json();
       j["report"] = (out / "report.md").string();
-      j["seeds"] = per_seed;
-      j["median_ours"] = median(ours);
-      j["median_thesis"] = median(thesis);
+      j.update(runs.to_json());
       std::cout << j.dump(2) << "\n";
       return;
     }
     for (std::size_t k = 0; k < seeds.size(); ++k)
-      std::cout << fmt::format("seed {}: {} {:g}/{:g}, {} {:g}/{:g}\n", seeds[k], first->ours.predictor, ours[k], of,
-                               first->thesis.predictor, thesis[k], of);
+      std::cout << fmt::format("seed {}: {} {:g}/{}, {} {:g}/{}\n", seeds[k], runs.ours_name, runs.ours[k], runs.items,
+                               runs.thesis_name, runs.thesis[k], runs.items);
     if (seeds.size() > 1) {
-      std::cout << fmt::format("median {:g} (lowest {:g}) vs {:g} (lowest {:g})\n", median(ours),
-                               *std::min_element(ours.begin(), ours.end()), median(thesis),
-                               *std::min_element(thesis.begin(), thesis.end()));
-      if (words > 0)
-        std::cout << fmt::format("speech over all seeds: WER {:.2f} % ({} of {} words)\n", 100.0 * word_errors / words,
-                                 word_errors, words);
+      std::cout << fmt::format("median {:g} (lowest {:g}) vs {:g} (lowest {:g})\n", runs.median_ours(), runs.lowest_ours(),
+                               runs.median_thesis(), runs.lowest_thesis());
+      if (runs.total_words() > 0)
+        std::cout << fmt::format("speech over all seeds: WER {:.2f} % ({} of {} words)\n",
+                                 100.0 * runs.total_word_errors() / runs.total_words(), runs.total_word_errors(),
+                                 runs.total_words());
     }
     if (first->params.speech && first->recognized_words > 0)
       std::cout << fmt::format("speech: WER {:.2f} % over {} words, real-time factor {:.3f}\n",

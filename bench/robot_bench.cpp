@@ -22,7 +22,7 @@ struct Taught {
   Taught() : store((std::filesystem::create_directories(dir), dir / "k.db")) {
     experiments::TokenTestParams p;
     p.speech = false, p.confirm = false, p.items = 1, p.imagine = false;
-    p.theta_mins.clear(), p.omega_maxs.clear(), p.prior_scales.clear(), p.prior_weights.clear();
+    p.skip_sweeps();
     experiments::run_token_test(p, dir / "taught.db");
     grounding::Store taught(dir / "taught.db");
     store.append(taught.cloud());

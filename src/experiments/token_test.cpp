@@ -8,6 +8,7 @@
 #include <atomic>
 #include <exception>
 #include <mutex>
+#include <numeric>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
@@ -555,6 +556,79 @@ nlohmann::json TokenTestResult::to_json() const {
   }
   if (!imagine_reply.empty()) j["imagine_reply"] = imagine_reply;
   return j;
+}
+
+namespace {
+double median_of(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n == 0 ? 0.0 : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+double lowest_of(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end()); }
+}  // namespace
+
+double TokenTestSeeds::median_ours() const { return median_of(ours); }
+double TokenTestSeeds::median_thesis() const { return median_of(thesis); }
+double TokenTestSeeds::lowest_ours() const { return lowest_of(ours); }
+double TokenTestSeeds::lowest_thesis() const { return lowest_of(thesis); }
+int TokenTestSeeds::total_words() const { return std::accumulate(words.begin(), words.end(), 0); }
+int TokenTestSeeds::total_word_errors() const { return std::accumulate(word_errors.begin(), word_errors.end(), 0); }
+
+nlohmann::json TokenTestSeeds::to_json() const {
+  nlohmann::json per_seed = nlohmann::json::array();
+  for (std::size_t k = 0; k < seeds.size(); ++k)
+    per_seed.push_back({{"seed", seeds[k]}, {"ours", ours[k]}, {"thesis", thesis[k]}, {"seconds", seconds[k]},
+                        {"word_errors", word_errors[k]}, {"words", words[k]}});
+  return {{"seeds", per_seed}, {"median_ours", median_ours()}, {"median_thesis", median_thesis()}};
+}
+
+std::string TokenTestSeeds::to_markdown() const {
+  std::string md = fmt::format("## Over {} seeds\n\n| seed | {} | {} | words misheard |\n|---|---|---|---|\n", seeds.size(),
+                               ours_name, thesis_name);
+  for (std::size_t k = 0; k < seeds.size(); ++k)
+    md += fmt::format("| {} | {:g} | {:g} | {} |\n", seeds[k], ours[k], thesis[k],
+                      words[k] ? fmt::format("{}/{}", word_errors[k], words[k]) : "");
+  md += fmt::format("| median | {:g} | {:g} | |\n| lowest | {:g} | {:g} | |\n", median_ours(), median_thesis(), lowest_ours(),
+                    lowest_thesis());
+  if (total_words() > 0)
+    md += fmt::format("\nSpeech over all seeds: {} word errors in {} words (WER {:.2f} %).\n", total_word_errors(),
+                      total_words(), 100.0 * total_word_errors() / total_words());
+  return md;
+}
+
+TokenTestSeeds run_token_test_seeds(const TokenTestParams& params, const std::vector<std::uint64_t>& seeds,
+                                    const std::filesystem::path& first_db, const std::filesystem::path& scratch_dir,
+                                    TokenTestResult& first, const std::function<void(const std::string&)>& progress) {
+  if (seeds.empty()) throw InputError("token test: no seeds to run");
+  TokenTestSeeds out;
+  out.seeds = seeds;
+  for (std::size_t k = 0; k < seeds.size(); ++k) {
+    TokenTestParams p = params;
+    p.seed = seeds[k];
+    std::filesystem::path db = first_db;
+    if (k > 0) {  // the sweeps, the audio and the drawing once, for the report's seed
+      p.skip_sweeps();
+      p.imagine = false;
+      p.audio_dir.clear();
+      db = scratch_dir / fmt::format("knowledge_seed{}.db", p.seed);
+      grounding::remove_store(db);
+    }
+    if (progress && seeds.size() > 1) progress(fmt::format("seed {} ({}/{})", p.seed, k + 1, seeds.size()));
+    TokenTestResult r = run_token_test(p, db, progress);
+    if (k > 0) grounding::remove_store(db);
+    out.ours.push_back(r.ours.score());
+    out.thesis.push_back(r.thesis.score());
+    out.words.push_back(r.recognized_words);
+    out.word_errors.push_back(r.word_errors);
+    out.seconds.push_back(r.seconds);
+    if (k == 0) {
+      out.ours_name = r.ours.predictor;
+      out.thesis_name = r.thesis.predictor;
+      out.items = int(r.ours.answers.size());
+      first = std::move(r);
+    }
+  }
+  return out;
 }
 
 std::vector<std::filesystem::path> write_token_test_report(const TokenTestResult& r, const std::filesystem::path& dir,

@@ -52,7 +52,7 @@ TEST_F(TokenTest, TheLayoutHasTheTwentyTokensInFourRowsAndTheItemsTheirParts) {
 TEST_F(TokenTest, ByVoiceTheRobotPassesTheTestAndImaginesTheTokenItNeverSaw) {
   const TempDir dir;
   TokenTestParams p;
-  p.theta_mins.clear(), p.omega_maxs.clear(), p.prior_scales.clear(), p.prior_weights.clear();
+  p.skip_sweeps();
   p.audio_dir = dir.path() / "audio";
   const TokenTestResult r = run_token_test(p, dir.path() / "k.db");
   ASSERT_EQ(r.training.size(), 19u) << "all but the small black circle";
@@ -108,7 +108,7 @@ TEST_F(TokenTest, AMisheardCommandIsRefusedAndSaidAgain) {
   TokenTestParams p;
   p.items = 7;
   p.imagine = false;
-  p.theta_mins.clear(), p.omega_maxs.clear(), p.prior_scales.clear(), p.prior_weights.clear();
+  p.skip_sweeps();
   p.voices = {speech::Voice{"en-us", 140, 50}};
   const TokenTestResult r = run_token_test(p, dir.path() / "k.db");
   const int commands = int(r.training.size()) + p.items;
@@ -128,6 +128,24 @@ TEST_F(TokenTest, AMisheardCommandIsRefusedAndSaidAgain) {
   }
 }
 
+TEST_F(TokenTest, SeveralSeedsKeepTheFirstWholeAndTheScoresOfAll) {
+  const TempDir dir;
+  TokenTestParams p;
+  p.speech = false, p.confirm = false, p.items = 2, p.imagine = false;
+  p.skip_sweeps();
+  TokenTestResult first;
+  const TokenTestSeeds runs = run_token_test_seeds(p, {3, 4}, dir.path() / "first.db", dir.path(), first);
+  ASSERT_EQ(runs.ours.size(), 2u);
+  EXPECT_EQ(first.params.seed, 3u);
+  EXPECT_EQ(runs.ours[0], first.ours.score());
+  EXPECT_EQ(runs.items, 2);
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "first.db"));
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "knowledge_seed4.db")) << "the other seeds' stores are removed";
+  EXPECT_NE(runs.to_markdown().find("| 4 |"), std::string::npos) << runs.to_markdown();
+  EXPECT_EQ(runs.median_ours(), 0.5 * (runs.ours[0] + runs.ours[1]));
+  RIS_EXPECT_THROW_MSG(run_token_test_seeds(p, {}, dir.path() / "x.db", dir.path(), first), InputError, "no seeds");
+}
+
 TEST_F(TokenTest, TheSweepsFillTheirTables) {
   const TempDir dir;
   TokenTestParams p;
@@ -143,7 +161,7 @@ TEST_F(TokenTest, TheSweepsFillTheirTables) {
   EXPECT_EQ(r.utterances, 19 + 4) << "as text, no confirmation asked";
   ASSERT_EQ(r.enhanced_sweep.score.size(), 2u);
   ASSERT_EQ(r.enhanced_sweep.score[0].size(), 1u);
-  EXPECT_EQ(r.enhanced_sweep.score[0][0], r.thesis.score()) << "the same parameters, the same commands";
+  EXPECT_EQ(r.enhanced_sweep.score[0][0], r.thesis.score()) << "the thesis' run is its cell of the table";
   ASSERT_EQ(r.ours_sweep.score.size(), 1u);
   ASSERT_EQ(r.ours_sweep.score[0].size(), 2u);
   EXPECT_EQ(r.ours_sweep.score[0][0], r.ours.score()) << "the defaults";

@@ -72,6 +72,8 @@ struct TokenTestParams {
   bool imagine = true;
   /// Throws InputError naming the bad value.
   void validate() const;
+  /// No sweep tables (the thesis' predictor at params.config still answers).
+  void skip_sweeps() { theta_mins.clear(), omega_maxs.clear(), prior_scales.clear(), prior_weights.clear(); }
 };
 
 /// One command's touch for one token named.
@@ -135,6 +137,32 @@ struct TokenTestResult {
 /// `progress`.
 TokenTestResult run_token_test(const TokenTestParams& params, const std::filesystem::path& db,
                                const std::function<void(const std::string&)>& progress = {});
+
+/// The scores over several seeds (ris' predictor and the thesis' beside it), with the speech errors.
+struct TokenTestSeeds {
+  std::vector<std::uint64_t> seeds;
+  std::string ours_name, thesis_name;
+  std::vector<double> ours, thesis;       ///< Per seed, of `items`.
+  std::vector<int> words, word_errors;    ///< Per seed (0 words: as text).
+  std::vector<double> seconds;            ///< Per seed [s].
+  int items = 0;
+  double median_ours() const;
+  double median_thesis() const;
+  double lowest_ours() const;
+  double lowest_thesis() const;
+  int total_words() const;        ///< Words spoken over all seeds.
+  int total_word_errors() const;  ///< ... and misheard.
+  nlohmann::json to_json() const;
+  /// The per-seed table with the median and the lowest, and the speech over all seeds.
+  std::string to_markdown() const;
+};
+
+/// Runs `params` on every seed. The first keeps everything (its store at `first_db`, which must be fresh; its
+/// sweeps, audio and drawing) and goes to `first`; the others skip the sweeps, the audio and the drawing, and
+/// their stores (`scratch_dir`/knowledge_seed<S>.db, replaced if there) are removed after use.
+TokenTestSeeds run_token_test_seeds(const TokenTestParams& params, const std::vector<std::uint64_t>& seeds,
+                                    const std::filesystem::path& first_db, const std::filesystem::path& scratch_dir,
+                                    TokenTestResult& first, const std::function<void(const std::string&)>& progress = {});
 
 /// report.md (scene, training, per item the command heard, the prediction, the token touched and the score,
 /// the sweep tables, the imagined small black circle) with scene.png, setup.png, training.png, imagined.png.
