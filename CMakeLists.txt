@@ -6,6 +6,16 @@ option(RIS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RIS_BUILD_BENCHMARKS "Build the Google Benchmark programs under bench/" ON)
 option(RIS_BUILD_APP "Build the ris command-line program" ON)
 option(RIS_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+# Optional components. Off, a component is neither built nor looked for by risConfig.cmake, and neither are its
+# dependencies: RIS_WITH_CLOUD (PCL), RIS_WITH_SIM (MuJoCo, EGL, GLFW; execution, robot and experiments need it),
+# RIS_WITH_SPEECH (PocketSphinx, espeak-ng, ALSA; dialogue, robot and experiments need it).
+option(RIS_WITH_CLOUD "Build ris::cloud, the 3D pipeline on PCL" ON)
+option(RIS_WITH_SIM "Build ris::sim (MuJoCo) and what stands on it: execution, robot, experiments" ON)
+option(RIS_WITH_SPEECH "Build ris::speech and ris::dialogue (PocketSphinx, espeak-ng, ALSA)" ON)
+set(RIS_WITH_ROBOT OFF)
+if(RIS_WITH_SIM AND RIS_WITH_SPEECH AND RIS_WITH_CLOUD)
+  set(RIS_WITH_ROBOT ON)  # robot, experiments and the full command-line program
+endif()
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -18,27 +28,41 @@ endif()
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
+# Components are shared libraries: each program loads only what it uses. --as-needed keeps a library off a
+# program's list when none of its symbols are used there (Debian's linker does not do that by default).
+add_link_options(LINKER:--as-needed)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR})
+file(RELATIVE_PATH RIS_BIN_TO_LIB ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})
+set(CMAKE_INSTALL_RPATH "$ORIGIN")
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
-find_package(PCL 1.13 REQUIRED COMPONENTS common filters sample_consensus segmentation search kdtree io surface features)
-find_package(Pagmo 2.18 REQUIRED)
-find_package(mujoco 2.2 REQUIRED)
-find_package(OpenGL REQUIRED COMPONENTS EGL)
-find_package(glfw3 3.3 REQUIRED)
-find_package(PkgConfig REQUIRED)
-# Speech: PocketSphinx 0.8, espeak-ng and ALSA (the sound card) by pkg-config. Debian's sphinxbase.pc names /usr/include/sphinxbase,
-# which does not exist (its headers are under the multiarch path), so only existing folders are used.
-pkg_check_modules(RIS_SPEECH REQUIRED pocketsphinx sphinxbase espeak-ng alsa)
-set(RIS_SPEECH_INCLUDES "")
-foreach(dir IN LISTS RIS_SPEECH_INCLUDE_DIRS)
-  if(EXISTS "${dir}")
-    list(APPEND RIS_SPEECH_INCLUDES "${dir}")
-  endif()
-endforeach()
-find_package(SQLite3 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
+find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(Pagmo 2.18 REQUIRED)
+if(RIS_WITH_CLOUD)
+  find_package(PCL 1.13 REQUIRED COMPONENTS common filters sample_consensus segmentation search kdtree io surface features)
+endif()
+if(RIS_WITH_SIM)
+  find_package(mujoco 2.2 REQUIRED)
+  find_package(OpenGL REQUIRED COMPONENTS EGL)
+  find_package(glfw3 3.3 REQUIRED)
+endif()
+if(RIS_WITH_SPEECH)
+  find_package(PkgConfig REQUIRED)
+  # PocketSphinx 0.8, espeak-ng and ALSA (the sound card) by pkg-config. Debian's sphinxbase.pc names
+  # /usr/include/sphinxbase, which does not exist (its headers are under the multiarch path), so only existing
+  # folders are used.
+  pkg_check_modules(RIS_SPEECH REQUIRED pocketsphinx sphinxbase espeak-ng alsa)
+  set(RIS_SPEECH_INCLUDES "")
+  foreach(dir IN LISTS RIS_SPEECH_INCLUDE_DIRS)
+    if(EXISTS "${dir}")
+      list(APPEND RIS_SPEECH_INCLUDES "${dir}")
+    endif()
+  endforeach()
+endif()
 
 # Warnings live on one interface target that every ris target links privately.
 add_library(ris_warnings INTERFACE)
@@ -49,46 +73,53 @@ target_compile_options(ris_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow 
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   target_compile_options(ris_warnings INTERFACE -Wno-array-bounds -Wno-restrict)
 endif()
-install(TARGETS ris_warnings EXPORT risTargets)
 
-# ris_add_component(NAME SOURCES... [DEPS ...] [PRIVATE_DEPS ...])
-# One library per component (ris_<name>, alias ris::<name>), public headers under include/ris/<name>/.
+# ris_add_component(NAME SOURCES... [DEPS ...] [PRIVATE_DEPS ...] [PACKAGES ...])
+# One shared library per component (ris_<name>, alias ris::<name>), public headers under include/ris/<name>/.
+# PACKAGES names the packages its public headers need (keys of risConfig.cmake's package table); the ris
+# components it needs are read from DEPS. Both go to risComponents.cmake, so that find_package(ris COMPONENTS x)
+# looks only for what x needs.
+set(RIS_COMPONENTS "")
+set(RIS_COMPONENTS_FILE "")
 function(ris_add_component name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
-  add_library(ris_${name} ${ARG_SOURCES})
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS;PACKAGES" ${ARGN})
+  add_library(ris_${name} SHARED ${ARG_SOURCES})
   add_library(ris::${name} ALIAS ris_${name})
-  set_target_properties(ris_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME ris_${name})
+  set_target_properties(ris_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME ris_${name}
+                                               VERSION ${PROJECT_VERSION}
+                                               SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
   target_include_directories(ris_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                                 $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(ris_${name} PUBLIC ${ARG_DEPS} PRIVATE ris_warnings ${ARG_PRIVATE_DEPS})
-  install(TARGETS ris_${name} EXPORT risTargets
+  install(TARGETS ris_${name} EXPORT ris_${name}Targets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(EXPORT ris_${name}Targets NAMESPACE ris:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ris)
+  set(requires "")
+  foreach(dep IN LISTS ARG_DEPS)
+    if(dep MATCHES "^ris::(.+)$")
+      list(APPEND requires ${CMAKE_MATCH_1})
+    endif()
+  endforeach()
+  set(RIS_COMPONENTS_FILE "${RIS_COMPONENTS_FILE}set(ris_${name}_REQUIRES \"${requires}\")\nset(ris_${name}_PACKAGES \"${ARG_PACKAGES}\")\n" PARENT_SCOPE)
+  set(RIS_COMPONENTS ${RIS_COMPONENTS} ${name} PARENT_SCOPE)
 endfunction()
 
-# Perception (vision) → grounding → inference; experiments sit on top.
+# The data flow, from perception to grounding, inference and execution (docs/architecture.md draws it):
+#   core → features → grounding → inference
+#          features → vision → cloud
+#   reconstruction (vision, inference, evolution);  sim (vision) → execution (sim, evolution)
+#   speech → dialogue;  robot (dialogue, inference, reconstruction, sim);  experiments on top.
+ris_add_component(core
+  SOURCES src/core/error.cpp
+  PACKAGES nlohmann_json)
+ris_add_component(features
+  SOURCES src/features/feature_schema.cpp
+  DEPS ris::core Eigen3::Eigen nlohmann_json::nlohmann_json
+  PACKAGES Eigen3 nlohmann_json)
 ris_add_component(grounding
-  SOURCES src/grounding/feature_schema.cpp src/grounding/semantic_point_cloud.cpp src/grounding/store.cpp
-          src/grounding/exchange.cpp
-  DEPS Eigen3::Eigen nlohmann_json::nlohmann_json
+  SOURCES src/grounding/semantic_point_cloud.cpp src/grounding/store.cpp src/grounding/exchange.cpp
+  DEPS ris::features
   PRIVATE_DEPS SQLite::SQLite3 fmt::fmt)
-ris_add_component(vision
-  SOURCES src/vision/camera.cpp src/vision/color.cpp src/vision/image_features.cpp src/vision/image_segmentation.cpp
-          src/vision/image_segmentation_reference.cpp src/vision/overlay.cpp src/vision/frame_source.cpp
-          src/vision/cloud_features.cpp src/vision/cloud_segmentation.cpp src/vision/cloud_io.cpp
-          src/vision/synthetic_tabletop.cpp src/vision/cloud_overlay.cpp src/vision/frame_recorder.cpp
-  DEPS ris::grounding opencv_core opencv_imgproc pcl_common pcl_filters pcl_sample_consensus pcl_segmentation
-       pcl_search pcl_kdtree pcl_io pcl_surface pcl_features
-  PRIVATE_DEPS opencv_imgcodecs opencv_videoio fmt::fmt)
-ris_add_component(sim
-  SOURCES src/sim/mujoco.cpp src/sim/offscreen_camera.cpp src/sim/tabletop_scene.cpp src/sim/arm.cpp
-          src/sim/trajectory.cpp src/sim/world.cpp src/sim/viewer.cpp
-  DEPS ris::vision mujoco::mujoco
-  PRIVATE_DEPS OpenGL::EGL glfw fmt::fmt opencv_imgproc)
-ris_add_component(reconstruction
-  SOURCES src/reconstruction/steady_state_ga.cpp src/reconstruction/shape_problem.cpp
-          src/reconstruction/reconstruction.cpp
-  DEPS ris::vision Pagmo::pagmo
-  PRIVATE_DEPS fmt::fmt opencv_imgproc)
 ris_add_component(inference
   SOURCES src/inference/word_model.cpp src/inference/model_cache.cpp src/inference/affine.cpp src/inference/clustering.cpp
           src/inference/prediction.cpp src/inference/basic_predictor.cpp src/inference/enhanced_predictor.cpp
@@ -96,39 +127,87 @@ ris_add_component(inference
           src/inference/predictor_factory.cpp
   DEPS ris::grounding
   PRIVATE_DEPS fmt::fmt)
-ris_add_component(speech
-  SOURCES src/speech/audio.cpp src/speech/synthesizer.cpp src/speech/grammar.cpp src/speech/recognizer.cpp
-          src/speech/endpointer.cpp src/speech/audio_device.cpp
-  PRIVATE_DEPS ${RIS_SPEECH_LINK_LIBRARIES} fmt::fmt)
-target_include_directories(ris_speech PRIVATE ${RIS_SPEECH_INCLUDES})
-ris_add_component(dialogue
-  SOURCES src/dialogue/state_machine.cpp src/dialogue/voice.cpp
-  DEPS ris::speech
-  PRIVATE_DEPS fmt::fmt)
-ris_add_component(execution
-  SOURCES src/execution/feature_trajectory.cpp src/execution/generalization.cpp src/execution/dtw.cpp
-          src/execution/action_library.cpp src/execution/execution.cpp src/execution/demonstrations.cpp
-  DEPS ris::sim ris::reconstruction
-  PRIVATE_DEPS fmt::fmt)
-# The whole robot: the State Machine's Robot on the simulated world, from perception to the arm.
-ris_add_component(robot
-  SOURCES src/robot/arm_drawing.cpp src/robot/sim_robot.cpp
-  DEPS ris::dialogue ris::inference ris::reconstruction ris::sim
-  PRIVATE_DEPS fmt::fmt)
-ris_add_component(experiments
-  SOURCES src/experiments/spatial.cpp src/experiments/report.cpp src/experiments/drawing.cpp
-          src/experiments/robot_drawing.cpp src/experiments/spatial3d.cpp src/experiments/plot.cpp
-          src/experiments/waxing.cpp src/experiments/report_files.cpp src/experiments/token_test.cpp
-  DEPS ris::inference ris::reconstruction ris::sim ris::execution ris::robot opencv_core
-  PRIVATE_DEPS opencv_imgproc opencv_imgcodecs fmt::fmt)
+ris_add_component(vision
+  SOURCES src/vision/camera.cpp src/vision/color.cpp src/vision/image_features.cpp src/vision/image_segmentation.cpp
+          src/vision/image_segmentation_reference.cpp src/vision/overlay.cpp src/vision/frame_source.cpp
+          src/vision/frame_recorder.cpp
+  DEPS ris::features opencv_core opencv_imgproc
+  PRIVATE_DEPS opencv_imgcodecs opencv_videoio fmt::fmt
+  PACKAGES OpenCV)
+if(RIS_WITH_CLOUD)
+  ris_add_component(cloud
+    SOURCES src/cloud/features.cpp src/cloud/segmentation.cpp src/cloud/io.cpp src/cloud/synthetic_tabletop.cpp
+            src/cloud/overlay.cpp
+    DEPS ris::vision pcl_common pcl_search pcl_kdtree
+    PRIVATE_DEPS pcl_filters pcl_sample_consensus pcl_segmentation pcl_io pcl_surface pcl_features opencv_imgproc
+                 fmt::fmt
+    PACKAGES PCL)
+endif()
+ris_add_component(evolution
+  SOURCES src/evolution/steady_state_ga.cpp src/evolution/evolve.cpp
+  DEPS ris::core Pagmo::pagmo
+  PRIVATE_DEPS fmt::fmt
+  PACKAGES Pagmo)
+ris_add_component(reconstruction
+  SOURCES src/reconstruction/shape_problem.cpp src/reconstruction/reconstruction.cpp src/reconstruction/imagine.cpp
+  DEPS ris::vision ris::inference ris::evolution
+  PRIVATE_DEPS fmt::fmt opencv_imgproc)
+if(RIS_WITH_SIM)
+  ris_add_component(sim
+    SOURCES src/sim/mujoco.cpp src/sim/offscreen_camera.cpp src/sim/tabletop_scene.cpp src/sim/arm.cpp
+            src/sim/trajectory.cpp src/sim/world.cpp src/sim/viewer.cpp
+    DEPS ris::vision mujoco::mujoco
+    PRIVATE_DEPS OpenGL::EGL glfw fmt::fmt opencv_imgproc
+    PACKAGES mujoco)
+  ris_add_component(execution
+    SOURCES src/execution/feature_trajectory.cpp src/execution/generalization.cpp src/execution/dtw.cpp
+            src/execution/action_library.cpp src/execution/execution.cpp src/execution/demonstrations.cpp
+    DEPS ris::sim ris::evolution
+    PRIVATE_DEPS fmt::fmt)
+endif()
+if(RIS_WITH_SPEECH)
+  ris_add_component(speech
+    SOURCES src/speech/audio.cpp src/speech/synthesizer.cpp src/speech/grammar.cpp src/speech/recognizer.cpp
+            src/speech/endpointer.cpp src/speech/audio_device.cpp
+    DEPS ris::core
+    PRIVATE_DEPS ${RIS_SPEECH_LINK_LIBRARIES} fmt::fmt)
+  target_include_directories(ris_speech PRIVATE ${RIS_SPEECH_INCLUDES})
+  ris_add_component(dialogue
+    SOURCES src/dialogue/state_machine.cpp src/dialogue/voice.cpp
+    DEPS ris::speech
+    PRIVATE_DEPS fmt::fmt)
+endif()
+if(RIS_WITH_ROBOT)
+  # The whole robot: the State Machine's Robot on the simulated world, from perception to the arm.
+  ris_add_component(robot
+    SOURCES src/robot/arm_drawing.cpp src/robot/sim_robot.cpp
+    DEPS ris::dialogue ris::inference ris::reconstruction ris::sim
+    PRIVATE_DEPS fmt::fmt)
+  ris_add_component(experiments
+    SOURCES src/experiments/spatial.cpp src/experiments/report.cpp src/experiments/drawing.cpp
+            src/experiments/robot_drawing.cpp src/experiments/spatial3d.cpp src/experiments/plot.cpp
+            src/experiments/waxing.cpp src/experiments/report_files.cpp src/experiments/token_test.cpp
+    DEPS ris::inference ris::reconstruction ris::sim ris::execution ris::robot opencv_core
+    PRIVATE_DEPS opencv_imgproc opencv_imgcodecs fmt::fmt)
+endif()
 
+file(WRITE ${PROJECT_BINARY_DIR}/risComponents.cmake
+     "# Written by ris' CMakeLists.txt: the components of this build, what each needs.\nset(ris_AVAILABLE_COMPONENTS \"${RIS_COMPONENTS}\")\n${RIS_COMPONENTS_FILE}")
 install(DIRECTORY include/ris DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(EXPORT risTargets NAMESPACE ris:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ris)
 configure_package_config_file(cmake/risConfig.cmake.in ${PROJECT_BINARY_DIR}/risConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ris)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/risConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/risConfig.cmake ${PROJECT_BINARY_DIR}/risConfigVersion.cmake
+              ${PROJECT_BINARY_DIR}/risComponents.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ris)
+
+# The program, the tests and the benchmarks cover every component.
+foreach(what IN ITEMS APP TESTS BENCHMARKS)
+  if(RIS_BUILD_${what} AND NOT (RIS_WITH_ROBOT AND RIS_WITH_CLOUD))
+    message(FATAL_ERROR "RIS_BUILD_${what} needs every component (RIS_WITH_CLOUD, RIS_WITH_SIM, RIS_WITH_SPEECH on); "
+                        "set -DRIS_BUILD_${what}=OFF to build only the libraries")
+  endif()
+endforeach()
 
 if(RIS_BUILD_APP)
   find_package(CLI11 REQUIRED)

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common.h"
+#include "modules.h"
 #include "ris/core/error.h"
 #include "ris/execution/action_library.h"
 #include "ris/execution/demonstrations.h"
@@ -187,7 +188,7 @@ void register_action_commands(CLI::App& app) {
       target = ex::Generalization(target.centres(), target.means().leftCols(3), target.mean_duration_s(), target.ends());
     }
     ex::ExecuteParams p;
-    p.optimizer = reconstruction::parse_optimizer(e->optimizer);
+    p.optimizer = evolution::parse_optimizer(e->optimizer);
     p.max_evaluations = e->evaluations;
     p.rollout.sensor = ex::parse_sensor(e->sensor);
     p.seed = e->seed;
@@ -195,11 +196,11 @@ void register_action_commands(CLI::App& app) {
     if (e->from_random) {
       p.seed_with_ik = false;
       p.search_radius_rad = 0;
-    } else if (p.optimizer == reconstruction::Optimizer::cmaes) {
+    } else if (p.optimizer == evolution::Optimizer::cmaes) {
       p.cmaes_sigma0 = 0.01;  // as the waxing experiment: small steps around a seed that is already close
     }
     auto last = std::chrono::steady_clock::now();
-    const auto res = ex::execute_action(target, ex::demonstration_box(), p, [&](const reconstruction::GenerationLog& g) {
+    const auto res = ex::execute_action(target, ex::demonstration_box(), p, [&](const evolution::GenerationLog& g) {
       if (!e->json && std::chrono::steady_clock::now() - last > std::chrono::seconds(3)) {
         last = std::chrono::steady_clock::now();
         std::cerr << fmt::format("execute: {} rollouts, best d {:.5f}\n", g.evaluations, g.best_fitness);
@@ -227,3 +228,5 @@ void register_action_commands(CLI::App& app) {
 }
 
 }  // namespace ris::app
+
+RIS_CLI_MODULE(ris::app::register_action_commands)

@@ -10,7 +10,6 @@
 
 #include "ris/grounding/store.h"
 #include "ris/inference/predictor_factory.h"
-#include "ris/sim/tabletop_scene.h"
 
 namespace ris::app {
 
@@ -43,20 +42,8 @@ std::optional<std::uint64_t> whole_number(const std::string& text);
 /// "A-B" or "A,B,C"; throws InputError naming the text otherwise.
 std::vector<std::uint64_t> parse_seeds(const std::string& text);
 
-constexpr const char* kSceneHelp =
-    "Scene: a JSON file (ris sim render --save-scene writes one), random[:SEED] (6 tokens, the camera height and the "
-    "lighting drawn from the seed) or token-test[:SEED] (the Token Test's 20 tokens)";
-/// Loads a scene by kSceneHelp's spec.
-sim::TabletopScene load_scene(const std::string& spec);
-
-// Registration of the subcommand groups (each file registers its own).
-void register_knowledge_commands(CLI::App& app);
-void register_inference_commands(CLI::App& app);
-void register_experiment_commands(CLI::App& app);
-void register_vision_commands(CLI::App& app);
-void register_reconstruction_commands(CLI::App& app);
-void register_sim_commands(CLI::App& app);
-void register_action_commands(CLI::App& app);
-void register_robot_commands(CLI::App& app);
+// The built-in commands (each file registers its own; the modules' commands are registered by their modules).
+void register_knowledge_commands(CLI::App& app);  // words, import, export, schema
+void register_inference_commands(CLI::App& app);  // predict
 
 }  // namespace ris::app

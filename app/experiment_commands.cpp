@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common.h"
+#include "modules.h"
 #include "ris/core/error.h"
 #include "ris/grounding/store.h"
 #include "ris/experiments/drawing.h"
@@ -294,3 +295,5 @@ void register_experiment_commands(CLI::App& app) {
 }
 
 }  // namespace ris::app
+
+RIS_CLI_MODULE(ris::app::register_experiment_commands)

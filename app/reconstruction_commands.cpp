@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common.h"
+#include "modules.h"
 #include "ris/core/error.h"
 #include "ris/experiments/drawing.h"
 #include "ris/reconstruction/reconstruction.h"
@@ -54,12 +55,12 @@ void register_reconstruction_commands(CLI::App& app) {
   imagine->callback([ia] {
     const ImagineCmd& a = *ia;
     grounding::Store store(a.store.db, {.create_if_missing = false, .read_only = true});
-    image_feature_subset(store.cloud().schema());  // names a store that was not taught from images
+    vision::image_feature_subset(store.cloud().schema());  // names a store that was not taught from images
     if (store.cloud().pushes().empty()) throw InputError("ris imagine: the store '" + a.store.db + "' is empty");
-    const auto [width, height] = image_canvas(store.cloud().schema(), "ris imagine");
+    const auto [width, height] = vision::image_canvas(store.cloud().schema(), "ris imagine");
     require_png(a.out, "ris imagine: -o");
     reconstruction::ReconstructionParams params;
-    params.optimizer = reconstruction::parse_optimizer(a.optimizer);
+    params.optimizer = evolution::parse_optimizer(a.optimizer);
     params.seed = a.seed;
     params.points = a.points;
     params.two_level = !a.single_level;
@@ -71,7 +72,7 @@ void register_reconstruction_commands(CLI::App& app) {
     auto predictor = make_predictor(a.predict);
     // Progress on stderr every 25 generations.
     const bool quiet = a.json;  // --json keeps stderr clean too: warnings go into the JSON
-    const auto progress = [quiet](const reconstruction::GenerationLog& g) {
+    const auto progress = [quiet](const evolution::GenerationLog& g) {
       if (!quiet && g.generation % 25 == 0)
         std::cerr << fmt::format("imagine: generation {}, {} evaluations, best {:.4f}, stall {}\n", g.generation,
                                  g.evaluations, g.best_fitness, g.stall);
@@ -103,3 +104,5 @@ void register_reconstruction_commands(CLI::App& app) {
 }
 
 }  // namespace ris::app
+
+RIS_CLI_MODULE(ris::app::register_reconstruction_commands)

@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include "common.h"
+#include "scene_option.h"
+#include "modules.h"
 #include "watching.h"
 #include "ris/core/error.h"
 #include "ris/dialogue/voice.h"
@@ -167,7 +169,7 @@ struct Session {
     if (a.speak == "auto") {
       try {
         output.emplace();
-      } catch (const InputError& e) {
+      } catch (const EnvironmentError& e) {
         std::cerr << "no sound card, the replies are not played: " << e.what() << "\n";
       }
     }
@@ -325,3 +327,5 @@ void register_robot_commands(CLI::App& app) {
 }
 
 }  // namespace ris::app
+
+RIS_CLI_MODULE(ris::app::register_robot_commands)

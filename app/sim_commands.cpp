@@ -9,6 +9,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "common.h"
+#include "scene_option.h"
+#include "modules.h"
 #include "ris/core/error.h"
 #include "ris/experiments/drawing.h"
 #include "ris/robot/sim_robot.h"
@@ -16,7 +18,7 @@
 #include "ris/sim/offscreen_camera.h"
 #include "ris/sim/viewer.h"
 #include "ris/sim/world.h"
-#include "ris/vision/cloud_io.h"
+#include "ris/cloud/io.h"
 #include "ris/vision/frame_recorder.h"
 #include "ris/vision/image_features.h"
 #include "ris/vision/overlay.h"
@@ -116,7 +118,7 @@ void register_render(CLI::App& sim) {
       frame.depth.convertTo(mm, CV_16UC1, 1000.0);
       vision::write_image(a->depth, mm);
     }
-    if (!a->cloud.empty()) vision::save_pcd(a->cloud, vision::cloud_from_depth(frame.depth, *frame.intrinsics, frame.bgr));
+    if (!a->cloud.empty()) cloud::save_pcd(a->cloud, cloud::cloud_from_depth(frame.depth, *frame.intrinsics, frame.bgr));
     if (!a->save_scene.empty()) {
       std::ofstream f(a->save_scene);
       if (!(f << scene.to_json().dump(2) << "\n")) throw InputError("cannot write '" + a->save_scene + "'");
@@ -156,11 +158,11 @@ void register_teach(CLI::App& sim) {
     const robot::Perception seen = perceive(world).seen;
     if (seen.seg.objects.empty()) throw InputError("ris sim teach: the camera sees no object in the scene");
     const auto objects = scene.objects();
-    const grounding::FeatureSchema full = vision::image_feature_schema(scene.image_width, scene.image_height);
+    const features::FeatureSchema full = vision::image_feature_schema(scene.image_width, scene.image_height);
     grounding::Store store(a->store.db);
     if (store.cloud().schema().empty()) store.set_schema(full);
-    const std::vector<std::string> names = image_feature_subset(store.cloud().schema());
-    if (!(vision::select_schema(full, names) == store.cloud().schema()))
+    const std::vector<std::string> names = vision::image_feature_subset(store.cloud().schema());
+    if (!(full.select(names) == store.cloud().schema()))
       throw InputError(fmt::format("ris sim teach: the store '{}' holds image features of another image size than the "
                                    "camera's {}x{}; use another --db", a->store.db, scene.image_width, scene.image_height));
     nlohmann::json taught = nlohmann::json::array();
@@ -171,7 +173,7 @@ void register_teach(CLI::App& sim) {
         continue;
       }
       const auto& words = std::find_if(objects.begin(), objects.end(), [&](const auto& o) { return o.name == seen.truth[i]; })->words;
-      store.push(words, vision::select_features(full, seen.seg.objects[i].features, names), {"ris sim teach", a->scene, ""});
+      store.push(words, full.select(seen.seg.objects[i].features, names), {"ris sim teach", a->scene, ""});
       taught.push_back({{"name", seen.truth[i]}, {"words", words}});
       if (!a->json) std::cout << fmt::format("this is a {}\n", fmt::join(words, " "));
     }
@@ -200,7 +202,7 @@ void register_touch(CLI::App& sim) {
     sim::SimWorld world(load_scene(a->scene));
     // The robot that recognizes and touches, on the store's image features.
     robot::SimRobotParams rp;
-    rp.features = image_feature_subset(store.cloud().schema());
+    rp.features = vision::image_feature_subset(store.cloud().schema());
     rp.recognition_features.clear();
     auto predictor = make_predictor(a->predict);
     robot::SimRobot robot(world, store.cloud(), *predictor, rp);
@@ -259,7 +261,7 @@ void register_draw(CLI::App& sim) {
     if (c->count("--fps") && a->record.empty()) throw InputError("ris sim draw: --fps applies to --record");
     grounding::Store store(a->store.db, {.create_if_missing = false, .read_only = true});
     if (store.cloud().pushes().empty()) throw InputError("ris sim draw: the store '" + a->store.db + "' is empty");
-    const auto [width, height] = image_canvas(store.cloud().schema(), "ris sim draw");
+    const auto [width, height] = vision::image_canvas(store.cloud().schema(), "ris sim draw");
     robot::ArmDrawingParams params;
     params.sheet = {a->sheet[0], a->sheet[1], a->sheet[2], a->sheet[3]};
     params.validate();
@@ -313,3 +315,5 @@ void register_sim_commands(CLI::App& app) {
 }
 
 }  // namespace ris::app
+
+RIS_CLI_MODULE(ris::app::register_sim_commands)

@@ -7,12 +7,14 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "common.h"
+#include "modules.h"
+#include "perception_commands.h"
 #include "ris/core/error.h"
-#include "ris/vision/cloud_io.h"
-#include "ris/vision/cloud_overlay.h"
-#include "ris/vision/cloud_segmentation.h"
+#include "ris/cloud/io.h"
+#include "ris/cloud/overlay.h"
+#include "ris/cloud/segmentation.h"
 #include "ris/vision/frame_source.h"
-#include "ris/vision/synthetic_tabletop.h"
+#include "ris/cloud/synthetic_tabletop.h"
 #include "ris/vision/image_features.h"
 #include "ris/vision/overlay.h"
 #include "vision_options.h"
@@ -62,9 +64,9 @@ void print_frame(const vision::Frame& frame, const vision::ImageSegmentation& se
 
 // Loads the cloud named by --cloud: "synthetic[:SEED]" (the built-in tabletop scene), a .pcd file, or a depth
 // image deprojected with --intrinsics.
-vision::ColorCloud load_cloud(const SeeCmd& a, std::optional<vision::PinholeIntrinsics>& intrinsics) {
+cloud::ColorCloud load_cloud(const SeeCmd& a, std::optional<vision::PinholeIntrinsics>& intrinsics) {
   if (a.cloud.rfind("synthetic", 0) == 0) {
-    vision::SyntheticTabletopParams p;
+    cloud::SyntheticTabletopParams p;
     if (a.cloud.size() > 9) {
       if (a.cloud[9] != ':') throw InputError("--cloud '" + a.cloud + "': expected synthetic or synthetic:SEED");
       try {
@@ -73,26 +75,26 @@ vision::ColorCloud load_cloud(const SeeCmd& a, std::optional<vision::PinholeIntr
         throw InputError("--cloud '" + a.cloud + "': the seed after 'synthetic:' must be a non-negative integer");
       }
     }
-    vision::SyntheticTabletop scene = vision::make_synthetic_tabletop(p);
+    cloud::SyntheticTabletop scene = cloud::make_synthetic_tabletop(p);
     intrinsics = scene.intrinsics;
     return std::move(scene.cloud);
   }
   std::string ext = std::filesystem::path(a.cloud).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  if (ext == ".pcd") return vision::load_pcd(a.cloud);
+  if (ext == ".pcd") return cloud::load_pcd(a.cloud);
   if (!intrinsics) throw InputError("--cloud '" + a.cloud + "' is not a .pcd file: a depth image needs --intrinsics fx,fy,cx,cy");
   const cv::Mat depth = cv::imread(a.cloud, cv::IMREAD_ANYDEPTH);
   if (depth.empty()) throw InputError("depth image '" + a.cloud + "' is missing or unreadable");
   try {
-    return vision::cloud_from_depth(depth, *intrinsics, a.color.empty() ? cv::Mat() : vision::read_image(a.color));
+    return cloud::cloud_from_depth(depth, *intrinsics, a.color.empty() ? cv::Mat() : vision::read_image(a.color));
   } catch (const InputError& e) {
     throw InputError(fmt::format("--cloud '{}': {}", a.cloud, e.what()));
   }
 }
 
 void run_cloud(const SeeCmd& a) {
-  vision::CloudSegmentationParams params;
-  if (!a.cloud_config.empty()) params = vision::CloudSegmentationParams::from_json(read_json_file(a.cloud_config));
+  cloud::CloudSegmentationParams params;
+  if (!a.cloud_config.empty()) params = cloud::CloudSegmentationParams::from_json(read_json_file(a.cloud_config));
   if (!a.mesh.empty()) params.mesh = true;
   std::optional<vision::PinholeIntrinsics> intrinsics;
   if (!a.vision.intrinsics.empty()) {
@@ -100,10 +102,10 @@ void run_cloud(const SeeCmd& a) {
                                            a.vision.intrinsics[3]};
     intrinsics->validate();
   }
-  const vision::ColorCloud cloud = load_cloud(a, intrinsics);
-  const vision::CloudSegmentation seg = vision::CloudSegmenter(params).segment(cloud, intrinsics);
+  const cloud::ColorCloud cloud = load_cloud(a, intrinsics);
+  const cloud::CloudSegmentation seg = cloud::CloudSegmenter(params).segment(cloud, intrinsics);
   if (a.json) {
-    nlohmann::json j = vision::to_json(seg);
+    nlohmann::json j = cloud::to_json(seg);
     j["source"] = a.cloud;
     std::cout << j.dump() << "\n";
   } else {
@@ -120,14 +122,14 @@ void run_cloud(const SeeCmd& a) {
     if (!intrinsics) throw InputError("--overlay of a --cloud needs --intrinsics fx,fy,cx,cy to project it");
     const int w = cloud.height > 1 ? int(cloud.width) : int(std::lround(2 * intrinsics->cx + 1));
     const int h = cloud.height > 1 ? int(cloud.height) : int(std::lround(2 * intrinsics->cy + 1));
-    vision::write_image(a.overlay, vision::draw_cloud_overlay(cloud, seg, *intrinsics, w, h));
+    vision::write_image(a.overlay, cloud::draw_cloud_overlay(cloud, seg, *intrinsics, w, h));
     if (!a.json) std::cout << "  overlay: " << a.overlay << "\n";
   }
   if (!a.mesh.empty()) {
     for (const auto& o : seg.objects) {
       if (!o.mesh || o.mesh->polygons.empty()) continue;
       const std::string path = overlay_path(a.mesh, o.index, seg.objects.size() > 1);
-      vision::save_mesh_ply(path, *o.mesh);
+      cloud::save_mesh_ply(path, *o.mesh);
       if (!a.json) std::cout << "  mesh: " << path << "\n";
     }
   }
@@ -199,3 +201,12 @@ void register_vision_commands(CLI::App& app) {
 }
 
 }  // namespace ris::app
+
+namespace {
+void register_perception_module(CLI::App& app) {
+  ris::app::register_perception_commands(app);
+  ris::app::register_vision_commands(app);
+}
+}  // namespace
+
+RIS_CLI_MODULE(register_perception_module)

@@ -162,63 +162,18 @@ FrameGeometry load_geometry(const VisionArgs& a) {
   return g;
 }
 
-std::vector<std::string> image_feature_subset(const grounding::FeatureSchema& store_schema) {
-  const auto& all = vision::image_feature_names();
-  if (store_schema.empty()) return {all.begin(), all.end()};
-  std::vector<std::string> names;
-  for (const auto& d : store_schema.defs()) {
-    if (std::find(all.begin(), all.end(), d.name) == all.end()) {
-      throw InputError(fmt::format(
-          "the store's feature '{}' is not an image feature: this store was not taught from images (its schema: "
-          "'ris schema'); use another --db",
-          d.name));
-    }
-    names.push_back(d.name);
-  }
-  return names;
-}
-
 std::vector<inference::SceneObject> scene_from_image(const vision::ImageSegmentation& seg,
                                                      const std::vector<std::string>& names) {
-  const grounding::FeatureSchema full = vision::image_feature_schema(std::max(1, seg.width), std::max(1, seg.height));
+  const features::FeatureSchema full = vision::image_feature_schema(std::max(1, seg.width), std::max(1, seg.height));
   std::vector<inference::SceneObject> scene;
   for (std::size_t k = 0; k < seg.objects.size(); ++k) {
     inference::SceneObject s;
     s.label = fmt::format("#{}", k);
-    s.features = vision::select_features(full, seg.objects[k].features, names);
+    s.features = full.select(seg.objects[k].features, names);
     s.position = seg.objects[k].robot;  // robot frame only: recognition reports positions the arm can use
     scene.push_back(std::move(s));
   }
   return scene;
-}
-
-}  // namespace ris::app
-
-namespace ris::app {
-
-std::pair<int, int> image_canvas(const grounding::FeatureSchema& schema, const std::string& command) {
-  image_feature_subset(schema);  // names a store that was not taught from images
-  int width = 0, height = 0;
-  for (const auto& d : schema.defs()) {
-    if (d.name == "centroid_x") width = static_cast<int>(std::lround(d.hi));
-    if (d.name == "centroid_y") height = static_cast<int>(std::lround(d.hi));
-  }
-  if (width < 8 || height < 8)
-    throw InputError(command + ": the store's schema has no centroid_x and centroid_y, so the canvas size is unknown");
-  // Drawings are measured in image conventions (v down, ranges of a width × height image): the store must have
-  // been taught in them, not merely with the same names.
-  std::vector<std::string> names;
-  for (const auto& d : schema.defs()) names.push_back(d.name);
-  const grounding::FeatureSchema expected = vision::select_schema(vision::image_feature_schema(width, height), names);
-  for (std::size_t i = 0; i < names.size(); ++i)
-    if (!(expected[i].lo == schema[i].lo && expected[i].hi == schema[i].hi && expected[i].periodic == schema[i].periodic &&
-          expected[i].unit == schema[i].unit))
-      throw InputError(fmt::format(
-          "{}: the store's feature '{}' ({}, range {}..{}) is not the image feature of a {}x{} image ({}, range {}..{}); "
-          "it needs a store taught from images (ris teach --image, ris sim teach, or ris experiment drawing)",
-          command, names[i], schema[i].unit, schema[i].lo, schema[i].hi, width, height, expected[i].unit, expected[i].lo,
-          expected[i].hi));
-  return {width, height};
 }
 
 }  // namespace ris::app

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "ris/grounding/feature_schema.h"
+#include "ris/features/feature_schema.h"
 #include "ris/inference/recognition.h"
 #include "ris/vision/frame.h"
 #include "ris/vision/image_segmentation.h"
@@ -52,16 +52,6 @@ struct FrameGeometry {
 /// Throws InputError naming the file on an unreadable depth image or transform, and when --transform comes
 /// without --depth and --intrinsics (it could not be used).
 FrameGeometry load_geometry(const VisionArgs& args);
-
-/// The names of the image features a store works in: its schema's names when they are all image features,
-/// every image feature when the store has no schema yet. Throws InputError when the store's schema is not an
-/// image schema (e.g. it was taught from another sensor).
-std::vector<std::string> image_feature_subset(const grounding::FeatureSchema& store_schema);
-
-/// The canvas (width, height) [px] of a store taught from images: the image size its pixel features were
-/// declared for. Throws InputError (prefixed by `command`) when the store's features are not the image features
-/// of one image size (e.g. the spatial experiment's y points up).
-std::pair<int, int> image_canvas(const grounding::FeatureSchema& schema, const std::string& command);
 
 /// The objects of a segmented frame as recognition candidates, in the store's feature subset.
 std::vector<inference::SceneObject> scene_from_image(const vision::ImageSegmentation& seg,

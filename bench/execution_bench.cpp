@@ -79,7 +79,7 @@ void BM_Evolve3000Rollouts(benchmark::State& state) {
   const Waxing& w = waxing();
   for (auto _ : state) {
     ex::ExecuteParams p;
-    p.optimizer = ris::reconstruction::Optimizer::thesis_ga;
+    p.optimizer = ris::evolution::Optimizer::thesis_ga;
     p.seed_with_ik = false;
     p.search_radius_rad = 0;
     p.max_evaluations = 3000;

@@ -23,7 +23,7 @@ grounding::SemanticPointCloud make_cloud(int words, int points_per_word, int dim
   std::normal_distribution<double> g(0.0, 0.05);
   std::vector<Eigen::VectorXd> centres;
   for (int w = 0; w < words; ++w) centres.push_back(Eigen::VectorXd::NullaryExpr(dim, [&] { return u(rng); }));
-  grounding::SemanticPointCloud cloud(grounding::FeatureSchema::identity(static_cast<std::size_t>(dim)));
+  grounding::SemanticPointCloud cloud(features::FeatureSchema::identity(static_cast<std::size_t>(dim)));
   // Every word gets exactly points_per_word points: a shuffled deck of word slots dealt 3 per push.
   std::vector<int> deck;
   for (int w = 0; w < words; ++w) deck.insert(deck.end(), static_cast<std::size_t>(points_per_word), w);

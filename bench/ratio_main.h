@@ -16,7 +16,10 @@ namespace ris::bench {
 
 class RatioReporter : public benchmark::BenchmarkReporter {
  public:
-  explicit RatioReporter(std::unique_ptr<benchmark::BenchmarkReporter> inner) : inner_(std::move(inner)) {
+  /// Pairs "BM_X/<slow>" with "BM_X/<fast>" (by default "naive" and "optimized").
+  explicit RatioReporter(std::unique_ptr<benchmark::BenchmarkReporter> inner, std::string slow = "naive",
+                         std::string fast = "optimized")
+      : inner_(std::move(inner)), slow_("/" + slow), fast_("/" + fast) {
     inner_->SetOutputStream(&GetOutputStream());
     inner_->SetErrorStream(&GetErrorStream());
   }
@@ -38,15 +41,16 @@ class RatioReporter : public benchmark::BenchmarkReporter {
   void Finalize() override {
     inner_->Finalize();
     for (const auto& [name, t] : times_) {
-      const auto pos = name.find("/optimized");
+      const auto pos = name.find(fast_);
       if (pos == std::string::npos) continue;
-      std::string naive = name;
-      naive.replace(pos, std::strlen("/optimized"), "/naive");
-      const auto it = times_.find(naive);
+      std::string slow = name;
+      slow.replace(pos, fast_.size(), slow_);
+      const auto it = times_.find(slow);
       std::string label = name;
-      label.erase(pos, std::strlen("/optimized"));
+      label.erase(pos, fast_.size());
       if (it != times_.end() && t > 0.0)
-        std::fprintf(stderr, "ratio %s: naive / optimized = %.2f\n", label.c_str(), it->second / t);
+        std::fprintf(stderr, "ratio %s: %s / %s = %.2f\n", label.c_str(), slow_.c_str() + 1, fast_.c_str() + 1,
+                     it->second / t);
     }
   }
 
@@ -54,9 +58,10 @@ class RatioReporter : public benchmark::BenchmarkReporter {
   std::unique_ptr<benchmark::BenchmarkReporter> inner_;
   std::map<std::string, double> times_;
   std::set<std::string> means_;
+  std::string slow_, fast_;
 };
 
-inline int ratio_main(int argc, char** argv) {
+inline int ratio_main(int argc, char** argv, const std::string& slow = "naive", const std::string& fast = "optimized") {
   bool json = false;
   for (int i = 1; i < argc; ++i) json = json || std::strcmp(argv[i], "--benchmark_format=json") == 0;
   benchmark::Initialize(&argc, argv);
@@ -64,7 +69,7 @@ inline int ratio_main(int argc, char** argv) {
   std::unique_ptr<benchmark::BenchmarkReporter> inner;
   if (json) inner = std::make_unique<benchmark::JSONReporter>();
   else inner = std::make_unique<benchmark::ConsoleReporter>();
-  RatioReporter reporter(std::move(inner));
+  RatioReporter reporter(std::move(inner), slow, fast);
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
   return 0;

@@ -22,7 +22,7 @@ const grounding::SemanticPointCloud& cloud() {
   return c;
 }
 
-void BM_Imagine(benchmark::State& state, reconstruction::Optimizer optimizer) {
+void BM_Imagine(benchmark::State& state, evolution::Optimizer optimizer) {
   const auto& words = experiments::drawing_thesis_queries()[static_cast<std::size_t>(state.range(0))];
   auto predictor = inference::make_predictor("contextual");
   reconstruction::ReconstructionParams params;
@@ -37,8 +37,8 @@ void BM_Imagine(benchmark::State& state, reconstruction::Optimizer optimizer) {
   state.counters["mean_error"] = error;
   state.counters["evaluations"] = evaluations;
 }
-BENCHMARK_CAPTURE(BM_Imagine, ga, reconstruction::Optimizer::thesis_ga)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Imagine, cmaes, reconstruction::Optimizer::cmaes)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Imagine, ga, evolution::Optimizer::thesis_ga)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Imagine, cmaes, evolution::Optimizer::cmaes)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 
 void BM_ShapeFitness(benchmark::State& state) {
   reconstruction::ShapeTarget t;

@@ -10,12 +10,12 @@
 
 #include "ratio_main.h"
 
-#include "ris/vision/cloud_segmentation.h"
-#include "ris/vision/synthetic_tabletop.h"
+#include "ris/cloud/segmentation.h"
+#include "ris/cloud/synthetic_tabletop.h"
 
 namespace {
 
-using namespace ris::vision;
+using namespace ris::cloud;
 
 const SyntheticTabletop& frame() {
   static const SyntheticTabletop s = make_synthetic_tabletop();

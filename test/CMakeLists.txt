@@ -8,23 +8,38 @@ function(ris_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endfunction()
 
+ris_add_test(test_core
+  SOURCES core/seed_test.cpp
+  DEPS ris::core)
+
+ris_add_test(test_features
+  SOURCES features/feature_schema_test.cpp
+  DEPS ris::features)
+
 ris_add_test(test_grounding
-  SOURCES grounding/feature_schema_test.cpp grounding/semantic_point_cloud_test.cpp grounding/store_test.cpp
+  SOURCES grounding/semantic_point_cloud_test.cpp grounding/store_test.cpp
           grounding/exchange_test.cpp
   DEPS ris::grounding SQLite::SQLite3)
 
 ris_add_test(test_vision
   SOURCES vision/image_segmentation_test.cpp vision/real_images_test.cpp vision/frame_source_test.cpp
-          vision/cloud_segmentation_test.cpp
-  DEPS ris::vision opencv_imgcodecs GTest::gmock)
+  DEPS ris::vision opencv_imgcodecs opencv_videoio GTest::gmock)
+
+ris_add_test(test_cloud
+  SOURCES cloud/segmentation_test.cpp
+  DEPS ris::cloud pcl_io opencv_imgcodecs GTest::gmock)
 
 ris_add_test(test_sim
   SOURCES sim/tabletop_test.cpp sim/arm_test.cpp sim/world_test.cpp
-  DEPS ris::sim)
+  DEPS ris::sim ris::cloud)
+
+ris_add_test(test_evolution
+  SOURCES evolution/steady_state_ga_test.cpp evolution/evolve_test.cpp
+  DEPS ris::evolution)
 
 ris_add_test(test_reconstruction
-  SOURCES reconstruction/steady_state_ga_test.cpp reconstruction/reconstruction_test.cpp
-  DEPS ris::reconstruction)
+  SOURCES reconstruction/reconstruction_test.cpp reconstruction/imagine_test.cpp
+  DEPS ris::reconstruction ris::inference)
 
 ris_add_test(test_inference
   SOURCES inference/word_model_test.cpp inference/affine_test.cpp inference/clustering_test.cpp
@@ -53,7 +68,7 @@ ris_add_test(test_experiments
 if(RIS_BUILD_APP)
   ris_add_test(test_cli SOURCES app/cli_test.cpp app/vision_cli_test.cpp app/sim_cli_test.cpp
                app/robot_cli_test.cpp
-               DEPS GTest::gmock ris::vision opencv_imgcodecs opencv_videoio)
+               DEPS GTest::gmock ris::vision ris::cloud pcl_io opencv_imgcodecs opencv_videoio)
   target_compile_definitions(test_cli PRIVATE RIS_BINARY="$<TARGET_FILE:ris>" RIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_cli ris)
 endif()
@@ -62,4 +77,4 @@ endif()
 add_test(NAME install.downstream_find_package
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DWORK_DIR=${PROJECT_BINARY_DIR}/install_test -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
-set_tests_properties(install.downstream_find_package PROPERTIES LABELS install TIMEOUT 300)
+set_tests_properties(install.downstream_find_package PROPERTIES LABELS install TIMEOUT 1200)

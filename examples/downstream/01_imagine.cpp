@@ -9,7 +9,7 @@
 int main() {
   using namespace ris;
   // The Feature Space: a marker's position in an image, in pixels.
-  grounding::SemanticPointCloud cloud(grounding::FeatureSchema({{"x", "px", 0, 100, false}, {"y", "px", 0, 100, false}}));
+  grounding::SemanticPointCloud cloud(features::FeatureSchema({{"x", "px", 0, 100, false}, {"y", "px", 0, 100, false}}));
   // Teaching: each push adds one point per word, all at the measured features.
   cloud.push({"top", "left"}, Eigen::Vector2d(15, 85));
   cloud.push({"top", "middle"}, Eigen::Vector2d(50, 82));

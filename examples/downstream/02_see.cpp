@@ -8,11 +8,11 @@
 
 #include "ris/inference/predictor_factory.h"
 #include "ris/inference/recognition.h"
-#include "ris/vision/cloud_segmentation.h"
+#include "ris/cloud/segmentation.h"
 #include "ris/vision/frame_source.h"
 #include "ris/vision/image_features.h"
 #include "ris/vision/image_segmentation.h"
-#include "ris/vision/synthetic_tabletop.h"
+#include "ris/cloud/synthetic_tabletop.h"
 
 namespace {
 // A 320×240 frame: a filled circle or square of `size` px at the centre, in BGR `colour`, on a white table.
@@ -35,8 +35,8 @@ int main() {
 
   // The Grounding Core keeps three of the 23 image features.
   const std::vector<std::string> names = {"area", "h_mean", "rectangularity"};
-  const grounding::FeatureSchema full = vision::image_feature_schema(320, 240);
-  grounding::SemanticPointCloud cloud(vision::select_schema(full, names));
+  const features::FeatureSchema full = vision::image_feature_schema(320, 240);
+  grounding::SemanticPointCloud cloud(full.select(names));
 
   // Teaching: frames arrive in memory with the words a person said.
   vision::MemoryFrameSource camera("demo camera");
@@ -54,7 +54,7 @@ int main() {
   for (std::size_t k = 0; camera.next(frame); ++k) {
     const vision::ImageSegmentation seg = segmenter.segment(frame);
     if (!seg.gaze) continue;  // nothing in view: a normal outcome
-    cloud.push(lessons[k].first, vision::select_features(full, seg.objects[*seg.gaze].features, names));
+    cloud.push(lessons[k].first, full.select(seg.objects[*seg.gaze].features, names));
   }
 
   // A scene with a blue large circle, a combination never taught together.
@@ -66,15 +66,15 @@ int main() {
   const vision::ImageSegmentation seen = segmenter.segment(scene);
   std::vector<inference::SceneObject> objects;
   for (const auto& o : seen.objects)
-    objects.push_back({"object", vision::select_features(full, o.features, names), std::nullopt});
+    objects.push_back({"object", full.select(o.features, names), std::nullopt});
   auto predictor = inference::make_predictor("contextual");
   const auto ranking = inference::recognize(predictor->predict(cloud, {"blue", "large", "circle"}), cloud.schema(), objects);
   const auto& best = seen.objects[ranking.matches.at(0).index];
   std::cout << "blue large circle: the object at pixel (" << best.pixel.x() << ", " << best.pixel.y() << ")\n";
 
   // 3D: a Kinect-like depth cloud of a table with three objects.
-  const vision::SyntheticTabletop tabletop = vision::make_synthetic_tabletop();
-  const vision::CloudSegmentation seg3d = vision::CloudSegmenter().segment(tabletop.cloud, tabletop.intrinsics);
+  const cloud::SyntheticTabletop tabletop = cloud::make_synthetic_tabletop();
+  const cloud::CloudSegmentation seg3d = cloud::CloudSegmenter().segment(tabletop.cloud, tabletop.intrinsics);
   std::cout << seg3d.objects.size() << " objects on the table; the one at the gaze is at "
             << seg3d.objects.at(*seg3d.gaze_index).centroid.transpose() << " m\n";
   const bool ok = std::abs(best.pixel.x() - 230) < 1 && seg3d.objects.size() == 3;

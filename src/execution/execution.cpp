@@ -5,12 +5,9 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
-#include <pagmo/algorithms/cmaes.hpp>
-#include <pagmo/batch_evaluators/thread_bfe.hpp>
-#include <pagmo/bfe.hpp>
 #include <pagmo/population.hpp>
 #include <random>
-#include <tbb/task_arena.h>
+#include <limits>
 
 #include "ris/core/error.h"
 #include "ris/vision/frame_recorder.h"
@@ -221,7 +218,7 @@ nlohmann::json ExecuteResult::to_json() const {
 }
 
 ExecuteResult execute_action(const Generalization& action, const sim::Box& object, const ExecuteParams& params,
-                             const std::function<void(const reconstruction::GenerationLog&)>& progress) {
+                             const std::function<void(const evolution::GenerationLog&)>& progress) {
   params.validate();
   if (action.features() != 3) throw InputError(fmt::format("execute: the action has {} features; execution reproduces x, y, z", action.features()));
   const auto start_time = std::chrono::steady_clock::now();
@@ -277,39 +274,17 @@ ExecuteResult execute_action(const Generalization& action, const sim::Box& objec
     }
     pop.push_back(x);
   }
-  const auto t0 = std::chrono::steady_clock::now();
-  if (params.optimizer == reconstruction::Optimizer::thesis_ga) {
-    reconstruction::SteadyStateGAParams gp = params.ga;
-    gp.seed = params.seed;
-    gp.max_generations = std::max(1, (params.max_evaluations - params.population) / params.population);
-    reconstruction::SteadyStateGA ga(gp);
-    if (params.threads != 1) ga.set_bfe(pagmo::bfe{pagmo::thread_bfe{}});
-    ga.set_progress(progress);
-    if (params.threads > 1) {
-      tbb::task_arena arena(params.threads);  // pagmo's thread_bfe runs on TBB: at most `threads` of them
-      arena.execute([&] { pop = ga.evolve(pop); });
-    } else {
-      pop = ga.evolve(pop);
-    }
-    r.log = ga.get_log();
-  } else {
-    pagmo::cmaes cm(1, -1, -1, -1, -1, params.cmaes_sigma0, 1e-300, 1e-300, true, true, unsigned(params.seed));
-    double best = pop.champion_f()[0];
-    int stall = 0;
-    // Evaluations as the GA logs them: after the initial population.
-    const unsigned long long initial = pop.get_problem().get_fevals();
-    for (int g = 1; pop.get_problem().get_fevals() < unsigned(params.max_evaluations); ++g) {
-      pop = cm.evolve(pop);
-      const double now = pop.champion_f()[0];
-      stall = now < best - params.ga.min_improvement ? 0 : stall + 1;
-      best = std::min(best, now);
-      r.log.push_back({g, pop.get_problem().get_fevals() - initial, now, stall,
-                       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()});
-      if (progress) progress(r.log.back());
-      if (stall >= params.ga.stall_generations) break;
-      if (params.ga.target_fitness && now <= *params.ga.target_fitness) break;
-    }
-  }
+  evolution::EvolveParams ep;
+  ep.optimizer = params.optimizer;
+  ep.ga = params.ga;
+  ep.cmaes_sigma0 = params.cmaes_sigma0;
+  ep.cmaes_max_generations = std::numeric_limits<int>::max();  // the evaluation budget bounds the search
+  ep.max_evaluations = static_cast<unsigned long long>(params.max_evaluations);
+  ep.threads = params.threads;
+  ep.seed = params.seed;
+  evolution::Evolution e = evolution::evolve(std::move(pop), ep, progress);
+  pop = std::move(e.population);
+  r.log = std::move(e.log);
   r.genome = pop.champion_x();
   r.discrepancy = pop.champion_f()[0];
   r.evaluations = pop.get_problem().get_fevals();

@@ -14,6 +14,7 @@
 #include "ris/core/text.h"
 #include "ris/experiments/report_files.h"
 #include "ris/grounding/store.h"
+#include "ris/reconstruction/imagine.h"
 #include "ris/vision/color.h"
 #include "ris/vision/image_features.h"
 #include "ris/vision/overlay.h"
@@ -112,7 +113,7 @@ std::vector<DrawingSample> make_drawing_dataset(const DrawingParams& params) {
   std::normal_distribution<double> gauss(0.0, 1.0);
   const double s = params.image_size, n = params.noise;
   const rc::Canvas canvas{params.image_size, params.image_size};
-  const grounding::FeatureSchema full = vision::image_feature_schema(params.image_size, params.image_size);
+  const features::FeatureSchema full = vision::image_feature_schema(params.image_size, params.image_size);
   std::vector<DrawingSample> out;
   for (int i = 0; i < params.samples; ++i) {
     int w[7];
@@ -131,7 +132,7 @@ std::vector<DrawingSample> make_drawing_dataset(const DrawingParams& params) {
     rc::render_shape(figure(w[6], cx, cy, major, minor, rot), canvas, cv::Scalar(rgb[2], rgb[1], rgb[0]), d.image);
     const Eigen::VectorXd all = rc::measure_shape(d.image, canvas);
     if (all.size() == 0) throw std::logic_error("drawing: a generated figure measured as empty");
-    d.features = vision::select_features(full, all, drawing_feature_names());
+    d.features = full.select(all, drawing_feature_names());
     out.push_back(std::move(d));
   }
   return out;
@@ -139,7 +140,7 @@ std::vector<DrawingSample> make_drawing_dataset(const DrawingParams& params) {
 
 grounding::SemanticPointCloud drawing_cloud(const std::vector<DrawingSample>& samples, int image_size) {
   grounding::SemanticPointCloud cloud(
-      vision::select_schema(vision::image_feature_schema(image_size, image_size), drawing_feature_names()));
+      vision::image_feature_schema(image_size, image_size).select(drawing_feature_names()));
   for (const auto& d : samples) cloud.push(d.words, d.features, {"experiment drawing", "", ""});
   return cloud;
 }
@@ -147,15 +148,13 @@ grounding::SemanticPointCloud drawing_cloud(const std::vector<DrawingSample>& sa
 DrawingQuery imagine_query(const grounding::SemanticPointCloud& cloud, const std::vector<std::string>& words,
                            inference::Predictor& predictor, int width, int height,
                            const rc::ReconstructionParams& params,
-                           const std::function<void(const rc::GenerationLog&)>& progress) {
-  const inference::Prediction p = predictor.predict(cloud, words);
-  rc::ShapeTarget target;
-  for (const auto& d : cloud.schema().defs()) target.names.push_back(d.name);
-  target.values = p.point;
+                           const std::function<void(const evolution::GenerationLog&)>& progress) {
+  rc::Imagination imagined = rc::imagine(cloud, words, predictor, rc::CanvasPolicy::given(width, height), params, progress);
+  const inference::Prediction& p = imagined.prediction;
   DrawingQuery q;
   q.words = words;
   q.predictor = p.algorithm;
-  q.result = rc::reconstruct(target, rc::Canvas{width, height}, params, progress);
+  q.result = std::move(imagined.result);
   // In the named region: position words against the thirds of the canvas.
   const auto at = [&](const std::string& name) -> std::optional<double> {
     for (std::size_t i = 0; i < q.result.names.size(); ++i)
@@ -219,27 +218,26 @@ DrawingResult run_drawing(const DrawingParams& params, const std::function<void(
   if (params.comparison_seeds > 0) {
     const auto predictor = inference::make_predictor(params.predictors.back(), params.config);
     for (const auto& words : drawing_thesis_queries()) {
-      const inference::Prediction p = predictor->predict(cloud, words);
-      rc::ShapeTarget target;
-      for (const auto& d : cloud.schema().defs()) target.names.push_back(d.name);
-      target.values = p.point;
+      const rc::CanvasPolicy canvas = rc::CanvasPolicy::given(size, size);
+      const rc::ShapeTarget target = rc::imagination_target(cloud.schema(), predictor->predict(cloud, words).point,
+                                                            canvas.canvas, canvas);
       for (int k = 1; k <= params.comparison_seeds; ++k) {
         // Single level, so that the fitness the optimizers see is the final drawing's error on the canvas.
         rc::ReconstructionParams ga = params.reconstruction, cm = params.reconstruction;
         ga.seed = cm.seed = static_cast<std::uint64_t>(k);
         ga.two_level = cm.two_level = false;
-        ga.optimizer = rc::Optimizer::thesis_ga;
-        cm.optimizer = rc::Optimizer::cmaes;
-        const rc::Reconstruction a = rc::reconstruct(target, rc::Canvas{size, size}, ga);
-        const rc::Reconstruction b = rc::reconstruct(target, rc::Canvas{size, size}, cm);
+        ga.optimizer = evolution::Optimizer::thesis_ga;
+        cm.optimizer = evolution::Optimizer::cmaes;
+        const rc::Reconstruction a = rc::reconstruct(target, canvas.canvas, ga);
+        const rc::Reconstruction b = rc::reconstruct(target, canvas.canvas, cm);
         OptimizerComparison c;
         c.words = words;
         c.seed = static_cast<std::uint64_t>(k);
         c.ga_final = a.fitness;
         c.cmaes_final = b.fitness;
         c.threshold = std::max(c.ga_final, c.cmaes_final);
-        std::tie(c.ga_evaluations, c.ga_seconds) = reconstruction::first_reaching(a.log, c.threshold);
-        std::tie(c.cmaes_evaluations, c.cmaes_seconds) = reconstruction::first_reaching(b.log, c.threshold);
+        std::tie(c.ga_evaluations, c.ga_seconds) = evolution::first_reaching(a.log, c.threshold);
+        std::tie(c.cmaes_evaluations, c.cmaes_seconds) = evolution::first_reaching(b.log, c.threshold);
         r.comparison.push_back(c);
         if (progress) progress(fmt::format("GA vs CMA-ES '{}' seed {}: {} vs {} evaluations", join_words(words), k,
                                            c.ga_evaluations, c.cmaes_evaluations));

@@ -137,9 +137,9 @@ const std::vector<std::string>& spatial_words() {
   return words;
 }
 
-grounding::FeatureSchema spatial_schema(const SpatialParams& params) {
+features::FeatureSchema spatial_schema(const SpatialParams& params) {
   const double s = params.image_size;
-  return grounding::FeatureSchema({{"centroid_x", "px", 0.0, s, false}, {"centroid_y", "px", 0.0, s, false}});
+  return features::FeatureSchema({{"centroid_x", "px", 0.0, s, false}, {"centroid_y", "px", 0.0, s, false}});
 }
 
 SpatialDataset make_spatial_dataset(const SpatialParams& params, bool possessive) {

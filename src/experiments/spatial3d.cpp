@@ -110,9 +110,9 @@ std::vector<std::vector<std::string>> spatial3d_queries() {
   return out;
 }
 
-grounding::FeatureSchema spatial3d_schema(const Spatial3dParams& p) {
+features::FeatureSchema spatial3d_schema(const Spatial3dParams& p) {
   const Eigen::Vector3d lo = p.box_lo.array() - 0.05, hi = p.box_hi.array() + 0.05;
-  return grounding::FeatureSchema({{"x", "m", lo.x(), hi.x(), false}, {"y", "m", lo.y(), hi.y(), false},
+  return features::FeatureSchema({{"x", "m", lo.x(), hi.x(), false}, {"y", "m", lo.y(), hi.y(), false},
                                    {"z", "m", lo.z(), hi.z(), false}});
 }
 

@@ -17,9 +17,9 @@ namespace ris::experiments {
 namespace ex = ris::execution;
 
 WaxingParams::WaxingParams() {
-  ours.optimizer = reconstruction::Optimizer::cmaes;
+  ours.optimizer = evolution::Optimizer::cmaes;
   ours.cmaes_sigma0 = 0.01;  // of the ±0.5 rad box: steps of ~0.01 rad around a seed that is already close
-  thesis.optimizer = reconstruction::Optimizer::thesis_ga;
+  thesis.optimizer = evolution::Optimizer::thesis_ga;
   thesis.seed_with_ik = false;
   thesis.search_radius_rad = 0.0;  // the joint limits
 }
@@ -73,7 +73,7 @@ WaxingResult run_waxing(const WaxingParams& params, const std::function<void(con
     ex::ExecuteParams q = p;
     q.seed = params.seed;
     auto last = std::chrono::steady_clock::now();
-    const ex::ExecuteResult e = ex::execute_action(r.action, ex::demonstration_box(), q, [&](const reconstruction::GenerationLog& g) {
+    const ex::ExecuteResult e = ex::execute_action(r.action, ex::demonstration_box(), q, [&](const evolution::GenerationLog& g) {
       if (std::chrono::steady_clock::now() - last > std::chrono::seconds(5)) {
         last = std::chrono::steady_clock::now();
         say(fmt::format("{}: {} rollouts, best d {:.5f}", name, g.evaluations, g.best_fitness));
@@ -86,11 +86,11 @@ WaxingResult run_waxing(const WaxingParams& params, const std::function<void(con
   r.ours = run(params.ours, "ris (CMA-ES from the IK seed)");
   if (params.compare) {
     ex::ExecuteParams ga = params.ours;
-    ga.optimizer = reconstruction::Optimizer::thesis_ga;
+    ga.optimizer = evolution::Optimizer::thesis_ga;
     r.ga_same_start = run(ga, "GA from the same start");
     r.race.threshold = std::max(r.ours.discrepancy, r.ga_same_start.discrepancy);
-    std::tie(r.race.cmaes_evaluations, r.race.cmaes_seconds) = reconstruction::first_reaching(r.ours.log, r.race.threshold);
-    std::tie(r.race.ga_evaluations, r.race.ga_seconds) = reconstruction::first_reaching(r.ga_same_start.log, r.race.threshold);
+    std::tie(r.race.cmaes_evaluations, r.race.cmaes_seconds) = evolution::first_reaching(r.ours.log, r.race.threshold);
+    std::tie(r.race.ga_evaluations, r.race.ga_seconds) = evolution::first_reaching(r.ga_same_start.log, r.race.threshold);
   }
   r.thesis = run(params.thesis, "thesis (GA from random genomes)");
   // Recognition of four actions, and the library of all of them.

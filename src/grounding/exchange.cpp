@@ -30,7 +30,7 @@ std::int64_t next_id(const SemanticPointCloud& cloud) { return cloud.empty() ? 1
 
 // ---- JSON ----------------------------------------------------------------------------------------------
 
-nlohmann::ordered_json def_json(const FeatureDef& d) {
+nlohmann::ordered_json def_json(const features::FeatureDef& d) {
   return {{"name", d.name}, {"unit", d.unit}, {"lo", d.lo}, {"hi", d.hi}, {"periodic", d.periodic}};
 }
 
@@ -260,7 +260,7 @@ Format format_of(const fs::path& path) {
 void export_json(const SemanticPointCloud& cloud, std::ostream& out) {
   // One schema entry and one push per line: valid JSON that stays readable and diffable.
   out << "{\n  \"format\": \"" << kFormat << "\",\n  \"version\": " << kVersion << ",\n  \"schema\": [";
-  const std::vector<FeatureDef>& defs = cloud.schema().defs();
+  const std::vector<features::FeatureDef>& defs = cloud.schema().defs();
   for (std::size_t i = 0; i < defs.size(); ++i) {
     std::string line;
     try {
@@ -308,10 +308,10 @@ SemanticPointCloud import_json(std::istream& in, const PushOptions& options) {
     throw InputError(fmt::format("JSON: format version {} is not supported (this build reads version {})", version,
                                  kVersion));
   }
-  FeatureSchema schema;
+  features::FeatureSchema schema;
   if (j.contains("schema")) {
     try {
-      schema = FeatureSchema::from_json(j.at("schema"));
+      schema = features::FeatureSchema::from_json(j.at("schema"));
     } catch (const InputError& e) {
       throw InputError(fmt::format("JSON schema: {}", e.what()));
     }
@@ -345,7 +345,7 @@ SemanticPointCloud import_json(std::istream& in, const PushOptions& options) {
 
 void export_csv(const SemanticPointCloud& cloud, std::ostream& out) {
   for (std::size_t c = 0; c < kCsvColumns.size(); ++c) out << (c ? "," : "") << kCsvColumns[c];
-  const FeatureSchema& schema = cloud.schema();
+  const features::FeatureSchema& schema = cloud.schema();
   for (std::size_t i = 0; i < schema.size(); ++i) {
     out << ',';
     write_field(out, schema[i].name);
@@ -391,13 +391,13 @@ SemanticPointCloud import_csv(std::istream& in, const PushOptions& options) {
                                    kCsvColumns[c]));
     }
   }
-  std::vector<FeatureDef> defs;
+  std::vector<features::FeatureDef> defs;
   for (std::size_t c = kCsvColumns.size(); c < header.fields.size(); ++c) {
-    defs.push_back(FeatureDef{header.fields[c], "", 0.0, 1.0, false});
+    defs.push_back(features::FeatureDef{header.fields[c], "", 0.0, 1.0, false});
   }
-  FeatureSchema schema;
+  features::FeatureSchema schema;
   try {
-    schema = FeatureSchema(std::move(defs));
+    schema = features::FeatureSchema(std::move(defs));
   } catch (const InputError& e) {
     throw InputError(fmt::format("CSV line {}: {}", header.line, e.what()));
   }

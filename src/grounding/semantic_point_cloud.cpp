@@ -46,7 +46,7 @@ std::uint64_t SemanticPointCloud::InstanceId::next() {
   return ++counter;
 }
 
-SemanticPointCloud::SemanticPointCloud(FeatureSchema schema) : schema_(std::move(schema)) {}
+SemanticPointCloud::SemanticPointCloud(features::FeatureSchema schema) : schema_(std::move(schema)) {}
 
 namespace {
 
@@ -185,7 +185,7 @@ void SemanticPointCloud::renormalize() {
   }
 }
 
-void SemanticPointCloud::set_schema(FeatureSchema schema) {
+void SemanticPointCloud::set_schema(features::FeatureSchema schema) {
   if (!pushes_.empty() && schema.size() != dimension()) {
     throw InputError(fmt::format("schema has {} features but the Feature Space has dimension {}", schema.size(),
                                  dimension()));

@@ -212,19 +212,19 @@ bool inspect(const Sql& sql) {
   return true;
 }
 
-FeatureSchema read_schema(const Sql& sql) {
+features::FeatureSchema read_schema(const Sql& sql) {
   Stmt s = sql.prepare("SELECT position, name, unit, lo, hi, periodic FROM feature_defs ORDER BY position");
-  std::vector<FeatureDef> defs;
+  std::vector<features::FeatureDef> defs;
   while (sql.step(s.get(), "reading the feature schema")) {
     const std::int64_t position = sqlite3_column_int64(s.get(), 0);
     if (position != static_cast<std::int64_t>(defs.size())) {
       sql.corrupt(fmt::format("feature schema position {} where {} was expected", position, defs.size()));
     }
-    defs.push_back(FeatureDef{column_text(s.get(), 1), column_text(s.get(), 2), sqlite3_column_double(s.get(), 3),
+    defs.push_back(features::FeatureDef{column_text(s.get(), 1), column_text(s.get(), 2), sqlite3_column_double(s.get(), 3),
                               sqlite3_column_double(s.get(), 4), sqlite3_column_int64(s.get(), 5) != 0});
   }
   try {
-    return FeatureSchema(std::move(defs));
+    return features::FeatureSchema(std::move(defs));
   } catch (const InputError& e) {
     sql.corrupt(fmt::format("feature schema: {}", e.what()));
   }
@@ -281,7 +281,7 @@ void read_into(const Sql& sql, SemanticPointCloud& cloud) {
       sql.corrupt(fmt::format("push id {}: {}", id, e.what()));
     }
   }
-  FeatureSchema schema = read_schema(sql);
+  features::FeatureSchema schema = read_schema(sql);
   if (!schema.empty() && !(schema == cloud.schema())) {
     try {
       cloud.set_schema(std::move(schema));
@@ -387,11 +387,11 @@ void insert_push(const Sql& sql, const Push& p) {
   }
 }
 
-void write_schema(const Sql& sql, const FeatureSchema& schema) {
+void write_schema(const Sql& sql, const features::FeatureSchema& schema) {
   sql.exec("DELETE FROM feature_defs");
   Stmt s = sql.prepare("INSERT INTO feature_defs(position, name, unit, lo, hi, periodic) VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
   for (std::size_t i = 0; i < schema.size(); ++i) {
-    const FeatureDef& d = schema[i];
+    const features::FeatureDef& d = schema[i];
     sql.check_bind(sqlite3_bind_int64(s.get(), 1, static_cast<std::int64_t>(i)), "binding a feature position");
     bind_text(sql, s.get(), 2, d.name);
     bind_text(sql, s.get(), 3, d.unit);
@@ -488,7 +488,7 @@ std::int64_t Store::push(const std::vector<std::string>& words, const Eigen::Ref
   return cloud_.pushes().back().id;
 }
 
-void Store::set_schema(const FeatureSchema& schema) {
+void Store::set_schema(const features::FeatureSchema& schema) {
   require_writable("set the schema");
   const Sql sql(db_.get(), path_);
   Transaction tx(sql, "BEGIN IMMEDIATE");
@@ -515,8 +515,8 @@ std::size_t Store::append(const SemanticPointCloud& cloud, const PushOptions& op
   std::optional<SemanticPointCloud> fresh = catch_up(sql, cloud_, data_version_, version);
   const SemanticPointCloud& base = fresh ? *fresh : cloud_;
 
-  const FeatureSchema& mine = base.schema();
-  const FeatureSchema& theirs = cloud.schema();
+  const features::FeatureSchema& mine = base.schema();
+  const features::FeatureSchema& theirs = cloud.schema();
   const bool adopt = base.empty() && !theirs.empty();
   if (!base.empty()) {
     for (std::size_t i = 0; i < std::min(mine.size(), theirs.size()); ++i) {
@@ -529,7 +529,7 @@ std::size_t Store::append(const SemanticPointCloud& cloud, const PushOptions& op
   }
   // Build the resulting cloud first: every push is validated before anything is written.
   SemanticPointCloud next = base;  // a copy continues the revision counters, which caches rely on
-  if (adopt) next.set_schema(FeatureSchema());  // the first appended push sets the dimension
+  if (adopt) next.set_schema(features::FeatureSchema());  // the first appended push sets the dimension
   std::int64_t id = base.empty() ? 0 : base.pushes().back().id;
   std::vector<Push> added;
   added.reserve(cloud.pushes().size());

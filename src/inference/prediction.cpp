@@ -117,7 +117,7 @@ void finish_prediction(const SemanticPointCloud& cloud, const Query& query, Word
   }
 }
 
-nlohmann::json Prediction::to_json(const grounding::FeatureSchema& schema) const {
+nlohmann::json Prediction::to_json(const features::FeatureSchema& schema) const {
   nlohmann::json features = nlohmann::json::object();
   for (std::size_t i = 0; i < schema.size() && static_cast<Eigen::Index>(i) < point.size(); ++i) {
     features[schema[i].name] = point[static_cast<Eigen::Index>(i)];

@@ -14,7 +14,7 @@ Metric parse_metric(const std::string& name) {
   throw InputError("unknown metric '" + name + "', expected 'euclidean' or 'predictor'");
 }
 
-Ranking recognize(const Prediction& prediction, const grounding::FeatureSchema& schema,
+Ranking recognize(const Prediction& prediction, const features::FeatureSchema& schema,
                   const std::vector<SceneObject>& scene, Metric metric) {
   const bool mahalanobis = metric == Metric::predictor && prediction.precision.has_value();
   Ranking ranking;

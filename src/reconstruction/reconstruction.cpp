@@ -6,8 +6,6 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <pagmo/algorithms/cmaes.hpp>
-#include <pagmo/batch_evaluators/thread_bfe.hpp>
 #include <pagmo/problem.hpp>
 
 #include "ris/core/error.h"
@@ -16,14 +14,6 @@
 #include "ris/vision/overlay.h"
 
 namespace ris::reconstruction {
-
-Optimizer parse_optimizer(const std::string& name) {
-  if (name == "ga") return Optimizer::thesis_ga;
-  if (name == "cmaes") return Optimizer::cmaes;
-  throw InputError("unknown optimizer '" + name + "': expected ga (the thesis' steady-state GA) or cmaes");
-}
-
-std::string to_string(Optimizer o) { return o == Optimizer::thesis_ga ? "ga" : "cmaes"; }
 
 void ReconstructionParams::validate() const {
   if (points < 3) throw InputError(fmt::format("reconstruction: points = {} must be at least 3", points));
@@ -48,7 +38,7 @@ nlohmann::json ReconstructionParams::to_json() const {
           {"small_canvas_px", small_canvas_px},
           {"refine_stall_generations", refine_stall_generations},
           {"population", population},
-          {"optimizer", to_string(optimizer)},
+          {"optimizer", evolution::to_string(optimizer)},
           {"ga", ga.to_json()},
           {"cmaes_max_generations", cmaes_max_generations},
           {"cmaes_sigma0", cmaes_sigma0},
@@ -66,8 +56,8 @@ ReconstructionParams ReconstructionParams::from_json(const nlohmann::json& j) {
       else if (k == "small_canvas_px") p.small_canvas_px = v.get<int>();
       else if (k == "refine_stall_generations") p.refine_stall_generations = v.get<int>();
       else if (k == "population") p.population = v.get<int>();
-      else if (k == "optimizer") p.optimizer = parse_optimizer(v.get<std::string>());
-      else if (k == "ga") p.ga = SteadyStateGAParams::from_json(v);
+      else if (k == "optimizer") p.optimizer = evolution::parse_optimizer(v.get<std::string>());
+      else if (k == "ga") p.ga = evolution::SteadyStateGAParams::from_json(v);
       else if (k == "cmaes_max_generations") p.cmaes_max_generations = v.get<int>();
       else if (k == "cmaes_sigma0") p.cmaes_sigma0 = v.get<double>();
       else if (k == "threads") p.threads = v.get<int>();
@@ -100,13 +90,13 @@ struct Evolved {
   pagmo::vector_double x;
   unsigned long long evaluations = 0;
   int generations = 0;
-  std::vector<GenerationLog> log;
+  std::vector<evolution::GenerationLog> log;
 };
 
 // Evolves `udp` from a random population, or, with `start`, from `start` and copies of it moved by Gaussian
 // steps of `step` pixels (the refinement of the two-level scheme), until `stall` generations bring no improvement.
 Evolved evolve(const ShapeProblem& udp, const ReconstructionParams& params, int stall_generations,
-               const std::function<void(const GenerationLog&)>& progress, const pagmo::vector_double* start = nullptr,
+               const std::function<void(const evolution::GenerationLog&)>& progress, const pagmo::vector_double* start = nullptr,
                double step = 0.0) {
   pagmo::problem prob{udp};
   pagmo::population pop{prob, 0u, static_cast<unsigned>(params.seed)};
@@ -124,42 +114,23 @@ Evolved evolve(const ShapeProblem& udp, const ReconstructionParams& params, int 
     pop = pagmo::population{prob, static_cast<pagmo::population::size_type>(params.population),
                             static_cast<unsigned>(params.seed)};
   }
-  Evolved out;
-  if (params.optimizer == Optimizer::thesis_ga) {
-    SteadyStateGAParams gp = params.ga;
-    gp.seed = params.seed;
-    gp.stall_generations = stall_generations;
-    if (start) gp.mutation_sigma = std::min(gp.mutation_sigma, step / std::max(1.0, prob.get_bounds().second[0]));
-    SteadyStateGA ga(gp);
-    if (params.threads != 1) ga.set_bfe(pagmo::bfe{pagmo::thread_bfe{}});
-    ga.set_progress(progress);
-    pop = ga.evolve(pop);
-    out.log = ga.get_log();
-  } else {
-    // One CMA-ES generation at a time (memory kept), stopped by the same stall rule as the GA.
-    const double sigma0 = start ? std::min(params.cmaes_sigma0, step / std::max(1.0, prob.get_bounds().second[0]))
-                                : params.cmaes_sigma0;
-    pagmo::cmaes cm(1, -1, -1, -1, -1, sigma0, 1e-300, 1e-300, true, true, static_cast<unsigned>(params.seed));
-    double reference = pop.champion_f()[0];
-    int stall = 0;
-    const unsigned long long initial = pop.get_problem().get_fevals();
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int g = 1; g <= params.cmaes_max_generations; ++g) {
-      pop = cm.evolve(pop);
-      const double now = pop.champion_f()[0];
-      if (now < reference - params.ga.min_improvement) {
-        reference = now;
-        stall = 0;
-      } else {
-        ++stall;
-      }
-      out.log.push_back({g, pop.get_problem().get_fevals() - initial, now, stall,
-                         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()});
-      if (progress) progress(out.log.back());
-      if (stall >= stall_generations) break;
-      if (params.ga.target_fitness && now <= *params.ga.target_fitness) break;
-    }
+  evolution::EvolveParams ep;
+  ep.optimizer = params.optimizer;
+  ep.ga = params.ga;
+  ep.ga.stall_generations = stall_generations;
+  ep.cmaes_sigma0 = params.cmaes_sigma0;
+  ep.cmaes_max_generations = params.cmaes_max_generations;
+  ep.threads = params.threads;
+  ep.seed = params.seed;
+  if (start) {  // the refinement moves in steps of `step` pixels
+    const double relative = step / std::max(1.0, prob.get_bounds().second[0]);
+    ep.ga.mutation_sigma = std::min(ep.ga.mutation_sigma, relative);
+    ep.cmaes_sigma0 = std::min(ep.cmaes_sigma0, relative);
   }
+  evolution::Evolution e = evolution::evolve(std::move(pop), ep, progress);
+  Evolved out;
+  out.log = std::move(e.log);
+  pop = std::move(e.population);
   out.x = pop.champion_x();
   out.evaluations = pop.get_problem().get_fevals();
   out.generations = static_cast<int>(out.log.size());
@@ -192,10 +163,10 @@ void fit_inside(pagmo::vector_double& x, const Canvas& canvas) {
   }
 }
 
-void append_log(std::vector<GenerationLog>& log, const std::vector<GenerationLog>& more, unsigned long long evaluations,
+void append_log(std::vector<evolution::GenerationLog>& log, const std::vector<evolution::GenerationLog>& more, unsigned long long evaluations,
                 double seconds) {
   const int g0 = log.empty() ? 0 : log.back().generation;
-  for (GenerationLog g : more) {
+  for (evolution::GenerationLog g : more) {
     g.generation += g0;
     g.evaluations += evaluations;
     g.seconds += seconds;
@@ -206,7 +177,7 @@ void append_log(std::vector<GenerationLog>& log, const std::vector<GenerationLog
 }  // namespace
 
 Reconstruction reconstruct(const ShapeTarget& target_in, const Canvas& canvas, const ReconstructionParams& params,
-                           const std::function<void(const GenerationLog&)>& progress) {
+                           const std::function<void(const evolution::GenerationLog&)>& progress) {
   params.validate();
   ShapeTarget target = target_in;
   target.validate();
@@ -220,8 +191,8 @@ Reconstruction reconstruct(const ShapeTarget& target_in, const Canvas& canvas, c
   r.optimizer = params.optimizer;
   // A prediction can leave the space of drawable values (a negative area): such targets are clipped to the
   // schema's range, and named.
-  const grounding::FeatureSchema schema =
-      vision::select_schema(vision::image_feature_schema(canvas.width, canvas.height), target.names);
+  const features::FeatureSchema schema =
+      vision::image_feature_schema(canvas.width, canvas.height).select(target.names);
   for (std::size_t i = 0; i < target.names.size(); ++i) {
     const auto& d = schema[i];
     double& v = target.values[static_cast<Eigen::Index>(i)];
@@ -303,7 +274,7 @@ Reconstruction reconstruct(const ShapeTarget& target_in, const Canvas& canvas, c
   render_shape(x, canvas, r.fill, r.image);
   const Eigen::VectorXd all = measure_shape(r.image, canvas);
   if (all.size() > 0) {
-    r.achieved = vision::select_features(vision::image_feature_schema(canvas.width, canvas.height), all, target.names);
+    r.achieved = vision::image_feature_schema(canvas.width, canvas.height).select(all, target.names);
     r.errors = normalized_errors(schema, target.names, r.achieved, target.values);
   } else {
     r.errors = Eigen::VectorXd::Ones(target.values.size());  // nothing drawn: every feature off by its range
@@ -366,7 +337,7 @@ nlohmann::json features_json(const Reconstruction& r) {
           {"fitness", r.fitness},
           {"cache_fitness", r.cache_fitness},
           {"clipped_targets", r.clipped},
-          {"optimizer", to_string(r.optimizer)},
+          {"optimizer", evolution::to_string(r.optimizer)},
           {"evaluations", r.evaluations},
           {"generations", r.generations},
           {"seconds", r.seconds}};

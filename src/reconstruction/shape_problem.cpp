@@ -27,14 +27,14 @@ void ShapeTarget::validate() const {
   }
 }
 
-Eigen::VectorXd normalized_errors(const grounding::FeatureSchema& schema, const std::vector<std::string>& names,
+Eigen::VectorXd normalized_errors(const features::FeatureSchema& schema, const std::vector<std::string>& names,
                                   const Eigen::Ref<const Eigen::VectorXd>& achieved,
                                   const Eigen::Ref<const Eigen::VectorXd>& target) {
   Eigen::VectorXd e(static_cast<Eigen::Index>(names.size()));
   for (std::size_t i = 0; i < names.size(); ++i) {
     const auto k = schema.index_of(names[i]);
     if (!k) throw InputError(fmt::format("normalized_errors: the schema has no feature '{}'", names[i]));
-    const grounding::FeatureDef& d = schema[*k];
+    const features::FeatureDef& d = schema[*k];
     const double range = d.hi - d.lo;
     double diff = std::abs(achieved[static_cast<Eigen::Index>(i)] - target[static_cast<Eigen::Index>(i)]);
     if (d.periodic) {
@@ -116,8 +116,8 @@ ShapeProblem::ShapeProblem(ShapeTarget target, Canvas canvas, int points, cv::Sc
     throw InputError(fmt::format("shape problem: canvas {}x{} must be at least 8x8 pixels", canvas_.width, canvas_.height));
   if (points_ < 3) throw InputError(fmt::format("shape problem: {} points cannot enclose a shape (at least 3)", points_));
   if (target_.weights.size() == 0) target_.weights = Eigen::VectorXd::Ones(target_.values.size());
-  const grounding::FeatureSchema full = vision::image_feature_schema(canvas_.width, canvas_.height);
-  schema_ = vision::select_schema(full, target_.names);
+  const features::FeatureSchema full = vision::image_feature_schema(canvas_.width, canvas_.height);
+  schema_ = full.select(target_.names);
   for (const auto& n : target_.names) index_.push_back(*full.index_of(n));
 }
 

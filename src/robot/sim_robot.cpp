@@ -7,21 +7,12 @@
 
 #include "ris/core/error.h"
 #include "ris/core/text.h"
-#include "ris/reconstruction/shape_problem.h"
+#include "ris/reconstruction/imagine.h"
 #include "ris/vision/image_features.h"
 #include "ris/vision/overlay.h"
 
 namespace ris::robot {
 
-namespace {
-
-// The pixel-measured image features: meaningless on a canvas other than the image they were taught from.
-bool pixel_measured(const std::string& name) {
-  return name == "centroid_x" || name == "centroid_y" || name == "area" || name == "max_axis" || name == "min_axis" ||
-         name == "arc" || name == "radius";
-}
-
-}  // namespace
 
 const std::vector<std::string>& thesis_token_features() {
   static const std::vector<std::string> f = {vision::kMetricArea, "rectangularity", "h_mean", "s_mean", "v_mean"};
@@ -36,14 +27,14 @@ const std::vector<std::string>& token_features() {
 
 grounding::SemanticPointCloud project(const grounding::SemanticPointCloud& cloud, const std::vector<std::string>& names) {
   grounding::SemanticPointCloud out;
-  out.set_schema(vision::select_schema(cloud.schema(), names));
-  for (const auto& p : cloud.pushes()) out.push(p.words, vision::select_features(cloud.schema(), p.features, names), p.provenance);
+  out.set_schema(cloud.schema().select(names));
+  for (const auto& p : cloud.pushes()) out.push(p.words, cloud.schema().select(p.features, names), p.provenance);
   return out;
 }
 
 void SimRobotParams::validate() const {
   if (features.empty()) throw InputError("sim robot: no features to ground on");
-  vision::select_schema(vision::object_feature_schema(64, 48), features);  // names an unknown feature
+  vision::object_feature_schema(64, 48).select(features);  // names an unknown feature
   for (const auto& f : recognition_features)
     if (std::find(features.begin(), features.end(), f) == features.end())
       throw InputError(fmt::format("sim robot: the recognition feature '{}' is not among the features grounded ({})", f,
@@ -72,8 +63,7 @@ SimRobot::SimRobot(sim::SimWorld& world, grounding::Store& store, inference::Pre
         return params_.segmentation;
       }()) {
   if (store.cloud().schema().empty())
-    store.set_schema(vision::select_schema(
-        vision::object_feature_schema(world.scene().image_width, world.scene().image_height), params_.features));
+    store.set_schema(vision::object_feature_schema(world.scene().image_width, world.scene().image_height).select(params_.features));
   check_schema(store.path().string());
 }
 
@@ -88,8 +78,8 @@ SimRobot::SimRobot(sim::SimWorld& world, const grounding::SemanticPointCloud& kn
 
 void SimRobot::check_schema(const std::string& where) const {
   const auto& scene = world_->scene();
-  const grounding::FeatureSchema wanted =
-      vision::select_schema(vision::object_feature_schema(scene.image_width, scene.image_height), params_.features);
+  const features::FeatureSchema wanted =
+      vision::object_feature_schema(scene.image_width, scene.image_height).select(params_.features);
   if (cloud_->schema() == wanted) return;
   std::vector<std::string> have;
   for (const auto& d : cloud_->schema().defs()) have.push_back(d.name);
@@ -165,13 +155,10 @@ dialogue::Outcome SimRobot::touch(const std::vector<std::vector<std::string>>& d
   std::vector<inference::SceneObject> candidates;
   std::vector<std::size_t> seen_index;
   for (std::size_t k = 0; k < seen.seg.objects.size(); ++k) {
-    if (!seen.seg.objects[k].robot) continue;
-    try {
-      candidates.push_back({fmt::format("#{}", k), vision::object_features(seen.seg, k, features),
-                            seen.seg.objects[k].robot});
-      seen_index.push_back(k);
-    } catch (const InputError&) {
-    }
+    if (!seen.seg.objects[k].robot || !vision::has_features(seen.seg, k, features)) continue;
+    candidates.push_back({fmt::format("#{}", k), vision::object_features(seen.seg, k, features),
+                          seen.seg.objects[k].robot});
+    seen_index.push_back(k);
   }
   if (candidates.empty()) return {false, "I see nothing to touch"};
   const grounding::SemanticPointCloud& knowledge = recognition_knowledge();
@@ -243,51 +230,6 @@ std::optional<sim::DrawingSheet> free_sheet(const Perception& seen, const sim::D
   return best;
 }
 
-std::pair<reconstruction::ShapeTarget, reconstruction::Canvas> drawing_target(const grounding::FeatureSchema& schema,
-                                                                              const Eigen::VectorXd& features,
-                                                                              const sim::DrawingSheet& sheet,
-                                                                              double px_per_m) {
-  const auto& image_names = vision::image_feature_names();
-  const auto cx = schema.index_of("centroid_x"), cy = schema.index_of("centroid_y");
-  const bool image_canvas = cx && cy;
-  reconstruction::Canvas canvas;
-  if (image_canvas) {
-    canvas.width = static_cast<int>(std::lround(schema[*cx].hi));
-    canvas.height = static_cast<int>(std::lround(schema[*cy].hi));
-  } else {
-    canvas.width = static_cast<int>(std::lround(sheet.width_m * px_per_m));
-    canvas.height = static_cast<int>(std::lround(sheet.height_m * px_per_m));
-  }
-  std::vector<std::string> names;
-  std::vector<double> values;
-  for (std::size_t i = 0; i < schema.size(); ++i) {
-    const std::string& n = schema[i].name;
-    const double v = features[static_cast<Eigen::Index>(i)];
-    if (n == vision::kMetricArea) {
-      if (!image_canvas && !schema.index_of("area")) {
-        names.push_back("area");
-        values.push_back(v * px_per_m * px_per_m);
-      }
-    } else if (std::find(image_names.begin(), image_names.end(), n) != image_names.end() &&
-               (image_canvas || !pixel_measured(n))) {
-      names.push_back(n);
-      values.push_back(v);
-    }
-  }
-  if (names.empty()) throw InputError("imagine: the store's features say nothing a drawing can show");
-  reconstruction::ShapeTarget target;
-  target.names = names;
-  target.values = Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
-  // The area's error is normalized by the canvas' area, of which a tabletop object is a few per cent: weighted
-  // up to count relative to the object's own size (a quarter of the canvas weighs 1), or the search keeps the
-  // shape and misses the size (a small circle drawn 4.5 times too large).
-  target.weights = Eigen::VectorXd::Ones(target.values.size());
-  for (std::size_t i = 0; i < names.size(); ++i)
-    if (names[i] == "area" && values[i] > 0)
-      target.weights[Eigen::Index(i)] = std::clamp(0.25 * canvas.width * canvas.height / values[i], 1.0, 50.0);
-  return {target, canvas};
-}
-
 dialogue::Outcome SimRobot::imagine(const std::vector<std::string>& words) {
   last_drawing_.reset();
   last_mental_.reset();
@@ -313,9 +255,9 @@ dialogue::Outcome SimRobot::imagine(const std::vector<std::string>& words) {
     }
   };
   try {
-    const auto [target, canvas] = drawing_target(cloud_->schema(), p.point, params_.drawing.sheet,
-                                                 params_.canvas_px_per_m);
-    last_mental_ = reconstruction::reconstruct(target, canvas, params_.imagination);
+    const auto policy = reconstruction::CanvasPolicy::robot(params_.drawing.sheet.width_m,
+                                                            params_.drawing.sheet.height_m, params_.canvas_px_per_m);
+    last_mental_ = reconstruction::imagine(*cloud_, p, policy, params_.imagination).result;
   } catch (const InputError& e) {
     return {false, fmt::format("I cannot imagine '{}': {}", join_words(words), e.what())};
   }

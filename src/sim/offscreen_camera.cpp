@@ -18,11 +18,11 @@ namespace ris::sim {
 EglContext::EglContext() {
   auto get_platform_display =
       reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
-  if (!get_platform_display) throw std::runtime_error("EGL: eglGetPlatformDisplayEXT is missing (install libegl-mesa0)");
+  if (!get_platform_display) throw EnvironmentError("EGL: eglGetPlatformDisplayEXT is missing (install libegl-mesa0)");
   EGLDisplay d = get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
   EGLint major = 0, minor = 0;
   if (d == EGL_NO_DISPLAY || !eglInitialize(d, &major, &minor))
-    throw std::runtime_error(fmt::format("EGL: no surfaceless display (error 0x{:x}); install libegl-mesa0 and "
+    throw EnvironmentError(fmt::format("EGL: no surfaceless display (error 0x{:x}); install libegl-mesa0 and "
                                          "libgl1-mesa-dri", eglGetError()));
   // Surfaceless displays offer pbuffer configurations (the default surface type, window, has none).
   const EGLint attributes[] = {EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_ALPHA_SIZE, 8,
@@ -33,10 +33,10 @@ EglContext::EglContext() {
   EGLint count = 0;
   if ((!eglChooseConfig(d, attributes, &config, 1, &count) || count < 1) &&
       (!eglChooseConfig(d, minimal, &config, 1, &count) || count < 1))
-    throw std::runtime_error(fmt::format("EGL: no OpenGL configuration (error 0x{:x})", eglGetError()));
-  if (!eglBindAPI(EGL_OPENGL_API)) throw std::runtime_error("EGL: OpenGL is not available");
+    throw EnvironmentError(fmt::format("EGL: no OpenGL configuration (error 0x{:x})", eglGetError()));
+  if (!eglBindAPI(EGL_OPENGL_API)) throw EnvironmentError("EGL: OpenGL is not available");
   EGLContext c = eglCreateContext(d, config, EGL_NO_CONTEXT, nullptr);
-  if (c == EGL_NO_CONTEXT) throw std::runtime_error(fmt::format("EGL: no context (error 0x{:x})", eglGetError()));
+  if (c == EGL_NO_CONTEXT) throw EnvironmentError(fmt::format("EGL: no context (error 0x{:x})", eglGetError()));
   display_ = d;
   context_ = c;
   make_current();
@@ -53,7 +53,7 @@ EglContext::~EglContext() {
 
 void EglContext::make_current() const {
   if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_))
-    throw std::runtime_error(fmt::format("EGL: cannot make the context current (error 0x{:x})", eglGetError()));
+    throw EnvironmentError(fmt::format("EGL: cannot make the context current (error 0x{:x})", eglGetError()));
 }
 
 void add_lines(mjvScene& scn, const SceneLines& lines) {

@@ -45,13 +45,13 @@ bool Viewer::display_available() { return glfw_ready(); }
 
 Viewer::Viewer(const Model& model, const std::string& title, int width, int height) : impl_(std::make_unique<Impl>()) {
   if (!glfw_ready())
-    throw InputError("viewer: no display ($DISPLAY and $WAYLAND_DISPLAY are unset, or GLFW cannot open it); "
+    throw EnvironmentError("viewer: no display ($DISPLAY and $WAYLAND_DISPLAY are unset, or GLFW cannot open it); "
                      "record frames with --record instead");
   if (width < 64 || height < 64) throw InputError(fmt::format("viewer: window {}x{} is too small", width, height));
   Impl& v = *impl_;
   release_egl();  // GLFW makes the new context current while it creates it
   v.window = glfwCreateWindow(width, height, title.c_str(), nullptr, nullptr);
-  if (!v.window) throw InputError("viewer: GLFW could not open a window with an OpenGL context");
+  if (!v.window) throw EnvironmentError("viewer: GLFW could not open a window with an OpenGL context");
   glfwMakeContextCurrent(v.window);
   glfwSwapInterval(1);
   v.model = model.get();

@@ -17,13 +17,13 @@ snd_pcm_t* open_pcm(const std::string& device, snd_pcm_stream_t stream, int rate
   snd_pcm_t* pcm = nullptr;
   const char* what = stream == SND_PCM_STREAM_PLAYBACK ? "playback" : "capture";
   if (const int e = snd_pcm_open(&pcm, device.c_str(), stream, 0); e < 0)
-    throw InputError(fmt::format("sound card '{}' cannot be opened for {}: {}", device, what, snd_strerror(e)));
+    throw EnvironmentError(fmt::format("sound card '{}' cannot be opened for {}: {}", device, what, snd_strerror(e)));
   // 16-bit mono, ALSA resampling allowed, 100 ms of latency.
   if (const int e = snd_pcm_set_params(pcm, SND_PCM_FORMAT_S16_LE, SND_PCM_ACCESS_RW_INTERLEAVED, 1,
                                        static_cast<unsigned>(rate), 1, 100000);
       e < 0) {
     snd_pcm_close(pcm);
-    throw InputError(fmt::format("sound card '{}' refuses 16-bit mono {} at {} Hz: {}", device, what, rate, snd_strerror(e)));
+    throw EnvironmentError(fmt::format("sound card '{}' refuses 16-bit mono {} at {} Hz: {}", device, what, rate, snd_strerror(e)));
   }
   return pcm;
 }
@@ -62,7 +62,7 @@ void AudioOutput::play(const Audio& audio) {
   while (left > 0) {
     snd_pcm_sframes_t n = snd_pcm_writei(impl_->pcm, p, left);
     if (n < 0) n = snd_pcm_recover(impl_->pcm, static_cast<int>(n), 1);
-    if (n < 0) throw InputError(fmt::format("sound card '{}': playback failed: {}", impl_->device, snd_strerror(int(n))));
+    if (n < 0) throw EnvironmentError(fmt::format("sound card '{}': playback failed: {}", impl_->device, snd_strerror(int(n))));
     p += n;
     left -= static_cast<snd_pcm_uframes_t>(n);
   }
@@ -96,7 +96,7 @@ void AudioInput::read(std::size_t samples, std::vector<std::int16_t>& out) {
     if (n < 0) {
       // An overrun (the program was busy, e.g. while the arm moved): recovered, the samples lost, reading goes on.
       if (const int e = snd_pcm_recover(impl_->pcm, static_cast<int>(n), 1); e < 0)
-        throw InputError(fmt::format("microphone '{}': capture failed: {}", impl_->device, snd_strerror(e)));
+        throw EnvironmentError(fmt::format("microphone '{}': capture failed: {}", impl_->device, snd_strerror(e)));
       ++overruns_;
       continue;
     }

@@ -41,16 +41,16 @@ Recognizer::Recognizer(RecognizerParams params) : impl_(std::make_unique<Impl>()
   impl_->params = std::move(params);
   const auto& p = impl_->params;
   if (!std::filesystem::is_directory(p.model_dir))
-    throw InputError(fmt::format("speech: the acoustic model '{}' does not exist (install pocketsphinx-en-us)", p.model_dir));
+    throw EnvironmentError(fmt::format("speech: the acoustic model '{}' does not exist (install pocketsphinx-en-us)", p.model_dir));
   if (!std::filesystem::is_regular_file(p.dictionary))
-    throw InputError(fmt::format("speech: the dictionary '{}' does not exist (install pocketsphinx-en-us)", p.dictionary));
+    throw EnvironmentError(fmt::format("speech: the dictionary '{}' does not exist (install pocketsphinx-en-us)", p.dictionary));
   // The dither is random noise added to the samples: seeded, so the same audio is always heard the same way.
   const std::string seed = std::to_string(p.dither_seed);
   impl_->config = cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", p.model_dir.c_str(), "-dict", p.dictionary.c_str(),
                               "-logfn", "/dev/null", "-dither", "yes", "-seed", seed.c_str(), "-cmn", "current", nullptr);
-  if (!impl_->config) throw InputError("speech: PocketSphinx refused its configuration");
+  if (!impl_->config) throw EnvironmentError("speech: PocketSphinx refused its configuration");
   impl_->ps = ps_init(impl_->config);
-  if (!impl_->ps) throw InputError(fmt::format("speech: PocketSphinx could not load '{}'", p.model_dir));
+  if (!impl_->ps) throw EnvironmentError(fmt::format("speech: PocketSphinx could not load '{}'", p.model_dir));
 }
 
 Recognizer::~Recognizer() = default;

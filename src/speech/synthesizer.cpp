@@ -23,7 +23,7 @@ int collect(short* wav, int n, espeak_EVENT*) {
 int espeak_rate() {
   static const int rate = [] {
     const int r = espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 500, nullptr, 0);
-    if (r <= 0) throw std::runtime_error("espeak-ng could not start (install espeak-ng and its data)");
+    if (r <= 0) throw EnvironmentError("espeak-ng could not start (install espeak-ng and its data)");
     espeak_SetSynthCallback(collect);
     return r;
   }();
@@ -63,7 +63,7 @@ Audio Synthesizer::speak(const std::string& text, const Voice& voice) const {
   const espeak_ERROR e = espeak_Synth(text.c_str(), text.size() + 1, 0, POS_CHARACTER, 0, espeakCHARS_UTF8, nullptr, nullptr);
   espeak_Synchronize();
   sink = nullptr;
-  if (e != EE_OK) throw std::runtime_error(fmt::format("espeak-ng failed to speak (error {})", int(e)));
+  if (e != EE_OK) throw EnvironmentError(fmt::format("espeak-ng failed to speak (error {})", int(e)));
   return a;
 }
 

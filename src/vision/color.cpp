@@ -16,8 +16,8 @@ HueStatistics parse_hue_statistics(const std::string& name) {
 
 std::string to_string(HueStatistics s) { return s == HueStatistics::circular ? "circular" : "linear"; }
 
-std::vector<grounding::FeatureDef> color_feature_defs() {
-  std::vector<grounding::FeatureDef> defs;
+std::vector<features::FeatureDef> color_feature_defs() {
+  std::vector<features::FeatureDef> defs;
   for (const std::string c : {"r", "g", "b", "h", "s", "v"}) {
     const bool hue = c == "h";
     defs.push_back({c + "_mean", hue ? "deg" : "", 0.0, hue ? 360.0 : 255.0, hue});

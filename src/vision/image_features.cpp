@@ -18,12 +18,12 @@ const std::array<std::string, kImageFeatureCount>& image_feature_names() {
   return names;
 }
 
-grounding::FeatureSchema image_feature_schema(int width, int height) {
+features::FeatureSchema image_feature_schema(int width, int height) {
   if (width <= 0 || height <= 0)
     throw InputError(fmt::format("image feature schema: image size {}x{} must be positive", width, height));
   const double w = width, h = height, diag = std::hypot(w, h);
   const auto& n = image_feature_names();
-  std::vector<grounding::FeatureDef> defs = {
+  std::vector<features::FeatureDef> defs = {
       {n[kCentroidX], "px", 0.0, w, false},
       {n[kCentroidY], "px down", 0.0, h, false},  // image rows: v grows downwards
       {n[kArea], "px^2", 0.0, w * h, false},
@@ -38,39 +38,7 @@ grounding::FeatureSchema image_feature_schema(int width, int height) {
   };
   const auto color = color_feature_defs();  // in ColorFeatures order, kRMean..kVStd
   defs.insert(defs.end(), color.begin(), color.end());
-  return grounding::FeatureSchema(std::move(defs));
-}
-
-namespace {
-std::vector<std::size_t> indices_of(const grounding::FeatureSchema& schema, const std::vector<std::string>& names) {
-  std::vector<std::size_t> idx;
-  for (const auto& name : names) {
-    const auto i = schema.index_of(name);
-    if (!i) {
-      std::string known;
-      for (const auto& d : schema.defs()) known += (known.empty() ? "" : ", ") + d.name;
-      throw InputError(fmt::format("unknown feature '{}': the schema has {}", name, known));
-    }
-    idx.push_back(*i);
-  }
-  return idx;
-}
-}  // namespace
-
-grounding::FeatureSchema select_schema(const grounding::FeatureSchema& schema, const std::vector<std::string>& names) {
-  std::vector<grounding::FeatureDef> defs;
-  for (std::size_t i : indices_of(schema, names)) defs.push_back(schema[i]);
-  return grounding::FeatureSchema(std::move(defs));
-}
-
-Eigen::VectorXd select_features(const grounding::FeatureSchema& schema, const Eigen::Ref<const Eigen::VectorXd>& features,
-                                const std::vector<std::string>& names) {
-  if (static_cast<std::size_t>(features.size()) != schema.size())
-    throw InputError(fmt::format("select_features: {} values for a schema of {} features", features.size(), schema.size()));
-  const auto idx = indices_of(schema, names);
-  Eigen::VectorXd out(static_cast<Eigen::Index>(idx.size()));
-  for (std::size_t k = 0; k < idx.size(); ++k) out[static_cast<Eigen::Index>(k)] = features[static_cast<Eigen::Index>(idx[k])];
-  return out;
+  return features::FeatureSchema(std::move(defs));
 }
 
 cv::RotatedRect contour_geometry(const std::vector<cv::Point>& contour, double area_px, const cv::Point2d& centroid_px,
@@ -146,6 +114,47 @@ cv::RotatedRect contour_geometry(const std::vector<cv::Point>& contour, double a
 
 void put_color(const ColorFeatures& color, Eigen::Ref<Eigen::VectorXd> out) {
   for (std::size_t i = 0; i < color.size(); ++i) out[static_cast<Eigen::Index>(kRMean + i)] = color[i];
+}
+
+std::vector<std::string> image_feature_subset(const features::FeatureSchema& store_schema) {
+  const auto& all = image_feature_names();
+  if (store_schema.empty()) return {all.begin(), all.end()};
+  std::vector<std::string> names;
+  for (const auto& d : store_schema.defs()) {
+    if (std::find(all.begin(), all.end(), d.name) == all.end()) {
+      throw InputError(fmt::format(
+          "the store's feature '{}' is not an image feature: this store was not taught from images (its schema: "
+          "'ris schema'); use another --db",
+          d.name));
+    }
+    names.push_back(d.name);
+  }
+  return names;
+}
+
+std::pair<int, int> image_canvas(const features::FeatureSchema& schema, const std::string& context) {
+  image_feature_subset(schema);  // names a store that was not taught from images
+  int width = 0, height = 0;
+  for (const auto& d : schema.defs()) {
+    if (d.name == "centroid_x") width = static_cast<int>(std::lround(d.hi));
+    if (d.name == "centroid_y") height = static_cast<int>(std::lround(d.hi));
+  }
+  if (width < 8 || height < 8)
+    throw InputError(context + ": the store's schema has no centroid_x and centroid_y, so the canvas size is unknown");
+  // Drawings are measured in image conventions (v down, ranges of a width × height image): the store must have
+  // been taught in them, not merely with the same names.
+  std::vector<std::string> names;
+  for (const auto& d : schema.defs()) names.push_back(d.name);
+  const features::FeatureSchema expected = image_feature_schema(width, height).select(names);
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (!(expected[i].lo == schema[i].lo && expected[i].hi == schema[i].hi && expected[i].periodic == schema[i].periodic &&
+          expected[i].unit == schema[i].unit))
+      throw InputError(fmt::format(
+          "{}: the store's feature '{}' ({}, range {}..{}) is not the image feature of a {}x{} image ({}, range {}..{}); "
+          "it needs a store taught from images (ris teach --image, ris sim teach, or ris experiment drawing)",
+          context, names[i], schema[i].unit, schema[i].lo, schema[i].hi, width, height, expected[i].unit, expected[i].lo,
+          expected[i].hi));
+  return {width, height};
 }
 
 }  // namespace ris::vision

@@ -1,6 +1,7 @@
 #include "ris/vision/image_segmentation.h"
 
 #include <algorithm>
+#include <cassert>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -505,17 +506,17 @@ nlohmann::json vec_json(const Eigen::Ref<const Eigen::VectorXd>& v) {
 }
 }  // namespace
 
-grounding::FeatureSchema object_feature_schema(int width, int height) {
-  std::vector<grounding::FeatureDef> defs = image_feature_schema(width, height).defs();
+features::FeatureSchema object_feature_schema(int width, int height) {
+  std::vector<features::FeatureDef> defs = image_feature_schema(width, height).defs();
   defs.push_back({kMetricArea, "m^2", 0.0, 0.01, false});
-  return grounding::FeatureSchema(std::move(defs));
+  return features::FeatureSchema(std::move(defs));
 }
 
 Eigen::VectorXd object_features(const ImageSegmentation& seg, std::size_t k, const std::vector<std::string>& names) {
   if (k >= seg.objects.size())
     throw InputError(fmt::format("object_features: object {} of a segmentation with {} objects", k, seg.objects.size()));
   const ImageObject& o = seg.objects[k];
-  const grounding::FeatureSchema schema = object_feature_schema(std::max(1, seg.width), std::max(1, seg.height));
+  const features::FeatureSchema schema = object_feature_schema(std::max(1, seg.width), std::max(1, seg.height));
   Eigen::VectorXd all(static_cast<Eigen::Index>(schema.size()));
   all.head(kImageFeatureCount) = o.features;
   const bool wants_area = std::find(names.begin(), names.end(), kMetricArea) != names.end();
@@ -524,7 +525,12 @@ Eigen::VectorXd object_features(const ImageSegmentation& seg, std::size_t k, con
                                  "was seen without them",
                                  kMetricArea, k));
   all[kImageFeatureCount] = o.metric_area_m2.value_or(0.0);
-  return select_features(schema, all, names);
+  return schema.select(all, names);
+}
+
+bool has_features(const ImageSegmentation& seg, std::size_t k, const std::vector<std::string>& names) {
+  assert(k < seg.objects.size());
+  return seg.objects[k].metric_area_m2 || std::find(names.begin(), names.end(), kMetricArea) == names.end();
 }
 
 nlohmann::json to_json(const ImageSegmentation& seg) {

@@ -14,7 +14,7 @@
 
 namespace fs = std::filesystem;
 using ris::InputError;
-using ris::grounding::FeatureSchema;
+using ris::features::FeatureSchema;
 using ris::grounding::Provenance;
 using ris::grounding::PushOptions;
 using ris::grounding::SemanticPointCloud;
@@ -87,7 +87,7 @@ SemanticPointCloud from_csv(const std::string& text, const PushOptions& options 
 
 // The identity schema the CSV gives: the cloud's names, no units, [0, 1].
 FeatureSchema csv_schema(const FeatureSchema& schema) {
-  std::vector<ris::grounding::FeatureDef> defs;
+  std::vector<ris::features::FeatureDef> defs;
   for (const auto& d : schema.defs()) defs.push_back({d.name, "", 0.0, 1.0, false});
   return FeatureSchema(defs);
 }

@@ -11,7 +11,7 @@
 
 using ris::InputError;
 using ris::UnknownWordError;
-using ris::grounding::FeatureSchema;
+using ris::features::FeatureSchema;
 using ris::grounding::Provenance;
 using ris::grounding::PushOptions;
 using ris::grounding::SemanticPointCloud;

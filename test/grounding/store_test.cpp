@@ -19,7 +19,7 @@
 namespace fs = std::filesystem;
 using ris::InputError;
 using ris::StoreError;
-using ris::grounding::FeatureSchema;
+using ris::features::FeatureSchema;
 using ris::grounding::Provenance;
 using ris::grounding::PushOptions;
 using ris::grounding::SemanticPointCloud;

@@ -8,7 +8,7 @@
 
 using namespace ris;
 using namespace ris::inference;
-using grounding::FeatureSchema;
+using features::FeatureSchema;
 using grounding::SemanticPointCloud;
 
 namespace {

@@ -9,7 +9,7 @@
 
 using namespace ris;
 using namespace ris::inference;
-using grounding::FeatureSchema;
+using features::FeatureSchema;
 using grounding::SemanticPointCloud;
 
 TEST(ContextualPredictor, ProductOfTwoGaussiansIsPrecisionWeighted) {

@@ -11,7 +11,7 @@
 
 using namespace ris;
 using namespace ris::inference;
-using grounding::FeatureSchema;
+using features::FeatureSchema;
 
 namespace {
 

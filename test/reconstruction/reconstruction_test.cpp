@@ -25,7 +25,7 @@ ShapeTarget target_of(const pagmo::vector_double& polygon, const cv::Scalar& bgr
   const Eigen::VectorXd all = measure_shape(img, canvas);
   ShapeTarget t;
   t.names = kDrawing;
-  t.values = vision::select_features(vision::image_feature_schema(100, 100), all, kDrawing);
+  t.values = vision::image_feature_schema(100, 100).select(all, kDrawing);
   return t;
 }
 
@@ -82,10 +82,10 @@ TEST(Reconstruction, ReachesAShapesFeaturesWithTheThesisGA) {
 TEST(Reconstruction, CmaesSolvesTheSameProblem) {
   const ShapeTarget target = target_of({20, 15, 45, 15, 45, 40, 20, 40}, cv::Scalar(30, 200, 40));
   ReconstructionParams params;
-  params.optimizer = Optimizer::cmaes;
+  params.optimizer = evolution::Optimizer::cmaes;
   const Reconstruction r = reconstruct(target, Canvas{}, params);
   EXPECT_LT(r.mean_error, 0.08) << features_json(r).dump(2);
-  EXPECT_EQ(r.optimizer, Optimizer::cmaes);
+  EXPECT_EQ(r.optimizer, evolution::Optimizer::cmaes);
 }
 
 TEST(Reconstruction, WritesTheMentalModelTheStrokeAndTheFeatures) {
@@ -126,7 +126,7 @@ TEST(Reconstruction, BadTargetsAndParametersAreNamed) {
   ReconstructionParams p;
   p.points = 2;
   RIS_EXPECT_THROW_MSG(p.validate(), InputError, "points = 2");
-  RIS_EXPECT_THROW_MSG(parse_optimizer("de"), InputError, "'de'", "ga", "cmaes");
+  RIS_EXPECT_THROW_MSG(evolution::parse_optimizer("de"), InputError, "'de'", "ga", "cmaes");
   RIS_EXPECT_THROW_MSG(ReconstructionParams::from_json({{"pop", 3}}), InputError, "unknown field 'pop'");
   const ReconstructionParams q = ReconstructionParams::from_json(ReconstructionParams{}.to_json());
   EXPECT_EQ(q.to_json(), ReconstructionParams{}.to_json());

@@ -61,6 +61,11 @@ TEST_F(SimRobotTest, MetricAreaKeepsATokensSizeAtAnyDistance) {
   RIS_EXPECT_THROW_MSG(vision::object_features(none, 0, {"metric_area"}), InputError, "depth");
   RIS_EXPECT_THROW_MSG(vision::object_features(none, 0, {"weight"}), InputError, "'weight'");
   RIS_EXPECT_THROW_MSG(vision::object_features(none, 3, {"area"}), InputError, "object 3");
+  // Seen without depth is an outcome a caller can ask about, not an error it has to catch.
+  EXPECT_FALSE(vision::has_features(none, 0, {"area", "metric_area"}));
+  EXPECT_TRUE(vision::has_features(none, 0, {"area", "h_mean"}));
+  none.objects[0].metric_area_m2 = 0.001;
+  EXPECT_TRUE(vision::has_features(none, 0, {"metric_area"}));
 }
 
 TEST_F(SimRobotTest, LearnsFromTheGazeTouchesWhatTheWordsDescribeAndSaysWhyNot) {
@@ -131,7 +136,7 @@ TEST_F(SimRobotTest, LearnsFromTheGazeTouchesWhatTheWordsDescribeAndSaysWhyNot) 
 TEST_F(SimRobotTest, ReadOnlyKnowledgeAndSchemasAreChecked) {
   const TempDir dir;
   grounding::Store store(dir.path() / "k.db");
-  store.set_schema(grounding::FeatureSchema({{"x", "m", 0, 1, false}}));
+  store.set_schema(features::FeatureSchema({{"x", "m", 0, 1, false}}));
   auto predictor = inference::make_predictor("contextual");
   sim::SimWorld world{sim::TabletopScene{}};
   RIS_EXPECT_THROW_MSG(SimRobot(world, store, *predictor), InputError, "holds the features x");
@@ -143,14 +148,14 @@ TEST_F(SimRobotTest, ReadOnlyKnowledgeAndSchemasAreChecked) {
   RIS_EXPECT_THROW_MSG(bad.validate(), InputError, "canvas_px_per_m");
   const grounding::SemanticPointCloud knowledge = [&] {
     grounding::SemanticPointCloud c;
-    c.set_schema(vision::select_schema(vision::object_feature_schema(640, 480), token_features()));
+    c.set_schema(vision::object_feature_schema(640, 480).select(token_features()));
     return c;
   }();
   SimRobot reader(world, knowledge, *predictor);
   EXPECT_EQ(reader.teach({"red"}).report, "I cannot learn in this session: my knowledge is read-only");
 }
 
-TEST_F(SimRobotTest, DrawingsGoWhereTheTableIsFreeAndTargetsFitTheCanvas) {
+TEST_F(SimRobotTest, DrawingsGoWhereTheTableIsFree) {
   sim::TabletopScene scene;
   Perception seen;
   seen.seg.objects.resize(1);
@@ -165,17 +170,9 @@ TEST_F(SimRobotTest, DrawingsGoWhereTheTableIsFreeAndTargetsFitTheCanvas) {
   ASSERT_TRUE(stays);
   EXPECT_EQ(stays->centre_y, 0.05);
   EXPECT_FALSE(free_sheet(nothing, {0, 0, 2.0, 2.0}, scene)) << "larger than the table";
-  // Image features keep the image's canvas; a metric area becomes pixels on the sheet's.
-  const auto schema = vision::select_schema(vision::object_feature_schema(640, 480), {"metric_area", "rectangularity", "arc"});
-  const auto [target, canvas] = drawing_target(schema, Eigen::Vector3d(0.0016, 0.8, 50.0), wanted, 500.0);
-  EXPECT_EQ(canvas.width, 100);
-  EXPECT_EQ(target.names, (std::vector<std::string>{"area", "rectangularity"})) << "the arc is in image pixels";
-  EXPECT_NEAR(target.values[0], 400.0, 1e-9);
-  const auto image = vision::select_schema(vision::image_feature_schema(320, 240), {"centroid_x", "centroid_y", "area"});
-  EXPECT_EQ(drawing_target(image, Eigen::Vector3d(1, 2, 3), wanted, 500.0).second.width, 320);
   const auto projected = [&] {
     grounding::SemanticPointCloud c;
-    c.set_schema(vision::select_schema(vision::object_feature_schema(640, 480), {"metric_area", "v_mean"}));
+    c.set_schema(vision::object_feature_schema(640, 480).select({"metric_area", "v_mean"}));
     c.push({"dark"}, Eigen::Vector2d(0.001, 20.0));
     return project(c, {"v_mean"});
   }();

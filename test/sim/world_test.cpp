@@ -7,8 +7,8 @@
 
 #include "ris/core/error.h"
 #include "ris/sim/viewer.h"
-#include "ris/vision/cloud_io.h"
-#include "ris/vision/cloud_segmentation.h"
+#include "ris/cloud/io.h"
+#include "ris/cloud/segmentation.h"
 #include "ris/vision/frame_recorder.h"
 #include "ris/vision/image_features.h"
 #include "sim/sim_fixture.h"
@@ -259,12 +259,12 @@ TEST_F(MujocoTest, TheRenderedDepthGoesThroughThe3dPipeline) {
                  Box{"c", "black", 0.2, 0.15, 0, 0.02, 0.02, 0.05, false}};
   SimWorld world(scene);
   const vision::Frame& frame = world.render();
-  const vision::ColorCloud cloud = vision::cloud_from_depth(frame.depth, *frame.intrinsics, frame.bgr);
-  vision::CloudSegmentationParams params;
+  const cloud::ColorCloud cloud = cloud::cloud_from_depth(frame.depth, *frame.intrinsics, frame.bgr);
+  cloud::CloudSegmentationParams params;
   params.voxel_leaf_m = 0.005;
   params.plane_distance_m = 0.005;
-  vision::CloudSegmenter segmenter(params);
-  const vision::CloudSegmentation seg = segmenter.segment(cloud, frame.intrinsics);
+  cloud::CloudSegmenter segmenter(params);
+  const cloud::CloudSegmentation seg = segmenter.segment(cloud, frame.intrinsics);
   ASSERT_EQ(seg.objects.size(), 3u);
   for (const Box& b : scene.boxes) {
     double best = INFINITY;
@@ -309,7 +309,7 @@ namespace {
 TEST(Viewer, WithoutADisplayItExplainsWhatIsMissing) {
   if (Viewer::display_available()) GTEST_SKIP() << "a display exists";
   const Model model = Model::from_xml(TabletopScene{}.mjcf());
-  RIS_EXPECT_THROW_MSG(Viewer(model, "test"), InputError, "no display", "--record");
+  RIS_EXPECT_THROW_MSG(Viewer(model, "test"), EnvironmentError, "no display", "--record");
 }
 
 }  // namespace

@@ -204,8 +204,8 @@ TEST(Endpointing, CutsAStreamIntoItsUtterances) {
 }
 
 TEST(SoundCard, AMissingDeviceIsNamed) {
-  RIS_EXPECT_THROW_MSG(AudioOutput("ris_no_such_device"), InputError, "sound card 'ris_no_such_device'");
-  RIS_EXPECT_THROW_MSG(AudioInput("ris_no_such_device"), InputError, "'ris_no_such_device'");
+  RIS_EXPECT_THROW_MSG(AudioOutput("ris_no_such_device"), EnvironmentError, "sound card 'ris_no_such_device'");
+  RIS_EXPECT_THROW_MSG(AudioInput("ris_no_such_device"), EnvironmentError, "'ris_no_such_device'");
   RIS_EXPECT_THROW_MSG(AudioInput("default", 4000), InputError, "4000 Hz");
 }
 

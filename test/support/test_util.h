@@ -135,7 +135,7 @@ inline grounding::SemanticPointCloud random_cloud(std::uint64_t seed, int words,
   std::normal_distribution<double> g(0.0, spread);
   std::vector<Eigen::VectorXd> centres;
   for (int w = 0; w < words; ++w) centres.push_back(Eigen::VectorXd::NullaryExpr(dim, [&] { return u(rng); }));
-  grounding::SemanticPointCloud cloud(grounding::FeatureSchema::identity(static_cast<std::size_t>(dim)));
+  grounding::SemanticPointCloud cloud(features::FeatureSchema::identity(static_cast<std::size_t>(dim)));
   std::uniform_int_distribution<int> pick(0, words - 1);
   for (int p = 0; p < pushes; ++p) {
     std::vector<int> ids;

@@ -478,7 +478,7 @@ TEST(SegmentationParams, JsonRoundTripsAndRejectsUnknownFields) {
 // ---- schema ------------------------------------------------------------------------------------------------------
 
 TEST(ImageFeatureSchema, HasTheThesisFeaturesInOrderWithUnitsAndPeriodicAngles) {
-  const grounding::FeatureSchema s = image_feature_schema(640, 480);
+  const features::FeatureSchema s = image_feature_schema(640, 480);
   ASSERT_EQ(s.size(), std::size_t{kImageFeatureCount});
   EXPECT_EQ(s[kCentroidX].name, "centroid_x");
   EXPECT_EQ(s[kCentroidX].hi, 640.0);
@@ -493,15 +493,15 @@ TEST(ImageFeatureSchema, HasTheThesisFeaturesInOrderWithUnitsAndPeriodicAngles) 
 }
 
 TEST(ImageFeatureSchema, SubsetsAreChosenByName) {
-  const grounding::FeatureSchema s = image_feature_schema(100, 100);
+  const features::FeatureSchema s = image_feature_schema(100, 100);
   const std::vector<std::string> names = {"centroid_y", "centroid_x", "h_mean"};
-  const grounding::FeatureSchema sub = select_schema(s, names);
+  const features::FeatureSchema sub = s.select(names);
   ASSERT_EQ(sub.size(), 3u);
   EXPECT_EQ(sub[0].name, "centroid_y");
   EXPECT_TRUE(sub[2].periodic);
   Eigen::VectorXd f = Eigen::VectorXd::LinSpaced(kImageFeatureCount, 0, kImageFeatureCount - 1);
-  EXPECT_EQ(select_features(s, f, names), Eigen::Vector3d(1, 0, kHMean));
-  RIS_EXPECT_THROW_MSG(select_schema(s, {"hue"}), InputError, "unknown feature 'hue'", "h_mean");
+  EXPECT_EQ(s.select(f, names), Eigen::Vector3d(1, 0, kHMean));
+  RIS_EXPECT_THROW_MSG(s.select({"hue"}), InputError, "unknown feature 'hue'", "h_mean");
 }
 
 TEST(Color, RgbToHsvMatchesTheHexconeModel) {

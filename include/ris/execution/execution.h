@@ -18,8 +18,7 @@
 
 #include "ris/execution/dtw.h"
 #include "ris/execution/generalization.h"
-#include "ris/reconstruction/reconstruction.h"
-#include "ris/reconstruction/steady_state_ga.h"
+#include "ris/evolution/evolve.h"
 #include "ris/sim/world.h"
 
 namespace ris::execution {
@@ -98,8 +97,8 @@ class ExecutionProblem {
 
 struct ExecuteParams {
   RolloutParams rollout;
-  reconstruction::Optimizer optimizer = reconstruction::Optimizer::cmaes;
-  reconstruction::SteadyStateGAParams ga;  ///< The thesis' GA (tournament 3, mutation 0.7, stall 50).
+  evolution::Optimizer optimizer = evolution::Optimizer::cmaes;
+  evolution::SteadyStateGAParams ga;  ///< The thesis' GA (tournament 3, mutation 0.7, stall 50).
   int population = 20;                     ///< Individuals of the GA, λ of CMA-ES [count], >= 5.
   int max_evaluations = 3000;              ///< Budget [rollouts], at least 2 × population + 1.
   double cmaes_sigma0 = 0.3;               ///< CMA-ES initial step, a fraction of the bounds' width.
@@ -125,7 +124,7 @@ struct ExecuteResult {
   Eigen::Vector3d rms_m{0, 0, 0};        ///< Time-normalized RMS of executed − target per x, y, z [m].
   unsigned long long evaluations = 0;
   double seconds = 0.0;
-  std::vector<reconstruction::GenerationLog> log;  ///< Best d per generation (Figure 6.3).
+  std::vector<evolution::GenerationLog> log;  ///< Best d per generation (Figure 6.3).
   std::vector<Eigen::VectorXd> waypoints;          ///< The winner's joint vectors per time step [rad].
   double ik_seed_discrepancy = 0.0;      ///< d of the IK seed itself (when seeded).
   nlohmann::json to_json() const;
@@ -133,7 +132,7 @@ struct ExecuteResult {
 
 /// Evolves a joint trajectory whose execution moves `object` like `action` (features x, y, z [m]).
 ExecuteResult execute_action(const Generalization& action, const sim::Box& object, const ExecuteParams& params,
-                             const std::function<void(const reconstruction::GenerationLog&)>& progress = {});
+                             const std::function<void(const evolution::GenerationLog&)>& progress = {});
 
 /// Replays `result`'s winner (an execution of an action lasting `duration_s`, rolled out with `params`) with
 /// contact dynamics on, recording the main camera `fps` times per simulated second to `path` (a .mp4/.avi video

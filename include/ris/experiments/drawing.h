@@ -99,7 +99,7 @@ DrawingResult run_drawing(const DrawingParams& params, const std::function<void(
 DrawingQuery imagine_query(const grounding::SemanticPointCloud& cloud, const std::vector<std::string>& words,
                            inference::Predictor& predictor, int width, int height,
                            const reconstruction::ReconstructionParams& params,
-                           const std::function<void(const reconstruction::GenerationLog&)>& progress = {});
+                           const std::function<void(const evolution::GenerationLog&)>& progress = {});
 
 /// report.md with the tables, fig7_2_<predictor>.png (the four queries), grid_<predictor>.png, the four
 /// queries' mental models (png, svg, stroke and features JSON) and drawing.db (result.cloud). Returns the

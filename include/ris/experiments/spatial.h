@@ -61,7 +61,7 @@ struct SpatialDataset {
 SpatialDataset make_spatial_dataset(const SpatialParams& params, bool possessive);
 
 /// The feature schema of the experiment: centroid_x, centroid_y in [0, image_size] px.
-grounding::FeatureSchema spatial_schema(const SpatialParams& params);
+features::FeatureSchema spatial_schema(const SpatialParams& params);
 
 /// The five words of Tables 7.1–7.4, in the thesis' order.
 const std::vector<std::string>& spatial_words();

@@ -86,7 +86,7 @@ std::vector<bool> named_region(const std::vector<std::string>& words);
 /// multisets) removed.
 std::vector<std::vector<std::string>> spatial3d_queries();
 /// The schema: x, y, z in metres over the box (± 5 cm).
-grounding::FeatureSchema spatial3d_schema(const Spatial3dParams& params);
+features::FeatureSchema spatial3d_schema(const Spatial3dParams& params);
 
 /// One seed: shows the samples to the simulated camera, teaches, asks every query of every predictor and
 /// points. Progress goes to `progress(stage)`.

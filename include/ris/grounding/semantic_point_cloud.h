@@ -21,7 +21,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "ris/grounding/feature_schema.h"
+#include "ris/features/feature_schema.h"
 
 namespace ris::grounding {
 
@@ -56,7 +56,7 @@ struct SemanticPoint {
 class SemanticPointCloud {
  public:
   /// An empty cloud. With an empty schema, the first push defines an identity schema of its length.
-  explicit SemanticPointCloud(FeatureSchema schema = {});
+  explicit SemanticPointCloud(features::FeatureSchema schema = {});
 
   /// Throws InputError if (words, features) cannot be pushed: no words, a word that is empty or contains
   /// whitespace or control characters, a non-finite feature (naming its index and name), a length that
@@ -73,9 +73,9 @@ class SemanticPointCloud {
 
   /// Dimension n of the Feature Space; 0 before the first push.
   std::size_t dimension() const { return schema_.size(); }
-  const FeatureSchema& schema() const { return schema_; }
+  const features::FeatureSchema& schema() const { return schema_; }
   /// Replaces the schema; its length must equal dimension() unless the cloud is empty.
-  void set_schema(FeatureSchema schema);
+  void set_schema(features::FeatureSchema schema);
 
   const std::vector<Push>& pushes() const { return pushes_; }
   const std::vector<SemanticPoint>& points() const { return points_; }
@@ -140,7 +140,7 @@ class SemanticPointCloud {
   // Normalized coordinates of every push with all n features, row-major with stride N (stale rows of
   // shorter, grown pushes are never read). Kept in step with pushes_ and the schema.
   void renormalize();
-  FeatureSchema schema_;
+  features::FeatureSchema schema_;
   std::vector<double> normalized_;
   std::vector<Push> pushes_;
   std::vector<std::vector<WordId>> push_word_ids_;

@@ -76,7 +76,7 @@ class Store {
 
   /// Declares the feature schema (its length must match the dimension unless the store is empty, else
   /// InputError). Throws StoreError when the store is read-only or the write fails.
-  void set_schema(const FeatureSchema& schema);
+  void set_schema(const features::FeatureSchema& schema);
 
   /// Appends every push of `cloud` in one transaction (ids renumbered after the last stored id, empty times
   /// filled with the current time) and, when the store is empty, adopts its schema. Into a non-empty store the

@@ -57,7 +57,7 @@ struct Prediction {
   /// Periodic features whose predicted angle is undefined (e.g. an average of opposite hues).
   std::vector<std::size_t> undefined_angles;
 
-  nlohmann::json to_json(const grounding::FeatureSchema& schema) const;
+  nlohmann::json to_json(const features::FeatureSchema& schema) const;
 };
 
 /// A predictor I_1. `predict` may cache per-word models between calls (keyed by the cloud's revisions), so

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "ris/grounding/feature_schema.h"
+#include "ris/features/feature_schema.h"
 #include "ris/inference/prediction.h"
 
 namespace ris::inference {
@@ -37,7 +37,7 @@ struct Ranking {
 
 /// Ranks the scene's objects by distance to the prediction. Throws InputError naming an object whose
 /// feature count differs from the schema or that holds a non-finite feature.
-Ranking recognize(const Prediction& prediction, const grounding::FeatureSchema& schema,
+Ranking recognize(const Prediction& prediction, const features::FeatureSchema& schema,
                   const std::vector<SceneObject>& scene, Metric metric = Metric::predictor);
 
 }  // namespace ris::inference

@@ -17,17 +17,9 @@
 #include <opencv2/core/mat.hpp>
 
 #include "ris/reconstruction/shape_problem.h"
-#include "ris/reconstruction/steady_state_ga.h"
+#include "ris/evolution/evolve.h"
 
 namespace ris::reconstruction {
-
-enum class Optimizer {
-  thesis_ga,  ///< SteadyStateGA, the thesis' algorithm.
-  cmaes,      ///< pagmo's CMA-ES on the same problem.
-};
-/// "ga" or "cmaes"; throws InputError otherwise.
-Optimizer parse_optimizer(const std::string& name);
-std::string to_string(Optimizer o);
 
 struct ReconstructionParams {
   int points = 8;                 ///< Corners of the shape (the genome has 2 × points genes).
@@ -36,12 +28,12 @@ struct ReconstructionParams {
   int refine_stall_generations = 20;  ///< Two-level: refine the placed shape on the large canvas against every
                                       ///< feature until this many generations bring nothing; 0 skips it.
   int population = 30;            ///< Individuals.
-  Optimizer optimizer = Optimizer::thesis_ga;
-  SteadyStateGAParams ga;         ///< Thesis values by default: tournament 3, mutation 0.7, stall 50.
+  evolution::Optimizer optimizer = evolution::Optimizer::thesis_ga;
+  evolution::SteadyStateGAParams ga;         ///< Thesis values by default: tournament 3, mutation 0.7, stall 50.
   int cmaes_max_generations = 400;  ///< CMA-ES: at most this many generations [generations].
   double cmaes_sigma0 = 0.3;      ///< CMA-ES: initial step, relative to the bounds.
-  int threads = 1;                ///< GA fitness evaluations in parallel: 1 = the calling thread; any other value =
-                                  ///< all cores (pagmo's thread_bfe). pagmo 2.18's CMA-ES has no batch evaluator.
+  int threads = 1;                ///< GA fitness evaluations in parallel: 1 = the calling thread, 0 = all cores,
+                                  ///< n > 1 = at most n (evolve.h). pagmo 2.18's CMA-ES has no batch evaluator.
   std::uint64_t seed = 1;         ///< Seeds the initial population and the optimizer.
 
   /// Throws InputError naming the bad field.
@@ -76,14 +68,14 @@ struct Reconstruction {
   unsigned long long evaluations = 0;   ///< Fitness evaluations, initial population included.
   int generations = 0;
   double seconds = 0.0;                 ///< Wall time of the evolution.
-  std::vector<GenerationLog> log;       ///< Best fitness per generation.
-  Optimizer optimizer = Optimizer::thesis_ga;
+  std::vector<evolution::GenerationLog> log;       ///< Best fitness per generation.
+  evolution::Optimizer optimizer = evolution::Optimizer::thesis_ga;
 };
 
 /// Reconstructs a shape whose features approach `target` on `canvas`. Progress (per generation) goes to
 /// `progress` when given. Throws InputError on a bad target or parameters.
 Reconstruction reconstruct(const ShapeTarget& target, const Canvas& canvas, const ReconstructionParams& params,
-                           const std::function<void(const GenerationLog&)>& progress = {});
+                           const std::function<void(const evolution::GenerationLog&)>& progress = {});
 
 /// The fill colour for a target: HSV from its h_mean, s_mean, v_mean when present (s defaults to 255 and v to 255).
 cv::Scalar fill_colour(const ShapeTarget& target);

@@ -14,7 +14,7 @@
 #include <pagmo/threading.hpp>
 #include <pagmo/types.hpp>
 
-#include "ris/grounding/feature_schema.h"
+#include "ris/features/feature_schema.h"
 
 namespace ris::reconstruction {
 
@@ -37,7 +37,7 @@ struct Canvas {
 
 /// Normalized absolute error of each feature of `achieved` against `target` (both laid out by `names`), in the
 /// normalization of `schema` (range hi − lo; periodic features by their circular difference over the period).
-Eigen::VectorXd normalized_errors(const grounding::FeatureSchema& schema, const std::vector<std::string>& names,
+Eigen::VectorXd normalized_errors(const features::FeatureSchema& schema, const std::vector<std::string>& names,
                                   const Eigen::Ref<const Eigen::VectorXd>& achieved,
                                   const Eigen::Ref<const Eigen::VectorXd>& target);
 
@@ -80,7 +80,7 @@ class ShapeProblem {
   Canvas canvas_;
   int points_ = 8;
   cv::Scalar fill_{255, 255, 255};
-  grounding::FeatureSchema schema_;       // the target's features on this canvas
+  features::FeatureSchema schema_;       // the target's features on this canvas
   std::vector<std::size_t> index_;        // positions of the target's features among all 23
 };
 

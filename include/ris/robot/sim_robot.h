@@ -129,12 +129,4 @@ std::optional<sim::DrawingSheet> free_sheet(const Perception& seen, const sim::D
 /// teachings. Throws InputError naming an unknown feature.
 grounding::SemanticPointCloud project(const grounding::SemanticPointCloud& cloud, const std::vector<std::string>& names);
 
-/// The features of a prediction as a drawing target on a canvas: image features as they are (the canvas is then
-/// the image the store was taught from, sized by centroid_x and centroid_y's ranges), metric_area as pixels at
-/// `px_per_m` on a canvas the size of `sheet`. Features that cannot be drawn are left out.
-std::pair<reconstruction::ShapeTarget, reconstruction::Canvas> drawing_target(const grounding::FeatureSchema& schema,
-                                                                              const Eigen::VectorXd& features,
-                                                                              const sim::DrawingSheet& sheet,
-                                                                              double px_per_m);
-
 }  // namespace ris::robot

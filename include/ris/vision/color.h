@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "ris/grounding/feature_schema.h"
+#include "ris/features/feature_schema.h"
 
 namespace ris::vision {
 
@@ -49,7 +49,7 @@ using ColorFeatures = std::array<double, 12>;
 /// The schema entries of the 12 colour features (r_mean, r_std, ..., v_std): means over [0, 255], standard
 /// deviations over [0, 127.5] (the largest a [0, 255] variable can have); h_mean periodic over [0, 360) degrees,
 /// h_std over [0, 180] degrees (the linear deviation's bound; the circular one stays below 81.0).
-std::vector<grounding::FeatureDef> color_feature_defs();
+std::vector<features::FeatureDef> color_feature_defs();
 
 /// Accumulates colours one pixel or point at a time. Standard deviations are population ones (divide by N).
 class ColorAccumulator {

@@ -3,7 +3,7 @@
 // The thesis lists, per contour: centroid (x, y), area, rotation, maximum and minimum axis, aspect ratio,
 // rectangularity, solidity, arc and radius, then mean and standard deviation of R, G, B and of H, S, V. That
 // list holds 23 scalars; the thesis' count of 22 (4.2.2) leaves one out without naming it. ris computes all 23
-// and an experiment picks the subset it uses by name (select_features()).
+// and an experiment picks the subset it uses by name (FeatureSchema::select()).
 //
 // Measurement conventions (pixel-extent, so that a one-pixel-wide object has axis 1):
 //  - area: the number of pixels inside the contour, boundary included (M00 of the filled region); for Canny,
@@ -30,7 +30,7 @@
 #include <Eigen/Core>
 #include <opencv2/core/types.hpp>
 
-#include "ris/grounding/feature_schema.h"
+#include "ris/features/feature_schema.h"
 #include "ris/vision/color.h"
 
 namespace ris::vision {
@@ -49,13 +49,17 @@ const std::array<std::string, kImageFeatureCount>& image_feature_names();
 /// marking the image convention, so a store taught with y up is told apart), and the ranges the
 /// Grounding Core normalizes by (centroid over the image, area over the image area, axes, arc and radius over
 /// the image diagonal, colours over [0, 255], hue and rotation periodic). Throws InputError on a non-positive size.
-grounding::FeatureSchema image_feature_schema(int width, int height);
+features::FeatureSchema image_feature_schema(int width, int height);
 
-/// The sub-schema of the named features, in the order given. Throws InputError naming an unknown feature.
-grounding::FeatureSchema select_schema(const grounding::FeatureSchema& schema, const std::vector<std::string>& names);
-/// The values of the named features of `features` (laid out by `schema`), in the order given.
-Eigen::VectorXd select_features(const grounding::FeatureSchema& schema, const Eigen::Ref<const Eigen::VectorXd>& features,
-                                const std::vector<std::string>& names);
+/// The names of the image features a store works in: its schema's names when they are all image features,
+/// every image feature when the schema is empty. Throws InputError when a feature is not an image feature (the
+/// store was taught from another sensor).
+std::vector<std::string> image_feature_subset(const features::FeatureSchema& store_schema);
+
+/// The canvas (width, height) [px] of a store taught from images: the image size its pixel features were
+/// declared for. Throws InputError, its message starting with `context` (e.g. "ris imagine"), when the store's
+/// features are not the image features of one image size (e.g. the spatial experiment's y points up).
+std::pair<int, int> image_canvas(const features::FeatureSchema& schema, const std::string& context);
 
 /// Where a contour runs relative to the object's true boundary.
 enum class ContourPlacement {

@@ -16,7 +16,7 @@
 #include <opencv2/core/mat.hpp>
 #include <opencv2/core/types.hpp>
 
-#include "ris/grounding/feature_schema.h"
+#include "ris/features/feature_schema.h"
 #include "ris/vision/color.h"
 #include "ris/vision/frame.h"
 
@@ -131,12 +131,16 @@ struct ImageSegmentation {
 /// thesis, "metric_area" [m², range 0 to 0.01: tabletop objects up to 10 cm × 10 cm]. That one is the thesis'
 /// "area/distance ratio" of the Token Test (7.5) made exact for a pinhole camera, whose apparent area falls with
 /// the square of the distance: a token shown at any distance keeps its size.
-grounding::FeatureSchema object_feature_schema(int width, int height);
+features::FeatureSchema object_feature_schema(int width, int height);
 inline constexpr const char* kMetricArea = "metric_area";
 
 /// The named features (object_feature_schema() names, in the order given) of object `k` of `seg`. Throws
 /// InputError naming an unknown feature, or metric_area for an object seen without depth and intrinsics.
 Eigen::VectorXd object_features(const ImageSegmentation& seg, std::size_t k, const std::vector<std::string>& names);
+/// Whether object `k` of `seg` was seen with every named feature measured (metric_area needs its depth and the
+/// camera intrinsics): an object without them is an expected outcome, not an error, for a caller choosing among
+/// what it sees.
+bool has_features(const ImageSegmentation& seg, std::size_t k, const std::vector<std::string>& names);
 
 /// Segments frames one after another, reusing its working images (the masks, the HSV and grey images), so a
 /// stream does not allocate per frame. Not thread-safe: use one segmenter per thread. Movable, not copyable

@@ -1,4 +1,4 @@
-#include "ris/reconstruction/steady_state_ga.h"
+#include "ris/evolution/steady_state_ga.h"
 
 #include <gtest/gtest.h>
 
@@ -13,7 +13,7 @@
 #include "ris/core/error.h"
 #include "support/test_util.h"
 
-namespace ris::reconstruction {
+namespace ris::evolution {
 namespace {
 
 // Sphere in `dim` dimensions on [-5, 5], minimum 0 at the origin.
@@ -132,4 +132,4 @@ TEST(SteadyStateGAParams, JsonRoundTripsAndNamesBadFields) {
 }
 
 }  // namespace
-}  // namespace ris::reconstruction
+}  // namespace ris::evolution

@@ -12,9 +12,9 @@
 #include <pcl/PolygonMesh.h>
 
 #include "ris/vision/camera.h"
-#include "ris/vision/cloud_segmentation.h"
+#include "ris/cloud/segmentation.h"
 
-namespace ris::vision {
+namespace ris::cloud {
 
 /// Reads a PCD file (ASCII, binary or binary_compressed) with fields x, y, z and optionally rgb or rgba; a cloud
 /// without colour gets R = G = B = 0. Organization (width × height) is kept.
@@ -35,7 +35,7 @@ void save_mesh_ply(const std::filesystem::path& path, const pcl::PolygonMesh& me
 /// (0, negative, NaN or infinite = no reading); pixels without a reading become NaN points. `color`, when not
 /// empty, is a CV_8UC3 BGR image of the same size registered to the depth image; otherwise R = G = B = 0.
 /// Throws InputError naming the bad image type or size, an empty depth image, or bad intrinsics.
-ColorCloud cloud_from_depth(const cv::Mat& depth, const PinholeIntrinsics& intrinsics, const cv::Mat& color = cv::Mat());
+ColorCloud cloud_from_depth(const cv::Mat& depth, const vision::PinholeIntrinsics& intrinsics, const cv::Mat& color = cv::Mat());
 
 /// The result as JSON: the stage counts ("input_points", "finite_points", "voxel_points", "planes" with their
 /// "coefficients" [a, b, c, d] and "inliers", "remaining_points"), "resolution_m", "cluster_tolerance_m",
@@ -45,4 +45,4 @@ ColorCloud cloud_from_depth(const cv::Mat& depth, const PinholeIntrinsics& intri
 /// out.
 nlohmann::json to_json(const CloudSegmentation& segmentation);
 
-}  // namespace ris::vision
+}  // namespace ris::cloud

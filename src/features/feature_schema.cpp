@@ -1,4 +1,4 @@
-#include "ris/grounding/feature_schema.h"
+#include "ris/features/feature_schema.h"
 
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -7,7 +7,7 @@
 
 #include "ris/core/error.h"
 
-namespace ris::grounding {
+namespace ris::features {
 
 namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
@@ -32,6 +32,38 @@ FeatureSchema::FeatureSchema(std::vector<FeatureDef> defs) : defs_(std::move(def
 }
 
 FeatureSchema FeatureSchema::identity(std::size_t n) { return FeatureSchema().extended(n); }
+
+std::vector<std::size_t> FeatureSchema::indices_of(const std::vector<std::string>& names) const {
+  std::vector<std::size_t> idx;
+  idx.reserve(names.size());
+  for (const auto& name : names) {
+    const auto i = index_of(name);
+    if (!i) {
+      std::string known;
+      for (const auto& d : defs_) known += (known.empty() ? "" : ", ") + d.name;
+      throw InputError("unknown feature '" + name + "': the schema has " + known);
+    }
+    idx.push_back(*i);
+  }
+  return idx;
+}
+
+FeatureSchema FeatureSchema::select(const std::vector<std::string>& names) const {
+  std::vector<FeatureDef> defs;
+  for (std::size_t i : indices_of(names)) defs.push_back(defs_[i]);
+  return FeatureSchema(std::move(defs));
+}
+
+Eigen::VectorXd FeatureSchema::select(const Eigen::Ref<const Eigen::VectorXd>& values,
+                                      const std::vector<std::string>& names) const {
+  if (static_cast<std::size_t>(values.size()) != defs_.size())
+    throw InputError("select: " + std::to_string(values.size()) + " values for a schema of " +
+                     std::to_string(defs_.size()) + " features");
+  const auto idx = indices_of(names);
+  Eigen::VectorXd out(static_cast<Eigen::Index>(idx.size()));
+  for (std::size_t k = 0; k < idx.size(); ++k) out[static_cast<Eigen::Index>(k)] = values[static_cast<Eigen::Index>(idx[k])];
+  return out;
+}
 
 std::optional<std::size_t> FeatureSchema::index_of(const std::string& name) const {
   for (std::size_t i = 0; i < defs_.size(); ++i) {
@@ -147,4 +179,4 @@ FeatureSchema FeatureSchema::from_json(const nlohmann::json& j) {
   return FeatureSchema(std::move(defs));
 }
 
-}  // namespace ris::grounding
+}  // namespace ris::features

@@ -22,7 +22,7 @@
 #include <pagmo/bfe.hpp>
 #include <pagmo/population.hpp>
 
-namespace ris::reconstruction {
+namespace ris::evolution {
 
 enum class Crossover {
   blend,    ///< BLX-α: each child gene uniform in [min − α d, max + α d] of the parents' genes (d = |difference|).
@@ -91,4 +91,4 @@ class SteadyStateGA {
   mutable std::vector<GenerationLog> log_;
 };
 
-}  // namespace ris::reconstruction
+}  // namespace ris::evolution

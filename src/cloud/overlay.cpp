@@ -1,4 +1,4 @@
-#include "ris/vision/cloud_overlay.h"
+#include "ris/cloud/overlay.h"
 
 #include <cmath>
 #include <fmt/format.h>
@@ -7,9 +7,9 @@
 
 #include "ris/core/error.h"
 
-namespace ris::vision {
+namespace ris::cloud {
 
-cv::Mat draw_cloud_overlay(const ColorCloud& cloud, const CloudSegmentation& seg, const PinholeIntrinsics& intrinsics,
+cv::Mat draw_cloud_overlay(const ColorCloud& cloud, const CloudSegmentation& seg, const vision::PinholeIntrinsics& intrinsics,
                            int width, int height) {
   if (width <= 0 || height <= 0) throw InputError(fmt::format("cloud overlay: size {}x{} must be positive", width, height));
   intrinsics.validate();
@@ -50,4 +50,4 @@ cv::Mat draw_cloud_overlay(const ColorCloud& cloud, const CloudSegmentation& seg
   return out;
 }
 
-}  // namespace ris::vision
+}  // namespace ris::cloud

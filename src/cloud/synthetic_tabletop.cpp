@@ -1,4 +1,4 @@
-#include "ris/vision/synthetic_tabletop.h"
+#include "ris/cloud/synthetic_tabletop.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +12,7 @@
 
 #include "ris/core/error.h"
 
-namespace ris::vision {
+namespace ris::cloud {
 
 namespace {
 
@@ -140,7 +140,7 @@ SyntheticTabletop make_synthetic_tabletop(const SyntheticTabletopParams& params)
 
   SyntheticTabletop out;
   out.intrinsics = params.intrinsics;
-  const PinholeIntrinsics& k = params.intrinsics;
+  const vision::PinholeIntrinsics& k = params.intrinsics;
 
   // Camera pose: columns of R are the optical axes in the world frame.
   const double pitch = params.camera_pitch_deg * std::numbers::pi / 180.0;
@@ -248,4 +248,4 @@ SyntheticTabletop make_synthetic_tabletop(const SyntheticTabletopParams& params)
   return out;
 }
 
-}  // namespace ris::vision
+}  // namespace ris::cloud

@@ -1,4 +1,4 @@
-#include "ris/grounding/feature_schema.h"
+#include "ris/features/feature_schema.h"
 
 #include <gtest/gtest.h>
 
@@ -11,8 +11,8 @@
 #include "ris/core/error.h"
 
 using ris::InputError;
-using ris::grounding::FeatureDef;
-using ris::grounding::FeatureSchema;
+using ris::features::FeatureDef;
+using ris::features::FeatureSchema;
 
 namespace {
 

@@ -1,4 +1,4 @@
-#include "ris/reconstruction/steady_state_ga.h"
+#include "ris/evolution/steady_state_ga.h"
 
 #include <algorithm>
 #include <chrono>
@@ -12,7 +12,7 @@
 
 #include "ris/core/error.h"
 
-namespace ris::reconstruction {
+namespace ris::evolution {
 
 void SteadyStateGAParams::validate() const {
   if (tournament < 3) throw InputError(fmt::format("steady-state GA: tournament = {} must be at least 3", tournament));
@@ -186,4 +186,4 @@ std::pair<unsigned long long, double> first_reaching(const std::vector<Generatio
   return log.empty() ? std::pair<unsigned long long, double>{0, 0.0} : std::pair{log.back().evaluations, log.back().seconds};
 }
 
-}  // namespace ris::reconstruction
+}  // namespace ris::evolution

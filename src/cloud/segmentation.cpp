@@ -1,4 +1,4 @@
-#include "ris/vision/cloud_segmentation.h"
+#include "ris/cloud/segmentation.h"
 
 #include <algorithm>
 #include <fmt/format.h>
@@ -24,7 +24,7 @@
 
 #include "ris/core/error.h"
 
-namespace ris::vision {
+namespace ris::cloud {
 
 // ---------------------------------------------------------------------------------------------------------------
 // Parameters
@@ -140,7 +140,7 @@ CloudSegmentationParams CloudSegmentationParams::from_json(const nlohmann::json&
     else if (key == "mesh_normal_neighbours") get_int(key, v, p.mesh_normal_neighbours);
     else if (key == "hue_statistics") {
       if (!v.is_string()) type_error(key, v, "\"circular\" or \"linear\"");
-      p.hue_statistics = parse_hue_statistics(v.get<std::string>());
+      p.hue_statistics = vision::parse_hue_statistics(v.get<std::string>());
     } else if (key == "seed") {
       if (!v.is_number_unsigned()) type_error(key, v, "an integer >= 0");
       p.seed = v.get<std::uint64_t>();
@@ -235,7 +235,7 @@ double median(std::vector<double>& v) {
 // The clustering resolution [m] (CloudSegmentationParams::resolution_m). Estimates look at a deterministic
 // subsample of about 16k points.
 double resolution_for(const ColorCloud& cloud, std::size_t finite_points, const CloudSegmentationParams& params,
-                      const std::optional<PinholeIntrinsics>& intrinsics) {
+                      const std::optional<vision::PinholeIntrinsics>& intrinsics) {
   if (params.resolution_m > 0.0) return params.resolution_m;
   if (finite_points == 0) return 0.0;
   constexpr std::size_t kSamples = 16384;
@@ -556,14 +556,14 @@ CloudSegmenter::~CloudSegmenter() = default;
 CloudSegmenter::CloudSegmenter(CloudSegmenter&&) noexcept = default;
 CloudSegmenter& CloudSegmenter::operator=(CloudSegmenter&&) noexcept = default;
 
-CloudSegmentation CloudSegmenter::segment(const ColorCloud& cloud, const std::optional<PinholeIntrinsics>& intrinsics) {
+CloudSegmentation CloudSegmenter::segment(const ColorCloud& cloud, const std::optional<vision::PinholeIntrinsics>& intrinsics) {
   CloudSegmentation out;
   segment(cloud, out, intrinsics);
   return out;
 }
 
 void CloudSegmenter::segment(const ColorCloud& cloud, CloudSegmentation& out,
-                             const std::optional<PinholeIntrinsics>& intrinsics) {
+                             const std::optional<vision::PinholeIntrinsics>& intrinsics) {
   Work& w = *work_;
   const CloudSegmentationParams& p = params_;
   reset(out, cloud.size());
@@ -645,7 +645,7 @@ void CloudSegmenter::segment(const ColorCloud& cloud, CloudSegmentation& out,
 // ---------------------------------------------------------------------------------------------------------------
 
 CloudSegmentation segment_cloud_naive(const ColorCloud& cloud, const CloudSegmentationParams& params,
-                                      const std::optional<PinholeIntrinsics>& intrinsics) {
+                                      const std::optional<vision::PinholeIntrinsics>& intrinsics) {
   params.validate();
   CloudSegmentation out;
   reset(out, cloud.size());
@@ -769,4 +769,4 @@ CloudSegmentation segment_cloud_naive(const ColorCloud& cloud, const CloudSegmen
   return out;
 }
 
-}  // namespace ris::vision
+}  // namespace ris::cloud

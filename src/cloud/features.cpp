@@ -1,4 +1,4 @@
-#include "ris/vision/cloud_features.h"
+#include "ris/cloud/features.h"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -10,27 +10,27 @@
 
 #include "ris/core/error.h"
 
-namespace ris::vision {
+namespace ris::cloud {
 
-grounding::FeatureSchema cloud_feature_schema() {
-  std::vector<grounding::FeatureDef> defs = {
+features::FeatureSchema cloud_feature_schema() {
+  std::vector<features::FeatureDef> defs = {
       {"centroid_x", "m", -2.0, 2.0, false}, {"centroid_y", "m", -1.5, 1.5, false},
       {"centroid_z", "m", 0.0, 4.0, false},  {"axis_max", "m", 0.0, 1.0, false},
       {"axis_mid", "m", 0.0, 1.0, false},    {"axis_min", "m", 0.0, 1.0, false},
       {"volume", "m^3", 0.0, 0.05, false},
   };
-  const auto color = color_feature_defs();  // in ColorFeatures order
+  const auto color = vision::color_feature_defs();  // in vision::ColorFeatures order
   defs.insert(defs.end(), color.begin(), color.end());
-  return grounding::FeatureSchema(std::move(defs));
+  return features::FeatureSchema(std::move(defs));
 }
 
 CloudFeatures compute_cloud_features(const pcl::PointCloud<pcl::PointXYZRGB>& cloud, const pcl::Indices& indices,
-                                     HueStatistics hue) {
+                                     vision::HueStatistics hue) {
   if (indices.empty()) throw InputError("compute_cloud_features: no point indices given (expected at least one)");
   const auto n_points = static_cast<pcl::index_t>(cloud.size());
 
   // Mean and colour statistics in one pass; the covariance about the mean in a second (numerically stable).
-  ColorAccumulator colour(hue);
+  vision::ColorAccumulator colour(hue);
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (const pcl::index_t i : indices) {
     if (i < 0 || i >= n_points) {
@@ -89,9 +89,9 @@ CloudFeatures compute_cloud_features(const pcl::PointCloud<pcl::PointXYZRGB>& cl
   out.features.head<3>() = out.centroid;
   out.features.segment<3>(kCloudAxisMax) = out.box.extents;
   out.features[kCloudVolume] = out.box.volume();
-  const ColorFeatures c = colour.finish();
+  const vision::ColorFeatures c = colour.finish();
   for (std::size_t k = 0; k < c.size(); ++k) out.features[kCloudColorFirst + static_cast<Eigen::Index>(k)] = c[k];
   return out;
 }
 
-}  // namespace ris::vision
+}  // namespace ris::cloud

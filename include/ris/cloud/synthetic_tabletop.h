@@ -20,14 +20,14 @@
 
 #include "ris/vision/camera.h"
 
-namespace ris::vision {
+namespace ris::cloud {
 
 /// Parameters of make_synthetic_tabletop(). The defaults see the table from 0.8 m (bottom rows) to 1.2 m (its far
 /// edge, about 90 rows from the top; the rows above see nothing), with the objects about 1 m away.
 struct SyntheticTabletopParams {
   int width = 640;               ///< Image width [px].
   int height = 480;              ///< Image height [px].
-  PinholeIntrinsics intrinsics;  ///< Camera intrinsics; defaults fx = fy = 525, cx = 319.5, cy = 239.5 [px].
+  vision::PinholeIntrinsics intrinsics;  ///< Camera intrinsics; defaults fx = fy = 525, cx = 319.5, cy = 239.5 [px].
   double camera_height_m = 0.866;  ///< Height of the optical centre above the table top [m].
   double camera_pitch_deg = 60.0;  ///< Angle of the optical axis below the horizontal [deg], in (0, 90].
   double table_width_m = 1.6;      ///< Table extent along world x, centred on the camera [m].
@@ -69,7 +69,7 @@ struct SyntheticTabletop {
   Eigen::Vector4d table_plane = Eigen::Vector4d::Zero();  ///< Table top (a, b, c, d), unit normal towards the
                                                           ///< camera (d > 0), camera frame [-, m].
   Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();  ///< Camera pose in the world frame.
-  PinholeIntrinsics intrinsics;  ///< The intrinsics used.
+  vision::PinholeIntrinsics intrinsics;  ///< The intrinsics used.
 };
 
 /// Ray-casts one frame: per pixel the exact nearest intersection with the table rectangle, the box (yawed about
@@ -77,4 +77,4 @@ struct SyntheticTabletop {
 /// Throws InputError when `params` does not validate.
 SyntheticTabletop make_synthetic_tabletop(const SyntheticTabletopParams& params = {});
 
-}  // namespace ris::vision
+}  // namespace ris::cloud

@@ -19,7 +19,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
-namespace ris::grounding {
+namespace ris::features {
 
 /// One scalar feature of the Feature Space.
 struct FeatureDef {
@@ -53,6 +53,13 @@ class FeatureSchema {
   /// This schema with identity entries f{size()}..f{n-1} appended (n >= size()).
   FeatureSchema extended(std::size_t n) const;
 
+  /// The sub-schema of the named features, in the order given. Throws InputError naming an unknown feature and
+  /// listing the schema's.
+  FeatureSchema select(const std::vector<std::string>& names) const;
+  /// The values of the named features of `values` (laid out by this schema), in the order given. Throws
+  /// InputError when `values` has not size() entries or a name is unknown.
+  Eigen::VectorXd select(const Eigen::Ref<const Eigen::VectorXd>& values, const std::vector<std::string>& names) const;
+
   /// Maps a raw feature vector of length size() into `out` (length normalized_size()).
   void normalize(const Eigen::Ref<const Eigen::VectorXd>& raw, Eigen::Ref<Eigen::VectorXd> out) const;
   Eigen::VectorXd normalize(const Eigen::Ref<const Eigen::VectorXd>& raw) const;
@@ -67,8 +74,9 @@ class FeatureSchema {
   static FeatureSchema from_json(const nlohmann::json& j);
 
  private:
+  std::vector<std::size_t> indices_of(const std::vector<std::string>& names) const;
   std::vector<FeatureDef> defs_;
   std::size_t normalized_size_ = 0;
 };
 
-}  // namespace ris::grounding
+}  // namespace ris::features

@@ -12,10 +12,10 @@
 #include <pcl/point_types.h>
 #include <pcl/types.h>
 
-#include "ris/grounding/feature_schema.h"
+#include "ris/features/feature_schema.h"
 #include "ris/vision/color.h"
 
-namespace ris::vision {
+namespace ris::cloud {
 
 /// Positions of the features in cloud_feature_schema() order.
 enum CloudFeatureIndex : int {
@@ -26,7 +26,7 @@ enum CloudFeatureIndex : int {
   kCloudAxisMid,        ///< axis_mid [m]
   kCloudAxisMin,        ///< axis_min [m]: shortest side
   kCloudVolume,         ///< volume [m^3] of the oriented bounding box
-  kCloudColorFirst,     ///< r_mean; the 12 colour features of ColorFeatures follow in its order
+  kCloudColorFirst,     ///< r_mean; the 12 colour features of vision::ColorFeatures follow in its order
 };
 /// Number of features of cloud_feature_schema(): 7 geometric + 12 colour.
 inline constexpr std::size_t kCloudFeatureCount = 19;
@@ -39,7 +39,7 @@ inline constexpr std::size_t kCloudFeatureCount = 19;
 ///   r_mean, g_mean, b_mean, s_mean, v_mean [0, 255]; their *_std [0, 127.5] (the largest population standard
 ///   deviation of values in [0, 255]); h_mean [0, 360) deg, periodic; h_std [0, 180] deg.
 /// The ranges only set the normalization: values outside them are valid.
-grounding::FeatureSchema cloud_feature_schema();
+features::FeatureSchema cloud_feature_schema();
 
 /// A box oriented along the principal axes of a set of points.
 struct OrientedBox {
@@ -65,6 +65,6 @@ struct CloudFeatures {
 /// surface is the box of what the sensor sees, not of the whole object.
 /// Throws InputError when `indices` is empty, holds an index outside the cloud, or names a non-finite point.
 CloudFeatures compute_cloud_features(const pcl::PointCloud<pcl::PointXYZRGB>& cloud, const pcl::Indices& indices,
-                                     HueStatistics hue = HueStatistics::circular);
+                                     vision::HueStatistics hue = vision::HueStatistics::circular);
 
-}  // namespace ris::vision
+}  // namespace ris::cloud

@@ -21,13 +21,13 @@
 #include <pcl/io/pcd_io.h>
 
 #include "ris/core/error.h"
-#include "ris/vision/cloud_features.h"
-#include "ris/vision/cloud_io.h"
-#include "ris/vision/cloud_segmentation.h"
-#include "ris/vision/synthetic_tabletop.h"
+#include "ris/cloud/features.h"
+#include "ris/cloud/io.h"
+#include "ris/cloud/segmentation.h"
+#include "ris/cloud/synthetic_tabletop.h"
 #include "support/test_util.h"
 
-namespace ris::vision {
+namespace ris::cloud {
 namespace {
 
 // The default 640 × 480 tabletop shrunk by `factor`: the same field of view at 1/factor of the resolution.
@@ -40,6 +40,8 @@ SyntheticTabletopParams small_tabletop_params(int factor) {
 }
 
 using test::TempDir;
+using vision::HueStatistics;
+using vision::PinholeIntrinsics;
 
 // One scene per seed, generated once for the whole file.
 const SyntheticTabletop& scene(std::uint64_t seed) {
@@ -619,7 +621,7 @@ TEST(CloudSegmentationParams, BadJsonNamesTheField) {
 // ---------------------------------------------------------------------------------------------------------------
 
 TEST(CloudFeatures, SchemaOrderUnitsAndPeriodicHue) {
-  const grounding::FeatureSchema schema = cloud_feature_schema();
+  const features::FeatureSchema schema = cloud_feature_schema();
   ASSERT_EQ(schema.size(), kCloudFeatureCount);
   const std::vector<std::string> names = {"centroid_x", "centroid_y", "centroid_z", "axis_max", "axis_mid",
                                           "axis_min",   "volume",     "r_mean",     "r_std",    "g_mean",
@@ -830,4 +832,4 @@ TEST(CloudIo, SegmentationJsonNamesTheFeatures) {
 }
 
 }  // namespace
-}  // namespace ris::vision
+}  // namespace ris::cloud

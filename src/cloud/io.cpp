@@ -1,4 +1,4 @@
-#include "ris/vision/cloud_io.h"
+#include "ris/cloud/io.h"
 
 #include <cmath>
 #include <cstdint>
@@ -19,9 +19,9 @@
 #include <pcl/io/ply_io.h>
 
 #include "ris/core/error.h"
-#include "ris/vision/cloud_features.h"
+#include "ris/cloud/features.h"
 
-namespace ris::vision {
+namespace ris::cloud {
 
 namespace {
 
@@ -142,7 +142,7 @@ void save_mesh_ply(const std::filesystem::path& path, const pcl::PolygonMesh& me
   if (status < 0) throw InputError("cannot write mesh " + quoted(path));
 }
 
-ColorCloud cloud_from_depth(const cv::Mat& depth, const PinholeIntrinsics& intrinsics, const cv::Mat& color) {
+ColorCloud cloud_from_depth(const cv::Mat& depth, const vision::PinholeIntrinsics& intrinsics, const cv::Mat& color) {
   intrinsics.validate();
   if (depth.empty()) throw InputError("cloud_from_depth: the depth image is empty");
   const int type = depth.type();
@@ -198,7 +198,7 @@ ColorCloud cloud_from_depth(const cv::Mat& depth, const PinholeIntrinsics& intri
 }
 
 nlohmann::json to_json(const CloudSegmentation& s) {
-  const grounding::FeatureSchema schema = cloud_feature_schema();
+  const features::FeatureSchema schema = cloud_feature_schema();
   const auto vec = [](const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); };
   nlohmann::json planes = nlohmann::json::array();
   for (const RemovedPlane& p : s.planes) {
@@ -234,4 +234,4 @@ nlohmann::json to_json(const CloudSegmentation& s) {
           {"objects", objects}};
 }
 
-}  // namespace ris::vision
+}  // namespace ris::cloud

@@ -26,10 +26,10 @@
 #include <pcl/types.h>
 
 #include "ris/vision/camera.h"
-#include "ris/vision/cloud_features.h"
+#include "ris/cloud/features.h"
 #include "ris/vision/color.h"
 
-namespace ris::vision {
+namespace ris::cloud {
 
 /// The input of the 3D segmentation: coloured points in the camera frame [m], organized (width × height, NaN
 /// where the sensor saw nothing) or not.
@@ -68,7 +68,7 @@ struct CloudSegmentationParams {
   int mesh_max_neighbours = 100;     ///< Neighbours searched per vertex [points].
   int mesh_normal_neighbours = 20;   ///< Neighbours used to estimate each vertex normal [points].
 
-  HueStatistics hue_statistics = HueStatistics::circular;  ///< How the hue features are averaged.
+  vision::HueStatistics hue_statistics = vision::HueStatistics::circular;  ///< How the hue features are averaged.
   std::uint64_t seed = 1;  ///< RANSAC seed: the same cloud and seed give the same result. Plane k of a frame
                            ///< draws its samples from PCL's boost::mt19937 reseeded with SplitMix64(seed, k)
                            ///< (PCL 1.13 itself always seeds it with 12345 and has no setter).
@@ -146,9 +146,9 @@ class CloudSegmenter {
   /// naming voxel_leaf_m when the grid over the cloud's extent would need more than 2^31 voxels (pcl::VoxelGrid's
   /// index limit).
   void segment(const ColorCloud& cloud, CloudSegmentation& out,
-               const std::optional<PinholeIntrinsics>& intrinsics = std::nullopt);
+               const std::optional<vision::PinholeIntrinsics>& intrinsics = std::nullopt);
   /// The same, returning a fresh result.
-  CloudSegmentation segment(const ColorCloud& cloud, const std::optional<PinholeIntrinsics>& intrinsics = std::nullopt);
+  CloudSegmentation segment(const ColorCloud& cloud, const std::optional<vision::PinholeIntrinsics>& intrinsics = std::nullopt);
 
  private:
   struct Work;
@@ -163,6 +163,6 @@ class CloudSegmenter {
 /// float). It is the reference of the tests and the baseline of bench/vision_cloud_bench.cpp. Throws InputError when
 /// `params` does not validate or voxel_leaf_m is too small for the cloud (as CloudSegmenter::segment).
 CloudSegmentation segment_cloud_naive(const ColorCloud& cloud, const CloudSegmentationParams& params,
-                                      const std::optional<PinholeIntrinsics>& intrinsics = std::nullopt);
+                                      const std::optional<vision::PinholeIntrinsics>& intrinsics = std::nullopt);
 
-}  // namespace ris::vision
+}  // namespace ris::cloud

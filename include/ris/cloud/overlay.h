@@ -5,14 +5,14 @@
 #include <opencv2/core/mat.hpp>
 
 #include "ris/vision/camera.h"
-#include "ris/vision/cloud_segmentation.h"
+#include "ris/cloud/segmentation.h"
 
-namespace ris::vision {
+namespace ris::cloud {
 
 /// Renders `seg` of `cloud` as seen by a `width` × `height` camera with `intrinsics` (points behind the camera
 /// or outside the image are skipped; the nearest point wins a pixel). Throws InputError on a non-positive size or
 /// bad intrinsics.
-cv::Mat draw_cloud_overlay(const ColorCloud& cloud, const CloudSegmentation& seg, const PinholeIntrinsics& intrinsics,
+cv::Mat draw_cloud_overlay(const ColorCloud& cloud, const CloudSegmentation& seg, const vision::PinholeIntrinsics& intrinsics,
                            int width, int height);
 
-}  // namespace ris::vision
+}  // namespace ris::cloud

@@ -1,0 +1,263 @@
+// ris teach | recognize: grounding words on what is measured (given features or the object at the centre of an
+// image's gaze), and ranking a scene's objects (given or segmented in an image) by how well they fit words.
+#include <fmt/format.h>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "common.h"
+#include "perception_commands.h"
+#include "ris/core/error.h"
+#include "ris/grounding/store.h"
+#include "ris/inference/recognition.h"
+#include "ris/vision/image_features.h"
+#include "ris/vision/overlay.h"
+#include "vision_options.h"
+
+namespace ris::app {
+
+namespace {
+
+struct TeachArgs {
+  StoreArgs store;
+  std::vector<std::string> words;
+  std::vector<double> features;
+  std::string source = "cli";
+  std::string image_path;
+  bool allow_growth = false;
+  std::string image;                       // teach from an image: ground the gazed object
+  std::vector<std::string> feature_names;  // which image features a new store keeps
+  VisionArgs vision;
+};
+
+struct RecognizeCmd {
+  StoreArgs store;
+  PredictArgs predict;
+  std::vector<std::string> words;
+  std::string scene;
+  std::string image;
+  std::string overlay;
+  VisionArgs vision;
+  std::string metric = "predictor";
+  bool json = false;
+};
+
+// Scene: JSON [{"label", "features": [...], "position": [x, y, z]}] or CSV "label,<features...>[,x,y,z]".
+std::vector<inference::SceneObject> read_scene(const std::string& path, std::size_t n) {
+  std::vector<inference::SceneObject> scene;
+  const bool csv = path.size() >= 4 && path.substr(path.size() - 4) == ".csv";
+  if (!csv) {
+    const nlohmann::json j = read_json_file(path);
+    const nlohmann::json& arr = j.is_object() && j.contains("objects") ? j["objects"] : j;
+    if (!arr.is_array()) throw InputError("scene '" + path + "': expected a JSON array of objects");
+    for (std::size_t i = 0; i < arr.size(); ++i) {
+      const auto& o = arr[i];
+      inference::SceneObject s;
+      try {
+        s.label = o.value("label", fmt::format("object {}", i));
+        const auto f = o.at("features").get<std::vector<double>>();
+        s.features = Eigen::Map<const Eigen::VectorXd>(f.data(), static_cast<Eigen::Index>(f.size()));
+        if (o.contains("position")) {
+          const auto p = o["position"].get<std::vector<double>>();
+          if (p.size() != 3) throw InputError(fmt::format("scene '{}' object {}: position needs 3 values", path, i));
+          s.position = Eigen::Vector3d(p[0], p[1], p[2]);
+        }
+      } catch (const nlohmann::json::exception& e) {
+        throw InputError(fmt::format("scene '{}' object {}: {}", path, i, e.what()));
+      }
+      scene.push_back(std::move(s));
+    }
+    return scene;
+  }
+  std::ifstream in(path);
+  if (!in) throw InputError("cannot read scene '" + path + "'");
+  std::string line;
+  std::size_t line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty() || line[0] == '#' || (line_no == 1 && line.rfind("label", 0) == 0)) continue;
+    std::stringstream ss(line);
+    std::string cell;
+    std::vector<std::string> cells;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    if (cells.size() != n + 1 && cells.size() != n + 4) {
+      throw InputError(fmt::format("scene '{}' line {}: {} fields, expected label + {} features [+ x, y, z]", path,
+                                   line_no, cells.size(), n));
+    }
+    inference::SceneObject s;
+    s.label = cells[0];
+    std::vector<double> v;
+    for (std::size_t k = 1; k < cells.size(); ++k) {
+      try {
+        v.push_back(std::stod(cells[k]));
+      } catch (const std::exception&) {
+        throw InputError(fmt::format("scene '{}' line {}: field {} '{}' is not a number", path, line_no, k + 1, cells[k]));
+      }
+    }
+    s.features = Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(n));
+    if (v.size() == n + 3) s.position = Eigen::Vector3d(v[n], v[n + 1], v[n + 2]);
+    scene.push_back(std::move(s));
+  }
+  return scene;
+}
+
+}  // namespace
+
+void register_perception_commands(CLI::App& app) {
+  auto teach_args = std::make_shared<TeachArgs>();
+  CLI::App* teach = app.add_subcommand("teach", "Ground words on an object's features: one push of the Semantic Point Cloud");
+  add_db_option(*teach, teach_args->store);
+  teach->add_option("words", teach_args->words, "Descriptive words, e.g. red large square")->required();
+  teach->add_option("-f,--features", teach_args->features, "Feature values in schema order, comma separated")
+      ->delimiter(',');
+  teach->add_option("--image", teach_args->image,
+                    "Measure the features on this image instead: the object at the centre of the gaze is grounded");
+  teach->add_option("--feature-names", teach_args->feature_names,
+                    "With --image into a new store: the image features to keep (default all 23), e.g. "
+                    "centroid_x,centroid_y,h_mean")
+      ->delimiter(',');
+  teach->add_option("--source", teach_args->source, "Provenance: where the features came from")->capture_default_str();
+  teach->add_option("--image-path", teach_args->image_path, "Provenance: the image the features were measured on");
+  teach->add_flag("--allow-growth", teach_args->allow_growth, "Accept more features than the store's dimension");
+  add_vision_options(*teach, teach_args->vision);
+  teach->callback([teach_args] {
+    const TeachArgs& a = *teach_args;
+    if (a.image.empty() == a.features.empty())
+      throw InputError("ris teach: give the features either with --features or with --image, exactly one of them");
+    if (a.image.empty()) {
+      const std::string flag = !a.feature_names.empty() ? "--feature-names" : first_image_option(a.vision);
+      if (!flag.empty()) throw InputError("ris teach: " + flag + " needs --image");
+    }
+    // Perception first, so that an image without an object leaves no trace, not even an empty store.
+    std::optional<vision::ImageSegmentation> seg;
+    std::string method;
+    if (!a.image.empty()) {
+      vision::Frame frame;
+      frame.bgr = vision::read_image(a.image);
+      frame.source = a.image;
+      load_geometry(a.vision).apply(frame);
+      const vision::SegmentationParams params = segmentation_params(a.vision);
+      method = vision::to_string(params.method);
+      seg = vision::ImageSegmenter(params).segment(frame);
+      if (!seg->gaze)
+        throw InputError(fmt::format("ris teach: no object found in '{}' with the {} method; nothing was taught",
+                                     a.image, method));
+    }
+    grounding::Store store(a.store.db);
+    Eigen::VectorXd f;
+    grounding::Provenance provenance{a.source, "", a.image_path};
+    if (seg) {
+      // Keep the store's image features of the object at the centre of the gaze.
+      const vision::ImageObject& obj = seg->objects[*seg->gaze];
+      const features::FeatureSchema full = vision::image_feature_schema(seg->width, seg->height);
+      const features::FeatureSchema& stored = store.cloud().schema();
+      std::vector<std::string> names = vision::image_feature_subset(stored);
+      if (stored.empty()) {
+        if (!a.feature_names.empty()) names = a.feature_names;
+        store.set_schema(full.select(names));
+      } else if (!a.feature_names.empty() && a.feature_names != names) {
+        std::string kept;
+        for (const auto& n : names) kept += (kept.empty() ? "" : ",") + n;
+        throw InputError("ris teach: --feature-names differs from the store's schema (" + kept +
+                         "); a store keeps one schema");
+      }
+      // The pixel ranges of the schema come from the image size it was declared with.
+      for (const auto& [name, extent] : {std::pair{"centroid_x", seg->width}, std::pair{"centroid_y", seg->height}}) {
+        const auto i = store.cloud().schema().index_of(name);
+        if (i && store.cloud().schema()[*i].hi != extent)
+          std::cerr << fmt::format("warning: '{}' is {} px along {}, the store's schema was declared for {} px; "
+                                   "pixel features of different image sizes are not comparable\n",
+                                   a.image, extent, name, store.cloud().schema()[*i].hi);
+      }
+      f = full.select(obj.features, names);
+      provenance.source = a.source == "cli" ? "vision:" + method : a.source;
+      provenance.image_path = a.image_path.empty() ? a.image : a.image_path;
+      std::cout << fmt::format("object #{} of {} at the centre of the gaze, pixel ({:.1f}, {:.1f}){}\n", *seg->gaze,
+                               seg->objects.size(), obj.pixel.x(), obj.pixel.y(),
+                               obj.touches_border ? "; it touches the image border, so it may be cut off" : "");
+    } else {
+      f = Eigen::Map<const Eigen::VectorXd>(a.features.data(), static_cast<Eigen::Index>(a.features.size()));
+    }
+    const std::int64_t id = store.push(a.words, f, provenance, {a.allow_growth});
+    std::cout << fmt::format("push {}: {} point(s) in a {}-dimensional Feature Space ({})\n", id, a.words.size(),
+                             store.cloud().dimension(), store.path().string());
+  });
+
+  auto ra = std::make_shared<RecognizeCmd>();
+  CLI::App* recognize = app.add_subcommand("recognize", "Rank a scene's objects by how well they fit the words (I_2A)");
+  add_db_option(*recognize, ra->store);
+  add_predict_options(*recognize, ra->predict);
+  recognize->add_option("--scene", ra->scene, "Scene objects: JSON or CSV (label, features..., [x, y, z])");
+  recognize->add_option("--image", ra->image, "Or: segment this image and rank its objects");
+  recognize->add_option("--overlay", ra->overlay, "With --image: write an overlay PNG with the winner marked");
+  add_vision_options(*recognize, ra->vision);
+  recognize->add_option("--metric", ra->metric, "predictor (the predictor's own metric) or euclidean (the thesis')")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"predictor", "euclidean"}));
+  recognize->add_option("words", ra->words, "Query words")->required();
+  recognize->add_flag("--json", ra->json, "Print JSON");
+  recognize->callback([ra] {
+    if (ra->scene.empty() == ra->image.empty())
+      throw InputError("ris recognize: give the scene either with --scene or with --image, exactly one of them");
+    if (ra->image.empty()) {
+      if (!ra->overlay.empty()) throw InputError("ris recognize: --overlay needs --image");
+      const std::string flag = first_image_option(ra->vision);
+      if (!flag.empty()) throw InputError("ris recognize: " + flag + " needs --image");
+    }
+    grounding::Store store(ra->store.db, {.create_if_missing = false, .read_only = true});
+    std::vector<inference::SceneObject> scene;
+    vision::Frame frame;
+    vision::ImageSegmentation seg;
+    if (!ra->image.empty()) {
+      frame.bgr = vision::read_image(ra->image);
+      frame.source = ra->image;
+      load_geometry(ra->vision).apply(frame);
+      seg = vision::ImageSegmenter(segmentation_params(ra->vision)).segment(frame);
+      scene = scene_from_image(seg, vision::image_feature_subset(store.cloud().schema()));
+    } else {
+      scene = read_scene(ra->scene, store.cloud().dimension());
+    }
+    auto predictor = make_predictor(ra->predict);
+    const inference::Prediction p = predictor->predict(store.cloud(), ra->words);
+    const inference::Ranking r = inference::recognize(p, store.cloud().schema(), scene, inference::parse_metric(ra->metric));
+    if (!ra->overlay.empty()) {
+      std::vector<std::string> labels;
+      for (std::size_t k = 0; k < scene.size(); ++k) labels.push_back(scene[k].label);
+      for (std::size_t i = 0; i < r.matches.size(); ++i)
+        labels[r.matches[i].index] += fmt::format(" {}. d={:.2f}", i + 1, r.matches[i].distance);
+      std::optional<std::size_t> winner;
+      if (!r.matches.empty()) winner = r.matches[0].index;
+      vision::write_image(ra->overlay, vision::draw_overlay(frame.bgr, seg, labels, winner));
+    }
+    if (ra->json) {
+      nlohmann::json ranked = nlohmann::json::array();
+      for (const auto& m : r.matches) {
+        nlohmann::json o = {{"index", m.index}, {"label", scene[m.index].label}, {"distance", m.distance}};
+        if (scene[m.index].position) {
+          const auto& x = *scene[m.index].position;
+          o["position"] = {x.x(), x.y(), x.z()};
+        }
+        ranked.push_back(o);
+      }
+      std::cout << nlohmann::json{{"metric", r.metric}, {"ranking", ranked}, {"prediction", p.to_json(store.cloud().schema())}}
+                       .dump(2)
+                << "\n";
+      return;
+    }
+    if (r.matches.empty()) {
+      std::cout << "The scene has no objects.\n";
+      return;
+    }
+    std::cout << fmt::format("{} objects ranked by {} distance to the {} prediction{}:\n", r.matches.size(), r.metric,
+                             p.algorithm, p.low_confidence ? " [LOW CONFIDENCE]" : "");
+    for (std::size_t i = 0; i < r.matches.size(); ++i) {
+      const auto& o = scene[r.matches[i].index];
+      std::cout << fmt::format("  {:>2}. {:<20} {:>10.4f}", i + 1, o.label, r.matches[i].distance);
+      if (o.position) std::cout << fmt::format("   at ({:.3f}, {:.3f}, {:.3f}) m", o.position->x(), o.position->y(), o.position->z());
+      std::cout << "\n";
+    }
+  });
+}
+
+}  // namespace ris::app
