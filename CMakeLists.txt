@@ -100,7 +100,13 @@ function(ris_add_component name)
       list(APPEND requires ${CMAKE_MATCH_1})
     endif()
   endforeach()
-  set(RIS_COMPONENTS_FILE "${RIS_COMPONENTS_FILE}set(ris_${name}_REQUIRES \"${requires}\")\nset(ris_${name}_PACKAGES \"${ARG_PACKAGES}\")\n" PARENT_SCOPE)
+  set(links "")
+  foreach(dep IN LISTS ARG_DEPS)
+    if(NOT dep MATCHES "^ris::")
+      list(APPEND links ${dep})
+    endif()
+  endforeach()
+  set(RIS_COMPONENTS_FILE "${RIS_COMPONENTS_FILE}set(ris_${name}_REQUIRES \"${requires}\")\nset(ris_${name}_PACKAGES \"${ARG_PACKAGES}\")\nset(ris_${name}_PUBLIC_LINKS \"${links}\")\nset(ris_${name}_PRIVATE_LINKS \"${ARG_PRIVATE_DEPS}\")\n" PARENT_SCOPE)
   set(RIS_COMPONENTS ${RIS_COMPONENTS} ${name} PARENT_SCOPE)
 endfunction()
 
@@ -110,26 +116,27 @@ endfunction()
 #   reconstruction (vision, inference, evolution);  sim (vision) → execution (sim, evolution)
 #   speech → dialogue;  robot (dialogue, inference, reconstruction, sim);  experiments on top.
 ris_add_component(core
-  SOURCES src/core/error.cpp
-  PACKAGES nlohmann_json)
+  SOURCES src/core/error.cpp src/core/config.cpp
+  DEPS Eigen3::Eigen nlohmann_json::nlohmann_json
+  PACKAGES Eigen3 nlohmann_json)
 ris_add_component(features
   SOURCES src/features/feature_schema.cpp
   DEPS ris::core Eigen3::Eigen nlohmann_json::nlohmann_json
   PACKAGES Eigen3 nlohmann_json)
 ris_add_component(grounding
-  SOURCES src/grounding/semantic_point_cloud.cpp src/grounding/store.cpp src/grounding/exchange.cpp
+  SOURCES src/grounding/semantic_point_cloud.cpp src/grounding/store.cpp src/grounding/csv.cpp src/grounding/exchange.cpp
   DEPS ris::features
   PRIVATE_DEPS SQLite::SQLite3 fmt::fmt)
 ris_add_component(inference
   SOURCES src/inference/word_model.cpp src/inference/model_cache.cpp src/inference/affine.cpp src/inference/clustering.cpp
           src/inference/prediction.cpp src/inference/basic_predictor.cpp src/inference/enhanced_predictor.cpp
           src/inference/contextual_gaussian_predictor.cpp src/inference/recognition.cpp
-          src/inference/predictor_factory.cpp
+          src/inference/predictor_factory.cpp src/inference/scene_io.cpp
   DEPS ris::grounding
   PRIVATE_DEPS fmt::fmt)
 ris_add_component(vision
   SOURCES src/vision/camera.cpp src/vision/color.cpp src/vision/image_features.cpp src/vision/image_segmentation.cpp
-          src/vision/image_segmentation_reference.cpp src/vision/overlay.cpp src/vision/frame_source.cpp
+          src/vision/overlay.cpp src/vision/frame_source.cpp
           src/vision/frame_recorder.cpp
   DEPS ris::features opencv_core opencv_imgproc
   PRIVATE_DEPS opencv_imgcodecs opencv_videoio fmt::fmt
@@ -168,7 +175,7 @@ endif()
 if(RIS_WITH_SPEECH)
   ris_add_component(speech
     SOURCES src/speech/audio.cpp src/speech/synthesizer.cpp src/speech/grammar.cpp src/speech/recognizer.cpp
-            src/speech/endpointer.cpp src/speech/audio_device.cpp
+            src/speech/endpointer.cpp src/speech/audio_device.cpp src/speech/utterances.cpp
     DEPS ris::core
     PRIVATE_DEPS ${RIS_SPEECH_LINK_LIBRARIES} fmt::fmt)
   target_include_directories(ris_speech PRIVATE ${RIS_SPEECH_INCLUDES})
@@ -212,6 +219,16 @@ endforeach()
 if(RIS_BUILD_APP)
   find_package(CLI11 REQUIRED)
   add_subdirectory(app)
+endif()
+
+if(RIS_BUILD_TESTS OR RIS_BUILD_BENCHMARKS)
+  # The straightforward implementations the tests compare the fast code against and the benchmarks measure it
+  # against (test/support/reference): linked by those only, never installed.
+  add_library(ris_reference STATIC test/support/reference/image_segmentation.cpp
+                                   test/support/reference/cloud_segmentation.cpp test/support/reference/dtw.cpp)
+  target_include_directories(ris_reference PUBLIC ${PROJECT_SOURCE_DIR}/test/support PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(ris_reference PUBLIC ris::vision ris::cloud ris::execution
+                        PRIVATE opencv_imgproc pcl_filters pcl_segmentation pcl_search pcl_kdtree ris_warnings)
 endif()
 
 if(RIS_BUILD_TESTS)

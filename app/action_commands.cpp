@@ -25,7 +25,7 @@ namespace ex = ris::execution;
 
 // Trajectories from JSON files ({"times": [...], "values": [[...], ...]}) or shown in the simulated world.
 std::vector<ex::FeatureTrajectory> repetitions(const std::vector<std::string>& files, const std::string& shown, int count,
-                                               std::uint64_t seed, const std::string& sensor, bool colour) {
+                                               std::uint64_t seed, const std::string& sensor, bool color) {
   if (files.empty() == shown.empty())
     throw InputError("give the repetitions either as JSON files or with --demonstrate ACTION, exactly one of them");
   std::vector<ex::FeatureTrajectory> out;
@@ -40,7 +40,7 @@ std::vector<ex::FeatureTrajectory> repetitions(const std::vector<std::string>& f
     ex::DemoParams p;
     p.seed = seed;
     p.sensor = ex::parse_sensor(sensor);
-    p.colour_feature = colour;
+    p.color_feature = color;
     out = ex::demonstrate(shown, count, p);
   }
   return out;
@@ -103,22 +103,12 @@ void register_action_commands(CLI::App& app) {
     const std::string sensor = t->demonstrate.empty() ? "" : t->sensor;
     if (t->demonstrate.empty() && teach->count("--sensor"))
       throw InputError("ris action teach: --sensor applies to --demonstrate");
-    if (exists && !lib.sensor().empty() && lib.sensor() != sensor)
-      throw InputError(fmt::format("ris action teach: the library '{}' was taught with the {} sensor, these repetitions {}",
-                                   t->library, lib.sensor(), sensor.empty() ? "come from files" : "with the " + sensor));
-    const bool colour = exists ? lib.features().size() == 4 : (t->features.empty() ? t->files.empty() : t->features.size() == 4);
-    const auto reps = repetitions(t->files, t->demonstrate, t->count, t->seed, t->sensor, colour);
-    if (!exists) {
-      std::vector<std::string> features = t->features;
-      if (features.empty()) {  // from the repetitions: x, y, z and, with a fourth column, the red chromaticity
-        features = {"x", "y", "z"};
-        if (reps.front().features() == 4) features.push_back("red");
-        if (reps.front().features() != Eigen::Index(features.size()))
-          throw InputError(fmt::format("ris action teach: the repetitions have {} features; name them with --features",
-                                       reps.front().features()));
-      }
-      lib = ex::ActionLibrary(features, sensor);
-    }
+    if (exists) lib.check_sensor(sensor, t->library);
+    const bool color = exists ? lib.has_color() : (t->features.empty() ? t->files.empty() : t->features.size() == 4);
+    const auto reps = repetitions(t->files, t->demonstrate, t->count, t->seed, t->sensor, color);
+    if (!exists)
+      lib = ex::ActionLibrary(t->features.empty() ? ex::ActionLibrary::default_features(reps.front().features()) : t->features,
+                              sensor);
     lib.teach(t->name, reps);
     lib.save(t->library);
     const auto& g = lib.get(t->name);
@@ -142,8 +132,9 @@ void register_action_commands(CLI::App& app) {
   recognize->callback([r, recognize] {
     if (r->files.size() > 1) throw InputError("ris action recognize: one demonstration at a time");
     const ex::ActionLibrary lib = ex::ActionLibrary::load(r->library);
-    if (!recognize->count("--sensor") && !lib.sensor().empty()) r->sensor = lib.sensor();  // watch as it was taught
-    const auto query = repetitions(r->files, r->demonstrate, 1, r->seed, r->sensor, lib.features().size() == 4).front();
+    // Watch as the library was taught, unless told otherwise.
+    const std::string sensor = lib.sensor_for(recognize->count("--sensor") ? std::optional(r->sensor) : std::nullopt, false);
+    const auto query = repetitions(r->files, r->demonstrate, 1, r->seed, sensor, lib.has_color()).front();
     ex::RecognizeParams p;
     p.dtw.mode = r->mode == "joint" ? ex::DtwMode::joint : ex::DtwMode::per_dimension;
     p.dtw.window = r->window;
@@ -179,26 +170,15 @@ void register_action_commands(CLI::App& app) {
   execute->callback([e, execute] {
     const ex::ActionLibrary lib = ex::ActionLibrary::load(e->library);
     // Measure what the library's actions measured: the box's centre (ground truth) or the face the camera sees.
-    if (!execute->count("--sensor") && lib.sensor() == "camera") e->sensor = "camera";
-    if (!lib.sensor().empty() && e->sensor != lib.sensor())
-      throw InputError(fmt::format("ris action execute: the library was taught with the {} sensor; execute with --sensor {}",
-                                   lib.sensor(), lib.sensor()));
-    ex::Generalization target = lib.get(e->name);
-    if (target.features() == 4) {  // executed on x, y, z; the colour is not the arm's to change
-      target = ex::Generalization(target.centres(), target.means().leftCols(3), target.mean_duration_s(), target.ends());
-    }
-    ex::ExecuteParams p;
-    p.optimizer = evolution::parse_optimizer(e->optimizer);
+    e->sensor = lib.sensor_for(execute->count("--sensor") ? std::optional(e->sensor) : std::nullopt, true);
+    const ex::Generalization target = lib.executable(e->name);
+    // The thesis' search from random genomes, or ris' around the IK seed (as the waxing experiment).
+    const evolution::Optimizer optimizer = evolution::parse_optimizer(e->optimizer);
+    ex::ExecuteParams p = e->from_random ? ex::ExecuteParams::from_random(optimizer) : ex::ExecuteParams::ik_seeded(optimizer);
     p.max_evaluations = e->evaluations;
     p.rollout.sensor = ex::parse_sensor(e->sensor);
     p.seed = e->seed;
     p.threads = e->threads;
-    if (e->from_random) {
-      p.seed_with_ik = false;
-      p.search_radius_rad = 0;
-    } else if (p.optimizer == evolution::Optimizer::cmaes) {
-      p.cmaes_sigma0 = 0.01;  // as the waxing experiment: small steps around a seed that is already close
-    }
     auto last = std::chrono::steady_clock::now();
     const auto res = ex::execute_action(target, ex::demonstration_box(), p, [&](const evolution::GenerationLog& g) {
       if (!e->json && std::chrono::steady_clock::now() - last > std::chrono::seconds(3)) {

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "ris/core/config.h"
 #include "ris/core/error.h"
 
 namespace ris::app {
@@ -57,15 +58,7 @@ void add_predict_options(CLI::App& cmd, PredictArgs& args) {
   cmd.add_option("--config", args.config_file, "JSON file with predictor parameters {\"enhanced\": {...}, ...}");
 }
 
-nlohmann::json read_json_file(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError("cannot read '" + path.string() + "'");
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError("'" + path.string() + "' is not valid JSON: " + e.what());
-  }
-}
+nlohmann::json read_json_file(const std::filesystem::path& path) { return config::read_json_file(path); }
 
 std::unique_ptr<inference::Predictor> make_predictor(const PredictArgs& args) {
   inference::PredictorConfig config;

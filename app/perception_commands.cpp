@@ -1,16 +1,15 @@
 // ris teach | recognize: grounding words on what is measured (given features or the object at the centre of an
 // image's gaze), and ranking a scene's objects (given or segmented in an image) by how well they fit words.
 #include <fmt/format.h>
-#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "common.h"
 #include "perception_commands.h"
 #include "ris/core/error.h"
 #include "ris/grounding/store.h"
 #include "ris/inference/recognition.h"
+#include "ris/inference/scene_io.h"
 #include "ris/vision/image_features.h"
 #include "ris/vision/overlay.h"
 #include "vision_options.h"
@@ -42,65 +41,6 @@ struct RecognizeCmd {
   std::string metric = "predictor";
   bool json = false;
 };
-
-// Scene: JSON [{"label", "features": [...], "position": [x, y, z]}] or CSV "label,<features...>[,x,y,z]".
-std::vector<inference::SceneObject> read_scene(const std::string& path, std::size_t n) {
-  std::vector<inference::SceneObject> scene;
-  const bool csv = path.size() >= 4 && path.substr(path.size() - 4) == ".csv";
-  if (!csv) {
-    const nlohmann::json j = read_json_file(path);
-    const nlohmann::json& arr = j.is_object() && j.contains("objects") ? j["objects"] : j;
-    if (!arr.is_array()) throw InputError("scene '" + path + "': expected a JSON array of objects");
-    for (std::size_t i = 0; i < arr.size(); ++i) {
-      const auto& o = arr[i];
-      inference::SceneObject s;
-      try {
-        s.label = o.value("label", fmt::format("object {}", i));
-        const auto f = o.at("features").get<std::vector<double>>();
-        s.features = Eigen::Map<const Eigen::VectorXd>(f.data(), static_cast<Eigen::Index>(f.size()));
-        if (o.contains("position")) {
-          const auto p = o["position"].get<std::vector<double>>();
-          if (p.size() != 3) throw InputError(fmt::format("scene '{}' object {}: position needs 3 values", path, i));
-          s.position = Eigen::Vector3d(p[0], p[1], p[2]);
-        }
-      } catch (const nlohmann::json::exception& e) {
-        throw InputError(fmt::format("scene '{}' object {}: {}", path, i, e.what()));
-      }
-      scene.push_back(std::move(s));
-    }
-    return scene;
-  }
-  std::ifstream in(path);
-  if (!in) throw InputError("cannot read scene '" + path + "'");
-  std::string line;
-  std::size_t line_no = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.empty() || line[0] == '#' || (line_no == 1 && line.rfind("label", 0) == 0)) continue;
-    std::stringstream ss(line);
-    std::string cell;
-    std::vector<std::string> cells;
-    while (std::getline(ss, cell, ',')) cells.push_back(cell);
-    if (cells.size() != n + 1 && cells.size() != n + 4) {
-      throw InputError(fmt::format("scene '{}' line {}: {} fields, expected label + {} features [+ x, y, z]", path,
-                                   line_no, cells.size(), n));
-    }
-    inference::SceneObject s;
-    s.label = cells[0];
-    std::vector<double> v;
-    for (std::size_t k = 1; k < cells.size(); ++k) {
-      try {
-        v.push_back(std::stod(cells[k]));
-      } catch (const std::exception&) {
-        throw InputError(fmt::format("scene '{}' line {}: field {} '{}' is not a number", path, line_no, k + 1, cells[k]));
-      }
-    }
-    s.features = Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(n));
-    if (v.size() == n + 3) s.position = Eigen::Vector3d(v[n], v[n + 1], v[n + 2]);
-    scene.push_back(std::move(s));
-  }
-  return scene;
-}
 
 }  // namespace
 
@@ -151,25 +91,10 @@ void register_perception_commands(CLI::App& app) {
       // Keep the store's image features of the object at the centre of the gaze.
       const vision::ImageObject& obj = seg->objects[*seg->gaze];
       const features::FeatureSchema full = vision::image_feature_schema(seg->width, seg->height);
-      const features::FeatureSchema& stored = store.cloud().schema();
-      std::vector<std::string> names = vision::image_feature_subset(stored);
-      if (stored.empty()) {
-        if (!a.feature_names.empty()) names = a.feature_names;
-        store.set_schema(full.select(names));
-      } else if (!a.feature_names.empty() && a.feature_names != names) {
-        std::string kept;
-        for (const auto& n : names) kept += (kept.empty() ? "" : ",") + n;
-        throw InputError("ris teach: --feature-names differs from the store's schema (" + kept +
-                         "); a store keeps one schema");
-      }
-      // The pixel ranges of the schema come from the image size it was declared with.
-      for (const auto& [name, extent] : {std::pair{"centroid_x", seg->width}, std::pair{"centroid_y", seg->height}}) {
-        const auto i = store.cloud().schema().index_of(name);
-        if (i && store.cloud().schema()[*i].hi != extent)
-          std::cerr << fmt::format("warning: '{}' is {} px along {}, the store's schema was declared for {} px; "
-                                   "pixel features of different image sizes are not comparable\n",
-                                   a.image, extent, name, store.cloud().schema()[*i].hi);
-      }
+      // The store's image features (all 23 for a new store, or --feature-names), at this image's size.
+      std::vector<std::string> names = vision::image_feature_subset(store.cloud().schema());
+      if (!a.feature_names.empty()) names = a.feature_names;
+      store.ensure_schema(full.select(names));
       f = full.select(obj.features, names);
       provenance.source = a.source == "cli" ? "vision:" + method : a.source;
       provenance.image_path = a.image_path.empty() ? a.image : a.image_path;
@@ -206,7 +131,7 @@ void register_perception_commands(CLI::App& app) {
       if (!flag.empty()) throw InputError("ris recognize: " + flag + " needs --image");
     }
     grounding::Store store(ra->store.db, {.create_if_missing = false, .read_only = true});
-    std::vector<inference::SceneObject> scene;
+    std::vector<features::SceneObject> scene;
     vision::Frame frame;
     vision::ImageSegmentation seg;
     if (!ra->image.empty()) {
@@ -214,9 +139,9 @@ void register_perception_commands(CLI::App& app) {
       frame.source = ra->image;
       load_geometry(ra->vision).apply(frame);
       seg = vision::ImageSegmenter(segmentation_params(ra->vision)).segment(frame);
-      scene = scene_from_image(seg, vision::image_feature_subset(store.cloud().schema()));
+      scene = vision::scene_objects(seg, vision::image_feature_subset(store.cloud().schema()));
     } else {
-      scene = read_scene(ra->scene, store.cloud().dimension());
+      scene = inference::read_scene(ra->scene, store.cloud().dimension());
     }
     auto predictor = make_predictor(ra->predict);
     const inference::Prediction p = predictor->predict(store.cloud(), ra->words);

@@ -18,7 +18,7 @@
 #include "ris/robot/sim_robot.h"
 #include "ris/speech/audio.h"
 #include "ris/speech/audio_device.h"
-#include "ris/speech/endpointer.h"
+#include "ris/speech/utterances.h"
 #include "ris/vision/image_features.h"
 
 namespace ris::app {
@@ -284,34 +284,20 @@ void register_listen(CLI::App& app) {
       utterance(audio, w);
     }
     if (!l->raw.empty() || l->use_mic) {
-      speech::Endpointer endpointer(l->rate);
       std::ifstream file;
       if (!mic && l->raw != "-") {
         file.open(l->raw, std::ios::binary);
         if (!file) throw InputError(fmt::format("--raw '{}' cannot be read", l->raw));
       }
-      std::istream& in = l->raw == "-" ? std::cin : file;
-      const std::size_t chunk = std::size_t(l->rate) / 10;  // 0.1 s
-      std::vector<std::int16_t> samples;
-      std::size_t read = 0;
-      int count = 0;
+      const speech::SampleSource source =
+          mic ? speech::microphone_source(*mic, l->seconds) : speech::pcm_source(l->raw == "-" ? std::cin : file);
       if (mic) std::cout << "listening... (Ctrl-C ends)\n" << std::flush;
-      while (true) {
-        samples.clear();
-        if (mic) {
-          if (l->seconds > 0 && double(read) / l->rate >= l->seconds) break;
-          mic->read(chunk, samples);
-        } else {
-          samples.resize(chunk);
-          in.read(reinterpret_cast<char*>(samples.data()), std::streamsize(chunk * sizeof(std::int16_t)));
-          samples.resize(std::size_t(in.gcount()) / sizeof(std::int16_t));
-        }
-        if (samples.empty()) break;
-        read += samples.size();
-        for (const auto& u : endpointer.feed(samples.data(), samples.size()))
-          utterance(u, fmt::format("utterance {} (ends at {:.1f} s)", ++count, double(read) / l->rate));
-      }
-      if (auto u = endpointer.finish()) utterance(*u, fmt::format("utterance {} (at the end)", ++count));
+      int count = 0;
+      speech::utterances(source, l->rate, [&](const speech::Utterance& u) {
+        ++count;
+        utterance(u.audio, u.at_end ? fmt::format("utterance {} (at the end)", count)
+                                    : fmt::format("utterance {} (ends at {:.1f} s)", count, u.end_s));
+      });
       if (count == 0) std::cout << "no speech found in the stream\n";
     }
     if (s.recording) std::cout << fmt::format("the session's motions: {}\n", s.recording->summary(a->record).substr(2));

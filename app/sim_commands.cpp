@@ -160,11 +160,8 @@ void register_teach(CLI::App& sim) {
     const auto objects = scene.objects();
     const features::FeatureSchema full = vision::image_feature_schema(scene.image_width, scene.image_height);
     grounding::Store store(a->store.db);
-    if (store.cloud().schema().empty()) store.set_schema(full);
     const std::vector<std::string> names = vision::image_feature_subset(store.cloud().schema());
-    if (!(full.select(names) == store.cloud().schema()))
-      throw InputError(fmt::format("ris sim teach: the store '{}' holds image features of another image size than the "
-                                   "camera's {}x{}; use another --db", a->store.db, scene.image_width, scene.image_height));
+    store.ensure_schema(full.select(names));  // the camera's image size
     nlohmann::json taught = nlohmann::json::array();
     for (std::size_t i = 0; i < seen.seg.objects.size(); ++i) {
       if (seen.truth[i].empty()) {

@@ -162,18 +162,5 @@ FrameGeometry load_geometry(const VisionArgs& a) {
   return g;
 }
 
-std::vector<inference::SceneObject> scene_from_image(const vision::ImageSegmentation& seg,
-                                                     const std::vector<std::string>& names) {
-  const features::FeatureSchema full = vision::image_feature_schema(std::max(1, seg.width), std::max(1, seg.height));
-  std::vector<inference::SceneObject> scene;
-  for (std::size_t k = 0; k < seg.objects.size(); ++k) {
-    inference::SceneObject s;
-    s.label = fmt::format("#{}", k);
-    s.features = full.select(seg.objects[k].features, names);
-    s.position = seg.objects[k].robot;  // robot frame only: recognition reports positions the arm can use
-    scene.push_back(std::move(s));
-  }
-  return scene;
-}
 
 }  // namespace ris::app

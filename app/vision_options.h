@@ -53,8 +53,4 @@ struct FrameGeometry {
 /// without --depth and --intrinsics (it could not be used).
 FrameGeometry load_geometry(const VisionArgs& args);
 
-/// The objects of a segmented frame as recognition candidates, in the store's feature subset.
-std::vector<inference::SceneObject> scene_from_image(const vision::ImageSegmentation& seg,
-                                                     const std::vector<std::string>& names);
-
 }  // namespace ris::app

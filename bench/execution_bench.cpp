@@ -8,6 +8,7 @@
 #include <random>
 
 #include "ratio_main.h"
+#include "reference/reference.h"
 #include "ris/execution/demonstrations.h"
 #include "ris/execution/dtw.h"
 #include "ris/execution/execution.h"

@@ -102,7 +102,7 @@ void BM_Recognize20(benchmark::State& state) {
   const inference::Prediction pred = p->predict(cloud, query_of(3));
   std::mt19937_64 rng(2);
   std::uniform_real_distribution<double> u(0, 1);
-  std::vector<inference::SceneObject> scene;
+  std::vector<features::SceneObject> scene;
   for (int i = 0; i < 20; ++i) scene.push_back({"o", Eigen::VectorXd::NullaryExpr(22, [&] { return u(rng); }), {}});
   for (auto _ : state) benchmark::DoNotOptimize(inference::recognize(pred, cloud.schema(), scene));
 }

@@ -10,6 +10,7 @@
 
 #include "ratio_main.h"
 
+#include "reference/reference.h"
 #include "ris/cloud/segmentation.h"
 #include "ris/cloud/synthetic_tabletop.h"
 

@@ -8,6 +8,7 @@
 #include <opencv2/core/utility.hpp>
 
 #include "ratio_main.h"
+#include "reference/reference.h"
 #include "ris/vision/image_segmentation.h"
 #include "support/synthetic_images.h"
 

@@ -9,7 +9,7 @@ function(ris_add_test name)
 endfunction()
 
 ris_add_test(test_core
-  SOURCES core/seed_test.cpp
+  SOURCES core/seed_test.cpp core/config_test.cpp
   DEPS ris::core)
 
 ris_add_test(test_features
@@ -17,20 +17,21 @@ ris_add_test(test_features
   DEPS ris::features)
 
 ris_add_test(test_grounding
-  SOURCES grounding/semantic_point_cloud_test.cpp grounding/store_test.cpp
+  SOURCES grounding/semantic_point_cloud_test.cpp grounding/store_test.cpp grounding/csv_test.cpp
           grounding/exchange_test.cpp
   DEPS ris::grounding SQLite::SQLite3)
 
 ris_add_test(test_vision
-  SOURCES vision/image_segmentation_test.cpp vision/real_images_test.cpp vision/frame_source_test.cpp
-  DEPS ris::vision opencv_imgcodecs opencv_videoio GTest::gmock)
+  SOURCES vision/image_segmentation_test.cpp vision/image_features_test.cpp vision/color_test.cpp vision/real_images_test.cpp vision/frame_source_test.cpp
+          vision/camera_test.cpp
+  DEPS ris::vision ris_reference opencv_imgcodecs opencv_videoio GTest::gmock)
 
 ris_add_test(test_cloud
-  SOURCES cloud/segmentation_test.cpp
-  DEPS ris::cloud pcl_io opencv_imgcodecs GTest::gmock)
+  SOURCES cloud/segmentation_test.cpp cloud/features_test.cpp cloud/io_test.cpp cloud/synthetic_tabletop_test.cpp
+  DEPS ris::cloud ris_reference pcl_io opencv_imgcodecs GTest::gmock)
 
 ris_add_test(test_sim
-  SOURCES sim/tabletop_test.cpp sim/arm_test.cpp sim/world_test.cpp
+  SOURCES sim/tabletop_scene_test.cpp sim/arm_test.cpp sim/world_test.cpp sim/trajectory_test.cpp
   DEPS ris::sim ris::cloud)
 
 ris_add_test(test_evolution
@@ -38,28 +39,30 @@ ris_add_test(test_evolution
   DEPS ris::evolution)
 
 ris_add_test(test_reconstruction
-  SOURCES reconstruction/reconstruction_test.cpp reconstruction/imagine_test.cpp
+  SOURCES reconstruction/reconstruction_test.cpp reconstruction/imagine_test.cpp reconstruction/shape_problem_test.cpp
   DEPS ris::reconstruction ris::inference)
 
 ris_add_test(test_inference
   SOURCES inference/word_model_test.cpp inference/affine_test.cpp inference/clustering_test.cpp
           inference/basic_predictor_test.cpp inference/enhanced_predictor_test.cpp
           inference/contextual_gaussian_predictor_test.cpp inference/recognition_test.cpp
-          inference/predictor_factory_test.cpp
+          inference/predictor_factory_test.cpp inference/scene_io_test.cpp
   DEPS ris::inference GTest::gmock)
 
 ris_add_test(test_dialogue
   SOURCES dialogue/state_machine_test.cpp dialogue/voice_test.cpp
   DEPS ris::dialogue)
 ris_add_test(test_robot
-  SOURCES robot/sim_robot_test.cpp
+  SOURCES robot/sim_robot_test.cpp robot/arm_drawing_test.cpp
   DEPS ris::robot)
 ris_add_test(test_speech
-  SOURCES speech/speech_test.cpp
+  SOURCES speech/audio_test.cpp speech/audio_device_test.cpp speech/endpointer_test.cpp speech/grammar_test.cpp
+          speech/recognizer_test.cpp speech/synthesizer_test.cpp speech/utterances_test.cpp
   DEPS ris::speech ris::grounding)
 ris_add_test(test_execution
-  SOURCES execution/cgda_math_test.cpp execution/execution_test.cpp
-  DEPS ris::execution)
+  SOURCES execution/execution_test.cpp execution/action_library_test.cpp
+          execution/demonstrations_test.cpp execution/dtw_test.cpp execution/generalization_test.cpp
+  DEPS ris::execution ris_reference)
 ris_add_test(test_experiments
   SOURCES experiments/spatial_test.cpp experiments/drawing_test.cpp experiments/robot_drawing_test.cpp
           experiments/spatial3d_test.cpp experiments/waxing_test.cpp experiments/token_test_test.cpp
@@ -78,3 +81,9 @@ add_test(NAME install.downstream_find_package
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DWORK_DIR=${PROJECT_BINARY_DIR}/install_test -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 set_tests_properties(install.downstream_find_package PROPERTIES LABELS install TIMEOUT 1200)
+
+# The components' dependencies go along the data flow (cmake/architecture.cmake).
+add_test(NAME architecture.layering
+         COMMAND ${CMAKE_COMMAND} -DCOMPONENTS=${PROJECT_BINARY_DIR}/risComponents.cmake
+                 -P ${PROJECT_SOURCE_DIR}/cmake/architecture.cmake)
+set_tests_properties(architecture.layering PROPERTIES LABELS unit)

@@ -28,7 +28,7 @@ int main() {
   // Recognition: which object of a scene is the bottom right one?
   auto predictor = inference::make_predictor("contextual");
   const inference::Prediction p = predictor->predict(cloud, {"bottom", "right"});
-  const std::vector<inference::SceneObject> scene{{"cup", Eigen::Vector2d(20, 80), std::nullopt},
+  const std::vector<features::SceneObject> scene{{"cup", Eigen::Vector2d(20, 80), std::nullopt},
                                                   {"pen", Eigen::Vector2d(82, 18), Eigen::Vector3d(0.4, -0.2, 0.0)}};
   const inference::Ranking r = inference::recognize(p, cloud.schema(), scene);
   std::cout << "the bottom right object is the " << scene[r.matches.front().index].label << "\n";

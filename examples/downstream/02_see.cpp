@@ -16,10 +16,10 @@
 
 namespace {
 // A 320×240 frame: a filled circle or square of `size` px at the centre, in BGR `colour`, on a white table.
-cv::Mat frame_with(bool round, int size, const cv::Scalar& colour) {
+cv::Mat frame_with(bool round, int size, const cv::Scalar& color) {
   cv::Mat img(240, 320, CV_8UC3, cv::Scalar(235, 235, 235));
-  if (round) cv::circle(img, {160, 120}, size / 2, colour, cv::FILLED);
-  else cv::rectangle(img, cv::Rect(160 - size / 2, 120 - size / 2, size, size), colour, cv::FILLED);
+  if (round) cv::circle(img, {160, 120}, size / 2, color, cv::FILLED);
+  else cv::rectangle(img, cv::Rect(160 - size / 2, 120 - size / 2, size, size), color, cv::FILLED);
   return img;
 }
 }  // namespace
@@ -64,7 +64,7 @@ int main() {
   cv::circle(scene, {230, 180}, 40, blue, cv::FILLED);
   cv::circle(scene, {80, 180}, 40, red, cv::FILLED);
   const vision::ImageSegmentation seen = segmenter.segment(scene);
-  std::vector<inference::SceneObject> objects;
+  std::vector<features::SceneObject> objects;
   for (const auto& o : seen.objects)
     objects.push_back({"object", full.select(o.features, names), std::nullopt});
   auto predictor = inference::make_predictor("contextual");

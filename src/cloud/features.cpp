@@ -1,4 +1,5 @@
 #include "ris/cloud/features.h"
+#include "ris/features/names.h"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -12,9 +13,11 @@
 
 namespace ris::cloud {
 
+namespace fn = features::name;
+
 features::FeatureSchema cloud_feature_schema() {
   std::vector<features::FeatureDef> defs = {
-      {"centroid_x", "m", -2.0, 2.0, false}, {"centroid_y", "m", -1.5, 1.5, false},
+      {fn::centroid_x, "m", -2.0, 2.0, false}, {fn::centroid_y, "m", -1.5, 1.5, false},
       {"centroid_z", "m", 0.0, 4.0, false},  {"axis_max", "m", 0.0, 1.0, false},
       {"axis_mid", "m", 0.0, 1.0, false},    {"axis_min", "m", 0.0, 1.0, false},
       {"volume", "m^3", 0.0, 0.05, false},
@@ -30,7 +33,7 @@ CloudFeatures compute_cloud_features(const pcl::PointCloud<pcl::PointXYZRGB>& cl
   const auto n_points = static_cast<pcl::index_t>(cloud.size());
 
   // Mean and colour statistics in one pass; the covariance about the mean in a second (numerically stable).
-  vision::ColorAccumulator colour(hue);
+  vision::ColorAccumulator color(hue);
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (const pcl::index_t i : indices) {
     if (i < 0 || i >= n_points) {
@@ -42,7 +45,7 @@ CloudFeatures compute_cloud_features(const pcl::PointCloud<pcl::PointXYZRGB>& cl
       throw InputError("compute_cloud_features: point " + std::to_string(i) + " is not finite");
     }
     sum += Eigen::Vector3d(p.x, p.y, p.z);
-    colour.add(p.r, p.g, p.b);
+    color.add(p.r, p.g, p.b);
   }
   const double n = static_cast<double>(indices.size());
   CloudFeatures out;
@@ -89,7 +92,7 @@ CloudFeatures compute_cloud_features(const pcl::PointCloud<pcl::PointXYZRGB>& cl
   out.features.head<3>() = out.centroid;
   out.features.segment<3>(kCloudAxisMax) = out.box.extents;
   out.features[kCloudVolume] = out.box.volume();
-  const vision::ColorFeatures c = colour.finish();
+  const vision::ColorFeatures c = color.finish();
   for (std::size_t k = 0; k < c.size(); ++k) out.features[kCloudColorFirst + static_cast<Eigen::Index>(k)] = c[k];
   return out;
 }

@@ -23,6 +23,8 @@
 #include <pcl/surface/gp3.h>
 
 #include "ris/core/error.h"
+#include "ris/core/seed.h"
+#include "segmentation_detail.h"
 
 namespace ris::cloud {
 
@@ -32,8 +34,9 @@ namespace ris::cloud {
 
 namespace {
 
-[[noreturn]] void bad_field(const std::string& field, const std::string& value, const std::string& expected) {
-  throw InputError("CloudSegmentationParams." + field + " = " + value + ": expected " + expected);
+// "cloud_segmentation.<field>: expected <expected>, got <value>", the format of the JSON reader's messages.
+[[noreturn]] void out_of_range(const char* field, const std::string& value, const std::string& expected) {
+  config::fail(std::string("cloud_segmentation.") + field, expected, value);
 }
 
 // The shortest text that reads back as `v` ("nan", "inf", "-inf" for the non-finite values).
@@ -47,137 +50,55 @@ std::string num(double v) {
 
 void CloudSegmentationParams::validate() const {
   if (!(std::isfinite(voxel_leaf_m) && voxel_leaf_m >= 0.0)) {
-    bad_field("voxel_leaf_m", num(voxel_leaf_m), "a finite size >= 0 m (0 disables the voxel grid)");
+    out_of_range("voxel_leaf_m", num(voxel_leaf_m), "a finite size >= 0 m (0 disables the voxel grid)");
   }
   if (!(std::isfinite(plane_distance_m) && plane_distance_m > 0.0)) {
-    bad_field("plane_distance_m", num(plane_distance_m), "a finite distance > 0 m");
+    out_of_range("plane_distance_m", num(plane_distance_m), "a finite distance > 0 m");
   }
-  if (plane_max_iterations < 1) bad_field("plane_max_iterations", std::to_string(plane_max_iterations), ">= 1");
+  if (plane_max_iterations < 1) out_of_range("plane_max_iterations", std::to_string(plane_max_iterations), ">= 1");
   if (!(plane_probability > 0.0 && plane_probability < 1.0)) {
-    bad_field("plane_probability", num(plane_probability), "a probability in (0, 1)");
+    out_of_range("plane_probability", num(plane_probability), "a probability in (0, 1)");
   }
   if (!(min_plane_fraction >= 0.0 && min_plane_fraction <= 1.0)) {
-    bad_field("min_plane_fraction", num(min_plane_fraction), "a fraction in [0, 1]");
+    out_of_range("min_plane_fraction", num(min_plane_fraction), "a fraction in [0, 1]");
   }
-  if (min_plane_points < 3) bad_field("min_plane_points", std::to_string(min_plane_points), ">= 3 points");
-  if (max_planes < 0) bad_field("max_planes", std::to_string(max_planes), ">= 0");
+  if (min_plane_points < 3) out_of_range("min_plane_points", std::to_string(min_plane_points), ">= 3 points");
+  if (max_planes < 0) out_of_range("max_planes", std::to_string(max_planes), ">= 0");
   if (!(std::isfinite(resolution_m) && resolution_m >= 0.0)) {
-    bad_field("resolution_m", num(resolution_m), "a finite resolution >= 0 m (0 estimates it)");
+    out_of_range("resolution_m", num(resolution_m), "a finite resolution >= 0 m (0 estimates it)");
   }
   if (!(std::isfinite(cluster_tolerance) && cluster_tolerance > 0.0)) {
-    bad_field("cluster_tolerance", num(cluster_tolerance), "a finite multiple of the resolution > 0");
+    out_of_range("cluster_tolerance", num(cluster_tolerance), "a finite multiple of the resolution > 0");
   }
-  if (min_cluster_points < 1) bad_field("min_cluster_points", std::to_string(min_cluster_points), ">= 1 point");
+  if (min_cluster_points < 1) out_of_range("min_cluster_points", std::to_string(min_cluster_points), ">= 1 point");
   if (max_cluster_points < min_cluster_points) {
-    bad_field("max_cluster_points", std::to_string(max_cluster_points),
-              ">= min_cluster_points (" + std::to_string(min_cluster_points) + ")");
+    out_of_range("max_cluster_points", std::to_string(max_cluster_points),
+                 ">= min_cluster_points (" + std::to_string(min_cluster_points) + ")");
   }
   if (!(std::isfinite(mesh_radius) && mesh_radius > 0.0)) {
-    bad_field("mesh_radius", num(mesh_radius), "a finite multiple of the resolution > 0");
+    out_of_range("mesh_radius", num(mesh_radius), "a finite multiple of the resolution > 0");
   }
-  if (!(std::isfinite(mesh_mu) && mesh_mu > 0.0)) bad_field("mesh_mu", num(mesh_mu), "a finite value > 0");
-  if (mesh_max_neighbours < 3) bad_field("mesh_max_neighbours", std::to_string(mesh_max_neighbours), ">= 3");
+  if (!(std::isfinite(mesh_mu) && mesh_mu > 0.0)) out_of_range("mesh_mu", num(mesh_mu), "a finite value > 0");
+  if (mesh_max_neighbours < 3) out_of_range("mesh_max_neighbours", std::to_string(mesh_max_neighbours), ">= 3");
   if (mesh_normal_neighbours < 3) {
-    bad_field("mesh_normal_neighbours", std::to_string(mesh_normal_neighbours), ">= 3");
+    out_of_range("mesh_normal_neighbours", std::to_string(mesh_normal_neighbours), ">= 3");
   }
-}
-
-nlohmann::json CloudSegmentationParams::to_json() const {
-  return {{"voxel_leaf_m", voxel_leaf_m},
-          {"plane_distance_m", plane_distance_m},
-          {"plane_max_iterations", plane_max_iterations},
-          {"plane_probability", plane_probability},
-          {"min_plane_fraction", min_plane_fraction},
-          {"min_plane_points", min_plane_points},
-          {"max_planes", max_planes},
-          {"resolution_m", resolution_m},
-          {"cluster_tolerance", cluster_tolerance},
-          {"min_cluster_points", min_cluster_points},
-          {"max_cluster_points", max_cluster_points},
-          {"mesh", mesh},
-          {"mesh_radius", mesh_radius},
-          {"mesh_mu", mesh_mu},
-          {"mesh_max_neighbours", mesh_max_neighbours},
-          {"mesh_normal_neighbours", mesh_normal_neighbours},
-          {"hue_statistics", ris::vision::to_string(hue_statistics)},
-          {"seed", seed}};
-}
-
-CloudSegmentationParams CloudSegmentationParams::from_json(const nlohmann::json& j) {
-  if (!j.is_object()) throw InputError("CloudSegmentationParams: expected a JSON object, got " + j.dump());
-  CloudSegmentationParams p;
-  const auto type_error = [](const std::string& key, const nlohmann::json& v, const char* expected) {
-    bad_field(key, v.dump(), expected);
-  };
-  const auto get_double = [&](const std::string& key, const nlohmann::json& v, double& out) {
-    if (!v.is_number()) type_error(key, v, "a number");
-    out = v.get<double>();
-  };
-  const auto get_int = [&](const std::string& key, const nlohmann::json& v, int& out) {
-    if (!v.is_number_integer()) type_error(key, v, "an integer");
-    const auto x = v.get<std::int64_t>();
-    if (x < std::numeric_limits<int>::min() || x > std::numeric_limits<int>::max()) type_error(key, v, "a 32-bit integer");
-    out = static_cast<int>(x);
-  };
-  for (const auto& [key, v] : j.items()) {
-    if (key == "voxel_leaf_m") get_double(key, v, p.voxel_leaf_m);
-    else if (key == "plane_distance_m") get_double(key, v, p.plane_distance_m);
-    else if (key == "plane_max_iterations") get_int(key, v, p.plane_max_iterations);
-    else if (key == "plane_probability") get_double(key, v, p.plane_probability);
-    else if (key == "min_plane_fraction") get_double(key, v, p.min_plane_fraction);
-    else if (key == "min_plane_points") get_int(key, v, p.min_plane_points);
-    else if (key == "max_planes") get_int(key, v, p.max_planes);
-    else if (key == "resolution_m") get_double(key, v, p.resolution_m);
-    else if (key == "cluster_tolerance") get_double(key, v, p.cluster_tolerance);
-    else if (key == "min_cluster_points") get_int(key, v, p.min_cluster_points);
-    else if (key == "max_cluster_points") get_int(key, v, p.max_cluster_points);
-    else if (key == "mesh") {
-      if (!v.is_boolean()) type_error(key, v, "true or false");
-      p.mesh = v.get<bool>();
-    } else if (key == "mesh_radius") get_double(key, v, p.mesh_radius);
-    else if (key == "mesh_mu") get_double(key, v, p.mesh_mu);
-    else if (key == "mesh_max_neighbours") get_int(key, v, p.mesh_max_neighbours);
-    else if (key == "mesh_normal_neighbours") get_int(key, v, p.mesh_normal_neighbours);
-    else if (key == "hue_statistics") {
-      if (!v.is_string()) type_error(key, v, "\"circular\" or \"linear\"");
-      p.hue_statistics = vision::parse_hue_statistics(v.get<std::string>());
-    } else if (key == "seed") {
-      if (!v.is_number_unsigned()) type_error(key, v, "an integer >= 0");
-      p.seed = v.get<std::uint64_t>();
-    } else {
-      throw InputError("CloudSegmentationParams: unknown field \"" + key + "\"");
-    }
-  }
-  p.validate();
-  return p;
 }
 
 // ---------------------------------------------------------------------------------------------------------------
 // Stages shared by both pipelines
 // ---------------------------------------------------------------------------------------------------------------
 
-namespace {
+namespace detail {
 
 using Point = pcl::PointXYZRGB;
 
 bool finite_xyz(const Point& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
 
-// The plane model of PCL with its generator reseeded per frame and plane. PCL 1.13 seeds its sample consensus
-// generators with a constant (12345) and offers no setter; rng_alg_ is the protected boost::mt19937 behind the
-// sample draws.
-class SeededPlaneModel : public pcl::SampleConsensusModelPlane<Point> {
- public:
-  using Ptr = std::shared_ptr<SeededPlaneModel>;
-  explicit SeededPlaneModel(const ColorCloud::ConstPtr& cloud) : pcl::SampleConsensusModelPlane<Point>(cloud) {}
-  void reseed(std::uint32_t seed) { rng_alg_.seed(seed); }
-};
 
-// SplitMix64: a well-mixed 32-bit seed for plane `plane` of a frame segmented with `seed`.
+// A well-mixed 32-bit seed for plane `plane` of a frame segmented with `seed`.
 std::uint32_t plane_seed(std::uint64_t seed, int plane) {
-  std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (static_cast<std::uint64_t>(plane) + 1);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return static_cast<std::uint32_t>((z ^ (z >> 31)) >> 32);
+  return static_cast<std::uint32_t>(derive_seed(seed, static_cast<std::uint64_t>(plane)) >> 32);
 }
 
 // One RANSAC plane among the `model`'s current indices: the best sample's model refined by least squares on
@@ -388,7 +309,9 @@ struct VoxelFrame {
   }
 };
 
-}  // namespace
+}  // namespace detail
+
+using namespace detail;
 
 // ---------------------------------------------------------------------------------------------------------------
 // The reusing pipeline
@@ -640,133 +563,5 @@ void CloudSegmenter::segment(const ColorCloud& cloud, CloudSegmentation& out,
   finish_objects(out);
 }
 
-// ---------------------------------------------------------------------------------------------------------------
-// The straightforward pipeline
-// ---------------------------------------------------------------------------------------------------------------
-
-CloudSegmentation segment_cloud_naive(const ColorCloud& cloud, const CloudSegmentationParams& params,
-                                      const std::optional<vision::PinholeIntrinsics>& intrinsics) {
-  params.validate();
-  CloudSegmentation out;
-  reset(out, cloud.size());
-
-  // NaN removal: a copy of the finite points and their input indices.
-  auto finite = std::make_shared<ColorCloud>();
-  pcl::Indices finite_index;
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    if (finite_xyz(cloud[i])) {
-      finite->push_back(cloud[i]);
-      finite_index.push_back(static_cast<pcl::index_t>(i));
-    }
-  }
-  out.finite_points = finite->size();
-
-  // Voxel grid (pcl::VoxelGrid), keeping the leaf layout to find each finite point's voxel.
-  auto voxels = std::make_shared<ColorCloud>();
-  std::vector<int> point_voxel(finite->size());
-  bool downsampled = false;
-  if (params.voxel_leaf_m > 0.0 && !finite->empty()) {
-    Eigen::Vector4f lo, hi;
-    pcl::getMinMax3D(*finite, lo, hi);
-    check_voxel_count(params.voxel_leaf_m, lo.head<3>(), hi.head<3>());
-    pcl::VoxelGrid<Point> grid;
-    grid.setInputCloud(finite);
-    const auto leaf = static_cast<float>(params.voxel_leaf_m);
-    grid.setLeafSize(leaf, leaf, leaf);
-    grid.setSaveLeafLayout(true);
-    grid.filter(*voxels);
-    for (std::size_t k = 0; k < finite->size(); ++k) point_voxel[k] = grid.getCentroidIndex((*finite)[k]);
-    downsampled = true;
-  } else {
-    *voxels = *finite;
-  }
-  if (!downsampled) std::iota(point_voxel.begin(), point_voxel.end(), 0);
-  out.voxel_points = voxels->size();
-  out.resolution_m = resolution_for(cloud, out.finite_points, params, intrinsics);
-  out.cluster_tolerance_m = params.cluster_tolerance * out.resolution_m;
-
-  // Background planes: a fresh model per plane, and a copy of the rest of the cloud after each.
-  ColorCloud::Ptr rest = voxels;
-  std::vector<int> rest_voxel(voxels->size());  // voxel of each point of `rest`
-  std::iota(rest_voxel.begin(), rest_voxel.end(), 0);
-  for (int plane = 0; plane < params.max_planes && rest->size() >= static_cast<std::size_t>(params.min_plane_points);
-       ++plane) {
-    auto model = std::make_shared<SeededPlaneModel>(rest);
-    pcl::RandomSampleConsensus<Point> ransac(model);
-    Eigen::VectorXf coefficients;
-    auto inliers = std::make_shared<pcl::Indices>();
-    if (!fit_plane(model, ransac, params, plane, coefficients, *inliers)) break;
-    if (!dominant(inliers->size(), rest->size(), params)) break;
-    out.planes.push_back(removed_plane(coefficients, inliers->size()));
-    auto next = std::make_shared<ColorCloud>();
-    pcl::ExtractIndices<Point> extract;
-    extract.setInputCloud(rest);
-    extract.setIndices(inliers);
-    extract.setNegative(true);
-    extract.filter(*next);
-    std::vector<int> next_voxel;
-    std::vector<bool> is_inlier(rest->size(), false);
-    for (const pcl::index_t i : *inliers) is_inlier[static_cast<std::size_t>(i)] = true;
-    for (std::size_t i = 0; i < rest->size(); ++i) {
-      if (!is_inlier[i]) next_voxel.push_back(rest_voxel[i]);
-    }
-    rest = next;
-    rest_voxel = next_voxel;
-  }
-  out.remaining_points = rest->size();
-
-  // Euclidean clustering of the rest.
-  std::vector<pcl::PointIndices> clusters;
-  if (!rest->empty()) {
-    pcl::EuclideanClusterExtraction<Point> extraction;
-    extraction.setClusterTolerance(out.cluster_tolerance_m);
-    extraction.setMinClusterSize(params.min_cluster_points);
-    extraction.setMaxClusterSize(params.max_cluster_points);
-    extraction.setSearchMethod(std::make_shared<pcl::search::KdTree<Point>>());
-    extraction.setInputCloud(rest);
-    extraction.extract(clusters);
-  }
-
-  // Each cluster's voxels, then its input points.
-  std::vector<int> voxel_cluster(voxels->size(), -1);
-  std::vector<pcl::Indices> cluster_voxels(clusters.size());
-  for (std::size_t c = 0; c < clusters.size(); ++c) {
-    for (const pcl::index_t i : clusters[c].indices) {
-      const int v = rest_voxel[static_cast<std::size_t>(i)];
-      voxel_cluster[static_cast<std::size_t>(v)] = static_cast<int>(c);
-      cluster_voxels[c].push_back(v);
-    }
-  }
-  std::vector<pcl::Indices> object_points(clusters.size());
-  for (std::size_t k = 0; k < finite->size(); ++k) {
-    const int c = voxel_cluster[static_cast<std::size_t>(point_voxel[k])];
-    if (c >= 0 && !on_removed_plane((*finite)[k], out.planes, params.plane_distance_m)) {
-      object_points[static_cast<std::size_t>(c)].push_back(finite_index[k]);
-    }
-  }
-  for (std::size_t c = 0; c < clusters.size(); ++c) {
-    if (object_points[c].empty()) continue;
-    // A copy of the object's points, measured on its own.
-    ColorCloud object_cloud;
-    pcl::copyPointCloud(cloud, object_points[c], object_cloud);
-    pcl::Indices all(object_cloud.size());
-    std::iota(all.begin(), all.end(), 0);
-    CloudFeatures f = compute_cloud_features(object_cloud, all, params.hue_statistics);
-    CloudObject obj;
-    obj.features = std::move(f.features);
-    obj.centroid = f.centroid;
-    obj.box = f.box;
-    obj.voxels = cluster_voxels[c].size();
-    obj.indices = object_points[c];
-    obj.points = obj.indices.size();
-    if (params.mesh) {
-      std::sort(cluster_voxels[c].begin(), cluster_voxels[c].end());
-      obj.mesh = build_mesh(*voxels, cluster_voxels[c], params, out.resolution_m);
-    }
-    out.objects.push_back(std::move(obj));
-  }
-  finish_objects(out);
-  return out;
-}
 
 }  // namespace ris::cloud

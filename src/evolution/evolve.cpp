@@ -12,13 +12,9 @@
 
 namespace ris::evolution {
 
-Optimizer parse_optimizer(const std::string& name) {
-  if (name == "ga") return Optimizer::thesis_ga;
-  if (name == "cmaes") return Optimizer::cmaes;
-  throw InputError("unknown optimizer '" + name + "': expected ga (the thesis' steady-state GA) or cmaes");
-}
+Optimizer parse_optimizer(const std::string& name) { return kOptimizers.parse(name, "optimizer"); }
 
-std::string to_string(Optimizer o) { return o == Optimizer::thesis_ga ? "ga" : "cmaes"; }
+std::string to_string(Optimizer o) { return kOptimizers.name(o); }
 
 void EvolveParams::validate() const {
   ga.validate();

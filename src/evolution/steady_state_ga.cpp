@@ -4,10 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <numeric>
 #include <random>
-#include <set>
 #include <stdexcept>
 
 #include "ris/core/error.h"
@@ -30,57 +28,6 @@ void SteadyStateGAParams::validate() const {
     throw InputError(fmt::format("steady-state GA: min_improvement = {} must be >= 0", min_improvement));
   if (target_fitness && !std::isfinite(*target_fitness))
     throw InputError(fmt::format("steady-state GA: target_fitness = {} must be finite", *target_fitness));
-}
-
-nlohmann::json SteadyStateGAParams::to_json() const {
-  nlohmann::json j = {{"tournament", tournament},
-                      {"mutation_probability", mutation_probability},
-                      {"mutation_sigma", mutation_sigma},
-                      {"crossover", crossover == Crossover::blend ? "blend" : "uniform"},
-                      {"blend_alpha", blend_alpha},
-                      {"stall_generations", stall_generations},
-                      {"max_generations", max_generations},
-                      {"min_improvement", min_improvement},
-                      {"seed", seed}};
-  j["target_fitness"] = target_fitness ? nlohmann::json(*target_fitness) : nlohmann::json(nullptr);
-  return j;
-}
-
-SteadyStateGAParams SteadyStateGAParams::from_json(const nlohmann::json& j) {
-  if (!j.is_object()) throw InputError("steady-state GA parameters: expected a JSON object, got " + j.dump());
-  SteadyStateGAParams p;
-  static const std::set<std::string> known = {"tournament", "mutation_probability", "mutation_sigma", "crossover",
-                                              "blend_alpha", "stall_generations", "max_generations",
-                                              "min_improvement", "seed", "target_fitness"};
-  for (const auto& [k, v] : j.items())
-    if (!known.count(k)) throw InputError("steady-state GA parameters: unknown field '" + k + "'");
-  auto num = [&](const char* key, auto& out) {
-    if (!j.contains(key)) return;
-    const auto& v = j.at(key);
-    if (!v.is_number()) throw InputError(fmt::format("steady-state GA parameters: {} must be a number, got {}", key, v.dump()));
-    out = v.get<std::remove_reference_t<decltype(out)>>();
-  };
-  num("tournament", p.tournament);
-  num("mutation_probability", p.mutation_probability);
-  num("mutation_sigma", p.mutation_sigma);
-  num("blend_alpha", p.blend_alpha);
-  num("stall_generations", p.stall_generations);
-  num("max_generations", p.max_generations);
-  num("min_improvement", p.min_improvement);
-  num("seed", p.seed);
-  if (j.contains("crossover")) {
-    const auto& c = j.at("crossover");
-    if (c == "blend") p.crossover = Crossover::blend;
-    else if (c == "uniform") p.crossover = Crossover::uniform;
-    else throw InputError("steady-state GA parameters: crossover " + c.dump() + " must be \"blend\" or \"uniform\"");
-  }
-  if (j.contains("target_fitness") && !j.at("target_fitness").is_null()) {
-    double t = 0.0;
-    num("target_fitness", t);
-    p.target_fitness = t;
-  }
-  p.validate();
-  return p;
 }
 
 SteadyStateGA::SteadyStateGA(SteadyStateGAParams params) : params_(std::move(params)) { params_.validate(); }

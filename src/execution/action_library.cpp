@@ -13,6 +13,31 @@ namespace ris::execution {
 ActionLibrary::ActionLibrary(std::vector<std::string> features, std::string sensor)
     : features_(std::move(features)), sensor_(std::move(sensor)) {}
 
+std::vector<std::string> ActionLibrary::default_features(Eigen::Index count) {
+  if (count == 3) return {"x", "y", "z"};
+  if (count == 4) return {"x", "y", "z", "red"};
+  throw InputError(fmt::format("action library: the repetitions have {} features; name them", count));
+}
+
+void ActionLibrary::check_sensor(const std::string& sensor, const std::string& library) const {
+  if (!sensor_.empty() && sensor_ != sensor)
+    throw InputError(fmt::format("the library '{}' was taught with the {} sensor, these repetitions {}", library, sensor_,
+                                 sensor.empty() ? "come from files" : "with the " + sensor));
+}
+
+std::string ActionLibrary::sensor_for(const std::optional<std::string>& asked, bool strict) const {
+  if (!asked) return sensor_.empty() ? "ground-truth" : sensor_;
+  if (strict && !sensor_.empty() && *asked != sensor_)
+    throw InputError(fmt::format("the library was taught with the {} sensor; execute with --sensor {}", sensor_, sensor_));
+  return *asked;
+}
+
+Generalization ActionLibrary::executable(const std::string& name) const {
+  const Generalization& g = get(name);
+  if (g.features() <= 3) return g;
+  return Generalization(g.centres(), g.means().leftCols(3), g.mean_duration_s(), g.ends());
+}
+
 void ActionLibrary::add(const std::string& name, Generalization action) {
   if (name.empty()) throw InputError("action library: an action needs a name");
   if (action.empty()) throw InputError(fmt::format("action library: action '{}' is empty", name));

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "ris/core/error.h"
+#include "ris/core/seed.h"
 #include "ris/vision/image_features.h"
 #include "ris/vision/image_segmentation.h"
 
@@ -31,7 +32,7 @@ void DemoParams::validate() const {
 sim::Box demonstration_box() {
   sim::Box b;
   b.name = "green_box";
-  b.colour = "green";
+  b.color = "green";
   b.half_x = b.half_y = b.half_z = 0.03;
   b.carried = true;
   return b;
@@ -51,7 +52,7 @@ std::vector<FeatureTrajectory> demonstrate(const std::string& action, int count,
   sim::SimWorld world(scene);  // the arm stays home, out of the camera's view
   vision::ImageSegmenter segmenter(sim::tabletop_segmentation());
   const double rest_z = scene.table_height + box.half_z;
-  std::mt19937_64 rng(p.seed ^ std::hash<std::string>{}(action));
+  std::mt19937_64 rng(derive_seed(p.seed, action));
   auto uniform = [&](double spread) { return std::uniform_real_distribution<double>(1.0 - spread, 1.0 + spread)(rng); };
   std::normal_distribution<double> tremor(0.0, p.noise_m);
   std::vector<FeatureTrajectory> out;
@@ -60,7 +61,7 @@ std::vector<FeatureTrajectory> demonstrate(const std::string& action, int count,
     const double phase = 2 * M_PI * p.path_spread * std::uniform_real_distribution<double>(-0.5, 0.5)(rng);
     const int samples = std::max(2, int(std::lround(duration * p.sample_hz)) + 1);
     FeatureTrajectory t;
-    t.values.resize(samples, p.colour_feature ? 4 : 3);
+    t.values.resize(samples, p.color_feature ? 4 : 3);
     for (int k = 0; k < samples; ++k) {
       const double s = double(k) / (samples - 1);
       Eigen::Vector3d at(p.centre.x(), p.centre.y(), rest_z);
@@ -78,7 +79,7 @@ std::vector<FeatureTrajectory> demonstrate(const std::string& action, int count,
       }
       for (int c = 0; c < 3; ++c) at[c] += tremor(rng);
       world.set_marker(box.name, at);
-      world.set_colour(box.name, rgba);
+      world.set_color(box.name, rgba);
       t.times.push_back(s * duration);
       Eigen::Vector3d seen = at;
       double red = rgba[0] / rgba.head<3>().sum();
@@ -92,7 +93,7 @@ std::vector<FeatureTrajectory> demonstrate(const std::string& action, int count,
         red = sum > 0 ? o.features[vision::kRMean] / sum : 0.0;
       }
       t.values.row(k).head<3>() = seen.transpose();
-      if (p.colour_feature) t.values(k, 3) = red;
+      if (p.color_feature) t.values(k, 3) = red;
     }
     out.push_back(std::move(t));
   }

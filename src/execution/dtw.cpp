@@ -14,12 +14,7 @@ void DtwParams::validate() const {
   if (!(window > 0.0 && window <= 1.0)) throw InputError(fmt::format("dtw: window = {} must be in (0, 1]", window));
 }
 
-namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// Columns j of row i inside the Sakoe–Chiba band: within window · max(n, m) columns (plus the slope m / n, so
-// that a monotone path always exists) of the diagonal j = i (m − 1) / (n − 1).
-std::pair<std::size_t, std::size_t> band(std::size_t i, std::size_t n, std::size_t m, double window) {
+std::pair<std::size_t, std::size_t> sakoe_chiba_band(std::size_t i, std::size_t n, std::size_t m, double window) {
   if (window >= 1.0) return {0, m - 1};
   const double centre = n > 1 ? double(i) * double(m - 1) / double(n - 1) : 0.0;
   const double half = window * double(std::max(n, m)) + std::max(double(m) / double(n), 1.0);
@@ -27,6 +22,9 @@ std::pair<std::size_t, std::size_t> band(std::size_t i, std::size_t n, std::size
   const auto hi = std::size_t(std::min(double(m - 1), std::ceil(centre + half)));
   return {lo, hi};
 }
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // The accumulated-cost recurrence over two rows within the band, with the local cost `cost(i, j)`. Only the
 // cells a row reads outside the previous row's band are reset, so a band costs O(N · band width).
@@ -38,7 +36,7 @@ double accumulate(std::size_t n, std::size_t m, double window, Cost cost) {
   std::size_t prev_lo = 0, prev_hi = 0;
   bool first = true;
   for (std::size_t i = 0; i < n; ++i) {
-    const auto [lo, hi] = band(i, n, m, window);
+    const auto [lo, hi] = sakoe_chiba_band(i, n, m, window);
     if (!first) {
       // Cells of prev this row reads but the previous row did not write (the band only moves right).
       for (std::size_t j = prev_hi + 1; j <= hi; ++j) prev[j] = kInf;
@@ -85,39 +83,6 @@ double dtw(const double* x, std::size_t n, const double* y, std::size_t m, doubl
     }
   }
   return row[m - 1] / double(n + m);
-}
-
-double dtw_reference(const double* x, std::size_t n, const double* y, std::size_t m, double window) {
-  if (n == 0 || m == 0) throw InputError("dtw: an empty sequence");
-  // D(i, j) = d(x_i, y_j) + min(D(i−1, j), D(i, j−1), D(i−1, j−1)), D(0, 0) = d(x_0, y_0); cells outside the
-  // band are infinite.
-  std::vector<std::vector<double>> d(n, std::vector<double>(m, kInf));
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto [lo, hi] = band(i, n, m, window);
-    for (std::size_t j = lo; j <= hi; ++j) {
-      const double c = std::abs(x[i] - y[j]);
-      if (i == 0 && j == 0) d[i][j] = c;
-      else if (i == 0) d[i][j] = c + d[i][j - 1];
-      else if (j == 0) d[i][j] = c + d[i - 1][j];
-      else d[i][j] = c + std::min({d[i - 1][j], d[i][j - 1], d[i - 1][j - 1]});
-    }
-  }
-  return d[n - 1][m - 1] / double(n + m);
-}
-
-double dtw_joint_reference(const FeatureTrajectory& a, const FeatureTrajectory& b) {
-  const std::size_t n = a.samples(), m = b.samples();
-  if (n == 0 || m == 0) throw InputError("dtw: an empty trajectory");
-  std::vector<std::vector<double>> d(n, std::vector<double>(m, kInf));
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = 0; j < m; ++j) {
-      const double c = (a.values.row(Eigen::Index(i)) - b.values.row(Eigen::Index(j))).norm();
-      if (i == 0 && j == 0) d[i][j] = c;
-      else if (i == 0) d[i][j] = c + d[i][j - 1];
-      else if (j == 0) d[i][j] = c + d[i - 1][j];
-      else d[i][j] = c + std::min({d[i - 1][j], d[i][j - 1], d[i - 1][j - 1]});
-    }
-  return d[n - 1][m - 1] / double(n + m);
 }
 
 double discrepancy(const FeatureTrajectory& a, const FeatureTrajectory& b, const DtwParams& params) {

@@ -10,17 +10,14 @@
 #include <limits>
 
 #include "ris/core/error.h"
+#include "ris/core/seed.h"
 #include "ris/vision/frame_recorder.h"
 #include "ris/vision/image_segmentation.h"
 
 namespace ris::execution {
 
-Sensor parse_sensor(const std::string& name) {
-  if (name == "ground-truth") return Sensor::ground_truth;
-  if (name == "camera") return Sensor::camera;
-  throw InputError("unknown sensor '" + name + "': expected ground-truth or camera");
-}
-std::string to_string(Sensor s) { return s == Sensor::ground_truth ? "ground-truth" : "camera"; }
+Sensor parse_sensor(const std::string& name) { return kSensors.parse(name, "sensor"); }
+std::string to_string(Sensor s) { return kSensors.name(s); }
 
 void RolloutParams::validate() const {
   if (joints.empty()) throw InputError("rollout: no joints to evolve");
@@ -45,12 +42,12 @@ namespace {
 std::atomic<std::uint64_t> next_serial{1};
 
 // The object seen by the camera: the largest region of its colour (any saturated hue band around it).
-vision::SegmentationParams object_segmentation(const std::string& colour) {
+vision::SegmentationParams object_segmentation(const std::string& color) {
   vision::SegmentationParams p;
   p.method = vision::SegmentationMethod::hsv_hue;
-  const std::pair<double, double> band = colour == "green" ? std::pair{90.0, 150.0}
-                                         : colour == "blue" ? std::pair{200.0, 260.0}
-                                         : colour == "yellow" ? std::pair{40.0, 70.0}
+  const std::pair<double, double> band = color == "green" ? std::pair{90.0, 150.0}
+                                         : color == "blue" ? std::pair{200.0, 260.0}
+                                         : color == "yellow" ? std::pair{40.0, 70.0}
                                                               : std::pair{340.0, 20.0};  // red
   p.hsv = {band.first, band.second, vision::Band::pass, 80, 40};
   p.kernel_percent = 0;
@@ -68,9 +65,9 @@ Rollout::Rollout(sim::Box object, RolloutParams params, double duration_s, Eigen
       serial_(next_serial++),
       count_(std::make_shared<std::atomic<unsigned long long>>(0)) {
   params_.validate();
-  if (object_.colour != "green" && object_.colour != "blue" && object_.colour != "yellow" && object_.colour != "red")
+  if (object_.color != "green" && object_.color != "blue" && object_.color != "yellow" && object_.color != "red")
     throw InputError("rollout: the held object's colour must be green, blue, yellow or red (the camera finds it by hue), got '" +
-                     object_.colour + "'");
+                     object_.color + "'");
   if (!(duration_s_ > 0.1 && duration_s_ < 120.0))
     throw InputError(fmt::format("rollout: duration {} s must be in (0.1, 120)", duration_s_));
   const sim::SimWorld& w = world();
@@ -130,10 +127,10 @@ FeatureTrajectory Rollout::run(const pagmo::vector_double& genome, const std::fu
   FeatureTrajectory out;
   std::vector<Eigen::Vector3d> points;
   thread_local std::unique_ptr<vision::ImageSegmenter> segmenter;
-  thread_local std::string segmenter_colour;
-  if (params_.sensor == Sensor::camera && (!segmenter || segmenter_colour != object_.colour)) {
-    segmenter = std::make_unique<vision::ImageSegmenter>(object_segmentation(object_.colour));
-    segmenter_colour = object_.colour;
+  thread_local std::string segmenter_color;
+  if (params_.sensor == Sensor::camera && (!segmenter || segmenter_color != object_.color)) {
+    segmenter = std::make_unique<vision::ImageSegmenter>(object_segmentation(object_.color));
+    segmenter_color = object_.color;
   }
   // Until the camera first sees the box: the point it would see (the top face, above the centre).
   Eigen::Vector3d last = w.site_position(site) +
@@ -190,6 +187,23 @@ void ExecuteParams::validate() const {
     throw InputError(fmt::format("execute: search_radius_rad = {} must be in [0, 6.3]", search_radius_rad));
   if (threads < 0) throw InputError(fmt::format("execute: threads = {} must be >= 0", threads));
   dtw.validate();
+}
+
+ExecuteParams ExecuteParams::ik_seeded(evolution::Optimizer o) {
+  ExecuteParams p;
+  p.optimizer = o;
+  p.seed_with_ik = true;
+  p.search_radius_rad = 0.5;
+  if (o == evolution::Optimizer::cmaes) p.cmaes_sigma0 = 0.01;  // small steps around a seed that is already close
+  return p;
+}
+
+ExecuteParams ExecuteParams::from_random(evolution::Optimizer o) {
+  ExecuteParams p;
+  p.optimizer = o;
+  p.seed_with_ik = false;
+  p.search_radius_rad = 0.0;  // the joint limits
+  return p;
 }
 
 void record_replay(const ExecuteResult& result, const sim::Box& object, RolloutParams params, double duration_s,
@@ -262,7 +276,7 @@ ExecuteResult execute_action(const Generalization& action, const sim::Box& objec
   r.ik_seed_discrepancy = prob.fitness(seed)[0];
   // The population: around the seed (ris) or uniformly random in the bounds (the thesis).
   pagmo::population pop{prob};
-  std::mt19937_64 rng(params.seed);
+  std::mt19937_64 rng(derive_seed(params.seed, "population"));
   for (int i = 0; i < params.population; ++i) {
     pagmo::vector_double x(seed.size());
     for (std::size_t g = 0; g < x.size(); ++g) {

@@ -56,7 +56,7 @@ nlohmann::json Generalization::to_json() const {
   nlohmann::json rows = nlohmann::json::array();
   for (Eigen::Index r = 0; r < means_.rows(); ++r) rows.push_back(std::vector<double>(means_.row(r).begin(), means_.row(r).end()));
   return {{"centres", centres_}, {"means", rows}, {"mean_duration_s", mean_duration_s_},
-          {"ends", ends_ == Ends::hold ? "hold" : "rbf"}};
+          {"ends", kEnds.name(ends_)}};
 }
 
 Generalization Generalization::from_json(const nlohmann::json& j) {
@@ -70,9 +70,8 @@ Generalization Generalization::from_json(const nlohmann::json& j) {
       if (row.size() != n) throw InputError(fmt::format("generalization: mean {} has {} features, mean 0 has {}", r, row.size(), n));
       for (std::size_t c = 0; c < n; ++c) means(Eigen::Index(r), Eigen::Index(c)) = row[c];
     }
-    const std::string ends = j.value("ends", "hold");
-    if (ends != "hold" && ends != "rbf") throw InputError("generalization: 'ends' must be hold or rbf, got '" + ends + "'");
-    return Generalization(centres, means, j.at("mean_duration_s").get<double>(), ends == "hold" ? Ends::hold : Ends::rbf);
+    const Ends ends = kEnds.parse(j.value("ends", "hold"), "generalization.ends");
+    return Generalization(centres, means, j.at("mean_duration_s").get<double>(), ends);
   } catch (const nlohmann::json::exception& e) {
     throw InputError(std::string("generalization: ") + e.what());
   }

@@ -1,4 +1,5 @@
 #include "ris/experiments/drawing.h"
+#include "ris/features/names.h"
 
 #include <algorithm>
 #include <chrono>
@@ -21,12 +22,14 @@
 
 namespace ris::experiments {
 
+namespace fn = features::name;
+
 namespace rc = reconstruction;
 
 const std::vector<std::string>& drawing_feature_names() {
-  static const std::vector<std::string> names = {"centroid_y", "centroid_x", "h_mean",   "v_mean",
-                                                 "aspect_ratio", "area",    "rectangularity", "max_axis",
-                                                 "min_axis",   "solidity",  "arc",      "radius"};
+  static const std::vector<std::string> names = {fn::centroid_y, fn::centroid_x, fn::h_mean,   fn::v_mean,
+                                                 fn::aspect_ratio, fn::area,    fn::rectangularity, fn::max_axis,
+                                                 fn::min_axis,   fn::solidity,  fn::arc,      fn::radius};
   return names;
 }
 
@@ -88,9 +91,9 @@ pagmo::vector_double figure(int shape, double cx, double cy, double a, double b,
 // Whether a word of `words` names `feature` (its slot is the one that varies it when generating).
 bool names_feature(const std::vector<std::string>& words, const std::string& feature) {
   static const std::vector<std::pair<std::size_t, std::vector<std::string>>> slot_features = {
-      {0, {"centroid_y"}}, {1, {"centroid_x"}}, {2, {"v_mean"}}, {3, {"h_mean"}},
-      {4, {"area", "max_axis", "min_axis", "arc", "radius"}}, {5, {"aspect_ratio", "min_axis", "area", "arc", "radius"}},
-      {6, {"rectangularity", "solidity", "area", "arc", "radius"}}};
+      {0, {fn::centroid_y}}, {1, {fn::centroid_x}}, {2, {fn::v_mean}}, {3, {fn::h_mean}},
+      {4, {fn::area, fn::max_axis, fn::min_axis, fn::arc, fn::radius}}, {5, {fn::aspect_ratio, fn::min_axis, fn::area, fn::arc, fn::radius}},
+      {6, {fn::rectangularity, fn::solidity, fn::area, fn::arc, fn::radius}}};
   for (const auto& [slot, features] : slot_features) {
     if (std::find(features.begin(), features.end(), feature) == features.end()) continue;
     for (const auto& w : words)
@@ -162,7 +165,7 @@ DrawingQuery imagine_query(const grounding::SemanticPointCloud& cloud, const std
     return std::nullopt;
   };
   for (std::size_t slot : {std::size_t{0}, std::size_t{1}}) {
-    const auto value = at(slot == 0 ? "centroid_y" : "centroid_x");
+    const auto value = at(slot == 0 ? fn::centroid_y : fn::centroid_x);
     const double extent = slot == 0 ? height : width;
     for (std::size_t k = 0; k < 3; ++k) {
       if (!named(words, slot, drawing_slots()[slot][k])) continue;

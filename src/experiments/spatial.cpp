@@ -1,4 +1,5 @@
 #include "ris/experiments/spatial.h"
+#include "ris/features/names.h"
 
 #include <algorithm>
 #include <chrono>
@@ -9,8 +10,11 @@
 #include <random>
 
 #include "ris/core/error.h"
+#include "ris/core/seed.h"
 
 namespace ris::experiments {
+
+namespace fn = features::name;
 
 namespace {
 
@@ -139,7 +143,7 @@ const std::vector<std::string>& spatial_words() {
 
 features::FeatureSchema spatial_schema(const SpatialParams& params) {
   const double s = params.image_size;
-  return features::FeatureSchema({{"centroid_x", "px", 0.0, s, false}, {"centroid_y", "px", 0.0, s, false}});
+  return features::FeatureSchema({{fn::centroid_x, "px", 0.0, s, false}, {fn::centroid_y, "px", 0.0, s, false}});
 }
 
 SpatialDataset make_spatial_dataset(const SpatialParams& params, bool possessive) {
@@ -147,7 +151,7 @@ SpatialDataset make_spatial_dataset(const SpatialParams& params, bool possessive
   // Positions and coin flips come from separate generators, so both variants share the same images (the
   // thesis adds the coin flip to the same database). Raw 64-bit draws keep the data identical across standard
   // libraries (their distributions are implementation-defined).
-  std::mt19937_64 rng(params.seed), coin_rng(params.seed ^ 0x9E3779B97F4A7C15ull);
+  std::mt19937_64 rng(params.seed), coin_rng(derive_seed(params.seed, "coin"));
   const int size = params.image_size, r = params.circle_radius;
   const double low = r + 0.5, high = size - r - 0.5;
   auto position = [&](std::mt19937_64& g) { return low + (high - low) * static_cast<double>(g() >> 11) * 0x1.0p-53; };

@@ -13,6 +13,7 @@
 #include <set>
 
 #include "ris/core/error.h"
+#include "ris/core/seed.h"
 #include "ris/core/text.h"
 #include "ris/experiments/report_files.h"
 #include "ris/experiments/spatial.h"
@@ -129,7 +130,7 @@ Spatial3dResult run_spatial3d(const Spatial3dParams& params, const std::function
   scene.markers.push_back({"marker", "blue", 0.0, 0.0, params.box_hi.z() + 0.3, params.marker_radius_m});
   sim::SimWorld world(scene);
   vision::ImageSegmenter segmenter(marker_segmentation());
-  std::mt19937_64 rng(params.seed), coin(params.seed ^ 0xA5A5A5A5DEADBEEFull);
+  std::mt19937_64 rng(params.seed), coin(derive_seed(params.seed, "coin"));
   auto unit = [](std::mt19937_64& g) { return double(g() >> 11) * 0x1.0p-53; };
   const Eigen::Vector3d margin = Eigen::Vector3d::Constant(params.marker_radius_m);
   const Eigen::Vector3d lo = params.box_lo + margin, hi = params.box_hi - margin;

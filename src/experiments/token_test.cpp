@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "ris/core/error.h"
+#include "ris/core/seed.h"
 #include "ris/core/text.h"
 #include "ris/dialogue/voice.h"
 #include "ris/experiments/plot.h"
@@ -31,7 +32,7 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 
 // The token never shown in training, left for the robot to infer (thesis 7.5).
 bool never_shown(const sim::Token& t) {
-  return t.colour == "black" && t.size == sim::TokenSize::small && t.shape == sim::TokenShape::disc;
+  return t.color == "black" && t.size == sim::TokenSize::small && t.shape == sim::TokenShape::disc;
 }
 
 // The token the fingertip met, if it has every word of the description.
@@ -275,7 +276,7 @@ sim::TabletopScene token_test_scene(std::uint64_t seed) {
   sim::TabletopScene scene;
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> jitter(-0.01, 0.01), yaw(0.0, 90.0);
-  const std::vector<std::string> colours = {"red", "black", "yellow", "white", "green"};
+  const std::vector<std::string> colors = {"red", "black", "yellow", "white", "green"};
   // Rows away from the arm (its base is at y = -0.5): large circles, large squares, small circles, small squares.
   const std::array<std::pair<sim::TokenShape, sim::TokenSize>, 4> rows = {{{sim::TokenShape::disc, sim::TokenSize::large},
                                                                           {sim::TokenShape::square, sim::TokenSize::large},
@@ -283,13 +284,13 @@ sim::TabletopScene token_test_scene(std::uint64_t seed) {
                                                                           {sim::TokenShape::square, sim::TokenSize::small}}};
   const std::array<double, 4> row_y = {0.15, 0.05, -0.05, -0.14};
   for (std::size_t r = 0; r < rows.size(); ++r) {
-    std::vector<std::string> order = colours;
+    std::vector<std::string> order = colors;
     std::shuffle(order.begin(), order.end(), rng);
     for (std::size_t c = 0; c < order.size(); ++c) {
       sim::Token t;
       t.shape = rows[r].first;
       t.size = rows[r].second;
-      t.colour = order[c];
+      t.color = order[c];
       t.name = sim::default_token_name(t);
       t.x = -0.2 + 0.1 * double(c) + jitter(rng);
       t.y = row_y[r] + jitter(rng);
@@ -351,46 +352,15 @@ std::string SweepTable::to_markdown(double of) const {
   return md;
 }
 
-TokenTestResult run_token_test(const TokenTestParams& params, const std::filesystem::path& db,
-                               const std::function<void(const std::string&)>& progress) {
-  params.validate();
-  const auto start = Clock::now();
-  auto say = [&](const std::string& s) {
-    if (progress) progress(fmt::format("[{:5.1f} s] {}", since(start), s));
-  };
-  TokenTestResult r;
-  r.params = params;
-  r.scene = token_test_scene(params.seed);
-  if (!params.audio_dir.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(params.audio_dir, ec);
-    if (ec) throw InputError(fmt::format("token test: cannot create '{}': {}", params.audio_dir.string(), ec.message()));
-  }
-  grounding::Store store(db);
-  if (!store.cloud().empty())
-    throw InputError(fmt::format("token test: the store '{}' already holds {} teachings; the test starts from a fresh one",
-                                 db.string(), store.cloud().pushes().size()));
+namespace {
 
-  auto predictor = inference::make_predictor(params.predictor, params.config);
+using Say = std::function<void(const std::string&)>;
+
+// Training: each token but the small black circle, alone, at a random distance, in random order, named by the
+// person and taught to `teacher`.
+void train(const TokenTestParams& params, Person& person, robot::SimRobot& teacher, TokenTestResult& r, const Say& say) {
   std::optional<sim::SimWorld> shown;  // the training view of one token
-  sim::SimWorld full(r.scene), large(without_small_tokens(r.scene));
-  robot::SimRobot teacher(full, store, *predictor, params.robot);  // learns during the training
-  Forward acting{&teacher};
-  dialogue::StateMachine machine(acting, {.confirm = params.confirm});
-  std::optional<dialogue::VoiceSession> voice;
-  if (params.speech) {
-    dialogue::VoiceParams vp;
-    // What the person will say: the tokens' words, and the generic "token" and "one" of items 3 to 7.
-    vp.vocabulary = {"token", "one"};
-    for (const auto& t : r.scene.tokens)
-      for (const auto& w : sim::token_words(t)) vp.vocabulary.push_back(w);
-    vp.max_description_words = 3;
-    voice.emplace(machine, [&store] { return store.cloud().words(); }, vp);
-  }
-  Person person(params, machine, voice ? &*voice : nullptr, r);
-
-  // Training: each token but the small black circle, alone, at a random distance, in random order.
-  std::mt19937_64 rng(params.seed * 7919 + 17);
+  std::mt19937_64 rng(derive_seed(params.seed, "training"));
   std::vector<sim::Token> tokens = r.scene.tokens;
   std::shuffle(tokens.begin(), tokens.end(), rng);
   std::uniform_real_distribution<double> distance(params.show_distance_min_m, params.show_distance_max_m), offset(-0.04, 0.04);
@@ -398,7 +368,7 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
   for (std::size_t k = 0; k < tokens.size(); ++k) {
     sim::Token t = tokens[k];
     if (never_shown(t)) continue;
-    sim::TabletopScene view = sim::randomize_view(sim::TabletopScene{}, params.seed * 1000 + k);
+    sim::TabletopScene view = sim::randomize_view(sim::TabletopScene{}, derive_seed(derive_seed(params.seed, "training view"), k));
     view.camera_height = distance(rng);
     t.x = offset(rng);
     t.y = offset(rng);
@@ -420,15 +390,12 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
     r.training.push_back(std::move(tr));
     say(fmt::format("shown {} at {:.2f} m: {}", t.name, r.training.back().distance_m, turn.reply));
   }
-  shown.reset();
+}
 
-  // Test: items 1..N, spoken (or typed), confirmed, touched and scored, by a robot that knows what the training
-  // taught and learns nothing more (a misheard "this is ..." changes nothing).
-  const grounding::SemanticPointCloud trained = store.cloud();
-  robot::SimRobot robot(full, trained, *predictor, params.robot);
-  acting.to = &robot;
-  std::vector<TokenTestItem> items(token_test_items().begin(), token_test_items().begin() + params.items);
-  r.ours.predictor = predictor->name();
+// Test: items 1..N, spoken (or typed), confirmed, touched and scored, by `robot`, in the full scene or with the
+// small tokens removed. Returns each command as heard ("" when never understood).
+std::vector<std::string> ask(const std::vector<TokenTestItem>& items, Person& person, robot::SimRobot& robot,
+                             sim::SimWorld& full, sim::SimWorld& large, TokenTestResult& r, const Say& say) {
   std::vector<std::string> heard;
   for (const auto& item : items) {
     sim::SimWorld& world = item.small_removed() ? large : full;
@@ -440,10 +407,15 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
     say(fmt::format("item {:2d} '{}': heard '{}', {} → score {:g}", item.number, item.text, as_heard, a.reply, a.score));
   }
   say(fmt::format("{}: {:g}/{}", r.ours.predictor, r.ours.score(), items.size()));
+  return heard;
+}
 
-  // On the same commands as heard: the thesis' enhanced predictor at its best parameters, on the thesis' five
-  // features of the same teachings, and Tables 7.5 / 7.6: Θ_min × ω_max for the enhanced predictor (those five
-  // features) and prior_scale × prior_weight for ris'.
+// On the same commands as heard: the thesis' enhanced predictor at its best parameters, on the thesis' five
+// features of the same teachings, and Tables 7.5 / 7.6: Θ_min × ω_max for the enhanced predictor (those five
+// features) and prior_scale × prior_weight for ris'.
+void compare(const TokenTestParams& params, const grounding::SemanticPointCloud& trained,
+             const std::vector<TokenTestItem>& items, const std::vector<std::string>& heard, TokenTestResult& r,
+             const Say& say) {
   const grounding::SemanticPointCloud thesis_knowledge = robot::project(trained, robot::thesis_token_features());
   r.enhanced_sweep = {"Θ_min", "ω_max", params.theta_mins, params.omega_maxs, {}};
   r.ours_sweep = {"prior_scale", "prior_weight", params.prior_scales, params.prior_weights, {}};
@@ -487,33 +459,86 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
       table->score.emplace_back();
       for (std::size_t j = 0; j < table->columns.size(); ++j) table->score.back().push_back(runs[k++].score());
     }
+}
 
-  // Figures 7.13 and 7.15: the layout seen by the robot's camera, and the arm touching from the side.
+// Figures 7.13 and 7.15: the layout seen by the robot's camera, and the arm touching from the side.
+void photograph(const TokenTestParams& params, sim::SimWorld& full, TokenTestResult& r) {
   r.scene_view = full.render().bgr.clone();
-  {
-    const auto& target = *std::find_if(r.scene.tokens.begin(), r.scene.tokens.end(), never_shown);
-    sim::TouchParams tp = params.robot.touch;
-    tp.retract = false;
-    full.touch(r.scene.token_top(target), tp);
-    sim::OffscreenCamera side(full.model(), "side", r.scene.image_width, r.scene.image_height);
-    vision::Frame f;
-    side.render(full.model(), full.data(), f);
-    r.side_view = f.bgr.clone();
-    full.move_to(full.home());
-  }
+  const auto& target = *std::find_if(r.scene.tokens.begin(), r.scene.tokens.end(), never_shown);
+  sim::TouchParams tp = params.robot.touch;
+  tp.retract = false;
+  full.touch(r.scene.token_top(target), tp);
+  sim::OffscreenCamera side(full.model(), "side", r.scene.image_width, r.scene.image_height);
+  vision::Frame f;
+  side.render(full.model(), full.data(), f);
+  r.side_view = f.bgr.clone();
+  full.move_to(full.home());
+}
 
-  // The tokens put away, the robot imagines the one it was never shown and draws it.
-  if (params.imagine) {
-    sim::TabletopScene empty = r.scene;
-    empty.tokens.clear();
-    sim::SimWorld table(empty);
-    robot.set_world(table);
-    const auto [turn, as_heard] = person.command("imagine a small black circle");
-    r.imagine_reply = turn.reply;
-    if (robot.last_drawing()) r.imagined = *robot.last_drawing();
-    if (robot.last_mental()) r.imagined_mental = *robot.last_mental();
-    say(fmt::format("imagine '{}': {}", as_heard, turn.reply));
+// The tokens put away, the robot imagines the one it was never shown and draws it.
+void imagine(Person& person, robot::SimRobot& robot, TokenTestResult& r, const Say& say) {
+  sim::TabletopScene empty = r.scene;
+  empty.tokens.clear();
+  sim::SimWorld table(empty);
+  robot.set_world(table);
+  const auto [turn, as_heard] = person.command("imagine a small black circle");
+  r.imagine_reply = turn.reply;
+  if (robot.last_drawing()) r.imagined = *robot.last_drawing();
+  if (robot.last_mental()) r.imagined_mental = *robot.last_mental();
+  say(fmt::format("imagine '{}': {}", as_heard, turn.reply));
+}
+
+}  // namespace
+
+TokenTestResult run_token_test(const TokenTestParams& params, const std::filesystem::path& db,
+                               const std::function<void(const std::string&)>& progress) {
+  params.validate();
+  const auto start = Clock::now();
+  const Say say = [&](const std::string& s) {
+    if (progress) progress(fmt::format("[{:5.1f} s] {}", since(start), s));
+  };
+  TokenTestResult r;
+  r.params = params;
+  r.scene = token_test_scene(params.seed);
+  if (!params.audio_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(params.audio_dir, ec);
+    if (ec) throw InputError(fmt::format("token test: cannot create '{}': {}", params.audio_dir.string(), ec.message()));
   }
+  grounding::Store store(db);
+  if (!store.cloud().empty())
+    throw InputError(fmt::format("token test: the store '{}' already holds {} teachings; the test starts from a fresh one",
+                                 db.string(), store.cloud().pushes().size()));
+
+  auto predictor = inference::make_predictor(params.predictor, params.config);
+  sim::SimWorld full(r.scene), large(without_small_tokens(r.scene));
+  robot::SimRobot teacher(full, store, *predictor, params.robot);  // learns during the training
+  Forward acting{&teacher};
+  dialogue::StateMachine machine(acting, {.confirm = params.confirm});
+  std::optional<dialogue::VoiceSession> voice;
+  if (params.speech) {
+    dialogue::VoiceParams vp;
+    // What the person will say: the tokens' words, and the generic "token" and "one" of items 3 to 7.
+    vp.vocabulary = {"token", "one"};
+    for (const auto& t : r.scene.tokens)
+      for (const auto& w : sim::token_words(t)) vp.vocabulary.push_back(w);
+    vp.max_description_words = 3;
+    voice.emplace(machine, [&store] { return store.cloud().words(); }, vp);
+  }
+  Person person(params, machine, voice ? &*voice : nullptr, r);
+  train(params, person, teacher, r, say);
+
+  // The test is answered by a robot that knows what the training taught and learns nothing more (a misheard
+  // "this is ..." changes nothing).
+  const grounding::SemanticPointCloud trained = store.cloud();
+  robot::SimRobot robot(full, trained, *predictor, params.robot);
+  acting.to = &robot;
+  const std::vector<TokenTestItem> items(token_test_items().begin(), token_test_items().begin() + params.items);
+  r.ours.predictor = predictor->name();
+  const std::vector<std::string> heard = ask(items, person, robot, full, large, r, say);
+  compare(params, trained, items, heard, r, say);
+  photograph(params, full, r);
+  if (params.imagine) imagine(person, robot, r, say);
   r.seconds = since(start);
   return r;
 }

@@ -16,13 +16,9 @@ namespace ris::experiments {
 
 namespace ex = ris::execution;
 
-WaxingParams::WaxingParams() {
-  ours.optimizer = evolution::Optimizer::cmaes;
-  ours.cmaes_sigma0 = 0.01;  // of the ±0.5 rad box: steps of ~0.01 rad around a seed that is already close
-  thesis.optimizer = evolution::Optimizer::thesis_ga;
-  thesis.seed_with_ik = false;
-  thesis.search_radius_rad = 0.0;  // the joint limits
-}
+WaxingParams::WaxingParams()
+    : ours(ex::ExecuteParams::ik_seeded(evolution::Optimizer::cmaes)),
+      thesis(ex::ExecuteParams::from_random(evolution::Optimizer::thesis_ga)) {}
 
 void WaxingParams::validate() const {
   if (demonstrations < 2 || demonstrations > 200)
@@ -85,6 +81,8 @@ WaxingResult run_waxing(const WaxingParams& params, const std::function<void(con
   };
   r.ours = run(params.ours, "ris (CMA-ES from the IK seed)");
   if (params.compare) {
+    // The GA on ris' very problem and start: `ours` (ik_seeded, with whatever the caller changed in it), the
+    // optimizer swapped (its cmaes_sigma0 is CMA-ES' own and unused by the GA).
     ex::ExecuteParams ga = params.ours;
     ga.optimizer = evolution::Optimizer::thesis_ga;
     r.ga_same_start = run(ga, "GA from the same start");
@@ -94,7 +92,7 @@ WaxingResult run_waxing(const WaxingParams& params, const std::function<void(con
   }
   r.thesis = run(params.thesis, "thesis (GA from random genomes)");
   // Recognition of four actions, and the library of all of them.
-  demo.colour_feature = true;
+  demo.color_feature = true;
   std::vector<std::vector<ex::FeatureTrajectory>> all;
   for (const auto& a : ex::demonstrable_actions()) all.push_back(ex::demonstrate(a, params.demonstrations, demo));
   const std::vector<std::string> features = {"x", "y", "z", "red"};

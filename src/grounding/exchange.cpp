@@ -1,4 +1,5 @@
 #include "ris/grounding/exchange.h"
+#include "ris/grounding/csv.h"
 
 #include <algorithm>
 #include <array>
@@ -126,106 +127,8 @@ std::string format_double(double x) {
   return ec == std::errc() ? std::string(buf.data(), end) : fmt::format("{}", x);
 }
 
-struct CsvRecord {
-  std::size_t line;  // 1-based line on which the record starts
-  std::vector<std::string> fields;
-};
-
-// Splits RFC 4180 text into records: comma-separated fields, records ended by LF or CRLF, fields optionally
-// quoted (a quoted field may hold commas, newlines and "" for a quote). Blank lines are skipped.
-std::vector<CsvRecord> parse_csv(std::string_view text) {
-  std::vector<CsvRecord> records;
-  std::size_t i = 0;
-  std::size_t line = 1;
-  const std::size_t n = text.size();
-  while (i < n) {
-    CsvRecord record{line, {}};
-    for (;;) {
-      std::string field;
-      const std::size_t column = record.fields.size() + 1;
-      if (i < n && text[i] == '"') {
-        const std::size_t opened = line;
-        ++i;
-        for (;;) {
-          if (i >= n) {
-            throw InputError(fmt::format("CSV line {}: the quoted field {} opened on this line is never closed",
-                                         opened, column));
-          }
-          const char c = text[i];
-          if (c == '"') {
-            if (i + 1 < n && text[i + 1] == '"') {
-              field += '"';
-              i += 2;
-              continue;
-            }
-            ++i;
-            break;
-          }
-          if (c == '\n') ++line;
-          field += c;
-          ++i;
-        }
-        const bool at_end = i >= n || text[i] == ',' || text[i] == '\n' ||
-                            (text[i] == '\r' && (i + 1 >= n || text[i + 1] == '\n'));
-        if (!at_end) {
-          throw InputError(fmt::format("CSV line {}: unexpected character '{}' after the closing quote of field {}",
-                                       line, text[i], column));
-        }
-      } else {
-        while (i < n && text[i] != ',' && text[i] != '\n') {
-          if (text[i] == '\r' && (i + 1 >= n || text[i + 1] == '\n')) break;
-          if (text[i] == '"') {
-            throw InputError(fmt::format("CSV line {}: a quote inside the unquoted field {}; quote the whole field "
-                                         "and double the quote (\"\")",
-                                         line, column));
-          }
-          field += text[i++];
-        }
-      }
-      record.fields.push_back(std::move(field));
-      if (i < n && text[i] == ',') {
-        ++i;
-        continue;
-      }
-      if (i < n && text[i] == '\r') ++i;
-      if (i < n && text[i] == '\n') {
-        ++i;
-        ++line;
-      }
-      break;
-    }
-    const bool blank = record.fields.size() == 1 && record.fields[0].empty();
-    if (!blank) records.push_back(std::move(record));
-  }
-  return records;
-}
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-  return s;
-}
-
-// Parses a whole field as a finite double; `what` names the field for the message.
-double parse_double(std::string_view field, std::size_t line, const std::string& what) {
-  std::string_view s = trim(field);
-  if (s.size() > 1 && s.front() == '+') s.remove_prefix(1);
-  double x = 0.0;
-  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
-  if (ec == std::errc::result_out_of_range) {
-    throw InputError(fmt::format("CSV line {}: {} is '{}', which is out of the range of a double", line, what, field));
-  }
-  if (ec != std::errc() || end != s.data() + s.size()) {
-    throw InputError(fmt::format("CSV line {}: {} is '{}', expected a number", line, what, field));
-  }
-  if (!std::isfinite(x)) {
-    throw InputError(fmt::format("CSV line {}: {} is '{}', expected a finite number", line, what, field));
-  }
-  return x;
-}
-
 std::int64_t parse_id(std::string_view field, std::size_t line) {
-  const std::string_view s = trim(field);
+  const std::string_view s = trim_csv_field(field);
   std::int64_t id = 0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), id);
   if (ec != std::errc() || end != s.data() + s.size()) {
@@ -410,7 +313,7 @@ SemanticPointCloud import_csv(std::istream& in, const PushOptions& options) {
                                    header.fields.size()));
     }
     Push p;
-    p.id = trim(row.fields[0]).empty() ? next_id(cloud) : parse_id(row.fields[0], row.line);
+    p.id = trim_csv_field(row.fields[0]).empty() ? next_id(cloud) : parse_id(row.fields[0], row.line);
     p.provenance.time_utc = row.fields[1];
     p.provenance.source = row.fields[2];
     p.provenance.image_path = row.fields[3];
@@ -418,7 +321,7 @@ SemanticPointCloud import_csv(std::istream& in, const PushOptions& options) {
     // Only trailing features may be empty (a push measured before the Feature Space grew).
     std::size_t count = schema.size();
     for (std::size_t i = 0; i < schema.size(); ++i) {
-      const bool empty = trim(row.fields[kCsvColumns.size() + i]).empty();
+      const bool empty = trim_csv_field(row.fields[kCsvColumns.size() + i]).empty();
       if (empty && count == schema.size()) count = i;
       if (!empty && count < schema.size()) {
         throw InputError(fmt::format("CSV line {}: feature '{}' is empty but the later feature '{}' is set; only "
@@ -429,7 +332,7 @@ SemanticPointCloud import_csv(std::istream& in, const PushOptions& options) {
     p.features.resize(static_cast<Eigen::Index>(count));
     for (std::size_t i = 0; i < count; ++i) {
       p.features[static_cast<Eigen::Index>(i)] =
-          parse_double(row.fields[kCsvColumns.size() + i], row.line, fmt::format("feature '{}'", schema[i].name));
+          parse_csv_double(row.fields[kCsvColumns.size() + i], row.line, fmt::format("feature '{}'", schema[i].name));
     }
     try {
       cloud.restore(std::move(p), options);

@@ -1,6 +1,7 @@
 #include "ris/grounding/semantic_point_cloud.h"
 
 #include <algorithm>
+#include <cassert>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -245,7 +246,8 @@ std::vector<std::string> SemanticPointCloud::nearest_words(const std::string& wo
 }
 
 std::vector<WordId> SemanticPointCloud::accompanying(std::uint32_t point) const {
-  const SemanticPoint& p = points_.at(point);
+  assert(point < points_.size());
+  const SemanticPoint& p = points_[point];
   const std::vector<WordId>& ids = push_word_ids_[p.push];
   std::vector<WordId> out;
   bool skipped = false;  // drop exactly one occurrence: the point's own
@@ -308,13 +310,15 @@ Eigen::VectorXd SemanticPointCloud::imputation_means(WordId w) const {
 }
 
 Eigen::VectorXd SemanticPointCloud::features(std::uint32_t point) const {
-  const std::size_t i = points_.at(point).push;
+  assert(point < points_.size());
+  const std::size_t i = points_[point].push;
   if (static_cast<std::size_t>(pushes_[i].features.size()) == dimension()) return pushes_[i].features;
   return completed(i, imputation_means(points_[point].word));
 }
 
 Eigen::MatrixXd SemanticPointCloud::normalized_points(WordId id) const {
-  const std::vector<std::uint32_t>& pts = words_.at(id).points;
+  assert(id < words_.size());
+  const std::vector<std::uint32_t>& pts = words_[id].points;
   const auto n = static_cast<Eigen::Index>(schema_.normalized_size());
   Eigen::MatrixXd out(static_cast<Eigen::Index>(pts.size()), n);
   bool complete = true;

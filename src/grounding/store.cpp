@@ -488,23 +488,70 @@ std::int64_t Store::push(const std::vector<std::string>& words, const Eigen::Ref
   return cloud_.pushes().back().id;
 }
 
-void Store::set_schema(const features::FeatureSchema& schema) {
-  require_writable("set the schema");
+bool Store::write_schema_if(const features::FeatureSchema& schema,
+                            const std::function<bool(const SemanticPointCloud&)>& accept) {
   const Sql sql(db_.get(), path_);
   Transaction tx(sql, "BEGIN IMMEDIATE");
   std::int64_t version = 0;
   std::optional<SemanticPointCloud> fresh = catch_up(sql, cloud_, data_version_, version);
   SemanticPointCloud& base = fresh ? *fresh : cloud_;
-  if (!base.empty() && schema.size() != base.dimension()) {
-    throw InputError(fmt::format("store '{}': the schema has {} features but the Feature Space has dimension {}",
-                                 path_.string(), schema.size(), base.dimension()));
+  const bool write = accept(base);
+  if (write) {
+    if (!base.empty() && schema.size() != base.dimension()) {
+      throw InputError(fmt::format("store '{}': the schema has {} features but the Feature Space has dimension {}",
+                                   path_.string(), schema.size(), base.dimension()));
+    }
+    write_schema(sql, schema);
   }
-  write_schema(sql, schema);
   tx.commit();
-
-  base.set_schema(schema);
+  if (write) base.set_schema(schema);
   if (fresh) cloud_ = std::move(*fresh);
   data_version_ = version;
+  return write;
+}
+
+void Store::set_schema(const features::FeatureSchema& schema) {
+  require_writable("set the schema");
+  write_schema_if(schema, [](const SemanticPointCloud&) { return true; });
+}
+
+namespace {
+
+std::string describe_schema_difference(const features::FeatureSchema& have, const features::FeatureSchema& wanted) {
+  const auto def = [](const features::FeatureDef& d) {
+    return fmt::format("'{}' ({}{}..{}{})", d.name, d.unit.empty() ? "" : d.unit + ", ", d.lo, d.hi,
+                       d.periodic ? ", periodic" : "");
+  };
+  const std::size_t n = std::min(have.size(), wanted.size());
+  for (std::size_t i = 0; i < n; ++i)
+    if (!(have[i].name == wanted[i].name && have[i].unit == wanted[i].unit && have[i].lo == wanted[i].lo &&
+          have[i].hi == wanted[i].hi && have[i].periodic == wanted[i].periodic))
+      return fmt::format("feature {} is {}, not {}", i + 1, def(have[i]), def(wanted[i]));
+  return fmt::format("it has {} features, not {}", have.size(), wanted.size());
+}
+
+std::string names_of(const features::FeatureSchema& schema) {
+  std::string out;
+  for (const auto& d : schema.defs()) out += (out.empty() ? "" : ", ") + d.name;
+  return out;
+}
+
+}  // namespace
+
+bool Store::ensure_schema(const features::FeatureSchema& wanted) {
+  const auto mismatch = [&](const features::FeatureSchema& have) {
+    return InputError(fmt::format("store '{}' holds the features {}, but {} are wanted: {}; a store keeps one schema, "
+                                  "use another store",
+                                  path_.string(), names_of(have), names_of(wanted), describe_schema_difference(have, wanted)));
+  };
+  if (cloud_.schema() == wanted) return false;
+  if (!cloud_.schema().empty()) throw mismatch(cloud_.schema());
+  require_writable("declare the schema");
+  return write_schema_if(wanted, [&](const SemanticPointCloud& base) {
+    if (base.schema() == wanted) return false;  // another writer declared it meanwhile
+    if (!base.schema().empty()) throw mismatch(base.schema());
+    return true;
+  });
 }
 
 std::size_t Store::append(const SemanticPointCloud& cloud, const PushOptions& options) {

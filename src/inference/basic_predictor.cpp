@@ -1,4 +1,5 @@
 #include "ris/inference/basic_predictor.h"
+#include "ris/inference/detail/predictor_support.h"
 
 #include <Eigen/LU>
 

@@ -80,13 +80,9 @@ std::vector<std::size_t> centroid_linkage(const Eigen::Ref<const Eigen::MatrixXd
 
 }  // namespace
 
-Linkage parse_linkage(const std::string& name) {
-  if (name == "single") return Linkage::single;
-  if (name == "centroid") return Linkage::centroid;
-  throw InputError("unknown linkage '" + name + "', expected 'single' or 'centroid'");
-}
+Linkage parse_linkage(const std::string& name) { return kLinkages.parse(name, "linkage"); }
 
-std::string to_string(Linkage linkage) { return linkage == Linkage::single ? "single" : "centroid"; }
+std::string to_string(Linkage linkage) { return kLinkages.name(linkage); }
 
 std::vector<std::size_t> cluster_points(const Eigen::Ref<const Eigen::MatrixXd>& points, double omega_max,
                                         Linkage linkage) {

@@ -1,4 +1,5 @@
 #include "ris/inference/contextual_gaussian_predictor.h"
+#include "ris/inference/detail/predictor_support.h"
 
 #include <Eigen/Cholesky>
 #include <algorithm>
@@ -23,21 +24,9 @@ std::vector<WordId> query_context_key(WordId word, std::vector<std::pair<WordId,
 
 }  // namespace
 
-CovarianceModel parse_covariance_model(const std::string& name) {
-  if (name == "diagonal") return CovarianceModel::diagonal;
-  if (name == "shrunk") return CovarianceModel::shrunk;
-  if (name == "full") return CovarianceModel::full;
-  throw InputError("unknown covariance model '" + name + "', expected 'diagonal', 'shrunk' or 'full'");
-}
+CovarianceModel parse_covariance_model(const std::string& name) { return kCovarianceModels.parse(name, "covariance"); }
 
-std::string to_string(CovarianceModel model) {
-  switch (model) {
-    case CovarianceModel::diagonal: return "diagonal";
-    case CovarianceModel::shrunk: return "shrunk";
-    case CovarianceModel::full: return "full";
-  }
-  return "?";
-}
+std::string to_string(CovarianceModel model) { return kCovarianceModels.name(model); }
 
 void ContextualParams::validate() const {
   if (min_support < 1) throw InputError("min_support must be at least 1 point, got 0");

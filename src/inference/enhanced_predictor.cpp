@@ -1,4 +1,5 @@
 #include "ris/inference/enhanced_predictor.h"
+#include "ris/inference/detail/predictor_support.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,5 @@
 #include "ris/inference/prediction.h"
+#include "ris/inference/detail/predictor_support.h"
 
 #include <Eigen/Cholesky>
 #include <algorithm>

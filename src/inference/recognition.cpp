@@ -8,20 +8,16 @@
 
 namespace ris::inference {
 
-Metric parse_metric(const std::string& name) {
-  if (name == "euclidean") return Metric::euclidean;
-  if (name == "predictor") return Metric::predictor;
-  throw InputError("unknown metric '" + name + "', expected 'euclidean' or 'predictor'");
-}
+Metric parse_metric(const std::string& name) { return kMetrics.parse(name, "metric"); }
 
 Ranking recognize(const Prediction& prediction, const features::FeatureSchema& schema,
-                  const std::vector<SceneObject>& scene, Metric metric) {
+                  const std::vector<features::SceneObject>& scene, Metric metric) {
   const bool mahalanobis = metric == Metric::predictor && prediction.precision.has_value();
   Ranking ranking;
   ranking.metric = mahalanobis ? "mahalanobis" : "euclidean";
   Eigen::VectorXd z(static_cast<Eigen::Index>(schema.normalized_size()));
   for (std::size_t i = 0; i < scene.size(); ++i) {
-    const SceneObject& o = scene[i];
+    const features::SceneObject& o = scene[i];
     if (static_cast<std::size_t>(o.features.size()) != schema.size()) {
       throw InputError(fmt::format("scene object {} ('{}') has {} features, expected {}", i, o.label,
                                    o.features.size(), schema.size()));

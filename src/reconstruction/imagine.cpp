@@ -1,4 +1,5 @@
 #include "ris/reconstruction/imagine.h"
+#include "ris/features/names.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,16 +10,18 @@
 
 namespace ris::reconstruction {
 
+namespace fn = features::name;
+
 namespace {
 
 // The pixel-measured image features: meaningless on a canvas other than the image they were taught from.
 bool pixel_measured(const std::string& name) {
-  return name == "centroid_x" || name == "centroid_y" || name == "area" || name == "max_axis" || name == "min_axis" ||
-         name == "arc" || name == "radius";
+  return name == fn::centroid_x || name == fn::centroid_y || name == fn::area || name == fn::max_axis || name == fn::min_axis ||
+         name == fn::arc || name == fn::radius;
 }
 
 bool has_image_canvas(const features::FeatureSchema& schema) {
-  return schema.index_of("centroid_x") && schema.index_of("centroid_y");
+  return schema.index_of(fn::centroid_x) && schema.index_of(fn::centroid_y);
 }
 
 // What a robot's drawing can show of a prediction: image features as they are on the image's canvas; on a
@@ -32,9 +35,9 @@ ShapeTarget robot_target(const features::FeatureSchema& schema, const Eigen::Vec
   for (std::size_t i = 0; i < schema.size(); ++i) {
     const std::string& n = schema[i].name;
     const double v = predicted[static_cast<Eigen::Index>(i)];
-    if (n == vision::kMetricArea) {
-      if (!image_canvas && !schema.index_of("area")) {
-        names.push_back("area");
+    if (n == fn::metric_area) {
+      if (!image_canvas && !schema.index_of(fn::area)) {
+        names.push_back(fn::area);
         values.push_back(v * policy.px_per_m * policy.px_per_m);
       }
     } else if (std::find(image_names.begin(), image_names.end(), n) != image_names.end() &&
@@ -52,7 +55,7 @@ ShapeTarget robot_target(const features::FeatureSchema& schema, const Eigen::Vec
   // shape and misses the size (a small circle drawn 4.5 times too large).
   target.weights = Eigen::VectorXd::Ones(target.values.size());
   for (std::size_t i = 0; i < names.size(); ++i)
-    if (names[i] == "area" && values[i] > 0)
+    if (names[i] == fn::area && values[i] > 0)
       target.weights[Eigen::Index(i)] = std::clamp(0.25 * canvas.width * canvas.height / values[i], 1.0, 50.0);
   return target;
 }
@@ -96,8 +99,8 @@ Canvas imagination_canvas(const features::FeatureSchema& schema, const CanvasPol
   }
   Canvas canvas;
   if (has_image_canvas(schema)) {
-    canvas.width = static_cast<int>(std::lround(schema[*schema.index_of("centroid_x")].hi));
-    canvas.height = static_cast<int>(std::lround(schema[*schema.index_of("centroid_y")].hi));
+    canvas.width = static_cast<int>(std::lround(schema[*schema.index_of(fn::centroid_x)].hi));
+    canvas.height = static_cast<int>(std::lround(schema[*schema.index_of(fn::centroid_y)].hi));
   } else {
     canvas.width = static_cast<int>(std::lround(policy.sheet_width_m * policy.px_per_m));
     canvas.height = static_cast<int>(std::lround(policy.sheet_height_m * policy.px_per_m));

@@ -1,4 +1,5 @@
 #include "ris/reconstruction/reconstruction.h"
+#include "ris/features/names.h"
 
 #include <chrono>
 #include <random>
@@ -9,11 +10,14 @@
 #include <pagmo/problem.hpp>
 
 #include "ris/core/error.h"
+#include "ris/core/seed.h"
 #include "ris/vision/color.h"
 #include "ris/vision/image_features.h"
 #include "ris/vision/overlay.h"
 
 namespace ris::reconstruction {
+
+namespace fn = features::name;
 
 void ReconstructionParams::validate() const {
   if (points < 3) throw InputError(fmt::format("reconstruction: points = {} must be at least 3", points));
@@ -32,52 +36,13 @@ void ReconstructionParams::validate() const {
                                  ga.tournament));
 }
 
-nlohmann::json ReconstructionParams::to_json() const {
-  return {{"points", points},
-          {"two_level", two_level},
-          {"small_canvas_px", small_canvas_px},
-          {"refine_stall_generations", refine_stall_generations},
-          {"population", population},
-          {"optimizer", evolution::to_string(optimizer)},
-          {"ga", ga.to_json()},
-          {"cmaes_max_generations", cmaes_max_generations},
-          {"cmaes_sigma0", cmaes_sigma0},
-          {"threads", threads},
-          {"seed", seed}};
-}
-
-ReconstructionParams ReconstructionParams::from_json(const nlohmann::json& j) {
-  if (!j.is_object()) throw InputError("reconstruction parameters: expected a JSON object, got " + j.dump());
-  ReconstructionParams p;
-  for (const auto& [k, v] : j.items()) {
-    try {
-      if (k == "points") p.points = v.get<int>();
-      else if (k == "two_level") p.two_level = v.get<bool>();
-      else if (k == "small_canvas_px") p.small_canvas_px = v.get<int>();
-      else if (k == "refine_stall_generations") p.refine_stall_generations = v.get<int>();
-      else if (k == "population") p.population = v.get<int>();
-      else if (k == "optimizer") p.optimizer = evolution::parse_optimizer(v.get<std::string>());
-      else if (k == "ga") p.ga = evolution::SteadyStateGAParams::from_json(v);
-      else if (k == "cmaes_max_generations") p.cmaes_max_generations = v.get<int>();
-      else if (k == "cmaes_sigma0") p.cmaes_sigma0 = v.get<double>();
-      else if (k == "threads") p.threads = v.get<int>();
-      else if (k == "seed") p.seed = v.get<std::uint64_t>();
-      else throw InputError("reconstruction parameters: unknown field '" + k + "'");
-    } catch (const nlohmann::json::exception& e) {
-      throw InputError(fmt::format("reconstruction parameters: {} = {} has the wrong type ({})", k, v.dump(), e.what()));
-    }
-  }
-  p.validate();
-  return p;
-}
-
-cv::Scalar fill_colour(const ShapeTarget& target) {
+cv::Scalar fill_color(const ShapeTarget& target) {
   double h = 0.0, s = 255.0, v = 255.0;
   for (std::size_t i = 0; i < target.names.size(); ++i) {
     const double x = target.values[static_cast<Eigen::Index>(i)];
-    if (target.names[i] == "h_mean") h = x;
-    if (target.names[i] == "s_mean") s = x;
-    if (target.names[i] == "v_mean") v = x;
+    if (target.names[i] == fn::h_mean) h = x;
+    if (target.names[i] == fn::s_mean) s = x;
+    if (target.names[i] == fn::v_mean) v = x;
   }
   // A value of 0 would be invisible on the black canvas: the darkest drawable colour is 1.
   const auto rgb = vision::hsv_to_rgb(h, s, std::max(v, 1.0));
@@ -99,10 +64,11 @@ Evolved evolve(const ShapeProblem& udp, const ReconstructionParams& params, int 
                const std::function<void(const evolution::GenerationLog&)>& progress, const pagmo::vector_double* start = nullptr,
                double step = 0.0) {
   pagmo::problem prob{udp};
-  pagmo::population pop{prob, 0u, static_cast<unsigned>(params.seed)};
+  const auto population_seed = static_cast<unsigned>(derive_seed(params.seed, "population"));
+  pagmo::population pop{prob, 0u, population_seed};
   if (start) {
     const auto [lb, ub] = prob.get_bounds();
-    std::mt19937_64 rng(params.seed ^ 0x9e3779b97f4a7c15ULL);
+    std::mt19937_64 rng(derive_seed(params.seed, "refinement"));
     std::normal_distribution<double> gauss(0.0, step);
     pop.push_back(*start);
     for (int i = 1; i < params.population; ++i) {
@@ -112,7 +78,7 @@ Evolved evolve(const ShapeProblem& udp, const ReconstructionParams& params, int 
     }
   } else {
     pop = pagmo::population{prob, static_cast<pagmo::population::size_type>(params.population),
-                            static_cast<unsigned>(params.seed)};
+                            population_seed};
   }
   evolution::EvolveParams ep;
   ep.optimizer = params.optimizer;
@@ -137,16 +103,16 @@ Evolved evolve(const ShapeProblem& udp, const ReconstructionParams& params, int 
   return out;
 }
 
-bool spatial(const std::string& name) { return name == "centroid_x" || name == "centroid_y"; }
+bool spatial(const std::string& name) { return name == fn::centroid_x || name == fn::centroid_y; }
 
 // Features that scale with the drawing's size: length (1) or area (2).
 int size_power(const std::string& name) {
-  if (name == "area") return 2;
-  if (name == "max_axis" || name == "min_axis" || name == "arc" || name == "radius") return 1;
+  if (name == fn::area) return 2;
+  if (name == fn::max_axis || name == fn::min_axis || name == fn::arc || name == fn::radius) return 1;
   return 0;
 }
 
-bool colour(const std::string& name) {
+bool color(const std::string& name) {
   return name.size() > 5 && (name[0] == 'r' || name[0] == 'g' || name[0] == 'b' || name[0] == 'h' || name[0] == 's' ||
                              name[0] == 'v') && name[1] == '_';
 }
@@ -202,14 +168,14 @@ Reconstruction reconstruct(const ShapeTarget& target_in, const Canvas& canvas, c
     }
   }
   r.target = target.values;
-  r.fill = fill_colour(target);
+  r.fill = fill_color(target);
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
 
   std::optional<double> cx, cy;
   for (std::size_t i = 0; i < target.names.size(); ++i) {
-    if (target.names[i] == "centroid_x") cx = target.values[static_cast<Eigen::Index>(i)];
-    if (target.names[i] == "centroid_y") cy = target.values[static_cast<Eigen::Index>(i)];
+    if (target.names[i] == fn::centroid_x) cx = target.values[static_cast<Eigen::Index>(i)];
+    if (target.names[i] == fn::centroid_y) cy = target.values[static_cast<Eigen::Index>(i)];
   }
   pagmo::vector_double x;
   if (params.two_level) {
@@ -226,7 +192,7 @@ Reconstruction reconstruct(const ShapeTarget& target_in, const Canvas& canvas, c
       weights.push_back(target.weights[static_cast<Eigen::Index>(i)]);
     }
     if (t.names.empty()) {  // only a position: a compact square covering 2 % of the canvas
-      t.names = {"rectangularity", "area"};
+      t.names = {fn::rectangularity, fn::area};
       values = {1.0, 0.02 * small.width * small.height};
       weights = {1.0, 1.0};
     }
@@ -285,7 +251,7 @@ Reconstruction reconstruct(const ShapeTarget& target_in, const Canvas& canvas, c
   double sum = 0.0;
   int n = 0;
   for (std::size_t i = 0; i < target.names.size(); ++i) {
-    if (spatial(target.names[i]) || colour(target.names[i])) continue;
+    if (spatial(target.names[i]) || color(target.names[i])) continue;
     sum += r.errors[static_cast<Eigen::Index>(i)];
     ++n;
   }

@@ -1,4 +1,5 @@
 #include "ris/robot/arm_drawing.h"
+#include "ris/features/names.h"
 
 #include <fmt/format.h>
 
@@ -7,6 +8,8 @@
 #include "ris/vision/image_features.h"
 
 namespace ris::robot {
+
+namespace fn = features::name;
 
 namespace {
 Eigen::Vector3d shape_of(const Eigen::VectorXd& features) {
@@ -23,7 +26,7 @@ void ArmDrawingParams::validate() const {
 }
 
 const std::vector<std::string>& drawn_shape_features() {
-  static const std::vector<std::string> n = {"aspect_ratio", "rectangularity", "solidity"};
+  static const std::vector<std::string> n = {fn::aspect_ratio, fn::rectangularity, fn::solidity};
   return n;
 }
 
@@ -40,7 +43,7 @@ ArmDrawing draw_mental_model(sim::SimWorld& world, const reconstruction::Reconst
                              const ArmDrawingParams& params) {
   ArmDrawing q;
   q.mental = mental;
-  world.set_ink_colour(mental.fill);
+  world.set_ink_color(mental.fill);
   q.drawn = world.draw({stroke_on_sheet(mental, params.sheet)}, params.sheet, params.draw);
   if (q.drawn.status != sim::ActionStatus::done) {
     world.move_to(world.home());

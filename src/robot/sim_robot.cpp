@@ -1,4 +1,5 @@
 #include "ris/robot/sim_robot.h"
+#include "ris/features/names.h"
 
 #include <algorithm>
 #include <cmath>
@@ -13,15 +14,17 @@
 
 namespace ris::robot {
 
+namespace fn = features::name;
+
 
 const std::vector<std::string>& thesis_token_features() {
-  static const std::vector<std::string> f = {vision::kMetricArea, "rectangularity", "h_mean", "s_mean", "v_mean"};
+  static const std::vector<std::string> f = {fn::metric_area, fn::rectangularity, fn::h_mean, fn::s_mean, fn::v_mean};
   return f;
 }
 
 const std::vector<std::string>& token_features() {
-  static const std::vector<std::string> f = {vision::kMetricArea, "rectangularity", "h_mean",      "s_mean",
-                                             "v_mean",            "aspect_ratio",   "solidity"};
+  static const std::vector<std::string> f = {fn::metric_area, fn::rectangularity, fn::h_mean,      fn::s_mean,
+                                             fn::v_mean,            fn::aspect_ratio,   fn::solidity};
   return f;
 }
 
@@ -62,9 +65,7 @@ SimRobot::SimRobot(sim::SimWorld& world, grounding::Store& store, inference::Pre
         params_.validate();
         return params_.segmentation;
       }()) {
-  if (store.cloud().schema().empty())
-    store.set_schema(vision::object_feature_schema(world.scene().image_width, world.scene().image_height).select(params_.features));
-  check_schema(store.path().string());
+  store.ensure_schema(wanted_schema());
 }
 
 SimRobot::SimRobot(sim::SimWorld& world, const grounding::SemanticPointCloud& knowledge, inference::Predictor& predictor,
@@ -76,11 +77,14 @@ SimRobot::SimRobot(sim::SimWorld& world, const grounding::SemanticPointCloud& kn
   check_schema("the knowledge given");
 }
 
+features::FeatureSchema SimRobot::wanted_schema() const {
+  const auto& scene = world_->scene();
+  return vision::object_feature_schema(scene.image_width, scene.image_height).select(params_.features);
+}
+
 void SimRobot::check_schema(const std::string& where) const {
   const auto& scene = world_->scene();
-  const features::FeatureSchema wanted =
-      vision::object_feature_schema(scene.image_width, scene.image_height).select(params_.features);
-  if (cloud_->schema() == wanted) return;
+  if (cloud_->schema() == wanted_schema()) return;
   std::vector<std::string> have;
   for (const auto& d : cloud_->schema().defs()) have.push_back(d.name);
   throw InputError(fmt::format("sim robot: '{}' holds the features {} but the robot grounds on {} of a {}x{} camera; "
@@ -152,14 +156,8 @@ dialogue::Outcome SimRobot::touch(const std::vector<std::vector<std::string>>& d
   // Candidates: the objects seen with a position to touch and every feature measured (an object without depth
   // is left out, not fatal).
   const std::vector<std::string> features = recognition_features();
-  std::vector<inference::SceneObject> candidates;
   std::vector<std::size_t> seen_index;
-  for (std::size_t k = 0; k < seen.seg.objects.size(); ++k) {
-    if (!seen.seg.objects[k].robot || !vision::has_features(seen.seg, k, features)) continue;
-    candidates.push_back({fmt::format("#{}", k), vision::object_features(seen.seg, k, features),
-                          seen.seg.objects[k].robot});
-    seen_index.push_back(k);
-  }
+  const std::vector<features::SceneObject> candidates = vision::scene_objects(seen.seg, features, true, &seen_index);
   if (candidates.empty()) return {false, "I see nothing to touch"};
   const grounding::SemanticPointCloud& knowledge = recognition_knowledge();
   std::vector<TouchAttempt> attempts;

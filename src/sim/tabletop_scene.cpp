@@ -4,27 +4,27 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <numbers>
 #include <random>
 #include <set>
 
 #include "ris/core/error.h"
+#include "ris/core/seed.h"
 
 namespace ris::sim {
 
-const std::vector<std::string>& token_colours() {
+const std::vector<std::string>& token_colors() {
   static const std::vector<std::string> c = {"red", "green", "blue", "yellow", "white", "black"};
   return c;
 }
 
 namespace {
-const char* rgba(const std::string& colour) {
-  if (colour == "red") return "0.85 0.1 0.1 1";
-  if (colour == "green") return "0.1 0.7 0.15 1";
-  if (colour == "blue") return "0.1 0.2 0.85 1";
-  if (colour == "yellow") return "0.9 0.8 0.1 1";
-  if (colour == "black") return "0.06 0.06 0.06 1";
+const char* rgba(const std::string& color) {
+  if (color == "red") return "0.85 0.1 0.1 1";
+  if (color == "green") return "0.1 0.7 0.15 1";
+  if (color == "blue") return "0.1 0.2 0.85 1";
+  if (color == "yellow") return "0.9 0.8 0.1 1";
+  if (color == "black") return "0.06 0.06 0.06 1";
   return "0.95 0.95 0.95 1";
 }
 }  // namespace
@@ -67,7 +67,7 @@ std::string TabletopScene::arm_xml() const {
                                         "                  <site name=\"{0}_centre\" size=\"0.003\"/>\n"
                                         "                </body>\n",
                                         held->name, 0.078 + held->half_z, held->half_x, held->half_y, held->half_z,
-                                        rgba(held->colour))
+                                        rgba(held->color))
                           : std::string());
 }
 
@@ -81,8 +81,8 @@ std::string TabletopScene::arm_actuators_xml() const {
 std::vector<TabletopScene::Named> TabletopScene::objects() const {
   std::vector<Named> out;
   for (const Token& t : tokens) out.push_back({t.name, token_words(t), token_top(t)});
-  for (const Box& b : boxes) out.push_back({b.name, {b.colour, "box"}, {b.x, b.y, table_height + b.half_z}});
-  for (const Marker& m : markers) out.push_back({m.name, {m.colour, "ball"}, {m.x, m.y, m.z}});
+  for (const Box& b : boxes) out.push_back({b.name, {b.color, "box"}, {b.x, b.y, table_height + b.half_z}});
+  for (const Marker& m : markers) out.push_back({m.name, {m.color, "ball"}, {m.x, m.y, m.z}});
   return out;
 }
 
@@ -95,12 +95,11 @@ std::optional<TabletopScene::Named> TabletopScene::nearest_object(const Eigen::V
 }
 
 std::string default_token_name(const Token& t) {
-  return fmt::format("{}_{}_{}", t.colour, t.size == TokenSize::small ? "small" : "large",
-                     t.shape == TokenShape::disc ? "disc" : "square");
+  return fmt::format("{}_{}_{}", t.color, kTokenSizes.name(t.size), kTokenShapes.name(t.shape));
 }
 
 std::vector<std::string> token_words(const Token& t) {
-  return {t.colour, t.size == TokenSize::small ? "small" : "large", t.shape == TokenShape::disc ? "circle" : "square"};
+  return {t.color, kTokenSizes.name(t.size), t.shape == TokenShape::disc ? "circle" : "square"};
 }
 
 double Token::radius_m() const { return size == TokenSize::small ? 0.02 : 0.03; }
@@ -123,23 +122,23 @@ void TabletopScene::validate() const {
     throw InputError(fmt::format("scene: lighting.tilt_deg = {} must be in [0, 60] and azimuth_deg ({}) finite",
                                  lighting.tilt_deg, lighting.azimuth_deg));
   std::set<std::string> names;
-  auto check_object = [&](const char* kind, const std::string& name, const std::string& colour) {
+  auto check_object = [&](const char* kind, const std::string& name, const std::string& color) {
     if (name.empty() || !names.insert(name).second)
       throw InputError(fmt::format("scene: {} name '{}' is empty or used twice", kind, name));
-    if (std::find(token_colours().begin(), token_colours().end(), colour) == token_colours().end())
+    if (std::find(token_colors().begin(), token_colors().end(), color) == token_colors().end())
       throw InputError(fmt::format("scene: {} '{}' has colour '{}'; expected one of red, green, blue, yellow, white, "
-                                   "black", kind, name, colour));
+                                   "black", kind, name, color));
   };
   auto on_table = [&](const char* kind, const std::string& name, double x, double y, double r) {
     if (!(std::isfinite(x) && std::isfinite(y) && std::abs(x) + r <= table_half_x && std::abs(y) + r <= table_half_y))
       throw InputError(fmt::format("scene: {} '{}' at ({}, {}) m is not on the table", kind, name, x, y));
   };
   for (const Token& t : tokens) {
-    check_object("token", t.name, t.colour);
+    check_object("token", t.name, t.color);
     on_table("token", t.name, t.x, t.y, t.radius_m());
   }
   for (const Box& b : boxes) {
-    check_object("box", b.name, b.colour);
+    check_object("box", b.name, b.color);
     for (const double h : {b.half_x, b.half_y, b.half_z})
       if (!(h > 0.001 && h < 0.5)) throw InputError(fmt::format("scene: box '{}' half extent {} m must be in (0.001, 0.5)", b.name, h));
     on_table("box", b.name, b.x, b.y, std::hypot(b.half_x, b.half_y));
@@ -148,12 +147,12 @@ void TabletopScene::validate() const {
     throw InputError(fmt::format("scene: timestep_s = {} must be in [0.0005, 0.01] s", timestep_s));
   if (held) {
     if (!arm) throw InputError("scene: a held box needs the arm");
-    check_object("held box", held->name, held->colour);
+    check_object("held box", held->name, held->color);
     for (const double h : {held->half_x, held->half_y, held->half_z})
       if (!(h > 0.001 && h < 0.1)) throw InputError(fmt::format("scene: held box '{}' half extent {} m must be in (0.001, 0.1)", held->name, h));
   }
   for (const Marker& mk : markers) {
-    check_object("marker", mk.name, mk.colour);
+    check_object("marker", mk.name, mk.color);
     if (!(mk.radius_m > 0.001 && mk.radius_m < 0.2))
       throw InputError(fmt::format("scene: marker '{}' radius {} m must be in (0.001, 0.2)", mk.name, mk.radius_m));
     if (!(std::isfinite(mk.x) && std::isfinite(mk.y) && std::isfinite(mk.z)))
@@ -172,7 +171,7 @@ std::string TabletopScene::mjcf() const {
     tokens_xml += fmt::format(
         "    <body name=\"{0}\" pos=\"{1} {2} {3}\" euler=\"0 0 {4}\">\n"
         "      <geom name=\"{0}\" {5} rgba=\"{6}\" material=\"matte\"/>\n    </body>\n",
-        t.name, t.x, t.y, table_height + h, t.yaw_deg, geom, rgba(t.colour));
+        t.name, t.x, t.y, table_height + h, t.yaw_deg, geom, rgba(t.color));
   }
   for (const Box& b : boxes)
     tokens_xml += fmt::format(
@@ -180,14 +179,14 @@ std::string TabletopScene::mjcf() const {
         "      <geom name=\"{0}\" type=\"box\" size=\"{5} {6} {7}\" rgba=\"{9}\" density=\"300\" material=\"matte\"/>\n"
         "    </body>\n",
         b.name, b.x, b.y, table_height + b.half_z, b.yaw_deg, b.half_x, b.half_y, b.half_z,
-        b.movable && !b.carried ? fmt::format("      <freejoint name=\"{}\"/>\n", b.name) : std::string(), rgba(b.colour),
+        b.movable && !b.carried ? fmt::format("      <freejoint name=\"{}\"/>\n", b.name) : std::string(), rgba(b.color),
         b.carried ? " mocap=\"true\"" : "");
   for (const Marker& mk : markers)
     tokens_xml += fmt::format(
         "    <body name=\"{0}\" mocap=\"true\" pos=\"{1} {2} {3}\">\n"
         "      <geom name=\"{0}\" type=\"sphere\" size=\"{4}\" rgba=\"{5}\" contype=\"0\" conaffinity=\"0\" "
         "material=\"matte\"/>\n    </body>\n",
-        mk.name, mk.x, mk.y, mk.z, mk.radius_m, rgba(mk.colour));
+        mk.name, mk.x, mk.y, mk.z, mk.radius_m, rgba(mk.color));
   const double li = lighting.intensity, tilt = lighting.tilt_deg * std::numbers::pi / 180.0,
                az = lighting.azimuth_deg * std::numbers::pi / 180.0;
   const std::string light_dir = fmt::format("{} {} {}", std::sin(tilt) * std::cos(az), std::sin(tilt) * std::sin(az), -std::cos(tilt));
@@ -228,126 +227,6 @@ std::string TabletopScene::mjcf() const {
                      side_xyaxes, timestep_s, contacts ? "" : "<flag contact=\"disable\"/>");
 }
 
-nlohmann::json TabletopScene::to_json() const {
-  nlohmann::json tokens_j = nlohmann::json::array();
-  for (const Token& t : tokens)
-    tokens_j.push_back({{"name", t.name},
-                        {"shape", t.shape == TokenShape::disc ? "disc" : "square"},
-                        {"size", t.size == TokenSize::small ? "small" : "large"},
-                        {"colour", t.colour},
-                        {"x", t.x},
-                        {"y", t.y},
-                        {"yaw_deg", t.yaw_deg}});
-  nlohmann::json boxes_j = nlohmann::json::array(), markers_j = nlohmann::json::array();
-  for (const Box& b : boxes)
-    boxes_j.push_back({{"name", b.name}, {"colour", b.colour}, {"x", b.x}, {"y", b.y}, {"yaw_deg", b.yaw_deg},
-                       {"half_x", b.half_x}, {"half_y", b.half_y}, {"half_z", b.half_z}, {"movable", b.movable},
-                       {"carried", b.carried}});
-  for (const Marker& mk : markers)
-    markers_j.push_back({{"name", mk.name}, {"colour", mk.colour}, {"x", mk.x}, {"y", mk.y}, {"z", mk.z},
-                         {"radius_m", mk.radius_m}});
-  return {{"table_height", table_height}, {"table_half_x", table_half_x}, {"table_half_y", table_half_y},
-          {"camera_height", camera_height}, {"camera_fovy_deg", camera_fovy_deg}, {"image_width", image_width},
-          {"image_height", image_height}, {"arm", arm}, {"arm_base_y", arm_base_y}, {"tokens", tokens_j},
-          {"boxes", boxes_j}, {"markers", markers_j}, {"timestep_s", timestep_s}, {"contacts", contacts},
-          {"held", held ? nlohmann::json{{"name", held->name}, {"colour", held->colour}, {"half_x", held->half_x},
-                                         {"half_y", held->half_y}, {"half_z", held->half_z}}
-                        : nlohmann::json(nullptr)},
-          {"lighting", {{"intensity", lighting.intensity}, {"tilt_deg", lighting.tilt_deg},
-                        {"azimuth_deg", lighting.azimuth_deg}}}};
-}
-
-TabletopScene TabletopScene::from_json(const nlohmann::json& j) {
-  if (!j.is_object()) throw InputError("scene: expected a JSON object, got " + j.dump());
-  TabletopScene s;
-  try {
-    for (const auto& [k, v] : j.items()) {
-      if (k == "table_height") s.table_height = v.get<double>();
-      else if (k == "table_half_x") s.table_half_x = v.get<double>();
-      else if (k == "table_half_y") s.table_half_y = v.get<double>();
-      else if (k == "camera_height") s.camera_height = v.get<double>();
-      else if (k == "camera_fovy_deg") s.camera_fovy_deg = v.get<double>();
-      else if (k == "image_width") s.image_width = v.get<int>();
-      else if (k == "image_height") s.image_height = v.get<int>();
-      else if (k == "tokens") {
-        for (const auto& t : v) {
-          Token tok;
-          tok.name = t.at("name").get<std::string>();
-          const std::string shape = t.value("shape", "disc"), size = t.value("size", "large");
-          if (shape != "disc" && shape != "square")
-            throw InputError("scene: token '" + tok.name + "' shape '" + shape + "' must be disc or square");
-          if (size != "small" && size != "large")
-            throw InputError("scene: token '" + tok.name + "' size '" + size + "' must be small or large");
-          tok.shape = shape == "disc" ? TokenShape::disc : TokenShape::square;
-          tok.size = size == "small" ? TokenSize::small : TokenSize::large;
-          tok.colour = t.value("colour", "red");
-          tok.x = t.at("x").get<double>();
-          tok.y = t.at("y").get<double>();
-          tok.yaw_deg = t.value("yaw_deg", 0.0);
-          s.tokens.push_back(tok);
-        }
-      } else if (k == "boxes") {
-        for (const auto& b : v) {
-          Box box;
-          box.name = b.at("name").get<std::string>();
-          box.colour = b.value("colour", box.colour);
-          box.x = b.at("x").get<double>();
-          box.y = b.at("y").get<double>();
-          box.yaw_deg = b.value("yaw_deg", 0.0);
-          box.half_x = b.value("half_x", box.half_x);
-          box.half_y = b.value("half_y", box.half_y);
-          box.half_z = b.value("half_z", box.half_z);
-          box.movable = b.value("movable", true);
-          box.carried = b.value("carried", false);
-          s.boxes.push_back(box);
-        }
-      } else if (k == "markers") {
-        for (const auto& b : v) {
-          Marker mk;
-          mk.name = b.at("name").get<std::string>();
-          mk.colour = b.value("colour", mk.colour);
-          mk.x = b.at("x").get<double>();
-          mk.y = b.at("y").get<double>();
-          mk.z = b.at("z").get<double>();
-          mk.radius_m = b.value("radius_m", mk.radius_m);
-          s.markers.push_back(mk);
-        }
-      } else if (k == "lighting") {
-        for (const auto& [lk, lv] : v.items()) {
-          if (lk == "intensity") s.lighting.intensity = lv.get<double>();
-          else if (lk == "tilt_deg") s.lighting.tilt_deg = lv.get<double>();
-          else if (lk == "azimuth_deg") s.lighting.azimuth_deg = lv.get<double>();
-          else throw InputError("scene: unknown field 'lighting." + lk + "'");
-        }
-      } else if (k == "held") {
-        if (!v.is_null()) {
-          Box h;
-          h.name = v.at("name").get<std::string>();
-          h.colour = v.value("colour", h.colour);
-          h.half_x = v.value("half_x", h.half_x);
-          h.half_y = v.value("half_y", h.half_y);
-          h.half_z = v.value("half_z", h.half_z);
-          s.held = h;
-        }
-      } else if (k == "contacts") {
-        s.contacts = v.get<bool>();
-      } else if (k == "timestep_s") {
-        s.timestep_s = v.get<double>();
-      } else if (k == "arm") {
-        s.arm = v.get<bool>();
-      } else if (k == "arm_base_y") {
-        s.arm_base_y = v.get<double>();
-      } else {
-        throw InputError("scene: unknown field '" + k + "'");
-      }
-    }
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(std::string("scene: ") + e.what());
-  }
-  s.validate();
-  return s;
-}
-
 void ViewRandomization::validate() const {
   if (!(camera_height_min_m > 0.1 && camera_height_max_m >= camera_height_min_m))
     throw InputError(fmt::format("view randomization: camera heights {} .. {} m must satisfy 0.1 < min <= max",
@@ -361,7 +240,7 @@ void ViewRandomization::validate() const {
 
 TabletopScene randomize_view(TabletopScene base, std::uint64_t seed, const ViewRandomization& r) {
   r.validate();
-  std::mt19937_64 rng(seed ^ 0x9e3779b97f4a7c15ULL);
+  std::mt19937_64 rng(derive_seed(seed, "view"));
   auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
   base.camera_height = uniform(r.camera_height_min_m, r.camera_height_max_m);
   base.lighting.intensity = uniform(r.intensity_min, r.intensity_max);
@@ -378,11 +257,11 @@ TabletopScene random_token_layout(std::uint64_t seed, int count, TabletopScene b
   std::vector<Token> kinds;
   for (const auto shape : {TokenShape::disc, TokenShape::square})
     for (const auto size : {TokenSize::small, TokenSize::large})
-      for (const auto& colour : token_colours()) {
+      for (const auto& color : token_colors()) {
         Token t;
         t.shape = shape;
         t.size = size;
-        t.colour = colour;
+        t.color = color;
         t.name = default_token_name(t);
         kinds.push_back(t);
       }

@@ -204,7 +204,7 @@ void SimWorld::set_marker(const std::string& name, const Eigen::Vector3d& positi
   mj_forward(m, data_.get());
 }
 
-void SimWorld::set_colour(const std::string& geom, const Eigen::Vector4d& rgba) {
+void SimWorld::set_color(const std::string& geom, const Eigen::Vector4d& rgba) {
   if (!((rgba.array() >= 0.0).all() && (rgba.array() <= 1.0).all()))
     throw InputError(fmt::format("colour of '{}': RGBA components must be in [0, 1]", geom));
   const int g = model_.id(mjOBJ_GEOM, geom);

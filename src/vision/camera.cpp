@@ -29,21 +29,6 @@ PinholeIntrinsics PinholeIntrinsics::from_fovy(int width, int height, double fov
   return {f, f, 0.5 * (width - 1), 0.5 * (height - 1)};
 }
 
-nlohmann::json PinholeIntrinsics::to_json() const { return {{"fx", fx}, {"fy", fy}, {"cx", cx}, {"cy", cy}}; }
-
-PinholeIntrinsics PinholeIntrinsics::from_json(const nlohmann::json& j) {
-  if (!j.is_object()) throw InputError("camera intrinsics: expected an object {\"fx\", \"fy\", \"cx\", \"cy\"}, got " + j.dump());
-  PinholeIntrinsics k;
-  for (const auto& [name, field] : {std::pair{"fx", &k.fx}, std::pair{"fy", &k.fy}, std::pair{"cx", &k.cx},
-                                    std::pair{"cy", &k.cy}}) {
-    if (!j.contains(name) || !j.at(name).is_number())
-      throw InputError(fmt::format("camera intrinsics: '{}' is missing or not a number in {}", name, j.dump()));
-    *field = j.at(name).get<double>();
-  }
-  k.validate();
-  return k;
-}
-
 Eigen::Isometry3d transform_from_json(const nlohmann::json& j) {
   std::vector<double> v;
   if (j.is_array() && j.size() == 16) {

@@ -4,17 +4,11 @@
 #include <cmath>
 #include <numbers>
 
-#include "ris/core/error.h"
-
 namespace ris::vision {
 
-HueStatistics parse_hue_statistics(const std::string& name) {
-  if (name == "circular") return HueStatistics::circular;
-  if (name == "linear") return HueStatistics::linear;
-  throw InputError("unknown hue statistics '" + name + "': expected circular or linear");
-}
+HueStatistics parse_hue_statistics(const std::string& name) { return kHueStatistics.parse(name, "hue statistics"); }
 
-std::string to_string(HueStatistics s) { return s == HueStatistics::circular ? "circular" : "linear"; }
+std::string to_string(HueStatistics s) { return kHueStatistics.name(s); }
 
 std::vector<features::FeatureDef> color_feature_defs() {
   std::vector<features::FeatureDef> defs;

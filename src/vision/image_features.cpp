@@ -1,4 +1,5 @@
 #include "ris/vision/image_features.h"
+#include "ris/features/names.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,11 +11,13 @@
 
 namespace ris::vision {
 
+namespace fn = features::name;
+
 const std::array<std::string, kImageFeatureCount>& image_feature_names() {
   static const std::array<std::string, kImageFeatureCount> names = {
-      "centroid_x", "centroid_y", "area",   "rotation", "max_axis", "min_axis", "aspect_ratio", "rectangularity",
-      "solidity",   "arc",        "radius", "r_mean",   "r_std",    "g_mean",   "g_std",        "b_mean",
-      "b_std",      "h_mean",     "h_std",  "s_mean",   "s_std",    "v_mean",   "v_std"};
+      fn::centroid_x, fn::centroid_y, fn::area,   fn::rotation, fn::max_axis, fn::min_axis, fn::aspect_ratio, fn::rectangularity,
+      fn::solidity,   fn::arc,        fn::radius, fn::r_mean,   fn::r_std,    fn::g_mean,   fn::g_std,        fn::b_mean,
+      fn::b_std,      fn::h_mean,     fn::h_std,  fn::s_mean,   fn::s_std,    fn::v_mean,   fn::v_std};
   return names;
 }
 
@@ -136,8 +139,8 @@ std::pair<int, int> image_canvas(const features::FeatureSchema& schema, const st
   image_feature_subset(schema);  // names a store that was not taught from images
   int width = 0, height = 0;
   for (const auto& d : schema.defs()) {
-    if (d.name == "centroid_x") width = static_cast<int>(std::lround(d.hi));
-    if (d.name == "centroid_y") height = static_cast<int>(std::lround(d.hi));
+    if (d.name == fn::centroid_x) width = static_cast<int>(std::lround(d.hi));
+    if (d.name == fn::centroid_y) height = static_cast<int>(std::lround(d.hi));
   }
   if (width < 8 || height < 8)
     throw InputError(context + ": the store's schema has no centroid_x and centroid_y, so the canvas size is unknown");

@@ -1,4 +1,5 @@
 #include "ris/vision/image_segmentation.h"
+#include "ris/features/names.h"
 
 #include <algorithm>
 #include <cassert>
@@ -10,7 +11,6 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
-#include <set>
 
 #include <Eigen/Eigenvalues>
 
@@ -20,92 +20,15 @@
 
 namespace ris::vision {
 
+namespace fn = features::name;
+
 // ---- names ---------------------------------------------------------------------------------------------------
 
 SegmentationMethod parse_segmentation_method(const std::string& name) {
-  if (name == "rgb") return SegmentationMethod::rgb_subtraction;
-  if (name == "hsv") return SegmentationMethod::hsv_hue;
-  if (name == "canny") return SegmentationMethod::canny;
-  if (name == "depth") return SegmentationMethod::depth;
-  throw InputError("unknown segmentation method '" + name + "': expected rgb, hsv, canny or depth");
+  return kSegmentationMethods.parse(name, "segmentation method");
 }
 
-std::string to_string(SegmentationMethod m) {
-  switch (m) {
-    case SegmentationMethod::rgb_subtraction: return "rgb";
-    case SegmentationMethod::hsv_hue: return "hsv";
-    case SegmentationMethod::canny: return "canny";
-    case SegmentationMethod::depth: return "depth";
-  }
-  return "?";
-}
-
-namespace {
-
-template <typename E, std::size_t N>
-E parse_enum(const std::string& what, const std::string& name, const std::array<std::pair<const char*, E>, N>& table) {
-  std::string expected;
-  for (const auto& [n, e] : table) {
-    if (name == n) return e;
-    expected += (expected.empty() ? "" : ", ") + std::string(n);
-  }
-  throw InputError(fmt::format("unknown {} '{}': expected one of {}", what, name, expected));
-}
-template <typename E, std::size_t N>
-std::string enum_name(E e, const std::array<std::pair<const char*, E>, N>& table) {
-  for (const auto& [n, v] : table)
-    if (v == e) return n;
-  return "?";
-}
-
-constexpr std::array<std::pair<const char*, Band>, 2> kBands = {{{"pass", Band::pass}, {"reject", Band::reject}}};
-constexpr std::array<std::pair<const char*, Channel>, 3> kChannels = {
-    {{"red", Channel::red}, {"green", Channel::green}, {"blue", Channel::blue}}};
-constexpr std::array<std::pair<const char*, Morphology>, 3> kMorphology = {
-    {{"closing", Morphology::closing}, {"opening", Morphology::opening}, {"none", Morphology::none}}};
-
-// Reads JSON objects field by field, rejecting unknown keys, so a typo in a config file is an error.
-class FieldReader {
- public:
-  FieldReader(const nlohmann::json& j, std::string where) : j_(j), where_(std::move(where)) {
-    if (!j.is_object()) throw InputError(fmt::format("{}: expected a JSON object, got {}", where_, j.dump()));
-  }
-  void number(const char* key, double& out) {
-    if (const auto* v = get(key)) {
-      if (!v->is_number()) throw InputError(fmt::format("{}.{}: expected a number, got {}", where_, key, v->dump()));
-      out = v->get<double>();
-    }
-  }
-  void integer(const char* key, auto& out) {
-    if (const auto* v = get(key)) {
-      if (!v->is_number_integer() || v->get<long long>() < 0)
-        throw InputError(fmt::format("{}.{}: expected a non-negative integer, got {}", where_, key, v->dump()));
-      out = static_cast<std::remove_reference_t<decltype(out)>>(v->get<long long>());
-    }
-  }
-  template <typename E, std::size_t N>
-  void choice(const char* key, E& out, const std::array<std::pair<const char*, E>, N>& table) {
-    if (const auto* v = get(key)) {
-      if (!v->is_string()) throw InputError(fmt::format("{}.{}: expected a string, got {}", where_, key, v->dump()));
-      out = parse_enum(fmt::format("{}.{}", where_, key), v->get<std::string>(), table);
-    }
-  }
-  const nlohmann::json* get(const char* key) {
-    seen_.insert(key);
-    return j_.contains(key) ? &j_.at(key) : nullptr;
-  }
-  void finish() const {
-    for (const auto& [k, v] : j_.items())
-      if (!seen_.count(k)) throw InputError(fmt::format("{}: unknown field '{}'", where_, k));
-  }
-
- private:
-  const nlohmann::json& j_;
-  std::string where_;
-  std::set<std::string> seen_;
-};
-
-}  // namespace
+std::string to_string(SegmentationMethod m) { return kSegmentationMethods.name(m); }
 
 // ---- parameters ----------------------------------------------------------------------------------------------
 
@@ -118,7 +41,7 @@ void SegmentationParams::validate() const {
   level("rgb.hi", rgb.hi);
   if (rgb.lo > rgb.hi) throw InputError(fmt::format("segmentation: rgb.lo = {} exceeds rgb.hi = {}", rgb.lo, rgb.hi));
   if (rgb.plus == rgb.minus)
-    throw InputError("segmentation: rgb.plus and rgb.minus are the same layer (" + enum_name(rgb.plus, kChannels) +
+    throw InputError("segmentation: rgb.plus and rgb.minus are the same layer (" + kChannels.name(rgb.plus) +
                      "); their difference is always 0");
   for (const auto& [name, v] : {std::pair{"hsv.lo_deg", hsv.lo_deg}, std::pair{"hsv.hi_deg", hsv.hi_deg}})
     if (!std::isfinite(v) || v < 0.0 || v > 360.0)
@@ -144,80 +67,6 @@ void SegmentationParams::validate() const {
     throw InputError(fmt::format("segmentation: kernel_percent = {} must be in [0, 50] percent of the image", kernel_percent));
   if (!std::isfinite(min_area_px) || min_area_px < 0.0)
     throw InputError(fmt::format("segmentation: min_area_px = {} must be >= 0 pixels", min_area_px));
-}
-
-nlohmann::json SegmentationParams::to_json() const {
-  return {{"method", to_string(method)},
-          {"rgb", {{"plus", enum_name(rgb.plus, kChannels)}, {"minus", enum_name(rgb.minus, kChannels)}, {"lo", rgb.lo},
-                   {"hi", rgb.hi}, {"band", enum_name(rgb.band, kBands)}}},
-          {"hsv", {{"lo_deg", hsv.lo_deg}, {"hi_deg", hsv.hi_deg}, {"band", enum_name(hsv.band, kBands)},
-                   {"min_saturation", hsv.min_saturation}, {"min_value", hsv.min_value}}},
-          {"canny", {{"low_threshold", canny.low_threshold}, {"high_threshold", canny.high_threshold},
-                     {"aperture", canny.aperture}, {"blur_sigma_px", canny.blur_sigma_px}}},
-          {"depth", {{"min_height_m", depth.min_height_m}, {"max_height_m", depth.max_height_m},
-                     {"inlier_m", depth.inlier_m}, {"iterations", depth.iterations}, {"stride_px", depth.stride_px},
-                     {"seed", depth.seed}}},
-          {"morphology", enum_name(morphology, kMorphology)},
-          {"kernel_percent", kernel_percent},
-          {"min_area_px", min_area_px},
-          {"max_objects", max_objects},
-          {"hue_statistics", to_string(hue_statistics)}};
-}
-
-SegmentationParams SegmentationParams::from_json(const nlohmann::json& j) {
-  SegmentationParams p;
-  FieldReader top(j, "segmentation");
-  if (const auto* m = top.get("method")) {
-    if (!m->is_string()) throw InputError("segmentation.method: expected a string, got " + m->dump());
-    p.method = parse_segmentation_method(m->get<std::string>());
-  }
-  if (const auto* r = top.get("rgb")) {
-    FieldReader f(*r, "segmentation.rgb");
-    f.choice("plus", p.rgb.plus, kChannels);
-    f.choice("minus", p.rgb.minus, kChannels);
-    f.number("lo", p.rgb.lo);
-    f.number("hi", p.rgb.hi);
-    f.choice("band", p.rgb.band, kBands);
-    f.finish();
-  }
-  if (const auto* h = top.get("hsv")) {
-    FieldReader f(*h, "segmentation.hsv");
-    f.number("lo_deg", p.hsv.lo_deg);
-    f.number("hi_deg", p.hsv.hi_deg);
-    f.choice("band", p.hsv.band, kBands);
-    f.number("min_saturation", p.hsv.min_saturation);
-    f.number("min_value", p.hsv.min_value);
-    f.finish();
-  }
-  if (const auto* c = top.get("canny")) {
-    FieldReader f(*c, "segmentation.canny");
-    f.number("low_threshold", p.canny.low_threshold);
-    f.number("high_threshold", p.canny.high_threshold);
-    f.integer("aperture", p.canny.aperture);
-    f.number("blur_sigma_px", p.canny.blur_sigma_px);
-    f.finish();
-  }
-  if (const auto* d = top.get("depth")) {
-    FieldReader f(*d, "segmentation.depth");
-    f.number("min_height_m", p.depth.min_height_m);
-    f.number("max_height_m", p.depth.max_height_m);
-    f.number("inlier_m", p.depth.inlier_m);
-    f.integer("iterations", p.depth.iterations);
-    f.integer("stride_px", p.depth.stride_px);
-    f.integer("seed", p.depth.seed);
-    f.finish();
-  }
-  top.choice("morphology", p.morphology, kMorphology);
-  top.number("kernel_percent", p.kernel_percent);
-  top.number("min_area_px", p.min_area_px);
-  top.integer("max_objects", p.max_objects);
-  if (const auto* h = top.get("hue_statistics")) {
-    if (!h->is_string()) throw InputError("segmentation.hue_statistics: expected a string, got " + h->dump());
-    p.hue_statistics = parse_hue_statistics(h->get<std::string>());
-  }
-  top.finish();
-  p.validate();
-  return p;
 }
 
 // ---- segmentation --------------------------------------------------------------------------------------------
@@ -508,7 +357,7 @@ nlohmann::json vec_json(const Eigen::Ref<const Eigen::VectorXd>& v) {
 
 features::FeatureSchema object_feature_schema(int width, int height) {
   std::vector<features::FeatureDef> defs = image_feature_schema(width, height).defs();
-  defs.push_back({kMetricArea, "m^2", 0.0, 0.01, false});
+  defs.push_back({fn::metric_area, "m^2", 0.0, 0.01, false});
   return features::FeatureSchema(std::move(defs));
 }
 
@@ -519,18 +368,31 @@ Eigen::VectorXd object_features(const ImageSegmentation& seg, std::size_t k, con
   const features::FeatureSchema schema = object_feature_schema(std::max(1, seg.width), std::max(1, seg.height));
   Eigen::VectorXd all(static_cast<Eigen::Index>(schema.size()));
   all.head(kImageFeatureCount) = o.features;
-  const bool wants_area = std::find(names.begin(), names.end(), kMetricArea) != names.end();
+  const bool wants_area = std::find(names.begin(), names.end(), fn::metric_area) != names.end();
   if (wants_area && !o.metric_area_m2)
     throw InputError(fmt::format("object_features: '{}' needs the object's depth and the camera intrinsics; object {} "
                                  "was seen without them",
-                                 kMetricArea, k));
+                                 fn::metric_area, k));
   all[kImageFeatureCount] = o.metric_area_m2.value_or(0.0);
   return schema.select(all, names);
 }
 
 bool has_features(const ImageSegmentation& seg, std::size_t k, const std::vector<std::string>& names) {
   assert(k < seg.objects.size());
-  return seg.objects[k].metric_area_m2 || std::find(names.begin(), names.end(), kMetricArea) == names.end();
+  return seg.objects[k].metric_area_m2 || std::find(names.begin(), names.end(), fn::metric_area) == names.end();
+}
+
+std::vector<features::SceneObject> scene_objects(const ImageSegmentation& seg, const std::vector<std::string>& names,
+                                                 bool need_position, std::vector<std::size_t>* kept) {
+  object_feature_schema(64, 48).select(names);  // names an unknown feature, even in an empty scene
+  std::vector<features::SceneObject> scene;
+  if (kept) kept->clear();
+  for (std::size_t k = 0; k < seg.objects.size(); ++k) {
+    if ((need_position && !seg.objects[k].robot) || !has_features(seg, k, names)) continue;
+    scene.push_back({fmt::format("#{}", k), object_features(seg, k, names), seg.objects[k].robot});
+    if (kept) kept->push_back(k);
+  }
+  return scene;
 }
 
 nlohmann::json to_json(const ImageSegmentation& seg) {

@@ -18,13 +18,13 @@ class SimCli : public ris::test::Cli {
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
 };
 
-TEST_F(SimCli, RendersColourDepthCloudAndTheSceneItSaw) {
-  const Result r = ris("sim render random:3 -o " + path("f.png") + " --depth " + path("d.png") + " --cloud " +
+TEST_F(SimCli, RendersColorDepthCloudAndTheSceneItSaw) {
+  const Result r = ris("sim render random:2 -o " + path("f.png") + " --depth " + path("d.png") + " --cloud " +
                        path("c.pcd") + " --overlay " + path("o.png") + " --save-scene " + path("s.json"));
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_THAT(r.out, HasSubstr("6 objects seen"));
-  const cv::Mat colour = cv::imread(path("f.png"), cv::IMREAD_UNCHANGED), depth = cv::imread(path("d.png"), cv::IMREAD_UNCHANGED);
-  ASSERT_EQ(colour.size(), cv::Size(640, 480));
+  const cv::Mat color = cv::imread(path("f.png"), cv::IMREAD_UNCHANGED), depth = cv::imread(path("d.png"), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(color.size(), cv::Size(640, 480));
   ASSERT_EQ(depth.type(), CV_16UC1);
   const auto scene = nlohmann::json::parse(std::ifstream(path("s.json")));
   EXPECT_NEAR(depth.at<std::uint16_t>(10, 10), 1000 * scene["camera_height"].get<double>(), 1)

@@ -1,5 +1,6 @@
-// Tests of the 3D half of the vision component: the synthetic tabletop, the segmentation pipeline (against its
-// naive reference and the ground truth), the 3D features, and cloud I/O.
+// The 3D segmentation pipeline, against its straightforward reference and the ground truth, and its parameters.
+#include "ris/cloud/segmentation.h"
+
 #include <gtest/gtest.h>
 
 #include <iostream>
@@ -20,51 +21,23 @@
 #include <opencv2/core.hpp>
 #include <pcl/io/pcd_io.h>
 
+#include "reference/reference.h"
 #include "ris/core/error.h"
 #include "ris/cloud/features.h"
 #include "ris/cloud/io.h"
 #include "ris/cloud/segmentation.h"
 #include "ris/cloud/synthetic_tabletop.h"
+#include "cloud_fixtures.h"
 #include "support/test_util.h"
 
 namespace ris::cloud {
 namespace {
 
-// The default 640 × 480 tabletop shrunk by `factor`: the same field of view at 1/factor of the resolution.
-SyntheticTabletopParams small_tabletop_params(int factor) {
-  SyntheticTabletopParams sp;
-  sp.width = 640 / factor;
-  sp.height = 480 / factor;
-  sp.intrinsics = {525.0 / factor, 525.0 / factor, 0.5 * (640 / factor - 1), 0.5 * (480 / factor - 1)};
-  return sp;
-}
-
 using test::TempDir;
+
 using vision::HueStatistics;
+
 using vision::PinholeIntrinsics;
-
-// One scene per seed, generated once for the whole file.
-const SyntheticTabletop& scene(std::uint64_t seed) {
-  static std::map<std::uint64_t, SyntheticTabletop> cache;
-  auto it = cache.find(seed);
-  if (it == cache.end()) {
-    SyntheticTabletopParams p;
-    p.seed = seed;
-    it = cache.emplace(seed, make_synthetic_tabletop(p)).first;
-  }
-  return it->second;
-}
-
-bool bitwise_equal_cloud(const ColorCloud& a, const ColorCloud& b) {
-  if (a.width != b.width || a.height != b.height || a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const auto& p = a[i];
-    const auto& q = b[i];
-    const auto same = [](float x, float y) { return std::bit_cast<std::uint32_t>(x) == std::bit_cast<std::uint32_t>(y); };
-    if (!same(p.x, q.x) || !same(p.y, q.y) || !same(p.z, q.z) || p.rgba != q.rgba) return false;
-  }
-  return true;
-}
 
 // The segmented object nearest each truth object, by centroid; -1 when none is within `radius`.
 std::vector<int> match(const CloudSegmentation& s, const std::vector<SyntheticObjectTruth>& truth, double radius) {
@@ -112,108 +85,18 @@ void expect_same_segmentation(const CloudSegmentation& a, const CloudSegmentatio
 }
 
 // ---------------------------------------------------------------------------------------------------------------
-// Synthetic tabletop
+// Degenerate clouds are normal, empty results
 // ---------------------------------------------------------------------------------------------------------------
-
-TEST(SyntheticTabletop, SameSeedSameFrameOtherSeedOtherFrame) {
-  SyntheticTabletopParams p;
-  p.seed = 7;
-  const SyntheticTabletop a = make_synthetic_tabletop(p);
-  const SyntheticTabletop b = make_synthetic_tabletop(p);
-  EXPECT_TRUE(bitwise_equal_cloud(a.cloud, b.cloud));
-  EXPECT_EQ(a.labels, b.labels);
-  p.seed = 8;
-  const SyntheticTabletop c = make_synthetic_tabletop(p);
-  EXPECT_FALSE(bitwise_equal_cloud(a.cloud, c.cloud));
-}
-
-TEST(SyntheticTabletop, OrganizedKinectFrameWithTableObjectsAndDropouts) {
-  const SyntheticTabletop& s = scene(1);
-  ASSERT_EQ(s.cloud.width, 640u);
-  ASSERT_EQ(s.cloud.height, 480u);
-  EXPECT_FALSE(s.cloud.is_dense);
-  ASSERT_EQ(s.labels.size(), s.cloud.size());
-  ASSERT_EQ(s.objects.size(), 3u);
-  std::size_t nothing = 0, table = 0, dropped = 0;
-  double worst_table_distance = 0.0;
-  double z_min = 1e9, z_max = 0.0;
-  for (std::size_t i = 0; i < s.cloud.size(); ++i) {
-    const auto& p = s.cloud[i];
-    const bool finite = std::isfinite(p.z);
-    if (s.labels[i] < 0) {
-      ++nothing;
-      EXPECT_FALSE(finite) << "pixel " << i << " sees nothing but has a point";
-      continue;
-    }
-    if (!finite) {
-      ++dropped;
-      continue;
-    }
-    if (s.labels[i] == 0) {
-      ++table;
-      z_min = std::min<double>(z_min, p.z);
-      z_max = std::max<double>(z_max, p.z);
-      const double d = s.table_plane.head<3>().dot(Eigen::Vector3d(p.x, p.y, p.z)) + s.table_plane[3];
-      worst_table_distance = std::max(worst_table_distance, std::abs(d));
-    }
-  }
-  // The far table edge is ~90 rows from the top: those rows see nothing.
-  EXPECT_GT(nothing, 80u * 640u);
-  EXPECT_LT(nothing, 100u * 640u);
-  EXPECT_GT(table, 200000u);
-  // 2 % dropouts of the hit pixels.
-  const double hit = static_cast<double>(s.cloud.size() - nothing);
-  EXPECT_NEAR(static_cast<double>(dropped) / hit, 0.02, 0.003);
-  // The table spans 0.8–1.2 m in depth, and the noise (sigma 1.5e-3 z², ~2 mm at 1.2 m, along the ray) keeps its
-  // points within 6 sigma of the plane.
-  EXPECT_NEAR(z_min, 0.79, 0.02);
-  EXPECT_NEAR(z_max, 1.20, 0.02);
-  EXPECT_LT(worst_table_distance, 6 * 1.5e-3 * 1.2 * 1.2);
-  EXPECT_GT(worst_table_distance, 1e-4);  // there is noise
-  for (const SyntheticObjectTruth& t : s.objects) {
-    EXPECT_GT(t.visible_pixels, 2000u) << t.name;
-    // The visible surface faces the camera: its centroid is nearer than the solid's centre.
-    EXPECT_LT(t.visible_centroid.norm(), t.shape_centre.norm()) << t.name;
-    EXPECT_GT(t.visible_centroid.z(), 0.85) << t.name;
-    EXPECT_LT(t.visible_centroid.z(), 1.1) << t.name;
-  }
-  // The table plane's normal points to the camera.
-  EXPECT_GT(s.table_plane[3], 0.0);
-  EXPECT_NEAR(s.table_plane.head<3>().norm(), 1.0, 1e-12);
-}
-
-TEST(SyntheticTabletop, NoiseFreeSpherePixelLiesOnTheSphere) {
-  SyntheticTabletopParams p;
-  p.depth_noise = 0.0;
-  p.dropout_fraction = 0.0;
-  p.object_jitter_m = 0.0;
-  const SyntheticTabletop s = make_synthetic_tabletop(p);
-  const SyntheticObjectTruth& sphere = s.objects[1];
-  ASSERT_EQ(sphere.name, "sphere");
-  std::size_t checked = 0;
-  for (std::size_t i = 0; i < s.cloud.size(); ++i) {
-    if (s.labels[i] != sphere.label) continue;
-    const auto& q = s.cloud[i];
-    const double r = (Eigen::Vector3d(q.x, q.y, q.z) - sphere.shape_centre).norm();
-    ASSERT_NEAR(r, 0.05, 1e-5) << "pixel " << i;
-    ++checked;
-  }
-  EXPECT_EQ(checked, sphere.visible_pixels);
-}
-
-TEST(SyntheticTabletop, BadParamsNameTheField) {
-  SyntheticTabletopParams p;
-  p.dropout_fraction = 1.5;
-  RIS_EXPECT_THROW_MSG(make_synthetic_tabletop(p), InputError, "dropout_fraction", "1.5");
-  p = {};
-  p.table_far_m = 0.01;
-  RIS_EXPECT_THROW_MSG(make_synthetic_tabletop(p), InputError, "table_far_m");
+void expect_empty_result(const CloudSegmentation& r) {
+  EXPECT_TRUE(r.objects.empty());
+  EXPECT_FALSE(r.gaze_index.has_value());
+  EXPECT_TRUE(std::isfinite(r.resolution_m));
+  EXPECT_TRUE(std::isfinite(r.cluster_tolerance_m));
 }
 
 // ---------------------------------------------------------------------------------------------------------------
 // Segmentation against the ground truth
 // ---------------------------------------------------------------------------------------------------------------
-
 TEST(CloudSegmenter, ThreeObjectsWithinOneCentimetreOverSeeds) {
   CloudSegmenter segmenter;  // reused over the frames, as on a stream
   double worst = 0.0;
@@ -319,7 +202,6 @@ TEST(CloudSegmenter, GazeObjectIsTheOneNearestTheOpticalAxis) {
 // ---------------------------------------------------------------------------------------------------------------
 // Reference, reuse and determinism
 // ---------------------------------------------------------------------------------------------------------------
-
 TEST(CloudSegmenter, AgreesWithTheNaivePipeline) {
   CloudSegmenter segmenter;
   for (const std::uint64_t seed : {1u, 2u, 3u}) {
@@ -403,17 +285,6 @@ TEST(CloudSegmenter, SameSeedSameResultAndOtherSeedsStillFindTheObjects) {
     EXPECT_EQ(c.objects.size(), 3u) << "RANSAC seed " << seed;
     EXPECT_EQ(c.planes.size(), 1u) << "RANSAC seed " << seed;
   }
-}
-
-// ---------------------------------------------------------------------------------------------------------------
-// Degenerate clouds are normal, empty results
-// ---------------------------------------------------------------------------------------------------------------
-
-void expect_empty_result(const CloudSegmentation& r) {
-  EXPECT_TRUE(r.objects.empty());
-  EXPECT_FALSE(r.gaze_index.has_value());
-  EXPECT_TRUE(std::isfinite(r.resolution_m));
-  EXPECT_TRUE(std::isfinite(r.cluster_tolerance_m));
 }
 
 TEST(CloudSegmenter, EmptyCloudGivesNoObjects) {
@@ -512,7 +383,6 @@ TEST(CloudSegmenter, InputPointsOnARemovedPlaneAreNotPartOfAnObject) {
 // ---------------------------------------------------------------------------------------------------------------
 // Mesh
 // ---------------------------------------------------------------------------------------------------------------
-
 TEST(CloudSegmenter, MeshOptionTriangulatesEveryObject) {
   const SyntheticTabletop& s = scene(1);
   CloudSegmentationParams p;
@@ -546,7 +416,6 @@ TEST(CloudSegmenter, MeshOptionTriangulatesEveryObject) {
 // ---------------------------------------------------------------------------------------------------------------
 // Parameters
 // ---------------------------------------------------------------------------------------------------------------
-
 TEST(CloudSegmentationParams, DefaultsValidate) { EXPECT_NO_THROW(CloudSegmentationParams().validate()); }
 
 TEST(CloudSegmentationParams, BadValuesNameTheFieldAndValue) {
@@ -614,221 +483,15 @@ TEST(CloudSegmentationParams, BadJsonNamesTheField) {
   RIS_EXPECT_THROW_MSG(CloudSegmentationParams::from_json({{"voxel_leaf_m", -1.0}}), InputError, "voxel_leaf_m");
   RIS_EXPECT_THROW_MSG(CloudSegmentationParams::from_json(nlohmann::json::array({1, 2})), InputError, "object");
   EXPECT_THROW(CloudSegmentationParams::from_json({{"hue_statistics", "polar"}}), InputError);
-}
-
-// ---------------------------------------------------------------------------------------------------------------
-// Features
-// ---------------------------------------------------------------------------------------------------------------
-
-TEST(CloudFeatures, SchemaOrderUnitsAndPeriodicHue) {
-  const features::FeatureSchema schema = cloud_feature_schema();
-  ASSERT_EQ(schema.size(), kCloudFeatureCount);
-  const std::vector<std::string> names = {"centroid_x", "centroid_y", "centroid_z", "axis_max", "axis_mid",
-                                          "axis_min",   "volume",     "r_mean",     "r_std",    "g_mean",
-                                          "g_std",      "b_mean",     "b_std",      "h_mean",   "h_std",
-                                          "s_mean",     "s_std",      "v_mean",     "v_std"};
-  for (std::size_t i = 0; i < names.size(); ++i) EXPECT_EQ(schema[i].name, names[i]) << i;
-  EXPECT_EQ(schema[kCloudCentroidZ].unit, "m");
-  EXPECT_EQ(schema[kCloudVolume].unit, "m^3");
-  const std::size_t h = kCloudColorFirst + 6;
-  EXPECT_TRUE(schema[h].periodic);
-  EXPECT_EQ(schema[h].lo, 0.0);
-  EXPECT_EQ(schema[h].hi, 360.0);
-  EXPECT_EQ(schema.normalized_size(), kCloudFeatureCount + 1);
-}
-
-TEST(CloudFeatures, OrientedBoxOfARotatedSolidGrid) {
-  // A 0.30 × 0.20 × 0.10 m grid of points, rotated and moved: the box finds its sides and axes.
-  const Eigen::Matrix3d rot = (Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()) *
-                               Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()))
-                                  .toRotationMatrix();
-  const Eigen::Vector3d offset(0.1, -0.2, 1.0);
-  ColorCloud cloud;
-  for (int i = 0; i <= 30; ++i) {
-    for (int j = 0; j <= 20; ++j) {
-      for (int k = 0; k <= 10; ++k) {
-        const Eigen::Vector3d q = rot * Eigen::Vector3d(0.01 * i - 0.15, 0.01 * j - 0.1, 0.01 * k - 0.05) + offset;
-        cloud.push_back(pcl::PointXYZRGB(static_cast<float>(q.x()), static_cast<float>(q.y()),
-                                         static_cast<float>(q.z()), 255, 0, 0));
-      }
-    }
-  }
-  pcl::Indices all(cloud.size());
-  std::iota(all.begin(), all.end(), 0);
-  const CloudFeatures f = compute_cloud_features(cloud, all);
-  EXPECT_LT((f.centroid - offset).norm(), 1e-6);
-  EXPECT_LT((f.box.centre - offset).norm(), 1e-6);
-  EXPECT_NEAR(f.box.extents[0], 0.30, 1e-6);
-  EXPECT_NEAR(f.box.extents[1], 0.20, 1e-6);
-  EXPECT_NEAR(f.box.extents[2], 0.10, 1e-6);
-  EXPECT_NEAR(f.features[kCloudVolume], 0.006, 1e-7);
-  for (int a = 0; a < 3; ++a) EXPECT_NEAR(std::abs(f.box.rotation.col(a).dot(rot.col(a))), 1.0, 1e-9) << "axis " << a;
-  EXPECT_NEAR(f.box.rotation.determinant(), 1.0, 1e-12);
-  // Pure red: r 255 ± 0, hue 0, saturation and value 255.
-  EXPECT_EQ(f.features[kCloudColorFirst + 0], 255.0);
-  EXPECT_EQ(f.features[kCloudColorFirst + 1], 0.0);
-  EXPECT_NEAR(f.features[kCloudColorFirst + 6], 0.0, 1e-9);
-  EXPECT_EQ(f.features[kCloudColorFirst + 8], 255.0);
-}
-
-TEST(CloudFeatures, BadIndicesAreInputErrors) {
-  ColorCloud cloud;
-  cloud.push_back(pcl::PointXYZRGB(0.0f, 0.0f, 1.0f));
-  cloud.push_back(pcl::PointXYZRGB(std::numeric_limits<float>::quiet_NaN(), 0.0f, 1.0f));
-  RIS_EXPECT_THROW_MSG(compute_cloud_features(cloud, {}), InputError, "no point indices");
-  RIS_EXPECT_THROW_MSG(compute_cloud_features(cloud, {0, 7}), InputError, "index 7", "2 points");
-  RIS_EXPECT_THROW_MSG(compute_cloud_features(cloud, {0, 1}), InputError, "point 1", "not finite");
-  const CloudFeatures one = compute_cloud_features(cloud, {0});
-  EXPECT_EQ(one.box.extents, Eigen::Vector3d::Zero());
-  EXPECT_TRUE(one.features.allFinite());
-}
-
-// ---------------------------------------------------------------------------------------------------------------
-// I/O
-// ---------------------------------------------------------------------------------------------------------------
-
-TEST(CloudIo, PcdRoundTripKeepsOrganizationNansAndColour) {
-  SyntheticTabletopParams sp = small_tabletop_params(10);
-  const SyntheticTabletop s = make_synthetic_tabletop(sp);
-  TempDir dir;
-  for (const bool binary : {true, false}) {
-    const auto path = dir / (binary ? "binary.pcd" : "ascii.pcd");
-    save_pcd(path, s.cloud, binary);
-    const ColorCloud back = load_pcd(path);
-    EXPECT_EQ(back.width, 64u);
-    EXPECT_EQ(back.height, 48u);
-    EXPECT_FALSE(back.is_dense);
-    if (binary) {
-      EXPECT_TRUE(bitwise_equal_cloud(back, s.cloud));
-    } else {
-      ASSERT_EQ(back.size(), s.cloud.size());
-      for (std::size_t i = 0; i < back.size(); ++i) {
-        ASSERT_EQ(std::isfinite(back[i].z), std::isfinite(s.cloud[i].z)) << i;
-        if (!std::isfinite(back[i].z)) continue;
-        ASSERT_NEAR(back[i].z, s.cloud[i].z, 1e-6) << i;
-        ASSERT_EQ(back[i].r, s.cloud[i].r) << i;
-      }
-    }
-  }
-}
-
-TEST(CloudIo, XyzOnlyPcdLoadsWithColourZero) {
-  TempDir dir;
-  pcl::PointCloud<pcl::PointXYZ> xyz;
-  xyz.push_back(pcl::PointXYZ(1.0f, 2.0f, 3.0f));
-  xyz.push_back(pcl::PointXYZ(-1.0f, 0.5f, 2.0f));
-  ASSERT_EQ(pcl::io::savePCDFileASCII((dir / "xyz.pcd").string(), xyz), 0);
-  const ColorCloud c = load_pcd(dir / "xyz.pcd");
-  ASSERT_EQ(c.size(), 2u);
-  EXPECT_EQ(c[1].x, -1.0f);
-  EXPECT_EQ(c[1].z, 2.0f);
-  EXPECT_EQ(c[0].r, 0);
-  EXPECT_EQ(c[0].g, 0);
-  EXPECT_EQ(c[0].b, 0);
-}
-
-TEST(CloudIo, UnreadableCorruptOrEmptyPcdNamesThePath) {
-  TempDir dir;
-  RIS_EXPECT_THROW_MSG(load_pcd(dir / "missing.pcd"), InputError, "missing.pcd", "no such file");
-  test::write_bytes(dir / "garbage.pcd", "this is not a point cloud\n\x01\x02\x03");
-  RIS_EXPECT_THROW_MSG(load_pcd(dir / "garbage.pcd"), InputError, "garbage.pcd");
-  test::write_bytes(dir / "empty.pcd",
-                    "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 0\nHEIGHT 1\n"
-                    "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 0\nDATA ascii\n");
-  RIS_EXPECT_THROW_MSG(load_pcd(dir / "empty.pcd"), InputError, "empty.pcd");
-  test::write_bytes(dir / "noz.pcd",
-                    "# .PCD v0.7\nVERSION 0.7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\nWIDTH 1\nHEIGHT 1\n"
-                    "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2\n");
-  RIS_EXPECT_THROW_MSG(load_pcd(dir / "noz.pcd"), InputError, "noz.pcd", "\"z\"");
-  // A binary file cut in the middle of its data.
-  ColorCloud full(64, 48);
-  for (auto& q : full) q = pcl::PointXYZRGB(0.1f, 0.2f, 1.0f, 1, 2, 3);
-  save_pcd(dir / "full.pcd", full);
-  const std::string bytes = test::read_bytes(dir / "full.pcd");
-  test::write_bytes(dir / "truncated.pcd", bytes.substr(0, bytes.size() / 2));
-  RIS_EXPECT_THROW_MSG(load_pcd(dir / "truncated.pcd"), InputError, "truncated.pcd");
-  RIS_EXPECT_THROW_MSG(save_pcd(dir / "none.pcd", ColorCloud()), InputError, "none.pcd", "no points");
-  ColorCloud one;
-  one.push_back(pcl::PointXYZRGB(0.0f, 0.0f, 1.0f));
-  RIS_EXPECT_THROW_MSG(save_pcd(dir / "no_such_dir" / "x.pcd", one), InputError, "no_such_dir");
-}
-
-TEST(CloudIo, DepthImageDeprojectsExactly) {
-  const PinholeIntrinsics k{525.0, 520.0, 319.5, 239.5};
-  cv::Mat depth_mm(480, 640, CV_16UC1, cv::Scalar(0));
-  depth_mm.at<std::uint16_t>(50, 100) = 1250;  // row v = 50, column u = 100
-  cv::Mat bgr(480, 640, CV_8UC3, cv::Scalar(0, 0, 0));
-  bgr.at<cv::Vec3b>(50, 100) = cv::Vec3b(10, 20, 30);
-  const ColorCloud c = cloud_from_depth(depth_mm, k, bgr);
-  ASSERT_EQ(c.width, 640u);
-  ASSERT_EQ(c.height, 480u);
-  EXPECT_FALSE(c.is_dense);
-  const auto& p = c[50 * 640 + 100];
-  EXPECT_EQ(p.x, static_cast<float>((100 - 319.5) * 1.25 / 525.0));
-  EXPECT_EQ(p.y, static_cast<float>((50 - 239.5) * 1.25 / 520.0));
-  EXPECT_EQ(p.z, 1.25f);
-  EXPECT_EQ(p.r, 30);
-  EXPECT_EQ(p.g, 20);
-  EXPECT_EQ(p.b, 10);
-  EXPECT_TRUE(std::isnan(c[0].z));  // 0 mm: no reading
-  std::size_t finite = 0;
-  for (const auto& q : c) finite += std::isfinite(q.z);
-  EXPECT_EQ(finite, 1u);
-
-  cv::Mat depth_m(2, 3, CV_32FC1, cv::Scalar(2.0f));
-  depth_m.at<float>(0, 1) = std::numeric_limits<float>::quiet_NaN();
-  depth_m.at<float>(1, 2) = -1.0f;
-  const ColorCloud d = cloud_from_depth(depth_m, k);
-  EXPECT_TRUE(std::isnan(d[1].x));
-  EXPECT_TRUE(std::isnan(d[5].z));
-  EXPECT_EQ(d[3].z, 2.0f);
-  EXPECT_EQ(d[3].y, static_cast<float>((1 - 239.5) * 2.0 / 520.0));
-  EXPECT_EQ(d[3].r, 0);
-  // A round trip with the synthetic frame's own depths.
-  const SyntheticTabletop& s = scene(1);
-  cv::Mat z(480, 640, CV_32FC1);
-  for (int v = 0; v < 480; ++v) {
-    for (int u = 0; u < 640; ++u) z.at<float>(v, u) = s.cloud[static_cast<std::size_t>(v) * 640 + static_cast<std::size_t>(u)].z;
-  }
-  const ColorCloud again = cloud_from_depth(z, s.intrinsics);
-  for (std::size_t i = 0; i < again.size(); i += 97) {
-    if (!std::isfinite(s.cloud[i].z)) {
-      EXPECT_TRUE(std::isnan(again[i].z));
-      continue;
-    }
-    EXPECT_NEAR(again[i].x, s.cloud[i].x, 1e-6) << i;
-    EXPECT_NEAR(again[i].y, s.cloud[i].y, 1e-6) << i;
-  }
-}
-
-TEST(CloudIo, BadDepthImagesNameTheProblem) {
-  const PinholeIntrinsics k;
-  RIS_EXPECT_THROW_MSG(cloud_from_depth(cv::Mat(), k), InputError, "empty");
-  RIS_EXPECT_THROW_MSG(cloud_from_depth(cv::Mat(4, 4, CV_8UC1), k), InputError, "CV_8UC1");
-  RIS_EXPECT_THROW_MSG(cloud_from_depth(cv::Mat(4, 4, CV_16UC1, cv::Scalar(0)), k, cv::Mat(4, 4, CV_8UC1)), InputError,
-                       "CV_8UC1", "CV_8UC3");
-  RIS_EXPECT_THROW_MSG(cloud_from_depth(cv::Mat(4, 4, CV_16UC1, cv::Scalar(0)), k, cv::Mat(4, 5, CV_8UC3)), InputError,
-                       "5x4", "4x4");
-}
-
-TEST(CloudIo, SegmentationJsonNamesTheFeatures) {
-  const SyntheticTabletop& s = scene(1);
-  const CloudSegmentation r = CloudSegmenter().segment(s.cloud, s.intrinsics);
-  const nlohmann::json j = nlohmann::json::parse(to_json(r).dump());
-  EXPECT_EQ(j.at("input_points"), 640 * 480);
-  EXPECT_EQ(j.at("finite_points"), r.finite_points);
-  ASSERT_EQ(j.at("planes").size(), 1u);
-  EXPECT_EQ(j.at("planes")[0].at("inliers"), r.planes[0].inliers);
-  ASSERT_EQ(j.at("objects").size(), 3u);
-  EXPECT_EQ(j.at("gaze_index"), *r.gaze_index);
-  const nlohmann::json& o = j.at("objects")[*r.gaze_index];
-  EXPECT_TRUE(o.at("at_gaze").get<bool>());
-  EXPECT_EQ(o.at("features").size(), kCloudFeatureCount);
-  EXPECT_EQ(o.at("features").at("centroid_z").get<double>(), r.objects[*r.gaze_index].centroid.z());
-  EXPECT_EQ(o.at("features").at("h_mean").get<double>(), r.objects[*r.gaze_index].features[kCloudColorFirst + 6]);
-  EXPECT_EQ(o.at("obb").at("rotation").size(), 3u);
-  EXPECT_TRUE(o.at("mesh_triangles").is_null());
-  EXPECT_TRUE(nlohmann::json::parse(to_json(CloudSegmentation()).dump()).at("gaze_index").is_null());
+  // The messages name the field's path, in the one format of every parameter struct.
+  RIS_EXPECT_THROW_MSG(CloudSegmentationParams::from_json({{"voxel_leaf", 0.01}}), InputError,
+                       "cloud_segmentation.voxel_leaf", "unknown field 'voxel_leaf'");
+  RIS_EXPECT_THROW_MSG(CloudSegmentationParams::from_json({{"max_planes", "3"}}), InputError,
+                       "cloud_segmentation.max_planes: expected an integer in", "got '3'");
+  RIS_EXPECT_THROW_MSG(CloudSegmentationParams::from_json({{"hue_statistics", "polar"}}), InputError,
+                       "cloud_segmentation.hue_statistics", "circular or linear", "'polar'");
+  RIS_EXPECT_THROW_MSG(CloudSegmentationParams::from_json({{"voxel_leaf_m", -1.0}}), InputError,
+                       "cloud_segmentation.voxel_leaf_m: expected a finite size >= 0 m", "got -1");
 }
 
 }  // namespace

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include "ris/core/error.h"
+#include "support/test_util.h"
+
 namespace ris::dialogue {
 namespace {
 
@@ -93,6 +96,21 @@ TEST(StateMachine, WithoutConfirmationEveryCommandActsAtOnce) {
   EXPECT_EQ(robot.calls, (std::vector<std::string>{"teach | small red circle", "touch | red circle | green square",
                                                    "imagine | small black circle"}));
   EXPECT_EQ(sm.state(), State::initial);
+}
+
+TEST(StateMachineParams, JsonRoundTripsAndTheReadParamsActAlike) {
+  const StateMachineParams p{.confirm = false};
+  const StateMachineParams q = StateMachineParams::from_json(p.to_json());
+  EXPECT_EQ(q.to_json(), p.to_json());
+  EXPECT_FALSE(q.confirm);
+  RecordingRobot robot;
+  StateMachine sm(robot, q);
+  EXPECT_TRUE(sm.hear("touch the red circle").acted);  // no confirmation asked
+  EXPECT_TRUE(StateMachineParams::from_json(nlohmann::json::object()).confirm);
+  RIS_EXPECT_THROW_MSG(StateMachineParams::from_json({{"confirm", "no"}}), InputError, "state_machine.confirm",
+                       "true or false", "'no'");
+  RIS_EXPECT_THROW_MSG(StateMachineParams::from_json({{"confirmation", false}}), InputError,
+                       "state_machine.confirmation", "unknown field 'confirmation'");
 }
 
 }  // namespace

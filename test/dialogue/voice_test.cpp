@@ -5,6 +5,9 @@
 
 #include <random>
 
+#include "ris/core/error.h"
+#include "support/test_util.h"
+
 namespace ris::dialogue {
 namespace {
 
@@ -87,6 +90,30 @@ TEST(Voice, BadAudioReturnsToTheInitialStateWithAReply) {
   x = voice.hear(person.speak("yes"));
   EXPECT_TRUE(x.turn.acted);
   EXPECT_EQ(robot.calls, (Words{"touch red circle"}));
+}
+
+TEST(VoiceParams, JsonRoundTripsWithTheNestedRecognizerAndVoice) {
+  VoiceParams p;
+  p.recognizer.dither_seed = 4;
+  p.recognizer.audio.min_rms = 80.0;
+  p.voice = {"en-us", 150, 40};
+  p.vocabulary = {"red", "blicket"};
+  p.max_description_words = 3;
+  const VoiceParams q = VoiceParams::from_json(p.to_json());
+  EXPECT_EQ(q.to_json(), p.to_json());
+  EXPECT_EQ(q.recognizer.dither_seed, 4);
+  EXPECT_EQ(q.recognizer.audio.min_rms, 80.0);
+  EXPECT_EQ(q.voice.rate_wpm, 150);
+  EXPECT_EQ(q.vocabulary, (Words{"red", "blicket"}));
+  EXPECT_EQ(q.max_description_words, 3);
+  // Left out, the vocabulary stays the default one; a wrong type and an unknown key name their path, and the
+  // voice is validated as it is read.
+  EXPECT_EQ(VoiceParams::from_json({{"max_description_words", 2}}).vocabulary, default_vocabulary());
+  RIS_EXPECT_THROW_MSG(VoiceParams::from_json({{"vocabulary", {"red", 3}}}), InputError, "voice_session.vocabulary[1]",
+                       "a string", "got 3");
+  RIS_EXPECT_THROW_MSG(VoiceParams::from_json({{"voice", {{"speed", 1}}}}), InputError, "voice_session.voice.speed",
+                       "unknown field 'speed'");
+  RIS_EXPECT_THROW_MSG(VoiceParams::from_json({{"voice", {{"rate_wpm", 1000}}}}), InputError, "rate 1000 wpm");
 }
 
 }  // namespace

@@ -5,24 +5,11 @@
 #include <pagmo/problem.hpp>
 
 #include "ris/core/error.h"
+#include "problems.h"
 #include "support/test_util.h"
 
 namespace ris::evolution {
 namespace {
-
-// Sphere in `dim` dimensions on [-5, 5], minimum 0 at the origin.
-struct Sphere {
-  unsigned dim = 4;
-  pagmo::vector_double fitness(const pagmo::vector_double& x) const {
-    double s = 0.0;
-    for (double v : x) s += v * v;
-    return {s};
-  }
-  std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
-    return {pagmo::vector_double(dim, -5.0), pagmo::vector_double(dim, 5.0)};
-  }
-  pagmo::thread_safety get_thread_safety() const { return pagmo::thread_safety::constant; }
-};
 
 // The same value everywhere: no generation can improve.
 struct Flat {
@@ -59,7 +46,7 @@ TEST_P(EvolveBoth, TheStallCountFollowsTheReferenceRule) {
   EvolveParams p = params_for(GetParam());
   p.ga.min_improvement = 0.05;
   p.ga.stall_generations = 15;
-  const pagmo::population pop = start(pagmo::problem{Sphere{}});
+  const pagmo::population pop = start(pagmo::problem{Sphere{4}});
   double reference = pop.champion_f()[0];
   const Evolution e = evolve(pop, p);
   ASSERT_FALSE(e.log.empty());
@@ -86,7 +73,7 @@ TEST_P(EvolveBoth, TheEvaluationBudgetBoundsTheSearch) {
   EvolveParams p = params_for(GetParam());
   p.ga.stall_generations = 1000;
   p.max_evaluations = 300;
-  const Evolution e = evolve(start(pagmo::problem{Sphere{}}), p);
+  const Evolution e = evolve(start(pagmo::problem{Sphere{4}}), p);
   const unsigned long long used = e.population.get_problem().get_fevals();
   EXPECT_GE(used, 300u - 20u);
   EXPECT_LT(used, 300u + 20u);  // at most one generation past it
@@ -98,15 +85,15 @@ TEST_P(EvolveBoth, TheEvaluationBudgetBoundsTheSearch) {
 TEST_P(EvolveBoth, ASeedGivesTheSameSearchOnAnyNumberOfThreads) {
   EvolveParams p = params_for(GetParam());
   p.seed = 11;
-  const Evolution one = evolve(start(pagmo::problem{Sphere{}}), p);
+  const Evolution one = evolve(start(pagmo::problem{Sphere{4}}), p);
   p.threads = 2;
-  const Evolution two = evolve(start(pagmo::problem{Sphere{}}), p);
+  const Evolution two = evolve(start(pagmo::problem{Sphere{4}}), p);
   p.threads = 0;
-  const Evolution all = evolve(start(pagmo::problem{Sphere{}}), p);
+  const Evolution all = evolve(start(pagmo::problem{Sphere{4}}), p);
   EXPECT_EQ(one.population.champion_x(), two.population.champion_x());
   EXPECT_EQ(one.population.champion_x(), all.population.champion_x());
   EXPECT_EQ(one.log.size(), two.log.size());
-  EXPECT_LT(one.population.champion_f()[0], start(pagmo::problem{Sphere{}}).champion_f()[0]);
+  EXPECT_LT(one.population.champion_f()[0], start(pagmo::problem{Sphere{4}}).champion_f()[0]);
 }
 
 INSTANTIATE_TEST_SUITE_P(Optimizers, EvolveBoth, ::testing::Values(Optimizer::thesis_ga, Optimizer::cmaes),
@@ -115,14 +102,45 @@ INSTANTIATE_TEST_SUITE_P(Optimizers, EvolveBoth, ::testing::Values(Optimizer::th
 TEST(Evolve, BadParametersAreNamed) {
   EvolveParams p;
   p.threads = -1;
-  RIS_EXPECT_THROW_MSG(evolve(start(pagmo::problem{Sphere{}}), p), InputError, "threads = -1");
+  RIS_EXPECT_THROW_MSG(evolve(start(pagmo::problem{Sphere{4}}), p), InputError, "threads = -1");
   p = {};
   p.cmaes_sigma0 = 0.0;
-  RIS_EXPECT_THROW_MSG(evolve(start(pagmo::problem{Sphere{}}), p), InputError, "cmaes_sigma0 = 0");
+  RIS_EXPECT_THROW_MSG(evolve(start(pagmo::problem{Sphere{4}}), p), InputError, "cmaes_sigma0 = 0");
   p = {};
-  RIS_EXPECT_THROW_MSG(evolve(pagmo::population{pagmo::problem{Sphere{}}}, p), InputError, "start population is empty");
-  RIS_EXPECT_THROW_MSG(parse_optimizer("adam"), InputError, "unknown optimizer 'adam'", "ga", "cmaes");
+  RIS_EXPECT_THROW_MSG(evolve(pagmo::population{pagmo::problem{Sphere{4}}}, p), InputError, "start population is empty");
+  RIS_EXPECT_THROW_MSG(parse_optimizer("adam"), InputError, "optimizer: expected ga or cmaes, got 'adam'");
   EXPECT_EQ(parse_optimizer(to_string(Optimizer::cmaes)), Optimizer::cmaes);
+}
+
+TEST(EvolveParams, JsonRoundTripsAndNamesBadFields) {
+  EvolveParams p;
+  p.optimizer = Optimizer::cmaes;
+  p.ga.tournament = 4;
+  p.ga.crossover = Crossover::uniform;
+  p.ga.target_fitness = 0.5;
+  p.cmaes_sigma0 = 0.05;
+  p.cmaes_max_generations = 77;
+  p.max_evaluations = 12345;
+  p.threads = 0;
+  p.seed = 42;
+  const EvolveParams q = EvolveParams::from_json(p.to_json());
+  EXPECT_EQ(q.to_json(), p.to_json());
+  EXPECT_EQ(q.optimizer, Optimizer::cmaes);
+  EXPECT_EQ(q.ga.tournament, 4);
+  EXPECT_EQ(q.ga.crossover, Crossover::uniform);
+  EXPECT_EQ(q.ga.target_fitness, 0.5);
+  EXPECT_EQ(q.cmaes_sigma0, 0.05);
+  EXPECT_EQ(q.max_evaluations, 12345u);
+  EXPECT_EQ(q.threads, 0);
+  EXPECT_EQ(q.seed, 42u);
+  EXPECT_EQ(p.to_json()["optimizer"], "cmaes");
+  RIS_EXPECT_THROW_MSG(EvolveParams::from_json({{"threads", "two"}}), InputError,
+                       "evolve.threads: expected an integer in [", "got 'two'");
+  RIS_EXPECT_THROW_MSG(EvolveParams::from_json({{"ga", {{"tournamnet", 3}}}}), InputError, "evolve.ga.tournamnet",
+                       "unknown field 'tournamnet'");
+  RIS_EXPECT_THROW_MSG(EvolveParams::from_json({{"optimizer", "adam"}}), InputError,
+                       "evolve.optimizer: expected ga or cmaes, got 'adam'");
+  RIS_EXPECT_THROW_MSG(EvolveParams::from_json({{"cmaes_sigma0", 2.0}}), InputError, "cmaes_sigma0 = 2");
 }
 
 }  // namespace

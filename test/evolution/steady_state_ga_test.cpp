@@ -11,24 +11,11 @@
 #include <pagmo/problems/rosenbrock.hpp>
 
 #include "ris/core/error.h"
+#include "problems.h"
 #include "support/test_util.h"
 
 namespace ris::evolution {
 namespace {
-
-// Sphere in `dim` dimensions on [-5, 5], minimum 0 at the origin.
-struct Sphere {
-  unsigned dim = 5;
-  pagmo::vector_double fitness(const pagmo::vector_double& x) const {
-    double s = 0.0;
-    for (double v : x) s += v * v;
-    return {s};
-  }
-  std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
-    return {pagmo::vector_double(dim, -5.0), pagmo::vector_double(dim, 5.0)};
-  }
-  pagmo::thread_safety get_thread_safety() const { return pagmo::thread_safety::constant; }
-};
 
 pagmo::population run(const SteadyStateGA& ga, const pagmo::problem& p, unsigned pop_size = 30, unsigned seed = 7) {
   return ga.evolve(pagmo::population{p, pop_size, seed});
@@ -124,9 +111,25 @@ TEST(SteadyStateGAParams, JsonRoundTripsAndNamesBadFields) {
   p.crossover = Crossover::uniform;
   p.target_fitness = 0.25;
   p.seed = 99;
+  p.mutation_probability = 0.25;
+  p.blend_alpha = 0.3;
+  p.stall_generations = 12;
   const SteadyStateGAParams q = SteadyStateGAParams::from_json(p.to_json());
   EXPECT_EQ(q.to_json(), p.to_json());
-  RIS_EXPECT_THROW_MSG(SteadyStateGAParams::from_json({{"tournamnet", 3}}), InputError, "unknown field 'tournamnet'");
+  EXPECT_EQ(q.tournament, 5);
+  EXPECT_EQ(q.crossover, Crossover::uniform);
+  EXPECT_EQ(q.target_fitness, 0.25);
+  EXPECT_EQ(q.mutation_probability, 0.25);
+  EXPECT_EQ(q.stall_generations, 12);
+  EXPECT_EQ(q.seed, 99u);
+  EXPECT_EQ(p.to_json()["crossover"], "uniform");
+  EXPECT_FALSE(SteadyStateGAParams::from_json({{"target_fitness", nullptr}}).target_fitness);
+  RIS_EXPECT_THROW_MSG(SteadyStateGAParams::from_json({{"blend_alpha", "wide"}}), InputError,
+                       "ga.blend_alpha: expected a number, got 'wide'");
+  RIS_EXPECT_THROW_MSG(SteadyStateGAParams::from_json({{"crossover", "one-point"}}), InputError,
+                       "ga.crossover: expected blend or uniform, got 'one-point'");
+  RIS_EXPECT_THROW_MSG(SteadyStateGAParams::from_json({{"tournamnet", 3}}), InputError, "ga.tournamnet",
+                       "unknown field 'tournamnet'");
   RIS_EXPECT_THROW_MSG(SteadyStateGAParams::from_json({{"crossover", "one-point"}}), InputError, "one-point");
   RIS_EXPECT_THROW_MSG(SteadyStateGAParams::from_json({{"seed", "x"}}), InputError, "seed");
 }

@@ -13,11 +13,12 @@
 namespace ris::execution {
 namespace {
 
-using test::MujocoTest;
+// Runs MuJoCo: no warning may be left behind (sim_fixture.h).
+class Execution : public test::MujocoTest {};
 
-TEST_F(MujocoTest, DemonstrationsOfFourActionsAreRecognizedLeaveOneOut) {
+TEST_F(Execution, DemonstrationsOfFourActionsAreRecognizedLeaveOneOut) {
   DemoParams p;
-  p.colour_feature = true;
+  p.color_feature = true;
   std::vector<std::vector<FeatureTrajectory>> demos;
   for (const auto& a : demonstrable_actions()) demos.push_back(demonstrate(a, 10, p));
   int right = 0, total = 0;
@@ -37,7 +38,7 @@ TEST_F(MujocoTest, DemonstrationsOfFourActionsAreRecognizedLeaveOneOut) {
   RIS_EXPECT_THROW_MSG(demonstrate("juggle", 1, p), InputError, "juggle", "wax");
 }
 
-TEST_F(MujocoTest, ARolloutMovesTheHeldBoxAndTheIkSeedIsAlreadyClose) {
+TEST_F(Execution, ARolloutMovesTheHeldBoxAndTheIkSeedIsAlreadyClose) {
   const auto demos = demonstrate("wax", 5, DemoParams{});
   const Generalization g = generalize(demos);
   ExecuteParams params;
@@ -56,6 +57,84 @@ TEST_F(MujocoTest, ARolloutMovesTheHeldBoxAndTheIkSeedIsAlreadyClose) {
   RIS_EXPECT_THROW_MSG(execute_action(g, demonstration_box(), params), InputError, "population = 4");
   ASSERT_EQ(r.waypoints.size(), 10u);
   EXPECT_EQ(r.genome.size(), 30u);
+}
+
+TEST(RolloutParams, JsonRoundTripsAndNamesBadFields) {
+  RolloutParams p;
+  p.joints = {"j1", "j2"};
+  p.steps = 8;
+  p.samples = 30;
+  p.sensor = Sensor::camera;
+  p.timestep_s = 0.004;
+  p.camera_width = 320;
+  p.contacts = true;
+  const RolloutParams q = RolloutParams::from_json(p.to_json());
+  EXPECT_EQ(q.to_json(), p.to_json());
+  EXPECT_EQ(q.joints, p.joints);
+  EXPECT_EQ(q.steps, 8);
+  EXPECT_EQ(q.sensor, Sensor::camera);
+  EXPECT_EQ(q.timestep_s, 0.004);
+  EXPECT_TRUE(q.contacts);
+  EXPECT_EQ(p.to_json()["sensor"], "camera");
+  RIS_EXPECT_THROW_MSG(RolloutParams::from_json({{"joints", "j1"}}), InputError,
+                       "rollout.joints: expected an array, got 'j1'");
+  RIS_EXPECT_THROW_MSG(RolloutParams::from_json({{"sensor", "lidar"}}), InputError,
+                       "rollout.sensor: expected ground-truth or camera, got 'lidar'");
+  RIS_EXPECT_THROW_MSG(parse_sensor("lidar"), InputError, "sensor: expected ground-truth or camera, got 'lidar'");
+}
+
+TEST(ExecuteParams, JsonRoundTripsAndNamesBadFields) {
+  ExecuteParams p;
+  p.rollout.sensor = Sensor::camera;
+  p.rollout.steps = 6;
+  p.optimizer = evolution::Optimizer::thesis_ga;
+  p.ga.crossover = evolution::Crossover::uniform;
+  p.population = 12;
+  p.max_evaluations = 500;
+  p.cmaes_sigma0 = 0.05;
+  p.search_radius_rad = 0.2;
+  p.seed_with_ik = false;
+  p.threads = 2;
+  p.seed = 9;
+  p.dtw.mode = DtwMode::joint;
+  p.dtw.window = 0.5;
+  const ExecuteParams q = ExecuteParams::from_json(p.to_json());
+  EXPECT_EQ(q.to_json(), p.to_json());
+  EXPECT_EQ(q.rollout.sensor, Sensor::camera);
+  EXPECT_EQ(q.optimizer, evolution::Optimizer::thesis_ga);
+  EXPECT_EQ(q.ga.crossover, evolution::Crossover::uniform);
+  EXPECT_EQ(q.population, 12);
+  EXPECT_EQ(q.max_evaluations, 500);
+  EXPECT_FALSE(q.seed_with_ik);
+  EXPECT_EQ(q.dtw.mode, DtwMode::joint);
+  EXPECT_EQ(p.to_json()["dtw"]["mode"], "joint");
+  RIS_EXPECT_THROW_MSG(ExecuteParams::from_json({{"rollout", {{"steps", "ten"}}}}), InputError,
+                       "execute.rollout.steps: expected an integer in [", "got 'ten'");
+  RIS_EXPECT_THROW_MSG(ExecuteParams::from_json({{"budget", 10}}), InputError, "execute.budget",
+                       "unknown field 'budget'");
+  RIS_EXPECT_THROW_MSG(ExecuteParams::from_json({{"population", 4}}), InputError, "population = 4");
+}
+
+TEST(ExecuteParams, TheNamedSearchesAreRisAndTheThesis) {
+  const ExecuteParams ours = ExecuteParams::ik_seeded(evolution::Optimizer::cmaes);
+  EXPECT_EQ(ours.optimizer, evolution::Optimizer::cmaes);
+  EXPECT_TRUE(ours.seed_with_ik);
+  EXPECT_EQ(ours.search_radius_rad, 0.5);
+  EXPECT_EQ(ours.cmaes_sigma0, 0.01);
+  const ExecuteParams ga = ExecuteParams::ik_seeded(evolution::Optimizer::thesis_ga);
+  EXPECT_EQ(ga.optimizer, evolution::Optimizer::thesis_ga);
+  EXPECT_TRUE(ga.seed_with_ik);
+  EXPECT_EQ(ga.search_radius_rad, 0.5);
+  EXPECT_EQ(ga.cmaes_sigma0, ExecuteParams{}.cmaes_sigma0);
+  for (const auto o : {evolution::Optimizer::thesis_ga, evolution::Optimizer::cmaes}) {
+    const ExecuteParams thesis = ExecuteParams::from_random(o);
+    EXPECT_EQ(thesis.optimizer, o);
+    EXPECT_FALSE(thesis.seed_with_ik);
+    EXPECT_EQ(thesis.search_radius_rad, 0.0);
+    EXPECT_EQ(thesis.cmaes_sigma0, ExecuteParams{}.cmaes_sigma0);
+    EXPECT_EQ(thesis.population, ExecuteParams{}.population);
+    EXPECT_EQ(thesis.max_evaluations, ExecuteParams{}.max_evaluations);
+  }
 }
 
 }  // namespace

@@ -119,5 +119,33 @@ TEST(DrawingParams, BadValuesAreNamed) {
   RIS_EXPECT_THROW_MSG(p.validate(), InputError, "noise = 0.5");
 }
 
+TEST(DrawingParams, JsonRoundTripsAndNamesBadFields) {
+  DrawingParams p;
+  p.seed = 4;
+  p.samples = 50;
+  p.image_size = 64;
+  p.noise = 0.02;
+  p.predictors = {"enhanced"};
+  p.config.enhanced.linkage = inference::Linkage::centroid;
+  p.reconstruction.optimizer = evolution::Optimizer::cmaes;
+  p.reconstruction.ga.crossover = evolution::Crossover::uniform;
+  p.grid = false;
+  p.comparison_seeds = 0;
+  const DrawingParams q = DrawingParams::from_json(p.to_json());
+  EXPECT_EQ(q.to_json(), p.to_json());
+  EXPECT_EQ(q.seed, 4u);
+  EXPECT_EQ(q.samples, 50);
+  EXPECT_EQ(q.predictors, p.predictors);
+  EXPECT_EQ(q.config.enhanced.linkage, inference::Linkage::centroid);
+  EXPECT_EQ(q.reconstruction.optimizer, evolution::Optimizer::cmaes);
+  EXPECT_FALSE(q.grid);
+  RIS_EXPECT_THROW_MSG(DrawingParams::from_json({{"grid", "yes"}}), InputError,
+                       "drawing.grid: expected true or false, got 'yes'");
+  RIS_EXPECT_THROW_MSG(DrawingParams::from_json({{"reconstruction", {{"optimiser", "ga"}}}}), InputError,
+                       "drawing.reconstruction.optimiser", "unknown field 'optimiser'");
+  RIS_EXPECT_THROW_MSG(DrawingParams::from_json({{"predictors", {"oracle"}}}), InputError,
+                       "unknown predictor 'oracle'");
+}
+
 }  // namespace
 }  // namespace ris::experiments

@@ -12,10 +12,11 @@
 namespace ris::experiments {
 namespace {
 
-using test::MujocoTest;
+// Runs MuJoCo: no warning may be left behind (sim_fixture.h).
+class RobotDrawingWorld : public test::MujocoTest {};
 
 // The drawing figure: the four mental models of Figure 7.2, drawn by the arm, keep their shape within 10 %.
-TEST_F(MujocoTest, TheArmDrawsTheFourMentalModelsWithinTenPercentOfTheirShape) {
+TEST_F(RobotDrawingWorld, TheArmDrawsTheFourMentalModelsWithinTenPercentOfTheirShape) {
   RobotDrawingParams params;
   const RobotDrawingResult r = run_robot_drawing(params);
   ASSERT_EQ(r.queries.size(), 4u);
@@ -51,6 +52,27 @@ TEST(RobotDrawing, StrokesMapTheCanvasOntoTheSheetAndBadParamsAreNamed) {
   p = {};
   p.predictor = "oracle";
   RIS_EXPECT_THROW_MSG(p.validate(), InputError, "oracle");
+}
+
+TEST(RobotDrawingParams, JsonRoundTripsAndNamesBadFields) {
+  RobotDrawingParams p;
+  p.drawing.samples = 60;
+  p.drawing.reconstruction.points = 5;
+  p.predictor = "basic";
+  p.arm.pen_width_m = 0.003;
+  p.arm.sheet.width_m = 0.15;
+  p.tolerance = 0.2;
+  const RobotDrawingParams q = RobotDrawingParams::from_json(p.to_json());
+  EXPECT_EQ(q.to_json(), p.to_json());
+  EXPECT_EQ(q.drawing.samples, 60);
+  EXPECT_EQ(q.drawing.reconstruction.points, 5);
+  EXPECT_EQ(q.predictor, "basic");
+  EXPECT_EQ(q.arm.sheet.width_m, 0.15);
+  EXPECT_EQ(q.tolerance, 0.2);
+  RIS_EXPECT_THROW_MSG(RobotDrawingParams::from_json({{"tolerance", "loose"}}), InputError,
+                       "robot_drawing.tolerance: expected a number, got 'loose'");
+  RIS_EXPECT_THROW_MSG(RobotDrawingParams::from_json({{"arm", {{"pen", 1}}}}), InputError, "robot_drawing.arm.pen",
+                       "unknown field 'pen'");
 }
 
 }  // namespace

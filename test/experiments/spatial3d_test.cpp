@@ -6,13 +6,15 @@
 #include <nlohmann/json.hpp>
 
 #include "ris/core/error.h"
+#include "ris/experiments/spatial.h"
 #include "sim/sim_fixture.h"
 #include "support/test_util.h"
 
 namespace ris::experiments {
 namespace {
 
-using test::MujocoTest;
+// Runs MuJoCo: no warning may be left behind (sim_fixture.h).
+class Spatial3dWorld : public test::MujocoTest {};
 
 int cells(const std::vector<bool>& region) { return int(std::count(region.begin(), region.end(), true)); }
 
@@ -40,7 +42,7 @@ TEST(Spatial3d, RegionsFollowTheSpeakersView) {
 
 // The 3D spatial-language figure on two seeds (the README's sweep runs ten): ris' predictor points into the
 // named region for at least 95 % of the queries; the thesis' predictors run on the same data beside it.
-TEST_F(MujocoTest, PointsIntoTheNamedRegionForAtLeast95PercentOfQueries) {
+TEST_F(Spatial3dWorld, PointsIntoTheNamedRegionForAtLeast95PercentOfQueries) {
   Spatial3dParams params;
   Spatial3dResult first;
   const Spatial3dSweep sweep = run_spatial3d_sweep(params, {1, 2}, {}, &first);
@@ -56,6 +58,33 @@ TEST_F(MujocoTest, PointsIntoTheNamedRegionForAtLeast95PercentOfQueries) {
   const auto files = write_spatial3d_report(first, &sweep, dir.path());
   EXPECT_EQ(files.size(), 3u + 1u + 1u);
   for (const auto& f : files) EXPECT_TRUE(std::filesystem::exists(f)) << f;
+}
+
+TEST(Spatial3dParams, JsonRoundTripsAndNamesBadFields) {
+  Spatial3dParams p;
+  p.seed = 3;
+  p.samples = 60;
+  p.train_fraction = 0.8;
+  p.box_lo = Eigen::Vector3d(-0.2, -0.1, 0.5);
+  p.box_hi = Eigen::Vector3d(0.2, 0.1, 0.7);
+  p.marker_radius_m = 0.015;
+  p.predictors = {"contextual"};
+  p.config.contextual.covariance = inference::CovarianceModel::shrunk;
+  p.point.standoff_m = 0.08;
+  const Spatial3dParams q = Spatial3dParams::from_json(p.to_json());
+  EXPECT_EQ(q.to_json(), p.to_json());
+  EXPECT_EQ(q.box_lo, p.box_lo);
+  EXPECT_EQ(q.box_hi, p.box_hi);
+  EXPECT_EQ(q.predictors, p.predictors);
+  EXPECT_EQ(q.config.contextual.covariance, inference::CovarianceModel::shrunk);
+  EXPECT_EQ(q.point.standoff_m, 0.08);
+  // The thesis predictors' values are the default a file starts from.
+  EXPECT_EQ(Spatial3dParams::from_json(nlohmann::json::object()).config.enhanced.omega_max,
+            spatial_thesis_config().enhanced.omega_max);
+  RIS_EXPECT_THROW_MSG(Spatial3dParams::from_json({{"box_lo", {0.0, 0.0}}}), InputError,
+                       "spatial3d.box_lo: expected an array of 3 numbers, got [0.0,0.0]");
+  RIS_EXPECT_THROW_MSG(Spatial3dParams::from_json({{"marker", 0.02}}), InputError, "spatial3d.marker",
+                       "unknown field 'marker'");
 }
 
 }  // namespace

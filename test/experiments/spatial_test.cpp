@@ -161,3 +161,29 @@ TEST(SpatialSweep, SummarizesEverySeed) {
   EXPECT_EQ(s.to_json()["predictors"]["contextual"]["possessive_perfect_seeds"], 2);
   EXPECT_NE(s.to_markdown().find("contextual"), std::string::npos);
 }
+
+TEST(SpatialParams, JsonRoundTripsAndNamesBadFields) {
+  SpatialParams p;
+  p.seed = 12;
+  p.samples = 120;
+  p.train_fraction = 0.6;
+  p.image_size = 90;
+  p.circle_radius = 4;
+  p.predictors = {"basic", "contextual"};
+  p.config.enhanced.linkage = inference::Linkage::centroid;
+  p.config.contextual.covariance = inference::CovarianceModel::full;
+  const SpatialParams q = SpatialParams::from_json(p.to_json());
+  EXPECT_EQ(q.to_json(), p.to_json());
+  EXPECT_EQ(q.seed, 12u);
+  EXPECT_EQ(q.train_fraction, 0.6);
+  EXPECT_EQ(q.predictors, p.predictors);
+  EXPECT_EQ(q.config.enhanced.linkage, inference::Linkage::centroid);
+  EXPECT_EQ(q.config.contextual.covariance, inference::CovarianceModel::full);
+  // Left out, the predictors keep the experiment's thesis values.
+  EXPECT_EQ(SpatialParams::from_json({{"seed", 2}}).config.enhanced.theta_min,
+            spatial_thesis_config().enhanced.theta_min);
+  RIS_EXPECT_THROW_MSG(SpatialParams::from_json({{"circle_radius", 4.5}}), InputError,
+                       "spatial.circle_radius: expected an integer in [", "got 4.5");
+  RIS_EXPECT_THROW_MSG(SpatialParams::from_json({{"config", {{"enhanced", {{"omega", 1}}}}}}), InputError,
+                       "spatial.config.enhanced.omega", "unknown field 'omega'");
+}

@@ -28,7 +28,7 @@ TEST_F(TokenTest, TheLayoutHasTheTwentyTokensInFourRowsAndTheItemsTheirParts) {
     EXPECT_LT(reach, 0.85) << t.name;
   }
   EXPECT_EQ(names.size(), 20u);
-  EXPECT_NE(a.tokens[0].colour + a.tokens[1].colour, b.tokens[0].colour + b.tokens[1].colour) << "shuffled by seed";
+  EXPECT_NE(a.tokens[0].color + a.tokens[1].color, b.tokens[0].color + b.tokens[1].color) << "shuffled by seed";
   EXPECT_NE(a.camera_height, b.camera_height) << "the view too";
   EXPECT_EQ(without_small_tokens(a).tokens.size(), 10u);
   const auto& items = token_test_items();
@@ -167,6 +167,48 @@ TEST_F(TokenTest, TheSweepsFillTheirTables) {
   EXPECT_EQ(r.ours_sweep.score[0][0], r.ours.score()) << "the defaults";
   EXPECT_NE(r.enhanced_sweep.to_markdown(4).find("| Θ_min \\ ω_max | 0.75 |"), std::string::npos)
       << r.enhanced_sweep.to_markdown(4);
+}
+
+TEST(TokenTestParams, JsonRoundTripsAndNamesBadFields) {
+  TokenTestParams p;
+  p.seed = 8;
+  p.speech = false;
+  p.confirm = false;
+  p.items = 10;
+  p.predictor = "enhanced";
+  p.config.enhanced.theta_min = 0.01;
+  p.robot.metric = inference::Metric::euclidean;
+  p.robot.drawing.capture_scale = 2;
+  p.theta_mins = {0.0, 0.02};
+  p.omega_maxs.clear();
+  p.prior_scales = {0.1};
+  p.prior_weights = {2.0};
+  p.threads = 2;
+  p.show_distance_min_m = 0.6;
+  p.show_distance_max_m = 0.9;
+  p.voices = {speech::Voice{"en-us", 150, 40}};
+  p.audio_dir = "/tmp/token_audio";
+  p.imagine = false;
+  const TokenTestParams q = TokenTestParams::from_json(p.to_json());
+  EXPECT_EQ(q.to_json(), p.to_json());
+  EXPECT_EQ(q.items, 10);
+  EXPECT_FALSE(q.speech);
+  EXPECT_EQ(q.predictor, "enhanced");
+  EXPECT_EQ(q.robot.metric, inference::Metric::euclidean);
+  EXPECT_EQ(q.theta_mins, p.theta_mins);
+  EXPECT_TRUE(q.omega_maxs.empty());
+  ASSERT_EQ(q.voices.size(), 1u);
+  EXPECT_EQ(q.voices[0].name, "en-us");
+  EXPECT_EQ(q.voices[0].rate_wpm, 150);
+  EXPECT_EQ(q.audio_dir, std::filesystem::path("/tmp/token_audio"));
+  EXPECT_FALSE(q.imagine);
+  RIS_EXPECT_THROW_MSG(TokenTestParams::from_json({{"theta_mins", {0.0, "x"}}}), InputError,
+                       "token_test.theta_mins[1]: expected a number, got 'x'");
+  RIS_EXPECT_THROW_MSG(TokenTestParams::from_json({{"robot", {{"metric", "cosine"}}}}), InputError,
+                       "token_test.robot.metric: expected euclidean or predictor, got 'cosine'");
+  RIS_EXPECT_THROW_MSG(TokenTestParams::from_json({{"item", 3}}), InputError, "token_test.item",
+                       "unknown field 'item'");
+  RIS_EXPECT_THROW_MSG(TokenTestParams::from_json({{"items", 99}}), InputError, "items = 99");
 }
 
 }  // namespace

@@ -11,11 +11,12 @@
 namespace ris::experiments {
 namespace {
 
-using test::MujocoTest;
+// Runs MuJoCo: no warning may be left behind (sim_fixture.h).
+class Waxing : public test::MujocoTest {};
 
 // The waxing figure with a smaller budget (the README's run uses 3000 rollouts per search): ris' execution
 // reproduces the generalized action within 2 cm RMS on every axis; recognition of four actions is ≥ 95 %.
-TEST_F(MujocoTest, WaxingIsExecutedWithinTwoCentimetresAndActionsAreRecognized) {
+TEST_F(Waxing, WaxingIsExecutedWithinTwoCentimetresAndActionsAreRecognized) {
   WaxingParams p;
   p.ours.max_evaluations = p.thesis.max_evaluations = 900;
   const WaxingResult r = run_waxing(p);
@@ -36,6 +37,54 @@ TEST_F(MujocoTest, WaxingIsExecutedWithinTwoCentimetresAndActionsAreRecognized) 
   EXPECT_EQ(files.size(), 6u);
   for (const auto& f : files) EXPECT_GT(std::filesystem::file_size(f), 100u) << f;
   EXPECT_EQ(r.to_json()["recognition"]["total"], 40);
+}
+
+TEST(WaxingParams, TheSearchesAreTheNamedOnes) {
+  const WaxingParams p;
+  EXPECT_EQ(p.ours.to_json(), execution::ExecuteParams::ik_seeded(evolution::Optimizer::cmaes).to_json());
+  EXPECT_EQ(p.thesis.to_json(), execution::ExecuteParams::from_random(evolution::Optimizer::thesis_ga).to_json());
+  // The values the experiment's numbers were measured with.
+  EXPECT_EQ(p.ours.optimizer, evolution::Optimizer::cmaes);
+  EXPECT_EQ(p.ours.cmaes_sigma0, 0.01);
+  EXPECT_TRUE(p.ours.seed_with_ik);
+  EXPECT_EQ(p.ours.search_radius_rad, 0.5);
+  EXPECT_EQ(p.thesis.optimizer, evolution::Optimizer::thesis_ga);
+  EXPECT_FALSE(p.thesis.seed_with_ik);
+  EXPECT_EQ(p.thesis.search_radius_rad, 0.0);
+  EXPECT_EQ(p.thesis.cmaes_sigma0, 0.3);
+}
+
+TEST(WaxingParams, JsonRoundTripsAndNamesBadFields) {
+  WaxingParams p;
+  p.seed = 6;
+  p.demonstrations = 5;
+  p.demo.sensor = execution::Sensor::camera;
+  p.demo.noise_m = 0.001;
+  p.ours.max_evaluations = 900;
+  p.ours.rollout.sensor = execution::Sensor::camera;
+  p.thesis.ga.crossover = evolution::Crossover::uniform;
+  p.thesis.dtw.mode = execution::DtwMode::joint;
+  p.compare = false;
+  p.recognition = false;
+  const WaxingParams q = WaxingParams::from_json(p.to_json());
+  EXPECT_EQ(q.to_json(), p.to_json());
+  EXPECT_EQ(q.demonstrations, 5);
+  EXPECT_EQ(q.demo.sensor, execution::Sensor::camera);
+  EXPECT_EQ(q.ours.max_evaluations, 900);
+  EXPECT_EQ(q.ours.cmaes_sigma0, 0.01);
+  EXPECT_EQ(q.thesis.ga.crossover, evolution::Crossover::uniform);
+  EXPECT_EQ(q.thesis.dtw.mode, execution::DtwMode::joint);
+  EXPECT_FALSE(q.compare);
+  // A file that leaves the searches out keeps the named presets.
+  const WaxingParams r = WaxingParams::from_json({{"seed", 2}});
+  EXPECT_EQ(r.ours.to_json(), WaxingParams{}.ours.to_json());
+  EXPECT_EQ(r.thesis.to_json(), WaxingParams{}.thesis.to_json());
+  RIS_EXPECT_THROW_MSG(WaxingParams::from_json({{"demonstrations", "ten"}}), InputError,
+                       "waxing.demonstrations: expected an integer in [", "got 'ten'");
+  RIS_EXPECT_THROW_MSG(WaxingParams::from_json({{"ours", {{"optimizer", "adam"}}}}), InputError,
+                       "waxing.ours.optimizer: expected ga or cmaes, got 'adam'");
+  RIS_EXPECT_THROW_MSG(WaxingParams::from_json({{"theses", nlohmann::json::object()}}), InputError, "waxing.theses",
+                       "unknown field 'theses'");
 }
 
 }  // namespace

@@ -76,7 +76,7 @@ Eigen::VectorXd vec(std::initializer_list<double> values) {
   return v;
 }
 
-FeatureSchema colour_schema() {
+FeatureSchema color_schema() {
   return FeatureSchema({{"x", "px", 0.0, 640.0, false}, {"hue", "deg", 0.0, 180.0, true}});
 }
 
@@ -113,7 +113,7 @@ TEST(Store, RoundTripsPushesProvenanceAndSchemaAcrossReopen) {
   SemanticPointCloud expected;
   {
     Store store(path);
-    store.set_schema(colour_schema());
+    store.set_schema(color_schema());
     EXPECT_EQ(store.push({"Red", "square"}, vec({0.1, 179.0}), Provenance{"camera:0", "", "/img/1.png"}), 1);
     EXPECT_EQ(store.push({"red", "red", "circle"}, vec({1.0 / 3.0, -0.0}), Provenance{"cli", "2026-01-01T00:00:00.000Z", ""}), 2);
     EXPECT_EQ(store.push({"blue"}, vec({1e-310, 1.7976931348623157e308}), Provenance{"a 'quoted' source", "", ""}), 3);
@@ -123,7 +123,7 @@ TEST(Store, RoundTripsPushesProvenanceAndSchemaAcrossReopen) {
   }
   const Store reopened(path);
   ris::test::expect_same_cloud(expected, reopened.cloud());
-  EXPECT_TRUE(reopened.cloud().schema() == colour_schema());
+  EXPECT_TRUE(reopened.cloud().schema() == color_schema());
   EXPECT_EQ(reopened.cloud().pushes()[1].provenance.time_utc, "2026-01-01T00:00:00.000Z");
   EXPECT_EQ(reopened.cloud().pushes()[0].provenance.image_path, "/img/1.png");
   EXPECT_TRUE(std::signbit(reopened.cloud().pushes()[1].features[1]));
@@ -154,11 +154,11 @@ TEST(Store, SetSchemaPersistsAndChecksTheLength) {
   const fs::path path = dir / "store.db";
   {
     Store store(path);
-    store.set_schema(colour_schema());  // declared before any push
+    store.set_schema(color_schema());  // declared before any push
   }
   {
     Store store(path);
-    EXPECT_TRUE(store.cloud().schema() == colour_schema());
+    EXPECT_TRUE(store.cloud().schema() == color_schema());
     RIS_EXPECT_THROW_MSG(store.push({"red"}, vec({1, 2, 3})), InputError, path.string(), "declared schema has 2");
     store.push({"red"}, vec({320, 0}));
     RIS_EXPECT_THROW_MSG(store.set_schema(FeatureSchema::identity(3)), InputError, path.string(),
@@ -168,6 +168,28 @@ TEST(Store, SetSchemaPersistsAndChecksTheLength) {
   const Store store(path);
   EXPECT_EQ(store.cloud().schema()[0].unit, "mm");
   EXPECT_EQ(store.cloud().schema()[1].hi, 360.0);
+}
+
+TEST(Store, EnsureSchemaDeclaresOnceAndRefusesAnother) {
+  const TempDir dir;
+  const fs::path path = dir / "store.db";
+  {
+    Store store(path);
+    EXPECT_TRUE(store.ensure_schema(color_schema()));
+    EXPECT_FALSE(store.ensure_schema(color_schema())) << "already declared";
+    store.push({"red"}, vec({320, 0}));
+    const FeatureSchema other({{"x", "px", 0, 320, false}, {"hue", "deg", 0, 180, true}});
+    RIS_EXPECT_THROW_MSG(store.ensure_schema(other), InputError, path.string(), "holds the features x, hue",
+                         "feature 1 is 'x' (px, 0..640)", "not 'x' (px, 0..320)", "a store keeps one schema");
+  }
+  // A reader may ask for the schema it has, not declare one.
+  Store reader(path, {.create_if_missing = false, .read_only = true});
+  EXPECT_FALSE(reader.ensure_schema(color_schema()));
+  const fs::path empty = dir / "empty.db";
+  { Store create(empty); }
+  Store read_only(empty, {.create_if_missing = false, .read_only = true});
+  EXPECT_THROW(read_only.ensure_schema(color_schema()), StoreError);
+  EXPECT_TRUE(read_only.cloud().schema().empty());
 }
 
 TEST(Store, MissingFileWithoutCreateIsAnErrorAndCreatesNothing) {
@@ -295,7 +317,7 @@ TEST(Store, InvalidPushLeavesNothing) {
   const fs::path path = dir / "store.db";
   {
     Store store(path);
-    store.set_schema(colour_schema());
+    store.set_schema(color_schema());
     store.push({"red"}, vec({1, 2}));
     const std::uint64_t revision = store.cloud().revision();
     RIS_EXPECT_THROW_MSG(store.push({"blue"}, vec({1, std::nan("")})), InputError, path.string(),

@@ -191,3 +191,14 @@ TEST(BasicPredictor, CacheNeverConfusesTwoClouds) {
   c = other;
   EXPECT_NEAR(p.predict(c, {"w"}).point[0], 0.9, 1e-12);
 }
+
+TEST(BasicParams, JsonRoundTripsAndNamesBadFields) {
+  BasicParams p;
+  p.cache_models = false;
+  const BasicParams q = BasicParams::from_json(p.to_json());
+  EXPECT_EQ(q.to_json(), p.to_json());
+  EXPECT_FALSE(q.cache_models);
+  RIS_EXPECT_THROW_MSG(BasicParams::from_json({{"cache_models", "no"}}), InputError,
+                       "basic.cache_models: expected true or false, got 'no'");
+  RIS_EXPECT_THROW_MSG(BasicParams::from_json({{"cache", false}}), InputError, "basic.cache", "unknown field 'cache'");
+}

@@ -76,5 +76,7 @@ TEST(Clustering, ZeroThresholdKeepsDistinctPointsApart) {
 TEST(Clustering, ParseLinkageNamesTheBadValue) {
   EXPECT_EQ(parse_linkage("single"), Linkage::single);
   EXPECT_EQ(parse_linkage("centroid"), Linkage::centroid);
-  RIS_EXPECT_THROW_MSG(parse_linkage("complete"), ris::InputError, "'complete'");
+  RIS_EXPECT_THROW_MSG(parse_linkage("complete"), ris::InputError, "'complete'",
+                       "linkage: expected single or centroid, got 'complete'");
+  EXPECT_EQ(to_string(Linkage::centroid), "centroid");
 }

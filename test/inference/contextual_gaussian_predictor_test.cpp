@@ -143,3 +143,27 @@ TEST(ContextualPredictor, PeriodicHueAveragesAcrossZero) {
   const double hue = p.predict(c, {"red"}).point[0];
   EXPECT_TRUE(hue < 1.0 || hue > 179.0) << hue;
 }
+
+TEST(ContextualParams, JsonRoundTripsAndNamesBadFields) {
+  ContextualParams p;
+  p.min_support = 3;
+  p.prior_weight = 2.0;
+  p.prior_scale = 0.25;
+  p.covariance = CovarianceModel::full;
+  p.cache_models = false;
+  const ContextualParams q = ContextualParams::from_json(p.to_json());
+  EXPECT_EQ(q.to_json(), p.to_json());
+  EXPECT_EQ(q.min_support, 3u);
+  EXPECT_EQ(q.prior_weight, 2.0);
+  EXPECT_EQ(q.prior_scale, 0.25);
+  EXPECT_EQ(q.covariance, CovarianceModel::full);
+  EXPECT_FALSE(q.cache_models);
+  EXPECT_EQ(p.to_json()["covariance"], "full");
+  RIS_EXPECT_THROW_MSG(ContextualParams::from_json({{"min_support", 1.5}}), InputError,
+                       "contextual.min_support: expected an integer in [0, ", "got 1.5");
+  RIS_EXPECT_THROW_MSG(ContextualParams::from_json({{"prior", 1.0}}), InputError, "contextual.prior",
+                       "unknown field 'prior'");
+  RIS_EXPECT_THROW_MSG(ContextualParams::from_json({{"covariance", "banded"}}), InputError,
+                       "contextual.covariance: expected diagonal, shrunk or full, got 'banded'");
+  RIS_EXPECT_THROW_MSG(ContextualParams::from_json({{"min_support", 0}}), InputError, "min_support must be at least 1");
+}

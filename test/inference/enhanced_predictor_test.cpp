@@ -102,3 +102,25 @@ TEST(EnhancedPredictor, RepeatedContextWordsCountOnce) {
   EXPECT_NEAR(p.predict(c, {"big", "red"}).words[1].centre[0], 0.11, 1e-9);
   EXPECT_NEAR(p.predict(c, {"big", "big", "long", "red"}).words[2].centre[0], 0.92, 1e-9);
 }
+
+TEST(EnhancedParams, JsonRoundTripsAndNamesBadFields) {
+  EnhancedParams p;
+  p.omega_max = 0.2;
+  p.theta_min = 0.01;
+  p.linkage = Linkage::centroid;
+  p.cache_models = false;
+  const EnhancedParams q = EnhancedParams::from_json(p.to_json());
+  EXPECT_EQ(q.to_json(), p.to_json());
+  EXPECT_EQ(q.omega_max, 0.2);
+  EXPECT_EQ(q.theta_min, 0.01);
+  EXPECT_EQ(q.linkage, Linkage::centroid);
+  EXPECT_FALSE(q.cache_models);
+  EXPECT_EQ(p.to_json()["linkage"], "centroid");
+  RIS_EXPECT_THROW_MSG(EnhancedParams::from_json({{"omega_max", "far"}}), InputError,
+                       "enhanced.omega_max: expected a number, got 'far'");
+  RIS_EXPECT_THROW_MSG(EnhancedParams::from_json({{"omega", 1}}), InputError, "enhanced.omega",
+                       "unknown field 'omega'");
+  RIS_EXPECT_THROW_MSG(EnhancedParams::from_json({{"linkage", "complete"}}), InputError,
+                       "enhanced.linkage: expected single or centroid, got 'complete'");
+  RIS_EXPECT_THROW_MSG(EnhancedParams::from_json({{"theta_min", -1.0}}), InputError, "theta_min");
+}

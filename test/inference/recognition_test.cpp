@@ -26,7 +26,7 @@ Prediction at(const Eigen::VectorXd& z) {
 
 TEST(Recognition, EuclideanRanksNearestFirstWithPositions) {
   const FeatureSchema s = FeatureSchema::identity(2);
-  std::vector<SceneObject> scene{{"far", Eigen::Vector2d(0.9, 0.9), Eigen::Vector3d(1, 0, 0)},
+  std::vector<features::SceneObject> scene{{"far", Eigen::Vector2d(0.9, 0.9), Eigen::Vector3d(1, 0, 0)},
                                  {"near", Eigen::Vector2d(0.2, 0.1), Eigen::Vector3d(0, 1, 0)},
                                  {"mid", Eigen::Vector2d(0.5, 0.5), std::nullopt}};
   const Ranking r = recognize(at(Eigen::Vector2d(0.1, 0.1)), s, scene, Metric::euclidean);
@@ -45,7 +45,7 @@ TEST(Recognition, PredictorMetricDiscountsFreeFeatures) {
   precision << 1e4, 0, 0, 1;
   p.precision = precision;
   const FeatureSchema s = FeatureSchema::identity(2);
-  std::vector<SceneObject> scene{{"wrong colour, right size", Eigen::Vector2d(0.6, 0.5), std::nullopt},
+  std::vector<features::SceneObject> scene{{"wrong colour, right size", Eigen::Vector2d(0.6, 0.5), std::nullopt},
                                  {"right colour, other size", Eigen::Vector2d(0.5, 0.9), std::nullopt}};
   EXPECT_EQ(recognize(p, s, scene, Metric::euclidean).matches[0].index, 0u);
   const Ranking r = recognize(p, s, scene, Metric::predictor);
@@ -55,7 +55,7 @@ TEST(Recognition, PredictorMetricDiscountsFreeFeatures) {
 
 TEST(Recognition, PeriodicHueWrapsAround) {
   const FeatureSchema s({{"hue", "deg", 0, 180, true}});
-  std::vector<SceneObject> scene{{"cyan", Eigen::VectorXd::Constant(1, 90.0), std::nullopt},
+  std::vector<features::SceneObject> scene{{"cyan", Eigen::VectorXd::Constant(1, 90.0), std::nullopt},
                                  {"red", Eigen::VectorXd::Constant(1, 179.0), std::nullopt}};
   const Ranking r = recognize(at(s.normalize(Eigen::VectorXd::Constant(1, 0.0))), s, scene);
   EXPECT_EQ(r.matches[0].index, 1u);
@@ -73,7 +73,10 @@ TEST(Recognition, BadObjectsNameThemselves) {
   RIS_EXPECT_THROW_MSG(
       recognize(at(Eigen::Vector2d(0, 0)), s, {{"pen", Eigen::Vector2d(std::nan(""), 0), std::nullopt}}), InputError,
       "('pen') has a non-finite feature");
-  RIS_EXPECT_THROW_MSG(parse_metric("cosine"), InputError, "'cosine'");
+  RIS_EXPECT_THROW_MSG(parse_metric("cosine"), InputError, "'cosine'",
+                       "metric: expected euclidean or predictor, got 'cosine'");
+  EXPECT_EQ(parse_metric("euclidean"), Metric::euclidean);
+  EXPECT_EQ(kMetrics.name(Metric::predictor), "predictor");
 }
 
 TEST(Recognition, EndToEndWithTheContextualPredictor) {
@@ -84,7 +87,7 @@ TEST(Recognition, EndToEndWithTheContextualPredictor) {
   c.push({"green", "small"}, Eigen::Vector2d(62, 120));
   ContextualGaussianPredictor p;
   const Prediction pred = p.predict(c, {"small", "red"});
-  std::vector<SceneObject> scene{{"large red", Eigen::Vector2d(2, 910), std::nullopt},
+  std::vector<features::SceneObject> scene{{"large red", Eigen::Vector2d(2, 910), std::nullopt},
                                  {"small green", Eigen::Vector2d(61, 110), std::nullopt},
                                  {"small red", Eigen::Vector2d(179, 105), std::nullopt}};
   EXPECT_EQ(recognize(pred, c.schema(), scene).matches[0].index, 2u);
@@ -96,24 +99,24 @@ namespace {
 // area ratio, rectangularity, hue (periodic), saturation, value, with measurement noise. Each token is
 // taught once with its three words, except the small black circle.
 struct Token {
-  std::string size, colour, shape;
+  std::string size, color, shape;
   Eigen::VectorXd features;
 };
 
 std::vector<Token> make_tokens(std::mt19937_64& rng) {
   std::normal_distribution<double> g(0.0, 1.0);
-  const std::map<std::string, Eigen::Vector3d> colours{{"red", {0, 255, 230}},   {"yellow", {30, 255, 240}},
+  const std::map<std::string, Eigen::Vector3d> colors{{"red", {0, 255, 230}},   {"yellow", {30, 255, 240}},
                                                        {"green", {60, 255, 200}}, {"white", {0, 5, 250}},
                                                        {"black", {0, 5, 20}}};
   std::vector<Token> tokens;
   for (const char* size : {"large", "small"}) {
-    for (const auto& [colour, hsv] : colours) {
+    for (const auto& [color, hsv] : colors) {
       for (const char* shape : {"circle", "square"}) {
         Eigen::VectorXd f(5);
         f << (std::string(size) == "large" ? 1.0 : 0.3) * (1 + 0.05 * g(rng)),
             (std::string(shape) == "circle" ? 0.785 : 0.98) + 0.01 * g(rng), std::fmod(hsv[0] + 3 * g(rng) + 180, 180),
             std::clamp(hsv[1] + 5 * g(rng), 0.0, 255.0), std::clamp(hsv[2] + 5 * g(rng), 0.0, 255.0);
-        tokens.push_back({size, colour, shape, f});
+        tokens.push_back({size, color, shape, f});
       }
     }
   }
@@ -136,18 +139,18 @@ TEST(Recognition, ContextualFindsTokensFromOneSampleEachIncludingOneNeverShown) 
     std::mt19937_64 rng(seed);
     grounding::SemanticPointCloud cloud(schema);
     for (const Token& t : make_tokens(rng)) {
-      if (!(t.size == "small" && t.colour == "black" && t.shape == "circle")) cloud.push({t.size, t.colour, t.shape}, t.features);
+      if (!(t.size == "small" && t.color == "black" && t.shape == "circle")) cloud.push({t.size, t.color, t.shape}, t.features);
     }
     // The scene: a fresh measurement of all 20 tokens.
     const std::vector<Token> tokens = make_tokens(rng);
-    std::vector<SceneObject> scene;
-    for (const Token& t : tokens) scene.push_back({t.size + " " + t.colour + " " + t.shape, t.features, std::nullopt});
+    std::vector<features::SceneObject> scene;
+    for (const Token& t : tokens) scene.push_back({t.size + " " + t.color + " " + t.shape, t.features, std::nullopt});
     ContextualGaussianPredictor p;
     for (const auto& q : queries) {
       const Ranking r = recognize(p.predict(cloud, q), schema, scene);
       const Token& first = tokens[r.matches.front().index];
       for (const std::string& w : q) {
-        EXPECT_TRUE(w == first.size || w == first.colour || w == first.shape)
+        EXPECT_TRUE(w == first.size || w == first.color || w == first.shape)
             << "seed " << seed << ": '" << w << "' of the query picked " << scene[r.matches.front().index].label;
       }
     }

@@ -132,5 +132,39 @@ TEST(Reconstruction, BadTargetsAndParametersAreNamed) {
   EXPECT_EQ(q.to_json(), ReconstructionParams{}.to_json());
 }
 
+TEST(ReconstructionParams, JsonRoundTripsAndNamesBadFields) {
+  ReconstructionParams p;
+  p.points = 6;
+  p.two_level = false;
+  p.small_canvas_px = 48;
+  p.refine_stall_generations = 5;
+  p.population = 40;
+  p.optimizer = evolution::Optimizer::cmaes;
+  p.ga.crossover = evolution::Crossover::uniform;
+  p.ga.stall_generations = 9;
+  p.cmaes_max_generations = 123;
+  p.cmaes_sigma0 = 0.1;
+  p.threads = 0;
+  p.seed = 77;
+  const ReconstructionParams q = ReconstructionParams::from_json(p.to_json());
+  EXPECT_EQ(q.to_json(), p.to_json());
+  EXPECT_EQ(q.points, 6);
+  EXPECT_FALSE(q.two_level);
+  EXPECT_EQ(q.optimizer, evolution::Optimizer::cmaes);
+  EXPECT_EQ(q.ga.crossover, evolution::Crossover::uniform);
+  EXPECT_EQ(q.ga.stall_generations, 9);
+  EXPECT_EQ(q.cmaes_sigma0, 0.1);
+  EXPECT_EQ(q.seed, 77u);
+  EXPECT_EQ(p.to_json()["optimizer"], "cmaes");
+  RIS_EXPECT_THROW_MSG(ReconstructionParams::from_json({{"two_level", 1}}), InputError,
+                       "reconstruction.two_level: expected true or false, got 1");
+  RIS_EXPECT_THROW_MSG(ReconstructionParams::from_json({{"ga", {{"seed", "x"}}}}), InputError,
+                       "reconstruction.ga.seed: expected an integer in [0, ", "got 'x'");
+  RIS_EXPECT_THROW_MSG(ReconstructionParams::from_json({{"pop", 3}}), InputError, "reconstruction.pop",
+                       "unknown field 'pop'");
+  RIS_EXPECT_THROW_MSG(ReconstructionParams::from_json({{"optimizer", "de"}}), InputError,
+                       "reconstruction.optimizer: expected ga or cmaes, got 'de'");
+}
+
 }  // namespace
 }  // namespace ris::reconstruction

@@ -18,9 +18,9 @@ using test::TempDir;
 
 class SimRobotTest : public test::MujocoTest {};
 
-sim::Token token(const std::string& colour, sim::TokenSize size, sim::TokenShape shape, double x, double y) {
+sim::Token token(const std::string& color, sim::TokenSize size, sim::TokenShape shape, double x, double y) {
   sim::Token t;
-  t.colour = colour;
+  t.color = color;
   t.size = size;
   t.shape = shape;
   t.name = sim::default_token_name(t);
@@ -179,6 +179,39 @@ TEST_F(SimRobotTest, DrawingsGoWhereTheTableIsFree) {
   ASSERT_EQ(projected.pushes().size(), 1u);
   EXPECT_EQ(projected.pushes()[0].features[0], 20.0);
   EXPECT_EQ(projected.schema()[0].name, "v_mean");
+}
+
+TEST(SimRobotParams, JsonRoundTripsAndNamesBadFields) {
+  SimRobotParams p;
+  p.features = thesis_token_features();
+  p.recognition_features = {"metric_area", "rectangularity"};
+  p.segmentation.min_area_px = 80.0;
+  p.metric = inference::Metric::euclidean;
+  p.touch.retract = false;
+  p.drawing.pen_width_m = 0.003;
+  p.drawing.sheet.centre_x = 0.05;
+  p.imagination.points = 6;
+  p.imagination.optimizer = evolution::Optimizer::cmaes;
+  p.canvas_px_per_m = 800.0;
+  p.image_dir = "/tmp/imagined";
+  const SimRobotParams q = SimRobotParams::from_json(p.to_json());
+  EXPECT_EQ(q.to_json(), p.to_json());
+  EXPECT_EQ(q.features, p.features);
+  EXPECT_EQ(q.recognition_features, p.recognition_features);
+  EXPECT_EQ(q.segmentation.min_area_px, 80.0);
+  EXPECT_EQ(q.metric, inference::Metric::euclidean);
+  EXPECT_FALSE(q.touch.retract);
+  EXPECT_EQ(q.drawing.sheet.centre_x, 0.05);
+  EXPECT_EQ(q.imagination.optimizer, evolution::Optimizer::cmaes);
+  EXPECT_EQ(q.image_dir, std::filesystem::path("/tmp/imagined"));
+  EXPECT_EQ(p.to_json()["metric"], "euclidean");
+  RIS_EXPECT_THROW_MSG(SimRobotParams::from_json({{"metric", "cosine"}}), InputError,
+                       "robot.metric: expected euclidean or predictor, got 'cosine'");
+  RIS_EXPECT_THROW_MSG(SimRobotParams::from_json({{"canvas_px_per_m", "fine"}}), InputError,
+                       "robot.canvas_px_per_m: expected a number, got 'fine'");
+  RIS_EXPECT_THROW_MSG(SimRobotParams::from_json({{"imagination", {{"pop", 3}}}}), InputError,
+                       "robot.imagination.pop", "unknown field 'pop'");
+  RIS_EXPECT_THROW_MSG(SimRobotParams::from_json({{"features", {"loudness"}}}), InputError, "loudness");
 }
 
 }  // namespace

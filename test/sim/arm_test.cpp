@@ -12,9 +12,10 @@
 namespace ris::sim {
 namespace {
 
-using test::MujocoTest;
+// Runs MuJoCo: no warning may be left behind (sim_fixture.h).
+class ArmKinematics : public test::MujocoTest {};
 
-TEST_F(MujocoTest, IkReachesPointsOverTheTableWithinLimits) {
+TEST_F(ArmKinematics, IkReachesPointsOverTheTableWithinLimits) {
   const TabletopScene scene;
   const Model model = Model::from_xml(scene.mjcf());
   const Arm arm(model);
@@ -34,7 +35,7 @@ TEST_F(MujocoTest, IkReachesPointsOverTheTableWithinLimits) {
   }
 }
 
-TEST_F(MujocoTest, UnreachableTargetsAreAStatusNotACrash) {
+TEST_F(ArmKinematics, UnreachableTargetsAreAStatusNotACrash) {
   const Model model = Model::from_xml(TabletopScene{}.mjcf());
   const Arm arm(model);
   const IkResult far = arm.solve(model, Eigen::Vector3d(2.0, 1.5, 0.4), Eigen::VectorXd::Zero(5));
@@ -47,6 +48,28 @@ TEST_F(MujocoTest, UnreachableTargetsAreAStatusNotACrash) {
   IkParams p;
   p.damping_m = -1;
   RIS_EXPECT_THROW_MSG(p.validate(), InputError, "damping_m = -1");
+}
+
+TEST_F(ArmKinematics, IkParamsRoundTripThroughJsonAndSolveAlike) {
+  IkParams p;
+  p.damping_m = 0.03;
+  p.tolerance_m = 2e-4;
+  p.max_iterations = 150;
+  p.max_step_rad = 0.1;
+  p.restarts = 2;
+  p.axis_tolerance_deg = 1.0;
+  p.axis_weight_m = 0.2;
+  const IkParams q = IkParams::from_json(p.to_json());
+  EXPECT_EQ(q.to_json(), p.to_json());
+  EXPECT_EQ(q.max_iterations, 150);
+  EXPECT_EQ(q.axis_weight_m, 0.2);
+  const Model model = Model::from_xml(TabletopScene{}.mjcf());
+  const Arm arm(model);
+  const Eigen::Vector3d target(0.1, 0.05, TabletopScene{}.table_height + 0.1);
+  EXPECT_EQ(arm.solve(model, target, Eigen::VectorXd::Zero(5), q).q, arm.solve(model, target, Eigen::VectorXd::Zero(5), p).q);
+  RIS_EXPECT_THROW_MSG(IkParams::from_json({{"restarts", 1.5}}), InputError, "ik.restarts", "an integer in", "1.5");
+  RIS_EXPECT_THROW_MSG(IkParams::from_json({{"lambda", 0.1}}), InputError, "ik.lambda", "unknown field 'lambda'");
+  RIS_EXPECT_THROW_MSG(IkParams::from_json({{"tolerance_m", 0}}), InputError, "tolerance_m = 0");
 }
 
 }  // namespace

@@ -17,9 +17,10 @@
 namespace ris::sim {
 namespace {
 
-using test::MujocoTest;
+// Runs MuJoCo: no warning may be left behind (sim_fixture.h).
+class SimWorldMotion : public test::MujocoTest {};
 
-TEST_F(MujocoTest, PointToPointTrajectoriesStayWithinLimitsAndStartAndEndAtRest) {
+TEST_F(SimWorldMotion, PointToPointTrajectoriesStayWithinLimitsAndStartAndEndAtRest) {
   const TabletopScene scene;
   const Model model = Model::from_xml(scene.mjcf());
   const Arm arm(model);
@@ -50,7 +51,7 @@ TEST_F(MujocoTest, PointToPointTrajectoriesStayWithinLimitsAndStartAndEndAtRest)
   EXPECT_NEAR(through.times()[2] - through.times()[1], 10.0, 1e-12);
 }
 
-TEST_F(MujocoTest, TheArmTracksItsTrajectoriesAndSettles) {
+TEST_F(SimWorldMotion, TheArmTracksItsTrajectoriesAndSettles) {
   SimWorld world(TabletopScene{});
   Eigen::VectorXd goal(5);
   goal << 0.6, -0.7, -1.2, -0.9, 0.5;
@@ -65,7 +66,7 @@ TEST_F(MujocoTest, TheArmTracksItsTrajectoriesAndSettles) {
 
 // The touching figure: perceive the tokens with the simulated camera, touch each at its perceived top centre;
 // the fingertip must meet that very token within 5 mm of its true centre.
-TEST_F(MujocoTest, TouchesEveryPerceivedTokenWithinFiveMillimetresOverTwentyLayouts) {
+TEST_F(SimWorldMotion, TouchesEveryPerceivedTokenWithinFiveMillimetresOverTwentyLayouts) {
   vision::ImageSegmenter segmenter(tabletop_segmentation());
   double worst = 0.0;
   int touches = 0;
@@ -91,7 +92,7 @@ TEST_F(MujocoTest, TouchesEveryPerceivedTokenWithinFiveMillimetresOverTwentyLayo
             << " mm from the token's centre\n";
 }
 
-TEST_F(MujocoTest, UnreachableAndEmptyTouchesAreStatusesAndTheArmStaysPut) {
+TEST_F(SimWorldMotion, UnreachableAndEmptyTouchesAreStatusesAndTheArmStaysPut) {
   SimWorld world(TabletopScene{});
   const Eigen::VectorXd before = world.joints();
   const TouchResult far = world.touch(Eigen::Vector3d(1.5, 1.2, 0.4));
@@ -108,7 +109,7 @@ TEST_F(MujocoTest, UnreachableAndEmptyTouchesAreStatusesAndTheArmStaysPut) {
   RIS_EXPECT_THROW_MSG(world.touch(Eigen::Vector3d(NAN, 0, 0)), InputError, "not finite");
 }
 
-TEST_F(MujocoTest, AContactTheArmRestsOnDoesNotBlockItsNextMotion) {
+TEST_F(SimWorldMotion, AContactTheArmRestsOnDoesNotBlockItsNextMotion) {
   SimWorld world(random_token_layout(2, 3));
   TouchParams stay;
   stay.retract = false;  // the finger stays on the token
@@ -122,7 +123,7 @@ TEST_F(MujocoTest, AContactTheArmRestsOnDoesNotBlockItsNextMotion) {
   EXPECT_EQ(second.contact->geom, b.name);
 }
 
-TEST_F(MujocoTest, BadMotionParametersAreNamedAndUnreachableDrawingsDoNotStart) {
+TEST_F(SimWorldMotion, BadMotionParametersAreNamedAndUnreachableDrawingsDoNotStart) {
   ControlParams c;
   c.max_velocity_rad_s = 1e-9;
   RIS_EXPECT_THROW_MSG(c.validate(), InputError, "max_velocity_rad_s");
@@ -148,7 +149,7 @@ TEST_F(MujocoTest, BadMotionParametersAreNamedAndUnreachableDrawingsDoNotStart) 
   RIS_EXPECT_THROW_MSG(world.execute(jump), InputError, "starts", "rad away");
 }
 
-TEST_F(MujocoTest, ADrawingThatRunsIntoAnObjectIsBlocked) {
+TEST_F(SimWorldMotion, ADrawingThatRunsIntoAnObjectIsBlocked) {
   TabletopScene scene;
   scene.boxes.push_back(Box{"obstacle", "red", 0.0, 0.05, 0, 0.03, 0.03, 0.03, false});
   SimWorld world(scene);
@@ -157,7 +158,7 @@ TEST_F(MujocoTest, ADrawingThatRunsIntoAnObjectIsBlocked) {
   EXPECT_NE(r.message.find("obstacle"), std::string::npos) << r.message;
 }
 
-TEST_F(MujocoTest, PointsAtPositionsInSpace) {
+TEST_F(SimWorldMotion, PointsAtPositionsInSpace) {
   SimWorld world(TabletopScene{});
   for (const Eigen::Vector3d& target : {Eigen::Vector3d(0.2, 0.15, 0.75), Eigen::Vector3d(-0.2, 0.1, 0.55),
                                        Eigen::Vector3d(0.0, -0.1, 0.9)}) {
@@ -169,7 +170,7 @@ TEST_F(MujocoTest, PointsAtPositionsInSpace) {
   EXPECT_EQ(world.point(Eigen::Vector3d(3.0, 3.0, 3.0)).status, ActionStatus::unreachable);
 }
 
-TEST_F(MujocoTest, DrawsASquareThatTheCapturedInkShows) {
+TEST_F(SimWorldMotion, DrawsASquareThatTheCapturedInkShows) {
   SimWorld world(TabletopScene{});
   const DrawingSheet sheet{0.0, 0.05, 0.2, 0.2};
   const std::vector<std::vector<Eigen::Vector2d>> square = {
@@ -210,7 +211,7 @@ TEST_F(MujocoTest, DrawsASquareThatTheCapturedInkShows) {
   RIS_EXPECT_THROW_MSG(world.draw({{{0.3, 0.1}}}, sheet), InputError, "off the");
 }
 
-TEST_F(MujocoTest, BoxesRestOnTheTableMarkersFloatAndFramesAreRecorded) {
+TEST_F(SimWorldMotion, BoxesRestOnTheTableMarkersFloatAndFramesAreRecorded) {
   TabletopScene scene;
   scene.boxes.push_back(Box{"green_box", "green", 0.1, 0.0, 20.0, 0.03, 0.03, 0.03, true});
   scene.markers.push_back(Marker{"marker", "blue", 0.0, 0.0, 0.7, 0.02});
@@ -249,11 +250,12 @@ TEST_F(MujocoTest, BoxesRestOnTheTableMarkersFloatAndFramesAreRecorded) {
 namespace ris::sim {
 namespace {
 
-using test::MujocoTest;
+// Runs MuJoCo: no warning may be left behind (sim_fixture.h).
+class SimWorldDepth : public test::MujocoTest {};
 
 // The rendered depth as a point cloud through the vision component's 3D pipeline: the table plane removed,
 // one cluster per box, each centroid on the box's visible surface.
-TEST_F(MujocoTest, TheRenderedDepthGoesThroughThe3dPipeline) {
+TEST_F(SimWorldDepth, TheRenderedDepthGoesThroughThe3dPipeline) {
   TabletopScene scene;
   scene.boxes = {Box{"a", "green", -0.15, 0.10, 0, 0.03, 0.03, 0.03, false}, Box{"b", "red", 0.12, -0.08, 30, 0.04, 0.02, 0.025, false},
                  Box{"c", "black", 0.2, 0.15, 0, 0.02, 0.02, 0.05, false}};
@@ -310,6 +312,61 @@ TEST(Viewer, WithoutADisplayItExplainsWhatIsMissing) {
   if (Viewer::display_available()) GTEST_SKIP() << "a display exists";
   const Model model = Model::from_xml(TabletopScene{}.mjcf());
   RIS_EXPECT_THROW_MSG(Viewer(model, "test"), EnvironmentError, "no display", "--record");
+}
+
+TEST(SimParams, ControlTouchPointDrawAndSheetRoundTripThroughJson) {
+  ControlParams c;
+  c.max_velocity_rad_s = 2.0;
+  c.max_acceleration_rad_s2 = 6.0;
+  c.settle_tolerance_rad = 2e-3;
+  c.settle_timeout_s = 3.0;
+  c.ik.restarts = 7;
+  const ControlParams c2 = ControlParams::from_json(c.to_json());
+  EXPECT_EQ(c2.to_json(), c.to_json());
+  EXPECT_EQ(c2.ik.restarts, 7);
+  EXPECT_EQ(c2.settle_timeout_s, 3.0);
+
+  TouchParams t;
+  t.approach_height_m = 0.08;
+  t.overshoot_m = 0.02;
+  t.descent_speed_m_s = 0.05;
+  t.step_m = 0.004;
+  t.retract = false;
+  const TouchParams t2 = TouchParams::from_json(t.to_json());
+  EXPECT_EQ(t2.to_json(), t.to_json());
+  EXPECT_FALSE(t2.retract);
+  EXPECT_EQ(t2.step_m, 0.004);
+
+  PointParams pt;
+  pt.standoff_m = 0.2;
+  const PointParams pt2 = PointParams::from_json(pt.to_json());
+  EXPECT_EQ(pt2.to_json(), pt.to_json());
+  EXPECT_EQ(pt2.standoff_m, 0.2);
+
+  DrawingSheet sheet{0.05, -0.1, 0.3, 0.25};
+  const DrawingSheet sheet2 = DrawingSheet::from_json(sheet.to_json());
+  EXPECT_EQ(sheet2.to_json(), sheet.to_json());
+  EXPECT_EQ(sheet2.to_world({0.1, 0.1}), sheet.to_world({0.1, 0.1}));
+
+  DrawParams d;
+  d.pen_up_m = 0.03;
+  d.press_m = 0.002;
+  d.speed_m_s = 0.05;
+  d.step_m = 0.001;
+  const DrawParams d2 = DrawParams::from_json(d.to_json());
+  EXPECT_EQ(d2.to_json(), d.to_json());
+  EXPECT_EQ(d2.press_m, 0.002);
+
+  // A wrong type and an unknown key name their path, also in the nested IK parameters; validate() runs.
+  RIS_EXPECT_THROW_MSG(ControlParams::from_json({{"ik", {{"max_iterations", "many"}}}}), InputError,
+                       "control.ik.max_iterations", "an integer in", "'many'");
+  RIS_EXPECT_THROW_MSG(ControlParams::from_json({{"speed", 1.0}}), InputError, "control.speed", "unknown field 'speed'");
+  RIS_EXPECT_THROW_MSG(ControlParams::from_json({{"max_velocity_rad_s", 50.0}}), InputError, "max_velocity_rad_s");
+  RIS_EXPECT_THROW_MSG(TouchParams::from_json({{"retract", "no"}}), InputError, "touch.retract", "true or false", "'no'");
+  RIS_EXPECT_THROW_MSG(PointParams::from_json({{"standoff", 0.1}}), InputError, "point.standoff", "unknown field");
+  RIS_EXPECT_THROW_MSG(DrawingSheet::from_json({{"width_m", nullptr}}), InputError, "sheet.width_m", "a number", "null");
+  RIS_EXPECT_THROW_MSG(DrawingSheet::from_json({{"width_m", -1}}), InputError, "drawing sheet");
+  RIS_EXPECT_THROW_MSG(DrawParams::from_json({{"ink", "blue"}}), InputError, "draw.ink", "unknown field 'ink'");
 }
 
 }  // namespace

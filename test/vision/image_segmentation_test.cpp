@@ -20,9 +20,11 @@ namespace ris::vision {
 namespace {
 
 using test::draw_disc;
+
 using test::draw_rect;
 
 const cv::Scalar kWhite(235, 235, 235);
+
 const cv::Scalar kBlue(200, 80, 30);  // BGR: B − G = 120, hue ≈ 215°
 
 SegmentationParams params_for(SegmentationMethod m) { return ris::test::blue_object_params(m); }
@@ -35,8 +37,16 @@ double angle_diff_deg(double a, double b, double period) {
   return std::min(d, period - d);
 }
 
-// ---- geometry on synthetic images with known truth -------------------------------------------------------------
+// ---- the three methods -------------------------------------------------------------------------------------------
+cv::Mat three_color_scene() {
+  cv::Mat img(300, 400, CV_8UC3, kWhite);
+  draw_disc(img, 80, 80, 30, cv::Scalar(200, 80, 30));    // blue
+  draw_disc(img, 200, 150, 35, cv::Scalar(40, 180, 40));  // green
+  draw_rect(img, 320, 200, 80, 40, 20, cv::Scalar(30, 30, 210));  // red
+  return img;
+}
 
+// ---- geometry on synthetic images with known truth -------------------------------------------------------------
 TEST(ImageSegmentation, DiscsMatchTheirGeometryWithEveryMethod) {
   for (const SegmentationMethod m : kMethods) {
     for (const double r : {20.0, 33.3, 61.7}) {
@@ -126,7 +136,7 @@ TEST(ImageSegmentation, SeededSweepOfDiscsAndRectanglesStaysWithinTheFigures) {
   }
 }
 
-TEST(ImageSegmentation, FlatColoursGiveExactMeansAndZeroDeviation) {
+TEST(ImageSegmentation, FlatColorsGiveExactMeansAndZeroDeviation) {
   struct Case {
     cv::Scalar bgr;
     double h, s, v;
@@ -218,18 +228,8 @@ TEST(ImageSegmentation, HueDeviationStaysBoundedWhenHuesAreOpposite) {
   EXPECT_LE(out.objects[0].features[kHStd], image_feature_schema(200, 100)[kHStd].hi);
 }
 
-// ---- the three methods -------------------------------------------------------------------------------------------
-
-cv::Mat three_colour_scene() {
-  cv::Mat img(300, 400, CV_8UC3, kWhite);
-  draw_disc(img, 80, 80, 30, cv::Scalar(200, 80, 30));    // blue
-  draw_disc(img, 200, 150, 35, cv::Scalar(40, 180, 40));  // green
-  draw_rect(img, 320, 200, 80, 40, 20, cv::Scalar(30, 30, 210));  // red
-  return img;
-}
-
-TEST(ImageSegmentation, RgbSubtractionBandPassFindsTheColourAndBandRejectRemovesTheBackground) {
-  const cv::Mat img = three_colour_scene();
+TEST(ImageSegmentation, RgbSubtractionBandPassFindsTheColorAndBandRejectRemovesTheBackground) {
+  const cv::Mat img = three_color_scene();
   SegmentationParams p;  // default: B − G, pass [50, 255]
   auto out = ImageSegmenter(p).segment(img);
   ASSERT_EQ(out.objects.size(), 1u);
@@ -252,7 +252,7 @@ TEST(ImageSegmentation, RgbSubtractionBandPassFindsTheColourAndBandRejectRemoves
 }
 
 TEST(ImageSegmentation, HsvHueBandsPassRejectAndWrapThroughRed) {
-  const cv::Mat img = three_colour_scene();
+  const cv::Mat img = three_color_scene();
   SegmentationParams p;
   p.method = SegmentationMethod::hsv_hue;
   p.hsv.min_saturation = 60;
@@ -278,7 +278,7 @@ TEST(ImageSegmentation, HsvHueBandsPassRejectAndWrapThroughRed) {
 }
 
 TEST(ImageSegmentation, CannyFindsEveryObjectAndFillsItsContour) {
-  const cv::Mat img = three_colour_scene();
+  const cv::Mat img = three_color_scene();
   SegmentationParams p;
   p.method = SegmentationMethod::canny;
   const auto out = ImageSegmenter(p).segment(img);
@@ -394,7 +394,6 @@ TEST(ImageSegmentation, DepthAndIntrinsicsGiveCameraAndRobotFramePositions) {
 }
 
 // ---- bad input -----------------------------------------------------------------------------------------------------
-
 TEST(ImageSegmentation, BadFramesGetClearErrors) {
   ImageSegmenter seg;
   Frame f;
@@ -469,56 +468,82 @@ TEST(SegmentationParams, JsonRoundTripsAndRejectsUnknownFields) {
   RIS_EXPECT_THROW_MSG(SegmentationParams::from_json({{"methd", "canny"}}), InputError, "unknown field", "methd");
   RIS_EXPECT_THROW_MSG(SegmentationParams::from_json({{"method", "sobel"}}), InputError, "sobel", "rgb, hsv, canny or depth");
   RIS_EXPECT_THROW_MSG(SegmentationParams::from_json({{"rgb", {{"plus", "violet"}}}}), InputError, "violet",
-                       "red, green, blue");
+                       "red, green or blue");
   RIS_EXPECT_THROW_MSG(SegmentationParams::from_json({{"hsv", {{"lo_deg", "low"}}}}), InputError, "hsv.lo_deg",
                        "number");
   RIS_EXPECT_THROW_MSG(SegmentationParams::from_json({{"max_objects", -2}}), InputError, "max_objects");
 }
 
-// ---- schema ------------------------------------------------------------------------------------------------------
-
-TEST(ImageFeatureSchema, HasTheThesisFeaturesInOrderWithUnitsAndPeriodicAngles) {
-  const features::FeatureSchema s = image_feature_schema(640, 480);
-  ASSERT_EQ(s.size(), std::size_t{kImageFeatureCount});
-  EXPECT_EQ(s[kCentroidX].name, "centroid_x");
-  EXPECT_EQ(s[kCentroidX].hi, 640.0);
-  EXPECT_EQ(s[kArea].hi, 640.0 * 480.0);
-  EXPECT_TRUE(s[kRotation].periodic);
-  EXPECT_EQ(s[kRotation].hi, 180.0);
-  EXPECT_TRUE(s[kHMean].periodic);
-  EXPECT_EQ(s[kHMean].unit, "deg");
-  EXPECT_FALSE(s[kSMean].periodic);
-  EXPECT_EQ(s[kVStd].name, "v_std");
-  RIS_EXPECT_THROW_MSG(image_feature_schema(0, 480), InputError, "0x480");
+TEST(SegmentationParams, EveryPartRoundTripsThroughTheOneReader) {
+  // The whole, every enum away from its default.
+  SegmentationParams p;
+  p.method = SegmentationMethod::depth;
+  p.rgb = {Channel::green, Channel::red, 5, 250, Band::reject};
+  p.hsv = {10, 300, Band::reject, 40, 20};
+  p.canny = {10, 80, 7, 2.5};
+  p.depth = {0.005, 1.5, 0.002, 50, 2, 0xFFFFFFFFFFFFFFFFULL};
+  p.morphology = Morphology::none;
+  p.kernel_percent = 3.0;
+  p.min_area_px = 7;
+  p.max_objects = 9;
+  p.hue_statistics = HueStatistics::linear;
+  const SegmentationParams q = SegmentationParams::from_json(p.to_json());
+  EXPECT_EQ(q.to_json(), p.to_json());
+  EXPECT_EQ(q.method, SegmentationMethod::depth);
+  EXPECT_EQ(q.rgb.minus, Channel::red);
+  EXPECT_EQ(q.hsv.band, Band::reject);
+  EXPECT_EQ(q.canny.aperture, 7);
+  EXPECT_EQ(q.depth.seed, 0xFFFFFFFFFFFFFFFFULL);
+  EXPECT_EQ(q.morphology, Morphology::none);
+  EXPECT_EQ(q.hue_statistics, HueStatistics::linear);
+  EXPECT_EQ(q.to_json()["method"], "depth");
+  // Each part on its own.
+  EXPECT_EQ(RgbSubtractionParams::from_json(p.rgb.to_json()).to_json(), p.rgb.to_json());
+  EXPECT_EQ(RgbSubtractionParams::from_json(p.rgb.to_json()).band, Band::reject);
+  EXPECT_EQ(HsvHueParams::from_json(p.hsv.to_json()).to_json(), p.hsv.to_json());
+  EXPECT_EQ(HsvHueParams::from_json(p.hsv.to_json()).hi_deg, 300.0);
+  EXPECT_EQ(CannyParams::from_json(p.canny.to_json()).to_json(), p.canny.to_json());
+  EXPECT_EQ(CannyParams::from_json(p.canny.to_json()).blur_sigma_px, 2.5);
+  EXPECT_EQ(DepthPlaneParams::from_json(p.depth.to_json()).to_json(), p.depth.to_json());
+  EXPECT_EQ(DepthPlaneParams::from_json(p.depth.to_json()).stride_px, 2);
+  // The segmenter built from the read parameters segments as the one built from the originals.
+  cv::Mat img(80, 100, CV_8UC3, kWhite);
+  draw_rect(img, 40, 30, 30, 20, 0, kBlue);
+  SegmentationParams hsv = params_for(SegmentationMethod::hsv_hue);
+  ImageSegmenter a(hsv), b(SegmentationParams::from_json(hsv.to_json()));
+  ASSERT_EQ(a.segment(img).objects.size(), 1u);
+  EXPECT_EQ(b.segment(img).objects.at(0).features, a.segment(img).objects.at(0).features);
+  // A wrong type and an unknown key name their path.
+  RIS_EXPECT_THROW_MSG(SegmentationParams::from_json({{"depth", {{"stride_px", "4"}}}}), InputError,
+                       "segmentation.depth.stride_px", "an integer in", "'4'");
+  RIS_EXPECT_THROW_MSG(SegmentationParams::from_json({{"canny", {{"sigma", 1}}}}), InputError, "segmentation.canny.sigma",
+                       "unknown field 'sigma'");
+  RIS_EXPECT_THROW_MSG(SegmentationParams::from_json({{"morphology", "dilate"}}), InputError,
+                       "segmentation.morphology", "closing, opening or none", "'dilate'");
 }
 
-TEST(ImageFeatureSchema, SubsetsAreChosenByName) {
-  const features::FeatureSchema s = image_feature_schema(100, 100);
-  const std::vector<std::string> names = {"centroid_y", "centroid_x", "h_mean"};
-  const features::FeatureSchema sub = s.select(names);
-  ASSERT_EQ(sub.size(), 3u);
-  EXPECT_EQ(sub[0].name, "centroid_y");
-  EXPECT_TRUE(sub[2].periodic);
-  Eigen::VectorXd f = Eigen::VectorXd::LinSpaced(kImageFeatureCount, 0, kImageFeatureCount - 1);
-  EXPECT_EQ(s.select(f, names), Eigen::Vector3d(1, 0, kHMean));
-  RIS_EXPECT_THROW_MSG(s.select({"hue"}), InputError, "unknown feature 'hue'", "h_mean");
-}
-
-TEST(Color, RgbToHsvMatchesTheHexconeModel) {
-  const Hsv red = rgb_to_hsv(255, 0, 0);
-  EXPECT_EQ(red.h, 0.0);
-  EXPECT_EQ(red.s, 255.0);
-  EXPECT_EQ(rgb_to_hsv(0, 255, 0).h, 120.0);
-  EXPECT_EQ(rgb_to_hsv(0, 0, 255).h, 240.0);
-  EXPECT_EQ(rgb_to_hsv(255, 0, 1).h, 360.0 - 60.0 / 255.0);
-  const Hsv grey = rgb_to_hsv(90, 90, 90);
-  EXPECT_EQ(grey.h, 0.0);
-  EXPECT_EQ(grey.s, 0.0);
-  EXPECT_EQ(grey.v, 90.0);
-  EXPECT_EQ(rgb_to_hsv(0, 0, 0).s, 0.0);
-  ColorAccumulator none;
-  for (double x : none.finish()) EXPECT_EQ(x, 0.0);
-  RIS_EXPECT_THROW_MSG(parse_hue_statistics("polar"), InputError, "polar", "circular or linear");
+TEST(ImageSegmentation, SceneObjectsAreTheCandidatesWithWhatRecognitionNeeds) {
+  ImageSegmentation seg;
+  seg.width = 100, seg.height = 80;
+  seg.objects.resize(3);
+  for (std::size_t k = 0; k < 3; ++k)
+    seg.objects[k].features = Eigen::VectorXd::Constant(kImageFeatureCount, double(k + 1));
+  seg.objects[1].robot = Eigen::Vector3d(0.1, 0.2, 0.0);
+  seg.objects[1].metric_area_m2 = 0.002;
+  seg.objects[2].robot = Eigen::Vector3d(0.3, 0.2, 0.0);  // seen without depth: no metric area
+  const auto all = scene_objects(seg, {"area", "h_mean"});
+  ASSERT_EQ(all.size(), 3u);
+  EXPECT_EQ(all[2].label, "#2");
+  EXPECT_EQ(all[2].features, Eigen::Vector2d(3, 3));
+  EXPECT_FALSE(all[0].position);
+  std::vector<std::size_t> kept;
+  const auto touchable = scene_objects(seg, {"metric_area", "area"}, true, &kept);
+  ASSERT_EQ(touchable.size(), 1u);
+  EXPECT_EQ(kept, std::vector<std::size_t>{1});
+  EXPECT_EQ(touchable[0].features, Eigen::Vector2d(0.002, 2));
+  EXPECT_EQ(*touchable[0].position, Eigen::Vector3d(0.1, 0.2, 0.0));
+  EXPECT_EQ(scene_objects(seg, {"area"}, true).size(), 2u);
+  RIS_EXPECT_THROW_MSG(scene_objects(ImageSegmentation{}, {"weight"}), InputError, "unknown feature 'weight'");
 }
 
 }  // namespace
@@ -529,7 +554,7 @@ namespace {
 
 // The depth method on a synthetic RGB-D frame: a plane tilted 20° away from the camera with a 3 cm high block
 // and a 1 mm sticker on it; uniform colour everywhere, so colour methods could not tell them apart.
-TEST(DepthSegmentation, FindsWhatStandsOnATiltedPlaneWhateverItsColour) {
+TEST(DepthSegmentation, FindsWhatStandsOnATiltedPlaneWhateverItsColor) {
   const int w = 320, h = 240;
   const PinholeIntrinsics k = PinholeIntrinsics::from_fovy(w, h, 50.0);
   Frame frame;
@@ -566,10 +591,10 @@ TEST(DepthSegmentation, FindsWhatStandsOnATiltedPlaneWhateverItsColour) {
   p.depth.min_height_m = 0.0005;
   EXPECT_EQ(ImageSegmenter(p).segment(frame).objects.size(), 2u);
   // A frame without depth is an error that says what is missing; one without any reading has no objects.
-  Frame colour_only;
-  colour_only.bgr = frame.bgr;
-  colour_only.source = "photo.png";
-  RIS_EXPECT_THROW_MSG(segmenter.segment(colour_only), InputError, "depth method", "photo.png", "no depth image");
+  Frame color_only;
+  color_only.bgr = frame.bgr;
+  color_only.source = "photo.png";
+  RIS_EXPECT_THROW_MSG(segmenter.segment(color_only), InputError, "depth method", "photo.png", "no depth image");
   Frame no_k = frame;
   no_k.intrinsics.reset();
   RIS_EXPECT_THROW_MSG(segmenter.segment(no_k), InputError, "no intrinsics");

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "reference/reference.h"
 #include "ris/vision/image_features.h"
 #include "ris/vision/image_segmentation.h"
 #include "support/synthetic_images.h"
@@ -39,7 +40,7 @@ ImageSegmentation segment_by_canny(const cv::Mat& img) {
 
 // smarties.png: sweets on white: 3 blue, 3 green, 2 orange; a green on the right edge, a green in the bottom-left
 // corner and an orange on the bottom edge are cut by the image border.
-TEST(RealImages, SmartiesByHueGiveTheSweetsOfEachColour) {
+TEST(RealImages, SmartiesByHueGiveTheSweetsOfEachColor) {
   const cv::Mat img = photo("smarties.png");
   ASSERT_FALSE(img.empty());
   struct Sweet {
@@ -50,10 +51,10 @@ TEST(RealImages, SmartiesByHueGiveTheSweetsOfEachColour) {
     double lo, hi;
     std::vector<Sweet> sweets;
   };
-  const Expect colours[] = {{200, 250, {{{377, 81}, false}, {{345, 237}, false}, {{294, 320}, false}}},
+  const Expect colors[] = {{200, 250, {{{377, 81}, false}, {{345, 237}, false}, {{294, 320}, false}}},
                             {90, 160, {{{268, 117}, false}, {{386, 170}, true}, {{15, 343}, true}}},
                             {16, 40, {{{205, 211}, false}, {{133, 328}, true}}}};
-  for (const Expect& e : colours) {
+  for (const Expect& e : colors) {
     const ImageSegmentation seg = ImageSegmenter(hue_band(e.lo, e.hi)).segment(img);
     ASSERT_EQ(seg.objects.size(), e.sweets.size()) << "hue " << e.lo << ".." << e.hi;
     for (const Sweet& sweet : e.sweets) {

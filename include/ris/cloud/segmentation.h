@@ -17,14 +17,15 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
-#include <nlohmann/json_fwd.hpp>
 #include <pcl/PolygonMesh.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/types.h>
 
+#include "ris/core/config.h"
 #include "ris/vision/camera.h"
 #include "ris/cloud/features.h"
 #include "ris/vision/color.h"
@@ -75,11 +76,23 @@ struct CloudSegmentationParams {
 
   /// Throws InputError naming the first field out of range and its value.
   void validate() const;
+  template <class V>
+  void fields(V& v) {
+    v("voxel_leaf_m", voxel_leaf_m)("plane_distance_m", plane_distance_m)("plane_max_iterations", plane_max_iterations)(
+        "plane_probability", plane_probability)("min_plane_fraction", min_plane_fraction)(
+        "min_plane_points", min_plane_points)("max_planes", max_planes)("resolution_m", resolution_m)(
+        "cluster_tolerance", cluster_tolerance)("min_cluster_points", min_cluster_points)(
+        "max_cluster_points", max_cluster_points)("mesh", mesh)("mesh_radius", mesh_radius)("mesh_mu", mesh_mu)(
+        "mesh_max_neighbours", mesh_max_neighbours)("mesh_normal_neighbours", mesh_normal_neighbours)(
+        "hue_statistics", hue_statistics, vision::kHueStatistics)("seed", seed);
+  }
   /// Every field by name; hue_statistics as "circular" or "linear".
-  nlohmann::json to_json() const;
+  nlohmann::json to_json() const { return config::to_json(*this); }
   /// Reads any subset of the fields (the rest keep their defaults); throws InputError naming an unknown field,
   /// a field of the wrong type, or (through validate()) a value out of range.
-  static CloudSegmentationParams from_json(const nlohmann::json& j);
+  static CloudSegmentationParams from_json(const nlohmann::json& j, const std::string& path = "cloud_segmentation") {
+    return config::from_json<CloudSegmentationParams>(j, path);
+  }
 };
 
 /// One background plane removed by RANSAC.
@@ -155,14 +168,5 @@ class CloudSegmenter {
   CloudSegmentationParams params_;
   std::unique_ptr<Work> work_;
 };
-
-/// The same pipeline written the straightforward way, as with stock PCL at the time of the thesis: a copy of the
-/// cloud per stage (pcl::removeNaNFromPointCloud, pcl::VoxelGrid, pcl::ExtractIndices after each plane,
-/// pcl::EuclideanClusterExtraction on the remaining cloud), fresh allocations on every call. It gives the same
-/// result as CloudSegmenter up to the floating-point rounding of the voxel centroids (pcl::VoxelGrid sums in
-/// float). It is the reference of the tests and the baseline of bench/vision_cloud_bench.cpp. Throws InputError when
-/// `params` does not validate or voxel_leaf_m is too small for the cloud (as CloudSegmenter::segment).
-CloudSegmentation segment_cloud_naive(const ColorCloud& cloud, const CloudSegmentationParams& params,
-                                      const std::optional<vision::PinholeIntrinsics>& intrinsics = std::nullopt);
 
 }  // namespace ris::cloud

@@ -18,6 +18,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include "ris/core/config.h"
 #include "ris/vision/camera.h"
 
 namespace ris::cloud {
@@ -45,6 +46,18 @@ struct SyntheticTabletopParams {
 
   /// Throws InputError naming the first field out of range and its value.
   void validate() const;
+  template <class V>
+  void fields(V& v) {
+    v("width", width)("height", height)("intrinsics", intrinsics)("camera_height_m", camera_height_m)(
+        "camera_pitch_deg", camera_pitch_deg)("table_width_m", table_width_m)("table_near_m", table_near_m)(
+        "table_far_m", table_far_m)("objects", objects)("object_jitter_m", object_jitter_m)("depth_noise", depth_noise)(
+        "dropout_fraction", dropout_fraction)("min_range_m", min_range_m)("max_range_m", max_range_m)(
+        "color_noise", color_noise)("seed", seed);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static SyntheticTabletopParams from_json(const nlohmann::json& j, const std::string& path = "synthetic") {
+    return config::from_json<SyntheticTabletopParams>(j, path);
+  }
 };
 
 /// Ground truth of one object.

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "ris/core/config.h"
+
 namespace ris::dialogue {
 
 enum class CommandKind { teach, touch, imagine, yes, no, unknown };
@@ -44,6 +46,15 @@ std::string to_string(State s);
 
 struct StateMachineParams {
   bool confirm = true;  ///< Repeat the command and wait for yes / no before acting (thesis). Off for scripts.
+
+  template <class V>
+  void fields(V& v) {
+    v("confirm", confirm);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static StateMachineParams from_json(const nlohmann::json& j, const std::string& path = "state_machine") {
+    return config::from_json<StateMachineParams>(j, path);
+  }
 };
 
 /// One exchange: what was heard, the robot's reply, and the state after it.

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "ris/core/config.h"
 #include "ris/dialogue/state_machine.h"
 #include "ris/speech/audio.h"
 #include "ris/speech/recognizer.h"
@@ -25,6 +26,15 @@ struct VoiceParams {
   speech::Voice voice;                                   ///< The robot's.
   std::vector<std::string> vocabulary = default_vocabulary();
   int max_description_words = 4;                         ///< Words per description in the grammar [count].
+
+  template <class V>
+  void fields(V& v) {
+    v("recognizer", recognizer)("voice", voice)("vocabulary", vocabulary)("max_description_words", max_description_words);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static VoiceParams from_json(const nlohmann::json& j, const std::string& path = "voice_session") {
+    return config::from_json<VoiceParams>(j, path);
+  }
 };
 
 /// One spoken exchange.

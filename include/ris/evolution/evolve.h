@@ -20,9 +20,9 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json_fwd.hpp>
 #include <pagmo/population.hpp>
 
+#include "ris/core/config.h"
 #include "ris/evolution/steady_state_ga.h"
 
 namespace ris::evolution {
@@ -31,6 +31,8 @@ enum class Optimizer {
   thesis_ga,  ///< SteadyStateGA, the thesis' algorithm.
   cmaes,      ///< pagmo's CMA-ES on the same problem.
 };
+inline constexpr auto kOptimizers =
+    config::enum_table<Optimizer>({{"ga", Optimizer::thesis_ga}, {"cmaes", Optimizer::cmaes}});
 /// "ga" or "cmaes"; throws InputError otherwise.
 Optimizer parse_optimizer(const std::string& name);
 std::string to_string(Optimizer o);
@@ -48,6 +50,17 @@ struct EvolveParams {
 
   /// Throws InputError naming the bad field and its value.
   void validate() const;
+
+  template <class V>
+  void fields(V& v) {
+    v("optimizer", optimizer, kOptimizers)("ga", ga)("cmaes_sigma0", cmaes_sigma0)(
+        "cmaes_max_generations", cmaes_max_generations)("max_evaluations", max_evaluations)("threads", threads)(
+        "seed", seed);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static EvolveParams from_json(const nlohmann::json& j, const std::string& path = "evolve") {
+    return config::from_json<EvolveParams>(j, path);
+  }
 };
 
 /// The evolved population (its champion is the result; its problem counts the evaluations) and the log, one

@@ -18,9 +18,10 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json_fwd.hpp>
 #include <pagmo/bfe.hpp>
 #include <pagmo/population.hpp>
+
+#include "ris/core/config.h"
 
 namespace ris::evolution {
 
@@ -28,6 +29,8 @@ enum class Crossover {
   blend,    ///< BLX-α: each child gene uniform in [min − α d, max + α d] of the parents' genes (d = |difference|).
   uniform,  ///< Each child gene from either parent with probability 1/2.
 };
+inline constexpr auto kCrossovers =
+    config::enum_table<Crossover>({{"blend", Crossover::blend}, {"uniform", Crossover::uniform}});
 
 struct SteadyStateGAParams {
   int tournament = 3;                  ///< Individuals per tournament (thesis: 3) [individuals], >= 3.
@@ -43,9 +46,19 @@ struct SteadyStateGAParams {
 
   /// Throws InputError naming the bad field and its value.
   void validate() const;
-  nlohmann::json to_json() const;
+
+  template <class V>
+  void fields(V& v) {
+    v("tournament", tournament)("mutation_probability", mutation_probability)("mutation_sigma", mutation_sigma)(
+        "crossover", crossover, kCrossovers)("blend_alpha", blend_alpha)("stall_generations", stall_generations)(
+        "max_generations", max_generations)("min_improvement", min_improvement)("target_fitness", target_fitness)(
+        "seed", seed);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
   /// Reads the fields present (others keep their defaults); throws InputError on unknown or bad fields.
-  static SteadyStateGAParams from_json(const nlohmann::json& j);
+  static SteadyStateGAParams from_json(const nlohmann::json& j, const std::string& path = "ga") {
+    return config::from_json<SteadyStateGAParams>(j, path);
+  }
 };
 
 /// One line of the run's log, per generation.

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,23 @@ class ActionLibrary {
   explicit ActionLibrary(std::vector<std::string> features = {}, std::string sensor = "");
   const std::vector<std::string>& features() const { return features_; }
   const std::string& sensor() const { return sensor_; }
+
+  /// Whether the actions carry the held box's red chromaticity as a fourth feature (x, y, z, red).
+  bool has_color() const { return features_.size() == 4; }
+  /// The features of a new library taught from repetitions with `count` features: x, y, z and, with a fourth,
+  /// red. Throws InputError for any other count (the features must then be named).
+  static std::vector<std::string> default_features(Eigen::Index count);
+
+  /// A library keeps one way of measuring: throws InputError unless repetitions measured with `sensor` ("" for
+  /// files, whose sensor is unknown) may join it (`library` names it in the message). One taught from files
+  /// takes any.
+  void check_sensor(const std::string& sensor, const std::string& library) const;
+  /// The sensor to watch or execute with: `asked` when given, else the library's, else ground-truth. With
+  /// `strict` (execution: rollouts must measure the point the actions measured), a library taught with a
+  /// sensor throws InputError for any other.
+  std::string sensor_for(const std::optional<std::string>& asked, bool strict) const;
+  /// The action `name` as the arm executes it: x, y, z (a colour feature is not the arm's to change).
+  Generalization executable(const std::string& name) const;
 
   /// Adds or replaces an action. Throws InputError when its features do not match the library's.
   void add(const std::string& name, Generalization action);

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "ris/core/config.h"
 #include "ris/execution/execution.h"
 #include "ris/execution/feature_trajectory.h"
 
@@ -27,9 +28,20 @@ struct DemoParams {
   Eigen::Vector2d centre{0.0, 0.0};  ///< Where on the table the action happens (world x, y) [m].
   double size_m = 0.06;           ///< Circle radius, half the push length, lift height / 2 [m].
   Sensor sensor = Sensor::ground_truth;
-  bool colour_feature = false;    ///< Add the box's red chromaticity r / (r + g + b) as a fourth feature.
+  bool color_feature = false;    ///< Add the box's red chromaticity r / (r + g + b) as a fourth feature.
   std::uint64_t seed = 1;
   void validate() const;
+
+  template <class V>
+  void fields(V& v) {
+    v("mean_duration_s", mean_duration_s)("tempo_spread", tempo_spread)("path_spread", path_spread)(
+        "noise_m", noise_m)("sample_hz", sample_hz)("centre", centre)("size_m", size_m)("sensor", sensor, kSensors)(
+        "colour_feature", color_feature)("seed", seed);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static DemoParams from_json(const nlohmann::json& j, const std::string& path = "demonstrations") {
+    return config::from_json<DemoParams>(j, path);
+  }
 };
 
 /// The box the demonstrations move (green, 3 cm half extent, carried) and that execution holds.

@@ -10,7 +10,10 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstddef>
+#include <utility>
 
+#include "ris/core/config.h"
 #include "ris/execution/feature_trajectory.h"
 
 namespace ris::execution {
@@ -19,20 +22,31 @@ enum class DtwMode {
   per_dimension,  ///< Thesis Eq. 6.9: Σ over features of each feature's normalized DTW cost.
   joint,          ///< One path for all features, Euclidean local cost, normalized by N + M.
 };
+inline constexpr auto kDtwModes =
+    config::enum_table<DtwMode>({{"per-dimension", DtwMode::per_dimension}, {"joint", DtwMode::joint}});
 
 struct DtwParams {
   DtwMode mode = DtwMode::per_dimension;
   double window = 1.0;  ///< Sakoe–Chiba band half-width as a fraction of the longer sequence, in (0, 1]; 1 = none.
   void validate() const;
+
+  template <class V>
+  void fields(V& v) {
+    v("mode", mode, kDtwModes)("window", window);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static DtwParams from_json(const nlohmann::json& j, const std::string& path = "dtw") {
+    return config::from_json<DtwParams>(j, path);
+  }
 };
 
 /// The normalized DTW cost of two 1-D sequences (Eq. 6.8), in O(N·M) time (O(N·w) with a band) and O(M) memory.
 double dtw(const double* x, std::size_t n, const double* y, std::size_t m, double window = 1.0);
-/// The same by the textbook recurrence over the full N × M accumulated cost matrix (cells outside the band
-/// infinite): the reference for tests and the bench's baseline.
-double dtw_reference(const double* x, std::size_t n, const double* y, std::size_t m, double window = 1.0);
-/// The joint mode by the textbook recurrence (no band).
-double dtw_joint_reference(const FeatureTrajectory& a, const FeatureTrajectory& b);
+/// The columns [first, last] of row i (of n) that the Sakoe–Chiba band of half-width `window` (a fraction of the
+/// longer sequence, (0, 1]; 1 = none) lets a path of an n × m accumulated-cost matrix visit: within
+/// window · max(n, m) columns, plus the slope m / n so that a monotone path always exists, of the diagonal
+/// j = i (m − 1) / (n − 1).
+std::pair<std::size_t, std::size_t> sakoe_chiba_band(std::size_t i, std::size_t n, std::size_t m, double window);
 
 /// The discrepancy d of two trajectories with the same features (their times are ignored: DTW aligns the
 /// samples). Throws InputError when the features differ or a trajectory is empty.

@@ -12,10 +12,10 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <nlohmann/json_fwd.hpp>
 #include <pagmo/problem.hpp>
 #include <pagmo/types.hpp>
 
+#include "ris/core/config.h"
 #include "ris/execution/dtw.h"
 #include "ris/execution/generalization.h"
 #include "ris/evolution/evolve.h"
@@ -27,7 +27,9 @@ enum class Sensor {
   ground_truth,  ///< The held object's centre from the simulator (fast).
   camera,        ///< The simulated RGB-D camera: the object segmented by colour, its centroid in the robot frame.
 };
-Sensor parse_sensor(const std::string& name);  ///< "ground-truth" or "camera"
+inline constexpr auto kSensors =
+    config::enum_table<Sensor>({{"ground-truth", Sensor::ground_truth}, {"camera", Sensor::camera}});
+Sensor parse_sensor(const std::string& name);  ///< "ground-truth" or "camera"; throws InputError otherwise.
 std::string to_string(Sensor s);
 
 struct RolloutParams {
@@ -41,6 +43,16 @@ struct RolloutParams {
   /// nothing, and execute_action replays the winner with contacts on and reports any difference.
   bool contacts = false;
   void validate() const;
+
+  template <class V>
+  void fields(V& v) {
+    v("joints", joints)("steps", steps)("samples", samples)("sensor", sensor, kSensors)("timestep_s", timestep_s)(
+        "camera_width", camera_width)("contacts", contacts);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static RolloutParams from_json(const nlohmann::json& j, const std::string& path = "rollout") {
+    return config::from_json<RolloutParams>(j, path);
+  }
 };
 
 /// The simulated world an action is executed in: the tabletop with the arm holding `object` (a box).
@@ -111,6 +123,26 @@ struct ExecuteParams {
   std::uint64_t seed = 1;
   DtwParams dtw;
   void validate() const;
+
+  /// ris' search (`ris action execute`, the waxing experiment's "ours"): the population starts at the
+  /// inverse-kinematics seed and the search box is ± 0.5 rad around it (seed_with_ik, search_radius_rad = 0.5).
+  /// With CMA-ES the initial step is small, cmaes_sigma0 = 0.01 of that box (~0.01 rad: the seed is already
+  /// close); the GA keeps its defaults. Everything else is the default.
+  static ExecuteParams ik_seeded(evolution::Optimizer o);
+  /// The thesis' search (`ris action execute --from-random`, the waxing experiment's "thesis"): random genomes
+  /// over the joint limits (seed_with_ik false, search_radius_rad = 0). Everything else is the default.
+  static ExecuteParams from_random(evolution::Optimizer o);
+
+  template <class V>
+  void fields(V& v) {
+    v("rollout", rollout)("optimizer", optimizer, evolution::kOptimizers)("ga", ga)("population", population)(
+        "max_evaluations", max_evaluations)("cmaes_sigma0", cmaes_sigma0)("search_radius_rad", search_radius_rad)(
+        "seed_with_ik", seed_with_ik)("threads", threads)("seed", seed)("dtw", dtw);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static ExecuteParams from_json(const nlohmann::json& j, const std::string& path = "execute") {
+    return config::from_json<ExecuteParams>(j, path);
+  }
 };
 
 struct ExecuteResult {

@@ -4,11 +4,11 @@
 // system of Eq. 6.5 (one right-hand side per feature).
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
-#include <nlohmann/json_fwd.hpp>
-
+#include "ris/core/config.h"
 #include "ris/execution/feature_trajectory.h"
 
 namespace ris::execution {
@@ -17,12 +17,22 @@ namespace ris::execution {
 /// before, +Σw_i after: the thesis' f, which can run far from the data near t = 0 and 1), or ris holds the end
 /// means.
 enum class Ends { rbf, hold };
+inline constexpr auto kEnds = config::enum_table<Ends>({{"hold", Ends::hold}, {"rbf", Ends::rbf}});
 
 struct GeneralizeParams {
   double interval_s = 1.0;   ///< One temporal interval per this many seconds of mean duration (thesis: 1 s).
   int min_intervals = 2;     ///< At least this many intervals, so short actions still have a start and an end.
   Ends ends = Ends::hold;    ///< ris' default; Ends::rbf is the thesis' Eq. 6.4 everywhere.
   void validate() const;
+
+  template <class V>
+  void fields(V& v) {
+    v("interval_s", interval_s)("min_intervals", min_intervals)("ends", ends, kEnds);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static GeneralizeParams from_json(const nlohmann::json& j, const std::string& path = "generalize") {
+    return config::from_json<GeneralizeParams>(j, path);
+  }
 };
 
 class Generalization {

@@ -17,9 +17,9 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <nlohmann/json_fwd.hpp>
 #include <opencv2/core/mat.hpp>
 
+#include "ris/core/config.h"
 #include "ris/grounding/semantic_point_cloud.h"
 #include "ris/inference/predictor_factory.h"
 #include "ris/reconstruction/reconstruction.h"
@@ -45,6 +45,16 @@ struct DrawingParams {
   int comparison_seeds = 3;     ///< Seeds of the GA vs CMA-ES comparison per thesis query; 0 skips it.
   /// Throws InputError naming the bad value.
   void validate() const;
+
+  template <class V>
+  void fields(V& v) {
+    v("seed", seed)("samples", samples)("image_size", image_size)("noise", noise)("predictors", predictors)(
+        "config", config)("reconstruction", reconstruction)("grid", grid)("comparison_seeds", comparison_seeds);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static DrawingParams from_json(const nlohmann::json& j, const std::string& path = "drawing") {
+    return config::from_json<DrawingParams>(j, path);
+  }
 };
 
 /// One training image, as generated and as measured.

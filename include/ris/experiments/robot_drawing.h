@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json_fwd.hpp>
 #include <opencv2/core/mat.hpp>
 
+#include "ris/core/config.h"
 #include "ris/experiments/drawing.h"
 #include "ris/robot/arm_drawing.h"
 #include "ris/sim/world.h"
@@ -24,6 +24,15 @@ struct RobotDrawingParams {
   robot::ArmDrawingParams arm;              ///< The sheet, the pen and the capture.
   double tolerance = 0.10;                  ///< Relative shape-feature difference allowed.
   void validate() const;
+
+  template <class V>
+  void fields(V& v) {
+    v("drawing", drawing)("predictor", predictor)("arm", arm)("tolerance", tolerance);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static RobotDrawingParams from_json(const nlohmann::json& j, const std::string& path = "robot_drawing") {
+    return config::from_json<RobotDrawingParams>(j, path);
+  }
 };
 
 using robot::drawn_shape_features;

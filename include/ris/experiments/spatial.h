@@ -18,8 +18,7 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json_fwd.hpp>
-
+#include "ris/core/config.h"
 #include "ris/grounding/semantic_point_cloud.h"
 #include "ris/inference/predictor_factory.h"
 
@@ -42,6 +41,16 @@ struct SpatialParams {
   inference::PredictorConfig config = spatial_thesis_config();
   /// Throws InputError naming a bad value.
   void validate() const;
+
+  template <class V>
+  void fields(V& v) {
+    v("seed", seed)("samples", samples)("train_fraction", train_fraction)("image_size", image_size)(
+        "circle_radius", circle_radius)("predictors", predictors)("config", config);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static SpatialParams from_json(const nlohmann::json& j, const std::string& path = "spatial") {
+    return config::from_json<SpatialParams>(j, path);
+  }
 };
 
 /// One generated image, described.

@@ -21,8 +21,7 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <nlohmann/json_fwd.hpp>
-
+#include "ris/core/config.h"
 #include "ris/grounding/semantic_point_cloud.h"
 #include "ris/inference/predictor_factory.h"
 #include "ris/sim/world.h"
@@ -42,6 +41,16 @@ struct Spatial3dParams {
   sim::PointParams point;
   Spatial3dParams();
   void validate() const;
+
+  template <class V>
+  void fields(V& v) {
+    v("seed", seed)("samples", samples)("train_fraction", train_fraction)("box_lo", box_lo)("box_hi", box_hi)(
+        "marker_radius_m", marker_radius_m)("predictors", predictors)("config", config)("point", point);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static Spatial3dParams from_json(const nlohmann::json& j, const std::string& path = "spatial3d") {
+    return config::from_json<Spatial3dParams>(j, path);
+  }
 };
 
 struct Spatial3dSample {

@@ -20,9 +20,9 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json_fwd.hpp>
 #include <opencv2/core/mat.hpp>
 
+#include "ris/core/config.h"
 #include "ris/inference/predictor_factory.h"
 #include "ris/robot/sim_robot.h"
 #include "ris/sim/tabletop_scene.h"
@@ -74,6 +74,18 @@ struct TokenTestParams {
   void validate() const;
   /// No sweep tables (the thesis' predictor at params.config still answers).
   void skip_sweeps() { theta_mins.clear(), omega_maxs.clear(), prior_scales.clear(), prior_weights.clear(); }
+
+  template <class V>
+  void fields(V& v) {
+    v("seed", seed)("speech", speech)("confirm", confirm)("items", items)("predictor", predictor)("config", config)(
+        "robot", robot)("theta_mins", theta_mins)("omega_maxs", omega_maxs)("prior_scales", prior_scales)(
+        "prior_weights", prior_weights)("threads", threads)("show_distance_min_m", show_distance_min_m)(
+        "show_distance_max_m", show_distance_max_m)("voices", voices)("audio_dir", audio_dir)("imagine", imagine);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static TokenTestParams from_json(const nlohmann::json& j, const std::string& path = "token_test") {
+    return config::from_json<TokenTestParams>(j, path);
+  }
 };
 
 /// One command's touch for one token named.

@@ -17,9 +17,9 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json_fwd.hpp>
 #include <opencv2/core/mat.hpp>
 
+#include "ris/core/config.h"
 #include "ris/execution/action_library.h"
 #include "ris/execution/demonstrations.h"
 #include "ris/execution/execution.h"
@@ -30,12 +30,26 @@ struct WaxingParams {
   std::uint64_t seed = 1;
   int demonstrations = 10;         ///< Repetitions of each action.
   execution::DemoParams demo;      ///< How the person shows them (sensor: how the robot watches).
-  execution::ExecuteParams ours;   ///< CMA-ES from the IK seed.
-  execution::ExecuteParams thesis; ///< The thesis' GA from random genomes over the joint limits.
+  /// ris: CMA-ES from the IK seed (ExecuteParams::ik_seeded). The GA comparison runs these very parameters with
+  /// the thesis' GA instead.
+  execution::ExecuteParams ours;
+  /// The thesis' GA from random genomes over the joint limits (ExecuteParams::from_random).
+  execution::ExecuteParams thesis;
   bool compare = true;             ///< Also run the GA on ris' problem and start.
   bool recognition = true;         ///< Also run the leave-one-out recognition of four actions.
+  /// ours = ExecuteParams::ik_seeded(cmaes), thesis = ExecuteParams::from_random(thesis_ga).
   WaxingParams();
   void validate() const;
+
+  template <class V>
+  void fields(V& v) {
+    v("seed", seed)("demonstrations", demonstrations)("demo", demo)("ours", ours)("thesis", thesis)(
+        "compare", compare)("recognition", recognition);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static WaxingParams from_json(const nlohmann::json& j, const std::string& path = "waxing") {
+    return config::from_json<WaxingParams>(j, path);
+  }
 };
 
 struct OptimizerRace {

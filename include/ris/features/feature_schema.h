@@ -12,6 +12,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cassert>
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -44,7 +45,10 @@ class FeatureSchema {
   bool empty() const { return defs_.empty(); }
   /// Dimension of the normalized space: size() plus one per periodic feature.
   std::size_t normalized_size() const { return normalized_size_; }
-  const FeatureDef& operator[](std::size_t i) const { return defs_.at(i); }
+  const FeatureDef& operator[](std::size_t i) const {
+    assert(i < defs_.size());
+    return defs_[i];
+  }
   const std::vector<FeatureDef>& defs() const { return defs_; }
   std::optional<std::size_t> index_of(const std::string& name) const;
   /// True when some feature is periodic.

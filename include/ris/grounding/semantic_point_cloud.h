@@ -16,6 +16,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cassert>
 #include <cstdint>
 #include <string>
 #include <unordered_map>
@@ -83,7 +84,7 @@ class SemanticPointCloud {
 
   // The dictionary D.
   std::size_t word_count() const { return words_.size(); }
-  const std::string& word(WordId id) const { return words_.at(id).text; }
+  const std::string& word(WordId id) const { return entry(id).text; }
   /// The id of `word` (lower-cased), or throws UnknownWordError suggesting the nearest known words.
   WordId word_id(const std::string& word) const;
   bool contains(const std::string& word) const;
@@ -95,9 +96,9 @@ class SemanticPointCloud {
   std::vector<std::string> nearest_words(const std::string& word, std::size_t k = 3) const;
 
   /// The Semantic Subspace of a word: indices into points().
-  const std::vector<std::uint32_t>& points_of(WordId id) const { return words_.at(id).points; }
+  const std::vector<std::uint32_t>& points_of(WordId id) const { return entry(id).points; }
   /// Increases every time a push adds a point to the word (for caches of per-word models).
-  std::uint64_t revision(WordId id) const { return words_.at(id).revision; }
+  std::uint64_t revision(WordId id) const { return entry(id).revision; }
   /// Increases on every change of the cloud (push, restore, schema).
   std::uint64_t revision() const { return revision_; }
   /// Unique per cloud object in this process, and renewed when a cloud is copied or assigned, so that caches
@@ -112,7 +113,10 @@ class SemanticPointCloud {
   /// How many times word `w` is in the point's R_A (without allocating it).
   std::size_t accompanying_count(std::uint32_t point, WordId w) const;
   /// Word ids of a push, aligned with its words.
-  const std::vector<WordId>& push_word_ids(std::uint32_t push) const { return push_word_ids_.at(push); }
+  const std::vector<WordId>& push_word_ids(std::uint32_t push) const {
+    assert(push < push_word_ids_.size());
+    return push_word_ids_[push];
+  }
 
   /// The normalized coordinates of a word's points, one row per point, in points_of() order, with
   /// missing features imputed (see the file comment).
@@ -130,6 +134,11 @@ class SemanticPointCloud {
     std::vector<std::uint32_t> points;
     std::uint64_t revision = 0;
   };
+  // Ids come from word_id() (which throws for an unknown word): a bad one is a bug of the caller.
+  const WordEntry& entry(WordId id) const {
+    assert(id < words_.size());
+    return words_[id];
+  }
   void append(Push push, const PushOptions& options);
   // Raw features of push `i` with trailing features imputed by `means` (length dimension()).
   Eigen::VectorXd completed(std::size_t i, const Eigen::VectorXd& fallback_means) const;

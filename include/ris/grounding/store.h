@@ -22,6 +22,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -78,6 +79,13 @@ class Store {
   /// InputError). Throws StoreError when the store is read-only or the write fails.
   void set_schema(const features::FeatureSchema& schema);
 
+  /// Makes sure the store works in `wanted`, as every path that teaches from a sensor needs: a store without a
+  /// schema declares it (true); one that already has it is left alone (false, also when read-only); any other
+  /// schema throws InputError naming the store, its features and the first one that differs (a store keeps one
+  /// schema). The check and the declaration are one transaction, so two writers cannot both declare. Throws
+  /// StoreError when a read-only store would have to declare.
+  bool ensure_schema(const features::FeatureSchema& wanted);
+
   /// Appends every push of `cloud` in one transaction (ids renumbered after the last stored id, empty times
   /// filled with the current time) and, when the store is empty, adopts its schema. Into a non-empty store the
   /// store's schema is kept, and a feature that `cloud` names differently (other than an identity name f<i>)
@@ -87,6 +95,9 @@ class Store {
  private:
   [[noreturn]] void fail(const std::string& problem) const;
   void require_writable(const char* operation) const;
+  // Writes `schema` in one transaction over the latest committed state when `accept` (which sees that state,
+  // and may throw) says so; true when written.
+  bool write_schema_if(const features::FeatureSchema& schema, const std::function<bool(const SemanticPointCloud&)>& accept);
 
   std::filesystem::path path_;
   StoreOptions options_;

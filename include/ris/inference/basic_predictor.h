@@ -1,6 +1,7 @@
 // The thesis' basic prediction algorithm (5.1.1), as the thesis describes it: the reference.
 #pragma once
 
+#include "ris/core/config.h"
 #include "ris/inference/model_cache.h"
 #include "ris/inference/prediction.h"
 
@@ -9,6 +10,15 @@ namespace ris::inference {
 struct BasicParams {
   bool cache_models = true;  ///< Keep each word's PCA between queries (recomputed when the word changes).
   void validate() const {}
+
+  template <class V>
+  void fields(V& v) {
+    v("cache_models", cache_models);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static BasicParams from_json(const nlohmann::json& j, const std::string& path = "basic") {
+    return config::from_json<BasicParams>(j, path);
+  }
 };
 
 /// 1. Generalization: a hyperplane per query word by PCA (normal = eigenvector of the smallest eigenvalue of

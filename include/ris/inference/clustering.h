@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "ris/core/config.h"
+
 namespace ris::inference {
 
 enum class Linkage {
@@ -16,6 +18,8 @@ enum class Linkage {
   /// weighted by size, until the closest pair is farther than ω_max.
   centroid,
 };
+inline constexpr auto kLinkages =
+    config::enum_table<Linkage>({{"single", Linkage::single}, {"centroid", Linkage::centroid}});
 
 Linkage parse_linkage(const std::string& name);  ///< "single" or "centroid"; throws InputError otherwise.
 std::string to_string(Linkage linkage);

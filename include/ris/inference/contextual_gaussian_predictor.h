@@ -31,6 +31,7 @@
 
 #include <map>
 
+#include "ris/core/config.h"
 #include "ris/inference/model_cache.h"
 #include "ris/inference/prediction.h"
 
@@ -42,6 +43,8 @@ enum class CovarianceModel {
   shrunk,    ///< The sample correlations scaled by p / (p + N), p the points used, N the dimension.
   full,      ///< The sample covariance as it is (still shrunk toward the prior).
 };
+inline constexpr auto kCovarianceModels = config::enum_table<CovarianceModel>(
+    {{"diagonal", CovarianceModel::diagonal}, {"shrunk", CovarianceModel::shrunk}, {"full", CovarianceModel::full}});
 CovarianceModel parse_covariance_model(const std::string& name);  ///< Throws InputError for an unknown name.
 std::string to_string(CovarianceModel model);
 
@@ -57,6 +60,16 @@ struct ContextualParams {
   bool cache_models = true;  ///< Keep the Gaussians of (word, context) pairs between queries.
   /// Throws InputError naming a bad value.
   void validate() const;
+
+  template <class V>
+  void fields(V& v) {
+    v("min_support", min_support)("prior_weight", prior_weight)("prior_scale", prior_scale)(
+        "covariance", covariance, kCovarianceModels)("cache_models", cache_models);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static ContextualParams from_json(const nlohmann::json& j, const std::string& path = "contextual") {
+    return config::from_json<ContextualParams>(j, path);
+  }
 };
 
 class ContextualGaussianPredictor : public Predictor {

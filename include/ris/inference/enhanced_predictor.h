@@ -4,6 +4,7 @@
 #include <optional>
 #include <unordered_map>
 
+#include "ris/core/config.h"
 #include "ris/inference/clustering.h"
 #include "ris/inference/model_cache.h"
 #include "ris/inference/prediction.h"
@@ -17,6 +18,15 @@ struct EnhancedParams {
   bool cache_models = true;  ///< Keep each word's clusters and their PCA between queries.
   /// Throws InputError naming a negative or non-finite value.
   void validate() const;
+
+  template <class V>
+  void fields(V& v) {
+    v("omega_max", omega_max)("theta_min", theta_min)("linkage", linkage, kLinkages)("cache_models", cache_models);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static EnhancedParams from_json(const nlohmann::json& j, const std::string& path = "enhanced") {
+    return config::from_json<EnhancedParams>(j, path);
+  }
 };
 
 /// The basic algorithm with Context Detection and Hyperspherical Shape Detection:

@@ -5,8 +5,7 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json_fwd.hpp>
-
+#include "ris/core/config.h"
 #include "ris/inference/basic_predictor.h"
 #include "ris/inference/contextual_gaussian_predictor.h"
 #include "ris/inference/enhanced_predictor.h"
@@ -19,10 +18,19 @@ struct PredictorConfig {
   EnhancedParams enhanced;
   ContextualParams contextual;
   void validate() const;
-  nlohmann::json to_json() const;
+
+  template <class V>
+  void fields(V& v) {
+    v("basic", basic)("enhanced", enhanced)("contextual", contextual);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
   /// Fields missing from `j` keep their value in `base`; unknown fields or bad values throw InputError naming
-  /// them.
-  static PredictorConfig from_json(const nlohmann::json& j, const PredictorConfig& base = {});
+  /// them ("predictor.enhanced.omega_max: ...").
+  static PredictorConfig from_json(const nlohmann::json& j, const PredictorConfig& base = {}) {
+    PredictorConfig c = base;
+    config::read_into(j, "predictor", c);
+    return c;
+  }
 };
 
 /// "basic", "enhanced", "contextual" (the default, ris' own).

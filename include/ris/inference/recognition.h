@@ -6,22 +6,19 @@
 #include <string>
 #include <vector>
 
+#include "ris/core/config.h"
 #include "ris/features/feature_schema.h"
+#include "ris/features/scene_object.h"
 #include "ris/inference/prediction.h"
 
 namespace ris::inference {
-
-/// An object perceived in the current scene.
-struct SceneObject {
-  std::string label;                       ///< Any identifier, e.g. "object 3" or a token name.
-  Eigen::VectorXd features;                ///< Raw features, in the schema's order and units.
-  std::optional<Eigen::Vector3d> position; ///< Robot-frame position [m], when known.
-};
 
 enum class Metric {
   euclidean,  ///< The thesis' metric: Euclidean distance in the normalized space.
   predictor,  ///< The prediction's own metric: Mahalanobis under its precision, Euclidean if it has none.
 };
+inline constexpr auto kMetrics =
+    config::enum_table<Metric>({{"euclidean", Metric::euclidean}, {"predictor", Metric::predictor}});
 
 Metric parse_metric(const std::string& name);  ///< "euclidean" or "predictor"; throws InputError otherwise.
 
@@ -38,6 +35,6 @@ struct Ranking {
 /// Ranks the scene's objects by distance to the prediction. Throws InputError naming an object whose
 /// feature count differs from the schema or that holds a non-finite feature.
 Ranking recognize(const Prediction& prediction, const features::FeatureSchema& schema,
-                  const std::vector<SceneObject>& scene, Metric metric = Metric::predictor);
+                  const std::vector<features::SceneObject>& scene, Metric metric = Metric::predictor);
 
 }  // namespace ris::inference

@@ -13,11 +13,11 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <nlohmann/json_fwd.hpp>
 #include <opencv2/core/mat.hpp>
 
-#include "ris/reconstruction/shape_problem.h"
+#include "ris/core/config.h"
 #include "ris/evolution/evolve.h"
+#include "ris/reconstruction/shape_problem.h"
 
 namespace ris::reconstruction {
 
@@ -38,8 +38,18 @@ struct ReconstructionParams {
 
   /// Throws InputError naming the bad field.
   void validate() const;
-  nlohmann::json to_json() const;
-  static ReconstructionParams from_json(const nlohmann::json& j);
+
+  template <class V>
+  void fields(V& v) {
+    v("points", points)("two_level", two_level)("small_canvas_px", small_canvas_px)(
+        "refine_stall_generations", refine_stall_generations)("population", population)(
+        "optimizer", optimizer, evolution::kOptimizers)("ga", ga)("cmaes_max_generations", cmaes_max_generations)(
+        "cmaes_sigma0", cmaes_sigma0)("threads", threads)("seed", seed);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static ReconstructionParams from_json(const nlohmann::json& j, const std::string& path = "reconstruction") {
+    return config::from_json<ReconstructionParams>(j, path);
+  }
 };
 
 /// Where a drawing goes in the world, for the stroke trajectory in metres: the canvas spans a rectangle of the
@@ -78,7 +88,7 @@ Reconstruction reconstruct(const ShapeTarget& target, const Canvas& canvas, cons
                            const std::function<void(const evolution::GenerationLog&)>& progress = {});
 
 /// The fill colour for a target: HSV from its h_mean, s_mean, v_mean when present (s defaults to 255 and v to 255).
-cv::Scalar fill_colour(const ShapeTarget& target);
+cv::Scalar fill_color(const ShapeTarget& target);
 
 /// The mental model as SVG (a filled polygon on the canvas' background), as PNG, the stroke as JSON (closed
 /// polyline in canvas pixels and in metres on `surface`), and target vs achieved features as JSON.

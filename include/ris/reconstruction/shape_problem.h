@@ -14,6 +14,7 @@
 #include <pagmo/threading.hpp>
 #include <pagmo/types.hpp>
 
+#include "ris/core/config.h"
 #include "ris/features/feature_schema.h"
 
 namespace ris::reconstruction {
@@ -26,6 +27,15 @@ struct ShapeTarget {
   Eigen::VectorXd weights;         ///< Per feature weight (>= 0); empty means all 1.
   /// Throws InputError naming an unknown feature, a size mismatch, a non-finite value or a negative weight.
   void validate() const;
+
+  template <class V>
+  void fields(V& v) {
+    v("names", names)("values", values)("weights", weights);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static ShapeTarget from_json(const nlohmann::json& j, const std::string& path = "target") {
+    return config::from_json<ShapeTarget>(j, path);
+  }
 };
 
 /// The canvas a shape is drawn on: `width` × `height` pixels of `background` (BGR).

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <opencv2/core/mat.hpp>
 
+#include "ris/core/config.h"
 #include "ris/reconstruction/reconstruction.h"
 #include "ris/sim/world.h"
 
@@ -21,6 +22,15 @@ struct ArmDrawingParams {
   int capture_scale = 4;       ///< The capture has capture_scale × the canvas' pixels.
   /// Throws InputError naming the bad value.
   void validate() const;
+
+  template <class V>
+  void fields(V& v) {
+    v("sheet", sheet)("draw", draw)("pen_width_m", pen_width_m)("capture_scale", capture_scale);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static ArmDrawingParams from_json(const nlohmann::json& j, const std::string& path = "drawing") {
+    return config::from_json<ArmDrawingParams>(j, path);
+  }
 };
 
 /// The shape features compared between the mental image and the drawing: aspect ratio, rectangularity, solidity.

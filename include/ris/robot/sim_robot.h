@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "ris/core/config.h"
 #include "ris/dialogue/state_machine.h"
 #include "ris/grounding/store.h"
 #include "ris/inference/prediction.h"
@@ -49,6 +50,17 @@ struct SimRobotParams {
   std::filesystem::path image_dir;
   /// Throws InputError naming the bad value (an unknown feature, a scale out of 100..5000 px/m).
   void validate() const;
+
+  template <class V>
+  void fields(V& v) {
+    v("features", features)("recognition_features", recognition_features)("segmentation", segmentation)(
+        "metric", metric, inference::kMetrics)("touch", touch)("drawing", drawing)("imagination", imagination)(
+        "canvas_px_per_m", canvas_px_per_m)("image_dir", image_dir);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static SimRobotParams from_json(const nlohmann::json& j, const std::string& path = "robot") {
+    return config::from_json<SimRobotParams>(j, path);
+  }
 };
 
 /// What the camera sees, with the simulator's object at each seen object (for reports and scoring only; the
@@ -102,6 +114,8 @@ class SimRobot : public dialogue::Robot {
 
  private:
   std::optional<dialogue::Outcome> touch_rank(TouchAttempt& a, std::size_t rank);
+  // The robot's features of its camera's objects: what its store must hold.
+  features::FeatureSchema wanted_schema() const;
   void check_schema(const std::string& where) const;
   /// The knowledge on the recognition features (a cached projection when they are a proper subset).
   const grounding::SemanticPointCloud& recognition_knowledge();

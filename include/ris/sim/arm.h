@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "ris/core/config.h"
 #include "ris/sim/mujoco.h"
 
 namespace ris::sim {
@@ -22,6 +23,15 @@ struct IkParams {
   double axis_weight_m = 0.1;   ///< With an axis target: metres of position error one radian of axis error
                                 ///< weighs as [m/rad].
   void validate() const;        ///< Throws InputError naming the bad field.
+  template <class V>
+  void fields(V& v) {
+    v("damping_m", damping_m)("tolerance_m", tolerance_m)("max_iterations", max_iterations)("max_step_rad", max_step_rad)(
+        "restarts", restarts)("axis_tolerance_deg", axis_tolerance_deg)("axis_weight_m", axis_weight_m);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static IkParams from_json(const nlohmann::json& j, const std::string& path = "ik") {
+    return config::from_json<IkParams>(j, path);
+  }
 };
 
 enum class IkStatus {

@@ -8,51 +8,77 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <Eigen/Core>
-#include <nlohmann/json_fwd.hpp>
+
+#include "ris/core/config.h"
 
 namespace ris::sim {
 
 enum class TokenShape { disc, square };
 enum class TokenSize { small, large };
+inline constexpr auto kTokenShapes =
+    config::enum_table<TokenShape>({{"disc", TokenShape::disc}, {"square", TokenShape::square}});
+inline constexpr auto kTokenSizes = config::enum_table<TokenSize>({{"small", TokenSize::small}, {"large", TokenSize::large}});
 
 /// The colours of tokens, boxes and markers, by name: red, green, blue, yellow, white and black (the Token
 /// Test's five are red, black, yellow, white and green).
-const std::vector<std::string>& token_colours();
+const std::vector<std::string>& token_colors();
 
 struct Token {
   std::string name;                 ///< Unique, e.g. "red_large_disc".
   TokenShape shape = TokenShape::disc;
   TokenSize size = TokenSize::large;
-  std::string colour = "red";       ///< One of token_colours().
+  std::string color = "red";       ///< One of token_colours().
   double x = 0.0, y = 0.0;          ///< Centre on the table [m], world frame.
   double yaw_deg = 0.0;             ///< Rotation about z [deg] (squares).
 
   double radius_m() const;          ///< Disc radius or half the square's side [m]: 0.02 small, 0.03 large.
   static constexpr double kThickness = 0.004;  ///< [m]
+
+  /// name, x and y are required.
+  template <class V>
+  void fields(V& v) {
+    v("name", name, config::required)("shape", shape, kTokenShapes)("size", size, kTokenSizes)("colour", color)(
+        "x", x, config::required)("y", y, config::required)("yaw_deg", yaw_deg);
+  }
 };
 
 /// A box standing on the table: movable (a free body, e.g. the waxing experiment's green box) or fixed.
 struct Box {
   std::string name;                 ///< Unique among all objects.
-  std::string colour = "green";     ///< One of token_colours().
+  std::string color = "green";     ///< One of token_colours().
   double x = 0.0, y = 0.0;          ///< Centre on the table [m].
   double yaw_deg = 0.0;             ///< [deg]
   double half_x = 0.03, half_y = 0.03, half_z = 0.03;  ///< Half extents [m].
   bool movable = true;              ///< A free body (pushed, falls); else fixed to the table.
   bool carried = false;             ///< A mocap body moved by the program (a person's hand): SimWorld::set_marker
                                     ///< moves it; overrides movable.
+
+  /// name, x and y are required.
+  template <class V>
+  void fields(V& v) {
+    v("name", name, config::required)("colour", color)("x", x, config::required)("y", y, config::required)(
+        "yaw_deg", yaw_deg)("half_x", half_x)("half_y", half_y)("half_z", half_z)("movable", movable)("carried", carried);
+  }
 };
 
 /// A coloured ball that floats where it is put (a mocap body that collides with nothing): the marker a person
 /// shows the robot in the spatial-language experiment.
 struct Marker {
   std::string name;
-  std::string colour = "blue";
+  std::string color = "blue";
   double x = 0.0, y = 0.0, z = 0.6; ///< Centre, world frame [m].
   double radius_m = 0.02;
+
+  /// name, x, y and z are required.
+  template <class V>
+  void fields(V& v) {
+    v("name", name, config::required)("colour", color)("x", x, config::required)("y", y, config::required)(
+        "z", z, config::required)("radius_m", radius_m);
+  }
 };
 
 /// The lights: a headlight at the camera and a light above the table.
@@ -60,7 +86,27 @@ struct Lighting {
   double intensity = 1.0;           ///< Scales both lights' ambient and diffuse parts [×], in (0, 2].
   double tilt_deg = 0.0;            ///< The top light's direction away from straight down [deg], in [0, 60].
   double azimuth_deg = 0.0;         ///< ... toward this azimuth about z [deg].
+
+  template <class V>
+  void fields(V& v) {
+    v("intensity", intensity)("tilt_deg", tilt_deg)("azimuth_deg", azimuth_deg);
+  }
 };
+
+namespace detail {
+/// The JSON of TabletopScene::held: a Box's name (required), colour and half extents; its pose is the fingertip's,
+/// so it has no position, yaw, movable or carried.
+struct HeldBox {
+  std::string name;
+  std::string color = "green";
+  double half_x = 0.03, half_y = 0.03, half_z = 0.03;
+
+  template <class V>
+  void fields(V& v) {
+    v("name", name, config::required)("colour", color)("half_x", half_x)("half_y", half_y)("half_z", half_z);
+  }
+};
+}  // namespace detail
 
 /// How a person names a token: colour, size ("small", "large") and shape ("circle", "square").
 std::vector<std::string> token_words(const Token& t);
@@ -90,10 +136,38 @@ struct TabletopScene {
 
   /// Throws InputError naming a bad value, an unknown colour, a duplicate name or an object off the table.
   void validate() const;
+  /// Every field; `held` as a detail::HeldBox (null without one).
+  template <class V>
+  void fields(V& v) {
+    v("table_height", table_height)("table_half_x", table_half_x)("table_half_y", table_half_y)(
+        "camera_height", camera_height)("camera_fovy_deg", camera_fovy_deg)("image_width", image_width)(
+        "image_height", image_height)("arm", arm)("arm_base_y", arm_base_y)("tokens", tokens)("boxes", boxes)(
+        "markers", markers)("lighting", lighting)("timestep_s", timestep_s)("contacts", contacts);
+    std::optional<detail::HeldBox> h;
+    if (held) h = detail::HeldBox{held->name, held->color, held->half_x, held->half_y, held->half_z};
+    v("held", h);
+    if constexpr (std::is_same_v<V, config::Reader>) {
+      if (h) {
+        Box b = held.value_or(Box{});
+        b.name = h->name;
+        b.color = h->color;
+        b.half_x = h->half_x;
+        b.half_y = h->half_y;
+        b.half_z = h->half_z;
+        held = b;
+      } else {
+        held.reset();
+      }
+    }
+  }
   /// The MJCF model of the scene (offscreen buffer sized for the image).
   std::string mjcf() const;
-  nlohmann::json to_json() const;
-  static TabletopScene from_json(const nlohmann::json& j);
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  /// Reads the fields present over the defaults; throws InputError naming an unknown or bad field (also inside
+  /// tokens, boxes, markers, held and lighting) or, through validate(), a bad scene.
+  static TabletopScene from_json(const nlohmann::json& j, const std::string& path = "scene") {
+    return config::from_json<TabletopScene>(j, path);
+  }
   /// The MJCF of the arm alone (a <body> tree) and of its position actuators.
   std::string arm_xml() const;
   std::string arm_actuators_xml() const;
@@ -117,6 +191,15 @@ struct ViewRandomization {
   double intensity_min = 0.75, intensity_max = 1.25;              ///< Lighting intensity [×].
   double tilt_max_deg = 35.0;                                     ///< Top light tilt [deg], any azimuth.
   void validate() const;
+  template <class V>
+  void fields(V& v) {
+    v("camera_height_min_m", camera_height_min_m)("camera_height_max_m", camera_height_max_m)(
+        "intensity_min", intensity_min)("intensity_max", intensity_max)("tilt_max_deg", tilt_max_deg);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static ViewRandomization from_json(const nlohmann::json& j, const std::string& path = "view") {
+    return config::from_json<ViewRandomization>(j, path);
+  }
 };
 
 /// `base` with the camera height and the lighting drawn from `ranges`, seeded.

@@ -12,6 +12,8 @@
 
 #include <Eigen/Core>
 
+#include "ris/core/config.h"
+
 namespace ris::sim {
 
 class Arm;
@@ -25,6 +27,14 @@ struct JointLimits {
   std::size_t dof() const { return static_cast<std::size_t>(lower.size()); }
   /// Throws InputError naming the first inconsistent size or non-positive limit.
   void validate() const;
+  template <class V>
+  void fields(V& v) {
+    v("lower", lower)("upper", upper)("max_velocity", max_velocity)("max_acceleration", max_acceleration);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static JointLimits from_json(const nlohmann::json& j, const std::string& path = "joint_limits") {
+    return config::from_json<JointLimits>(j, path);
+  }
 };
 
 class JointTrajectory {

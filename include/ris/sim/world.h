@@ -18,6 +18,7 @@
 #include <Eigen/Core>
 #include <opencv2/core/mat.hpp>
 
+#include "ris/core/config.h"
 #include "ris/sim/arm.h"
 #include "ris/sim/mujoco.h"
 #include "ris/sim/offscreen_camera.h"
@@ -37,6 +38,15 @@ struct ControlParams {
                                         ///< as not_settled (e.g. pressing on something).
   IkParams ik;
   void validate() const;
+  template <class V>
+  void fields(V& v) {
+    v("max_velocity_rad_s", max_velocity_rad_s)("max_acceleration_rad_s2", max_acceleration_rad_s2)(
+        "settle_tolerance_rad", settle_tolerance_rad)("settle_timeout_s", settle_timeout_s)("ik", ik);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static ControlParams from_json(const nlohmann::json& j, const std::string& path = "control") {
+    return config::from_json<ControlParams>(j, path);
+  }
 };
 
 /// One contact between the arm and something else.
@@ -75,6 +85,15 @@ struct TouchParams {
   double descent_speed_m_s = 0.03;  ///< [m/s]
   double step_m = 0.002;            ///< Cartesian path resolution [m].
   bool retract = true;              ///< Go back up after touching.
+  template <class V>
+  void fields(V& v) {
+    v("approach_height_m", approach_height_m)("overshoot_m", overshoot_m)("descent_speed_m_s", descent_speed_m_s)(
+        "step_m", step_m)("retract", retract);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static TouchParams from_json(const nlohmann::json& j, const std::string& path = "touch") {
+    return config::from_json<TouchParams>(j, path);
+  }
 };
 
 struct TouchResult {
@@ -87,6 +106,14 @@ struct TouchResult {
 
 struct PointParams {
   double standoff_m = 0.10;         ///< The fingertip stops this far short of the target, aiming at it [m].
+  template <class V>
+  void fields(V& v) {
+    v("standoff_m", standoff_m);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static PointParams from_json(const nlohmann::json& j, const std::string& path = "point") {
+    return config::from_json<PointParams>(j, path);
+  }
 };
 
 struct PointResult {
@@ -112,6 +139,14 @@ struct DrawingSheet {
     return {world.x() - centre_x + width_m / 2, world.y() - centre_y + height_m / 2};
   }
   void validate() const;
+  template <class V>
+  void fields(V& v) {
+    v("centre_x", centre_x)("centre_y", centre_y)("width_m", width_m)("height_m", height_m);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static DrawingSheet from_json(const nlohmann::json& j, const std::string& path = "sheet") {
+    return config::from_json<DrawingSheet>(j, path);
+  }
 };
 
 struct DrawParams {
@@ -119,6 +154,14 @@ struct DrawParams {
   double press_m = 0.001;           ///< The pen is commanded this far below the surface while drawing [m].
   double speed_m_s = 0.03;          ///< Drawing speed [m/s].
   double step_m = 0.002;            ///< Cartesian path resolution [m].
+  template <class V>
+  void fields(V& v) {
+    v("pen_up_m", pen_up_m)("press_m", press_m)("speed_m_s", speed_m_s)("step_m", step_m);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static DrawParams from_json(const nlohmann::json& j, const std::string& path = "draw") {
+    return config::from_json<DrawParams>(j, path);
+  }
 };
 
 /// The pen's trace: what the fingertip drew on the table, as polylines of contact points (world frame, m).
@@ -174,7 +217,7 @@ class SimWorld {
   /// Moves a marker or a carried box (a mocap body, by name) to `position` [m].
   void set_marker(const std::string& name, const Eigen::Vector3d& position);
   /// Recolours a geom (by name) [0, 1] RGBA, e.g. an object being painted.
-  void set_colour(const std::string& geom, const Eigen::Vector4d& rgba);
+  void set_color(const std::string& geom, const Eigen::Vector4d& rgba);
   /// A body's or a site's world position [m] (the simulator's ground truth).
   Eigen::Vector3d body_position(const std::string& name) const;
   Eigen::Vector3d site_position(const std::string& name) const;
@@ -208,7 +251,7 @@ class SimWorld {
   std::vector<std::pair<std::string, std::string>> arm_contacts() const;
   /// Everything drawn since the world was made.
   const Ink& ink() const { return ink_; }
-  void set_ink_colour(const cv::Scalar& bgr) { ink_bgr_ = bgr; }
+  void set_ink_color(const cv::Scalar& bgr) { ink_bgr_ = bgr; }
   /// The ink as lines for a renderer (the camera, a Viewer).
   SceneLines ink_lines() const;
 

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "ris/core/config.h"
+
 namespace ris::speech {
 
 struct Audio {
@@ -32,6 +34,16 @@ struct AudioCheckParams {
   double max_clipped_fraction = 0.01;  ///< More samples at full scale than this fraction: clipped.
   int min_rate = 8000, max_rate = 48000;  ///< Rates that can be resampled to the recognizer's [Hz].
   double min_seconds = 0.2, max_seconds = 30.0;
+
+  template <class V>
+  void fields(V& v) {
+    v("min_rms", min_rms)("max_clipped_fraction", max_clipped_fraction)("min_rate", min_rate)("max_rate", max_rate)(
+        "min_seconds", min_seconds)("max_seconds", max_seconds);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static AudioCheckParams from_json(const nlohmann::json& j, const std::string& path = "audio_check") {
+    return config::from_json<AudioCheckParams>(j, path);
+  }
 };
 
 struct AudioCheck {

@@ -8,6 +8,7 @@
 #include <optional>
 #include <vector>
 
+#include "ris/core/config.h"
 #include "ris/speech/audio.h"
 
 namespace ris::speech {
@@ -22,6 +23,16 @@ struct EndpointParams {
   double max_utterance_s = 10.0;      ///< An utterance is cut here [s].
   /// Throws InputError naming a bad value.
   void validate() const;
+  template <class V>
+  void fields(V& v) {
+    v("frame_s", frame_s)("speech_above_floor_db", speech_above_floor_db)("min_level_dbfs", min_level_dbfs)(
+        "min_speech_s", min_speech_s)("trailing_silence_s", trailing_silence_s)("pre_roll_s", pre_roll_s)(
+        "max_utterance_s", max_utterance_s);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static EndpointParams from_json(const nlohmann::json& j, const std::string& path = "endpoint") {
+    return config::from_json<EndpointParams>(j, path);
+  }
 };
 
 class Endpointer {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "ris/core/config.h"
 #include "ris/speech/audio.h"
 
 namespace ris::speech {
@@ -17,6 +18,15 @@ struct RecognizerParams {
   std::string dictionary = "/usr/share/pocketsphinx/model/en-us/cmudict-en-us.dict";  ///< Pronunciations.
   AudioCheckParams audio;
   int dither_seed = 1;  ///< Seeds the dither (noise PocketSphinx adds to the samples), so recognition is repeatable.
+
+  template <class V>
+  void fields(V& v) {
+    v("model_dir", model_dir)("dictionary", dictionary)("audio", audio)("dither_seed", dither_seed);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static RecognizerParams from_json(const nlohmann::json& j, const std::string& path = "recognizer") {
+    return config::from_json<RecognizerParams>(j, path);
+  }
 };
 
 enum class RecognitionStatus {

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "ris/core/config.h"
 #include "ris/speech/audio.h"
 
 namespace ris::speech {
@@ -13,6 +14,14 @@ struct Voice {
   int rate_wpm = 175;          ///< Speaking rate [words per minute], 80..450.
   int pitch = 50;              ///< 0..100.
   void validate() const;
+  template <class V>
+  void fields(V& v) {
+    v("name", name)("rate_wpm", rate_wpm)("pitch", pitch);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static Voice from_json(const nlohmann::json& j, const std::string& path = "voice") {
+    return config::from_json<Voice>(j, path);
+  }
 };
 
 /// The voices the WER figure is measured with: two voices × two rates.

@@ -12,7 +12,9 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include <nlohmann/json_fwd.hpp>
+#include <string>
+
+#include "ris/core/config.h"
 
 namespace ris::vision {
 
@@ -37,9 +39,15 @@ struct PinholeIntrinsics {
   /// (square pixels, principal point at the image centre), as MuJoCo's cameras are.
   static PinholeIntrinsics from_fovy(int width, int height, double fovy_deg);
 
-  nlohmann::json to_json() const;
-  /// Reads {"fx", "fy", "cx", "cy"}; throws InputError naming the missing or bad field.
-  static PinholeIntrinsics from_json(const nlohmann::json& j);
+  template <class V>
+  void fields(V& v) {
+    v("fx", fx, config::required)("fy", fy, config::required)("cx", cx, config::required)("cy", cy, config::required);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  /// Reads {"fx", "fy", "cx", "cy"}, all four required; throws InputError naming the missing or bad field.
+  static PinholeIntrinsics from_json(const nlohmann::json& j, const std::string& path = "intrinsics") {
+    return config::from_json<PinholeIntrinsics>(j, path);
+  }
 };
 
 /// Reads a 4×4 homogeneous transform from JSON: a row-major array of 16 numbers or an array of 4 rows.

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "ris/core/config.h"
 #include "ris/features/feature_schema.h"
 
 namespace ris::vision {
@@ -25,6 +26,9 @@ enum class HueStatistics {
              ///< and reported as the first pixel's hue).
   linear,    ///< The thesis' plain arithmetic mean and standard deviation of the hue values.
 };
+
+inline constexpr auto kHueStatistics =
+    config::enum_table<HueStatistics>({{"circular", HueStatistics::circular}, {"linear", HueStatistics::linear}});
 
 /// "circular" or "linear"; throws InputError otherwise.
 HueStatistics parse_hue_statistics(const std::string& name);

@@ -12,11 +12,13 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <nlohmann/json_fwd.hpp>
 #include <opencv2/core/mat.hpp>
 #include <opencv2/core/types.hpp>
 
+#include "ris/core/config.h"
 #include "ris/features/feature_schema.h"
+#include "ris/features/names.h"
+#include "ris/features/scene_object.h"
 #include "ris/vision/color.h"
 #include "ris/vision/frame.h"
 
@@ -29,6 +31,9 @@ enum class SegmentationMethod {
   depth,            ///< Beyond the thesis, for RGB-D frames: the pixels standing above the dominant plane of
                     ///< the depth image (the table), found by RANSAC. Independent of colour and lighting.
 };
+inline constexpr auto kSegmentationMethods = config::enum_table<SegmentationMethod>(
+    {{"rgb", SegmentationMethod::rgb_subtraction}, {"hsv", SegmentationMethod::hsv_hue},
+     {"canny", SegmentationMethod::canny}, {"depth", SegmentationMethod::depth}});
 /// "rgb", "hsv", "canny" or "depth"; throws InputError otherwise.
 SegmentationMethod parse_segmentation_method(const std::string& name);
 std::string to_string(SegmentationMethod m);
@@ -37,8 +42,11 @@ enum class Band {
   pass,    ///< Keep the pixels inside [lo, hi] (the objects' colour is known).
   reject,  ///< Keep the pixels outside [lo, hi] (the background's colour is known).
 };
+inline constexpr auto kBands = config::enum_table<Band>({{"pass", Band::pass}, {"reject", Band::reject}});
 
 enum class Channel { red, green, blue };
+inline constexpr auto kChannels =
+    config::enum_table<Channel>({{"red", Channel::red}, {"green", Channel::green}, {"blue", Channel::blue}});
 
 struct RgbSubtractionParams {
   Channel plus = Channel::blue;    ///< The layer of highest relevance (blue to find blue).
@@ -46,6 +54,15 @@ struct RgbSubtractionParams {
   double lo = 50.0;                ///< Lower band edge of the difference, in 8-bit levels [0, 255].
   double hi = 255.0;               ///< Upper band edge [0, 255], >= lo.
   Band band = Band::pass;
+
+  template <class V>
+  void fields(V& v) {
+    v("plus", plus, kChannels)("minus", minus, kChannels)("lo", lo)("hi", hi)("band", band, kBands);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static RgbSubtractionParams from_json(const nlohmann::json& j, const std::string& path = "rgb") {
+    return config::from_json<RgbSubtractionParams>(j, path);
+  }
 };
 
 struct HsvHueParams {
@@ -56,6 +73,15 @@ struct HsvHueParams {
                                 ///< The thesis filters on hue alone (0); greys and white have no hue, so a
                                 ///< real photograph usually wants ~60.
   double min_value = 0.0;       ///< Pixels below this value [0, 255] are background (hue is noise in the dark).
+
+  template <class V>
+  void fields(V& v) {
+    v("lo_deg", lo_deg)("hi_deg", hi_deg)("band", band, kBands)("min_saturation", min_saturation)("min_value", min_value);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static HsvHueParams from_json(const nlohmann::json& j, const std::string& path = "hsv") {
+    return config::from_json<HsvHueParams>(j, path);
+  }
 };
 
 struct CannyParams {
@@ -63,6 +89,15 @@ struct CannyParams {
   double high_threshold = 150.0;
   int aperture = 3;               ///< Sobel aperture: 3, 5 or 7.
   double blur_sigma_px = 1.0;     ///< Gaussian pre-blur [px]; 0 disables it.
+
+  template <class V>
+  void fields(V& v) {
+    v("low_threshold", low_threshold)("high_threshold", high_threshold)("aperture", aperture)("blur_sigma_px", blur_sigma_px);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static CannyParams from_json(const nlohmann::json& j, const std::string& path = "canny") {
+    return config::from_json<CannyParams>(j, path);
+  }
 };
 
 /// The depth method: objects are what stands on the support plane. Needs a depth image and intrinsics.
@@ -74,6 +109,16 @@ struct DepthPlaneParams {
   int iterations = 200;            ///< RANSAC hypotheses [count].
   int stride_px = 4;               ///< The plane is fitted on every stride-th pixel in both directions [px].
   unsigned long long seed = 1;     ///< RANSAC's random draws.
+
+  template <class V>
+  void fields(V& v) {
+    v("min_height_m", min_height_m)("max_height_m", max_height_m)("inlier_m", inlier_m)("iterations", iterations)(
+        "stride_px", stride_px)("seed", seed);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static DepthPlaneParams from_json(const nlohmann::json& j, const std::string& path = "depth") {
+    return config::from_json<DepthPlaneParams>(j, path);
+  }
 };
 
 enum class Morphology {
@@ -82,6 +127,8 @@ enum class Morphology {
             ///< a dilation)"; the parenthesis describes this operation, so both exist.)
   none,
 };
+inline constexpr auto kMorphologies = config::enum_table<Morphology>(
+    {{"closing", Morphology::closing}, {"opening", Morphology::opening}, {"none", Morphology::none}});
 
 struct SegmentationParams {
   SegmentationMethod method = SegmentationMethod::rgb_subtraction;
@@ -98,9 +145,17 @@ struct SegmentationParams {
 
   /// Throws InputError naming the first bad field and its value.
   void validate() const;
-  nlohmann::json to_json() const;
+  template <class V>
+  void fields(V& v) {
+    v("method", method, kSegmentationMethods)("rgb", rgb)("hsv", hsv)("canny", canny)("depth", depth)(
+        "morphology", morphology, kMorphologies)("kernel_percent", kernel_percent)("min_area_px", min_area_px)(
+        "max_objects", max_objects)("hue_statistics", hue_statistics, kHueStatistics);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
   /// Reads the fields present, keeps the defaults of the others; throws InputError on an unknown or bad field.
-  static SegmentationParams from_json(const nlohmann::json& j);
+  static SegmentationParams from_json(const nlohmann::json& j, const std::string& path = "segmentation") {
+    return config::from_json<SegmentationParams>(j, path);
+  }
 };
 
 /// One segmented object.
@@ -132,7 +187,6 @@ struct ImageSegmentation {
 /// "area/distance ratio" of the Token Test (7.5) made exact for a pinhole camera, whose apparent area falls with
 /// the square of the distance: a token shown at any distance keeps its size.
 features::FeatureSchema object_feature_schema(int width, int height);
-inline constexpr const char* kMetricArea = "metric_area";
 
 /// The named features (object_feature_schema() names, in the order given) of object `k` of `seg`. Throws
 /// InputError naming an unknown feature, or metric_area for an object seen without depth and intrinsics.
@@ -141,6 +195,13 @@ Eigen::VectorXd object_features(const ImageSegmentation& seg, std::size_t k, con
 /// camera intrinsics): an object without them is an expected outcome, not an error, for a caller choosing among
 /// what it sees.
 bool has_features(const ImageSegmentation& seg, std::size_t k, const std::vector<std::string>& names);
+
+/// The objects of `seg` as recognition candidates, labelled "#k" (k: the object's index in `seg`): their named
+/// features (object_feature_schema() names, in the order given) and robot-frame positions. An object seen
+/// without every named feature (has_features), or without a robot-frame position when `need_position`, is left
+/// out; `kept` (when given) receives the indices of the objects kept. Throws InputError naming an unknown feature.
+std::vector<features::SceneObject> scene_objects(const ImageSegmentation& seg, const std::vector<std::string>& names,
+                                                 bool need_position = false, std::vector<std::size_t>* kept = nullptr);
 
 /// Segments frames one after another, reusing its working images (the masks, the HSV and grey images), so a
 /// stream does not allocate per frame. Not thread-safe: use one segmenter per thread. Movable, not copyable
@@ -188,15 +249,5 @@ nlohmann::json to_json(const ImageSegmentation& seg);
 /// so transparent pixels keep their colour). Throws InputError naming the path when it is missing, unreadable or
 /// empty.
 cv::Mat read_image(const std::string& path);
-
-}  // namespace ris::vision
-
-namespace ris::vision {
-
-/// The same pipeline written the straightforward way, as a reference for tests and the benchmark's baseline:
-/// OpenCV's split/subtract/inRange for the mask, a full-frame mask per object, cv::moments, and
-/// cv::meanStdDev over full-frame float RGB and HSV images. Allocates everything per call; Canny's edge
-/// pixels count fully and hue statistics are linear (as the thesis measured them), whatever `params` says.
-ImageSegmentation segment_reference(const cv::Mat& bgr, const SegmentationParams& params);
 
 }  // namespace ris::vision

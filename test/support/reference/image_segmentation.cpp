@@ -1,11 +1,12 @@
-// The reference (naive) implementation of 2D segmentation and features: see segment_reference().
+// The 2D pipeline written the straightforward way (reference.h).
 #include <algorithm>
 #include <opencv2/imgproc.hpp>
 
 #include "ris/core/error.h"
 #include "ris/vision/image_features.h"
 #include "ris/vision/image_segmentation.h"
-#include "segmentation_detail.h"
+#include "reference/reference.h"
+#include "vision/segmentation_detail.h"
 
 namespace ris::vision {
 

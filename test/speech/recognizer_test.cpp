@@ -1,0 +1,127 @@
+// The recognizer's parameters from and to JSON (without loading PocketSphinx).
+#include "ris/speech/recognizer.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <random>
+
+#include "ris/core/error.h"
+#include "signals.h"
+#include "ris/speech/audio_device.h"
+#include "ris/speech/endpointer.h"
+#include "ris/speech/synthesizer.h"
+#include "ris/speech/grammar.h"
+#include "ris/speech/audio.h"
+#include "support/test_util.h"
+
+namespace ris::speech {
+namespace {
+
+TEST(RecognizerParams, JsonRoundTripsWithTheNestedAudioCheck) {
+  RecognizerParams p;
+  p.model_dir = "/opt/models/en-us";
+  p.dictionary = "/opt/models/en-us.dict";
+  p.audio.min_rms = 60.0;
+  p.audio.max_seconds = 20.0;
+  p.dither_seed = 9;
+  const RecognizerParams q = RecognizerParams::from_json(p.to_json());
+  EXPECT_EQ(q.to_json(), p.to_json());
+  EXPECT_EQ(q.model_dir, "/opt/models/en-us");
+  EXPECT_EQ(q.audio.min_rms, 60.0);
+  EXPECT_EQ(q.dither_seed, 9);
+  // Fields left out keep their defaults, also inside "audio".
+  const RecognizerParams r = RecognizerParams::from_json({{"audio", {{"min_seconds", 0.3}}}});
+  EXPECT_EQ(r.audio.min_seconds, 0.3);
+  EXPECT_EQ(r.audio.max_rate, AudioCheckParams{}.max_rate);
+  EXPECT_EQ(r.dictionary, RecognizerParams{}.dictionary);
+  RIS_EXPECT_THROW_MSG(RecognizerParams::from_json({{"model_dir", 3}}), InputError, "recognizer.model_dir", "a string",
+                       "got 3");
+  RIS_EXPECT_THROW_MSG(RecognizerParams::from_json({{"audio", {{"rms", 1}}}}), InputError, "recognizer.audio.rms",
+                       "unknown field 'rms'");
+}
+
+// The Shortened Token Test's items 1–23 (thesis 7.5) and teaching phrases, spoken by espeak-ng with two voices at
+// two rates, recognized by PocketSphinx with the generated grammar.
+std::vector<std::string> token_test_commands() {
+  return {"touch a circle", "touch a square", "touch a yellow token", "touch a red one", "touch a green one",
+          "touch a black one", "touch a white one", "touch the yellow square", "touch the black circle",
+          "touch the green circle", "touch the white square", "touch the small white circle",
+          "touch the large yellow square", "touch the large green square", "touch the small black circle",
+          "touch the red circle and the green square", "touch the yellow square and the black square",
+          "touch the white square and the green circle", "touch the white circle and the red circle",
+          "touch the large white circle and the small green square",
+          "touch the small black circle and the large yellow square",
+          "touch the large green square and the large red square",
+          "touch the large white square and the small green circle", "this is a small red circle",
+          "this is the large black square", "imagine a small black circle", "yes", "no"};
+}
+
+TEST(Speech, TokenTestCommandsAreRecognizedFromSynthesizedSpeech) {
+  Recognizer recognizer;
+  const std::vector<std::string> dictionary = {"red", "black", "yellow", "white", "green", "small",
+                                               "large", "circle", "square", "token", "one"};
+  std::vector<std::string> all = dictionary;
+  all.insert(all.end(), command_words().begin(), command_words().end());
+  recognizer.set_grammar(CommandGrammar{dictionary, 3}.jsgf(), all);
+  Synthesizer synth;
+  int errors = 0, words = 0;
+  double audio = 0, decode = 0;
+  for (const Voice& v : evaluation_voices())
+    for (const auto& c : token_test_commands()) {
+      const Recognition r = recognizer.recognize(synth.speak(c, v));
+      const auto ref = words_of(c);
+      const int e = word_errors(ref, words_of(r.text));
+      if (e) std::cout << v.name << " " << v.rate_wpm << " wpm: '" << c << "' heard as '" << r.text << "' " << r.message << "\n";
+      errors += e;
+      words += int(ref.size());
+      audio += r.audio_seconds;
+      decode += r.decode_seconds;
+    }
+  std::cout << "WER " << 100.0 * errors / words << " % over " << words << " words, real-time factor " << decode / audio << "\n";
+  EXPECT_LE(double(errors) / words, 0.02);
+}
+
+TEST(Speech, BadAudioIsRejectedWithAReason) {
+  Recognizer recognizer;
+  recognizer.set_grammar(CommandGrammar{{"red", "circle"}, 2}.jsgf(), {"red", "circle", "this", "is", "a", "the", "touch", "and", "imagine", "yes", "no"});
+  Audio silence;
+  silence.samples.assign(32000, 0);
+  EXPECT_EQ(recognizer.recognize(silence).status, RecognitionStatus::rejected_audio);
+  Audio noise;
+  std::mt19937 rng(1);
+  std::normal_distribution<double> n(0, 3000);
+  for (int k = 0; k < 32000; ++k) noise.samples.push_back(std::int16_t(std::clamp(n(rng), -32000.0, 32000.0)));
+  const Recognition heard = recognizer.recognize(noise);
+  EXPECT_NE(heard.status, RecognitionStatus::recognized) << "noise heard as '" << heard.text << "'";
+  Audio slow = tone(300, 4000, 1.0);
+  const Recognition r = recognizer.recognize(slow);
+  EXPECT_EQ(r.status, RecognitionStatus::rejected_audio);
+  EXPECT_NE(r.message.find("4000 Hz"), std::string::npos) << r.message;
+  Synthesizer synth;
+  Audio loud = synth.speak("touch the red circle");
+  for (auto& s : loud.samples) s = std::int16_t(std::clamp(int(s) * 40, -32768, 32767));
+  EXPECT_EQ(recognizer.recognize(loud).status, RecognitionStatus::rejected_audio);
+}
+
+TEST(Speech, AWordWithoutAPronunciationIsNamedOrGetsOneFromEspeak) {
+  Recognizer recognizer;
+  EXPECT_FALSE(recognizer.has_word("blicket"));
+  RIS_EXPECT_THROW_MSG(recognizer.set_grammar(CommandGrammar{{"blicket"}}.jsgf(), {"blicket"}), InputError, "blicket");
+  const auto phones = Recognizer::pronounce("blicket");
+  ASSERT_TRUE(phones.has_value());
+  std::cout << "blicket: " << *phones << "\n";
+  recognizer.add_word("blicket", *phones);
+  EXPECT_TRUE(recognizer.has_word("blicket"));
+  std::vector<std::string> all = {"blicket", "red"};
+  all.insert(all.end(), command_words().begin(), command_words().end());
+  recognizer.set_grammar(CommandGrammar{{"blicket", "red"}, 2}.jsgf(), all);
+  const Recognition r = recognizer.recognize(Synthesizer().speak("touch the red blicket"));
+  EXPECT_EQ(r.text, "touch the red blicket") << r.message;
+}
+
+}  // namespace
+}  // namespace ris::speech
