@@ -54,6 +54,9 @@ TEST_F(TokenTest, ByVoiceTheRobotPassesTheTestAndImaginesTheTokenItNeverSaw) {
   TokenTestParams p;
   p.skip_sweeps();
   p.audio_dir = dir.path() / "audio";
+  // The thesis' predictor beside it at ω_max 1, where it misses some items of seed 1 on the first touch and gets
+  // them on the second (19.5 of 23), so that every case of the scoring is met.
+  p.config.enhanced.omega_max = 1.0;
   const TokenTestResult r = run_token_test(p, dir.path() / "k.db");
   ASSERT_EQ(r.training.size(), 19u) << "all but the small black circle";
   for (const auto& t : r.training) EXPECT_TRUE(t.taught) << t.token;
@@ -83,7 +86,7 @@ TEST_F(TokenTest, ByVoiceTheRobotPassesTheTestAndImaginesTheTokenItNeverSaw) {
       EXPECT_EQ(a.score, first ? 1.0 : second ? 0.5 : 0.0) << a.item.text;
       halves += a.score == 0.5;
     }
-  EXPECT_GT(halves, 0) << "seed 1's thesis run has second-presentation points";
+  EXPECT_GT(halves, 0) << "seed 1's thesis run at ω_max 1 has second-presentation points";
   EXPECT_LE(double(r.word_errors) / r.recognized_words, 0.02);
   EXPECT_GT(r.utterances, 2 * (19 + 23)) << "every command and its yes";
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "audio" / "000_person.wav"));
