@@ -105,10 +105,14 @@ dialogue::Outcome SimRobot::teach(const std::vector<std::string>& words) {
   if (!store_) return {false, "I cannot learn in this session: my knowledge is read-only"};
   const Perception seen = perceive(*world_, segmenter_);
   if (!seen.seg.gaze) return {false, "I see nothing to name"};
+  if (!vision::has_features(seen.seg, *seen.seg.gaze, params_.features))
+    return {false, "I could not learn that: I see it without its depth, so I cannot tell its size"};
   try {
-    const Eigen::VectorXd f = vision::object_features(seen.seg, *seen.seg.gaze, params_.features);
-    store_->push(words, f, {"ris robot: this is", "", ""});
-  } catch (const std::exception& e) {  // bad features, or the store refused (nothing was committed)
+    store_->push(words, vision::object_features(seen.seg, *seen.seg.gaze, params_.features),
+                 {"ris robot: this is", "", ""});
+  } catch (const InputError& e) {  // the store refused the teaching (nothing was committed)
+    return {false, fmt::format("I could not learn that: {}", e.what())};
+  } catch (const StoreError& e) {
     return {false, fmt::format("I could not learn that: {}", e.what())};
   }
   return {true, fmt::format("I learned: {}", join_words(words))};
@@ -125,7 +129,9 @@ std::optional<dialogue::Outcome> SimRobot::touch_rank(TouchAttempt& a, std::size
   try {
     a.touch = world_->touch(*object.robot, params_.touch);
     world_->move_to(world_->home());
-  } catch (const std::exception& e) {  // the simulation refused or went unstable: said, not fatal
+  } catch (const InputError& e) {  // the arm refused the motion, or the simulation went unstable: said, not fatal
+    return dialogue::Outcome{false, fmt::format("my arm failed: {}", e.what())};
+  } catch (const sim::SimulationError& e) {
     return dialogue::Outcome{false, fmt::format("my arm failed: {}", e.what())};
   }
   // Only what the fingertip met is touched; a bump of the forearm or a block on the way is not.
@@ -260,6 +266,16 @@ dialogue::Outcome SimRobot::imagine(const std::vector<std::string>& words) {
     return {false, fmt::format("I cannot imagine '{}': {}", join_words(words), e.what())};
   }
   if (last_mental_->points.size() < 3) return {false, fmt::format("I cannot imagine '{}'", join_words(words))};
+  // The arm could not draw, or the simulation failed: said, and the arm goes home.
+  const auto not_drawn = [&](const std::exception& e) -> dialogue::Outcome {
+    try {
+      world_->move_to(world_->home());
+    } catch (const InputError&) {
+    } catch (const sim::SimulationError&) {
+    }
+    return {false, fmt::format("I imagined {} but could not draw it: {}{}", join_words(words), e.what(),
+                               show({{".png", &last_mental_->image}}))};
+  };
   try {
     ArmDrawingParams drawing = params_.drawing;
     const auto sheet = free_sheet(perceive(*world_, segmenter_), drawing.sheet, world_->scene());
@@ -268,13 +284,10 @@ dialogue::Outcome SimRobot::imagine(const std::vector<std::string>& words) {
                                  show({{".png", &last_mental_->image}}))};
     drawing.sheet = *sheet;
     last_drawing_ = draw_mental_model(*world_, *last_mental_, drawing);
-  } catch (const std::exception& e) {  // the arm could not draw, or the simulation failed: the arm goes home
-    try {
-      world_->move_to(world_->home());
-    } catch (const std::exception&) {
-    }
-    return {false, fmt::format("I imagined {} but could not draw it: {}{}", join_words(words), e.what(),
-                               show({{".png", &last_mental_->image}}))};
+  } catch (const InputError& e) {
+    return not_drawn(e);
+  } catch (const sim::SimulationError& e) {
+    return not_drawn(e);
   }
   const std::string where = show({{".png", &last_drawing_->mental.image},
                                   {"_drawing.png", &last_drawing_->capture},

@@ -26,7 +26,7 @@ void on_warning(const char* msg) {
   std::lock_guard<std::mutex> lock(messages_mutex());
   messages().emplace_back(msg);
 }
-[[noreturn]] void on_error(const char* msg) { throw std::runtime_error(std::string("MuJoCo error: ") + msg); }
+[[noreturn]] void on_error(const char* msg) { throw SimulationError(std::string("MuJoCo error: ") + msg); }
 
 void install_handlers() {
   static std::once_flag once;
@@ -37,6 +37,8 @@ void install_handlers() {
 }
 
 }  // namespace
+
+SimulationError::~SimulationError() = default;
 
 std::vector<std::string> MujocoMessages::warnings() {
   install_handlers();

@@ -249,7 +249,7 @@ void SimWorld::step(const Eigen::VectorXd& command, const Eigen::VectorXd& comma
   }
   mj_step2(m, d);
   if (d->time <= before)
-    throw std::runtime_error(fmt::format("the simulation became unstable at t = {:.3f} s and MuJoCo reset it", before));
+    throw SimulationError(fmt::format("the simulation became unstable at t = {:.3f} s and MuJoCo reset it", before));
   if (drawing_) {
     // The pen's trace: where the fingertip touches the table (a contact), or all but touches it (within
     // kInkGap, a felt tip's give), so a bouncing pen still draws a line.

@@ -47,8 +47,16 @@ class Data {
   std::unique_ptr<mjData, void (*)(mjData*)> d_;
 };
 
+/// The simulation cannot go on: MuJoCo reported an error, or became unstable and reset itself. A motion that
+/// meets it has failed, as one that is blocked would; the world is still usable after a move home.
+class SimulationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+  ~SimulationError() override;
+};
+
 /// MuJoCo's warnings and errors since the last clear(), collected from mju_user_warning / mju_user_error
-/// (installed on first use; process-wide). mju_user_error is made to throw std::runtime_error instead of exiting.
+/// (installed on first use; process-wide). mju_user_error is made to throw SimulationError instead of exiting.
 class MujocoMessages {
  public:
   static std::vector<std::string> warnings();

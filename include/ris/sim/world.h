@@ -229,7 +229,7 @@ class SimWorld {
   /// Runs a joint trajectory from the arm's current posture; with `stop_on_contact`, halts at the first new
   /// contact between the arm and anything else (contacts it already has at the start do not count). Throws
   /// InputError when the trajectory violates the limits or starts more than 0.05 rad from the current posture,
-  /// and std::runtime_error when the simulation becomes unstable (MuJoCo resets it).
+  /// and SimulationError when the simulation becomes unstable (MuJoCo resets it).
   MotionResult execute(const JointTrajectory& trajectory, bool stop_on_contact = false);
   /// A point-to-point motion to `q`.
   MotionResult move_to(const Eigen::VectorXd& q, bool stop_on_contact = false);
