@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common.h"
+#include "ris/core/config.h"
 #include "modules.h"
 #include "ris/core/error.h"
 #include "ris/execution/action_library.h"
@@ -31,7 +32,7 @@ std::vector<ex::FeatureTrajectory> repetitions(const std::vector<std::string>& f
   std::vector<ex::FeatureTrajectory> out;
   for (const auto& f : files) {
     try {
-      out.push_back(ex::FeatureTrajectory::from_json(read_json_file(f)));
+      out.push_back(ex::FeatureTrajectory::from_json(config::read_json_file(f)));
     } catch (const InputError& e) {
       throw InputError(fmt::format("'{}': {}", f, e.what()));
     }

@@ -58,11 +58,9 @@ void add_predict_options(CLI::App& cmd, PredictArgs& args) {
   cmd.add_option("--config", args.config_file, "JSON file with predictor parameters {\"enhanced\": {...}, ...}");
 }
 
-nlohmann::json read_json_file(const std::filesystem::path& path) { return config::read_json_file(path); }
-
 std::unique_ptr<inference::Predictor> make_predictor(const PredictArgs& args) {
   inference::PredictorConfig config;
-  if (!args.config_file.empty()) config = inference::PredictorConfig::from_json(read_json_file(args.config_file));
+  if (!args.config_file.empty()) config = inference::PredictorConfig::from_json(config::read_json_file(args.config_file));
   return inference::make_predictor(args.algorithm, config);
 }
 

@@ -34,8 +34,6 @@ std::unique_ptr<inference::Predictor> make_predictor(const PredictArgs& args);
 /// Throws InputError "<flag> '<path>' must name a .png file" unless `path` ends in .png (or .PNG).
 void require_png(const std::string& path, const std::string& flag);
 
-/// Reads a whole JSON file; throws InputError naming the file on failure.
-nlohmann::json read_json_file(const std::filesystem::path& path);
 
 /// A non-negative integer, or nullopt for anything else.
 std::optional<std::uint64_t> whole_number(const std::string& text);

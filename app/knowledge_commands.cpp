@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common.h"
+#include "ris/core/config.h"
 #include "ris/core/error.h"
 #include "ris/grounding/exchange.h"
 
@@ -83,7 +84,7 @@ void register_knowledge_commands(CLI::App& app) {
       std::cout << store.cloud().schema().to_json().dump(2) << "\n";
       return;
     }
-    const features::FeatureSchema s = features::FeatureSchema::from_json(read_json_file(schema_args->file));
+    const features::FeatureSchema s = features::FeatureSchema::from_json(config::read_json_file(schema_args->file));
     grounding::Store store(schema_args->store.db);
     store.set_schema(s);
     std::cout << fmt::format("schema of {} feature(s) declared in {}\n", s.size(), store.path().string());

@@ -55,7 +55,6 @@ void register_reconstruction_commands(CLI::App& app) {
   imagine->callback([ia] {
     const ImagineCmd& a = *ia;
     grounding::Store store(a.store.db, {.create_if_missing = false, .read_only = true});
-    vision::image_feature_subset(store.cloud().schema());  // names a store that was not taught from images
     if (store.cloud().pushes().empty()) throw InputError("ris imagine: the store '" + a.store.db + "' is empty");
     const auto [width, height] = vision::image_canvas(store.cloud().schema(), "ris imagine");
     require_png(a.out, "ris imagine: -o");

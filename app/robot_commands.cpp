@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common.h"
+#include "ris/core/config.h"
 #include "scene_option.h"
 #include "modules.h"
 #include "watching.h"
@@ -61,7 +62,7 @@ void register_token_test(CLI::App& app) {
     params.items = a->items;
     params.predictor = a->predict.algorithm;
     if (!a->predict.config_file.empty())
-      params.config = inference::PredictorConfig::from_json(read_json_file(a->predict.config_file), params.config);
+      params.config = inference::PredictorConfig::from_json(config::read_json_file(a->predict.config_file), params.config);
     const std::filesystem::path out(a->out);
     std::error_code ec;
     std::filesystem::create_directories(out, ec);

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common.h"
+#include "ris/core/config.h"
 #include "ris/core/error.h"
 #include "ris/experiments/token_test.h"
 
@@ -22,7 +23,7 @@ sim::TabletopScene load_scene(const std::string& spec) {
     if (kind == "token-test") return experiments::token_test_scene(seed);
     return sim::random_token_layout(seed, 6, sim::randomize_view(sim::TabletopScene{}, seed));
   }
-  return sim::TabletopScene::from_json(read_json_file(spec));
+  return sim::TabletopScene::from_json(config::read_json_file(spec));
 }
 
 }  // namespace ris::app

@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "common.h"
+#include "ris/core/config.h"
 #include "modules.h"
 #include "perception_commands.h"
 #include "ris/core/error.h"
@@ -94,7 +95,7 @@ cloud::ColorCloud load_cloud(const SeeCmd& a, std::optional<vision::PinholeIntri
 
 void run_cloud(const SeeCmd& a) {
   cloud::CloudSegmentationParams params;
-  if (!a.cloud_config.empty()) params = cloud::CloudSegmentationParams::from_json(read_json_file(a.cloud_config));
+  if (!a.cloud_config.empty()) params = cloud::CloudSegmentationParams::from_json(config::read_json_file(a.cloud_config));
   if (!a.mesh.empty()) params.mesh = true;
   std::optional<vision::PinholeIntrinsics> intrinsics;
   if (!a.vision.intrinsics.empty()) {

@@ -5,6 +5,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "common.h"
+#include "ris/core/config.h"
 #include "ris/core/error.h"
 #include "ris/vision/image_features.h"
 
@@ -63,7 +64,7 @@ vision::Channel parse_channel(char c, const std::string& spec) {
 
 vision::SegmentationParams segmentation_params(const VisionArgs& a) {
   vision::SegmentationParams p =
-      a.config_file.empty() ? vision::SegmentationParams{} : vision::SegmentationParams::from_json(read_json_file(a.config_file));
+      a.config_file.empty() ? vision::SegmentationParams{} : vision::SegmentationParams::from_json(config::read_json_file(a.config_file));
   if (!a.method.empty()) p.method = vision::parse_segmentation_method(a.method);
   if (!a.channels.empty()) {
     if (a.channels.size() != 3 || a.channels[1] != '-')
@@ -154,7 +155,7 @@ FrameGeometry load_geometry(const VisionArgs& a) {
     if (a.depth.empty() || !g.intrinsics)
       throw InputError("--transform needs --depth and --intrinsics: a robot-frame position needs a camera-frame one");
     try {
-      g.robot_from_camera = vision::transform_from_json(read_json_file(a.transform_file));
+      g.robot_from_camera = vision::transform_from_json(config::read_json_file(a.transform_file));
     } catch (const InputError& e) {
       throw InputError(fmt::format("--transform '{}': {}", a.transform_file, e.what()));
     }

@@ -120,22 +120,32 @@ ShapeTarget imagination_target(const features::FeatureSchema& schema, const Eige
   return target;
 }
 
-Imagination imagine(const grounding::SemanticPointCloud& cloud, const inference::Prediction& prediction,
-                    const CanvasPolicy& policy, const ReconstructionParams& params,
-                    const std::function<void(const evolution::GenerationLog&)>& progress) {
+namespace {
+
+Imagination imagine_on(const Canvas& canvas, const grounding::SemanticPointCloud& cloud,
+                       const inference::Prediction& prediction, const CanvasPolicy& policy,
+                       const ReconstructionParams& params, const std::function<void(const evolution::GenerationLog&)>& progress) {
   Imagination out;
-  out.canvas = imagination_canvas(cloud.schema(), policy);
+  out.canvas = canvas;
   out.target = imagination_target(cloud.schema(), prediction.point, out.canvas, policy);
   out.prediction = prediction;
   out.result = reconstruct(out.target, out.canvas, params, progress);
   return out;
 }
 
+}  // namespace
+
+Imagination imagine(const grounding::SemanticPointCloud& cloud, const inference::Prediction& prediction,
+                    const CanvasPolicy& policy, const ReconstructionParams& params,
+                    const std::function<void(const evolution::GenerationLog&)>& progress) {
+  return imagine_on(imagination_canvas(cloud.schema(), policy), cloud, prediction, policy, params, progress);
+}
+
 Imagination imagine(const grounding::SemanticPointCloud& cloud, const std::vector<std::string>& words,
                     inference::Predictor& predictor, const CanvasPolicy& policy, const ReconstructionParams& params,
                     const std::function<void(const evolution::GenerationLog&)>& progress) {
-  imagination_canvas(cloud.schema(), policy);  // a store that cannot be drawn is said before predicting
-  return imagine(cloud, predictor.predict(cloud, words), policy, params, progress);
+  const Canvas canvas = imagination_canvas(cloud.schema(), policy);  // a store that cannot be drawn is said first
+  return imagine_on(canvas, cloud, predictor.predict(cloud, words), policy, params, progress);
 }
 
 }  // namespace ris::reconstruction

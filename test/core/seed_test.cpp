@@ -12,7 +12,7 @@ TEST(Seed, StreamsAreSplitMix64sOutputs) {
   EXPECT_EQ(derive_seed(0, 0), 0xe220a8397b1dcdafull);
   EXPECT_EQ(derive_seed(0, 1), 0x6e789e6aa1b965f4ull);
   EXPECT_EQ(derive_seed(0, 2), 0x06c45d188009454full);
-  static_assert(derive_seed(7, 3) == derive_seed(7, 3), "a compile-time constant");
+  static_assert(derive_seed(0, 0) == 0xe220a8397b1dcdafull, "derived at compile time too");
 }
 
 TEST(Seed, NamedStreamsAreTheSameEverywhere) {

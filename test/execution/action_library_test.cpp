@@ -22,10 +22,10 @@ Generalization line(Eigen::Index features) {
 
 TEST(ActionLibrary, KeepsOneWayOfMeasuring) {
   const ActionLibrary files({"x", "y", "z"}, "");
-  files.check_sensor("", "a.json");
-  files.check_sensor("camera", "a.json");  // taught from files: the sensor is unknown, any joins
+  EXPECT_NO_THROW(files.check_sensor("", "a.json"));
+  EXPECT_NO_THROW(files.check_sensor("camera", "a.json"));  // taught from files: the sensor is unknown, any joins
   const ActionLibrary truth({"x", "y", "z"}, "ground-truth");
-  truth.check_sensor("ground-truth", "t.json");
+  EXPECT_NO_THROW(truth.check_sensor("ground-truth", "t.json"));
   RIS_EXPECT_THROW_MSG(truth.check_sensor("", "t.json"), InputError, "'t.json'", "ground-truth sensor",
                        "come from files");
   RIS_EXPECT_THROW_MSG(truth.check_sensor("camera", "t.json"), InputError, "with the camera");
