@@ -162,7 +162,7 @@ ris_add_component(reconstruction
 if(RIS_WITH_SIM)
   ris_add_component(sim
     SOURCES src/sim/mujoco.cpp src/sim/offscreen_camera.cpp src/sim/tabletop_scene.cpp src/sim/arm.cpp
-            src/sim/trajectory.cpp src/sim/world.cpp src/sim/viewer.cpp
+            src/sim/trajectory.cpp src/sim/world.cpp src/sim/viewer.cpp src/sim/watching.cpp
     DEPS ris::vision mujoco::mujoco
     PRIVATE_DEPS OpenGL::EGL glfw fmt::fmt opencv_imgproc
     PACKAGES mujoco)
@@ -187,7 +187,7 @@ endif()
 if(RIS_WITH_ROBOT)
   # The whole robot: the State Machine's Robot on the simulated world, from perception to the arm.
   ris_add_component(robot
-    SOURCES src/robot/arm_drawing.cpp src/robot/sim_robot.cpp
+    SOURCES src/robot/arm_drawing.cpp src/robot/sim_robot.cpp src/robot/session.cpp
     DEPS ris::dialogue ris::inference ris::reconstruction ris::sim
     PRIVATE_DEPS fmt::fmt)
   ris_add_component(experiments

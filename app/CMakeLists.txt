@@ -31,10 +31,8 @@ target_link_libraries(ris_cli_vision PUBLIC ris_cli_common ris::vision ris::infe
 
 ris_add_module(perception SOURCES perception_commands.cpp vision_commands.cpp
                DEPS ris_cli_vision ris::cloud ris::grounding opencv_imgcodecs)
-add_library(ris_cli_scene STATIC scene_option.cpp)
-target_link_libraries(ris_cli_scene PUBLIC ris_cli_common ris::sim PRIVATE ris::experiments fmt::fmt ris_warnings)
 ris_add_module(imagine SOURCES reconstruction_commands.cpp mujoco_warnings.cpp DEPS ris_cli_vision ris::experiments)
-ris_add_module(sim SOURCES sim_commands.cpp mujoco_warnings.cpp DEPS ris_cli_scene ris_cli_vision ris::robot ris::cloud ris::experiments)
+ris_add_module(sim SOURCES sim_commands.cpp mujoco_warnings.cpp DEPS ris_cli_vision ris::robot ris::cloud ris::experiments)
 ris_add_module(action SOURCES action_commands.cpp mujoco_warnings.cpp DEPS ris::experiments ris::execution)
 ris_add_module(experiment SOURCES experiment_commands.cpp mujoco_warnings.cpp DEPS ris::experiments)
-ris_add_module(robot SOURCES robot_commands.cpp mujoco_warnings.cpp DEPS ris_cli_scene ris::experiments ris::robot)
+ris_add_module(robot SOURCES robot_commands.cpp mujoco_warnings.cpp DEPS ris::experiments ris::robot)

@@ -58,10 +58,13 @@ void add_predict_options(CLI::App& cmd, PredictArgs& args) {
   cmd.add_option("--config", args.config_file, "JSON file with predictor parameters {\"enhanced\": {...}, ...}");
 }
 
+inference::PredictorConfig read_predictor_config(const std::string& file, const inference::PredictorConfig& base) {
+  if (file.empty()) return base;
+  return inference::PredictorConfig::from_json(config::read_json_file(file), base);
+}
+
 std::unique_ptr<inference::Predictor> make_predictor(const PredictArgs& args) {
-  inference::PredictorConfig config;
-  if (!args.config_file.empty()) config = inference::PredictorConfig::from_json(config::read_json_file(args.config_file));
-  return inference::make_predictor(args.algorithm, config);
+  return inference::make_predictor(args.algorithm, read_predictor_config(args.config_file));
 }
 
 void require_png(const std::string& path, const std::string& flag) {

@@ -29,6 +29,8 @@ struct PredictArgs {
   std::string config_file;  ///< Optional JSON PredictorConfig.
 };
 void add_predict_options(CLI::App& cmd, PredictArgs& args);
+/// The predictor parameters of a --config file over `base` (`base` when `file` is "").
+inference::PredictorConfig read_predictor_config(const std::string& file, const inference::PredictorConfig& base = {});
 std::unique_ptr<inference::Predictor> make_predictor(const PredictArgs& args);
 
 /// Throws InputError "<flag> '<path>' must name a .png file" unless `path` ends in .png (or .PNG).

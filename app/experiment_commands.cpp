@@ -6,7 +6,6 @@
 #include <nlohmann/json.hpp>
 
 #include "common.h"
-#include "ris/core/config.h"
 #include "modules.h"
 #include "ris/core/error.h"
 #include "ris/grounding/store.h"
@@ -105,7 +104,7 @@ void register_spatial3d(CLI::App& experiment) {
     if (c->count("--seed") && !a->seeds.empty()) throw InputError("ris experiment spatial3d: give --seed or --seeds, not both");
     experiments::Spatial3dParams params;
     params.seed = a->seed;
-    if (!a->config_file.empty()) params.config = inference::PredictorConfig::from_json(config::read_json_file(a->config_file), params.config);
+    params.config = read_predictor_config(a->config_file, params.config);
     if (!a->predictors.empty()) params.predictors = a->predictors;
     params.validate();
     const std::vector<std::uint64_t> seeds = a->seeds.empty() ? std::vector<std::uint64_t>{a->seed} : parse_seeds(a->seeds);
@@ -245,9 +244,7 @@ void register_experiment_commands(CLI::App& app) {
   spatial->callback([sa] {
     experiments::SpatialParams params;
     params.seed = sa->seed;
-    if (!sa->config_file.empty()) {
-      params.config = inference::PredictorConfig::from_json(config::read_json_file(sa->config_file), params.config);
-    }
+    params.config = read_predictor_config(sa->config_file, params.config);
     if (!sa->predictors.empty()) params.predictors = sa->predictors;
     if (!sa->seeds.empty()) {
       const auto seeds = parse_seeds(sa->seeds);

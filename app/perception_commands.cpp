@@ -88,14 +88,13 @@ void register_perception_commands(CLI::App& app) {
     Eigen::VectorXd f;
     grounding::Provenance provenance{a.source, "", a.image_path};
     if (seg) {
-      // Keep the store's image features of the object at the centre of the gaze.
+      // Keep the store's image features of the object at the centre of the gaze (all 23 or --feature-names for
+      // a new store), at this image's size.
       const vision::ImageObject& obj = seg->objects[*seg->gaze];
-      const features::FeatureSchema full = vision::image_feature_schema(seg->width, seg->height);
-      // The store's image features (all 23 for a new store, or --feature-names), at this image's size.
-      std::vector<std::string> names = vision::image_feature_subset(store.cloud().schema());
-      if (!a.feature_names.empty()) names = a.feature_names;
-      store.ensure_schema(full.select(names));
-      f = full.select(obj.features, names);
+      const vision::StoredImageFeatures stored =
+          vision::stored_image_features(store.cloud().schema(), obj.features, seg->width, seg->height, a.feature_names);
+      store.ensure_schema(stored.schema);
+      f = stored.values;
       provenance.source = a.source == "cli" ? "vision:" + method : a.source;
       provenance.image_path = a.image_path.empty() ? a.image : a.image_path;
       std::cout << fmt::format("object #{} of {} at the centre of the gaze, pixel ({:.1f}, {:.1f}){}\n", *seg->gaze,

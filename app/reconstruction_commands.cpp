@@ -64,10 +64,8 @@ void register_reconstruction_commands(CLI::App& app) {
     params.points = a.points;
     params.two_level = !a.single_level;
     params.threads = a.threads;
-    if (!(a.surface[0] > 0.0 && a.surface[1] > 0.0 && std::isfinite(a.surface[0]) && std::isfinite(a.surface[1]) &&
-          std::isfinite(a.surface[2])))
-      throw InputError(fmt::format("--surface {},{},{}: width and height must be positive and z finite [m]",
-                                   a.surface[0], a.surface[1], a.surface[2]));
+    const reconstruction::DrawingSurface surface{a.surface[0], a.surface[1], a.surface[2]};
+    surface.validate("--surface");
     auto predictor = make_predictor(a.predict);
     // Progress on stderr every 25 generations.
     const bool quiet = a.json;  // --json keeps stderr clean too: warnings go into the JSON
@@ -80,7 +78,7 @@ void register_reconstruction_commands(CLI::App& app) {
     if (!quiet && q.low_confidence) std::cerr << "warning: the prediction has low confidence (contradictory words?)\n";
     for (const auto& c : q.result.clipped)
       if (!quiet) std::cerr << "warning: the predicted " << c << " lies outside what can be drawn; it was clipped to its range\n";
-    reconstruction::write_reconstruction(q.result, a.out, {a.surface[0], a.surface[1], a.surface[2]});
+    reconstruction::write_reconstruction(q.result, a.out, surface);
     if (a.json) {
       nlohmann::json j = reconstruction::features_json(q.result);
       j["in_region"] = q.in_region;

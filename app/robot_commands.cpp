@@ -9,14 +9,12 @@
 #include <nlohmann/json.hpp>
 
 #include "common.h"
-#include "ris/core/config.h"
 #include "scene_option.h"
 #include "modules.h"
-#include "watching.h"
 #include "ris/core/error.h"
 #include "ris/dialogue/voice.h"
 #include "ris/experiments/token_test.h"
-#include "ris/robot/sim_robot.h"
+#include "ris/robot/session.h"
 #include "ris/speech/audio.h"
 #include "ris/speech/audio_device.h"
 #include "ris/speech/utterances.h"
@@ -61,8 +59,7 @@ void register_token_test(CLI::App& app) {
     params.confirm = !a->no_confirm;
     params.items = a->items;
     params.predictor = a->predict.algorithm;
-    if (!a->predict.config_file.empty())
-      params.config = inference::PredictorConfig::from_json(config::read_json_file(a->predict.config_file), params.config);
+    params.config = read_predictor_config(a->predict.config_file, params.config);
     const std::filesystem::path out(a->out);
     std::error_code ec;
     std::filesystem::create_directories(out, ec);
@@ -136,56 +133,29 @@ void add_session_options(CLI::App& c, SessionArgs& a) {
       ->capture_default_str();
 }
 
-// A robot in its world, its State Machine, and the replies' voice.
-struct Session {
-  grounding::Store store;
-  std::unique_ptr<inference::Predictor> predictor;
-  sim::SimWorld world;
-  robot::SimRobot robot;
-  dialogue::StateMachine machine;
-  const SessionArgs& args;
-  speech::Synthesizer synth;
-  std::optional<speech::AudioOutput> output;
-  std::unique_ptr<Watching> recording;
-  int replies = 0;
+// The session the options describe; prints its notices.
+std::unique_ptr<robot::Session> open_session(const SessionArgs& a) {
+  robot::SessionParams p;
+  p.db = a.store.db;
+  p.predictor = a.predict.algorithm;
+  p.predictor_config = read_predictor_config(a.predict.config_file);
+  p.scene = a.scene;
+  p.confirm = a.confirm;
+  p.image_dir = a.out;
+  p.reply_dir = a.say_dir;
+  p.speak = robot::kSpeakModes.parse(a.speak, "--speak");
+  p.watching.record = a.record;
+  p.watching.fps = a.fps;
+  auto s = std::make_unique<robot::Session>(p);
+  for (const auto& n : s->notices()) std::cerr << n << "\n";
+  return s;
+}
 
-  explicit Session(const SessionArgs& a)
-      : store(a.store.db),
-        predictor(make_predictor(a.predict)),
-        world(load_scene(a.scene)),
-        robot(world, store, *predictor, [&] {
-          robot::SimRobotParams p;
-          p.image_dir = a.out;
-          return p;
-        }()),
-        machine(robot, {.confirm = a.confirm}),
-        args(a) {
-    if (!a.say_dir.empty()) {
-      std::error_code ec;
-      std::filesystem::create_directories(a.say_dir, ec);
-      if (ec) throw InputError(fmt::format("--say-dir '{}': {}", a.say_dir, ec.message()));
-    }
-    if (!a.record.empty()) recording = std::make_unique<Watching>(world, a.record, a.fps, false);
-    if (a.speak == "on") output.emplace();
-    if (a.speak == "auto") {
-      try {
-        output.emplace();
-      } catch (const EnvironmentError& e) {
-        std::cerr << "no sound card, the replies are not played: " << e.what() << "\n";
-      }
-    }
-  }
-  // Prints the reply, and speaks it where asked.
-  void reply(const dialogue::Turn& t) {
-    std::cout << "robot: " << t.reply << "\n" << std::flush;
-    if (args.say_dir.empty() && !output) return;
-    const speech::Audio audio = synth.speak(t.reply);
-    if (!args.say_dir.empty())
-      speech::write_wav(std::filesystem::path(args.say_dir) / fmt::format("reply_{:03d}.wav", replies), audio);
-    if (output) output->play(audio);
-    ++replies;
-  }
-};
+// Prints the reply, and speaks it where asked.
+void reply(robot::Session& s, const dialogue::Turn& t) {
+  std::cout << "robot: " << t.reply << "\n" << std::flush;
+  s.say(t.reply);
+}
 
 void register_shell(CLI::App& app) {
   auto a = std::make_shared<SessionArgs>();
@@ -196,7 +166,8 @@ void register_shell(CLI::App& app) {
   c->add_flag("--confirm", a->confirm, "Repeat each command and wait for yes or no (the thesis' dialogue)");
   c->add_option("--file", *file, "Read the commands from this file (one per line, # comments) instead of the terminal");
   c->callback([a, file] {
-    Session s(*a);
+    const auto session = open_session(*a);
+    robot::Session& s = *session;
     std::ifstream in;
     if (!file->empty()) {
       in.open(*file);
@@ -206,7 +177,7 @@ void register_shell(CLI::App& app) {
     const bool interactive = file->empty();
     if (interactive)
       std::cout << fmt::format("ris shell: {} words known in {}; the camera sees the scene '{}'. Ctrl-D ends.\n",
-                               s.store.cloud().word_count(), a->store.db, a->scene);
+                               s.store().cloud().word_count(), a->store.db, a->scene);
     std::string line;
     while (true) {
       if (interactive) std::cout << "you: " << std::flush;
@@ -215,10 +186,10 @@ void register_shell(CLI::App& app) {
       if (hash != std::string::npos) line.erase(hash);
       if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
       if (!interactive) std::cout << "you: " << line << "\n";
-      s.reply(s.machine.hear(line));
+      reply(s, s.hear(line));
     }
     if (interactive) std::cout << "\n";
-    if (s.recording) std::cout << fmt::format("the session's motions: {}\n", s.recording->summary(a->record).substr(2));
+    if (!a->record.empty()) std::cout << fmt::format("the session's motions: {}\n", s.recording_summary().substr(2));
   });
 }
 
@@ -256,8 +227,9 @@ void register_listen(CLI::App& app) {
     if (sources != 1) throw InputError("ris listen: give WAV files, --raw or --mic (one of them)");
     std::optional<speech::AudioInput> mic;
     if (l->use_mic) mic.emplace(l->mic, l->rate);  // a missing microphone is said before anything else
-    Session s(*a);
-    dialogue::VoiceSession voice(s.machine, [&s] { return s.store.cloud().words(); });
+    const auto session = open_session(*a);
+    robot::Session& s = *session;
+    dialogue::VoiceSession voice(s.machine(), [&s] { return s.store().cloud().words(); });
     std::cout << fmt::format("ris listen: the grammar has {} words{}\n", voice.grammar_words().size(),
                              voice.unpronounceable().empty()
                                  ? ""
@@ -271,7 +243,7 @@ void register_listen(CLI::App& app) {
                                  r.decode_seconds);
       else
         std::cout << fmt::format("{}: {} ({})\n", from, speech::to_string(r.status), r.message);
-      s.reply(x.turn);
+      reply(s, x.turn);
     };
     for (const auto& w : l->wavs) {
       speech::Audio audio;
@@ -279,7 +251,7 @@ void register_listen(CLI::App& app) {
         audio = speech::read_wav(w);
       } catch (const InputError& e) {  // one unreadable file does not end the session
         std::cout << fmt::format("{}: {}\n", w, e.what());
-        s.reply(s.machine.rejected("the file could not be read"));
+        reply(s, s.rejected("the file could not be read"));
         continue;
       }
       utterance(audio, w);
@@ -301,7 +273,7 @@ void register_listen(CLI::App& app) {
       });
       if (count == 0) std::cout << "no speech found in the stream\n";
     }
-    if (s.recording) std::cout << fmt::format("the session's motions: {}\n", s.recording->summary(a->record).substr(2));
+    if (!a->record.empty()) std::cout << fmt::format("the session's motions: {}\n", s.recording_summary().substr(2));
   });
 }
 

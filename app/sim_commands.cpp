@@ -16,14 +16,13 @@
 #include "ris/robot/sim_robot.h"
 #include "ris/robot/arm_drawing.h"
 #include "ris/sim/offscreen_camera.h"
-#include "ris/sim/viewer.h"
+#include "ris/sim/watching.h"
 #include "ris/sim/world.h"
 #include "ris/cloud/io.h"
 #include "ris/vision/frame_recorder.h"
 #include "ris/vision/image_features.h"
 #include "ris/vision/overlay.h"
 #include "vision_options.h"
-#include "watching.h"
 
 namespace ris::app {
 
@@ -99,7 +98,7 @@ void register_render(CLI::App& sim) {
   c->add_option("--save-scene", a->save_scene, "Write the scene as JSON (to edit and reuse)");
   c->add_flag("--json", a->json, "Print the perceived objects as JSON");
   c->callback([a] {
-    sim::TabletopScene scene = load_scene(a->scene);
+    sim::TabletopScene scene = sim::scene_from_spec(a->scene);
     if (a->view_seed) scene = sim::randomize_view(scene, a->view_seed);
     require_png(a->out, "-o");
     if (!a->depth.empty()) require_png(a->depth, "--depth");
@@ -113,11 +112,7 @@ void register_render(CLI::App& sim) {
       side.render(world.model(), world.data(), frame);
     }
     vision::write_image(a->out, frame.bgr);
-    if (!a->depth.empty()) {
-      cv::Mat mm;
-      frame.depth.convertTo(mm, CV_16UC1, 1000.0);
-      vision::write_image(a->depth, mm);
-    }
+    if (!a->depth.empty()) vision::write_depth_png(a->depth, frame.depth);
     if (!a->cloud.empty()) cloud::save_pcd(a->cloud, cloud::cloud_from_depth(frame.depth, *frame.intrinsics, frame.bgr));
     if (!a->save_scene.empty()) {
       std::ofstream f(a->save_scene);
@@ -153,29 +148,21 @@ void register_teach(CLI::App& sim) {
   c->add_option("scene", a->scene, kSceneHelp)->capture_default_str();
   c->add_flag("--json", a->json, "Print what was taught as JSON");
   c->callback([a] {
-    const sim::TabletopScene scene = load_scene(a->scene);
-    sim::SimWorld world(scene);
-    const robot::Perception seen = perceive(world).seen;
-    if (seen.seg.objects.empty()) throw InputError("ris sim teach: the camera sees no object in the scene");
-    const auto objects = scene.objects();
-    const features::FeatureSchema full = vision::image_feature_schema(scene.image_width, scene.image_height);
-    grounding::Store store(a->store.db);
-    const std::vector<std::string> names = vision::image_feature_subset(store.cloud().schema());
-    store.ensure_schema(full.select(names));  // the camera's image size
-    nlohmann::json taught = nlohmann::json::array();
-    for (std::size_t i = 0; i < seen.seg.objects.size(); ++i) {
-      if (seen.truth[i].empty()) {
+    sim::SimWorld world(sim::scene_from_spec(a->scene));
+    const robot::SceneTeaching taught = robot::teach_scene(world, a->store.db, {"ris sim teach " + a->scene, "", ""});
+    nlohmann::json listed = nlohmann::json::array();
+    for (std::size_t i = 0; i < taught.objects.size(); ++i) {
+      const auto& o = taught.objects[i];
+      if (o.push == 0) {
         std::cerr << fmt::format("warning: object {} seen at ({:.3f}, {:.3f}) m matches no object of the scene; not taught\n",
-                                 i, seen.seg.objects[i].robot->x(), seen.seg.objects[i].robot->y());
+                                 i, o.position.x(), o.position.y());
         continue;
       }
-      const auto& words = std::find_if(objects.begin(), objects.end(), [&](const auto& o) { return o.name == seen.truth[i]; })->words;
-      store.push(words, full.select(seen.seg.objects[i].features, names), {"ris sim teach", a->scene, ""});
-      taught.push_back({{"name", seen.truth[i]}, {"words", words}});
-      if (!a->json) std::cout << fmt::format("this is a {}\n", fmt::join(words, " "));
+      listed.push_back({{"name", o.name}, {"words", o.words}});
+      if (!a->json) std::cout << fmt::format("this is a {}\n", fmt::join(o.words, " "));
     }
-    if (a->json) std::cout << nlohmann::json{{"db", a->store.db}, {"taught", taught}}.dump(2) << "\n";
-    else std::cout << fmt::format("{} objects taught to {}\n", taught.size(), a->store.db);
+    if (a->json) std::cout << nlohmann::json{{"db", a->store.db}, {"taught", listed}}.dump(2) << "\n";
+    else std::cout << fmt::format("{} objects taught to {}\n", taught.taught(), a->store.db);
   });
 }
 
@@ -196,14 +183,14 @@ void register_touch(CLI::App& sim) {
     if (c->count("--fps") && a->record.empty()) throw InputError("ris sim touch: --fps applies to --record");
     grounding::Store store(a->store.db, {.create_if_missing = false, .read_only = true});
     if (store.cloud().pushes().empty()) throw InputError("ris sim touch: the store '" + a->store.db + "' is empty");
-    sim::SimWorld world(load_scene(a->scene));
+    sim::SimWorld world(sim::scene_from_spec(a->scene));
     // The robot that recognizes and touches, on the store's image features.
     robot::SimRobotParams rp;
     rp.features = vision::image_feature_subset(store.cloud().schema());
     rp.recognition_features.clear();
     auto predictor = make_predictor(a->predict);
     robot::SimRobot robot(world, store.cloud(), *predictor, rp);
-    Watching rec(world, a->record, a->fps, a->view);
+    sim::Watching rec(world, {a->record, a->fps, a->view});
     const dialogue::Outcome outcome = robot.touch({a->words});
     rec.finish();
     if (robot.last_touch().empty() || !robot.last_touch()[0].executed)  // it could not tell what to touch
@@ -228,9 +215,9 @@ void register_touch(CLI::App& sim) {
       if (t.status == sim::ActionStatus::done)
         std::cout << fmt::format("touched {} at ({:.3f}, {:.3f}, {:.3f}) m, {:.1f} mm from the aimed point{}\n", touched,
                                  t.contact->position.x(), t.contact->position.y(), t.contact->position.z(),
-                                 1000 * t.miss_m, rec.summary(a->record));
+                                 1000 * t.miss_m, rec.summary());
       else
-        std::cout << fmt::format("touch {}: {}{}\n", sim::to_string(t.status), t.message, rec.summary(a->record));
+        std::cout << fmt::format("touch {}: {}{}\n", sim::to_string(t.status), t.message, rec.summary());
     }
     std::cout << std::flush;
     rec.hold();
@@ -266,8 +253,8 @@ void register_draw(CLI::App& sim) {
     rp.seed = a->seed;
     auto predictor = make_predictor(a->predict);
     const auto imagined = experiments::imagine_query(store.cloud(), a->words, *predictor, width, height, rp);
-    sim::SimWorld world(load_scene(a->scene));
-    Watching rec(world, a->record, a->fps, a->view);
+    sim::SimWorld world(sim::scene_from_spec(a->scene));
+    sim::Watching rec(world, {a->record, a->fps, a->view});
     const robot::ArmDrawing q = robot::draw_mental_model(world, imagined.result, params);
     rec.finish();
     const std::filesystem::path out(a->out);
@@ -289,7 +276,7 @@ void register_draw(CLI::App& sim) {
       return;
     }
     std::cout << fmt::format("drew '{}' in {:.1f} s of simulated time{}\n", fmt::join(a->words, " "), q.drawn.duration_s,
-                             rec.summary(a->record));
+                             rec.summary());
     for (std::size_t i = 0; i < 3; ++i)
       std::cout << fmt::format("  {:<16} mental {:.3f}  drawn {:.3f}  ({:+.1f} %)\n", robot::drawn_shape_features()[i],
                                q.mental_shape[Eigen::Index(i)], q.drawn_shape[Eigen::Index(i)],

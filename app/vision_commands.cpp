@@ -1,10 +1,8 @@
 // ris see: the Computer Vision component on images, folders, videos, cameras and (see --cloud) point clouds.
 #include <algorithm>
-#include <cctype>
 #include <fmt/format.h>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include "common.h"
 #include "ris/core/config.h"
@@ -15,7 +13,6 @@
 #include "ris/cloud/overlay.h"
 #include "ris/cloud/segmentation.h"
 #include "ris/vision/frame_source.h"
-#include "ris/cloud/synthetic_tabletop.h"
 #include "ris/vision/image_features.h"
 #include "ris/vision/overlay.h"
 #include "vision_options.h"
@@ -65,34 +62,6 @@ void print_frame(const vision::Frame& frame, const vision::ImageSegmentation& se
 
 // Loads the cloud named by --cloud: "synthetic[:SEED]" (the built-in tabletop scene), a .pcd file, or a depth
 // image deprojected with --intrinsics.
-cloud::ColorCloud load_cloud(const SeeCmd& a, std::optional<vision::PinholeIntrinsics>& intrinsics) {
-  if (a.cloud.rfind("synthetic", 0) == 0) {
-    cloud::SyntheticTabletopParams p;
-    if (a.cloud.size() > 9) {
-      if (a.cloud[9] != ':') throw InputError("--cloud '" + a.cloud + "': expected synthetic or synthetic:SEED");
-      try {
-        p.seed = std::stoull(a.cloud.substr(10));
-      } catch (const std::exception&) {
-        throw InputError("--cloud '" + a.cloud + "': the seed after 'synthetic:' must be a non-negative integer");
-      }
-    }
-    cloud::SyntheticTabletop scene = cloud::make_synthetic_tabletop(p);
-    intrinsics = scene.intrinsics;
-    return std::move(scene.cloud);
-  }
-  std::string ext = std::filesystem::path(a.cloud).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  if (ext == ".pcd") return cloud::load_pcd(a.cloud);
-  if (!intrinsics) throw InputError("--cloud '" + a.cloud + "' is not a .pcd file: a depth image needs --intrinsics fx,fy,cx,cy");
-  const cv::Mat depth = cv::imread(a.cloud, cv::IMREAD_ANYDEPTH);
-  if (depth.empty()) throw InputError("depth image '" + a.cloud + "' is missing or unreadable");
-  try {
-    return cloud::cloud_from_depth(depth, *intrinsics, a.color.empty() ? cv::Mat() : vision::read_image(a.color));
-  } catch (const InputError& e) {
-    throw InputError(fmt::format("--cloud '{}': {}", a.cloud, e.what()));
-  }
-}
-
 void run_cloud(const SeeCmd& a) {
   cloud::CloudSegmentationParams params;
   if (!a.cloud_config.empty()) params = cloud::CloudSegmentationParams::from_json(config::read_json_file(a.cloud_config));
@@ -103,7 +72,7 @@ void run_cloud(const SeeCmd& a) {
                                            a.vision.intrinsics[3]};
     intrinsics->validate();
   }
-  const cloud::ColorCloud cloud = load_cloud(a, intrinsics);
+  const cloud::ColorCloud cloud = cloud::load_cloud(a.cloud, intrinsics, a.color);
   const cloud::CloudSegmentation seg = cloud::CloudSegmenter(params).segment(cloud, intrinsics);
   if (a.json) {
     nlohmann::json j = cloud::to_json(seg);

@@ -17,7 +17,7 @@ struct Taught {
   std::filesystem::path dir = std::filesystem::temp_directory_path() / ("ris_bench_robot_" + std::to_string(::getpid()));
   grounding::Store store;
   std::unique_ptr<inference::Predictor> predictor = inference::make_predictor("contextual");
-  sim::SimWorld world{experiments::token_test_scene(1)};
+  sim::SimWorld world{sim::token_test_layout(1)};
   std::optional<robot::SimRobot> robot;
   Taught() : store((std::filesystem::create_directories(dir), dir / "k.db")) {
     experiments::TokenTestParams p;

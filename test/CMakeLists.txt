@@ -23,7 +23,7 @@ ris_add_test(test_grounding
 
 ris_add_test(test_vision
   SOURCES vision/image_segmentation_test.cpp vision/image_features_test.cpp vision/color_test.cpp vision/real_images_test.cpp vision/frame_source_test.cpp
-          vision/camera_test.cpp
+          vision/camera_test.cpp vision/overlay_test.cpp vision/frame_recorder_test.cpp
   DEPS ris::vision ris_reference opencv_imgcodecs opencv_videoio GTest::gmock)
 
 ris_add_test(test_cloud
@@ -31,7 +31,7 @@ ris_add_test(test_cloud
   DEPS ris::cloud ris_reference pcl_io opencv_imgcodecs GTest::gmock)
 
 ris_add_test(test_sim
-  SOURCES sim/tabletop_scene_test.cpp sim/arm_test.cpp sim/world_test.cpp sim/trajectory_test.cpp
+  SOURCES sim/tabletop_scene_test.cpp sim/arm_test.cpp sim/world_test.cpp sim/trajectory_test.cpp sim/viewer_test.cpp
   DEPS ris::sim ris::cloud)
 
 ris_add_test(test_evolution
@@ -53,7 +53,7 @@ ris_add_test(test_dialogue
   SOURCES dialogue/state_machine_test.cpp dialogue/voice_test.cpp
   DEPS ris::dialogue)
 ris_add_test(test_robot
-  SOURCES robot/sim_robot_test.cpp robot/arm_drawing_test.cpp
+  SOURCES robot/sim_robot_test.cpp robot/arm_drawing_test.cpp robot/session_test.cpp
   DEPS ris::robot)
 ris_add_test(test_speech
   SOURCES speech/audio_test.cpp speech/audio_device_test.cpp speech/endpointer_test.cpp speech/grammar_test.cpp

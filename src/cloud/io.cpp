@@ -1,5 +1,7 @@
 #include "ris/cloud/io.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <exception>
@@ -10,6 +12,7 @@
 #include <string>
 #include <system_error>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <pcl/PCLPointCloud2.h>
@@ -20,6 +23,8 @@
 
 #include "ris/core/error.h"
 #include "ris/cloud/features.h"
+#include "ris/cloud/synthetic_tabletop.h"
+#include "ris/vision/image_segmentation.h"
 
 namespace ris::cloud {
 
@@ -232,6 +237,35 @@ nlohmann::json to_json(const CloudSegmentation& s) {
           {"cluster_tolerance_m", s.cluster_tolerance_m},
           {"gaze_index", s.gaze_index ? nlohmann::json(*s.gaze_index) : nlohmann::json(nullptr)},
           {"objects", objects}};
+}
+
+ColorCloud load_cloud(const std::string& spec, std::optional<vision::PinholeIntrinsics>& intrinsics,
+                      const std::string& color) {
+  const std::string synthetic = "synthetic";
+  if (spec.rfind(synthetic, 0) == 0) {
+    SyntheticTabletopParams p;
+    if (spec.size() > synthetic.size()) {
+      if (spec[synthetic.size()] != ':') throw InputError("--cloud '" + spec + "': expected synthetic or synthetic:SEED");
+      const std::string digits = spec.substr(synthetic.size() + 1);
+      if (digits.empty() || digits.size() > 18 ||
+          !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+        throw InputError("--cloud '" + spec + "': the seed after 'synthetic:' must be a non-negative integer");
+      p.seed = std::stoull(digits);
+    }
+    SyntheticTabletop scene = make_synthetic_tabletop(p);
+    intrinsics = scene.intrinsics;
+    return std::move(scene.cloud);
+  }
+  std::string ext = std::filesystem::path(spec).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  if (ext == ".pcd") return load_pcd(spec);
+  if (!intrinsics) throw InputError("--cloud '" + spec + "' is not a .pcd file: a depth image needs --intrinsics fx,fy,cx,cy");
+  const cv::Mat depth = vision::read_depth_image(spec);
+  try {
+    return cloud_from_depth(depth, *intrinsics, color.empty() ? cv::Mat() : vision::read_image(color));
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("--cloud '{}': {}", spec, e.what()));
+  }
 }
 
 }  // namespace ris::cloud

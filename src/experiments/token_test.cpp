@@ -272,37 +272,6 @@ const std::vector<TokenTestItem>& token_test_items() {
   return items;
 }
 
-sim::TabletopScene token_test_scene(std::uint64_t seed) {
-  sim::TabletopScene scene;
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> jitter(-0.01, 0.01), yaw(0.0, 90.0);
-  const std::vector<std::string> colors = {"red", "black", "yellow", "white", "green"};
-  // Rows away from the arm (its base is at y = -0.5): large circles, large squares, small circles, small squares.
-  const std::array<std::pair<sim::TokenShape, sim::TokenSize>, 4> rows = {{{sim::TokenShape::disc, sim::TokenSize::large},
-                                                                          {sim::TokenShape::square, sim::TokenSize::large},
-                                                                          {sim::TokenShape::disc, sim::TokenSize::small},
-                                                                          {sim::TokenShape::square, sim::TokenSize::small}}};
-  const std::array<double, 4> row_y = {0.15, 0.05, -0.05, -0.14};
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    std::vector<std::string> order = colors;
-    std::shuffle(order.begin(), order.end(), rng);
-    for (std::size_t c = 0; c < order.size(); ++c) {
-      sim::Token t;
-      t.shape = rows[r].first;
-      t.size = rows[r].second;
-      t.color = order[c];
-      t.name = sim::default_token_name(t);
-      t.x = -0.2 + 0.1 * double(c) + jitter(rng);
-      t.y = row_y[r] + jitter(rng);
-      t.yaw_deg = t.shape == sim::TokenShape::square ? yaw(rng) : 0.0;
-      scene.tokens.push_back(t);
-    }
-  }
-  scene = sim::randomize_view(scene, seed);
-  scene.validate();
-  return scene;
-}
-
 sim::TabletopScene without_small_tokens(sim::TabletopScene scene) {
   std::erase_if(scene.tokens, [](const sim::Token& t) { return t.size == sim::TokenSize::small; });
   return scene;
@@ -499,7 +468,7 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
   };
   TokenTestResult r;
   r.params = params;
-  r.scene = token_test_scene(params.seed);
+  r.scene = sim::token_test_layout(params.seed);
   if (!params.audio_dir.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(params.audio_dir, ec);

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <random>
 #include <filesystem>
+#include <cmath>
 #include <fmt/format.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -272,7 +273,14 @@ std::string to_svg(const Reconstruction& r) {
       r.canvas.width, r.canvas.height, int(b[2]), int(b[1]), int(b[0]), pts, int(r.fill[2]), int(r.fill[1]), int(r.fill[0]));
 }
 
+void DrawingSurface::validate(const std::string& what) const {
+  if (!(width_m > 0.0 && height_m > 0.0 && std::isfinite(width_m) && std::isfinite(height_m) && std::isfinite(z_m)))
+    throw InputError(fmt::format("{} {},{},{}: width and height must be positive and z finite [m]", what, width_m,
+                                 height_m, z_m));
+}
+
 nlohmann::json stroke_json(const Reconstruction& r, const DrawingSurface& s) {
+  s.validate();
   nlohmann::json px = nlohmann::json::array(), m = nlohmann::json::array();
   auto add = [&](const Eigen::Vector2d& p) {
     px.push_back({p.x(), p.y()});
@@ -310,6 +318,7 @@ nlohmann::json features_json(const Reconstruction& r) {
 }
 
 void write_reconstruction(const Reconstruction& r, const std::string& png_path, const DrawingSurface& surface) {
+  surface.validate();
   vision::write_image(png_path, r.image);
   const std::filesystem::path p(png_path);
   const std::filesystem::path stem = p.parent_path() / p.stem();

@@ -2,6 +2,7 @@
 #include "ris/features/names.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -57,6 +58,36 @@ Perception perceive(sim::SimWorld& world, vision::ImageSegmenter& segmenter) {
     p.truth.push_back(near && (near->centre.head<2>() - o.robot->head<2>()).norm() <= 0.05 ? near->name : "");
   }
   return p;
+}
+
+std::size_t SceneTeaching::taught() const {
+  return std::size_t(std::count_if(objects.begin(), objects.end(), [](const Object& o) { return o.push != 0; }));
+}
+
+SceneTeaching teach_scene(sim::SimWorld& world, const std::filesystem::path& db, const grounding::Provenance& provenance) {
+  vision::ImageSegmenter segmenter(sim::tabletop_segmentation());
+  const Perception seen = perceive(world, segmenter);
+  if (seen.seg.objects.empty()) throw InputError("teach scene: the camera sees no object in the scene");
+  grounding::Store store(db);
+  const sim::TabletopScene& scene = world.scene();
+  const auto named = scene.objects();
+  SceneTeaching out;
+  for (std::size_t i = 0; i < seen.seg.objects.size(); ++i) {
+    SceneTeaching::Object o;
+    o.position = *seen.seg.objects[i].robot;
+    if (!seen.truth[i].empty()) {
+      o.name = seen.truth[i];
+      const auto it = std::find_if(named.begin(), named.end(), [&](const auto& n) { return n.name == o.name; });
+      assert(it != named.end() && "perceive() names only the scene's objects");
+      o.words = it->words;
+      const vision::StoredImageFeatures f = vision::stored_image_features(
+          store.cloud().schema(), seen.seg.objects[i].features, scene.image_width, scene.image_height);
+      store.ensure_schema(f.schema);  // the camera's image size
+      o.push = store.push(o.words, f.values, provenance);
+    }
+    out.objects.push_back(std::move(o));
+  }
+  return out;
 }
 
 SimRobot::SimRobot(sim::SimWorld& world, grounding::Store& store, inference::Predictor& predictor, SimRobotParams params)

@@ -2,12 +2,14 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fmt/format.h>
 #include <numbers>
 #include <random>
 #include <set>
 
+#include "ris/core/config.h"
 #include "ris/core/error.h"
 #include "ris/core/seed.h"
 
@@ -295,6 +297,56 @@ TabletopScene random_token_layout(std::uint64_t seed, int count, TabletopScene b
   }
   base.validate();
   return base;
+}
+
+TabletopScene token_test_layout(std::uint64_t seed) {
+  TabletopScene scene;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> jitter(-0.01, 0.01), yaw(0.0, 90.0);
+  const std::vector<std::string> colors = {"red", "black", "yellow", "white", "green"};
+  // Rows away from the arm (its base is at y = -0.5): large circles, large squares, small circles, small squares.
+  const std::array<std::pair<TokenShape, TokenSize>, 4> rows = {{{TokenShape::disc, TokenSize::large},
+                                                                  {TokenShape::square, TokenSize::large},
+                                                                  {TokenShape::disc, TokenSize::small},
+                                                                  {TokenShape::square, TokenSize::small}}};
+  const std::array<double, 4> row_y = {0.15, 0.05, -0.05, -0.14};
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    std::vector<std::string> order = colors;
+    std::shuffle(order.begin(), order.end(), rng);
+    for (std::size_t c = 0; c < order.size(); ++c) {
+      Token t;
+      t.shape = rows[r].first;
+      t.size = rows[r].second;
+      t.color = order[c];
+      t.name = default_token_name(t);
+      t.x = -0.2 + 0.1 * double(c) + jitter(rng);
+      t.y = row_y[r] + jitter(rng);
+      t.yaw_deg = t.shape == TokenShape::square ? yaw(rng) : 0.0;
+      scene.tokens.push_back(t);
+    }
+  }
+  scene = randomize_view(scene, seed);
+  scene.validate();
+  return scene;
+}
+
+
+// "random[:SEED]", "token-test[:SEED]" or a JSON file.
+TabletopScene scene_from_spec(const std::string& spec) {
+  for (const std::string kind : {"random", "token-test"}) {
+    if (spec != kind && spec.rfind(kind + ":", 0) != 0) continue;  // "token-test-scene.json" is a file
+    std::uint64_t seed = 1;
+    if (spec.size() > kind.size()) {
+      const std::string digits = spec.substr(kind.size() + 1);
+      if (digits.empty() || digits.size() > 18 ||
+          !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+        throw InputError(fmt::format("scene '{}': expected {} or {}:SEED with a non-negative integer seed", spec, kind, kind));
+      seed = std::stoull(digits);
+    }
+    if (kind == "token-test") return token_test_layout(seed);
+    return random_token_layout(seed, 6, randomize_view(TabletopScene{}, seed));
+  }
+  return TabletopScene::from_json(config::read_json_file(spec));
 }
 
 }  // namespace ris::sim

@@ -421,19 +421,34 @@ nlohmann::json to_json(const ImageSegmentation& seg) {
   return out;
 }
 
-cv::Mat read_image(const std::string& path) {
+namespace {
+
+cv::Mat read_image_as(const std::string& path, int flags, const char* what) {
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError(fmt::format("image '{}' does not exist", path));
-  if (std::filesystem::is_directory(path, ec)) throw InputError(fmt::format("image '{}' is a directory", path));
+  if (!std::filesystem::exists(path, ec)) throw InputError(fmt::format("{} '{}' does not exist", what, path));
+  if (std::filesystem::is_directory(path, ec)) throw InputError(fmt::format("{} '{}' is a directory", what, path));
   cv::Mat img;
   try {
-    img = cv::imread(path, cv::IMREAD_COLOR);
+    img = cv::imread(path, flags);
   } catch (const cv::Exception& e) {
-    throw InputError(fmt::format("image '{}' could not be decoded: {}", path, e.what()));
+    throw InputError(fmt::format("{} '{}' could not be decoded: {}", what, path, e.what()));
   }
   if (img.empty())
-    throw InputError(fmt::format("image '{}' is empty or not an image format OpenCV can read", path));
+    throw InputError(fmt::format("{} '{}' is empty or not an image format OpenCV can read", what, path));
   return img;
+}
+
+}  // namespace
+
+cv::Mat read_image(const std::string& path) { return read_image_as(path, cv::IMREAD_COLOR, "image"); }
+
+cv::Mat read_depth_image(const std::string& path) {
+  cv::Mat depth = read_image_as(path, cv::IMREAD_ANYDEPTH, "depth image");
+  if (depth.type() != CV_16UC1 && depth.type() != CV_32FC1)
+    throw InputError(fmt::format("depth image '{}' has {} bits per sample: expected 16-bit millimetres or 32-bit float "
+                                 "metres",
+                                 path, 8 * int(depth.elemSize1())));
+  return depth;
 }
 
 }  // namespace ris::vision

@@ -68,4 +68,16 @@ void write_image(const std::string& path, const cv::Mat& image) {
   if (!ok) throw InputError(fmt::format("cannot write image '{}' (unknown extension or unwritable folder)", path));
 }
 
+void write_depth_png(const std::string& path, const cv::Mat& depth_m) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext != ".png" && ext != ".PNG") throw InputError(fmt::format("depth image '{}' must name a .png file", path));
+  if (depth_m.type() != CV_32FC1)
+    throw InputError(fmt::format("depth image '{}': type {} must be CV_32FC1 (metres)", path, depth_m.type()));
+  cv::Mat metres = depth_m.clone();
+  cv::patchNaNs(metres, 0.0);
+  cv::Mat mm;
+  metres.convertTo(mm, CV_16UC1, 1000.0);  // rounds, and saturates at 0 and 65535
+  write_image(path, mm);
+}
+
 }  // namespace ris::vision

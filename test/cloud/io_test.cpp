@@ -18,6 +18,7 @@
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <pcl/io/pcd_io.h>
 
 #include "ris/cloud/features.h"
@@ -162,6 +163,31 @@ TEST(CloudIo, BadDepthImagesNameTheProblem) {
                        "CV_8UC1", "CV_8UC3");
   RIS_EXPECT_THROW_MSG(cloud_from_depth(cv::Mat(4, 4, CV_16UC1, cv::Scalar(0)), k, cv::Mat(4, 5, CV_8UC3)), InputError,
                        "5x4", "4x4");
+}
+
+TEST(CloudIo, ACloudSpecNamesTheSyntheticTabletopAPcdOrADepthImage) {
+  std::optional<PinholeIntrinsics> intrinsics;
+  const ColorCloud synthetic = load_cloud("synthetic:3", intrinsics);
+  ASSERT_TRUE(intrinsics);
+  SyntheticTabletopParams p;
+  p.seed = 3;
+  EXPECT_TRUE(bitwise_equal_cloud(synthetic, make_synthetic_tabletop(p).cloud));
+  RIS_EXPECT_THROW_MSG(load_cloud("synthetic:x", intrinsics), InputError, "synthetic:x", "non-negative integer");
+  RIS_EXPECT_THROW_MSG(load_cloud("synthetic3", intrinsics), InputError, "synthetic or synthetic:SEED");
+  TempDir dir;
+  save_pcd(dir / "s.pcd", synthetic);
+  std::optional<PinholeIntrinsics> none;
+  EXPECT_TRUE(bitwise_equal_cloud(load_cloud((dir / "s.pcd").string(), none), synthetic));
+  EXPECT_FALSE(none) << "a PCD leaves the intrinsics alone";
+  const std::string depth = (dir / "d.png").string();
+  cv::imwrite(depth, cv::Mat(48, 64, CV_16UC1, cv::Scalar(900)));
+  RIS_EXPECT_THROW_MSG(load_cloud(depth, none), InputError, "d.png", "--intrinsics");
+  const PinholeIntrinsics k = PinholeIntrinsics::from_fovy(64, 48, 60.0);
+  std::optional<PinholeIntrinsics> given = k;
+  const ColorCloud from_depth = load_cloud(depth, given);
+  ASSERT_EQ(from_depth.size(), 64u * 48u);
+  EXPECT_NEAR(from_depth.at(32, 24).z, 0.9, 1e-6);
+  RIS_EXPECT_THROW_MSG(load_cloud(depth, given, (dir / "none.png").string()), InputError, "none.png");
 }
 
 TEST(CloudIo, SegmentationJsonNamesTheFeatures) {

@@ -17,20 +17,8 @@ using test::TempDir;
 
 class TokenTest : public test::MujocoTest {};
 
-TEST_F(TokenTest, TheLayoutHasTheTwentyTokensInFourRowsAndTheItemsTheirParts) {
-  const sim::TabletopScene a = token_test_scene(1), b = token_test_scene(2);
-  ASSERT_EQ(a.tokens.size(), 20u);
-  std::set<std::string> names;
-  for (const auto& t : a.tokens) {
-    names.insert(t.name);
-    const double reach = std::hypot(t.x, t.y - a.arm_base_y);
-    EXPECT_GT(reach, 0.27) << t.name;
-    EXPECT_LT(reach, 0.85) << t.name;
-  }
-  EXPECT_EQ(names.size(), 20u);
-  EXPECT_NE(a.tokens[0].color + a.tokens[1].color, b.tokens[0].color + b.tokens[1].color) << "shuffled by seed";
-  EXPECT_NE(a.camera_height, b.camera_height) << "the view too";
-  EXPECT_EQ(without_small_tokens(a).tokens.size(), 10u);
+TEST_F(TokenTest, TheItemsHaveTheirPartsAndTheSmallTokensGoInPartsTwoAndFour) {
+  EXPECT_EQ(without_small_tokens(sim::token_test_layout(1)).tokens.size(), 10u);
   const auto& items = token_test_items();
   ASSERT_EQ(items.size(), 23u);
   EXPECT_EQ(items[7].text, "touch the yellow square");

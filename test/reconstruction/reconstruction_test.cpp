@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
@@ -113,6 +115,12 @@ TEST(Reconstruction, WritesTheMentalModelTheStrokeAndTheFeatures) {
   const auto features = nlohmann::json::parse(features_file);
   EXPECT_EQ(features["features"].size(), kDrawing.size());
   EXPECT_EQ(features["features"][0]["name"], "centroid_y");
+  // A surface without area, or off any height, is named; nothing is written for it.
+  RIS_EXPECT_THROW_MSG(write_reconstruction(r, (dir / "flat.png").string(), DrawingSurface{0.0, 0.3, 0.0}), InputError,
+                       "drawing surface 0,0.3,0", "positive");
+  EXPECT_FALSE(std::filesystem::exists(dir / "flat.png"));
+  RIS_EXPECT_THROW_MSG(DrawingSurface({0.2, 0.2, NAN}).validate("--surface"), InputError, "--surface 0.2,0.2,nan");
+  EXPECT_NO_THROW(DrawingSurface({0.2, 0.2, -0.1}).validate());
 }
 
 TEST(Reconstruction, BadTargetsAndParametersAreNamed) {

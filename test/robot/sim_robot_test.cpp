@@ -2,7 +2,9 @@
 // imagining and drawing, and the errors a person can cause.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include "ris/core/error.h"
 #include "ris/inference/predictor_factory.h"
@@ -153,6 +155,32 @@ TEST_F(SimRobotTest, ReadOnlyKnowledgeAndSchemasAreChecked) {
   }();
   SimRobot reader(world, knowledge, *predictor);
   EXPECT_EQ(reader.teach({"red"}).report, "I cannot learn in this session: my knowledge is read-only");
+}
+
+TEST_F(SimRobotTest, TeachingASceneNamesWhatTheCameraSeesAfterTheLayout) {
+  const TempDir dir;
+  sim::SimWorld world(sim::token_test_layout(1));
+  const SceneTeaching taught = teach_scene(world, dir / "k.db", {"test", "", ""});
+  EXPECT_EQ(taught.taught(), 20u);
+  grounding::Store store(dir / "k.db");
+  ASSERT_EQ(store.cloud().pushes().size(), 20u);
+  EXPECT_EQ(store.cloud().schema(), vision::image_feature_schema(640, 480));
+  for (const auto& o : taught.objects) {
+    ASSERT_NE(o.push, 0) << o.name;
+    const auto& scene = world.scene();
+    const auto it = std::find_if(scene.tokens.begin(), scene.tokens.end(), [&](const sim::Token& t) { return t.name == o.name; });
+    ASSERT_NE(it, scene.tokens.end()) << o.name;
+    EXPECT_LT((o.position.head<2>() - Eigen::Vector2d(it->x, it->y)).norm(), 0.02) << o.name;
+    EXPECT_EQ(o.words.size(), 3u) << o.name;
+  }
+  EXPECT_EQ(store.cloud().pushes()[0].provenance.source, "test");
+  // A scene the camera sees nothing in teaches nothing and creates no store; a store of other features is named.
+  sim::SimWorld empty{sim::TabletopScene{}};
+  RIS_EXPECT_THROW_MSG(teach_scene(empty, dir / "none.db", {}), InputError, "sees no object");
+  EXPECT_FALSE(std::filesystem::exists(dir / "none.db"));
+  grounding::Store other(dir / "other.db");
+  other.set_schema(features::FeatureSchema({{"x", "m", 0, 1, false}}));
+  RIS_EXPECT_THROW_MSG(teach_scene(world, dir / "other.db", {}), InputError, "'x' is not an image feature");
 }
 
 TEST_F(SimRobotTest, DrawingsGoWhereTheTableIsFree) {

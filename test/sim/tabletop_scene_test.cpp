@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <set>
 #include <opencv2/imgproc.hpp>
 #include <nlohmann/json.hpp>
 
@@ -226,6 +227,38 @@ TEST_F(TabletopWorld, ColorSegmentationFindsTheColoredTokens) {
   const auto expected = std::count_if(scene.tokens.begin(), scene.tokens.end(),
                                       [](const Token& t) { return t.color != "white" && t.color != "black"; });
   EXPECT_EQ(seen.size(), std::size_t(expected));
+}
+
+TEST(TabletopScene, TheTokenTestLayoutHasTheTwentyTokensWithinReachShuffledBySeed) {
+  const TabletopScene a = token_test_layout(1), b = token_test_layout(2);
+  ASSERT_EQ(a.tokens.size(), 20u);
+  std::set<std::string> names;
+  for (const auto& t : a.tokens) {
+    names.insert(t.name);
+    const double reach = std::hypot(t.x, t.y - a.arm_base_y);
+    EXPECT_GT(reach, 0.27) << t.name;
+    EXPECT_LT(reach, 0.85) << t.name;
+  }
+  EXPECT_EQ(names.size(), 20u);
+  EXPECT_NE(a.tokens[0].color + a.tokens[1].color, b.tokens[0].color + b.tokens[1].color) << "shuffled by seed";
+  EXPECT_NE(a.camera_height, b.camera_height) << "the view too";
+  EXPECT_EQ(token_test_layout(1).to_json(), a.to_json());
+}
+
+TEST(TabletopScene, ASceneSpecNamesALayoutWithItsSeedOrAFile) {
+  EXPECT_EQ(scene_from_spec("token-test:3").to_json(), token_test_layout(3).to_json());
+  EXPECT_EQ(scene_from_spec("token-test").to_json(), token_test_layout(1).to_json());
+  const TabletopScene r = scene_from_spec("random:4");
+  EXPECT_EQ(r.tokens.size(), 6u);
+  EXPECT_EQ(r.to_json(), random_token_layout(4, 6, randomize_view(TabletopScene{}, 4)).to_json());
+  RIS_EXPECT_THROW_MSG(scene_from_spec("random:x"), InputError, "scene 'random:x': expected random or random:SEED");
+  RIS_EXPECT_THROW_MSG(scene_from_spec("token-test:"), InputError, "token-test:SEED");
+  RIS_EXPECT_THROW_MSG(scene_from_spec("token-test:-1"), InputError, "non-negative integer seed");
+  const test::TempDir dir;
+  const std::string file = (dir / "scene.json").string();
+  test::write_bytes(file, r.to_json().dump());
+  EXPECT_EQ(scene_from_spec(file).to_json(), r.to_json());
+  RIS_EXPECT_THROW_MSG(scene_from_spec((dir / "none.json").string()), InputError, "none.json");
 }
 
 }  // namespace

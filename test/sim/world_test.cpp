@@ -9,7 +9,6 @@
 #include "ris/sim/viewer.h"
 #include "ris/cloud/io.h"
 #include "ris/cloud/segmentation.h"
-#include "ris/vision/frame_recorder.h"
 #include "ris/vision/image_features.h"
 #include "sim/sim_fixture.h"
 #include "support/test_util.h"
@@ -278,41 +277,11 @@ TEST_F(SimWorldDepth, TheRenderedDepthGoesThroughThe3dPipeline) {
   }
 }
 
-TEST(FrameRecorder, WritesNumberedFramesOrAVideo) {
-  const test::TempDir dir;
-  vision::Frame f;
-  f.bgr = cv::Mat(48, 64, CV_8UC3, cv::Scalar(10, 200, 30));
-  {
-    vision::FrameRecorder folder(dir / "frames");
-    for (int i = 0; i < 3; ++i) folder.write(f);
-    EXPECT_EQ(folder.frames(), 3u);
-    EXPECT_FALSE(folder.is_video());
-  }
-  EXPECT_TRUE(std::filesystem::exists(dir / "frames/frame_00002.png"));
-  RIS_EXPECT_THROW_MSG(vision::FrameRecorder(dir / "frames"), InputError, "already holds recorded frames");
-  {
-    vision::FrameRecorder video(dir / "motion.avi", 10);
-    for (int i = 0; i < 5; ++i) video.write(f);
-    vision::Frame other;
-    other.bgr = cv::Mat(10, 10, CV_8UC3);
-    RIS_EXPECT_THROW_MSG(video.write(other), InputError, "10x10", "64x48");
-  }
-  EXPECT_GT(std::filesystem::file_size(dir / "motion.avi"), 0u);
-  RIS_EXPECT_THROW_MSG(vision::FrameRecorder(dir / "x", 0.0), InputError, "fps = 0");
-}
-
 }  // namespace
 }  // namespace ris::sim
 
 namespace ris::sim {
 namespace {
-
-// Headless here: the viewer says what is missing instead of crashing (a display is tested by hand).
-TEST(Viewer, WithoutADisplayItExplainsWhatIsMissing) {
-  if (Viewer::display_available()) GTEST_SKIP() << "a display exists";
-  const Model model = Model::from_xml(TabletopScene{}.mjcf());
-  RIS_EXPECT_THROW_MSG(Viewer(model, "test"), EnvironmentError, "no display", "--record");
-}
 
 TEST(SimParams, ControlTouchPointDrawAndSheetRoundTripThroughJson) {
   ControlParams c;

@@ -6,6 +6,8 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
+#include <string>
 
 #include <nlohmann/json_fwd.hpp>
 #include <opencv2/core/mat.hpp>
@@ -36,6 +38,13 @@ void save_mesh_ply(const std::filesystem::path& path, const pcl::PolygonMesh& me
 /// empty, is a CV_8UC3 BGR image of the same size registered to the depth image; otherwise R = G = B = 0.
 /// Throws InputError naming the bad image type or size, an empty depth image, or bad intrinsics.
 ColorCloud cloud_from_depth(const cv::Mat& depth, const vision::PinholeIntrinsics& intrinsics, const cv::Mat& color = cv::Mat());
+
+/// The cloud a command names: "synthetic[:SEED]" (make_synthetic_tabletop with that seed; `intrinsics` becomes
+/// its camera's), a .pcd file (load_pcd), or a depth image (vision::read_depth_image) back-projected with
+/// `intrinsics`, which it then needs, and coloured by the BGR image at `color` when that is not empty. Throws
+/// InputError naming the spec: a bad seed, a depth image without intrinsics, an unreadable file.
+ColorCloud load_cloud(const std::string& spec, std::optional<vision::PinholeIntrinsics>& intrinsics,
+                      const std::string& color = "");
 
 /// The result as JSON: the stage counts ("input_points", "finite_points", "voxel_points", "planes" with their
 /// "coefficients" [a, b, c, d] and "inliers", "remaining_points"), "resolution_m", "cluster_tolerance_m",

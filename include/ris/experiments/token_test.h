@@ -39,8 +39,6 @@ struct TokenTestItem {
 /// Items 1 to 23 of the Shortened Token Test.
 const std::vector<TokenTestItem>& token_test_items();
 
-/// The 20 tokens laid out as in Figure 7.13, shuffled and jittered by `seed`, the view randomized by it too.
-sim::TabletopScene token_test_scene(std::uint64_t seed);
 /// `scene` without its small tokens (parts 2 and 4).
 sim::TabletopScene without_small_tokens(sim::TabletopScene scene);
 

@@ -58,6 +58,8 @@ struct DrawingSurface {
   double width_m = 0.2;   ///< Width the canvas covers on the surface [m].
   double height_m = 0.2;  ///< Height the canvas covers [m].
   double z_m = 0.0;       ///< Height of the surface in its frame [m] (constant along the stroke).
+  /// Throws InputError "<what> W,H,Z: width and height must be positive and z finite [m]" otherwise.
+  void validate(const std::string& what = "drawing surface") const;
 };
 
 struct Reconstruction {

@@ -71,6 +71,25 @@ struct Perception {
 };
 Perception perceive(sim::SimWorld& world, vision::ImageSegmenter& segmenter);
 
+/// What teach_scene taught: per seen object, the scene object's name and words and the push (`push` 0 and
+/// `name` "" for an object that matches none of the scene's, which is not taught).
+struct SceneTeaching {
+  struct Object {
+    std::string name;
+    std::vector<std::string> words;
+    std::int64_t push = 0;
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< Where the camera saw it [m, robot frame].
+  };
+  std::vector<Object> objects;
+  std::size_t taught() const;
+};
+/// The examiner who knows the layout: names every object the camera sees in `world` with the words of the scene
+/// object there (tokens: colour, size, shape; boxes: colour box; markers: colour ball), one push each into the
+/// store at `db` on its image features (all of them for a new store, at the camera's image size), each with
+/// `provenance`. The store is opened (or created) only once the camera has seen an object. Throws InputError
+/// when it sees none, or the store holds other features than images have.
+SceneTeaching teach_scene(sim::SimWorld& world, const std::filesystem::path& db, const grounding::Provenance& provenance);
+
 /// One description of a touch command, and what was done for it.
 struct TouchAttempt {
   std::vector<std::string> words;

@@ -210,4 +210,13 @@ TabletopScene randomize_view(TabletopScene base, std::uint64_t seed, const ViewR
 /// vertically), seeded. Throws InputError when they cannot all be placed.
 TabletopScene random_token_layout(std::uint64_t seed, int count = 6, TabletopScene base = {});
 
+/// The Token Test's 20 tokens laid out as in the thesis' Figure 7.13 (rows of large circles, large squares, small
+/// circles and small squares), shuffled and jittered by `seed`, the view randomized by it too.
+TabletopScene token_test_layout(std::uint64_t seed);
+
+/// The scene a command names: "random[:SEED]" (random_token_layout of 6 tokens, the view randomized by the
+/// seed), "token-test[:SEED]" (token_test_layout) or a JSON file (TabletopScene::to_json). SEED defaults to 1.
+/// Throws InputError naming a bad seed, an unreadable file or a bad scene.
+TabletopScene scene_from_spec(const std::string& spec);
+
 }  // namespace ris::sim

@@ -249,5 +249,9 @@ nlohmann::json to_json(const ImageSegmentation& seg);
 /// so transparent pixels keep their colour). Throws InputError naming the path when it is missing, unreadable or
 /// empty.
 cv::Mat read_image(const std::string& path);
+/// Reads a depth image as stored: CV_16UC1 in millimetres (an RGB-D camera's 16-bit PNG) or CV_32FC1 in metres
+/// (e.g. a float TIFF or EXR). Throws InputError naming the path when it is missing, unreadable, empty or of
+/// another type (a colour image is not a depth image).
+cv::Mat read_depth_image(const std::string& path);
 
 }  // namespace ris::vision

@@ -31,5 +31,9 @@ cv::Mat draw_overlay(const cv::Mat& bgr, const ImageSegmentation& seg, const std
 
 /// Writes an image (format by extension, e.g. .png); throws InputError naming the path when it cannot.
 void write_image(const std::string& path, const cv::Mat& image);
+/// Writes a depth image (CV_32FC1 in metres, 0 or NaN for no reading) as a 16-bit PNG in millimetres, the format
+/// RGB-D cameras and read_depth-style loaders use (0: no reading; depths beyond 65.535 m saturate). Throws
+/// InputError naming the path for another type, a path that is not .png, or when it cannot be written.
+void write_depth_png(const std::string& path, const cv::Mat& depth_m);
 
 }  // namespace ris::vision
