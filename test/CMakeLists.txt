@@ -8,65 +8,27 @@ function(ris_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endfunction()
 
-ris_add_test(test_core
-  SOURCES core/seed_test.cpp core/config_test.cpp
-  DEPS ris::core)
+# ris_add_component_test(COMPONENT DEPS...): test_<COMPONENT> from every <COMPONENT>/*_test.cpp, one test file per
+# source file of the component that has behaviour to test.
+function(ris_add_component_test component)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/*_test.cpp)
+  ris_add_test(test_${component} SOURCES ${sources} DEPS ris::${component} ${ARGN})
+endfunction()
 
-ris_add_test(test_features
-  SOURCES features/feature_schema_test.cpp
-  DEPS ris::features)
-
-ris_add_test(test_grounding
-  SOURCES grounding/semantic_point_cloud_test.cpp grounding/store_test.cpp grounding/csv_test.cpp
-          grounding/exchange_test.cpp
-  DEPS ris::grounding SQLite::SQLite3)
-
-ris_add_test(test_vision
-  SOURCES vision/image_segmentation_test.cpp vision/image_features_test.cpp vision/color_test.cpp vision/real_images_test.cpp vision/frame_source_test.cpp
-          vision/camera_test.cpp vision/overlay_test.cpp vision/frame_recorder_test.cpp
-  DEPS ris::vision ris_reference opencv_imgcodecs opencv_videoio GTest::gmock)
-
-ris_add_test(test_cloud
-  SOURCES cloud/segmentation_test.cpp cloud/features_test.cpp cloud/io_test.cpp cloud/synthetic_tabletop_test.cpp
-  DEPS ris::cloud ris_reference pcl_io opencv_imgcodecs GTest::gmock)
-
-ris_add_test(test_sim
-  SOURCES sim/tabletop_scene_test.cpp sim/arm_test.cpp sim/world_test.cpp sim/trajectory_test.cpp sim/viewer_test.cpp
-  DEPS ris::sim ris::cloud)
-
-ris_add_test(test_evolution
-  SOURCES evolution/steady_state_ga_test.cpp evolution/evolve_test.cpp
-  DEPS ris::evolution)
-
-ris_add_test(test_reconstruction
-  SOURCES reconstruction/reconstruction_test.cpp reconstruction/imagine_test.cpp reconstruction/shape_problem_test.cpp
-  DEPS ris::reconstruction ris::inference)
-
-ris_add_test(test_inference
-  SOURCES inference/word_model_test.cpp inference/affine_test.cpp inference/clustering_test.cpp
-          inference/basic_predictor_test.cpp inference/enhanced_predictor_test.cpp
-          inference/contextual_gaussian_predictor_test.cpp inference/recognition_test.cpp
-          inference/predictor_factory_test.cpp inference/scene_io_test.cpp
-  DEPS ris::inference GTest::gmock)
-
-ris_add_test(test_dialogue
-  SOURCES dialogue/state_machine_test.cpp dialogue/voice_test.cpp
-  DEPS ris::dialogue)
-ris_add_test(test_robot
-  SOURCES robot/sim_robot_test.cpp robot/arm_drawing_test.cpp robot/session_test.cpp
-  DEPS ris::robot)
-ris_add_test(test_speech
-  SOURCES speech/audio_test.cpp speech/audio_device_test.cpp speech/endpointer_test.cpp speech/grammar_test.cpp
-          speech/recognizer_test.cpp speech/synthesizer_test.cpp speech/utterances_test.cpp
-  DEPS ris::speech ris::grounding)
-ris_add_test(test_execution
-  SOURCES execution/execution_test.cpp execution/action_library_test.cpp
-          execution/demonstrations_test.cpp execution/dtw_test.cpp execution/generalization_test.cpp
-  DEPS ris::execution ris_reference)
-ris_add_test(test_experiments
-  SOURCES experiments/spatial_test.cpp experiments/drawing_test.cpp experiments/robot_drawing_test.cpp
-          experiments/spatial3d_test.cpp experiments/waxing_test.cpp experiments/token_test_test.cpp
-  DEPS ris::experiments opencv_imgcodecs GTest::gmock)
+ris_add_component_test(core)
+ris_add_component_test(features)
+ris_add_component_test(grounding SQLite::SQLite3)
+ris_add_component_test(vision ris_reference opencv_imgcodecs opencv_videoio GTest::gmock)
+ris_add_component_test(cloud ris_reference pcl_io opencv_imgcodecs GTest::gmock)
+ris_add_component_test(sim ris::cloud)
+ris_add_component_test(evolution)
+ris_add_component_test(reconstruction ris::inference)
+ris_add_component_test(inference GTest::gmock)
+ris_add_component_test(dialogue)
+ris_add_component_test(robot)
+ris_add_component_test(speech ris::grounding)
+ris_add_component_test(execution ris_reference)
+ris_add_component_test(experiments opencv_imgcodecs GTest::gmock)
 
 if(RIS_BUILD_APP)
   ris_add_test(test_cli SOURCES app/cli_test.cpp app/vision_cli_test.cpp app/sim_cli_test.cpp

@@ -36,41 +36,55 @@ std::string TabletopScene::arm_xml() const {
   // tip is the site "tip". Lengths [m]: column 0.10 + 0.05, upper arm 0.45, forearm 0.45, wrist 0.10, finger 0.078 (the site is the
   // finger capsule's end). Joint damping and armature (reflected rotor inertia) keep the position servos stable
   // and near critically damped at the physics step.
-  return fmt::format(R"(    <body name="arm_base" pos="0 {0} {1}">
-      <geom name="pedestal" type="cylinder" fromto="0 0 -{1} 0 0 0.10" size="0.06" rgba="0.3 0.3 0.32 1" material="matte"/>
-      <body name="link1" pos="0 0 0.10">
-        <joint name="j1" type="hinge" axis="0 0 1" range="-170 170" damping="25" armature="0.3"/>
-        <geom type="capsule" fromto="0 0 0 0 0 0.05" size="0.045" rgba="0.35 0.35 0.38 1" material="matte"/>
-        <body name="link2" pos="0 0 0.05">
-          <joint name="j2" type="hinge" axis="1 0 0" range="-120 120" damping="25" armature="0.3"/>
-          <geom type="capsule" fromto="0 0 0 0 0 0.45" size="0.035" rgba="0.35 0.35 0.38 1" material="matte"/>
-          <body name="link3" pos="0 0 0.45">
-            <joint name="j3" type="hinge" axis="1 0 0" range="-150 150" damping="15" armature="0.2"/>
-            <geom type="capsule" fromto="0 0 0 0 0 0.45" size="0.03" rgba="0.35 0.35 0.38 1" material="matte"/>
-            <body name="link4" pos="0 0 0.45">
-              <joint name="j4" type="hinge" axis="1 0 0" range="-120 120" damping="5" armature="0.05"/>
-              <geom type="capsule" fromto="0 0 0 0 0 0.10" size="0.025" rgba="0.35 0.35 0.38 1" material="matte"/>
-              <body name="link5" pos="0 0 0.10">
-                <joint name="j5" type="hinge" axis="0 0 1" range="-170 170" damping="2" armature="0.02"/>
-                <geom name="finger" type="capsule" friction="0.3" fromto="0 0 0 0 0 0.07" size="0.008" rgba="0.2 0.2 0.2 1" material="matte"/>
-                <site name="tip" pos="0 0 0.078" size="0.005"/>
-{2}
-              </body>
-            </body>
-          </body>
-        </body>
-      </body>
-    </body>
-)",
-                     arm_base_y, table_height,
-                     held ? fmt::format("                <body name=\"{0}\" pos=\"0 0 {1}\">\n"
-                                        "                  <geom name=\"{0}\" type=\"box\" size=\"{2} {3} {4}\" rgba=\"{5}\" "
-                                        "mass=\"0.05\" contype=\"0\" conaffinity=\"0\" material=\"matte\"/>\n"
-                                        "                  <site name=\"{0}_centre\" size=\"0.003\"/>\n"
-                                        "                </body>\n",
-                                        held->name, 0.078 + held->half_z, held->half_x, held->half_y, held->half_z,
-                                        rgba(held->color))
-                          : std::string());
+  struct Link {
+    const char* axis;
+    const char* range_deg;  // symmetric: -range..range
+    const char* damping;
+    const char* armature;
+    const char* length_m;
+    const char* radius_m;
+  };
+  static constexpr std::array<Link, 5> kLinks = {{{"0 0 1", "170", "25", "0.3", "0.05", "0.045"},
+                                                  {"1 0 0", "120", "25", "0.3", "0.45", "0.035"},
+                                                  {"1 0 0", "150", "15", "0.2", "0.45", "0.03"},
+                                                  {"1 0 0", "120", "5", "0.05", "0.10", "0.025"},
+                                                  {"0 0 1", "170", "2", "0.02", "0.07", "0.008"}}};
+  std::string xml = fmt::format(
+      "    <body name=\"arm_base\" pos=\"0 {0} {1}\">\n"
+      "      <geom name=\"pedestal\" type=\"cylinder\" fromto=\"0 0 -{1} 0 0 0.10\" size=\"0.06\" rgba=\"0.3 0.3 0.32 1\" "
+      "material=\"matte\"/>\n",
+      arm_base_y, table_height);
+  std::string indent(6, ' ');
+  const char* at = "0.10";  // the pedestal's top
+  for (std::size_t k = 0; k < kLinks.size(); ++k) {
+    const Link& l = kLinks[k];
+    const bool finger = k + 1 == kLinks.size();
+    xml += fmt::format("{0}<body name=\"link{1}\" pos=\"0 0 {2}\">\n"
+                       "{0}  <joint name=\"j{1}\" type=\"hinge\" axis=\"{3}\" range=\"-{4} {4}\" damping=\"{5}\" "
+                       "armature=\"{6}\"/>\n"
+                       "{0}  <geom {7}type=\"capsule\" {8}fromto=\"0 0 0 0 0 {9}\" size=\"{10}\" rgba=\"{11}\" "
+                       "material=\"matte\"/>\n",
+                       indent, k + 1, at, l.axis, l.range_deg, l.damping, l.armature, finger ? "name=\"finger\" " : "",
+                       finger ? "friction=\"0.3\" " : "", l.length_m, l.radius_m,
+                       finger ? "0.2 0.2 0.2 1" : "0.35 0.35 0.38 1");
+    indent += "  ";
+    at = l.length_m;
+  }
+  xml += indent + "<site name=\"tip\" pos=\"0 0 0.078\" size=\"0.005\"/>\n";
+  if (held)
+    xml += fmt::format("{0}<body name=\"{1}\" pos=\"0 0 {2}\">\n"
+                       "{0}  <geom name=\"{1}\" type=\"box\" size=\"{3} {4} {5}\" rgba=\"{6}\" mass=\"0.05\" contype=\"0\" "
+                       "conaffinity=\"0\" material=\"matte\"/>\n"
+                       "{0}  <site name=\"{1}_centre\" size=\"0.003\"/>\n"
+                       "{0}</body>\n",
+                       indent, held->name, 0.078 + held->half_z, held->half_x, held->half_y, held->half_z,
+                       rgba(held->color));
+  xml += "\n";  // where the held box's placeholder stood
+  for (std::size_t k = 0; k <= kLinks.size(); ++k) {
+    indent.resize(indent.size() - 2);
+    xml += indent + "</body>\n";
+  }
+  return xml;
 }
 
 std::string TabletopScene::arm_actuators_xml() const {

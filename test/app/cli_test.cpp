@@ -56,28 +56,16 @@ TEST_F(Cli, BadInputGivesClearMessagesAndExitCodes) {
   EXPECT_EQ(r.code, 1);
   EXPECT_THAT(r.out, HasSubstr("unknown word 'lefft'"));
   EXPECT_THAT(r.out, HasSubstr("left"));
-  r = ris("teach top -f 1,2,3" + db());
-  EXPECT_EQ(r.code, 1);
-  EXPECT_THAT(r.out, HasSubstr("3 features but the Feature Space has dimension 2"));
-  r = ris("teach top -f nan,2" + db());
-  EXPECT_EQ(r.code, 1);
-  EXPECT_THAT(r.out, HasSubstr("feature 0"));
-  r = ris("predict top --db " + (dir_ / "missing.db").string());
-  EXPECT_EQ(r.code, 3);
-  EXPECT_THAT(r.out, HasSubstr("missing.db"));
+  EXPECT_TRUE(fails("teach top -f 1,2,3" + db(), 1, {"3 features but the Feature Space has dimension 2"}));
+  EXPECT_TRUE(fails("teach top -f nan,2" + db(), 1, {"feature 0"}));
+  EXPECT_TRUE(fails("predict top --db " + (dir_ / "missing.db").string(), 3, {"missing.db"}));
   EXPECT_FALSE(std::filesystem::exists(dir_ / "missing.db"));
-  r = ris("experiment spatial --seeds 3,-5");
-  EXPECT_EQ(r.code, 1);
-  EXPECT_THAT(r.out, HasSubstr("--seeds '3,-5'"));
+  EXPECT_TRUE(fails("experiment spatial --seeds 3,-5", 1, {"--seeds '3,-5'"}));
   std::ofstream(dir_ / "corrupt.db") << "this is not a database, just text that is long enough to be a header....";
-  r = ris("words --db " + (dir_ / "corrupt.db").string());
-  EXPECT_EQ(r.code, 3);
-  EXPECT_THAT(r.out, HasSubstr("corrupt.db"));
+  EXPECT_TRUE(fails("words --db " + (dir_ / "corrupt.db").string(), 3, {"corrupt.db"}));
   r = ris("fly" + db());
   EXPECT_EQ(r.code, 2);
-  r = ris("predict top -a oracle" + db());
-  EXPECT_EQ(r.code, 2);
-  EXPECT_THAT(r.out, HasSubstr("oracle"));
+  EXPECT_TRUE(fails("predict top -a oracle" + db(), 2, {"oracle"}));
 }
 
 TEST_F(Cli, EmptyStoreIsExplained) {

@@ -90,28 +90,18 @@ TEST_F(SimCli, BadScenesStoresAndFlagsAreExplained) {
   Result r = ris("sim render " + path("bad.json") + " -o " + path("f.png"));
   EXPECT_EQ(r.code, 1);
   EXPECT_THAT(r.out, HasSubstr("purple"));
-  r = ris("sim render random:x -o " + path("f.png"));
-  EXPECT_EQ(r.code, 1);
-  EXPECT_THAT(r.out, HasSubstr("random:SEED"));
-  r = ris("sim render random:1 -o " + path("f.jpg"));
-  EXPECT_EQ(r.code, 1);
-  EXPECT_THAT(r.out, HasSubstr(".png"));
-  r = ris("sim touch random:1 red large circle --fps 5" + db());
-  EXPECT_EQ(r.code, 1);
-  EXPECT_THAT(r.out, HasSubstr("--fps applies to --record"));
+  EXPECT_TRUE(fails("sim render random:x -o " + path("f.png"), 1, {"random:SEED"}));
+  EXPECT_TRUE(fails("sim render random:1 -o " + path("f.jpg"), 1, {".png"}));
+  EXPECT_TRUE(fails("sim touch random:1 red large circle --fps 5" + db(), 1, {"--fps applies to --record"}));
   r = ris("sim touch random:1 red large circle" + db());
   EXPECT_NE(r.code, 0);
   EXPECT_THAT(r.out, HasSubstr("k.db"));
   // A store taught from the camera, asked for a word it never heard.
   ASSERT_EQ(ris("sim teach random:1" + db()).code, 0);
-  r = ris("sim touch random:1 purple circle" + db());
-  EXPECT_EQ(r.code, 1);
-  EXPECT_THAT(r.out, HasSubstr("purple"));
+  EXPECT_TRUE(fails("sim touch random:1 purple circle" + db(), 1, {"purple"}));
   // A store not taught from images cannot be drawn from.
   ASSERT_EQ(ris("teach red -f 1,2 --db " + path("plain.db")).code, 0);
-  r = ris("sim draw random:1 red --db " + path("plain.db"));
-  EXPECT_EQ(r.code, 1);
-  EXPECT_THAT(r.out, HasSubstr("image"));
+  EXPECT_TRUE(fails("sim draw random:1 red --db " + path("plain.db"), 1, {"image"}));
 }
 
 }  // namespace

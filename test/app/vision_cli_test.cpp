@@ -170,15 +170,11 @@ TEST_F(VisionCli, BadImagesAndEmptyFramesAreExplainedAndLoseNothing) {
   EXPECT_THAT(r.out, HasSubstr("missing.png"));
   EXPECT_THAT(r.out, HasSubstr("does not exist"));
   std::ofstream((dir_ / "bad.jpg").string()) << "not a jpeg";
-  r = ris("see " + (dir_ / "bad.jpg").string());
-  EXPECT_EQ(r.code, 1);
-  EXPECT_THAT(r.out, HasSubstr("bad.jpg"));
+  EXPECT_TRUE(fails("see " + (dir_ / "bad.jpg").string(), 1, {"bad.jpg"}));
   r = ris("see " + (dir_ / "x.png").string() + " --method sobel");
   EXPECT_EQ(r.code, 2);
   const std::string blank_for_flags = image("flags.png", cv::Mat(60, 80, CV_8UC3, kTable));
-  r = ris("see --channels B+G " + blank_for_flags);
-  EXPECT_EQ(r.code, 1);
-  EXPECT_THAT(r.out, HasSubstr("B+G"));
+  EXPECT_TRUE(fails("see --channels B+G " + blank_for_flags, 1, {"B+G"}));
   // A frame without objects is a normal result.
   const std::string blank = image("blank.png", cv::Mat(120, 160, CV_8UC3, kTable));
   r = ris("see " + blank + kSeg);
@@ -186,15 +182,11 @@ TEST_F(VisionCli, BadImagesAndEmptyFramesAreExplainedAndLoseNothing) {
   EXPECT_THAT(r.out, HasSubstr("0 object(s)"));
   // Teaching from it fails clearly and leaves the store as it was.
   ASSERT_EQ(ris("teach blue small circle --image " + teaching_image("t.png", false, false, true) + kSeg + db()).code, 0);
-  r = ris("teach red thing --image " + blank + kSeg + db());
-  EXPECT_EQ(r.code, 1);
-  EXPECT_THAT(r.out, HasSubstr("no object found"));
+  EXPECT_TRUE(fails("teach red thing --image " + blank + kSeg + db(), 1, {"no object found"}));
   const Result words = ris("words" + db());
   EXPECT_THAT(words.out, HasSubstr("3 words, 1 pushes"));
   EXPECT_THAT(words.out, ::testing::Not(HasSubstr("thing")));
-  r = ris("teach red thing -f 1,2 --image " + blank + db());
-  EXPECT_EQ(r.code, 1);
-  EXPECT_THAT(r.out, HasSubstr("exactly one"));
+  EXPECT_TRUE(fails("teach red thing -f 1,2 --image " + blank + db(), 1, {"exactly one"}));
 }
 
 TEST_F(VisionCli, FlagsThatWouldBeIgnoredAreErrorsNamingThem) {
@@ -248,19 +240,11 @@ TEST_F(VisionCli, SeeCloudSegmentsTheBuiltInTabletopAndExplainsBadClouds) {
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_THAT(r.out, HasSubstr("0 finite"));
   EXPECT_THAT(r.out, HasSubstr("0 object(s)"));
-  r = ris("see --cloud " + (dir_ / "missing.pcd").string());
-  EXPECT_EQ(r.code, 1);
-  EXPECT_THAT(r.out, HasSubstr("missing.pcd"));
+  EXPECT_TRUE(fails("see --cloud " + (dir_ / "missing.pcd").string(), 1, {"missing.pcd"}));
   std::ofstream((dir_ / "junk.pcd").string()) << "garbage";
-  r = ris("see --cloud " + (dir_ / "junk.pcd").string());
-  EXPECT_EQ(r.code, 1);
-  EXPECT_THAT(r.out, HasSubstr("junk.pcd"));
-  r = ris("see --cloud " + image("d.png", cv::Mat(10, 10, CV_16UC1, cv::Scalar(900))));
-  EXPECT_EQ(r.code, 1);
-  EXPECT_THAT(r.out, HasSubstr("--intrinsics"));
-  r = ris("see --cloud synthetic:x");
-  EXPECT_EQ(r.code, 1);
-  EXPECT_THAT(r.out, HasSubstr("seed"));
+  EXPECT_TRUE(fails("see --cloud " + (dir_ / "junk.pcd").string(), 1, {"junk.pcd"}));
+  EXPECT_TRUE(fails("see --cloud " + image("d.png", cv::Mat(10, 10, CV_16UC1, cv::Scalar(900))), 1, {"--intrinsics"}));
+  EXPECT_TRUE(fails("see --cloud synthetic:x", 1, {"seed"}));
 }
 
 }  // namespace
@@ -285,28 +269,18 @@ TEST_F(VisionCli, ImagineDrawsAQueryFromTheDrawingExperimentsStore) {
   r = ris("imagine top blue --optimizer cmaes --db " + out + "/drawing.db -o " + png);
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_THAT(r.out, HasSubstr("mean normalized error"));
-  r = ris("imagine top purple --db " + out + "/drawing.db -o " + png);
-  EXPECT_EQ(r.code, 1);
-  EXPECT_THAT(r.out, HasSubstr("purple"));
+  EXPECT_TRUE(fails("imagine top purple --db " + out + "/drawing.db -o " + png, 1, {"purple"}));
   r = ris("imagine top blue --surface 0.3,0.3,-0.1 --db " + out + "/drawing.db -o " + png);
   EXPECT_EQ(r.code, 0) << r.out;  // a surface below the robot's origin is fine
-  r = ris("imagine top blue --surface 0,0.3,0 --db " + out + "/drawing.db -o " + png);
-  EXPECT_EQ(r.code, 1);
-  EXPECT_THAT(r.out, HasSubstr("--surface"));
-  r = ris("imagine top blue --db " + out + "/drawing.db -o " + (dir_ / "noext").string());
-  EXPECT_EQ(r.code, 1);
-  EXPECT_THAT(r.out, HasSubstr(".png"));
+  EXPECT_TRUE(fails("imagine top blue --surface 0,0.3,0 --db " + out + "/drawing.db -o " + png, 1, {"--surface"}));
+  EXPECT_TRUE(fails("imagine top blue --db " + out + "/drawing.db -o " + (dir_ / "noext").string(), 1, {".png"}));
   ASSERT_EQ(ris("teach top left -f 20,80" + db()).code, 0);
-  r = ris("imagine top" + db() + " -o " + png);
-  EXPECT_EQ(r.code, 1);
-  EXPECT_THAT(r.out, HasSubstr("not an image feature"));
+  EXPECT_TRUE(fails("imagine top" + db() + " -o " + png, 1, {"not an image feature"}));
   // Same names, other conventions (the spatial experiment's y points up): refused, not drawn upside down.
   const std::string spatial = " --db " + (dir_ / "spatial.db").string();
   ASSERT_EQ(ris("schema " + std::string(RIS_SOURCE_DIR) + "/examples/spatial_schema.json" + spatial).code, 0);
   ASSERT_EQ(ris("teach top right -f 80,80" + spatial).code, 0);
-  r = ris("imagine top right" + spatial + " -o " + png);
-  EXPECT_EQ(r.code, 1);
-  EXPECT_THAT(r.out, HasSubstr("not the image feature"));
+  EXPECT_TRUE(fails("imagine top right" + spatial + " -o " + png, 1, {"not the image feature"}));
 }
 
 }  // namespace

@@ -438,31 +438,18 @@ TEST(CloudSegmentationParams, BadValuesNameTheFieldAndValue) {
 }
 
 TEST(CloudSegmentationParams, JsonRoundTrip) {
-  CloudSegmentationParams p;
-  p.voxel_leaf_m = 0.005;
-  p.plane_distance_m = 0.0125;
-  p.plane_max_iterations = 321;
-  p.plane_probability = 0.995;
-  p.min_plane_fraction = 0.2;
-  p.min_plane_points = 123;
-  p.max_planes = 5;
-  p.resolution_m = 0.003;
-  p.cluster_tolerance = 3.5;
-  p.min_cluster_points = 7;
-  p.max_cluster_points = 7777;
-  p.mesh = true;
-  p.mesh_radius = 2.5;
-  p.mesh_mu = 3.0;
-  p.mesh_max_neighbours = 50;
-  p.mesh_normal_neighbours = 12;
-  p.hue_statistics = HueStatistics::linear;
-  p.seed = 0xFFFFFFFFFFFFFFFFULL;
+  const auto p = test::expect_json_round_trip<CloudSegmentationParams>(
+      {{"voxel_leaf_m", 0.005}, {"plane_distance_m", 0.0125}, {"plane_max_iterations", 321},
+       {"plane_probability", 0.995}, {"min_plane_fraction", 0.2}, {"min_plane_points", 123}, {"max_planes", 5},
+       {"resolution_m", 0.003}, {"cluster_tolerance", 3.5}, {"min_cluster_points", 7}, {"max_cluster_points", 7777},
+       {"mesh", true}, {"mesh_radius", 2.5}, {"mesh_mu", 3.0}, {"mesh_max_neighbours", 50},
+       {"mesh_normal_neighbours", 12}, {"hue_statistics", "linear"}, {"seed", 0xFFFFFFFFFFFFFFFFULL}});
+  EXPECT_EQ(p.hue_statistics, HueStatistics::linear);
+  // Through the text too: the largest seed survives dump and parse.
   const nlohmann::json j = p.to_json();
   const CloudSegmentationParams q = CloudSegmentationParams::from_json(nlohmann::json::parse(j.dump()));
   EXPECT_EQ(q.to_json(), j);
-  EXPECT_EQ(q.seed, p.seed);
-  EXPECT_EQ(q.hue_statistics, HueStatistics::linear);
-  EXPECT_EQ(q.mesh_normal_neighbours, 12);
+  EXPECT_EQ(q.seed, 0xFFFFFFFFFFFFFFFFULL);
   // A subset keeps the other defaults.
   const CloudSegmentationParams r = CloudSegmentationParams::from_json({{"voxel_leaf_m", 0.02}});
   EXPECT_EQ(r.voxel_leaf_m, 0.02);

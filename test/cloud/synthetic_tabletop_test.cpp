@@ -38,29 +38,14 @@ using vision::HueStatistics;
 using test::TempDir;
 
 TEST(SyntheticTabletopParams, JsonRoundTripsAndTheReadParamsMakeTheSameFrame) {
-  SyntheticTabletopParams p;
-  p.width = 80;
-  p.height = 60;
-  p.intrinsics = {65.625, 65.625, 39.5, 29.5};
-  p.camera_height_m = 0.9;
-  p.camera_pitch_deg = 55.0;
-  p.table_width_m = 1.4;
-  p.table_near_m = 0.1;
-  p.table_far_m = 0.8;
-  p.objects = false;
-  p.object_jitter_m = 0.01;
-  p.depth_noise = 1e-3;
-  p.dropout_fraction = 0.05;
-  p.min_range_m = 0.3;
-  p.max_range_m = 3.5;
-  p.color_noise = 2.0;
-  p.seed = 0xFFFFFFFFFFFFFFFFULL;
+  const auto p = test::expect_json_round_trip<SyntheticTabletopParams>(
+      {{"width", 80}, {"height", 60}, {"intrinsics", {{"fx", 65.625}, {"fy", 65.625}, {"cx", 39.5}, {"cy", 29.5}}},
+       {"camera_height_m", 0.9}, {"camera_pitch_deg", 55.0}, {"table_width_m", 1.4}, {"table_near_m", 0.1},
+       {"table_far_m", 0.8}, {"objects", false}, {"object_jitter_m", 0.01}, {"depth_noise", 1e-3},
+       {"dropout_fraction", 0.05}, {"min_range_m", 0.3}, {"max_range_m", 3.5}, {"color_noise", 2.0},
+       {"seed", 0xFFFFFFFFFFFFFFFFULL}});
+  EXPECT_EQ(p.intrinsics.fx, 65.625);
   const SyntheticTabletopParams q = SyntheticTabletopParams::from_json(p.to_json());
-  EXPECT_EQ(q.to_json(), p.to_json());
-  EXPECT_EQ(q.width, 80);
-  EXPECT_EQ(q.intrinsics.fx, 65.625);
-  EXPECT_FALSE(q.objects);
-  EXPECT_EQ(q.seed, p.seed);
   const SyntheticTabletop a = make_synthetic_tabletop(p), b = make_synthetic_tabletop(q);
   EXPECT_EQ(a.labels, b.labels);
   EXPECT_EQ(a.table_plane, b.table_plane);

@@ -97,7 +97,7 @@ TEST_P(EvolveBoth, ASeedGivesTheSameSearchOnAnyNumberOfThreads) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Optimizers, EvolveBoth, ::testing::Values(Optimizer::thesis_ga, Optimizer::cmaes),
-                         [](const auto& info) { return to_string(info.param); });
+                         [](const auto& param_info) { return to_string(param_info.param); });
 
 TEST(Evolve, BadParametersAreNamed) {
   EvolveParams p;
@@ -113,27 +113,14 @@ TEST(Evolve, BadParametersAreNamed) {
 }
 
 TEST(EvolveParams, JsonRoundTripsAndNamesBadFields) {
-  EvolveParams p;
-  p.optimizer = Optimizer::cmaes;
-  p.ga.tournament = 4;
-  p.ga.crossover = Crossover::uniform;
-  p.ga.target_fitness = 0.5;
-  p.cmaes_sigma0 = 0.05;
-  p.cmaes_max_generations = 77;
-  p.max_evaluations = 12345;
-  p.threads = 0;
-  p.seed = 42;
-  const EvolveParams q = EvolveParams::from_json(p.to_json());
-  EXPECT_EQ(q.to_json(), p.to_json());
+  const auto q = test::expect_json_round_trip<EvolveParams>(
+      {{"optimizer", "cmaes"}, {"ga", {{"tournament", 4}, {"crossover", "uniform"}, {"target_fitness", 0.5}}},
+       {"cmaes_sigma0", 0.05}, {"cmaes_max_generations", 77}, {"max_evaluations", 12345}, {"threads", 0},
+       {"seed", 42}});
   EXPECT_EQ(q.optimizer, Optimizer::cmaes);
   EXPECT_EQ(q.ga.tournament, 4);
   EXPECT_EQ(q.ga.crossover, Crossover::uniform);
   EXPECT_EQ(q.ga.target_fitness, 0.5);
-  EXPECT_EQ(q.cmaes_sigma0, 0.05);
-  EXPECT_EQ(q.max_evaluations, 12345u);
-  EXPECT_EQ(q.threads, 0);
-  EXPECT_EQ(q.seed, 42u);
-  EXPECT_EQ(p.to_json()["optimizer"], "cmaes");
   RIS_EXPECT_THROW_MSG(EvolveParams::from_json({{"threads", "two"}}), InputError,
                        "evolve.threads: expected an integer in [", "got 'two'");
   RIS_EXPECT_THROW_MSG(EvolveParams::from_json({{"ga", {{"tournamnet", 3}}}}), InputError, "evolve.ga.tournamnet",

@@ -92,37 +92,23 @@ TEST(SteadyStateGA, ProgressIsReportedEveryGenerationAndTargetsStopEarly) {
 }
 
 TEST(SteadyStateGA, RejectsWhatItCannotSolve) {
+  using test::with;
   SteadyStateGA ga;
   EXPECT_THROW(run(ga, pagmo::problem{Sphere{}}, 2), std::invalid_argument);  // fewer than the tournament
-  SteadyStateGAParams p;
-  p.tournament = 2;
-  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "tournament = 2");
-  p = {};
-  p.mutation_probability = 1.5;
-  RIS_EXPECT_THROW_MSG(SteadyStateGA{p}, InputError, "mutation_probability = 1.5");
-  p = {};
-  p.stall_generations = 0;
-  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "stall_generations = 0");
+  RIS_EXPECT_THROW_MSG(with<SteadyStateGAParams>([](auto& p) { p.tournament = 2; }).validate(), InputError,
+                       "tournament = 2");
+  RIS_EXPECT_THROW_MSG(SteadyStateGA{with<SteadyStateGAParams>([](auto& p) { p.mutation_probability = 1.5; })},
+                       InputError, "mutation_probability = 1.5");
+  RIS_EXPECT_THROW_MSG(with<SteadyStateGAParams>([](auto& p) { p.stall_generations = 0; }).validate(), InputError,
+                       "stall_generations = 0");
 }
 
 TEST(SteadyStateGAParams, JsonRoundTripsAndNamesBadFields) {
-  SteadyStateGAParams p;
-  p.tournament = 5;
-  p.crossover = Crossover::uniform;
-  p.target_fitness = 0.25;
-  p.seed = 99;
-  p.mutation_probability = 0.25;
-  p.blend_alpha = 0.3;
-  p.stall_generations = 12;
-  const SteadyStateGAParams q = SteadyStateGAParams::from_json(p.to_json());
-  EXPECT_EQ(q.to_json(), p.to_json());
-  EXPECT_EQ(q.tournament, 5);
+  const auto q = test::expect_json_round_trip<SteadyStateGAParams>(
+      {{"tournament", 5}, {"crossover", "uniform"}, {"target_fitness", 0.25}, {"seed", 99},
+       {"mutation_probability", 0.25}, {"blend_alpha", 0.3}, {"stall_generations", 12}});
   EXPECT_EQ(q.crossover, Crossover::uniform);
   EXPECT_EQ(q.target_fitness, 0.25);
-  EXPECT_EQ(q.mutation_probability, 0.25);
-  EXPECT_EQ(q.stall_generations, 12);
-  EXPECT_EQ(q.seed, 99u);
-  EXPECT_EQ(p.to_json()["crossover"], "uniform");
   EXPECT_FALSE(SteadyStateGAParams::from_json({{"target_fitness", nullptr}}).target_fitness);
   RIS_EXPECT_THROW_MSG(SteadyStateGAParams::from_json({{"blend_alpha", "wide"}}), InputError,
                        "ga.blend_alpha: expected a number, got 'wide'");

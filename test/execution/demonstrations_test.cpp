@@ -11,25 +11,12 @@ namespace ris::execution {
 namespace {
 
 TEST(DemoParams, JsonRoundTripsAndNamesBadFields) {
-  DemoParams p;
-  p.mean_duration_s = 5.0;
-  p.tempo_spread = 0.1;
-  p.path_spread = 0.05;
-  p.noise_m = 0.001;
-  p.sample_hz = 20.0;
-  p.centre = Eigen::Vector2d(0.05, -0.02);
-  p.size_m = 0.04;
-  p.sensor = Sensor::camera;
-  p.color_feature = true;
-  p.seed = 5;
-  const DemoParams q = DemoParams::from_json(p.to_json());
-  EXPECT_EQ(q.to_json(), p.to_json());
-  EXPECT_EQ(q.mean_duration_s, 5.0);
-  EXPECT_EQ(q.centre, p.centre);
+  const auto q = test::expect_json_round_trip<DemoParams>(
+      {{"mean_duration_s", 5.0}, {"tempo_spread", 0.1}, {"path_spread", 0.05}, {"noise_m", 0.001}, {"sample_hz", 20.0},
+       {"centre", {0.05, -0.02}}, {"size_m", 0.04}, {"sensor", "camera"}, {"colour_feature", true}, {"seed", 5}});
+  EXPECT_EQ(q.centre, Eigen::Vector2d(0.05, -0.02));
   EXPECT_EQ(q.sensor, Sensor::camera);
   EXPECT_TRUE(q.color_feature);
-  EXPECT_EQ(q.seed, 5u);
-  EXPECT_EQ(p.to_json()["sensor"], "camera");
   RIS_EXPECT_THROW_MSG(DemoParams::from_json(nlohmann::json::parse(R"({"centre": [0.1]})")), InputError,
                        "demonstrations.centre: expected an array of 2 numbers, got [0.1]");
   RIS_EXPECT_THROW_MSG(DemoParams::from_json({{"noise", 0.01}}), InputError, "demonstrations.noise",

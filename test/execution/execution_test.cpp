@@ -60,22 +60,10 @@ TEST_F(Execution, ARolloutMovesTheHeldBoxAndTheIkSeedIsAlreadyClose) {
 }
 
 TEST(RolloutParams, JsonRoundTripsAndNamesBadFields) {
-  RolloutParams p;
-  p.joints = {"j1", "j2"};
-  p.steps = 8;
-  p.samples = 30;
-  p.sensor = Sensor::camera;
-  p.timestep_s = 0.004;
-  p.camera_width = 320;
-  p.contacts = true;
-  const RolloutParams q = RolloutParams::from_json(p.to_json());
-  EXPECT_EQ(q.to_json(), p.to_json());
-  EXPECT_EQ(q.joints, p.joints);
-  EXPECT_EQ(q.steps, 8);
+  const auto q = test::expect_json_round_trip<RolloutParams>(
+      {{"joints", {"j1", "j2"}}, {"steps", 8}, {"samples", 30}, {"sensor", "camera"}, {"timestep_s", 0.004},
+       {"camera_width", 320}, {"contacts", true}});
   EXPECT_EQ(q.sensor, Sensor::camera);
-  EXPECT_EQ(q.timestep_s, 0.004);
-  EXPECT_TRUE(q.contacts);
-  EXPECT_EQ(p.to_json()["sensor"], "camera");
   RIS_EXPECT_THROW_MSG(RolloutParams::from_json({{"joints", "j1"}}), InputError,
                        "rollout.joints: expected an array, got 'j1'");
   RIS_EXPECT_THROW_MSG(RolloutParams::from_json({{"sensor", "lidar"}}), InputError,
@@ -84,30 +72,14 @@ TEST(RolloutParams, JsonRoundTripsAndNamesBadFields) {
 }
 
 TEST(ExecuteParams, JsonRoundTripsAndNamesBadFields) {
-  ExecuteParams p;
-  p.rollout.sensor = Sensor::camera;
-  p.rollout.steps = 6;
-  p.optimizer = evolution::Optimizer::thesis_ga;
-  p.ga.crossover = evolution::Crossover::uniform;
-  p.population = 12;
-  p.max_evaluations = 500;
-  p.cmaes_sigma0 = 0.05;
-  p.search_radius_rad = 0.2;
-  p.seed_with_ik = false;
-  p.threads = 2;
-  p.seed = 9;
-  p.dtw.mode = DtwMode::joint;
-  p.dtw.window = 0.5;
-  const ExecuteParams q = ExecuteParams::from_json(p.to_json());
-  EXPECT_EQ(q.to_json(), p.to_json());
+  const auto q = test::expect_json_round_trip<ExecuteParams>(
+      {{"rollout", {{"sensor", "camera"}, {"steps", 6}}}, {"optimizer", "ga"}, {"ga", {{"crossover", "uniform"}}},
+       {"population", 12}, {"max_evaluations", 500}, {"cmaes_sigma0", 0.05}, {"search_radius_rad", 0.2},
+       {"seed_with_ik", false}, {"threads", 2}, {"seed", 9}, {"dtw", {{"mode", "joint"}, {"window", 0.5}}}});
   EXPECT_EQ(q.rollout.sensor, Sensor::camera);
   EXPECT_EQ(q.optimizer, evolution::Optimizer::thesis_ga);
   EXPECT_EQ(q.ga.crossover, evolution::Crossover::uniform);
-  EXPECT_EQ(q.population, 12);
-  EXPECT_EQ(q.max_evaluations, 500);
-  EXPECT_FALSE(q.seed_with_ik);
   EXPECT_EQ(q.dtw.mode, DtwMode::joint);
-  EXPECT_EQ(p.to_json()["dtw"]["mode"], "joint");
   RIS_EXPECT_THROW_MSG(ExecuteParams::from_json({{"rollout", {{"steps", "ten"}}}}), InputError,
                        "execute.rollout.steps: expected an integer in [", "got 'ten'");
   RIS_EXPECT_THROW_MSG(ExecuteParams::from_json({{"budget", 10}}), InputError, "execute.budget",

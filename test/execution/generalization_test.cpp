@@ -15,18 +15,10 @@
 namespace ris::execution {
 namespace {
 
-
 TEST(GeneralizeParams, JsonRoundTripsAndNamesBadFields) {
-  GeneralizeParams p;
-  p.interval_s = 0.5;
-  p.min_intervals = 4;
-  p.ends = Ends::rbf;
-  const GeneralizeParams q = GeneralizeParams::from_json(p.to_json());
-  EXPECT_EQ(q.to_json(), p.to_json());
-  EXPECT_EQ(q.interval_s, 0.5);
-  EXPECT_EQ(q.min_intervals, 4);
+  const auto q =
+      test::expect_json_round_trip<GeneralizeParams>({{"interval_s", 0.5}, {"min_intervals", 4}, {"ends", "rbf"}});
   EXPECT_EQ(q.ends, Ends::rbf);
-  EXPECT_EQ(p.to_json()["ends"], "rbf");
   RIS_EXPECT_THROW_MSG(GeneralizeParams::from_json({{"min_intervals", 2.5}}), InputError,
                        "generalize.min_intervals: expected an integer in [", "got 2.5");
   RIS_EXPECT_THROW_MSG(GeneralizeParams::from_json({{"interval", 1.0}}), InputError, "generalize.interval",

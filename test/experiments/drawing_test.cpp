@@ -108,37 +108,21 @@ TEST(DrawingExperiment, ReportWritesFiguresModelsAndTheStore) {
 }
 
 TEST(DrawingParams, BadValuesAreNamed) {
-  DrawingParams p;
-  p.samples = 3;
-  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "samples = 3");
-  p = {};
-  p.predictors = {"oracle"};
-  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "oracle");
-  p = {};
-  p.noise = 0.5;
-  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "noise = 0.5");
+  using test::with;
+  RIS_EXPECT_THROW_MSG(with<DrawingParams>([](auto& p) { p.samples = 3; }).validate(), InputError, "samples = 3");
+  RIS_EXPECT_THROW_MSG(with<DrawingParams>([](auto& p) { p.predictors = {"oracle"}; }).validate(), InputError, "oracle");
+  RIS_EXPECT_THROW_MSG(with<DrawingParams>([](auto& p) { p.noise = 0.5; }).validate(), InputError, "noise = 0.5");
 }
 
 TEST(DrawingParams, JsonRoundTripsAndNamesBadFields) {
-  DrawingParams p;
-  p.seed = 4;
-  p.samples = 50;
-  p.image_size = 64;
-  p.noise = 0.02;
-  p.predictors = {"enhanced"};
-  p.config.enhanced.linkage = inference::Linkage::centroid;
-  p.reconstruction.optimizer = evolution::Optimizer::cmaes;
-  p.reconstruction.ga.crossover = evolution::Crossover::uniform;
-  p.grid = false;
-  p.comparison_seeds = 0;
-  const DrawingParams q = DrawingParams::from_json(p.to_json());
-  EXPECT_EQ(q.to_json(), p.to_json());
-  EXPECT_EQ(q.seed, 4u);
-  EXPECT_EQ(q.samples, 50);
-  EXPECT_EQ(q.predictors, p.predictors);
+  const auto q = test::expect_json_round_trip<DrawingParams>(
+      {{"seed", 4}, {"samples", 50}, {"image_size", 64}, {"noise", 0.02}, {"predictors", {"enhanced"}},
+       {"config", {{"enhanced", {{"linkage", "centroid"}}}}},
+       {"reconstruction", {{"optimizer", "cmaes"}, {"ga", {{"crossover", "uniform"}}}}}, {"grid", false},
+       {"comparison_seeds", 0}});
   EXPECT_EQ(q.config.enhanced.linkage, inference::Linkage::centroid);
   EXPECT_EQ(q.reconstruction.optimizer, evolution::Optimizer::cmaes);
-  EXPECT_FALSE(q.grid);
+  EXPECT_EQ(q.reconstruction.ga.crossover, evolution::Crossover::uniform);
   RIS_EXPECT_THROW_MSG(DrawingParams::from_json({{"grid", "yes"}}), InputError,
                        "drawing.grid: expected true or false, got 'yes'");
   RIS_EXPECT_THROW_MSG(DrawingParams::from_json({{"reconstruction", {{"optimiser", "ga"}}}}), InputError,

@@ -163,20 +163,10 @@ TEST(SpatialSweep, SummarizesEverySeed) {
 }
 
 TEST(SpatialParams, JsonRoundTripsAndNamesBadFields) {
-  SpatialParams p;
-  p.seed = 12;
-  p.samples = 120;
-  p.train_fraction = 0.6;
-  p.image_size = 90;
-  p.circle_radius = 4;
-  p.predictors = {"basic", "contextual"};
-  p.config.enhanced.linkage = inference::Linkage::centroid;
-  p.config.contextual.covariance = inference::CovarianceModel::full;
-  const SpatialParams q = SpatialParams::from_json(p.to_json());
-  EXPECT_EQ(q.to_json(), p.to_json());
-  EXPECT_EQ(q.seed, 12u);
-  EXPECT_EQ(q.train_fraction, 0.6);
-  EXPECT_EQ(q.predictors, p.predictors);
+  const auto q = test::expect_json_round_trip<SpatialParams>(
+      {{"seed", 12}, {"samples", 120}, {"train_fraction", 0.6}, {"image_size", 90}, {"circle_radius", 4},
+       {"predictors", {"basic", "contextual"}},
+       {"config", {{"enhanced", {{"linkage", "centroid"}}}, {"contextual", {{"covariance", "full"}}}}}});
   EXPECT_EQ(q.config.enhanced.linkage, inference::Linkage::centroid);
   EXPECT_EQ(q.config.contextual.covariance, inference::CovarianceModel::full);
   // Left out, the predictors keep the experiment's thesis values.

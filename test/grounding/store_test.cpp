@@ -76,6 +76,14 @@ Eigen::VectorXd vec(std::initializer_list<double> values) {
   return v;
 }
 
+// What `teach` pushes into a new store at `path`, the store closed again: the cloud it held.
+template <class Teach>
+SemanticPointCloud written(const fs::path& path, Teach&& teach) {
+  Store store(path);
+  teach(store);
+  return store.cloud();
+}
+
 FeatureSchema color_schema() {
   return FeatureSchema({{"x", "px", 0.0, 640.0, false}, {"hue", "deg", 0.0, 180.0, true}});
 }
@@ -132,15 +140,12 @@ TEST(Store, RoundTripsPushesProvenanceAndSchemaAcrossReopen) {
 TEST(Store, GrownCloudReloadsWithItsImputation) {
   const TempDir dir;
   const fs::path path = dir / "store.db";
-  SemanticPointCloud expected;
-  {
-    Store store(path);
+  const SemanticPointCloud expected = written(path, [&](Store& store) {
     store.push({"green"}, vec({7, 8}));
     RIS_EXPECT_THROW_MSG(store.push({"red"}, vec({3, 4, 5})), InputError, path.string(), "allow growth");
     store.push({"red"}, vec({3, 4, 5}), {}, PushOptions{.allow_growth = true});
     store.push({"red"}, vec({1, 2, 9}));
-    expected = store.cloud();
-  }
+  });
   const Store reopened(path);
   ris::test::expect_same_cloud(expected, reopened.cloud());
   ASSERT_EQ(reopened.cloud().dimension(), 3u);
@@ -367,13 +372,10 @@ TEST(Store, FailureInsideTheTransactionRollsBackEverything) {
 TEST(Store, ReadOnlyStoreLoadsButRefusesWrites) {
   const TempDir dir;
   const fs::path path = dir / "store.db";
-  SemanticPointCloud expected;
-  {
-    Store store(path);
+  const SemanticPointCloud expected = written(path, [](Store& store) {
     store.push({"red"}, vec({1, 2}));
     store.push({"blue"}, vec({3, 4}));
-    expected = store.cloud();
-  }
+  });
   const std::string bytes = ris::test::read_bytes(path);
   {
     Store store(path, StoreOptions{.read_only = true});

@@ -48,10 +48,17 @@ TEST(Affine, ObliquePlanesHandComputed) {
   EXPECT_TRUE(l.project(Eigen::Vector3d(3, 3, 3)).isApprox(Eigen::Vector3d(1.5, 1.5, 0), 1e-12));
 }
 
-TEST(Affine, ParallelPlanesAreSolvedInLeastSquares) {
+namespace {
+// Two planes x = b0 and x = b1 in the plane: parallel (b0 != b1) or the same plane twice (b0 == b1).
+AffineSubspace twice_x(double b0, double b1) {
   Eigen::MatrixXd a(2, 2);
   a << 1, 0, 1, 0;
-  const AffineSubspace m(a, Eigen::Vector2d(0, 1));
+  return AffineSubspace(a, Eigen::Vector2d(b0, b1));
+}
+}  // namespace
+
+TEST(Affine, ParallelPlanesAreSolvedInLeastSquares) {
+  const AffineSubspace m = twice_x(0, 1);
   EXPECT_TRUE(m.least_squares());
   EXPECT_EQ(m.dimension(), 1);
   EXPECT_NEAR(m.inconsistency(), std::sqrt(0.5), 1e-12);
@@ -61,9 +68,7 @@ TEST(Affine, ParallelPlanesAreSolvedInLeastSquares) {
 }
 
 TEST(Affine, RedundantPlaneIsNotLeastSquares) {
-  Eigen::MatrixXd a(2, 2);
-  a << 1, 0, 1, 0;
-  const AffineSubspace m(a, Eigen::Vector2d(0.5, 0.5));
+  const AffineSubspace m = twice_x(0.5, 0.5);
   EXPECT_FALSE(m.least_squares());
   EXPECT_EQ(m.dimension(), 1);
 }

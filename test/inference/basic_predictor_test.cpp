@@ -6,12 +6,11 @@
 #include "ris/inference/affine.h"
 #include "support/test_util.h"
 
-using namespace ris;
-using namespace ris::inference;
+namespace ris::inference {
+namespace {
+
 using features::FeatureSchema;
 using grounding::SemanticPointCloud;
-
-namespace {
 
 // "top": y ≈ 0.8 with x spread; "left": x ≈ 0.2 with y spread (the spatial words in miniature).
 SemanticPointCloud top_left_cloud() {
@@ -202,3 +201,5 @@ TEST(BasicParams, JsonRoundTripsAndNamesBadFields) {
                        "basic.cache_models: expected true or false, got 'no'");
   RIS_EXPECT_THROW_MSG(BasicParams::from_json({{"cache", false}}), InputError, "basic.cache", "unknown field 'cache'");
 }
+
+}  // namespace ris::inference

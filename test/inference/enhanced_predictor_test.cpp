@@ -5,16 +5,12 @@
 #include "ris/core/error.h"
 #include "support/test_util.h"
 
-using namespace ris;
-using namespace ris::inference;
-using features::FeatureSchema;
-using grounding::SemanticPointCloud;
-
+namespace ris::inference {
 namespace {
 
 // "left" means x ≈ 0.15 with "my" and x ≈ 0.85 with "your"; "top" is y ≈ 0.85; "middle" is a cross.
-SemanticPointCloud possessive_cloud() {
-  SemanticPointCloud c(FeatureSchema::identity(2));
+grounding::SemanticPointCloud possessive_cloud() {
+  grounding::SemanticPointCloud c(features::FeatureSchema::identity(2));
   for (int i = 0; i < 8; ++i) {
     const double t = 0.05 + 0.9 * i / 7.0, w = 0.02 * (i % 3);
     c.push({"my", "left"}, Eigen::Vector2d(0.12 + w, t));
@@ -30,7 +26,7 @@ SemanticPointCloud possessive_cloud() {
 }  // namespace
 
 TEST(EnhancedPredictor, CoOccurrencePicksTheClusterOfTheContext) {
-  const SemanticPointCloud c = possessive_cloud();
+  const grounding::SemanticPointCloud c = possessive_cloud();
   EnhancedPredictor p({.omega_max = 0.2, .theta_min = 0.0});
   const Prediction mine = p.predict(c, {"my", "left"});
   const Prediction yours = p.predict(c, {"your", "left"});
@@ -42,7 +38,7 @@ TEST(EnhancedPredictor, CoOccurrencePicksTheClusterOfTheContext) {
 }
 
 TEST(EnhancedPredictor, SphereWordOnlyProjectsItsCentre) {
-  const SemanticPointCloud c = possessive_cloud();
+  const grounding::SemanticPointCloud c = possessive_cloud();
   // Θ_min large enough for the cross-shaped "middle" (similar eigenvalues), small enough for "top".
   EnhancedPredictor p({.omega_max = 0.2, .theta_min = 0.03});
   const Prediction r = p.predict(c, {"top", "middle"});
@@ -59,7 +55,7 @@ TEST(EnhancedPredictor, SphereWordOnlyProjectsItsCentre) {
 }
 
 TEST(EnhancedPredictor, AllSpheresAverageTheCentres) {
-  SemanticPointCloud c(FeatureSchema::identity(2));
+  grounding::SemanticPointCloud c(features::FeatureSchema::identity(2));
   c.push({"a"}, Eigen::Vector2d(0.0, 0.0));
   c.push({"a"}, Eigen::Vector2d(0.2, 0.2));
   c.push({"b"}, Eigen::Vector2d(0.8, 0.8));
@@ -72,7 +68,7 @@ TEST(EnhancedPredictor, AllSpheresAverageTheCentres) {
 }
 
 TEST(EnhancedPredictor, SingleWordUsesTheLargestCluster) {
-  SemanticPointCloud c(FeatureSchema::identity(1));
+  grounding::SemanticPointCloud c(features::FeatureSchema::identity(1));
   for (double v : {0.0, 0.01, 0.02}) c.push({"w"}, Eigen::VectorXd::Constant(1, v));
   c.push({"w"}, Eigen::VectorXd::Constant(1, 0.9));
   EnhancedPredictor p({.omega_max = 0.1});
@@ -81,7 +77,7 @@ TEST(EnhancedPredictor, SingleWordUsesTheLargestCluster) {
 
 TEST(EnhancedPredictor, CentroidLinkageIsSelectable) {
   // A chain of points 0.4 apart: single linkage at ω_max = 0.5 keeps one cluster, centroid merging several.
-  SemanticPointCloud c(FeatureSchema::identity(1));
+  grounding::SemanticPointCloud c(features::FeatureSchema::identity(1));
   for (int i = 0; i <= 5; ++i) c.push({"w"}, Eigen::VectorXd::Constant(1, 0.4 * i));
   EnhancedPredictor single({.omega_max = 0.5, .linkage = Linkage::single});
   EnhancedPredictor centroid({.omega_max = 0.5, .linkage = Linkage::centroid});
@@ -94,7 +90,7 @@ TEST(EnhancedPredictor, RepeatedContextWordsCountOnce) {
   // "red" has a cluster taught with "big" (2 points) and one taught with "long" (3 points). In
   // "big big long red" the context of "red" is {big, long}: 2 against 3, the "long" cluster wins. Counting
   // the repeated "big" twice would give 4 against 3.
-  SemanticPointCloud c(FeatureSchema::identity(1));
+  grounding::SemanticPointCloud c(features::FeatureSchema::identity(1));
   c.push({"big", "red"}, Eigen::VectorXd::Constant(1, 0.1));
   c.push({"big", "red"}, Eigen::VectorXd::Constant(1, 0.12));
   for (double v : {0.9, 0.92, 0.94}) c.push({"long", "red"}, Eigen::VectorXd::Constant(1, v));
@@ -124,3 +120,5 @@ TEST(EnhancedParams, JsonRoundTripsAndNamesBadFields) {
                        "enhanced.linkage: expected single or centroid, got 'complete'");
   RIS_EXPECT_THROW_MSG(EnhancedParams::from_json({{"theta_min", -1.0}}), InputError, "theta_min");
 }
+
+}  // namespace ris::inference

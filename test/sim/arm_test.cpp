@@ -51,18 +51,10 @@ TEST_F(ArmKinematics, UnreachableTargetsAreAStatusNotACrash) {
 }
 
 TEST_F(ArmKinematics, IkParamsRoundTripThroughJsonAndSolveAlike) {
-  IkParams p;
-  p.damping_m = 0.03;
-  p.tolerance_m = 2e-4;
-  p.max_iterations = 150;
-  p.max_step_rad = 0.1;
-  p.restarts = 2;
-  p.axis_tolerance_deg = 1.0;
-  p.axis_weight_m = 0.2;
+  const auto p = test::expect_json_round_trip<IkParams>(
+      {{"damping_m", 0.03}, {"tolerance_m", 2e-4}, {"max_iterations", 150}, {"max_step_rad", 0.1}, {"restarts", 2},
+       {"axis_tolerance_deg", 1.0}, {"axis_weight_m", 0.2}});
   const IkParams q = IkParams::from_json(p.to_json());
-  EXPECT_EQ(q.to_json(), p.to_json());
-  EXPECT_EQ(q.max_iterations, 150);
-  EXPECT_EQ(q.axis_weight_m, 0.2);
   const Model model = Model::from_xml(TabletopScene{}.mjcf());
   const Arm arm(model);
   const Eigen::Vector3d target(0.1, 0.05, TabletopScene{}.table_height + 0.1);

@@ -52,49 +52,17 @@ TEST(TabletopScene, JsonRoundTripsAndBadScenesAreNamed) {
 }
 
 TEST(TabletopScene, EveryPartRoundTripsAndUnknownKeysInsideObjectsAreRejected) {
-  TabletopScene s;
-  s.table_height = 0.45;
-  s.camera_height = 0.9;
-  s.image_width = 320;
-  s.image_height = 240;
-  s.arm_base_y = -0.55;
-  s.contacts = false;
-  s.timestep_s = 0.004;
-  Token t;
-  t.name = "blue_small_square";
-  t.shape = TokenShape::square;
-  t.size = TokenSize::small;
-  t.color = "blue";
-  t.x = 0.1;
-  t.y = -0.05;
-  t.yaw_deg = 30;
-  s.tokens.push_back(t);
-  Box b;
-  b.name = "crate";
-  b.color = "yellow";
-  b.x = -0.2;
-  b.y = 0.1;
-  b.half_z = 0.05;
-  b.movable = false;
-  b.carried = true;
-  s.boxes.push_back(b);
-  Marker m;
-  m.name = "ball";
-  m.color = "red";
-  m.x = 0.05;
-  m.y = 0.02;
-  m.z = 0.7;
-  m.radius_m = 0.03;
-  s.markers.push_back(m);
-  Box h;
-  h.name = "held_box";
-  h.color = "white";
-  h.half_x = 0.02;
-  s.held = h;
-  s.lighting = {1.5, 20.0, 45.0};
-  const nlohmann::json j = s.to_json();
-  const TabletopScene r = TabletopScene::from_json(j);
-  EXPECT_EQ(r.to_json(), j);
+  const auto r = test::expect_json_round_trip<TabletopScene>(
+      {{"table_height", 0.45}, {"camera_height", 0.9}, {"image_width", 320}, {"image_height", 240},
+       {"arm_base_y", -0.55}, {"contacts", false}, {"timestep_s", 0.004},
+       {"tokens", {{{"name", "blue_small_square"}, {"shape", "square"}, {"size", "small"}, {"colour", "blue"},
+                    {"x", 0.1}, {"y", -0.05}, {"yaw_deg", 30.0}}}},
+       {"boxes", {{{"name", "crate"}, {"colour", "yellow"}, {"x", -0.2}, {"y", 0.1}, {"yaw_deg", 0.0}, {"half_x", 0.03},
+                   {"half_y", 0.03}, {"half_z", 0.05}, {"movable", false}, {"carried", true}}}},
+       {"markers", {{{"name", "ball"}, {"colour", "red"}, {"x", 0.05}, {"y", 0.02}, {"z", 0.7}, {"radius_m", 0.03}}}},
+       {"held", {{"name", "held_box"}, {"colour", "white"}, {"half_x", 0.02}}},
+       {"lighting", {{"intensity", 1.5}, {"tilt_deg", 20.0}, {"azimuth_deg", 45.0}}}});
+  const nlohmann::json j = r.to_json();
   ASSERT_EQ(r.tokens.size(), 1u);
   EXPECT_EQ(r.tokens[0].shape, TokenShape::square);
   EXPECT_EQ(r.tokens[0].size, TokenSize::small);
@@ -104,7 +72,7 @@ TEST(TabletopScene, EveryPartRoundTripsAndUnknownKeysInsideObjectsAreRejected) {
   EXPECT_EQ(r.held->name, "held_box");
   EXPECT_EQ(r.held->half_x, 0.02);
   EXPECT_EQ(r.lighting.tilt_deg, 20.0);
-  EXPECT_EQ(r.mjcf(), s.mjcf());  // the same model
+  EXPECT_EQ(TabletopScene::from_json(j).mjcf(), r.mjcf());  // the same model
   // The keys of the scene files stay as they were: the held box has no pose, tokens their shape and size names.
   EXPECT_EQ(j["held"], (nlohmann::json{{"name", "held_box"}, {"colour", "white"}, {"half_x", 0.02}, {"half_y", 0.03},
                                        {"half_z", 0.03}}));
@@ -143,15 +111,10 @@ TEST(TabletopScene, EveryPartRoundTripsAndUnknownKeysInsideObjectsAreRejected) {
 }
 
 TEST(ViewRandomization, JsonRoundTripsAndNamesBadFields) {
-  ViewRandomization v;
-  v.camera_height_min_m = 0.6;
-  v.camera_height_max_m = 1.0;
-  v.intensity_min = 0.5;
-  v.intensity_max = 1.5;
-  v.tilt_max_deg = 20.0;
+  const auto v = test::expect_json_round_trip<ViewRandomization>({{"camera_height_min_m", 0.6},
+                                                                  {"camera_height_max_m", 1.0}, {"intensity_min", 0.5},
+                                                                  {"intensity_max", 1.5}, {"tilt_max_deg", 20.0}});
   const ViewRandomization r = ViewRandomization::from_json(v.to_json());
-  EXPECT_EQ(r.to_json(), v.to_json());
-  EXPECT_EQ(r.tilt_max_deg, 20.0);
   EXPECT_EQ(randomize_view({}, 3, r).to_json(), randomize_view({}, 3, v).to_json());
   RIS_EXPECT_THROW_MSG(ViewRandomization::from_json({{"tilt_max_deg", true}}), InputError, "view.tilt_max_deg",
                        "a number", "true");

@@ -284,47 +284,18 @@ namespace ris::sim {
 namespace {
 
 TEST(SimParams, ControlTouchPointDrawAndSheetRoundTripThroughJson) {
-  ControlParams c;
-  c.max_velocity_rad_s = 2.0;
-  c.max_acceleration_rad_s2 = 6.0;
-  c.settle_tolerance_rad = 2e-3;
-  c.settle_timeout_s = 3.0;
-  c.ik.restarts = 7;
-  const ControlParams c2 = ControlParams::from_json(c.to_json());
-  EXPECT_EQ(c2.to_json(), c.to_json());
-  EXPECT_EQ(c2.ik.restarts, 7);
-  EXPECT_EQ(c2.settle_timeout_s, 3.0);
-
-  TouchParams t;
-  t.approach_height_m = 0.08;
-  t.overshoot_m = 0.02;
-  t.descent_speed_m_s = 0.05;
-  t.step_m = 0.004;
-  t.retract = false;
-  const TouchParams t2 = TouchParams::from_json(t.to_json());
-  EXPECT_EQ(t2.to_json(), t.to_json());
-  EXPECT_FALSE(t2.retract);
-  EXPECT_EQ(t2.step_m, 0.004);
-
-  PointParams pt;
-  pt.standoff_m = 0.2;
-  const PointParams pt2 = PointParams::from_json(pt.to_json());
-  EXPECT_EQ(pt2.to_json(), pt.to_json());
-  EXPECT_EQ(pt2.standoff_m, 0.2);
-
-  DrawingSheet sheet{0.05, -0.1, 0.3, 0.25};
-  const DrawingSheet sheet2 = DrawingSheet::from_json(sheet.to_json());
-  EXPECT_EQ(sheet2.to_json(), sheet.to_json());
-  EXPECT_EQ(sheet2.to_world({0.1, 0.1}), sheet.to_world({0.1, 0.1}));
-
-  DrawParams d;
-  d.pen_up_m = 0.03;
-  d.press_m = 0.002;
-  d.speed_m_s = 0.05;
-  d.step_m = 0.001;
-  const DrawParams d2 = DrawParams::from_json(d.to_json());
-  EXPECT_EQ(d2.to_json(), d.to_json());
-  EXPECT_EQ(d2.press_m, 0.002);
+  const auto c = test::expect_json_round_trip<ControlParams>(
+      {{"max_velocity_rad_s", 2.0}, {"max_acceleration_rad_s2", 6.0}, {"settle_tolerance_rad", 2e-3},
+       {"settle_timeout_s", 3.0}, {"ik", nlohmann::json::object({{"restarts", 7}})}});
+  EXPECT_EQ(c.ik.restarts, 7);
+  test::expect_json_round_trip<TouchParams>({{"approach_height_m", 0.08}, {"overshoot_m", 0.02},
+                                             {"descent_speed_m_s", 0.05}, {"step_m", 0.004}, {"retract", false}});
+  test::expect_json_round_trip<PointParams>(nlohmann::json::object({{"standoff_m", 0.2}}));
+  const auto sheet = test::expect_json_round_trip<DrawingSheet>({{"centre_x", 0.05}, {"centre_y", -0.1},
+                                                                 {"width_m", 0.3}, {"height_m", 0.25}});
+  EXPECT_EQ(DrawingSheet::from_json(sheet.to_json()).to_world({0.1, 0.1}), sheet.to_world({0.1, 0.1}));
+  test::expect_json_round_trip<DrawParams>({{"pen_up_m", 0.03}, {"press_m", 0.002}, {"speed_m_s", 0.05},
+                                            {"step_m", 0.001}});
 
   // A wrong type and an unknown key name their path, also in the nested IK parameters; validate() runs.
   RIS_EXPECT_THROW_MSG(ControlParams::from_json({{"ik", {{"max_iterations", "many"}}}}), InputError,

@@ -24,17 +24,10 @@ namespace ris::speech {
 namespace {
 
 TEST(AudioCheckParams, JsonRoundTripsAndChecksAlike) {
-  AudioCheckParams p;
-  p.min_rms = 50.0;
-  p.max_clipped_fraction = 0.05;
-  p.min_rate = 11025;
-  p.max_rate = 44100;
-  p.min_seconds = 0.5;
-  p.max_seconds = 12.0;
+  const auto p = test::expect_json_round_trip<AudioCheckParams>({{"min_rms", 50.0}, {"max_clipped_fraction", 0.05},
+                                                                 {"min_rate", 11025}, {"max_rate", 44100},
+                                                                 {"min_seconds", 0.5}, {"max_seconds", 12.0}});
   const AudioCheckParams q = AudioCheckParams::from_json(p.to_json());
-  EXPECT_EQ(q.to_json(), p.to_json());
-  EXPECT_EQ(q.min_rate, 11025);
-  EXPECT_EQ(q.max_seconds, 12.0);
   Audio quiet;
   quiet.sample_rate = 16000;
   for (int k = 0; k < 16000; ++k) quiet.samples.push_back(std::int16_t(80 * std::sin(0.05 * k)));

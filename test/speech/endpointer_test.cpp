@@ -24,18 +24,10 @@ namespace ris::speech {
 namespace {
 
 TEST(EndpointParams, JsonRoundTripsAndCutsAlike) {
-  EndpointParams p;
-  p.frame_s = 0.01;
-  p.speech_above_floor_db = 10;
-  p.min_level_dbfs = -45;
-  p.min_speech_s = 0.1;
-  p.trailing_silence_s = 0.3;
-  p.pre_roll_s = 0.1;
-  p.max_utterance_s = 0.5;
+  const auto p = test::expect_json_round_trip<EndpointParams>(
+      {{"frame_s", 0.01}, {"speech_above_floor_db", 10.0}, {"min_level_dbfs", -45.0}, {"min_speech_s", 0.1},
+       {"trailing_silence_s", 0.3}, {"pre_roll_s", 0.1}, {"max_utterance_s", 0.5}});
   const EndpointParams q = EndpointParams::from_json(p.to_json());
-  EXPECT_EQ(q.to_json(), p.to_json());
-  EXPECT_EQ(q.frame_s, 0.01);
-  EXPECT_EQ(q.max_utterance_s, 0.5);
   // Silence, a 1.2 s tone, silence: both endpointers cut it into the same pieces.
   std::vector<std::int16_t> stream(8000, 0);
   for (int k = 0; k < 19200; ++k) stream.push_back(std::int16_t(8000 * std::sin(2 * M_PI * 300 * k / 16000.0)));

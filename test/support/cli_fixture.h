@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <initializer_list>
 #include <string>
 
 namespace ris::test {
@@ -39,6 +40,15 @@ class Cli : public ::testing::Test {
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
   }
   std::string db() const { return " --db " + db_; }
+  /// Runs `args`: success when ris exits with `code` and its output holds every one of `parts`.
+  ::testing::AssertionResult fails(const std::string& args, int code, std::initializer_list<std::string> parts) const {
+    const Result r = ris(args);
+    if (r.code != code) return ::testing::AssertionFailure() << "ris " << args << ": exit " << r.code << ", expected " << code << "\n" << r.out;
+    for (const std::string& part : parts)
+      if (r.out.find(part) == std::string::npos)
+        return ::testing::AssertionFailure() << "ris " << args << ": the output lacks '" << part << "'\n" << r.out;
+    return ::testing::AssertionSuccess();
+  }
 
   std::filesystem::path dir_;
   std::string db_;

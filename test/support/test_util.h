@@ -19,6 +19,8 @@
 #include <typeinfo>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "ris/grounding/semantic_point_cloud.h"
 
 namespace ris::test {
@@ -152,6 +154,42 @@ inline grounding::SemanticPointCloud random_cloud(std::uint64_t seed, int words,
     cloud.push(names, f, {"test", "2026-01-01T00:00:00.000Z", ""});
   }
   return cloud;
+}
+
+/// Default parameters with `set` applied: e.g. with<GaParams>([](auto& p) { p.tournament = 2; }).
+template <class Params, class Set>
+Params with(Set&& set) {
+  Params p;
+  set(p);
+  return p;
+}
+
+/// Every value of `part` stands in `whole` (objects field by field, recursively; other values by equality).
+inline ::testing::AssertionResult json_contains(const nlohmann::json& whole, const nlohmann::json& part,
+                                                const std::string& path = "") {
+  if (part.is_object() && whole.is_object()) {
+    for (const auto& [key, value] : part.items()) {
+      const std::string at = path.empty() ? key : path + "." + key;
+      if (!whole.contains(key)) return ::testing::AssertionFailure() << at << " is missing";
+      if (auto r = json_contains(whole[key], value, at); !r) return r;
+    }
+    return ::testing::AssertionSuccess();
+  }
+  if (whole == part) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << (path.empty() ? "the value" : path) << " is " << whole.dump() << ", expected "
+                                       << part.dump();
+}
+
+/// Parameters read from `given` (fields it does not name keep their defaults, and validate() runs): writing
+/// them gives back every given value, and reading what they write gives the same parameters. Returns them for
+/// further checks.
+template <class Params>
+Params expect_json_round_trip(const nlohmann::json& given) {
+  const Params p = Params::from_json(given);
+  const nlohmann::json written = p.to_json();
+  EXPECT_TRUE(json_contains(written, given));
+  EXPECT_EQ(Params::from_json(written).to_json(), written);
+  return p;
 }
 
 }  // namespace ris::test

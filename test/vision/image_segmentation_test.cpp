@@ -449,19 +449,16 @@ TEST(SegmentationParams, ValidateNamesTheBadField) {
 }
 
 TEST(SegmentationParams, JsonRoundTripsAndRejectsUnknownFields) {
-  SegmentationParams p;
-  p.method = SegmentationMethod::hsv_hue;
-  p.rgb = {Channel::red, Channel::blue, 10, 200, Band::reject};
-  p.hsv = {340, 20, Band::reject, 50, 30};
-  p.canny = {20, 90, 5, 0.0};
-  p.morphology = Morphology::opening;
-  p.kernel_percent = 2.5;
-  p.min_area_px = 12;
-  p.max_objects = 4;
-  p.hue_statistics = HueStatistics::linear;
-  const SegmentationParams q = SegmentationParams::from_json(p.to_json());
-  EXPECT_EQ(q.to_json(), p.to_json());
+  const auto q = test::expect_json_round_trip<SegmentationParams>(
+      {{"method", "hsv"},
+       {"rgb", {{"plus", "red"}, {"minus", "blue"}, {"lo", 10}, {"hi", 200}, {"band", "reject"}}},
+       {"hsv", {{"lo_deg", 340}, {"hi_deg", 20}, {"band", "reject"}, {"min_saturation", 50}, {"min_value", 30}}},
+       {"canny", {{"low_threshold", 20}, {"high_threshold", 90}, {"aperture", 5}, {"blur_sigma_px", 0.0}}},
+       {"morphology", "opening"}, {"kernel_percent", 2.5}, {"min_area_px", 12}, {"max_objects", 4},
+       {"hue_statistics", "linear"}});
+  EXPECT_EQ(q.method, SegmentationMethod::hsv_hue);
   EXPECT_EQ(q.rgb.plus, Channel::red);
+  EXPECT_EQ(q.hue_statistics, HueStatistics::linear);
   EXPECT_EQ(q.max_objects, 4u);
   // Fields left out keep their defaults.
   EXPECT_EQ(SegmentationParams::from_json({{"method", "canny"}}).to_json()["rgb"], SegmentationParams{}.to_json()["rgb"]);
