@@ -92,26 +92,13 @@ void register_action_commands(CLI::App& app) {
   teach->add_option("--features", t->features, "Feature names of a new library (default x,y,z[,red])")->delimiter(',');
   add_demo_options(teach, t->demonstrate, &t->count, t->seed, t->sensor);
   teach->callback([t, teach] {
-    const bool exists = std::filesystem::exists(t->library);
-    ex::ActionLibrary lib;
-    if (exists) {
-      lib = ex::ActionLibrary::load(t->library);
-      if (!t->features.empty() && t->features != lib.features())
-        throw InputError(fmt::format("ris action teach: --features {} differs from the library's {}", fmt::join(t->features, ","),
-                                     fmt::join(lib.features(), ",")));
-    }
-    // How the repetitions were measured: the library keeps one way, so execution measures the same point.
-    const std::string sensor = t->demonstrate.empty() ? "" : t->sensor;
     if (t->demonstrate.empty() && teach->count("--sensor"))
       throw InputError("ris action teach: --sensor applies to --demonstrate");
-    if (exists) lib.check_sensor(sensor, t->library);
-    const bool color = exists ? lib.has_color() : (t->features.empty() ? t->files.empty() : t->features.size() == 4);
-    const auto reps = repetitions(t->files, t->demonstrate, t->count, t->seed, t->sensor, color);
-    if (!exists)
-      lib = ex::ActionLibrary(t->features.empty() ? ex::ActionLibrary::default_features(reps.front().features()) : t->features,
-                              sensor);
-    lib.teach(t->name, reps);
-    lib.save(t->library);
+    // How the repetitions were measured: the library keeps one way, so execution measures the same point.
+    ex::LibraryFile file(t->library, t->features, t->demonstrate.empty() ? "" : t->sensor);
+    const auto reps = repetitions(t->files, t->demonstrate, t->count, t->seed, t->sensor,
+                                  file.wants_color(!t->demonstrate.empty()));
+    const ex::ActionLibrary& lib = file.teach(t->name, reps);
     const auto& g = lib.get(t->name);
     std::cout << fmt::format("'{}' taught from {} repetitions ({:.1f} s on average, {} intervals) into {} ({} actions: {})\n",
                              t->name, reps.size(), g.mean_duration_s(), g.centres().size(), t->library, lib.size(),

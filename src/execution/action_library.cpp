@@ -126,4 +126,32 @@ ActionLibrary ActionLibrary::load(const std::filesystem::path& path) {
   }
 }
 
+LibraryFile::LibraryFile(std::filesystem::path path, std::vector<std::string> features, std::string sensor)
+    : path_(std::move(path)), features_(std::move(features)), sensor_(std::move(sensor)),
+      exists_(std::filesystem::exists(path_)) {
+  if (!exists_) return;
+  library_ = ActionLibrary::load(path_);
+  if (!features_.empty() && features_ != library_.features())
+    throw InputError(fmt::format("action library '{}': features {} differ from the library's {}", path_.string(),
+                                 fmt::join(features_, ","), fmt::join(library_.features(), ",")));
+  library_.check_sensor(sensor_, path_.string());
+}
+
+bool LibraryFile::wants_color(bool demonstrated) const {
+  if (exists_) return library_.has_color();
+  return features_.empty() ? demonstrated : features_.size() == 4;
+}
+
+const ActionLibrary& LibraryFile::teach(const std::string& name, const std::vector<FeatureTrajectory>& repetitions) {
+  if (!exists_) {
+    if (repetitions.empty()) throw InputError(fmt::format("action library '{}': no repetitions to teach '{}' from", path_.string(), name));
+    library_ = ActionLibrary(features_.empty() ? ActionLibrary::default_features(repetitions.front().features()) : features_,
+                             sensor_);
+  }
+  library_.teach(name, repetitions);
+  library_.save(path_);
+  exists_ = true;
+  return library_;
+}
+
 }  // namespace ris::execution

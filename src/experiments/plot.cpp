@@ -45,7 +45,11 @@ cv::Mat line_plot(const std::vector<Series>& series, const PlotLabels& labels, i
   const cv::Scalar grey(200, 200, 200), black(0, 0, 0);
   for (const auto& [lo, hi, horizontal] : {std::tuple{x0, x1, false}, std::tuple{y0, y1, true}}) {
     const double step = tick_step(hi - lo);
-    for (double v = std::ceil(lo / step) * step; v <= hi + 1e-12; v += step) {
+    // Counted, not accumulated: far from 0 (1e17 with a range of 10) v + step == v.
+    const double first = std::ceil(lo / step);
+    for (int k = 0; k <= 12; ++k) {
+      const double v = (first + k) * step;
+      if (v > hi + 1e-12) break;
       const std::string text = fmt::format("{:.4g}", std::abs(v) < 1e-12 * step ? 0.0 : v);
       if (horizontal) {
         const int y = int(std::lround(px(x0, v).y));

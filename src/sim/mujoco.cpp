@@ -59,6 +59,7 @@ Model::Model(mjModel* m) : m_(m, mj_deleteModel) {
 
 Model Model::from_xml(const std::string& xml) {
   install_handlers();
+  if (xml.find_first_not_of(" \t\r\n") == std::string::npos) throw InputError("MJCF: the model text is empty");
   // MuJoCo 2.2 compiles from a (virtual) file: put the text in a VFS.
   mjVFS vfs;
   mj_defaultVFS(&vfs);

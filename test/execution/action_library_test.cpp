@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <random>
 
@@ -80,6 +81,37 @@ TEST(ActionLibrary, RecognizesByEffectsAndSurvivesSaveAndLoad) {
   std::ofstream(dir / "bad.json") << "{not json";
   RIS_EXPECT_THROW_MSG(ActionLibrary::load(dir / "bad.json"), InputError, "bad.json");
   RIS_EXPECT_THROW_MSG(ActionLibrary::load(dir / "missing.json"), InputError, "missing.json");
+}
+
+TEST(ActionLibraryFile, ANewFileTakesTheRepetitionsFeaturesAndAnExistingOneKeepsItsOwn) {
+  const test::TempDir dir;
+  const auto path = dir / "actions.json";
+  std::mt19937_64 rng(3);
+  std::vector<FeatureTrajectory> reps;
+  for (int k = 0; k < 3; ++k) reps.push_back(circle(4.0, 10.0, 0.1, 1, 0.002, rng));
+  {
+    LibraryFile file(path, {}, "");
+    EXPECT_FALSE(file.exists());
+    EXPECT_TRUE(file.wants_color(true)) << "demonstrated into default features: with the colour";
+    EXPECT_FALSE(file.wants_color(false)) << "files bring their own features";
+    RIS_EXPECT_THROW_MSG(file.teach("circle", {}), InputError, "no repetitions", "circle");
+    EXPECT_FALSE(std::filesystem::exists(path));
+    const ActionLibrary& lib = file.teach("circle", reps);
+    EXPECT_EQ(lib.features(), (std::vector<std::string>{"x", "y", "z"}));
+    EXPECT_TRUE(file.exists());
+  }
+  EXPECT_EQ(LibraryFile(dir / "new.json", {"x", "y", "z", "red"}, "").wants_color(false), true);
+  EXPECT_EQ(LibraryFile(dir / "new.json", {"x", "y", "z"}, "").wants_color(true), false);
+  // The file as saved: another action joins it, on its features; other features or another sensor are refused.
+  LibraryFile again(path, {}, "");
+  ASSERT_TRUE(again.exists());
+  EXPECT_FALSE(again.wants_color(true));
+  EXPECT_EQ(again.teach("loop", reps).names(), (std::vector<std::string>{"circle", "loop"}));
+  EXPECT_EQ(ActionLibrary::load(path).names(), (std::vector<std::string>{"circle", "loop"}));
+  RIS_EXPECT_THROW_MSG(LibraryFile(path, {"x", "y"}, ""), InputError, "features x,y differ", "x,y,z");
+  const auto measured = dir / "measured.json";
+  LibraryFile(measured, {}, "ground-truth").teach("circle", reps);
+  RIS_EXPECT_THROW_MSG(LibraryFile(measured, {}, "camera"), InputError, "with the camera");
 }
 
 }  // namespace

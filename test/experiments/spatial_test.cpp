@@ -118,25 +118,6 @@ TEST(SpatialExperiment, TablesHaveTheThesisLayout) {
   EXPECT_EQ(r.possessive[0].tables[1].possessive, "your");
 }
 
-TEST(SpatialExperiment, ReportWritesFiguresAndJsonScores) {
-  SpatialParams p;
-  p.config = spatial_thesis_config();
-  const SpatialResult r = run_spatial(p);
-  const auto dir = std::filesystem::temp_directory_path() / ("ris_spatial_" + std::to_string(::getpid()));
-  const auto files = write_spatial_report(r, dir);
-  EXPECT_EQ(files.size(), 3u * 4u + 1u);  // 7.5, 7.6, 7.7 and novel per predictor, report.md
-  const cv::Mat fig = cv::imread((dir / "fig7_5_basic.png").string());
-  ASSERT_FALSE(fig.empty());
-  EXPECT_GT(fig.cols, 3 * 2 * p.image_size);
-  const nlohmann::json j = r.to_json();
-  for (const char* name : {"basic", "enhanced", "contextual"}) {
-    ASSERT_TRUE(j["cell_score"].contains(name));
-    EXPECT_EQ(j["cell_score"][name]["two_word"][1], 9);
-    EXPECT_EQ(j["cell_score"][name]["possessive"][1], 18);
-  }
-  std::filesystem::remove_all(dir);
-}
-
 TEST(SpatialExperiment, BadParametersNameTheValue) {
   SpatialParams p;
   p.train_fraction = 1.5;

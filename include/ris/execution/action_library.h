@@ -75,4 +75,29 @@ class ActionLibrary {
   std::vector<std::pair<std::string, Generalization>> actions_;
 };
 
+/// Teaching into a library file: the library at `path`, or a new one there, and how its repetitions must be
+/// measured. The file keeps one set of features and one way of measuring.
+class LibraryFile {
+ public:
+  /// Loads the library at `path` when the file exists. `features` (when not empty) must be its features, and
+  /// repetitions measured with `sensor` ("" for files) must be allowed to join it (check_sensor); InputError
+  /// naming both otherwise. A new library gets `features`, or the default features of its first repetitions.
+  LibraryFile(std::filesystem::path path, std::vector<std::string> features, std::string sensor);
+  bool exists() const { return exists_; }
+  /// Whether demonstrations for it carry the colour feature: the library's choice, or for a new one four named
+  /// features, or, with default features, when the repetitions are demonstrated rather than read from files.
+  bool wants_color(bool demonstrated) const;
+  /// Teaches `name` from `repetitions` and saves the file (atomically, as ActionLibrary::save). Returns the
+  /// library as saved.
+  const ActionLibrary& teach(const std::string& name, const std::vector<FeatureTrajectory>& repetitions);
+  const ActionLibrary& library() const { return library_; }
+
+ private:
+  std::filesystem::path path_;
+  std::vector<std::string> features_;
+  std::string sensor_;
+  bool exists_ = false;
+  ActionLibrary library_;
+};
+
 }  // namespace ris::execution
