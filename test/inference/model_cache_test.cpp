@@ -17,7 +17,6 @@
 namespace ris::inference {
 namespace {
 
-using features::FeatureDef;
 using features::FeatureSchema;
 using grounding::SemanticPointCloud;
 using grounding::WordId;
@@ -121,7 +120,8 @@ TEST(ModelCache, ANewSchemaRenormalizesEveryModel) {
   const Eigen::VectorXd mean_before = cache.moments(cloud, n).mean;
   const Eigen::VectorXd prior_before = cache.prior_variance(cloud);
   // The same dimension, other ranges: [0, 2] and [0, 10] make every normalized value smaller.
-  cloud.set_schema(FeatureSchema({FeatureDef{"f0", "", 0.0, 2.0, false}, FeatureDef{"f1", "", 0.0, 10.0, false}}));
+  cloud.set_schema(
+      FeatureSchema({features::FeatureDef{"f0", "", 0.0, 2.0, false}, features::FeatureDef{"f1", "", 0.0, 10.0, false}}));
   const PointStats& after = cache.moments(cloud, n);
   EXPECT_NEAR(after.mean[0], mean_before[0] / 2.0, 1e-12);
   EXPECT_NEAR(after.mean[1], mean_before[1] / 10.0, 1e-12);
