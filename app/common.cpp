@@ -1,6 +1,9 @@
 #include "common.h"
 
+#include <charconv>
 #include <cstdlib>
+#include <string_view>
+#include <system_error>
 #include <fmt/format.h>
 #include <optional>
 #include <fstream>
@@ -36,6 +39,27 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text) {
     start = end + 1;
   }
   return seeds;
+}
+
+std::vector<double> parse_number_list(const std::string& text, const std::string& flag) {
+  std::vector<double> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t end = std::min(text.find(',', start), text.size());
+    std::string_view item(text.data() + start, end - start);
+    while (!item.empty() && (item.front() == ' ' || item.front() == '\t')) item.remove_prefix(1);
+    while (!item.empty() && (item.back() == ' ' || item.back() == '\t')) item.remove_suffix(1);
+    if (!item.empty() && item.front() == '+') item.remove_prefix(1);
+    double x = 0.0;
+    const auto [at, ec] = std::from_chars(item.data(), item.data() + item.size(), x);
+    if (item.empty())
+      throw InputError(fmt::format("{} '{}': value {} is empty", flag, text, out.size()));
+    if (ec != std::errc() || at != item.data() + item.size())
+      throw InputError(fmt::format("{} '{}': value {} '{}' is not a decimal number", flag, text, out.size(), item));
+    out.push_back(x);
+    start = end + 1;
+  }
+  return out;
 }
 
 std::string default_db_path() {

@@ -37,6 +37,11 @@ std::unique_ptr<inference::Predictor> make_predictor(const PredictArgs& args);
 void require_png(const std::string& path, const std::string& flag);
 
 
+/// The comma-separated decimal numbers of a flag's value, strictly: no empty item ("1,,2"), no hexadecimal or
+/// other trailing characters ("0x10", "1e"); nan and inf pass (the store names them). Throws InputError naming the
+/// flag, the item and its position.
+std::vector<double> parse_number_list(const std::string& text, const std::string& flag);
+
 /// A non-negative integer, or nullopt for anything else.
 std::optional<std::uint64_t> whole_number(const std::string& text);
 /// "A-B" or "A,B,C"; throws InputError naming the text otherwise.

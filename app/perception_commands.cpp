@@ -21,7 +21,7 @@ namespace {
 struct TeachArgs {
   StoreArgs store;
   std::vector<std::string> words;
-  std::vector<double> features;
+  std::string features_text;  // -f, parsed strictly
   std::string source = "cli";
   std::string image_path;
   bool allow_growth = false;
@@ -49,8 +49,7 @@ void register_perception_commands(CLI::App& app) {
   CLI::App* teach = app.add_subcommand("teach", "Ground words on an object's features: one push of the Semantic Point Cloud");
   add_db_option(*teach, teach_args->store);
   teach->add_option("words", teach_args->words, "Descriptive words, e.g. red large square")->required();
-  teach->add_option("-f,--features", teach_args->features, "Feature values in schema order, comma separated")
-      ->delimiter(',');
+  teach->add_option("-f,--features", teach_args->features_text, "Feature values in schema order, comma separated");
   teach->add_option("--image", teach_args->image,
                     "Measure the features on this image instead: the object at the centre of the gaze is grounded");
   teach->add_option("--feature-names", teach_args->feature_names,
@@ -63,7 +62,9 @@ void register_perception_commands(CLI::App& app) {
   add_vision_options(*teach, teach_args->vision);
   teach->callback([teach_args] {
     const TeachArgs& a = *teach_args;
-    if (a.image.empty() == a.features.empty())
+    const std::vector<double> values = a.features_text.empty() ? std::vector<double>{}
+                                                              : parse_number_list(a.features_text, "--features");
+    if (a.image.empty() == values.empty())
       throw InputError("ris teach: give the features either with --features or with --image, exactly one of them");
     if (a.image.empty()) {
       const std::string flag = !a.feature_names.empty() ? "--feature-names" : first_image_option(a.vision);
@@ -101,7 +102,7 @@ void register_perception_commands(CLI::App& app) {
                                seg->objects.size(), obj.pixel.x(), obj.pixel.y(),
                                obj.touches_border ? "; it touches the image border, so it may be cut off" : "");
     } else {
-      f = Eigen::Map<const Eigen::VectorXd>(a.features.data(), static_cast<Eigen::Index>(a.features.size()));
+      f = Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
     }
     const std::int64_t id = store.push(a.words, f, provenance, {a.allow_growth});
     std::cout << fmt::format("push {}: {} point(s) in a {}-dimensional Feature Space ({})\n", id, a.words.size(),

@@ -147,7 +147,19 @@ void register_vision_commands(CLI::App& app) {
     vision::Frame frame;
     vision::ImageSegmentation seg;
     std::size_t n = 0;
-    while ((a.max_frames == 0 || n < a.max_frames) && source->next(frame)) {
+    std::vector<std::string> unreadable;  // frames that could not be read: said, passed, and counted at the end
+    const auto next = [&] {
+      while (true) {
+        try {
+          return source->next(frame);
+        } catch (const InputError& e) {
+          if (source->live()) throw;
+          std::cerr << "ris see: " << e.what() << "; going on with the next frame\n";
+          unreadable.push_back(e.what());
+        }
+      }
+    };
+    while ((a.max_frames == 0 || n < a.max_frames) && next()) {
       geometry.apply(frame);
       segmenter.segment(frame, seg);
       if (a.json) {
@@ -166,6 +178,9 @@ void register_vision_commands(CLI::App& app) {
       }
       ++n;
     }
+    if (!unreadable.empty())
+      throw InputError(fmt::format("ris see: {} of {} frames could not be read (the first: {})", unreadable.size(),
+                                   n + unreadable.size(), unreadable.front()));
     if (n == 0) throw InputError("ris see: the source delivered no frame: " + source->describe());
   });
 }

@@ -5,6 +5,11 @@ function(ris_add_bench name source)
   add_executable(bench_${name} ${source})
   target_include_directories(bench_${name} PRIVATE ${PROJECT_SOURCE_DIR}/test)
   target_link_libraries(bench_${name} PRIVATE ${ARGN} benchmark::benchmark ris_warnings)
+  # A smoke run of every benchmark in the suite (label bench): one short round each, so that a benchmark that
+  # breaks fails the tests. The figures come from full runs (see the README), not from this.
+  add_test(NAME bench.${name} COMMAND bench_${name} --benchmark_min_time=0.001 --benchmark_format=json
+                                      --benchmark_out=${CMAKE_CURRENT_BINARY_DIR}/bench_${name}_smoke.json)
+  set_tests_properties(bench.${name} PROPERTIES LABELS bench TIMEOUT 600)
 endfunction()
 
 ris_add_bench(inference inference_bench.cpp ris::inference)

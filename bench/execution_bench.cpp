@@ -48,8 +48,8 @@ struct Waxing {
   ex::Generalization action = ex::generalize(ex::demonstrate("wax", 10, ex::DemoParams{}));  // as the experiment
   ex::ExecuteResult seeded = [this] {
     ex::ExecuteParams p;
-    p.max_evaluations = 20;
     p.population = 20;
+    p.max_evaluations = 2 * p.population + 1;  // the fewest execute_action takes: one generation past the first
     p.threads = 1;
     return ex::execute_action(action, ex::demonstration_box(), p);
   }();

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "ris/core/error.h"
+#include "ris/core/text.h"
 
 namespace ris::grounding {
 
@@ -49,31 +50,22 @@ std::uint64_t SemanticPointCloud::InstanceId::next() {
 
 SemanticPointCloud::SemanticPointCloud(features::FeatureSchema schema) : schema_(std::move(schema)) {}
 
-namespace {
-
-// Length of the UTF-8 sequence starting at s[i], or 0 when it is not valid UTF-8.
-std::size_t utf8_length(const std::string& s, std::size_t i) {
-  const auto c = static_cast<unsigned char>(s[i]);
-  std::size_t len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
-  if (len == 0 || i + len > s.size()) return 0;
-  for (std::size_t k = 1; k < len; ++k) {
-    if ((static_cast<unsigned char>(s[i + k]) >> 6) != 0x2) return 0;
-  }
-  return len;
-}
-
-}  // namespace
-
 std::string SemanticPointCloud::canonical_word(const std::string& word) {
   if (word.empty()) throw InputError("a word is empty");
+  if (word.size() > kMaxWordBytes)
+    throw InputError(fmt::format("word '{}' is longer than {} bytes", printable(word, 40), kMaxWordBytes));
   std::string out;
   out.reserve(word.size());
+  char32_t cp = 0;
   for (std::size_t i = 0; i < word.size();) {
-    const std::size_t len = utf8_length(word, i);
-    if (len == 0) throw InputError(fmt::format("word '{}' is not valid UTF-8 (byte {})", word, i));
+    const std::size_t len = utf8_sequence(word, i, cp);
+    if (len == 0)
+      throw InputError(fmt::format("word '{}' is not valid UTF-8 (byte {}: overlong forms, surrogates, code points "
+                                   "above U+10FFFF and truncated sequences are refused)",
+                                   printable(word), i));
     const auto c = static_cast<unsigned char>(word[i]);
     if (len == 1 && (std::isspace(c) || std::iscntrl(c))) {
-      throw InputError("word '" + word + "' contains whitespace or a control character");
+      throw InputError("word '" + printable(word) + "' contains whitespace or a control character");
     }
     // ASCII letters are lower-cased; other characters are kept as they are.
     if (len == 1) {
@@ -89,7 +81,10 @@ std::string SemanticPointCloud::canonical_word(const std::string& word) {
 void SemanticPointCloud::check(const std::vector<std::string>& words, const Eigen::Ref<const Eigen::VectorXd>& f,
                                const PushOptions& options) const {
   if (words.empty()) throw InputError("a push needs at least one word");
-  for (const std::string& w : words) canonical_word(w);
+  for (const std::string& w : words) {
+    if (!options.stored) canonical_word(w);
+    else if (w.empty()) throw InputError("a word is empty");
+  }
   const auto len = static_cast<std::size_t>(f.size());
   if (len == 0) throw InputError("a push needs at least one feature");
   for (std::size_t i = 0; i < len; ++i) {
@@ -140,14 +135,13 @@ void SemanticPointCloud::restore(Push push, const PushOptions& options) {
 }
 
 void SemanticPointCloud::append(Push push, const PushOptions& options) {
-  (void)options;
   const auto len = static_cast<std::size_t>(push.features.size());
   const bool grows = len > schema_.size();
   if (grows) schema_ = schema_.extended(len);
   const auto push_index = static_cast<std::uint32_t>(pushes_.size());
   std::vector<WordId> ids;
   for (std::string& w : push.words) {
-    w = canonical_word(w);
+    if (!options.stored) w = canonical_word(w);  // a stored word is kept as it was taught
     auto [it, inserted] = word_index_.try_emplace(w, static_cast<WordId>(words_.size()));
     if (inserted) words_.push_back(WordEntry{w, {}, 0});
     WordEntry& entry = words_[it->second];

@@ -26,7 +26,7 @@ namespace fs = std::filesystem;
 using Connection = std::unique_ptr<sqlite3, detail::SqliteCloser>;
 
 // Pushes are restored exactly as they were accepted, including those that grew the Feature Space.
-constexpr PushOptions kRestoreOptions{.allow_growth = true};
+constexpr PushOptions kRestoreOptions{.allow_growth = true, .stored = true};
 
 constexpr const char* kCreateTables = R"sql(
 CREATE TABLE feature_defs(

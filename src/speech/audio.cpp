@@ -47,6 +47,8 @@ Audio read_wav(const std::filesystem::path& path) {
       channels = u16(body + 2);
       rate = int(u32(body + 4));
       bits = u16(body + 14);
+      // WAVE_FORMAT_EXTENSIBLE: the sub-format GUID begins with the format code.
+      if (format == 0xFFFE && size >= 40) format = u16(body + 24);
     } else if (std::memcmp(data.data() + pos, "data", 4) == 0) {
       pcm = body;
       pcm_bytes = size;
@@ -54,20 +56,51 @@ Audio read_wav(const std::filesystem::path& path) {
     pos += 8 + size + (size & 1);
   }
   if (!channels) throw bad("no format chunk");
-  if (format != 1) throw bad(fmt::format("format {} is not PCM (compressed audio is not supported)", format));
+  constexpr int kPcm = 1, kFloat = 3;
+  if (format != kPcm && format != kFloat) {
+    const char* name = format == 2      ? "Microsoft ADPCM"
+                       : format == 6    ? "A-law"
+                       : format == 7    ? "mu-law"
+                       : format == 0x11 ? "IMA ADPCM"
+                       : format == 0x55 ? "MP3"
+                       : format == 0xFFFE ? "extensible, without its sub-format"
+                                          : "unknown";
+    throw bad(fmt::format("format {} ({}) is not supported: integer PCM (8, 16, 24 or 32 bits) and IEEE float (32 or "
+                          "64 bits) are",
+                          format, name));
+  }
   if (channels < 1 || channels > 2) throw bad(fmt::format("{} channels; mono or stereo expected", channels));
-  if (bits != 8 && bits != 16) throw bad(fmt::format("{}-bit samples; 8 or 16 expected", bits));
+  const bool integer = format == kPcm;
+  if (integer ? (bits != 8 && bits != 16 && bits != 24 && bits != 32) : (bits != 32 && bits != 64))
+    throw bad(fmt::format("{}-bit {} samples; {} expected", bits, integer ? "PCM" : "float",
+                          integer ? "8, 16, 24 or 32" : "32 or 64"));
   if (!pcm) throw bad("no data chunk");
   Audio a;
   a.sample_rate = rate;
-  const std::size_t frame = std::size_t(channels) * std::size_t(bits / 8), frames = pcm_bytes / frame;
+  const std::size_t bytes = std::size_t(bits / 8), frame = std::size_t(channels) * bytes, frames = pcm_bytes / frame;
+  // One sample as 16-bit: 8 and 16 bits exactly as stored, wider and float ones rounded and clamped.
+  const auto to16 = [](double x) { return int(std::clamp(std::lround(x * 32768.0), -32768L, 32767L)); };
+  const auto sample = [&](const unsigned char* s) -> int {
+    if (integer && bits == 8) return (int(s[0]) - 128) * 256;
+    if (integer && bits == 16) return int(std::int16_t(u16(s)));
+    if (integer && bits == 24) {
+      const std::int32_t v = std::int32_t(std::uint32_t(s[0]) << 8 | std::uint32_t(s[1]) << 16 | std::uint32_t(s[2]) << 24);
+      return to16(double(v >> 8) / 8388608.0);
+    }
+    if (integer) return to16(double(std::int32_t(u32(s))) / 2147483648.0);
+    if (bits == 32) {
+      float f = 0.0f;
+      std::memcpy(&f, s, 4);
+      return std::isfinite(f) ? to16(f) : 0;
+    }
+    double d = 0.0;
+    std::memcpy(&d, s, 8);
+    return std::isfinite(d) ? to16(d) : 0;
+  };
   a.samples.resize(frames);
   for (std::size_t f = 0; f < frames; ++f) {
     int sum = 0;
-    for (int c = 0; c < channels; ++c) {
-      const unsigned char* s = pcm + f * frame + std::size_t(c) * std::size_t(bits / 8);
-      sum += bits == 16 ? int(std::int16_t(u16(s))) : (int(s[0]) - 128) * 256;
-    }
+    for (int c = 0; c < channels; ++c) sum += sample(pcm + f * frame + std::size_t(c) * bytes);
     a.samples[f] = std::int16_t(sum / channels);
   }
   return a;

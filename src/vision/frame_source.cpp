@@ -72,11 +72,12 @@ ImageFileSource::ImageFileSource(std::vector<std::filesystem::path> files) : fil
 
 bool ImageFileSource::next(Frame& out) {
   if (i_ >= files_.size()) return false;
-  const std::filesystem::path& p = files_[i_];
+  const std::size_t index = i_++;  // an unreadable file is passed: the next call reads the one after it
+  const std::filesystem::path& p = files_[index];
   out = Frame{};
   out.bgr = read_image(p.string());
   out.source = p.string();
-  out.index = i_++;
+  out.index = index;
   return true;
 }
 

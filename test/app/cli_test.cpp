@@ -58,6 +58,10 @@ TEST_F(Cli, BadInputGivesClearMessagesAndExitCodes) {
   EXPECT_THAT(r.out, HasSubstr("left"));
   EXPECT_TRUE(fails("teach top -f 1,2,3" + db(), 1, {"3 features but the Feature Space has dimension 2"}));
   EXPECT_TRUE(fails("teach top -f nan,2" + db(), 1, {"feature 0"}));
+  // Feature values are decimal numbers, each one there: no empty item, no hexadecimal.
+  EXPECT_TRUE(fails("teach top -f 1,,2" + db(), 1, {"--features '1,,2'", "value 1 is empty"}));
+  EXPECT_TRUE(fails("teach top -f 0x10,1" + db(), 1, {"value 0 '0x10' is not a decimal number"}));
+  EXPECT_TRUE(fails("teach top -f 1,2," + db(), 1, {"value 2 is empty"}));
   EXPECT_TRUE(fails("predict top --db " + (dir_ / "missing.db").string(), 3, {"missing.db"}));
   EXPECT_FALSE(std::filesystem::exists(dir_ / "missing.db"));
   EXPECT_TRUE(fails("experiment spatial --seeds 3,-5", 1, {"--seeds '3,-5'"}));

@@ -111,6 +111,17 @@ TEST_F(VisionCli, SeeReadsFoldersAndVideosFrameByFrame) {
   lines = json_lines(clip.out);
   ASSERT_EQ(lines.size(), 3u);
   for (int i = 0; i < 3; ++i) EXPECT_EQ(lines[i]["objects"].size(), std::size_t(i + 1)) << i;
+
+  // A corrupt file in the folder is said and passed; the others are still seen, and the run fails at the end.
+  std::ofstream((dir_ / "frames" / "f1b.png").string()) << "not a PNG";
+  const Result broken = ris("see " + (dir_ / "frames").string() + kSeg + " --json");
+  EXPECT_EQ(broken.code, 1) << broken.out;
+  EXPECT_THAT(broken.out, HasSubstr("f1b.png"));
+  EXPECT_THAT(broken.out, HasSubstr("going on with the next frame"));
+  EXPECT_THAT(broken.out, HasSubstr("1 of 5 frames could not be read"));
+  lines = json_lines(broken.out);
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_THAT(lines[2]["source"].get<std::string>(), HasSubstr("f2.png"));
 }
 
 TEST_F(VisionCli, DepthIntrinsicsAndTransformGiveRobotFramePositions) {

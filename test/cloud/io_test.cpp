@@ -173,6 +173,7 @@ TEST(CloudIo, ACloudSpecNamesTheSyntheticTabletopAPcdOrADepthImage) {
   p.seed = 3;
   EXPECT_TRUE(bitwise_equal_cloud(synthetic, make_synthetic_tabletop(p).cloud));
   RIS_EXPECT_THROW_MSG(load_cloud("synthetic:x", intrinsics), InputError, "synthetic:x", "non-negative integer");
+  RIS_EXPECT_THROW_MSG(load_cloud("synthetic:-1", intrinsics), InputError, "synthetic:-1", "non-negative integer");
   RIS_EXPECT_THROW_MSG(load_cloud("synthetic3", intrinsics), InputError, "synthetic or synthetic:SEED");
   TempDir dir;
   save_pcd(dir / "s.pcd", synthetic);

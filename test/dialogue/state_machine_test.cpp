@@ -21,6 +21,10 @@ TEST(Command, ParsesTheTemplatesAndDropsArticlesAndGenericNouns) {
   EXPECT_EQ(c.kind, CommandKind::teach);
   EXPECT_EQ(c.descriptions, (std::vector<Words>{{"small", "black", "circle"}}));
   EXPECT_EQ(parse_command("imagine a blue square").kind, CommandKind::imagine);
+  // Words of any script stay whole.
+  c = parse_command("this is a c\xc3\xadrculo peque\xc3\xb1o verde");
+  EXPECT_EQ(c.kind, CommandKind::teach);
+  EXPECT_EQ(c.descriptions, (std::vector<Words>{{"c\xc3\xadrculo", "peque\xc3\xb1o", "verde"}}));
   EXPECT_EQ(parse_command("yes").kind, CommandKind::yes);
   EXPECT_EQ(parse_command("NO").kind, CommandKind::no);
   for (const char* bad : {"", "touch", "touch red circle", "touch the", "touch a token", "this is", "this is red",

@@ -249,4 +249,40 @@ TEST(SemanticPointCloud, CanonicalWordLowerCasesAndValidates) {
   EXPECT_EQ(SemanticPointCloud::canonical_word("Gr\xc3\xbcn"), "gr\xc3\xbcn");  // UTF-8 kept
   RIS_EXPECT_THROW_MSG(SemanticPointCloud::canonical_word("caf\xe9"), InputError, "not valid UTF-8");
   RIS_EXPECT_THROW_MSG(SemanticPointCloud::canonical_word("\xc3"), InputError, "not valid UTF-8");
+  // Strictly: overlong forms, surrogates and code points above U+10FFFF are not UTF-8; the message shows the
+  // bytes escaped.
+  RIS_EXPECT_THROW_MSG(SemanticPointCloud::canonical_word("a\xc0\xaf"), InputError, "'a\\xC0\\xAF'", "byte 1");
+  RIS_EXPECT_THROW_MSG(SemanticPointCloud::canonical_word("\xe0\x80\xaf"), InputError, "not valid UTF-8");
+  RIS_EXPECT_THROW_MSG(SemanticPointCloud::canonical_word("\xed\xa0\x80"), InputError, "not valid UTF-8");
+  RIS_EXPECT_THROW_MSG(SemanticPointCloud::canonical_word("\xf4\x90\x80\x80"), InputError, "not valid UTF-8");
+  EXPECT_EQ(SemanticPointCloud::canonical_word("c\xc3\xadrculo"), "c\xc3\xadrculo");         // círculo
+  EXPECT_EQ(SemanticPointCloud::canonical_word("\xe8\xb5\xa4"), "\xe8\xb5\xa4");                 // 赤
+  EXPECT_EQ(SemanticPointCloud::canonical_word("\xf0\x9f\x94\xb4"), "\xf0\x9f\x94\xb4");       // U+1F534
+  // A word has at most 256 bytes; the message shows its start, not all of it.
+  const std::string huge(100000, 'x');
+  const std::string message = ris::test::message_of<InputError>([&] { SemanticPointCloud::canonical_word(huge); });
+  EXPECT_NE(message.find("longer than 256 bytes"), std::string::npos) << message;
+  EXPECT_LT(message.size(), 200u);
+  EXPECT_EQ(SemanticPointCloud::canonical_word(std::string(256, 'y')).size(), 256u);
+  SemanticPointCloud cloud;
+  cloud.push({"red"}, vec({1, 2}));
+  const auto unknown = ris::test::message_of<InputError>([&] { cloud.word_id(huge); });
+  EXPECT_LT(unknown.size(), 200u) << "no suggestions run over a 100k-character word";
+}
+
+TEST(SemanticPointCloud, AStoredPushKeepsTheWordsItWasTaughtWith) {
+  // Taught before UTF-8 was checked strictly: read back from the store, it still loads.
+  SemanticPointCloud cloud;
+  ris::grounding::Push p;
+  p.id = 1;
+  p.words = {"a\xc0\xaf", "red"};
+  p.features = vec({1, 2});
+  RIS_EXPECT_THROW_MSG(cloud.restore(p), InputError, "not valid UTF-8");
+  EXPECT_TRUE(cloud.empty());
+  cloud.restore(p, PushOptions{.stored = true});
+  EXPECT_EQ(cloud.pushes()[0].words, (std::vector<std::string>{"a\xc0\xaf", "red"}));
+  EXPECT_EQ(cloud.word_count(), 2u);
+  p.id = 2;
+  p.words = {""};
+  RIS_EXPECT_THROW_MSG(cloud.restore(p, PushOptions{.stored = true}), InputError, "a word is empty");
 }

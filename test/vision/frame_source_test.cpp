@@ -81,6 +81,13 @@ TEST(FrameSource, FoldersListImagesInNameOrderAndExplainProblems) {
   auto again = open_source(dir.path().string());
   for (int i = 0; i < 3; ++i) ASSERT_TRUE(again->next(f));
   RIS_EXPECT_THROW_MSG(again->next(f), InputError, "d.png");
+  EXPECT_FALSE(again->next(f)) << "past the broken file: the end";
+  // The source moves past a broken file, so a caller can go on with the next one.
+  std::ofstream(dir / "0.png") << "broken too";
+  auto going_on = open_source(dir.path().string());
+  RIS_EXPECT_THROW_MSG(going_on->next(f), InputError, "0.png");
+  ASSERT_TRUE(going_on->next(f));
+  EXPECT_EQ(std::filesystem::path(f.source).filename(), "a.jpg");
 }
 
 TEST(FrameSource, VideosAndCamerasExplainWhatIsMissing) {

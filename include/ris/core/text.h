@@ -1,36 +1,32 @@
-// Splitting text into lower-case words, for commands typed or heard.
+// Text of commands typed or heard, and of words: UTF-8 decoded strictly, split into lower-case words, and shown
+// safely in messages.
 #pragma once
 
-#include <cctype>
+#include <cstddef>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace ris {
 
-/// The words of `text`, lower-cased: runs of letters, of the characters in `also`, and (with `digits`) of
-/// digits; everything else separates words.
-inline std::vector<std::string> lowercase_words(const std::string& text, std::string_view also = "'", bool digits = false) {
-  std::vector<std::string> out;
-  std::string w;
-  for (const char ch : text) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (std::isalpha(c) || (digits && std::isdigit(c)) || also.find(ch) != std::string_view::npos) {
-      w += char(std::tolower(c));
-    } else if (!w.empty()) {
-      out.push_back(w);
-      w.clear();
-    }
-  }
-  if (!w.empty()) out.push_back(w);
-  return out;
-}
+/// The length (1 to 4) of the well-formed UTF-8 sequence at text[i], storing its code point in `code_point`;
+/// 0 when the bytes there are not well-formed UTF-8 (RFC 3629: no overlong forms, no surrogates, nothing above
+/// U+10FFFF, no stray continuation bytes, no truncated sequence).
+std::size_t utf8_sequence(std::string_view text, std::size_t i, char32_t& code_point);
+/// Whether all of `text` is well-formed UTF-8; `bad_at` gets the offset of the first byte that is not.
+bool valid_utf8(std::string_view text, std::size_t* bad_at = nullptr);
+
+/// `text` for an error message: at most `max_bytes` of it (cut at a character, then "… (N bytes)"), control
+/// characters and bytes that are not UTF-8 as \xNN.
+std::string printable(std::string_view text, std::size_t max_bytes = 64);
+
+/// The words of `text`, lower-cased (ASCII letters; other letters are kept as they are): runs of letters of any
+/// script, of the characters in `also`, and (with `digits`) of ASCII digits. ASCII punctuation, white space,
+/// Latin-1 and general punctuation (U+00A0–U+00BF, ×, ÷, U+2000–U+206F, U+3000–U+3003) and bytes that are not
+/// UTF-8 separate words.
+std::vector<std::string> lowercase_words(const std::string& text, std::string_view also = "'", bool digits = false);
 
 /// `words` joined by single spaces ("red large circle").
-inline std::string join_words(const std::vector<std::string>& words) {
-  std::string out;
-  for (const auto& w : words) (out += out.empty() ? "" : " ") += w;
-  return out;
-}
+std::string join_words(const std::vector<std::string>& words);
 
 }  // namespace ris

@@ -43,6 +43,9 @@ struct Push {
 
 struct PushOptions {
   bool allow_growth = false;  ///< Accept a push longer than the current dimension n (see the file comment).
+  /// The push was read back from a store: its words were canonical when it was taught, under the rules of that
+  /// time, so only emptiness is checked (a store written before UTF-8 was checked strictly still opens).
+  bool stored = false;
 };
 
 /// Index of a word in the dictionary: dense, in order of first appearance.
@@ -124,8 +127,11 @@ class SemanticPointCloud {
   /// Normalized coordinates of every push (one row per push), imputed the same way with cloud means.
   Eigen::MatrixXd normalized_pushes() const;
 
-  /// Lower-cases a word's ASCII letters; throws InputError if it is empty, not valid UTF-8, or holds whitespace or
-  /// control characters.
+  /// The longest word a cloud keeps [bytes of UTF-8].
+  static constexpr std::size_t kMaxWordBytes = 256;
+  /// Lower-cases a word's ASCII letters; throws InputError if it is empty, longer than kMaxWordBytes, not
+  /// well-formed UTF-8 (strictly: no overlong forms, surrogates or code points above U+10FFFF; no normalization,
+  /// so "é" as one code point and as e + U+0301 are two words), or holds whitespace or control characters.
   static std::string canonical_word(const std::string& word);
 
  private:

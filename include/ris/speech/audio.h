@@ -17,8 +17,10 @@ struct Audio {
   double seconds() const { return sample_rate > 0 ? double(samples.size()) / sample_rate : 0.0; }
 };
 
-/// Reads a PCM WAV file (8- or 16-bit, mono or stereo, which is mixed down). Throws InputError naming the file
-/// when it is missing, not a WAV, compressed, or truncated.
+/// Reads a WAV file: integer PCM of 8, 16, 24 or 32 bits or IEEE float of 32 or 64 bits (also as
+/// WAVE_FORMAT_EXTENSIBLE), mono or stereo (mixed down), as 16-bit samples (wider ones rounded, clamped to full
+/// scale). Throws InputError naming the file when it is missing, not a WAV, truncated, or of another format
+/// (named: ADPCM, A-law, mu-law, MP3, ...).
 Audio read_wav(const std::filesystem::path& path);
 /// Writes 16-bit mono PCM. Throws InputError naming the file on failure.
 void write_wav(const std::filesystem::path& path, const Audio& audio);

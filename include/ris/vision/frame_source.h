@@ -21,6 +21,8 @@ namespace ris::vision {
 class FrameSource {
  public:
   virtual ~FrameSource() = default;
+  /// The next frame into `out`; false at the end. An InputError for a frame that cannot be read (a corrupt
+  /// file) leaves a source that is not live() at the frame after it.
   virtual bool next(Frame& out) = 0;
   /// What the source reads, e.g. "3 image files", "video clip.avi", "camera /dev/video0".
   virtual std::string describe() const = 0;
@@ -30,7 +32,8 @@ class FrameSource {
   virtual bool live() const { return false; }
 };
 
-/// Still images, in the order given. A file that cannot be read is an InputError when its turn comes.
+/// Still images, in the order given. A file that cannot be read is an InputError when its turn comes; the
+/// source has then moved past it, so the caller may go on with the next.
 class ImageFileSource : public FrameSource {
  public:
   explicit ImageFileSource(std::vector<std::filesystem::path> files);
