@@ -11,15 +11,9 @@
 
 #include "ris/core/config.h"
 #include "ris/core/error.h"
+#include "ris/core/text.h"
 
 namespace ris::app {
-
-std::optional<std::uint64_t> whole_number(const std::string& text) {
-  if (text.empty() || text.size() > 18 || !std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; })) {
-    return std::nullopt;
-  }
-  return std::stoull(text);
-}
 
 std::vector<std::uint64_t> parse_seeds(const std::string& text) {
   const InputError bad("--seeds '" + text + "' is not a range A-B (A <= B, at most 100000 seeds) or a list A,B,C of seeds");

@@ -42,8 +42,6 @@ void require_png(const std::string& path, const std::string& flag);
 /// flag, the item and its position.
 std::vector<double> parse_number_list(const std::string& text, const std::string& flag);
 
-/// A non-negative integer, or nullopt for anything else.
-std::optional<std::uint64_t> whole_number(const std::string& text);
 /// "A-B" or "A,B,C"; throws InputError naming the text otherwise.
 std::vector<std::uint64_t> parse_seeds(const std::string& text);
 

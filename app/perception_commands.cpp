@@ -93,9 +93,9 @@ void register_perception_commands(CLI::App& app) {
       // a new store), at this image's size.
       const vision::ImageObject& obj = seg->objects[*seg->gaze];
       const vision::StoredImageFeatures stored =
-          vision::stored_image_features(store.cloud().schema(), obj.features, seg->width, seg->height, a.feature_names);
+          vision::stored_image_features(store.cloud().schema(), seg->width, seg->height, a.feature_names);
       store.ensure_schema(stored.schema);
-      f = stored.values;
+      f = stored.values(obj.features);
       provenance.source = a.source == "cli" ? "vision:" + method : a.source;
       provenance.image_path = a.image_path.empty() ? a.image : a.image_path;
       std::cout << fmt::format("object #{} of {} at the centre of the gaze, pixel ({:.1f}, {:.1f}){}\n", *seg->gaze,

@@ -22,6 +22,7 @@
 #include <pcl/io/ply_io.h>
 
 #include "ris/core/error.h"
+#include "ris/core/text.h"
 #include "ris/cloud/features.h"
 #include "ris/cloud/synthetic_tabletop.h"
 #include "ris/vision/image_segmentation.h"
@@ -246,11 +247,9 @@ ColorCloud load_cloud(const std::string& spec, std::optional<vision::PinholeIntr
     SyntheticTabletopParams p;
     if (spec.size() > synthetic.size()) {
       if (spec[synthetic.size()] != ':') throw InputError("--cloud '" + spec + "': expected synthetic or synthetic:SEED");
-      const std::string digits = spec.substr(synthetic.size() + 1);
-      if (digits.empty() || digits.size() > 18 ||
-          !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
-        throw InputError("--cloud '" + spec + "': the seed after 'synthetic:' must be a non-negative integer");
-      p.seed = std::stoull(digits);
+      const auto seed = whole_number(std::string_view(spec).substr(synthetic.size() + 1));
+      if (!seed) throw InputError("--cloud '" + spec + "': the seed after 'synthetic:' must be a non-negative integer");
+      p.seed = *seed;
     }
     SyntheticTabletop scene = make_synthetic_tabletop(p);
     intrinsics = scene.intrinsics;

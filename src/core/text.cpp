@@ -109,6 +109,16 @@ std::vector<std::string> lowercase_words(const std::string& text, std::string_vi
   return out;
 }
 
+std::optional<std::uint64_t> whole_number(std::string_view text) {
+  if (text.empty() || text.size() > 18) return std::nullopt;
+  std::uint64_t n = 0;
+  for (const char c : text) {
+    if (c < '0' || c > '9') return std::nullopt;
+    n = 10 * n + std::uint64_t(c - '0');
+  }
+  return n;
+}
+
 std::string join_words(const std::vector<std::string>& words) {
   std::string out;
   for (const auto& w : words) (out += out.empty() ? "" : " ") += w;

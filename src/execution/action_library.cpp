@@ -144,7 +144,8 @@ bool LibraryFile::wants_color(bool demonstrated) const {
 
 const ActionLibrary& LibraryFile::teach(const std::string& name, const std::vector<FeatureTrajectory>& repetitions) {
   if (!exists_) {
-    if (repetitions.empty()) throw InputError(fmt::format("action library '{}': no repetitions to teach '{}' from", path_.string(), name));
+    if (repetitions.empty())
+      throw InputError(fmt::format("action library '{}': no repetitions to teach '{}' from", path_.string(), name));
     library_ = ActionLibrary(features_.empty() ? ActionLibrary::default_features(repetitions.front().features()) : features_,
                              sensor_);
   }

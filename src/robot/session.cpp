@@ -1,6 +1,8 @@
 #include "ris/robot/session.h"
 
+#include <algorithm>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "ris/core/error.h"
 #include "ris/speech/audio.h"
@@ -8,7 +10,9 @@
 namespace ris::robot {
 
 void SessionParams::validate() const {
-  inference::make_predictor(predictor, predictor_config);  // names an unknown predictor
+  const auto names = inference::predictor_names();
+  if (std::find(names.begin(), names.end(), predictor) == names.end())
+    throw InputError(fmt::format("session.predictor: expected {}, got '{}'", fmt::join(names, ", "), predictor));
   predictor_config.validate();
   if (watching.view) throw InputError("session: watching.view: a session records its motions, it shows no window");
 }

@@ -71,6 +71,9 @@ SceneTeaching teach_scene(sim::SimWorld& world, const std::filesystem::path& db,
   grounding::Store store(db);
   const sim::TabletopScene& scene = world.scene();
   const auto named = scene.objects();
+  const vision::StoredImageFeatures stored =
+      vision::stored_image_features(store.cloud().schema(), scene.image_width, scene.image_height);
+  store.ensure_schema(stored.schema);  // the camera's image size
   SceneTeaching out;
   for (std::size_t i = 0; i < seen.seg.objects.size(); ++i) {
     SceneTeaching::Object o;
@@ -80,10 +83,7 @@ SceneTeaching teach_scene(sim::SimWorld& world, const std::filesystem::path& db,
       const auto it = std::find_if(named.begin(), named.end(), [&](const auto& n) { return n.name == o.name; });
       assert(it != named.end() && "perceive() names only the scene's objects");
       o.words = it->words;
-      const vision::StoredImageFeatures f = vision::stored_image_features(
-          store.cloud().schema(), seen.seg.objects[i].features, scene.image_width, scene.image_height);
-      store.ensure_schema(f.schema);  // the camera's image size
-      o.push = store.push(o.words, f.values, provenance);
+      o.push = store.push(o.words, stored.values(seen.seg.objects[i].features), provenance);
     }
     out.objects.push_back(std::move(o));
   }

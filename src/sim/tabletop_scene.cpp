@@ -12,6 +12,7 @@
 #include "ris/core/config.h"
 #include "ris/core/error.h"
 #include "ris/core/seed.h"
+#include "ris/core/text.h"
 
 namespace ris::sim {
 
@@ -344,18 +345,16 @@ TabletopScene token_test_layout(std::uint64_t seed) {
   return scene;
 }
 
-
 // "random[:SEED]", "token-test[:SEED]" or a JSON file.
 TabletopScene scene_from_spec(const std::string& spec) {
   for (const std::string kind : {"random", "token-test"}) {
     if (spec != kind && spec.rfind(kind + ":", 0) != 0) continue;  // "token-test-scene.json" is a file
     std::uint64_t seed = 1;
     if (spec.size() > kind.size()) {
-      const std::string digits = spec.substr(kind.size() + 1);
-      if (digits.empty() || digits.size() > 18 ||
-          !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+      const auto number = whole_number(std::string_view(spec).substr(kind.size() + 1));
+      if (!number)
         throw InputError(fmt::format("scene '{}': expected {} or {}:SEED with a non-negative integer seed", spec, kind, kind));
-      seed = std::stoull(digits);
+      seed = *number;
     }
     if (kind == "token-test") return token_test_layout(seed);
     return random_token_layout(seed, 6, randomize_view(TabletopScene{}, seed));

@@ -135,11 +135,13 @@ std::vector<std::string> image_feature_subset(const features::FeatureSchema& sto
   return names;
 }
 
-StoredImageFeatures stored_image_features(const features::FeatureSchema& store_schema, const Eigen::VectorXd& all,
-                                          int width, int height, const std::vector<std::string>& keep) {
-  const features::FeatureSchema full = image_feature_schema(width, height);
-  const std::vector<std::string> names = keep.empty() ? image_feature_subset(store_schema) : keep;
-  return {full.select(names), full.select(all, names)};
+StoredImageFeatures stored_image_features(const features::FeatureSchema& store_schema, int width, int height,
+                                          const std::vector<std::string>& keep) {
+  StoredImageFeatures out;
+  out.image = image_feature_schema(width, height);
+  out.names = keep.empty() ? image_feature_subset(store_schema) : keep;
+  out.schema = out.image.select(out.names);
+  return out;
 }
 
 std::pair<int, int> image_canvas(const features::FeatureSchema& schema, const std::string& context) {

@@ -58,6 +58,14 @@ TEST(CoreText, WordsOfAnyScriptStayWhole) {
   EXPECT_EQ(lowercase_words("my-left 42", "-"), (Words{"my-left"}));
   EXPECT_EQ(lowercase_words("my-left 42", "-", true), (Words{"my-left", "42"}));
   EXPECT_EQ(join_words({"red", "large", "circle"}), "red large circle");
+}
+
+TEST(CoreText, WholeNumbersAreDigitsOnly) {
+  EXPECT_EQ(whole_number("0"), 0u);
+  EXPECT_EQ(whole_number("42"), 42u);
+  EXPECT_EQ(whole_number("999999999999999999"), 999999999999999999u);  // 18 digits
+  for (const char* bad : {"", "-1", "+1", " 1", "1 ", "0x10", "1e3", "1.0", "9999999999999999999"})
+    EXPECT_EQ(whole_number(bad), std::nullopt) << "'" << bad << "'";
   EXPECT_EQ(join_words({}), "");
 }
 

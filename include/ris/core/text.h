@@ -3,6 +3,8 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -25,6 +27,10 @@ std::string printable(std::string_view text, std::size_t max_bytes = 64);
 /// Latin-1 and general punctuation (U+00A0–U+00BF, ×, ÷, U+2000–U+206F, U+3000–U+3003) and bytes that are not
 /// UTF-8 separate words.
 std::vector<std::string> lowercase_words(const std::string& text, std::string_view also = "'", bool digits = false);
+
+/// A non-negative decimal integer of at most 18 digits (a seed, a count), or nullopt for anything else: empty
+/// text, a sign, other characters.
+std::optional<std::uint64_t> whole_number(std::string_view text);
 
 /// `words` joined by single spaces ("red large circle").
 std::string join_words(const std::vector<std::string>& words);

@@ -56,16 +56,18 @@ features::FeatureSchema image_feature_schema(int width, int height);
 /// store was taught from another sensor).
 std::vector<std::string> image_feature_subset(const features::FeatureSchema& store_schema);
 
-/// What a store keeps of an object measured on a `width` × `height` image: the schema it must hold (the store's
-/// image features, `keep` when given, at this image's size) and the object's values of those features.
+/// What a store keeps of the objects measured on a `width` × `height` image: the schema it must hold (the
+/// store's image features, or `keep` when given, at this image's size) and, per object, the values of those.
 struct StoredImageFeatures {
   features::FeatureSchema schema;
-  Eigen::VectorXd values;
+  std::vector<std::string> names;
+  features::FeatureSchema image;  ///< All 23 at the image's size.
+  /// `all`: the 23 image features of an object (ImageObject::features).
+  Eigen::VectorXd values(const Eigen::VectorXd& all) const { return image.select(all, names); }
 };
-/// `all` holds the 23 image features (ImageObject::features). Throws InputError as image_feature_subset does,
-/// or naming a `keep` name that is not an image feature.
-StoredImageFeatures stored_image_features(const features::FeatureSchema& store_schema, const Eigen::VectorXd& all,
-                                          int width, int height, const std::vector<std::string>& keep = {});
+/// Throws InputError as image_feature_subset does, or naming a `keep` name that is not an image feature.
+StoredImageFeatures stored_image_features(const features::FeatureSchema& store_schema, int width, int height,
+                                          const std::vector<std::string>& keep = {});
 
 /// The canvas (width, height) [px] of a store taught from images: the image size its pixel features were
 /// declared for. Throws InputError, its message starting with `context` (e.g. "ris imagine"), when the store's
