@@ -46,7 +46,7 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
 std::vector<std::uint64_t> parse_seeds(const std::string& text);
 
 // The built-in commands (each file registers its own; the modules' commands are registered by their modules).
-void register_knowledge_commands(CLI::App& app);  // words, import, export, schema
+void register_knowledge_commands(CLI::App& app);  // words, import, export, schema, forget, check
 void register_inference_commands(CLI::App& app);  // predict
 
 }  // namespace ris::app

@@ -51,11 +51,11 @@ void register_inference_commands(CLI::App& app) {
   predict->callback([pa] {
     grounding::Store store(pa->store.db, {.create_if_missing = false, .read_only = true});
     auto predictor = make_predictor(pa->predict);
-    const inference::Prediction p = predictor->predict(store.cloud(), pa->words);
+    const inference::Prediction p = predictor->predict(store.cloud_of(pa->words), pa->words);
     if (pa->json) {
-      std::cout << p.to_json(store.cloud().schema()).dump(2) << "\n";
+      std::cout << p.to_json(store.schema()).dump(2) << "\n";
     } else {
-      print_prediction(p, store.cloud().schema());
+      print_prediction(p, store.schema());
     }
   });
 

@@ -93,7 +93,7 @@ void register_perception_commands(CLI::App& app) {
       // a new store), at this image's size.
       const vision::ImageObject& obj = seg->objects[*seg->gaze];
       const vision::StoredImageFeatures stored =
-          vision::stored_image_features(store.cloud().schema(), seg->width, seg->height, a.feature_names);
+          vision::stored_image_features(store.schema(), seg->width, seg->height, a.feature_names);
       store.ensure_schema(stored.schema);
       f = stored.values(obj.features);
       provenance.source = a.source == "cli" ? "vision:" + method : a.source;
@@ -106,7 +106,7 @@ void register_perception_commands(CLI::App& app) {
     }
     const std::int64_t id = store.push(a.words, f, provenance, {a.allow_growth});
     std::cout << fmt::format("push {}: {} point(s) in a {}-dimensional Feature Space ({})\n", id, a.words.size(),
-                             store.cloud().dimension(), store.path().string());
+                             store.dimension(), store.path().string());
   });
 
   auto ra = std::make_shared<RecognizeCmd>();
@@ -139,13 +139,13 @@ void register_perception_commands(CLI::App& app) {
       frame.source = ra->image;
       load_geometry(ra->vision).apply(frame);
       seg = vision::ImageSegmenter(segmentation_params(ra->vision)).segment(frame);
-      scene = vision::scene_objects(seg, vision::image_feature_subset(store.cloud().schema()));
+      scene = vision::scene_objects(seg, vision::image_feature_subset(store.schema()));
     } else {
-      scene = inference::read_scene(ra->scene, store.cloud().dimension());
+      scene = inference::read_scene(ra->scene, store.dimension());
     }
     auto predictor = make_predictor(ra->predict);
-    const inference::Prediction p = predictor->predict(store.cloud(), ra->words);
-    const inference::Ranking r = inference::recognize(p, store.cloud().schema(), scene, inference::parse_metric(ra->metric));
+    const inference::Prediction p = predictor->predict(store.cloud_of(ra->words), ra->words);
+    const inference::Ranking r = inference::recognize(p, store.schema(), scene, inference::parse_metric(ra->metric));
     if (!ra->overlay.empty()) {
       std::vector<std::string> labels;
       for (std::size_t k = 0; k < scene.size(); ++k) labels.push_back(scene[k].label);
@@ -165,7 +165,7 @@ void register_perception_commands(CLI::App& app) {
         }
         ranked.push_back(o);
       }
-      std::cout << nlohmann::json{{"metric", r.metric}, {"ranking", ranked}, {"prediction", p.to_json(store.cloud().schema())}}
+      std::cout << nlohmann::json{{"metric", r.metric}, {"ranking", ranked}, {"prediction", p.to_json(store.schema())}}
                        .dump(2)
                 << "\n";
       return;

@@ -55,8 +55,8 @@ void register_reconstruction_commands(CLI::App& app) {
   imagine->callback([ia] {
     const ImagineCmd& a = *ia;
     grounding::Store store(a.store.db, {.create_if_missing = false, .read_only = true});
-    if (store.cloud().pushes().empty()) throw InputError("ris imagine: the store '" + a.store.db + "' is empty");
-    const auto [width, height] = vision::image_canvas(store.cloud().schema(), "ris imagine");
+    if (store.empty()) throw InputError("ris imagine: the store '" + a.store.db + "' is empty");
+    const auto [width, height] = vision::image_canvas(store.schema(), "ris imagine");
     require_png(a.out, "ris imagine: -o");
     reconstruction::ReconstructionParams params;
     params.optimizer = evolution::parse_optimizer(a.optimizer);
@@ -74,7 +74,7 @@ void register_reconstruction_commands(CLI::App& app) {
         std::cerr << fmt::format("imagine: generation {}, {} evaluations, best {:.4f}, stall {}\n", g.generation,
                                  g.evaluations, g.best_fitness, g.stall);
     };
-    const auto q = experiments::imagine_query(store.cloud(), a.words, *predictor, width, height, params, progress);
+    const auto q = experiments::imagine_query(store.cloud_of(a.words), a.words, *predictor, width, height, params, progress);
     if (!quiet && q.low_confidence) std::cerr << "warning: the prediction has low confidence (contradictory words?)\n";
     for (const auto& c : q.result.clipped)
       if (!quiet) std::cerr << "warning: the predicted " << c << " lies outside what can be drawn; it was clipped to its range\n";

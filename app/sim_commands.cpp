@@ -182,7 +182,7 @@ void register_touch(CLI::App& sim) {
     if (!a->out.empty()) require_png(a->out, "-o");
     if (c->count("--fps") && a->record.empty()) throw InputError("ris sim touch: --fps applies to --record");
     grounding::Store store(a->store.db, {.create_if_missing = false, .read_only = true});
-    if (store.cloud().pushes().empty()) throw InputError("ris sim touch: the store '" + a->store.db + "' is empty");
+    if (store.empty()) throw InputError("ris sim touch: the store '" + a->store.db + "' is empty");
     sim::SimWorld world(sim::scene_from_spec(a->scene));
     // The robot that recognizes and touches, on the store's image features.
     robot::SimRobotParams rp;
@@ -244,15 +244,15 @@ void register_draw(CLI::App& sim) {
     require_png(a->out, "-o");
     if (c->count("--fps") && a->record.empty()) throw InputError("ris sim draw: --fps applies to --record");
     grounding::Store store(a->store.db, {.create_if_missing = false, .read_only = true});
-    if (store.cloud().pushes().empty()) throw InputError("ris sim draw: the store '" + a->store.db + "' is empty");
-    const auto [width, height] = vision::image_canvas(store.cloud().schema(), "ris sim draw");
+    if (store.empty()) throw InputError("ris sim draw: the store '" + a->store.db + "' is empty");
+    const auto [width, height] = vision::image_canvas(store.schema(), "ris sim draw");
     robot::ArmDrawingParams params;
     params.sheet = {a->sheet[0], a->sheet[1], a->sheet[2], a->sheet[3]};
     params.validate();
     reconstruction::ReconstructionParams rp;
     rp.seed = a->seed;
     auto predictor = make_predictor(a->predict);
-    const auto imagined = experiments::imagine_query(store.cloud(), a->words, *predictor, width, height, rp);
+    const auto imagined = experiments::imagine_query(store.cloud_of(a->words), a->words, *predictor, width, height, rp);
     sim::SimWorld world(sim::scene_from_spec(a->scene));
     sim::Watching rec(world, {a->record, a->fps, a->view});
     const robot::ArmDrawing q = robot::draw_mental_model(world, imagined.result, params);

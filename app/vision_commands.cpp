@@ -41,7 +41,9 @@ std::string overlay_path(const std::string& pattern, std::size_t index, bool sev
 }
 
 void print_frame(const vision::Frame& frame, const vision::ImageSegmentation& seg) {
-  std::cout << fmt::format("{} [{}x{}]: {} object(s)\n", frame.source, seg.width, seg.height, seg.objects.size());
+  std::cout << fmt::format("{} [{}x{}]: {} object(s){}\n", frame.source, seg.width, seg.height, seg.objects.size(),
+                           seg.open_contours ? fmt::format(" ({} open edge(s) enclosing nothing left out)", seg.open_contours)
+                                             : "");
   if (seg.objects.empty()) return;
   std::cout << fmt::format("  {:>3} {:>8} {:>8} {:>8} {:>6} {:>7} {:>7} {:>6} {:>6} {:>6} {:>6}  {}\n", "#", "x", "y",
                            "area", "rot", "max", "min", "rect", "solid", "hue", "sat", "notes");

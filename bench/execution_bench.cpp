@@ -1,11 +1,15 @@
-// The Execution Core's costs: DTW cells per second (the one-row recurrence against the full-matrix reference),
-// rollouts per second of the waxing experiment's genome with the ground-truth sensor (as evolved: no contact
-// dynamics; and with them) and with the camera sensor, and a whole 3000-rollout evolution on every core.
+// The Execution Core's costs: DTW cells per second (the wavefront against the full-matrix reference, with and without
+// a band, per instruction set, and in the joint mode), rollouts per second of the waxing experiment's genome with the
+// ground-truth sensor (as evolved: no contact dynamics; and with them) and with the camera sensor, and a whole
+// 3000-rollout evolution on every core.
 //
-// Run: build/bench/bench_execution --benchmark_format=json (items_per_second: cells/s, rollouts/s)
+// Run: build/bench/bench_execution --benchmark_format=json (items_per_second: cells/s, rollouts/s; the DTW
+// benchmarks also count cells/s as "cells")
 #include <benchmark/benchmark.h>
 
+#include <optional>
 #include <random>
+#include <string>
 
 #include "ratio_main.h"
 #include "reference/reference.h"
@@ -25,23 +29,62 @@ std::vector<double> random_sequence(std::size_t n, std::uint64_t seed) {
   return v;
 }
 
-void BM_Dtw(benchmark::State& state) {
-  const auto n = std::size_t(state.range(0));
+// DTW of two random sequences of n samples each, the band `window` (1: none), reported as cells per second
+// (n², band or not: a band's speed shows as more cells per second). `isa` forces an instruction set; without it
+// dtw takes the widest the processor has. "naive" is the full-matrix reference the tests compare dtw with.
+void dtw_cells(benchmark::State& state, std::size_t n, double window, bool naive,
+               std::optional<ex::detail::DtwIsa> isa = std::nullopt) {
+  if (isa && !ex::detail::dtw_isa_supported(*isa)) {
+    state.SkipWithError((std::string("this processor lacks ") + ex::detail::dtw_isa_name(*isa)).c_str());
+    return;
+  }
+  ex::detail::dtw_force_isa(isa);
   const auto x = random_sequence(n, 1), y = random_sequence(n, 2);
-  for (auto _ : state) benchmark::DoNotOptimize(ex::dtw(x.data(), n, y.data(), n));
-  state.SetItemsProcessed(std::int64_t(state.iterations() * n * n));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(naive ? ex::dtw_reference(x.data(), n, y.data(), n, window)
+                                   : ex::dtw(x.data(), n, y.data(), n, window));
+  ex::detail::dtw_force_isa(std::nullopt);
+  const double cells = double(state.iterations()) * double(n) * double(n);
+  state.SetItemsProcessed(std::int64_t(cells));
+  state.counters["cells"] = benchmark::Counter(cells, benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_Dtw)->Arg(50)->Name("BM_Dtw50/optimized");
-BENCHMARK(BM_Dtw)->Arg(500)->Name("BM_Dtw500/optimized");
+BENCHMARK_CAPTURE(dtw_cells, 50, 50, 1.0, false)->Name("BM_Dtw50/optimized");
+BENCHMARK_CAPTURE(dtw_cells, 50, 50, 1.0, true)->Name("BM_Dtw50/naive");
+BENCHMARK_CAPTURE(dtw_cells, 100, 100, 1.0, false)->Name("BM_Dtw100/optimized");
+BENCHMARK_CAPTURE(dtw_cells, 100, 100, 1.0, true)->Name("BM_Dtw100/naive");
+BENCHMARK_CAPTURE(dtw_cells, 500, 500, 1.0, false)->Name("BM_Dtw500/optimized");
+BENCHMARK_CAPTURE(dtw_cells, 500, 500, 1.0, true)->Name("BM_Dtw500/naive");
+BENCHMARK_CAPTURE(dtw_cells, 500band, 500, 0.1, false)->Name("BM_Dtw500Band0.1/optimized");
+BENCHMARK_CAPTURE(dtw_cells, 500band, 500, 0.1, true)->Name("BM_Dtw500Band0.1/naive");
+// Each instruction set's loop at 500 × 500, no band.
+BENCHMARK_CAPTURE(dtw_cells, baseline, 500, 1.0, false, ex::detail::DtwIsa::baseline)->Name("BM_Dtw500Isa/baseline");
+BENCHMARK_CAPTURE(dtw_cells, avx2, 500, 1.0, false, ex::detail::DtwIsa::avx2)->Name("BM_Dtw500Isa/avx2");
 
-void BM_DtwNaive(benchmark::State& state) {
-  const auto n = std::size_t(state.range(0));
-  const auto x = random_sequence(n, 1), y = random_sequence(n, 2);
-  for (auto _ : state) benchmark::DoNotOptimize(ex::dtw_reference(x.data(), n, y.data(), n));
-  state.SetItemsProcessed(std::int64_t(state.iterations() * n * n));
+// The joint mode at 500 × 500 with 3 features (x, y, z), cells per second as above.
+void dtw_joint_cells(benchmark::State& state, bool naive) {
+  constexpr std::size_t n = 500;
+  ex::FeatureTrajectory a, b;
+  a.values.resize(n, 3);
+  b.values.resize(n, 3);
+  for (Eigen::Index f = 0; f < 3; ++f) {
+    const auto x = random_sequence(n, 1 + 2 * std::uint64_t(f)), y = random_sequence(n, 2 + 2 * std::uint64_t(f));
+    a.values.col(f) = Eigen::Map<const Eigen::VectorXd>(x.data(), Eigen::Index(n));
+    b.values.col(f) = Eigen::Map<const Eigen::VectorXd>(y.data(), Eigen::Index(n));
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    a.times.push_back(double(k));
+    b.times.push_back(double(k));
+  }
+  ex::DtwParams joint;
+  joint.mode = ex::DtwMode::joint;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(naive ? ex::dtw_joint_reference(a, b) : ex::discrepancy(a, b, joint));
+  const double cells = double(state.iterations()) * double(n) * double(n);
+  state.SetItemsProcessed(std::int64_t(cells));
+  state.counters["cells"] = benchmark::Counter(cells, benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_DtwNaive)->Arg(50)->Name("BM_Dtw50/naive");
-BENCHMARK(BM_DtwNaive)->Arg(500)->Name("BM_Dtw500/naive");
+BENCHMARK_CAPTURE(dtw_joint_cells, optimized, false)->Name("BM_DtwJoint500/optimized");
+BENCHMARK_CAPTURE(dtw_joint_cells, naive, true)->Name("BM_DtwJoint500/naive");
 
 // The waxing experiment's action (10 s) and its IK-seeded genome, shared by the rollout benchmarks.
 struct Waxing {

@@ -5,11 +5,15 @@
 // (seed 1). The headline case of the foundation issue is a 3-word query at n = 22, W = 100, P = 100:
 //   - "cached": the predictor keeps its per-word models between queries (the normal use);
 //   - "uncached": every query recomputes each word's statistics and PCA from its points.
-// The scaling families vary one of P, n and q around that case. Single-threaded; Release build.
+// The scaling families vary one of P, n and q around that case. BM_SingleLinkage times Context Detection
+// alone on larger words (its conditions are beside it). Single-threaded; Release build.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <random>
+#include <vector>
 
+#include "ris/inference/clustering.h"
 #include "ris/inference/predictor_factory.h"
 #include "ris/inference/recognition.h"
 
@@ -107,6 +111,39 @@ void BM_Recognize20(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(inference::recognize(pred, cloud.schema(), scene));
 }
 BENCHMARK(BM_Recognize20)->Unit(benchmark::kMicrosecond);
+
+// Context Detection alone: single linkage of one word's P points in n dimensions, 5 Gaussian clusters
+// (σ = 0.03 per coordinate) around centres drawn in [0, 1]^n at least 0.5 apart (seed 3), cut at
+// ω_max = 0.2, which gives the 5 clusters at every P and n here (counter "clusters").
+void BM_SingleLinkage(benchmark::State& state) {
+  const auto points = static_cast<Eigen::Index>(state.range(0)), dim = static_cast<Eigen::Index>(state.range(1));
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> g(0.0, 0.03);
+  std::vector<Eigen::RowVectorXd> centres;
+  while (centres.size() < 5) {
+    const Eigen::RowVectorXd c = Eigen::RowVectorXd::NullaryExpr(dim, [&] { return u(rng); });
+    if (std::all_of(centres.begin(), centres.end(), [&](const Eigen::RowVectorXd& o) { return (o - c).norm() >= 0.5; })) {
+      centres.push_back(c);
+    }
+  }
+  Eigen::MatrixXd x(points, dim);
+  for (Eigen::Index i = 0; i < points; ++i) {
+    x.row(i) = centres[static_cast<std::size_t>(i % 5)] + Eigen::RowVectorXd::NullaryExpr(dim, [&] { return g(rng); });
+  }
+  std::vector<std::size_t> labels;
+  for (auto _ : state) {
+    labels = inference::cluster_points(x, 0.2, inference::Linkage::single);
+    benchmark::DoNotOptimize(labels.data());
+  }
+  state.counters["points"] = static_cast<double>(points);
+  state.counters["n"] = static_cast<double>(dim);
+  state.counters["clusters"] = static_cast<double>(*std::max_element(labels.begin(), labels.end()) + 1);
+}
+BENCHMARK(BM_SingleLinkage)
+    ->ArgNames({"points", "n"})
+    ->ArgsProduct({{1000, 10000, 100000}, {3, 8, 15}})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

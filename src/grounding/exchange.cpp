@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <ostream>
 #include <string_view>
 #include <system_error>
@@ -137,6 +138,13 @@ std::int64_t parse_id(std::string_view field, std::size_t line) {
   return id;
 }
 
+std::optional<double> whole_double(std::string_view s) {
+  double x = 0.0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
+  if (ec != std::errc() || end != s.data() + s.size() || !std::isfinite(x)) return std::nullopt;
+  return x;
+}
+
 std::vector<std::string> split_words(const std::string& field) {
   std::vector<std::string> words;
   std::size_t start = 0;
@@ -220,6 +228,8 @@ SemanticPointCloud import_json(std::istream& in, const PushOptions& options) {
     }
   }
   SemanticPointCloud cloud;
+  PushOptions checked = options;  // the features' ranges are the declared schema's
+  if (!schema.empty()) checked.ranges = &schema;
   if (j.contains("pushes")) {
     const nlohmann::json& pushes = j.at("pushes");
     if (!pushes.is_array()) {
@@ -229,7 +239,7 @@ SemanticPointCloud import_json(std::istream& in, const PushOptions& options) {
       Push p = parse_json_push(pushes[i], i, next_id(cloud));
       const std::int64_t id = p.id;
       try {
-        cloud.restore(std::move(p), options);
+        cloud.restore(std::move(p), checked);
       } catch (const InputError& e) {
         throw InputError(fmt::format("JSON pushes[{}] (id {}): {}", i, id, e.what()));
       }
@@ -246,12 +256,55 @@ SemanticPointCloud import_json(std::istream& in, const PushOptions& options) {
   return cloud;
 }
 
+std::string csv_feature_header(const features::FeatureDef& d) {
+  if (d.unit.empty() && d.lo == 0.0 && d.hi == 1.0 && !d.periodic) return d.name;
+  return fmt::format("{} ({}{}..{}{})", d.name, d.unit.empty() ? "" : d.unit + ", ", format_double(d.lo),
+                     format_double(d.hi), d.periodic ? ", periodic" : "");
+}
+
+features::FeatureDef parse_csv_feature_header(std::string_view cell) {
+  const std::string_view text = trim_csv_field(cell);
+  const std::size_t open = text.find(" (");
+  if (open == std::string_view::npos || !text.ends_with(')')) {
+    if (text.find_first_of("()") != std::string_view::npos)
+      throw InputError(fmt::format("the feature '{}' is neither a name nor 'name (unit, lo..hi[, periodic])'", cell));
+    return features::FeatureDef{std::string(text), "", 0.0, 1.0, false};
+  }
+  features::FeatureDef d{std::string(text.substr(0, open)), "", 0.0, 1.0, false};
+  std::vector<std::string_view> parts;
+  std::string_view inner = text.substr(open + 2, text.size() - open - 3);
+  for (std::size_t at = 0;;) {
+    const std::size_t comma = inner.find(", ", at);
+    parts.push_back(inner.substr(at, comma == std::string_view::npos ? std::string_view::npos : comma - at));
+    if (comma == std::string_view::npos) break;
+    at = comma + 2;
+  }
+  if (parts.size() > 1 && parts.back() == "periodic") {
+    d.periodic = true;
+    parts.pop_back();
+  }
+  const std::string_view range = parts.back();
+  const std::size_t dots = range.find("..", 1);
+  const auto lo = dots == std::string_view::npos ? std::nullopt : whole_double(range.substr(0, dots));
+  const auto hi = dots == std::string_view::npos ? std::nullopt : whole_double(range.substr(dots + 2));
+  if (!lo || !hi || !(*hi > *lo)) {
+    throw InputError(fmt::format("the feature '{}' has the range '{}', expected lo..hi with finite lo < hi, as in "
+                                 "'hue (deg, 0..180, periodic)'",
+                                 d.name, range));
+  }
+  d.lo = *lo;
+  d.hi = *hi;
+  parts.pop_back();
+  for (std::size_t i = 0; i < parts.size(); ++i) d.unit += std::string(i ? ", " : "") + std::string(parts[i]);
+  return d;
+}
+
 void export_csv(const SemanticPointCloud& cloud, std::ostream& out) {
   for (std::size_t c = 0; c < kCsvColumns.size(); ++c) out << (c ? "," : "") << kCsvColumns[c];
   const features::FeatureSchema& schema = cloud.schema();
   for (std::size_t i = 0; i < schema.size(); ++i) {
     out << ',';
-    write_field(out, schema[i].name);
+    write_field(out, csv_feature_header(schema[i]));
   }
   out << '\n';
   for (const Push& p : cloud.pushes()) {
@@ -296,7 +349,11 @@ SemanticPointCloud import_csv(std::istream& in, const PushOptions& options) {
   }
   std::vector<features::FeatureDef> defs;
   for (std::size_t c = kCsvColumns.size(); c < header.fields.size(); ++c) {
-    defs.push_back(features::FeatureDef{header.fields[c], "", 0.0, 1.0, false});
+    try {
+      defs.push_back(parse_csv_feature_header(header.fields[c]));
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("CSV line {}: column {}: {}", header.line, c + 1, e.what()));
+    }
   }
   features::FeatureSchema schema;
   try {
@@ -306,6 +363,8 @@ SemanticPointCloud import_csv(std::istream& in, const PushOptions& options) {
   }
 
   SemanticPointCloud cloud;
+  PushOptions checked = options;  // the features' ranges are the header's
+  checked.ranges = &schema;
   for (std::size_t r = 1; r < records.size(); ++r) {
     const CsvRecord& row = records[r];
     if (row.fields.size() != header.fields.size()) {
@@ -335,7 +394,7 @@ SemanticPointCloud import_csv(std::istream& in, const PushOptions& options) {
           parse_csv_double(row.fields[kCsvColumns.size() + i], row.line, fmt::format("feature '{}'", schema[i].name));
     }
     try {
-      cloud.restore(std::move(p), options);
+      cloud.restore(std::move(p), checked);
     } catch (const InputError& e) {
       throw InputError(fmt::format("CSV line {}: {}", row.line, e.what()));
     }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <atomic>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -48,7 +49,98 @@ std::uint64_t SemanticPointCloud::InstanceId::next() {
   return ++counter;
 }
 
-SemanticPointCloud::SemanticPointCloud(features::FeatureSchema schema) : schema_(std::move(schema)) {}
+CloudTotals::CloudTotals(const features::FeatureSchema& schema)
+    : count(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(schema.size()))),
+      sum(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(schema.size()))),
+      normalized_sum(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(schema.normalized_size()))),
+      normalized_sum_sq(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(schema.normalized_size()))) {}
+
+void CloudTotals::add(const features::FeatureSchema& schema, const Eigen::Ref<const Eigen::VectorXd>& raw) {
+  const auto len = raw.size();
+  assert(static_cast<std::size_t>(len) <= schema.size() && count.size() == static_cast<Eigen::Index>(schema.size()));
+  ++pushes;
+  count.head(len).array() += 1.0;
+  sum.head(len) += raw;
+  // The push normalized as the schema does it (a shorter one padded with lo, whose dimensions are not added).
+  Eigen::VectorXd full(static_cast<Eigen::Index>(schema.size()));
+  for (std::size_t i = 0; i < schema.size(); ++i)
+    full[static_cast<Eigen::Index>(i)] = static_cast<Eigen::Index>(i) < len ? raw[static_cast<Eigen::Index>(i)] : schema[i].lo;
+  const Eigen::VectorXd z = schema.normalize(full);
+  Eigen::Index k = 0;
+  for (std::size_t i = 0; i < schema.size(); ++i) {
+    const Eigen::Index width = schema[i].periodic ? 2 : 1;
+    if (static_cast<Eigen::Index>(i) < len) {
+      normalized_sum.segment(k, width) += z.segment(k, width);
+      normalized_sum_sq.segment(k, width) += z.segment(k, width).cwiseAbs2();
+    }
+    k += width;
+  }
+}
+
+Eigen::VectorXd CloudTotals::means() const {
+  Eigen::VectorXd mean(count.size());
+  for (Eigen::Index j = 0; j < mean.size(); ++j) mean[j] = count[j] > 0 ? sum[j] / count[j] : 0.0;
+  return mean;
+}
+
+Eigen::VectorXd CloudTotals::normalized_variance(const features::FeatureSchema& schema) const {
+  Eigen::VectorXd var = Eigen::VectorXd::Zero(normalized_sum.size());
+  if (pushes == 0) return var;
+  const Eigen::VectorXd imputed = schema.normalize(means());  // what a push lacking a feature counts as
+  const double n = static_cast<double>(pushes);
+  Eigen::Index k = 0;
+  for (std::size_t i = 0; i < schema.size(); ++i) {
+    const double missing = n - count[static_cast<Eigen::Index>(i)];
+    for (Eigen::Index d = k; d < k + (schema[i].periodic ? 2 : 1); ++d) {
+      const double mean = (normalized_sum[d] + missing * imputed[d]) / n;
+      const double mean_sq = (normalized_sum_sq[d] + missing * imputed[d] * imputed[d]) / n;
+      var[d] = std::max(mean_sq - mean * mean, 0.0);
+    }
+    k += schema[i].periodic ? 2 : 1;
+  }
+  return var;
+}
+
+std::string CloudTotals::encode() const {
+  std::vector<double> values{static_cast<double>(pushes), static_cast<double>(count.size()),
+                             static_cast<double>(normalized_sum.size())};
+  for (const Eigen::VectorXd* v : {&count, &sum, &normalized_sum, &normalized_sum_sq})
+    values.insert(values.end(), v->data(), v->data() + v->size());
+  std::string out(values.size() * 8, '\0');
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const auto bits = std::bit_cast<std::uint64_t>(values[i]);
+    for (int b = 0; b < 8; ++b) out[i * 8 + static_cast<std::size_t>(b)] = static_cast<char>((bits >> (8 * b)) & 0xff);
+  }
+  return out;
+}
+
+CloudTotals CloudTotals::decode(const std::string& bytes, const features::FeatureSchema& schema) {
+  const std::size_t n = schema.size(), m = schema.normalized_size();
+  const std::size_t expected = 3 + 2 * n + 2 * m;
+  if (bytes.size() != expected * 8) {
+    throw InputError(fmt::format("the cloud totals hold {} bytes, expected {} for a schema of {} features",
+                                 bytes.size(), expected * 8, n));
+  }
+  std::vector<double> v(expected);
+  for (std::size_t i = 0; i < expected; ++i) {
+    std::uint64_t bits = 0;
+    for (int b = 0; b < 8; ++b) bits |= std::uint64_t{static_cast<unsigned char>(bytes[i * 8 + static_cast<std::size_t>(b)])} << (8 * b);
+    v[i] = std::bit_cast<double>(bits);
+  }
+  if (v[1] != static_cast<double>(n) || v[2] != static_cast<double>(m) || !(v[0] >= 0) || v[0] != std::floor(v[0])) {
+    throw InputError(fmt::format("the cloud totals describe {} pushes of {} features ({} normalized), expected {} ({})",
+                                 v[0], v[1], v[2], n, m));
+  }
+  CloudTotals t(schema);
+  t.pushes = static_cast<std::size_t>(v[0]);
+  std::size_t at = 3;
+  for (Eigen::VectorXd* out : {&t.count, &t.sum, &t.normalized_sum, &t.normalized_sum_sq})
+    for (Eigen::Index j = 0; j < out->size(); ++j) (*out)[j] = v[at++];
+  return t;
+}
+
+SemanticPointCloud::SemanticPointCloud(features::FeatureSchema schema)
+    : schema_(std::move(schema)), totals_(schema_) {}
 
 std::string SemanticPointCloud::canonical_word(const std::string& word) {
   if (word.empty()) throw InputError("a word is empty");
@@ -78,8 +170,9 @@ std::string SemanticPointCloud::canonical_word(const std::string& word) {
   return out;
 }
 
-void SemanticPointCloud::check(const std::vector<std::string>& words, const Eigen::Ref<const Eigen::VectorXd>& f,
-                               const PushOptions& options) const {
+void SemanticPointCloud::check_push(const features::FeatureSchema& schema, bool empty,
+                                    const std::vector<std::string>& words, const Eigen::Ref<const Eigen::VectorXd>& f,
+                                    const PushOptions& options) {
   if (words.empty()) throw InputError("a push needs at least one word");
   for (const std::string& w : words) {
     if (!options.stored) canonical_word(w);
@@ -88,15 +181,27 @@ void SemanticPointCloud::check(const std::vector<std::string>& words, const Eige
   const auto len = static_cast<std::size_t>(f.size());
   if (len == 0) throw InputError("a push needs at least one feature");
   for (std::size_t i = 0; i < len; ++i) {
-    if (!std::isfinite(f[static_cast<Eigen::Index>(i)])) {
-      const std::string name = i < schema_.size() ? " ('" + schema_[i].name + "')" : "";
-      throw InputError(fmt::format("feature {}{} is {}, expected a finite number", i, name,
-                                   f[static_cast<Eigen::Index>(i)]));
+    const double x = f[static_cast<Eigen::Index>(i)];
+    const std::string name = i < schema.size() ? " ('" + schema[i].name + "')" : "";
+    if (!std::isfinite(x)) {
+      throw InputError(fmt::format("feature {}{} is {}, expected a finite number", i, name, x));
+    }
+    // A stored push was accepted when it was taught; it is kept as it is (ris forget removes it).
+    if (options.stored) continue;
+    const features::FeatureSchema& ranges = options.ranges ? *options.ranges : schema;
+    const double lo = i < ranges.size() ? ranges[i].lo : 0.0;
+    const double hi = i < ranges.size() ? ranges[i].hi : 1.0;
+    const double span = hi - lo;
+    if (std::abs((x - lo) / span) > kMaxNormalizedMagnitude) {
+      throw InputError(fmt::format("feature {}{} is {}, beyond {:g} times the range {}..{} of the feature (from {:g} "
+                                   "to {:g}); check its unit",
+                                   i, name, x, kMaxNormalizedMagnitude, lo, hi, lo - kMaxNormalizedMagnitude * span,
+                                   lo + kMaxNormalizedMagnitude * span));
     }
   }
-  const std::size_t n = dimension();
-  if (pushes_.empty()) {
-    if (!schema_.empty() && len != n) {
+  const std::size_t n = schema.size();
+  if (empty) {
+    if (n != 0 && len != n) {
       throw InputError(fmt::format("push has {} features but the declared schema has {}", len, n));
     }
     return;
@@ -114,6 +219,7 @@ void SemanticPointCloud::check(const std::vector<std::string>& words, const Eige
 std::int64_t SemanticPointCloud::push(const std::vector<std::string>& words,
                                       const Eigen::Ref<const Eigen::VectorXd>& features, Provenance provenance,
                                       const PushOptions& options) {
+  require_whole("push");
   check(words, features, options);
   if (provenance.time_utc.empty()) provenance.time_utc = utc_now();
   Push p;
@@ -126,6 +232,7 @@ std::int64_t SemanticPointCloud::push(const std::vector<std::string>& words,
 }
 
 void SemanticPointCloud::restore(Push push, const PushOptions& options) {
+  require_whole("restore a push");
   check(push.words, push.features, options);
   if (!pushes_.empty() && push.id <= pushes_.back().id) {
     throw InputError(fmt::format("push id {} is not above the last id {}", push.id, pushes_.back().id));
@@ -154,38 +261,48 @@ void SemanticPointCloud::append(Push push, const PushOptions& options) {
   pushes_.push_back(std::move(push));
   ++revision_;
   if (grows) {
-    // Every earlier push is now shorter than n: all words so far have imputed features.
-    incomplete_words_.clear();
-    for (WordId w = 0; w < words_.size(); ++w) {
-      bool old = false;
-      for (std::uint32_t p : words_[w].points) old = old || points_[p].push + 1 < pushes_.size();
-      if (old) incomplete_words_.push_back(w);
-    }
+    find_incomplete_words();  // every earlier push is now shorter than n
     renormalize();
   } else {
     const std::size_t n = schema_.normalized_size();
     normalized_.resize(pushes_.size() * n);
     schema_.normalize(pushes_.back().features, Eigen::Map<Eigen::VectorXd>(normalized_.data() + (pushes_.size() - 1) * n,
                                                                             static_cast<Eigen::Index>(n)));
+    totals_.add(schema_, pushes_.back().features);
   }
   for (WordId w : incomplete_words_) ++words_[w].revision;
+}
+
+void SemanticPointCloud::find_incomplete_words() {
+  incomplete_words_.clear();
+  for (WordId w = 0; w < words_.size(); ++w) {
+    bool old = false;
+    for (std::uint32_t p : words_[w].points)
+      old = old || static_cast<std::size_t>(pushes_[points_[p].push].features.size()) < schema_.size();
+    if (old) incomplete_words_.push_back(w);
+  }
 }
 
 void SemanticPointCloud::renormalize() {
   const std::size_t n = schema_.normalized_size();
   normalized_.assign(pushes_.size() * n, 0.0);
+  totals_ = CloudTotals(schema_);
   for (std::size_t i = 0; i < pushes_.size(); ++i) {
+    totals_.add(schema_, pushes_[i].features);
     if (static_cast<std::size_t>(pushes_[i].features.size()) != schema_.size()) continue;
     schema_.normalize(pushes_[i].features, Eigen::Map<Eigen::VectorXd>(normalized_.data() + i * n, static_cast<Eigen::Index>(n)));
   }
 }
 
 void SemanticPointCloud::set_schema(features::FeatureSchema schema) {
-  if (!pushes_.empty() && schema.size() != dimension()) {
+  require_whole("set the schema");
+  if (!pushes_.empty() && schema.size() < dimension()) {
     throw InputError(fmt::format("schema has {} features but the Feature Space has dimension {}", schema.size(),
                                  dimension()));
   }
+  const bool grows = !pushes_.empty() && schema.size() > dimension();
   schema_ = std::move(schema);
+  if (grows) find_incomplete_words();
   renormalize();
   ++revision_;
   for (WordEntry& w : words_) ++w.revision;
@@ -195,15 +312,28 @@ WordId SemanticPointCloud::word_id(const std::string& word) const {
   const std::string w = canonical_word(word);
   auto it = word_index_.find(w);
   if (it != word_index_.end()) return it->second;
-  std::string message = "unknown word '" + w + "'";
-  if (words_.empty()) {
-    message += ": the dictionary is empty (nothing has been taught yet)";
-  } else {
-    const std::vector<std::string> near = nearest_words(w, 3);
-    message += "; nearest known words: ";
-    for (std::size_t i = 0; i < near.size(); ++i) message += (i ? ", " : "") + near[i];
+  throw_unknown_word(w, words());
+}
+
+void SemanticPointCloud::become_part_of(CloudTotals whole) {
+  if (static_cast<std::size_t>(whole.count.size()) != schema_.size() ||
+      static_cast<std::size_t>(whole.normalized_sum.size()) != schema_.normalized_size() || whole.pushes < pushes_.size()) {
+    throw InputError(fmt::format("the totals of {} pushes over {} features cannot be those of a cloud holding {} of {} "
+                                 "features",
+                                 whole.pushes, whole.count.size(), pushes_.size(), schema_.size()));
   }
-  throw UnknownWordError(w, message);
+  totals_ = std::move(whole);
+  partial_ = true;
+  ++revision_;
+  for (WordEntry& w : words_) ++w.revision;
+}
+
+void SemanticPointCloud::require_whole(const char* operation) const {
+  if (partial_) {
+    throw InputError(fmt::format("cannot {}: this cloud holds only the pushes of some words; change the store it "
+                                 "came from",
+                                 operation));
+  }
 }
 
 bool SemanticPointCloud::contains(const std::string& word) const {
@@ -231,12 +361,30 @@ std::vector<std::string> SemanticPointCloud::words() const {
 }
 
 std::vector<std::string> SemanticPointCloud::nearest_words(const std::string& word, std::size_t k) const {
+  return grounding::nearest_words(word, words(), k);
+}
+
+std::vector<std::string> nearest_words(const std::string& word, const std::vector<std::string>& known, std::size_t k) {
   std::vector<std::pair<std::size_t, std::string>> scored;
-  for (const WordEntry& w : words_) scored.emplace_back(edit_distance(word, w.text), w.text);
-  std::sort(scored.begin(), scored.end());
+  scored.reserve(known.size());
+  for (const std::string& w : known) scored.emplace_back(edit_distance(word, w), w);
+  const std::size_t keep = std::min(k, scored.size());
+  std::partial_sort(scored.begin(), scored.begin() + static_cast<std::ptrdiff_t>(keep), scored.end());
   std::vector<std::string> out;
-  for (std::size_t i = 0; i < scored.size() && i < k; ++i) out.push_back(scored[i].second);
+  for (std::size_t i = 0; i < keep; ++i) out.push_back(scored[i].second);
   return out;
+}
+
+void throw_unknown_word(const std::string& word, const std::vector<std::string>& known) {
+  std::string message = "unknown word '" + printable(word, 64) + "'";
+  if (known.empty()) {
+    message += ": the dictionary is empty (nothing has been taught yet)";
+  } else {
+    const std::vector<std::string> near = nearest_words(word, known, 3);
+    message += "; nearest known words: ";
+    for (std::size_t i = 0; i < near.size(); ++i) message += (i ? ", " : "") + near[i];
+  }
+  throw UnknownWordError(word, message);
 }
 
 std::vector<WordId> SemanticPointCloud::accompanying(std::uint32_t point) const {
@@ -262,19 +410,14 @@ std::size_t SemanticPointCloud::accompanying_count(std::uint32_t point, WordId w
   return w == p.word ? n - 1 : n;
 }
 
-Eigen::VectorXd SemanticPointCloud::push_means(const std::vector<std::uint32_t>* pushes) const {
+Eigen::VectorXd SemanticPointCloud::push_means(const std::vector<std::uint32_t>& pushes) const {
   const std::size_t n = dimension();
   Eigen::VectorXd sum = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
   Eigen::VectorXd count = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
-  auto add = [&](std::size_t i) {
+  for (std::uint32_t i : pushes) {
     const Eigen::VectorXd& f = pushes_[i].features;
     sum.head(f.size()) += f;
     count.head(f.size()).array() += 1.0;
-  };
-  if (pushes) {
-    for (std::uint32_t i : *pushes) add(i);
-  } else {
-    for (std::size_t i = 0; i < pushes_.size(); ++i) add(i);
   }
   Eigen::VectorXd mean(static_cast<Eigen::Index>(n));
   for (Eigen::Index j = 0; j < mean.size(); ++j) mean[j] = count[j] > 0 ? sum[j] / count[j] : 0.0;
@@ -292,8 +435,8 @@ Eigen::VectorXd SemanticPointCloud::completed(std::size_t i, const Eigen::Vector
 Eigen::VectorXd SemanticPointCloud::imputation_means(WordId w) const {
   std::vector<std::uint32_t> word_pushes;
   for (std::uint32_t p : words_[w].points) word_pushes.push_back(points_[p].push);
-  Eigen::VectorXd means = push_means(&word_pushes);
-  const Eigen::VectorXd cloud = push_means(nullptr);
+  Eigen::VectorXd means = push_means(word_pushes);
+  const Eigen::VectorXd cloud = totals_.means();
   // Features that no push of the word has fall back to the cloud mean.
   for (Eigen::Index j = 0; j < means.size(); ++j) {
     bool any = false;
@@ -338,7 +481,7 @@ Eigen::MatrixXd SemanticPointCloud::normalized_points(WordId id) const {
 Eigen::MatrixXd SemanticPointCloud::normalized_pushes() const {
   const auto n = static_cast<Eigen::Index>(schema_.normalized_size());
   Eigen::MatrixXd out(static_cast<Eigen::Index>(pushes_.size()), n);
-  const Eigen::VectorXd means = push_means(nullptr);
+  const Eigen::VectorXd means = totals_.means();
   Eigen::VectorXd z(n);
   for (std::size_t i = 0; i < pushes_.size(); ++i) {
     schema_.normalize(completed(i, means), z);

@@ -1,7 +1,9 @@
 #include "ris/grounding/store.h"
 
 #include <sqlite3.h>
+#include <stdlib.h>
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cerrno>
@@ -9,16 +11,28 @@
 #include <cstring>
 #include <fmt/format.h>
 #include <fstream>
+#include <map>
 #include <optional>
+#include <set>
 #include <system_error>
 #include <thread>
 #include <utility>
 
 #include "ris/core/error.h"
+#include "ris/core/text.h"
 
 namespace ris::grounding {
 
 void detail::SqliteCloser::operator()(sqlite3* db) const { sqlite3_close_v2(db); }
+
+std::string to_string(StoreAccess access) {
+  switch (access) {
+    case StoreAccess::shared: return "shared";
+    case StoreAccess::immutable: return "immutable";
+    case StoreAccess::private_copy: return "private copy";
+  }
+  return "unknown";
+}
 
 namespace {
 
@@ -41,13 +55,35 @@ CREATE TABLE pushes(
   time_utc TEXT NOT NULL,
   source TEXT NOT NULL,
   image_path TEXT NOT NULL,
-  features BLOB NOT NULL CHECK (typeof(features) = 'blob' AND length(features) > 0 AND length(features) % 8 = 0));
+  features BLOB NOT NULL CHECK (typeof(features) = 'blob' AND length(features) > 0 AND length(features) % 8 = 0),
+  checksum INTEGER NOT NULL DEFAULT 0);
 CREATE TABLE push_words(
   push_id INTEGER NOT NULL REFERENCES pushes(id),
   position INTEGER NOT NULL CHECK (position >= 0),
   word TEXT NOT NULL,
   PRIMARY KEY (push_id, position)) WITHOUT ROWID;
 CREATE INDEX push_words_by_word ON push_words(word);
+)sql";
+
+// What format version 2 adds to version 1 (the checksum column is added by ALTER TABLE when upgrading).
+constexpr const char* kCreateTablesV2 = R"sql(
+CREATE TABLE word_counts(
+  word TEXT PRIMARY KEY,
+  points INTEGER NOT NULL CHECK (points > 0),
+  checksum INTEGER NOT NULL) WITHOUT ROWID;
+CREATE TABLE cloud_totals(
+  id INTEGER PRIMARY KEY CHECK (id = 1),
+  data BLOB NOT NULL,
+  checksum INTEGER NOT NULL);
+CREATE TABLE forgotten(
+  push_id INTEGER NOT NULL,
+  word TEXT NOT NULL,
+  pushed_utc TEXT NOT NULL,
+  push_source TEXT NOT NULL,
+  words TEXT NOT NULL,
+  forgotten_utc TEXT NOT NULL,
+  forgotten_by TEXT NOT NULL,
+  reason TEXT NOT NULL);
 )sql";
 
 [[noreturn]] void throw_store(const fs::path& path, const std::string& problem) {
@@ -62,6 +98,11 @@ using Stmt = std::unique_ptr<sqlite3_stmt, StmtCloser>;
 std::string column_text(sqlite3_stmt* s, int i) {
   const auto* t = reinterpret_cast<const char*>(sqlite3_column_text(s, i));
   return t ? std::string(t, static_cast<std::size_t>(sqlite3_column_bytes(s, i))) : std::string();
+}
+
+std::string column_blob(sqlite3_stmt* s, int i) {
+  const auto* b = static_cast<const char*>(sqlite3_column_blob(s, i));
+  return b ? std::string(b, static_cast<std::size_t>(sqlite3_column_bytes(s, i))) : std::string();
 }
 
 // A connection paired with its file path, so that every error names the file.
@@ -80,6 +121,7 @@ class Sql {
     if (code == SQLITE_BUSY || code == SQLITE_LOCKED) {
       throw_store(path_, fmt::format("locked by another connection ({} failed: {})", operation, message));
     }
+    if (code == SQLITE_FULL) throw_store(path_, fmt::format("the disk is full ({} failed); nothing was written", operation));
     throw_store(path_, fmt::format("{} failed: {}", operation, message));
   }
   [[noreturn]] void corrupt(const std::string& problem) const { throw_store(path_, "corrupt: " + problem); }
@@ -105,6 +147,17 @@ class Sql {
   }
   void check_bind(int rc, const char* operation) const {
     if (rc != SQLITE_OK) fail(operation);
+  }
+  void bind_text(sqlite3_stmt* s, int i, const std::string& value) const {
+    check_bind(sqlite3_bind_text(s, i, value.data(), static_cast<int>(value.size()), SQLITE_TRANSIENT),
+               "binding a text value");
+  }
+  void bind_blob(sqlite3_stmt* s, int i, const std::string& value) const {
+    check_bind(sqlite3_bind_blob(s, i, value.data(), static_cast<int>(value.size()), SQLITE_TRANSIENT),
+               "binding a blob");
+  }
+  void bind_int(sqlite3_stmt* s, int i, std::int64_t value) const {
+    check_bind(sqlite3_bind_int64(s, i, value), "binding an integer");
   }
   std::int64_t integer(const char* sql) const {
     Stmt s = prepare(sql);
@@ -137,11 +190,6 @@ class Transaction {
   const Sql& sql_;
 };
 
-void bind_text(const Sql& sql, sqlite3_stmt* s, int i, const std::string& value) {
-  sql.check_bind(sqlite3_bind_text(s, i, value.data(), static_cast<int>(value.size()), SQLITE_TRANSIENT),
-                 "binding a text value");
-}
-
 // Features as little-endian IEEE-754 float64, 8 bytes each: exact and independent of the host.
 std::string encode_features(const Eigen::VectorXd& f) {
   std::string out(static_cast<std::size_t>(f.size()) * 8, '\0');
@@ -162,17 +210,76 @@ Eigen::VectorXd decode_features(const unsigned char* bytes, std::size_t size) {
   return f;
 }
 
-Connection open_connection(const fs::path& path, bool writable, int busy_timeout_ms) {
+// FNV-1a over the push's id, provenance, feature bytes and words, each text preceded by its length, so that no
+// two different pushes serialize alike. Not a defence against an attacker, but against a damaged or hand-edited
+// file: any changed byte of a push changes it.
+class Checksum {
+ public:
+  void bytes(std::string_view b) {
+    for (unsigned char c : b) hash_ = (hash_ ^ c) * 0x100000001b3ull;
+  }
+  void number(std::uint64_t v) {
+    for (int b = 0; b < 8; ++b) {
+      hash_ = (hash_ ^ ((v >> (8 * b)) & 0xff)) * 0x100000001b3ull;
+    }
+  }
+  void text(std::string_view t) {
+    number(t.size());
+    bytes(t);
+  }
+  std::int64_t value() const { return std::bit_cast<std::int64_t>(hash_); }
+
+ private:
+  std::uint64_t hash_ = 0xcbf29ce484222325ull;
+};
+
+std::int64_t push_checksum(const Push& p, const std::string& feature_bytes) {
+  Checksum c;
+  c.number(static_cast<std::uint64_t>(p.id));
+  c.text(p.provenance.time_utc);
+  c.text(p.provenance.source);
+  c.text(p.provenance.image_path);
+  c.text(feature_bytes);
+  c.number(p.words.size());
+  for (const std::string& w : p.words) c.text(w);
+  return c.value();
+}
+
+int open_flags(bool writable) { return writable ? SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE : SQLITE_OPEN_READONLY; }
+
+Connection open_connection(const fs::path& path, int flags, int busy_timeout_ms, const char* name = nullptr) {
   sqlite3* raw = nullptr;
-  const int flags = writable ? SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE : SQLITE_OPEN_READONLY;
-  const int rc = sqlite3_open_v2(path.c_str(), &raw, flags, nullptr);
+  const int rc = sqlite3_open_v2(name ? name : path.c_str(), &raw, flags, nullptr);
   Connection db(raw);
   if (rc != SQLITE_OK) {
-    throw_store(path, fmt::format("cannot be opened{}: {}", writable ? " for writing" : "",
+    throw_store(path, fmt::format("cannot be opened{}: {}", (flags & SQLITE_OPEN_READWRITE) ? " for writing" : "",
                                   raw ? sqlite3_errmsg(raw) : sqlite3_errstr(rc)));
   }
   sqlite3_busy_timeout(raw, busy_timeout_ms);
   return db;
+}
+
+// An SQLite URI naming `path` (percent-encoded) with `query`.
+std::string file_uri(const fs::path& path, const char* query) {
+  std::string uri = "file:";
+  for (unsigned char c : fs::absolute(path).string()) {
+    if (std::isalnum(c) || c == '/' || c == '-' || c == '_' || c == '.' || c == '~') {
+      uri.push_back(static_cast<char>(c));
+    } else {
+      uri += fmt::format("%{:02X}", c);
+    }
+  }
+  return uri + "?" + query;
+}
+
+// True when the connection can read the file's schema; false when SQLite cannot open its WAL companions (a
+// read-only folder); other errors throw.
+bool can_read(const Sql& sql) {
+  const int rc = sqlite3_exec(sql.db(), "SELECT count(*) FROM sqlite_schema", nullptr, nullptr, nullptr);
+  if (rc == SQLITE_OK) return true;
+  const int code = sqlite3_extended_errcode(sql.db());
+  if ((code & 0xff) == SQLITE_CANTOPEN || (code & 0xff) == SQLITE_READONLY) return false;
+  sql.fail("reading the store");
 }
 
 // Rejects a file that is not empty and does not start with the SQLite header, before SQLite touches it.
@@ -189,15 +296,33 @@ void check_header(const fs::path& path) {
   }
 }
 
-// Checks application id, format version and tables. Returns false for an uninitialized store (an empty
-// database); throws for a foreign, newer or inconsistent one.
-bool inspect(const Sql& sql) {
+std::uintmax_t file_size_or_zero(const fs::path& path) {
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(path, ec);
+  return ec ? 0 : size;
+}
+
+// SQLite's integrity_check: the structure of every page and that every index matches its table (the contents of
+// the rows are the checksums' part).
+void integrity_check(const Sql& sql) {
+  Stmt s = sql.prepare("PRAGMA integrity_check(5)");
+  std::vector<std::string> problems;
+  while (sql.step(s.get(), "PRAGMA integrity_check")) problems.push_back(column_text(s.get(), 0));
+  if (problems.size() == 1 && problems[0] == "ok") return;
+  std::string list;
+  for (const std::string& p : problems) list += (list.empty() ? "" : "; ") + p;
+  sql.corrupt(fmt::format("SQLite's integrity_check failed: {}", list));
+}
+
+// Checks application id, format version and tables. Returns the format version, or 0 for an uninitialized
+// store (an empty database); throws for a foreign, newer or inconsistent one.
+int inspect(const Sql& sql) {
   const std::int64_t app = sql.integer("PRAGMA application_id");
   const std::int64_t version = sql.integer("PRAGMA user_version");
   const std::int64_t tables =
       sql.integer("SELECT count(*) FROM sqlite_schema WHERE type = 'table' AND name NOT LIKE 'sqlite\\_%' ESCAPE '\\'");
   if (app != Store::kApplicationId) {
-    if (app == 0 && version == 0 && tables == 0) return false;
+    if (app == 0 && version == 0 && tables == 0) return 0;
     throw_store(sql.path(), fmt::format("a foreign SQLite database, not a ris store (application_id 0x{:08x}, "
                                         "expected 0x{:08x}; {} tables)",
                                         static_cast<std::uint32_t>(app),
@@ -209,7 +334,7 @@ bool inspect(const Sql& sql) {
                                         version, Store::kSchemaVersion));
   }
   if (version < 1) sql.corrupt(fmt::format("ris application id but store format version {}", version));
-  return true;
+  return static_cast<int>(version);
 }
 
 features::FeatureSchema read_schema(const Sql& sql) {
@@ -230,12 +355,40 @@ features::FeatureSchema read_schema(const Sql& sql) {
   }
 }
 
-// Reads the pushes with an id above `after`, in id order, with their words.
-std::vector<Push> read_pushes(const Sql& sql, std::int64_t after) {
+// Which pushes read_pushes() reads: an SQL condition on the pushes' id (as "id") and its bound values.
+struct Selection {
+  std::string condition;  // e.g. "id > ?1"
+  std::int64_t after = 0;
+  std::vector<std::string> words;  // bound as ?1..?k when not empty
+  void bind(const Sql& sql, sqlite3_stmt* s) const {
+    if (words.empty()) {
+      sql.bind_int(s, 1, after);
+      return;
+    }
+    for (std::size_t i = 0; i < words.size(); ++i) sql.bind_text(s, static_cast<int>(i + 1), words[i]);
+  }
+};
+
+Selection after_id(std::int64_t after) { return Selection{"id > ?1", after, {}}; }
+
+Selection holding(const std::vector<std::string>& words) {
+  std::string marks;
+  for (std::size_t i = 0; i < words.size(); ++i) marks += fmt::format("{}?{}", i ? ", " : "", i + 1);
+  return Selection{fmt::format("id IN (SELECT push_id FROM push_words WHERE word IN ({}))", marks), 0, words};
+}
+
+// Reads the selected pushes in id order with their words, checking each one's checksum (`checked`: false for a
+// version 1 store, which has none).
+std::vector<Push> read_pushes(const Sql& sql, const Selection& selection, bool checked) {
   std::vector<Push> pushes;
+  std::vector<std::int64_t> sums;
+  std::vector<std::string> bytes;
   {
-    Stmt s = sql.prepare("SELECT id, time_utc, source, image_path, features FROM pushes WHERE id > ?1 ORDER BY id");
-    sql.check_bind(sqlite3_bind_int64(s.get(), 1, after), "binding a push id");
+    const std::string query = fmt::format(
+        "SELECT id, time_utc, source, image_path, features{} FROM pushes WHERE {} ORDER BY id",
+        checked ? ", checksum" : "", selection.condition);
+    Stmt s = sql.prepare(query.c_str());
+    selection.bind(sql, s.get());
     while (sql.step(s.get(), "reading pushes")) {
       Push p;
       p.id = sqlite3_column_int64(s.get(), 0);
@@ -243,17 +396,25 @@ std::vector<Push> read_pushes(const Sql& sql, std::int64_t after) {
       p.provenance.source = column_text(s.get(), 2);
       p.provenance.image_path = column_text(s.get(), 3);
       const auto* blob = static_cast<const unsigned char*>(sqlite3_column_blob(s.get(), 4));
-      const auto bytes = static_cast<std::size_t>(sqlite3_column_bytes(s.get(), 4));
-      if (sqlite3_column_type(s.get(), 4) != SQLITE_BLOB || bytes == 0 || bytes % 8 != 0) {
+      const auto size = static_cast<std::size_t>(sqlite3_column_bytes(s.get(), 4));
+      if (sqlite3_column_type(s.get(), 4) != SQLITE_BLOB || size == 0 || size % 8 != 0) {
         sql.corrupt(fmt::format("push id {}: the features hold {} bytes, expected a positive multiple of 8", p.id,
-                                bytes));
+                                size));
       }
-      p.features = decode_features(blob, bytes);
+      p.features = decode_features(blob, size);
+      if (checked) {
+        sums.push_back(sqlite3_column_int64(s.get(), 5));
+        bytes.emplace_back(reinterpret_cast<const char*>(blob), size);
+      }
       pushes.push_back(std::move(p));
     }
   }
-  Stmt s = sql.prepare("SELECT push_id, position, word FROM push_words WHERE push_id > ?1 ORDER BY push_id, position");
-  sql.check_bind(sqlite3_bind_int64(s.get(), 1, after), "binding a push id");
+  std::string condition = selection.condition;
+  condition.replace(0, 2, "push_id");  // the same condition on push_words
+  const std::string query =
+      fmt::format("SELECT push_id, position, word FROM push_words WHERE {} ORDER BY push_id, position", condition);
+  Stmt s = sql.prepare(query.c_str());
+  selection.bind(sql, s.get());
   std::size_t i = 0;
   while (sql.step(s.get(), "reading push words")) {
     const std::int64_t id = sqlite3_column_int64(s.get(), 0);
@@ -268,64 +429,77 @@ std::vector<Push> read_pushes(const Sql& sql, std::int64_t after) {
     }
     pushes[i].words.push_back(column_text(s.get(), 2));
   }
+  if (checked) {
+    for (std::size_t k = 0; k < pushes.size(); ++k) {
+      if (push_checksum(pushes[k], bytes[k]) != sums[k]) {
+        sql.corrupt(fmt::format("push id {} does not match its checksum: the file was changed outside ris or damaged "
+                                "(ris check lists every such push; ris forget --push {} removes it)",
+                                pushes[k].id, pushes[k].id));
+      }
+    }
+  }
   return pushes;
 }
 
-// Adds to `cloud` the pushes stored after its last one, then applies the stored schema.
-void read_into(const Sql& sql, SemanticPointCloud& cloud) {
-  for (Push& p : read_pushes(sql, cloud.empty() ? 0 : cloud.pushes().back().id)) {
-    const std::int64_t id = p.id;
-    try {
-      cloud.restore(std::move(p), kRestoreOptions);
-    } catch (const InputError& e) {
-      sql.corrupt(fmt::format("push id {}: {}", id, e.what()));
+// The checksum of the totals and the schema they were computed under, which are written together.
+std::int64_t totals_checksum(const std::string& data, const features::FeatureSchema& schema) {
+  Checksum c;
+  c.text(data);
+  c.number(schema.size());
+  for (const features::FeatureDef& d : schema.defs()) {
+    c.text(d.name);
+    c.text(d.unit);
+    c.number(std::bit_cast<std::uint64_t>(d.lo));
+    c.number(std::bit_cast<std::uint64_t>(d.hi));
+    c.number(d.periodic ? 1 : 0);
+  }
+  return c.value();
+}
+
+CloudTotals read_totals(const Sql& sql, const features::FeatureSchema& schema) {
+  Stmt s = sql.prepare("SELECT data, checksum FROM cloud_totals WHERE id = 1");
+  if (!sql.step(s.get(), "reading the cloud totals")) {
+    if (sql.integer("SELECT EXISTS (SELECT 1 FROM pushes)")) sql.corrupt("the cloud totals are missing");
+    return CloudTotals(schema);
+  }
+  const std::string data = column_blob(s.get(), 0);
+  if (totals_checksum(data, schema) != sqlite3_column_int64(s.get(), 1)) {
+    sql.corrupt("the feature schema or the cloud totals do not match their checksum (the file was changed outside "
+                "ris or damaged)");
+  }
+  try {
+    return CloudTotals::decode(data, schema);
+  } catch (const InputError& e) {
+    sql.corrupt(e.what());
+  }
+}
+
+// The totals of every stored push under `schema`, in id order (as a cloud holding them computes them).
+CloudTotals compute_totals(const Sql& sql, const features::FeatureSchema& schema) {
+  CloudTotals totals(schema);
+  Stmt s = sql.prepare("SELECT id, features FROM pushes ORDER BY id");
+  while (sql.step(s.get(), "reading the features")) {
+    const auto size = static_cast<std::size_t>(sqlite3_column_bytes(s.get(), 1));
+    if (sqlite3_column_type(s.get(), 1) != SQLITE_BLOB || size == 0 || size % 8 != 0 || size / 8 > schema.size()) {
+      sql.corrupt(fmt::format("push id {}: the features hold {} bytes, not 8 for each of at most {} features",
+                              sqlite3_column_int64(s.get(), 0), size, schema.size()));
     }
+    totals.add(schema, decode_features(static_cast<const unsigned char*>(sqlite3_column_blob(s.get(), 1)), size));
   }
-  features::FeatureSchema schema = read_schema(sql);
-  if (!schema.empty() && !(schema == cloud.schema())) {
-    try {
-      cloud.set_schema(std::move(schema));
-    } catch (const InputError& e) {
-      sql.corrupt(fmt::format("the stored feature schema does not fit the pushes: {}", e.what()));
-    }
-  }
+  return totals;
 }
 
-// Reads the whole cloud; the caller holds a read transaction.
-SemanticPointCloud read_cloud(const Sql& sql) {
-  SemanticPointCloud cloud;
-  read_into(sql, cloud);
-  return cloud;
+void write_totals(const Sql& sql, const features::FeatureSchema& schema, const CloudTotals& totals) {
+  Stmt s = sql.prepare("INSERT OR REPLACE INTO cloud_totals(id, data, checksum) VALUES (1, ?1, ?2)");
+  const std::string data = totals.encode();
+  sql.bind_blob(s.get(), 1, data);
+  sql.bind_int(s.get(), 2, totals_checksum(data, schema));
+  sql.run(s.get(), "writing the cloud totals");
 }
 
-// True when the file holds the same pushes and schema as `cloud` (it was loaded from it).
-bool holds(const Sql& sql, const SemanticPointCloud& cloud) {
-  Stmt s = sql.prepare("SELECT count(*), coalesce(max(id), 0) FROM pushes");
-  if (!sql.step(s.get(), "counting pushes")) return false;
-  const std::int64_t last = cloud.empty() ? 0 : cloud.pushes().back().id;
-  return sqlite3_column_int64(s.get(), 0) == static_cast<std::int64_t>(cloud.pushes().size()) &&
-         sqlite3_column_int64(s.get(), 1) == last && read_schema(sql) == cloud.schema();
-}
-
-// Inside a write transaction: when another connection has committed since `known_version` (PRAGMA
-// data_version), returns a copy of `cloud` brought up to date with the file; otherwise nothing. Sets
-// `version` to the current data_version.
-std::optional<SemanticPointCloud> catch_up(const Sql& sql, const SemanticPointCloud& cloud, std::int64_t known_version,
-                                           std::int64_t& version) {
-  version = sql.integer("PRAGMA data_version");
-  if (version == known_version) return std::nullopt;
-  // Another writer can only have appended pushes or replaced the schema; anything else needs a reopen.
-  const std::int64_t last = cloud.empty() ? 0 : cloud.pushes().back().id;
-  Stmt s = sql.prepare("SELECT count(*) FROM pushes WHERE id <= ?1");
-  sql.check_bind(sqlite3_bind_int64(s.get(), 1, last), "binding a push id");
-  if (!sql.step(s.get(), "counting pushes") ||
-      sqlite3_column_int64(s.get(), 0) != static_cast<std::int64_t>(cloud.pushes().size())) {
-    throw_store(sql.path(), "changed by another connection in a way this Store cannot follow (pushes were "
-                            "removed); reopen the store");
-  }
-  SemanticPointCloud fresh = cloud;
-  read_into(sql, fresh);
-  return fresh;
+std::int64_t last_id(const Sql& sql) {
+  return sql.integer("SELECT max(coalesce((SELECT max(id) FROM pushes), 0), "
+                     "coalesce((SELECT max(push_id) FROM forgotten), 0))");
 }
 
 // Switches the file to the WAL journal. SQLite reports a concurrent switch (two processes creating the same
@@ -355,46 +529,83 @@ void enable_wal(const Sql& sql, int busy_timeout_ms) {
   }
 }
 
-// Creates the tables unless another connection has just done so; the file is known to hold no tables.
-void initialize(const Sql& sql) {
-  Transaction tx(sql, "BEGIN IMMEDIATE");
-  if (!inspect(sql)) {
-    sql.exec(kCreateTables);
-    sql.exec(fmt::format("PRAGMA application_id = {}; PRAGMA user_version = {};", Store::kApplicationId,
-                         Store::kSchemaVersion)
-                 .c_str());
-  }
-  tx.commit();
+std::int64_t count_checksum(const std::string& word, std::int64_t points) {
+  Checksum c;
+  c.text(word);
+  c.number(static_cast<std::uint64_t>(points));
+  return c.value();
 }
 
-void insert_push(const Sql& sql, const Push& p) {
-  Stmt s = sql.prepare("INSERT INTO pushes(id, time_utc, source, image_path, features) VALUES (?1, ?2, ?3, ?4, ?5)");
-  sql.check_bind(sqlite3_bind_int64(s.get(), 1, p.id), "binding a push id");
-  bind_text(sql, s.get(), 2, p.provenance.time_utc);
-  bind_text(sql, s.get(), 3, p.provenance.source);
-  bind_text(sql, s.get(), 4, p.provenance.image_path);
-  const std::string blob = encode_features(p.features);
-  sql.check_bind(sqlite3_bind_blob(s.get(), 5, blob.data(), static_cast<int>(blob.size()), SQLITE_TRANSIENT),
-                 "binding the features");
-  sql.run(s.get(), "inserting a push");
-
-  Stmt w = sql.prepare("INSERT INTO push_words(push_id, position, word) VALUES (?1, ?2, ?3)");
-  for (std::size_t i = 0; i < p.words.size(); ++i) {
-    sql.check_bind(sqlite3_bind_int64(w.get(), 1, p.id), "binding a push id");
-    sql.check_bind(sqlite3_bind_int64(w.get(), 2, static_cast<std::int64_t>(i)), "binding a word position");
-    bind_text(sql, w.get(), 3, p.words[i]);
-    sql.run(w.get(), "inserting a push word");
+// Adds `delta` points to each word's count (a word reaching 0 is removed).
+void write_counts(const Sql& sql, const std::map<std::string, std::int64_t>& delta) {
+  Stmt get = sql.prepare("SELECT points FROM word_counts WHERE word = ?1");
+  Stmt put = sql.prepare("INSERT OR REPLACE INTO word_counts(word, points, checksum) VALUES (?1, ?2, ?3)");
+  Stmt drop = sql.prepare("DELETE FROM word_counts WHERE word = ?1");
+  for (const auto& [word, n] : delta) {
+    sql.bind_text(get.get(), 1, word);
+    const std::int64_t points = (sql.step(get.get(), "reading a word count") ? sqlite3_column_int64(get.get(), 0) : 0) + n;
+    sqlite3_reset(get.get());
+    if (points <= 0) {
+      sql.bind_text(drop.get(), 1, word);
+      sql.run(drop.get(), "removing a word count");
+      continue;
+    }
+    sql.bind_text(put.get(), 1, word);
+    sql.bind_int(put.get(), 2, points);
+    sql.bind_int(put.get(), 3, count_checksum(word, points));
+    sql.run(put.get(), "counting words");
   }
 }
+
+// Writes the pushes of one transaction, with its statements prepared once, and counts their words.
+class PushWriter {
+ public:
+  explicit PushWriter(const Sql& sql)
+      : sql_(sql),
+        push_(sql.prepare("INSERT INTO pushes(id, time_utc, source, image_path, features, checksum) "
+                          "VALUES (?1, ?2, ?3, ?4, ?5, ?6)")),
+        word_(sql.prepare("INSERT INTO push_words(push_id, position, word) VALUES (?1, ?2, ?3)")) {}
+
+  void insert(const Push& p) {
+    const std::string blob = encode_features(p.features);
+    sql_.bind_int(push_.get(), 1, p.id);
+    sql_.bind_text(push_.get(), 2, p.provenance.time_utc);
+    sql_.bind_text(push_.get(), 3, p.provenance.source);
+    sql_.bind_text(push_.get(), 4, p.provenance.image_path);
+    sql_.bind_blob(push_.get(), 5, blob);
+    sql_.bind_int(push_.get(), 6, push_checksum(p, blob));
+    sql_.run(push_.get(), "inserting a push");
+    insert_words(p.id, p.words, 0);
+  }
+  void insert_words(std::int64_t id, const std::vector<std::string>& words, std::size_t from) {
+    for (std::size_t i = from; i < words.size(); ++i) {
+      sql_.bind_int(word_.get(), 1, id);
+      sql_.bind_int(word_.get(), 2, static_cast<std::int64_t>(i));
+      sql_.bind_text(word_.get(), 3, words[i]);
+      sql_.run(word_.get(), "inserting a push word");
+      ++counts_[words[i]];
+    }
+  }
+  // Adds the counted words to word_counts.
+  void write_counts() {
+    grounding::write_counts(sql_, counts_);
+    counts_.clear();
+  }
+
+ private:
+  const Sql& sql_;
+  Stmt push_, word_;
+  std::map<std::string, std::int64_t> counts_;
+};
 
 void write_schema(const Sql& sql, const features::FeatureSchema& schema) {
   sql.exec("DELETE FROM feature_defs");
   Stmt s = sql.prepare("INSERT INTO feature_defs(position, name, unit, lo, hi, periodic) VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
   for (std::size_t i = 0; i < schema.size(); ++i) {
     const features::FeatureDef& d = schema[i];
-    sql.check_bind(sqlite3_bind_int64(s.get(), 1, static_cast<std::int64_t>(i)), "binding a feature position");
-    bind_text(sql, s.get(), 2, d.name);
-    bind_text(sql, s.get(), 3, d.unit);
+    sql.bind_int(s.get(), 1, static_cast<std::int64_t>(i));
+    sql.bind_text(s.get(), 2, d.name);
+    sql.bind_text(s.get(), 3, d.unit);
     sql.check_bind(sqlite3_bind_double(s.get(), 4, d.lo), "binding a feature bound");
     sql.check_bind(sqlite3_bind_double(s.get(), 5, d.hi), "binding a feature bound");
     sql.check_bind(sqlite3_bind_int(s.get(), 6, d.periodic ? 1 : 0), "binding a periodic flag");
@@ -402,12 +613,100 @@ void write_schema(const Sql& sql, const features::FeatureSchema& schema) {
   }
 }
 
+// Creates the tables unless another connection has just done so; the file is known to hold no tables.
+void initialize(const Sql& sql) {
+  Transaction tx(sql, "BEGIN IMMEDIATE");
+  if (inspect(sql) == 0) {
+    sql.exec(kCreateTables);
+    sql.exec(kCreateTablesV2);
+    write_totals(sql, features::FeatureSchema(), CloudTotals());
+    sql.exec(fmt::format("PRAGMA application_id = {}; PRAGMA user_version = {};", Store::kApplicationId,
+                         Store::kSchemaVersion)
+                 .c_str());
+  }
+  tx.commit();
+}
+
+// Format version 1 to 2 in one transaction: checksums, word counts and totals computed from the pushes.
+void upgrade(const Sql& sql) {
+  Transaction tx(sql, "BEGIN IMMEDIATE");
+  if (inspect(sql) == 1) {
+    sql.exec("ALTER TABLE pushes ADD COLUMN checksum INTEGER NOT NULL DEFAULT 0");
+    sql.exec(kCreateTablesV2);
+    {
+      Stmt words = sql.prepare("SELECT word, count(*) FROM push_words GROUP BY word");
+      std::map<std::string, std::int64_t> counts;
+      while (sql.step(words.get(), "counting words")) counts[column_text(words.get(), 0)] = sqlite3_column_int64(words.get(), 1);
+      write_counts(sql, counts);
+    }
+    {
+      Stmt update = sql.prepare("UPDATE pushes SET checksum = ?1 WHERE id = ?2");
+      for (const Push& p : read_pushes(sql, after_id(0), false)) {
+        sql.bind_int(update.get(), 1, push_checksum(p, encode_features(p.features)));
+        sql.bind_int(update.get(), 2, p.id);
+        sql.run(update.get(), "writing a checksum");
+      }
+    }
+    const features::FeatureSchema schema = read_schema(sql);
+    write_totals(sql, schema, compute_totals(sql, schema));
+    sql.exec(fmt::format("PRAGMA user_version = {}", Store::kSchemaVersion).c_str());
+  }
+  tx.commit();
+}
+
+// `pushes` (read from the file) restored into a cloud with the stored schema.
+SemanticPointCloud cloud_from(const Sql& sql, std::vector<Push> pushes, const features::FeatureSchema& schema) {
+  SemanticPointCloud cloud;
+  for (Push& p : pushes) {
+    const std::int64_t id = p.id;
+    try {
+      cloud.restore(std::move(p), kRestoreOptions);
+    } catch (const InputError& e) {
+      sql.corrupt(fmt::format("push id {}: {}", id, e.what()));
+    }
+  }
+  if (!schema.empty() && !(schema == cloud.schema())) {
+    try {
+      cloud.set_schema(schema);
+    } catch (const InputError& e) {
+      sql.corrupt(fmt::format("the stored feature schema does not fit the pushes: {}", e.what()));
+    }
+  }
+  return cloud;
+}
+
+std::string describe(const features::FeatureDef& d) {
+  return fmt::format("'{}' ({}{}..{}{})", d.name, d.unit.empty() ? "" : d.unit + ", ", d.lo, d.hi,
+                     d.periodic ? ", periodic" : "");
+}
+
+bool same_def(const features::FeatureDef& a, const features::FeatureDef& b) {
+  return a.name == b.name && a.unit == b.unit && a.lo == b.lo && a.hi == b.hi && a.periodic == b.periodic;
+}
+
+std::string describe_schema_difference(const features::FeatureSchema& have, const features::FeatureSchema& wanted) {
+  const std::size_t n = std::min(have.size(), wanted.size());
+  for (std::size_t i = 0; i < n; ++i)
+    if (!same_def(have[i], wanted[i]))
+      return fmt::format("feature {} is {}, not {}", i + 1, describe(have[i]), describe(wanted[i]));
+  return fmt::format("it has {} features, not {}", have.size(), wanted.size());
+}
+
+std::string names_of(const features::FeatureSchema& schema) {
+  std::string out;
+  for (const auto& d : schema.defs()) out += (out.empty() ? "" : ", ") + d.name;
+  return out;
+}
+
+// A feature described no further than an identity feature: no unit, 0..1, not periodic.
+bool undescribed(const features::FeatureDef& d) { return d.unit.empty() && d.lo == 0.0 && d.hi == 1.0 && !d.periodic; }
+
 }  // namespace
 
 Store::Store(const fs::path& path, const StoreOptions& options) : path_(path), options_(options) {
   std::error_code ec;
   const fs::file_status status = fs::status(path_, ec);
-  bool initialized = false;
+  int version = 0;
   if (status.type() == fs::file_type::not_found) {
     if (options_.read_only) fail("does not exist (a store opened read-only is never created)");
     if (!options_.create_if_missing) fail("does not exist (and create_if_missing is false)");
@@ -419,40 +718,214 @@ Store::Store(const fs::path& path, const StoreOptions& options) : path_(path), o
     if (ec) fail(fmt::format("cannot be accessed: {}", ec.message()));
     if (status.type() != fs::file_type::regular) fail("not a regular file, so not a ris store");
     check_header(path_);
-    // Inspect and load through a read-only connection, so that a file failing any check is never written.
-    Connection ro = open_connection(path_, false, options_.busy_timeout_ms);
+    // Inspect through a read-only connection, so that a file failing any check is never written.
+    Connection ro = open_connection(path_, open_flags(false), options_.busy_timeout_ms);
+    if (options_.read_only && !can_read(Sql(ro.get(), path_))) {
+      // The folder cannot be written, so SQLite cannot create the WAL's shared memory beside the file.
+      const fs::path wal = path_.string() + "-wal";
+      if (file_size_or_zero(wal) == 0) {
+        // Without a log the file holds every commit: read it alone.
+        access_ = StoreAccess::immutable;
+        ro = open_connection(path_, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, options_.busy_timeout_ms,
+                             file_uri(path_, "immutable=1").c_str());
+      } else {
+        // Commits may wait in the log: read a private copy of the file and its log.
+        access_ = StoreAccess::private_copy;
+        std::string templ = (fs::temp_directory_path() / "ris-store-XXXXXX").string();
+        if (!mkdtemp(templ.data())) fail(fmt::format("cannot make a private copy: {}", std::strerror(errno)));
+        private_copy_ = templ;
+        const fs::path copy = private_copy_ / path_.filename();
+        fs::copy_file(path_, copy, ec);
+        if (!ec) fs::copy_file(wal, copy.string() + "-wal", ec);
+        if (ec) fail(fmt::format("cannot make a private copy in '{}': {}", private_copy_.string(), ec.message()));
+        ro = open_connection(copy, open_flags(false), options_.busy_timeout_ms);
+      }
+      if (!can_read(Sql(ro.get(), path_))) fail("cannot be read, even as an immutable file or a private copy");
+    }
     const Sql sql(ro.get(), path_);
     {
       Transaction tx(sql, "BEGIN");
-      initialized = inspect(sql);
-      if (initialized) cloud_ = read_cloud(sql);
+      version = inspect(sql);
+      const std::uintmax_t bytes = file_size_or_zero(path_) + file_size_or_zero(path_.string() + "-wal");
+      if (version > 0 && bytes <= options_.check_max_bytes) integrity_check(sql);
       tx.commit();
     }
     if (options_.read_only) {
-      if (!initialized) fail("an empty, uninitialized store; open it writable once to initialize it");
+      if (version == 0) fail("an empty, uninitialized store; open it writable once to initialize it");
       db_ = std::move(ro);
+      legacy_ = version == 1;
+      Transaction tx(sql, "BEGIN");
+      if (legacy_) {
+        // A version 1 store keeps no counts or totals: its cloud gives them.
+        reread_cloud();
+        header_.schema = cloud_->schema();
+        header_.totals = cloud_->totals();
+        header_.last_id = cloud_->empty() ? 0 : cloud_->pushes().back().id;
+      } else {
+        refresh();
+      }
+      tx.commit();
       return;
     }
   }
 
-  db_ = open_connection(path_, true, options_.busy_timeout_ms);
+  db_ = open_connection(path_, open_flags(true), options_.busy_timeout_ms);
   const Sql sql(db_.get(), path_);
   if (sql.text("PRAGMA journal_mode") != "wal") enable_wal(sql, options_.busy_timeout_ms);
   sql.exec("PRAGMA synchronous = FULL; PRAGMA foreign_keys = ON;");
-  if (!initialized) initialize(sql);
-  // Reload if the file changed between the inspection and now (another writer, or a fresh store).
+  if (version == 0) initialize(sql);
+  if (version == 1) upgrade(sql);
   Transaction tx(sql, "BEGIN");
-  if (!initialized || !holds(sql, cloud_)) cloud_ = read_cloud(sql);
-  data_version_ = sql.integer("PRAGMA data_version");
+  refresh();
   tx.commit();
 }
 
-Store::~Store() = default;
+Store::~Store() {
+  db_.reset();
+  if (!private_copy_.empty()) {
+    std::error_code ec;
+    fs::remove_all(private_copy_, ec);
+  }
+}
 
 void Store::fail(const std::string& problem) const { throw_store(path_, problem); }
 
 void Store::require_writable(const char* operation) const {
   if (options_.read_only) fail(fmt::format("opened read-only, cannot {}", operation));
+}
+
+void Store::refresh() const {
+  if (legacy_) return;  // read-only: the cloud read on opening is the store
+  const Sql sql(db_.get(), path_);
+  const std::int64_t version = sql.integer("PRAGMA data_version");
+  if (version == data_version_) return;
+  Header header;
+  header.schema = read_schema(sql);
+  header.totals = read_totals(sql, header.schema);
+  header.last_id = last_id(sql);
+  header.forgets = sql.integer("SELECT count(*) FROM forgotten");
+  header_ = std::move(header);
+  data_version_ = version;
+  if (!cloud_) return;
+  if (header_.forgets != cloud_forgets_ || cloud_->pushes().size() > header_.totals.pushes) {
+    reread_cloud();
+    return;
+  }
+  // Other writers only appended pushes or replaced the schema: read what is new into a copy, then keep it.
+  SemanticPointCloud next = *cloud_;  // a copy continues the revision counters, which caches rely on
+  for (Push& p : read_pushes(sql, after_id(next.empty() ? 0 : next.pushes().back().id), true)) {
+    const std::int64_t id = p.id;
+    try {
+      next.restore(std::move(p), kRestoreOptions);
+    } catch (const InputError& e) {
+      sql.corrupt(fmt::format("push id {}: {}", id, e.what()));
+    }
+  }
+  if (!header_.schema.empty() && !(header_.schema == next.schema())) {
+    try {
+      next.set_schema(header_.schema);
+    } catch (const InputError& e) {
+      sql.corrupt(fmt::format("the stored feature schema does not fit the pushes: {}", e.what()));
+    }
+  }
+  if (next.pushes().size() != header_.totals.pushes) {
+    sql.corrupt(fmt::format("the store counts {} pushes but holds {} (rows were changed outside ris; ris check)",
+                            header_.totals.pushes, next.pushes().size()));
+  }
+  *cloud_ = std::move(next);
+}
+
+void Store::reread_cloud() const {
+  const Sql sql(db_.get(), path_);
+  SemanticPointCloud whole = cloud_from(sql, read_pushes(sql, after_id(0), !legacy_), read_schema(sql));
+  if (!legacy_ && whole.pushes().size() != header_.totals.pushes) {
+    sql.corrupt(fmt::format("the store counts {} pushes but holds {} (rows were changed outside ris; ris check)",
+                            header_.totals.pushes, whole.pushes().size()));
+  }
+  // Assigned in place, so that references to cloud() stay valid.
+  if (cloud_) {
+    *cloud_ = std::move(whole);
+  } else {
+    cloud_.emplace(std::move(whole));
+  }
+  cloud_forgets_ = header_.forgets;
+}
+
+const SemanticPointCloud& Store::cloud() const {
+  if (!cloud_) {
+    const Sql sql(db_.get(), path_);
+    Transaction tx(sql, "BEGIN");
+    refresh();
+    if (!cloud_) reread_cloud();
+    tx.commit();
+  }
+  return *cloud_;
+}
+
+std::vector<std::pair<std::string, std::size_t>> Store::dictionary() const {
+  if (legacy_) return cloud_->dictionary();
+  const Sql sql(db_.get(), path_);
+  Stmt s = sql.prepare("SELECT word, points, checksum FROM word_counts ORDER BY word");
+  std::vector<std::pair<std::string, std::size_t>> out;
+  while (sql.step(s.get(), "reading the word counts")) {
+    std::string word = column_text(s.get(), 0);
+    const std::int64_t points = sqlite3_column_int64(s.get(), 1);
+    if (count_checksum(word, points) != sqlite3_column_int64(s.get(), 2) || points <= 0)
+      sql.corrupt(fmt::format("the count of the word '{}' does not match its checksum (ris check)", printable(word)));
+    out.emplace_back(std::move(word), static_cast<std::size_t>(points));
+  }
+  return out;
+}
+
+std::vector<std::string> Store::words() const {
+  std::vector<std::string> out;
+  for (auto& [word, points] : dictionary()) out.push_back(std::move(word));
+  return out;
+}
+
+SemanticPointCloud Store::cloud_of(const std::vector<std::string>& query) const {
+  std::vector<std::string> wanted;
+  for (const std::string& w : query) wanted.push_back(SemanticPointCloud::canonical_word(w));
+  std::sort(wanted.begin(), wanted.end());
+  wanted.erase(std::unique(wanted.begin(), wanted.end()), wanted.end());
+  if (legacy_) return *cloud_;
+  const Sql sql(db_.get(), path_);
+  Transaction tx(sql, "BEGIN");
+  refresh();
+  if (header_.totals.pushes == 0) {
+    tx.commit();
+    return SemanticPointCloud(header_.schema);  // the predictors say the store is empty
+  }
+  std::vector<std::int64_t> counts;
+  {
+    Stmt s = sql.prepare("SELECT points, checksum FROM word_counts WHERE word = ?1");
+    for (const std::string& w : wanted) {
+      sql.bind_text(s.get(), 1, w);
+      const bool known = sql.step(s.get(), "looking up a word");
+      counts.push_back(known ? sqlite3_column_int64(s.get(), 0) : 0);
+      if (known && count_checksum(w, counts.back()) != sqlite3_column_int64(s.get(), 1))
+        sql.corrupt(fmt::format("the count of the word '{}' does not match its checksum (ris check)", printable(w)));
+      sqlite3_reset(s.get());
+      if (!known) throw_unknown_word(w, words());
+    }
+  }
+  SemanticPointCloud part = cloud_from(sql, read_pushes(sql, holding(wanted), true), header_.schema);
+  // The index by word found every point the counts promise (a damaged index would drop some silently).
+  for (std::size_t i = 0; i < wanted.size(); ++i) {
+    const std::size_t found = part.contains(wanted[i]) ? part.points_of(part.word_id(wanted[i])).size() : 0;
+    if (found != static_cast<std::size_t>(counts[i])) {
+      sql.corrupt(fmt::format("the word '{}' has {} points, but {} were counted (ris check)", printable(wanted[i]), found,
+                              counts[i]));
+    }
+  }
+  const CloudTotals totals = header_.totals;
+  tx.commit();
+  try {
+    part.become_part_of(totals);
+  } catch (const InputError& e) {
+    sql.corrupt(e.what());
+  }
+  return part;
 }
 
 std::int64_t Store::push(const std::vector<std::string>& words, const Eigen::Ref<const Eigen::VectorXd>& features,
@@ -463,80 +936,65 @@ std::int64_t Store::push(const std::vector<std::string>& words, const Eigen::Ref
 
   const Sql sql(db_.get(), path_);
   Transaction tx(sql, "BEGIN IMMEDIATE");
-  std::int64_t version = 0;
-  std::optional<SemanticPointCloud> fresh = catch_up(sql, cloud_, data_version_, version);
-  SemanticPointCloud& base = fresh ? *fresh : cloud_;
-  // Validated against the cloud as it is on disk now, before anything is written.
+  refresh();
+  // Validated against the store as it is on disk now, before anything is written.
   try {
-    base.check(words, features, options);
+    SemanticPointCloud::check_push(header_.schema, header_.totals.pushes == 0, words, features, options);
   } catch (const InputError& e) {
     throw InputError(fmt::format("store '{}': cannot push: {}", path_.string(), e.what()));
   }
   Push p;
-  p.id = base.empty() ? 1 : base.pushes().back().id + 1;
+  p.id = header_.last_id + 1;
   for (const std::string& w : words) p.words.push_back(SemanticPointCloud::canonical_word(w));
   p.features = features;
   p.provenance = std::move(provenance);
-  insert_push(sql, p);
-  // The first push, or growth, extends the schema exactly as the cloud will.
-  if (length > base.dimension()) write_schema(sql, base.schema().extended(length));
+  PushWriter writer(sql);
+  writer.insert(p);
+  writer.write_counts();
+  Header next = header_;
+  next.last_id = p.id;
+  if (length > header_.schema.size()) {
+    // The first push, or growth, extends the schema exactly as the cloud does, and the totals with it.
+    next.schema = header_.schema.extended(length);
+    write_schema(sql, next.schema);
+    next.totals = compute_totals(sql, next.schema);
+  } else {
+    next.totals.add(next.schema, p.features);
+  }
+  write_totals(sql, next.schema, next.totals);
   tx.commit();
 
-  base.restore(std::move(p), options);  // cannot throw: check() passed on the same cloud
-  if (fresh) cloud_ = std::move(*fresh);
-  data_version_ = version;
-  return cloud_.pushes().back().id;
+  header_ = std::move(next);
+  if (cloud_) cloud_->restore(std::move(p), options);  // cannot throw: check_push passed on the same state
+  return header_.last_id;
 }
 
-bool Store::write_schema_if(const features::FeatureSchema& schema,
-                            const std::function<bool(const SemanticPointCloud&)>& accept) {
+bool Store::write_schema_if(const features::FeatureSchema& schema, const std::function<bool(const Header&)>& accept) {
   const Sql sql(db_.get(), path_);
   Transaction tx(sql, "BEGIN IMMEDIATE");
-  std::int64_t version = 0;
-  std::optional<SemanticPointCloud> fresh = catch_up(sql, cloud_, data_version_, version);
-  SemanticPointCloud& base = fresh ? *fresh : cloud_;
-  const bool write = accept(base);
+  refresh();
+  const bool write = accept(header_);
+  Header next = header_;
   if (write) {
-    if (!base.empty() && schema.size() != base.dimension()) {
+    if (header_.totals.pushes > 0 && schema.size() != header_.schema.size()) {
       throw InputError(fmt::format("store '{}': the schema has {} features but the Feature Space has dimension {}",
-                                   path_.string(), schema.size(), base.dimension()));
+                                   path_.string(), schema.size(), header_.schema.size()));
     }
     write_schema(sql, schema);
+    next.schema = schema;
+    next.totals = compute_totals(sql, schema);
+    write_totals(sql, next.schema, next.totals);
   }
   tx.commit();
-  if (write) base.set_schema(schema);
-  if (fresh) cloud_ = std::move(*fresh);
-  data_version_ = version;
+  header_ = std::move(next);
+  if (write && cloud_) cloud_->set_schema(schema);
   return write;
 }
 
 void Store::set_schema(const features::FeatureSchema& schema) {
   require_writable("set the schema");
-  write_schema_if(schema, [](const SemanticPointCloud&) { return true; });
+  write_schema_if(schema, [](const Header&) { return true; });
 }
-
-namespace {
-
-std::string describe_schema_difference(const features::FeatureSchema& have, const features::FeatureSchema& wanted) {
-  const auto def = [](const features::FeatureDef& d) {
-    return fmt::format("'{}' ({}{}..{}{})", d.name, d.unit.empty() ? "" : d.unit + ", ", d.lo, d.hi,
-                       d.periodic ? ", periodic" : "");
-  };
-  const std::size_t n = std::min(have.size(), wanted.size());
-  for (std::size_t i = 0; i < n; ++i)
-    if (!(have[i].name == wanted[i].name && have[i].unit == wanted[i].unit && have[i].lo == wanted[i].lo &&
-          have[i].hi == wanted[i].hi && have[i].periodic == wanted[i].periodic))
-      return fmt::format("feature {} is {}, not {}", i + 1, def(have[i]), def(wanted[i]));
-  return fmt::format("it has {} features, not {}", have.size(), wanted.size());
-}
-
-std::string names_of(const features::FeatureSchema& schema) {
-  std::string out;
-  for (const auto& d : schema.defs()) out += (out.empty() ? "" : ", ") + d.name;
-  return out;
-}
-
-}  // namespace
 
 bool Store::ensure_schema(const features::FeatureSchema& wanted) {
   const auto mismatch = [&](const features::FeatureSchema& have) {
@@ -544,12 +1002,12 @@ bool Store::ensure_schema(const features::FeatureSchema& wanted) {
                                   "use another store",
                                   path_.string(), names_of(have), names_of(wanted), describe_schema_difference(have, wanted)));
   };
-  if (cloud_.schema() == wanted) return false;
-  if (!cloud_.schema().empty()) throw mismatch(cloud_.schema());
+  if (header_.schema == wanted) return false;
+  if (!header_.schema.empty()) throw mismatch(header_.schema);
   require_writable("declare the schema");
-  return write_schema_if(wanted, [&](const SemanticPointCloud& base) {
-    if (base.schema() == wanted) return false;  // another writer declared it meanwhile
-    if (!base.schema().empty()) throw mismatch(base.schema());
+  return write_schema_if(wanted, [&](const Header& base) {
+    if (base.schema == wanted) return false;  // another writer declared it meanwhile
+    if (!base.schema.empty()) throw mismatch(base.schema);
     return true;
   });
 }
@@ -558,26 +1016,29 @@ std::size_t Store::append(const SemanticPointCloud& cloud, const PushOptions& op
   require_writable("append");
   const Sql sql(db_.get(), path_);
   Transaction tx(sql, "BEGIN IMMEDIATE");
-  std::int64_t version = 0;
-  std::optional<SemanticPointCloud> fresh = catch_up(sql, cloud_, data_version_, version);
-  const SemanticPointCloud& base = fresh ? *fresh : cloud_;
+  refresh();
 
-  const features::FeatureSchema& mine = base.schema();
+  const features::FeatureSchema& mine = header_.schema;
   const features::FeatureSchema& theirs = cloud.schema();
-  const bool adopt = base.empty() && !theirs.empty();
-  if (!base.empty()) {
+  const bool empty = header_.totals.pushes == 0;
+  const bool adopt = empty && !theirs.empty();
+  if (!empty) {
     for (std::size_t i = 0; i < std::min(mine.size(), theirs.size()); ++i) {
       if (theirs[i].name != mine[i].name && theirs[i].name != fmt::format("f{}", i)) {
         throw InputError(fmt::format("store '{}': cannot append: feature {} is named '{}' in the appended cloud but "
                                      "'{}' in the store",
                                      path_.string(), i, theirs[i].name, mine[i].name));
       }
+      if (!undescribed(theirs[i]) && !same_def(theirs[i], mine[i])) {
+        throw InputError(fmt::format("store '{}': cannot append: feature {} is {} in the appended cloud but {} in the "
+                                     "store; convert the values, or import into another store",
+                                     path_.string(), i, describe(theirs[i]), describe(mine[i])));
+      }
     }
   }
-  // Build the resulting cloud first: every push is validated before anything is written.
-  SemanticPointCloud next = base;  // a copy continues the revision counters, which caches rely on
-  if (adopt) next.set_schema(features::FeatureSchema());  // the first appended push sets the dimension
-  std::int64_t id = base.empty() ? 0 : base.pushes().back().id;
+  // Every push is validated before anything is written, against the schema as the pushes before it leave it.
+  features::FeatureSchema running = adopt ? features::FeatureSchema() : mine;
+  std::int64_t id = header_.last_id;
   std::vector<Push> added;
   added.reserve(cloud.pushes().size());
   for (std::size_t i = 0; i < cloud.pushes().size(); ++i) {
@@ -585,21 +1046,200 @@ std::size_t Store::append(const SemanticPointCloud& cloud, const PushOptions& op
     p.id = ++id;
     if (p.provenance.time_utc.empty()) p.provenance.time_utc = utc_now();
     try {
-      next.restore(p, options);
+      SemanticPointCloud::check_push(running, empty && i == 0, p.words, p.features, options);
     } catch (const InputError& e) {
       throw InputError(fmt::format("store '{}': cannot append push {} (id {}): {}", path_.string(), i,
                                    cloud.pushes()[i].id, e.what()));
     }
+    for (std::string& w : p.words) w = SemanticPointCloud::canonical_word(w);
+    if (static_cast<std::size_t>(p.features.size()) > running.size()) running = running.extended(p.features.size());
     added.push_back(std::move(p));
   }
-  if (adopt) next.set_schema(theirs);  // fits: the appended cloud's schema matches its own dimension
+  Header next = header_;
+  next.last_id = id;
+  if (adopt) running = theirs;  // fits: the appended cloud's schema matches its own dimension
 
-  for (const Push& p : added) insert_push(sql, p);
-  if (!(next.schema() == base.schema())) write_schema(sql, next.schema());
+  PushWriter writer(sql);
+  for (const Push& p : added) writer.insert(p);
+  writer.write_counts();
+  if (!(running == mine)) {
+    write_schema(sql, running);
+    next.schema = running;
+    next.totals = compute_totals(sql, running);
+  } else {
+    for (const Push& p : added) next.totals.add(running, p.features);
+  }
+  write_totals(sql, next.schema, next.totals);
   tx.commit();
-  cloud_ = std::move(next);
-  data_version_ = version;
+
+  header_ = std::move(next);
+  if (cloud_) {
+    for (Push& p : added) cloud_->restore(std::move(p), kRestoreOptions);
+    if (!(cloud_->schema() == header_.schema)) cloud_->set_schema(header_.schema);
+  }
   return added.size();
+}
+
+std::size_t Store::forget_push(std::int64_t id, const std::string& by, const std::string& reason) {
+  require_writable("forget");
+  return forget({id}, {}, "", by, reason);
+}
+
+std::size_t Store::forget_word(const std::string& word, const std::string& by, const std::string& reason) {
+  require_writable("forget");
+  const Sql sql(db_.get(), path_);
+  // The word as taught, canonical, or as printable() shows it.
+  const std::vector<std::pair<std::string, std::size_t>> dict = dictionary();
+  std::string canonical = word;
+  try {
+    canonical = SemanticPointCloud::canonical_word(word);
+  } catch (const InputError&) {
+  }
+  std::optional<std::string> match;
+  for (const std::string& candidate : {word, canonical}) {
+    for (const auto& [w, n] : dict)
+      if (!match && w == candidate) match = w;
+  }
+  for (const auto& [w, n] : dict)
+    if (!match && printable(w, SIZE_MAX) == word) match = w;
+  if (!match) throw_unknown_word(printable(word, SIZE_MAX), words());
+  const std::vector<std::string> matches{*match};
+  std::vector<std::int64_t> whole, partly;
+  for (const Push& p : read_pushes(sql, holding(matches), false)) {
+    const bool only = std::all_of(p.words.begin(), p.words.end(), [&](const std::string& w) {
+      return std::find(matches.begin(), matches.end(), w) != matches.end();
+    });
+    (only ? whole : partly).push_back(p.id);
+  }
+  return forget(whole, partly, *match, by, reason);
+}
+
+std::size_t Store::forget(const std::vector<std::int64_t>& whole, const std::vector<std::int64_t>& partly,
+                          const std::string& word, const std::string& by, const std::string& reason) {
+  const Sql sql(db_.get(), path_);
+  Transaction tx(sql, "BEGIN IMMEDIATE");
+  refresh();
+  const std::string now = utc_now();
+  Stmt record = sql.prepare("INSERT INTO forgotten(push_id, word, pushed_utc, push_source, words, forgotten_utc, "
+                            "forgotten_by, reason) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
+  std::map<std::string, std::int64_t> uncounted;
+  Stmt drop_words = sql.prepare("DELETE FROM push_words WHERE push_id = ?1");
+  Stmt drop_push = sql.prepare("DELETE FROM pushes WHERE id = ?1");
+  Stmt rechecksum = sql.prepare("UPDATE pushes SET checksum = ?1 WHERE id = ?2");
+  PushWriter writer(sql);
+  std::size_t changed = 0;
+  const auto handle = [&](std::int64_t id, bool entire) {
+    // Read without the checksum: a damaged push is what one forgets.
+    std::vector<Push> found = read_pushes(sql, Selection{"id = ?1", id, {}}, false);
+    if (found.empty()) {
+      throw InputError(fmt::format("store '{}': there is no push {} to forget (the last id is {}{})", path_.string(), id,
+                                   header_.last_id, header_.forgets ? "; ris forget --list shows what was forgotten" : ""));
+    }
+    const Push& p = found.front();
+    std::vector<std::string> shown;
+    for (const std::string& w : p.words) shown.push_back(printable(w, SIZE_MAX));
+    sql.bind_int(record.get(), 1, p.id);
+    sql.bind_text(record.get(), 2, entire ? "" : printable(word, SIZE_MAX));
+    sql.bind_text(record.get(), 3, p.provenance.time_utc);
+    sql.bind_text(record.get(), 4, p.provenance.source);
+    sql.bind_text(record.get(), 5, join_words(shown));
+    sql.bind_text(record.get(), 6, now);
+    sql.bind_text(record.get(), 7, by);
+    sql.bind_text(record.get(), 8, reason);
+    sql.run(record.get(), "recording a forget");
+    for (const std::string& w : p.words)
+      if (entire || w == word) --uncounted[w];
+    sql.bind_int(drop_words.get(), 1, p.id);
+    sql.run(drop_words.get(), "removing push words");
+    if (entire) {
+      sql.bind_int(drop_push.get(), 1, p.id);
+      sql.run(drop_push.get(), "removing a push");
+    } else {
+      Push kept = p;
+      kept.words.erase(std::remove(kept.words.begin(), kept.words.end(), word), kept.words.end());
+      writer.insert_words(kept.id, kept.words, 0);  // renumbered; their counts stay as they are
+      sql.bind_int(rechecksum.get(), 1, push_checksum(kept, encode_features(kept.features)));
+      sql.bind_int(rechecksum.get(), 2, kept.id);
+      sql.run(rechecksum.get(), "writing a checksum");
+    }
+    ++changed;
+  };
+  for (std::int64_t id : whole) handle(id, true);
+  for (std::int64_t id : partly) handle(id, false);
+  write_counts(sql, uncounted);
+  if (!whole.empty()) write_totals(sql, header_.schema, compute_totals(sql, header_.schema));
+  tx.commit();
+  data_version_ = -1;  // our own commit: re-read the header (and the cloud, if read) now
+  Transaction reread(sql, "BEGIN");
+  refresh();
+  reread.commit();
+  return changed;
+}
+
+std::vector<ForgetRecord> Store::forgotten() const {
+  std::vector<ForgetRecord> out;
+  if (legacy_) return out;
+  const Sql sql(db_.get(), path_);
+  Stmt s = sql.prepare("SELECT push_id, word, pushed_utc, push_source, words, forgotten_utc, forgotten_by, reason "
+                       "FROM forgotten ORDER BY rowid");
+  while (sql.step(s.get(), "reading what was forgotten")) {
+    out.push_back(ForgetRecord{sqlite3_column_int64(s.get(), 0), column_text(s.get(), 1), column_text(s.get(), 2),
+                               column_text(s.get(), 3), column_text(s.get(), 4), column_text(s.get(), 5),
+                               column_text(s.get(), 6), column_text(s.get(), 7)});
+  }
+  return out;
+}
+
+std::vector<std::string> Store::verify() const {
+  const Sql sql(db_.get(), path_);
+  std::vector<std::string> problems;
+  Transaction tx(sql, "BEGIN");
+  {
+    Stmt s = sql.prepare("PRAGMA integrity_check(20)");
+    while (sql.step(s.get(), "PRAGMA integrity_check")) {
+      const std::string line = column_text(s.get(), 0);
+      if (line != "ok") problems.push_back("SQLite: " + line);
+    }
+  }
+  if (!problems.empty()) return problems;  // the rows cannot be trusted further
+  const features::FeatureSchema schema = read_schema(sql);
+  std::vector<Push> pushes;
+  try {
+    pushes = read_pushes(sql, after_id(0), false);
+  } catch (const StoreError& e) {
+    problems.push_back(e.what());
+    return problems;
+  }
+  if (!legacy_) {
+    std::map<std::int64_t, const Push*> by_id;
+    for (const Push& p : pushes) by_id[p.id] = &p;
+    Stmt s = sql.prepare("SELECT id, features, checksum FROM pushes ORDER BY id");
+    while (sql.step(s.get(), "reading checksums")) {
+      const Push& p = *by_id.at(sqlite3_column_int64(s.get(), 0));
+      if (push_checksum(p, column_blob(s.get(), 1)) != sqlite3_column_int64(s.get(), 2))
+        problems.push_back(fmt::format("push id {} does not match its checksum (ris forget --push {} removes it)", p.id,
+                                       p.id));
+    }
+    std::map<std::string, std::int64_t> counted;
+    for (const Push& p : pushes)
+      for (const std::string& w : p.words) ++counted[w];
+    std::map<std::string, std::int64_t> kept;
+    Stmt c = sql.prepare("SELECT word, points FROM word_counts");
+    while (sql.step(c.get(), "reading the word counts")) kept[column_text(c.get(), 0)] = sqlite3_column_int64(c.get(), 1);
+    if (counted != kept) problems.push_back("the word counts differ from the pushes' words");
+    const CloudTotals stored = read_totals(sql, schema);
+    const CloudTotals actual = compute_totals(sql, schema);
+    if (stored.pushes != actual.pushes || stored.encode() != actual.encode())
+      problems.push_back(fmt::format("the cloud totals (of {} pushes) differ from the {} pushes stored", stored.pushes,
+                                     actual.pushes));
+  }
+  try {
+    cloud_from(sql, std::move(pushes), schema);
+  } catch (const StoreError& e) {
+    problems.push_back(e.what());
+  }
+  tx.commit();
+  return problems;
 }
 
 void remove_store(const std::filesystem::path& path) {

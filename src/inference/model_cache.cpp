@@ -55,11 +55,7 @@ const Hyperplane& WordStatsCache::hyperplane(const grounding::SemanticPointCloud
 const Eigen::VectorXd& WordStatsCache::prior_variance(const grounding::SemanticPointCloud& cloud) {
   sync(cloud);
   if (!has_prior_ || prior_revision_ != cloud.revision()) {
-    const Eigen::MatrixXd all = cloud.normalized_pushes();
-    const Eigen::RowVectorXd mean = all.colwise().mean();
-    prior_ = ((all.rowwise() - mean).array().square().colwise().sum() / static_cast<double>(all.rows()))
-                 .transpose()
-                 .cwiseMax(kVarianceFloor);
+    prior_ = cloud.normalized_variance().cwiseMax(kVarianceFloor);
     prior_revision_ = cloud.revision();
     has_prior_ = true;
   }

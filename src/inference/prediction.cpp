@@ -90,6 +90,18 @@ void finish_prediction(const SemanticPointCloud& cloud, const Query& query, Word
     prediction.warnings.push_back(fmt::format("the predicted '{}' has no defined angle (its words' values cancel out)",
                                               cloud.schema()[i].name));
   }
+  // A value outside the schema's range is no object the robot has a unit for (a plane through far points, an
+  // extrapolated context): flagged, whatever the predictor.
+  prediction.out_of_range.clear();
+  for (std::size_t i = 0; i < cloud.schema().size(); ++i) {
+    const features::FeatureDef& d = cloud.schema()[i];
+    const double x = prediction.point[static_cast<Eigen::Index>(i)];
+    const double slack = Prediction::kRangeTolerance * (d.hi - d.lo);
+    if (d.periodic || (x >= d.lo - slack && x <= d.hi + slack)) continue;
+    prediction.out_of_range.push_back(i);
+    prediction.warnings.push_back(fmt::format("the predicted '{}' is {:.6g}{}, outside its range {:g}..{:g}", d.name, x,
+                                              d.unit.empty() ? "" : " " + d.unit, d.lo, d.hi));
+  }
   // Contradiction check over pairs of distinct words never taught together.
   const double n = static_cast<double>(cloud.schema().normalized_size());
   // Without the predictor's own models: the word's whole cloud, shrunk (kept here for the views below).
@@ -147,6 +159,7 @@ nlohmann::json Prediction::to_json(const features::FeatureSchema& schema) const 
           {"warnings", warnings},
           {"duplicates", duplicates},
           {"undefined_angles", undefined_angles},
+          {"out_of_range", out_of_range},
           {"words", words_json}};
 }
 

@@ -5,7 +5,9 @@
 #include <cassert>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -244,6 +246,7 @@ void ImageSegmenter::segment(const Frame& frame, ImageSegmentation& out) {
   out.height = bgr.rows;
   out.objects.clear();
   out.gaze.reset();
+  out.open_contours = 0;
 
   contours_.clear();
   cv::findContours(mask_, contours_, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
@@ -289,6 +292,10 @@ void ImageSegmenter::segment(const Frame& frame, ImageSegmentation& out) {
     }
     const double area = weight;
     if (area < params_.min_area_px || area == 0.0) continue;
+    if (edges && color.count() == 0) {
+      ++out.open_contours;  // an open edge: it encloses nothing
+      continue;
+    }
 
     ImageObject obj;
     obj.features.resize(kImageFeatureCount);
@@ -418,6 +425,7 @@ nlohmann::json to_json(const ImageSegmentation& seg) {
   }
   nlohmann::json out = {{"width", seg.width}, {"height", seg.height}, {"objects", objects}};
   out["gaze"] = seg.gaze ? nlohmann::json(*seg.gaze) : nlohmann::json(nullptr);
+  out["open_contours"] = seg.open_contours;
   return out;
 }
 
@@ -438,9 +446,66 @@ cv::Mat read_image_as(const std::string& path, int flags, const char* what) {
   return img;
 }
 
+// A 4-channel (BGRA) or 2-channel (grey, alpha) image of 8 or 16 bits over kAlphaBackground, as CV_8UC3.
+cv::Mat composite_over_background(const cv::Mat& image) {
+  const double full = image.depth() == CV_16U ? 65535.0 : 255.0;
+  cv::Mat out(image.size(), CV_8UC3);
+  const int channels = image.channels();
+  for (int y = 0; y < image.rows; ++y) {
+    std::uint8_t* o = out.ptr<std::uint8_t>(y);
+    for (int x = 0; x < image.cols; ++x, o += 3) {
+      double v[4];
+      for (int c = 0; c < channels; ++c)
+        v[c] = image.depth() == CV_16U ? image.ptr<std::uint16_t>(y)[channels * x + c] : image.ptr<std::uint8_t>(y)[channels * x + c];
+      const double a = v[channels - 1] / full;
+      for (int c = 0; c < 3; ++c) {
+        const double colour = (channels == 2 ? v[0] : v[c]) * 255.0 / full;
+        o[c] = cv::saturate_cast<std::uint8_t>(a * colour + (1.0 - a) * kAlphaBackground);
+      }
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
-cv::Mat read_image(const std::string& path) { return read_image_as(path, cv::IMREAD_COLOR, "image"); }
+bool may_have_alpha(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char head[8] = {};
+  if (!in.read(head, 8)) return false;
+  if (std::memcmp(head, "\x89PNG\r\n\x1a\n", 8) == 0) {
+    // Chunks until the image data: IHDR's colour type, or a tRNS chunk (transparency of a palette or a colour).
+    for (int chunk = 0; chunk < 64; ++chunk) {
+      unsigned char header[8];
+      if (!in.read(reinterpret_cast<char*>(header), 8)) return false;
+      const std::uint32_t length = (std::uint32_t{header[0]} << 24) | (std::uint32_t{header[1]} << 16) |
+                                   (std::uint32_t{header[2]} << 8) | header[3];
+      const std::string type(reinterpret_cast<const char*>(header) + 4, 4);
+      if (type == "IHDR") {
+        char ihdr[13];
+        if (length < 13 || !in.read(ihdr, 13)) return false;
+        if (ihdr[9] == 4 || ihdr[9] == 6) return true;
+        in.seekg(length - 13 + 4, std::ios::cur);
+        continue;
+      }
+      if (type == "tRNS") return true;
+      if (type == "IDAT" || type == "IEND") return false;
+      in.seekg(std::streamoff(length) + 4, std::ios::cur);  // the data and its CRC
+    }
+    return false;
+  }
+  const bool tiff = std::memcmp(head, "II*\0", 4) == 0 || std::memcmp(head, "MM\0*", 4) == 0;
+  const bool webp = std::memcmp(head, "RIFF", 4) == 0;
+  return tiff || webp;
+}
+
+cv::Mat read_image(const std::string& path) {
+  if (may_have_alpha(path)) {
+    const cv::Mat image = read_image_as(path, cv::IMREAD_UNCHANGED, "image");
+    if (image.channels() == 4 || image.channels() == 2) return composite_over_background(image);
+  }
+  return read_image_as(path, cv::IMREAD_COLOR, "image");
+}
 
 cv::Mat read_depth_image(const std::string& path) {
   cv::Mat depth = read_image_as(path, cv::IMREAD_ANYDEPTH, "depth image");

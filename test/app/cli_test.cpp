@@ -8,6 +8,8 @@
 #include <fstream>
 #include <sys/wait.h>
 
+#include <nlohmann/json.hpp>
+
 #include "support/cli_fixture.h"
 
 namespace {
@@ -48,6 +50,46 @@ TEST_F(Cli, ImportExportRoundTrip) {
   const Result r = ris("import " + (dir_ / "k.csv").string() + other);
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_THAT(ris("words" + other).out, HasSubstr("2 pushes"));
+}
+
+TEST_F(Cli, CsvRoundTripKeepsTheSchemaSoAPeriodicHueStaysPeriodic) {
+  std::ofstream(dir_ / "schema.json") << R"([{"name": "hue", "unit": "deg", "lo": 0, "hi": 180, "periodic": true}])";
+  ASSERT_EQ(ris("schema " + (dir_ / "schema.json").string() + db()).code, 0);
+  ASSERT_EQ(ris("teach red -f 2" + db()).code, 0);
+  ASSERT_EQ(ris("teach red -f 178" + db()).code, 0);
+  ASSERT_EQ(ris("export " + (dir_ / "k.csv").string() + db()).code, 0);
+  const std::string other = " --db " + (dir_ / "other.db").string();
+  ASSERT_EQ(ris("import " + (dir_ / "k.csv").string() + other).code, 0);
+  const Result r = ris("predict red -a basic --json" + other);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const double hue = nlohmann::json::parse(r.out)["features"]["hue"].get<double>();
+  EXPECT_LT(std::min(hue, 180 - hue), 1e-6) << "a hue of 2 and 178 degrees averages to 0 (180), not " << hue;
+}
+
+TEST_F(Cli, ForgetRemovesAPushOrAWordAndKeepsARecord) {
+  ASSERT_EQ(ris("teach red box -f 1,2" + db()).code, 0);
+  ASSERT_EQ(ris("teach blue -f 3,4" + db()).code, 0);
+  EXPECT_TRUE(fails("forget" + db(), 1, {"exactly one of --push, --word or --list"}));
+  EXPECT_TRUE(fails("forget --push 9" + db(), 1, {"no push 9 to forget"}));
+  EXPECT_TRUE(fails("forget --push 2 --reason mistaken --by ana" + db(), 0, {"forgot 1 push(es)", "1 remain"}));
+  EXPECT_TRUE(fails("forget --word box" + db(), 0, {"forgot the word 'box' in 1 push(es)"}));
+  EXPECT_TRUE(fails("words" + db(), 0, {"1 words, 1 pushes"}));
+  EXPECT_TRUE(fails("forget --list" + db(), 0, {"push 2 (blue,", "by ana, because mistaken", "the word 'box'"}));
+  EXPECT_TRUE(fails("check" + db(), 0, {"sound (1 pushes, 1 words)"}));
+  EXPECT_TRUE(fails("teach green -f 5,6" + db(), 0, {"push 3:"}));  // ids are not reused
+}
+
+TEST_F(Cli, OutOfRangeFeaturesAndPredictionsAreNamed) {
+  std::ofstream(dir_ / "schema.json") << R"([{"name": "x", "unit": "px", "lo": 0, "hi": 100},
+                                             {"name": "y", "unit": "px", "lo": 0, "hi": 100}])";
+  ASSERT_EQ(ris("schema " + (dir_ / "schema.json").string() + db()).code, 0);
+  EXPECT_TRUE(fails("teach top -f 1e160,2" + db(), 1, {"feature 0 ('x') is 1e+160", "range 0..100"}));
+  for (const char* x : {"10", "20", "30"}) {
+    const double v = std::stod(x);
+    ASSERT_EQ(ris("teach lower -f " + std::string(x) + "," + std::to_string(v + 10) + db()).code, 0);
+    ASSERT_EQ(ris("teach upper -f " + std::string(x) + "," + std::to_string(0.9 * v + 20) + db()).code, 0);
+  }
+  EXPECT_TRUE(fails("predict lower upper -a basic" + db(), 0, {"warning: the predicted 'y' is 110 px, outside its range"}));
 }
 
 TEST_F(Cli, BadInputGivesClearMessagesAndExitCodes) {

@@ -2,9 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
+#include <optional>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -34,7 +39,7 @@ TEST(DtwParams, JsonRoundTripsAndNamesBadFields) {
   RIS_EXPECT_THROW_MSG(DtwParams::from_json({{"window", 0.0}}), InputError, "window = 0");
 }
 
-TEST(Dtw, TheTwoRowRecurrenceEqualsTheFullMatrixReference) {
+TEST(Dtw, TheWavefrontEqualsTheFullMatrixReference) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(-1, 1);
   std::uniform_int_distribution<int> len(1, 60);
@@ -65,6 +70,162 @@ TEST(Dtw, TheTwoRowRecurrenceEqualsTheFullMatrixReference) {
     }
   }
   RIS_EXPECT_THROW_MSG(dtw(a.data(), 0, b.data(), b.size()), InputError, "empty");
+}
+
+// The instruction sets this processor runs (the tests force each in turn with detail::dtw_force_isa).
+std::vector<detail::DtwIsa> supported_isas() {
+  std::vector<detail::DtwIsa> isas;
+  for (const auto isa : {detail::DtwIsa::baseline, detail::DtwIsa::avx2})
+    if (detail::dtw_isa_supported(isa)) isas.push_back(isa);
+  return isas;
+}
+// Gives dtw back its own choice of instruction set at the end of a test.
+struct WidestIsaAfterwards {
+  ~WidestIsaAfterwards() { detail::dtw_force_isa(std::nullopt); }
+};
+
+std::vector<double> uniform(std::size_t n, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<double> v(n);
+  for (auto& x : v) x = u(rng);
+  return v;
+}
+
+// The joint mode by the textbook recurrence over the full matrix, cells outside the band infinite (the shared
+// dtw_joint_reference has no band).
+double joint_reference(const FeatureTrajectory& a, const FeatureTrajectory& b, double window) {
+  const std::size_t n = a.samples(), m = b.samples();
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<std::vector<double>> d(n, std::vector<double>(m, inf));
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto [lo, hi] = sakoe_chiba_band(i, n, m, window);
+    for (std::size_t j = lo; j <= hi; ++j) {
+      const double c = (a.values.row(Eigen::Index(i)) - b.values.row(Eigen::Index(j))).norm();
+      if (i == 0 && j == 0) d[i][j] = c;
+      else if (i == 0) d[i][j] = c + d[i][j - 1];
+      else if (j == 0) d[i][j] = c + d[i - 1][j];
+      else d[i][j] = c + std::min({d[i - 1][j], d[i][j - 1], d[i - 1][j - 1]});
+    }
+  }
+  return d[n - 1][m - 1] / double(n + m);
+}
+
+FeatureTrajectory random_trajectory(std::size_t samples, Eigen::Index features, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  FeatureTrajectory t;
+  t.values = Eigen::MatrixXd::NullaryExpr(Eigen::Index(samples), features, [&] { return u(rng); });
+  for (std::size_t k = 0; k < samples; ++k) t.times.push_back(double(k));
+  return t;
+}
+
+constexpr double kWindows[] = {0.05, 0.1, 0.2, 0.35, 0.5, 0.75, 1.0};
+
+// The wavefront does the reference's arithmetic cell by cell in the reference's order, so the costs are equal to the
+// last bit, with every instruction set, for every shape (1 × M and N × 1 included) and band.
+TEST(Dtw, EveryInstructionSetEqualsTheFullMatrixReferenceExactly) {
+  std::mt19937_64 rng(11);
+  std::uniform_int_distribution<std::size_t> len(1, 70);
+  std::vector<std::pair<std::size_t, std::size_t>> shapes = {{1, 1}, {1, 2}, {2, 1}, {1, 70}, {70, 1}, {2, 2},
+                                                            {3, 70}, {70, 3}, {500, 500}, {513, 487}};
+  for (std::size_t k = 1; k <= 70; ++k) {
+    shapes.emplace_back(1, k);
+    shapes.emplace_back(k, 1);
+    shapes.emplace_back(k, k);
+  }
+  for (int trial = 0; trial < 400; ++trial) shapes.emplace_back(len(rng), len(rng));
+  const WidestIsaAfterwards restore;
+  for (const auto isa : supported_isas()) {
+    detail::dtw_force_isa(isa);
+    for (const auto& [n, m] : shapes) {
+      const auto x = uniform(n, rng), y = uniform(m, rng);
+      for (const double w : kWindows) {
+        if (n * m > 10000 && w != 0.1 && w != 1.0) continue;  // the long ones: one band and none
+        const double fast = dtw(x.data(), n, y.data(), m, w);
+        ASSERT_TRUE(std::isfinite(fast)) << detail::dtw_isa_name(isa) << " " << n << "x" << m << " w " << w;
+        ASSERT_EQ(fast, dtw_reference(x.data(), n, y.data(), m, w))
+            << detail::dtw_isa_name(isa) << " " << n << "x" << m << " w " << w;
+      }
+    }
+  }
+}
+
+// A NaN sample makes its whole row or column NaN. Without a band every path then is NaN; with one, a cell beside the
+// band may take the finite or infinite neighbour instead, depending on the order of std::min's comparisons. Either
+// way the result is the reference's, which the wavefront reproduces comparison for comparison.
+TEST(Dtw, ANanSampleGivesTheReferencesResultWithEveryInstructionSet) {
+  std::mt19937_64 rng(12);
+  std::uniform_int_distribution<std::size_t> len(1, 40);
+  const WidestIsaAfterwards restore;
+  for (const auto isa : supported_isas()) {
+    detail::dtw_force_isa(isa);
+    for (int trial = 0; trial < 200; ++trial) {
+      const std::size_t n = len(rng), m = len(rng);
+      auto x = uniform(n, rng), y = uniform(m, rng);
+      if (trial % 2) {
+        x[rng() % n] = std::nan("");
+      } else {
+        y[rng() % m] = std::nan("");
+      }
+      EXPECT_TRUE(std::isnan(dtw(x.data(), n, y.data(), m))) << detail::dtw_isa_name(isa) << " " << n << "x" << m;
+      for (const double w : kWindows) {
+        const double fast = dtw(x.data(), n, y.data(), m, w), reference = dtw_reference(x.data(), n, y.data(), m, w);
+        EXPECT_TRUE(std::isnan(reference) ? std::isnan(fast) : fast == reference)
+            << detail::dtw_isa_name(isa) << " " << n << "x" << m << " w " << w << ": " << fast << " against "
+            << reference;
+      }
+    }
+  }
+}
+
+TEST(Dtw, BothModesEqualTheirFullMatrixReferencesExactlyWithEveryInstructionSet) {
+  std::mt19937_64 rng(13);
+  std::uniform_int_distribution<std::size_t> len(1, 70);
+  std::uniform_int_distribution<Eigen::Index> features(1, 5);
+  const WidestIsaAfterwards restore;
+  for (const auto isa : supported_isas()) {
+    detail::dtw_force_isa(isa);
+    for (int trial = 0; trial < 150; ++trial) {
+      const Eigen::Index f = features(rng);
+      // 1 × M and N × 1 first.
+      const std::size_t n = trial == 0 ? 1 : trial == 1 ? 40 : len(rng);
+      const std::size_t m = trial == 0 ? 40 : trial == 1 ? 1 : len(rng);
+      const FeatureTrajectory a = random_trajectory(n, f, rng), b = random_trajectory(m, f, rng);
+      for (const double w : kWindows) {
+        DtwParams params;
+        params.window = w;
+        double sum = 0.0;
+        for (Eigen::Index k = 0; k < f; ++k)
+          sum += dtw_reference(a.values.col(k).data(), n, b.values.col(k).data(), m, w);
+        EXPECT_EQ(discrepancy(a, b, params), sum) << detail::dtw_isa_name(isa) << " " << n << "x" << m << " w " << w;
+        params.mode = DtwMode::joint;
+        EXPECT_EQ(discrepancy(a, b, params), joint_reference(a, b, w))
+            << detail::dtw_isa_name(isa) << " " << n << "x" << m << "x" << f << " w " << w;
+        if (w == 1.0) {
+          EXPECT_EQ(discrepancy(a, b, params), dtw_joint_reference(a, b));
+        }
+      }
+    }
+  }
+}
+
+TEST(Dtw, TrajectoriesWithoutFeaturesCostNothingInBothModes) {
+  FeatureTrajectory a, b;
+  a.times = {0, 1, 2};
+  b.times = {0, 1};
+  a.values.resize(3, 0);
+  b.values.resize(2, 0);
+  DtwParams joint;
+  joint.mode = DtwMode::joint;
+  EXPECT_EQ(discrepancy(a, b), 0.0);
+  EXPECT_EQ(discrepancy(a, b, joint), dtw_joint_reference(a, b));
+  EXPECT_EQ(discrepancy(a, b, joint), 0.0);
+}
+
+TEST(Dtw, TheInstructionSetsAreNamedAndTheBaselineIsAlwaysThere) {
+  EXPECT_TRUE(detail::dtw_isa_supported(detail::DtwIsa::baseline));
+  EXPECT_STREQ(detail::dtw_isa_name(detail::DtwIsa::avx2), "avx2");
+  if (!detail::dtw_isa_supported(detail::DtwIsa::avx2))
+    RIS_EXPECT_THROW_MSG(detail::dtw_force_isa(detail::DtwIsa::avx2), InputError, "lacks the instruction set avx2");
 }
 
 TEST(Dtw, DiscrepancySumsTheFeaturesAndTheJointModeKeepsThemTogether) {

@@ -34,7 +34,7 @@ SemanticPointCloud awkward_cloud() {
   SemanticPointCloud cloud(
       FeatureSchema({{"x", "px", 0.0, 640.0, false}, {"hue", "deg", 0.0, 180.0, true}, {"area, px", "px2", 0.5, 1e6, false}}));
   cloud.push({"red", "square"}, vec({0.1, 179.0, 1.0 / 3.0}), Provenance{"camera:0", "2026-01-01T00:00:00.000Z", "/img/a.png"});
-  cloud.push({"big", "big", "box"}, vec({-0.0, 1e-310, 1.7976931348623157e308}),
+  cloud.push({"big", "big", "box"}, vec({-0.0, 1e-310, 9.8765432109876543e14}),
              Provenance{"say \"hi\", then\nleave", "2026-01-01T00:00:01.000Z", "C:\\images\\b, c.png"});
   cloud.push({"ünïcode"}, vec({123456789.123456789, -2.5e-300, 0.30000000000000004}), Provenance{"", "", ""});
   return cloud;
@@ -50,7 +50,7 @@ SemanticPointCloud random_cloud(unsigned seed) {
       double x;
       do {
         x = std::bit_cast<double>(rng());
-      } while (!std::isfinite(x));
+      } while (!std::isfinite(x) || std::abs(x) > 1e9);  // beyond, the cloud refuses it
       f[k] = x;
     }
     cloud.push({ris::test::label("w", p % 5)}, f, Provenance{"sweep", ris::test::label("t", p), ""});
@@ -85,13 +85,6 @@ SemanticPointCloud from_csv(const std::string& text, const PushOptions& options 
   return ris::grounding::import_csv(in, options);
 }
 
-// The identity schema the CSV gives: the cloud's names, no units, [0, 1].
-FeatureSchema csv_schema(const FeatureSchema& schema) {
-  std::vector<ris::features::FeatureDef> defs;
-  for (const auto& d : schema.defs()) defs.push_back({d.name, "", 0.0, 1.0, false});
-  return FeatureSchema(defs);
-}
-
 const std::string kHeader = "id,time,source,image,words,x,y\n";
 
 }  // namespace
@@ -124,18 +117,21 @@ TEST(Exchange, JsonRoundTripIsExact) {
   ris::test::expect_same_cloud(empty, from_json(to_json(empty)));
 }
 
-TEST(Exchange, CsvRoundTripIsExactAndKeepsTheFeatureNames) {
+TEST(Exchange, CsvRoundTripIsExactAndKeepsTheSchema) {
   const SemanticPointCloud cloud = awkward_cloud();
   const SemanticPointCloud back = from_csv(to_csv(cloud));
-  ris::test::expect_same_cloud(cloud, back, /*compare_schema=*/false);
-  EXPECT_TRUE(back.schema() == csv_schema(cloud.schema()));
+  ris::test::expect_same_cloud(cloud, back);
+  EXPECT_TRUE(back.schema()[1].periodic);
+  EXPECT_EQ(back.schema()[2].lo, 0.5);
   const SemanticPointCloud sweep = random_cloud(2);
   ris::test::expect_same_cloud(sweep, from_csv(to_csv(sweep)));
 }
 
 TEST(Exchange, CsvQuotesFieldsAsRfc4180) {
   const std::string csv = to_csv(awkward_cloud());
-  EXPECT_EQ(csv.substr(0, csv.find('\n')), "id,time,source,image,words,x,hue,\"area, px\"");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "id,time,source,image,words,\"x (px, 0..640)\",\"hue (deg, 0..180, periodic)\","
+            "\"area, px (px2, 0.5..1e+06)\"");
   EXPECT_NE(csv.find("\n1,2026-01-01T00:00:00.000Z,camera:0,/img/a.png,red square,0.1,179,"), std::string::npos) << csv;
   EXPECT_NE(csv.find(",\"say \"\"hi\"\", then\nleave\",\"C:\\images\\b, c.png\",big big box,-0,1e-310,"),
             std::string::npos)
@@ -255,7 +251,7 @@ TEST(Exchange, FilesChooseTheFormatByExtension) {
   EXPECT_EQ(ris::test::read_bytes(dir / "cloud.json"), to_json(cloud));
   EXPECT_EQ(ris::test::read_bytes(dir / "cloud.CSV"), to_csv(cloud));
   ris::test::expect_same_cloud(cloud, ris::grounding::import_file(dir / "cloud.json"));
-  ris::test::expect_same_cloud(cloud, ris::grounding::import_file(dir / "cloud.CSV"), false);
+  ris::test::expect_same_cloud(cloud, ris::grounding::import_file(dir / "cloud.CSV"));
 
   RIS_EXPECT_THROW_MSG(ris::grounding::export_file(cloud, dir / "cloud.txt"), InputError, "cloud.txt",
                        "unknown extension '.txt'", "expected .json or .csv");
@@ -284,4 +280,55 @@ TEST(Exchange, ImportedCsvAppendsToAStoreKeepingItsSchema) {
   EXPECT_EQ(store.cloud().pushes()[2].id, 3);
   EXPECT_EQ(store.cloud().pushes()[2].features, vec({5, 6}));
   EXPECT_EQ(store.cloud().pushes()[2].provenance.source, "csv");
+}
+
+TEST(Exchange, CsvFeatureHeadersCarryUnitRangeAndPeriodicity) {
+  using ris::features::FeatureDef;
+  using ris::grounding::csv_feature_header;
+  using ris::grounding::parse_csv_feature_header;
+  const std::vector<FeatureDef> defs = {{"hue", "deg", 0, 180, true},   {"x", "px", -320, 320, false},
+                                        {"ratio", "", 0.25, 4, false},  {"plain", "", 0, 1, false},
+                                        {"a", "mm, scaled", 0, 1, true}, {"tiny", "m", 1e-300, 2.5e-300, false}};
+  for (const FeatureDef& d : defs) {
+    const FeatureDef back = parse_csv_feature_header(csv_feature_header(d));
+    EXPECT_EQ(back.name, d.name);
+    EXPECT_EQ(back.unit, d.unit) << csv_feature_header(d);
+    EXPECT_EQ(back.lo, d.lo) << csv_feature_header(d);
+    EXPECT_EQ(back.hi, d.hi);
+    EXPECT_EQ(back.periodic, d.periodic);
+  }
+  EXPECT_EQ(csv_feature_header(defs[0]), "hue (deg, 0..180, periodic)");
+  EXPECT_EQ(csv_feature_header(defs[3]), "plain");
+  EXPECT_EQ(parse_csv_feature_header(" size (mm, 0..900) ").unit, "mm");
+  RIS_EXPECT_THROW_MSG(parse_csv_feature_header("hue (deg, 180..0)"), InputError, "range '180..0'", "lo < hi");
+  RIS_EXPECT_THROW_MSG(parse_csv_feature_header("hue (deg, 0..x)"), InputError, "range '0..x'");
+  RIS_EXPECT_THROW_MSG(parse_csv_feature_header("hue (deg)"), InputError, "range 'deg'");
+  RIS_EXPECT_THROW_MSG(parse_csv_feature_header("hue(deg"), InputError, "neither a name nor");
+  RIS_EXPECT_THROW_MSG(from_csv("id,time,source,image,words,hue (deg, 0..nan)\n"), InputError, "CSV line 1", "column 6");
+}
+
+TEST(Exchange, CsvIntoAStoreKeepsAPeriodicHuePeriodic) {
+  // A hue taught at 2 and 178 degrees averages to 0 (180), not 90, only while the feature stays periodic.
+  const TempDir dir;
+  const FeatureSchema schema({{"hue", "deg", 0, 180, true}});
+  {
+    ris::grounding::Store store(dir / "a.db");
+    store.set_schema(schema);
+    store.push({"red"}, vec({2}));
+    store.push({"red"}, vec({178}));
+    ris::grounding::export_file(store.cloud(), dir / "k.csv");
+  }
+  ris::grounding::Store copy(dir / "b.db");
+  copy.append(ris::grounding::import_file(dir / "k.csv"));
+  EXPECT_TRUE(copy.schema() == schema);
+  const Eigen::MatrixXd z = copy.cloud().normalized_points(copy.cloud().word_id("red"));
+  const Eigen::VectorXd mean = z.colwise().mean().transpose();
+  const double hue = schema.denormalize(mean)[0];
+  EXPECT_LT(std::min(hue, 180 - hue), 1e-9) << hue;
+  // Into a store whose hue is not periodic, the CSV is refused, naming the feature.
+  ris::grounding::Store flat(dir / "c.db");
+  flat.set_schema(FeatureSchema({{"hue", "deg", 0, 180, false}}));
+  flat.push({"blue"}, vec({120}));
+  RIS_EXPECT_THROW_MSG(flat.append(ris::grounding::import_file(dir / "k.csv")), InputError, "feature 0 is 'hue'",
+                       "periodic");
 }

@@ -107,8 +107,13 @@ TEST(SemanticPointCloud, DeclaredSchemaFixesTheFirstPushLength) {
                        "declared schema has 2");
   EXPECT_EQ(cloud.push({"red"}, vec({50, 25})), 1);
   EXPECT_EQ(cloud.normalized_points(0), Eigen::RowVector2d(0.5, 0.25));
-  RIS_EXPECT_THROW_MSG(cloud.set_schema(FeatureSchema::identity(3)), InputError, "schema has 3 features",
+  RIS_EXPECT_THROW_MSG(cloud.set_schema(FeatureSchema::identity(1)), InputError, "schema has 1 features",
                        "dimension 2");
+  // A longer schema grows the Feature Space, as a longer push would: the missing feature is imputed.
+  cloud.set_schema(FeatureSchema({{"x", "px", 0, 100, false}, {"y", "px", 0, 100, false}, {"z", "px", 0, 10, false}}));
+  EXPECT_EQ(cloud.dimension(), 3u);
+  cloud.push({"red"}, vec({50, 25, 4}));
+  EXPECT_EQ(cloud.features(cloud.points_of(cloud.word_id("red"))[0]), vec({50, 25, 4}));
 }
 
 TEST(SemanticPointCloud, GrowthImputesMissingFeaturesWithWordThenCloudMeans) {
@@ -285,4 +290,65 @@ TEST(SemanticPointCloud, AStoredPushKeepsTheWordsItWasTaughtWith) {
   p.id = 2;
   p.words = {""};
   RIS_EXPECT_THROW_MSG(cloud.restore(p, PushOptions{.stored = true}), InputError, "a word is empty");
+}
+
+TEST(SemanticPointCloud, FeaturesBeyondAThousandMillionRangesAreRefusedNamingTheFeature) {
+  SemanticPointCloud named(FeatureSchema({{"x", "px", 0, 100, false}, {"hue", "deg", 0, 180, true}}));
+  RIS_EXPECT_THROW_MSG(named.push({"red"}, vec({1e160, 3})), InputError, "feature 0 ('x')", "1e+160",
+                       "range 0..100", "check its unit");
+  RIS_EXPECT_THROW_MSG(named.push({"red"}, vec({1, -1e12})), InputError, "feature 1 ('hue')");
+  named.push({"red"}, vec({1e10, -1e10}));  // far, but within 1e9 ranges of 100 and 180
+  SemanticPointCloud anonymous;  // an undeclared feature spans 0..1
+  RIS_EXPECT_THROW_MSG(anonymous.push({"red"}, vec({2e9})), InputError, "feature 0 is 2000000000");
+  anonymous.push({"red"}, vec({9e8}));
+  // A push read back from a store was accepted when taught, and is kept.
+  SemanticPointCloud restored;
+  restored.restore({1, {"red"}, vec({1e160}), {}}, PushOptions{.stored = true});
+  EXPECT_EQ(restored.pushes().size(), 1u);
+}
+
+TEST(SemanticPointCloud, TotalsGiveTheMeansAndVarianceOfEveryPushImputed) {
+  SemanticPointCloud cloud(FeatureSchema({{"x", "px", 0, 10, false}, {"hue", "deg", 0, 180, true}}));
+  cloud.push({"red"}, vec({1, 10}));
+  cloud.push({"blue"}, vec({4, 100}));
+  cloud.push({"red", "big"}, vec({7, 170}));
+  const ris::grounding::CloudTotals& t = cloud.totals();
+  EXPECT_EQ(t.pushes, 3u);
+  EXPECT_TRUE(t.means().isApprox(vec({4, 280.0 / 3}))) << t.means();
+  // The variance of normalized_pushes(), column by column.
+  const Eigen::MatrixXd all = cloud.normalized_pushes();
+  const Eigen::RowVectorXd mean = all.colwise().mean();
+  const Eigen::VectorXd expected = ((all.rowwise() - mean).array().square().colwise().sum() / 3.0).transpose();
+  EXPECT_TRUE(cloud.normalized_variance().isApprox(expected, 1e-12)) << cloud.normalized_variance() << "\n" << expected;
+  // After growth the early pushes count as the mean of the feature they lack.
+  cloud.push({"tall"}, vec({2, 50, 8}), {}, PushOptions{.allow_growth = true});
+  cloud.push({"tall"}, vec({3, 60, 4}));
+  EXPECT_EQ(cloud.totals().count, vec({5, 5, 2}));
+  const Eigen::MatrixXd grown = cloud.normalized_pushes();
+  const Eigen::RowVectorXd grown_mean = grown.colwise().mean();
+  const Eigen::VectorXd grown_var = ((grown.rowwise() - grown_mean).array().square().colwise().sum() / 5.0).transpose();
+  EXPECT_TRUE(cloud.normalized_variance().isApprox(grown_var, 1e-12)) << cloud.normalized_variance() << "\n" << grown_var;
+  // Encoded as the store keeps them, and checked against the schema when read back.
+  const std::string bytes = cloud.totals().encode();
+  const ris::grounding::CloudTotals back = ris::grounding::CloudTotals::decode(bytes, cloud.schema());
+  EXPECT_EQ(back.encode(), bytes);
+  RIS_EXPECT_THROW_MSG(ris::grounding::CloudTotals::decode(bytes, FeatureSchema::identity(2)), InputError,
+                       "for a schema of 2 features");
+}
+
+TEST(SemanticPointCloud, APartOfACloudKeepsTheWholesTotalsAndCannotBeChanged) {
+  SemanticPointCloud whole;
+  whole.push({"red"}, vec({1, 2}));
+  whole.push({"blue"}, vec({5, 6}));
+  SemanticPointCloud part;
+  part.restore(whole.pushes()[0]);
+  part.become_part_of(whole.totals());
+  EXPECT_TRUE(part.partial());
+  EXPECT_EQ(part.totals().pushes, 2u);
+  EXPECT_EQ(part.normalized_variance(), whole.normalized_variance());
+  RIS_EXPECT_THROW_MSG(part.push({"red"}, vec({1, 2})), InputError, "only the pushes of some words");
+  RIS_EXPECT_THROW_MSG(part.set_schema(FeatureSchema::identity(2)), InputError, "cannot set the schema");
+  SemanticPointCloud other;
+  other.push({"red"}, vec({1, 2, 3}));
+  RIS_EXPECT_THROW_MSG(other.become_part_of(whole.totals()), InputError, "cannot be those of a cloud");
 }

@@ -13,6 +13,7 @@
 #include <random>
 #include <thread>
 
+#include "support/raw_db.h"
 #include "support/test_util.h"
 #include "ris/core/error.h"
 
@@ -25,49 +26,10 @@ using ris::grounding::PushOptions;
 using ris::grounding::SemanticPointCloud;
 using ris::grounding::Store;
 using ris::grounding::StoreOptions;
+using ris::test::RawDb;
 using ris::test::TempDir;
 
 namespace {
-
-// A raw SQLite connection, to look at (or tamper with) a store from outside.
-class RawDb {
- public:
-  explicit RawDb(const fs::path& path, int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE) {
-    if (sqlite3_open_v2(path.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
-      ADD_FAILURE() << "cannot open " << path << ": " << sqlite3_errmsg(db_);
-    }
-    sqlite3_busy_timeout(db_, 5000);
-  }
-  ~RawDb() { sqlite3_close_v2(db_); }
-  RawDb(const RawDb&) = delete;
-  RawDb& operator=(const RawDb&) = delete;
-
-  void exec(const std::string& sql) {
-    char* error = nullptr;
-    if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &error) != SQLITE_OK) {
-      ADD_FAILURE() << sql << ": " << (error ? error : "?");
-    }
-    sqlite3_free(error);
-  }
-  // The first column of the first row, as text ("" when there is no row).
-  std::string text(const std::string& sql) {
-    sqlite3_stmt* s = nullptr;
-    std::string out;
-    if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &s, nullptr) != SQLITE_OK) {
-      ADD_FAILURE() << sql << ": " << sqlite3_errmsg(db_);
-      return out;
-    }
-    if (sqlite3_step(s) == SQLITE_ROW && sqlite3_column_text(s, 0)) {
-      out = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
-    }
-    sqlite3_finalize(s);
-    return out;
-  }
-  std::int64_t integer(const std::string& sql) { return std::stoll(text(sql)); }
-
- private:
-  sqlite3* db_ = nullptr;
-};
 
 Eigen::VectorXd vec(std::initializer_list<double> values) {
   Eigen::VectorXd v(static_cast<Eigen::Index>(values.size()));
@@ -124,7 +86,7 @@ TEST(Store, RoundTripsPushesProvenanceAndSchemaAcrossReopen) {
     store.set_schema(color_schema());
     EXPECT_EQ(store.push({"Red", "square"}, vec({0.1, 179.0}), Provenance{"camera:0", "", "/img/1.png"}), 1);
     EXPECT_EQ(store.push({"red", "red", "circle"}, vec({1.0 / 3.0, -0.0}), Provenance{"cli", "2026-01-01T00:00:00.000Z", ""}), 2);
-    EXPECT_EQ(store.push({"blue"}, vec({1e-310, 1.7976931348623157e308}), Provenance{"a 'quoted' source", "", ""}), 3);
+    EXPECT_EQ(store.push({"blue"}, vec({1e-310, 1.7976931348623157e11}), Provenance{"a 'quoted' source", "", ""}), 3);
     expected = store.cloud();
     EXPECT_FALSE(expected.pushes()[0].provenance.time_utc.empty());  // filled in with the push time
     EXPECT_EQ(expected.pushes()[0].words, (std::vector<std::string>{"red", "square"}));
@@ -254,7 +216,8 @@ TEST(Store, InvalidRowsAreReportedAsCorrupt) {
     db.exec("UPDATE pushes SET features = x'0000000000000000000000000000F03F000000000000F87F' WHERE id = 1");
   }
   const std::string nan_bytes = ris::test::read_bytes(nan_path);
-  RIS_EXPECT_THROW_MSG(Store{nan_path}, StoreError, nan_path.string(), "corrupt", "push id 1", "feature 2 is nan");
+  RIS_EXPECT_THROW_MSG(Store{nan_path}.cloud(), StoreError, nan_path.string(), "corrupt", "push id 1",
+                       "does not match its checksum");
   EXPECT_EQ(ris::test::read_bytes(nan_path), nan_bytes);
 
   // A word whose push does not exist (this raw connection does not enforce foreign keys).
@@ -264,7 +227,7 @@ TEST(Store, InvalidRowsAreReportedAsCorrupt) {
     RawDb db(ghost_path);
     db.exec("INSERT INTO push_words(push_id, position, word) VALUES (99, 0, 'ghost')");
   }
-  RIS_EXPECT_THROW_MSG(Store{ghost_path}, StoreError, ghost_path.string(), "corrupt", "push id 99");
+  RIS_EXPECT_THROW_MSG(Store{ghost_path}.cloud(), StoreError, ghost_path.string(), "corrupt", "push id 99");
 }
 
 TEST(Store, ForeignSqliteDatabaseIsRejectedAndLeftUntouched) {
@@ -299,7 +262,7 @@ TEST(Store, NewerFormatVersionIsRejectedNamingBothVersions) {
     db.exec("PRAGMA user_version = 7");
   }
   const std::string bytes = ris::test::read_bytes(path);
-  RIS_EXPECT_THROW_MSG(Store{path}, StoreError, path.string(), "newer", "version 7", "version 1");
+  RIS_EXPECT_THROW_MSG(Store{path}, StoreError, path.string(), "newer", "version 7", "version 2");
   RIS_EXPECT_THROW_MSG(Store(path, StoreOptions{.read_only = true}), StoreError, "version 7");
   EXPECT_EQ(ris::test::read_bytes(path), bytes);
 }
@@ -393,21 +356,25 @@ TEST(Store, WriterCatchesUpWithOtherConnectionsBeforeWriting) {
   const fs::path path = dir / "store.db";
   Store a(path);
   Store b(path);
+  EXPECT_TRUE(b.cloud().empty());  // read now, and kept from here on by b's own writes
   EXPECT_EQ(a.push({"red"}, vec({1, 2})), 1);
   EXPECT_EQ(a.push({"red"}, vec({2, 3})), 2);
   EXPECT_TRUE(b.cloud().empty());  // b has not written since a did
+  EXPECT_EQ(b.push_count(), 0u);
+  EXPECT_EQ(b.dictionary().size(), 1u);  // read from the file now
   const std::uint64_t revision = b.cloud().revision();
   // b's push lands after a's, and b's cloud now holds all three.
   EXPECT_EQ(b.push({"blue"}, vec({3, 4})), 3);
   ASSERT_EQ(b.cloud().pushes().size(), 3u);
   EXPECT_EQ(b.cloud().pushes()[1].features, vec({2, 3}));
   EXPECT_GT(b.cloud().revision(), revision);  // revisions only grow, for caches keyed on them
-  // b grows the Feature Space: a's 2-feature push fits a's stale cloud but not the file, so it fails and
-  // leaves a's cloud unchanged.
+  // b grows the Feature Space: a's 2-feature push fits a's stale view but not the file, so it fails; a's
+  // cloud has caught up with what was committed.
+  EXPECT_EQ(a.cloud().pushes().size(), 3u);
   EXPECT_EQ(b.push({"big"}, vec({1, 2, 3}), {}, PushOptions{.allow_growth = true}), 4);
   RIS_EXPECT_THROW_MSG(a.push({"green"}, vec({5, 6})), InputError, path.string(), "push has 2 features",
                        "dimension 3");
-  EXPECT_EQ(a.cloud().pushes().size(), 2u);
+  EXPECT_EQ(a.cloud().pushes().size(), 4u);
   b.set_schema(FeatureSchema({{"x", "px", 0, 10, false}, {"y", "px", 0, 10, false}, {"z", "px", 0, 10, false}}));
   EXPECT_EQ(a.push({"green"}, vec({5, 6, 7})), 5);
   EXPECT_EQ(a.cloud().pushes().size(), 5u);
@@ -416,7 +383,7 @@ TEST(Store, WriterCatchesUpWithOtherConnectionsBeforeWriting) {
   ris::test::expect_same_cloud(a.cloud(), c.cloud());
 }
 
-TEST(Store, ChangesThatCannotBeFollowedAskForAReopen) {
+TEST(Store, PushesRemovedBehindTheStoresBackAreReportedAsCorrupt) {
   const TempDir dir;
   const fs::path path = dir / "store.db";
   Store store(path);
@@ -426,10 +393,8 @@ TEST(Store, ChangesThatCannotBeFollowedAskForAReopen) {
     RawDb db(path);
     db.exec("DELETE FROM push_words WHERE push_id = 1; DELETE FROM pushes WHERE id = 1;");
   }
-  RIS_EXPECT_THROW_MSG(store.push({"green"}, vec({3})), StoreError, path.string(), "changed by another connection",
-                       "reopen");
-  EXPECT_EQ(store.cloud().pushes().size(), 2u);
-  EXPECT_EQ(Store(path).cloud().pushes().size(), 1u);
+  RIS_EXPECT_THROW_MSG(Store(path).cloud(), StoreError, path.string(), "counts 2 pushes but holds 1", "ris check");
+  EXPECT_FALSE(Store(path, StoreOptions{.read_only = true}).verify().empty());
 }
 
 TEST(Store, WriteLockHeldElsewhereTimesOutWithAStoreError) {

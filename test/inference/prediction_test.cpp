@@ -16,6 +16,7 @@
 #include "ris/core/error.h"
 #include "ris/inference/detail/predictor_support.h"
 #include "ris/inference/model_cache.h"
+#include "ris/inference/predictor_factory.h"
 #include "support/test_util.h"
 
 namespace ris::inference {
@@ -265,6 +266,31 @@ TEST(PredictionJson, FeaturesAreNamedOnlyAsFarAsBothThePointAndTheSchemaGo) {
   EXPECT_TRUE(empty.at("words").empty());
   EXPECT_EQ(empty.at("m_dimension"), -1);
   EXPECT_EQ(empty.at("algorithm"), "");
+}
+
+TEST(FinishPrediction, APredictionOutsideTheSchemasRangeIsFlaggedByEveryPredictor) {
+  // Two lines in a 0..100 px square that meet at (100, 110): the basic predictor's intersection lies outside.
+  SemanticPointCloud cloud(FeatureSchema({{"x", "px", 0, 100, false}, {"y", "px", 0, 100, false}}));
+  for (double x : {10.0, 20.0, 30.0}) {
+    cloud.push({"lower"}, Eigen::Vector2d(x, x + 10));
+    cloud.push({"upper"}, Eigen::Vector2d(x, 0.9 * x + 20));
+  }
+  const Prediction out = make_predictor("basic")->predict(cloud, {"lower", "upper"});
+  EXPECT_NEAR(out.point[1], 110.0, 1e-6);
+  EXPECT_EQ(out.out_of_range, std::vector<std::size_t>{1});
+  ASSERT_FALSE(out.warnings.empty());
+  EXPECT_NE(out.warnings.back().find("the predicted 'y' is 110 px, outside its range 0..100"), std::string::npos)
+      << out.warnings.back();
+  EXPECT_EQ(out.to_json(cloud.schema())["out_of_range"], nlohmann::json::array({1}));
+  for (const std::string& name : predictor_names()) {
+    SCOPED_TRACE(name);
+    const Prediction in = make_predictor(name)->predict(cloud, {"lower"});
+    EXPECT_TRUE(in.out_of_range.empty());
+    // Whatever the predictor, the flag follows the point.
+    Prediction p = make_predictor(name)->predict(cloud, {"lower", "upper"});
+    const bool outside = p.point[0] > 100 + 1e-4 || p.point[0] < -1e-4 || p.point[1] > 100 + 1e-4 || p.point[1] < -1e-4;
+    EXPECT_EQ(!p.out_of_range.empty(), outside) << p.point.transpose();
+  }
 }
 
 }  // namespace

@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include "ris/core/error.h"
+#include "ris/core/text.h"
 #include "support/test_util.h"
 
 using namespace ris;
@@ -68,4 +70,48 @@ TEST(PredictorFactory, BadConfigNamesTheField) {
   RIS_EXPECT_THROW_MSG(PredictorConfig::from_json({{"enhanced", {{"omega_max", -2}}}}), InputError, "omega_max");
   RIS_EXPECT_THROW_MSG(PredictorConfig::from_json({{"contextual", {{"prior_weight", 0}}}}), InputError, "prior_weight");
   RIS_EXPECT_THROW_MSG(PredictorConfig::from_json({{"contextual", {{"covariance", "banded"}}}}), InputError, "'banded'");
+}
+
+namespace {
+
+// What a store's cloud_of() gives: the pushes holding any query word, with the whole cloud's totals.
+grounding::SemanticPointCloud part_for(const grounding::SemanticPointCloud& whole, const std::vector<std::string>& words) {
+  grounding::SemanticPointCloud part;
+  for (const grounding::Push& p : whole.pushes()) {
+    if (std::any_of(p.words.begin(), p.words.end(),
+                    [&](const std::string& w) { return std::find(words.begin(), words.end(), w) != words.end(); }))
+      part.restore(p, {.allow_growth = true});
+  }
+  part.set_schema(whole.schema());
+  part.become_part_of(whole.totals());
+  return part;
+}
+
+}  // namespace
+
+TEST(PredictorFactory, EveryPredictorGivesOnThePartOfItsWordsWhatItGivesOnTheWholeCloud) {
+  // Grown pushes too, so that imputation falls back to cloud means.
+  grounding::SemanticPointCloud whole = test::random_cloud(7, 12, 150, 3);
+  whole.push({"w0", "late"}, Eigen::Vector4d(0.2, 0.3, 0.4, 0.9), {}, {.allow_growth = true});
+  whole.push({"late", "w5"}, Eigen::Vector4d(0.6, 0.1, 0.5, 0.7));
+  const std::vector<std::vector<std::string>> queries = {
+      {"w1"}, {"w2", "w3"}, {"w4", "w5", "w6"}, {"late"}, {"late", "w0"}, {"w7", "w7", "w8"}};
+  for (const std::string& name : predictor_names()) {
+    for (const auto& words : queries) {
+      SCOPED_TRACE(name + ": " + join_words(words));
+      const grounding::SemanticPointCloud part = part_for(whole, words);
+      ASSERT_LT(part.pushes().size(), whole.pushes().size());
+      const Prediction a = make_predictor(name)->predict(whole, words);
+      const Prediction b = make_predictor(name)->predict(part, words);
+      EXPECT_EQ(a.point, b.point);
+      EXPECT_EQ(a.normalized, b.normalized);
+      EXPECT_EQ(a.warnings, b.warnings);
+      EXPECT_EQ(a.low_confidence, b.low_confidence);
+      ASSERT_EQ(a.words.size(), b.words.size());
+      for (std::size_t i = 0; i < a.words.size(); ++i) {
+        EXPECT_EQ(a.words[i].points_used, b.words[i].points_used);
+        EXPECT_EQ(a.words[i].cluster, b.words[i].cluster);
+      }
+    }
+  }
 }

@@ -427,6 +427,52 @@ TEST(ImageSegmentation, UnreadableImagesNameThePath) {
   EXPECT_EQ(grey.at<cv::Vec3b>(3, 3), cv::Vec3b(7, 7, 7));
 }
 
+TEST(ImageSegmentation, AnAlphaChannelIsCompositedOverWhite) {
+  test::TempDir dir;
+  // Blue where opaque, a stored red where fully transparent, half-transparent black at the edge.
+  cv::Mat bgra(20, 20, CV_8UC4, cv::Scalar(0, 0, 255, 0));
+  bgra(cv::Rect(5, 5, 10, 10)).setTo(cv::Scalar(200, 80, 30, 255));
+  bgra.at<cv::Vec4b>(0, 0) = cv::Vec4b(0, 0, 0, 128);
+  const std::string path = (dir / "cutout.png").string();
+  cv::imwrite(path, bgra);
+  EXPECT_TRUE(may_have_alpha(path));
+  const cv::Mat bgr = read_image(path);
+  ASSERT_EQ(bgr.type(), CV_8UC3);
+  EXPECT_EQ(bgr.at<cv::Vec3b>(10, 10), cv::Vec3b(200, 80, 30));
+  EXPECT_EQ(bgr.at<cv::Vec3b>(19, 19), cv::Vec3b(255, 255, 255));  // not the stored red
+  EXPECT_EQ(bgr.at<cv::Vec3b>(0, 0), cv::Vec3b(127, 127, 127));
+  // 16-bit and grey-with-alpha too; an opaque PNG and a JPEG are read as before.
+  cv::Mat deep;
+  bgra.convertTo(deep, CV_16UC4, 257.0);
+  cv::imwrite((dir / "deep.png").string(), deep);
+  EXPECT_EQ(read_image((dir / "deep.png").string()).at<cv::Vec3b>(19, 19), cv::Vec3b(255, 255, 255));
+  cv::Mat opaque;
+  cv::cvtColor(bgra, opaque, cv::COLOR_BGRA2BGR);
+  cv::imwrite((dir / "opaque.png").string(), opaque);
+  EXPECT_FALSE(may_have_alpha((dir / "opaque.png").string()));
+  EXPECT_EQ(read_image((dir / "opaque.png").string()).at<cv::Vec3b>(19, 19), cv::Vec3b(0, 0, 255));
+  cv::imwrite((dir / "photo.jpg").string(), opaque);
+  EXPECT_FALSE(may_have_alpha((dir / "photo.jpg").string()));
+}
+
+TEST(ImageSegmentation, OpenCannyEdgesAreNoObjects) {
+  // A dark square, and a shadow from x = 110 to the right border: Canny sees the square's outline and the
+  // shadow's one edge, which runs from the top border to the bottom one and encloses nothing.
+  cv::Mat img(120, 160, CV_8UC3, kWhite);
+  cv::rectangle(img, cv::Rect(20, 20, 40, 40), cv::Scalar(30, 30, 30), cv::FILLED);
+  img(cv::Rect(110, 0, 50, 120)).setTo(cv::Scalar(150, 150, 150));
+  SegmentationParams p;
+  p.method = SegmentationMethod::canny;
+  p.canny.blur_sigma_px = 0;
+  p.min_area_px = 20;
+  const auto out = ImageSegmenter(p).segment(img);
+  ASSERT_EQ(out.objects.size(), 1u);
+  EXPECT_NEAR(out.objects[0].features[kArea], 40.0 * 40.0, 0.1 * 40 * 40);
+  EXPECT_GT(out.objects[0].features[kSolidity], 0.9);
+  EXPECT_EQ(out.open_contours, 1u);
+  EXPECT_EQ(to_json(out)["open_contours"], 1);
+}
+
 TEST(SegmentationParams, ValidateNamesTheBadField) {
   SegmentationParams p;
   p.rgb.lo = 300;

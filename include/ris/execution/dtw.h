@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <optional>
 #include <utility>
 
 #include "ris/core/config.h"
@@ -40,7 +41,9 @@ struct DtwParams {
   }
 };
 
-/// The normalized DTW cost of two 1-D sequences (Eq. 6.8), in O(N·M) time (O(N·w) with a band) and O(M) memory.
+/// The normalized DTW cost of two 1-D sequences (Eq. 6.8), in O(N·M) time (O(N·w) with a band) and O(N + M)
+/// memory. Bit-identical to the textbook recurrence over the full matrix: the matrix is swept by anti-diagonals, whose
+/// cells are independent and go through SIMD registers, with the same arithmetic per cell in the same order.
 double dtw(const double* x, std::size_t n, const double* y, std::size_t m, double window = 1.0);
 /// The columns [first, last] of row i (of n) that the Sakoe–Chiba band of half-width `window` (a fraction of the
 /// longer sequence, (0, 1]; 1 = none) lets a path of an n × m accumulated-cost matrix visit: within
@@ -51,5 +54,25 @@ std::pair<std::size_t, std::size_t> sakoe_chiba_band(std::size_t i, std::size_t 
 /// The discrepancy d of two trajectories with the same features (their times are ignored: DTW aligns the
 /// samples). Throws InputError when the features differ or a trajectory is empty.
 double discrepancy(const FeatureTrajectory& a, const FeatureTrajectory& b, const DtwParams& params = {});
+
+namespace detail {
+
+/// The instruction sets of dtw's and discrepancy's inner loops. One build carries them all and uses the widest the
+/// processor has (checked at run time, so the binaries need nothing beyond x86-64); every set gives bit-identical
+/// results.
+enum class DtwIsa {
+  baseline,  ///< what the build targets (SSE2 on x86-64)
+  avx2,      ///< x86 with AVX2
+};
+/// "baseline" or "avx2".
+constexpr const char* dtw_isa_name(DtwIsa isa) { return isa == DtwIsa::avx2 ? "avx2" : "baseline"; }
+/// Whether this processor runs `isa`.
+bool dtw_isa_supported(DtwIsa isa);
+/// Makes dtw and discrepancy use `isa` on every thread (std::nullopt: the widest supported again), so that the tests
+/// and benchmarks can run each set; not meant for calls racing dtw on other threads. Throws InputError when the
+/// processor lacks `isa`.
+void dtw_force_isa(std::optional<DtwIsa> isa);
+
+}  // namespace detail
 
 }  // namespace ris::execution

@@ -2,10 +2,11 @@
 //
 // JSON: {"format": "ris-semantic-point-cloud", "version": 1, "schema": [FeatureDef...],
 //        "pushes": [{"id": 1, "words": ["red", "square"], "features": [..], "source": "", "time": "", "image": ""}]}
-// CSV:  a header line "id,time,source,image,words,<feature names...>", one row per push; words are separated by
+// CSV:  a header line "id,time,source,image,words,<features...>", one row per push; words are separated by
 //       single spaces inside their field; fields holding a comma, a quote or a newline are quoted ("" escapes a quote).
-//       The CSV carries feature names but not units or ranges: importing it keeps the target's schema, or gives an
-//       identity schema with the CSV's names.
+//       Each feature's header cell carries its schema entry: "hue (deg, 0..180, periodic)", "area (px^2, 0..307200)",
+//       or the name alone for a feature without unit, of range 0..1 and not periodic (as a hand-written CSV has
+//       it, which a store then describes with its own schema).
 // Import errors throw InputError naming the line (CSV) or the push index (JSON) and the bad field.
 //
 // Numbers are written as the shortest text that reads back to the same double, so export then import is exact;
@@ -18,6 +19,8 @@
 
 #include <filesystem>
 #include <iosfwd>
+#include <string>
+#include <string_view>
 
 #include "ris/grounding/semantic_point_cloud.h"
 
@@ -29,8 +32,13 @@ void export_json(const SemanticPointCloud& cloud, std::ostream& out);
 void export_csv(const SemanticPointCloud& cloud, std::ostream& out);
 /// Reads a cloud written by export_json (or by hand); `options` applies to every push.
 SemanticPointCloud import_json(std::istream& in, const PushOptions& options = {});
-/// Reads a cloud written by export_csv (or by a spreadsheet); the schema is the identity with the CSV's names.
+/// Reads a cloud written by export_csv (or by a spreadsheet), with the schema its header describes.
 SemanticPointCloud import_csv(std::istream& in, const PushOptions& options = {});
+
+/// The CSV header cell of a feature, and back (InputError for a cell that is neither a name nor
+/// "name (unit, lo..hi[, periodic])", or whose range is not finite lo < hi).
+std::string csv_feature_header(const features::FeatureDef& def);
+features::FeatureDef parse_csv_feature_header(std::string_view cell);
 
 /// Chooses the format from the extension (.json or .csv, any case); throws InputError for another extension or
 /// an unreadable or unwritable file, and prefixes import errors with the path. Export writes a temporary file

@@ -46,6 +46,34 @@ struct PushOptions {
   /// The push was read back from a store: its words were canonical when it was taught, under the rules of that
   /// time, so only emptiness is checked (a store written before UTF-8 was checked strictly still opens).
   bool stored = false;
+  /// Check the features' ranges against this schema instead of the cloud's: an import that declares its schema
+  /// after its pushes (a grown cloud's first pushes are shorter than it).
+  const features::FeatureSchema* ranges = nullptr;
+};
+
+/// Cloud-wide sums over every push, for what a prediction needs beyond its words' own points: the means that
+/// impute features missing after growth, and the spread of everything seen (the predictors' prior). A cloud
+/// keeps them in step with its pushes; a store keeps the same sums on disk, so that a cloud of only some words'
+/// pushes (Store::cloud_of) predicts exactly as the whole cloud would.
+struct CloudTotals {
+  std::size_t pushes = 0;
+  Eigen::VectorXd count;              ///< Per raw feature: the pushes that have it (one before growth lacks later ones).
+  Eigen::VectorXd sum;                ///< Per raw feature: the sum of its raw values over those pushes.
+  Eigen::VectorXd normalized_sum;     ///< Per normalized dimension: the sum over the pushes that have its feature.
+  Eigen::VectorXd normalized_sum_sq;  ///< The same for the squares.
+
+  /// Empty sums sized for `schema`.
+  explicit CloudTotals(const features::FeatureSchema& schema = {});
+  /// Adds one push (raw features, at most schema.size() of them).
+  void add(const features::FeatureSchema& schema, const Eigen::Ref<const Eigen::VectorXd>& raw);
+  /// Per raw feature, the mean over the pushes that have it; 0 where none has.
+  Eigen::VectorXd means() const;
+  /// Per normalized dimension, the population variance over every push, a missing feature counting as the
+  /// mean of those who have it (as normalized_pushes() imputes it).
+  Eigen::VectorXd normalized_variance(const features::FeatureSchema& schema) const;
+  /// Little-endian float64 bytes, as the store keeps them; decode() checks the sizes against `schema`.
+  std::string encode() const;
+  static CloudTotals decode(const std::string& bytes, const features::FeatureSchema& schema);
 };
 
 /// Index of a word in the dictionary: dense, in order of first appearance.
@@ -66,7 +94,17 @@ class SemanticPointCloud {
   /// whitespace or control characters, a non-finite feature (naming its index and name), a length that
   /// differs from the dimension n (naming both), or a schema length mismatch.
   void check(const std::vector<std::string>& words, const Eigen::Ref<const Eigen::VectorXd>& features,
-             const PushOptions& options = {}) const;
+             const PushOptions& options = {}) const {
+    check_push(schema_, pushes_.empty(), words, features, options);
+  }
+  /// The same check against a cloud of this schema, empty or not (what a store checks without loading pushes).
+  /// Also refuses a feature farther than kMaxNormalizedMagnitude normalized units from the schema's range
+  /// (x < lo − k·(hi − lo) or x > lo + k·(hi − lo)), naming it: such a value is a unit or sensor error, and its
+  /// square would overflow the predictors' sums.
+  static void check_push(const features::FeatureSchema& schema, bool empty, const std::vector<std::string>& words,
+                         const Eigen::Ref<const Eigen::VectorXd>& features, const PushOptions& options = {});
+  /// How far outside its range a feature may be, in multiples of hi − lo (of 0..1 for an undeclared feature).
+  static constexpr double kMaxNormalizedMagnitude = 1e9;
 
   /// Adds one point per word (thesis 4.2.4). Words are lower-cased. Returns the new push id.
   std::int64_t push(const std::vector<std::string>& words, const Eigen::Ref<const Eigen::VectorXd>& features,
@@ -75,10 +113,20 @@ class SemanticPointCloud {
   /// Re-adds a push read back from a store, keeping its id (which must exceed every id so far).
   void restore(Push push, const PushOptions& options = {});
 
+  /// Makes this cloud the pushes of some words of a larger cloud whose totals are `whole` (see CloudTotals):
+  /// its predictions are then those of the whole cloud for queries of those words. Such a part cannot be
+  /// changed (push, restore and set_schema throw InputError); push into the store it came from.
+  void become_part_of(CloudTotals whole);
+  /// True for a part made by become_part_of().
+  bool partial() const { return partial_; }
+  /// The cloud-wide sums: this cloud's own, or the whole's for a part.
+  const CloudTotals& totals() const { return totals_; }
+
   /// Dimension n of the Feature Space; 0 before the first push.
   std::size_t dimension() const { return schema_.size(); }
   const features::FeatureSchema& schema() const { return schema_; }
-  /// Replaces the schema; its length must equal dimension() unless the cloud is empty.
+  /// Replaces the schema; its length must equal dimension() unless the cloud is empty, or exceed it (which grows
+  /// the Feature Space, as a longer push with allow_growth would).
   void set_schema(features::FeatureSchema schema);
 
   const std::vector<Push>& pushes() const { return pushes_; }
@@ -126,6 +174,8 @@ class SemanticPointCloud {
   Eigen::MatrixXd normalized_points(WordId id) const;
   /// Normalized coordinates of every push (one row per push), imputed the same way with cloud means.
   Eigen::MatrixXd normalized_pushes() const;
+  /// Per normalized dimension, the variance of normalized_pushes() (from totals(), so also for a part).
+  Eigen::VectorXd normalized_variance() const { return totals_.normalized_variance(schema_); }
 
   /// The longest word a cloud keeps [bytes of UTF-8].
   static constexpr std::size_t kMaxWordBytes = 256;
@@ -148,10 +198,13 @@ class SemanticPointCloud {
   void append(Push push, const PushOptions& options);
   // Raw features of push `i` with trailing features imputed by `means` (length dimension()).
   Eigen::VectorXd completed(std::size_t i, const Eigen::VectorXd& fallback_means) const;
-  Eigen::VectorXd push_means(const std::vector<std::uint32_t>* pushes) const;
+  Eigen::VectorXd push_means(const std::vector<std::uint32_t>& pushes) const;
   // Per feature, the value missing features of word `w`'s points are imputed with (see the file comment).
   Eigen::VectorXd imputation_means(WordId w) const;
 
+  void require_whole(const char* operation) const;
+  // The words with a point measured before the last growth (see incomplete_words_).
+  void find_incomplete_words();
   // Normalized coordinates of every push with all n features, row-major with stride N (stale rows of
   // shorter, grown pushes are never read). Kept in step with pushes_ and the schema.
   void renormalize();
@@ -166,6 +219,8 @@ class SemanticPointCloud {
   // Words with points measured before a growth: their imputed features depend on later pushes of any word,
   // so every push bumps their revision.
   std::vector<WordId> incomplete_words_;
+  CloudTotals totals_;
+  bool partial_ = false;
   struct InstanceId {
     static std::uint64_t next();
     std::uint64_t value = next();
@@ -178,6 +233,12 @@ class SemanticPointCloud {
   };
   InstanceId instance_;
 };
+
+/// Up to k of `known` nearest to `word` by edit distance, nearest first (ties alphabetically).
+std::vector<std::string> nearest_words(const std::string& word, const std::vector<std::string>& known, std::size_t k = 3);
+/// Throws UnknownWordError for `word` (canonical), suggesting the nearest of `known` (or saying the dictionary
+/// is empty).
+[[noreturn]] void throw_unknown_word(const std::string& word, const std::vector<std::string>& known);
 
 /// Current UTC time as ISO 8601 with milliseconds, e.g. "2026-12-13T07:34:14.123Z".
 std::string utc_now();

@@ -56,6 +56,11 @@ struct Prediction {
   std::vector<std::string> warnings;
   /// Periodic features whose predicted angle is undefined (e.g. an average of opposite hues).
   std::vector<std::size_t> undefined_angles;
+  /// Features whose predicted value lies outside the schema's lo..hi by more than kRangeTolerance of the range
+  /// (each also has a warning); the prediction is then no object the schema describes.
+  std::vector<std::size_t> out_of_range;
+  /// How far past lo or hi a prediction may fall, as a fraction of hi − lo, before it is flagged.
+  static constexpr double kRangeTolerance = 1e-6;
 
   nlohmann::json to_json(const features::FeatureSchema& schema) const;
 };

@@ -180,6 +180,9 @@ struct ImageSegmentation {
   /// The object at the centre of the gaze: of the objects kept (after max_objects), the one whose centroid is
   /// nearest the image centre. This is the object a "this is ..." push grounds.
   std::optional<std::size_t> gaze;
+  /// Canny only: edges of at least min_area_px that enclose no pixel (open contours: a crease, a shadow's
+  /// edge). They are no objects, since their area would be half their edge pixels and their solidity about 0.
+  std::size_t open_contours = 0;
 };
 
 /// The features an object can be grounded on: the 23 image features (image_feature_schema()) and, beyond the
@@ -245,10 +248,16 @@ class ImageSegmenter {
 /// "pixel", "depth_m", "camera", "robot", "touches_border", "box": {...}}]}.
 nlohmann::json to_json(const ImageSegmentation& seg);
 
-/// Reads an image file into a CV_8UC3 BGR frame (greyscale images are converted; an alpha channel is dropped,
-/// so transparent pixels keep their colour). Throws InputError naming the path when it is missing, unreadable or
-/// empty.
+/// The colour a transparent pixel shows when an image with an alpha channel is read: white, as on a page.
+inline constexpr std::uint8_t kAlphaBackground = 255;
+
+/// Reads an image file into a CV_8UC3 BGR frame. Greyscale images are converted; an image with an alpha channel
+/// (or a PNG palette with transparency) is composited over kAlphaBackground, so a transparent pixel is white
+/// whatever colour it stores. Throws InputError naming the path when it is missing, unreadable or empty.
 cv::Mat read_image(const std::string& path);
+/// Whether the file at `path` may hold transparency: a PNG of colour type 4 or 6 or with a tRNS chunk, or a
+/// TIFF or WebP file (which read_image decodes with its alpha to find out). False for JPEG, BMP and the rest.
+bool may_have_alpha(const std::string& path);
 /// Reads a depth image as stored: CV_16UC1 in millimetres (an RGB-D camera's 16-bit PNG) or CV_32FC1 in metres
 /// (e.g. a float TIFF or EXR). Throws InputError naming the path when it is missing, unreadable, empty or of
 /// another type (a colour image is not a depth image).
