@@ -148,14 +148,17 @@ class Sql {
   void check_bind(int rc, const char* operation) const {
     if (rc != SQLITE_OK) fail(operation);
   }
+  // Text and blobs are bound without a copy: `value` must outlive the statement's next step.
   void bind_text(sqlite3_stmt* s, int i, const std::string& value) const {
-    check_bind(sqlite3_bind_text(s, i, value.data(), static_cast<int>(value.size()), SQLITE_TRANSIENT),
+    check_bind(sqlite3_bind_text(s, i, value.data(), static_cast<int>(value.size()), SQLITE_STATIC),
                "binding a text value");
   }
   void bind_blob(sqlite3_stmt* s, int i, const std::string& value) const {
-    check_bind(sqlite3_bind_blob(s, i, value.data(), static_cast<int>(value.size()), SQLITE_TRANSIENT),
+    check_bind(sqlite3_bind_blob(s, i, value.data(), static_cast<int>(value.size()), SQLITE_STATIC),
                "binding a blob");
   }
+  void bind_text(sqlite3_stmt*, int, std::string&&) const = delete;  // a temporary would be gone at the step
+  void bind_blob(sqlite3_stmt*, int, std::string&&) const = delete;
   void bind_int(sqlite3_stmt* s, int i, std::int64_t value) const {
     check_bind(sqlite3_bind_int64(s, i, value), "binding an integer");
   }
@@ -191,12 +194,17 @@ class Transaction {
 };
 
 // Features as little-endian IEEE-754 float64, 8 bytes each: exact and independent of the host.
-std::string encode_features(const Eigen::VectorXd& f) {
-  std::string out(static_cast<std::size_t>(f.size()) * 8, '\0');
+void encode_features(const Eigen::VectorXd& f, std::string& out) {
+  out.resize(static_cast<std::size_t>(f.size()) * 8);
   for (Eigen::Index i = 0; i < f.size(); ++i) {
     const auto bits = std::bit_cast<std::uint64_t>(f[i]);
     for (int b = 0; b < 8; ++b) out[static_cast<std::size_t>(i) * 8 + b] = static_cast<char>((bits >> (8 * b)) & 0xff);
   }
+}
+
+std::string encode_features(const Eigen::VectorXd& f) {
+  std::string out;
+  encode_features(f, out);
   return out;
 }
 
@@ -233,16 +241,25 @@ class Checksum {
   std::uint64_t hash_ = 0xcbf29ce484222325ull;
 };
 
-std::int64_t push_checksum(const Push& p, const std::string& feature_bytes) {
+// The checksum of a push up to its words (what a row of pushes holds), and with them.
+Checksum push_checksum_head(const Push& p, std::string_view feature_bytes) {
   Checksum c;
   c.number(static_cast<std::uint64_t>(p.id));
   c.text(p.provenance.time_utc);
   c.text(p.provenance.source);
   c.text(p.provenance.image_path);
   c.text(feature_bytes);
-  c.number(p.words.size());
-  for (const std::string& w : p.words) c.text(w);
+  return c;
+}
+
+std::int64_t push_checksum(Checksum c, const std::vector<std::string>& words) {
+  c.number(words.size());
+  for (const std::string& w : words) c.text(w);
   return c.value();
+}
+
+std::int64_t push_checksum(const Push& p, std::string_view feature_bytes) {
+  return push_checksum(push_checksum_head(p, feature_bytes), p.words);
 }
 
 int open_flags(bool writable) { return writable ? SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE : SQLITE_OPEN_READONLY; }
@@ -382,7 +399,7 @@ Selection holding(const std::vector<std::string>& words) {
 std::vector<Push> read_pushes(const Sql& sql, const Selection& selection, bool checked) {
   std::vector<Push> pushes;
   std::vector<std::int64_t> sums;
-  std::vector<std::string> bytes;
+  std::vector<Checksum> heads;
   {
     const std::string query = fmt::format(
         "SELECT id, time_utc, source, image_path, features{} FROM pushes WHERE {} ORDER BY id",
@@ -404,7 +421,7 @@ std::vector<Push> read_pushes(const Sql& sql, const Selection& selection, bool c
       p.features = decode_features(blob, size);
       if (checked) {
         sums.push_back(sqlite3_column_int64(s.get(), 5));
-        bytes.emplace_back(reinterpret_cast<const char*>(blob), size);
+        heads.push_back(push_checksum_head(p, std::string_view(reinterpret_cast<const char*>(blob), size)));
       }
       pushes.push_back(std::move(p));
     }
@@ -431,7 +448,7 @@ std::vector<Push> read_pushes(const Sql& sql, const Selection& selection, bool c
   }
   if (checked) {
     for (std::size_t k = 0; k < pushes.size(); ++k) {
-      if (push_checksum(pushes[k], bytes[k]) != sums[k]) {
+      if (push_checksum(heads[k], pushes[k].words) != sums[k]) {
         sql.corrupt(fmt::format("push id {} does not match its checksum: the file was changed outside ris or damaged "
                                 "(ris check lists every such push; ris forget --push {} removes it)",
                                 pushes[k].id, pushes[k].id));
@@ -567,7 +584,8 @@ class PushWriter {
         word_(sql.prepare("INSERT INTO push_words(push_id, position, word) VALUES (?1, ?2, ?3)")) {}
 
   void insert(const Push& p) {
-    const std::string blob = encode_features(p.features);
+    encode_features(p.features, blob_);
+    const std::string& blob = blob_;
     sql_.bind_int(push_.get(), 1, p.id);
     sql_.bind_text(push_.get(), 2, p.provenance.time_utc);
     sql_.bind_text(push_.get(), 3, p.provenance.source);
@@ -578,6 +596,22 @@ class PushWriter {
     insert_words(p.id, p.words, 0);
   }
   void insert_words(std::int64_t id, const std::vector<std::string>& words, std::size_t from) {
+    if (from == 0 && !words.empty() && words.size() <= words_.size()) {
+      // One statement for all the words of a push: a third of the statement overhead of an import.
+      Stmt& s = words_[words.size() - 1];
+      if (!s) {
+        std::string rows;
+        for (std::size_t i = 0; i < words.size(); ++i) rows += fmt::format("{}(?1, {}, ?{})", i ? ", " : "", i, i + 2);
+        s = sql_.prepare(fmt::format("INSERT INTO push_words(push_id, position, word) VALUES {}", rows).c_str());
+      }
+      sql_.bind_int(s.get(), 1, id);
+      for (std::size_t i = 0; i < words.size(); ++i) {
+        sql_.bind_text(s.get(), static_cast<int>(i + 2), words[i]);
+        ++counts_[words[i]];
+      }
+      sql_.run(s.get(), "inserting push words");
+      return;
+    }
     for (std::size_t i = from; i < words.size(); ++i) {
       sql_.bind_int(word_.get(), 1, id);
       sql_.bind_int(word_.get(), 2, static_cast<std::int64_t>(i));
@@ -595,7 +629,9 @@ class PushWriter {
  private:
   const Sql& sql_;
   Stmt push_, word_;
+  std::array<Stmt, 8> words_;  // words_[k]: the statement for a push of k + 1 words, prepared when first needed
   std::map<std::string, std::int64_t> counts_;
+  std::string blob_;  // reused: an import writes many pushes
 };
 
 void write_schema(const Sql& sql, const features::FeatureSchema& schema) {
@@ -753,6 +789,8 @@ Store::Store(const fs::path& path, const StoreOptions& options) : path_(path), o
     if (options_.read_only) {
       if (version == 0) fail("an empty, uninitialized store; open it writable once to initialize it");
       db_ = std::move(ro);
+      // Reading through a memory map spares a copy of every page a query reads [bytes of the file mapped].
+      sqlite3_exec(db_.get(), "PRAGMA mmap_size = 268435456", nullptr, nullptr, nullptr);
       legacy_ = version == 1;
       Transaction tx(sql, "BEGIN");
       if (legacy_) {
@@ -772,7 +810,8 @@ Store::Store(const fs::path& path, const StoreOptions& options) : path_(path), o
   db_ = open_connection(path_, open_flags(true), options_.busy_timeout_ms);
   const Sql sql(db_.get(), path_);
   if (sql.text("PRAGMA journal_mode") != "wal") enable_wal(sql, options_.busy_timeout_ms);
-  sql.exec("PRAGMA synchronous = FULL; PRAGMA foreign_keys = ON;");
+  // A larger page cache than SQLite's 2 MB keeps an import's index pages in memory [KiB when negative].
+  sql.exec("PRAGMA synchronous = FULL; PRAGMA foreign_keys = ON; PRAGMA cache_size = -32768;");
   if (version == 0) initialize(sql);
   if (version == 1) upgrade(sql);
   Transaction tx(sql, "BEGIN");
@@ -1015,6 +1054,13 @@ bool Store::ensure_schema(const features::FeatureSchema& wanted) {
 std::size_t Store::append(const SemanticPointCloud& cloud, const PushOptions& options) {
   require_writable("append");
   const Sql sql(db_.get(), path_);
+  // The append numbers its pushes itself, so the words' references need no check per row (a pragma that only
+  // takes effect outside a transaction).
+  sql.exec("PRAGMA foreign_keys = OFF");
+  struct Restore {
+    const Sql& sql;
+    ~Restore() { sqlite3_exec(sql.db(), "PRAGMA foreign_keys = ON", nullptr, nullptr, nullptr); }
+  } restore{sql};
   Transaction tx(sql, "BEGIN IMMEDIATE");
   refresh();
 
@@ -1036,48 +1082,67 @@ std::size_t Store::append(const SemanticPointCloud& cloud, const PushOptions& op
       }
     }
   }
-  // Every push is validated before anything is written, against the schema as the pushes before it leave it.
+  // Each push is validated against the schema as the pushes before it leave it, then written; a bad one rolls
+  // the whole transaction back, so nothing of the append is kept.
   features::FeatureSchema running = adopt ? features::FeatureSchema() : mine;
   std::int64_t id = header_.last_id;
-  std::vector<Push> added;
-  added.reserve(cloud.pushes().size());
+  const std::string now = utc_now();
+  PushWriter writer(sql);
+  Push p;
+  bool full = true;  // every push has the final schema's length
   for (std::size_t i = 0; i < cloud.pushes().size(); ++i) {
-    Push p = cloud.pushes()[i];
-    p.id = ++id;
-    if (p.provenance.time_utc.empty()) p.provenance.time_utc = utc_now();
+    const Push& source = cloud.pushes()[i];
     try {
-      SemanticPointCloud::check_push(running, empty && i == 0, p.words, p.features, options);
+      SemanticPointCloud::check_push(running, empty && i == 0, source.words, source.features, options);
     } catch (const InputError& e) {
-      throw InputError(fmt::format("store '{}': cannot append push {} (id {}): {}", path_.string(), i,
-                                   cloud.pushes()[i].id, e.what()));
+      throw InputError(fmt::format("store '{}': cannot append push {} (id {}): {}", path_.string(), i, source.id,
+                                   e.what()));
     }
-    for (std::string& w : p.words) w = SemanticPointCloud::canonical_word(w);
+    p.id = ++id;
+    p.words.resize(source.words.size());
+    for (std::size_t k = 0; k < source.words.size(); ++k) p.words[k] = SemanticPointCloud::canonical_word(source.words[k]);
+    p.features = source.features;
+    p.provenance = source.provenance;
+    if (p.provenance.time_utc.empty()) p.provenance.time_utc = now;
+    writer.insert(p);
     if (static_cast<std::size_t>(p.features.size()) > running.size()) running = running.extended(p.features.size());
-    added.push_back(std::move(p));
   }
+  writer.write_counts();
+  const std::size_t added = cloud.pushes().size();
   Header next = header_;
   next.last_id = id;
   if (adopt) running = theirs;  // fits: the appended cloud's schema matches its own dimension
-
-  PushWriter writer(sql);
-  for (const Push& p : added) writer.insert(p);
-  writer.write_counts();
+  for (const Push& q : cloud.pushes()) full = full && static_cast<std::size_t>(q.features.size()) == running.size();
+  // The totals are sums in id order under the final schema: added push by push when every push was measured
+  // under it, else computed again from the file.
   if (!(running == mine)) {
     write_schema(sql, running);
     next.schema = running;
-    next.totals = compute_totals(sql, running);
+    if (header_.totals.pushes == 0 && full) {
+      next.totals = CloudTotals(running);
+      for (const Push& q : cloud.pushes()) next.totals.add(running, q.features);
+    } else {
+      next.totals = compute_totals(sql, running);
+    }
   } else {
-    for (const Push& p : added) next.totals.add(running, p.features);
+    for (const Push& q : cloud.pushes()) next.totals.add(running, q.features);
   }
   write_totals(sql, next.schema, next.totals);
   tx.commit();
 
+  const std::int64_t first = header_.last_id + 1;
   header_ = std::move(next);
   if (cloud_) {
-    for (Push& p : added) cloud_->restore(std::move(p), kRestoreOptions);
+    for (std::size_t i = 0; i < added; ++i) {
+      Push q = cloud.pushes()[i];
+      q.id = first + static_cast<std::int64_t>(i);
+      for (std::string& w : q.words) w = SemanticPointCloud::canonical_word(w);
+      if (q.provenance.time_utc.empty()) q.provenance.time_utc = now;
+      cloud_->restore(std::move(q), kRestoreOptions);
+    }
     if (!(cloud_->schema() == header_.schema)) cloud_->set_schema(header_.schema);
   }
-  return added.size();
+  return added;
 }
 
 std::size_t Store::forget_push(std::int64_t id, const std::string& by, const std::string& reason) {
@@ -1139,10 +1204,12 @@ std::size_t Store::forget(const std::vector<std::int64_t>& whole, const std::vec
     std::vector<std::string> shown;
     for (const std::string& w : p.words) shown.push_back(printable(w, SIZE_MAX));
     sql.bind_int(record.get(), 1, p.id);
-    sql.bind_text(record.get(), 2, entire ? "" : printable(word, SIZE_MAX));
+    const std::string removed = entire ? "" : printable(word, SIZE_MAX);
+    const std::string words = join_words(shown);
+    sql.bind_text(record.get(), 2, removed);
     sql.bind_text(record.get(), 3, p.provenance.time_utc);
     sql.bind_text(record.get(), 4, p.provenance.source);
-    sql.bind_text(record.get(), 5, join_words(shown));
+    sql.bind_text(record.get(), 5, words);
     sql.bind_text(record.get(), 6, now);
     sql.bind_text(record.get(), 7, by);
     sql.bind_text(record.get(), 8, reason);

@@ -61,7 +61,7 @@ struct StoreOptions {
   int busy_timeout_ms = 5000;     ///< How long to wait for another process holding the write lock [ms].
   /// Run SQLite's integrity_check on opening a store whose file and log hold at most this many bytes [bytes]; a
   /// larger store would take longer than a command should, and relies on the checksums and verify().
-  std::uint64_t check_max_bytes = 16ull << 20;
+  std::uint64_t check_max_bytes = 4ull << 20;
 };
 
 /// How a read-only Store reads its file.
