@@ -19,15 +19,9 @@ using ris::grounding::Provenance;
 using ris::grounding::PushOptions;
 using ris::grounding::SemanticPointCloud;
 using ris::test::TempDir;
+using ris::test::vec;
 
 namespace {
-
-Eigen::VectorXd vec(std::initializer_list<double> values) {
-  Eigen::VectorXd v(static_cast<Eigen::Index>(values.size()));
-  Eigen::Index i = 0;
-  for (double x : values) v[i++] = x;
-  return v;
-}
 
 // A cloud whose values exercise exactness (awkward doubles) and quoting (awkward strings).
 SemanticPointCloud awkward_cloud() {

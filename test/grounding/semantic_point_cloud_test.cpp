@@ -16,6 +16,7 @@ using ris::grounding::Provenance;
 using ris::grounding::PushOptions;
 using ris::grounding::SemanticPointCloud;
 using ris::grounding::WordId;
+using ris::test::vec;
 
 namespace {
 
@@ -23,13 +24,6 @@ std::vector<std::string> words_of(const SemanticPointCloud& cloud, const std::ve
   std::vector<std::string> out;
   for (WordId id : ids) out.push_back(cloud.word(id));
   return out;
-}
-
-Eigen::VectorXd vec(std::initializer_list<double> values) {
-  Eigen::VectorXd v(static_cast<Eigen::Index>(values.size()));
-  Eigen::Index i = 0;
-  for (double x : values) v[i++] = x;
-  return v;
 }
 
 }  // namespace

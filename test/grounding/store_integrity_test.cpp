@@ -19,15 +19,9 @@ using ris::grounding::Store;
 using ris::grounding::StoreOptions;
 using ris::test::RawDb;
 using ris::test::TempDir;
+using ris::test::vec;
 
 namespace {
-
-Eigen::VectorXd vec(std::initializer_list<double> values) {
-  Eigen::VectorXd v(static_cast<Eigen::Index>(values.size()));
-  Eigen::Index i = 0;
-  for (double x : values) v[i++] = x;
-  return v;
-}
 
 // What a store answers: its whole cloud, a query's part and its dictionary.
 struct Answers {

@@ -24,15 +24,9 @@ using ris::grounding::StoreAccess;
 using ris::grounding::StoreOptions;
 using ris::test::RawDb;
 using ris::test::TempDir;
+using ris::test::vec;
 
 namespace {
-
-Eigen::VectorXd vec(std::initializer_list<double> values) {
-  Eigen::VectorXd v(static_cast<Eigen::Index>(values.size()));
-  Eigen::Index i = 0;
-  for (double x : values) v[i++] = x;
-  return v;
-}
 
 // A store holding test::random_cloud(seed, ...) pushed one by one.
 SemanticPointCloud fill(const fs::path& path, std::uint64_t seed, int words, int pushes) {
