@@ -10,7 +10,7 @@ nlohmann::json read_json_file(const std::filesystem::path& path) {
   if (!in) throw InputError("cannot read '" + path.string() + "'");
   try {
     return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // a syntax error, or a number beyond a double (1e400)
     throw InputError("'" + path.string() + "' is not valid JSON: " + e.what());
   }
 }

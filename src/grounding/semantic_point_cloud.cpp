@@ -238,6 +238,9 @@ void SemanticPointCloud::restore(Push push, const PushOptions& options) {
     throw InputError(fmt::format("push id {} is not above the last id {}", push.id, pushes_.back().id));
   }
   if (push.id <= 0) throw InputError(fmt::format("push id {} is not positive", push.id));
+  // The largest push id is 2^62, so that the next id after any push is still an int64.
+  constexpr std::int64_t kMaxPushId = std::int64_t{1} << 62;
+  if (push.id > kMaxPushId) throw InputError(fmt::format("push id {} is above the largest, {}", push.id, kMaxPushId));
   append(std::move(push), options);
 }
 

@@ -45,7 +45,10 @@ Audio read_wav(const std::filesystem::path& path) {
     if (std::memcmp(data.data() + pos, "fmt ", 4) == 0 && size >= 16) {
       format = u16(body);
       channels = u16(body + 2);
-      rate = int(u32(body + 4));
+      const std::uint32_t stored_rate = u32(body + 4);
+      if (stored_rate == 0 || stored_rate > kMaxSampleRate)
+        throw bad(fmt::format("a sample rate of {} Hz; 1 to {} Hz expected", stored_rate, kMaxSampleRate));
+      rate = int(stored_rate);
       bits = u16(body + 14);
       // WAVE_FORMAT_EXTENSIBLE: the sub-format GUID begins with the format code.
       if (format == 0xFFFE && size >= 40) format = u16(body + 24);
@@ -79,7 +82,10 @@ Audio read_wav(const std::filesystem::path& path) {
   a.sample_rate = rate;
   const std::size_t bytes = std::size_t(bits / 8), frame = std::size_t(channels) * bytes, frames = pcm_bytes / frame;
   // One sample as 16-bit: 8 and 16 bits exactly as stored, wider and float ones rounded and clamped.
-  const auto to16 = [](double x) { return int(std::clamp(std::lround(x * 32768.0), -32768L, 32767L)); };
+  // Clamped before rounding, which would overflow for a float sample far out of [-1, 1]; NaN is silence.
+  const auto to16 = [](double x) {
+    return std::isnan(x) ? 0 : int(std::lround(std::clamp(x * 32768.0, -32768.0, 32767.0)));
+  };
   const auto sample = [&](const unsigned char* s) -> int {
     if (integer && bits == 8) return (int(s[0]) - 128) * 256;
     if (integer && bits == 16) return int(std::int16_t(u16(s)));
@@ -109,6 +115,9 @@ Audio read_wav(const std::filesystem::path& path) {
 void write_wav(const std::filesystem::path& path, const Audio& a) {
   std::ofstream o(path, std::ios::binary);
   if (!o) throw InputError(fmt::format("audio '{}' cannot be written", path.string()));
+  if (a.sample_rate <= 0 || a.sample_rate > int(kMaxSampleRate))
+    throw InputError(fmt::format("cannot write '{}': a sample rate of {} Hz; 1 to {} Hz expected", path.string(),
+                                 a.sample_rate, kMaxSampleRate));
   const std::uint32_t bytes = std::uint32_t(a.samples.size() * 2);
   o.write("RIFF", 4);
   put32(o, 36 + bytes);

@@ -146,3 +146,9 @@ TEST(Config, JsonFilesAreReadOrNamed) {
 
 }  // namespace
 }  // namespace ris::config
+
+TEST(Config, ANumberBeyondADoubleIsBadJsonNotAnInternalError) {
+  const ris::test::TempDir dir;
+  std::ofstream(dir / "big.json") << R"({"window": 1e400})";
+  RIS_EXPECT_THROW_MSG(ris::config::read_json_file(dir / "big.json"), ris::InputError, "big.json", "is not valid JSON");
+}

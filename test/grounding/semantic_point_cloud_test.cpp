@@ -295,6 +295,12 @@ TEST(SemanticPointCloud, FeaturesBeyondAThousandMillionRangesAreRefusedNamingThe
   SemanticPointCloud anonymous;  // an undeclared feature spans 0..1
   RIS_EXPECT_THROW_MSG(anonymous.push({"red"}, vec({2e9})), InputError, "feature 0 is 2000000000");
   anonymous.push({"red"}, vec({9e8}));
+  constexpr std::int64_t kMaxPushId = std::int64_t{1} << 62;  // the largest id a cloud takes
+  SemanticPointCloud ids;
+  RIS_EXPECT_THROW_MSG(ids.restore({kMaxPushId + 1, {"red"}, vec({1}), {}}), InputError,
+                       "is above the largest");
+  ids.restore({kMaxPushId, {"red"}, vec({1}), {}});
+  EXPECT_EQ(ids.push({"red"}, vec({2})), kMaxPushId + 1);  // no overflow
   // A push read back from a store was accepted when taught, and is kept.
   SemanticPointCloud restored;
   restored.restore({1, {"red"}, vec({1e160}), {}}, PushOptions{.stored = true});

@@ -66,7 +66,7 @@ TEST(Audio, WavRoundTripResamplingAndChecks) {
 
 // A WAV file of `channels` channels holding `samples` (interleaved, already encoded) in the given format.
 std::string wav_bytes(std::uint16_t format, std::uint16_t channels, std::uint16_t bits, const std::string& samples,
-                      bool extensible = false) {
+                      bool extensible = false, std::uint32_t rate = 16000) {
   std::string out;
   const auto put = [&](std::uint64_t v, int bytes) {
     for (int k = 0; k < bytes; ++k) out.push_back(char((v >> (8 * k)) & 0xFF));
@@ -78,8 +78,8 @@ std::string wav_bytes(std::uint16_t format, std::uint16_t channels, std::uint16_
   put(fmt_size, 4);
   put(extensible ? 0xFFFE : format, 2);
   put(channels, 2);
-  put(16000, 4);
-  put(16000u * channels * bits / 8, 4);
+  put(rate, 4);
+  put(std::uint64_t{rate} * channels * bits / 8, 4);
   put(channels * bits / 8, 2);
   put(bits, 2);
   if (extensible) {
@@ -124,9 +124,18 @@ TEST(Audio, WidePcmAndFloatWavsReadAsSixteenBit) {
     EXPECT_EQ(a.samples, expected) << f.name;
   }
   // Beyond full scale a float sample is clamped; NaN is silence.
-  const std::vector<float> loud = {2.0f, -3.0f, std::nanf("")};
-  test::write_bytes(dir / "loud.wav", wav_bytes(3, 1, 32, std::string(reinterpret_cast<const char*>(loud.data()), 12)));
-  EXPECT_EQ(read_wav(dir / "loud.wav").samples, (std::vector<std::int16_t>{32767, -32768, 0}));
+  // Beyond 2^48 the rounding alone would overflow: clamped first.
+  const std::vector<float> loud = {2.0f, -3.0f, std::nanf(""), 1e20f, -1e20f};
+  test::write_bytes(dir / "loud.wav", wav_bytes(3, 1, 32, std::string(reinterpret_cast<const char*>(loud.data()), 20)));
+  EXPECT_EQ(read_wav(dir / "loud.wav").samples, (std::vector<std::int16_t>{32767, -32768, 0, 32767, -32768}));
+  // A sample rate of 0 or one beyond kMaxSampleRate is damage, not audio.
+  for (const std::uint32_t rate : {0u, 2000000u, 0x80000000u}) {
+    test::write_bytes(dir / "rate.wav", wav_bytes(1, 1, 16, std::string(4, '\0'), false, rate));
+    RIS_EXPECT_THROW_MSG(read_wav(dir / "rate.wav"), InputError, "rate.wav", "a sample rate of " + std::to_string(rate));
+  }
+  Audio bad_rate;
+  bad_rate.sample_rate = 1 << 30;
+  RIS_EXPECT_THROW_MSG(write_wav(dir / "out.wav", bad_rate), InputError, "out.wav", "a sample rate of 1073741824 Hz");
   // What is not PCM or float is named.
   test::write_bytes(dir / "ulaw.wav", wav_bytes(7, 1, 8, std::string(10, '\x7f')));
   RIS_EXPECT_THROW_MSG(read_wav(dir / "ulaw.wav"), InputError, "ulaw.wav", "format 7 (mu-law) is not supported");

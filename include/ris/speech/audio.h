@@ -11,6 +11,9 @@
 
 namespace ris::speech {
 
+/// The highest sample rate a WAV file may declare [Hz]: beyond, it is damage (and rate × 2 bytes would overflow).
+inline constexpr std::uint32_t kMaxSampleRate = 1'000'000;
+
 struct Audio {
   int sample_rate = 16000;             ///< [Hz]
   std::vector<std::int16_t> samples;   ///< Mono.
