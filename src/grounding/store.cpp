@@ -690,9 +690,9 @@ void upgrade(const Sql& sql) {
   tx.commit();
 }
 
-// `pushes` (read from the file) restored into a cloud with the stored schema.
-SemanticPointCloud cloud_from(const Sql& sql, std::vector<Push> pushes, const features::FeatureSchema& schema) {
-  SemanticPointCloud cloud;
+// `pushes` (read from the file) added to `cloud`, which then takes the stored schema.
+void restore_into(const Sql& sql, SemanticPointCloud& cloud, std::vector<Push> pushes,
+                  const features::FeatureSchema& schema) {
   for (Push& p : pushes) {
     const std::int64_t id = p.id;
     try {
@@ -708,7 +708,21 @@ SemanticPointCloud cloud_from(const Sql& sql, std::vector<Push> pushes, const fe
       sql.corrupt(fmt::format("the stored feature schema does not fit the pushes: {}", e.what()));
     }
   }
+}
+
+// `pushes` (read from the file) restored into a cloud with the stored schema.
+SemanticPointCloud cloud_from(const Sql& sql, std::vector<Push> pushes, const features::FeatureSchema& schema) {
+  SemanticPointCloud cloud;
+  restore_into(sql, cloud, std::move(pushes), schema);
   return cloud;
+}
+
+// A whole cloud read from the file holds as many pushes as the totals count (rows deleted outside ris do not).
+void check_count(const Sql& sql, const SemanticPointCloud& cloud, const CloudTotals& totals) {
+  if (cloud.pushes().size() != totals.pushes) {
+    sql.corrupt(fmt::format("the store counts {} pushes but holds {} (rows were changed outside ris; ris check)",
+                            totals.pushes, cloud.pushes().size()));
+  }
 }
 
 std::string describe(const features::FeatureDef& d) {
@@ -852,35 +866,15 @@ void Store::refresh() const {
   }
   // Other writers only appended pushes or replaced the schema: read what is new into a copy, then keep it.
   SemanticPointCloud next = *cloud_;  // a copy continues the revision counters, which caches rely on
-  for (Push& p : read_pushes(sql, after_id(next.empty() ? 0 : next.pushes().back().id), true)) {
-    const std::int64_t id = p.id;
-    try {
-      next.restore(std::move(p), kRestoreOptions);
-    } catch (const InputError& e) {
-      sql.corrupt(fmt::format("push id {}: {}", id, e.what()));
-    }
-  }
-  if (!header_.schema.empty() && !(header_.schema == next.schema())) {
-    try {
-      next.set_schema(header_.schema);
-    } catch (const InputError& e) {
-      sql.corrupt(fmt::format("the stored feature schema does not fit the pushes: {}", e.what()));
-    }
-  }
-  if (next.pushes().size() != header_.totals.pushes) {
-    sql.corrupt(fmt::format("the store counts {} pushes but holds {} (rows were changed outside ris; ris check)",
-                            header_.totals.pushes, next.pushes().size()));
-  }
+  restore_into(sql, next, read_pushes(sql, after_id(next.empty() ? 0 : next.pushes().back().id), true), header_.schema);
+  check_count(sql, next, header_.totals);
   *cloud_ = std::move(next);
 }
 
 void Store::reread_cloud() const {
   const Sql sql(db_.get(), path_);
   SemanticPointCloud whole = cloud_from(sql, read_pushes(sql, after_id(0), !legacy_), read_schema(sql));
-  if (!legacy_ && whole.pushes().size() != header_.totals.pushes) {
-    sql.corrupt(fmt::format("the store counts {} pushes but holds {} (rows were changed outside ris; ris check)",
-                            header_.totals.pushes, whole.pushes().size()));
-  }
+  if (!legacy_) check_count(sql, whole, header_.totals);
   // Assigned in place, so that references to cloud() stay valid.
   if (cloud_) {
     *cloud_ = std::move(whole);
