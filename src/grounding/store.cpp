@@ -803,8 +803,6 @@ Store::Store(const fs::path& path, const StoreOptions& options) : path_(path), o
     if (options_.read_only) {
       if (version == 0) fail("an empty, uninitialized store; open it writable once to initialize it");
       db_ = std::move(ro);
-      // Reading through a memory map spares a copy of every page a query reads [bytes of the file mapped].
-      sqlite3_exec(db_.get(), "PRAGMA mmap_size = 268435456", nullptr, nullptr, nullptr);
       legacy_ = version == 1;
       Transaction tx(sql, "BEGIN");
       if (legacy_) {
