@@ -165,8 +165,9 @@ void SensorModel::apply(const vision::Frame& ideal, const vision::PinholeIntrins
   }
 
   // The true camera's pixel (u, v) sees the rendered pixel (map_x, map_y).
-  if (map_x_.size() != ideal.bgr.size() || map_for_[0] != truth.fx || map_for_[1] != truth.fy || map_for_[2] != truth.cx ||
-      map_for_[3] != truth.cy || map_for_[4] != rendered.fx || map_for_[5] != rendered.cx) {
+  const std::array<double, 8> intrinsics = {truth.fx, truth.fy, truth.cx, truth.cy,
+                                             rendered.fx, rendered.fy, rendered.cx, rendered.cy};
+  if (map_x_.size() != ideal.bgr.size() || map_for_ != intrinsics) {
     map_x_.create(h, w, CV_32FC1);
     map_y_.create(h, w, CV_32FC1);
     for (int v = 0; v < h; ++v) {
@@ -186,7 +187,7 @@ void SensorModel::apply(const vision::Frame& ideal, const vision::PinholeIntrins
         g[u] = float(1.0 - color_.vignetting * std::min(1.0, r2));
       }
     }
-    map_for_ = {truth.fx, truth.fy, truth.cx, truth.cy, rendered.fx, rendered.cx};
+    map_for_ = intrinsics;
   }
   cv::remap(ideal.bgr, bgr_, map_x_, map_y_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
   // Lateral noise: depth read at a displaced pixel.

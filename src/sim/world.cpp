@@ -135,6 +135,11 @@ SimWorld::SimWorld(TabletopScene scene, ControlParams control)
     sensor_ = std::make_unique<SensorModel>(scene_.imperfections.depth, scene_.imperfections.color,
                                             derive_seed(scene_.imperfections.seed, "sensor"));
     bias_ = truth_.encoder_offsets;
+    // The table top, varnished (its mirror spot loses depth readings): its plane in the true camera's frame.
+    const Eigen::Isometry3d camera_from_robot = truth_.robot_from_camera.inverse();
+    const Eigen::Vector3d n = camera_from_robot.linear() * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d on = camera_from_robot * Eigen::Vector3d(0.0, 0.0, scene_.table_height);
+    table_in_camera_ = Eigen::Vector4d(n.x(), n.y(), n.z(), -n.dot(on));
   }
   belief_ = nominal_;
   limits_ = JointLimits::of(arm_, control_.max_velocity_rad_s, control_.max_acceleration_rad_s2);
@@ -206,11 +211,7 @@ const vision::Frame& SimWorld::render() {
     camera_->render(model_, data_, frame_, ink_lines());
   } else {
     camera_->render(model_, data_, ideal_frame_, ink_lines());
-    // The table top, varnished: its plane in the true camera's frame.
-    const Eigen::Isometry3d camera_from_robot = truth_.robot_from_camera.inverse();
-    const Eigen::Vector3d n = camera_from_robot.linear() * Eigen::Vector3d::UnitZ();
-    const Eigen::Vector3d on = camera_from_robot * Eigen::Vector3d(0.0, 0.0, scene_.table_height);
-    sensor_->apply(ideal_frame_, camera_->intrinsics(), truth_.intrinsics, frame_, Eigen::Vector4d(n.x(), n.y(), n.z(), -n.dot(on)));
+    sensor_->apply(ideal_frame_, camera_->intrinsics(), truth_.intrinsics, frame_, table_in_camera_);
     frame_.source = ideal_frame_.source;
     frame_.timestamp_s = ideal_frame_.timestamp_s;
   }

@@ -37,7 +37,7 @@ class SensorModel {
   std::uint64_t frame_ = 0;
   // Buffers reused frame to frame.
   cv::Mat map_x_, map_y_, depth_x_, depth_y_, bgr_, z_, vignette_, noise_, uniform_, colour_noise_;
-  std::array<double, 6> map_for_{};  ///< The intrinsics the maps and the vignette were made for.
+  std::array<double, 8> map_for_{};  ///< The intrinsics (true, then rendered) the maps and vignette were made for.
   std::vector<float> shadow_row_;
   double exposure_ = 0.0;            ///< Exposure drift: gain − 1.
   std::array<double, 3> white_balance_{};  ///< Per channel (B, G, R) drift of the gain.

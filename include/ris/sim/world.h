@@ -312,6 +312,7 @@ class SimWorld {
   std::unique_ptr<OffscreenCamera> camera_;
   vision::Frame frame_, ideal_frame_;
   std::unique_ptr<SensorModel> sensor_;  ///< The realistic world's sensor.
+  Eigen::Vector4d table_in_camera_ = Eigen::Vector4d::Zero();  ///< The table's plane in the true camera frame.
   CameraCalibration nominal_, truth_, belief_;
   /// Per joint: the angle the robot believes − the true angle [rad] (encoder offset − calibrated offset).
   Eigen::VectorXd bias_;
