@@ -63,14 +63,15 @@ struct RecognizeCmd {
 };
 
 struct ExecuteCmd {
-  std::string name, library = "actions.json", optimizer = "cmaes", sensor = "ground-truth", out = "out/execute", record;
+  std::string name, library = "actions.json", optimizer = "cmaes", sensor = "ground-truth", out = "out/execute", record,
+      handling = "suction";
   int evaluations = 3000, threads = 0;
   std::uint64_t seed = 1;
   bool from_random = false, json = false;
 };
 
 void add_demo_options(CLI::App* c, std::string& demonstrate, int* count, std::uint64_t& seed, std::string& sensor) {
-  c->add_option("--demonstrate", demonstrate, "Show the action in the simulated world instead: wax, push, lift or paint");
+  c->add_option("--demonstrate", demonstrate, "Show the action in the simulated world instead: wax, wax_cw, push, push_left, lift, lift_low, place or paint");
   if (count) c->add_option("--count", *count, "Repetitions shown")->check(CLI::Range(1, 1000))->capture_default_str();
   c->add_option("--seed", seed, "Seed of the shown repetitions")->capture_default_str();
   c->add_option("--sensor", sensor, "How the robot watches: ground-truth or camera")
@@ -149,6 +150,11 @@ void register_action_commands(CLI::App& app) {
   execute->add_option("--sensor", e->sensor, "How rollouts are measured: ground-truth or camera")
       ->check(CLI::IsMember({"ground-truth", "camera"}))
       ->capture_default_str();
+  execute->add_option("--handling", e->handling,
+                      "How the arm moves the box: suction (held by the cup, can slip), pushed (a free box the finger "
+                      "pushes), welded (a body of the finger, as earlier versions)")
+      ->check(CLI::IsMember({"suction", "pushed", "welded"}))
+      ->capture_default_str();
   execute->add_flag("--from-random", e->from_random, "Start from random genomes over the joint limits (the thesis) instead of the IK seed");
   execute->add_option("--threads", e->threads, "Parallel rollouts for the GA: 0 all cores, 1 none")->check(CLI::Range(0, 64));
   execute->add_option("--seed", e->seed, "Seed of the evolution")->capture_default_str();
@@ -165,6 +171,7 @@ void register_action_commands(CLI::App& app) {
     ex::ExecuteParams p = e->from_random ? ex::ExecuteParams::from_random(optimizer) : ex::ExecuteParams::ik_seeded(optimizer);
     p.max_evaluations = e->evaluations;
     p.rollout.sensor = ex::parse_sensor(e->sensor);
+    p.rollout.handling = ex::parse_handling(e->handling);
     p.seed = e->seed;
     p.threads = e->threads;
     auto last = std::chrono::steady_clock::now();
@@ -180,18 +187,21 @@ void register_action_commands(CLI::App& app) {
     for (const auto& l : res.log) fit.x.push_back(double(l.evaluations)), fit.y.push_back(l.best_fitness);
     folder.image("fitness.png", experiments::line_plot({fit}, {"fitness through evolution", "rollouts", "d"}));
     folder.text("result.json", res.to_json().dump(2) + "\n");
-    if (!e->record.empty()) ex::record_replay(res, ex::demonstration_box(), p.rollout, target.mean_duration_s(), e->record);
+    if (!e->record.empty()) ex::record_replay(res, p.rollout, target.mean_duration_s(), e->record);
     if (e->json) {
       std::cout << nlohmann::json{{"discrepancy", res.discrepancy}, {"rms_m", {res.rms_m.x(), res.rms_m.y(), res.rms_m.z()}},
+                                  {"ik_seed_rms_m", {res.ik_seed_rms_m.x(), res.ik_seed_rms_m.y(), res.ik_seed_rms_m.z()}},
                                   {"evaluations", res.evaluations}, {"seconds", res.seconds}, {"out", e->out}}
                        .dump(2)
                 << "\n";
       return;
     }
     std::cout << fmt::format("'{}' executed: d {:.5f} after {} rollouts in {:.1f} s (IK seed {:.5f}); RMS x {:.1f}, y {:.1f}, "
-                             "z {:.1f} mm\nplots and the winner: {}/execution.png, fitness.png, result.json\n",
+                             "z {:.1f} mm (IK seed {:.1f}, {:.1f}, {:.1f} mm)\nplots and the winner: {}/execution.png, "
+                             "fitness.png, result.json\n",
                              e->name, res.discrepancy, res.evaluations, res.seconds, res.ik_seed_discrepancy, 1000 * res.rms_m.x(),
-                             1000 * res.rms_m.y(), 1000 * res.rms_m.z(), e->out);
+                             1000 * res.rms_m.y(), 1000 * res.rms_m.z(), 1000 * res.ik_seed_rms_m.x(),
+                             1000 * res.ik_seed_rms_m.y(), 1000 * res.ik_seed_rms_m.z(), e->out);
   });
 }
 

@@ -236,7 +236,7 @@ struct WaxingCmd {
 void register_waxing(CLI::App& experiment) {
   auto a = std::make_shared<WaxingCmd>();
   CLI::App* c = experiment.add_subcommand("waxing", "Thesis 7.4: learn waxing from ten demonstrations, execute it with the arm; "
-                                                    "and recognize four actions");
+                                                    "and recognize eight actions");
   c->add_option("--seed", a->seed, "Seed of the demonstrations and the evolutions")->capture_default_str();
   c->add_option("--out", a->out, "Folder for report.md, the figures, actions.json and winner.avi")->capture_default_str();
   c->add_option("--sensor", a->sensor,
@@ -274,7 +274,7 @@ void register_waxing(CLI::App& experiment) {
     if (params.compare)
       std::cout << fmt::format("to d {:.5f}: CMA-ES {} rollouts / {:.1f} s, GA {} rollouts / {:.1f} s\n", r.race.threshold,
                                r.race.cmaes_evaluations, r.race.cmaes_seconds, r.race.ga_evaluations, r.race.ga_seconds);
-    std::cout << fmt::format("recognition (leave-one-out, 4 actions): {}/{}\n", r.recognition.right, r.recognition.total);
+    std::cout << fmt::format("recognition (leave-one-out, {} actions): {}/{}\n", r.recognition.actions.size(), r.recognition.right, r.recognition.total);
     std::cout << fmt::format("Report and figures: {}/report.md ({} files, {:.1f} s)\n", a->out, files.size(), r.seconds);
   });
 }

@@ -201,9 +201,7 @@ void register_touch(CLI::App& sim) {
     sim::SimWorld world(sim::setup_scene(a->scene, a->world));
     started(world, a->world);
     // The robot that recognizes and touches, on the store's image features.
-    robot::SimRobotParams rp;
-    rp.features = vision::image_feature_subset(store.cloud().schema());
-    rp.recognition_features.clear();
+    const robot::SimRobotParams rp = robot::robot_for_store(store.cloud().schema());
     auto predictor = make_predictor(a->predict);
     robot::SimRobot robot(world, store.cloud(), *predictor, rp);
     sim::Watching rec(world, {a->record, a->fps, a->view});

@@ -9,12 +9,13 @@
 #include "ris/core/error.h"
 #include "ris/core/seed.h"
 #include "ris/vision/image_features.h"
+#include "ris/sim/hand_eye.h"
 #include "ris/vision/image_segmentation.h"
 
 namespace ris::execution {
 
 const std::vector<std::string>& demonstrable_actions() {
-  static const std::vector<std::string> a = {"wax", "push", "lift", "paint"};
+  static const std::vector<std::string> a = {"wax", "wax_cw", "push", "push_left", "lift", "lift_low", "place", "paint"};
   return a;
 }
 
@@ -49,7 +50,10 @@ std::vector<FeatureTrajectory> demonstrate(const std::string& action, int count,
   box.y = p.centre.y();
   sim::TabletopScene scene;
   scene.boxes.push_back(box);
+  scene.world = p.sensor == Sensor::camera ? p.world : sim::WorldKind::ideal;
+  scene.imperfections.seed = derive_seed(p.seed, "imperfections");
   sim::SimWorld world(scene);  // the arm stays home, out of the camera's view
+  if (p.sensor == Sensor::camera) sim::calibrate_world(world, {});  // a realistic camera calibrates first
   vision::ImageSegmenter segmenter(sim::tabletop_segmentation(scene.world));
   const double rest_z = scene.table_height + box.half_z;
   std::mt19937_64 rng(derive_seed(p.seed, action));
@@ -66,14 +70,20 @@ std::vector<FeatureTrajectory> demonstrate(const std::string& action, int count,
       const double s = double(k) / (samples - 1);
       Eigen::Vector3d at(p.centre.x(), p.centre.y(), rest_z);
       Eigen::Vector4d rgba(0.1, 0.7, 0.15, 1.0);  // green
-      if (action == "wax") {
-        const double a = 4 * M_PI * s + phase;  // two circles, starting at the circle's +x side
+      if (action == "wax" || action == "wax_cw") {
+        const double a = (action == "wax" ? 1 : -1) * 4 * M_PI * s + phase;  // two circles from the circle's +x side
         at.x() += size * std::cos(a);
         at.y() += size * std::sin(a);
-      } else if (action == "push") {
-        at.x() += size * (2 * s - 1);
-      } else if (action == "lift") {
-        at.z() += 2 * size * std::sin(M_PI * s);
+      } else if (action == "push" || action == "push_left") {
+        at.x() += (action == "push" ? 1 : -1) * size * (2 * s - 1);
+      } else if (action == "lift" || action == "lift_low") {
+        at.z() += (action == "lift" ? 2 : 1) * size * std::sin(M_PI * s);
+      } else if (action == "place") {  // up in the first third, across in the second, down in the last
+        const double up = std::clamp(3 * s, 0.0, 1.0), across = std::clamp(3 * s - 1, 0.0, 1.0),
+                     down = std::clamp(3 * s - 2, 0.0, 1.0);
+        const auto ease = [](double u) { return 0.5 - 0.5 * std::cos(M_PI * u); };
+        at.x() += 2 * size * (ease(across) - 0.5);
+        at.z() += 2 * size * (ease(up) - ease(down));
       } else {  // paint: green to red, in place
         rgba.head<3>() = (1 - s) * Eigen::Vector3d(0.1, 0.7, 0.15) + s * Eigen::Vector3d(0.85, 0.1, 0.1);
       }

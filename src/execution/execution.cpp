@@ -19,6 +19,8 @@ namespace ris::execution {
 
 Sensor parse_sensor(const std::string& name) { return kSensors.parse(name, "sensor"); }
 std::string to_string(Sensor s) { return kSensors.name(s); }
+Handling parse_handling(const std::string& name) { return kHandlings.parse(name, "handling"); }
+std::string to_string(Handling h) { return kHandlings.name(h); }
 
 void RolloutParams::validate() const {
   if (joints.empty()) throw InputError("rollout: no joints to evolve");
@@ -30,11 +32,19 @@ void RolloutParams::validate() const {
     throw InputError(fmt::format("rollout: camera_width = {} must be in 64..1280 px", camera_width));
 }
 
-sim::TabletopScene execution_scene(const sim::Box& object, double timestep_s, bool contacts) {
+sim::TabletopScene execution_scene(const sim::Box& object, double timestep_s, bool contacts, Handling handling) {
   sim::TabletopScene s;
-  s.held = object;
   s.timestep_s = timestep_s;
-  s.contacts = contacts;
+  if (handling == Handling::welded) {
+    s.held = object;
+    s.contacts = contacts;
+  } else {
+    sim::Box box = object;
+    box.movable = true;
+    box.carried = false;
+    s.boxes.push_back(box);
+    s.contacts = true;  // the box rests on the table
+  }
   s.validate();
   return s;
 }
@@ -98,7 +108,7 @@ Rollout::Rollout(sim::Box object, RolloutParams params, double duration_s, Eigen
 }
 
 std::unique_ptr<Rollout::Worker> Rollout::make_worker() const {
-  sim::TabletopScene scene = execution_scene(object_, params_.timestep_s, params_.contacts);
+  sim::TabletopScene scene = execution_scene(object_, params_.timestep_s, params_.contacts, params_.handling);
   if (params_.sensor == Sensor::camera) {
     scene.image_width = params_.camera_width;
     scene.image_height = params_.camera_width * 3 / 4;
@@ -159,21 +169,27 @@ FeatureTrajectory Rollout::run(const pagmo::vector_double& genome, const std::fu
   std::vector<Eigen::VectorXd> path = waypoints(genome);
   for (auto& q : path) q = q.cwiseMax(w.limits().lower).cwiseMin(w.limits().upper);
   w.reset(path.front());
+  // The suction cup starts holding the box (when the posture lets the box hang free of the table, else the box
+  // is where the start pushes it); a pushed box rests where the scene put it.
+  if (params_.handling == Handling::suction) w.hold_at_fingertip(object_.name, object_.half_z);
   const std::vector<double> segment_s(path.size() - 1, duration_s_ / double(path.size() - 1));
   const sim::JointTrajectory traj = sim::plan_through(path, w.limits(), segment_s);
   const std::string site = object_.name + "_centre";
+  const auto centre = [&](const sim::SimWorld& s) {
+    return params_.handling == Handling::welded ? s.site_position(site) : s.body_position(object_.name);
+  };
   FeatureTrajectory out;
   std::vector<Eigen::Vector3d> points;
   vision::ImageSegmenter* segmenter = worker->segmenter.get();
   // Until the camera first sees the box: the point it would see (the top face, above the centre).
-  Eigen::Vector3d last = w.site_position(site) +
-                         (params_.sensor == Sensor::camera ? Eigen::Vector3d(0, 0, object_.half_z) : Eigen::Vector3d::Zero());
+  Eigen::Vector3d last =
+      centre(w) + (params_.sensor == Sensor::camera ? Eigen::Vector3d(0, 0, object_.half_z) : Eigen::Vector3d::Zero());
   const double rate = std::min((params_.samples - 1) / traj.duration(), 1.0 / params_.timestep_s);
   const int id = w.watch(
       [&](sim::SimWorld& s) {
         Eigen::Vector3d p;
         if (params_.sensor == Sensor::ground_truth) {
-          p = s.site_position(site);
+          p = centre(s);
         } else {
           const vision::Frame& f = s.render();
           const vision::ImageSegmentation seg = segmenter->segment(f);
@@ -239,13 +255,13 @@ ExecuteParams ExecuteParams::from_random(evolution::Optimizer o) {
   return p;
 }
 
-void record_replay(const ExecuteResult& result, const sim::Box& object, RolloutParams params, double duration_s,
-                   const std::filesystem::path& path, double fps) {
+void record_replay(const ExecuteResult& result, RolloutParams params, double duration_s, const std::filesystem::path& path,
+                   double fps) {
   if (result.waypoints.empty()) throw InputError("record: the execution has no winner to replay");
   vision::FrameRecorder recorder(path, fps);
   params.sensor = Sensor::ground_truth;
   params.contacts = true;  // the replay the reported RMS is of
-  Rollout(object, params, duration_s, result.waypoints.front())
+  Rollout(result.object, params, duration_s, result.waypoints.front())
       .run(result.genome, [&](const vision::Frame& f) { recorder.write(f); }, fps);
 }
 
@@ -259,10 +275,16 @@ nlohmann::json ExecuteResult::to_json() const {
   nlohmann::json log_j = nlohmann::json::array();
   for (const auto& g : log) log_j.push_back({{"generation", g.generation}, {"evaluations", g.evaluations}, {"best", g.best_fitness}, {"seconds", g.seconds}});
   return {{"discrepancy", discrepancy}, {"rms_m", {rms_m.x(), rms_m.y(), rms_m.z()}}, {"evaluations", evaluations},
-          {"seconds", seconds}, {"ik_seed_discrepancy", ik_seed_discrepancy}, {"genome", genome},
+          {"seconds", seconds}, {"ik_seed_discrepancy", ik_seed_discrepancy},
+          {"ik_seed_rms_m", {ik_seed_rms_m.x(), ik_seed_rms_m.y(), ik_seed_rms_m.z()}}, {"genome", genome},
           {"contact_replay_difference_m", contact_replay_difference_m},
           {"executed", executed.to_json()}, {"target", target.to_json()}, {"log", log_j}};
 }
+
+namespace {
+// The finger's capsule radius [m] (tabletop_scene.cpp's last link) and the gap a push starts with [m].
+constexpr double kFingerRadius_m = 0.008, kPushGap_m = 0.002;
+}  // namespace
 
 ExecuteResult execute_action(const Generalization& action, const sim::Box& object, const ExecuteParams& params,
                              const std::function<void(const evolution::GenerationLog&)>& progress) {
@@ -272,18 +294,38 @@ ExecuteResult execute_action(const Generalization& action, const sim::Box& objec
   ExecuteResult r;
   const RolloutParams& rp = params.rollout;
   r.target = action.sample(rp.samples);
-  // The inverse-kinematics seed: the object's centre at each time step, the finger pointing down; the joints
-  // that do not evolve keep the first step's angles, and the others are solved again with those held.
-  sim::SimWorld planner(execution_scene(object, rp.timestep_s));
   // The point the sensor measures: the box's centre (ground truth) or its top face, which the camera above sees.
   const Eigen::Vector3d measured_to_centre = rp.sensor == Sensor::camera ? Eigen::Vector3d(0, 0, -object.half_z) : Eigen::Vector3d::Zero();
-  const Eigen::Vector3d hang(0, 0, object.half_z);  // the box hangs below the fingertip
+  // A free box rests where the action starts.
+  r.object = object;
+  r.object.x = (action(0.0) + measured_to_centre).x();
+  r.object.y = (action(0.0) + measured_to_centre).y();
+  // Where the fingertip is relative to the box's centre: on its top face when holding it; when pushing, behind
+  // it (the side away from where the push goes), at half its height.
+  Eigen::Vector3d tip_from_centre(0, 0, object.half_z);
+  if (rp.handling == Handling::pushed) {
+    const Eigen::Vector2d along = (action(1.0) - action(0.0)).head<2>();
+    if (along.norm() < 0.01)
+      throw InputError(fmt::format("execute: a push whose box moves {:.1f} mm on the table has no direction to push in "
+                                   "(at least 10 mm)",
+                                   1000 * along.norm()));
+    const Eigen::Vector2d d = along.normalized();
+    // The box's face it is pushed on: its half extent along the push (the box is axis-aligned at yaw 0).
+    const double half = std::abs(d.x()) * object.half_x + std::abs(d.y()) * object.half_y;
+    tip_from_centre << -d * (half + kFingerRadius_m + kPushGap_m), 0.0;
+  }
+  // The inverse-kinematics seed: the fingertip at each time step, the finger pointing down; the joints that do
+  // not evolve keep the first step's angles, and the others are solved again with those held.
+  sim::SimWorld planner(execution_scene(r.object, rp.timestep_s, true, rp.handling));
   std::string why;
-  const auto first = planner.inverse_kinematics({action(0.0) + measured_to_centre + hang, Eigen::Vector3d(0, 0, -1)}, &why);
-  if (!first) throw InputError("execute: the action starts where the arm cannot hold the object: " + why);
+  const auto first =
+      planner.inverse_kinematics({action(0.0) + measured_to_centre + tip_from_centre, Eigen::Vector3d(0, 0, -1)}, &why);
+  if (!first) throw InputError("execute: the action starts where the arm cannot reach the object: " + why);
   Eigen::VectorXd fixed = *first;
-  auto rollout = std::make_shared<Rollout>(object, rp, action.mean_duration_s(), fixed);
-  sim::Arm moving(planner.model(), rp.joints, object.name + "_centre");
+  auto rollout = std::make_shared<Rollout>(r.object, rp, action.mean_duration_s(), fixed);
+  const bool welded = rp.handling == Handling::welded;
+  sim::Arm moving(planner.model(), rp.joints, welded ? object.name + "_centre" : "tip");
+  const Eigen::Vector3d site_from_centre = welded ? Eigen::Vector3d::Zero() : tip_from_centre;
   std::vector<std::pair<std::string, double>> others;
   for (int j = 0; j < 5; ++j)
     if (std::find(rollout->joint_indices().begin(), rollout->joint_indices().end(), j) == rollout->joint_indices().end())
@@ -293,7 +335,8 @@ ExecuteResult execute_action(const Generalization& action, const sim::Box& objec
   Eigen::VectorXd q(Eigen::Index(rp.joints.size()));
   for (std::size_t j = 0; j < rp.joints.size(); ++j) q[Eigen::Index(j)] = fixed[rollout->joint_indices()[j]];
   for (int s = 0; s < rp.steps; ++s) {
-    const sim::IkResult ik = moving.solve(planner.model(), action(double(s) / (rp.steps - 1)) + measured_to_centre, q);
+    const sim::IkResult ik =
+        moving.solve(planner.model(), action(double(s) / (rp.steps - 1)) + measured_to_centre + site_from_centre, q);
     q = ik.q;  // the closest posture even when not converged: the evolution corrects it
     seed.insert(seed.end(), q.begin(), q.end());
   }
@@ -307,6 +350,12 @@ ExecuteResult execute_action(const Generalization& action, const sim::Box& objec
   }
   pagmo::problem prob{ExecutionProblem(rollout, r.target, params.dtw, lo, hi)};
   r.ik_seed_discrepancy = prob.fitness(seed)[0];
+  {
+    RolloutParams physical = rp;
+    physical.contacts = true;
+    r.ik_seed_executed = Rollout(r.object, physical, action.mean_duration_s(), fixed).run(seed).resampled(rp.samples);
+    r.ik_seed_rms_m = rms_difference(r.ik_seed_executed, r.target);
+  }
   // The population: around the seed (ris) or uniformly random in the bounds (the thesis).
   pagmo::population pop{prob};
   std::mt19937_64 rng(derive_seed(params.seed, "population"));
@@ -340,8 +389,8 @@ ExecuteResult execute_action(const Generalization& action, const sim::Box& objec
   // The winner replayed with contact dynamics on (what the robot would really do).
   RolloutParams physical = rp;
   physical.contacts = true;
-  r.executed = Rollout(object, physical, action.mean_duration_s(), fixed).run(r.genome).resampled(rp.samples);
-  if (!rp.contacts)
+  r.executed = Rollout(r.object, physical, action.mean_duration_s(), fixed).run(r.genome).resampled(rp.samples);
+  if (welded && !rp.contacts)
     r.contact_replay_difference_m = rms_difference(r.executed, rollout->run(r.genome).resampled(rp.samples)).maxCoeff();
   r.rms_m = rms_difference(r.executed, r.target);
   return r;

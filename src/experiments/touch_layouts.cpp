@@ -90,10 +90,11 @@ TouchLayoutsResult run_touch_layouts(const TouchLayoutsParams& params, const std
   for (int k = 0; k < params.ask_layouts; ++k) {
     sim::SimWorld world(layout(params, "ask", k));
     r.calibration_error_m = std::max(r.calibration_error_m, calibrate(world));
-    // As `ris sim touch` does: the robot recognizes on the features the store was taught (teach_scene's).
+    // As `ris sim touch` does: the robot grounds on the store's features and recognizes on the thesis' five.
     robot::SimRobotParams rp = params.robot;
-    rp.features = vision::image_feature_subset(store.cloud().schema());
-    rp.recognition_features.clear();
+    const robot::SimRobotParams for_store = robot::robot_for_store(store.cloud().schema());
+    rp.features = for_store.features;
+    rp.recognition_features = for_store.recognition_features;
     robot::SimRobot robot(world, store.cloud(), *predictor, rp);
     int right = 0;
     for (const sim::Token& t : world.scene().tokens) {

@@ -91,7 +91,7 @@ WaxingResult run_waxing(const WaxingParams& params, const std::function<void(con
     std::tie(r.race.ga_evaluations, r.race.ga_seconds) = evolution::first_reaching(r.ga_same_start.log, r.race.threshold);
   }
   r.thesis = run(params.thesis, "thesis (GA from random genomes)");
-  // Recognition of four actions, and the library of all of them.
+  // Recognition of the eight actions (three pairs of near twins, place and paint), and the library of all of them.
   demo.color_feature = true;
   std::vector<std::vector<ex::FeatureTrajectory>> all;
   for (const auto& a : ex::demonstrable_actions()) all.push_back(ex::demonstrate(a, params.demonstrations, demo));
@@ -180,7 +180,7 @@ std::vector<std::filesystem::path> write_waxing_report(const WaxingResult& r, co
   const auto lib = dir / "actions.json";
   r.library.save(lib);
   folder.add(lib);
-  ex::record_replay(r.ours, ex::demonstration_box(), r.params.ours.rollout, r.action.mean_duration_s(), dir / "winner.avi");
+  ex::record_replay(r.ours, r.params.ours.rollout, r.action.mean_duration_s(), dir / "winner.avi");
   folder.add(dir / "winner.avi");
   std::string md = fmt::format(
       "# Waxing (thesis 7.4) and action recognition, simulated world, seed {}\n\n"
@@ -206,7 +206,8 @@ std::vector<std::filesystem::path> write_waxing_report(const WaxingResult& r, co
     md += fmt::format("\nTo the same discrepancy ({:.5f}): CMA-ES {} rollouts in {:.1f} s, GA {} rollouts in {:.1f} s.\n",
                       r.race.threshold, r.race.cmaes_evaluations, r.race.cmaes_seconds, r.race.ga_evaluations, r.race.ga_seconds);
   if (r.recognition.total) {
-    md += fmt::format("\n## Recognition\n\nFour actions × {} demonstrations, features x, y, z and the red chromaticity; "
+    md += fmt::format("\n## Recognition\n\nEight actions (three pairs of near twins, place and paint) × {} demonstrations, features x, y, z and the red "
+                      "chromaticity; "
                       "leave-one-out: **{}/{}**.\n\n| shown ↓ recognized → | {} |\n|---|",
                       r.params.demonstrations, r.recognition.right, r.recognition.total, fmt::join(r.recognition.actions, " | "));
     for (std::size_t i = 0; i < r.recognition.actions.size(); ++i) md += "---|";
@@ -215,7 +216,7 @@ std::vector<std::filesystem::path> write_waxing_report(const WaxingResult& r, co
       md += fmt::format("| {} | {} |\n", r.recognition.actions[i], fmt::join(r.recognition.confusion[i], " | "));
   }
   md += "\n![Figure 6.1](fig6_1_generalization.png)\n\n![Figure 6.3](fig6_3_fitness.png)\n\n![Figure 7.12](fig7_12_execution.png)\n\n"
-        "The winner replayed on the robot's camera: winner.avi. The four actions: actions.json (`ris action recognize`).\n";
+        "The winner replayed on the robot's camera: winner.avi. The eight actions: actions.json (`ris action recognize`).\n";
   folder.text("report.md", md);
   return folder.files();
 }

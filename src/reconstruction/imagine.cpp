@@ -114,9 +114,16 @@ ShapeTarget imagination_target(const features::FeatureSchema& schema, const Eige
     throw InputError(policy.context + ": a prediction of " + std::to_string(predicted.size()) +
                      " features for a schema of " + std::to_string(schema.size()));
   if (policy.kind == CanvasPolicy::Kind::robot) return robot_target(schema, predicted, canvas, policy);
+  // On the image's own canvas the pixel area carries the size; the metric area (a camera with depth, ris sim
+  // teach) would need a distance the canvas does not have.
   ShapeTarget target;
-  for (const auto& d : schema.defs()) target.names.push_back(d.name);
-  target.values = predicted;
+  std::vector<double> values;
+  for (std::size_t i = 0; i < schema.size(); ++i) {
+    if (schema[i].name == fn::metric_area) continue;
+    target.names.push_back(schema[i].name);
+    values.push_back(predicted[static_cast<Eigen::Index>(i)]);
+  }
+  target.values = Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
   return target;
 }
 

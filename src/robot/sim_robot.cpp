@@ -29,6 +29,17 @@ const std::vector<std::string>& token_features() {
   return f;
 }
 
+SimRobotParams robot_for_store(const features::FeatureSchema& store_schema) {
+  SimRobotParams p;
+  p.features = vision::object_feature_subset(store_schema);
+  const auto& five = thesis_token_features();
+  const bool has_five = std::all_of(five.begin(), five.end(), [&](const std::string& f) {
+    return std::find(p.features.begin(), p.features.end(), f) != p.features.end();
+  });
+  p.recognition_features = has_five ? five : std::vector<std::string>{};
+  return p;
+}
+
 grounding::SemanticPointCloud project(const grounding::SemanticPointCloud& cloud, const std::vector<std::string>& names) {
   grounding::SemanticPointCloud out;
   out.set_schema(cloud.schema().select(names));
@@ -71,9 +82,8 @@ SceneTeaching teach_scene(sim::SimWorld& world, const std::filesystem::path& db,
   grounding::Store store(db);
   const sim::TabletopScene& scene = world.scene();
   const auto named = scene.objects();
-  const vision::StoredImageFeatures stored =
-      vision::stored_image_features(store.cloud().schema(), scene.image_width, scene.image_height);
-  store.ensure_schema(stored.schema);  // the camera's image size
+  const std::vector<std::string> names = vision::object_feature_subset(store.cloud().schema());
+  store.ensure_schema(vision::object_feature_schema(scene.image_width, scene.image_height).select(names));
   SceneTeaching out;
   for (std::size_t i = 0; i < seen.seg.objects.size(); ++i) {
     SceneTeaching::Object o;
@@ -83,7 +93,8 @@ SceneTeaching teach_scene(sim::SimWorld& world, const std::filesystem::path& db,
       const auto it = std::find_if(named.begin(), named.end(), [&](const auto& n) { return n.name == o.name; });
       assert(it != named.end() && "perceive() names only the scene's objects");
       o.words = it->words;
-      o.push = store.push(o.words, stored.values(seen.seg.objects[i].features), provenance);
+      if (vision::has_features(seen.seg, i, names))  // else seen without depth: its size is unknown
+        o.push = store.push(o.words, vision::object_features(seen.seg, i, names), provenance);
     }
     out.objects.push_back(std::move(o));
   }

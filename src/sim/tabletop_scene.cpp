@@ -130,7 +130,12 @@ std::string TabletopScene::arm_actuators_xml() const {
   std::string a = "  <actuator>\n";
   for (const char* j : {"j1", "j2", "j3", "j4", "j5"})
     a += fmt::format("    <position name=\"{0}\" joint=\"{0}\" kp=\"200\" ctrlrange=\"-3 3\"/>\n", j);
-  return a + "  </actuator>\n";
+  a += "  </actuator>\n";
+  // The first link sits in the pedestal's top. MuJoCo filters a child's contacts with its parent except when the
+  // parent is fixed to the world, as the pedestal is: without this exclusion the two press 4.5 cm into each other
+  // at every step, and the solver, busy with that contact, lets a free box or token on the table gain energy
+  // until it jumps off.
+  return a + "  <contact>\n    <exclude body1=\"arm_base\" body2=\"link1\"/>\n  </contact>\n";
 }
 
 std::vector<std::string> TabletopScene::graspable() const {

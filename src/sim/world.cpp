@@ -274,6 +274,39 @@ void SimWorld::set_color(const std::string& geom, const Eigen::Vector4d& rgba) {
   for (int k = 0; k < 4; ++k) model_.get()->geom_rgba[4 * g + k] = float(rgba[k]);
 }
 
+void SimWorld::place(const std::string& name, const Eigen::Vector3d& position, const Eigen::Vector4d& orientation) {
+  if (!position.allFinite() || !orientation.allFinite() || orientation.norm() < 1e-9)
+    throw InputError(fmt::format("place '{}': the pose is not finite (or the orientation is zero)", name));
+  const mjModel* m = model_.get();
+  const int body = model_.id(mjOBJ_BODY, name);
+  const int joint = m->body_jntadr[body];
+  if (joint < 0 || m->jnt_type[joint] != mjJNT_FREE)
+    throw InputError(fmt::format("place: '{}' is not a free body (a movable box, or a free token)", name));
+  mjData* d = data_.get();
+  const Eigen::Vector4d q = orientation.normalized();
+  for (int k = 0; k < 3; ++k) d->qpos[m->jnt_qposadr[joint] + k] = position[k];
+  for (int k = 0; k < 4; ++k) d->qpos[m->jnt_qposadr[joint] + 3 + k] = q[k];
+  for (int k = 0; k < 6; ++k) d->qvel[m->jnt_dofadr[joint] + k] = 0.0;
+  mj_forward(m, d);
+}
+
+Eigen::Vector3d SimWorld::fingertip() const { return site_position("tip"); }
+
+Eigen::Vector3d SimWorld::finger_axis() const {
+  const mjtNum* r = data_.get()->xmat + 9 * finger_body_;  // row-major: the body's z axis is the third column
+  return Eigen::Vector3d(r[2], r[5], r[8]).normalized();
+}
+
+bool SimWorld::hold_at_fingertip(const std::string& object, double half_height_m, std::string* why) {
+  if (!(half_height_m > 0.0 && half_height_m < 0.1))
+    throw InputError(fmt::format("hold '{}': half height {} m must be in (0, 0.1)", object, half_height_m));
+  // The top face 0.5 mm into the finger's pad, so that the cup touches it.
+  const Eigen::Vector3d centre = fingertip() + finger_axis() * (half_height_m - 0.0005);
+  const mjtNum* fq = data_.get()->xquat + 4 * finger_body_;
+  place(object, centre, Eigen::Vector4d(fq[0], fq[1], fq[2], fq[3]));
+  return grip(object, why);
+}
+
 Eigen::Vector3d SimWorld::body_position(const std::string& name) const {
   const mjtNum* x = data_.get()->xpos + 3 * model_.id(mjOBJ_BODY, name);
   return {x[0], x[1], x[2]};

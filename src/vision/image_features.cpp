@@ -128,6 +128,10 @@ std::vector<std::string> image_feature_subset(const features::FeatureSchema& sto
   if (store_schema.empty()) return {all.begin(), all.end()};
   std::vector<std::string> names;
   for (const auto& d : store_schema.defs()) {
+    if (d.name == fn::metric_area)
+      throw InputError(fmt::format("the store's feature '{}' needs depth: this store was taught from a camera with depth "
+                                   "(ris sim teach), and plain images cannot be measured on it; use another --db",
+                                   d.name));
     if (std::find(all.begin(), all.end(), d.name) == all.end()) {
       throw InputError(fmt::format(
           "the store's feature '{}' is not an image feature: this store was not taught from images (its schema: "
@@ -149,9 +153,14 @@ StoredImageFeatures stored_image_features(const features::FeatureSchema& store_s
 }
 
 std::pair<int, int> image_canvas(const features::FeatureSchema& schema, const std::string& context) {
-  image_feature_subset(schema);  // names a store that was not taught from images
+  // The image features, and the metric area a camera with depth adds (ris sim teach), which no canvas shows.
+  std::vector<std::string> image_names;
+  for (const auto& d : schema.defs())
+    if (d.name != fn::metric_area) image_names.push_back(d.name);
+  const features::FeatureSchema image_schema = schema.select(image_names);
+  image_feature_subset(image_schema);  // names a store that was not taught from images
   int width = 0, height = 0;
-  for (const auto& d : schema.defs()) {
+  for (const auto& d : image_schema.defs()) {
     if (d.name == fn::centroid_x) width = static_cast<int>(std::lround(d.hi));
     if (d.name == fn::centroid_y) height = static_cast<int>(std::lround(d.hi));
   }
@@ -159,17 +168,16 @@ std::pair<int, int> image_canvas(const features::FeatureSchema& schema, const st
     throw InputError(context + ": the store's schema has no centroid_x and centroid_y, so the canvas size is unknown");
   // Drawings are measured in image conventions (v down, ranges of a width × height image): the store must have
   // been taught in them, not merely with the same names.
-  std::vector<std::string> names;
-  for (const auto& d : schema.defs()) names.push_back(d.name);
+  const std::vector<std::string>& names = image_names;
   const features::FeatureSchema expected = image_feature_schema(width, height).select(names);
   for (std::size_t i = 0; i < names.size(); ++i)
-    if (!(expected[i].lo == schema[i].lo && expected[i].hi == schema[i].hi && expected[i].periodic == schema[i].periodic &&
-          expected[i].unit == schema[i].unit))
+    if (!(expected[i].lo == image_schema[i].lo && expected[i].hi == image_schema[i].hi &&
+          expected[i].periodic == image_schema[i].periodic && expected[i].unit == image_schema[i].unit))
       throw InputError(fmt::format(
           "{}: the store's feature '{}' ({}, range {}..{}) is not the image feature of a {}x{} image ({}, range {}..{}); "
           "it needs a store taught from images (ris teach --image, ris sim teach, or ris experiment drawing)",
-          context, names[i], schema[i].unit, schema[i].lo, schema[i].hi, width, height, expected[i].unit, expected[i].lo,
-          expected[i].hi));
+          context, names[i], image_schema[i].unit, image_schema[i].lo, image_schema[i].hi, width, height, expected[i].unit,
+          expected[i].lo, expected[i].hi));
   return {width, height};
 }
 

@@ -426,6 +426,24 @@ features::FeatureSchema object_feature_schema(int width, int height) {
   return features::FeatureSchema(std::move(defs));
 }
 
+std::vector<std::string> object_feature_subset(const features::FeatureSchema& store_schema) {
+  const features::FeatureSchema all = object_feature_schema(64, 48);
+  std::vector<std::string> names;
+  if (store_schema.empty()) {
+    for (const auto& d : all.defs()) names.push_back(d.name);
+    return names;
+  }
+  for (const auto& d : store_schema.defs()) {
+    if (!all.index_of(d.name))
+      throw InputError(fmt::format(
+          "the store's feature '{}' is not an object feature of images: this store was not taught from a camera (its "
+          "schema: 'ris schema'); use another --db",
+          d.name));
+    names.push_back(d.name);
+  }
+  return names;
+}
+
 Eigen::VectorXd object_features(const ImageSegmentation& seg, std::size_t k, const std::vector<std::string>& names) {
   if (k >= seg.objects.size())
     throw InputError(fmt::format("object_features: object {} of a segmentation with {} objects", k, seg.objects.size()));

@@ -18,7 +18,7 @@ namespace {
 // Runs MuJoCo: no warning may be left behind (sim_fixture.h).
 class Execution : public test::MujocoTest {};
 
-TEST_F(Execution, DemonstrationsOfFourActionsAreRecognizedLeaveOneOut) {
+TEST_F(Execution, DemonstrationsOfEightActionsInNearTwinsAreRecognizedLeaveOneOut) {
   DemoParams p;
   p.color_feature = true;
   std::vector<std::vector<FeatureTrajectory>> demos;
@@ -38,6 +38,64 @@ TEST_F(Execution, DemonstrationsOfFourActionsAreRecognizedLeaveOneOut) {
   std::cout << "leave-one-out: " << right << "/" << total << "\n";
   EXPECT_GE(right, 0.95 * total);
   RIS_EXPECT_THROW_MSG(demonstrate("juggle", 1, p), InputError, "juggle", "wax");
+}
+
+TEST_F(Execution, TheSuctionCupHoldsAFreeBoxThatCollidesAndCanSlip) {
+  const sim::Box box = demonstration_box();
+  RolloutParams p;
+  ASSERT_EQ(p.handling, Handling::suction) << "held by the cup, not welded, by default";
+  const sim::TabletopScene scene = execution_scene(box, p.timestep_s, false, p.handling);
+  EXPECT_FALSE(scene.held);
+  ASSERT_EQ(scene.boxes.size(), 1u);
+  EXPECT_TRUE(scene.contacts) << "a free box rests on the table by contact";
+  sim::SimWorld world(scene);
+  // Above the table, the cup takes the box on the fingertip; the box follows the finger.
+  const auto above = world.inverse_kinematics({Eigen::Vector3d(0.0, 0.0, scene.table_height + 0.15), Eigen::Vector3d(0, 0, -1)});
+  ASSERT_TRUE(above);
+  world.reset(*above);
+  std::string why;
+  ASSERT_TRUE(world.hold_at_fingertip(box.name, box.half_z, &why)) << why;
+  EXPECT_EQ(world.holding(), box.name);
+  world.wait(0.5);
+  EXPECT_LT((world.body_position(box.name) - (world.fingertip() + world.finger_axis() * box.half_z)).norm(), 0.003);
+  // Let go: it falls onto the table and stays there (it jumped off before the arm's first link stopped pressing
+  // into the pedestal).
+  world.release();
+  world.wait(1.0);
+  EXPECT_NEAR(world.body_position(box.name).z(), scene.table_height + box.half_z, 0.002);
+  // A box too heavy for the cup slips off.
+  sim::TabletopScene weak = scene;
+  weak.gripper.max_force_n = 0.05;
+  sim::SimWorld slipping(weak);
+  slipping.reset(*above);
+  ASSERT_TRUE(slipping.hold_at_fingertip(box.name, box.half_z, &why)) << why;
+  slipping.wait(0.5);
+  EXPECT_EQ(slipping.holding(), "");
+  EXPECT_EQ(slipping.dropped(), box.name);
+  RIS_EXPECT_THROW_MSG(world.place("table", Eigen::Vector3d::Zero(), Eigen::Vector4d(1, 0, 0, 0)), InputError,
+                       "'table' is not a free body");
+}
+
+TEST_F(Execution, APushMovesAFreeBoxOnlyByContactAndTheSearchImprovesOnTheIkStart) {
+  const auto demos = demonstrate("push", 5, DemoParams{});
+  const Generalization g = generalize(demos);
+  ExecuteParams params = ExecuteParams::ik_seeded(evolution::Optimizer::cmaes);
+  params.rollout.handling = Handling::pushed;
+  params.max_evaluations = 60;
+  params.population = 10;
+  params.threads = 1;
+  const ExecuteResult r = execute_action(g, demonstration_box(), params);
+  std::cout << "push: IK start RMS " << 1000 * r.ik_seed_rms_m.transpose() << " mm, after " << r.evaluations
+            << " rollouts " << 1000 * r.rms_m.transpose() << " mm\n";
+  // The box rested where the push starts, and the finger moved it along x.
+  EXPECT_NEAR(r.object.x, g(0.0).x(), 1e-9);
+  const double moved = r.executed.values(r.executed.samples() - 1, 0) - r.executed.values(0, 0);
+  EXPECT_GT(moved, 0.05) << "the demonstrations push 12 cm along +x";
+  EXPECT_LE(r.discrepancy, r.ik_seed_discrepancy);
+  EXPECT_LT(r.rms_m.x(), 0.03);
+  // A "push" that does not move the box has no direction.
+  const Generalization still = generalize(demonstrate("lift", 3, DemoParams{}));
+  RIS_EXPECT_THROW_MSG(execute_action(still, demonstration_box(), params), InputError, "no direction to push in");
 }
 
 TEST_F(Execution, ARolloutMovesTheHeldBoxAndTheIkSeedIsAlreadyClose) {

@@ -30,13 +30,13 @@ TEST_F(Waxing, WaxingIsExecutedWithinTwoCentimetresAndActionsAreRecognized) {
   EXPECT_LE(r.race.cmaes_evaluations, 900u);
   EXPECT_LE(r.race.ga_evaluations, 900u);
   EXPECT_GE(r.recognition.right, 0.95 * r.recognition.total);
-  EXPECT_EQ(r.recognition.total, 40);
-  EXPECT_EQ(r.library.names(), (std::vector<std::string>{"wax", "push", "lift", "paint"}));
+  EXPECT_EQ(r.recognition.total, 80);
+  EXPECT_EQ(r.library.names(), execution::demonstrable_actions());
   const test::TempDir dir;
   const auto files = write_waxing_report(r, dir.path());
   EXPECT_EQ(files.size(), 6u);
   for (const auto& f : files) EXPECT_GT(std::filesystem::file_size(f), 100u) << f;
-  EXPECT_EQ(r.to_json()["recognition"]["total"], 40);
+  EXPECT_EQ(r.to_json()["recognition"]["total"], 80);
 }
 
 TEST(WaxingParams, TheSearchesAreTheNamedOnes) {

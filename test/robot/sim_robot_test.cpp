@@ -164,7 +164,7 @@ TEST_F(SimRobotTest, TeachingASceneNamesWhatTheCameraSeesAfterTheLayout) {
   EXPECT_EQ(taught.taught(), 20u);
   grounding::Store store(dir / "k.db");
   ASSERT_EQ(store.cloud().pushes().size(), 20u);
-  EXPECT_EQ(store.cloud().schema(), vision::image_feature_schema(640, 480));
+  EXPECT_EQ(store.cloud().schema(), vision::object_feature_schema(640, 480));  // with the metric area
   for (const auto& o : taught.objects) {
     ASSERT_NE(o.push, 0) << o.name;
     const auto& scene = world.scene();
@@ -180,7 +180,29 @@ TEST_F(SimRobotTest, TeachingASceneNamesWhatTheCameraSeesAfterTheLayout) {
   EXPECT_FALSE(std::filesystem::exists(dir / "none.db"));
   grounding::Store other(dir / "other.db");
   other.set_schema(features::FeatureSchema({{"x", "m", 0, 1, false}}));
-  RIS_EXPECT_THROW_MSG(teach_scene(world, dir / "other.db", {}), InputError, "'x' is not an image feature");
+  RIS_EXPECT_THROW_MSG(teach_scene(world, dir / "other.db", {}), InputError, "'x' is not an object feature");
+  // A store of the image features alone (taught before the metric area was stored) keeps to them.
+  grounding::Store older(dir / "older.db");
+  older.set_schema(vision::image_feature_schema(640, 480));
+  EXPECT_EQ(teach_scene(world, dir / "older.db", {}).taught(), 20u);
+  EXPECT_EQ(grounding::Store(dir / "older.db").cloud().schema(), vision::image_feature_schema(640, 480));
+}
+
+TEST_F(SimRobotTest, ARobotForACameraTaughtStoreRecognizesOnWhatStaysTheSameAcrossViews) {
+  const SimRobotParams taught = robot_for_store(vision::object_feature_schema(640, 480));
+  EXPECT_EQ(taught.features.size(), vision::object_feature_schema(640, 480).size());
+  EXPECT_EQ(taught.recognition_features, thesis_token_features());
+  // Without the metric area the size is in pixels only: the robot recognizes on all the store holds.
+  const SimRobotParams older = robot_for_store(vision::image_feature_schema(640, 480));
+  EXPECT_EQ(older.features.size(), std::size_t(vision::kImageFeatureCount));
+  EXPECT_TRUE(older.recognition_features.empty());
+  EXPECT_EQ(robot_for_store(features::FeatureSchema{}).recognition_features, thesis_token_features());
+  RIS_EXPECT_THROW_MSG(robot_for_store(features::FeatureSchema({{"x", "m", 0, 1, false}})), InputError,
+                       "'x' is not an object feature");
+  // Such a store still has its image's canvas, for ris imagine and ris sim draw.
+  EXPECT_EQ(vision::image_canvas(vision::object_feature_schema(640, 480), "test"), std::make_pair(640, 480));
+  RIS_EXPECT_THROW_MSG(vision::image_feature_subset(vision::object_feature_schema(640, 480)), InputError,
+                       "'metric_area' needs depth");
 }
 
 TEST_F(SimRobotTest, DrawingsGoWhereTheTableIsFree) {

@@ -15,8 +15,12 @@
 
 namespace ris::execution {
 
-/// The actions a person can show: "wax" (two circles on the table), "push" (a straight slide), "lift" (up and
-/// back down), "paint" (the box stays and turns from green to red).
+/// The actions a person can show, in near twins:
+///  - "wax" (two circles on the table, counter-clockwise seen from above) and "wax_cw" (clockwise);
+///  - "push" (a straight slide along +x) and "push_left" (along −x);
+///  - "lift" (up 2 × size and back down where it was) and "lift_low" (up 1 × size);
+///  - "place" (up 2 × size, across 2 × size along +x, and down there);
+///  - "paint" (the box stays and turns from green to red).
 const std::vector<std::string>& demonstrable_actions();
 
 struct DemoParams {
@@ -28,6 +32,9 @@ struct DemoParams {
   Eigen::Vector2d centre{0.0, 0.0};  ///< Where on the table the action happens (world x, y) [m].
   double size_m = 0.06;           ///< Circle radius, half the push length, lift height / 2 [m].
   Sensor sensor = Sensor::ground_truth;
+  /// The world the camera watches in (sensor camera): the realistic one calibrates its camera first
+  /// (sim::calibrate_world), its imperfections drawn from `seed`.
+  sim::WorldKind world = sim::WorldKind::ideal;
   bool color_feature = false;    ///< Add the box's red chromaticity r / (r + g + b) as a fourth feature.
   std::uint64_t seed = 1;
   void validate() const;
@@ -36,7 +43,7 @@ struct DemoParams {
   void fields(V& v) {
     v("mean_duration_s", mean_duration_s)("tempo_spread", tempo_spread)("path_spread", path_spread)(
         "noise_m", noise_m)("sample_hz", sample_hz)("centre", centre)("size_m", size_m)("sensor", sensor, kSensors)(
-        "colour_feature", color_feature)("seed", seed);
+        "world", world, sim::kWorldKinds)("colour_feature", color_feature)("seed", seed);
   }
   nlohmann::json to_json() const { return config::to_json(*this); }
   static DemoParams from_json(const nlohmann::json& j, const std::string& path = "demonstrations") {

@@ -32,22 +32,40 @@ inline constexpr auto kSensors =
 Sensor parse_sensor(const std::string& name);  ///< "ground-truth" or "camera"; throws InputError otherwise.
 std::string to_string(Sensor s);
 
+/// How the arm moves the object.
+enum class Handling {
+  /// The suction cup holds a free box from the start (the box is put on the fingertip, as a person hands it over):
+  /// it collides with the table and slips off when the load passes the cup's force (GripperParams).
+  suction,
+  /// A free box resting on the table where the action starts; only the finger pushing it moves it.
+  pushed,
+  /// The simulator's shortcut of earlier versions: the box is a body of the finger, so it cannot slip, and it
+  /// collides with nothing unless `contacts`.
+  welded,
+};
+inline constexpr auto kHandlings = config::enum_table<Handling>(
+    {{"suction", Handling::suction}, {"pushed", Handling::pushed}, {"welded", Handling::welded}});
+Handling parse_handling(const std::string& name);  ///< "suction", "pushed" or "welded"; throws InputError otherwise.
+std::string to_string(Handling h);
+
 struct RolloutParams {
   std::vector<std::string> joints = {"j1", "j2", "j3"};  ///< The joints that evolve; the others stay put.
   int steps = 10;                ///< k: time steps of the genome (thesis: 10).
   int samples = 40;              ///< Object samples per rollout, compared at this many points.
   Sensor sensor = Sensor::ground_truth;
+  Handling handling = Handling::suction;
   double timestep_s = 0.008;     ///< Physics step of rollouts [s] (125 Hz servo updates: stable for this arm).
   int camera_width = 160;        ///< The camera sensor renders at this size [px] (4:3).
-  /// Contact dynamics in the evolution's rollouts. Off by default (2.5× faster): the held box collides with
-  /// nothing, and execute_action replays the winner with contacts on and reports any difference.
+  /// Contact dynamics in welded rollouts. Off by default (2.5× faster): the held box collides with nothing, and
+  /// execute_action replays the winner with contacts on and reports any difference. A free box (suction,
+  /// pushed) always has them: it rests on the table by contact.
   bool contacts = false;
   void validate() const;
 
   template <class V>
   void fields(V& v) {
-    v("joints", joints)("steps", steps)("samples", samples)("sensor", sensor, kSensors)("timestep_s", timestep_s)(
-        "camera_width", camera_width)("contacts", contacts);
+    v("joints", joints)("steps", steps)("samples", samples)("sensor", sensor, kSensors)("handling", handling, kHandlings)(
+        "timestep_s", timestep_s)("camera_width", camera_width)("contacts", contacts);
   }
   nlohmann::json to_json() const { return config::to_json(*this); }
   static RolloutParams from_json(const nlohmann::json& j, const std::string& path = "rollout") {
@@ -55,8 +73,10 @@ struct RolloutParams {
   }
 };
 
-/// The simulated world an action is executed in: the tabletop with the arm holding `object` (a box).
-sim::TabletopScene execution_scene(const sim::Box& object, double timestep_s, bool contacts = true);
+/// The simulated world an action is executed in: the tabletop with the arm and `object` (a box): a body of the
+/// finger when welded, else a free box resting at its x, y (contacts on).
+sim::TabletopScene execution_scene(const sim::Box& object, double timestep_s, bool contacts = true,
+                                   Handling handling = Handling::welded);
 
 /// Executes joint-trajectory genomes for one target action. Thread-safe: each rollout leases a world (and its
 /// camera and segmenter) from the Rollout's own pool, so concurrent rollouts never share one, at most as many
@@ -64,8 +84,9 @@ sim::TabletopScene execution_scene(const sim::Box& object, double timestep_s, bo
 /// rather than by whichever thread last used it when that thread ends (at process exit, for TBB's workers).
 class Rollout {
  public:
-  /// `object` is held by the arm; `duration_s` is the action's duration; `fixed` the angles [rad] of every arm
-  /// joint (the evolving ones are overwritten by the genome).
+  /// `object` is moved by the arm as params.handling says (a free box rests at its x, y at the start);
+  /// `duration_s` is the action's duration; `fixed` the angles [rad] of every arm joint (the evolving ones are
+  /// overwritten by the genome).
   Rollout(sim::Box object, RolloutParams params, double duration_s, Eigen::VectorXd fixed);
   /// The object's features (x, y, z of its centre [m], or of its top face with the camera) over the execution of
   /// `genome` (k × joints, time-major: the joints of step 0, then step 1, ...), time rescaled to [0, 1]. With
@@ -153,6 +174,7 @@ struct ExecuteParams {
 };
 
 struct ExecuteResult {
+  sim::Box object;                       ///< The box as the rollouts had it (a free box: where it rested).
   pagmo::vector_double genome;           ///< The winner.
   double discrepancy = 0.0;              ///< Its d.
   FeatureTrajectory executed;            ///< The object's trajectory when the winner is replayed with contact
@@ -166,18 +188,22 @@ struct ExecuteResult {
   std::vector<evolution::GenerationLog> log;  ///< Best d per generation (Figure 6.3).
   std::vector<Eigen::VectorXd> waypoints;          ///< The winner's joint vectors per time step [rad].
   double ik_seed_discrepancy = 0.0;      ///< d of the IK seed itself (when seeded).
+  FeatureTrajectory ik_seed_executed;    ///< The object's trajectory under the IK seed (as `executed`).
+  Eigen::Vector3d ik_seed_rms_m{0, 0, 0};  ///< Its RMS against the target per x, y, z [m]: what the search adds.
   nlohmann::json to_json() const;
 };
 
-/// Evolves a joint trajectory whose execution moves `object` like `action` (features x, y, z [m]).
+/// Evolves a joint trajectory whose execution moves `object` like `action` (features x, y, z [m]). A free box
+/// (suction, pushed) starts where the action starts. Throws InputError when the arm cannot reach the start,
+/// or a push whose box moves less than 1 cm (no direction to push in).
 ExecuteResult execute_action(const Generalization& action, const sim::Box& object, const ExecuteParams& params,
                              const std::function<void(const evolution::GenerationLog&)>& progress = {});
 
 /// Replays `result`'s winner (an execution of an action lasting `duration_s`, rolled out with `params`) with
 /// contact dynamics on, recording the main camera `fps` times per simulated second to `path` (a .mp4/.avi video
 /// or a folder of PNG frames). Throws InputError when the recording cannot be written.
-void record_replay(const ExecuteResult& result, const sim::Box& object, RolloutParams params, double duration_s,
-                   const std::filesystem::path& path, double fps = 20.0);
+void record_replay(const ExecuteResult& result, RolloutParams params, double duration_s, const std::filesystem::path& path,
+                   double fps = 20.0);
 
 /// Per feature: RMS of a − b over their common samples (both sampled alike).
 Eigen::VectorXd rms_difference(const FeatureTrajectory& a, const FeatureTrajectory& b);

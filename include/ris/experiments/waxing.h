@@ -8,7 +8,8 @@
 //  - the GA on the very same problem and start (the GA vs CMA-ES comparison: evaluations and wall time to the
 //    same discrepancy);
 //  - the thesis: its steady-state GA from random genomes over the joint limits.
-// Recognition: four actions (wax, push, lift, paint) shown ten times each, leave-one-out.
+// Recognition: eight actions (wax and wax_cw, push and push_left, lift and lift_low, place, paint) shown ten
+// times each, leave-one-out.
 #pragma once
 
 #include <cstdint>
@@ -36,7 +37,7 @@ struct WaxingParams {
   /// The thesis' GA from random genomes over the joint limits (ExecuteParams::from_random).
   execution::ExecuteParams thesis;
   bool compare = true;             ///< Also run the GA on ris' problem and start.
-  bool recognition = true;         ///< Also run the leave-one-out recognition of four actions.
+  bool recognition = true;         ///< Also run the leave-one-out recognition of the eight actions.
   /// ours = ExecuteParams::ik_seeded(cmaes), thesis = ExecuteParams::from_random(thesis_ga).
   WaxingParams();
   void validate() const;
@@ -71,7 +72,7 @@ struct WaxingResult {
   execution::ExecuteResult ours, ga_same_start, thesis;
   OptimizerRace race;
   RecognitionResult recognition;
-  execution::ActionLibrary library;   ///< The four actions, generalized from all their repetitions.
+  execution::ActionLibrary library;   ///< The eight actions, generalized from all their repetitions.
   double seconds = 0.0;
   nlohmann::json to_json() const;
 };

@@ -64,6 +64,14 @@ struct SimRobotParams {
   }
 };
 
+/// A robot for a store taught from its camera (teach_scene, `ris sim teach`): it grounds on the store's object
+/// features and recognizes on the thesis' five when the store holds them (all of its features otherwise).
+/// The five are what stays the same from one view to another; the store's pixel features (area in px, bounding
+/// box, position) change with the camera's height and the object's place, so recognizing on them confuses a
+/// large token seen from far with a small one seen from near. Throws InputError as
+/// vision::object_feature_subset does.
+SimRobotParams robot_for_store(const features::FeatureSchema& store_schema);
+
 /// What the camera sees, with the simulator's object at each seen object (for reports and scoring only; the
 /// robot never uses it to decide).
 struct Perception {
@@ -86,9 +94,10 @@ struct SceneTeaching {
 };
 /// The examiner who knows the layout: names every object the camera sees in `world` with the words of the scene
 /// object there (tokens: colour, size, shape; boxes: colour box; markers: colour ball), one push each into the
-/// store at `db` on its image features (all of them for a new store, at the camera's image size), each with
-/// `provenance`. The store is opened (or created) only once the camera has seen an object. Throws InputError
-/// when it sees none, or the store holds other features than images have.
+/// store at `db` on its object features (vision::object_feature_schema(): the 23 image features and the metric
+/// area for a new store, at the camera's image size), each with `provenance`. An object seen without depth is
+/// not taught when the store holds the metric area. The store is opened (or created) only once the camera has
+/// seen an object. Throws InputError when it sees none, or the store holds other features than a camera has.
 SceneTeaching teach_scene(sim::SimWorld& world, const std::filesystem::path& db, const grounding::Provenance& provenance);
 
 /// One description of a touch command, and what was done for it.

@@ -231,6 +231,16 @@ class SimWorld {
 
   /// Moves a marker or a carried box (a mocap body, by name) to `position` [m].
   void set_marker(const std::string& name, const Eigen::Vector3d& position);
+  /// Puts a free body (a movable box, or a free token) at rest with its centre at `position` [m] and the
+  /// orientation `orientation` (w, x, y, z; normalized), e.g. an object a rollout starts holding. Throws
+  /// InputError naming an object that is not a free body, or a non-finite pose.
+  void place(const std::string& name, const Eigen::Vector3d& position, const Eigen::Vector4d& orientation);
+  /// The suction cup takes `object` (a graspable box) as a hand would put it there: the box is placed with its
+  /// top face on the fingertip, squared to the finger, and gripped. Returns false, with why, as grip() does.
+  bool hold_at_fingertip(const std::string& object, double half_height_m, std::string* why = nullptr);
+  /// The finger's tip [m] and its axis (unit, from the hand out through the tip), world frame.
+  Eigen::Vector3d fingertip() const;
+  Eigen::Vector3d finger_axis() const;
   /// Recolours a geom (by name) [0, 1] RGBA, e.g. an object being painted.
   void set_color(const std::string& geom, const Eigen::Vector4d& rgba);
   /// A body's or a site's world position [m] (the simulator's ground truth).

@@ -196,6 +196,11 @@ struct ImageSegmentation {
 /// the square of the distance: a token shown at any distance keeps its size.
 features::FeatureSchema object_feature_schema(int width, int height);
 
+/// The names of the object features a store works in: its schema's names when they are all object features
+/// (object_feature_schema()), all of them when the schema is empty. Throws InputError when a feature is neither
+/// (the store was taught from another sensor).
+std::vector<std::string> object_feature_subset(const features::FeatureSchema& store_schema);
+
 /// The named features (object_feature_schema() names, in the order given) of object `k` of `seg`. Throws
 /// InputError naming an unknown feature, or metric_area for an object seen without depth and intrinsics.
 Eigen::VectorXd object_features(const ImageSegmentation& seg, std::size_t k, const std::vector<std::string>& names);
