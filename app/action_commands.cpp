@@ -26,7 +26,8 @@ namespace ex = ris::execution;
 
 // Trajectories from JSON files ({"times": [...], "values": [[...], ...]}) or shown in the simulated world.
 std::vector<ex::FeatureTrajectory> repetitions(const std::vector<std::string>& files, const std::string& shown, int count,
-                                               std::uint64_t seed, const std::string& sensor, bool color) {
+                                               std::uint64_t seed, const std::string& sensor, bool color,
+                                               const std::string& world) {
   if (files.empty() == shown.empty())
     throw InputError("give the repetitions either as JSON files or with --demonstrate ACTION, exactly one of them");
   std::vector<ex::FeatureTrajectory> out;
@@ -42,20 +43,21 @@ std::vector<ex::FeatureTrajectory> repetitions(const std::vector<std::string>& f
     p.seed = seed;
     p.sensor = ex::parse_sensor(sensor);
     p.color_feature = color;
+    p.world = sim::parse_world_kind(world);
     out = ex::demonstrate(shown, count, p);
   }
   return out;
 }
 
 struct TeachCmd {
-  std::string name, library = "actions.json", demonstrate, sensor = "ground-truth";
+  std::string name, library = "actions.json", demonstrate, sensor = "ground-truth", world = "ideal";
   std::vector<std::string> files, features;
   int count = 10;
   std::uint64_t seed = 1;
 };
 
 struct RecognizeCmd {
-  std::string library = "actions.json", demonstrate, sensor = "ground-truth", mode = "per-dimension";
+  std::string library = "actions.json", demonstrate, sensor = "ground-truth", mode = "per-dimension", world = "ideal";
   std::vector<std::string> files;
   std::uint64_t seed = 1000;
   double window = 1.0;
@@ -64,11 +66,17 @@ struct RecognizeCmd {
 
 struct ExecuteCmd {
   std::string name, library = "actions.json", optimizer = "cmaes", sensor = "ground-truth", out = "out/execute", record,
-      handling = "suction";
+      handling = "suction", world = "ideal";
   int evaluations = 3000, threads = 0;
   std::uint64_t seed = 1;
   bool from_random = false, json = false;
 };
+
+void add_world_option(CLI::App* c, std::string& world, const char* what) {
+  c->add_option("--world", world, std::string("The world ") + what + ": ideal or realistic (its camera calibrated first)")
+      ->check(CLI::IsMember({"ideal", "realistic"}))
+      ->capture_default_str();
+}
 
 void add_demo_options(CLI::App* c, std::string& demonstrate, int* count, std::uint64_t& seed, std::string& sensor) {
   c->add_option("--demonstrate", demonstrate, "Show the action in the simulated world instead: wax, wax_cw, push, push_left, lift, lift_low, place or paint");
@@ -92,13 +100,14 @@ void register_action_commands(CLI::App& app) {
   teach->add_option("--library", t->library, "The library (JSON), created when missing")->capture_default_str();
   teach->add_option("--features", t->features, "Feature names of a new library (default x,y,z[,red])")->delimiter(',');
   add_demo_options(teach, t->demonstrate, &t->count, t->seed, t->sensor);
+  add_world_option(teach, t->world, "the demonstrations are watched in");
   teach->callback([t, teach] {
     if (t->demonstrate.empty() && teach->count("--sensor"))
       throw InputError("ris action teach: --sensor applies to --demonstrate");
     // How the repetitions were measured: the library keeps one way, so execution measures the same point.
     ex::LibraryFile file(t->library, t->features, t->demonstrate.empty() ? "" : t->sensor);
     const auto reps = repetitions(t->files, t->demonstrate, t->count, t->seed, t->sensor,
-                                  file.wants_color(!t->demonstrate.empty()));
+                                  file.wants_color(!t->demonstrate.empty()), t->world);
     const ex::ActionLibrary& lib = file.teach(t->name, reps);
     const auto& g = lib.get(t->name);
     std::cout << fmt::format("'{}' taught from {} repetitions ({:.1f} s on average, {} intervals) into {} ({} actions: {})\n",
@@ -118,12 +127,13 @@ void register_action_commands(CLI::App& app) {
       ->capture_default_str();
   recognize->add_flag("--json", r->json, "Print the ranking as JSON");
   add_demo_options(recognize, r->demonstrate, nullptr, r->seed, r->sensor);
+  add_world_option(recognize, r->world, "the demonstration is watched in");
   recognize->callback([r, recognize] {
     if (r->files.size() > 1) throw InputError("ris action recognize: one demonstration at a time");
     const ex::ActionLibrary lib = ex::ActionLibrary::load(r->library);
     // Watch as the library was taught, unless told otherwise.
     const std::string sensor = lib.sensor_for(recognize->count("--sensor") ? std::optional(r->sensor) : std::nullopt, false);
-    const auto query = repetitions(r->files, r->demonstrate, 1, r->seed, sensor, lib.has_color()).front();
+    const auto query = repetitions(r->files, r->demonstrate, 1, r->seed, sensor, lib.has_color(), r->world).front();
     ex::RecognizeParams p;
     p.dtw.mode = r->mode == "joint" ? ex::DtwMode::joint : ex::DtwMode::per_dimension;
     p.dtw.window = r->window;
@@ -155,6 +165,7 @@ void register_action_commands(CLI::App& app) {
                       "pushes), welded (a body of the finger, as earlier versions)")
       ->check(CLI::IsMember({"suction", "pushed", "welded"}))
       ->capture_default_str();
+  add_world_option(execute, e->world, "the rollouts run in");
   execute->add_flag("--from-random", e->from_random, "Start from random genomes over the joint limits (the thesis) instead of the IK seed");
   execute->add_option("--threads", e->threads, "Parallel rollouts for the GA: 0 all cores, 1 none")->check(CLI::Range(0, 64));
   execute->add_option("--seed", e->seed, "Seed of the evolution")->capture_default_str();
@@ -172,6 +183,8 @@ void register_action_commands(CLI::App& app) {
     p.max_evaluations = e->evaluations;
     p.rollout.sensor = ex::parse_sensor(e->sensor);
     p.rollout.handling = ex::parse_handling(e->handling);
+    p.rollout.world = sim::parse_world_kind(e->world);
+    p.rollout.world_seed = e->seed;
     p.seed = e->seed;
     p.threads = e->threads;
     auto last = std::chrono::steady_clock::now();

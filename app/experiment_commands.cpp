@@ -13,6 +13,7 @@
 #include "ris/experiments/report.h"
 #include "ris/experiments/robot_drawing.h"
 #include "ris/experiments/touch_layouts.h"
+#include "ris/experiments/actions.h"
 #include "ris/experiments/spatial.h"
 #include "ris/experiments/spatial3d.h"
 #include "ris/experiments/waxing.h"
@@ -225,6 +226,57 @@ void register_touch_layouts(CLI::App& experiment) {
   });
 }
 
+struct ActionsCmd {
+  std::uint64_t seed = 1;
+  std::string world = "realistic", sensor = "camera", out = "out/actions";
+  std::vector<std::string> executed = {"wax", "push", "lift", "place"};
+  int evaluations = 200, demonstrations = 10;
+  bool no_recognition = false, json = false;
+};
+
+void register_actions(CLI::App& experiment) {
+  auto a = std::make_shared<ActionsCmd>();
+  CLI::App* c = experiment.add_subcommand(
+      "actions", "Watch a person wax, push, lift and place a box, execute each with the arm (suction cup, or pushing a "
+                 "free box), and recognize eight actions in near twins");
+  c->add_option("--seed", a->seed, "Seed of the demonstrations, the worlds and the searches")->capture_default_str();
+  c->add_option("--world", a->world, "ideal or realistic")->check(CLI::IsMember({"ideal", "realistic"}))->capture_default_str();
+  c->add_option("--sensor", a->sensor, "How demonstrations and rollouts are watched: camera or ground-truth")
+      ->check(CLI::IsMember({"camera", "ground-truth"}))
+      ->capture_default_str();
+  c->add_option("--execute", a->executed, "The actions executed")->delimiter(',')->capture_default_str();
+  c->add_option("--evaluations", a->evaluations, "Rollouts per search")->capture_default_str();
+  c->add_option("--demonstrations", a->demonstrations, "Repetitions shown of each action")->capture_default_str();
+  c->add_flag("--no-recognition", a->no_recognition, "Skip the leave-one-out recognition");
+  c->add_option("--out", a->out, "Folder for report.md, the figures and actions.json")->capture_default_str();
+  c->add_flag("--json", a->json, "Print the result as JSON");
+  c->callback([a] {
+    experiments::ActionsParams p;
+    p.seed = a->seed;
+    p.world = a->world;
+    p.sensor = execution::parse_sensor(a->sensor);
+    p.executed = a->executed;
+    p.evaluations = a->evaluations;
+    p.demonstrations = a->demonstrations;
+    p.recognition = !a->no_recognition;
+    const auto r = experiments::run_actions(p, [&](const std::string& line) { std::cerr << "actions: " << line << "\n"; });
+    const auto files = experiments::write_actions_report(r, a->out);
+    if (a->json) {
+      std::cout << r.to_json().dump(2) << "\n";
+      return;
+    }
+    for (const auto& e : r.executions)
+      std::cout << fmt::format("{:<10} RMS x {:5.1f}  y {:5.1f}  z {:5.1f} mm   (IK start {:5.1f} {:5.1f} {:5.1f} mm)\n", e.action,
+                               1000 * e.result.rms_m.x(), 1000 * e.result.rms_m.y(), 1000 * e.result.rms_m.z(),
+                               1000 * e.result.ik_seed_rms_m.x(), 1000 * e.result.ik_seed_rms_m.y(),
+                               1000 * e.result.ik_seed_rms_m.z());
+    if (r.recognition.total)
+      std::cout << fmt::format("recognition (leave-one-out, {} actions): {}/{}\n", r.recognition.actions.size(),
+                               r.recognition.right, r.recognition.total);
+    std::cout << fmt::format("Report and figures: {}/report.md ({} files, {:.0f} s)\n", a->out, files.size(), r.seconds);
+  });
+}
+
 struct WaxingCmd {
   std::uint64_t seed = 1;
   std::string out = "out/waxing";
@@ -288,6 +340,7 @@ void register_experiment_commands(CLI::App& app) {
   register_spatial3d(*experiment);
   register_robot_drawing(*experiment);
   register_touch_layouts(*experiment);
+  register_actions(*experiment);
   register_waxing(*experiment);
 
   auto sa = std::make_shared<SpatialCmd>();

@@ -49,6 +49,7 @@ std::vector<FeatureTrajectory> demonstrate(const std::string& action, int count,
   box.x = p.centre.x();
   box.y = p.centre.y();
   sim::TabletopScene scene;
+  watch_actions_from_persons_side(scene);  // as the rollouts are watched
   scene.boxes.push_back(box);
   scene.world = p.sensor == Sensor::camera ? p.world : sim::WorldKind::ideal;
   scene.imperfections.seed = derive_seed(p.seed, "imperfections");

@@ -12,6 +12,7 @@
 
 #include "ris/core/error.h"
 #include "ris/core/seed.h"
+#include "ris/sim/hand_eye.h"
 #include "ris/vision/frame_recorder.h"
 #include "ris/vision/image_segmentation.h"
 
@@ -32,8 +33,15 @@ void RolloutParams::validate() const {
     throw InputError(fmt::format("rollout: camera_width = {} must be in 64..1280 px", camera_width));
 }
 
+void watch_actions_from_persons_side(sim::TabletopScene& scene) {
+  scene.camera_height = 0.80;
+  scene.camera_y = 0.45;
+  scene.camera_tilt_deg = 29.0;
+}
+
 sim::TabletopScene execution_scene(const sim::Box& object, double timestep_s, bool contacts, Handling handling) {
   sim::TabletopScene s;
+  watch_actions_from_persons_side(s);
   s.timestep_s = timestep_s;
   if (handling == Handling::welded) {
     s.held = object;
@@ -81,9 +89,11 @@ struct Rollout::Pool {
   std::size_t made = 0;
 };
 
-Rollout::Rollout(sim::Box object, RolloutParams params, double duration_s, Eigen::VectorXd fixed)
+Rollout::Rollout(sim::Box object, RolloutParams params, double duration_s, Eigen::VectorXd fixed,
+                 std::optional<sim::CameraCalibration> calibration)
     : object_(std::move(object)),
       params_(std::move(params)),
+      calibration_(std::move(calibration)),
       duration_s_(duration_s),
       fixed_(std::move(fixed)),
       count_(std::make_shared<std::atomic<unsigned long long>>(0)),
@@ -109,6 +119,8 @@ Rollout::Rollout(sim::Box object, RolloutParams params, double duration_s, Eigen
 
 std::unique_ptr<Rollout::Worker> Rollout::make_worker() const {
   sim::TabletopScene scene = execution_scene(object_, params_.timestep_s, params_.contacts, params_.handling);
+  scene.world = params_.world;
+  scene.imperfections.seed = params_.world_seed;
   if (params_.sensor == Sensor::camera) {
     scene.image_width = params_.camera_width;
     scene.image_height = params_.camera_width * 3 / 4;
@@ -117,6 +129,7 @@ std::unique_ptr<Rollout::Worker> Rollout::make_worker() const {
   control.settle_timeout_s = 0.0;  // sample the motion itself, not a wait at its end
   auto worker = std::make_unique<Worker>();
   worker->world = std::make_unique<sim::SimWorld>(scene, control);
+  if (calibration_) worker->world->set_calibration(*calibration_);
   if (params_.sensor == Sensor::camera)
     worker->segmenter = std::make_unique<vision::ImageSegmenter>(object_segmentation(object_.color));
   return worker;
@@ -261,7 +274,7 @@ void record_replay(const ExecuteResult& result, RolloutParams params, double dur
   vision::FrameRecorder recorder(path, fps);
   params.sensor = Sensor::ground_truth;
   params.contacts = true;  // the replay the reported RMS is of
-  Rollout(result.object, params, duration_s, result.waypoints.front())
+  Rollout(result.object, params, duration_s, result.waypoints.front(), result.calibration)
       .run(result.genome, [&](const vision::Frame& f) { recorder.write(f); }, fps);
 }
 
@@ -275,7 +288,7 @@ nlohmann::json ExecuteResult::to_json() const {
   nlohmann::json log_j = nlohmann::json::array();
   for (const auto& g : log) log_j.push_back({{"generation", g.generation}, {"evaluations", g.evaluations}, {"best", g.best_fitness}, {"seconds", g.seconds}});
   return {{"discrepancy", discrepancy}, {"rms_m", {rms_m.x(), rms_m.y(), rms_m.z()}}, {"evaluations", evaluations},
-          {"seconds", seconds}, {"ik_seed_discrepancy", ik_seed_discrepancy},
+          {"seconds", seconds}, {"ik_seed_discrepancy", ik_seed_discrepancy}, {"calibration_error_m", calibration_error_m},
           {"ik_seed_rms_m", {ik_seed_rms_m.x(), ik_seed_rms_m.y(), ik_seed_rms_m.z()}}, {"genome", genome},
           {"contact_replay_difference_m", contact_replay_difference_m},
           {"executed", executed.to_json()}, {"target", target.to_json()}, {"log", log_j}};
@@ -284,6 +297,8 @@ nlohmann::json ExecuteResult::to_json() const {
 namespace {
 // The finger's capsule radius [m] (tabletop_scene.cpp's last link) and the gap a push starts with [m].
 constexpr double kFingerRadius_m = 0.008, kPushGap_m = 0.002;
+// How far above the table a held box is carried at its lowest [m].
+constexpr double kCarryClearance_m = 0.004;
 }  // namespace
 
 ExecuteResult execute_action(const Generalization& action, const sim::Box& object, const ExecuteParams& params,
@@ -317,12 +332,34 @@ ExecuteResult execute_action(const Generalization& action, const sim::Box& objec
   // The inverse-kinematics seed: the fingertip at each time step, the finger pointing down; the joints that do
   // not evolve keep the first step's angles, and the others are solved again with those held.
   sim::SimWorld planner(execution_scene(r.object, rp.timestep_s, true, rp.handling));
+  // A held box the action moves along the table is carried just clear of it: dragged, its friction would pull
+  // it off the cup.
+  const double lowest_centre_z = planner.scene().table_height + object.half_z + kCarryClearance_m;
+  const auto box_at = [&](double s) {
+    Eigen::Vector3d c = action(s) + measured_to_centre;
+    if (rp.handling == Handling::suction) c.z() = std::max(c.z(), lowest_centre_z);
+    return c;
+  };
   std::string why;
   const auto first =
-      planner.inverse_kinematics({action(0.0) + measured_to_centre + tip_from_centre, Eigen::Vector3d(0, 0, -1)}, &why);
+      planner.inverse_kinematics({box_at(0.0) + tip_from_centre, Eigen::Vector3d(0, 0, -1)}, &why);
   if (!first) throw InputError("execute: the action starts where the arm cannot reach the object: " + why);
   Eigen::VectorXd fixed = *first;
-  auto rollout = std::make_shared<Rollout>(r.object, rp, action.mean_duration_s(), fixed);
+  // The realistic robot calibrates its camera and encoders first (hand-eye, at the camera's full size).
+  if (rp.world == sim::WorldKind::realistic) {
+    sim::TabletopScene full = execution_scene(r.object, rp.timestep_s, true, rp.handling);
+    full.world = rp.world;
+    full.imperfections.seed = rp.world_seed;
+    const sim::HandEyeResult he = sim::calibrate_hand_eye(full);
+    r.calibration = he.calibration;
+    r.calibration_error_m = he.translation_error_m;
+  }
+  // The rollouts' camera reads out at camera_width.
+  const std::optional<sim::CameraCalibration> seen_by =
+      r.calibration && rp.sensor == Sensor::camera
+          ? std::optional(r.calibration->at_scale(double(rp.camera_width) / sim::TabletopScene{}.image_width))
+          : r.calibration;
+  auto rollout = std::make_shared<Rollout>(r.object, rp, action.mean_duration_s(), fixed, seen_by);
   const bool welded = rp.handling == Handling::welded;
   sim::Arm moving(planner.model(), rp.joints, welded ? object.name + "_centre" : "tip");
   const Eigen::Vector3d site_from_centre = welded ? Eigen::Vector3d::Zero() : tip_from_centre;
@@ -336,7 +373,7 @@ ExecuteResult execute_action(const Generalization& action, const sim::Box& objec
   for (std::size_t j = 0; j < rp.joints.size(); ++j) q[Eigen::Index(j)] = fixed[rollout->joint_indices()[j]];
   for (int s = 0; s < rp.steps; ++s) {
     const sim::IkResult ik =
-        moving.solve(planner.model(), action(double(s) / (rp.steps - 1)) + measured_to_centre + site_from_centre, q);
+        moving.solve(planner.model(), box_at(double(s) / (rp.steps - 1)) + site_from_centre, q);
     q = ik.q;  // the closest posture even when not converged: the evolution corrects it
     seed.insert(seed.end(), q.begin(), q.end());
   }
@@ -353,7 +390,8 @@ ExecuteResult execute_action(const Generalization& action, const sim::Box& objec
   {
     RolloutParams physical = rp;
     physical.contacts = true;
-    r.ik_seed_executed = Rollout(r.object, physical, action.mean_duration_s(), fixed).run(seed).resampled(rp.samples);
+    r.ik_seed_executed =
+        Rollout(r.object, physical, action.mean_duration_s(), fixed, seen_by).run(seed).resampled(rp.samples);
     r.ik_seed_rms_m = rms_difference(r.ik_seed_executed, r.target);
   }
   // The population: around the seed (ris) or uniformly random in the bounds (the thesis).
@@ -389,7 +427,8 @@ ExecuteResult execute_action(const Generalization& action, const sim::Box& objec
   // The winner replayed with contact dynamics on (what the robot would really do).
   RolloutParams physical = rp;
   physical.contacts = true;
-  r.executed = Rollout(r.object, physical, action.mean_duration_s(), fixed).run(r.genome).resampled(rp.samples);
+  r.executed =
+      Rollout(r.object, physical, action.mean_duration_s(), fixed, seen_by).run(r.genome).resampled(rp.samples);
   if (welded && !rp.contacts)
     r.contact_replay_difference_m = rms_difference(r.executed, rollout->run(r.genome).resampled(rp.samples)).maxCoeff();
   r.rms_m = rms_difference(r.executed, r.target);

@@ -125,6 +125,18 @@ nlohmann::json WaxingResult::to_json() const {
           {"seconds", seconds}};
 }
 
+std::string recognition_markdown(const RecognitionResult& r, int demonstrations) {
+  std::string md = fmt::format(
+      "\n## Recognition\n\n{} actions × {} demonstrations, features x, y, z and the red chromaticity, leave-one-out: "
+      "**{}/{}**.\n\n| shown ↓ recognized → | {} |\n|---|",
+      r.actions.size(), demonstrations, r.right, r.total, fmt::join(r.actions, " | "));
+  for (std::size_t i = 0; i < r.actions.size(); ++i) md += "---|";
+  md += "\n";
+  for (std::size_t i = 0; i < r.actions.size(); ++i)
+    md += fmt::format("| {} | {} |\n", r.actions[i], fmt::join(r.confusion[i], " | "));
+  return md;
+}
+
 cv::Mat execution_figure(const ex::ExecuteResult& e, const std::string& label) {
   const char* axes[3] = {"x", "y", "z"};
   std::vector<cv::Mat> dims;
@@ -185,11 +197,13 @@ std::vector<std::filesystem::path> write_waxing_report(const WaxingResult& r, co
   std::string md = fmt::format(
       "# Waxing (thesis 7.4) and action recognition, simulated world, seed {}\n\n"
       "{} waxing demonstrations of the green box (watched by the {}), generalized in {} one-second intervals "
-      "(Figure 6.1). The arm, holding the box, executes {} joints × {} time steps; the fitness is the discrepancy d "
-      "(Eq. 6.9) of the box's trajectory to the generalization.\n\n"
+      "(Figure 6.1). The arm, holding the box ({}), executes {} joints × {} time steps; the fitness is the discrepancy "
+      "d (Eq. 6.9) of the box's trajectory to the generalization.\n\n"
       "| search | d | RMS x | RMS y | RMS z | rollouts | seconds |\n|---|---|---|---|---|---|---|\n",
       r.params.seed, r.demos.size(), ex::to_string(r.params.demo.sensor) == "camera" ? "camera" : "simulator's ground truth",
-      r.action.centres().size(), r.params.ours.rollout.joints.size(), r.params.ours.rollout.steps);
+      r.action.centres().size(),
+      r.params.ours.rollout.handling == ex::Handling::welded ? "welded to the finger" : "a free box on the suction cup",
+      r.params.ours.rollout.joints.size(), r.params.ours.rollout.steps);
   auto row = [&](const char* name, const ex::ExecuteResult& e) {
     if (e.evaluations == 0) return;
     md += fmt::format("| {} | {:.5f} | {:.1f} mm | {:.1f} mm | {:.1f} mm | {} | {:.1f} |\n", name, e.discrepancy,
@@ -198,23 +212,20 @@ std::vector<std::filesystem::path> write_waxing_report(const WaxingResult& r, co
   row("ris: CMA-ES from the IK seed", r.ours);
   row("GA from the same seed", r.ga_same_start);
   row("thesis: GA from random genomes", r.thesis);
-  md += fmt::format("\nThe IK seed alone: d {:.5f}. Target: RMS within 20 mm on each axis. Rollouts ran without contact "
-                    "dynamics; the winners replayed with them differ by at most {:.2f} mm (ris) and {:.2f} mm (thesis), and "
-                    "the RMS above is of those replays.\n",
-                    r.ours.ik_seed_discrepancy, 1000 * r.ours.contact_replay_difference_m, 1000 * r.thesis.contact_replay_difference_m);
+  md += fmt::format("\nThe IK seed alone: d {:.5f}, RMS x {:.1f}, y {:.1f}, z {:.1f} mm. Target: RMS within 20 mm on each axis.",
+                    r.ours.ik_seed_discrepancy, 1000 * r.ours.ik_seed_rms_m.x(), 1000 * r.ours.ik_seed_rms_m.y(),
+                    1000 * r.ours.ik_seed_rms_m.z());
+  if (r.params.ours.rollout.handling == ex::Handling::welded && !r.params.ours.rollout.contacts)
+    md += fmt::format(" Rollouts ran without contact dynamics; the winners replayed with them differ by at most {:.2f} mm "
+                      "(ris) and {:.2f} mm (thesis), and the RMS above is of those replays.",
+                      1000 * r.ours.contact_replay_difference_m, 1000 * r.thesis.contact_replay_difference_m);
+  else
+    md += " Rollouts ran with contact dynamics (the free box rests on and collides with the table).";
+  md += "\n";
   if (r.params.compare)
     md += fmt::format("\nTo the same discrepancy ({:.5f}): CMA-ES {} rollouts in {:.1f} s, GA {} rollouts in {:.1f} s.\n",
                       r.race.threshold, r.race.cmaes_evaluations, r.race.cmaes_seconds, r.race.ga_evaluations, r.race.ga_seconds);
-  if (r.recognition.total) {
-    md += fmt::format("\n## Recognition\n\nEight actions (three pairs of near twins, place and paint) × {} demonstrations, features x, y, z and the red "
-                      "chromaticity; "
-                      "leave-one-out: **{}/{}**.\n\n| shown ↓ recognized → | {} |\n|---|",
-                      r.params.demonstrations, r.recognition.right, r.recognition.total, fmt::join(r.recognition.actions, " | "));
-    for (std::size_t i = 0; i < r.recognition.actions.size(); ++i) md += "---|";
-    md += "\n";
-    for (std::size_t i = 0; i < r.recognition.actions.size(); ++i)
-      md += fmt::format("| {} | {} |\n", r.recognition.actions[i], fmt::join(r.recognition.confusion[i], " | "));
-  }
+  if (r.recognition.total) md += recognition_markdown(r.recognition, r.params.demonstrations);
   md += "\n![Figure 6.1](fig6_1_generalization.png)\n\n![Figure 6.3](fig6_3_fitness.png)\n\n![Figure 7.12](fig7_12_execution.png)\n\n"
         "The winner replayed on the robot's camera: winner.avi. The eight actions: actions.json (`ris action recognize`).\n";
   folder.text("report.md", md);

@@ -228,19 +228,22 @@ HandEyeResult calibrate_hand_eye(const TabletopScene& scene, const HandEyeParams
   // A grid over the nominal camera's view of the table, at each height, visited row by row in a serpentine.
   std::vector<MarkerView> views;
   int tried = 0, partly_hidden = 0;
-  const Eigen::Vector3d eye = nominal.robot_from_camera.translation();  // looking straight down
+  const Eigen::Vector3d eye = nominal.robot_from_camera.translation();
   for (int level = 0; level < params.heights; ++level) {
     const double height = params.heights == 1 ? params.min_height_m
                                               : params.min_height_m + (params.max_height_m - params.min_height_m) * level /
                                                                           double(params.heights - 1);
-    const double distance = eye.z() - (s.table_height + height);
-    const double half_w = 0.7 * distance * nominal.intrinsics.cx / nominal.intrinsics.fx;
-    const double half_h = 0.7 * distance * nominal.intrinsics.cy / nominal.intrinsics.fy;
     for (int row = 0; row < params.rows; ++row)
       for (int c = 0; c < params.columns; ++c) {
         const int col = row % 2 == 0 ? c : params.columns - 1 - c;
-        const Eigen::Vector3d at(eye.x() - half_w + 2 * half_w * col / (params.columns - 1),
-                                 eye.y() - half_h + 2 * half_h * row / (params.rows - 1), s.table_height + height);
+        // The grid's pixel, 70 % of the way from the image's centre to its edges (row 0 at the bottom), seen on
+        // the horizontal plane at this height.
+        const vision::PinholeIntrinsics& k = nominal.intrinsics;
+        const double u = k.cx + (-0.7 + 1.4 * col / (params.columns - 1)) * k.cx;
+        const double v = k.cy - (-0.7 + 1.4 * row / (params.rows - 1)) * k.cy;
+        const Eigen::Vector3d ray = nominal.robot_from_camera.linear() * Eigen::Vector3d((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0);
+        if (!(ray.z() < -1e-6)) continue;  // a pixel above the horizon
+        const Eigen::Vector3d at = eye + ray * ((s.table_height + height - eye.z()) / ray.z());
         // The finger points down, tilted in the arm's plane (the only tilt a 5-DOF arm has) toward or away from
         // the base, a different way at each posture, and turns the marker away from the arm.
         const Eigen::Vector2d base(0.0, s.arm_base_y);

@@ -110,6 +110,16 @@ vision::PinholeIntrinsics CalibrationErrors::true_intrinsics(const vision::Pinho
   return t;
 }
 
+CameraCalibration CameraCalibration::at_scale(double factor) const {
+  if (!(factor > 0.0 && factor <= 4.0)) throw InputError(fmt::format("calibration: scale {} must be in (0, 4]", factor));
+  CameraCalibration c = *this;
+  c.intrinsics.fx *= factor;
+  c.intrinsics.fy *= factor;
+  c.intrinsics.cx = (intrinsics.cx + 0.5) * factor - 0.5;
+  c.intrinsics.cy = (intrinsics.cy + 0.5) * factor - 0.5;
+  return c;
+}
+
 CalibrationErrors draw_calibration_errors(const Imperfections& imp, int width, int height, int joints) {
   imp.validate();
   const CalibrationErrorParams& p = imp.calibration;

@@ -188,6 +188,9 @@ void TabletopScene::validate() const {
   positive("table_half_x", table_half_x);
   positive("table_half_y", table_half_y);
   positive("camera_height", camera_height);
+  if (!(std::abs(camera_y) <= 2.0)) throw InputError(fmt::format("scene: camera_y = {} m must be within ±2 m", camera_y));
+  if (!(camera_tilt_deg >= 0.0 && camera_tilt_deg <= 60.0))
+    throw InputError(fmt::format("scene: camera_tilt_deg = {} must be in [0, 60]", camera_tilt_deg));
   if (!(camera_fovy_deg > 1.0 && camera_fovy_deg < 170.0))
     throw InputError(fmt::format("scene: camera_fovy_deg = {} must be in (1, 170)", camera_fovy_deg));
   if (image_width < 16 || image_height < 16 || image_width > 4096 || image_height > 4096)
@@ -312,7 +315,7 @@ std::string TabletopScene::mjcf() const {
       <geom name="table_edge" type="box" size="{3} {4} 0.01" pos="0 0 -0.0102" rgba="0.5 0.48 0.46 1" material="matte"
             contype="0" conaffinity="0"/>
     </body>
-    <camera name="rgbd" pos="0 0 {5}" fovy="{6}"/>
+    <camera name="rgbd" pos="0 {20} {5}" xyaxes="1 0 0 0 {21} {22}" fovy="{6}"/>
     <camera name="side" pos="{15}" xyaxes="{16}" fovy="50"/>
 {8}{9}  </worldbody>
 {10}{19}</mujoco>
@@ -320,7 +323,9 @@ std::string TabletopScene::mjcf() const {
                      image_width, image_height, table_height, table_half_x, table_half_y, table_height + camera_height,
                      camera_fovy_deg, table_height + camera_height + 0.5, tokens_xml, arm ? arm_xml() : "",
                      arm ? arm_actuators_xml() : "", 0.45 * li, 0.5 * li, light_dir, 0.4 * li, side_at_pos,
-                     side_xyaxes, timestep_s, contacts ? "" : "<flag contact=\"disable\"/>", suction_xml);
+                     side_xyaxes, timestep_s, contacts ? "" : "<flag contact=\"disable\"/>", suction_xml, camera_y,
+                     std::cos(camera_tilt_deg * std::numbers::pi / 180.0),
+                     -std::sin(camera_tilt_deg * std::numbers::pi / 180.0));
 }
 
 void ViewRandomization::validate() const {

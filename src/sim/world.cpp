@@ -106,11 +106,16 @@ SimWorld::SimWorld(TabletopScene scene, ControlParams control)
       arm_(model_) {
   control_.validate();
   bias_ = Eigen::VectorXd::Zero(Eigen::Index(arm_.dof()));
-  // The camera as the robot is told it is: straight down from camera_height above the table's centre.
+  // The camera as the robot is told it is: camera_height above the table at (0, camera_y), looking down turned
+  // by camera_tilt_deg toward −y. The optical frame (x right, y down, z forward) is MuJoCo's camera frame (x
+  // right, y up, looking along −z) with y and z flipped.
   nominal_.intrinsics = vision::PinholeIntrinsics::from_fovy(scene_.image_width, scene_.image_height, scene_.camera_fovy_deg);
   nominal_.robot_from_camera = Eigen::Isometry3d::Identity();
-  nominal_.robot_from_camera.linear() = Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal();
-  nominal_.robot_from_camera.translation() = Eigen::Vector3d(0.0, 0.0, scene_.table_height + scene_.camera_height);
+  nominal_.robot_from_camera.linear() =
+      Eigen::AngleAxisd(-scene_.camera_tilt_deg * M_PI / 180.0, Eigen::Vector3d::UnitX()).toRotationMatrix() *
+      Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal();
+  nominal_.robot_from_camera.translation() =
+      Eigen::Vector3d(0.0, scene_.camera_y, scene_.table_height + scene_.camera_height);
   nominal_.encoder_offsets = Eigen::VectorXd::Zero(Eigen::Index(arm_.dof()));
   truth_ = nominal_;
   if (scene_.world == WorldKind::realistic) {

@@ -152,6 +152,16 @@ TEST_F(ActionCli, TeachesRecognizesAndExecutesActions) {
   const auto j = nlohmann::json::parse(ex.out);
   EXPECT_LT(j["rms_m"][0].get<double>(), 0.03);
   EXPECT_TRUE(std::filesystem::exists(dir_ / "exec" / "execution.png"));
+  // A push: the finger moves a free box; its IK start is reported beside the search's winner.
+  const Result push = ris("action execute push --handling pushed --evaluations 41 --threads 1 --json --out " +
+                          (dir_ / "push").string() + lib);
+  ASSERT_EQ(push.code, 0) << push.out;
+  const auto pj = nlohmann::json::parse(push.out);
+  EXPECT_LT(pj["rms_m"][0].get<double>(), 0.03);
+  EXPECT_TRUE(pj.contains("ik_seed_rms_m"));
+  const Result glued = ris("action execute push --handling glued" + lib);
+  EXPECT_EQ(glued.code, 2) << glued.out;  // CLI11 refuses the value
+  EXPECT_THAT(glued.out, HasSubstr("glued"));
   // Bad input: an unknown action, a missing library, demonstrations given twice, a corrupt trajectory file.
   Result bad = ris("action execute juggle" + lib);
   EXPECT_EQ(bad.code, 1);

@@ -98,6 +98,25 @@ TEST_F(Execution, APushMovesAFreeBoxOnlyByContactAndTheSearchImprovesOnTheIkStar
   RIS_EXPECT_THROW_MSG(execute_action(still, demonstration_box(), params), InputError, "no direction to push in");
 }
 
+TEST_F(Execution, TheRealisticRobotCalibratesBeforeItsRollouts) {
+  const Generalization g = generalize(demonstrate("lift", 3, DemoParams{}));
+  ExecuteParams params = ExecuteParams::ik_seeded(evolution::Optimizer::cmaes);
+  params.rollout.world = sim::WorldKind::realistic;
+  params.rollout.world_seed = 7;
+  params.max_evaluations = 41;
+  params.threads = 1;
+  const ExecuteResult r = execute_action(g, demonstration_box(), params);
+  ASSERT_TRUE(r.calibration);
+  EXPECT_LT(r.calibration_error_m, 0.003);
+  EXPECT_LT(r.rms_m.maxCoeff(), 0.02) << 1000 * r.rms_m.transpose() << " mm";
+  // Read out at a quarter of the size, the camera's intrinsics scale about the pixel centres.
+  const sim::CameraCalibration quarter = r.calibration->at_scale(0.25);
+  EXPECT_DOUBLE_EQ(quarter.intrinsics.fx, 0.25 * r.calibration->intrinsics.fx);
+  EXPECT_DOUBLE_EQ(quarter.intrinsics.cx, (r.calibration->intrinsics.cx + 0.5) * 0.25 - 0.5);
+  EXPECT_TRUE(quarter.robot_from_camera.isApprox(r.calibration->robot_from_camera));
+  RIS_EXPECT_THROW_MSG(r.calibration->at_scale(0.0), InputError, "scale 0");
+}
+
 TEST_F(Execution, ARolloutMovesTheHeldBoxAndTheIkSeedIsAlreadyClose) {
   const auto demos = demonstrate("wax", 5, DemoParams{});
   const Generalization g = generalize(demos);

@@ -367,5 +367,62 @@ TEST_F(RealisticWorld, HandEyeCalibrationFindsTheCameraWithinThreeMillimetresAnd
   RIS_EXPECT_THROW_MSG(fit_hand_eye(few, w.nominal_calibration(), w.model()), InputError, "5 views", "at least 8");
 }
 
+// Free tokens stay where they lie while the arm touches one after another. They jumped off before: the arm's
+// first link pressed 4.5 cm into the pedestal at every step (MuJoCo does not filter a body's contacts with a
+// parent fixed to the world), and the solver, busy with that contact, let light bodies on the table gain energy.
+TEST_F(RealisticWorld, FreeTokensStayPutWhileTheArmTouchesEveryOne) {
+  for (const std::uint64_t seed : {3u, 4u}) {
+    TabletopScene scene = random_token_layout(seed, 6, TabletopScene{});
+    scene.free_tokens = true;
+    SimWorld w(scene);
+    double worst = 0.0;
+    for (const Token& t : scene.tokens) {
+      EXPECT_EQ(w.touch(scene.token_top(t)).status, ActionStatus::done) << t.name;
+      for (const Token& o : scene.tokens) {
+        const Eigen::Vector3d p = w.body_position(o.name);
+        worst = std::max(worst, std::hypot(p.x() - o.x, p.y() - o.y));
+      }
+    }
+    EXPECT_LT(worst, 0.002) << "seed " << seed << ": a token moved " << 1000 * worst << " mm";
+  }
+}
+
+// A camera on the person's side, turned back toward the arm (the one that watches actions): the robot's frame
+// of what it sees is right, and hand-eye calibration finds it as it finds the overhead one.
+TEST_F(RealisticWorld, ATiltedCameraSeesInTheRobotsFrameAndCalibrates) {
+  TabletopScene scene;
+  scene.camera_y = 0.45;
+  scene.camera_tilt_deg = 29.0;
+  Box box;
+  box.name = "green_box";
+  box.x = 0.05;
+  box.y = -0.02;
+  scene.boxes = {box};
+  {
+    SimWorld ideal(scene);
+    vision::ImageSegmenter segmenter(tabletop_segmentation(WorldKind::ideal));
+    const vision::ImageSegmentation seg = segmenter.segment(ideal.render());
+    // The box, and the arm's pedestal at the far edge of the view.
+    ASSERT_GE(seg.objects.size(), 1u);
+    const Eigen::Vector3d top(box.x, box.y, scene.table_height + 2 * box.half_z);
+    std::optional<Eigen::Vector3d> seen;
+    for (const auto& o : seg.objects)
+      if (o.robot && (!seen || (o.robot->head<2>() - top.head<2>()).norm() < (seen->head<2>() - top.head<2>()).norm()))
+        seen = *o.robot;
+    ASSERT_TRUE(seen);
+    // The camera sees the top and the face toward it: their centroid lies over the box, within its half size.
+    EXPECT_LT((seen->head<2>() - top.head<2>()).norm(), box.half_y) << seen->transpose();
+    EXPECT_NEAR(seen->z(), top.z(), box.half_z);
+  }
+  scene.world = WorldKind::realistic;
+  scene.imperfections.seed = 12;
+  const HandEyeResult r = calibrate_hand_eye(scene);
+  EXPECT_GE(r.views.size(), 12u);
+  EXPECT_LT(r.translation_error_m, 0.003);
+  EXPECT_LT(r.rotation_error_deg, 0.3);
+  scene.camera_tilt_deg = 61.0;
+  RIS_EXPECT_THROW_MSG(scene.validate(), InputError, "camera_tilt_deg = 61");
+}
+
 }  // namespace
 }  // namespace ris::sim

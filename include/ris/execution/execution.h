@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,10 @@ struct RolloutParams {
   int samples = 40;              ///< Object samples per rollout, compared at this many points.
   Sensor sensor = Sensor::ground_truth;
   Handling handling = Handling::suction;
+  /// The world rollouts run in. The realistic one has the realistic camera and the calibration errors drawn from
+  /// `world_seed` (sim/imperfections.h); execute_action calibrates the robot first, as a robot starting up would.
+  sim::WorldKind world = sim::WorldKind::ideal;
+  std::uint64_t world_seed = 1;
   double timestep_s = 0.008;     ///< Physics step of rollouts [s] (125 Hz servo updates: stable for this arm).
   int camera_width = 160;        ///< The camera sensor renders at this size [px] (4:3).
   /// Contact dynamics in welded rollouts. Off by default (2.5× faster): the held box collides with nothing, and
@@ -65,13 +70,19 @@ struct RolloutParams {
   template <class V>
   void fields(V& v) {
     v("joints", joints)("steps", steps)("samples", samples)("sensor", sensor, kSensors)("handling", handling, kHandlings)(
-        "timestep_s", timestep_s)("camera_width", camera_width)("contacts", contacts);
+        "world", world, sim::kWorldKinds)("world_seed", world_seed)("timestep_s", timestep_s)("camera_width", camera_width)(
+        "contacts", contacts);
   }
   nlohmann::json to_json() const { return config::to_json(*this); }
   static RolloutParams from_json(const nlohmann::json& j, const std::string& path = "rollout") {
     return config::from_json<RolloutParams>(j, path);
   }
 };
+
+/// The camera that watches actions, demonstrations and rollouts alike: on the person's side of the table,
+/// camera_y 0.45 m and 0.8 m above it, turned 29° back toward the arm so that it looks at the table's centre.
+/// From overhead the forearm, reaching from the arm's side, hides a box in the hand most of the time.
+void watch_actions_from_persons_side(sim::TabletopScene& scene);
 
 /// The simulated world an action is executed in: the tabletop with the arm and `object` (a box): a body of the
 /// finger when welded, else a free box resting at its x, y (contacts on).
@@ -86,8 +97,10 @@ class Rollout {
  public:
   /// `object` is moved by the arm as params.handling says (a free box rests at its x, y at the start);
   /// `duration_s` is the action's duration; `fixed` the angles [rad] of every arm joint (the evolving ones are
-  /// overwritten by the genome).
-  Rollout(sim::Box object, RolloutParams params, double duration_s, Eigen::VectorXd fixed);
+  /// overwritten by the genome). In the realistic world the rollouts' robot believes `calibration` (at the
+  /// rollout camera's image size; none: the nominal values).
+  Rollout(sim::Box object, RolloutParams params, double duration_s, Eigen::VectorXd fixed,
+          std::optional<sim::CameraCalibration> calibration = std::nullopt);
   /// The object's features (x, y, z of its centre [m], or of its top face with the camera) over the execution of
   /// `genome` (k × joints, time-major: the joints of step 0, then step 1, ...), time rescaled to [0, 1]. With
   /// `record`, frames of the main camera go there `record_fps` times per simulated second as the arm moves.
@@ -110,6 +123,7 @@ class Rollout {
   std::unique_ptr<Worker> make_worker() const;
   sim::Box object_;
   RolloutParams params_;
+  std::optional<sim::CameraCalibration> calibration_;
   double duration_s_;
   Eigen::VectorXd fixed_;
   std::vector<int> joint_index_;
@@ -190,6 +204,10 @@ struct ExecuteResult {
   double ik_seed_discrepancy = 0.0;      ///< d of the IK seed itself (when seeded).
   FeatureTrajectory ik_seed_executed;    ///< The object's trajectory under the IK seed (as `executed`).
   Eigen::Vector3d ik_seed_rms_m{0, 0, 0};  ///< Its RMS against the target per x, y, z [m]: what the search adds.
+  /// The realistic world: the robot's calibration (at the camera's full image size; rollouts read it out at
+  /// camera_width) and its camera position error against the simulator's truth [m].
+  std::optional<sim::CameraCalibration> calibration;
+  double calibration_error_m = 0.0;
   nlohmann::json to_json() const;
 };
 

@@ -84,6 +84,9 @@ RecognitionResult leave_one_out(const std::vector<std::string>& actions,
                                 const std::vector<std::vector<execution::FeatureTrajectory>>& demos,
                                 const std::vector<std::string>& features);
 
+/// The "## Recognition" section of a report: the score and the confusion matrix (shown × recognized).
+std::string recognition_markdown(const RecognitionResult& r, int demonstrations);
+
 /// One row of Figure 7.12: per dimension x, y, z, the generalized action (blue) and the winner's executed
 /// trajectory (red), each titled "<label>x (RMS … mm)".
 cv::Mat execution_figure(const execution::ExecuteResult& result, const std::string& label);

@@ -139,6 +139,9 @@ struct CameraCalibration {
   vision::PinholeIntrinsics intrinsics;
   Eigen::Isometry3d robot_from_camera = Eigen::Isometry3d::Identity();  ///< Optical frame → robot base [m].
   Eigen::VectorXd encoder_offsets;  ///< Per arm joint: encoder reading − true angle [rad] (empty: none known).
+  /// The same camera read out at `factor` × its image size (a lower resolution mode): focal lengths scaled, the
+  /// principal point scaled about the pixel centres. Throws InputError for a factor outside (0, 4].
+  CameraCalibration at_scale(double factor) const;
   nlohmann::json to_json() const;
   /// Reads what to_json() writes; throws InputError naming a missing or bad field.
   static CameraCalibration from_json(const nlohmann::json& j, const std::string& path = "calibration");

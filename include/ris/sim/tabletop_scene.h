@@ -133,7 +133,12 @@ inline constexpr double kArmReachMin_m = 0.27, kArmReachMax_m = 0.85;
 struct TabletopScene {
   double table_height = 0.40;       ///< Table top above the floor (world z) [m].
   double table_half_x = 0.50, table_half_y = 0.40;  ///< Half extents of the table top [m] (wider than the view).
-  double camera_height = 0.80;      ///< Camera above the table top, looking straight down [m].
+  double camera_height = 0.80;      ///< Camera above the table top [m].
+  /// Where the camera hangs along y [m] (0: over the table's centre), and how far it is turned from looking
+  /// straight down toward −y, the arm's side [deg] (0: straight down). A camera on the person's side looking
+  /// back over the table sees a box in the hand past the arm, which an overhead camera sees through the forearm.
+  double camera_y = 0.0;
+  double camera_tilt_deg = 0.0;
   double camera_fovy_deg = 45.0;    ///< Vertical field of view [deg].
   int image_width = 640, image_height = 480;
   bool arm = true;                  ///< Include the 5-DOF arm (base at (0, arm_base_y) on the table top).
@@ -166,7 +171,8 @@ struct TabletopScene {
   template <class V>
   void fields(V& v) {
     v("table_height", table_height)("table_half_x", table_half_x)("table_half_y", table_half_y)(
-        "camera_height", camera_height)("camera_fovy_deg", camera_fovy_deg)("image_width", image_width)(
+        "camera_height", camera_height)("camera_y", camera_y)("camera_tilt_deg", camera_tilt_deg)(
+        "camera_fovy_deg", camera_fovy_deg)("image_width", image_width)(
         "image_height", image_height)("arm", arm)("arm_base_y", arm_base_y)("tokens", tokens)("boxes", boxes)(
         "markers", markers)("lighting", lighting)("timestep_s", timestep_s)("contacts", contacts)(
         "world", world, kWorldKinds)("imperfections", imperfections)("calibration_marker", calibration_marker)(

@@ -1,0 +1,72 @@
+// Actions whose effects need the search, in the world the robot works in: a person shows each action ten
+// times with a box on the table, the robot watches with its camera (in the realistic world, after calibrating
+// it), generalizes, and then moves the box itself the same way, its rollouts watched by the same camera:
+//  - wax (two circles) and lift / place (the box up 12 cm and down, or up, across and down) with the box held
+//    by the suction cup, which can slip;
+//  - push, a free box slid along the table by the finger alone.
+// Each execution starts from the inverse kinematics of the generalized trajectory (the finger on the box's top,
+// or behind it for a push) and CMA-ES searches from there; the report gives both, so it shows what the search
+// adds. Recognition: the eight demonstrable actions, near twins included, leave-one-out on the camera's view.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "ris/core/config.h"
+#include "ris/execution/demonstrations.h"
+#include "ris/execution/execution.h"
+#include "ris/experiments/waxing.h"
+
+namespace ris::experiments {
+
+struct ActionsParams {
+  std::uint64_t seed = 1;             ///< Demonstrations, worlds and searches.
+  int demonstrations = 10;            ///< Repetitions of each action.
+  std::string world = "realistic";    ///< "ideal" or "realistic".
+  execution::Sensor sensor = execution::Sensor::camera;  ///< How demonstrations and rollouts are watched.
+  /// The actions executed (demonstrable_actions() names but paint); push and push_left are pushed, the others
+  /// held by the suction cup.
+  std::vector<std::string> executed = {"wax", "push", "lift", "place"};
+  int evaluations = 200;              ///< Rollout budget of each search.
+  bool recognition = true;            ///< Also the leave-one-out recognition of the eight actions.
+  void validate() const;
+  template <class V>
+  void fields(V& v) {
+    v("seed", seed)("demonstrations", demonstrations)("world", world)("sensor", sensor, execution::kSensors)(
+        "executed", executed)("evaluations", evaluations)("recognition", recognition);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static ActionsParams from_json(const nlohmann::json& j, const std::string& path = "actions") {
+    return config::from_json<ActionsParams>(j, path);
+  }
+};
+
+struct ActionExecution {
+  std::string action;
+  execution::Handling handling = execution::Handling::suction;
+  execution::Generalization generalized;
+  execution::ExecuteResult result;   ///< rms_m: the search's winner; ik_seed_rms_m: its start.
+};
+
+struct ActionsResult {
+  ActionsParams params;
+  std::vector<ActionExecution> executions;
+  RecognitionResult recognition;
+  double demo_calibration_error_m = 0.0;  ///< Unused in the ideal world.
+  double seconds = 0.0;
+  nlohmann::json to_json() const;
+};
+
+/// The handling an action is executed with: pushed for push and push_left, suction otherwise.
+execution::Handling handling_for(const std::string& action);
+
+ActionsResult run_actions(const ActionsParams& params, const std::function<void(const std::string&)>& progress = {});
+
+/// report.md, one execution figure per action (actions_<name>.png, as Figure 7.12) and actions.json. Returns the
+/// files written.
+std::vector<std::filesystem::path> write_actions_report(const ActionsResult& result, const std::filesystem::path& dir);
+
+}  // namespace ris::experiments
