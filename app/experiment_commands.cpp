@@ -231,6 +231,7 @@ struct ActionsCmd {
   std::string world = "realistic", sensor = "camera", out = "out/actions";
   std::vector<std::string> executed = {"wax", "push", "lift", "place"};
   int evaluations = 200, demonstrations = 10;
+  double window = 0.1;
   bool no_recognition = false, json = false;
 };
 
@@ -247,6 +248,8 @@ void register_actions(CLI::App& experiment) {
   c->add_option("--execute", a->executed, "The actions executed")->delimiter(',')->capture_default_str();
   c->add_option("--evaluations", a->evaluations, "Rollouts per search")->capture_default_str();
   c->add_option("--demonstrations", a->demonstrations, "Repetitions shown of each action")->capture_default_str();
+  c->add_option("--window", a->window, "The searches' DTW band, a fraction of the sequence (1: none, the thesis)")
+      ->capture_default_str();
   c->add_flag("--no-recognition", a->no_recognition, "Skip the leave-one-out recognition");
   c->add_option("--out", a->out, "Folder for report.md, the figures and actions.json")->capture_default_str();
   c->add_flag("--json", a->json, "Print the result as JSON");
@@ -258,6 +261,7 @@ void register_actions(CLI::App& experiment) {
     p.executed = a->executed;
     p.evaluations = a->evaluations;
     p.demonstrations = a->demonstrations;
+    p.dtw_window = a->window;
     p.recognition = !a->no_recognition;
     const auto r = experiments::run_actions(p, [&](const std::string& line) { std::cerr << "actions: " << line << "\n"; });
     const auto files = experiments::write_actions_report(r, a->out);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <optional>
 #include <random>
 
 #include "ris/core/error.h"
@@ -67,6 +68,7 @@ std::vector<FeatureTrajectory> demonstrate(const std::string& action, int count,
     const int samples = std::max(2, int(std::lround(duration * p.sample_hz)) + 1);
     FeatureTrajectory t;
     t.values.resize(samples, p.color_feature ? 4 : 3);
+    std::optional<Eigen::Vector3d> last_seen;
     for (int k = 0; k < samples; ++k) {
       const double s = double(k) / (samples - 1);
       Eigen::Vector3d at(p.centre.x(), p.centre.y(), rest_z);
@@ -95,13 +97,21 @@ std::vector<FeatureTrajectory> demonstrate(const std::string& action, int count,
       Eigen::Vector3d seen = at;
       double red = rgba[0] / rgba.head<3>().sum();
       if (p.sensor == Sensor::camera) {
+        // The box: at first the object at the centre of the gaze, then the one nearest where the box was last
+        // seen (the camera also sees the arm's pedestal at the far edge of its view).
         const vision::ImageSegmentation seg = segmenter.segment(world.render());
-        if (seg.objects.empty() || !seg.objects[0].robot)
+        const vision::ImageObject* o = nullptr;
+        for (std::size_t i = 0; i < seg.objects.size(); ++i) {
+          const auto& c = seg.objects[i];
+          if (!c.robot) continue;
+          if (!last_seen ? seg.gaze == i : (!o || (*c.robot - *last_seen).norm() < (*o->robot - *last_seen).norm())) o = &c;
+        }
+        if (!o)
           throw InputError(fmt::format("demonstrations: the camera lost the box of '{}' at {:.2f} s", action, s * duration));
-        const auto& o = seg.objects[0];
-        seen = *o.robot;
-        const double sum = o.features[vision::kRMean] + o.features[vision::kGMean] + o.features[vision::kBMean];
-        red = sum > 0 ? o.features[vision::kRMean] / sum : 0.0;
+        seen = *o->robot;
+        last_seen = seen;
+        const double sum = o->features[vision::kRMean] + o->features[vision::kGMean] + o->features[vision::kBMean];
+        red = sum > 0 ? o->features[vision::kRMean] / sum : 0.0;
       }
       t.values.row(k).head<3>() = seen.transpose();
       if (p.color_feature) t.values(k, 3) = red;

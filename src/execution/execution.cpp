@@ -361,8 +361,12 @@ ExecuteResult execute_action(const Generalization& action, const sim::Box& objec
           : r.calibration;
   auto rollout = std::make_shared<Rollout>(r.object, rp, action.mean_duration_s(), fixed, seen_by);
   const bool welded = rp.handling == Handling::welded;
-  sim::Arm moving(planner.model(), rp.joints, welded ? object.name + "_centre" : "tip");
-  const Eigen::Vector3d site_from_centre = welded ? Eigen::Vector3d::Zero() : tip_from_centre;
+  // What the IK of each step aims at: the box's centre (held: where it hangs from the finger, whatever the
+  // finger's pitch), or, pushing, the fingertip behind it.
+  const bool pushed = rp.handling == Handling::pushed;
+  sim::Arm moving(planner.model(), rp.joints,
+                  welded ? object.name + "_centre" : pushed ? std::string("tip") : "hold_" + object.name);
+  const Eigen::Vector3d site_from_centre = pushed ? tip_from_centre : Eigen::Vector3d::Zero();
   std::vector<std::pair<std::string, double>> others;
   for (int j = 0; j < 5; ++j)
     if (std::find(rollout->joint_indices().begin(), rollout->joint_indices().end(), j) == rollout->joint_indices().end())

@@ -102,6 +102,11 @@ std::string TabletopScene::arm_xml() const {
     at = l.length_m;
   }
   xml += indent + "<site name=\"tip\" pos=\"0 0 0.078\" size=\"0.005\"/>\n";
+  // Where a movable box's centre hangs when the suction cup holds it by its top face (SimWorld::hold_at_fingertip):
+  // what inverse kinematics aims at to carry it, whatever the finger's pitch.
+  for (const Box& b : boxes)
+    if (b.movable && !b.carried)
+      xml += indent + fmt::format("<site name=\"hold_{}\" pos=\"0 0 {}\" size=\"0.002\"/>\n", b.name, 0.078 + b.half_z);
   if (calibration_marker)  // on a stalk beside the finger, 5 cm from its axis and 4.8 cm above the tip
     xml += indent + fmt::format("<geom name=\"calibration_stalk\" type=\"capsule\" fromto=\"0 0 0.03 0.05 0 0.03\" "
                                 "size=\"0.003\" rgba=\"0.3 0.3 0.3 1\" mass=\"0.001\" contype=\"0\" conaffinity=\"0\" "

@@ -31,12 +31,16 @@ struct ActionsParams {
   /// held by the suction cup.
   std::vector<std::string> executed = {"wax", "push", "lift", "place"};
   int evaluations = 200;              ///< Rollout budget of each search.
+  /// The searches' DTW band (DtwParams::window, a fraction of the sequence; 1: none, the thesis' Eq. 6.9). ris'
+  /// 0.1 keeps the search from trading timing for shape, which DTW forgives and the RMS does not (a lift whose
+  /// box rises late).
+  double dtw_window = 0.1;
   bool recognition = true;            ///< Also the leave-one-out recognition of the eight actions.
   void validate() const;
   template <class V>
   void fields(V& v) {
     v("seed", seed)("demonstrations", demonstrations)("world", world)("sensor", sensor, execution::kSensors)(
-        "executed", executed)("evaluations", evaluations)("recognition", recognition);
+        "executed", executed)("evaluations", evaluations)("dtw_window", dtw_window)("recognition", recognition);
   }
   nlohmann::json to_json() const { return config::to_json(*this); }
   static ActionsParams from_json(const nlohmann::json& j, const std::string& path = "actions") {
