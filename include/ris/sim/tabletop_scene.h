@@ -142,7 +142,7 @@ struct TabletopScene {
   double camera_fovy_deg = 45.0;    ///< Vertical field of view [deg].
   int image_width = 640, image_height = 480;
   bool arm = true;                  ///< Include the 5-DOF arm (base at (0, arm_base_y) on the table top).
-  double arm_base_y = -0.50;        ///< [m], outside the camera's view of the table.
+  double arm_base_y = -0.50;        ///< [m], outside an overhead camera's view of the table (a tilted one sees it).
   std::vector<Token> tokens;
   std::vector<Box> boxes;
   std::vector<Marker> markers;
