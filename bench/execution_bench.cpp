@@ -86,11 +86,14 @@ void dtw_joint_cells(benchmark::State& state, bool naive) {
 BENCHMARK_CAPTURE(dtw_joint_cells, optimized, false)->Name("BM_DtwJoint500/optimized");
 BENCHMARK_CAPTURE(dtw_joint_cells, naive, true)->Name("BM_DtwJoint500/naive");
 
-// The waxing experiment's action (10 s) and its IK-seeded genome, shared by the rollout benchmarks.
+// The waxing experiment's action (10 s) and its IK-seeded genome, shared by the rollout benchmarks. The box is
+// welded to the finger (the rollouts before issue 15), where contact dynamics can be switched off; the suction
+// cup's free box always has them (BM_RolloutGroundTruthWithContacts times about what a suction rollout costs).
 struct Waxing {
   ex::Generalization action = ex::generalize(ex::demonstrate("wax", 10, ex::DemoParams{}));  // as the experiment
   ex::ExecuteResult seeded = [this] {
     ex::ExecuteParams p;
+    p.rollout.handling = ex::Handling::welded;
     p.population = 20;
     p.max_evaluations = 2 * p.population + 1;  // the fewest execute_action takes: one generation past the first
     p.threads = 1;
@@ -106,6 +109,7 @@ void rollouts(benchmark::State& state, ex::Sensor sensor, bool contacts = false)
   const Waxing& w = waxing();
   ex::RolloutParams p;
   p.sensor = sensor;
+  p.handling = ex::Handling::welded;
   p.contacts = contacts;
   const ex::Rollout rollout(ex::demonstration_box(), p, w.action.mean_duration_s(), w.seeded.waypoints.front());
   for (auto _ : state) benchmark::DoNotOptimize(rollout.run(w.seeded.genome));
@@ -127,6 +131,7 @@ void BM_Evolve3000Rollouts(benchmark::State& state) {
     p.seed_with_ik = false;
     p.search_radius_rad = 0;
     p.max_evaluations = 3000;
+    p.rollout.handling = ex::Handling::welded;  // as measured before issue 15, without contact dynamics
     p.ga.stall_generations = 100000;  // spend the whole budget
     p.threads = 0;
     benchmark::DoNotOptimize(ex::execute_action(w.action, ex::demonstration_box(), p).discrepancy);

@@ -106,6 +106,9 @@ std::vector<FeatureTrajectory> demonstrate(const std::string& action, int count,
           if (!c.robot) continue;
           if (!last_seen ? seg.gaze == i : (!o || (*c.robot - *last_seen).norm() < (*o->robot - *last_seen).norm())) o = &c;
         }
+        // A person's hand moves the box a few millimetres between frames; farther is something else.
+        constexpr double kTrack_m = 0.05;
+        if (o && last_seen && (*o->robot - *last_seen).norm() > kTrack_m) o = nullptr;
         if (!o)
           throw InputError(fmt::format("demonstrations: the camera lost the box of '{}' at {:.2f} s", action, s * duration));
         seen = *o->robot;

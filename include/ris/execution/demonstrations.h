@@ -33,7 +33,7 @@ struct DemoParams {
   double size_m = 0.06;           ///< Circle radius, half the push length, lift height / 2 [m].
   Sensor sensor = Sensor::ground_truth;
   /// The world the camera watches in (sensor camera): the realistic one calibrates its camera first
-  /// (sim::calibrate_world), its imperfections drawn from `seed`.
+  /// (sim::calibrate_world), its imperfections drawn from derive_seed(seed, "imperfections").
   sim::WorldKind world = sim::WorldKind::ideal;
   bool color_feature = false;    ///< Add the box's red chromaticity r / (r + g + b) as a fourth feature.
   std::uint64_t seed = 1;
