@@ -104,6 +104,9 @@ void register_action_commands(CLI::App& app) {
   teach->callback([t, teach] {
     if (t->demonstrate.empty() && teach->count("--sensor"))
       throw InputError("ris action teach: --sensor applies to --demonstrate");
+    if (teach->count("--world") && (t->demonstrate.empty() || t->sensor != "camera"))
+      throw InputError("ris action teach: --world applies to demonstrations the camera watches (--demonstrate ACTION "
+                       "--sensor camera)");
     // How the repetitions were measured: the library keeps one way, so execution measures the same point.
     ex::LibraryFile file(t->library, t->features, t->demonstrate.empty() ? "" : t->sensor);
     const auto reps = repetitions(t->files, t->demonstrate, t->count, t->seed, t->sensor,
@@ -133,6 +136,9 @@ void register_action_commands(CLI::App& app) {
     const ex::ActionLibrary lib = ex::ActionLibrary::load(r->library);
     // Watch as the library was taught, unless told otherwise.
     const std::string sensor = lib.sensor_for(recognize->count("--sensor") ? std::optional(r->sensor) : std::nullopt, false);
+    if (recognize->count("--world") && (r->demonstrate.empty() || sensor != "camera"))
+      throw InputError("ris action recognize: --world applies to a demonstration the camera watches (--demonstrate "
+                       "ACTION, with a camera-taught library or --sensor camera)");
     const auto query = repetitions(r->files, r->demonstrate, 1, r->seed, sensor, lib.has_color(), r->world).front();
     ex::RecognizeParams p;
     p.dtw.mode = r->mode == "joint" ? ex::DtwMode::joint : ex::DtwMode::per_dimension;

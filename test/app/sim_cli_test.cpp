@@ -159,6 +159,9 @@ TEST_F(ActionCli, TeachesRecognizesAndExecutesActions) {
   const auto pj = nlohmann::json::parse(push.out);
   EXPECT_LT(pj["rms_m"][0].get<double>(), 0.03);
   EXPECT_TRUE(pj.contains("ik_seed_rms_m"));
+  const Result unwatched = ris("action teach wax --demonstrate wax --world realistic" + lib);
+  EXPECT_EQ(unwatched.code, 1) << unwatched.out;
+  EXPECT_THAT(unwatched.out, HasSubstr("--world applies to demonstrations the camera watches"));
   const Result glued = ris("action execute push --handling glued" + lib);
   EXPECT_EQ(glued.code, 2) << glued.out;  // CLI11 refuses the value
   EXPECT_THAT(glued.out, HasSubstr("glued"));
