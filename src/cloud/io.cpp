@@ -71,7 +71,10 @@ std::uint64_t check_pcd_header(const std::filesystem::path& path) {
     seen.insert(key);
     if (key == "POINTS" && !(words >> points)) throw bad("bad POINTS line \"" + printable(line, 40) + "\"");
     if (key == "FIELDS") {
-      for (std::string field; words >> field;) ++fields;
+      // A name twice: PCL's compressed reader then copies from a field it never laid out (a null read).
+      std::set<std::string> names;
+      for (std::string field; words >> field; ++fields)
+        if (!names.insert(field).second) throw bad("its header names the field '" + printable(field, 20) + "' twice");
     }
     // SIZE and COUNT: one positive whole number per field (PCL reads past a point for a field of COUNT 0).
     std::vector<std::uint64_t>* list = key == "SIZE" ? &sizes : key == "COUNT" ? &counts : nullptr;
