@@ -168,15 +168,14 @@ std::pair<int, int> image_canvas(const features::FeatureSchema& schema, const st
     throw InputError(context + ": the store's schema has no centroid_x and centroid_y, so the canvas size is unknown");
   // Drawings are measured in image conventions (v down, ranges of a width × height image): the store must have
   // been taught in them, not merely with the same names.
-  const std::vector<std::string>& names = image_names;
-  const features::FeatureSchema expected = image_feature_schema(width, height).select(names);
-  for (std::size_t i = 0; i < names.size(); ++i)
+  const features::FeatureSchema expected = image_feature_schema(width, height).select(image_names);
+  for (std::size_t i = 0; i < image_names.size(); ++i)
     if (!(expected[i].lo == image_schema[i].lo && expected[i].hi == image_schema[i].hi &&
           expected[i].periodic == image_schema[i].periodic && expected[i].unit == image_schema[i].unit))
       throw InputError(fmt::format(
           "{}: the store's feature '{}' ({}, range {}..{}) is not the image feature of a {}x{} image ({}, range {}..{}); "
           "it needs a store taught from images (ris teach --image, ris sim teach, or ris experiment drawing)",
-          context, names[i], image_schema[i].unit, image_schema[i].lo, image_schema[i].hi, width, height, expected[i].unit,
+          context, image_names[i], image_schema[i].unit, image_schema[i].lo, image_schema[i].hi, width, height, expected[i].unit,
           expected[i].lo, expected[i].hi));
   return {width, height};
 }

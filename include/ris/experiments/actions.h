@@ -59,7 +59,6 @@ struct ActionsResult {
   ActionsParams params;
   std::vector<ActionExecution> executions;
   RecognitionResult recognition;
-  double demo_calibration_error_m = 0.0;  ///< Unused in the ideal world.
   double seconds = 0.0;
   nlohmann::json to_json() const;
 };
