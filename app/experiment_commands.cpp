@@ -89,6 +89,7 @@ struct Spatial3dCmd {
   std::string out = "out/spatial3d";
   std::vector<std::string> predictors;
   std::string config_file;
+  std::string world = "ideal";
   bool json = false;
 };
 
@@ -101,11 +102,15 @@ void register_spatial3d(CLI::App& experiment) {
   c->add_option("--out", a->out, "Folder for report.md, the figures (PNG) and spatial3d.db")->capture_default_str();
   c->add_option("--predictors", a->predictors, "Predictors to run (default: all)")->delimiter(',');
   c->add_option("--config", a->config_file, "JSON predictor parameters; default: the spatial experiment's documented values");
+  c->add_option("--world", a->world, "ideal or realistic (the camera calibrated hand-eye first)")
+      ->check(CLI::IsMember({"ideal", "realistic"}))
+      ->capture_default_str();
   c->add_flag("--json", a->json, "Print a JSON summary");
   c->callback([a, c] {
     if (c->count("--seed") && !a->seeds.empty()) throw InputError("ris experiment spatial3d: give --seed or --seeds, not both");
     experiments::Spatial3dParams params;
     params.seed = a->seed;
+    params.world = a->world;
     params.config = read_predictor_config(a->config_file, params.config);
     if (!a->predictors.empty()) params.predictors = a->predictors;
     params.validate();
@@ -136,6 +141,7 @@ struct RobotDrawingCmd {
   std::uint64_t seed = 1;
   std::string out = "out/robot_drawing";
   std::string predictor = "contextual";
+  std::string world = "ideal";
   bool json = false;
 };
 
@@ -146,9 +152,13 @@ void register_robot_drawing(CLI::App& experiment) {
   c->add_option("--seed", a->seed, "Seed of the dataset and the imagination")->capture_default_str();
   c->add_option("--predictor", a->predictor, "Who imagines")->capture_default_str();
   c->add_option("--out", a->out, "Folder for report.md and the figures (PNG)")->capture_default_str();
+  c->add_option("--world", a->world, "ideal or realistic (the arm calibrated hand-eye first)")
+      ->check(CLI::IsMember({"ideal", "realistic"}))
+      ->capture_default_str();
   c->add_flag("--json", a->json, "Print a JSON summary");
   c->callback([a] {
     experiments::RobotDrawingParams params;
+    params.world = a->world;
     params.drawing.seed = a->seed;
     params.drawing.reconstruction.seed = a->seed;
     params.predictor = a->predictor;

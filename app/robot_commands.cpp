@@ -29,6 +29,7 @@ struct TokenTestCmd {
   std::string seeds;
   bool text = false, no_confirm = false, no_sweep = false, no_audio = false, json = false, quiet = false;
   int items = 23;
+  std::string world = "ideal";
   std::string out = "out/token_test";
   PredictArgs predict;
 };
@@ -40,6 +41,9 @@ void register_token_test(CLI::App& app) {
   c->add_option("--seed", a->seed, "Seed of the layout, the view, the training distances and the voices")->capture_default_str();
   c->add_option("--seeds", a->seeds, "Run several seeds (A-B or A,B,C): the report shows the first with the sweeps, and "
                                      "the scores of all");
+  c->add_option("--world", a->world, "ideal or realistic (the robot calibrates its camera in every view)")
+      ->check(CLI::IsMember({"ideal", "realistic"}))
+      ->capture_default_str();
   c->add_flag("--text", a->text, "Skip speech: commands go to the State Machine as text");
   c->add_flag("--no-confirm", a->no_confirm, "Act without repeating each command and waiting for yes");
   c->add_option("--items", a->items, "Ask items 1..N")->check(CLI::Range(1, 23))->capture_default_str();
@@ -55,6 +59,7 @@ void register_token_test(CLI::App& app) {
     if (c->count("--seed") && !a->seeds.empty()) throw InputError("ris token-test: give --seed or --seeds, not both");
     const std::vector<std::uint64_t> seeds = a->seeds.empty() ? std::vector<std::uint64_t>{a->seed} : parse_seeds(a->seeds);
     experiments::TokenTestParams params;
+    params.world = a->world;
     params.speech = !a->text;
     params.confirm = !a->no_confirm;
     params.items = a->items;

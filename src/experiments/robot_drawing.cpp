@@ -6,11 +6,14 @@
 #include <fmt/ranges.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <opencv2/imgproc.hpp>
 
 #include "ris/core/error.h"
+#include "ris/core/seed.h"
 #include "ris/core/text.h"
 #include "ris/experiments/report_files.h"
+#include "ris/sim/hand_eye.h"
 #include "ris/vision/image_features.h"
 #include "ris/vision/overlay.h"
 
@@ -21,6 +24,7 @@ void RobotDrawingParams::validate() const {
   inference::make_predictor(predictor, drawing.config);  // names an unknown predictor
   arm.validate();
   if (!(tolerance > 0.0)) throw InputError(fmt::format("robot drawing: tolerance = {} must be positive", tolerance));
+  (void)sim::parse_world_kind(world);
 }
 
 int RobotDrawingResult::within() const {
@@ -37,10 +41,21 @@ RobotDrawingResult run_robot_drawing(const RobotDrawingParams& params,
   r.params = params;
   const grounding::SemanticPointCloud cloud = drawing_cloud(make_drawing_dataset(params.drawing), params.drawing.image_size);
   const auto predictor = inference::make_predictor(params.predictor, params.drawing.config);
+  // Every query draws on an empty table of the same world: the same camera and encoders, calibrated once.
+  sim::TabletopScene table;
+  table.world = sim::parse_world_kind(params.world);
+  table.imperfections.seed = derive_seed(params.drawing.seed, "world");
+  std::optional<sim::CameraCalibration> calibration;
   for (const auto& words : drawing_thesis_queries()) {
     const DrawingQuery imagined = imagine_query(cloud, words, *predictor, params.drawing.image_size,
                                                 params.drawing.image_size, params.drawing.reconstruction);
-    sim::SimWorld world(sim::TabletopScene{});
+    sim::SimWorld world(table);
+    if (!calibration) {
+      if (table.world != sim::WorldKind::ideal && progress) progress("calibrating the camera (hand-eye)");
+      r.calibration_error_m = sim::calibrate_before_looking(world);
+      calibration = world.calibration();
+    }
+    world.set_calibration(*calibration);
     RobotDrawingQuery q;
     static_cast<robot::ArmDrawing&>(q) = robot::draw_mental_model(world, imagined.result, params.arm);
     q.within = (q.relative_error.array() <= params.tolerance).all();
@@ -67,19 +82,20 @@ nlohmann::json RobotDrawingResult::to_json() const {
     qs.push_back({{"words", q.words}, {"features", f}, {"within", q.within}, {"simulated_s", q.drawn.duration_s},
                   {"ink_polylines", q.drawn.ink.size()}});
   }
-  return {{"predictor", params.predictor}, {"seed", params.drawing.seed}, {"tolerance", params.tolerance},
+  return {{"predictor", params.predictor}, {"seed", params.drawing.seed}, {"world", params.world},
+          {"calibration_error_m", calibration_error_m}, {"tolerance", params.tolerance},
           {"queries", qs}, {"within", within()}, {"of", queries.size()}, {"seconds", seconds}};
 }
 
 std::vector<std::filesystem::path> write_robot_drawing_report(const RobotDrawingResult& r, const std::filesystem::path& dir) {
   ReportFolder folder(dir);
   std::string md = fmt::format(
-      "# The robot draws its mental models (thesis 7.2 in the simulated world), {} predictor, seed {}\n\n"
+      "# The robot draws its mental models (thesis 7.2 in the {} simulated world), {} predictor, seed {}\n\n"
       "Each query is imagined, then drawn on a {:.0f} × {:.0f} cm sheet of the table with the fingertip as a pen. The "
       "pen's trace is scanned and measured like the mental image. Relative differences, tolerance {:.0f} %.\n\n"
       "| query | aspect ratio (mental / drawn) | rectangularity | solidity | worst difference | within |\n"
       "|---|---|---|---|---|---|\n",
-      r.params.predictor, r.params.drawing.seed, 100 * r.params.arm.sheet.width_m, 100 * r.params.arm.sheet.height_m,
+      r.params.world, r.params.predictor, r.params.drawing.seed, 100 * r.params.arm.sheet.width_m, 100 * r.params.arm.sheet.height_m,
       100 * r.params.tolerance);
   for (const auto& q : r.queries)
     md += fmt::format("| {} | {:.3f} / {:.3f} | {:.3f} / {:.3f} | {:.3f} / {:.3f} | {:.1f} % | {} |\n", join_words(q.words),

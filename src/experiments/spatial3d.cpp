@@ -17,6 +17,7 @@
 #include "ris/core/text.h"
 #include "ris/experiments/report_files.h"
 #include "ris/experiments/spatial.h"
+#include "ris/sim/hand_eye.h"
 #include "ris/sim/offscreen_camera.h"
 #include "ris/vision/image_segmentation.h"
 #include "ris/vision/overlay.h"
@@ -67,6 +68,7 @@ void Spatial3dParams::validate() const {
   if (!(marker_radius_m > 0.005 && marker_radius_m < 0.05))
     throw InputError(fmt::format("spatial3d: marker_radius_m = {} must be in (0.005, 0.05)", marker_radius_m));
   if (predictors.empty()) throw InputError("spatial3d: no predictor to run");
+  (void)sim::parse_world_kind(world);
   for (const auto& p : predictors) inference::make_predictor(p, config);
   config.validate();
 }
@@ -128,7 +130,11 @@ Spatial3dResult run_spatial3d(const Spatial3dParams& params, const std::function
   r.params = params;
   sim::TabletopScene scene;
   scene.markers.push_back({"marker", "blue", 0.0, 0.0, params.box_hi.z() + 0.3, params.marker_radius_m});
+  scene.world = sim::parse_world_kind(params.world);
+  scene.imperfections.seed = derive_seed(params.seed, "world");
   sim::SimWorld world(scene);
+  if (scene.world != sim::WorldKind::ideal && progress) progress("calibrating the camera (hand-eye)");
+  r.calibration_error_m = sim::calibrate_before_looking(world);
   vision::ImageSegmenter segmenter(marker_segmentation());
   std::mt19937_64 rng(params.seed), coin(derive_seed(params.seed, "coin"));
   auto unit = [](std::mt19937_64& g) { return double(g() >> 11) * 0x1.0p-53; };
@@ -207,8 +213,8 @@ nlohmann::json Spatial3dResult::to_json() const {
     runs_j.push_back({{"predictor", run.predictor}, {"right", run.right()}, {"of", run.queries.size()},
                       {"test_rms_m", run.test_rms_m}, {"queries", qs}});
   }
-  return {{"seed", params.seed}, {"samples", params.samples}, {"taught", train.size()},
-          {"perception_rms_m", perception_rms_m}, {"runs", runs_j}, {"seconds", seconds}};
+  return {{"seed", params.seed}, {"world", params.world}, {"samples", params.samples}, {"taught", train.size()},
+          {"perception_rms_m", perception_rms_m}, {"calibration_error_m", calibration_error_m}, {"runs", runs_j}, {"seconds", seconds}};
 }
 
 Spatial3dSweep run_spatial3d_sweep(Spatial3dParams params, const std::vector<std::uint64_t>& seeds,
@@ -261,12 +267,15 @@ std::vector<std::filesystem::path> write_spatial3d_report(const Spatial3dResult&
   ReportFolder folder(dir);
   const Spatial3dParams& p = r.params;
   std::string md = fmt::format(
-      "# Spatial language in 3D (thesis 7.3.2), simulated world, seed {}\n\n"
-      "{} marker positions shown ({} taught), perceived by B − G and depth: RMS error {:.1f} mm against the "
+      "# Spatial language in 3D (thesis 7.3.2), the {} simulated world, seed {}\n\n"
+      "{}{} marker positions shown ({} taught), perceived by B − G and depth: RMS error {:.1f} mm against the "
       "marker's centre. Box x {:.2f}..{:.2f}, y {:.2f}..{:.2f}, z {:.2f}..{:.2f} m, thirds per axis. Each query is "
       "predicted, the arm points there, and the query is right when the pointed position lies in the region its "
       "words name.\n\n",
-      p.seed, p.samples, r.train.size(), 1000 * r.perception_rms_m, p.box_lo.x(), p.box_hi.x(), p.box_lo.y(),
+      p.world, p.seed,
+      p.world == "ideal" ? std::string() : fmt::format("The camera calibrated hand-eye first (position error after it "
+                                                       "{:.2f} mm). ", 1000 * r.calibration_error_m),
+      p.samples, r.train.size(), 1000 * r.perception_rms_m, p.box_lo.x(), p.box_hi.x(), p.box_lo.y(),
       p.box_hi.y(), p.box_lo.z(), p.box_hi.z());
   if (sweep) md += fmt::format("## Over {} seeds\n\n{}\n", sweep->seeds.size(), sweep->to_markdown());
   md += fmt::format("## This seed\n\n| predictor | right | RMS to the {} test samples' own descriptions |\n|---|---|---|\n",

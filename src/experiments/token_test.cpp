@@ -20,6 +20,7 @@
 #include "ris/dialogue/voice.h"
 #include "ris/experiments/plot.h"
 #include "ris/experiments/report_files.h"
+#include "ris/sim/hand_eye.h"
 #include "ris/sim/offscreen_camera.h"
 #include "ris/speech/grammar.h"
 
@@ -202,7 +203,8 @@ struct SweepPoint {
 std::vector<TokenTestRun> sweep(const std::vector<SweepPoint>& configs, const grounding::SemanticPointCloud& knowledge,
                                  const grounding::SemanticPointCloud& thesis_knowledge, const TokenTestParams& params,
                                  unsigned threads, const std::vector<TokenTestItem>& items,
-                                 const std::vector<std::string>& heard, const sim::TabletopScene& scene) {
+                                 const std::vector<std::string>& heard, const sim::TabletopScene& scene,
+                                 const sim::CameraCalibration& calibration) {
   std::vector<TokenTestRun> runs(configs.size());
   std::atomic<std::size_t> next{0};
   std::exception_ptr failure;
@@ -210,6 +212,7 @@ std::vector<TokenTestRun> sweep(const std::vector<SweepPoint>& configs, const gr
   auto work = [&] {
     try {
       sim::SimWorld full(scene), large(without_small_tokens(scene));
+      full.set_calibration(calibration), large.set_calibration(calibration);
       std::optional<robot::SimRobot> ours, thesis;  // on each feature set
       robot::SimRobotParams thesis_params = params.robot;
       thesis_params.features = thesis_params.recognition_features = robot::thesis_token_features();
@@ -278,6 +281,7 @@ sim::TabletopScene without_small_tokens(sim::TabletopScene scene) {
 }
 
 void TokenTestParams::validate() const {
+  (void)sim::parse_world_kind(world);
   if (items < 1 || items > int(token_test_items().size()))
     throw InputError(fmt::format("token test: items = {} must be in 1..{}", items, token_test_items().size()));
   inference::make_predictor(predictor, config);  // names an unknown predictor
@@ -339,12 +343,14 @@ void train(const TokenTestParams& params, Person& person, robot::SimRobot& teach
     sim::Token t = tokens[k];
     if (never_shown(t)) continue;
     sim::TabletopScene view = sim::randomize_view(sim::TabletopScene{}, derive_seed(derive_seed(params.seed, "training view"), k));
+    view.world = r.scene.world;
     view.camera_height = distance(rng);
     t.x = offset(rng);
     t.y = offset(rng);
     view.tokens = {t};
     shown.reset();
     shown.emplace(view);
+    r.calibration_error_m = std::max(r.calibration_error_m, sim::calibrate_before_looking(*shown));
     teacher.set_world(*shown);
     TokenTestTraining tr;
     tr.token = t.name;
@@ -384,8 +390,8 @@ std::vector<std::string> ask(const std::vector<TokenTestItem>& items, Person& pe
 // features of the same teachings, and Tables 7.5 / 7.6: Θ_min × ω_max for the enhanced predictor (those five
 // features) and prior_scale × prior_weight for ris'.
 void compare(const TokenTestParams& params, const grounding::SemanticPointCloud& trained,
-             const std::vector<TokenTestItem>& items, const std::vector<std::string>& heard, TokenTestResult& r,
-             const Say& say) {
+             const std::vector<TokenTestItem>& items, const std::vector<std::string>& heard,
+             const sim::CameraCalibration& full_calibration, TokenTestResult& r, const Say& say) {
   const grounding::SemanticPointCloud thesis_knowledge = robot::project(trained, robot::thesis_token_features());
   r.enhanced_sweep = {"Θ_min", "ω_max", params.theta_mins, params.omega_maxs, {}};
   r.ours_sweep = {"prior_scale", "prior_weight", params.prior_scales, params.prior_weights, {}};
@@ -418,7 +424,8 @@ void compare(const TokenTestParams& params, const grounding::SemanticPointCloud&
   if (thesis_cell == cells) configs.push_back({"enhanced", params.config, true});
   const unsigned threads = params.threads ? unsigned(params.threads) : std::max(1u, std::thread::hardware_concurrency());
   say(fmt::format("the same commands as heard: the thesis' predictor and {} sweep cells on {} threads", cells, threads));
-  const std::vector<TokenTestRun> runs = sweep(configs, trained, thesis_knowledge, params, threads, items, heard, r.scene);
+  const std::vector<TokenTestRun> runs = sweep(configs, trained, thesis_knowledge, params, threads, items, heard, r.scene,
+                                                   full_calibration);
   r.thesis = runs[thesis_cell];
   r.thesis.predictor = fmt::format("enhanced (Θ_min {:g}, ω_max {:g}; the thesis' 5 features)",
                                    params.config.enhanced.theta_min, params.config.enhanced.omega_max);
@@ -446,10 +453,12 @@ void photograph(const TokenTestParams& params, sim::SimWorld& full, TokenTestRes
 }
 
 // The tokens put away, the robot imagines the one it was never shown and draws it.
-void imagine(Person& person, robot::SimRobot& robot, TokenTestResult& r, const Say& say) {
+void imagine(Person& person, robot::SimRobot& robot, const sim::CameraCalibration& calibration, TokenTestResult& r,
+             const Say& say) {
   sim::TabletopScene empty = r.scene;
   empty.tokens.clear();
   sim::SimWorld table(empty);
+  table.set_calibration(calibration);
   robot.set_world(table);
   const auto [turn, as_heard] = person.command("imagine a small black circle");
   r.imagine_reply = turn.reply;
@@ -470,6 +479,7 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
   TokenTestResult r;
   r.params = params;
   r.scene = sim::token_test_layout(params.seed);
+  r.scene.world = sim::parse_world_kind(params.world);
   if (!params.audio_dir.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(params.audio_dir, ec);
@@ -482,6 +492,9 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
 
   auto predictor = inference::make_predictor(params.predictor, params.config);
   sim::SimWorld full(r.scene), large(without_small_tokens(r.scene));
+  if (r.scene.world != sim::WorldKind::ideal) say("calibrating the camera (hand-eye)");
+  r.calibration_error_m = sim::calibrate_before_looking(full);
+  large.set_calibration(full.calibration());  // the same camera
   robot::SimRobot teacher(full, store, *predictor, params.robot);  // learns during the training
   Forward acting{&teacher};
   dialogue::StateMachine machine(acting, {.confirm = params.confirm});
@@ -506,9 +519,9 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
   const std::vector<TokenTestItem> items(token_test_items().begin(), token_test_items().begin() + params.items);
   r.ours.predictor = predictor->name();
   const std::vector<std::string> heard = ask(items, person, robot, full, large, r, say);
-  compare(params, trained, items, heard, r, say);
+  compare(params, trained, items, heard, full.calibration(), r, say);
   photograph(params, full, r);
-  if (params.imagine) imagine(person, robot, r, say);
+  if (params.imagine) imagine(person, robot, full.calibration(), r, say);
   r.seconds = since(start);
   return r;
 }
@@ -535,6 +548,8 @@ nlohmann::json TokenTestResult::to_json() const {
     shown.push_back({{"token", t.token}, {"said", t.said}, {"heard", t.heard}, {"taught", t.taught},
                      {"distance_m", t.distance_m}});
   nlohmann::json j = {{"seed", params.seed},
+                      {"world", params.world},
+                      {"calibration_error_m", calibration_error_m},
                       {"training", shown},
                       {"speech", params.speech},
                       {"items", ours.answers.size()},
@@ -663,7 +678,10 @@ std::vector<std::filesystem::path> write_token_test_report(const TokenTestResult
     if (!panels.empty()) out.image("imagined.png", hstack(panels));
   }
 
-  std::string md = fmt::format("# The Token Test (thesis 7.5), seed {}\n\n", r.params.seed);
+  std::string md = fmt::format("# The Token Test (thesis 7.5), seed {}, the {} world\n\n", r.params.seed, r.params.world);
+  if (r.params.world != "ideal")
+    md += fmt::format("The robot calibrated its camera (hand-eye) in every view; worst camera position error after "
+                      "calibration: {:.2f} mm.\n\n", 1000 * r.calibration_error_m);
   md += fmt::format("**ris ({}): {:g}/{:g}**; the thesis' {}: {:g}/{:g}. {} utterances{}; {:.1f} s.\n\n",
                     r.ours.predictor, r.ours.score(), of, r.thesis.predictor, r.thesis.score(), of, r.utterances,
                     r.params.speech ? " by espeak-ng → WAV → PocketSphinx → State Machine" : " as text", r.seconds);

@@ -50,13 +50,6 @@ sim::TabletopScene layout(const TouchLayoutsParams& p, const char* kind, int k) 
   return scene;
 }
 
-// Calibrates a realistic world at start, as its robot would; returns the camera's position error after it.
-double calibrate(sim::SimWorld& world) {
-  if (world.scene().world == sim::WorldKind::ideal) return 0.0;
-  const sim::HandEyeResult r = sim::calibrate_hand_eye(world.scene());
-  world.set_calibration(r.calibration);
-  return r.translation_error_m;
-}
 }  // namespace
 
 TouchLayoutsResult run_touch_layouts(const TouchLayoutsParams& params, const std::filesystem::path& dir,
@@ -77,7 +70,7 @@ TouchLayoutsResult run_touch_layouts(const TouchLayoutsParams& params, const std
   std::set<std::string> taught_kinds;
   for (int k = 0; k < params.teach_layouts; ++k) {
     sim::SimWorld world(layout(params, "teach", k));
-    r.calibration_error_m = std::max(r.calibration_error_m, calibrate(world));
+    r.calibration_error_m = std::max(r.calibration_error_m, sim::calibrate_before_looking(world));
     const robot::SceneTeaching t = robot::teach_scene(world, db, {fmt::format("touch layouts: teaching layout {}", k), "", ""});
     r.taught += int(t.taught());
     for (const auto& o : t.objects)
@@ -89,7 +82,7 @@ TouchLayoutsResult run_touch_layouts(const TouchLayoutsParams& params, const std
   auto predictor = inference::make_predictor(params.predictor);
   for (int k = 0; k < params.ask_layouts; ++k) {
     sim::SimWorld world(layout(params, "ask", k));
-    r.calibration_error_m = std::max(r.calibration_error_m, calibrate(world));
+    r.calibration_error_m = std::max(r.calibration_error_m, sim::calibrate_before_looking(world));
     // As `ris sim touch` does: the robot grounds on the store's features and recognizes on the thesis' five.
     robot::SimRobotParams rp = params.robot;
     const robot::SimRobotParams for_store = robot::robot_for_store(store.cloud().schema());

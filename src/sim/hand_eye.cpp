@@ -333,4 +333,11 @@ std::string calibrate_world(SimWorld& world, const WorldSetup& setup) {
                      r.views.size(), r.rms_px, r.nominal_rms_px, r.seconds);
 }
 
+double calibrate_before_looking(SimWorld& world, const HandEyeParams& params) {
+  if (world.scene().world == WorldKind::ideal) return 0.0;
+  const HandEyeResult r = calibrate_hand_eye(world.scene(), params);
+  world.set_calibration(r.calibration);
+  return r.translation_error_m;
+}
+
 }  // namespace ris::sim

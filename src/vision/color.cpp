@@ -137,7 +137,7 @@ void ColorAccumulator::accumulate(const std::uint8_t* p, std::size_t pixels) {
   // This call's sums in registers. The floating-point sums of S and of the linear hue continue the running ones
   // in the order the pixels come, exactly as adding them one at a time; the integer sums are exact in any order;
   // the circular ones are summed per call, then added.
-  std::uint64_t sr = 0, sg = 0, sb = 0, sv = 0, qr = 0, qg = 0, qb = 0, qv = 0;
+  std::uint64_t sr = 0, sg = 0, sb = 0, sv = 0, qr = 0, qg = 0, qb = 0, qv = 0, sc = 0;
   double ss = sum_s_, qs = sum_sq_s_, sh = sum_h_, qh = sum_sq_h_;
   double hc = 0.0, hs = 0.0;
   const double ref_s = ref_s_, ref_h = ref_h_, ref_c = ref_cos_, ref_sn = ref_sin_;
@@ -149,6 +149,7 @@ void ColorAccumulator::accumulate(const std::uint8_t* p, std::size_t pixels) {
     sg += std::uint64_t(g);
     sb += std::uint64_t(b);
     sv += std::uint64_t(v);
+    sc += std::uint64_t(delta);
     qr += std::uint64_t(r * r);
     qg += std::uint64_t(g * g);
     qb += std::uint64_t(b * b);
@@ -180,6 +181,7 @@ void ColorAccumulator::accumulate(const std::uint8_t* p, std::size_t pixels) {
   sum_sq_[1] += qg;
   sum_sq_[2] += qb;
   sum_sq_[3] += qv;
+  sum_chroma_ += sc;
   sum_s_ = ss;
   sum_sq_s_ = qs;
   sum_h_ = sh;
@@ -216,6 +218,9 @@ ColorFeatures ColorAccumulator::finish() const {
     put(kSlot[c], double(ref), double(sum - total * ref), double(sum_sq - 2 * ref * sum + total * ref * ref));
   }
   put(4, ref_s_, sum_s_, sum_sq_s_);
+  if (double(sum_chroma_) < grey_chroma_ * n) {  // a grey object: hue undefined, 0 (f[6], f[7] stay 0)
+    return f;
+  }
   if (hue_mode_ == HueStatistics::linear) {
     put(3, ref_h_, sum_h_, sum_sq_h_);
     return f;

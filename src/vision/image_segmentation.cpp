@@ -43,6 +43,7 @@ void SegmentationParams::validate() const {
   };
   level("rgb.lo", rgb.lo);
   level("rgb.hi", rgb.hi);
+  level("grey_chroma", grey_chroma);
   if (rgb.lo > rgb.hi) throw InputError(fmt::format("segmentation: rgb.lo = {} exceeds rgb.hi = {}", rgb.lo, rgb.hi));
   if (rgb.plus == rgb.minus)
     throw InputError("segmentation: rgb.plus and rgb.minus are the same layer (" + kChannels.name(rgb.plus) +
@@ -283,7 +284,7 @@ void ImageSegmenter::segment(const Frame& frame, ImageSegmentation& out) {
   // contours_ is not cleared: findContours resizes it and each contour in it, so their buffers are reused.
   cv::findContours(mask_, contours_, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
   region_.create(bgr.size(), CV_8UC1);
-  ColorAccumulator color(params_.hue_statistics);
+  ColorAccumulator color(params_.hue_statistics, params_.grey_chroma);
   const bool edges = params_.method == SegmentationMethod::canny;
   // The objects of the previous frame are overwritten in place (their contour and feature buffers reused), and
   // the ones left over erased at the end.

@@ -23,11 +23,14 @@ struct RobotDrawingParams {
   std::string predictor = "contextual";     ///< Who imagines.
   robot::ArmDrawingParams arm;              ///< The sheet, the pen and the capture.
   double tolerance = 0.10;                  ///< Relative shape-feature difference allowed.
+  /// "ideal" or "realistic" (sim/imperfections.h): in the realistic world (drawn from drawing.seed) the robot
+  /// calibrates hand-eye first, its encoders are offset, and the camera that scans the sheet is noisy.
+  std::string world = "ideal";
   void validate() const;
 
   template <class V>
   void fields(V& v) {
-    v("drawing", drawing)("predictor", predictor)("arm", arm)("tolerance", tolerance);
+    v("drawing", drawing)("predictor", predictor)("arm", arm)("tolerance", tolerance)("world", world);
   }
   nlohmann::json to_json() const { return config::to_json(*this); }
   static RobotDrawingParams from_json(const nlohmann::json& j, const std::string& path = "robot_drawing") {
@@ -45,6 +48,7 @@ struct RobotDrawingQuery : robot::ArmDrawing {
 struct RobotDrawingResult {
   RobotDrawingParams params;
   std::vector<RobotDrawingQuery> queries;  ///< The four thesis queries.
+  double calibration_error_m = 0.0;        ///< Camera position error after calibration (realistic world) [m].
   double seconds = 0.0;
   int within() const;
   nlohmann::json to_json() const;

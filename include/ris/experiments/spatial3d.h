@@ -30,6 +30,9 @@ namespace ris::experiments {
 
 struct Spatial3dParams {
   std::uint64_t seed = 1;
+  /// "ideal" or "realistic" (sim/imperfections.h): the realistic world's camera (drawn from the seed) is
+  /// calibrated hand-eye before the marker is shown, and sees it through the RGB-D sensor's noise.
+  std::string world = "ideal";
   int samples = 300;            ///< Marker positions shown [count].
   double train_fraction = 0.7;  ///< Share taught; the rest are test samples (the RSS-like error of each run).
   /// The box of space the marker moves in, world frame [m] (z above the floor); the thirds of each axis are
@@ -44,7 +47,7 @@ struct Spatial3dParams {
 
   template <class V>
   void fields(V& v) {
-    v("seed", seed)("samples", samples)("train_fraction", train_fraction)("box_lo", box_lo)("box_hi", box_hi)(
+    v("seed", seed)("world", world)("samples", samples)("train_fraction", train_fraction)("box_lo", box_lo)("box_hi", box_hi)(
         "marker_radius_m", marker_radius_m)("predictors", predictors)("config", config)("point", point);
   }
   nlohmann::json to_json() const { return config::to_json(*this); }
@@ -82,6 +85,7 @@ struct Spatial3dResult {
   std::vector<Spatial3dSample> train, test;
   grounding::SemanticPointCloud cloud;   ///< What was taught.
   double perception_rms_m = 0.0;         ///< RMS of perceived − true marker centre over all samples [m].
+  double calibration_error_m = 0.0;      ///< Camera position error after calibration (realistic world) [m].
   std::vector<Spatial3dRun> runs;        ///< Per predictor, params.predictors order.
   double seconds = 0.0;
   nlohmann::json to_json() const;

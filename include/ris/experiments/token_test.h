@@ -44,6 +44,9 @@ sim::TabletopScene without_small_tokens(sim::TabletopScene scene);
 
 struct TokenTestParams {
   std::uint64_t seed = 1;
+  /// "ideal" or "realistic" (sim/imperfections.h): in the realistic world the robot calibrates its camera
+  /// (hand-eye, sim/hand_eye.h) in every view, the training's and the test's, before it looks.
+  std::string world = "ideal";
   bool speech = true;        ///< espeak-ng → WAV → PocketSphinx; off: the commands go in as text.
   bool confirm = true;       ///< The State Machine repeats each command and waits for "yes".
   int items = 23;            ///< Items 1..items are asked.
@@ -75,7 +78,7 @@ struct TokenTestParams {
 
   template <class V>
   void fields(V& v) {
-    v("seed", seed)("speech", speech)("confirm", confirm)("items", items)("predictor", predictor)("config", config)(
+    v("seed", seed)("world", world)("speech", speech)("confirm", confirm)("items", items)("predictor", predictor)("config", config)(
         "robot", robot)("theta_mins", theta_mins)("omega_maxs", omega_maxs)("prior_scales", prior_scales)(
         "prior_weights", prior_weights)("threads", threads)("show_distance_min_m", show_distance_min_m)(
         "show_distance_max_m", show_distance_max_m)("voices", voices)("audio_dir", audio_dir)("imagine", imagine);
@@ -139,6 +142,9 @@ struct TokenTestResult {
   int repeats = 0;                      ///< Commands said again (repeated back wrong, or not understood).
   double audio_seconds = 0.0, decode_seconds = 0.0;
   cv::Mat scene_view, side_view;        ///< The camera's view of the full layout; the side camera's.
+  /// The worst camera position error after calibration over the views (against the simulator's truth) [m];
+  /// 0 in the ideal world.
+  double calibration_error_m = 0.0;
   double seconds = 0.0;
   nlohmann::json to_json() const;
 };

@@ -115,4 +115,9 @@ TabletopScene setup_scene(const std::string& spec, const WorldSetup& setup);
 /// none). Returns a line saying which ("" for the ideal world without a saved one).
 std::string calibrate_world(SimWorld& world, const WorldSetup& setup);
 
+/// Calibrates `world`'s camera the way its robot would before it looks: in the realistic world a hand-eye
+/// calibration of the world's scene (about 3 s) that `world` then takes; the ideal world needs none. Returns the
+/// camera's position error after it against the simulator's truth [m] (0 in the ideal world), for reports.
+double calibrate_before_looking(SimWorld& world, const HandEyeParams& params = {});
+
 }  // namespace ris::sim

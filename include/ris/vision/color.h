@@ -67,8 +67,13 @@ std::vector<features::FeatureDef> color_feature_defs();
 /// deviation.
 class ColorAccumulator {
  public:
-  explicit ColorAccumulator(HueStatistics hue = HueStatistics::circular) : hue_mode_(hue) {}
-  void reset() { *this = ColorAccumulator(hue_mode_); }
+  /// `grey_chroma` [0, 255]: an object whose mean chroma (max − min of R, G, B, the hexcone's C) is below it is
+  /// grey, and its hue mean and deviation are 0, as for a grey pixel. A camera's white balance tints white and
+  /// black objects by a few DN in a direction that changes from frame to frame, which gives them a hue that is
+  /// noise; 0 keeps the hue of any object (exact colours, the thesis' definition).
+  explicit ColorAccumulator(HueStatistics hue = HueStatistics::circular, double grey_chroma = 0.0)
+      : hue_mode_(hue), grey_chroma_(grey_chroma) {}
+  void reset() { *this = ColorAccumulator(hue_mode_, grey_chroma_); }
   void add(std::uint8_t r, std::uint8_t g, std::uint8_t b) {
     const std::uint8_t bgr[3] = {b, g, r};
     add_bgr(bgr, 1);
@@ -86,7 +91,9 @@ class ColorAccumulator {
   void set_reference(int r, int g, int b);
 
   HueStatistics hue_mode_;
+  double grey_chroma_ = 0.0;
   std::size_t n_ = 0;
+  std::uint64_t sum_chroma_ = 0;  // of max − min, exactly
   // R, G, B, V: exact integer sums of the values and of their squares.
   std::array<std::uint64_t, 4> sum_{}, sum_sq_{};
   // The first colour: the reference of the sums taken in floating point, so a flat colour gives exactly zero

@@ -147,6 +147,11 @@ struct SegmentationParams {
   double min_area_px = 50.0;     ///< Objects with fewer pixels are dropped [px].
   std::size_t max_objects = 0;   ///< Keep at most this many, the largest first; 0 keeps all.
   HueStatistics hue_statistics = HueStatistics::circular;
+  /// Objects whose mean chroma (max − min of R, G, B) is below this are grey, hue 0 (ColorAccumulator) [DN,
+  /// 0..255]. 24 (9 % of full scale) is above what a camera's white balance tints white and black by (a few DN,
+  /// up to about 20 for white) and far below a coloured token's (about 200); 0 keeps every object's hue (the
+  /// thesis' definition).
+  double grey_chroma = 24.0;
 
   /// Throws InputError naming the first bad field and its value.
   void validate() const;
@@ -154,7 +159,7 @@ struct SegmentationParams {
   void fields(V& v) {
     v("method", method, kSegmentationMethods)("rgb", rgb)("hsv", hsv)("canny", canny)("depth", depth)(
         "morphology", morphology, kMorphologies)("kernel_percent", kernel_percent)("min_area_px", min_area_px)(
-        "max_objects", max_objects)("hue_statistics", hue_statistics, kHueStatistics);
+        "max_objects", max_objects)("hue_statistics", hue_statistics, kHueStatistics)("grey_chroma", grey_chroma);
   }
   nlohmann::json to_json() const { return config::to_json(*this); }
   /// Reads the fields present, keeps the defaults of the others; throws InputError on an unknown or bad field.
