@@ -89,7 +89,7 @@ struct Spatial3dCmd {
   std::string out = "out/spatial3d";
   std::vector<std::string> predictors;
   std::string config_file;
-  std::string world = "ideal";
+  std::string world = "realistic";
   bool json = false;
 };
 
@@ -141,7 +141,7 @@ struct RobotDrawingCmd {
   std::uint64_t seed = 1;
   std::string out = "out/robot_drawing";
   std::string predictor = "contextual";
-  std::string world = "ideal";
+  std::string world = "realistic";
   bool json = false;
 };
 

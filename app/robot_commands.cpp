@@ -29,7 +29,7 @@ struct TokenTestCmd {
   std::string seeds;
   bool text = false, no_confirm = false, no_sweep = false, no_audio = false, json = false, quiet = false;
   int items = 23;
-  std::string world = "ideal";
+  std::string world = "realistic";
   std::string out = "out/token_test";
   PredictArgs predict;
 };

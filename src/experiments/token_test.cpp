@@ -343,7 +343,7 @@ void train(const TokenTestParams& params, Person& person, robot::SimRobot& teach
     sim::Token t = tokens[k];
     if (never_shown(t)) continue;
     sim::TabletopScene view = sim::randomize_view(sim::TabletopScene{}, derive_seed(derive_seed(params.seed, "training view"), k));
-    view.world = r.scene.world;
+    sim::put_in_world(view, r.scene.world);
     view.camera_height = distance(rng);
     t.x = offset(rng);
     t.y = offset(rng);
@@ -479,7 +479,7 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
   TokenTestResult r;
   r.params = params;
   r.scene = sim::token_test_layout(params.seed);
-  r.scene.world = sim::parse_world_kind(params.world);
+  sim::put_in_world(r.scene, sim::parse_world_kind(params.world));
   if (!params.audio_dir.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(params.audio_dir, ec);

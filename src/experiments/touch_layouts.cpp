@@ -46,7 +46,7 @@ namespace {
 sim::TabletopScene layout(const TouchLayoutsParams& p, const char* kind, int k) {
   const std::uint64_t s = derive_seed(derive_seed(p.seed, kind), std::uint64_t(k));
   sim::TabletopScene scene = sim::random_token_layout(s, p.tokens, sim::randomize_view(sim::TabletopScene{}, s));
-  scene.world = sim::parse_world_kind(p.world);
+  sim::put_in_world(scene, sim::parse_world_kind(p.world));
   return scene;
 }
 

@@ -315,7 +315,7 @@ void WorldSetup::validate() const {
 TabletopScene setup_scene(const std::string& spec, const WorldSetup& setup) {
   setup.validate();
   TabletopScene scene = scene_from_spec(spec);
-  if (!setup.world.empty()) scene.world = parse_world_kind(setup.world);
+  if (!setup.world.empty()) put_in_world(scene, parse_world_kind(setup.world));
   return scene;
 }
 

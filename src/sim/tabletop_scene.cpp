@@ -446,10 +446,24 @@ TabletopScene scene_from_spec(const std::string& spec) {
         throw InputError(fmt::format("scene '{}': expected {} or {}:SEED with a non-negative integer seed", spec, kind, kind));
       seed = *number;
     }
-    if (kind == "token-test") return token_test_layout(seed);
-    return random_token_layout(seed, 6, randomize_view(TabletopScene{}, seed));
+    TabletopScene scene = kind == "token-test" ? token_test_layout(seed)
+                                               : random_token_layout(seed, 6, randomize_view(TabletopScene{}, seed));
+    put_in_world(scene, WorldKind::realistic);
+    return scene;
   }
-  return TabletopScene::from_json(config::read_json_file(spec));
+  const nlohmann::json j = config::read_json_file(spec);
+  TabletopScene scene = TabletopScene::from_json(j);
+  if (j.is_object() && !j.contains("world")) {
+    const bool free = scene.free_tokens;
+    put_in_world(scene, WorldKind::realistic);
+    if (j.contains("free_tokens")) scene.free_tokens = free;
+  }
+  return scene;
+}
+
+void put_in_world(TabletopScene& scene, WorldKind world) {
+  scene.world = world;
+  scene.free_tokens = world == WorldKind::realistic;
 }
 
 }  // namespace ris::sim

@@ -18,7 +18,9 @@ class RobotCli : public ris::test::Cli {
 };
 
 TEST_F(RobotCli, TokenTestAsTextWritesItsReportAndStore) {
-  const Result r = ris("token-test --text --items 3 --no-sweep --out " + path("tt"));
+  // The plumbing, in the ideal world (the realistic world's figure is TokenTest.ByVoice...; the shell's first
+  // frame there can take the never-taught small black circle for the small black square).
+  const Result r = ris("token-test --world ideal --text --items 3 --no-sweep --out " + path("tt"));
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_THAT(r.out, HasSubstr("seed 1: contextual 3/3"));
   EXPECT_THAT(r.out, HasSubstr("item  3 'touch a yellow token'"));
@@ -27,7 +29,7 @@ TEST_F(RobotCli, TokenTestAsTextWritesItsReportAndStore) {
   // What it was taught stays in the store: the shell answers from it.
   std::ofstream(path("cmds.txt")) << "touch the small black circle\n# a comment\nput the red circle on the green square\n"
                                      "touch the blue circle\nthis is a gold disc\n";
-  const Result s = ris("shell --db " + path("tt/knowledge.db") + " --file " + path("cmds.txt") + " --out " + path("img") +
+  const Result s = ris("shell --world ideal --db " + path("tt/knowledge.db") + " --file " + path("cmds.txt") + " --out " + path("img") +
                        " --record " + path("frames") + " --fps 5");
   ASSERT_EQ(s.code, 0) << s.out;
   EXPECT_THAT(s.out, HasSubstr("the session's motions: "));

@@ -19,8 +19,9 @@ class SimCli : public ris::test::Cli {
 };
 
 TEST_F(SimCli, RendersColorDepthCloudAndTheSceneItSaw) {
-  const Result r = ris("sim render random:2 -o " + path("f.png") + " --depth " + path("d.png") + " --cloud " +
-                       path("c.pcd") + " --overlay " + path("o.png") + " --save-scene " + path("s.json"));
+  // The ideal world, whose depth is exact (the realistic one is the default: below).
+  const Result r = ris("sim render random:2 --world ideal -o " + path("f.png") + " --depth " + path("d.png") +
+                       " --cloud " + path("c.pcd") + " --overlay " + path("o.png") + " --save-scene " + path("s.json"));
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_THAT(r.out, HasSubstr("6 objects seen"));
   const cv::Mat color = cv::imread(path("f.png"), cv::IMREAD_UNCHANGED), depth = cv::imread(path("d.png"), cv::IMREAD_UNCHANGED);
@@ -30,11 +31,18 @@ TEST_F(SimCli, RendersColorDepthCloudAndTheSceneItSaw) {
   EXPECT_NEAR(depth.at<std::uint16_t>(10, 10), 1000 * scene["camera_height"].get<double>(), 1)
       << "the table, camera_height below the camera, in mm";
   EXPECT_NE(scene["camera_height"].get<double>(), 0.8) << "random:SEED draws the camera height";
+  EXPECT_EQ(scene["world"], "ideal");
+  // By default the realistic world: the robot calibrates first (saying so on stderr) and sees the same six.
+  const Result real = ris("sim render random:2 -o " + path("r.png") + " --save-scene " + path("r.json"));
+  ASSERT_EQ(real.code, 0) << real.out;
+  EXPECT_THAT(real.out, HasSubstr("calibrated from"));
+  EXPECT_THAT(real.out, HasSubstr("6 objects seen"));
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(path("r.json")))["world"], "realistic");
   EXPECT_GT(std::filesystem::file_size(path("c.pcd")), 100000u);
   // The saved scene renders the same objects, and --json reports them with the simulator's names.
   const Result j = ris("sim render " + path("s.json") + " -o " + path("g.png") + " --json");
   ASSERT_EQ(j.code, 0) << j.out;
-  const auto seen = nlohmann::json::parse(j.out);
+  const auto seen = nlohmann::json::parse(j.out.substr(j.out.find('{')));
   ASSERT_EQ(seen["objects"].size(), 6u);
   EXPECT_THAT(seen["objects"][0]["name"].get<std::string>(), HasSubstr("_"));
   const Result side = ris("sim render " + path("s.json") + " --camera side -o " + path("side.png"));
@@ -53,7 +61,7 @@ TEST_F(SimCli, TeachesTheTokensThenTouchesTheOneTheWordsDescribe) {
   ASSERT_EQ(ris("sim render random:5 -o " + path("f.png") + " --save-scene " + path("s.json")).code, 0);
   const Result taught = ris("sim teach " + path("s.json") + db() + " --json");
   ASSERT_EQ(taught.code, 0) << taught.out;
-  const auto t = nlohmann::json::parse(taught.out)["taught"];
+  const auto t = nlohmann::json::parse(taught.out.substr(taught.out.find('{')))["taught"];
   ASSERT_EQ(t.size(), 6u);
   // Touch each taught token by its words: the arm must touch that very token.
   for (const auto& item : {t[0], t[3]}) {
@@ -61,7 +69,7 @@ TEST_F(SimCli, TeachesTheTokensThenTouchesTheOneTheWordsDescribe) {
     for (const auto& w : item["words"]) words += " " + w.get<std::string>();
     const Result r = ris("sim touch " + path("s.json") + words + db() + " --json");
     ASSERT_EQ(r.code, 0) << r.out;
-    const auto j = nlohmann::json::parse(r.out);
+    const auto j = nlohmann::json::parse(r.out.substr(r.out.find('{')));
     EXPECT_EQ(j["status"], "done");
     EXPECT_EQ(j["touched"], item["name"]) << words;
   }
@@ -79,7 +87,8 @@ TEST_F(SimCli, DrawsWhatItImagines) {
   ASSERT_EQ(ris("experiment drawing --no-grid --comparison-seeds 0 --predictors contextual --out " + path("drawing")).code, 0);
   const Result r = ris("sim draw random:1 top blue --db " + path("drawing/drawing.db") + " -o " + path("blue.png") + " --json");
   ASSERT_EQ(r.code, 0) << r.out;
-  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_THAT(r.out, HasSubstr("calibrated from")) << "the realistic world, by default";
+  const auto j = nlohmann::json::parse(r.out.substr(r.out.find('{')));
   for (const char* f : {"aspect_ratio", "rectangularity", "solidity"})
     EXPECT_LT(j["features"][f]["relative_error"].get<double>(), 0.10) << f;
   for (const char* f : {"blue.png", "blue_mental.png", "blue_camera.png"}) EXPECT_TRUE(std::filesystem::exists(path(f))) << f;

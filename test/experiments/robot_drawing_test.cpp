@@ -62,6 +62,7 @@ TEST(RobotDrawingParams, JsonRoundTripsAndNamesBadFields) {
   p.arm.pen_width_m = 0.003;
   p.arm.sheet.width_m = 0.15;
   p.tolerance = 0.2;
+  p.world = "ideal";
   const RobotDrawingParams q = RobotDrawingParams::from_json(p.to_json());
   EXPECT_EQ(q.to_json(), p.to_json());
   EXPECT_EQ(q.drawing.samples, 60);
@@ -69,6 +70,8 @@ TEST(RobotDrawingParams, JsonRoundTripsAndNamesBadFields) {
   EXPECT_EQ(q.predictor, "basic");
   EXPECT_EQ(q.arm.sheet.width_m, 0.15);
   EXPECT_EQ(q.tolerance, 0.2);
+  EXPECT_EQ(q.world, "ideal");
+  RIS_EXPECT_THROW_MSG(RobotDrawingParams::from_json({{"world", "perfect"}}).validate(), InputError, "perfect");
   RIS_EXPECT_THROW_MSG(RobotDrawingParams::from_json({{"tolerance", "loose"}}), InputError,
                        "robot_drawing.tolerance: expected a number, got 'loose'");
   RIS_EXPECT_THROW_MSG(RobotDrawingParams::from_json({{"arm", {{"pen", 1}}}}), InputError, "robot_drawing.arm.pen",

@@ -64,6 +64,7 @@ TEST(Spatial3dParams, JsonRoundTripsAndNamesBadFields) {
   Spatial3dParams p;
   p.seed = 3;
   p.samples = 60;
+  p.world = "ideal";
   p.train_fraction = 0.8;
   p.box_lo = Eigen::Vector3d(-0.2, -0.1, 0.5);
   p.box_hi = Eigen::Vector3d(0.2, 0.1, 0.7);
@@ -81,6 +82,8 @@ TEST(Spatial3dParams, JsonRoundTripsAndNamesBadFields) {
   // The thesis predictors' values are the default a file starts from.
   EXPECT_EQ(Spatial3dParams::from_json(nlohmann::json::object()).config.enhanced.omega_max,
             spatial_thesis_config().enhanced.omega_max);
+  EXPECT_EQ(q.world, "ideal");
+  RIS_EXPECT_THROW_MSG(Spatial3dParams::from_json({{"world", "perfect"}}).validate(), InputError, "perfect");
   RIS_EXPECT_THROW_MSG(Spatial3dParams::from_json({{"box_lo", {0.0, 0.0}}}), InputError,
                        "spatial3d.box_lo: expected an array of 3 numbers, got [0.0,0.0]");
   RIS_EXPECT_THROW_MSG(Spatial3dParams::from_json({{"marker", 0.02}}), InputError, "spatial3d.marker",

@@ -36,7 +36,8 @@ TEST_F(TokenTest, TheItemsHaveTheirPartsAndTheSmallTokensGoInPartsTwoAndFour) {
   RIS_EXPECT_THROW_MSG(p.validate(), InputError, "show distances");
 }
 
-// The figure CI keeps: every item, spoken and confirmed, at the default parameters (no seed below 22 of 23).
+// The figure CI keeps: every item, spoken and confirmed, at the default parameters, in the realistic world the
+// robot calibrates in (no seed below 22 of 23).
 TEST_F(TokenTest, ByVoiceTheRobotPassesTheTestAndImaginesTheTokenItNeverSaw) {
   const TempDir dir;
   TokenTestParams p;
@@ -97,6 +98,7 @@ TEST_F(TokenTest, ByVoiceTheRobotPassesTheTestAndImaginesTheTokenItNeverSaw) {
 TEST_F(TokenTest, AMisheardCommandIsRefusedAndSaidAgain) {
   const TempDir dir;
   TokenTestParams p;
+  p.world = "ideal";  // the mechanics; the realistic world is the figure test's
   p.items = 7;
   p.imagine = false;
   p.skip_sweeps();
@@ -122,6 +124,7 @@ TEST_F(TokenTest, AMisheardCommandIsRefusedAndSaidAgain) {
 TEST_F(TokenTest, SeveralSeedsKeepTheFirstWholeAndTheScoresOfAll) {
   const TempDir dir;
   TokenTestParams p;
+  p.world = "ideal";  // the mechanics; the realistic world is the figure test's
   p.speech = false, p.confirm = false, p.items = 2, p.imagine = false;
   p.skip_sweeps();
   TokenTestResult first;
@@ -140,6 +143,7 @@ TEST_F(TokenTest, SeveralSeedsKeepTheFirstWholeAndTheScoresOfAll) {
 TEST_F(TokenTest, TheSweepsFillTheirTables) {
   const TempDir dir;
   TokenTestParams p;
+  p.world = "ideal";  // the mechanics; the realistic world is the figure test's
   p.speech = false;
   p.confirm = false;
   p.items = 4;
@@ -200,6 +204,11 @@ TEST(TokenTestParams, JsonRoundTripsAndNamesBadFields) {
   RIS_EXPECT_THROW_MSG(TokenTestParams::from_json({{"item", 3}}), InputError, "token_test.item",
                        "unknown field 'item'");
   RIS_EXPECT_THROW_MSG(TokenTestParams::from_json({{"items", 99}}), InputError, "items = 99");
+  TokenTestParams ideal;
+  ideal.world = "ideal";
+  EXPECT_EQ(TokenTestParams::from_json(ideal.to_json()).world, "ideal");
+  EXPECT_EQ(TokenTestParams{}.world, "realistic");
+  RIS_EXPECT_THROW_MSG(TokenTestParams::from_json({{"world", "perfect"}}).validate(), InputError, "perfect");
 }
 
 }  // namespace

@@ -233,11 +233,18 @@ TEST(TabletopScene, TheTokenTestLayoutHasTheTwentyTokensWithinReachShuffledBySee
 }
 
 TEST(TabletopScene, ASceneSpecNamesALayoutWithItsSeedOrAFile) {
-  EXPECT_EQ(scene_from_spec("token-test:3").to_json(), token_test_layout(3).to_json());
-  EXPECT_EQ(scene_from_spec("token-test").to_json(), token_test_layout(1).to_json());
+  // The named layouts are in the realistic world, their tokens free bodies.
+  const auto realistic = [](TabletopScene s) {
+    put_in_world(s, WorldKind::realistic);
+    return s.to_json();
+  };
+  EXPECT_EQ(scene_from_spec("token-test:3").to_json(), realistic(token_test_layout(3)));
+  EXPECT_EQ(scene_from_spec("token-test").to_json(), realistic(token_test_layout(1)));
   const TabletopScene r = scene_from_spec("random:4");
   EXPECT_EQ(r.tokens.size(), 6u);
-  EXPECT_EQ(r.to_json(), random_token_layout(4, 6, randomize_view(TabletopScene{}, 4)).to_json());
+  EXPECT_EQ(r.world, WorldKind::realistic);
+  EXPECT_TRUE(r.free_tokens);
+  EXPECT_EQ(r.to_json(), realistic(random_token_layout(4, 6, randomize_view(TabletopScene{}, 4))));
   RIS_EXPECT_THROW_MSG(scene_from_spec("random:x"), InputError, "scene 'random:x': expected random or random:SEED");
   RIS_EXPECT_THROW_MSG(scene_from_spec("token-test:"), InputError, "token-test:SEED");
   RIS_EXPECT_THROW_MSG(scene_from_spec("token-test:-1"), InputError, "non-negative integer seed");
@@ -245,6 +252,20 @@ TEST(TabletopScene, ASceneSpecNamesALayoutWithItsSeedOrAFile) {
   const std::string file = (dir / "scene.json").string();
   test::write_bytes(file, r.to_json().dump());
   EXPECT_EQ(scene_from_spec(file).to_json(), r.to_json());
+  // A file that says its world keeps it; one that does not is realistic, with free tokens unless it says.
+  TabletopScene ideal = r;
+  put_in_world(ideal, WorldKind::ideal);
+  EXPECT_FALSE(ideal.free_tokens);
+  test::write_bytes(file, ideal.to_json().dump());
+  EXPECT_EQ(scene_from_spec(file).to_json(), ideal.to_json());
+  nlohmann::json unsaid = ideal.to_json();
+  unsaid.erase("world");
+  test::write_bytes(file, unsaid.dump());
+  EXPECT_EQ(scene_from_spec(file).world, WorldKind::realistic);
+  EXPECT_FALSE(scene_from_spec(file).free_tokens) << "the file says free_tokens: false";
+  unsaid.erase("free_tokens");
+  test::write_bytes(file, unsaid.dump());
+  EXPECT_TRUE(scene_from_spec(file).free_tokens);
   RIS_EXPECT_THROW_MSG(scene_from_spec((dir / "none.json").string()), InputError, "none.json");
 }
 

@@ -204,5 +204,40 @@ TEST(Color, OneHueGivesItsExactHueAndZeroHueDeviation) {
   }
 }
 
+TEST(Color, AnObjectBelowTheGreyChromaHasHueZeroAndAColouredOneKeepsItsHue) {
+  // A white tinted blue by a white balance (max − min 10) and a dark black tinted green (max − min 4): their hue
+  // is the tint's, noise; with grey_chroma 24 they are grey.
+  const std::vector<std::array<std::uint8_t, 3>> white = {{250, 244, 240}, {252, 246, 243}, {249, 243, 239}};  // BGR
+  const std::vector<std::array<std::uint8_t, 3>> black = {{22, 26, 23}, {21, 25, 22}};
+  const std::vector<std::array<std::uint8_t, 3>> yellow = {{20, 230, 235}, {25, 228, 240}};
+  for (const HueStatistics mode : {HueStatistics::circular, HueStatistics::linear}) {
+    auto stats = [&](const std::vector<std::array<std::uint8_t, 3>>& px, double grey) {
+      ColorAccumulator a(mode, grey);
+      for (int k = 0; k < 50; ++k)
+        for (const auto& p : px) a.add_bgr(p.data(), 1);
+      return a.finish();
+    };
+    EXPECT_GT(stats(white, 0.0)[6], 200.0);  // blue-ish
+    EXPECT_GT(stats(black, 0.0)[6], 100.0);  // green-ish
+    for (const auto* px : {&white, &black}) {
+      const ColorFeatures f = stats(*px, 24.0);
+      EXPECT_EQ(f[6], 0.0);
+      EXPECT_EQ(f[7], 0.0);
+      EXPECT_EQ(f[8], stats(*px, 0.0)[8]);  // saturation and value are the same either way
+      EXPECT_EQ(f[10], stats(*px, 0.0)[10]);
+    }
+    EXPECT_EQ(stats(yellow, 24.0)[6], stats(yellow, 0.0)[6]);
+    EXPECT_GT(stats(yellow, 24.0)[6], 50.0);
+    // The white's mean chroma is 29 / 3: a grey chroma just below keeps its hue, just above makes it grey.
+    EXPECT_GT(stats(white, 9.6)[6], 200.0);
+    EXPECT_EQ(stats(white, 9.7)[6], 0.0);
+  }
+  ColorAccumulator a(HueStatistics::circular, 24.0);
+  a.add(240, 244, 250);
+  a.reset();  // keeps its grey chroma
+  a.add(240, 244, 250);
+  EXPECT_EQ(a.finish()[6], 0.0);
+}
+
 }  // namespace
 }  // namespace ris::vision

@@ -637,6 +637,9 @@ TEST(SegmentationParams, EveryPartRoundTripsThroughTheOneReader) {
                        "unknown field 'sigma'");
   RIS_EXPECT_THROW_MSG(SegmentationParams::from_json({{"morphology", "dilate"}}), InputError,
                        "segmentation.morphology", "closing, opening or none", "'dilate'");
+  SegmentationParams grey;
+  grey.grey_chroma = 300;
+  RIS_EXPECT_THROW_MSG(grey.validate(), InputError, "grey_chroma = 300", "[0, 255]");
 }
 
 TEST(ImageSegmentation, SceneObjectsAreTheCandidatesWithWhatRecognitionNeeds) {

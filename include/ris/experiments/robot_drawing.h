@@ -25,7 +25,7 @@ struct RobotDrawingParams {
   double tolerance = 0.10;                  ///< Relative shape-feature difference allowed.
   /// "ideal" or "realistic" (sim/imperfections.h): in the realistic world (drawn from drawing.seed) the robot
   /// calibrates hand-eye first, its encoders are offset, and the camera that scans the sheet is noisy.
-  std::string world = "ideal";
+  std::string world = "realistic";
   void validate() const;
 
   template <class V>

@@ -32,7 +32,7 @@ struct Spatial3dParams {
   std::uint64_t seed = 1;
   /// "ideal" or "realistic" (sim/imperfections.h): the realistic world's camera (drawn from the seed) is
   /// calibrated hand-eye before the marker is shown, and sees it through the RGB-D sensor's noise.
-  std::string world = "ideal";
+  std::string world = "realistic";
   int samples = 300;            ///< Marker positions shown [count].
   double train_fraction = 0.7;  ///< Share taught; the rest are test samples (the RSS-like error of each run).
   /// The box of space the marker moves in, world frame [m] (z above the floor); the thirds of each axis are

@@ -46,7 +46,7 @@ struct TokenTestParams {
   std::uint64_t seed = 1;
   /// "ideal" or "realistic" (sim/imperfections.h): in the realistic world the robot calibrates its camera
   /// (hand-eye, sim/hand_eye.h) in every view, the training's and the test's, before it looks.
-  std::string world = "ideal";
+  std::string world = "realistic";
   bool speech = true;        ///< espeak-ng → WAV → PocketSphinx; off: the commands go in as text.
   bool confirm = true;       ///< The State Machine repeats each command and waits for "yes".
   int items = 23;            ///< Items 1..items are asked.

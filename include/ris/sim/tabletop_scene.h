@@ -251,9 +251,15 @@ TabletopScene random_token_layout(std::uint64_t seed, int count = 6, TabletopSce
 /// circles and small squares), shuffled and jittered by `seed`, the view randomized by it too.
 TabletopScene token_test_layout(std::uint64_t seed);
 
+/// Puts `scene` in `world`: the realistic world has its sensor's noise and calibration errors and tokens that
+/// are free bodies (free_tokens); the ideal one has neither, its tokens fixed to the table.
+void put_in_world(TabletopScene& scene, WorldKind world);
+
 /// The scene a command names: "random[:SEED]" (random_token_layout of 6 tokens, the view randomized by the
 /// seed), "token-test[:SEED]" (token_test_layout) or a JSON file (TabletopScene::to_json). SEED defaults to 1.
-/// Throws InputError naming a bad seed, an unreadable file or a bad scene.
+/// The named layouts are in the realistic world (put_in_world), and so is a JSON scene that does not say
+/// "world" (with free tokens unless it says "free_tokens"). Throws InputError naming a bad seed, an unreadable
+/// file or a bad scene.
 TabletopScene scene_from_spec(const std::string& spec);
 
 }  // namespace ris::sim
