@@ -242,6 +242,7 @@ struct ActionsCmd {
   std::vector<std::string> executed = {"wax", "push", "lift", "place"};
   int evaluations = 200, demonstrations = 10;
   double window = 0.1;
+  std::string dtw = "joint";
   bool no_recognition = false, json = false;
 };
 
@@ -260,6 +261,9 @@ void register_actions(CLI::App& experiment) {
   c->add_option("--demonstrations", a->demonstrations, "Repetitions shown of each action")->capture_default_str();
   c->add_option("--window", a->window, "The searches' DTW band, a fraction of the sequence (1: none, the thesis)")
       ->capture_default_str();
+  c->add_option("--dtw", a->dtw, "The searches' DTW: joint (one path for x, y, z; ris) or per-dimension (the thesis' Eq. 6.9)")
+      ->check(CLI::IsMember({"joint", "per-dimension"}))
+      ->capture_default_str();
   c->add_flag("--no-recognition", a->no_recognition, "Skip the leave-one-out recognition");
   c->add_option("--out", a->out, "Folder for report.md, the figures and actions.json")->capture_default_str();
   c->add_flag("--json", a->json, "Print the result as JSON");
@@ -272,6 +276,7 @@ void register_actions(CLI::App& experiment) {
     p.evaluations = a->evaluations;
     p.demonstrations = a->demonstrations;
     p.dtw_window = a->window;
+    p.dtw_mode = execution::kDtwModes.parse(a->dtw, "--dtw");
     p.recognition = !a->no_recognition;
     const auto r = experiments::run_actions(p, [&](const std::string& line) { std::cerr << "actions: " << line << "\n"; });
     const auto files = experiments::write_actions_report(r, a->out);

@@ -23,7 +23,7 @@ void ActionsParams::validate() const {
   for (const auto& a : executed)
     if (a == "paint" || std::find(known.begin(), known.end(), a) == known.end())
       throw InputError(fmt::format("actions: '{}' cannot be executed; the arm executes {} but paint", a, fmt::join(known, ", ")));
-  ex::DtwParams{ex::DtwMode::per_dimension, dtw_window}.validate();
+  ex::DtwParams{dtw_mode, dtw_window}.validate();
   if (evaluations < 41 || evaluations > 100000)
     throw InputError(fmt::format("actions: evaluations = {} must be in 41..100000 (CMA-ES' population of 20, twice, and one)",
                                  evaluations));
@@ -86,9 +86,10 @@ ActionsResult run_actions(const ActionsParams& params, const std::function<void(
     p.rollout.sensor = params.sensor;
     p.rollout.handling = e.handling;
     p.rollout.world = world;
-    p.rollout.world_seed = derive_seed(params.seed, "world " + a);
+    p.rollout.world_seed = derive_seed(demo.seed, "imperfections");  // the camera that watched the person
     p.max_evaluations = params.evaluations;
     p.dtw.window = params.dtw_window;
+    p.dtw.mode = params.dtw_mode;
     p.seed = derive_seed(params.seed, "search " + a);
     p.threads = 1;
     auto last = std::chrono::steady_clock::now();
@@ -154,9 +155,9 @@ std::vector<std::filesystem::path> write_actions_report(const ActionsResult& r, 
   ReportFolder folder(dir);
   std::string md = "# Actions by their effects, executed by the arm\n\n";
   md += fmt::format("World: {}; sensor: {}; seed {}; {} demonstrations per action; {} rollouts per search (CMA-ES from "
-                    "the inverse-kinematics start), DTW band {}. {:.0f} s.\n\n",
+                    "the inverse-kinematics start), DTW {}, band {}. {:.0f} s.\n\n",
                     r.params.world, ex::to_string(r.params.sensor), r.params.seed, r.params.demonstrations,
-                    r.params.evaluations, r.params.dtw_window, r.seconds);
+                    r.params.evaluations, ex::kDtwModes.name(r.params.dtw_mode), r.params.dtw_window, r.seconds);
   md += "Time-normalized RMS of the executed effect against the generalized one, per axis, as the robot measured it.\n\n";
   md += "| action | handling | RMS x | RMS y | RMS z | IK start x | IK start y | IK start z | search / IK start (worst axis) | "
         "rollouts | calibration error |\n|---|---|---|---|---|---|---|---|---|---|---|\n";

@@ -89,6 +89,7 @@ vision::SegmentationParams tabletop_segmentation(WorldKind world) {
     p.depth.smoothing_px = 3;
     p.depth.inlier_m = 0.004;
     p.depth.min_height_m = 0.0025;
+    p.depth.colour_outline_px = 4;
   }
   return p;
 }

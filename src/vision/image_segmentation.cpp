@@ -70,6 +70,8 @@ void SegmentationParams::validate() const {
   if (depth.stride_px < 1) throw InputError(fmt::format("segmentation: depth.stride_px = {} must be at least 1", depth.stride_px));
   if (depth.smoothing_px < 0 || depth.smoothing_px > 50)
     throw InputError(fmt::format("segmentation: depth.smoothing_px = {} must be in 0..50", depth.smoothing_px));
+  if (depth.colour_outline_px < 0 || depth.colour_outline_px > 20)
+    throw InputError(fmt::format("segmentation: depth.colour_outline_px = {} must be in 0..20", depth.colour_outline_px));
   if (!std::isfinite(kernel_percent) || kernel_percent < 0.0 || kernel_percent > 50.0)
     throw InputError(fmt::format("segmentation: kernel_percent = {} must be in [0, 50] percent of the image", kernel_percent));
   if (!std::isfinite(min_area_px) || min_area_px < 0.0)
@@ -247,15 +249,85 @@ void ImageSegmenter::make_mask(const Frame& frame) {
       break;
     }
   }
-  if (params_.morphology == Morphology::none) return;
+  if (params_.morphology != Morphology::none) close_or_open(bgr.size());
+  if (params_.method == SegmentationMethod::depth && params_.depth.colour_outline_px > 0) outline_by_colour(bgr);
+}
+
+void ImageSegmenter::close_or_open(cv::Size size) {
   // The structuring element is a percentage of the image's width and height (thesis 4.1.1).
-  if (kernel_for_ != bgr.size() || kernel_.empty()) {
-    kernel_ = cv::getStructuringElement(cv::MORPH_RECT, detail::kernel_size(params_, bgr.size()));
-    kernel_for_ = bgr.size();
+  if (kernel_for_ != size || kernel_.empty()) {
+    kernel_ = cv::getStructuringElement(cv::MORPH_RECT, detail::kernel_size(params_, size));
+    kernel_for_ = size;
   }
   if (kernel_.rows == 1 && kernel_.cols == 1) return;  // a 1-pixel element changes nothing
   cv::morphologyEx(mask_, work_, params_.morphology == Morphology::closing ? cv::MORPH_CLOSE : cv::MORPH_OPEN, kernel_);
   std::swap(mask_, work_);
+}
+
+void ImageSegmenter::outline_by_colour(const cv::Mat& bgr) {
+  const int r = params_.depth.colour_outline_px;
+  const int n = cv::connectedComponentsWithStats(mask_, labels_, stats_, centroids_, 8, CV_32S);
+  const cv::Rect image(0, 0, bgr.cols, bgr.rows);
+  const cv::Mat square3 = cv::getStructuringElement(cv::MORPH_RECT, {3, 3});
+  const cv::Mat within = cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * r + 1, 2 * r + 1});
+  const cv::Mat beyond = cv::getStructuringElement(cv::MORPH_ELLIPSE, {4 * r + 1, 4 * r + 1});
+  for (int l = 1; l < n; ++l) {
+    if (stats_.at<int>(l, cv::CC_STAT_AREA) < params_.min_area_px) continue;
+    const cv::Rect box(stats_.at<int>(l, cv::CC_STAT_LEFT), stats_.at<int>(l, cv::CC_STAT_TOP),
+                       stats_.at<int>(l, cv::CC_STAT_WIDTH), stats_.at<int>(l, cv::CC_STAT_HEIGHT));
+    const cv::Rect roi = (box + cv::Size(4 * r + 2, 4 * r + 2) - cv::Point(2 * r + 1, 2 * r + 1)) & image;
+    const cv::Mat labels = labels_(roi), colours = bgr(roi);
+    cv::compare(labels, l, object_, cv::CMP_EQ);
+    cv::dilate(object_, near_, within);  // where the outline may move
+    cv::dilate(object_, far_, beyond);
+    // The object's colour (its pixels at least one in, away from the blurred edge) and the plane's around it
+    // (between r and 2r out, no object's).
+    cv::erode(object_, grown_, square3);
+    const cv::Scalar inside = cv::mean(colours, cv::countNonZero(grown_) > 0 ? grown_ : object_);
+    cv::compare(labels, 0, allowed_, cv::CMP_EQ);
+    cv::bitwise_and(far_, allowed_, far_);
+    cv::bitwise_and(far_, ~near_, far_);
+    if (cv::countNonZero(far_) == 0) continue;
+    const cv::Scalar around = cv::mean(colours, far_);
+    // Pixels near the outline, of no other object and not touching one, nearer the object's colour than the
+    // plane's.
+    cv::compare(labels, 0, grown_, cv::CMP_NE);
+    cv::bitwise_and(grown_, ~object_, grown_);  // the other objects
+    cv::dilate(grown_, grown_, square3);
+    cv::bitwise_and(near_, ~grown_, near_);
+    for (int y = 0; y < roi.height; ++y) {
+      const std::uint8_t* c = colours.ptr<std::uint8_t>(y);
+      const std::int32_t* lab = labels.ptr<std::int32_t>(y);
+      const std::uint8_t* nr = near_.ptr<std::uint8_t>(y);
+      std::uint8_t* a = allowed_.ptr<std::uint8_t>(y);
+      for (int x = 0; x < roi.width; ++x, c += 3) {
+        double d_in = 0.0, d_out = 0.0;
+        for (int k = 0; k < 3; ++k) {
+          d_in += (c[k] - inside[k]) * (c[k] - inside[k]);
+          d_out += (c[k] - around[k]) * (c[k] - around[k]);
+        }
+        a[x] = nr[x] && (lab[x] == l || lab[x] == 0) && d_in < d_out ? 255 : 0;
+      }
+    }
+    // Grown from the object's depth pixels of its colour through pixels of its colour; pixels of the depth
+    // outline of the plane's colour (flying pixels, the smoothing's spill) are left out unless reached.
+    cv::bitwise_and(object_, allowed_, grown_);
+    for (int it = 0; it < 2 * r + 1; ++it) {
+      cv::dilate(grown_, object_, square3);
+      cv::bitwise_and(object_, allowed_, grown_);
+    }
+    // The object's pixels become the grown ones; the plane's pixels it grew into join it (another object's
+    // growth into them stays).
+    cv::Mat m = mask_(roi);
+    for (int y = 0; y < roi.height; ++y) {
+      const std::int32_t* lab = labels.ptr<std::int32_t>(y);
+      const std::uint8_t* g = grown_.ptr<std::uint8_t>(y);
+      std::uint8_t* out = m.ptr<std::uint8_t>(y);
+      for (int x = 0; x < roi.width; ++x)
+        if (lab[x] == l) out[x] = g[x];
+        else if (lab[x] == 0 && g[x]) out[x] = 255;
+    }
+  }
 }
 
 void ImageSegmenter::segment(const Frame& frame, ImageSegmentation& out) {

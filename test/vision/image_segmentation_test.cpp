@@ -730,5 +730,41 @@ TEST(DepthSegmentation, FindsWhatStandsOnATiltedPlaneWhateverItsColor) {
   EXPECT_EQ(SegmentationParams::from_json(p.to_json()).to_json(), p.to_json());
 }
 
+// Depth finds, colour outlines: thin dark tokens whose depth reads only in their middle (as a smoothed,
+// dropout-prone sensor's does) get their whole colour outline, and two tokens side by side stay two.
+TEST(DepthSegmentation, TheColourOutlineRestoresWhatTheDepthEroded) {
+  const int w = 320, h = 240;
+  const PinholeIntrinsics k = PinholeIntrinsics::from_fovy(w, h, 50.0);
+  Frame frame;
+  frame.bgr = cv::Mat(h, w, CV_8UC3, cv::Scalar(150, 160, 170));  // a beige table
+  frame.depth = cv::Mat(h, w, CV_32FC1, cv::Scalar(0.8f));
+  frame.intrinsics = k;
+  // Three black squares of 30 × 30 px; the depth sees each 4 mm up only 4 px inside its edge. The second and
+  // third are 3 px apart.
+  const std::vector<cv::Rect> tokens = {{60, 60, 30, 30}, {160, 100, 30, 30}, {193, 100, 30, 30}};
+  for (const auto& t : tokens) {
+    frame.bgr(t).setTo(cv::Scalar(22, 24, 21));
+    frame.depth(cv::Rect(t.x + 4, t.y + 4, t.width - 8, t.height - 8)).setTo(cv::Scalar(0.796f));
+  }
+  frame.depth.at<float>(50, 200) = 0.0f;  // a pixel without a reading, on the table
+  SegmentationParams p;
+  p.method = SegmentationMethod::depth;
+  p.min_area_px = 20;
+  p.morphology = Morphology::none;
+  const ImageSegmentation eroded = ImageSegmenter(p).segment(frame);
+  ASSERT_EQ(eroded.objects.size(), 3u);
+  EXPECT_LT(eroded.objects[0].features[kArea], 600.0) << "the depth outline alone: about 22 × 22 px";
+  p.depth.colour_outline_px = 5;
+  const ImageSegmentation outlined = ImageSegmenter(p).segment(frame);
+  ASSERT_EQ(outlined.objects.size(), 3u) << "the tokens 3 px apart stay apart";
+  for (const auto& o : outlined.objects) {
+    EXPECT_NEAR(o.features[kArea], 30.0 * 30.0, 70.0);
+    EXPECT_GT(o.features[kRectangularity], 0.95);
+  }
+  // Too wide a band is an error that names the field.
+  p.depth.colour_outline_px = 21;
+  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "colour_outline_px = 21");
+}
+
 }  // namespace
 }  // namespace ris::vision

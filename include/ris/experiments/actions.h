@@ -35,12 +35,15 @@ struct ActionsParams {
   /// 0.1 keeps the search from trading timing for shape, which DTW forgives and the RMS does not (a lift whose
   /// box rises late).
   double dtw_window = 0.1;
+  /// The searches' DTW: ris' joint (one warping path for x, y and z, so no axis can lag the others unseen) or
+  /// the thesis' per-dimension sum (Eq. 6.9).
+  execution::DtwMode dtw_mode = execution::DtwMode::joint;
   bool recognition = true;            ///< Also the leave-one-out recognition of the eight actions.
   void validate() const;
   template <class V>
   void fields(V& v) {
     v("seed", seed)("demonstrations", demonstrations)("world", world)("sensor", sensor, execution::kSensors)(
-        "executed", executed)("evaluations", evaluations)("dtw_window", dtw_window)("recognition", recognition);
+        "executed", executed)("evaluations", evaluations)("dtw_window", dtw_window)("dtw_mode", dtw_mode, execution::kDtwModes)("recognition", recognition);
   }
   nlohmann::json to_json() const { return config::to_json(*this); }
   static ActionsParams from_json(const nlohmann::json& j, const std::string& path = "actions") {

@@ -114,11 +114,17 @@ struct DepthPlaneParams {
   /// one). A structured-light sensor's depth is noisy per pixel and quantized; the mean averages both down
   /// (0 = the readings as they are) [px].
   int smoothing_px = 0;
+  /// Depth finds the objects, colour outlines them: within this many pixels of each object's depth outline,
+  /// a pixel belongs to the object when its colour is nearer the object's mean colour than the mean colour of
+  /// the plane around it, and it joins through such pixels (0 = the depth outline as it is) [px]. Smoothed
+  /// depth blurs a thin object's edge inward, and a sensor that reads little on dark surfaces erodes a dark
+  /// object further; the colour edge is sharp.
+  int colour_outline_px = 0;
 
   template <class V>
   void fields(V& v) {
     v("min_height_m", min_height_m)("max_height_m", max_height_m)("inlier_m", inlier_m)("iterations", iterations)(
-        "stride_px", stride_px)("seed", seed)("smoothing_px", smoothing_px);
+        "stride_px", stride_px)("seed", seed)("smoothing_px", smoothing_px)("colour_outline_px", colour_outline_px);
   }
   nlohmann::json to_json() const { return config::to_json(*this); }
   static DepthPlaneParams from_json(const nlohmann::json& j, const std::string& path = "depth") {
@@ -250,9 +256,12 @@ class ImageSegmenter {
  private:
   void make_mask(const Frame& frame);
   void make_depth_mask(const Frame& frame);
+  void close_or_open(cv::Size size);
+  void outline_by_colour(const cv::Mat& bgr);
   SegmentationParams params_;
   cv::Mat mask_, work_, hsv_, gray_, region_, kernel_;
   cv::Mat depth_m_, valid_, depth_sum_, valid_sum_;  ///< The depth method's smoothing.
+  cv::Mat labels_, stats_, centroids_, object_, near_, far_, allowed_, grown_;  ///< ... and its colour outline.
   cv::Size kernel_for_;
   std::vector<std::vector<cv::Point>> contours_;
   std::vector<float> depths_;
