@@ -242,7 +242,7 @@ struct ActionsCmd {
   std::vector<std::string> executed = {"wax", "push", "lift", "place"};
   int evaluations = 200, demonstrations = 10;
   double window = 0.1;
-  std::string dtw = "joint";
+  std::string dtw = "per-dimension";
   bool no_recognition = false, json = false;
 };
 
@@ -261,7 +261,7 @@ void register_actions(CLI::App& experiment) {
   c->add_option("--demonstrations", a->demonstrations, "Repetitions shown of each action")->capture_default_str();
   c->add_option("--window", a->window, "The searches' DTW band, a fraction of the sequence (1: none, the thesis)")
       ->capture_default_str();
-  c->add_option("--dtw", a->dtw, "The searches' DTW: joint (one path for x, y, z; ris) or per-dimension (the thesis' Eq. 6.9)")
+  c->add_option("--dtw", a->dtw, "The searches' DTW: per-dimension (the thesis' Eq. 6.9) or joint (one path for x, y, z)")
       ->check(CLI::IsMember({"joint", "per-dimension"}))
       ->capture_default_str();
   c->add_flag("--no-recognition", a->no_recognition, "Skip the leave-one-out recognition");

@@ -471,6 +471,8 @@ std::vector<Block> make_blocks() {
       {"640×480 RGB-D frame of the realistic world (the same through the sensor model)",
        {Cell(real("BM_RenderRealisticRgbd640x480/real_time")),
         Cell(rate("BM_RenderRealisticRgbd640x480/real_time", "items_per_second", "frames/s"))}},
+      {"its tabletop segmentation (smoothed depth, plane, colour outline, features), one thread",
+       {Cell(real("BM_SegmentRealisticFrame640x480")), Cell(rate("BM_SegmentRealisticFrame640x480", "items_per_second", "frames/s"))}},
       {"the sensor model alone, 640×480",
        {Cell(real("BM_SensorModel640x480")), Cell(rate("BM_SensorModel640x480", "items_per_second", "frames/s"))}},
       {"hand-eye calibration (90 postures, marker seen, fit), wall time",

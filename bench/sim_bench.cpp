@@ -11,6 +11,7 @@
 #include "ris/sim/sensor_model.h"
 #include "ris/sim/tabletop_scene.h"
 #include "ris/sim/world.h"
+#include "ris/vision/image_segmentation.h"
 
 namespace {
 
@@ -42,6 +43,23 @@ void BM_RenderRealisticRgbd640x480(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_RenderRealisticRgbd640x480)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The realistic world's tabletop segmentation of one such frame (the depth smoothed, the plane, the colour
+// outline, the features), single-threaded, the frame rendered once.
+void BM_SegmentRealisticFrame640x480(benchmark::State& state) {
+  TabletopScene scene = random_token_layout(1, 10);
+  scene.world = WorldKind::realistic;
+  SimWorld world(scene);
+  const ris::vision::Frame frame = world.render();
+  ris::vision::ImageSegmenter segmenter(tabletop_segmentation(WorldKind::realistic));
+  ris::vision::ImageSegmentation out;
+  for (auto _ : state) {
+    segmenter.segment(frame, out);
+    benchmark::DoNotOptimize(out.objects.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_SegmentRealisticFrame640x480)->Unit(benchmark::kMillisecond);
 
 // The sensor model alone on a 640x480 frame.
 void BM_SensorModel640x480(benchmark::State& state) {

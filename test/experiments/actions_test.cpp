@@ -40,6 +40,13 @@ TEST_F(Actions, EachActionIsExecutedWithItsHandlingFromTheIkStartAndReported) {
   EXPECT_EQ(r.to_json()["executions"][0]["handling"], "pushed");
   p.executed = {"paint"};
   RIS_EXPECT_THROW_MSG(run_actions(p), InputError, "'paint' cannot be executed");
+  // The parameters round-trip through JSON, the DTW's mode by its name.
+  p.dtw_mode = execution::DtwMode::joint;
+  const ActionsParams q = ActionsParams::from_json(p.to_json());
+  EXPECT_EQ(q.dtw_mode, execution::DtwMode::joint);
+  EXPECT_EQ(q.to_json(), p.to_json());
+  EXPECT_EQ(ActionsParams{}.dtw_mode, execution::DtwMode::per_dimension);
+  RIS_EXPECT_THROW_MSG(ActionsParams::from_json({{"dtw_mode", "diagonal"}}), InputError, "dtw_mode", "'diagonal'");
 }
 
 }  // namespace

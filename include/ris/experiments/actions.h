@@ -35,9 +35,10 @@ struct ActionsParams {
   /// 0.1 keeps the search from trading timing for shape, which DTW forgives and the RMS does not (a lift whose
   /// box rises late).
   double dtw_window = 0.1;
-  /// The searches' DTW: ris' joint (one warping path for x, y and z, so no axis can lag the others unseen) or
-  /// the thesis' per-dimension sum (Eq. 6.9).
-  execution::DtwMode dtw_mode = execution::DtwMode::joint;
+  /// The searches' DTW: the thesis' per-dimension sum (Eq. 6.9), or joint (one warping path for x, y and z).
+  /// On push (seed 3, realistic) both give the same figures: the search's x lags where it moves the box
+  /// sideways, whichever (README).
+  execution::DtwMode dtw_mode = execution::DtwMode::per_dimension;
   bool recognition = true;            ///< Also the leave-one-out recognition of the eight actions.
   void validate() const;
   template <class V>
