@@ -41,6 +41,7 @@ TEST_F(Actions, EachActionIsExecutedWithItsHandlingFromTheIkStartAndReported) {
   p.executed = {"paint"};
   RIS_EXPECT_THROW_MSG(run_actions(p), InputError, "'paint' cannot be executed");
   // The parameters round-trip through JSON, the DTW's mode by its name.
+  p.executed = {"push"};
   p.dtw_mode = execution::DtwMode::joint;
   const ActionsParams q = ActionsParams::from_json(p.to_json());
   EXPECT_EQ(q.dtw_mode, execution::DtwMode::joint);
