@@ -241,7 +241,7 @@ struct ActionsCmd {
   std::string world = "realistic", sensor = "camera", out = "out/actions";
   std::vector<std::string> executed = {"wax", "push", "lift", "place"};
   int evaluations = 200, demonstrations = 10;
-  double window = 0.1;
+  double window = 0.03;
   std::string dtw = "per-dimension";
   bool no_recognition = false, json = false;
 };

@@ -32,9 +32,9 @@ struct ActionsParams {
   std::vector<std::string> executed = {"wax", "push", "lift", "place"};
   int evaluations = 200;              ///< Rollout budget of each search.
   /// The searches' DTW band (DtwParams::window, a fraction of the sequence; 1: none, the thesis' Eq. 6.9). ris'
-  /// 0.1 keeps the search from trading timing for shape, which DTW forgives and the RMS does not (a lift whose
-  /// box rises late).
-  double dtw_window = 0.1;
+  /// 0.03 keeps the search from trading timing for shape, which DTW forgives and the RMS does not: at 0.1 a
+  /// lift's and a place's box rose late (z 16 and 20 mm on seed 4, realistic), at 0.03 their z was 11 and 13 mm.
+  double dtw_window = 0.03;
   /// The searches' DTW: the thesis' per-dimension sum (Eq. 6.9), or joint (one warping path for x, y and z).
   /// On push (seed 3, realistic) both give the same figures: the search's x lags where it moves the box
   /// sideways, whichever (README).
