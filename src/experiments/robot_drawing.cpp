@@ -45,17 +45,14 @@ RobotDrawingResult run_robot_drawing(const RobotDrawingParams& params,
   sim::TabletopScene table;
   table.world = sim::parse_world_kind(params.world);
   table.imperfections.seed = derive_seed(params.drawing.seed, "world");
-  std::optional<sim::CameraCalibration> calibration;
+  if (table.world != sim::WorldKind::ideal && progress) progress("calibrating the camera (hand-eye)");
+  const std::optional<sim::HandEyeResult> calibration = sim::calibrate_if_realistic(table);
+  if (calibration) r.calibration_error_m = calibration->translation_error_m;
   for (const auto& words : drawing_thesis_queries()) {
     const DrawingQuery imagined = imagine_query(cloud, words, *predictor, params.drawing.image_size,
                                                 params.drawing.image_size, params.drawing.reconstruction);
     sim::SimWorld world(table);
-    if (!calibration) {
-      if (table.world != sim::WorldKind::ideal && progress) progress("calibrating the camera (hand-eye)");
-      r.calibration_error_m = sim::calibrate_before_looking(world);
-      calibration = world.calibration();
-    }
-    world.set_calibration(*calibration);
+    if (calibration) world.set_calibration(calibration->calibration);
     RobotDrawingQuery q;
     static_cast<robot::ArmDrawing&>(q) = robot::draw_mental_model(world, imagined.result, params.arm);
     q.within = (q.relative_error.array() <= params.tolerance).all();

@@ -325,19 +325,25 @@ std::string calibrate_world(SimWorld& world, const WorldSetup& setup) {
     world.set_calibration(read_calibration(setup.calibration));
     return fmt::format("camera and encoders: the calibration in '{}'", setup.calibration.string());
   }
-  if (world.scene().world == WorldKind::ideal) return "";
-  const HandEyeResult r = calibrate_hand_eye(world.scene(), setup.hand_eye);
+  const std::optional<HandEyeResult> calibrated = calibrate_if_realistic(world.scene(), setup.hand_eye);
+  if (!calibrated) return "";
+  const HandEyeResult& r = *calibrated;
   world.set_calibration(r.calibration);
   return fmt::format("camera and encoders: calibrated from {} views of the marker, reprojection error {:.2f} px "
                      "(nominal values: {:.2f} px), in {:.1f} s",
                      r.views.size(), r.rms_px, r.nominal_rms_px, r.seconds);
 }
 
+std::optional<HandEyeResult> calibrate_if_realistic(const TabletopScene& scene, const HandEyeParams& params) {
+  if (scene.world == WorldKind::ideal) return std::nullopt;
+  return calibrate_hand_eye(scene, params);
+}
+
 double calibrate_before_looking(SimWorld& world, const HandEyeParams& params) {
-  if (world.scene().world == WorldKind::ideal) return 0.0;
-  const HandEyeResult r = calibrate_hand_eye(world.scene(), params);
-  world.set_calibration(r.calibration);
-  return r.translation_error_m;
+  const std::optional<HandEyeResult> r = calibrate_if_realistic(world.scene(), params);
+  if (!r) return 0.0;
+  world.set_calibration(r->calibration);
+  return r->translation_error_m;
 }
 
 }  // namespace ris::sim

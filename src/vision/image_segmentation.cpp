@@ -286,18 +286,17 @@ void ImageSegmenter::outline_by_colour(const cv::Mat& bgr) {
     const cv::Scalar inside = cv::mean(colours, cv::countNonZero(grown_) > 0 ? grown_ : object_);
     cv::compare(labels, 0, allowed_, cv::CMP_EQ);
     cv::bitwise_and(far_, allowed_, far_);
-    cv::bitwise_and(far_, ~near_, far_);
+    far_.setTo(0, near_);
     if (cv::countNonZero(far_) == 0) continue;
     const cv::Scalar around = cv::mean(colours, far_);
     // Pixels near the outline, of no other object and not touching one, nearer the object's colour than the
     // plane's.
     cv::compare(labels, 0, grown_, cv::CMP_NE);
-    cv::bitwise_and(grown_, ~object_, grown_);  // the other objects
+    grown_.setTo(0, object_);  // the other objects
     cv::dilate(grown_, grown_, square3);
-    cv::bitwise_and(near_, ~grown_, near_);
+    near_.setTo(0, grown_);
     for (int y = 0; y < roi.height; ++y) {
       const std::uint8_t* c = colours.ptr<std::uint8_t>(y);
-      const std::int32_t* lab = labels.ptr<std::int32_t>(y);
       const std::uint8_t* nr = near_.ptr<std::uint8_t>(y);
       std::uint8_t* a = allowed_.ptr<std::uint8_t>(y);
       for (int x = 0; x < roi.width; ++x, c += 3) {
@@ -306,7 +305,7 @@ void ImageSegmenter::outline_by_colour(const cv::Mat& bgr) {
           d_in += (c[k] - inside[k]) * (c[k] - inside[k]);
           d_out += (c[k] - around[k]) * (c[k] - around[k]);
         }
-        a[x] = nr[x] && (lab[x] == l || lab[x] == 0) && d_in < d_out ? 255 : 0;
+        a[x] = nr[x] && d_in < d_out ? 255 : 0;  // near_ holds no other object's pixel
       }
     }
     // Grown from the object's depth pixels of its colour through pixels of its colour; pixels of the depth

@@ -33,7 +33,7 @@ struct ActionsParams {
   int evaluations = 200;              ///< Rollout budget of each search.
   /// The searches' DTW band (DtwParams::window, a fraction of the sequence; 1: none, the thesis' Eq. 6.9). ris'
   /// 0.03 keeps the search from trading timing for shape, which DTW forgives and the RMS does not: at 0.1 a
-  /// lift's and a place's box rose late (z 16 and 20 mm on seed 4, realistic), at 0.03 their z was 11 and 13 mm.
+  /// lift's and a place's box rose late (z 16 and 20 mm on seed 4, realistic), at 0.03 their z was 11.2 and 12.5 mm.
   double dtw_window = 0.03;
   /// The searches' DTW: the thesis' per-dimension sum (Eq. 6.9), or joint (one warping path for x, y and z).
   /// On push (seed 3, realistic) both give the same figures: the search's x lags where it moves the box

@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -114,6 +115,10 @@ TabletopScene setup_scene(const std::string& spec, const WorldSetup& setup);
 /// realistic world, a hand-eye calibration run now on the world's scene (about 3 s; the ideal world needs
 /// none). Returns a line saying which ("" for the ideal world without a saved one).
 std::string calibrate_world(SimWorld& world, const WorldSetup& setup);
+
+/// A hand-eye calibration of the camera of `scene` when it is in the realistic world; nullopt in the ideal world,
+/// which needs none.
+std::optional<HandEyeResult> calibrate_if_realistic(const TabletopScene& scene, const HandEyeParams& params = {});
 
 /// Calibrates `world`'s camera the way its robot would before it looks: in the realistic world a hand-eye
 /// calibration of the world's scene (about 3 s) that `world` then takes; the ideal world needs none. Returns the
