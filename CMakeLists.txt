@@ -169,7 +169,7 @@ ris_add_component(inference
 ris_add_component(vision
   SOURCES src/vision/camera.cpp src/vision/color.cpp src/vision/image_features.cpp src/vision/image_segmentation.cpp
           src/vision/overlay.cpp src/vision/frame_source.cpp
-          src/vision/frame_recorder.cpp
+          src/vision/frame_recorder.cpp src/vision/box_sight.cpp
   DEPS ris::features opencv_core opencv_imgproc
   PRIVATE_DEPS opencv_imgcodecs opencv_videoio fmt::fmt
   PACKAGES OpenCV)

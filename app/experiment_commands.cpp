@@ -242,7 +242,7 @@ struct ActionsCmd {
   std::vector<std::string> executed = {"wax", "push", "lift", "place"};
   int evaluations = 200, demonstrations = 10;
   double window = 0.03;
-  std::string dtw = "per-dimension";
+  std::string dtw = "rms";
   bool no_recognition = false, json = false;
 };
 
@@ -261,8 +261,10 @@ void register_actions(CLI::App& experiment) {
   c->add_option("--demonstrations", a->demonstrations, "Repetitions shown of each action")->capture_default_str();
   c->add_option("--window", a->window, "The searches' DTW band, a fraction of the sequence (1: none, the thesis)")
       ->capture_default_str();
-  c->add_option("--dtw", a->dtw, "The searches' DTW: per-dimension (the thesis' Eq. 6.9) or joint (one path for x, y, z)")
-      ->check(CLI::IsMember({"joint", "per-dimension"}))
+  c->add_option("--dtw", a->dtw,
+                "The searches' discrepancy: per-dimension DTW (the thesis' Eq. 6.9), joint DTW (one path for x, y, z) or "
+                "rms (no warping: the time-normalized RMS the figures report)")
+      ->check(CLI::IsMember({"joint", "per-dimension", "rms"}))
       ->capture_default_str();
   c->add_flag("--no-recognition", a->no_recognition, "Skip the leave-one-out recognition");
   c->add_option("--out", a->out, "Folder for report.md, the figures and actions.json")->capture_default_str();

@@ -28,7 +28,7 @@ ris_add_component_test(inference GTest::gmock)
 ris_add_component_test(dialogue)
 ris_add_component_test(robot)
 ris_add_component_test(speech ris::grounding)
-ris_add_component_test(execution ris_reference)
+ris_add_component_test(execution ris_reference fmt::fmt)
 ris_add_component_test(experiments opencv_imgcodecs GTest::gmock)
 
 if(RIS_BUILD_APP)

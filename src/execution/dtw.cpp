@@ -319,6 +319,13 @@ double discrepancy(const FeatureTrajectory& a, const FeatureTrajectory& b, const
   if (a.features() != b.features())
     throw InputError(fmt::format("discrepancy: {} features against {}", a.features(), b.features()));
   const std::size_t n = a.samples(), m = b.samples();
+  if (params.mode == DtwMode::rms) {
+    if (n != m)
+      throw InputError(fmt::format("discrepancy: mode rms pairs sample k with sample k, but the trajectories have {} and {} "
+                                   "samples (resample them alike)",
+                                   n, m));
+    return std::sqrt((a.values - b.values).rowwise().squaredNorm().mean());
+  }
   if (params.mode == DtwMode::joint) {
     const auto features = std::size_t(a.features());
     if (features == 0) return 0.0;  // every local cost is the norm of an empty vector

@@ -13,6 +13,7 @@
 #include "ris/core/error.h"
 #include "ris/core/seed.h"
 #include "ris/sim/hand_eye.h"
+#include "ris/vision/box_sight.h"
 #include "ris/vision/frame_recorder.h"
 #include "ris/vision/image_segmentation.h"
 
@@ -309,12 +310,43 @@ ExecuteResult execute_action(const Generalization& action, const sim::Box& objec
   ExecuteResult r;
   const RolloutParams& rp = params.rollout;
   r.target = action.sample(rp.samples);
-  // The point the sensor measures: the box's centre (ground truth) or its top face, which the camera above sees.
-  const Eigen::Vector3d measured_to_centre = rp.sensor == Sensor::camera ? Eigen::Vector3d(0, 0, -object.half_z) : Eigen::Vector3d::Zero();
-  // A free box rests where the action starts.
   r.object = object;
-  r.object.x = (action(0.0) + measured_to_centre).x();
-  r.object.y = (action(0.0) + measured_to_centre).y();
+  // The planner's world: the arm's kinematics (the box in it is where the action starts, as the sensor said).
+  r.object.x = action(0.0).x();
+  r.object.y = action(0.0).y();
+  sim::SimWorld planner(execution_scene(r.object, rp.timestep_s, true, rp.handling));
+  // The realistic robot calibrates its camera and encoders first (hand-eye, at the camera's full size).
+  if (rp.world == sim::WorldKind::realistic) {
+    sim::TabletopScene full = execution_scene(r.object, rp.timestep_s, true, rp.handling);
+    full.world = rp.world;
+    full.imperfections.seed = rp.world_seed;
+    const sim::HandEyeResult he = sim::calibrate_hand_eye(full);
+    r.calibration = he.calibration;
+    r.calibration_error_m = he.translation_error_m;
+  }
+  // The point the sensor measures is the box's centre (ground truth) or, for the camera, the point its view of
+  // the box gives (box_sight.h), which the robot models with the camera it believes in.
+  vision::CameraModel camera;
+  const sim::CameraCalibration& believed = r.calibration ? *r.calibration : planner.calibration();
+  camera.intrinsics = believed.intrinsics;
+  camera.robot_from_camera = believed.robot_from_camera;
+  camera.image = {planner.scene().image_width, planner.scene().image_height};
+  const double rest_z = planner.scene().table_height + object.half_z;
+  const auto centre_measured_at = [&](const Eigen::Vector3d& seen, std::optional<double> rest) -> Eigen::Vector3d {
+    if (rp.sensor == Sensor::ground_truth) return rest ? Eigen::Vector3d(seen.x(), seen.y(), *rest) : seen;
+    vision::BoxShape shape;
+    shape.robot_from_box.translation() = Eigen::Vector3d(seen.x(), seen.y(), rest ? *rest : seen.z());
+    shape.half_extents << object.half_x, object.half_y, object.half_z;
+    const std::optional<Eigen::Vector3d> c = vision::centre_seen_at(seen, shape, camera, rest);
+    if (!c)
+      throw InputError(fmt::format("execute: the camera cannot see a box measured at ({:.3f}, {:.3f}, {:.3f}) m", seen.x(),
+                                   seen.y(), seen.z()));
+    return *c;
+  };
+  // A free box rests where the action starts.
+  const Eigen::Vector3d start_centre = centre_measured_at(action(0.0), rest_z);
+  r.object.x = start_centre.x();
+  r.object.y = start_centre.y();
   // Where the fingertip is relative to the box's centre: on its top face when holding it; when pushing, behind
   // it (the side away from where the push goes), at half its height.
   Eigen::Vector3d tip_from_centre(0, 0, object.half_z);
@@ -331,12 +363,12 @@ ExecuteResult execute_action(const Generalization& action, const sim::Box& objec
   }
   // The inverse-kinematics seed: the fingertip at each time step, the finger pointing down; the joints that do
   // not evolve keep the first step's angles, and the others are solved again with those held.
-  sim::SimWorld planner(execution_scene(r.object, rp.timestep_s, true, rp.handling));
   // A held box the action moves along the table is carried just clear of it: dragged, its friction would pull
   // it off the cup.
-  const double lowest_centre_z = planner.scene().table_height + object.half_z + kCarryClearance_m;
+  const double lowest_centre_z = rest_z + kCarryClearance_m;
   const auto box_at = [&](double s) {
-    Eigen::Vector3d c = action(s) + measured_to_centre;
+    if (rp.handling == Handling::pushed) return centre_measured_at(action(s), rest_z);
+    Eigen::Vector3d c = centre_measured_at(action(s), std::nullopt);
     if (rp.handling == Handling::suction) c.z() = std::max(c.z(), lowest_centre_z);
     return c;
   };
@@ -345,15 +377,6 @@ ExecuteResult execute_action(const Generalization& action, const sim::Box& objec
       planner.inverse_kinematics({box_at(0.0) + tip_from_centre, Eigen::Vector3d(0, 0, -1)}, &why);
   if (!first) throw InputError("execute: the action starts where the arm cannot reach the object: " + why);
   Eigen::VectorXd fixed = *first;
-  // The realistic robot calibrates its camera and encoders first (hand-eye, at the camera's full size).
-  if (rp.world == sim::WorldKind::realistic) {
-    sim::TabletopScene full = execution_scene(r.object, rp.timestep_s, true, rp.handling);
-    full.world = rp.world;
-    full.imperfections.seed = rp.world_seed;
-    const sim::HandEyeResult he = sim::calibrate_hand_eye(full);
-    r.calibration = he.calibration;
-    r.calibration_error_m = he.translation_error_m;
-  }
   // The rollouts' camera reads out at camera_width.
   const std::optional<sim::CameraCalibration> seen_by =
       r.calibration && rp.sensor == Sensor::camera

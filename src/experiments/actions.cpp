@@ -154,10 +154,13 @@ cv::Mat action_figure(const ActionExecution& e) {
 std::vector<std::filesystem::path> write_actions_report(const ActionsResult& r, const std::filesystem::path& dir) {
   ReportFolder folder(dir);
   std::string md = "# Actions by their effects, executed by the arm\n\n";
+  const std::string discrepancy = r.params.dtw_mode == ex::DtwMode::rms
+                                      ? std::string("the time-normalized RMS distance (no warping)")
+                                      : fmt::format("{} DTW, band {}", ex::kDtwModes.name(r.params.dtw_mode), r.params.dtw_window);
   md += fmt::format("World: {}; sensor: {}; seed {}; {} demonstrations per action; {} rollouts per search (CMA-ES from "
-                    "the inverse-kinematics start), DTW {}, band {}. {:.0f} s.\n\n",
+                    "the inverse-kinematics start), minimizing {}. {:.0f} s.\n\n",
                     r.params.world, ex::to_string(r.params.sensor), r.params.seed, r.params.demonstrations,
-                    r.params.evaluations, ex::kDtwModes.name(r.params.dtw_mode), r.params.dtw_window, r.seconds);
+                    r.params.evaluations, discrepancy, r.seconds);
   md += "Time-normalized RMS of the executed effect against the generalized one, per axis, as the robot measured it.\n\n";
   md += "| action | handling | RMS x | RMS y | RMS z | IK start x | IK start y | IK start z | search / IK start (worst axis) | "
         "rollouts | calibration error |\n|---|---|---|---|---|---|---|---|---|---|---|\n";

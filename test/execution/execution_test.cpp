@@ -3,12 +3,16 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <fmt/format.h>
 #include <iostream>
 #include <thread>
 
 #include "ris/core/error.h"
 #include "ris/execution/action_library.h"
 #include "ris/execution/demonstrations.h"
+#include "ris/sim/hand_eye.h"
+#include "ris/vision/box_sight.h"
+#include "ris/vision/image_segmentation.h"
 #include "sim/sim_fixture.h"
 #include "support/test_util.h"
 
@@ -96,6 +100,54 @@ TEST_F(Execution, APushMovesAFreeBoxOnlyByContact) {
   // A "push" that does not move the box has no direction.
   const Generalization still = generalize(demonstrate("lift", 3, DemoParams{}));
   RIS_EXPECT_THROW_MSG(execute_action(still, demonstration_box(), params), InputError, "no direction to push in");
+}
+
+// The camera does not measure a box at its centre, nor at its top face: the IK start models where it does
+// (vision/box_sight.h) with the camera the robot believes in. Checked against the segmenter on rendered frames.
+TEST_F(Execution, TheCameraMeasuresABoxWhereTheBoxSightModelSays) {
+  for (const auto kind : {sim::WorldKind::ideal, sim::WorldKind::realistic}) {
+    sim::TabletopScene scene;
+    watch_actions_from_persons_side(scene);
+    sim::Box box = demonstration_box();
+    scene.boxes.push_back(box);
+    scene.world = kind;
+    scene.imperfections.seed = 4;
+    sim::SimWorld world(scene);
+    if (kind == sim::WorldKind::realistic) sim::calibrate_world(world, {});
+    vision::ImageSegmenter segmenter(sim::tabletop_segmentation(kind));
+    vision::CameraModel camera;
+    camera.intrinsics = world.calibration().intrinsics;
+    camera.robot_from_camera = world.calibration().robot_from_camera;
+    camera.image = {scene.image_width, scene.image_height};
+    const double rest_z = scene.table_height + box.half_z;
+    for (const Eigen::Vector3d centre : {Eigen::Vector3d(-0.06, 0.0, rest_z), Eigen::Vector3d(0.05, 0.04, rest_z),
+                                         Eigen::Vector3d(0.0, -0.04, rest_z + 0.1)}) {
+      world.set_marker(box.name, centre);
+      const vision::ImageSegmentation seg = segmenter.segment(world.render());
+      const vision::ImageObject* seen = nullptr;  // the object nearest the box (the arm's pedestal is in view too)
+      for (const auto& o : seg.objects)
+        if (o.robot && (!seen || (*o.robot - centre).norm() < (*seen->robot - centre).norm())) seen = &o;
+      ASSERT_TRUE(seen);
+      const Eigen::Vector3d measured = *seen->robot;
+      vision::BoxShape shape;
+      shape.robot_from_box.translation() = centre;
+      shape.half_extents << box.half_x, box.half_y, box.half_z;
+      const auto modelled = vision::seen_point(shape, camera);
+      ASSERT_TRUE(modelled);
+      const Eigen::Vector3d m = 1000 * (measured - centre), e = 1000 * (*modelled - centre);
+      const std::string where = fmt::format(
+          "{} world, box at ({}, {}, {}): measured ({:.1f}, {:.1f}, {:.1f}) mm from the centre, modelled ({:.1f}, {:.1f}, "
+          "{:.1f})",
+          sim::kWorldKinds.name(kind), centre.x(), centre.y(), centre.z(), m.x(), m.y(), m.z(), e.x(), e.y(), e.z());
+      EXPECT_LT((measured - *modelled).cwiseAbs().maxCoeff(), kind == sim::WorldKind::ideal ? 0.0015 : 0.003) << where;
+      // The top face's centre, what the robot took the measurement for before, is a centimetre off.
+      EXPECT_GT((measured - (centre + Eigen::Vector3d(0, 0, box.half_z))).norm(), 0.01) << where;
+      // And the centre the model gives for the measurement is the box's.
+      const auto centre_back = vision::centre_seen_at(measured, shape, camera, rest_z);
+      ASSERT_TRUE(centre_back);
+      if (centre.z() == rest_z) EXPECT_LT((*centre_back - centre).norm(), 0.003) << where;
+    }
+  }
 }
 
 TEST_F(Execution, TheRealisticRobotCalibratesBeforeItsRollouts) {

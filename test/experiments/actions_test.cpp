@@ -46,7 +46,7 @@ TEST_F(Actions, EachActionIsExecutedWithItsHandlingFromTheIkStartAndReported) {
   const ActionsParams q = ActionsParams::from_json(p.to_json());
   EXPECT_EQ(q.dtw_mode, execution::DtwMode::joint);
   EXPECT_EQ(q.to_json(), p.to_json());
-  EXPECT_EQ(ActionsParams{}.dtw_mode, execution::DtwMode::per_dimension);
+  EXPECT_EQ(ActionsParams{}.dtw_mode, execution::DtwMode::rms);
   RIS_EXPECT_THROW_MSG(ActionsParams::from_json({{"dtw_mode", "diagonal"}}), InputError, "dtw_mode", "'diagonal'");
 }
 

@@ -6,7 +6,10 @@
 //  - a Sakoe–Chiba band: the path stays within window · max(N, M) columns (plus the slope M / N) of the
 //    diagonal, which forbids pathological warps and costs O(N · band width);
 //  - a joint multi-dimensional DTW, one warping path for all features with the Euclidean local cost, which
-//    keeps the features' timing together (the per-dimension sum lets each feature warp on its own).
+//    keeps the features' timing together (the per-dimension sum lets each feature warp on its own);
+//  - no warping at all ("rms"): the time-normalized RMS distance of sample k to sample k, what the action
+//    figures report. A band of b samples lets a feature that moves v per sample be off by up to b · v for free
+//    (a push of 12 cm in 40 samples, band 2: 6 mm), which a search then spends on the other features' noise.
 #pragma once
 
 #include <Eigen/Core>
@@ -22,9 +25,10 @@ namespace ris::execution {
 enum class DtwMode {
   per_dimension,  ///< Thesis Eq. 6.9: Σ over features of each feature's normalized DTW cost.
   joint,          ///< One path for all features, Euclidean local cost, normalized by N + M.
+  rms,            ///< No warping: sqrt(mean over k of |a_k − b_k|²) [feature units]; needs N = M; ignores the window.
 };
-inline constexpr auto kDtwModes =
-    config::enum_table<DtwMode>({{"per-dimension", DtwMode::per_dimension}, {"joint", DtwMode::joint}});
+inline constexpr auto kDtwModes = config::enum_table<DtwMode>(
+    {{"per-dimension", DtwMode::per_dimension}, {"joint", DtwMode::joint}, {"rms", DtwMode::rms}});
 
 struct DtwParams {
   DtwMode mode = DtwMode::per_dimension;
@@ -52,7 +56,8 @@ double dtw(const double* x, std::size_t n, const double* y, std::size_t m, doubl
 std::pair<std::size_t, std::size_t> sakoe_chiba_band(std::size_t i, std::size_t n, std::size_t m, double window);
 
 /// The discrepancy d of two trajectories with the same features (their times are ignored: DTW aligns the
-/// samples). Throws InputError when the features differ or a trajectory is empty.
+/// samples; mode rms pairs them by index). Throws InputError when the features differ, a trajectory is empty, or
+/// mode rms gets trajectories of different lengths.
 double discrepancy(const FeatureTrajectory& a, const FeatureTrajectory& b, const DtwParams& params = {});
 
 namespace detail {

@@ -31,14 +31,16 @@ struct ActionsParams {
   /// held by the suction cup.
   std::vector<std::string> executed = {"wax", "push", "lift", "place"};
   int evaluations = 200;              ///< Rollout budget of each search.
-  /// The searches' DTW band (DtwParams::window, a fraction of the sequence; 1: none, the thesis' Eq. 6.9). ris'
-  /// 0.03 keeps the search from trading timing for shape, which DTW forgives and the RMS does not: at 0.1 a
-  /// lift's and a place's box rose late (z 16 and 20 mm on seed 4, realistic), at 0.03 their z was 11.2 and 12.5 mm.
+  /// The searches' DTW band (DtwParams::window, a fraction of the sequence; 1: none, the thesis' Eq. 6.9), for the
+  /// DTW modes. At 0.1 a lift's and a place's box rose late (z 16 and 20 mm on seed 4, realistic), at 0.03 their z
+  /// was 11.2 and 12.5 mm: DTW forgives timing, the RMS does not.
   double dtw_window = 0.03;
-  /// The searches' DTW: the thesis' per-dimension sum (Eq. 6.9), or joint (one warping path for x, y and z).
-  /// On push (seed 3, realistic) both give the same figures: the search's x lags where it moves the box
-  /// sideways, whichever (README).
-  execution::DtwMode dtw_mode = execution::DtwMode::per_dimension;
+  /// The searches' discrepancy: the thesis' per-dimension DTW sum (Eq. 6.9), joint DTW (one warping path for x, y
+  /// and z), or ris' rms, no warping: the time-normalized RMS distance the figures report. Even a band of 2 samples
+  /// lets a push's x (3 mm a sample) be off 6 mm for free, and the DTW searches spent that on y's and z's noise: on
+  /// seeds 3 and 5 (realistic) per-dimension DTW took a push's x from the IK start's 2.1 and 2.4 mm to 5.6 and
+  /// 6.8 mm; rms kept it at 1.7 and 2.4 mm (README).
+  execution::DtwMode dtw_mode = execution::DtwMode::rms;
   bool recognition = true;            ///< Also the leave-one-out recognition of the eight actions.
   void validate() const;
   template <class V>
