@@ -30,11 +30,35 @@ const std::vector<std::string>& drawn_shape_features() {
   return n;
 }
 
-std::vector<Eigen::Vector2d> stroke_on_sheet(const reconstruction::Reconstruction& mental, const sim::DrawingSheet& sheet) {
+std::vector<Eigen::Vector2d> stroke_on_sheet(const reconstruction::Reconstruction& mental, const sim::DrawingSheet& sheet,
+                                             double inset_m) {
+  if (!(inset_m >= 0.0 && inset_m < 0.05)) throw InputError(fmt::format("drawing: inset {} m must be in [0, 0.05)", inset_m));
   const double w = mental.canvas.width, h = mental.canvas.height;
   std::vector<Eigen::Vector2d> s;
   // Pixel centres: u ∈ [0, w−1] → x ∈ [0.5, w−0.5] / w of the sheet's width.
   for (const auto& p : mental.points) s.emplace_back((p.x() + 0.5) / w * sheet.width_m, (h - p.y() - 0.5) / h * sheet.height_m);
+  const std::size_t n = s.size();
+  if (inset_m > 0.0 && n >= 3) {
+    // Each corner moves inset_m along its inward bisector. The pen's round tip then still reaches the corner
+    // itself, where a mitre (the corner of the edges moved inward) would round it off by the mitre's excess, a
+    // millimetre at a sharp corner; the edges near a corner stay out by inset_m · (1 − sin(angle / 2)), 0.13 mm
+    // at an octagon's 135°. Inward is to the left of a counter-clockwise outline.
+    double area2 = 0.0;
+    for (std::size_t i = 0; i < n; ++i) area2 += s[i].x() * s[(i + 1) % n].y() - s[(i + 1) % n].x() * s[i].y();
+    const double side = area2 >= 0.0 ? 1.0 : -1.0;
+    const auto inward = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) -> Eigen::Vector2d {
+      const Eigen::Vector2d d = b - a;
+      const double len = d.norm();
+      return len > 1e-12 ? Eigen::Vector2d(Eigen::Vector2d(-d.y(), d.x()) * (side / len)) : Eigen::Vector2d(0.0, 0.0);
+    };
+    std::vector<Eigen::Vector2d> inset(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector2d n1 = inward(s[(i + n - 1) % n], s[i]), n2 = inward(s[i], s[(i + 1) % n]);
+      const Eigen::Vector2d bisector = n1 + n2;
+      inset[i] = s[i] + (bisector.norm() > 1e-9 ? Eigen::Vector2d(bisector.normalized()) : n1) * inset_m;
+    }
+    s = std::move(inset);
+  }
   if (!s.empty()) s.push_back(s.front());
   return s;
 }
@@ -44,7 +68,8 @@ ArmDrawing draw_mental_model(sim::SimWorld& world, const reconstruction::Reconst
   ArmDrawing q;
   q.mental = mental;
   world.set_ink_color(mental.fill);
-  q.drawn = world.draw({stroke_on_sheet(mental, params.sheet)}, params.sheet, params.draw);
+  q.drawn = world.draw({stroke_on_sheet(mental, params.sheet, params.compensate_pen ? params.pen_width_m / 2 : 0.0)},
+                       params.sheet, params.draw);
   if (q.drawn.status != sim::ActionStatus::done) {
     world.move_to(world.home());
     throw InputError(fmt::format("drawing: the arm could not draw ({}): {}", sim::to_string(q.drawn.status),
@@ -66,11 +91,19 @@ ArmDrawing draw_mental_model(sim::SimWorld& world, const reconstruction::Reconst
   q.camera = (crop.area() > 0 ? frame.bgr(crop) : frame.bgr).clone();
   const int cw = mental.canvas.width * params.capture_scale, ch = mental.canvas.height * params.capture_scale;
   q.capture = sim::capture_ink(q.drawn.ink, params.sheet, cw, ch, params.pen_width_m, mental.fill);
-  // Both measured by the same pipeline: the mental image on its canvas, the capture on its larger one.
-  const Eigen::VectorXd m = reconstruction::measure_shape(mental.image, mental.canvas);
+  // Both measured by the same pipeline at the same resolution: the mental model's outline rendered on the
+  // capture's canvas (at the mental image's 2 mm pixels a 3 cm shape's aspect ratio moves 7 % with one pixel).
   reconstruction::Canvas capture_canvas = mental.canvas;
   capture_canvas.width = cw;
   capture_canvas.height = ch;
+  pagmo::vector_double scaled;
+  for (const auto& p : mental.points) {
+    scaled.push_back((p.x() + 0.5) * params.capture_scale - 0.5);
+    scaled.push_back((p.y() + 0.5) * params.capture_scale - 0.5);
+  }
+  cv::Mat mental_at_capture;
+  if (!scaled.empty()) reconstruction::render_shape(scaled, capture_canvas, mental.fill, mental_at_capture);
+  const Eigen::VectorXd m = scaled.empty() ? Eigen::VectorXd() : reconstruction::measure_shape(mental_at_capture, capture_canvas);
   const Eigen::VectorXd d = reconstruction::measure_shape(q.capture, capture_canvas);
   if (m.size() == 0) throw InputError("drawing: the mental image shows no shape");
   q.mental_shape = shape_of(m);

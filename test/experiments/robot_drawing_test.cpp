@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -46,6 +47,24 @@ TEST(RobotDrawing, StrokesMapTheCanvasOntoTheSheetAndBadParamsAreNamed) {
   EXPECT_NEAR(s[1].x(), 0.199, 1e-12);
   EXPECT_NEAR(s[2].y(), 0.001, 1e-12);
   EXPECT_EQ(s[3], s[0]);
+  // The pen's half width inside the outline: each corner along its inward bisector, whichever way the outline
+  // turns. A square of 20 × 20 px on a 100 px / 0.2 m canvas (2 mm a pixel), inset 1 mm.
+  mental.canvas = {100, 100};
+  const sim::DrawingSheet square_sheet{0.0, 0.0, 0.2, 0.2};
+  for (const bool clockwise : {false, true}) {
+    mental.points = {{40, 40}, {60, 40}, {60, 60}, {40, 60}};
+    if (clockwise) std::reverse(mental.points.begin(), mental.points.end());
+    const auto outline = robot::stroke_on_sheet(mental, square_sheet);
+    const auto inset = robot::stroke_on_sheet(mental, square_sheet, 0.001);
+    ASSERT_EQ(inset.size(), 5u);
+    Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+    for (std::size_t i = 0; i < 4; ++i) centre += outline[i] / 4;
+    for (std::size_t i = 0; i < 4; ++i) {
+      EXPECT_NEAR((outline[i] - inset[i]).norm(), 0.001, 1e-12) << "corner " << i;
+      EXPECT_NEAR((outline[i] - centre).norm() - (inset[i] - centre).norm(), 0.001, 1e-12) << "toward the inside";
+    }
+  }
+  RIS_EXPECT_THROW_MSG(robot::stroke_on_sheet(mental, square_sheet, -0.001), InputError, "inset -0.001");
   RobotDrawingParams p;
   p.tolerance = 0;
   RIS_EXPECT_THROW_MSG(p.validate(), InputError, "tolerance");
@@ -60,6 +79,7 @@ TEST(RobotDrawingParams, JsonRoundTripsAndNamesBadFields) {
   p.drawing.reconstruction.points = 5;
   p.predictor = "basic";
   p.arm.pen_width_m = 0.003;
+  p.arm.compensate_pen = false;
   p.arm.sheet.width_m = 0.15;
   p.tolerance = 0.2;
   p.world = "ideal";
@@ -68,6 +88,7 @@ TEST(RobotDrawingParams, JsonRoundTripsAndNamesBadFields) {
   EXPECT_EQ(q.drawing.samples, 60);
   EXPECT_EQ(q.drawing.reconstruction.points, 5);
   EXPECT_EQ(q.predictor, "basic");
+  EXPECT_FALSE(q.arm.compensate_pen);
   EXPECT_EQ(q.arm.sheet.width_m, 0.15);
   EXPECT_EQ(q.tolerance, 0.2);
   EXPECT_EQ(q.world, "ideal");

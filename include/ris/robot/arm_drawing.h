@@ -20,12 +20,16 @@ struct ArmDrawingParams {
   sim::DrawParams draw;
   double pen_width_m = 0.002;  ///< Width of the pen's line in the capture [m].
   int capture_scale = 4;       ///< The capture has capture_scale × the canvas' pixels.
+  /// The pen runs half its width inside the outline, so that the ink's outer edge is the outline (a plotter's
+  /// tool-radius compensation); off, the drawing is a pen width wider and taller than the mental model.
+  bool compensate_pen = true;
   /// Throws InputError naming the bad value.
   void validate() const;
 
   template <class V>
   void fields(V& v) {
-    v("sheet", sheet)("draw", draw)("pen_width_m", pen_width_m)("capture_scale", capture_scale);
+    v("sheet", sheet)("draw", draw)("pen_width_m", pen_width_m)("capture_scale", capture_scale)("compensate_pen",
+                                                                                                  compensate_pen);
   }
   nlohmann::json to_json() const { return config::to_json(*this); }
   static ArmDrawingParams from_json(const nlohmann::json& j, const std::string& path = "drawing") {
@@ -36,8 +40,11 @@ struct ArmDrawingParams {
 /// The shape features compared between the mental image and the drawing: aspect ratio, rectangularity, solidity.
 const std::vector<std::string>& drawn_shape_features();
 
-/// The mental model's corners as a closed stroke in sheet coordinates [m] (canvas u → x, v down → y up).
-std::vector<Eigen::Vector2d> stroke_on_sheet(const reconstruction::Reconstruction& mental, const sim::DrawingSheet& sheet);
+/// The mental model's corners as a closed stroke in sheet coordinates [m] (canvas u → x, v down → y up), moved
+/// `inset_m` inside the outline (each corner along its inward bisector). Throws InputError for an
+/// inset outside [0, 0.05) m.
+std::vector<Eigen::Vector2d> stroke_on_sheet(const reconstruction::Reconstruction& mental, const sim::DrawingSheet& sheet,
+                                             double inset_m = 0.0);
 
 struct ArmDrawing {
   reconstruction::Reconstruction mental;
