@@ -35,7 +35,8 @@ TEST(DtwParams, JsonRoundTripsAndNamesBadFields) {
                        "dtw.window: expected a number, got 'wide'");
   RIS_EXPECT_THROW_MSG(DtwParams::from_json({{"band", 0.5}}), InputError, "dtw.band", "unknown field 'band'");
   RIS_EXPECT_THROW_MSG(DtwParams::from_json({{"mode", "per_dimension"}}), InputError,
-                       "dtw.mode: expected per-dimension or joint, got 'per_dimension'");
+                       "dtw.mode: expected per-dimension, joint or rms, got 'per_dimension'");
+  EXPECT_EQ(DtwParams::from_json({{"mode", "rms"}}).mode, DtwMode::rms);
   RIS_EXPECT_THROW_MSG(DtwParams::from_json({{"window", 0.0}}), InputError, "window = 0");
 }
 
@@ -256,6 +257,31 @@ TEST(Dtw, DiscrepancySumsTheFeaturesAndTheJointModeKeepsThemTogether) {
   FeatureTrajectory r = p;
   r.values.conservativeResize(Eigen::NoChange, 1);
   RIS_EXPECT_THROW_MSG(discrepancy(p, r), InputError, "2 features against 1");
+}
+
+TEST(Dtw, TheRmsModePairsSamplesByIndexAndForgivesNoLag) {
+  // x rises one sample late: DTW aligns the rise for free, the time-normalized RMS does not.
+  FeatureTrajectory p, q;
+  p.times = q.times = {0, 1, 2, 3};
+  p.values.resize(4, 2);
+  q.values.resize(4, 2);
+  p.values << 0, 0, 1, 0, 2, 0, 2, 0;
+  q.values << 0, 0, 0, 0, 1, 0, 2, 0;
+  DtwParams rms;
+  rms.mode = DtwMode::rms;
+  EXPECT_EQ(discrepancy(p, q), 0.0) << "per-dimension DTW warps the lag away";
+  EXPECT_NEAR(discrepancy(p, q, rms), std::sqrt((1.0 + 1.0) / 4.0), 1e-15);  // two samples 1 off, of four
+  EXPECT_EQ(discrepancy(p, p, rms), 0.0);
+  // The features together: a constant offset (3, 4) is 5 off at every sample.
+  FeatureTrajectory shifted = p;
+  shifted.values.col(0).array() += 3.0;
+  shifted.values.col(1).array() += 4.0;
+  EXPECT_NEAR(discrepancy(p, shifted, rms), 5.0, 1e-12);
+  FeatureTrajectory longer = p;
+  longer.values.conservativeResize(5, Eigen::NoChange);
+  longer.values.row(4) << 2, 0;
+  longer.times.push_back(4);
+  RIS_EXPECT_THROW_MSG(discrepancy(p, longer, rms), InputError, "mode rms", "4 and 5 samples");
 }
 
 }  // namespace
