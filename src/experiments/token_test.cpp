@@ -331,7 +331,8 @@ using Say = std::function<void(const std::string&)>;
 
 // Training: each token but the small black circle, alone, at a random distance, in random order, named by the
 // person and taught to `teacher`.
-void train(const TokenTestParams& params, Person& person, robot::SimRobot& teacher, TokenTestResult& r, const Say& say) {
+void train(const TokenTestParams& params, Person& person, robot::SimRobot& teacher, const sim::SimWorld& full,
+           TokenTestResult& r, const Say& say) {
   std::optional<sim::SimWorld> shown;  // the training view of one token
   std::mt19937_64 rng(derive_seed(params.seed, "training"));
   std::vector<sim::Token> tokens = r.scene.tokens;
@@ -344,13 +345,15 @@ void train(const TokenTestParams& params, Person& person, robot::SimRobot& teach
     if (never_shown(t)) continue;
     sim::TabletopScene view = sim::randomize_view(sim::TabletopScene{}, derive_seed(derive_seed(params.seed, "training view"), k));
     sim::put_in_world(view, r.scene.world);
+    view.imperfections = r.scene.imperfections;  // the robot's own camera and arm, raised or lowered
     view.camera_height = distance(rng);
     t.x = offset(rng);
     t.y = offset(rng);
     view.tokens = {t};
     shown.reset();
     shown.emplace(view);
-    r.calibration_error_m = std::max(r.calibration_error_m, sim::calibrate_before_looking(*shown));
+    // The test scene's calibration, carried to the camera's height here: the camera is the same.
+    r.calibration_error_m = std::max(r.calibration_error_m, sim::carry_calibration_to(*shown, full));
     teacher.set_world(*shown);
     TokenTestTraining tr;
     tr.token = t.name;
@@ -509,7 +512,7 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
     voice.emplace(machine, [&store] { return store.cloud().words(); }, vp);
   }
   Person person(params, machine, voice ? &*voice : nullptr, r);
-  train(params, person, teacher, r, say);
+  train(params, person, teacher, full, r, say);
 
   // The test is answered by a robot that knows what the training taught and learns nothing more (a misheard
   // "this is ..." changes nothing).
@@ -680,8 +683,9 @@ std::vector<std::filesystem::path> write_token_test_report(const TokenTestResult
 
   std::string md = fmt::format("# The Token Test (thesis 7.5), seed {}, the {} world\n\n", r.params.seed, r.params.world);
   if (r.params.world != "ideal")
-    md += fmt::format("The robot calibrated its camera (hand-eye) in every view; worst camera position error after "
-                      "calibration: {:.2f} mm.\n\n", 1000 * r.calibration_error_m);
+    md += fmt::format("The robot calibrated its camera (hand-eye) once, in the test scene, and carried the correction to "
+                      "the camera's height in each training view; worst camera position error: {:.2f} mm.\n\n",
+                      1000 * r.calibration_error_m);
   md += fmt::format("**ris ({}): {:g}/{:g}**; the thesis' {}: {:g}/{:g}. {} utterances{}; {:.1f} s.\n\n",
                     r.ours.predictor, r.ours.score(), of, r.thesis.predictor, r.thesis.score(), of, r.utterances,
                     r.params.speech ? " by espeak-ng → WAV → PocketSphinx → State Machine" : " as text", r.seconds);

@@ -9,6 +9,7 @@
 #include <numbers>
 #include <opencv2/imgproc.hpp>
 
+#include "ris/core/config.h"
 #include "ris/core/error.h"
 #include "ris/sim/arm.h"
 #include "ris/sim/world.h"
@@ -344,6 +345,30 @@ double calibrate_before_looking(SimWorld& world, const HandEyeParams& params) {
   if (!r) return 0.0;
   world.set_calibration(r->calibration);
   return r->translation_error_m;
+}
+
+CameraCalibration carry_calibration(const CameraCalibration& calibrated, const CameraCalibration& nominal_then,
+                                    const CameraCalibration& nominal_now) {
+  const vision::PinholeIntrinsics &a = nominal_then.intrinsics, &b = nominal_now.intrinsics;
+  if (std::abs(a.fx - b.fx) > 1e-9 || std::abs(a.fy - b.fy) > 1e-9 || std::abs(a.cx - b.cx) > 1e-9 ||
+      std::abs(a.cy - b.cy) > 1e-9)
+    throw InputError(fmt::format("carry calibration: the nominal intrinsics differ (fx {} against {}, cx {} against {}): "
+                                 "not the same camera",
+                                 a.fx, b.fx, a.cx, b.cx));
+  CameraCalibration out = calibrated;
+  out.robot_from_camera =
+      nominal_now.robot_from_camera * (nominal_then.robot_from_camera.inverse() * calibrated.robot_from_camera);
+  return out;
+}
+
+double carry_calibration_to(SimWorld& world, const SimWorld& from) {
+  if (world.scene().world == WorldKind::ideal) return 0.0;
+  if (from.scene().world != world.scene().world ||
+      config::to_json(from.scene().imperfections) != config::to_json(world.scene().imperfections))
+    throw InputError("carry calibration: the two worlds' cameras differ (their imperfections are not the same)");
+  world.set_calibration(carry_calibration(from.calibration(), from.nominal_calibration(), world.nominal_calibration()));
+  return (world.calibration().robot_from_camera.translation() - world.true_calibration().robot_from_camera.translation())
+      .norm();
 }
 
 }  // namespace ris::sim

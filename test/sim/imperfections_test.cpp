@@ -367,6 +367,42 @@ TEST_F(RealisticWorld, HandEyeCalibrationFindsTheCameraWithinThreeMillimetresAnd
   RIS_EXPECT_THROW_MSG(fit_hand_eye(few, w.nominal_calibration(), w.model()), InputError, "5 views", "at least 8");
 }
 
+// The same camera raised on its mount: the calibration found at one height holds at another once carried
+// (the correction is in the camera's frame), as the Token Test's training views use it.
+TEST_F(RealisticWorld, ACalibrationCarriedToTheSameCameraAtAnotherHeightHolds) {
+  TabletopScene low = random_token_layout(6, 4, TabletopScene{});
+  low.world = WorldKind::realistic;
+  low.imperfections.seed = 61;
+  TabletopScene high = low;
+  high.camera_height = low.camera_height + 0.25;
+  SimWorld calibrated(low), raised(high);
+  const double found = calibrate_before_looking(calibrated);
+  EXPECT_LT(found, 0.003);
+  const Eigen::Vector3d truth = raised.true_calibration().robot_from_camera.translation();
+  const double nominal_error = (raised.nominal_calibration().robot_from_camera.translation() - truth).norm();
+  const double carried = carry_calibration_to(raised, calibrated);
+  EXPECT_NEAR(carried, (raised.calibration().robot_from_camera.translation() - truth).norm(), 1e-12);
+  EXPECT_LT(carried, 0.003) << "nominal: " << 1000 * nominal_error << " mm";
+  EXPECT_GT(nominal_error, 2 * carried);
+  const Eigen::AngleAxisd rotation(raised.calibration().robot_from_camera.linear().transpose() *
+                                   raised.true_calibration().robot_from_camera.linear());
+  EXPECT_LT(rotation.angle() * 180.0 / M_PI, 0.3);
+  EXPECT_EQ(raised.calibration().intrinsics.fx, calibrated.calibration().intrinsics.fx) << "the same lens";
+  // Another camera (other errors) or another lens is refused; the ideal world needs nothing.
+  TabletopScene other = high;
+  other.imperfections.seed = 62;
+  SimWorld stranger(other);
+  RIS_EXPECT_THROW_MSG(carry_calibration_to(stranger, calibrated), InputError, "cameras differ");
+  CameraCalibration wide = raised.nominal_calibration();
+  wide.intrinsics.fx *= 1.1;
+  RIS_EXPECT_THROW_MSG(carry_calibration(calibrated.calibration(), calibrated.nominal_calibration(), wide), InputError,
+                       "not the same camera");
+  TabletopScene ideal = high;
+  ideal.world = WorldKind::ideal;
+  SimWorld exact(ideal);
+  EXPECT_EQ(carry_calibration_to(exact, calibrated), 0.0);
+}
+
 // Free tokens stay where they lie while the arm touches one after another. They jumped off before: the arm's
 // first link pressed 4.5 cm into the pedestal at every step (MuJoCo does not filter a body's contacts with a
 // parent fixed to the world), and the solver, busy with that contact, let light bodies on the table gain energy.

@@ -45,7 +45,8 @@ sim::TabletopScene without_small_tokens(sim::TabletopScene scene);
 struct TokenTestParams {
   std::uint64_t seed = 1;
   /// "ideal" or "realistic" (sim/imperfections.h): in the realistic world the robot calibrates its camera
-  /// (hand-eye, sim/hand_eye.h) in every view, the training's and the test's, before it looks.
+  /// (hand-eye, sim/hand_eye.h) in the test scene before it looks, and carries that calibration to the camera's
+  /// height in each training view (the same camera and arm: sim::carry_calibration_to).
   std::string world = "realistic";
   bool speech = true;        ///< espeak-ng → WAV → PocketSphinx; off: the commands go in as text.
   bool confirm = true;       ///< The State Machine repeats each command and waits for "yes".
@@ -142,7 +143,8 @@ struct TokenTestResult {
   int repeats = 0;                      ///< Commands said again (repeated back wrong, or not understood).
   double audio_seconds = 0.0, decode_seconds = 0.0;
   cv::Mat scene_view, side_view;        ///< The camera's view of the full layout; the side camera's.
-  /// The worst camera position error after calibration over the views (against the simulator's truth) [m];
+  /// The worst camera position error after calibration over the views, the test scene's and the training's
+  /// carried ones (against the simulator's truth) [m];
   /// 0 in the ideal world.
   double calibration_error_m = 0.0;
   double seconds = 0.0;

@@ -125,4 +125,16 @@ std::optional<HandEyeResult> calibrate_if_realistic(const TabletopScene& scene, 
 /// camera's position error after it against the simulator's truth [m] (0 in the ideal world), for reports.
 double calibrate_before_looking(SimWorld& world, const HandEyeParams& params = {});
 
+/// A calibration carried to the same camera told a new nominal pose (moved by a known amount: raised on its mount,
+/// turned by the head's joints). The correction found, nominal⁻¹ · calibrated, is in the camera's own frame, as
+/// its mounting error is, so it holds at the new nominal pose; the intrinsics and encoder offsets are the
+/// camera's and the arm's. Throws InputError when the nominal intrinsics differ (another image size or lens).
+CameraCalibration carry_calibration(const CameraCalibration& calibrated, const CameraCalibration& nominal_then,
+                                    const CameraCalibration& nominal_now);
+/// Gives `world` the calibration of `from`, the same camera and arm in another view, carried over
+/// (carry_calibration) instead of calibrating again. Returns the camera's position error in `world` after it
+/// against the simulator's truth [m]; in the ideal world, which needs no calibration, nothing changes and it
+/// returns 0. Throws InputError when the two worlds' cameras are not the same camera (their imperfections differ).
+double carry_calibration_to(SimWorld& world, const SimWorld& from);
+
 }  // namespace ris::sim
