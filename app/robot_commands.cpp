@@ -41,7 +41,7 @@ void register_token_test(CLI::App& app) {
   c->add_option("--seed", a->seed, "Seed of the layout, the view, the training distances and the voices")->capture_default_str();
   c->add_option("--seeds", a->seeds, "Run several seeds (A-B or A,B,C): the report shows the first with the sweeps, and "
                                      "the scores of all");
-  c->add_option("--world", a->world, "ideal or realistic (the robot calibrates its camera in every view)")
+  c->add_option("--world", a->world, "ideal or realistic (the robot calibrates its camera hand-eye once and carries it to every view)")
       ->check(CLI::IsMember({"ideal", "realistic"}))
       ->capture_default_str();
   c->add_flag("--text", a->text, "Skip speech: commands go to the State Machine as text");
