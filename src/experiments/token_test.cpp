@@ -211,7 +211,12 @@ std::vector<TokenTestRun> sweep(const std::vector<SweepPoint>& configs, const gr
   std::mutex failure_mutex;
   auto work = [&] {
     try {
-      sim::SimWorld full(scene), large(without_small_tokens(scene));
+      // The tokens held where they lie: the parameter sets differ in what they predict, not in how a touch moves
+      // a token (free tokens move less than 0.1 mm under one, README), and 16 free tokens' contacts were 80 % of a
+      // realistic sweep's time.
+      sim::TabletopScene fixed = scene;
+      fixed.free_tokens = false;
+      sim::SimWorld full(fixed), large(without_small_tokens(fixed));
       full.set_calibration(calibration), large.set_calibration(calibration);
       std::optional<robot::SimRobot> ours, thesis;  // on each feature set
       robot::SimRobotParams thesis_params = params.robot;
