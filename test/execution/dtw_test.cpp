@@ -229,13 +229,20 @@ TEST(Dtw, TheInstructionSetsAreNamedAndTheBaselineIsAlwaysThere) {
     RIS_EXPECT_THROW_MSG(detail::dtw_force_isa(detail::DtwIsa::avx2), InputError, "lacks the instruction set avx2");
 }
 
+// Four samples at t = 0..3 of two features, row by row.
+FeatureTrajectory four_samples(std::initializer_list<double> rows) {
+  FeatureTrajectory t;
+  t.times = {0, 1, 2, 3};
+  t.values.resize(4, 2);
+  auto it = rows.begin();
+  for (Eigen::Index r = 0; r < 4; ++r)
+    for (Eigen::Index c = 0; c < 2; ++c) t.values(r, c) = *it++;
+  return t;
+}
+
 TEST(Dtw, DiscrepancySumsTheFeaturesAndTheJointModeKeepsThemTogether) {
-  FeatureTrajectory p, q;
-  p.times = q.times = {0, 1, 2, 3};
-  p.values.resize(4, 2);
-  q.values.resize(4, 2);
-  p.values << 0, 0, 1, 0, 1, 1, 1, 1;
-  q.values << 0, 0, 0, 1, 1, 1, 1, 1;  // y rises first instead of x
+  const FeatureTrajectory p = four_samples({0, 0, 1, 0, 1, 1, 1, 1});
+  const FeatureTrajectory q = four_samples({0, 0, 0, 1, 1, 1, 1, 1});  // y rises first instead of x
   const double x_cost = dtw(p.values.col(0).data(), 4, q.values.col(0).data(), 4);
   const double y_cost = dtw(p.values.col(1).data(), 4, q.values.col(1).data(), 4);
   EXPECT_NEAR(discrepancy(p, q), x_cost + y_cost, 1e-15);
@@ -261,12 +268,8 @@ TEST(Dtw, DiscrepancySumsTheFeaturesAndTheJointModeKeepsThemTogether) {
 
 TEST(Dtw, TheRmsModePairsSamplesByIndexAndForgivesNoLag) {
   // x rises one sample late: DTW aligns the rise for free, the time-normalized RMS does not.
-  FeatureTrajectory p, q;
-  p.times = q.times = {0, 1, 2, 3};
-  p.values.resize(4, 2);
-  q.values.resize(4, 2);
-  p.values << 0, 0, 1, 0, 2, 0, 2, 0;
-  q.values << 0, 0, 0, 0, 1, 0, 2, 0;
+  const FeatureTrajectory p = four_samples({0, 0, 1, 0, 2, 0, 2, 0});
+  const FeatureTrajectory q = four_samples({0, 0, 0, 0, 1, 0, 2, 0});
   DtwParams rms;
   rms.mode = DtwMode::rms;
   EXPECT_EQ(discrepancy(p, q), 0.0) << "per-dimension DTW warps the lag away";
