@@ -101,9 +101,12 @@ ArmDrawing draw_mental_model(sim::SimWorld& world, const reconstruction::Reconst
     scaled.push_back((p.x() + 0.5) * params.capture_scale - 0.5);
     scaled.push_back((p.y() + 0.5) * params.capture_scale - 0.5);
   }
-  cv::Mat mental_at_capture;
-  if (!scaled.empty()) reconstruction::render_shape(scaled, capture_canvas, mental.fill, mental_at_capture);
-  const Eigen::VectorXd m = scaled.empty() ? Eigen::VectorXd() : reconstruction::measure_shape(mental_at_capture, capture_canvas);
+  Eigen::VectorXd m;  // empty: no shape
+  if (!scaled.empty()) {
+    cv::Mat mental_at_capture;
+    reconstruction::render_shape(scaled, capture_canvas, mental.fill, mental_at_capture);
+    m = reconstruction::measure_shape(mental_at_capture, capture_canvas);
+  }
   const Eigen::VectorXd d = reconstruction::measure_shape(q.capture, capture_canvas);
   if (m.size() == 0) throw InputError("drawing: the mental image shows no shape");
   q.mental_shape = shape_of(m);
