@@ -49,15 +49,16 @@ std::vector<ex::FeatureTrajectory> repetitions(const std::vector<std::string>& f
   return out;
 }
 
+// The defaults are a real robot's: the camera watches, in the realistic world (issue 15).
 struct TeachCmd {
-  std::string name, library = "actions.json", demonstrate, sensor = "ground-truth", world = "ideal";
+  std::string name, library = "actions.json", demonstrate, sensor = "camera", world = "realistic";
   std::vector<std::string> files, features;
   int count = 10;
   std::uint64_t seed = 1;
 };
 
 struct RecognizeCmd {
-  std::string library = "actions.json", demonstrate, sensor = "ground-truth", mode = "per-dimension", world = "ideal";
+  std::string library = "actions.json", demonstrate, sensor = "camera", mode = "per-dimension", world = "realistic";
   std::vector<std::string> files;
   std::uint64_t seed = 1000;
   double window = 1.0;
@@ -65,12 +66,16 @@ struct RecognizeCmd {
 };
 
 struct ExecuteCmd {
-  std::string name, library = "actions.json", optimizer = "cmaes", sensor = "ground-truth", out = "out/execute", record,
-      handling = "suction", world = "ideal";
-  int evaluations = 3000, threads = 0;
+  std::string name, library = "actions.json", optimizer = "cmaes", sensor = "camera", out = "out/execute", record,
+      handling = "suction", world = "realistic";
+  int evaluations = 0, threads = 0;  // evaluations 0: kDefaultRollouts from the IK seed, kThesisRollouts from random
   std::uint64_t seed = 1;
   bool from_random = false, json = false;
 };
+
+// Rollout budgets of `ris action execute`: from the IK seed CMA-ES settles within ~200 rollouts (a camera rollout
+// takes ~0.25 s here: under a minute); the thesis' GA from random genomes ran 3000.
+constexpr int kDefaultRollouts = 200, kThesisRollouts = 3000;
 
 void add_world_option(CLI::App* c, std::string& world, const char* what) {
   c->add_option("--world", world, std::string("The world ") + what + ": ideal or realistic (its camera calibrated first)")
@@ -162,7 +167,10 @@ void register_action_commands(CLI::App& app) {
   execute->add_option("--optimizer", e->optimizer, "cmaes or ga (the thesis' steady-state GA)")
       ->check(CLI::IsMember({"cmaes", "ga"}))
       ->capture_default_str();
-  execute->add_option("--evaluations", e->evaluations, "Rollout budget")->check(CLI::Range(10, 1000000))->capture_default_str();
+  execute->add_option("--evaluations", e->evaluations,
+                      fmt::format("Rollout budget (default {} from the IK seed, {} with --from-random)", kDefaultRollouts,
+                                  kThesisRollouts))
+      ->check(CLI::Range(10, 1000000));
   execute->add_option("--sensor", e->sensor, "How rollouts are measured: ground-truth or camera")
       ->check(CLI::IsMember({"ground-truth", "camera"}))
       ->capture_default_str();
@@ -186,7 +194,7 @@ void register_action_commands(CLI::App& app) {
     // The thesis' search from random genomes, or ris' around the IK seed (as the waxing experiment).
     const evolution::Optimizer optimizer = evolution::parse_optimizer(e->optimizer);
     ex::ExecuteParams p = e->from_random ? ex::ExecuteParams::from_random(optimizer) : ex::ExecuteParams::ik_seeded(optimizer);
-    p.max_evaluations = e->evaluations;
+    p.max_evaluations = e->evaluations ? e->evaluations : e->from_random ? kThesisRollouts : kDefaultRollouts;
     p.rollout.sensor = ex::parse_sensor(e->sensor);
     p.rollout.handling = ex::parse_handling(e->handling);
     p.rollout.world = sim::parse_world_kind(e->world);

@@ -298,11 +298,16 @@ void register_actions(CLI::App& experiment) {
   });
 }
 
+// The thesis' experiment, in the realistic world and watched by the camera by default (issue 15). A camera rollout
+// takes ~0.25 s here, so its default budget is a tenth of the thesis' 3000 (about 8 min in all, the recognition's
+// 80 watched demonstrations included).
+constexpr int kWaxingGroundTruthRollouts = 3000, kWaxingCameraRollouts = 300;
+
 struct WaxingCmd {
   std::uint64_t seed = 1;
   std::string out = "out/waxing";
-  std::string sensor = "ground-truth";
-  int evaluations = 3000;
+  std::string sensor = "camera", world = "realistic";
+  int evaluations = 0;  // 0: by sensor, kWaxingGroundTruthRollouts or kWaxingCameraRollouts
   bool no_compare = false, json = false;
 };
 
@@ -313,11 +318,16 @@ void register_waxing(CLI::App& experiment) {
   c->add_option("--seed", a->seed, "Seed of the demonstrations and the evolutions")->capture_default_str();
   c->add_option("--out", a->out, "Folder for report.md, the figures, actions.json and winner.avi")->capture_default_str();
   c->add_option("--sensor", a->sensor,
-                 "How the robot watches the demonstrations and its rollouts: ground-truth or camera (~6 rollouts/s: lower "
-                 "--evaluations)")
+                 "How the robot watches the demonstrations and its rollouts: ground-truth or camera")
       ->check(CLI::IsMember({"ground-truth", "camera"}))
       ->capture_default_str();
-  c->add_option("--evaluations", a->evaluations, "Rollout budget of each search")->check(CLI::Range(20, 1000000))->capture_default_str();
+  c->add_option("--world", a->world, "ideal or realistic (the camera and the arm calibrated hand-eye first)")
+      ->check(CLI::IsMember({"ideal", "realistic"}))
+      ->capture_default_str();
+  c->add_option("--evaluations", a->evaluations,
+                fmt::format("Rollout budget of each search (default {} with the camera, {} with the ground truth)",
+                            kWaxingCameraRollouts, kWaxingGroundTruthRollouts))
+      ->check(CLI::Range(20, 1000000));
   c->add_flag("--no-compare", a->no_compare, "Skip the GA run on ris' problem (the GA vs CMA-ES comparison)");
   c->add_flag("--json", a->json, "Print a JSON summary");
   c->callback([a] {
@@ -326,7 +336,11 @@ void register_waxing(CLI::App& experiment) {
     // The robot watches the demonstrations and its own rollouts with the same sensor, so both measure the same
     // point of the box (the camera sees its top face, the ground truth is its centre).
     params.demo.sensor = params.ours.rollout.sensor = params.thesis.rollout.sensor = execution::parse_sensor(a->sensor);
-    params.ours.max_evaluations = params.thesis.max_evaluations = a->evaluations;
+    params.demo.world = params.ours.rollout.world = params.thesis.rollout.world = sim::parse_world_kind(a->world);
+    params.ours.max_evaluations = params.thesis.max_evaluations =
+        a->evaluations                   ? a->evaluations
+        : a->sensor == "camera" ? kWaxingCameraRollouts
+                                         : kWaxingGroundTruthRollouts;
     params.compare = !a->no_compare;
     const auto r = experiments::run_waxing(params, [](const std::string& line) { std::cerr << "waxing: " << line << "\n"; });
     const auto files = experiments::write_waxing_report(r, a->out);

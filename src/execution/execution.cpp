@@ -74,6 +74,15 @@ vision::SegmentationParams object_segmentation(const std::string& color) {
   p.max_objects = 1;
   return p;
 }
+
+// The camera as the robot believes it (`believed`), at the image size `scene` renders.
+vision::CameraModel camera_model(const sim::CameraCalibration& believed, const sim::TabletopScene& scene) {
+  vision::CameraModel camera;
+  camera.intrinsics = believed.intrinsics;
+  camera.robot_from_camera = believed.robot_from_camera;
+  camera.image = {scene.image_width, scene.image_height};
+  return camera;
+}
 }  // namespace
 
 // A world with the arm holding the object, and the segmenter that finds the object in its camera's frames.
@@ -195,9 +204,16 @@ FeatureTrajectory Rollout::run(const pagmo::vector_double& genome, const std::fu
   FeatureTrajectory out;
   std::vector<Eigen::Vector3d> points;
   vision::ImageSegmenter* segmenter = worker->segmenter.get();
-  // Until the camera first sees the box: the point it would see (the top face, above the centre).
-  Eigen::Vector3d last =
-      centre(w) + (params_.sensor == Sensor::camera ? Eigen::Vector3d(0, 0, object_.half_z) : Eigen::Vector3d::Zero());
+  // Until the camera first sees the box: the point at which it would measure the box where the rollout starts it,
+  // through the camera the robot believes in (box_sight.h), or the top face's centre if it has it out of view.
+  Eigen::Vector3d last = centre(w);
+  if (params_.sensor == Sensor::camera) {
+    vision::BoxShape shape;
+    shape.robot_from_box.translation() = last;
+    shape.half_extents << object_.half_x, object_.half_y, object_.half_z;
+    last = vision::seen_point(shape, camera_model(w.calibration(), w.scene()))
+               .value_or(last + Eigen::Vector3d(0, 0, object_.half_z));
+  }
   const double rate = std::min((params_.samples - 1) / traj.duration(), 1.0 / params_.timestep_s);
   const int id = w.watch(
       [&](sim::SimWorld& s) {
@@ -326,11 +342,7 @@ ExecuteResult execute_action(const Generalization& action, const sim::Box& objec
   }
   // The point the sensor measures is the box's centre (ground truth) or, for the camera, the point its view of
   // the box gives (box_sight.h), which the robot models with the camera it believes in.
-  vision::CameraModel camera;
-  const sim::CameraCalibration& believed = r.calibration ? *r.calibration : planner.calibration();
-  camera.intrinsics = believed.intrinsics;
-  camera.robot_from_camera = believed.robot_from_camera;
-  camera.image = {planner.scene().image_width, planner.scene().image_height};
+  const vision::CameraModel camera = camera_model(r.calibration ? *r.calibration : planner.calibration(), planner.scene());
   const double rest_z = planner.scene().table_height + object.half_z;
   const auto centre_measured_at = [&](const Eigen::Vector3d& seen, std::optional<double> rest) -> Eigen::Vector3d {
     if (rp.sensor == Sensor::ground_truth) return rest ? Eigen::Vector3d(seen.x(), seen.y(), *rest) : seen;

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ris/core/error.h"
+#include "ris/core/seed.h"
 #include "ris/experiments/plot.h"
 #include "ris/experiments/report_files.h"
 #include "ris/vision/frame_recorder.h"
@@ -68,6 +69,7 @@ WaxingResult run_waxing(const WaxingParams& params, const std::function<void(con
   auto run = [&](const ex::ExecuteParams& p, const char* name) {
     ex::ExecuteParams q = p;
     q.seed = params.seed;
+    q.rollout.world_seed = derive_seed(params.seed, "imperfections");  // the world the person was watched in
     auto last = std::chrono::steady_clock::now();
     const ex::ExecuteResult e = ex::execute_action(r.action, ex::demonstration_box(), q, [&](const evolution::GenerationLog& g) {
       if (std::chrono::steady_clock::now() - last > std::chrono::seconds(5)) {
@@ -114,6 +116,7 @@ nlohmann::json WaxingResult::to_json() const {
   return {{"seed", params.seed},
           {"demonstrations", demos.size()},
           {"sensor", ex::to_string(params.demo.sensor)},
+          {"world", params.ours.rollout.world == sim::WorldKind::realistic ? "realistic" : "ideal"},
           {"intervals", action.centres().size()},
           {"ours", summary(ours)},
           {"ga_same_start", summary(ga_same_start)},
@@ -195,12 +198,13 @@ std::vector<std::filesystem::path> write_waxing_report(const WaxingResult& r, co
   ex::record_replay(r.ours, r.params.ours.rollout, r.action.mean_duration_s(), dir / "winner.avi");
   folder.add(dir / "winner.avi");
   std::string md = fmt::format(
-      "# Waxing (thesis 7.4) and action recognition, simulated world, seed {}\n\n"
+      "# Waxing (thesis 7.4) and action recognition, simulated {} world, seed {}\n\n"
       "{} waxing demonstrations of the green box (watched by the {}), generalized in {} one-second intervals "
       "(Figure 6.1). The arm, holding the box ({}), executes {} joints × {} time steps; the fitness is the discrepancy "
       "d (Eq. 6.9) of the box's trajectory to the generalization.\n\n"
       "| search | d | RMS x | RMS y | RMS z | rollouts | seconds |\n|---|---|---|---|---|---|---|\n",
-      r.params.seed, r.demos.size(), ex::to_string(r.params.demo.sensor) == "camera" ? "camera" : "simulator's ground truth",
+      r.params.ours.rollout.world == sim::WorldKind::realistic ? "realistic" : "ideal", r.params.seed, r.demos.size(),
+      ex::to_string(r.params.demo.sensor) == "camera" ? "camera" : "simulator's ground truth",
       r.action.centres().size(),
       r.params.ours.rollout.handling == ex::Handling::welded ? "welded to the finger" : "a free box on the suction cup",
       r.params.ours.rollout.joints.size(), r.params.ours.rollout.steps);

@@ -146,29 +146,32 @@ namespace {
 
 class ActionCli : public ris::test::Cli {};
 
+// The defaults are a real robot's: the camera watches demonstrations and rollouts in the realistic world.
 TEST_F(ActionCli, TeachesRecognizesAndExecutesActions) {
   const std::string lib = " --library " + (dir_ / "actions.json").string();
-  for (const char* a : {"wax", "push", "lift"}) {
-    const Result r = ris(std::string("action teach ") + a + " --demonstrate " + a + " --count 6" + lib);
+  for (const char* a : {"wax", "push"}) {
+    const Result r = ris(std::string("action teach ") + a + " --demonstrate " + a + " --count 3" + lib);
     ASSERT_EQ(r.code, 0) << r.out;
-    EXPECT_THAT(r.out, HasSubstr("taught from 6 repetitions"));
+    EXPECT_THAT(r.out, HasSubstr("taught from 3 repetitions"));
   }
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(dir_ / "actions.json")).at("sensor"), "camera");
   const Result rec = ris("action recognize --demonstrate push --seed 77 --json" + lib);
   ASSERT_EQ(rec.code, 0) << rec.out;
   EXPECT_EQ(nlohmann::json::parse(rec.out)[0]["action"], "push");
-  const Result ex = ris("action execute wax --evaluations 60 --threads 1 --json --out " + (dir_ / "exec").string() + lib);
+  const Result ex = ris("action execute wax --evaluations 41 --threads 1 --json --out " + (dir_ / "exec").string() + lib);
   ASSERT_EQ(ex.code, 0) << ex.out;
   const auto j = nlohmann::json::parse(ex.out);
-  EXPECT_LT(j["rms_m"][0].get<double>(), 0.03);
+  EXPECT_LT(j["rms_m"][0].get<double>(), 0.02);
   EXPECT_TRUE(std::filesystem::exists(dir_ / "exec" / "execution.png"));
   // A push: the finger moves a free box; its IK start is reported beside the search's winner.
   const Result push = ris("action execute push --handling pushed --evaluations 41 --threads 1 --json --out " +
                           (dir_ / "push").string() + lib);
   ASSERT_EQ(push.code, 0) << push.out;
   const auto pj = nlohmann::json::parse(push.out);
-  EXPECT_LT(pj["rms_m"][0].get<double>(), 0.03);
+  EXPECT_LT(pj["rms_m"][0].get<double>(), 0.02);
   EXPECT_TRUE(pj.contains("ik_seed_rms_m"));
-  const Result unwatched = ris("action teach wax --demonstrate wax --world realistic" + lib);
+  const std::string truth = " --library " + (dir_ / "truth.json").string();
+  const Result unwatched = ris("action teach wax --demonstrate wax --sensor ground-truth --world ideal" + truth);
   EXPECT_EQ(unwatched.code, 1) << unwatched.out;
   EXPECT_THAT(unwatched.out, HasSubstr("--world applies to demonstrations the camera watches"));
   const Result glued = ris("action execute push --handling glued" + lib);
@@ -187,18 +190,18 @@ TEST_F(ActionCli, TeachesRecognizesAndExecutesActions) {
   EXPECT_EQ(bad.code, 1);
   EXPECT_THAT(bad.out, HasSubstr("demo.json"));
   EXPECT_FALSE(std::filesystem::exists(dir_ / "other.json")) << "a failed teach writes nothing";
-  // A library keeps one way of measuring: files (unknown sensor) do not go into a ground-truth library, and a
+  // A library keeps one way of measuring: files (unknown sensor) do not go into a camera library, and a
   // camera-taught library is not executed with the ground truth.
   std::ofstream(dir_ / "good.json") << R"({"times": [0, 1, 2], "values": [[0, 0, 0], [1, 1, 1], [2, 2, 2]]})";
   bad = ris("action teach slide " + (dir_ / "good.json").string() + lib);
   EXPECT_EQ(bad.code, 1);
-  EXPECT_THAT(bad.out, HasSubstr("ground-truth sensor"));
+  EXPECT_THAT(bad.out, HasSubstr("camera sensor"));
   const Result files_ok = ris("action teach slide " + (dir_ / "good.json").string() + other);
   ASSERT_EQ(files_ok.code, 0) << files_ok.out;
   EXPECT_THAT(files_ok.out, HasSubstr("taught from 1 repetitions"));
-  bad = ris("action execute wax --sensor camera --evaluations 60" + lib);
+  bad = ris("action execute wax --sensor ground-truth --evaluations 60" + lib);
   EXPECT_EQ(bad.code, 1);
-  EXPECT_THAT(bad.out, HasSubstr("--sensor ground-truth"));
+  EXPECT_THAT(bad.out, HasSubstr("--sensor camera"));
   bad = ris("action teach slide " + (dir_ / "demo.json").string() + " --demonstrate push" + lib);
   EXPECT_EQ(bad.code, 1);
   EXPECT_THAT(bad.out, HasSubstr("exactly one"));
