@@ -218,7 +218,8 @@ void register_action_commands(CLI::App& app) {
     if (e->json) {
       std::cout << nlohmann::json{{"discrepancy", res.discrepancy}, {"rms_m", {res.rms_m.x(), res.rms_m.y(), res.rms_m.z()}},
                                   {"ik_seed_rms_m", {res.ik_seed_rms_m.x(), res.ik_seed_rms_m.y(), res.ik_seed_rms_m.z()}},
-                                  {"evaluations", res.evaluations}, {"seconds", res.seconds}, {"out", e->out}}
+                                  {"evaluations", res.evaluations}, {"seconds", res.seconds}, {"grip", res.grip},
+                                  {"out", e->out}}
                        .dump(2)
                 << "\n";
       return;
@@ -229,6 +230,7 @@ void register_action_commands(CLI::App& app) {
                              e->name, res.discrepancy, res.evaluations, res.seconds, res.ik_seed_discrepancy, 1000 * res.rms_m.x(),
                              1000 * res.rms_m.y(), 1000 * res.rms_m.z(), 1000 * res.ik_seed_rms_m.x(),
                              1000 * res.ik_seed_rms_m.y(), 1000 * res.ik_seed_rms_m.z(), e->out);
+    if (!res.grip.empty()) std::cout << fmt::format("warning: in the winner's replay {}\n", res.grip);
   });
 }
 

@@ -167,7 +167,7 @@ std::vector<Eigen::VectorXd> Rollout::waypoints(const pagmo::vector_double& geno
 }
 
 FeatureTrajectory Rollout::run(const pagmo::vector_double& genome, const std::function<void(const vision::Frame&)>& record,
-                               double record_fps) const {
+                               double record_fps, std::string* grip) const {
   std::unique_ptr<Worker> worker;
   {
     std::lock_guard lock(pool_->mutex);
@@ -194,7 +194,9 @@ FeatureTrajectory Rollout::run(const pagmo::vector_double& genome, const std::fu
   w.reset(path.front());
   // The suction cup starts holding the box (when the posture lets the box hang free of the table, else the box
   // is where the start pushes it); a pushed box rests where the scene put it.
-  if (params_.handling == Handling::suction) w.hold_at_fingertip(object_.name, object_.half_z);
+  std::string grip_failure;
+  if (params_.handling == Handling::suction && !w.hold_at_fingertip(object_.name, object_.half_z, &grip_failure))
+    grip_failure = "the cup could not take the box at the start posture (" + grip_failure + ")";
   const std::vector<double> segment_s(path.size() - 1, duration_s_ / double(path.size() - 1));
   const sim::JointTrajectory traj = sim::plan_through(path, w.limits(), segment_s);
   const std::string site = object_.name + "_centre";
@@ -240,6 +242,10 @@ FeatureTrajectory Rollout::run(const pagmo::vector_double& genome, const std::fu
   }
   w.unwatch(id);
   if (recording) w.unwatch(recording);
+  if (params_.handling == Handling::suction && grip_failure.empty() && w.holding() != object_.name)
+    grip_failure = w.dropped() == object_.name ? "the box slipped off the cup on the way (its load passed the cup's hold)"
+                                               : "the cup let go of the box on the way";
+  if (grip) *grip = grip_failure;
   ++*count_;
   out.values.resize(Eigen::Index(points.size()), 3);
   for (std::size_t k = 0; k < points.size(); ++k) out.values.row(Eigen::Index(k)) = points[k].transpose();
@@ -307,7 +313,7 @@ nlohmann::json ExecuteResult::to_json() const {
   return {{"discrepancy", discrepancy}, {"rms_m", {rms_m.x(), rms_m.y(), rms_m.z()}}, {"evaluations", evaluations},
           {"seconds", seconds}, {"ik_seed_discrepancy", ik_seed_discrepancy}, {"calibration_error_m", calibration_error_m},
           {"ik_seed_rms_m", {ik_seed_rms_m.x(), ik_seed_rms_m.y(), ik_seed_rms_m.z()}}, {"genome", genome},
-          {"contact_replay_difference_m", contact_replay_difference_m},
+          {"contact_replay_difference_m", contact_replay_difference_m}, {"grip", grip}, {"ik_seed_grip", ik_seed_grip},
           {"executed", executed.to_json()}, {"target", target.to_json()}, {"log", log_j}};
 }
 
@@ -429,8 +435,9 @@ ExecuteResult execute_action(const Generalization& action, const sim::Box& objec
   {
     RolloutParams physical = rp;
     physical.contacts = true;
-    r.ik_seed_executed =
-        Rollout(r.object, physical, action.mean_duration_s(), fixed, seen_by).run(seed).resampled(rp.samples);
+    r.ik_seed_executed = Rollout(r.object, physical, action.mean_duration_s(), fixed, seen_by)
+                             .run(seed, {}, 20.0, &r.ik_seed_grip)
+                             .resampled(rp.samples);
     r.ik_seed_rms_m = rms_difference(r.ik_seed_executed, r.target);
   }
   // The population: around the seed (ris) or uniformly random in the bounds (the thesis).
@@ -466,8 +473,9 @@ ExecuteResult execute_action(const Generalization& action, const sim::Box& objec
   // The winner replayed with contact dynamics on (what the robot would really do).
   RolloutParams physical = rp;
   physical.contacts = true;
-  r.executed =
-      Rollout(r.object, physical, action.mean_duration_s(), fixed, seen_by).run(r.genome).resampled(rp.samples);
+  r.executed = Rollout(r.object, physical, action.mean_duration_s(), fixed, seen_by)
+                   .run(r.genome, {}, 20.0, &r.grip)
+                   .resampled(rp.samples);
   if (welded && !rp.contacts)
     r.contact_replay_difference_m = rms_difference(r.executed, rollout->run(r.genome).resampled(rp.samples)).maxCoeff();
   r.rms_m = rms_difference(r.executed, r.target);

@@ -122,7 +122,9 @@ nlohmann::json ActionsResult::to_json() const {
                     {"ik_start_discrepancy", e.result.ik_seed_discrepancy},
                     {"evaluations", e.result.evaluations},
                     {"seconds", e.result.seconds},
-                    {"calibration_error_m", e.result.calibration_error_m}});
+                    {"calibration_error_m", e.result.calibration_error_m},
+                    {"grip", e.result.grip},
+                    {"ik_start_grip", e.result.ik_seed_grip}});
   return {{"params", params.to_json()},
           {"executions", list},
           {"recognition", {{"right", recognition.right}, {"total", recognition.total}, {"actions", recognition.actions},
@@ -172,6 +174,10 @@ std::vector<std::filesystem::path> write_actions_report(const ActionsResult& r, 
                       x.ik_seed_rms_m.maxCoeff() > 0 ? x.rms_m.maxCoeff() / x.ik_seed_rms_m.maxCoeff() : 0.0, x.evaluations,
                       1000 * x.calibration_error_m);
     folder.image(fmt::format("actions_{}.png", e.action), action_figure(e));
+  }
+  for (const auto& e : r.executions) {
+    if (!e.result.grip.empty()) md += fmt::format("\n{}: in the search's winner {}.\n", e.action, e.result.grip);
+    if (!e.result.ik_seed_grip.empty()) md += fmt::format("\n{}: at the IK start {}.\n", e.action, e.result.ik_seed_grip);
   }
   if (r.recognition.total) md += recognition_markdown(r.recognition, r.params.demonstrations);
   md += "\nFigures: actions_<action>.png (generalized blue, the IK start grey, the search's winner red).\n";

@@ -80,6 +80,33 @@ TEST_F(Execution, TheSuctionCupHoldsAFreeBoxThatCollidesAndCanSlip) {
                        "'table' is not a free body");
 }
 
+// A rollout says whether the cup held the box: a start posture that leaves the box no room above the table is
+// reported (the box slips off), not only measured as a poor genome.
+TEST_F(Execution, ARolloutReportsWhenTheCupCannotTakeTheBox) {
+  const sim::Box box = demonstration_box();
+  RolloutParams p;
+  p.steps = 2;
+  const sim::TabletopScene scene = execution_scene(box, p.timestep_s, true, p.handling);
+  sim::SimWorld world(scene);
+  const auto posture = [&](double height_m) {
+    const auto q = world.inverse_kinematics({Eigen::Vector3d(0.0, 0.0, scene.table_height + height_m), Eigen::Vector3d(0, 0, -1)});
+    EXPECT_TRUE(q) << "no posture with the fingertip " << height_m << " m above the table";
+    return q.value_or(world.home());
+  };
+  const auto run = [&](const Eigen::VectorXd& q) {
+    const Rollout rollout(box, p, 1.0, q);
+    pagmo::vector_double genome;
+    for (int s = 0; s < p.steps; ++s)
+      for (int j = 0; j < 3; ++j) genome.push_back(q[j]);
+    std::string grip = "unset";
+    rollout.run(genome, {}, 20.0, &grip);
+    return grip;
+  };
+  EXPECT_EQ(run(posture(0.15)), "") << "held from start to end";
+  // A 6 cm box on a fingertip 2 cm above the table: the table pushes it off the cup harder than the cup holds.
+  EXPECT_NE(run(posture(0.02)).find("slipped off the cup"), std::string::npos);
+}
+
 TEST_F(Execution, APushMovesAFreeBoxOnlyByContact) {
   const auto demos = demonstrate("push", 5, DemoParams{});
   const Generalization g = generalize(demos);

@@ -104,8 +104,10 @@ class Rollout {
   /// The object's features (x, y, z of its centre [m], or of its top face with the camera) over the execution of
   /// `genome` (k × joints, time-major: the joints of step 0, then step 1, ...), time rescaled to [0, 1]. With
   /// `record`, frames of the main camera go there `record_fps` times per simulated second as the arm moves.
+  /// With `grip` and the suction cup: "" when the cup held the box from start to end, else what went wrong (it
+  /// could not take the box at the start posture, and why; or the box slipped off on the way).
   FeatureTrajectory run(const pagmo::vector_double& genome, const std::function<void(const vision::Frame&)>& record = {},
-                        double record_fps = 20.0) const;
+                        double record_fps = 20.0, std::string* grip = nullptr) const;
   /// The full joint vectors of the genome's time steps.
   std::vector<Eigen::VectorXd> waypoints(const pagmo::vector_double& genome) const;
   const RolloutParams& params() const { return params_; }
@@ -197,6 +199,9 @@ struct ExecuteResult {
                                              ///< evolved (0 when the evolution had contacts on) [m].
   FeatureTrajectory target;              ///< The generalized action at the same samples.
   Eigen::Vector3d rms_m{0, 0, 0};        ///< Time-normalized RMS of executed − target per x, y, z [m].
+  /// The suction cup in that replay: "" when it held the box throughout (or nothing is held), else what went
+  /// wrong (Rollout::run's grip). The IK start's replay in ik_seed_grip.
+  std::string grip, ik_seed_grip;
   unsigned long long evaluations = 0;
   double seconds = 0.0;
   std::vector<evolution::GenerationLog> log;  ///< Best d per generation (Figure 6.3).
