@@ -243,6 +243,7 @@ struct ActionsCmd {
   int evaluations = 200, demonstrations = 10;
   double window = 0.03;
   std::string dtw = "rms";
+  int path_evaluations = 600;
   bool no_recognition = false, json = false;
 };
 
@@ -266,6 +267,10 @@ void register_actions(CLI::App& experiment) {
                 "rms (no warping: the time-normalized RMS the figures report)")
       ->check(CLI::IsMember({"joint", "per-dimension", "rms"}))
       ->capture_default_str();
+  c->add_option("--path-evaluations", a->path_evaluations,
+                "Rollouts of each push's second search, from the IK of the effect alone (the finger on the box's path, "
+                "sliding over it: the search finds the pushing); 0 skips it")
+      ->capture_default_str();
   c->add_flag("--no-recognition", a->no_recognition, "Skip the leave-one-out recognition");
   c->add_option("--out", a->out, "Folder for report.md, the figures and actions.json")->capture_default_str();
   c->add_flag("--json", a->json, "Print the result as JSON");
@@ -279,6 +284,7 @@ void register_actions(CLI::App& experiment) {
     p.demonstrations = a->demonstrations;
     p.dtw_window = a->window;
     p.dtw_mode = execution::kDtwModes.parse(a->dtw, "--dtw");
+    p.path_evaluations = a->path_evaluations;
     p.recognition = !a->no_recognition;
     const auto r = experiments::run_actions(p, [&](const std::string& line) { std::cerr << "actions: " << line << "\n"; });
     const auto files = experiments::write_actions_report(r, a->out);
@@ -287,7 +293,7 @@ void register_actions(CLI::App& experiment) {
       return;
     }
     for (const auto& e : r.executions)
-      std::cout << fmt::format("{:<10} RMS x {:5.1f}  y {:5.1f}  z {:5.1f} mm   (IK start {:5.1f} {:5.1f} {:5.1f} mm)\n", e.action,
+      std::cout << fmt::format("{:<17} RMS x {:5.1f}  y {:5.1f}  z {:5.1f} mm   (IK start {:5.1f} {:5.1f} {:5.1f} mm)\n", e.label(),
                                1000 * e.result.rms_m.x(), 1000 * e.result.rms_m.y(), 1000 * e.result.rms_m.z(),
                                1000 * e.result.ik_seed_rms_m.x(), 1000 * e.result.ik_seed_rms_m.y(),
                                1000 * e.result.ik_seed_rms_m.z());

@@ -368,7 +368,7 @@ ExecuteResult execute_action(const Generalization& action, const sim::Box& objec
   // Where the fingertip is relative to the box's centre: on its top face when holding it; when pushing, behind
   // it (the side away from where the push goes), at half its height.
   Eigen::Vector3d tip_from_centre(0, 0, object.half_z);
-  if (rp.handling == Handling::pushed) {
+  if (rp.handling == Handling::pushed && params.ik_start == IkStart::contact) {
     const Eigen::Vector2d along = (action(1.0) - action(0.0)).head<2>();
     if (along.norm() < 0.01)
       throw InputError(fmt::format("execute: a push whose box moves {:.1f} mm on the table has no direction to push in "

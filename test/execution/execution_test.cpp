@@ -291,8 +291,10 @@ TEST(ExecuteParams, JsonRoundTripsAndNamesBadFields) {
   const auto q = test::expect_json_round_trip<ExecuteParams>(
       {{"rollout", {{"sensor", "camera"}, {"steps", 6}}}, {"optimizer", "ga"}, {"ga", {{"crossover", "uniform"}}},
        {"population", 12}, {"max_evaluations", 500}, {"cmaes_sigma0", 0.05}, {"search_radius_rad", 0.2},
-       {"seed_with_ik", false}, {"threads", 2}, {"seed", 9}, {"dtw", {{"mode", "joint"}, {"window", 0.5}}}});
+       {"seed_with_ik", false}, {"ik_start", "path"}, {"threads", 2}, {"seed", 9},
+       {"dtw", {{"mode", "joint"}, {"window", 0.5}}}});
   EXPECT_EQ(q.rollout.sensor, Sensor::camera);
+  EXPECT_EQ(q.ik_start, IkStart::path);
   EXPECT_EQ(q.optimizer, evolution::Optimizer::thesis_ga);
   EXPECT_EQ(q.ga.crossover, evolution::Crossover::uniform);
   EXPECT_EQ(q.dtw.mode, DtwMode::joint);
@@ -301,6 +303,7 @@ TEST(ExecuteParams, JsonRoundTripsAndNamesBadFields) {
   RIS_EXPECT_THROW_MSG(ExecuteParams::from_json({{"budget", 10}}), InputError, "execute.budget",
                        "unknown field 'budget'");
   RIS_EXPECT_THROW_MSG(ExecuteParams::from_json({{"population", 4}}), InputError, "population = 4");
+  RIS_EXPECT_THROW_MSG(ExecuteParams::from_json({{"ik_start", "above"}}), InputError, "ik_start", "above");
 }
 
 TEST(ExecuteParams, TheNamedSearchesAreRisAndTheThesis) {

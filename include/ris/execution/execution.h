@@ -151,6 +151,18 @@ class ExecutionProblem {
   pagmo::vector_double lower_, upper_;
 };
 
+/// Where the inverse-kinematics start puts the fingertip along the action.
+enum class IkStart {
+  /// Where the finger acts on the box: on its top face holding it; pushing, behind it, against the face away from
+  /// where the push goes (ris).
+  contact,
+  /// On the box's path, at its top face's centre, whatever the handling: the inverse kinematics of the effect alone,
+  /// which knows nothing of how a finger moves a free box. The same as contact for a held box; for a push the
+  /// search has to find the pushing itself.
+  path,
+};
+inline constexpr auto kIkStarts = config::enum_table<IkStart>({{"contact", IkStart::contact}, {"path", IkStart::path}});
+
 struct ExecuteParams {
   RolloutParams rollout;
   evolution::Optimizer optimizer = evolution::Optimizer::cmaes;
@@ -162,6 +174,7 @@ struct ExecuteParams {
   double search_radius_rad = 0.5;
   /// Start the population at the IK seed (ris' improvement; the thesis starts from random genomes).
   bool seed_with_ik = true;
+  IkStart ik_start = IkStart::contact;     ///< Where that seed puts the fingertip.
   int threads = 0;                         ///< Parallel rollouts of the GA: 0 = all cores, n = at most n threads.
                                            ///< CMA-ES evaluates one by one (pagmo's cmaes has no batch evaluator).
   std::uint64_t seed = 1;
@@ -181,7 +194,7 @@ struct ExecuteParams {
   void fields(V& v) {
     v("rollout", rollout)("optimizer", optimizer, evolution::kOptimizers)("ga", ga)("population", population)(
         "max_evaluations", max_evaluations)("cmaes_sigma0", cmaes_sigma0)("search_radius_rad", search_radius_rad)(
-        "seed_with_ik", seed_with_ik)("threads", threads)("seed", seed)("dtw", dtw);
+        "seed_with_ik", seed_with_ik)("ik_start", ik_start, kIkStarts)("threads", threads)("seed", seed)("dtw", dtw);
   }
   nlohmann::json to_json() const { return config::to_json(*this); }
   static ExecuteParams from_json(const nlohmann::json& j, const std::string& path = "execute") {

@@ -6,7 +6,8 @@
 //  - push, a free box slid along the table by the finger alone.
 // Each execution starts from the inverse kinematics of the generalized trajectory (the finger on the box's top,
 // or behind it for a push) and CMA-ES searches from there; the report gives both, so it shows what the search
-// adds. Recognition: the eight demonstrable actions, near twins included, leave-one-out on the camera's view.
+// adds. A push is also executed from the IK of the effect alone (the finger on the box's path, sliding over it),
+// where the search has to find the pushing. Recognition: the eight demonstrable actions, near twins included, leave-one-out on the camera's view.
 #pragma once
 
 #include <cstdint>
@@ -41,12 +42,18 @@ struct ActionsParams {
   /// seeds 3 and 5 (realistic) per-dimension DTW took a push's x from the IK start's 2.1 and 2.4 mm to 5.6 and
   /// 6.8 mm; rms kept it at 1.7 and 2.4 mm (README).
   execution::DtwMode dtw_mode = execution::DtwMode::rms;
+  /// Each pushed action is also executed from the IK of the effect alone (IkStart::path: the finger on the box's
+  /// path, on its top face, where it slides over the box), with this budget; 0: not. From there the search has to
+  /// find the pushing itself: what it adds when the start knows nothing of contact. 600: at 200 the search had
+  /// the box moving, 21 mm off in x (seed 9, realistic), at 600 6 mm.
+  int path_evaluations = 600;
   bool recognition = true;            ///< Also the leave-one-out recognition of the eight actions.
   void validate() const;
   template <class V>
   void fields(V& v) {
     v("seed", seed)("demonstrations", demonstrations)("world", world)("sensor", sensor, execution::kSensors)(
-        "executed", executed)("evaluations", evaluations)("dtw_window", dtw_window)("dtw_mode", dtw_mode, execution::kDtwModes)("recognition", recognition);
+        "executed", executed)("evaluations", evaluations)("dtw_window", dtw_window)("dtw_mode", dtw_mode, execution::kDtwModes)(
+        "path_evaluations", path_evaluations)("recognition", recognition);
   }
   nlohmann::json to_json() const { return config::to_json(*this); }
   static ActionsParams from_json(const nlohmann::json& j, const std::string& path = "actions") {
@@ -57,6 +64,9 @@ struct ActionsParams {
 struct ActionExecution {
   std::string action;
   execution::Handling handling = execution::Handling::suction;
+  execution::IkStart ik_start = execution::IkStart::contact;
+  /// The action's name, with " from the path" for the IkStart::path run of a push.
+  std::string label() const { return ik_start == execution::IkStart::path ? action + " from the path" : action; }
   execution::Generalization generalized;
   execution::ExecuteResult result;   ///< rms_m: the search's winner; ik_seed_rms_m: its start.
 };
