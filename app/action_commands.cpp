@@ -67,7 +67,7 @@ struct RecognizeCmd {
 
 struct ExecuteCmd {
   std::string name, library = "actions.json", optimizer = "cmaes", sensor = "camera", out = "out/execute", record,
-      handling = "suction", world = "realistic";
+      handling = "suction", world = "realistic", ik_start = "contact";
   int evaluations = 0, threads = 0;  // evaluations 0: kDefaultRollouts from the IK seed, kThesisRollouts from random
   std::uint64_t seed = 1;
   bool from_random = false, json = false;
@@ -180,6 +180,11 @@ void register_action_commands(CLI::App& app) {
       ->check(CLI::IsMember({"suction", "pushed", "welded"}))
       ->capture_default_str();
   add_world_option(execute, e->world, "the rollouts run in");
+  execute->add_option("--ik-start", e->ik_start,
+                      "Where the IK seed puts the fingertip: contact (on the box's top holding it, behind it pushing) or "
+                      "path (on the box's path whatever the handling: the IK of the effect alone)")
+      ->check(CLI::IsMember({"contact", "path"}))
+      ->capture_default_str();
   execute->add_flag("--from-random", e->from_random, "Start from random genomes over the joint limits (the thesis) instead of the IK seed");
   execute->add_option("--threads", e->threads, "Parallel rollouts for the GA: 0 all cores, 1 none")->check(CLI::Range(0, 64));
   execute->add_option("--seed", e->seed, "Seed of the evolution")->capture_default_str();
@@ -195,6 +200,7 @@ void register_action_commands(CLI::App& app) {
     const evolution::Optimizer optimizer = evolution::parse_optimizer(e->optimizer);
     ex::ExecuteParams p = e->from_random ? ex::ExecuteParams::from_random(optimizer) : ex::ExecuteParams::ik_seeded(optimizer);
     p.max_evaluations = e->evaluations ? e->evaluations : e->from_random ? kThesisRollouts : kDefaultRollouts;
+    p.ik_start = ex::kIkStarts.parse(e->ik_start, "--ik-start");
     p.rollout.sensor = ex::parse_sensor(e->sensor);
     p.rollout.handling = ex::parse_handling(e->handling);
     p.rollout.world = sim::parse_world_kind(e->world);

@@ -293,7 +293,7 @@ void register_actions(CLI::App& experiment) {
       return;
     }
     for (const auto& e : r.executions)
-      std::cout << fmt::format("{:<17} RMS x {:5.1f}  y {:5.1f}  z {:5.1f} mm   (IK start {:5.1f} {:5.1f} {:5.1f} mm)\n", e.label(),
+      std::cout << fmt::format("{:<19} RMS x {:5.1f}  y {:5.1f}  z {:5.1f} mm   (IK start {:5.1f} {:5.1f} {:5.1f} mm)\n", e.label(),
                                1000 * e.result.rms_m.x(), 1000 * e.result.rms_m.y(), 1000 * e.result.rms_m.z(),
                                1000 * e.result.ik_seed_rms_m.x(), 1000 * e.result.ik_seed_rms_m.y(),
                                1000 * e.result.ik_seed_rms_m.z());

@@ -170,6 +170,12 @@ TEST_F(ActionCli, TeachesRecognizesAndExecutesActions) {
   const auto pj = nlohmann::json::parse(push.out);
   EXPECT_LT(pj["rms_m"][0].get<double>(), 0.02);
   EXPECT_TRUE(pj.contains("ik_seed_rms_m"));
+  EXPECT_EQ(pj["grip"], "") << "nothing is held in a push";
+  // From the IK of the effect alone the finger slides over the box: the box stays behind the 12 cm push.
+  const Result path = ris("action execute push --handling pushed --ik-start path --evaluations 41 --threads 1 --json --out " +
+                          (dir_ / "path").string() + lib);
+  ASSERT_EQ(path.code, 0) << path.out;
+  EXPECT_GT(nlohmann::json::parse(path.out)["ik_seed_rms_m"][0].get<double>(), 0.03);
   const std::string truth = " --library " + (dir_ / "truth.json").string();
   const Result unwatched = ris("action teach wax --demonstrate wax --sensor ground-truth --world ideal" + truth);
   EXPECT_EQ(unwatched.code, 1) << unwatched.out;

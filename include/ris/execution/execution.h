@@ -232,7 +232,8 @@ struct ExecuteResult {
 /// Evolves a joint trajectory whose execution moves `object` like `action` (features x, y, z [m]). A free box
 /// (suction, pushed) starts where the action starts. With the camera, `action` is what the camera measured, not
 /// the box's centre: the box is set down, and the IK start aims, at the centre where the robot's camera would
-/// measure it so (vision::centre_seen_at, the camera it believes in). Throws InputError when the arm cannot
+/// measure it so (vision::centre_seen_at, the camera it believes in); params.ik_start says where along the way
+/// the fingertip is put (behind a pushed box, or on its path). Throws InputError when the arm cannot
 /// reach the start, the camera cannot see a box where the action starts, or a push whose box moves less than
 /// 1 cm (no direction to push in).
 ExecuteResult execute_action(const Generalization& action, const sim::Box& object, const ExecuteParams& params,
