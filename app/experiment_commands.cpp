@@ -243,7 +243,7 @@ struct ActionsCmd {
   int evaluations = 200, demonstrations = 10;
   double window = 0.03;
   std::string dtw = "rms";
-  int path_evaluations = 600;
+  int path_evaluations = 1000;
   bool no_recognition = false, json = false;
 };
 

@@ -44,9 +44,10 @@ struct ActionsParams {
   execution::DtwMode dtw_mode = execution::DtwMode::rms;
   /// Each pushed action is also executed from the IK of the effect alone (IkStart::path: the finger on the box's
   /// path, on its top face, where it slides over the box), with this budget; 0: not. From there the search has to
-  /// find the pushing itself: what it adds when the start knows nothing of contact. 600: at 200 the search had
-  /// the box moving, 21 mm off in x (seed 9, realistic), at 600 6 mm.
-  int path_evaluations = 600;
+  /// find the pushing itself: what it adds when the start knows nothing of contact. 1000: the search had the box
+  /// moving 21 mm off in x after 200 rollouts (seed 9, realistic) and 6 mm after 600; on seed 10, 14.9 mm after
+  /// 600 and 10.9 after 1000.
+  int path_evaluations = 1000;
   bool recognition = true;            ///< Also the leave-one-out recognition of the eight actions.
   void validate() const;
   template <class V>
