@@ -82,7 +82,7 @@ TEST_F(Execution, TheSuctionCupHoldsAFreeBoxThatCollidesAndCanSlip) {
 
 // A rollout says whether the cup held the box: a start posture that leaves the box no room above the table is
 // reported (the box slips off), not only measured as a poor genome.
-TEST_F(Execution, ARolloutReportsWhenTheCupCannotTakeTheBox) {
+TEST_F(Execution, ARolloutReportsWhenTheCupLosesTheBox) {
   const sim::Box box = demonstration_box();
   RolloutParams p;
   p.steps = 2;
