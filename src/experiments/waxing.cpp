@@ -116,7 +116,7 @@ nlohmann::json WaxingResult::to_json() const {
   return {{"seed", params.seed},
           {"demonstrations", demos.size()},
           {"sensor", ex::to_string(params.demo.sensor)},
-          {"world", params.ours.rollout.world == sim::WorldKind::realistic ? "realistic" : "ideal"},
+          {"world", sim::kWorldKinds.name(params.ours.rollout.world)},
           {"intervals", action.centres().size()},
           {"ours", summary(ours)},
           {"ga_same_start", summary(ga_same_start)},
@@ -203,7 +203,7 @@ std::vector<std::filesystem::path> write_waxing_report(const WaxingResult& r, co
       "(Figure 6.1). The arm, holding the box ({}), executes {} joints × {} time steps; the fitness is the discrepancy "
       "d (Eq. 6.9) of the box's trajectory to the generalization.\n\n"
       "| search | d | RMS x | RMS y | RMS z | rollouts | seconds |\n|---|---|---|---|---|---|---|\n",
-      r.params.ours.rollout.world == sim::WorldKind::realistic ? "realistic" : "ideal", r.params.seed, r.demos.size(),
+      sim::kWorldKinds.name(r.params.ours.rollout.world), r.params.seed, r.demos.size(),
       ex::to_string(r.params.demo.sensor) == "camera" ? "camera" : "simulator's ground truth",
       r.action.centres().size(),
       r.params.ours.rollout.handling == ex::Handling::welded ? "welded to the finger" : "a free box on the suction cup",
