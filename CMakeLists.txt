@@ -145,25 +145,26 @@ endfunction()
 #   core → features → grounding → inference
 #          features → vision → cloud
 #   reconstruction (vision, inference, evolution);  sim (vision) → execution (sim, evolution)
-#   speech → dialogue;  robot (dialogue, inference, reconstruction, sim);  experiments on top.
+#   speech, language → dialogue;  robot (dialogue, inference, reconstruction, sim);  experiments on top.
 ris_add_component(core
   SOURCES src/core/error.cpp src/core/config.cpp src/core/text.cpp
   DEPS Eigen3::Eigen nlohmann_json::nlohmann_json
   PACKAGES Eigen3 nlohmann_json)
 ris_add_component(features
-  SOURCES src/features/feature_schema.cpp
+  SOURCES src/features/feature_schema.cpp src/features/relation_features.cpp
   DEPS ris::core Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE_DEPS fmt::fmt
   PACKAGES Eigen3 nlohmann_json)
 ris_add_component(grounding
   SOURCES src/grounding/semantic_point_cloud.cpp src/grounding/store.cpp src/grounding/word_index.cpp src/grounding/csv.cpp
-          src/grounding/exchange.cpp
+          src/grounding/exchange.cpp src/grounding/rivals.cpp
   DEPS ris::features
   PRIVATE_DEPS SQLite::SQLite3 fmt::fmt)
 ris_add_component(inference
   SOURCES src/inference/word_model.cpp src/inference/model_cache.cpp src/inference/affine.cpp src/inference/clustering.cpp
           src/inference/prediction.cpp src/inference/basic_predictor.cpp src/inference/enhanced_predictor.cpp
           src/inference/contextual_gaussian_predictor.cpp src/inference/recognition.cpp
-          src/inference/predictor_factory.cpp src/inference/scene_io.cpp
+          src/inference/predictor_factory.cpp src/inference/scene_io.cpp src/inference/relation_model.cpp
   DEPS ris::grounding
   PRIVATE_DEPS fmt::fmt)
 ris_add_component(vision
@@ -204,6 +205,11 @@ if(RIS_WITH_SIM)
     DEPS ris::sim ris::evolution
     PRIVATE_DEPS fmt::fmt)
 endif()
+# The command language: the templates, the grammar the recognizer hears by and the parse of what was said.
+ris_add_component(language
+  SOURCES src/language/grammar.cpp src/language/command.cpp
+  DEPS ris::core
+  PRIVATE_DEPS fmt::fmt)
 if(RIS_WITH_SPEECH)
   ris_add_component(speech
     SOURCES src/speech/audio.cpp src/speech/synthesizer.cpp src/speech/grammar.cpp src/speech/recognizer.cpp
@@ -212,8 +218,8 @@ if(RIS_WITH_SPEECH)
     PRIVATE_DEPS ${RIS_SPEECH_LINK_LIBRARIES} fmt::fmt)
   target_include_directories(ris_speech PRIVATE ${RIS_SPEECH_INCLUDES})
   ris_add_component(dialogue
-    SOURCES src/dialogue/state_machine.cpp src/dialogue/voice.cpp
-    DEPS ris::speech
+    SOURCES src/dialogue/state_machine.cpp src/dialogue/voice.cpp src/dialogue/plan.cpp
+    DEPS ris::speech ris::language
     PRIVATE_DEPS fmt::fmt)
 endif()
 if(RIS_WITH_ROBOT)

@@ -12,7 +12,7 @@ set(RIS_DATA_FLOW
     inference:inference
     reconstruction:imagination
     sim:world execution:execution
-    speech:dialogue dialogue:dialogue
+    speech:dialogue language:dialogue dialogue:dialogue
     robot:robot experiments:experiments)
 
 # The packages behind the link targets a component names, for the drawing.
