@@ -255,9 +255,9 @@ HandEyeResult calibrate_hand_eye(const TabletopScene& scene, const HandEyeParams
         auto q = world.inverse_kinematics({at, axis});
         if (!q) continue;
         double best = -1.0, roll = (*q)[4];
-        for (int k = 0; k < 12; ++k) {
+        for (int step = 0; step < 12; ++step) {
           Eigen::VectorXd r = *q;
-          r[4] = world.limits().lower[4] + (world.limits().upper[4] - world.limits().lower[4]) * k / 11.0;
+          r[4] = world.limits().lower[4] + (world.limits().upper[4] - world.limits().lower[4]) * step / 11.0;
           const double away = (marker.tip(world.model(), r).head<2>() - base).norm();
           if (away > best) best = away, roll = r[4];
         }

@@ -181,10 +181,28 @@ SimWorld::SimWorld(TabletopScene scene, ControlParams control)
     d->ctrl[actuators_[i]] = q[Eigen::Index(i)] - bias_[Eigen::Index(i)];
   }
   mj_forward(m, d);
+  tip_site_ = arm_.tip_site();
+  last_tip_ = tip();
   wait(0.2);
 }
 
 SimWorld::~SimWorld() = default;
+
+void CarryParams::validate() const {
+  if (!(clearance_m >= 0.005 && clearance_m <= 0.3))
+    throw InputError(fmt::format("carry: clearance {} m must be in [0.005, 0.3]", clearance_m));
+  check_motion("carry", speed_m_s, step_m);
+  check_motion("carry (descent)", descent_speed_m_s, step_m);
+  if (!(release_height_m >= 0.0 && release_height_m <= 0.02))
+    throw InputError(fmt::format("carry: release height {} m must be in [0, 0.02]", release_height_m));
+  if (!(settle_s >= 0.0 && settle_s <= 5.0)) throw InputError(fmt::format("carry: settle {} s must be in [0, 5]", settle_s));
+  if (!(speed_scale > 0.0 && speed_scale <= 1.0))
+    throw InputError(fmt::format("carry: speed scale {} must be in (0, 1]", speed_scale));
+}
+
+bool SimWorld::on_arm(int geom) const {
+  return arm_geom_[std::size_t(geom)] || (held_body_ >= 0 && model_.get()->geom_bodyid[geom] == held_body_);
+}
 
 double SimWorld::time_s() const { return data_.get()->time; }
 
@@ -352,6 +370,7 @@ bool SimWorld::grip(const std::string& object, std::string* why) {
   e[10] = 1.0;  // torque scale
   model_.get()->eq_active[eq] = 1;
   suction_eq_ = eq;
+  held_body_ = body;
   holding_ = object;
   dropped_.clear();
   return true;
@@ -360,6 +379,7 @@ bool SimWorld::grip(const std::string& object, std::string* why) {
 void SimWorld::release() {
   if (suction_eq_ >= 0) model_.get()->eq_active[suction_eq_] = 0;
   suction_eq_ = -1;
+  held_body_ = -1;
   holding_.clear();
 }
 
@@ -388,6 +408,9 @@ void SimWorld::reset(const Eigen::VectorXd& q) {
   mj_forward(m, d);
   for (auto& w : watchers_) w.next_s = 0.0;
   if (sensor_) sensor_->restart();
+  contact_log_.clear();
+  touching_.clear();
+  last_tip_ = tip();
 }
 
 void SimWorld::step(const Eigen::VectorXd& command, const Eigen::VectorXd& command_velocity) {
@@ -404,6 +427,30 @@ void SimWorld::step(const Eigen::VectorXd& command, const Eigen::VectorXd& comma
   mj_step2(m, d);
   if (d->time <= before)
     throw SimulationError(fmt::format("the simulation became unstable at t = {:.3f} s and MuJoCo reset it", before));
+  // The fingertip's odometer, and the contacts the arm (or what it holds) began this step.
+  const mjtNum* tip_at = d->site_xpos + 3 * tip_site_;
+  const Eigen::Vector3d tip_now(tip_at[0], tip_at[1], tip_at[2]);
+  tip_travel_m_ += (tip_now - last_tip_).norm();
+  last_tip_ = tip_now;
+  if (d->ncon > 0 || !touching_.empty()) {
+    touching_before_.swap(touching_);  // both buffers keep their capacity: no allocation in the loop
+    touching_.clear();
+    for (int c = 0; c < d->ncon; ++c) {
+      const mjContact& con = d->contact[c];
+      const bool a1 = on_arm(con.geom1), a2 = on_arm(con.geom2);
+      if (a1 == a2) continue;
+      const std::pair<int, int> pair{a1 ? con.geom1 : con.geom2, a1 ? con.geom2 : con.geom1};
+      if (std::find(touching_.begin(), touching_.end(), pair) != touching_.end()) continue;
+      touching_.push_back(pair);
+      if (std::find(touching_before_.begin(), touching_before_.end(), pair) != touching_before_.end()) continue;
+      const char* an = mj_id2name(m, mjOBJ_GEOM, pair.first);
+      const char* on = mj_id2name(m, mjOBJ_GEOM, pair.second);
+      // A long run (rollouts without a reset) keeps the latest contacts.
+      if (contact_log_.size() >= 20000) contact_log_.erase(contact_log_.begin(), contact_log_.begin() + 10000);
+      contact_log_.push_back(Contact{an ? an : fmt::format("geom {}", pair.first), on ? on : fmt::format("geom {}", pair.second),
+                                     Eigen::Vector3d(con.pos[0], con.pos[1], con.pos[2]), d->time});
+    }
+  }
   // The suction cup lets go of a load it cannot hold.
   if (suction_eq_ >= 0 && suction_force() > scene_.gripper.max_force_n) {
     const std::string slipped = holding_;
@@ -449,7 +496,7 @@ std::vector<std::pair<int, int>> SimWorld::arm_contact_pairs() const {
   const mjData* d = data_.get();
   for (int c = 0; c < d->ncon; ++c) {
     const mjContact& con = d->contact[c];
-    const bool a1 = arm_geom_[std::size_t(con.geom1)], a2 = arm_geom_[std::size_t(con.geom2)];
+    const bool a1 = on_arm(con.geom1), a2 = on_arm(con.geom2);
     if (a1 != a2) pairs.emplace_back(a1 ? con.geom1 : con.geom2, a1 ? con.geom2 : con.geom1);
   }
   return pairs;
@@ -470,8 +517,8 @@ std::optional<Contact> SimWorld::arm_contact(const std::vector<std::pair<int, in
   const mjData* d = data_.get();
   for (int c = 0; c < d->ncon; ++c) {
     const mjContact& con = d->contact[c];
-    const bool a1 = arm_geom_[std::size_t(con.geom1)], a2 = arm_geom_[std::size_t(con.geom2)];
-    if (a1 == a2) continue;  // arm-arm (or neither)
+    const bool a1 = on_arm(con.geom1), a2 = on_arm(con.geom2);
+    if (a1 == a2) continue;  // arm-arm (or neither); what the cup holds counts as the arm
     const int arm_g = a1 ? con.geom1 : con.geom2, other = a1 ? con.geom2 : con.geom1;
     if (std::find(ignore.begin(), ignore.end(), std::pair{arm_g, other}) != ignore.end()) continue;
     Contact out;
@@ -541,10 +588,16 @@ MotionResult SimWorld::execute(const JointTrajectory& trajectory, bool stop_on_c
   return r;
 }
 
-MotionResult SimWorld::move_to(const Eigen::VectorXd& q, bool stop_on_contact) {
+MotionResult SimWorld::move_to(const Eigen::VectorXd& q, bool stop_on_contact) { return move_to(q, stop_on_contact, 1.0); }
+
+MotionResult SimWorld::move_to(const Eigen::VectorXd& q, bool stop_on_contact, double speed_scale) {
   // The measured posture may sit a hair past a limit the arm is resting against (MuJoCo's limits are soft).
   const Eigen::VectorXd from = posture();
-  return execute(plan_point_to_point(from, q, limits_), stop_on_contact);
+  if (speed_scale >= 1.0) return execute(plan_point_to_point(from, q, limits_), stop_on_contact);
+  JointLimits slow = limits_;
+  slow.max_velocity *= speed_scale;
+  slow.max_acceleration *= speed_scale * speed_scale;
+  return execute(plan_point_to_point(from, q, slow), stop_on_contact);
 }
 
 std::optional<Eigen::VectorXd> SimWorld::solve(const IkTarget& target, const Eigen::VectorXd& from, std::string* why) const {
@@ -621,6 +674,10 @@ TouchResult SimWorld::touch(const Eigen::Vector3d& position, const TouchParams& 
     throw InputError(fmt::format("touch: approach {} m must be in (0.005, 0.5] and overshoot {} m in [0, 0.1]",
                                  p.approach_height_m, p.overshoot_m));
   check_motion("touch", p.descent_speed_m_s, p.step_m);
+  if (!(p.approach_speed_scale > 0.0 && p.approach_speed_scale <= 1.0))
+    throw InputError(fmt::format("touch: approach speed scale {} must be in (0, 1]", p.approach_speed_scale));
+  const double travel0 = tip_travel_m_, t0 = time_s();
+  auto speed = [&] { return time_s() > t0 ? (tip_travel_m_ - travel0) / (time_s() - t0) : 0.0; };
   TouchResult r;
   r.target = position;
   const Eigen::Vector3d down(0, 0, -1), above = position + Eigen::Vector3d(0, 0, p.approach_height_m),
@@ -630,14 +687,16 @@ TouchResult SimWorld::touch(const Eigen::Vector3d& position, const TouchParams& 
   if (!q_above) return r;
   const auto descent = line(above, below, down, p.step_m, *q_above, &r.message);
   if (!descent) return r;
-  MotionResult approach = move_to(*q_above, true);
+  MotionResult approach = move_to(*q_above, true, p.approach_speed_scale);
   if (approach.status == MotionStatus::contact) {
     r.status = ActionStatus::blocked;
     r.contact = approach.first_contact;
     r.message = fmt::format("the {} hit '{}' on the way above the target", r.contact->arm_geom, r.contact->geom);
+    r.mean_speed_m_s = speed();
     return r;
   }
   const MotionResult down_r = follow(*descent, p.descent_speed_m_s, p.step_m, true);
+  r.mean_speed_m_s = speed();
   if (down_r.status == MotionStatus::contact) {
     r.contact = down_r.first_contact;
     r.status = r.contact->arm_geom == "finger" ? ActionStatus::done : ActionStatus::blocked;
@@ -652,6 +711,135 @@ TouchResult SimWorld::touch(const Eigen::Vector3d& position, const TouchParams& 
     wait(0.1);
     if (const auto up = line(tip(), above, down, p.step_m, posture(), nullptr)) follow(*up, 2 * p.descent_speed_m_s, p.step_m, false);
   }
+  return r;
+}
+
+struct SimWorld::Pickup {
+  std::vector<Eigen::VectorXd> up, across, down;  // the planned way, from the grip to the fingertip's goal
+  Eigen::Vector3d picked_at = Eigen::Vector3d::Zero();  // where the fingertip gripped [m]
+  double carry_z = 0.0;                           // the fingertip's height on the way [m]
+};
+
+std::optional<SimWorld::Pickup> SimWorld::pick(const Eigen::Vector3d& top, const Eigen::Vector3d& to, const CarryParams& p,
+                                               double below_m, std::string& message, std::string& object,
+                                               ActionStatus& status) {
+  const Eigen::Vector3d down(0, 0, -1);
+  status = ActionStatus::unreachable;
+  // The goal must be reachable before anything is taken.
+  if (!solve({to, down}, posture(), &message)) return std::nullopt;
+  TouchParams tp;
+  tp.retract = false;
+  tp.descent_speed_m_s = std::max(1e-3, p.descent_speed_m_s * p.speed_scale);
+  tp.approach_speed_scale = p.speed_scale;
+  const TouchResult t = touch(top, tp);
+  const bool table = t.status == ActionStatus::done && t.contact->geom == "table_top";
+  if (t.status != ActionStatus::done || table) {
+    status = t.status == ActionStatus::done ? ActionStatus::no_contact : t.status;
+    message = t.status == ActionStatus::no_contact || table ? "the finger found nothing to pick up there" : t.message;
+    if (table)
+      if (const auto up = line(tip(), tip() + Eigen::Vector3d(0, 0, p.clearance_m), down, p.step_m, posture(), nullptr))
+        follow(*up, p.speed_m_s * p.speed_scale, p.step_m, false);
+    return std::nullopt;
+  }
+  const int geom = mj_name2id(model_.get(), mjOBJ_GEOM, t.contact->geom.c_str());
+  const int body = geom >= 0 ? model_.get()->geom_bodyid[geom] : -1;
+  const char* name = body >= 0 ? mj_id2name(model_.get(), mjOBJ_BODY, body) : nullptr;
+  std::string why;
+  if (!name || !grip(name, &why)) {
+    status = ActionStatus::blocked;
+    message = fmt::format("the suction cup could not take '{}': {}", t.contact->geom, name ? why : "it is no body");
+    if (const auto up = line(tip(), tip() + Eigen::Vector3d(0, 0, p.clearance_m), down, p.step_m, posture(), nullptr))
+      follow(*up, p.speed_m_s * p.speed_scale, p.step_m, false);
+    return std::nullopt;
+  }
+  object = name;
+  Pickup k;
+  k.picked_at = tip();
+  k.carry_z = std::max(k.picked_at.z(), to.z()) + p.clearance_m;
+  const Eigen::Vector3d lifted(k.picked_at.x(), k.picked_at.y(), k.carry_z), over(to.x(), to.y(), k.carry_z);
+  const auto up = line(k.picked_at, lifted, down, p.step_m, posture(), &message);
+  const auto across = up ? line(lifted, over, down, p.step_m, up->back(), &message) : std::nullopt;
+  const auto onto = across ? line(over, to - Eigen::Vector3d(0, 0, below_m), down, p.step_m, across->back(), &message)
+                           : std::nullopt;
+  if (!onto) {
+    release();
+    status = ActionStatus::unreachable;
+    return std::nullopt;
+  }
+  k.up = *up;
+  k.across = *across;
+  k.down = *onto;
+  return k;
+}
+
+CarryResult SimWorld::carry(const Eigen::Vector3d& top, const Eigen::Vector3d& goal_top, const CarryParams& p) {
+  p.validate();
+  if (!top.allFinite() || !goal_top.allFinite()) throw InputError("carry: a position is not finite");
+  const double travel0 = tip_travel_m_, t0 = time_s();
+  CarryResult r;
+  const Eigen::Vector3d to = goal_top + Eigen::Vector3d(0, 0, p.release_height_m);
+  auto k = pick(top, to, p, 0.0, r.message, r.object, r.status);
+  if (k) {
+    const double v = p.speed_m_s * p.speed_scale, down_v = std::max(1e-3, p.descent_speed_m_s * p.speed_scale);
+    follow(k->up, v, p.step_m, false);
+    follow(k->across, v, p.step_m, false);
+    follow(k->down, down_v, p.step_m, false);
+    release();
+    wait(p.settle_s);
+    if (const auto up = line(tip(), Eigen::Vector3d(to.x(), to.y(), k->carry_z), Eigen::Vector3d(0, 0, -1), p.step_m, posture(), nullptr))
+      follow(*up, v, p.step_m, false);
+    r.status = ActionStatus::done;
+  } else {
+    r.object.clear();
+  }
+  r.duration_s = time_s() - t0;
+  r.mean_speed_m_s = r.duration_s > 0 ? (tip_travel_m_ - travel0) / r.duration_s : 0.0;
+  return r;
+}
+
+TouchResult SimWorld::touch_with(const Eigen::Vector3d& held_top, const Eigen::Vector3d& target_top, const CarryParams& p) {
+  p.validate();
+  if (!held_top.allFinite() || !target_top.allFinite()) throw InputError("touch with: a position is not finite");
+  const double travel0 = tip_travel_m_, t0 = time_s();
+  const Eigen::Vector3d down(0, 0, -1);
+  TouchResult r;
+  r.target = target_top;
+  std::string object;
+  // Down onto the target until what the cup holds meets something: at most 2 cm below its top.
+  auto k = pick(held_top, target_top, p, 0.02, r.message, object, r.status);
+  if (!k) return r;
+  const double v = p.speed_m_s * p.speed_scale, down_v = std::max(1e-3, p.descent_speed_m_s * p.speed_scale);
+  follow(k->up, v, p.step_m, false);
+  follow(k->across, v, p.step_m, false);
+  const MotionResult m = follow(k->down, down_v, p.step_m, true);
+  r.mean_speed_m_s = time_s() > t0 ? (tip_travel_m_ - travel0) / (time_s() - t0) : 0.0;
+  if (m.status == MotionStatus::contact) {
+    r.contact = m.first_contact;
+    r.status = r.contact->arm_geom == object ? ActionStatus::done : ActionStatus::blocked;
+    r.miss_m = (r.contact->position - target_top).head<2>().norm();
+    if (r.status == ActionStatus::blocked)
+      r.message = fmt::format("the {} hit '{}' before '{}' met the target", r.contact->arm_geom, r.contact->geom, object);
+  } else {
+    r.status = ActionStatus::no_contact;
+    r.message = fmt::format("'{}' went 2 cm below the target and touched nothing", object);
+  }
+  // And back where it was.
+  std::string why;
+  const Eigen::Vector3d here = tip(), lifted(here.x(), here.y(), k->carry_z),
+                        back_over(k->picked_at.x(), k->picked_at.y(), k->carry_z),
+                        back = k->picked_at + Eigen::Vector3d(0, 0, p.release_height_m);
+  const auto up = line(here, lifted, down, p.step_m, posture(), &why);
+  const auto across = up ? line(lifted, back_over, down, p.step_m, up->back(), &why) : std::nullopt;
+  const auto onto = across ? line(back_over, back, down, p.step_m, across->back(), &why) : std::nullopt;
+  if (onto) {
+    follow(*up, v, p.step_m, false);
+    follow(*across, v, p.step_m, false);
+    follow(*onto, down_v, p.step_m, false);
+  }
+  release();
+  wait(p.settle_s);
+  if (const auto rise = line(tip(), tip() + Eigen::Vector3d(0, 0, p.clearance_m), down, p.step_m, posture(), nullptr))
+    follow(*rise, v, p.step_m, false);
   return r;
 }
 

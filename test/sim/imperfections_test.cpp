@@ -287,7 +287,9 @@ TEST_F(RealisticWorld, TheTabletopSegmentationFindsEveryTokenAndTheCalibrationPl
         if (count) ++tokens, found += best < 0.01;
         out.push_back(best);
       }
-      if (count) EXPECT_EQ(seen.objects.size(), scene.tokens.size()) << "seed " << seed;
+      if (count) {
+        EXPECT_EQ(seen.objects.size(), scene.tokens.size()) << "seed " << seed;
+      }
     };
     errors(nominal_errors, false);
     w.set_calibration(calibrate_hand_eye(scene).calibration);
@@ -421,6 +423,66 @@ TEST_F(RealisticWorld, FreeTokensStayPutWhileTheArmTouchesEveryOne) {
     }
     EXPECT_LT(worst, 0.002) << "seed " << seed << ": a token moved " << 1000 * worst << " mm";
   }
+}
+
+// Acting on tokens (the Token Test's part 6): the cup carries one onto another and beside it, touches one with
+// another and brings it back, and the contact log says what the finger and the held token met, in order.
+TEST_F(RealisticWorld, TheArmCarriesATokenOntoAnotherAndTouchesOneWithAnother) {
+  TabletopScene scene;
+  scene.world = WorldKind::realistic;
+  scene.free_tokens = true;
+  Token red, green, white;
+  red.name = "red_large_disc", red.x = -0.08, red.y = 0.02;
+  green.name = "green_large_square", green.shape = TokenShape::square, green.x = 0.06, green.y = 0.05;
+  white.name = "white_small_disc", white.size = TokenSize::small, white.x = 0.0, white.y = -0.08;
+  scene.tokens = {red, green, white};
+  SimWorld w(scene);
+  w.set_calibration(w.true_calibration());  // this test is about the arm, not the camera
+  const Eigen::Vector3d green_top = scene.token_top(green);
+  // On: the red disc comes to rest on the green square's top face.
+  CarryResult c = w.carry(scene.token_top(red), green_top + Eigen::Vector3d(0, 0, Token::kThickness));
+  ASSERT_EQ(c.status, ActionStatus::done) << c.message;
+  EXPECT_EQ(c.object, red.name);
+  EXPECT_EQ(w.holding(), "");
+  w.wait(0.5);
+  Eigen::Vector3d at = w.body_position(red.name);
+  EXPECT_LT((at - w.body_position(green.name)).head<2>().norm(), 0.005);
+  EXPECT_NEAR(at.z(), scene.table_height + 1.5 * Token::kThickness, 0.001);
+  EXPECT_GT(c.mean_speed_m_s, 0.01);
+  // Carried slowly: the same way at under half the speed.
+  CarryParams slow;
+  slow.speed_scale = 0.4;
+  const Eigen::Vector3d beside(0.10, -0.10, scene.table_height + Token::kThickness);
+  const CarryResult s = w.carry(w.body_position(red.name) + Eigen::Vector3d(0, 0, Token::kThickness / 2), beside, slow);
+  ASSERT_EQ(s.status, ActionStatus::done) << s.message;
+  w.wait(0.5);
+  EXPECT_LT((w.body_position(red.name) - beside).head<2>().norm(), 0.005);
+  EXPECT_LT(s.mean_speed_m_s, 0.6 * c.mean_speed_m_s);
+  // Touch the white disc with the green square, which goes back where it was.
+  const Eigen::Vector3d green_was = w.body_position(green.name);
+  w.clear_contact_log();
+  const TouchResult t = w.touch_with(green_top, scene.token_top(white));
+  ASSERT_EQ(t.status, ActionStatus::done) << t.message;
+  ASSERT_TRUE(t.contact);
+  EXPECT_EQ(t.contact->arm_geom, green.name);
+  EXPECT_EQ(t.contact->geom, white.name);
+  w.wait(0.5);
+  EXPECT_LT((w.body_position(green.name) - green_was).head<2>().norm(), 0.005);
+  // The log: the finger met the green square first, then the green square met the white disc.
+  std::vector<std::pair<std::string, std::string>> met;
+  for (const auto& k : w.contact_log())
+    if (k.geom != "table_top") met.emplace_back(k.arm_geom, k.geom);
+  ASSERT_GE(met.size(), 2u);
+  EXPECT_EQ(met[0], (std::pair<std::string, std::string>{"finger", green.name}));
+  EXPECT_NE(std::find(met.begin(), met.end(), std::pair<std::string, std::string>{green.name, white.name}), met.end());
+  // Nothing to pick up where nothing lies, and a goal out of reach: nothing moves.
+  EXPECT_EQ(w.carry(Eigen::Vector3d(0.12, 0.12, scene.table_height), beside).status, ActionStatus::no_contact);
+  const Eigen::Vector3d white_was = w.body_position(white.name);
+  EXPECT_EQ(w.carry(scene.token_top(white), Eigen::Vector3d(3.0, 0.0, scene.table_height)).status, ActionStatus::unreachable);
+  EXPECT_LT((w.body_position(white.name) - white_was).norm(), 0.002);
+  CarryParams bad;
+  bad.speed_scale = 0.0;
+  EXPECT_THROW(w.carry(scene.token_top(white), beside, bad), InputError);
 }
 
 // A camera on the person's side, turned back toward the arm (the one that watches actions): the robot's frame

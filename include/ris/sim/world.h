@@ -87,10 +87,12 @@ struct TouchParams {
   double descent_speed_m_s = 0.03;  ///< [m/s]
   double step_m = 0.002;            ///< Cartesian path resolution [m].
   bool retract = true;              ///< Go back up after touching.
+  /// The move above the target at this fraction of the joints' speed and acceleration limits, (0, 1].
+  double approach_speed_scale = 1.0;
   template <class V>
   void fields(V& v) {
     v("approach_height_m", approach_height_m)("overshoot_m", overshoot_m)("descent_speed_m_s", descent_speed_m_s)(
-        "step_m", step_m)("retract", retract);
+        "step_m", step_m)("retract", retract)("approach_speed_scale", approach_speed_scale);
   }
   nlohmann::json to_json() const { return config::to_json(*this); }
   static TouchParams from_json(const nlohmann::json& j, const std::string& path = "touch") {
@@ -100,9 +102,44 @@ struct TouchParams {
 
 struct TouchResult {
   ActionStatus status = ActionStatus::unreachable;
-  std::optional<Contact> contact;   ///< What the fingertip met first (status done or blocked).
+  /// What the arm met first (status done or blocked): arm_geom "finger", or a held object's name (touch_with).
+  std::optional<Contact> contact;
   Eigen::Vector3d target = Eigen::Vector3d::Zero();
   double miss_m = 0.0;              ///< Horizontal distance from the contact point to the target [m] (done).
+  /// The fingertip's mean speed from the start of the motion to the contact (or the end) [m/s], measured in the
+  /// simulation: the length of its path over the time taken.
+  double mean_speed_m_s = 0.0;
+  std::string message;              ///< Why, for statuses other than done.
+};
+
+/// Carrying with the suction cup: an object picked up at its top face and put down, or held to touch another.
+struct CarryParams {
+  double clearance_m = 0.05;        ///< The held object's bottom travels this far above the higher of start and goal [m].
+  double speed_m_s = 0.10;          ///< Cartesian speed while carrying [m/s].
+  double descent_speed_m_s = 0.03;  ///< Coming down to pick, to put down, or onto what is touched [m/s].
+  double step_m = 0.004;            ///< Cartesian path resolution [m].
+  double release_height_m = 0.0015; ///< The object is let go this far above where it comes to rest [m].
+  double settle_s = 0.3;            ///< Waiting after letting go, before the finger rises [s].
+  /// The motions at this fraction of their speeds (and of the joints' limits for the moves between), (0, 1]:
+  /// the manner ("slowly").
+  double speed_scale = 1.0;
+  void validate() const;
+  template <class V>
+  void fields(V& v) {
+    v("clearance_m", clearance_m)("speed_m_s", speed_m_s)("descent_speed_m_s", descent_speed_m_s)("step_m", step_m)(
+        "release_height_m", release_height_m)("settle_s", settle_s)("speed_scale", speed_scale);
+  }
+  nlohmann::json to_json() const { return config::to_json(*this); }
+  static CarryParams from_json(const nlohmann::json& j, const std::string& path = "carry") {
+    return config::from_json<CarryParams>(j, path);
+  }
+};
+
+struct CarryResult {
+  ActionStatus status = ActionStatus::unreachable;
+  std::string object;               ///< What the cup took (a body's name), "" when it took nothing.
+  double mean_speed_m_s = 0.0;      ///< As TouchResult's, over the whole carry.
+  double duration_s = 0.0;          ///< Simulated time [s].
   std::string message;              ///< Why, for statuses other than done.
 };
 
@@ -279,6 +316,20 @@ class SimWorld {
   bool grip(const std::string& object, std::string* why = nullptr);
   /// Lets go of what the cup holds (nothing when it holds nothing).
   void release();
+  /// Picks up the object whose top face is at `top` (as seen) with the suction cup and puts it down with its top
+  /// face at `goal_top` [m]: down onto it, grip, up by CarryParams::clearance_m, across, down, let go, up. Plans
+  /// the way before taking the object: when the goal is out of reach the object stays where it was.
+  CarryResult carry(const Eigen::Vector3d& top, const Eigen::Vector3d& goal_top, const CarryParams& params = {});
+  /// Picks up the object at `held_top`, comes down with it onto the object at `target_top` until the held object
+  /// touches something (TouchResult::contact names the held object as the arm's geom, and what it met), and
+  /// puts it back where it was.
+  TouchResult touch_with(const Eigen::Vector3d& held_top, const Eigen::Vector3d& target_top, const CarryParams& params = {});
+  /// Every contact the arm (the finger, its links, and what the cup holds) began with anything else, in order,
+  /// since the world was made or the log cleared: the Token Test's contact log.
+  const std::vector<Contact>& contact_log() const { return contact_log_; }
+  void clear_contact_log() { contact_log_.clear(); }
+  /// How far the fingertip has travelled since the world was made [m], measured every simulation step.
+  double tip_travel_m() const { return tip_travel_m_; }
   /// What the cup holds now ("" for nothing). An object whose load passed GripperParams::max_force_n slipped off:
   /// the cup holds nothing and dropped() names it.
   const std::string& holding() const { return holding_; }
@@ -333,7 +384,22 @@ class SimWorld {
   };
   std::vector<Watcher> watchers_;
   int next_watch_id_ = 1;
+  /// A geom of the arm, or of what the cup holds.
+  bool on_arm(int geom) const;
+  /// The picking part of carry() and touch_with(): down onto `top`, grip, and the planned way up, across and
+  /// down to `below_m` under `to` (the fingertip's goal); nullopt with `message` and `status` when it cannot
+  /// (the cup then holds nothing).
+  struct Pickup;
+  std::optional<Pickup> pick(const Eigen::Vector3d& top, const Eigen::Vector3d& to, const CarryParams& p, double below_m,
+                             std::string& message, std::string& object, ActionStatus& status);
+  MotionResult move_to(const Eigen::VectorXd& q, bool stop_on_contact, double speed_scale);
   std::string holding_, dropped_;
+  int held_body_ = -1;              ///< The body the cup holds, -1 for none.
+  std::vector<Contact> contact_log_;
+  std::vector<std::pair<int, int>> touching_, touching_before_;  ///< The arm's contact pairs this step and the last.
+  double tip_travel_m_ = 0.0;
+  Eigen::Vector3d last_tip_ = Eigen::Vector3d::Zero();
+  int tip_site_ = -1;
   int suction_eq_ = -1;             ///< The active suction weld (an equality id), -1 for none.
   int finger_body_ = -1;
   /// The suction weld's force [N]: the norm of its translational constraint force.
