@@ -225,7 +225,7 @@ endif()
 if(RIS_WITH_ROBOT)
   # The whole robot: the State Machine's Robot on the simulated world, from perception to the arm.
   ris_add_component(robot
-    SOURCES src/robot/arm_drawing.cpp src/robot/sim_robot.cpp src/robot/session.cpp
+    SOURCES src/robot/arm_drawing.cpp src/robot/sim_robot.cpp src/robot/acting.cpp src/robot/session.cpp
     DEPS ris::dialogue ris::inference ris::reconstruction ris::sim
     PRIVATE_DEPS fmt::fmt)
   ris_add_component(experiments

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <set>
 
+#include "ris/core/error.h"
 #include "ris/core/text.h"
 
 namespace ris::dialogue {
@@ -13,6 +15,8 @@ std::string to_string(CommandKind k) {
     case CommandKind::teach: return "teach";
     case CommandKind::touch: return "touch";
     case CommandKind::imagine: return "imagine";
+    case CommandKind::order: return "order";
+    case CommandKind::teach_relation: return "teach relation";
     case CommandKind::yes: return "yes";
     case CommandKind::no: return "no";
     case CommandKind::unknown: return "unknown";
@@ -23,51 +27,77 @@ std::string to_string(CommandKind k) {
 std::string to_string(State s) { return s == State::initial ? "initial" : "confirming"; }
 
 namespace {
-bool article(const std::string& w) { return w == "a" || w == "an" || w == "the"; }
-bool generic(const std::string& w) { return w == "token" || w == "one"; }
 
-// "a|the w1 w2 ..." → the descriptive words; empty when malformed.
-std::vector<std::string> description(const std::vector<std::string>& w, std::size_t from, std::size_t to) {
-  if (from >= to || !article(w[from])) return {};
-  std::vector<std::string> d;
-  for (std::size_t i = from + 1; i < to; ++i) {
-    if (article(w[i])) return {};
-    if (!generic(w[i])) d.push_back(w[i]);
-  }
-  // "a token" alone names no property: anything is right, which no predictor can ask; keep it unknown.
-  return d;
+// The thesis' touch: one action of singular objects, with nothing around it.
+bool thesis_touch(const language::Order& o) {
+  if (o.actions.size() != 1 || o.condition || !o.instead_of.empty() || o.correction) return false;
+  const language::Action& a = o.actions[0];
+  if (a.verb != language::Verb::touch || a.connective != language::Connective::all_of || a.instrument) return false;
+  return std::all_of(a.targets.begin(), a.targets.end(), [](const language::Target& t) {
+    return !t.object.plural && t.manner == language::Manner::normal;
+  });
 }
+
 }  // namespace
 
-Command parse_command(const std::string& text) {
+Command parse_command(const std::string& text, const std::vector<language::RelationWord>& relations) {
   Command c;
-  const std::vector<std::string> w = lowercase_words(text, "'-", true);
+  const std::vector<std::string> w = lowercase_words(text, "'", true);
   c.text = join_words(w);
-  if (w.size() == 1 && (w[0] == "yes" || w[0] == "no")) {
-    c.kind = w[0] == "yes" ? CommandKind::yes : CommandKind::no;
+  // The lexicon of this text: its words that are not the templates' or a relation's.
+  language::Lexicon lexicon;
+  lexicon.relations = relations;
+  lexicon.max_description_words = 8;
+  std::set<std::string> relation_words;
+  for (const auto& r : relations)
+    for (const auto& p : lowercase_words(r.words)) relation_words.insert(p);
+  const auto& templates = language::template_words();
+  std::set<std::string> own;
+  for (const auto& word : w)
+    if (!std::binary_search(templates.begin(), templates.end(), word) && !relation_words.count(word)) {
+      own.insert(word);
+      // A plural ("blickets") is also its singular's, so that "the blickets" means every blicket.
+      for (const std::size_t cut : {1, 2, 3}) {
+        if (word.size() < cut + 3) continue;
+        std::string stem = word.substr(0, word.size() - cut);
+        if (cut == 3) stem += "y";
+        if (language::plural_of(stem) == word) own.insert(stem);
+      }
+    }
+  if (own.empty()) own.insert("thing");  // "yes", "no" and the like: the grammar needs a word
+  lexicon.words.assign(own.begin(), own.end());
+  language::ParsedCommand p;
+  try {
+    p = language::parse(language::Grammar(lexicon), text);
+  } catch (const InputError& e) {  // a word the lexicon refuses (too long for a description): not a command
+    c.error = e.what();
     return c;
   }
-  if (w.size() >= 4 && w[0] == "this" && w[1] == "is") {
-    auto d = description(w, 2, w.size());
-    if (!d.empty()) c.kind = CommandKind::teach, c.descriptions = {d};
-  } else if (w.size() >= 3 && w[0] == "touch") {
-    const auto and_at = std::find(w.begin(), w.end(), "and");
-    const std::size_t split_at = std::size_t(and_at - w.begin());
-    auto first = description(w, 1, split_at);
-    if (!first.empty()) {
-      c.descriptions = {first};
-      if (and_at != w.end()) {
-        auto second = description(w, split_at + 1, w.size());
-        if (second.empty()) c.descriptions.clear();
-        else c.descriptions.push_back(second);
+  c.error = p.error;
+  switch (p.type) {
+    case language::CommandType::yes: c.kind = CommandKind::yes; break;
+    case language::CommandType::no: c.kind = CommandKind::no; break;
+    case language::CommandType::teach:
+    case language::CommandType::imagine:
+      c.kind = p.type == language::CommandType::teach ? CommandKind::teach : CommandKind::imagine;
+      c.descriptions = {p.object.words};
+      break;
+    case language::CommandType::teach_relation:
+      c.kind = CommandKind::teach_relation;
+      c.relation = p.relation;
+      c.references = p.references;
+      break;
+    case language::CommandType::order:
+      c.order = p.order;
+      if (thesis_touch(p.order)) {
+        c.kind = CommandKind::touch;
+        for (const auto& t : p.order.actions[0].targets) c.descriptions.push_back(t.object.words);
+      } else {
+        c.kind = CommandKind::order;
       }
-      if (!c.descriptions.empty()) c.kind = CommandKind::touch;
-    }
-  } else if (w.size() >= 3 && w[0] == "imagine") {
-    auto d = description(w, 1, w.size());
-    if (!d.empty()) c.kind = CommandKind::imagine, c.descriptions = {d};
+      break;
+    case language::CommandType::unknown: break;
   }
-  if (c.kind == CommandKind::unknown) c.descriptions.clear();
   return c;
 }
 
@@ -79,6 +109,8 @@ Turn StateMachine::act(const Command& c, Turn t) {
     case CommandKind::teach: t.outcome = robot_.teach(c.descriptions[0]); break;
     case CommandKind::touch: t.outcome = robot_.touch(c.descriptions); break;
     case CommandKind::imagine: t.outcome = robot_.imagine(c.descriptions[0]); break;
+    case CommandKind::order: t.outcome = robot_.act(c.order); break;
+    case CommandKind::teach_relation: t.outcome = robot_.teach_relation(c.relation, c.references); break;
     default: t.acted = false; break;
   }
   t.reply = t.outcome.report;

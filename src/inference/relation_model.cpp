@@ -114,6 +114,7 @@ std::optional<RelationGoal> relation_goal(const std::string& word, const Placeme
       const Eigen::Vector2d p = c + params.grid_m * Eigen::Vector2d(i, j);
       if ((p - c).norm() > radius) continue;
       if ((p.array() < table.min.array()).any() || (p.array() > table.max.array()).any()) continue;
+      if (table.allowed && !table.allowed(p)) continue;
       // Resting on a reference (centred on it) or clear of it; clear of everything else.
       std::optional<double> z = table.table_z + height;
       for (const auto& r : references) {

@@ -40,7 +40,7 @@ const std::string& command_templates() {
       "<target> = <object> [<manner>];\n"
       "<manner> = slowly | quickly;\n"
       "<put_body> = <singular> [<manner>] <placement>;\n"
-      "<object> = <singular> | <plural>;\n"
+      "<object> = <plural> | <singular>;\n"
       "<singular> = <article> <description>;\n"
       "<article> = a | an | the;\n"
       "<plural> = [all] [the] <plural_description> [except <singular>];\n";

@@ -64,9 +64,27 @@ void SimRobotParams::validate() const {
 Perception perceive(sim::SimWorld& world, vision::ImageSegmenter& segmenter) {
   Perception p;
   segmenter.segment(world.render(), p.seg);
+  // Where the scene's objects are now (free tokens move), their tops for what the camera sees of them.
+  std::vector<std::pair<std::string, Eigen::Vector3d>> now;
+  for (const auto& o : world.scene().objects()) {
+    Eigen::Vector3d c = o.centre;
+    try {
+      c = world.body_position(o.name);
+    } catch (const InputError&) {  // an object without a body of its name keeps its layout's place
+    }
+    now.emplace_back(o.name, c);
+  }
   for (const auto& o : p.seg.objects) {
-    auto near = o.robot ? world.scene().nearest_object(o.robot->head<2>()) : std::nullopt;
-    p.truth.push_back(near && (near->centre.head<2>() - o.robot->head<2>()).norm() <= 0.05 ? near->name : "");
+    std::string truth;
+    if (o.robot) {
+      double best = INFINITY;
+      for (const auto& [name, c] : now) {
+        const double xy = (c.head<2>() - o.robot->head<2>()).norm();
+        const double d = xy + std::abs(c.z() - o.robot->z());  // a token on another: the upper one
+        if (xy <= 0.05 && d < best) best = d, truth = name;
+      }
+    }
+    p.truth.push_back(truth);
   }
   return p;
 }
@@ -201,6 +219,7 @@ dialogue::Outcome SimRobot::touch(const std::vector<std::vector<std::string>>& d
   last_touch_.clear();
   if (cloud_->empty()) return {false, "I know no words yet: show me something first (this is a ...)"};
   const Perception seen = perceive(*world_, segmenter_);
+  looked_ = seen;
   // Candidates: the objects seen with a position to touch and every feature measured (an object without depth
   // is left out, not fatal).
   const std::vector<std::string> features = recognition_features();

@@ -28,8 +28,31 @@ TEST(Command, ParsesTheTemplatesAndDropsArticlesAndGenericNouns) {
   EXPECT_EQ(parse_command("yes").kind, CommandKind::yes);
   EXPECT_EQ(parse_command("NO").kind, CommandKind::no);
   for (const char* bad : {"", "touch", "touch red circle", "touch the", "touch a token", "this is", "this is red",
-                          "put the red circle on the green square", "touch the red circle and", "imagine", "yes no"})
+                          "put the red circle", "touch the red circle and", "imagine", "yes no", "dance for me"})
     EXPECT_EQ(parse_command(bad).kind, CommandKind::unknown) << "'" << bad << "'";
+}
+
+// The command language's other orders go to the robot as trees; the thesis' touches stay touches.
+TEST(Command, OrdersBeyondTheThesisAreTreesAndRelationsAreTaught) {
+  Command c = parse_command("put the red circle on the green square");
+  EXPECT_EQ(c.kind, CommandKind::order);
+  ASSERT_EQ(c.order.actions.size(), 1u);
+  EXPECT_EQ(c.order.actions[0].verb, language::Verb::put);
+  EXPECT_EQ(c.order.actions[0].relation.words, "on");
+  // Words never heard are property words in typed text.
+  c = parse_command("touch the blickets slowly");
+  EXPECT_EQ(c.kind, CommandKind::order);
+  EXPECT_EQ(c.order.actions[0].targets[0].object.words, Words{"blicket"});
+  EXPECT_EQ(parse_command("touch the red circle or the green square").kind, CommandKind::order);
+  EXPECT_EQ(parse_command("touch the red circle - no - the white square").kind, CommandKind::order);
+  EXPECT_EQ(parse_command("touch the red circle and the white square").kind, CommandKind::touch);
+  c = parse_command("this is between the red square and the green circle");
+  EXPECT_EQ(c.kind, CommandKind::teach_relation);
+  EXPECT_EQ(c.relation.words, "between");
+  ASSERT_EQ(c.references.size(), 2u);
+  EXPECT_EQ(c.references[1].words, (Words{"green", "circle"}));
+  // With no relations, "on" is a word like any other, and the command no order.
+  EXPECT_EQ(parse_command("put the red circle on the green square", {{"between", 2}}).kind, CommandKind::unknown);
 }
 
 // A test double that records what the State Machine asked for.

@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "ris/core/error.h"
+#include "ris/dialogue/state_machine.h"
 #include "ris/inference/predictor_factory.h"
 #include "ris/robot/sim_robot.h"
 #include "ris/vision/image_features.h"
@@ -133,6 +134,119 @@ TEST_F(SimRobotTest, LearnsFromTheGazeTouchesWhatTheWordsDescribeAndSaysWhyNot) 
   ASSERT_LT(std::size_t(area), m.names.size());
   EXPECT_NEAR(m.achieved[area], m.target[area], 0.25 * m.target[area]) << "the imagined size";
   EXPECT_NEAR(m.target[area], 0.04 * 0.04 * 500 * 500, 0.3 * 0.04 * 0.04 * 500 * 500) << "a small square at 500 px/m";
+}
+
+// Part 6 of the Token Test in small: relations taught by moving a token and naming where it is, then orders
+// that put tokens where a relation says, touch one with another, and touch plurals slowly and quickly.
+TEST_F(SimRobotTest, LearnsRelationsFromPlacementsAndActsOnOrders) {
+  const TempDir dir;
+  grounding::Store store(dir.path() / "k.db"), relations(dir.path() / "r.db");
+  auto predictor = inference::make_predictor("contextual");
+  const std::vector<sim::Token> tokens = {
+      token("red", sim::TokenSize::large, sim::TokenShape::disc, -0.12, 0.06),
+      token("green", sim::TokenSize::large, sim::TokenShape::square, 0.12, 0.06),
+      token("white", sim::TokenSize::large, sim::TokenShape::disc, 0.0, -0.10),
+      token("yellow", sim::TokenSize::large, sim::TokenShape::square, -0.10, -0.10),
+  };
+  sim::TabletopScene table;
+  table.tokens = tokens;
+  table.free_tokens = true;
+  sim::SimWorld world(table);
+  SimRobot robot(world, store, *predictor);
+  robot.set_relation_store(relations);
+  double h = 0.6;
+  for (const auto& t : tokens) {
+    sim::SimWorld view(shown(t, h += 0.1));
+    robot.set_world(view);
+    ASSERT_TRUE(robot.teach(sim::token_words(t)).ok);
+  }
+  robot.set_world(world);
+  const double rest = table.table_height + sim::Token::kThickness / 2;
+  auto put = [&](const sim::Token& t, double x, double y, double z) {
+    world.place(t.name, Eigen::Vector3d(x, y, z), Eigen::Vector4d(1, 0, 0, 0));
+    world.wait(0.3);
+  };
+  auto parsed = [](const std::string& text) { return dialogue::parse_command(text); };
+  // Nothing moved yet: nothing to learn.
+  robot.look();
+  dialogue::Command c = parsed("this is next to the green square");
+  dialogue::Outcome o = robot.teach_relation(c.relation, c.references);
+  EXPECT_FALSE(o.ok);
+  EXPECT_NE(o.report.find("nothing move"), std::string::npos) << o.report;
+  // "next to": the white disc beside the green square, on two sides; "on": the yellow square on the red disc.
+  for (const auto& [dx, dy] : std::vector<std::pair<double, double>>{{-0.085, 0.0}, {0.0, -0.09}}) {
+    robot.look();
+    put(tokens[2], 0.12 + dx, 0.06 + dy, rest);
+    c = parsed("this is next to the green square");
+    o = robot.teach_relation(c.relation, c.references);
+    ASSERT_TRUE(o.ok) << o.report;
+    ASSERT_TRUE(robot.last_relation_teaching());
+    EXPECT_EQ(robot.last_relation_teaching()->moved, tokens[2].name);
+    put(tokens[2], 0.0, -0.10, rest);
+  }
+  for (int k = 0; k < 2; ++k) {
+    robot.look();
+    put(tokens[3], -0.12 + 0.003 * k, 0.06, rest + sim::Token::kThickness);
+    c = parsed("this is on the red circle");
+    o = robot.teach_relation(c.relation, c.references);
+    ASSERT_TRUE(o.ok) << o.report;
+    put(tokens[3], -0.10, -0.10, rest);
+  }
+  EXPECT_EQ(relations.cloud().pushes().size(), 4u);
+  // Put on: the white disc comes to rest on the green square.
+  o = robot.act(parsed("put the white circle on the green square").order);
+  ASSERT_TRUE(o.ok) << o.report;
+  world.wait(0.5);
+  Eigen::Vector3d white = world.body_position(tokens[2].name), green = world.body_position(tokens[1].name);
+  EXPECT_LT((white - green).head<2>().norm(), 0.015) << o.report;
+  EXPECT_GT(white.z(), green.z() + 0.002);
+  // Put next to: the yellow square beside the red disc, a gap of at most one token width.
+  put(tokens[2], 0.0, -0.10, rest);
+  o = robot.act(parsed("put the yellow square next to the red circle").order);
+  ASSERT_TRUE(o.ok) << o.report;
+  world.wait(0.5);
+  const double gap = (world.body_position(tokens[3].name) - world.body_position(tokens[0].name)).head<2>().norm() - 0.06;
+  EXPECT_GT(gap, 0.0);
+  EXPECT_LE(gap, 0.06);
+  // A relation never shown is said.
+  o = robot.act(parsed("put the yellow square between the red circle and the green square").order);
+  EXPECT_FALSE(o.ok);
+  EXPECT_NE(o.report.find("'between'"), std::string::npos) << o.report;
+  // Touch with: the green square touches the white disc and goes back.
+  const Eigen::Vector3d green_was = world.body_position(tokens[1].name);
+  world.clear_contact_log();
+  o = robot.act(parsed("touch the white circle with the green square").order);
+  ASSERT_TRUE(o.ok) << o.report;
+  ASSERT_EQ(robot.last_act().steps.size(), 1u);
+  ASSERT_TRUE(robot.last_act().steps[0].touch);
+  EXPECT_EQ(robot.last_act().steps[0].touch->contact->arm_geom, tokens[1].name);
+  EXPECT_EQ(robot.last_act().steps[0].touch->contact->geom, tokens[2].name);
+  EXPECT_LT((world.body_position(tokens[1].name) - green_was).head<2>().norm(), 0.01);
+  // Plurals at two speeds: every square slowly, then every circle quickly.
+  o = robot.act(parsed("touch the squares slowly and the circles quickly").order);
+  ASSERT_TRUE(o.ok) << o.report;
+  const auto& steps = robot.last_act().steps;
+  ASSERT_EQ(steps.size(), 4u) << o.report;
+  double slowest_quick = 1e9, fastest_slow = 0;
+  for (const auto& st : steps) {
+    ASSERT_TRUE(st.touch);
+    EXPECT_EQ(st.touch->contact->geom, st.object);
+    const bool square = st.object.find("square") != std::string::npos;
+    EXPECT_EQ(st.step.manner, square ? language::Manner::slowly : language::Manner::quickly) << st.object;
+    (square ? fastest_slow : slowest_quick) =
+        square ? std::max(fastest_slow, st.touch->mean_speed_m_s) : std::min(slowest_quick, st.touch->mean_speed_m_s);
+  }
+  EXPECT_LE(fastest_slow, 0.5 * slowest_quick);
+  // A condition perception does not meet: nothing is done.
+  o = robot.act(parsed("if there are white squares touch the red circle").order);
+  EXPECT_TRUE(o.ok);
+  EXPECT_TRUE(robot.last_act().steps.empty());
+  EXPECT_EQ(o.report, "There are no white squares, so I do nothing");
+  // One that does: the red circle is touched.
+  o = robot.act(parsed("if there is a white circle touch the red circle").order);
+  ASSERT_TRUE(o.ok) << o.report;
+  ASSERT_EQ(robot.last_act().steps.size(), 1u);
+  EXPECT_EQ(robot.last_act().steps[0].object, tokens[0].name);
 }
 
 TEST_F(SimRobotTest, ReadOnlyKnowledgeAndSchemasAreChecked) {

@@ -1,30 +1,41 @@
 // The robot's State Machine (thesis 3.3, Figure 3.3): it hears a command (text or recognized speech), repeats
 // it and waits for "yes" or "no" (the confirmation can be switched off for scripted runs), then acts through a
-// Robot: "this is a|the ..." grounds the words on the gazed object, "touch a|the ... [and a|the ...]" predicts,
-// recognizes and touches, "imagine a|the ..." reconstructs and draws. Anything else goes back to the initial
-// state with a reply saying what was not understood.
+// Robot. Commands are parsed by the command language (language/command.h): "this is a|the ..." grounds the words
+// on the gazed object, "touch a|the ... [and a|the ...]" predicts, recognizes and touches (the thesis' commands,
+// as before), "imagine a|the ..." reconstructs and draws, "this is next to the ..." teaches a spatial relation on
+// the object just moved, and every other order of the templates (put, touch with, plurals, or, if there is,
+// instead of, in addition to, corrections, slowly and quickly) goes to the Robot as a tree. Anything else goes back
+// to the initial state with a reply saying what was not understood.
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include "ris/core/config.h"
+#include "ris/language/command.h"
 
 namespace ris::dialogue {
 
-enum class CommandKind { teach, touch, imagine, yes, no, unknown };
+enum class CommandKind { teach, touch, imagine, order, teach_relation, yes, no, unknown };
 std::string to_string(CommandKind k);
 
 struct Command {
   CommandKind kind = CommandKind::unknown;
-  /// The object descriptions: one for teach/imagine, one or two for touch. Articles and the generic nouns
+  /// The object descriptions: one for teach/imagine, one or more for touch. Articles and the generic nouns
   /// "token" and "one" are dropped ("touch a red one" → {"red"}).
   std::vector<std::vector<std::string>> descriptions;
   std::string text;  ///< As heard, normalized (lower case, single spaces).
+  language::Order order;                         ///< order: the tree.
+  language::RelationWord relation;               ///< teach_relation: the relation ...
+  std::vector<language::NounPhrase> references;  ///< ... and the objects it is to.
+  std::string error;                             ///< unknown: why (empty for no words).
 };
 
-/// Parses a command; an unparseable text is CommandKind::unknown (never an exception).
-Command parse_command(const std::string& text);
+/// Parses a command with the templates; every word that is not the templates' own or a relation's may be a
+/// property word (typed text can teach words never heard). An unparseable text is CommandKind::unknown (never
+/// an exception). "touch" of singular objects and nothing else is CommandKind::touch, the thesis' command; every
+/// other order is CommandKind::order.
+Command parse_command(const std::string& text, const std::vector<language::RelationWord>& relations = language::default_relations());
 
 /// What a command did, for the reply.
 struct Outcome {
@@ -39,6 +50,18 @@ class Robot {
   virtual Outcome teach(const std::vector<std::string>& words) = 0;
   virtual Outcome touch(const std::vector<std::vector<std::string>>& descriptions) = 0;
   virtual Outcome imagine(const std::vector<std::string>& words) = 0;
+  /// Any other order of the command language: resolve its noun phrases among what is seen (dialogue/plan.h) and
+  /// act. A robot that cannot act on objects says so.
+  virtual Outcome act(const language::Order& order) { return {false, fmt_cannot("act on objects (" + order.text() + ")")}; }
+  /// "this is next to the red circle": the object just moved is `relation` to `references`. A robot that cannot
+  /// learn relations says so.
+  virtual Outcome teach_relation(const language::RelationWord& relation, const std::vector<language::NounPhrase>& references) {
+    (void)references;
+    return {false, fmt_cannot("learn where things are put (" + relation.words + ")")};
+  }
+
+ protected:
+  static std::string fmt_cannot(const std::string& what) { return "I cannot " + what; }
 };
 
 enum class State { initial, confirming };

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -74,7 +75,9 @@ RelationModel learn_relation(const grounding::SemanticPointCloud& relations, con
 struct TableSpace {
   std::vector<features::Placement> others;   ///< Every seen object but the one moved and the references.
   double table_z = 0.0;                      ///< The table top's height [m].
-  Eigen::Vector2d min = {-1, -1}, max = {1, 1};  ///< Where on the table the arm can put things [m].
+  Eigen::Vector2d min = {-1, -1}, max = {1, 1};  ///< The part of the table things may be put on [m].
+  /// And, when set, where the arm reaches (a centre it returns false for is no candidate).
+  std::function<bool(const Eigen::Vector2d&)> allowed;
 };
 
 struct RelationGoal {

@@ -12,8 +12,10 @@
 #include <vector>
 
 #include "ris/core/config.h"
+#include "ris/dialogue/plan.h"
 #include "ris/dialogue/state_machine.h"
 #include "ris/grounding/store.h"
+#include "ris/inference/relation_model.h"
 #include "ris/inference/prediction.h"
 #include "ris/inference/recognition.h"
 #include "ris/reconstruction/reconstruction.h"
@@ -41,6 +43,11 @@ struct SimRobotParams {
   std::optional<vision::SegmentationParams> segmentation;
   inference::Metric metric = inference::Metric::predictor;  ///< Recognition's distance.
   sim::TouchParams touch;
+  sim::CarryParams carry;                        ///< Putting objects somewhere, and touching one with another.
+  inference::RelationParams relations;           ///< Where "put ... on / next to / ..." puts it.
+  /// "slowly": every motion at this fraction of its speed; "quickly": the touch's descent this many times its
+  /// usual speed (the moves between are at the joints' limits already).
+  double slow_scale = 0.4, quick_descent_scale = 2.0;
   ArmDrawingParams drawing;                      ///< Where "imagine" draws.
   reconstruction::ReconstructionParams imagination;
   /// Canvas of a mental image without image positions: the drawing sheet at this resolution [px/m]; a metric
@@ -55,8 +62,9 @@ struct SimRobotParams {
   template <class V>
   void fields(V& v) {
     v("features", features)("recognition_features", recognition_features)("segmentation", segmentation)(
-        "metric", metric, inference::kMetrics)("touch", touch)("drawing", drawing)("imagination", imagination)(
-        "canvas_px_per_m", canvas_px_per_m)("image_dir", image_dir);
+        "metric", metric, inference::kMetrics)("touch", touch)("carry", carry)("relations", relations)(
+        "slow_scale", slow_scale)("quick_descent_scale", quick_descent_scale)("drawing", drawing)(
+        "imagination", imagination)("canvas_px_per_m", canvas_px_per_m)("image_dir", image_dir);
   }
   nlohmann::json to_json() const { return config::to_json(*this); }
   static SimRobotParams from_json(const nlohmann::json& j, const std::string& path = "robot") {
@@ -112,6 +120,37 @@ struct TouchAttempt {
   std::string touched;            ///< The geom the fingertip met (status done), "" otherwise.
 };
 
+/// One step of an order, as done.
+struct ActedStep {
+  dialogue::Step step;
+  /// The simulator's objects at the seen objects the step used (for reports and scoring only): the object, the
+  /// one held to touch with, the relation's references.
+  std::string object, instrument;
+  std::vector<std::string> references;
+  std::optional<sim::TouchResult> touch;        ///< touch, touch with
+  std::optional<sim::CarryResult> carry;        ///< put
+  std::optional<inference::RelationGoal> goal;  ///< put: where it was meant to go
+  bool done = false;
+};
+
+/// The last order: its plan over what was seen, and each step as done.
+struct ActRecord {
+  language::Order order;
+  dialogue::Plan plan;
+  Perception perception;
+  std::vector<ActedStep> steps;
+};
+
+/// What teach_relation learnt from: the object moved, from where to where, and the references.
+struct RelationTeaching {
+  std::string relation;
+  std::string moved;                          ///< The simulator's object (for reports only).
+  features::Placement before, after;
+  std::vector<features::Placement> references;
+  Eigen::VectorXd features;                   ///< features::relation_features of them.
+  std::int64_t push = 0;
+};
+
 class SimRobot : public dialogue::Robot {
  public:
   /// The store's schema must be `params.features` of object_feature_schema(); an empty store gets it. Throws
@@ -122,9 +161,30 @@ class SimRobot : public dialogue::Robot {
   SimRobot(sim::SimWorld& world, const grounding::SemanticPointCloud& knowledge, inference::Predictor& predictor,
            SimRobotParams params = {});
 
+  SimRobot(const SimRobot&) = delete;
+  SimRobot& operator=(const SimRobot&) = delete;
+
   dialogue::Outcome teach(const std::vector<std::string>& words) override;
   dialogue::Outcome touch(const std::vector<std::vector<std::string>>& descriptions) override;
   dialogue::Outcome imagine(const std::vector<std::string>& words) override;
+  /// Perceives, resolves the order's noun phrases (dialogue::plan) and acts: touches (at the manner's speed),
+  /// touches with a held object, and puts objects where a relation says (inference::relation_goal, learnt from
+  /// the relations taught or the fixed definitions, as params().relations.method says).
+  dialogue::Outcome act(const language::Order& order) override;
+  /// Learns a relation from the object moved since the robot last looked (look(), or any command): the seen
+  /// object now where none was, from the place left empty, relative to the references (resolved by their words
+  /// among the others). One push into the relations' store.
+  dialogue::Outcome teach_relation(const language::RelationWord& relation,
+                                   const std::vector<language::NounPhrase>& references) override;
+  /// Looks at the table and remembers it: what teach_relation compares with.
+  void look();
+  /// Where the relations taught are kept (a store on features::relation_schema(), written on each teaching), or
+  /// read-only knowledge of them. Without either, the robot keeps what it is taught in memory.
+  void set_relation_store(grounding::Store& store);
+  void set_relation_knowledge(const grounding::SemanticPointCloud& relations);
+  const grounding::SemanticPointCloud& relations() const { return *relation_cloud_; }
+  const ActRecord& last_act() const { return last_act_; }
+  const std::optional<RelationTeaching>& last_relation_teaching() const { return last_relation_; }
 
   /// The examiner's second presentation: touches the next-ranked object for description `i` of the last touch
   /// (its best one if the arm never went for it). Throws InputError when there was no such description.
@@ -158,6 +218,14 @@ class SimRobot : public dialogue::Robot {
   std::optional<grounding::SemanticPointCloud> recognition_cloud_;
   std::uint64_t recognition_revision_ = 0;
   std::vector<TouchAttempt> last_touch_;
+  // Relations: a store, read-only knowledge, or this robot's own cloud.
+  grounding::Store* relation_store_ = nullptr;
+  grounding::SemanticPointCloud own_relations_{features::relation_schema()};
+  const grounding::SemanticPointCloud* relation_cloud_ = &own_relations_;
+  bool relations_read_only_ = false;
+  std::optional<Perception> looked_;  // the last perception, for teach_relation
+  ActRecord last_act_;
+  std::optional<RelationTeaching> last_relation_;
   std::optional<reconstruction::Reconstruction> last_mental_;
   std::optional<ArmDrawing> last_drawing_;
 };
