@@ -28,7 +28,9 @@ struct TokenTestCmd {
   std::uint64_t seed = 1;
   std::string seeds;
   bool text = false, no_confirm = false, no_sweep = false, no_audio = false, json = false, quiet = false;
-  int items = 23;
+  int items = experiments::TokenTestParams{}.items;
+  int relation_demonstrations = experiments::TokenTestParams{}.relation_demonstrations;
+  std::string relations = "learnt";
   std::string world = "realistic";
   std::string out = "out/token_test";
   PredictArgs predict;
@@ -46,7 +48,17 @@ void register_token_test(CLI::App& app) {
       ->capture_default_str();
   c->add_flag("--text", a->text, "Skip speech: commands go to the State Machine as text");
   c->add_flag("--no-confirm", a->no_confirm, "Act without repeating each command and waiting for yes");
-  c->add_option("--items", a->items, "Ask items 1..N")->check(CLI::Range(1, 23))->capture_default_str();
+  c->add_option("--items", a->items, "Ask items 1..N (23: the thesis' test; 24 to 36 act on the tokens)")
+      ->check(CLI::Range(1, int(experiments::token_test_items().size())))
+      ->capture_default_str();
+  c->add_option("--relation-demonstrations", a->relation_demonstrations,
+                "How many times training shows each relation (on, next to, away from, between)")
+      ->check(CLI::Range(0, 20))
+      ->capture_default_str();
+  c->add_option("--relations", a->relations, "Where part 6 puts tokens: learnt (from the demonstrations) or fixed "
+                                             "(geometric definitions, the baseline)")
+      ->check(CLI::IsMember({"learnt", "fixed"}))
+      ->capture_default_str();
   c->add_flag("--no-sweep", a->no_sweep, "Skip the parameter sweeps (Tables 7.5 and 7.6)");
   c->add_flag("--no-audio", a->no_audio, "Do not keep the utterances as WAV files");
   c->add_option("--out", a->out, "Folder of report.md, the figures, audio/ and knowledge.db")->capture_default_str();
@@ -63,6 +75,8 @@ void register_token_test(CLI::App& app) {
     params.speech = !a->text;
     params.confirm = !a->no_confirm;
     params.items = a->items;
+    params.relation_demonstrations = a->relation_demonstrations;
+    params.robot.relations.method = inference::kRelationMethods.parse(a->relations, "relations");
     params.predictor = a->predict.algorithm;
     params.config = read_predictor_config(a->predict.config_file, params.config);
     const std::filesystem::path out(a->out);
@@ -78,6 +92,7 @@ void register_token_test(CLI::App& app) {
       std::filesystem::remove_all(params.audio_dir, ec);
     }
     grounding::remove_store(out / "knowledge.db");
+    grounding::remove_store(experiments::relations_store_path(out / "knowledge.db"));
     experiments::TokenTestResult first_result;
     const experiments::TokenTestSeeds runs =
         experiments::run_token_test_seeds(params, seeds, out / "knowledge.db", out, first_result, progress);

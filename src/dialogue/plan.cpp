@@ -90,7 +90,10 @@ class Planner {
       s.description = a.targets[0].object.text();
       s.manner = a.targets[0].manner;
       s.relation = a.relation;
-      for (const auto& ref : a.references) s.references.push_back(one(ref));
+      for (const auto& ref : a.references) {
+        s.references.push_back(one(ref));
+        s.reference_descriptions.push_back(ref.text());
+      }
       steps.push_back(std::move(s));
       return;
     }
@@ -115,6 +118,7 @@ class Planner {
         s.object = i;
         s.description = t->object.text();
         s.instrument = held;
+        if (a.instrument) s.instrument_description = a.instrument->text();
         s.manner = t->manner;
         steps.push_back(std::move(s));
       }

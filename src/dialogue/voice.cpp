@@ -5,6 +5,7 @@
 #include <set>
 
 #include "ris/core/error.h"
+#include "ris/language/grammar.h"
 #include "ris/speech/grammar.h"
 
 namespace ris::dialogue {
@@ -29,29 +30,42 @@ void VoiceSession::rebuild(std::vector<std::string> known) {
   known_ = std::move(known);
   std::set<std::string> words(params_.vocabulary.begin(), params_.vocabulary.end());
   words.insert(known_.begin(), known_.end());
-  const auto& templates = speech::command_words();
+  const auto& templates = language::template_words();
+  std::set<std::string> relation_words;
+  for (const auto& r : params_.relations)
+    for (const auto& w : speech::words_of(r.words)) relation_words.insert(w);
+  auto pronounceable = [&](const std::string& w) {
+    if (!speech::speakable(w)) return false;
+    if (recognizer_.has_word(w)) return true;
+    const auto phones = speech::Recognizer::pronounce(w);
+    if (!phones) return false;
+    recognizer_.add_word(w, *phones);
+    return true;
+  };
   grammar_words_.clear();
   unpronounceable_.clear();
+  language::Lexicon lexicon;
+  lexicon.relations = params_.relations;
+  lexicon.max_description_words = params_.max_description_words;
   for (const auto& w : words) {
-    if (std::find(templates.begin(), templates.end(), w) != templates.end()) continue;
+    if (std::binary_search(templates.begin(), templates.end(), w) || relation_words.count(w)) continue;
     // Only words that can be spoken: the grammar's letters, with a pronunciation.
-    if (!speech::speakable(w)) {
+    if (!pronounceable(w)) {
       unpronounceable_.push_back(w);
       continue;
     }
-    if (!recognizer_.has_word(w)) {
-      const auto phones = speech::Recognizer::pronounce(w);
-      if (!phones) {
-        unpronounceable_.push_back(w);
-        continue;
-      }
-      recognizer_.add_word(w, *phones);
-    }
     grammar_words_.push_back(w);
+    // A plural only where the dictionary has it ("squares", not "larges"): fewer words to confuse.
+    if (!recognizer_.has_word(language::plural_of(w))) lexicon.without_plural.push_back(w);
   }
-  std::vector<std::string> all = grammar_words_;
-  all.insert(all.end(), templates.begin(), templates.end());
-  jsgf_ = speech::CommandGrammar{grammar_words_, params_.max_description_words}.jsgf();
+  lexicon.words = grammar_words_;
+  const language::Grammar grammar(lexicon);
+  std::vector<std::string> all;
+  for (const auto& w : grammar.vocabulary()) {
+    if (!pronounceable(w)) throw EnvironmentError(fmt::format("speech: no pronunciation for the template word '{}'", w));
+    all.push_back(w);
+  }
+  jsgf_ = grammar.jsgf();
   recognizer_.set_grammar(jsgf_, all);
 }
 

@@ -23,11 +23,14 @@
 #include "ris/sim/hand_eye.h"
 #include "ris/sim/offscreen_camera.h"
 #include "ris/speech/grammar.h"
+#include "token_test_person.h"
 
 namespace ris::experiments {
 
 namespace {
 
+using detail::Forward;
+using detail::Person;
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
@@ -57,82 +60,6 @@ cv::Mat thumbnail(const cv::Mat& image, const cv::Rect& box, int side) {
              cv::INTER_AREA);
   return out;
 }
-
-// The person (and examiner): says each utterance by voice or as text, and answers the robot's confirmations.
-class Person {
- public:
-  Person(const TokenTestParams& p, dialogue::StateMachine& machine, dialogue::VoiceSession* voice, TokenTestResult& r)
-      : p_(p), machine_(machine), voice_(voice), r_(r) {}
-
-  // Says one utterance; returns the State Machine's turn.
-  dialogue::Turn say(const std::string& text) {
-    const int k = r_.utterances++;
-    if (!voice_) return machine_.hear(text);
-    speech::Audio audio = synth_.speak(text, p_.voices[std::size_t(k) % p_.voices.size()]);
-    if (!p_.audio_dir.empty()) {
-      const auto path = p_.audio_dir / fmt::format("{:03d}_person.wav", k);
-      speech::write_wav(path, audio);
-      audio = speech::read_wav(path);
-    }
-    const dialogue::Exchange x = voice_->hear(audio);
-    const auto ref = speech::words_of(text);
-    r_.recognized_words += int(ref.size());
-    r_.word_errors += speech::word_errors(ref, speech::words_of(x.recognition.text));
-    r_.audio_seconds += x.recognition.audio_seconds;
-    r_.decode_seconds += x.recognition.decode_seconds;
-    if (!p_.audio_dir.empty() && !x.reply.samples.empty())
-      speech::write_wav(p_.audio_dir / fmt::format("{:03d}_robot.wav", k), x.reply);
-    return x.turn;
-  }
-
-  // A command: said, confirmed with "yes" when the robot repeats it right, else "no" and said again (three
-  // tries). Returns the turn the robot acted on (acted false if it never did) and what it acted on.
-  std::pair<dialogue::Turn, std::string> command(const std::string& text) {
-    const std::string expected = join_words(speech::words_of(text));
-    dialogue::Turn t;
-    for (int attempt = 0; attempt < 3; ++attempt) {
-      t = say(text);
-      if (t.state == dialogue::State::confirming) {
-        if (t.heard.text != expected) {
-          // Heard wrong: "no", and say it again. A "no" misheard as "yes" makes the robot act on what it
-          // misheard; that is what happened, and it is what gets scored.
-          const std::string misheard = t.heard.text;
-          const dialogue::Turn refused = say("no");
-          if (refused.acted) return done(attempt, refused, misheard);
-          continue;
-        }
-        const std::string heard = t.heard.text;
-        t = say("yes");
-        if (t.acted) return done(attempt, t, heard);
-        continue;
-      }
-      if (t.acted) return done(attempt, t, t.heard.text);
-    }
-    return done(2, t, "");
-  }
-
- private:
-  // The command's outcome after `attempt` + 1 tries: every try but the first was a repeat.
-  std::pair<dialogue::Turn, std::string> done(int attempt, dialogue::Turn t, std::string heard) {
-    r_.repeats += attempt;
-    return {std::move(t), std::move(heard)};
-  }
-
-  const TokenTestParams& p_;
-  dialogue::StateMachine& machine_;
-  dialogue::VoiceSession* voice_;
-  TokenTestResult& r_;
-  speech::Synthesizer synth_;
-};
-
-// The State Machine's robot: the learning one during the training, the read-only one during the test.
-struct Forward : dialogue::Robot {
-  dialogue::Robot* to;
-  explicit Forward(dialogue::Robot* r) : to(r) {}
-  dialogue::Outcome teach(const std::vector<std::string>& w) override { return to->teach(w); }
-  dialogue::Outcome touch(const std::vector<std::vector<std::string>>& d) override { return to->touch(d); }
-  dialogue::Outcome imagine(const std::vector<std::string>& w) override { return to->imagine(w); }
-};
 
 // Scores the robot's last touch against what the item asked, giving the second presentation when needed.
 TokenTestAnswer score_item(robot::SimRobot& robot, const sim::TabletopScene& scene, const TokenTestItem& item,
@@ -276,8 +203,25 @@ const std::vector<TokenTestItem>& token_test_items() {
       {21, 5, "touch the small black circle and the large yellow square"},
       {22, 5, "touch the large green square and the large red square"},
       {23, 5, "touch the large white square and the small green circle"},
+      {24, 6, "put the red circle on the green square"},
+      {25, 6, "touch the black circle with the red square"},
+      {26, 6, "touch the black circle and the red square"},
+      {27, 6, "touch the black circle or the red square"},
+      {28, 6, "put the green square away from the yellow square"},
+      {29, 6, "if there is a blue circle, touch the red square"},
+      {30, 6, "put the green square next to the red circle"},
+      {31, 6, "touch the squares slowly and the circles quickly"},
+      {32, 6, "put the red circle between the yellow square and the green square"},
+      {33, 6, "touch all the circles, except the green one"},
+      {34, 6, "touch the red circle - no - the white square"},
+      {35, 6, "instead of the white square, touch the yellow circle"},
+      {36, 6, "in addition to touching the yellow circle, touch the black circle"},
   };
   return items;
+}
+
+std::filesystem::path relations_store_path(const std::filesystem::path& db) {
+  return db.parent_path() / (db.stem().string() + "_relations" + db.extension().string());
 }
 
 sim::TabletopScene without_small_tokens(sim::TabletopScene scene) {
@@ -296,6 +240,11 @@ void TokenTestParams::validate() const {
     throw InputError(fmt::format("token test: show distances {}..{} m must lie within 0.3..1.5 m, min first",
                                  show_distance_min_m, show_distance_max_m));
   if (threads < 0 || threads > 64) throw InputError(fmt::format("token test: threads = {} must be in 0..64", threads));
+  if (relation_demonstrations < 0 || relation_demonstrations > 20)
+    throw InputError(fmt::format("token test: relation_demonstrations = {} must be in 0..20", relation_demonstrations));
+  if (items > kThesisItems && relation_demonstrations == 0 && robot.relations.method == inference::RelationMethod::learnt)
+    throw InputError("token test: part 6 with learnt relations needs relation_demonstrations >= 1 (or relations "
+                     "method \"fixed\")");
   if (speech && voices.empty()) throw InputError("token test: speech needs at least one voice");
   for (const auto& v : voices) v.validate();
   auto positive = [](const std::vector<double>& v, const char* name, bool zero_ok) {
@@ -341,6 +290,14 @@ void train(const TokenTestParams& params, Person& person, robot::SimRobot& teach
   std::optional<sim::SimWorld> shown;  // the training view of one token
   std::mt19937_64 rng(derive_seed(params.seed, "training"));
   std::vector<sim::Token> tokens = r.scene.tokens;
+  if (params.show_blue)  // tokens the test table does not have (item 29 asks for a blue circle)
+    for (const auto& [size, shape] : {std::pair{sim::TokenSize::large, sim::TokenShape::square},
+                                      std::pair{sim::TokenSize::small, sim::TokenShape::disc}}) {
+      sim::Token b;
+      b.color = "blue", b.size = size, b.shape = shape;
+      b.name = sim::default_token_name(b);
+      tokens.push_back(b);
+    }
   std::shuffle(tokens.begin(), tokens.end(), rng);
   std::uniform_real_distribution<double> distance(params.show_distance_min_m, params.show_distance_max_m), offset(-0.04, 0.04);
   vision::ImageSegmenter view_segmenter(  // for the report's crops
@@ -381,7 +338,24 @@ void train(const TokenTestParams& params, Person& person, robot::SimRobot& teach
 std::vector<std::string> ask(const std::vector<TokenTestItem>& items, Person& person, robot::SimRobot& robot,
                              sim::SimWorld& full, sim::SimWorld& large, TokenTestResult& r, const Say& say) {
   std::vector<std::string> heard;
+  const sim::TabletopScene six = detail::part6_scene(r.scene);
   for (const auto& item : items) {
+    if (item.acts()) {
+      std::string as_heard;
+      r.ours.answers.push_back(detail::act_item(
+          item,
+          [&] {
+            auto said = person.command(item.text);
+            as_heard = said.second;
+            return said;
+          },
+          robot, six, full.calibration(), large, true));
+      heard.push_back(as_heard);
+      const auto& a = r.ours.answers.back();
+      say(fmt::format("item {:2d} '{}': heard '{}', {} → score {:g}{}", item.number, item.text, a.heard, a.reply, a.score,
+                      a.wrong.empty() ? "" : " (" + a.wrong + ")"));
+      continue;
+    }
     sim::SimWorld& world = item.small_removed() ? large : full;
     robot.set_world(world);
     const auto [turn, as_heard] = person.command(item.text);
@@ -398,9 +372,15 @@ std::vector<std::string> ask(const std::vector<TokenTestItem>& items, Person& pe
 // features of the same teachings, and Tables 7.5 / 7.6: Θ_min × ω_max for the enhanced predictor (those five
 // features) and prior_scale × prior_weight for ris'.
 void compare(const TokenTestParams& params, const grounding::SemanticPointCloud& trained,
-             const std::vector<TokenTestItem>& items, const std::vector<std::string>& heard,
-             const sim::CameraCalibration& full_calibration, TokenTestResult& r, const Say& say) {
+             const grounding::SemanticPointCloud& relations, const std::vector<TokenTestItem>& all_items,
+             const std::vector<std::string>& all_heard, const sim::CameraCalibration& full_calibration, TokenTestResult& r,
+             const Say& say) {
   const grounding::SemanticPointCloud thesis_knowledge = robot::project(trained, robot::thesis_token_features());
+  // Tables 7.5 and 7.6 are the thesis' items; part 6 is answered once, by the thesis' predictor, after them.
+  std::vector<TokenTestItem> items;
+  std::vector<std::string> heard;
+  for (std::size_t k = 0; k < all_items.size(); ++k)
+    if (!all_items[k].acts()) items.push_back(all_items[k]), heard.push_back(all_heard[k]);
   r.enhanced_sweep = {"Θ_min", "ω_max", params.theta_mins, params.omega_maxs, {}};
   r.ours_sweep = {"prior_scale", "prior_weight", params.prior_scales, params.prior_weights, {}};
   std::vector<SweepPoint> configs;
@@ -437,7 +417,25 @@ void compare(const TokenTestParams& params, const grounding::SemanticPointCloud&
   r.thesis = runs[thesis_cell];
   r.thesis.predictor = fmt::format("enhanced (Θ_min {:g}, ω_max {:g}; the thesis' 5 features)",
                                    params.config.enhanced.theta_min, params.config.enhanced.omega_max);
-  say(fmt::format("{}: {:g}/{}", r.thesis.predictor, r.thesis.score(), items.size()));
+  // Part 6 as heard, by the thesis' predictor on its five features, with the same relations.
+  if (items.size() < all_items.size()) {
+    robot::SimRobotParams thesis_params = params.robot;
+    thesis_params.features = thesis_params.recognition_features = robot::thesis_token_features();
+    auto p = inference::make_predictor("enhanced", params.config);
+    sim::SimWorld rest(without_small_tokens(r.scene));
+    rest.set_calibration(full_calibration);
+    robot::SimRobot thesis(rest, thesis_knowledge, *p, thesis_params);
+    thesis.set_relation_knowledge(relations);
+    dialogue::StateMachine machine(thesis, {.confirm = false});
+    const sim::TabletopScene six = detail::part6_scene(r.scene);
+    for (std::size_t k = 0; k < all_items.size(); ++k) {
+      if (!all_items[k].acts()) continue;
+      r.thesis.answers.push_back(detail::act_item(
+          all_items[k],
+          [&] { return std::pair{machine.hear(all_heard[k]), all_heard[k]}; }, thesis, six, full_calibration, rest, false));
+    }
+  }
+  say(fmt::format("{}: {:g}/{}", r.thesis.predictor, r.thesis.score(), all_items.size()));
   std::size_t k = 0;
   for (auto* table : {&r.enhanced_sweep, &r.ours_sweep})
     for (std::size_t i = 0; i < table->rows.size(); ++i) {
@@ -497,6 +495,10 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
   if (!store.cloud().empty())
     throw InputError(fmt::format("token test: the store '{}' already holds {} teachings; the test starts from a fresh one",
                                  db.string(), store.cloud().pushes().size()));
+  grounding::Store relation_store(relations_store_path(db));
+  if (!relation_store.cloud().empty())
+    throw InputError(fmt::format("token test: the store '{}' already holds {} relation teachings; the test starts from a "
+                                 "fresh one", relations_store_path(db).string(), relation_store.cloud().pushes().size()));
 
   auto predictor = inference::make_predictor(params.predictor, params.config);
   sim::SimWorld full(r.scene), large(without_small_tokens(r.scene));
@@ -504,6 +506,7 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
   r.calibration_error_m = sim::calibrate_before_looking(full);
   large.set_calibration(full.calibration());  // the same camera
   robot::SimRobot teacher(full, store, *predictor, params.robot);  // learns during the training
+  teacher.set_relation_store(relation_store);
   Forward acting{&teacher};
   dialogue::StateMachine machine(acting, {.confirm = params.confirm});
   std::optional<dialogue::VoiceSession> voice;
@@ -513,21 +516,26 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
     vp.vocabulary = {"token", "one"};
     for (const auto& t : r.scene.tokens)
       for (const auto& w : sim::token_words(t)) vp.vocabulary.push_back(w);
+    if (params.show_blue) vp.vocabulary.push_back("blue");
     vp.max_description_words = 3;
     voice.emplace(machine, [&store] { return store.cloud().words(); }, vp);
   }
   Person person(params, machine, voice ? &*voice : nullptr, r);
   train(params, person, teacher, full, r, say);
+  teacher.set_world(full);  // the training views are gone
+  if (params.items > kThesisItems && params.relation_demonstrations > 0)
+    detail::train_relations(params, person, teacher, full, r, say);
 
   // The test is answered by a robot that knows what the training taught and learns nothing more (a misheard
   // "this is ..." changes nothing).
-  const grounding::SemanticPointCloud trained = store.cloud();
+  const grounding::SemanticPointCloud trained = store.cloud(), relations = relation_store.cloud();
   robot::SimRobot robot(full, trained, *predictor, params.robot);
+  robot.set_relation_knowledge(relations);
   acting.to = &robot;
   const std::vector<TokenTestItem> items(token_test_items().begin(), token_test_items().begin() + params.items);
   r.ours.predictor = predictor->name();
   const std::vector<std::string> heard = ask(items, person, robot, full, large, r, say);
-  compare(params, trained, items, heard, full.calibration(), r, say);
+  compare(params, trained, relations, items, heard, full.calibration(), r, say);
   photograph(params, full, r);
   if (params.imagine) imagine(person, robot, full.calibration(), r, say);
   r.seconds = since(start);
@@ -542,8 +550,16 @@ nlohmann::json TokenTestResult::to_json() const {
       for (const auto& t : a.touches)
         touches.push_back({{"words", t.words}, {"predicted", t.predicted}, {"distance", t.distance}, {"first", t.first},
                            {"second", t.second}, {"first_right", t.first_right}, {"second_right", t.second_right}});
-      items.push_back({{"item", a.item.number}, {"text", a.item.text}, {"heard", a.heard}, {"reply", a.reply},
-                       {"touches", touches}, {"score", a.score}});
+      nlohmann::json item = {{"item", a.item.number}, {"text", a.item.text}, {"heard", a.heard}, {"reply", a.reply},
+                             {"score", a.score}};
+      if (a.item.acts()) {
+        item["done"] = a.done;
+        if (!a.wrong.empty()) item["wrong"] = a.wrong;
+        if (!a.wrong_again.empty()) item["wrong_again"] = a.wrong_again;
+      } else {
+        item["touches"] = touches;
+      }
+      items.push_back(item);
     }
     return nlohmann::json{{"predictor", run.predictor}, {"score", run.score()}, {"items", items}};
   };
@@ -555,10 +571,15 @@ nlohmann::json TokenTestResult::to_json() const {
   for (const auto& t : training)
     shown.push_back({{"token", t.token}, {"said", t.said}, {"heard", t.heard}, {"taught", t.taught},
                      {"distance_m", t.distance_m}});
+  nlohmann::json relations = nlohmann::json::array();
+  for (const auto& d : relation_training)
+    relations.push_back({{"relation", d.relation}, {"said", d.said}, {"heard", d.heard}, {"moved", d.moved},
+                         {"references", d.references}, {"taught", d.taught}});
   nlohmann::json j = {{"seed", params.seed},
                       {"world", params.world},
                       {"calibration_error_m", calibration_error_m},
                       {"training", shown},
+                      {"relation_training", relations},
                       {"speech", params.speech},
                       {"items", ours.answers.size()},
                       {"ours", run_json(ours)},
@@ -630,10 +651,11 @@ TokenTestSeeds run_token_test_seeds(const TokenTestParams& params, const std::ve
       p.audio_dir.clear();
       db = scratch_dir / fmt::format("knowledge_seed{}.db", p.seed);
       grounding::remove_store(db);
+      grounding::remove_store(relations_store_path(db));
     }
     if (progress && seeds.size() > 1) progress(fmt::format("seed {} ({}/{})", p.seed, k + 1, seeds.size()));
     TokenTestResult r = run_token_test(p, db, progress);
-    if (k > 0) grounding::remove_store(db);
+    if (k > 0) grounding::remove_store(db), grounding::remove_store(relations_store_path(db));
     out.ours.push_back(r.ours.score());
     out.thesis.push_back(r.thesis.score());
     out.words.push_back(r.recognized_words);
@@ -710,11 +732,21 @@ std::vector<std::filesystem::path> write_token_test_report(const TokenTestResult
   md += "| token | said | heard | distance [m] |\n|---|---|---|---|\n";
   for (const auto& t : r.training)
     md += fmt::format("| {} | {} | {} | {:.2f} |\n", t.token, join_words(t.said), t.taught ? join_words(t.heard) : "(not taught)", t.distance_m);
+  if (!r.relation_training.empty()) {
+    md += fmt::format("\n## Training the relations (part 6)\n\nEach relation shown {} times on a table of four large tokens of "
+                      "its own: the person moved a token where the relation puts it and said so.\n\n"
+                      "| said | heard | moved | taught |\n|---|---|---|---|\n",
+                      r.params.relation_demonstrations);
+    for (const auto& d : r.relation_training)
+      md += fmt::format("| {} | {} | {} | {} |\n", d.said, d.heard.empty() ? "(nothing)" : d.heard, d.moved,
+                        d.taught ? "yes" : "no: " + d.reply);
+  }
   for (const TokenTestRun* run : {&r.ours, &r.thesis}) {
     if (run->answers.empty()) continue;
     md += fmt::format("\n## Test: {} ({:g}/{:g})\n\n", run->predictor, run->score(), of);
     md += "| item | part | command | heard | predicted | touched | second | score |\n|---|---|---|---|---|---|---|---|\n";
     for (const auto& a : run->answers) {
+      if (a.item.acts()) continue;
       std::vector<std::string> predicted, first, second;
       for (const auto& t : a.touches) {
         predicted.push_back(t.predicted.empty() ? "—" : t.predicted);
@@ -725,7 +757,28 @@ std::vector<std::filesystem::path> write_token_test_report(const TokenTestResult
                         a.item.small_removed() ? " (large only)" : "", a.item.text, a.heard.empty() ? "(nothing)" : a.heard,
                         fmt::join(predicted, " + "), fmt::join(first, " + "), fmt::join(second, " + "), a.score);
     }
+    if (std::any_of(run->answers.begin(), run->answers.end(), [](const TokenTestAnswer& a) { return a.item.acts(); })) {
+      md += "\nPart 6, scored by the examiner from the simulator (README, \"The Token Test's part 6\"):\n\n"
+            "| item | command | heard | done | score | examiner |\n|---|---|---|---|---|---|\n";
+      for (const auto& a : run->answers) {
+        if (!a.item.acts()) continue;
+        std::string why = a.wrong.empty() ? "" : a.wrong + (a.score > 0 ? " (right the second time)" : "");
+        if (!a.wrong_again.empty()) why += "; again: " + a.wrong_again;
+        md += fmt::format("| {} | {} | {} | {} | {:g} | {} |\n", a.item.number, a.item.text, a.heard.empty() ? "(nothing)" : a.heard,
+                          a.done.empty() ? "nothing" : fmt::format("{}", fmt::join(a.done, "; ")), a.score, why);
+      }
+    }
   }
+  for (const auto& a : r.ours.answers)
+    if (a.item.acts() && !a.before.empty() && !a.after.empty()) {
+      const std::string name = fmt::format("item{}.png", a.item.number);
+      // At half size: averaging four pixels takes most of the sensor's noise, and the PNG is a tenth as large.
+      cv::Mat both = hstack({a.before, a.after}), half;
+      cv::resize(both, half, {both.cols / 2, both.rows / 2}, 0, 0, cv::INTER_AREA);
+      out.image(name, half);
+      md += fmt::format("\n### Item {}: {}\n\nBefore and after (the robot's camera): {}\n\n![item {}]({})\n", a.item.number,
+                        a.item.text, a.reply, a.item.number, name);
+    }
   if (!r.enhanced_sweep.rows.empty()) {
     md += fmt::format("\n## Tables 7.5 and 7.6: the enhanced predictor over Θ_min × ω_max (the thesis' 5 features; score of "
                       "{:g})\n\n", of);

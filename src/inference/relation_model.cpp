@@ -68,9 +68,6 @@ RelationModel learn_relation(const grounding::SemanticPointCloud& relations, con
 
 namespace {
 
-// Half the widest extent of an object of width w (a square's half diagonal), for keeping clear of it.
-double reach(const Placement& p) { return p.width_m * 0.5 * std::sqrt(2.0); }
-
 Eigen::Vector2d direction(const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
   const Eigen::Vector2d d = to - from;
   return d.norm() > 1e-9 ? Eigen::Vector2d(d.normalized()) : Eigen::Vector2d(1.0, 0.0);
@@ -120,13 +117,13 @@ std::optional<RelationGoal> relation_goal(const std::string& word, const Placeme
       for (const auto& r : references) {
         const double d = (p - r.centre.head<2>()).norm();
         if (d <= 0.25 * r.width_m) z = r.centre.z() + height;
-        else if (d < reach(r) + reach(moved) + params.clearance_m) z.reset();
+        else if (d < r.reach() + moved.reach() + params.clearance_m) z.reset();
         if (!z) break;
       }
       if (!z) continue;
       bool clear = true;
       for (const auto& o : table.others)
-        if ((p - o.centre.head<2>()).norm() < reach(o) + reach(moved) + params.clearance_m) clear = false;
+        if ((p - o.centre.head<2>()).norm() < o.reach() + moved.reach() + params.clearance_m) clear = false;
       if (!clear) continue;
       RelationGoal g;
       g.centre = Eigen::Vector3d(p.x(), p.y(), *z);

@@ -76,10 +76,11 @@ struct Unsound {
   std::string why;
 };
 
+// <singular> ("a red circle") or <reference> ("the red circle").
 NounPhrase singular(const ParseNode& n) {
   NounPhrase np;
   const ParseNode* article = n.child("article");
-  np.definite = article && article->has_word("the");
+  np.definite = n.rule == "reference" || (article && article->has_word("the"));
   if (const ParseNode* d = n.child("description"))
     for (const ParseNode* w : d->children_named("word")) np.words.push_back(w->words()[0]);
   return np;
@@ -127,7 +128,7 @@ RelationWord relation_of(const ParseNode& placement, const Grammar& g, std::vect
   RelationWord rel{words, r->rule == "relation_1" ? 1 : 2};
   for (const auto& known : g.lexicon().relations)
     if (known.words == words) rel = known;
-  for (const ParseNode* s : placement.children_named("singular")) references.push_back(singular(*s));
+  for (const ParseNode* s : placement.children_named("reference")) references.push_back(singular(*s));
   return rel;
 }
 

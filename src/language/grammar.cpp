@@ -42,6 +42,7 @@ const std::string& command_templates() {
       "<put_body> = <singular> [<manner>] <placement>;\n"
       "<object> = <plural> | <singular>;\n"
       "<singular> = <article> <description>;\n"
+      "<reference> = the <description>;\n"
       "<article> = a | an | the;\n"
       "<plural> = [all] [the] <plural_description> [except <singular>];\n";
   return t;
@@ -383,12 +384,15 @@ std::string alternatives_of(const std::vector<std::string>& v) {
 // The templates and the rules the lexicon fills, for `words`.
 std::string Grammar::text_with(const std::vector<std::string>& property_words) const {
   std::set<std::string> words(property_words.begin(), property_words.end()), plurals;
-  for (const auto& w : words) plurals.insert(plural_of(w));
+  const std::set<std::string> singular_only(lexicon_.without_plural.begin(), lexicon_.without_plural.end());
+  for (const auto& w : words)
+    if (!singular_only.count(w)) plurals.insert(plural_of(w));
   std::vector<std::string> one, two;
   for (const auto& r : lexicon_.relations) (r.references == 1 ? one : two).push_back(r.words);
   std::string placement;
-  if (!one.empty()) placement = "<relation_1> <singular>";
-  if (!two.empty()) placement += std::string(placement.empty() ? "" : " | ") + "<relation_2> <singular> and <singular>";
+  // A relation's objects are definite ("next to the red circle"): "the" is not confused with "a" where it adds nothing.
+  if (!one.empty()) placement = "<relation_1> <reference>";
+  if (!two.empty()) placement += std::string(placement.empty() ? "" : " | ") + "<relation_2> <reference> and <reference>";
   const int n = lexicon_.max_description_words;
   std::string lexical = fmt::format(
       "<description> = {} [one | token];\n"
@@ -397,7 +401,8 @@ std::string Grammar::text_with(const std::vector<std::string>& property_words) c
       "<word> = {};\n"
       "<plural_word> = {};\n",
       repeated("<word>", 1, n), n > 1 ? repeated("<word>", 0, n - 1) + " " : "", placement,
-      alternatives_of({words.begin(), words.end()}), alternatives_of({plurals.begin(), plurals.end()}));
+      alternatives_of({words.begin(), words.end()}),
+      plurals.empty() ? std::string("tokens") : alternatives_of({plurals.begin(), plurals.end()}));
   if (!one.empty()) lexical += fmt::format("<relation_1> = {};\n", alternatives_of(one));
   if (!two.empty()) lexical += fmt::format("<relation_2> = {};\n", alternatives_of(two));
   return "#JSGF V1.0;\ngrammar ris;\n" + command_templates() + lexical;
@@ -427,7 +432,11 @@ std::string Grammar::jsgf() const {
 
 std::vector<std::string> Grammar::vocabulary() const {
   std::set<std::string> v(template_words().begin(), template_words().end());
-  for (const auto& w : lexicon_.words) v.insert(w), v.insert(plural_of(w));
+  const std::set<std::string> singular_only(lexicon_.without_plural.begin(), lexicon_.without_plural.end());
+  for (const auto& w : lexicon_.words) {
+    v.insert(w);
+    if (!singular_only.count(w)) v.insert(plural_of(w));
+  }
   for (const auto& r : lexicon_.relations)
     for (const auto& p : split(r.words)) v.insert(p);
   return {v.begin(), v.end()};

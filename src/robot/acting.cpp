@@ -26,10 +26,15 @@ std::vector<Seen> seen_objects(const Perception& p, const std::vector<std::size_
   std::vector<Seen> out;
   for (std::size_t i : seen_index) {
     const auto& o = p.seg.objects[i];
-    double width = 0.0;
-    if (vision::has_features(p.seg, i, {features::name::metric_area}))
-      width = std::sqrt(std::max(0.0, vision::object_features(p.seg, i, {features::name::metric_area})[0]));
-    out.push_back({i, {*o.robot, width}});
+    namespace fn = features::name;
+    double width = 0.0, reach = 0.0;
+    if (vision::has_features(p.seg, i, {fn::metric_area, fn::area, fn::radius})) {
+      const Eigen::VectorXd f = vision::object_features(p.seg, i, {fn::metric_area, fn::area, fn::radius});
+      width = std::sqrt(std::max(0.0, f[0]));
+      // The smallest circle around it, from pixels to metres at the object's own scale.
+      if (f[1] > 0.0) reach = f[2] * std::sqrt(std::max(0.0, f[0]) / f[1]);
+    }
+    out.push_back({i, {*o.robot, width, reach}});
   }
   return out;
 }
@@ -129,14 +134,15 @@ dialogue::Outcome SimRobot::act(const language::Order& order) {
       if (step.verb == language::Verb::touch && !step.instrument) {
         a.touch = world_->touch(object.placement.centre, tp);
         if (a.touch->status != sim::ActionStatus::done) failure = fmt::format("I could not touch {}: {}", step.description, a.touch->message);
-        else done.push_back(fmt::format("touched {}", step.description));
+        else if (done.empty() || done.back() != "touched " + step.description)  // a plural's tokens: said once
+          done.push_back(fmt::format("touched {}", step.description));
       } else if (step.verb == language::Verb::touch) {
         const Seen& held = objects.at(*step.instrument);
         a.instrument = truth_of(seen, held.index);
         a.touch = world_->touch_with(held.placement.centre, object.placement.centre, cp);
         if (a.touch->status != sim::ActionStatus::done)
-          failure = fmt::format("I could not touch {} with the other: {}", step.description, a.touch->message);
-        else done.push_back(fmt::format("touched {} with what I held", step.description));
+          failure = fmt::format("I could not touch {} with {}: {}", step.description, step.instrument_description, a.touch->message);
+        else done.push_back(fmt::format("touched {} with {}", step.description, step.instrument_description));
       } else {
         std::vector<features::Placement> refs;
         for (std::size_t r : step.references) {
@@ -145,14 +151,21 @@ dialogue::Outcome SimRobot::act(const language::Order& order) {
         }
         inference::TableSpace table;
         table.table_z = scene.table_height;
-        // Where the arm reaches, on the part of the table the camera sees things on.
-        Eigen::Vector2d lo = object.placement.centre.head<2>(), hi = lo;
-        for (const auto& o : objects) lo = lo.cwiseMin(o.placement.centre.head<2>()), hi = hi.cwiseMax(o.placement.centre.head<2>());
-        table.min = (lo - Eigen::Vector2d::Constant(0.08)).cwiseMax(Eigen::Vector2d(-scene.table_half_x + 0.04, -scene.table_half_y + 0.04));
-        table.max = (hi + Eigen::Vector2d::Constant(0.08)).cwiseMin(Eigen::Vector2d(scene.table_half_x - 0.04, scene.table_half_y - 0.04));
-        table.allowed = [base](const Eigen::Vector2d& p) {
+        // On the table, where the arm reaches and the camera sees (a tenth of the image in from its edges), as the
+        // robot believes its camera to be.
+        table.min = Eigen::Vector2d(-scene.table_half_x + 0.04, -scene.table_half_y + 0.04);
+        table.max = Eigen::Vector2d(scene.table_half_x - 0.04, scene.table_half_y - 0.04);
+        const sim::CameraCalibration camera = world_->calibration();
+        const Eigen::Isometry3d camera_from_robot = camera.robot_from_camera.inverse();
+        const double width = scene.image_width, height = scene.image_height, table_z = scene.table_height;
+        table.allowed = [base, camera, camera_from_robot, width, height, table_z](const Eigen::Vector2d& p) {
           const double d = (p - base).norm();
-          return d >= 0.27 && d <= 0.80;
+          if (d < 0.27 || d > 0.80) return false;
+          const Eigen::Vector3d c = camera_from_robot * Eigen::Vector3d(p.x(), p.y(), table_z);
+          if (c.z() <= 0.0) return false;
+          const double u = camera.intrinsics.fx * c.x() / c.z() + camera.intrinsics.cx;
+          const double v = camera.intrinsics.fy * c.y() / c.z() + camera.intrinsics.cy;
+          return u >= 0.1 * width && u <= 0.9 * width && v >= 0.1 * height && v <= 0.9 * height;
         };
         for (std::size_t k = 0; k < objects.size(); ++k)
           if (k != step.object && std::find(step.references.begin(), step.references.end(), k) == step.references.end())
@@ -174,7 +187,11 @@ dialogue::Outcome SimRobot::act(const language::Order& order) {
         } else {
           a.carry = world_->carry(object.placement.centre, a.goal->centre, cp);
           if (a.carry->status != sim::ActionStatus::done) failure = fmt::format("I could not put {} there: {}", step.description, a.carry->message);
-          else done.push_back(fmt::format("put {} {}", step.description, step.relation.words));
+          else done.push_back(fmt::format("put {} {} {}", step.description, step.relation.words, [&] {
+                 std::string refs;
+                 for (const auto& d : step.reference_descriptions) refs += (refs.empty() ? "" : " and ") + d;
+                 return refs;
+               }()));
         }
       }
       world_->move_to(world_->home());

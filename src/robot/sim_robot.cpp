@@ -217,6 +217,7 @@ const grounding::SemanticPointCloud& SimRobot::recognition_knowledge() {
 
 dialogue::Outcome SimRobot::touch(const std::vector<std::vector<std::string>>& descriptions) {
   last_touch_.clear();
+  last_act_ = ActRecord{};
   if (cloud_->empty()) return {false, "I know no words yet: show me something first (this is a ...)"};
   const Perception seen = perceive(*world_, segmenter_);
   looked_ = seen;

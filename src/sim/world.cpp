@@ -411,6 +411,8 @@ void SimWorld::reset(const Eigen::VectorXd& q) {
   contact_log_.clear();
   touching_.clear();
   last_tip_ = tip();
+  odometer_.clear();
+  odometer_head_ = 0;
 }
 
 void SimWorld::step(const Eigen::VectorXd& command, const Eigen::VectorXd& command_velocity) {
@@ -432,6 +434,9 @@ void SimWorld::step(const Eigen::VectorXd& command, const Eigen::VectorXd& comma
   const Eigen::Vector3d tip_now(tip_at[0], tip_at[1], tip_at[2]);
   tip_travel_m_ += (tip_now - last_tip_).norm();
   last_tip_ = tip_now;
+  if (odometer_.empty()) odometer_.assign(std::size_t(std::ceil(0.5 / m->opt.timestep)) + 1, {d->time, tip_travel_m_});
+  odometer_[odometer_head_] = {d->time, tip_travel_m_};  // overwrites the oldest
+  odometer_head_ = (odometer_head_ + 1) % odometer_.size();
   if (d->ncon > 0 || !touching_.empty()) {
     touching_before_.swap(touching_);  // both buffers keep their capacity: no allocation in the loop
     touching_.clear();
@@ -447,8 +452,10 @@ void SimWorld::step(const Eigen::VectorXd& command, const Eigen::VectorXd& comma
       const char* on = mj_id2name(m, mjOBJ_GEOM, pair.second);
       // A long run (rollouts without a reset) keeps the latest contacts.
       if (contact_log_.size() >= 20000) contact_log_.erase(contact_log_.begin(), contact_log_.begin() + 10000);
+      const auto& [t_then, travel_then] = odometer_[odometer_head_];  // the oldest sample
+      const double speed = d->time > t_then ? (tip_travel_m_ - travel_then) / (d->time - t_then) : 0.0;
       contact_log_.push_back(Contact{an ? an : fmt::format("geom {}", pair.first), on ? on : fmt::format("geom {}", pair.second),
-                                     Eigen::Vector3d(con.pos[0], con.pos[1], con.pos[2]), d->time});
+                                     Eigen::Vector3d(con.pos[0], con.pos[1], con.pos[2]), d->time, speed});
     }
   }
   // The suction cup lets go of a load it cannot hold.

@@ -150,7 +150,7 @@ TEST_F(BoxSightWorld, TheCameraMeasuresABoxWhereTheModelSays) {
     camera.robot_from_camera = world.calibration().robot_from_camera;
     camera.image = {scene.image_width, scene.image_height};
     const double rest_z = scene.table_height + box.half_z;
-    for (const Eigen::Vector3d centre : {Eigen::Vector3d(-0.06, 0.0, rest_z), Eigen::Vector3d(0.05, 0.04, rest_z),
+    for (const Eigen::Vector3d& centre : {Eigen::Vector3d(-0.06, 0.0, rest_z), Eigen::Vector3d(0.05, 0.04, rest_z),
                                          Eigen::Vector3d(0.0, -0.04, rest_z + 0.1)}) {
       world.set_marker(box.name, centre);
       const vision::ImageSegmentation seg = segmenter.segment(world.render());
@@ -175,7 +175,9 @@ TEST_F(BoxSightWorld, TheCameraMeasuresABoxWhereTheModelSays) {
       // And the centre the model gives for the measurement is the box's.
       const auto centre_back = vision::centre_seen_at(measured, shape, camera, rest_z);
       ASSERT_TRUE(centre_back);
-      if (centre.z() == rest_z) EXPECT_LT((*centre_back - centre).norm(), 0.003) << where;
+      if (centre.z() == rest_z) {
+        EXPECT_LT((*centre_back - centre).norm(), 0.003) << where;
+      }
     }
   }
 }

@@ -1,5 +1,6 @@
 // The Token Test end to end: the layout, the protocol, the scores read from the fingertip, and the report.
 #include "ris/experiments/token_test.h"
+#include "ris/dialogue/state_machine.h"
 
 #include <gtest/gtest.h>
 
@@ -17,14 +18,24 @@ using test::TempDir;
 
 class TokenTest : public test::MujocoTest {};
 
-TEST_F(TokenTest, TheItemsHaveTheirPartsAndTheSmallTokensGoInPartsTwoAndFour) {
+TEST_F(TokenTest, TheItemsHaveTheirPartsAndTheSmallTokensGoInPartsTwoFourAndSix) {
   EXPECT_EQ(without_small_tokens(sim::token_test_layout(1)).tokens.size(), 10u);
   const auto& items = token_test_items();
-  ASSERT_EQ(items.size(), 23u);
+  ASSERT_EQ(items.size(), 36u);
   EXPECT_EQ(items[7].text, "touch the yellow square");
   EXPECT_TRUE(items[7].small_removed());
   EXPECT_FALSE(items[11].small_removed());
   EXPECT_EQ(items[22].part, 5);
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    EXPECT_EQ(items[k].number, int(k) + 1);
+    EXPECT_EQ(items[k].acts(), k >= std::size_t(kThesisItems)) << items[k].text;
+    // Every item is a command of the language, and part 6's are orders beyond the thesis' touches.
+    const dialogue::Command c = dialogue::parse_command(items[k].text);
+    EXPECT_NE(c.kind, dialogue::CommandKind::unknown) << items[k].text << ": " << c.error;
+  }
+  EXPECT_TRUE(items[23].small_removed());
+  EXPECT_EQ(items[35].text, "in addition to touching the yellow circle, touch the black circle");
+  EXPECT_EQ(relations_store_path("out/knowledge.db"), std::filesystem::path("out/knowledge_relations.db"));
   TokenTestParams p;
   p.items = 0;
   RIS_EXPECT_THROW_MSG(p.validate(), InputError, "items = 0");
@@ -37,7 +48,7 @@ TEST_F(TokenTest, TheItemsHaveTheirPartsAndTheSmallTokensGoInPartsTwoAndFour) {
 }
 
 // The figure CI keeps: every item, spoken and confirmed, at the default parameters, in the realistic world the
-// robot calibrates in (no seed below 22 of 23).
+// robot calibrates in (no seed below 34 of 36), part 6 with the relations taught by voice.
 TEST_F(TokenTest, ByVoiceTheRobotPassesTheTestAndImaginesTheTokenItNeverSaw) {
   const TempDir dir;
   TokenTestParams p;
@@ -47,20 +58,35 @@ TEST_F(TokenTest, ByVoiceTheRobotPassesTheTestAndImaginesTheTokenItNeverSaw) {
   // them on the second (19.5 of 23), so that every case of the scoring is met.
   p.config.enhanced.omega_max = 1.0;
   const TokenTestResult r = run_token_test(p, dir.path() / "k.db");
-  ASSERT_EQ(r.training.size(), 19u) << "all but the small black circle";
+  ASSERT_EQ(r.training.size(), 21u) << "all but the small black circle, and the two blue tokens";
   for (const auto& t : r.training) EXPECT_TRUE(t.taught) << t.token;
-  ASSERT_EQ(r.ours.answers.size(), 23u);
-  std::cout << "Token Test seed 1 by voice: " << r.ours.predictor << " " << r.ours.score() << "/23, " << r.thesis.predictor
-            << " " << r.thesis.score() << "/23, WER " << 100.0 * r.word_errors / r.recognized_words << " %, "
+  ASSERT_EQ(r.relation_training.size(), 12u) << "four relations, three times each";
+  int relations_taught = 0;
+  for (const auto& d : r.relation_training) relations_taught += d.taught;
+  EXPECT_GE(relations_taught, 10) << "a demonstration is lost when the robot mishears it three times";
+  ASSERT_EQ(r.ours.answers.size(), 36u);
+  std::cout << "Token Test seed 1 by voice: " << r.ours.predictor << " " << r.ours.score() << "/36, " << r.thesis.predictor
+            << " " << r.thesis.score() << "/36, WER " << 100.0 * r.word_errors / r.recognized_words << " %, "
             << r.seconds << " s\n";
-  EXPECT_GE(r.ours.score(), 22.0);
-  EXPECT_EQ(r.thesis.answers.size(), 23u);
+  EXPECT_GE(r.ours.score(), 34.0);
+  EXPECT_EQ(r.thesis.answers.size(), 36u);
+  // Part 6: scored by the examiner, a reason for every point lost, and the scene before and after.
+  double part6 = 0;
+  for (const auto& a : r.ours.answers) {
+    if (!a.item.acts()) continue;
+    part6 += a.score;
+    EXPECT_EQ(a.score == 1.0, a.wrong.empty()) << a.item.text << ": " << a.wrong;
+    EXPECT_FALSE(a.before.empty());
+    EXPECT_FALSE(a.after.empty());
+  }
+  EXPECT_GE(part6, 12.0);
   // The scores follow the touches: 1 when every first touch is right, 0.5 when every token is right by its second
   // touch at the latest, else 0; and a right touch is a token with every word asked (the thesis' predictor,
   // which misses some on this seed, gives every case).
   int halves = 0;
   for (const auto* run : {&r.ours, &r.thesis})
     for (const auto& a : run->answers) {
+      if (a.item.acts()) continue;
       bool first = true, second = true;
       for (const auto& t : a.touches) {
         first = first && t.first_right;
@@ -77,7 +103,7 @@ TEST_F(TokenTest, ByVoiceTheRobotPassesTheTestAndImaginesTheTokenItNeverSaw) {
     }
   EXPECT_GT(halves, 0) << "seed 1's thesis run at ω_max 1 has second-presentation points";
   EXPECT_LE(double(r.word_errors) / r.recognized_words, 0.02);
-  EXPECT_GT(r.utterances, 2 * (19 + 23)) << "every command and its yes";
+  EXPECT_GT(r.utterances, 2 * (21 + 12 + 36)) << "every command and its yes";
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "audio" / "000_person.wav"));
   // Items with the small tokens removed are answered among the large ones.
   for (const auto& a : r.ours.answers) {
@@ -87,7 +113,8 @@ TEST_F(TokenTest, ByVoiceTheRobotPassesTheTestAndImaginesTheTokenItNeverSaw) {
   ASSERT_TRUE(r.imagined);
   EXPECT_EQ(r.imagined->drawn.status, sim::ActionStatus::done);
   const auto files = write_token_test_report(r, dir.path() / "report");
-  for (const char* f : {"report.md", "scene.png", "setup.png", "training.png", "imagined.png", "token_test.json"})
+  for (const char* f : {"report.md", "scene.png", "setup.png", "training.png", "imagined.png", "token_test.json", "item24.png",
+                        "item36.png"})
     EXPECT_TRUE(std::filesystem::exists(dir.path() / "report" / f)) << f;
   // A store that already holds teachings is not a fresh start.
   RIS_EXPECT_THROW_MSG(run_token_test(p, dir.path() / "k.db"), InputError, "already holds");

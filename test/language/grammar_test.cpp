@@ -86,13 +86,14 @@ TEST(Grammar, ParsesIntoNamedRulesAndRefusesWhatTheTemplatesDoNotSay) {
   ASSERT_NE(put, nullptr);
   const ParseNode* placement = put->child("put_body")->child("placement");
   ASSERT_NE(placement, nullptr);
-  EXPECT_EQ(placement->children_named("singular").size(), 2u);
+  EXPECT_EQ(placement->children_named("reference").size(), 2u);
   EXPECT_EQ(placement->child("relation_2")->words(), (std::vector<std::string>{"between"}));
   for (const std::vector<std::string>& bad :
        std::vector<std::vector<std::string>>{{"put", "the", "red", "circle", "on"},
                                              {"touch", "the", "purple", "circle"},
                                              {"touch", "the", "red", "circle", "between", "the", "green", "square"},
                                              {"put", "the", "red", "circle", "between", "the", "green", "square"},
+                                             {"put", "the", "red", "circle", "on", "a", "green", "square"},
                                              {"touch", "the", "circles", "with", "the", "squares"},
                                              {}}) {
     EXPECT_FALSE(g.parse(bad).has_value()) << ::testing::PrintToString(bad);

@@ -43,8 +43,10 @@ struct Step {
   std::size_t object = 0;                  ///< The seen object touched, or put somewhere.
   std::string description;                 ///< What the person called it ("the red circle", "the squares").
   std::optional<std::size_t> instrument;   ///< touch: the seen object held to touch with.
+  std::string instrument_description;      ///< ... as the person called it.
   language::RelationWord relation;         ///< put: where.
-  std::vector<std::size_t> references;     ///< put: the relation's objects.
+  std::vector<std::size_t> references;     ///< put: the relation's objects ...
+  std::vector<std::string> reference_descriptions;  ///< ... as the person called them.
   language::Manner manner = language::Manner::normal;
   bool operator==(const Step&) const = default;
 };

@@ -1,6 +1,6 @@
 // Speech around the State Machine (thesis 3.3 with its Speech Recognition component): audio in, PocketSphinx
-// constrained by a grammar generated from the command templates and the current dictionary (regenerated when a
-// word is taught), the State Machine, and its reply spoken by espeak-ng. Audio that cannot be used, or that
+// constrained by the command language's grammar (language/grammar.h: the templates filled with the current
+// dictionary, regenerated when a word is taught), the State Machine, and its reply spoken by espeak-ng. Audio that cannot be used, or that
 // matches nothing in the grammar, sends the State Machine back to its initial state with a reply saying so.
 #pragma once
 
@@ -10,6 +10,7 @@
 
 #include "ris/core/config.h"
 #include "ris/dialogue/state_machine.h"
+#include "ris/language/grammar.h"
 #include "ris/speech/audio.h"
 #include "ris/speech/recognizer.h"
 #include "ris/speech/synthesizer.h"
@@ -26,10 +27,13 @@ struct VoiceParams {
   speech::Voice voice;                                   ///< The robot's.
   std::vector<std::string> vocabulary = default_vocabulary();
   int max_description_words = 4;                         ///< Words per description in the grammar [count].
+  /// The spatial relations the grammar offers (their meaning is taught).
+  std::vector<language::RelationWord> relations = language::default_relations();
 
   template <class V>
   void fields(V& v) {
-    v("recognizer", recognizer)("voice", voice)("vocabulary", vocabulary)("max_description_words", max_description_words);
+    v("recognizer", recognizer)("voice", voice)("vocabulary", vocabulary)("max_description_words", max_description_words)(
+        "relations", relations);
   }
   nlohmann::json to_json() const { return config::to_json(*this); }
   static VoiceParams from_json(const nlohmann::json& j, const std::string& path = "voice_session") {

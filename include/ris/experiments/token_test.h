@@ -31,16 +31,24 @@
 namespace ris::experiments {
 
 struct TokenTestItem {
-  int number = 0;  ///< 1..23
-  int part = 0;    ///< 1..5
+  int number = 0;  ///< 1..36
+  int part = 0;    ///< 1..6
   std::string text;
-  bool small_removed() const { return part == 2 || part == 4; }
+  bool small_removed() const { return part == 2 || part == 4 || part == 6; }
+  /// Part 6 (items 24–36): acting on tokens and the logic of commands, scored by the examiner (examiner.h) from
+  /// the simulator, each item from the layout as it was.
+  bool acts() const { return part == 6; }
 };
-/// Items 1 to 23 of the Shortened Token Test.
+/// Items 1 to 36 of the Shortened Token Test (the thesis asked 1 to 23).
 const std::vector<TokenTestItem>& token_test_items();
+/// The number of items the thesis asked (parts 1 to 5).
+inline constexpr int kThesisItems = 23;
 
-/// `scene` without its small tokens (parts 2 and 4).
+/// `scene` without its small tokens (parts 2, 4 and 6).
 sim::TabletopScene without_small_tokens(sim::TabletopScene scene);
+
+/// Where the relations taught beside the knowledge store `db` are kept: knowledge.db → knowledge_relations.db.
+std::filesystem::path relations_store_path(const std::filesystem::path& db);
 
 struct TokenTestParams {
   std::uint64_t seed = 1;
@@ -50,7 +58,14 @@ struct TokenTestParams {
   std::string world = "realistic";
   bool speech = true;        ///< espeak-ng → WAV → PocketSphinx; off: the commands go in as text.
   bool confirm = true;       ///< The State Machine repeats each command and waits for "yes".
-  int items = 23;            ///< Items 1..items are asked.
+  int items = 36;            ///< Items 1..items are asked (23: the thesis' test).
+  /// Part 6's relations ("on", "next to", "away from", "between"): each shown this many times in training, on
+  /// tables of their own, by moving a token and naming where it is. 0 with robot.relations.method "fixed" leaves
+  /// them to the geometric definitions.
+  int relation_demonstrations = 3;
+  /// Training also shows a blue large square and a blue small circle that the test table does not have, so that
+  /// "if there is a blue circle" (item 29) is a question of what is seen, not of a word never heard.
+  bool show_blue = true;
   /// Who answers: ris' own predictor (the default); the thesis' enhanced predictor at the thesis' best
   /// parameters (Θ_min 0, ω_max 0.75) always answers the same commands beside it.
   std::string predictor = inference::kDefaultPredictor;
@@ -79,7 +94,8 @@ struct TokenTestParams {
 
   template <class V>
   void fields(V& v) {
-    v("seed", seed)("world", world)("speech", speech)("confirm", confirm)("items", items)("predictor", predictor)("config", config)(
+    v("seed", seed)("world", world)("speech", speech)("confirm", confirm)("items", items)(
+        "relation_demonstrations", relation_demonstrations)("show_blue", show_blue)("predictor", predictor)("config", config)(
         "robot", robot)("theta_mins", theta_mins)("omega_maxs", omega_maxs)("prior_scales", prior_scales)(
         "prior_weights", prior_weights)("threads", threads)("show_distance_min_m", show_distance_min_m)(
         "show_distance_max_m", show_distance_max_m)("voices", voices)("audio_dir", audio_dir)("imagine", imagine);
@@ -103,8 +119,23 @@ struct TokenTestAnswer {
   TokenTestItem item;
   std::string heard;                    ///< What the State Machine acted on.
   std::string reply;                    ///< The robot's reply.
-  std::vector<TokenTouch> touches;      ///< Per token named.
+  std::vector<TokenTouch> touches;      ///< Per token named (items 1–23).
   double score = 0.0;                   ///< 1, 0.5 or 0.
+  // Part 6:
+  std::vector<std::string> done;        ///< The robot's steps, with the simulator's tokens ("put red_large_disc on ...").
+  std::string wrong;                    ///< Why the examiner scored the first presentation wrong ("" right).
+  std::string wrong_again;              ///< ... and the second, when it was given.
+  cv::Mat before, after;                ///< The camera's view before and after the first presentation.
+};
+
+/// One demonstration of a relation in training.
+struct RelationDemonstration {
+  std::string relation;                 ///< "next to"
+  std::string said, heard;
+  std::string moved;                    ///< The token the person moved.
+  std::vector<std::string> references;  ///< The tokens it was put relative to.
+  bool taught = false;
+  std::string reply;
 };
 
 struct TokenTestRun {
@@ -132,6 +163,7 @@ struct TokenTestResult {
   TokenTestParams params;
   sim::TabletopScene scene;
   std::vector<TokenTestTraining> training;
+  std::vector<RelationDemonstration> relation_training;
   TokenTestRun ours;                    ///< params.predictor, with speech when on.
   TokenTestRun thesis;                  ///< Enhanced at Θ_min 0, ω_max 0.75, on the commands as heard and the
                                         ///< thesis' five features of the same teachings.

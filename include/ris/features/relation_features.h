@@ -25,6 +25,10 @@ namespace ris::features {
 struct Placement {
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   double width_m = 0.0;
+  /// How far it reaches from its centre on the table [m] (a disc's radius, a square's half diagonal); 0: not
+  /// known, taken as a square's of its width.
+  double reach_m = 0.0;
+  double reach() const { return reach_m > 0.0 ? reach_m : width_m * 0.7071067811865476; }
 };
 
 /// offset_x, offset_y, distance, approach, rise, along, across (units above).

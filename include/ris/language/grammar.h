@@ -19,6 +19,10 @@ struct RelationWord {
   std::string words;
   int references = 1;
   bool operator==(const RelationWord&) const = default;
+  template <class V>
+  void fields(V& v) {
+    v("words", words)("references", references);
+  }
 };
 /// "on", "next to", "away from" (one reference) and "between" (two).
 const std::vector<RelationWord>& default_relations();
@@ -30,6 +34,8 @@ struct Lexicon {
   std::vector<std::string> words;
   std::vector<RelationWord> relations = default_relations();
   int max_description_words = 4;  ///< Property words in one description [count], 1..8.
+  /// Words whose plural the grammar does not offer (e.g. one the recognizer cannot pronounce).
+  std::vector<std::string> without_plural;
   /// Throws InputError naming the bad entry: a word that is not one lower-case word, a word that is one of the
   /// templates' own or a relation's, a relation of no words or of 0 or more than 2 references, an empty
   /// dictionary.

@@ -57,6 +57,9 @@ struct Contact {
   std::string geom;                ///< What it touched: a token's, box's or marker's name, "table_top", ...
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< Contact point, world frame [m].
   double time_s = 0.0;             ///< Simulation time [s].
+  /// The fingertip's mean speed over the half second before the contact [m/s] (contact_log() only): how fast
+  /// the arm came, measured by the simulation.
+  double tip_speed_m_s = 0.0;
 };
 
 enum class MotionStatus {
@@ -399,6 +402,9 @@ class SimWorld {
   std::vector<std::pair<int, int>> touching_, touching_before_;  ///< The arm's contact pairs this step and the last.
   double tip_travel_m_ = 0.0;
   Eigen::Vector3d last_tip_ = Eigen::Vector3d::Zero();
+  /// (time, odometer) of the last half second of steps, oldest at odometer_head_: for Contact::tip_speed_m_s.
+  std::vector<std::pair<double, double>> odometer_;
+  std::size_t odometer_head_ = 0;
   int tip_site_ = -1;
   int suction_eq_ = -1;             ///< The active suction weld (an equality id), -1 for none.
   int finger_body_ = -1;
