@@ -242,7 +242,7 @@ dialogue::Outcome SimRobot::teach_relation(const language::RelationWord& relatio
   if (was.objects.empty() || is.objects.empty()) return {false, "I see nothing on the table"};
   // An object is where it was when something seen before lies within kMoved of it and looks the same (within
   // kLooks in the normalized features). The one moved is now where nothing that looks like it was (on a token,
-  // the two are seen as one object that looks like neither); it came from the place nothing is now.
+  // the two are seen as one object that looks like neither); it came from the place nothing is near now.
   constexpr double kMoved = 0.015, kLooks = 0.08;
   auto change = [&](const View& from, std::size_t i, const View& to) {
     double least = std::numeric_limits<double>::infinity();
@@ -260,7 +260,16 @@ dialogue::Outcome SimRobot::teach_relation(const language::RelationWord& relatio
     return best;
   };
   const auto [arrived, arrived_by] = most_changed(is, was);
-  const auto [left, left_by] = most_changed(was, is);
+  // The place left is the one nothing is near now: by position alone (the reference a token was put on is seen
+  // changed too, but where it was).
+  std::pair<std::size_t, double> left_place{0, -1.0};
+  for (std::size_t i = 0; i < was.objects.size(); ++i) {
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const auto& o : is.objects)
+      nearest = std::min(nearest, (was.objects[i].placement.centre - o.placement.centre).head<2>().norm() / kMoved);
+    if (nearest > left_place.second) left_place = {i, nearest};
+  }
+  const auto [left, left_by] = left_place;
   if (arrived_by < 1.0 || left_by < 1.0) return {false, "I saw nothing move: put it where you mean, then tell me"};
   RelationTeaching t;
   t.relation = relation.words;

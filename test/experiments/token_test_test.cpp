@@ -60,10 +60,10 @@ TEST_F(TokenTest, ByVoiceTheRobotPassesTheTestAndImaginesTheTokenItNeverSaw) {
   const TokenTestResult r = run_token_test(p, dir.path() / "k.db");
   ASSERT_EQ(r.training.size(), 21u) << "all but the small black circle, and the two blue tokens";
   for (const auto& t : r.training) EXPECT_TRUE(t.taught) << t.token;
-  ASSERT_EQ(r.relation_training.size(), 12u) << "four relations, three times each";
+  ASSERT_EQ(r.relation_training.size(), 20u) << "four relations, five times each";
   int relations_taught = 0;
   for (const auto& d : r.relation_training) relations_taught += d.taught;
-  EXPECT_GE(relations_taught, 10) << "a demonstration is lost when the robot mishears it three times";
+  EXPECT_GE(relations_taught, 17) << "a demonstration is lost when the robot mishears it three times";
   ASSERT_EQ(r.ours.answers.size(), 36u);
   std::cout << "Token Test seed 1 by voice: " << r.ours.predictor << " " << r.ours.score() << "/36, " << r.thesis.predictor
             << " " << r.thesis.score() << "/36, WER " << 100.0 * r.word_errors / r.recognized_words << " %, "
@@ -103,7 +103,7 @@ TEST_F(TokenTest, ByVoiceTheRobotPassesTheTestAndImaginesTheTokenItNeverSaw) {
     }
   EXPECT_GT(halves, 0) << "seed 1's thesis run at ω_max 1 has second-presentation points";
   EXPECT_LE(double(r.word_errors) / r.recognized_words, 0.02);
-  EXPECT_GT(r.utterances, 2 * (21 + 12 + 36)) << "every command and its yes";
+  EXPECT_GT(r.utterances, 2 * (21 + 20 + 36)) << "every command and its yes";
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "audio" / "000_person.wav"));
   // Items with the small tokens removed are answered among the large ones.
   for (const auto& a : r.ours.answers) {

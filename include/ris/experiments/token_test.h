@@ -62,7 +62,7 @@ struct TokenTestParams {
   /// Part 6's relations ("on", "next to", "away from", "between"): each shown this many times in training, on
   /// tables of their own, by moving a token and naming where it is. 0 with robot.relations.method "fixed" leaves
   /// them to the geometric definitions.
-  int relation_demonstrations = 3;
+  int relation_demonstrations = 5;
   /// Training also shows a blue large square and a blue small circle that the test table does not have, so that
   /// "if there is a blue circle" (item 29) is a question of what is seen, not of a word never heard.
   bool show_blue = true;
