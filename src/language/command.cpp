@@ -203,7 +203,8 @@ Order order_of(const ParseNode& n, const Grammar& g) {
     o.actions.push_back(clause(form, g, o.correction));
   } else if (form.rule == "condition") {
     if (const ParseNode* s = form.child("singular")) o.condition = singular(*s);
-    else o.condition = plural(*form.child("plural"), g);
+    else if (const ParseNode* p = form.child("plural")) o.condition = plural(*p, g);
+    else o.condition = plural(form, g);  // "if there are red circles": its plural_description
     o.actions.push_back(clause(*form.child("clause"), g, o.correction));
   } else if (form.rule == "instead") {
     if (const ParseNode* x = form.child("object")) {

@@ -28,7 +28,7 @@ const std::string& command_templates() {
       "<teach_relation> = this is <placement>;\n"
       "<imagine> = imagine <singular>;\n"
       "<order> = <clause> | <condition> | <instead> | <addition>;\n"
-      "<condition> = if there (is <singular> | are <plural>) <clause>;\n"
+      "<condition> = if there (is <singular> | are (<plural> | [any] <plural_description>)) <clause>;\n"
       "<instead> = instead of (<object> | <gerund>) <clause>;\n"
       "<addition> = in addition to <gerund> <clause>;\n"
       "<clause> = (<touch> | <put>) [no <object>];\n"
@@ -44,7 +44,7 @@ const std::string& command_templates() {
       "<singular> = <article> <description>;\n"
       "<reference> = the <description>;\n"
       "<article> = a | an | the;\n"
-      "<plural> = [all] [the] <plural_description> [except <singular>];\n";
+      "<plural> = [all] the <plural_description> [except <singular>];\n";
   return t;
 }
 

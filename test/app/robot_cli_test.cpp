@@ -28,7 +28,7 @@ TEST_F(RobotCli, TokenTestAsTextWritesItsReportAndStore) {
     EXPECT_TRUE(std::filesystem::exists(path("tt/") + f)) << f;
   // What it was taught stays in the store: the shell answers from it.
   std::ofstream(path("cmds.txt")) << "touch the small black circle\n# a comment\nput the red circle on the green square\n"
-                                     "dance for me\ntouch the blue circle\nthis is a gold disc\n";
+                                     "dance for me\ntouch the purple circle\nthis is a gold disc\n";
   const Result s = ris("shell --world ideal --db " + path("tt/knowledge.db") + " --file " + path("cmds.txt") + " --out " + path("img") +
                        " --record " + path("frames") + " --fps 5");
   ASSERT_EQ(s.code, 0) << s.out;
@@ -37,7 +37,7 @@ TEST_F(RobotCli, TokenTestAsTextWritesItsReportAndStore) {
   EXPECT_THAT(s.out, HasSubstr("robot: I touched black_small_disc"));
   EXPECT_THAT(s.out, HasSubstr("robot: I have not been shown what 'on' means"));
   EXPECT_THAT(s.out, HasSubstr("robot: I did not understand 'dance for me'."));
-  EXPECT_THAT(s.out, HasSubstr("robot: unknown word 'blue'"));
+  EXPECT_THAT(s.out, HasSubstr("robot: unknown word 'purple'"));
   EXPECT_THAT(s.out, HasSubstr("robot: I learned: gold disc"));
   const Result bad = ris("token-test --seed 2 --seeds 1-2 --out " + path("tt2"));
   EXPECT_EQ(bad.code, 1);

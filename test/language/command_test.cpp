@@ -115,7 +115,11 @@ TEST(Command, NewCombinationsOfTheSameTemplates) {
   Action quick = put(the({"small", "yellow", "square"}), {"on", 1}, {the({"large", "white", "circle"})});
   quick.targets[0].manner = Manner::quickly;
   EXPECT_EQ(order_of(g, "put the small yellow square quickly on the large white circle").actions, std::vector<Action>{quick});
-  EXPECT_EQ(order_of(g, "touch all squares").actions, std::vector<Action>{touch({target(the_plural({"square"}, true))})});
+  EXPECT_EQ(order_of(g, "touch all the squares").actions, std::vector<Action>{touch({target(the_plural({"square"}, true))})});
+  // A plural takes "the": without it a word heard for "the" would make a plural of any description.
+  EXPECT_EQ(parse(g, "touch all squares").type, CommandType::unknown);
+  EXPECT_EQ(parse(g, "touch red squares").type, CommandType::unknown);
+  EXPECT_EQ(order_of(g, "if there are any red circles touch the red square").condition, the_plural({"red", "circle"}));
   EXPECT_EQ(order_of(g, "touch the red squares quickly or all the tokens slowly").actions,
             std::vector<Action>{touch({target(the_plural({"red", "square"}), Manner::quickly),
                                        target(the_plural({}, true), Manner::slowly)}, Connective::any_of)});

@@ -5,7 +5,7 @@
 //   order      = [if there is NP] [instead of NP | ACTION] [in addition to ACTION] ACTION [no NP]
 //   ACTION     = touch TARGET (and|or TARGET)* [with NP]  |  put NP [MANNER] RELATION NP [and NP]
 //   TARGET     = NP [slowly | quickly]
-//   NP         = a|an|the WORDS [one|token]  |  [all] [the] WORDS PLURAL [except NP]
+//   NP         = a|an|the WORDS [one|token]  |  [all] the WORDS PLURAL [except NP]  ("if there are": [any] WORDS PLURAL)
 #pragma once
 
 #include <optional>
