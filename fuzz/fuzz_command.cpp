@@ -1,15 +1,17 @@
-// libFuzzer target: the parser of typed and heard commands (dialogue::parse_command: "this is a|the ...",
-// "touch a|the ... [and a|the ...]", "imagine a|the ...", "yes", "no"), and the State Machine that acts on them
-// (dialogue::StateMachine::hear, what ris shell and ris listen feed every line or recognized utterance).
+// libFuzzer target: the parser of typed and heard commands (dialogue::parse_command, on the command language's
+// templates: "this is a|the ...", "touch ...", "imagine ...", "yes", "no", the relations taught ("this is next to
+// the ..."), and the orders of part 6), and the State Machine that acts on them (dialogue::StateMachine::hear, what
+// ris shell and ris listen feed every line or recognized utterance).
 //
 // Input: text; each line is one utterance.
 //
 // parse_command never throws (state_machine.h), so here any exception is a finding, InputError too.
-// Invariants: its text is the utterance's words (core/text.h lowercase_words with "'-" and digits) joined by
-// single spaces; kind and descriptions agree (unknown, yes and no have none; teach and imagine one; touch one or
-// two; none empty, none holding an article or "token"/"one", every word one of the utterance's); parsing its own
-// text gives the same command. The State Machine, with and without confirmation, does exactly what its header
-// says, turn by turn, against a model of it.
+// Invariants: its text is the utterance's words (core/text.h lowercase_words with "'" and digits) joined by
+// single spaces; kind and contents agree (unknown, yes and no have none; teach and imagine one description; touch
+// one or more; none empty, none holding an article or "token"/"one", every word one of the utterance's; an order
+// has actions, a relation as many references as it takes); parsing its own text gives the same command. The
+// State Machine, with and without confirmation, does exactly what its header says, turn by turn, against a model
+// of it.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -37,6 +39,11 @@ class RecordingRobot : public ris::dialogue::Robot {
   ris::dialogue::Outcome teach(const Words& w) override { return record(CommandKind::teach, {w}); }
   ris::dialogue::Outcome touch(const std::vector<Words>& d) override { return record(CommandKind::touch, d); }
   ris::dialogue::Outcome imagine(const Words& w) override { return record(CommandKind::imagine, {w}); }
+  ris::dialogue::Outcome act(const ris::language::Order&) override { return record(CommandKind::order, {}); }
+  ris::dialogue::Outcome teach_relation(const ris::language::RelationWord&,
+                                        const std::vector<ris::language::NounPhrase>&) override {
+    return record(CommandKind::teach_relation, {});
+  }
 
  private:
   ris::dialogue::Outcome record(CommandKind k, std::vector<Words> d) {
@@ -45,7 +52,10 @@ class RecordingRobot : public ris::dialogue::Robot {
   }
 };
 
-bool acts(CommandKind k) { return k == CommandKind::teach || k == CommandKind::touch || k == CommandKind::imagine; }
+bool acts(CommandKind k) {
+  return k == CommandKind::teach || k == CommandKind::touch || k == CommandKind::imagine || k == CommandKind::order ||
+         k == CommandKind::teach_relation;
+}
 
 Command parse(const std::string& text) {
   Command c;
@@ -54,7 +64,7 @@ Command parse(const std::string& text) {
 }
 
 void check_command(const std::string& text, const Command& c) {
-  const Words words = ris::lowercase_words(text, "'-", true);
+  const Words words = ris::lowercase_words(text, "'", true);
   RIS_FUZZ_CHECK(c.text == ris::join_words(words), "the command's text is not the utterance's words");
   const std::string kind = ris::dialogue::to_string(c.kind);
   switch (c.kind) {
@@ -69,8 +79,16 @@ void check_command(const std::string& text, const Command& c) {
       RIS_FUZZ_CHECK(c.text.starts_with(c.kind == CommandKind::teach ? "this is " : "imagine "), kind + ": the text");
       break;
     case CommandKind::touch:
-      RIS_FUZZ_CHECK(c.descriptions.size() == 1 || c.descriptions.size() == 2, "touch: the description count");
+      RIS_FUZZ_CHECK(!c.descriptions.empty(), "touch: no description");
       RIS_FUZZ_CHECK(c.text.starts_with("touch "), "touch: the text");
+      break;
+    case CommandKind::order:
+      RIS_FUZZ_CHECK(c.descriptions.empty() && !c.order.actions.empty(), "an order without actions");
+      break;
+    case CommandKind::teach_relation:
+      RIS_FUZZ_CHECK(c.descriptions.empty() && int(c.references.size()) == c.relation.references,
+                     "a relation taught with " + std::to_string(c.references.size()) + " references");
+      RIS_FUZZ_CHECK(c.text.starts_with("this is "), "teach relation: the text");
       break;
   }
   for (const Words& d : c.descriptions) {
@@ -82,7 +100,8 @@ void check_command(const std::string& text, const Command& c) {
     }
   }
   const Command again = parse(c.text);
-  RIS_FUZZ_CHECK(again.kind == c.kind && again.descriptions == c.descriptions && again.text == c.text,
+  RIS_FUZZ_CHECK(again.kind == c.kind && again.descriptions == c.descriptions && again.text == c.text &&
+                     again.order == c.order && again.references == c.references && again.relation == c.relation,
                  "parsing the command's own text gives another command");
 }
 
