@@ -36,6 +36,27 @@ std::string bare(const NounPhrase& np) {
   return t;
 }
 
+std::vector<std::size_t> resolve_with(Resolver& r, const NounPhrase& np, const std::set<std::size_t>& excluded, Memo& memo) {
+  std::vector<std::size_t> order(r.objects());
+  std::iota(order.begin(), order.end(), 0);
+  if (!np.words.empty()) {
+    const auto& d = distances_of(r, np.words, memo);
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return d[a] < d[b]; });
+  }
+  std::vector<std::size_t> out;
+  for (std::size_t i : order) {
+    if (excluded.count(i)) continue;
+    if (np.plural) {
+      if (!fits(r, i, np.words, memo)) continue;
+      if (std::any_of(np.except.begin(), np.except.end(), [&](const NounPhrase& e) { return fits(r, i, e.words, memo); }))
+        continue;
+    }
+    out.push_back(i);
+    if (!np.plural) break;
+  }
+  return out;
+}
+
 // Why a phrase resolves to nothing; thrown inside planning, said in the reply.
 struct Unresolved {
   std::string why;
@@ -45,25 +66,9 @@ class Planner {
  public:
   explicit Planner(Resolver& r) : r_(r) {}
 
-  // Seen objects `np` names, nearest first, none of them in `excluded`.
+  // Seen objects `np` names, nearest first, none of them in `excluded`; throws Unresolved when none.
   std::vector<std::size_t> resolve(const NounPhrase& np, const std::set<std::size_t>& excluded) {
-    std::vector<std::size_t> order(r_.objects());
-    std::iota(order.begin(), order.end(), 0);
-    if (!np.words.empty()) {
-      const auto& d = distances_of(r_, np.words, memo_);
-      std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return d[a] < d[b]; });
-    }
-    std::vector<std::size_t> out;
-    for (std::size_t i : order) {
-      if (excluded.count(i)) continue;
-      if (np.plural) {
-        if (!fits(r_, i, np.words, memo_)) continue;
-        if (std::any_of(np.except.begin(), np.except.end(), [&](const NounPhrase& e) { return fits(r_, i, e.words, memo_); }))
-          continue;
-      }
-      out.push_back(i);
-      if (!np.plural) break;
-    }
+    std::vector<std::size_t> out = resolve_with(r_, np, excluded, memo_);
     if (out.empty())
       throw Unresolved{r_.objects() == 0 ? std::string("I see nothing")
                                          : fmt::format("I see no {}", np.plural ? bare(np) : "other one for " + np.text())};
@@ -135,6 +140,11 @@ std::string capitalized(std::string s) {
 }
 
 }  // namespace
+
+std::vector<std::size_t> resolve(Resolver& resolver, const NounPhrase& np, const std::set<std::size_t>& excluded) {
+  Memo memo;
+  return resolve_with(resolver, np, excluded, memo);
+}
 
 bool fits(Resolver& resolver, std::size_t i, const std::vector<std::string>& words, Memo& memo) {
   if (words.empty()) return true;

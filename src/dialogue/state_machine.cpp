@@ -48,13 +48,9 @@ Command parse_command(const std::string& text, const std::vector<language::Relat
   language::Lexicon lexicon;
   lexicon.relations = relations;
   lexicon.max_description_words = 8;
-  std::set<std::string> relation_words;
-  for (const auto& r : relations)
-    for (const auto& p : lowercase_words(r.words)) relation_words.insert(p);
-  const auto& templates = language::template_words();
   std::set<std::string> own;
   for (const auto& word : w)
-    if (!std::binary_search(templates.begin(), templates.end(), word) && !relation_words.count(word)) {
+    if (!language::reserved_word(word, relations)) {
       own.insert(word);
       // A plural ("blickets") is also its singular's, so that "the blickets" means every blicket.
       for (const std::size_t cut : {1, 2, 3}) {

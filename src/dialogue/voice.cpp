@@ -30,10 +30,6 @@ void VoiceSession::rebuild(std::vector<std::string> known) {
   known_ = std::move(known);
   std::set<std::string> words(params_.vocabulary.begin(), params_.vocabulary.end());
   words.insert(known_.begin(), known_.end());
-  const auto& templates = language::template_words();
-  std::set<std::string> relation_words;
-  for (const auto& r : params_.relations)
-    for (const auto& w : speech::words_of(r.words)) relation_words.insert(w);
   auto pronounceable = [&](const std::string& w) {
     if (!speech::speakable(w)) return false;
     if (recognizer_.has_word(w)) return true;
@@ -48,7 +44,7 @@ void VoiceSession::rebuild(std::vector<std::string> known) {
   lexicon.relations = params_.relations;
   lexicon.max_description_words = params_.max_description_words;
   for (const auto& w : words) {
-    if (std::binary_search(templates.begin(), templates.end(), w) || relation_words.count(w)) continue;
+    if (language::reserved_word(w, params_.relations)) continue;
     // Only words that can be spoken: the grammar's letters, with a pronunciation.
     if (!pronounceable(w)) {
       unpronounceable_.push_back(w);

@@ -100,36 +100,37 @@ std::vector<std::string> split(const std::string& s) {
   return out;
 }
 
-bool is_template_word(const std::string& w) {
-  const auto& t = template_words();
-  return std::binary_search(t.begin(), t.end(), w);
-}
-
 }  // namespace
+
+bool reserved_word(const std::string& word, const std::vector<RelationWord>& relations) {
+  const auto& t = template_words();
+  if (std::binary_search(t.begin(), t.end(), word)) return true;
+  return std::any_of(relations.begin(), relations.end(), [&](const RelationWord& r) {
+    const auto parts = split(r.words);
+    return std::find(parts.begin(), parts.end(), word) != parts.end();
+  });
+}
 
 void Lexicon::validate() const {
   if (max_description_words < 1 || max_description_words > 8)
     throw InputError(fmt::format("lexicon: max_description_words = {} must be in 1..8", max_description_words));
   if (words.empty()) throw InputError("lexicon: the dictionary is empty; teach a word first");
-  std::set<std::string> relation_words;
   if (relations.empty()) throw InputError("lexicon: no spatial relation (e.g. \"on\"); the templates need one");
   for (const auto& r : relations) {
     const auto parts = split(r.words);
     if (parts.empty()) throw InputError("lexicon: a relation of no words");
     if (r.references < 1 || r.references > 2)
       throw InputError(fmt::format("lexicon: the relation '{}' takes {} reference objects; 1 or 2", r.words, r.references));
-    for (const auto& p : parts) {
+    for (const auto& p : parts)
       if (!speakable(p))
         throw InputError(fmt::format("lexicon: the relation '{}' must be lower-case words to be spoken", r.words));
-      relation_words.insert(p);
-    }
   }
   for (const auto& w : words) {
     if (w.empty() || lowercase_words(w, "'", true) != std::vector<std::string>{w})
       throw InputError(fmt::format("lexicon: '{}' is not one lower-case word", printable(w)));
-    if (is_template_word(w))
+    if (reserved_word(w, {}))
       throw InputError(fmt::format("lexicon: '{}' is a word of the command templates, not a property word", w));
-    if (relation_words.count(w))
+    if (reserved_word(w, relations))
       throw InputError(fmt::format("lexicon: '{}' is a word of a spatial relation, not a property word", w));
   }
 }

@@ -1,6 +1,8 @@
 // SimRobot's orders beyond touching (the command language's trees) and the spatial relations it learns.
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <set>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -44,8 +46,7 @@ class SeenResolver : public dialogue::Resolver {
  public:
   SeenResolver(inference::Predictor& predictor, const grounding::SemanticPointCloud& knowledge,
                const std::vector<features::SceneObject>& candidates, inference::Metric metric)
-      : predictor_(predictor), knowledge_(knowledge), candidates_(candidates), metric_(metric),
-        rivals_(grounding::word_rivals(knowledge)) {}
+      : predictor_(predictor), knowledge_(knowledge), candidates_(candidates), metric_(metric) {}
   std::size_t objects() const override { return candidates_.size(); }
   std::vector<double> distances(const std::vector<std::string>& words) override {
     const inference::Prediction p = predictor_.predict(knowledge_, words);
@@ -55,8 +56,9 @@ class SeenResolver : public dialogue::Resolver {
     return d;
   }
   std::vector<std::string> rivals(const std::string& word) override {
-    const auto it = rivals_.find(word);
-    return it == rivals_.end() ? std::vector<std::string>{} : it->second;
+    if (!rivals_) rivals_ = grounding::word_rivals(knowledge_);  // only plurals and conditions ask
+    const auto it = rivals_->find(word);
+    return it == rivals_->end() ? std::vector<std::string>{} : it->second;
   }
 
  private:
@@ -64,7 +66,7 @@ class SeenResolver : public dialogue::Resolver {
   const grounding::SemanticPointCloud& knowledge_;
   const std::vector<features::SceneObject>& candidates_;
   inference::Metric metric_;
-  std::map<std::string, std::vector<std::string>> rivals_;
+  std::optional<std::map<std::string, std::vector<std::string>>> rivals_;
 };
 
 std::string truth_of(const Perception& p, std::size_t i) { return p.truth.at(i); }
@@ -159,13 +161,13 @@ dialogue::Outcome SimRobot::act(const language::Order& order) {
         const Eigen::Isometry3d camera_from_robot = camera.robot_from_camera.inverse();
         const double width = scene.image_width, height = scene.image_height, table_z = scene.table_height;
         table.allowed = [base, camera, camera_from_robot, width, height, table_z](const Eigen::Vector2d& p) {
+          // 5 cm inside the finger's farthest reach, so that the way there stays reachable too.
           const double d = (p - base).norm();
-          if (d < 0.27 || d > 0.80) return false;
+          if (d < sim::kArmReachMin_m || d > sim::kArmReachMax_m - 0.05) return false;
           const Eigen::Vector3d c = camera_from_robot * Eigen::Vector3d(p.x(), p.y(), table_z);
           if (c.z() <= 0.0) return false;
-          const double u = camera.intrinsics.fx * c.x() / c.z() + camera.intrinsics.cx;
-          const double v = camera.intrinsics.fy * c.y() / c.z() + camera.intrinsics.cy;
-          return u >= 0.1 * width && u <= 0.9 * width && v >= 0.1 * height && v <= 0.9 * height;
+          const Eigen::Vector2d px = camera.intrinsics.project(c);
+          return px.x() >= 0.1 * width && px.x() <= 0.9 * width && px.y() >= 0.1 * height && px.y() <= 0.9 * height;
         };
         for (std::size_t k = 0; k < objects.size(); ++k)
           if (k != step.object && std::find(step.references.begin(), step.references.end(), k) == step.references.end())
@@ -183,15 +185,12 @@ dialogue::Outcome SimRobot::act(const language::Order& order) {
         a.goal = inference::relation_goal(step.relation.words, object.placement, refs, table, model ? &*model : nullptr,
                                           params_.relations);
         if (!a.goal) {
-          failure = fmt::format("I find no free place {} {}", step.relation.words, "there");
+          failure = fmt::format("I find no free place {} {}", step.relation.words, fmt::join(step.reference_descriptions, " and "));
         } else {
           a.carry = world_->carry(object.placement.centre, a.goal->centre, cp);
           if (a.carry->status != sim::ActionStatus::done) failure = fmt::format("I could not put {} there: {}", step.description, a.carry->message);
-          else done.push_back(fmt::format("put {} {} {}", step.description, step.relation.words, [&] {
-                 std::string refs;
-                 for (const auto& d : step.reference_descriptions) refs += (refs.empty() ? "" : " and ") + d;
-                 return refs;
-               }()));
+          else done.push_back(fmt::format("put {} {} {}", step.description, step.relation.words,
+                                          fmt::join(step.reference_descriptions, " and ")));
         }
       }
       world_->move_to(world_->home());
@@ -244,32 +243,25 @@ dialogue::Outcome SimRobot::teach_relation(const language::RelationWord& relatio
   // kLooks in the normalized features). The one moved is now where nothing that looks like it was (on a token,
   // the two are seen as one object that looks like neither); it came from the place nothing is near now.
   constexpr double kMoved = 0.015, kLooks = 0.08;
-  auto change = [&](const View& from, std::size_t i, const View& to) {
+  auto change = [&](const View& from, std::size_t i, const View& to, bool by_looks) {
     double least = std::numeric_limits<double>::infinity();
     for (std::size_t j = 0; j < to.objects.size(); ++j) {
       const double moved = (from.objects[i].placement.centre - to.objects[j].placement.centre).head<2>().norm() / kMoved;
-      const double looks = (from.normalized[i] - to.normalized[j]).norm() / kLooks;
+      const double looks = by_looks ? (from.normalized[i] - to.normalized[j]).norm() / kLooks : 0.0;
       least = std::min(least, std::max(moved, looks));
     }
     return least;
   };
-  auto most_changed = [&](const View& from, const View& to) {
+  auto most_changed = [&](const View& from, const View& to, bool by_looks) {
     std::pair<std::size_t, double> best{0, -1.0};
     for (std::size_t i = 0; i < from.objects.size(); ++i)
-      if (const double c = change(from, i, to); c > best.second) best = {i, c};
+      if (const double c = change(from, i, to, by_looks); c > best.second) best = {i, c};
     return best;
   };
-  const auto [arrived, arrived_by] = most_changed(is, was);
+  const auto [arrived, arrived_by] = most_changed(is, was, true);
   // The place left is the one nothing is near now: by position alone (the reference a token was put on is seen
   // changed too, but where it was).
-  std::pair<std::size_t, double> left_place{0, -1.0};
-  for (std::size_t i = 0; i < was.objects.size(); ++i) {
-    double nearest = std::numeric_limits<double>::infinity();
-    for (const auto& o : is.objects)
-      nearest = std::min(nearest, (was.objects[i].placement.centre - o.placement.centre).head<2>().norm() / kMoved);
-    if (nearest > left_place.second) left_place = {i, nearest};
-  }
-  const auto [left, left_by] = left_place;
+  const auto [left, left_by] = most_changed(was, is, false);
   if (arrived_by < 1.0 || left_by < 1.0) return {false, "I saw nothing move: put it where you mean, then tell me"};
   RelationTeaching t;
   t.relation = relation.words;
@@ -278,16 +270,13 @@ dialogue::Outcome SimRobot::teach_relation(const language::RelationWord& relatio
   t.after = {is.objects[arrived].placement.centre, t.before.width_m};
   // The references as they were before, when nothing covered them.
   SeenResolver resolver(*predictor_, knowledge, was.candidates, params_.metric);
-  std::vector<std::size_t> used = {left};
+  std::set<std::size_t> used = {left};
   try {
     for (const auto& np : references) {
-      const std::vector<double> d = resolver.distances(np.words);
-      std::optional<std::size_t> best;
-      for (std::size_t k = 0; k < d.size(); ++k)
-        if (std::find(used.begin(), used.end(), k) == used.end() && (!best || d[k] < d[*best])) best = k;
-      if (!best) return {false, fmt::format("I see nothing else to be {} {}", relation.words, np.text())};
-      used.push_back(*best);
-      t.references.push_back(was.objects[*best].placement);
+      const std::vector<std::size_t> named = dialogue::resolve(resolver, np, used);  // as an order's references
+      if (named.empty()) return {false, fmt::format("I see nothing else to be {} {}", relation.words, np.text())};
+      used.insert(named.front());
+      t.references.push_back(was.objects[named.front()].placement);
     }
     t.features = features::relation_features(t.before, t.after, t.references);
     const std::vector<std::string> key = {inference::relation_key(relation.words)};
@@ -298,10 +287,10 @@ dialogue::Outcome SimRobot::teach_relation(const language::RelationWord& relatio
   } catch (const StoreError& e) {
     return {false, fmt::format("I could not learn that: {}", e.what())};
   }
-  std::string refs;
-  for (const auto& np : references) refs += (refs.empty() ? "" : " and ") + np.text();
+  std::vector<std::string> refs;
+  for (const auto& np : references) refs.push_back(np.text());
   last_relation_ = std::move(t);
-  return {true, fmt::format("I learned: {} {}", relation.words, refs)};
+  return {true, fmt::format("I learned: {} {}", relation.words, fmt::join(refs, " and "))};
 }
 
 }  // namespace ris::robot

@@ -200,6 +200,10 @@ void CarryParams::validate() const {
     throw InputError(fmt::format("carry: speed scale {} must be in (0, 1]", speed_scale));
 }
 
+double SimWorld::mean_speed_since(double travel0_m, double t0_s) const {
+  return time_s() > t0_s ? (tip_travel_m_ - travel0_m) / (time_s() - t0_s) : 0.0;
+}
+
 bool SimWorld::on_arm(int geom) const {
   return arm_geom_[std::size_t(geom)] || (held_body_ >= 0 && model_.get()->geom_bodyid[geom] == held_body_);
 }
@@ -684,7 +688,7 @@ TouchResult SimWorld::touch(const Eigen::Vector3d& position, const TouchParams& 
   if (!(p.approach_speed_scale > 0.0 && p.approach_speed_scale <= 1.0))
     throw InputError(fmt::format("touch: approach speed scale {} must be in (0, 1]", p.approach_speed_scale));
   const double travel0 = tip_travel_m_, t0 = time_s();
-  auto speed = [&] { return time_s() > t0 ? (tip_travel_m_ - travel0) / (time_s() - t0) : 0.0; };
+  auto speed = [&] { return mean_speed_since(travel0, t0); };
   TouchResult r;
   r.target = position;
   const Eigen::Vector3d down(0, 0, -1), above = position + Eigen::Vector3d(0, 0, p.approach_height_m),
@@ -721,11 +725,36 @@ TouchResult SimWorld::touch(const Eigen::Vector3d& position, const TouchParams& 
   return r;
 }
 
-struct SimWorld::Pickup {
-  std::vector<Eigen::VectorXd> up, across, down;  // the planned way, from the grip to the fingertip's goal
-  Eigen::Vector3d picked_at = Eigen::Vector3d::Zero();  // where the fingertip gripped [m]
-  double carry_z = 0.0;                           // the fingertip's height on the way [m]
+struct SimWorld::Route {
+  std::vector<Eigen::VectorXd> up, across, down;
 };
+
+struct SimWorld::Pickup {
+  Route way;                                            // from the grip to the fingertip's goal
+  Eigen::Vector3d picked_at = Eigen::Vector3d::Zero();  // where the fingertip gripped [m]
+  double carry_z = 0.0;                                 // the fingertip's height on the way [m]
+};
+
+std::optional<SimWorld::Route> SimWorld::route(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double carry_z,
+                                               double step_m, std::string* why) const {
+  const Eigen::Vector3d down(0, 0, -1), lifted(from.x(), from.y(), carry_z), over(to.x(), to.y(), carry_z);
+  auto up = line(from, lifted, down, step_m, posture(), why);
+  auto across = up ? line(lifted, over, down, step_m, up->back(), why) : std::nullopt;
+  auto onto = across ? line(over, to, down, step_m, across->back(), why) : std::nullopt;
+  if (!onto) return std::nullopt;
+  return Route{std::move(*up), std::move(*across), std::move(*onto)};
+}
+
+void SimWorld::follow(const Route& r, double speed_m_s, double down_speed_m_s, double step_m) {
+  follow(r.up, speed_m_s, step_m, false);
+  follow(r.across, speed_m_s, step_m, false);
+  follow(r.down, down_speed_m_s, step_m, false);
+}
+
+void SimWorld::rise(double height_m, double speed_m_s, double step_m) {
+  if (const auto up = line(tip(), tip() + Eigen::Vector3d(0, 0, height_m), Eigen::Vector3d(0, 0, -1), step_m, posture(), nullptr))
+    follow(*up, speed_m_s, step_m, false);
+}
 
 std::optional<SimWorld::Pickup> SimWorld::pick(const Eigen::Vector3d& top, const Eigen::Vector3d& to, const CarryParams& p,
                                                double below_m, std::string& message, std::string& object,
@@ -743,9 +772,7 @@ std::optional<SimWorld::Pickup> SimWorld::pick(const Eigen::Vector3d& top, const
   if (t.status != ActionStatus::done || table) {
     status = t.status == ActionStatus::done ? ActionStatus::no_contact : t.status;
     message = t.status == ActionStatus::no_contact || table ? "the finger found nothing to pick up there" : t.message;
-    if (table)
-      if (const auto up = line(tip(), tip() + Eigen::Vector3d(0, 0, p.clearance_m), down, p.step_m, posture(), nullptr))
-        follow(*up, p.speed_m_s * p.speed_scale, p.step_m, false);
+    if (table) rise(p.clearance_m, p.speed_m_s * p.speed_scale, p.step_m);
     return std::nullopt;
   }
   const int geom = mj_name2id(model_.get(), mjOBJ_GEOM, t.contact->geom.c_str());
@@ -755,27 +782,20 @@ std::optional<SimWorld::Pickup> SimWorld::pick(const Eigen::Vector3d& top, const
   if (!name || !grip(name, &why)) {
     status = ActionStatus::blocked;
     message = fmt::format("the suction cup could not take '{}': {}", t.contact->geom, name ? why : "it is no body");
-    if (const auto up = line(tip(), tip() + Eigen::Vector3d(0, 0, p.clearance_m), down, p.step_m, posture(), nullptr))
-      follow(*up, p.speed_m_s * p.speed_scale, p.step_m, false);
+    rise(p.clearance_m, p.speed_m_s * p.speed_scale, p.step_m);
     return std::nullopt;
   }
   object = name;
   Pickup k;
   k.picked_at = tip();
   k.carry_z = std::max(k.picked_at.z(), to.z()) + p.clearance_m;
-  const Eigen::Vector3d lifted(k.picked_at.x(), k.picked_at.y(), k.carry_z), over(to.x(), to.y(), k.carry_z);
-  const auto up = line(k.picked_at, lifted, down, p.step_m, posture(), &message);
-  const auto across = up ? line(lifted, over, down, p.step_m, up->back(), &message) : std::nullopt;
-  const auto onto = across ? line(over, to - Eigen::Vector3d(0, 0, below_m), down, p.step_m, across->back(), &message)
-                           : std::nullopt;
-  if (!onto) {
+  auto way = route(k.picked_at, to - Eigen::Vector3d(0, 0, below_m), k.carry_z, p.step_m, &message);
+  if (!way) {
     release();
     status = ActionStatus::unreachable;
     return std::nullopt;
   }
-  k.up = *up;
-  k.across = *across;
-  k.down = *onto;
+  k.way = std::move(*way);
   return k;
 }
 
@@ -788,19 +808,16 @@ CarryResult SimWorld::carry(const Eigen::Vector3d& top, const Eigen::Vector3d& g
   auto k = pick(top, to, p, 0.0, r.message, r.object, r.status);
   if (k) {
     const double v = p.speed_m_s * p.speed_scale, down_v = std::max(1e-3, p.descent_speed_m_s * p.speed_scale);
-    follow(k->up, v, p.step_m, false);
-    follow(k->across, v, p.step_m, false);
-    follow(k->down, down_v, p.step_m, false);
+    follow(k->way, v, down_v, p.step_m);
     release();
     wait(p.settle_s);
-    if (const auto up = line(tip(), Eigen::Vector3d(to.x(), to.y(), k->carry_z), Eigen::Vector3d(0, 0, -1), p.step_m, posture(), nullptr))
-      follow(*up, v, p.step_m, false);
+    rise(k->carry_z - tip().z(), v, p.step_m);
     r.status = ActionStatus::done;
   } else {
     r.object.clear();
   }
   r.duration_s = time_s() - t0;
-  r.mean_speed_m_s = r.duration_s > 0 ? (tip_travel_m_ - travel0) / r.duration_s : 0.0;
+  r.mean_speed_m_s = mean_speed_since(travel0, t0);
   return r;
 }
 
@@ -808,7 +825,6 @@ TouchResult SimWorld::touch_with(const Eigen::Vector3d& held_top, const Eigen::V
   p.validate();
   if (!held_top.allFinite() || !target_top.allFinite()) throw InputError("touch with: a position is not finite");
   const double travel0 = tip_travel_m_, t0 = time_s();
-  const Eigen::Vector3d down(0, 0, -1);
   TouchResult r;
   r.target = target_top;
   std::string object;
@@ -816,10 +832,10 @@ TouchResult SimWorld::touch_with(const Eigen::Vector3d& held_top, const Eigen::V
   auto k = pick(held_top, target_top, p, 0.02, r.message, object, r.status);
   if (!k) return r;
   const double v = p.speed_m_s * p.speed_scale, down_v = std::max(1e-3, p.descent_speed_m_s * p.speed_scale);
-  follow(k->up, v, p.step_m, false);
-  follow(k->across, v, p.step_m, false);
-  const MotionResult m = follow(k->down, down_v, p.step_m, true);
-  r.mean_speed_m_s = time_s() > t0 ? (tip_travel_m_ - travel0) / (time_s() - t0) : 0.0;
+  follow(k->way.up, v, p.step_m, false);
+  follow(k->way.across, v, p.step_m, false);
+  const MotionResult m = follow(k->way.down, down_v, p.step_m, true);
+  r.mean_speed_m_s = mean_speed_since(travel0, t0);
   if (m.status == MotionStatus::contact) {
     r.contact = m.first_contact;
     r.status = r.contact->arm_geom == object ? ActionStatus::done : ActionStatus::blocked;
@@ -831,22 +847,11 @@ TouchResult SimWorld::touch_with(const Eigen::Vector3d& held_top, const Eigen::V
     r.message = fmt::format("'{}' went 2 cm below the target and touched nothing", object);
   }
   // And back where it was.
-  std::string why;
-  const Eigen::Vector3d here = tip(), lifted(here.x(), here.y(), k->carry_z),
-                        back_over(k->picked_at.x(), k->picked_at.y(), k->carry_z),
-                        back = k->picked_at + Eigen::Vector3d(0, 0, p.release_height_m);
-  const auto up = line(here, lifted, down, p.step_m, posture(), &why);
-  const auto across = up ? line(lifted, back_over, down, p.step_m, up->back(), &why) : std::nullopt;
-  const auto onto = across ? line(back_over, back, down, p.step_m, across->back(), &why) : std::nullopt;
-  if (onto) {
-    follow(*up, v, p.step_m, false);
-    follow(*across, v, p.step_m, false);
-    follow(*onto, down_v, p.step_m, false);
-  }
+  if (const auto back = route(tip(), k->picked_at + Eigen::Vector3d(0, 0, p.release_height_m), k->carry_z, p.step_m, nullptr))
+    follow(*back, v, down_v, p.step_m);
   release();
   wait(p.settle_s);
-  if (const auto rise = line(tip(), tip() + Eigen::Vector3d(0, 0, p.clearance_m), down, p.step_m, posture(), nullptr))
-    follow(*rise, v, p.step_m, false);
+  rise(p.clearance_m, v, p.step_m);
   return r;
 }
 

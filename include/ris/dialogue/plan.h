@@ -17,6 +17,7 @@
 #include <cstddef>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -60,6 +61,12 @@ struct Plan {
 /// Resolves and orders `order`'s actions. Never throws for what perception and knowledge answer: an unknown word
 /// or nothing to resolve to is a Plan that is not ok.
 Plan plan(const language::Order& order, Resolver& resolver);
+
+/// The seen objects `np` names by the rules above, nearest first, none of them in `excluded`: the nearest for a
+/// singular, every one that fits for a plural; empty when none is left. Throws InputError as Resolver::distances
+/// does.
+std::vector<std::size_t> resolve(Resolver& resolver, const language::NounPhrase& np,
+                                 const std::set<std::size_t>& excluded = {});
 
 /// Whether seen object `i` fits `words` (the rule above); `distances` memoizes the resolver's answers per
 /// description. Throws InputError as Resolver::distances does.

@@ -48,6 +48,8 @@ std::string plural_of(const std::string& word);
 
 /// The words the templates themselves use ("touch", "put", "if", "instead", ...; not the lexicon's).
 const std::vector<std::string>& template_words();
+/// Whether `word` is the templates' own or a word of one of `relations`: then it is no property word.
+bool reserved_word(const std::string& word, const std::vector<RelationWord>& relations);
 
 /// The command templates in JSGF, with the rules <word>, <plural_word>, <relation_1> and <relation_2> left to
 /// the lexicon.

@@ -389,10 +389,20 @@ class SimWorld {
   int next_watch_id_ = 1;
   /// A geom of the arm, or of what the cup holds.
   bool on_arm(int geom) const;
+  /// The fingertip's mean speed since it had travelled `travel0_m` at time `t0_s` [m/s]; 0 when no time passed.
+  double mean_speed_since(double travel0_m, double t0_s) const;
   /// The picking part of carry() and touch_with(): down onto `top`, grip, and the planned way up, across and
   /// down to `below_m` under `to` (the fingertip's goal); nullopt with `message` and `status` when it cannot
   /// (the cup then holds nothing).
+  struct Route;  ///< Joint paths up, across and down.
   struct Pickup;
+  /// The fingertip's way from `from` up to `carry_z`, across, and down to `to`, finger pointing down; nullopt
+  /// (with `why`) when some point is out of reach.
+  std::optional<Route> route(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double carry_z, double step_m,
+                             std::string* why) const;
+  void follow(const Route& r, double speed_m_s, double down_speed_m_s, double step_m);
+  /// Straight up by `height_m`, as far as it reaches.
+  void rise(double height_m, double speed_m_s, double step_m);
   std::optional<Pickup> pick(const Eigen::Vector3d& top, const Eigen::Vector3d& to, const CarryParams& p, double below_m,
                              std::string& message, std::string& object, ActionStatus& status);
   MotionResult move_to(const Eigen::VectorXd& q, bool stop_on_contact, double speed_scale);
