@@ -101,7 +101,8 @@ std::optional<RelationGoal> relation_goal(const std::string& word, const Placeme
     throw InputError(fmt::format("relations: '{}' has no learnt model; show it first", word));
   }
 
-  double radius = params.search_widths * width;
+  // Around the reference point, and as far beyond the object as that ("away from" may go past it).
+  double radius = params.search_widths * width + (p0 - c).norm();
   if (references.size() == 2) radius = std::max(radius, (references[1].centre - references[0].centre).head<2>().norm() / 2 + 2 * width);
   if (target) radius = std::max(radius, (*target - c).norm() + 2 * width);
   const int steps = int(std::ceil(radius / params.grid_m));

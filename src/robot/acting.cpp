@@ -153,21 +153,30 @@ dialogue::Outcome SimRobot::act(const language::Order& order) {
         }
         inference::TableSpace table;
         table.table_z = scene.table_height;
-        // On the table, where the arm reaches and the camera sees (a tenth of the image in from its edges), as the
-        // robot believes its camera to be.
+        // On the table, where the arm reaches and where the camera, as the robot believes it to be, sees all of the
+        // object put there: its outline kept kViewMargin of the image in from the edges.
         table.min = Eigen::Vector2d(-scene.table_half_x + 0.04, -scene.table_half_y + 0.04);
         table.max = Eigen::Vector2d(scene.table_half_x - 0.04, scene.table_half_y - 0.04);
         const sim::CameraCalibration camera = world_->calibration();
         const Eigen::Isometry3d camera_from_robot = camera.robot_from_camera.inverse();
         const double width = scene.image_width, height = scene.image_height, table_z = scene.table_height;
-        table.allowed = [base, camera, camera_from_robot, width, height, table_z](const Eigen::Vector2d& p) {
+        const double reach = object.placement.reach();
+        table.allowed = [base, camera, camera_from_robot, width, height, table_z, reach](const Eigen::Vector2d& p) {
           // 5 cm inside the finger's farthest reach, so that the way there stays reachable too.
           const double d = (p - base).norm();
           if (d < sim::kArmReachMin_m || d > sim::kArmReachMax_m - 0.05) return false;
-          const Eigen::Vector3d c = camera_from_robot * Eigen::Vector3d(p.x(), p.y(), table_z);
-          if (c.z() <= 0.0) return false;
-          const Eigen::Vector2d px = camera.intrinsics.project(c);
-          return px.x() >= 0.1 * width && px.x() <= 0.9 * width && px.y() >= 0.1 * height && px.y() <= 0.9 * height;
+          constexpr double kViewMargin = 0.03;
+          for (int k = 0; k < 8; ++k) {
+            const double a = k * M_PI / 4;
+            const Eigen::Vector2d q = p + reach * Eigen::Vector2d(std::cos(a), std::sin(a));
+            const Eigen::Vector3d c = camera_from_robot * Eigen::Vector3d(q.x(), q.y(), table_z);
+            if (c.z() <= 0.0) return false;
+            const Eigen::Vector2d px = camera.intrinsics.project(c);
+            if (px.x() < kViewMargin * width || px.x() > (1 - kViewMargin) * width || px.y() < kViewMargin * height ||
+                px.y() > (1 - kViewMargin) * height)
+              return false;
+          }
+          return true;
         };
         for (std::size_t k = 0; k < objects.size(); ++k)
           if (k != step.object && std::find(step.references.begin(), step.references.end(), k) == step.references.end())

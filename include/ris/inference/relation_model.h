@@ -32,7 +32,7 @@ struct RelationParams {
   /// rise in metres, along dimensionless. One demonstration has no spread; these keep it from being exact.
   std::vector<double> spread_floor = {0.25, 0.25, 0.15, 0.25, 0.002, 0.08, 0.15};
   double grid_m = 0.004;          ///< Spacing of the candidate places [m].
-  double search_widths = 8.0;     ///< Candidates within this many reference widths of the reference point.
+  double search_widths = 8.0;     ///< Candidates within this many reference widths beyond the object, around the reference point.
   double clearance_m = 0.008;     ///< Free table kept between the object and any other (but a reference it is put on) [m].
   double travel_weight = 0.02;    ///< Cost per metre moved, to prefer the nearest of equally good places.
   double next_to_gap_widths = 0.3;    ///< fixed: the gap between the edges for "next to" [widths].
