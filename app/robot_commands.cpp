@@ -30,6 +30,7 @@ struct TokenTestCmd {
   bool text = false, no_confirm = false, no_sweep = false, no_audio = false, json = false, quiet = false;
   int items = experiments::TokenTestParams{}.items;
   int relation_demonstrations = experiments::TokenTestParams{}.relation_demonstrations;
+  int combinations = experiments::TokenTestParams{}.combinations;
   std::string relations = "learnt";
   std::string world = "realistic";
   std::string out = "out/token_test";
@@ -55,6 +56,10 @@ void register_token_test(CLI::App& app) {
                 "How many times training shows each relation (on, next to, away from, between)")
       ->check(CLI::Range(0, 20))
       ->capture_default_str();
+  c->add_option("--combinations", a->combinations,
+                "After the items, ask this many new commands made from part 6's templates with other tokens, scored apart")
+      ->check(CLI::Range(0, 500))
+      ->capture_default_str();
   c->add_option("--relations", a->relations, "Where part 6 puts tokens: learnt (from the demonstrations) or fixed "
                                              "(geometric definitions, the baseline)")
       ->check(CLI::IsMember({"learnt", "fixed"}))
@@ -76,6 +81,7 @@ void register_token_test(CLI::App& app) {
     params.confirm = !a->no_confirm;
     params.items = a->items;
     params.relation_demonstrations = a->relation_demonstrations;
+    params.combinations = a->combinations;
     params.robot.relations.method = inference::kRelationMethods.parse(a->relations, "relations");
     params.predictor = a->predict.algorithm;
     params.config = read_predictor_config(a->predict.config_file, params.config);
@@ -105,9 +111,14 @@ void register_token_test(CLI::App& app) {
       std::cout << j.dump(2) << "\n";
       return;
     }
-    for (std::size_t k = 0; k < seeds.size(); ++k)
-      std::cout << fmt::format("seed {}: {} {:g}/{}, {} {:g}/{}\n", seeds[k], runs.ours_name, runs.ours[k], runs.items,
-                               runs.thesis_name, runs.thesis[k], runs.items);
+    for (std::size_t k = 0; k < seeds.size(); ++k) {
+      std::string line = fmt::format("seed {}: {} {:g}/{}, {} {:g}/{}", seeds[k], runs.ours_name, runs.ours[k], runs.items,
+                                     runs.thesis_name, runs.thesis[k], runs.items);
+      if (runs.acted) line += fmt::format("; acting items {:g} vs {:g} of {}", runs.ours_acted[k], runs.thesis_acted[k], runs.acted);
+      if (runs.combinations)
+        line += fmt::format("; new combinations {:g} vs {:g} of {}", runs.ours_new[k], runs.thesis_new[k], runs.combinations);
+      std::cout << line << "\n";
+    }
     if (seeds.size() > 1) {
       std::cout << fmt::format("median {:g} (lowest {:g}) vs {:g} (lowest {:g})\n", runs.median_ours(), runs.lowest_ours(),
                                runs.median_thesis(), runs.lowest_thesis());

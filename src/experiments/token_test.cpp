@@ -242,7 +242,10 @@ void TokenTestParams::validate() const {
   if (threads < 0 || threads > 64) throw InputError(fmt::format("token test: threads = {} must be in 0..64", threads));
   if (relation_demonstrations < 0 || relation_demonstrations > 20)
     throw InputError(fmt::format("token test: relation_demonstrations = {} must be in 0..20", relation_demonstrations));
-  if (items > kThesisItems && relation_demonstrations == 0 && robot.relations.method == inference::RelationMethod::learnt)
+  if (combinations < 0 || combinations > 500)
+    throw InputError(fmt::format("token test: combinations = {} must be in 0..500", combinations));
+  if ((items > kThesisItems || combinations > 0) && relation_demonstrations == 0 &&
+      robot.relations.method == inference::RelationMethod::learnt)
     throw InputError("token test: part 6 with learnt relations needs relation_demonstrations >= 1 (or relations "
                      "method \"fixed\")");
   if (speech && voices.empty()) throw InputError("token test: speech needs at least one voice");
@@ -261,6 +264,12 @@ void TokenTestParams::validate() const {
 double TokenTestRun::score() const {
   double s = 0.0;
   for (const auto& a : answers) s += a.score;
+  return s;
+}
+
+double TokenTestRun::acted_score() const {
+  double s = 0.0;
+  for (const auto& a : answers) s += a.item.acts() ? a.score : 0.0;
   return s;
 }
 
@@ -335,25 +344,33 @@ void train(const TokenTestParams& params, Person& person, robot::SimRobot& teach
 
 // Test: items 1..N, spoken (or typed), confirmed, touched and scored, by `robot`, in the full scene or with the
 // small tokens removed. Returns each command as heard ("" when never understood).
+// An item that acts (part 6, or a new combination), spoken, acted and examined; `run` gets the answer. Returns
+// the command as heard.
+std::string ask_acted(const TokenTestItem& item, Person& person, robot::SimRobot& robot, const sim::TabletopScene& six,
+                      const sim::CameraCalibration& calibration, sim::SimWorld& rest, TokenTestRun& run, bool views,
+                      const Say& say) {
+  std::string as_heard;
+  run.answers.push_back(detail::act_item(
+      item,
+      [&] {
+        auto said = person.command(item.text);
+        as_heard = said.second;
+        return said;
+      },
+      robot, six, calibration, rest, views));
+  const auto& a = run.answers.back();
+  say(fmt::format("item {:2d} '{}': heard '{}', {} → score {:g}{}", item.number, item.text, a.heard, a.reply, a.score,
+                  a.wrong.empty() ? "" : " (" + a.wrong + ")"));
+  return as_heard;
+}
+
 std::vector<std::string> ask(const std::vector<TokenTestItem>& items, Person& person, robot::SimRobot& robot,
                              sim::SimWorld& full, sim::SimWorld& large, TokenTestResult& r, const Say& say) {
   std::vector<std::string> heard;
   const sim::TabletopScene six = detail::part6_scene(r.scene);
   for (const auto& item : items) {
     if (item.acts()) {
-      std::string as_heard;
-      r.ours.answers.push_back(detail::act_item(
-          item,
-          [&] {
-            auto said = person.command(item.text);
-            as_heard = said.second;
-            return said;
-          },
-          robot, six, full.calibration(), large, true));
-      heard.push_back(as_heard);
-      const auto& a = r.ours.answers.back();
-      say(fmt::format("item {:2d} '{}': heard '{}', {} → score {:g}{}", item.number, item.text, a.heard, a.reply, a.score,
-                      a.wrong.empty() ? "" : " (" + a.wrong + ")"));
+      heard.push_back(ask_acted(item, person, robot, six, full.calibration(), large, r.ours, true, say));
       continue;
     }
     sim::SimWorld& world = item.small_removed() ? large : full;
@@ -373,8 +390,9 @@ std::vector<std::string> ask(const std::vector<TokenTestItem>& items, Person& pe
 // features) and prior_scale × prior_weight for ris'.
 void compare(const TokenTestParams& params, const grounding::SemanticPointCloud& trained,
              const grounding::SemanticPointCloud& relations, const std::vector<TokenTestItem>& all_items,
-             const std::vector<std::string>& all_heard, const sim::CameraCalibration& full_calibration, TokenTestResult& r,
-             const Say& say) {
+             const std::vector<std::string>& all_heard, const std::vector<TokenTestItem>& combinations,
+             const std::vector<std::string>& combinations_heard, const sim::CameraCalibration& full_calibration,
+             TokenTestResult& r, const Say& say) {
   const grounding::SemanticPointCloud thesis_knowledge = robot::project(trained, robot::thesis_token_features());
   // Tables 7.5 and 7.6 are the thesis' items; part 6 is answered once, by the thesis' predictor, after them.
   std::vector<TokenTestItem> items;
@@ -418,7 +436,7 @@ void compare(const TokenTestParams& params, const grounding::SemanticPointCloud&
   r.thesis.predictor = fmt::format("enhanced (Θ_min {:g}, ω_max {:g}; the thesis' 5 features)",
                                    params.config.enhanced.theta_min, params.config.enhanced.omega_max);
   // Part 6 as heard, by the thesis' predictor on its five features, with the same relations.
-  if (items.size() < all_items.size()) {
+  if (items.size() < all_items.size() || !combinations.empty()) {
     robot::SimRobotParams thesis_params = params.robot;
     thesis_params.features = thesis_params.recognition_features = robot::thesis_token_features();
     auto p = inference::make_predictor("enhanced", params.config);
@@ -428,14 +446,19 @@ void compare(const TokenTestParams& params, const grounding::SemanticPointCloud&
     thesis.set_relation_knowledge(relations);
     dialogue::StateMachine machine(thesis, {.confirm = false});
     const sim::TabletopScene six = detail::part6_scene(r.scene);
-    for (std::size_t k = 0; k < all_items.size(); ++k) {
-      if (!all_items[k].acts()) continue;
-      r.thesis.answers.push_back(detail::act_item(
-          all_items[k],
-          [&] { return std::pair{machine.hear(all_heard[k]), all_heard[k]}; }, thesis, six, full_calibration, rest, false));
-    }
+    auto answer = [&](const TokenTestItem& item, const std::string& heard) {
+      return detail::act_item(item, [&] { return std::pair{machine.hear(heard), heard}; }, thesis, six,
+                              full_calibration, rest, false);
+    };
+    for (std::size_t k = 0; k < all_items.size(); ++k)
+      if (all_items[k].acts()) r.thesis.answers.push_back(answer(all_items[k], all_heard[k]));
+    r.thesis_combinations.predictor = r.thesis.predictor;
+    for (std::size_t k = 0; k < combinations.size(); ++k)
+      r.thesis_combinations.answers.push_back(answer(combinations[k], combinations_heard[k]));
   }
   say(fmt::format("{}: {:g}/{}", r.thesis.predictor, r.thesis.score(), all_items.size()));
+  if (!combinations.empty())
+    say(fmt::format("{}, new combinations: {:g}/{}", r.thesis.predictor, r.thesis_combinations.score(), combinations.size()));
   std::size_t k = 0;
   for (auto* table : {&r.enhanced_sweep, &r.ours_sweep})
     for (std::size_t i = 0; i < table->rows.size(); ++i) {
@@ -523,7 +546,7 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
   Person person(params, machine, voice ? &*voice : nullptr, r);
   train(params, person, teacher, full, r, say);
   teacher.set_world(full);  // the training views are gone
-  if (params.items > kThesisItems && params.relation_demonstrations > 0)
+  if ((params.items > kThesisItems || params.combinations > 0) && params.relation_demonstrations > 0)
     detail::train_relations(params, person, teacher, full, r, say);
 
   // The test is answered by a robot that knows what the training taught and learns nothing more (a misheard
@@ -535,7 +558,16 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
   const std::vector<TokenTestItem> items(token_test_items().begin(), token_test_items().begin() + params.items);
   r.ours.predictor = predictor->name();
   const std::vector<std::string> heard = ask(items, person, robot, full, large, r, say);
-  compare(params, trained, relations, items, heard, full.calibration(), r, say);
+  // New commands from part 6's templates, asked the same way.
+  const std::vector<TokenTestItem> combinations = part6_combinations(r.scene, params.combinations, params.seed);
+  std::vector<std::string> combinations_heard;
+  r.combinations.predictor = r.ours.predictor;
+  const sim::TabletopScene six = detail::part6_scene(r.scene);
+  for (const auto& item : combinations)
+    combinations_heard.push_back(ask_acted(item, person, robot, six, full.calibration(), large, r.combinations, false, say));
+  if (!combinations.empty())
+    say(fmt::format("{}, new combinations: {:g}/{}", r.combinations.predictor, r.combinations.score(), combinations.size()));
+  compare(params, trained, relations, items, heard, combinations, combinations_heard, full.calibration(), r, say);
   photograph(params, full, r);
   if (params.imagine) imagine(person, robot, full.calibration(), r, say);
   r.seconds = since(start);
@@ -584,6 +616,8 @@ nlohmann::json TokenTestResult::to_json() const {
                       {"items", ours.answers.size()},
                       {"ours", run_json(ours)},
                       {"thesis", run_json(thesis)},
+                      {"combinations", run_json(combinations)},
+                      {"thesis_combinations", run_json(thesis_combinations)},
                       {"enhanced_sweep", sweep_json(enhanced_sweep)},
                       {"ours_sweep", sweep_json(ours_sweep)},
                       {"utterances", utterances},
@@ -616,19 +650,52 @@ int TokenTestSeeds::total_word_errors() const { return std::accumulate(word_erro
 nlohmann::json TokenTestSeeds::to_json() const {
   nlohmann::json per_seed = nlohmann::json::array();
   for (std::size_t k = 0; k < seeds.size(); ++k)
-    per_seed.push_back({{"seed", seeds[k]}, {"ours", ours[k]}, {"thesis", thesis[k]}, {"seconds", seconds[k]},
-                        {"word_errors", word_errors[k]}, {"words", words[k]}});
-  return {{"seeds", per_seed}, {"median_ours", median_ours()}, {"median_thesis", median_thesis()}};
+    per_seed.push_back({{"seed", seeds[k]}, {"ours", ours[k]}, {"thesis", thesis[k]}, {"ours_acted", ours_acted[k]},
+                        {"thesis_acted", thesis_acted[k]}, {"ours_new", ours_new[k]}, {"thesis_new", thesis_new[k]},
+                        {"seconds", seconds[k]}, {"word_errors", word_errors[k]}, {"words", words[k]}});
+  return {{"seeds", per_seed},
+          {"acted_items", acted},
+          {"new_combinations", combinations},
+          {"median_ours", median_ours()},
+          {"median_thesis", median_thesis()},
+          {"median_ours_acted", median_of(ours_acted)},
+          {"lowest_ours_acted", lowest_of(ours_acted)},
+          {"median_thesis_acted", median_of(thesis_acted)},
+          {"ours_new", std::accumulate(ours_new.begin(), ours_new.end(), 0.0)},
+          {"thesis_new", std::accumulate(thesis_new.begin(), thesis_new.end(), 0.0)}};
 }
 
 std::string TokenTestSeeds::to_markdown() const {
-  std::string md = fmt::format("## Over {} seeds\n\n| seed | {} | {} | words misheard |\n|---|---|---|---|\n", seeds.size(),
-                               ours_name, thesis_name);
+  // Columns for the acting items and the new combinations only when there were some.
+  const std::string acted_head = acted ? fmt::format(" ris, the {} that act | thesis, the {} that act |", acted, acted) : "";
+  const std::string new_head =
+      combinations ? fmt::format(" ris, {} new | thesis, {} new |", combinations, combinations) : "";
+  std::string md = fmt::format("## Over {} seeds\n\n| seed | {} ({}) | {} ({}) |{}{} words misheard |\n|---|---|---|{}{}---|\n",
+                               seeds.size(), ours_name, items, thesis_name, items, acted_head, new_head,
+                               acted ? "---|---|" : "", combinations ? "---|---|" : "");
+  auto extra = [&](std::size_t k) {
+    std::string e;
+    if (acted) e += fmt::format(" {:g} | {:g} |", ours_acted[k], thesis_acted[k]);
+    if (combinations) e += fmt::format(" {:g} | {:g} |", ours_new[k], thesis_new[k]);
+    return e;
+  };
   for (std::size_t k = 0; k < seeds.size(); ++k)
-    md += fmt::format("| {} | {:g} | {:g} | {} |\n", seeds[k], ours[k], thesis[k],
+    md += fmt::format("| {} | {:g} | {:g} |{} {} |\n", seeds[k], ours[k], thesis[k], extra(k),
                       words[k] ? fmt::format("{}/{}", word_errors[k], words[k]) : "");
-  md += fmt::format("| median | {:g} | {:g} | |\n| lowest | {:g} | {:g} | |\n", median_ours(), median_thesis(), lowest_ours(),
-                    lowest_thesis());
+  auto summary = [&](const char* name, double (*f)(const std::vector<double>&)) {
+    std::string e = fmt::format("| {} | {:g} | {:g} |", name, f(ours), f(thesis));
+    if (acted) e += fmt::format(" {:g} | {:g} |", f(ours_acted), f(thesis_acted));
+    if (combinations) e += fmt::format(" {:g} | {:g} |", f(ours_new), f(thesis_new));
+    return e + " |\n";
+  };
+  md += summary("median", [](const std::vector<double>& v) { return median_of(v); });
+  md += summary("lowest", [](const std::vector<double>& v) { return lowest_of(v); });
+  if (combinations) {
+    const double o = std::accumulate(ours_new.begin(), ours_new.end(), 0.0), t = std::accumulate(thesis_new.begin(), thesis_new.end(), 0.0);
+    const double n = double(combinations) * double(seeds.size());
+    md += fmt::format("\nNew combinations over all seeds: ris {:g}/{:g} ({:.1f} %), the thesis' {:g}/{:g} ({:.1f} %).\n", o, n,
+                      100 * o / n, t, n, 100 * t / n);
+  }
   if (total_words() > 0)
     md += fmt::format("\nSpeech over all seeds: {} word errors in {} words (WER {:.2f} %).\n", total_word_errors(),
                       total_words(), 100.0 * total_word_errors() / total_words());
@@ -658,6 +725,10 @@ TokenTestSeeds run_token_test_seeds(const TokenTestParams& params, const std::ve
     if (k > 0) grounding::remove_store(db), grounding::remove_store(relations_store_path(db));
     out.ours.push_back(r.ours.score());
     out.thesis.push_back(r.thesis.score());
+    out.ours_acted.push_back(r.ours.acted_score());
+    out.thesis_acted.push_back(r.thesis.acted_score());
+    out.ours_new.push_back(r.combinations.score());
+    out.thesis_new.push_back(r.thesis_combinations.score());
     out.words.push_back(r.recognized_words);
     out.word_errors.push_back(r.word_errors);
     out.seconds.push_back(r.seconds);
@@ -665,11 +736,28 @@ TokenTestSeeds run_token_test_seeds(const TokenTestParams& params, const std::ve
       out.ours_name = r.ours.predictor;
       out.thesis_name = r.thesis.predictor;
       out.items = int(r.ours.answers.size());
+      out.acted = int(std::count_if(r.ours.answers.begin(), r.ours.answers.end(), [](const TokenTestAnswer& a) { return a.item.acts(); }));
+      out.combinations = int(r.combinations.answers.size());
       first = std::move(r);
     }
   }
   return out;
 }
+
+namespace {
+// The acting answers of `run`: the command, what was heard and done, the score and the examiner's reasons.
+std::string acted_table(const TokenTestRun& run) {
+  std::string md = "| item | command | heard | done | score | examiner |\n|---|---|---|---|---|---|\n";
+  for (const auto& a : run.answers) {
+    if (!a.item.acts()) continue;
+    std::string why = a.wrong.empty() ? "" : a.wrong + (a.score > 0 ? " (right the second time)" : "");
+    if (!a.wrong_again.empty()) why += "; again: " + a.wrong_again;
+    md += fmt::format("| {} | {} | {} | {} | {:g} | {} |\n", a.item.number, a.item.text, a.heard.empty() ? "(nothing)" : a.heard,
+                      a.done.empty() ? "nothing" : fmt::format("{}", fmt::join(a.done, "; ")), a.score, why);
+  }
+  return md;
+}
+}  // namespace
 
 std::vector<std::filesystem::path> write_token_test_report(const TokenTestResult& r, const std::filesystem::path& dir,
                                                            const std::string& seeds_markdown) {
@@ -758,16 +846,16 @@ std::vector<std::filesystem::path> write_token_test_report(const TokenTestResult
                         fmt::join(predicted, " + "), fmt::join(first, " + "), fmt::join(second, " + "), a.score);
     }
     if (std::any_of(run->answers.begin(), run->answers.end(), [](const TokenTestAnswer& a) { return a.item.acts(); })) {
-      md += "\nPart 6, scored by the examiner from the simulator (README, \"The Token Test's part 6\"):\n\n"
-            "| item | command | heard | done | score | examiner |\n|---|---|---|---|---|---|\n";
-      for (const auto& a : run->answers) {
-        if (!a.item.acts()) continue;
-        std::string why = a.wrong.empty() ? "" : a.wrong + (a.score > 0 ? " (right the second time)" : "");
-        if (!a.wrong_again.empty()) why += "; again: " + a.wrong_again;
-        md += fmt::format("| {} | {} | {} | {} | {:g} | {} |\n", a.item.number, a.item.text, a.heard.empty() ? "(nothing)" : a.heard,
-                          a.done.empty() ? "nothing" : fmt::format("{}", fmt::join(a.done, "; ")), a.score, why);
-      }
+      md += "\nPart 6, scored by the examiner from the simulator (README, \"The Token Test's part 6\"):\n\n";
+      md += acted_table(*run);
     }
+  }
+  for (const TokenTestRun* run : {&r.combinations, &r.thesis_combinations}) {
+    if (run->answers.empty()) continue;
+    md += fmt::format("\n## New combinations of part 6's templates: {} ({:g}/{})\n\nOther tokens in every slot, none of "
+                      "them one of the 36 items; examined by the same rules.\n\n",
+                      run->predictor, run->score(), run->answers.size());
+    md += acted_table(*run);
   }
   for (const auto& a : r.ours.answers)
     if (a.item.acts() && !a.before.empty() && !a.after.empty()) {

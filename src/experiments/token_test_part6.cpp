@@ -3,13 +3,17 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <random>
+#include <set>
 
+#include "ris/core/error.h"
 #include "ris/core/seed.h"
 #include "ris/experiments/examiner.h"
 #include "ris/sim/hand_eye.h"
 #include "token_test_person.h"
 
-namespace ris::experiments::detail {
+namespace ris::experiments {
+
+namespace detail {
 
 sim::TabletopScene part6_scene(const sim::TabletopScene& scene) {
   sim::TabletopScene s = without_small_tokens(scene);
@@ -130,6 +134,82 @@ void train_relations(const TokenTestParams& params, Person& person, robot::SimRo
     }
 }
 
+}  // namespace detail
+
+std::vector<TokenTestItem> part6_combinations(const sim::TabletopScene& scene, int count, std::uint64_t seed) {
+  if (count < 0 || count > 500) throw InputError(fmt::format("token test: combinations = {} must be in 0..500", count));
+  std::vector<sim::Token> tokens = detail::part6_scene(scene).tokens;
+  if (tokens.size() < 4) throw InputError(fmt::format("token test: combinations need 4 large tokens; the layout has {}", tokens.size()));
+  std::set<std::string> colours;
+  for (const auto& t : tokens) colours.insert(t.color);
+  using detail::kWidth, detail::the;
+  std::mt19937_64 rng(derive_seed(seed, "part 6 combinations"));
+  auto pick = [&](std::vector<const sim::Token*> not_these) {
+    std::vector<const sim::Token*> free;
+    for (const auto& t : tokens)
+      if (std::find(not_these.begin(), not_these.end(), &t) == not_these.end()) free.push_back(&t);
+    return free[std::uniform_int_distribution<std::size_t>(0, free.size() - 1)(rng)];
+  };
+  auto one_of = [&](const std::vector<std::string>& v) { return v[std::uniform_int_distribution<std::size_t>(0, v.size() - 1)(rng)]; };
+  const std::vector<std::string> colour_list(colours.begin(), colours.end());
+  // Two plurals that share no token: the shapes, or two colours.
+  auto two_plurals = [&] {
+    if (std::bernoulli_distribution(0.5)(rng)) {
+      std::vector<std::string> p = {"the squares", "the circles"};
+      std::shuffle(p.begin(), p.end(), rng);
+      return p;
+    }
+    std::vector<std::string> c = colour_list;
+    std::shuffle(c.begin(), c.end(), rng);
+    return std::vector<std::string>{fmt::format("the {} {}", c[0], one_of({"ones", "tokens"})),
+                                    fmt::format("the {} {}", c[1], one_of({"ones", "tokens"}))};
+  };
+  std::set<std::string> asked;
+  for (const auto& item : token_test_items()) asked.insert(item.text);
+  std::vector<TokenTestItem> out;
+  for (int attempt = 0; int(out.size()) < count; ++attempt) {
+    if (attempt > 100 * (count + 1)) throw InputError(fmt::format("token test: cannot make {} distinct combinations of this layout", count));
+    const sim::Token* x = pick({});
+    const sim::Token* y = pick({x});
+    const sim::Token* z = pick({x, y});
+    std::string text;
+    switch (attempt % 13) {  // the templates of items 24 to 36, in their order
+      case 0: text = fmt::format("put {} on {}", the(*x), the(*y)); break;
+      case 1: text = fmt::format("touch {} with {}", the(*x), the(*y)); break;
+      case 2: text = fmt::format("touch {} and {}", the(*x), the(*y)); break;
+      case 3: text = fmt::format("touch {} or {}", the(*x), the(*y)); break;
+      case 4: text = fmt::format("put {} away from {}", the(*x), the(*y)); break;
+      case 5:  // half of them about a token on the table, half about one that is not (the blue tokens are not)
+        text = std::bernoulli_distribution(0.5)(rng)
+                   ? fmt::format("if there is a {} {}, touch {}", y->color, y->shape == sim::TokenShape::disc ? "circle" : "square", the(*x))
+                   : fmt::format("if there is a blue {}, touch {}", one_of({"circle", "square"}), the(*x));
+        break;
+      case 6: text = fmt::format("put {} next to {}", the(*x), the(*y)); break;
+      case 7: {
+        const auto p = two_plurals();
+        const bool slow_first = std::bernoulli_distribution(0.5)(rng);
+        text = fmt::format("touch {} {} and {} {}", p[0], slow_first ? "slowly" : "quickly", p[1], slow_first ? "quickly" : "slowly");
+        break;
+      }
+      case 8:  // between two tokens far enough apart for one between them
+        if (std::hypot(y->x - z->x, y->y - z->y) < 3 * kWidth) continue;
+        text = fmt::format("put {} between {} and {}", the(*x), the(*y), the(*z));
+        break;
+      case 9:
+        text = fmt::format("touch all the {}, except the {} one", one_of({"circles", "squares"}), x->color);
+        break;
+      case 10: text = fmt::format("touch {} - no - {}", the(*x), the(*y)); break;
+      case 11: text = fmt::format("instead of {}, touch {}", the(*x), the(*y)); break;
+      default: text = fmt::format("in addition to touching {}, touch {}", the(*x), the(*y)); break;
+    }
+    if (!asked.insert(text).second) continue;  // one of the 36, or made before
+    out.push_back({kItemCount + int(out.size()) + 1, 6, text});
+  }
+  return out;
+}
+
+namespace detail {
+
 TokenTestAnswer act_item(const TokenTestItem& item, const std::function<std::pair<dialogue::Turn, std::string>()>& command,
                          robot::SimRobot& robot, const sim::TabletopScene& scene, const sim::CameraCalibration& calibration,
                          sim::SimWorld& rest, bool views) {
@@ -174,4 +254,6 @@ TokenTestAnswer act_item(const TokenTestItem& item, const std::function<std::pai
   return a;
 }
 
-}  // namespace ris::experiments::detail
+}  // namespace detail
+
+}  // namespace ris::experiments

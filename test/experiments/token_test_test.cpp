@@ -47,6 +47,54 @@ TEST_F(TokenTest, TheItemsHaveTheirPartsAndTheSmallTokensGoInPartsTwoFourAndSix)
   RIS_EXPECT_THROW_MSG(p.validate(), InputError, "show distances");
 }
 
+// New commands from part 6's templates: other tokens in every slot, none of them an item or said twice, every
+// template used, each a command of the language; the same for the same seed.
+TEST_F(TokenTest, NewCombinationsComeFromEveryTemplateAndAreNoneOfTheItems) {
+  const sim::TabletopScene layout = sim::token_test_layout(3);
+  const std::vector<TokenTestItem> made = part6_combinations(layout, 50, 3);
+  ASSERT_EQ(made.size(), 50u);
+  std::set<std::string> texts, items;
+  for (const auto& item : token_test_items()) items.insert(item.text);
+  // Each template's opening words, as the 36 items have them.
+  const std::vector<std::string> openings = {"put", "touch", "if there is", "instead of", "in addition to", "touch all the"};
+  std::set<std::string> relations, connectives;
+  for (std::size_t k = 0; k < made.size(); ++k) {
+    EXPECT_EQ(made[k].number, kItemCount + int(k) + 1);
+    EXPECT_TRUE(made[k].acts());
+    EXPECT_TRUE(texts.insert(made[k].text).second) << "said twice: " << made[k].text;
+    EXPECT_FALSE(items.count(made[k].text)) << "one of the 36: " << made[k].text;
+    const dialogue::Command c = dialogue::parse_command(made[k].text);
+    if (c.kind == dialogue::CommandKind::touch) {  // the thesis' "touch A and B" keeps its own path
+      EXPECT_NE(made[k].text.find(" and "), std::string::npos) << made[k].text;
+      connectives.insert("and");
+      continue;
+    }
+    ASSERT_EQ(c.kind, dialogue::CommandKind::order) << made[k].text << ": " << c.error;
+    for (const auto& a : c.order.actions) {
+      if (a.verb == language::Verb::put) relations.insert(a.relation.words);
+      if (a.instrument) connectives.insert("with");
+      if (a.targets.size() > 1) connectives.insert(a.connective == language::Connective::any_of ? "or" : "and");
+    }
+    // No token asked of the layout is missing from it: every colour named is on the table (but blue, asked about).
+    for (const char* colour : {"red", "yellow", "white", "green", "black"})
+      if (made[k].text.find(colour) != std::string::npos)
+        EXPECT_TRUE(std::any_of(layout.tokens.begin(), layout.tokens.end(), [&](const sim::Token& t) { return t.color == colour; }));
+  }
+  EXPECT_EQ(relations, (std::set<std::string>{"on", "next to", "away from", "between"}));
+  EXPECT_EQ(connectives, (std::set<std::string>{"and", "or", "with"}));
+  for (const char* part : {"if there is a blue", "instead of", "in addition to touching", "- no -", "slowly", "except the"})
+    EXPECT_TRUE(std::any_of(texts.begin(), texts.end(), [&](const std::string& t) { return t.find(part) != std::string::npos; })) << part;
+  // The same for the same seed; another seed asks other commands.
+  const auto again = part6_combinations(layout, 50, 3), other = part6_combinations(layout, 50, 4);
+  for (std::size_t k = 0; k < made.size(); ++k) EXPECT_EQ(again[k].text, made[k].text);
+  EXPECT_FALSE(std::equal(made.begin(), made.end(), other.begin(), [](const auto& a, const auto& b) { return a.text == b.text; }));
+  EXPECT_TRUE(part6_combinations(layout, 0, 3).empty());
+  RIS_EXPECT_THROW_MSG(part6_combinations(layout, 501, 3), InputError, "combinations = 501");
+  TokenTestParams p;
+  p.combinations = -1;
+  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "combinations = -1");
+}
+
 // The figure CI keeps: every item, spoken and confirmed, at the default parameters, in the realistic world the
 // robot calibrates in (no seed below 34 of 36), part 6 with the relations taught by voice.
 TEST_F(TokenTest, ByVoiceTheRobotPassesTheTestAndImaginesTheTokenItNeverSaw) {
@@ -57,6 +105,7 @@ TEST_F(TokenTest, ByVoiceTheRobotPassesTheTestAndImaginesTheTokenItNeverSaw) {
   // The thesis' predictor beside it at ω_max 1, where it misses some items of seed 1 on the first touch and gets
   // them on the second (19.5 of 23), so that every case of the scoring is met.
   p.config.enhanced.omega_max = 1.0;
+  p.combinations = 13;  // one of each template of part 6, with other tokens
   const TokenTestResult r = run_token_test(p, dir.path() / "k.db");
   ASSERT_EQ(r.training.size(), 21u) << "all but the small black circle, and the two blue tokens";
   for (const auto& t : r.training) EXPECT_TRUE(t.taught) << t.token;
@@ -80,6 +129,11 @@ TEST_F(TokenTest, ByVoiceTheRobotPassesTheTestAndImaginesTheTokenItNeverSaw) {
     EXPECT_FALSE(a.after.empty());
   }
   EXPECT_GE(part6, 12.0);
+  ASSERT_EQ(r.combinations.answers.size(), 13u);
+  EXPECT_EQ(r.thesis_combinations.answers.size(), 13u);
+  std::cout << "13 new combinations: " << r.combinations.score() << " (thesis' " << r.thesis_combinations.score() << ")\n";
+  EXPECT_GE(r.combinations.score(), 12.0);
+  for (const auto& a : r.combinations.answers) EXPECT_EQ(a.score == 1.0, a.wrong.empty()) << a.item.text << ": " << a.wrong;
   // The scores follow the touches: 1 when every first touch is right, 0.5 when every token is right by its second
   // touch at the latest, else 0; and a right touch is a token with every word asked (the thesis' predictor,
   // which misses some on this seed, gives every case).
@@ -103,7 +157,7 @@ TEST_F(TokenTest, ByVoiceTheRobotPassesTheTestAndImaginesTheTokenItNeverSaw) {
     }
   EXPECT_GT(halves, 0) << "seed 1's thesis run at ω_max 1 has second-presentation points";
   EXPECT_LE(double(r.word_errors) / r.recognized_words, 0.02);
-  EXPECT_GT(r.utterances, 2 * (21 + 20 + 36)) << "every command and its yes";
+  EXPECT_GT(r.utterances, 2 * (21 + 20 + 36 + 13)) << "every command and its yes";
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "audio" / "000_person.wav"));
   // Items with the small tokens removed are answered among the large ones.
   for (const auto& a : r.ours.answers) {

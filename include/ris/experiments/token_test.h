@@ -41,6 +41,15 @@ struct TokenTestItem {
 };
 /// Items 1 to 36 of the Shortened Token Test (the thesis asked 1 to 23).
 const std::vector<TokenTestItem>& token_test_items();
+/// The number of items of the test.
+inline constexpr int kItemCount = 36;
+/// `count` commands made from the templates of items 24 to 36 with other tokens of `scene`'s large ones in every
+/// slot (and other plurals, manners, conditions), none of them one of the 36 or another: the check that part 6 is
+/// answered by the language, not by scripts. Taken from the templates in turn; "between" only for two tokens at
+/// least three widths apart, and half the conditions about a token on the table, half about a blue one that is
+/// not. Numbered from 37, part 6. The same for the same seed. Throws InputError for a count outside 0..500 or a
+/// layout of fewer than 4 large tokens.
+std::vector<TokenTestItem> part6_combinations(const sim::TabletopScene& scene, int count, std::uint64_t seed);
 /// The number of items the thesis asked (parts 1 to 5).
 inline constexpr int kThesisItems = 23;
 
@@ -66,6 +75,10 @@ struct TokenTestParams {
   /// Training also shows a blue large square and a blue small circle that the test table does not have, so that
   /// "if there is a blue circle" (item 29) is a question of what is seen, not of a word never heard.
   bool show_blue = true;
+  /// After the items, this many new commands made from part 6's templates with other tokens
+  /// (part6_combinations, from the seed), acted and examined like items 24–36 and scored apart. They need the
+  /// relations trained (relation_demonstrations > 0, or the fixed method).
+  int combinations = 0;
   /// Who answers: ris' own predictor (the default); the thesis' enhanced predictor at the thesis' best
   /// parameters (Θ_min 0, ω_max 0.75) always answers the same commands beside it.
   std::string predictor = inference::kDefaultPredictor;
@@ -95,7 +108,7 @@ struct TokenTestParams {
   template <class V>
   void fields(V& v) {
     v("seed", seed)("world", world)("speech", speech)("confirm", confirm)("items", items)(
-        "relation_demonstrations", relation_demonstrations)("show_blue", show_blue)("predictor", predictor)("config", config)(
+        "relation_demonstrations", relation_demonstrations)("show_blue", show_blue)("combinations", combinations)("predictor", predictor)("config", config)(
         "robot", robot)("theta_mins", theta_mins)("omega_maxs", omega_maxs)("prior_scales", prior_scales)(
         "prior_weights", prior_weights)("threads", threads)("show_distance_min_m", show_distance_min_m)(
         "show_distance_max_m", show_distance_max_m)("voices", voices)("audio_dir", audio_dir)("imagine", imagine);
@@ -142,6 +155,8 @@ struct TokenTestRun {
   std::string predictor;                ///< E.g. "contextual", "enhanced (Θ_min 0, ω_max 0.75)".
   std::vector<TokenTestAnswer> answers;
   double score() const;
+  /// The score of the answers that act (part 6, and new combinations).
+  double acted_score() const;
 };
 
 struct TokenTestTraining {
@@ -167,6 +182,8 @@ struct TokenTestResult {
   TokenTestRun ours;                    ///< params.predictor, with speech when on.
   TokenTestRun thesis;                  ///< Enhanced at Θ_min 0, ω_max 0.75, on the commands as heard and the
                                         ///< thesis' five features of the same teachings.
+  TokenTestRun combinations;            ///< params.combinations new commands, by params.predictor ...
+  TokenTestRun thesis_combinations;     ///< ... and as heard by the thesis' predictor.
   SweepTable enhanced_sweep, ours_sweep;
   std::optional<reconstruction::Reconstruction> imagined_mental;  ///< The small black circle imagined ...
   std::optional<robot::ArmDrawing> imagined;                      ///< ... and drawn by the arm.
@@ -193,9 +210,11 @@ struct TokenTestSeeds {
   std::vector<std::uint64_t> seeds;
   std::string ours_name, thesis_name;
   std::vector<double> ours, thesis;       ///< Per seed, of `items`.
+  std::vector<double> ours_acted, thesis_acted;  ///< Per seed, of `acted` (items 24–36 asked).
+  std::vector<double> ours_new, thesis_new;      ///< Per seed, of `combinations`.
   std::vector<int> words, word_errors;    ///< Per seed (0 words: as text).
   std::vector<double> seconds;            ///< Per seed [s].
-  int items = 0;
+  int items = 0, acted = 0, combinations = 0;
   double median_ours() const;
   double median_thesis() const;
   double lowest_ours() const;
