@@ -53,7 +53,7 @@ void register_perception_commands(CLI::App& app) {
   teach->add_option("--image", teach_args->image,
                     "Measure the features on this image instead: the object at the centre of the gaze is grounded");
   teach->add_option("--feature-names", teach_args->feature_names,
-                    "With --image into a new store: the image features to keep (default all 23), e.g. "
+                    "With --image into a new store: the image features to keep (default all 24), e.g. "
                     "centroid_x,centroid_y,h_mean")
       ->delimiter(',');
   teach->add_option("--source", teach_args->source, "Provenance: where the features came from")->capture_default_str();
@@ -89,7 +89,7 @@ void register_perception_commands(CLI::App& app) {
     Eigen::VectorXd f;
     grounding::Provenance provenance{a.source, "", a.image_path};
     if (seg) {
-      // Keep the store's image features of the object at the centre of the gaze (all 23 or --feature-names for
+      // Keep the store's image features of the object at the centre of the gaze (all 24 or --feature-names for
       // a new store), at this image's size.
       const vision::ImageObject& obj = seg->objects[*seg->gaze];
       const vision::StoredImageFeatures stored =

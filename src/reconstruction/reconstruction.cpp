@@ -199,14 +199,14 @@ Reconstruction reconstruct(const ShapeTarget& target_in, const Canvas& canvas, c
     }
     t.values = Eigen::Map<Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
     t.weights = Eigen::Map<Eigen::VectorXd>(weights.data(), static_cast<Eigen::Index>(weights.size()));
-    const ShapeProblem udp(t, small, params.points, r.fill);
+    const ShapeProblem udp(t, small, params.points, r.fill, params.outline);
     Evolved e = evolve(udp, params, params.ga.stall_generations, progress);
     r.evaluations = e.evaluations;
     r.log = e.log;
     r.cache_fitness = e.log.empty() ? udp.fitness(e.x)[0] : e.log.back().best_fitness;
     // Level 2, the inner scribe: scale the shape up about its centroid and place it at the predicted one...
     cv::Mat img;
-    render_shape(e.x, small, r.fill, img);
+    render_shape(e.x, small, r.fill, img, params.outline);
     const Eigen::VectorXd all = measure_shape(img, small);
     const double sx = all.size() ? all[vision::kCentroidX] : 0.5 * small.width;
     const double sy = all.size() ? all[vision::kCentroidY] : 0.5 * small.height;
@@ -219,14 +219,14 @@ Reconstruction reconstruct(const ShapeTarget& target_in, const Canvas& canvas, c
     fit_inside(x, canvas);
     // ... then refine it there against every feature: scaling up changes what pixels made of the small drawing.
     if (params.refine_stall_generations > 0) {
-      const ShapeProblem large(target, canvas, params.points, r.fill);
+      const ShapeProblem large(target, canvas, params.points, r.fill, params.outline);
       Evolved g = evolve(large, params, params.refine_stall_generations, progress, &x, 0.5 / f);
       append_log(r.log, g.log, r.evaluations, r.log.empty() ? 0.0 : r.log.back().seconds);
       r.evaluations += g.evaluations;
       if (large.fitness(g.x)[0] <= large.fitness(x)[0]) x = g.x;
     }
   } else {
-    const ShapeProblem udp(target, canvas, params.points, r.fill);
+    const ShapeProblem udp(target, canvas, params.points, r.fill, params.outline);
     Evolved e = evolve(udp, params, params.ga.stall_generations, progress);
     r.evaluations = e.evaluations;
     r.log = std::move(e.log);
@@ -236,9 +236,11 @@ Reconstruction reconstruct(const ShapeTarget& target_in, const Canvas& canvas, c
   r.seconds = elapsed();
 
   // The final drawing, measured with the perception code on the large canvas.
-  x = simple_polygon(x);
-  for (std::size_t i = 0; i < x.size(); i += 2) r.points.emplace_back(x[i], x[i + 1]);
-  render_shape(x, canvas, r.fill, r.image);
+  r.outline = params.outline;
+  const pagmo::vector_double corners = simple_polygon(x), outline = outline_points(x, params.outline);
+  for (std::size_t i = 0; i < corners.size(); i += 2) r.corners.emplace_back(corners[i], corners[i + 1]);
+  for (std::size_t i = 0; i < outline.size(); i += 2) r.points.emplace_back(outline[i], outline[i + 1]);
+  render_shape(x, canvas, r.fill, r.image, params.outline);
   const Eigen::VectorXd all = measure_shape(r.image, canvas);
   if (all.size() > 0) {
     r.achieved = vision::image_feature_schema(canvas.width, canvas.height).select(all, target.names);

@@ -68,13 +68,46 @@ pagmo::vector_double simple_polygon(const pagmo::vector_double& points) {
   return out;
 }
 
-void render_shape(const pagmo::vector_double& points, const Canvas& canvas, const cv::Scalar& bgr, cv::Mat& out) {
+pagmo::vector_double outline_points(const pagmo::vector_double& points, Outline outline) {
+  const pagmo::vector_double corners = simple_polygon(points);
+  if (outline == Outline::polygon || corners.size() < 6) return corners;
+  // Barry and Goldman's pyramid for the centripetal Catmull-Rom span P1 → P2 (knots spaced by the square root
+  // of the chord), each span from its neighbours P0 and P3.
+  const std::size_t n = corners.size() / 2;
+  auto at = [&](std::size_t i) {
+    i %= n;
+    return Eigen::Vector2d(corners[2 * i], corners[2 * i + 1]);
+  };
+  // A knot step of zero (two points at one place) is given a tiny one: the span is then a point or a line.
+  auto step = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return std::max(1e-6, std::sqrt((b - a).norm())); };
+  pagmo::vector_double out;
+  out.reserve(corners.size() * kSplineSamples);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d p0 = at(i + n - 1), p1 = at(i), p2 = at(i + 1), p3 = at(i + 2);
+    const double t0 = 0.0, t1 = t0 + step(p0, p1), t2 = t1 + step(p1, p2), t3 = t2 + step(p2, p3);
+    for (int k = 0; k < kSplineSamples; ++k) {
+      const double t = t1 + (t2 - t1) * k / kSplineSamples;
+      const Eigen::Vector2d a1 = ((t1 - t) * p0 + (t - t0) * p1) / (t1 - t0);
+      const Eigen::Vector2d a2 = ((t2 - t) * p1 + (t - t1) * p2) / (t2 - t1);
+      const Eigen::Vector2d a3 = ((t3 - t) * p2 + (t - t2) * p3) / (t3 - t2);
+      const Eigen::Vector2d b1 = ((t2 - t) * a1 + (t - t0) * a2) / (t2 - t0);
+      const Eigen::Vector2d b2 = ((t3 - t) * a2 + (t - t1) * a3) / (t3 - t1);
+      const Eigen::Vector2d c = ((t2 - t) * b1 + (t - t1) * b2) / (t2 - t1);
+      out.push_back(c.x());
+      out.push_back(c.y());
+    }
+  }
+  return out;
+}
+
+void render_shape(const pagmo::vector_double& points, const Canvas& canvas, const cv::Scalar& bgr, cv::Mat& out,
+                  Outline outline) {
   out.create(canvas.height, canvas.width, CV_8UC3);
   out.setTo(canvas.background);
-  // Corners in angular order (a simple outline), at sub-pixel precision (8 fractional bits) so that small
-  // moves of a point change the drawing.
+  // The outline (corners in angular order, or the spline through them), at sub-pixel precision (8 fractional
+  // bits) so that small moves of a point change the drawing.
   constexpr int kShift = 8;
-  const pagmo::vector_double ordered = simple_polygon(points);
+  const pagmo::vector_double ordered = outline_points(points, outline);
   std::vector<cv::Point> poly(ordered.size() / 2);
   for (std::size_t i = 0; i < poly.size(); ++i)
     poly[i] = {static_cast<int>(std::lround(ordered[2 * i] * (1 << kShift))),
@@ -109,8 +142,8 @@ Eigen::VectorXd measure_shape(const cv::Mat& image, const Canvas& canvas) {
   return seg.objects[0].features;
 }
 
-ShapeProblem::ShapeProblem(ShapeTarget target, Canvas canvas, int points, cv::Scalar fill_bgr)
-    : target_(std::move(target)), canvas_(canvas), points_(points), fill_(fill_bgr) {
+ShapeProblem::ShapeProblem(ShapeTarget target, Canvas canvas, int points, cv::Scalar fill_bgr, Outline outline)
+    : target_(std::move(target)), canvas_(canvas), points_(points), fill_(fill_bgr), outline_(outline) {
   target_.validate();
   if (canvas_.width < 8 || canvas_.height < 8)
     throw InputError(fmt::format("shape problem: canvas {}x{} must be at least 8x8 pixels", canvas_.width, canvas_.height));
@@ -132,7 +165,7 @@ std::pair<pagmo::vector_double, pagmo::vector_double> ShapeProblem::get_bounds()
 
 Eigen::VectorXd ShapeProblem::measure(const pagmo::vector_double& x) const {
   thread_local cv::Mat image;
-  render_shape(x, canvas_, fill_, image);
+  render_shape(x, canvas_, fill_, image, outline_);
   const Eigen::VectorXd all = measure_shape(image, canvas_);
   if (all.size() == 0) return {};
   Eigen::VectorXd f(static_cast<Eigen::Index>(index_.size()));

@@ -25,7 +25,8 @@ const std::vector<std::string>& thesis_token_features() {
 
 const std::vector<std::string>& token_features() {
   static const std::vector<std::string> f = {fn::metric_area, fn::rectangularity, fn::h_mean,      fn::s_mean,
-                                             fn::v_mean,            fn::aspect_ratio,   fn::solidity};
+                                             fn::v_mean,            fn::aspect_ratio,   fn::solidity,
+                                             fn::circularity};
   return f;
 }
 

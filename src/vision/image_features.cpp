@@ -17,7 +17,7 @@ const std::array<std::string, kImageFeatureCount>& image_feature_names() {
   static const std::array<std::string, kImageFeatureCount> names = {
       fn::centroid_x, fn::centroid_y, fn::area,   fn::rotation, fn::max_axis, fn::min_axis, fn::aspect_ratio, fn::rectangularity,
       fn::solidity,   fn::arc,        fn::radius, fn::r_mean,   fn::r_std,    fn::g_mean,   fn::g_std,        fn::b_mean,
-      fn::b_std,      fn::h_mean,     fn::h_std,  fn::s_mean,   fn::s_std,    fn::v_mean,   fn::v_std};
+      fn::b_std,      fn::h_mean,     fn::h_std,  fn::s_mean,   fn::s_std,    fn::v_mean,   fn::v_std,    fn::circularity};
   return names;
 }
 
@@ -41,6 +41,7 @@ features::FeatureSchema image_feature_schema(int width, int height) {
   };
   const auto color = color_feature_defs();  // in ColorFeatures order, kRMean..kVStd
   defs.insert(defs.end(), color.begin(), color.end());
+  defs.push_back({n[kCircularity], "", 0.0, 1.0, false});
   return features::FeatureSchema(std::move(defs));
 }
 
@@ -108,6 +109,12 @@ cv::RotatedRect contour_geometry(const std::vector<cv::Point>& contour, double a
   const double hull_area = cv::contourArea(hull);
   out[kSolidity] = hull_area > 0.0 ? std::min(1.0, cv::contourArea(contour) / hull_area) : 1.0;
   out[kArc] = cv::arcLength(contour, true);
+  {
+    thread_local std::vector<cv::Point> simple;
+    cv::approxPolyDP(contour, simple, 0.75, true);
+    const double a = cv::contourArea(simple), p = cv::arcLength(simple, true);
+    out[kCircularity] = p > 0.0 ? std::clamp(4.0 * std::numbers::pi * a / (p * p), 0.0, 1.0) : 0.0;
+  }
 
   cv::Point2f centre;
   float radius = 0.0f;

@@ -71,7 +71,7 @@ TEST_F(VisionCli, SeeReportsObjectsAsTextJsonAndOverlay) {
   EXPECT_EQ(lines[0]["gaze"], 0);
   EXPECT_NEAR(objects[0]["features"]["centroid_x"].get<double>(), 160.0, 0.1);
   EXPECT_NEAR(objects[0]["features"]["h_mean"].get<double>(), 240.0 - 60.0 * 50 / 170, 1e-6);
-  EXPECT_EQ(objects[0]["features"].size(), 23u);
+  EXPECT_EQ(objects[0]["features"].size(), 24u);
   int border = 0;
   for (const auto& o : objects) border += o["touches_border"].get<bool>();
   EXPECT_EQ(border, 1);

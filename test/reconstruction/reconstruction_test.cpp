@@ -60,6 +60,65 @@ TEST(ShapeProblem, RenderedShapesRoundTripThroughThePerceptionCode) {
   EXPECT_EQ(measure_shape(cv::Mat(90, 120, CV_8UC3, cv::Scalar(0, 0, 0)), canvas).size(), 0);
 }
 
+// Circularity tells a disc from a square, an octagon and a sliver; the spline through a shape's points passes
+// through each and rounds the sides between, so that 8 points on a circle draw a circle.
+TEST(ShapeProblem, TheSplineOutlineIsRoundThroughItsPointsAndCircularityMeasuresIt) {
+  const Canvas canvas{200, 200};
+  auto circularity = [&](const pagmo::vector_double& x, Outline outline) {
+    cv::Mat img;
+    render_shape(x, canvas, cv::Scalar(255, 255, 255), img, outline);
+    return measure_shape(img, canvas)[vision::kCircularity];
+  };
+  pagmo::vector_double ring;
+  for (int k = 0; k < 8; ++k) ring.push_back(100 + 60 * std::cos(k * M_PI / 4)), ring.push_back(100 + 60 * std::sin(k * M_PI / 4));
+  cv::Mat disc(200, 200, CV_8UC3, cv::Scalar(0, 0, 0));
+  cv::circle(disc, {100, 100}, 60, cv::Scalar(255, 255, 255), cv::FILLED);
+  const double of_disc = measure_shape(disc, canvas)[vision::kCircularity];
+  EXPECT_GT(of_disc, 0.97);
+  EXPECT_NEAR(circularity({40, 40, 160, 40, 160, 160, 40, 160}, Outline::polygon), M_PI / 4, 0.02);
+  EXPECT_LT(circularity({20, 95, 180, 95, 180, 105, 20, 105}, Outline::polygon), 0.3);
+  const double octagon = circularity(ring, Outline::polygon), spline = circularity(ring, Outline::spline);
+  EXPECT_NEAR(octagon, M_PI / (8 * std::tan(M_PI / 8)), 0.02);  // a regular octagon's, 0.948
+  EXPECT_GT(spline, octagon);
+  EXPECT_NEAR(spline, of_disc, 0.02);
+  // Through every point, kSplineSamples per span; the polygon outline is the corners themselves.
+  const pagmo::vector_double square = {40, 40, 160, 40, 160, 160, 40, 160};
+  const pagmo::vector_double s = outline_points(square, Outline::spline), corners = simple_polygon(square);
+  ASSERT_EQ(s.size(), square.size() * kSplineSamples);
+  for (std::size_t i = 0; i < corners.size(); i += 2) {
+    EXPECT_NEAR(s[i * kSplineSamples], corners[i], 1e-9);
+    EXPECT_NEAR(s[i * kSplineSamples + 1], corners[i + 1], 1e-9);
+  }
+  EXPECT_EQ(outline_points(square, Outline::polygon), corners);
+  // Two points at one place give a corner, not a failure: the spline stays finite.
+  for (const double v : outline_points({40, 40, 40, 40, 160, 40, 160, 160, 40, 160}, Outline::spline)) EXPECT_TRUE(std::isfinite(v));
+}
+
+TEST(Reconstruction, TheSplineOutlineImaginesARoundDisc) {
+  // A disc's shape features and its circularity, drawn with the spline through 8 points; the polygon's stroke
+  // is its corners.
+  const Canvas canvas;
+  cv::Mat disc(100, 100, CV_8UC3, cv::Scalar(0, 0, 0));
+  cv::circle(disc, {50, 50}, 20, cv::Scalar(40, 40, 200), cv::FILLED);
+  const Eigen::VectorXd all = measure_shape(disc, canvas);
+  ShapeTarget t;
+  t.names = {"area", "aspect_ratio", "rectangularity", "solidity", "circularity"};
+  t.values = vision::image_feature_schema(100, 100).select(all, t.names);
+  ReconstructionParams p;
+  p.seed = 3;
+  p.outline = Outline::spline;
+  const Reconstruction r = reconstruct(t, canvas, p);
+  ASSERT_EQ(r.achieved.size(), 5);
+  EXPECT_GE(r.achieved[4], 0.9) << "circularity of the imagined disc";
+  EXPECT_EQ(r.corners.size(), 8u);
+  EXPECT_EQ(r.points.size(), 8u * kSplineSamples) << "the stroke is the spline";
+  EXPECT_EQ(r.outline, Outline::spline);
+  p.outline = Outline::polygon;
+  const Reconstruction polygon = reconstruct(t, canvas, p);
+  std::cout << "imagined disc's circularity: spline " << r.achieved[4] << ", polygon " << polygon.achieved[4] << "\n";
+  EXPECT_EQ(polygon.points, polygon.corners);
+}
+
 TEST(Reconstruction, ReachesAShapesFeaturesWithTheThesisGA) {
   // A blue rectangle at the bottom right of the canvas: its measured features are the target.
   const ShapeTarget target = target_of({55, 60, 90, 60, 90, 85, 55, 85}, cv::Scalar(220, 90, 20));

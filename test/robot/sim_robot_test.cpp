@@ -54,7 +54,7 @@ TEST_F(SimRobotTest, MetricAreaKeepsATokensSizeAtAnyDistance) {
     EXPECT_NEAR(*o.metric_area_m2, 0.06 * 0.06, 0.06 * 0.06 * 0.04) << "camera at " << h << " m";
     EXPECT_EQ(p.truth[*p.seg.gaze], t.name);
     const Eigen::VectorXd f = vision::object_features(p.seg, *p.seg.gaze, token_features());
-    ASSERT_EQ(f.size(), 7);
+    ASSERT_EQ(f.size(), 8);
     EXPECT_NEAR(f[1], 1.0, 0.03) << "a square's rectangularity";
   }
   vision::ImageSegmentation none;

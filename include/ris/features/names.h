@@ -16,6 +16,7 @@ inline constexpr const char* rectangularity = "rectangularity";  ///< area / box
 inline constexpr const char* solidity = "solidity";              ///< contour / convex hull
 inline constexpr const char* arc = "arc";                        ///< perimeter [px]
 inline constexpr const char* radius = "radius";                  ///< minimum enclosing circle [px]
+inline constexpr const char* circularity = "circularity";        ///< 4π area / perimeter², 1 for a disc (ris)
 inline constexpr const char* r_mean = "r_mean";
 inline constexpr const char* r_std = "r_std";
 inline constexpr const char* g_mean = "g_mean";

@@ -23,6 +23,7 @@ namespace ris::reconstruction {
 
 struct ReconstructionParams {
   int points = 8;                 ///< Corners of the shape (the genome has 2 × points genes).
+  Outline outline = Outline::polygon;  ///< polygon: the thesis' straight sides; spline: ris' smooth outline.
   bool two_level = true;          ///< The 5.1.3 scheme; off evolves on the large canvas directly.
   int small_canvas_px = 64;       ///< Side of the small (visual cache) canvas [px], at most the large one's.
   int refine_stall_generations = 20;  ///< Two-level: refine the placed shape on the large canvas against every
@@ -41,7 +42,7 @@ struct ReconstructionParams {
 
   template <class V>
   void fields(V& v) {
-    v("points", points)("two_level", two_level)("small_canvas_px", small_canvas_px)(
+    v("points", points)("outline", outline, kOutlines)("two_level", two_level)("small_canvas_px", small_canvas_px)(
         "refine_stall_generations", refine_stall_generations)("population", population)(
         "optimizer", optimizer, evolution::kOptimizers)("ga", ga)("cmaes_max_generations", cmaes_max_generations)(
         "cmaes_sigma0", cmaes_sigma0)("threads", threads)("seed", seed);
@@ -73,7 +74,10 @@ struct Reconstruction {
                                         ///< the placement and the fill set directly).
   double fitness = 0.0;                 ///< The final drawing's fitness on the large canvas (weighted sum).
   double cache_fitness = 0.0;           ///< Two-level: the best fitness on the small canvas (level 1).
-  std::vector<Eigen::Vector2d> points;  ///< The shape's corners on the large canvas [px].
+  std::vector<Eigen::Vector2d> points;  ///< The shape's outline on the large canvas [px], the stroke drawn: its
+                                        ///< corners (polygon) or the spline through them, sampled (spline).
+  std::vector<Eigen::Vector2d> corners; ///< The evolved points, in angular order [px].
+  Outline outline = Outline::polygon;
   cv::Scalar fill;                      ///< BGR fill colour (from the target's hue, saturation, value).
   Canvas canvas;                        ///< The large canvas.
   cv::Mat image;                        ///< The mental image: the shape drawn on the large canvas.

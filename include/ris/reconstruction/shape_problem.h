@@ -1,5 +1,6 @@
 // Object Reconstruction's search problem (thesis 5.1.3, I_2B) as a pagmo user-defined problem: the genome is
-// k points on a canvas forming a closed shape (joined in angular order around their mean) filled with one colour; the fitness renders the shape with OpenCV,
+// k points on a canvas forming a closed shape (joined in angular order around their mean, by straight sides as in
+// the thesis or by a smooth closed spline) filled with one colour; the fitness renders the shape with OpenCV,
 // measures it with the vision component (the same feature code as perception) and sums the weighted, normalized
 // absolute errors of its features against the target's.
 #pragma once
@@ -55,19 +56,37 @@ Eigen::VectorXd normalized_errors(const features::FeatureSchema& schema, const s
 /// that never crosses itself, so the drawing has no holes and its stroke is its outline.
 pagmo::vector_double simple_polygon(const pagmo::vector_double& points);
 
-/// Draws the closed outline simple_polygon(points) (canvas pixels) filled with `bgr` on `canvas`, into `out`
-/// (reused when it has the right size and type).
-void render_shape(const pagmo::vector_double& points, const Canvas& canvas, const cv::Scalar& bgr, cv::Mat& out);
+/// How the genome's points outline a shape.
+enum class Outline {
+  polygon,  ///< The thesis: straight sides between the corners (an 8-point circle is an octagon at best).
+  spline,   ///< ris: a closed centripetal Catmull-Rom spline through them: round where the points spread evenly,
+            ///< a corner where two lie close together; centripetal, so it has no cusps or loops between points.
+};
+inline constexpr auto kOutlines =
+    config::enum_table<Outline>({{"polygon", Outline::polygon}, {"spline", Outline::spline}});
+
+/// Points per span of the spline outline.
+inline constexpr int kSplineSamples = 8;
+
+/// The closed outline `points` make (canvas pixels, x0, y0, ...): polygon, simple_polygon(points); spline,
+/// kSplineSamples points per span of the spline through the points of simple_polygon(points), each span's first
+/// at its point.
+pagmo::vector_double outline_points(const pagmo::vector_double& points, Outline outline);
+
+/// Draws the closed outline outline_points(points, outline) (canvas pixels) filled with `bgr` on `canvas`, into
+/// `out` (reused when it has the right size and type).
+void render_shape(const pagmo::vector_double& points, const Canvas& canvas, const cv::Scalar& bgr, cv::Mat& out,
+                  Outline outline = Outline::polygon);
 
 /// The image features of the largest object of a rendered canvas (everything that is not the background),
-/// all 23, in vision::image_feature_schema() order. Empty when nothing is drawn.
+/// all 24, in vision::image_feature_schema() order. Empty when nothing is drawn.
 Eigen::VectorXd measure_shape(const cv::Mat& image, const Canvas& canvas);
 
 class ShapeProblem {
  public:
   ShapeProblem() = default;  // pagmo needs it
   /// `points` corners (>= 3). Throws InputError on a bad target, canvas or point count.
-  ShapeProblem(ShapeTarget target, Canvas canvas, int points, cv::Scalar fill_bgr);
+  ShapeProblem(ShapeTarget target, Canvas canvas, int points, cv::Scalar fill_bgr, Outline outline = Outline::polygon);
 
   /// The weighted sum of the normalized feature errors of the rendered shape; an empty drawing scores as if
   /// every feature were off by its whole range.
@@ -84,14 +103,16 @@ class ShapeProblem {
   const Canvas& canvas() const { return canvas_; }
   const cv::Scalar& fill() const { return fill_; }
   int points() const { return points_; }
+  Outline outline() const { return outline_; }
 
  private:
   ShapeTarget target_;
   Canvas canvas_;
   int points_ = 8;
   cv::Scalar fill_{255, 255, 255};
+  Outline outline_ = Outline::polygon;
   features::FeatureSchema schema_;       // the target's features on this canvas
-  std::vector<std::size_t> index_;        // positions of the target's features among all 23
+  std::vector<std::size_t> index_;        // positions of the target's features among all 24
 };
 
 }  // namespace ris::reconstruction

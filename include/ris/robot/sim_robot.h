@@ -28,10 +28,10 @@ namespace ris::robot {
 /// The Token Test's five features (thesis 7.5): size (metric_area, the exact form of its area/distance ratio),
 /// rectangularity, and mean hue, saturation and value.
 const std::vector<std::string>& thesis_token_features();
-/// ris' default grounding: the thesis' five, and aspect ratio and solidity, so that an imagined object has the
-/// described shape (with area and rectangularity alone, a thin sliver is as "rectangular" as a circle).
-/// Recognition keeps to the thesis' five: circles and squares have the same aspect ratio and almost the same
-/// solidity, so those two only add pixel noise to the distances.
+/// ris' default grounding: the thesis' five, and aspect ratio, solidity and circularity, so that an imagined
+/// object has the described shape (with area and rectangularity alone, a thin sliver is as "rectangular" as a
+/// circle, and a lopsided pentagon as a disc). Recognition keeps to the thesis' five: circles and squares have
+/// the same aspect ratio and almost the same solidity, so those only add pixel noise to the distances.
 const std::vector<std::string>& token_features();
 
 struct SimRobotParams {
@@ -49,7 +49,12 @@ struct SimRobotParams {
   /// usual speed (the moves between are at the joints' limits already).
   double slow_scale = 0.4, quick_descent_scale = 2.0;
   ArmDrawingParams drawing;                      ///< Where "imagine" draws.
-  reconstruction::ReconstructionParams imagination;
+  /// The mental image: ris' smooth outline (reconstruction::Outline::spline) by default.
+  reconstruction::ReconstructionParams imagination = [] {
+    reconstruction::ReconstructionParams p;
+    p.outline = reconstruction::Outline::spline;
+    return p;
+  }();
   /// Canvas of a mental image without image positions: the drawing sheet at this resolution [px/m]; a metric
   /// area becomes pixels at this scale.
   double canvas_px_per_m = 500.0;
@@ -102,7 +107,7 @@ struct SceneTeaching {
 };
 /// The examiner who knows the layout: names every object the camera sees in `world` with the words of the scene
 /// object there (tokens: colour, size, shape; boxes: colour box; markers: colour ball), one push each into the
-/// store at `db` on its object features (vision::object_feature_schema(): the 23 image features and the metric
+/// store at `db` on its object features (vision::object_feature_schema(): the 24 image features and the metric
 /// area for a new store, at the camera's image size), each with `provenance`. An object seen without depth is
 /// not taught when the store holds the metric area. The store is opened (or created) only once the camera has
 /// seen an object. Throws InputError when it sees none, or the store holds other features than a camera has.

@@ -2,8 +2,9 @@
 //
 // The thesis lists, per contour: centroid (x, y), area, rotation, maximum and minimum axis, aspect ratio,
 // rectangularity, solidity, arc and radius, then mean and standard deviation of R, G, B and of H, S, V. That
-// list holds 23 scalars; the thesis' count of 22 (4.2.2) leaves one out without naming it. ris computes all 23
-// and an experiment picks the subset it uses by name (FeatureSchema::select()).
+// list holds 23 scalars; the thesis' count of 22 (4.2.2) leaves one out without naming it. ris computes all 23,
+// and circularity after them (24 in all), and an experiment picks the subset it uses by name
+// (FeatureSchema::select()).
 //
 // Measurement conventions (pixel-extent, so that a one-pixel-wide object has axis 1):
 //  - area: the number of pixels inside the contour, boundary included (M00 of the filled region); for Canny,
@@ -19,7 +20,11 @@
 //    (zero-area) contours;
 //  - arc: the closed contour's length through the boundary pixel centres [px];
 //  - radius: the minimum enclosing circle of the contour's pixel centres [px] (ContourPlacement);
-//  - colour: see color.h (R, G, B, S, V in [0, 255]; H in degrees).
+//  - colour: see color.h (R, G, B, S, V in [0, 255]; H in degrees);
+//  - circularity (ris, beyond the thesis' list, last): 4π A / P² of the contour polygon through the pixel
+//    centres simplified to within 0.75 px (which takes the pixel staircase out of the perimeter), A its area
+//    and P its length: 1 for a disc, π/4 for a square, towards 0 for a sliver; 0 for a contour of no area.
+//    Rectangularity cannot tell a disc from an octagon or a blob; this can.
 #pragma once
 
 #include <array>
@@ -38,14 +43,14 @@ namespace ris::vision {
 /// Positions in the feature vector of image_feature_schema().
 enum ImageFeature : std::size_t {
   kCentroidX, kCentroidY, kArea, kRotation, kMaxAxis, kMinAxis, kAspectRatio, kRectangularity, kSolidity, kArc,
-  kRadius, kRMean, kRStd, kGMean, kGStd, kBMean, kBStd, kHMean, kHStd, kSMean, kSStd, kVMean, kVStd,
+  kRadius, kRMean, kRStd, kGMean, kGStd, kBMean, kBStd, kHMean, kHStd, kSMean, kSStd, kVMean, kVStd, kCircularity,
   kImageFeatureCount
 };
 
 /// The feature names in schema order ("centroid_x", ..., "v_std").
 const std::array<std::string, kImageFeatureCount>& image_feature_names();
 
-/// The schema of the 23 image features for images of `width` × `height` pixels: units (centroid_y's is "px down",
+/// The schema of the 24 image features (the thesis' 23 and circularity) for images of `width` × `height` pixels: units (centroid_y's is "px down",
 /// marking the image convention, so a store taught with y up is told apart), and the ranges the
 /// Grounding Core normalizes by (centroid over the image, area over the image area, axes, arc and radius over
 /// the image diagonal, colours over [0, 255], hue and rotation periodic). Throws InputError on a non-positive size.
@@ -61,8 +66,8 @@ std::vector<std::string> image_feature_subset(const features::FeatureSchema& sto
 struct StoredImageFeatures {
   features::FeatureSchema schema;
   std::vector<std::string> names;
-  features::FeatureSchema image;  ///< All 23 at the image's size.
-  /// `all`: the 23 image features of an object (ImageObject::features).
+  features::FeatureSchema image;  ///< All 24 at the image's size.
+  /// `all`: the 24 image features of an object (ImageObject::features).
   Eigen::VectorXd values(const Eigen::VectorXd& all) const { return image.select(all, names); }
 };
 /// Throws InputError as image_feature_subset does, or naming a `keep` name that is not an image feature.

@@ -201,7 +201,7 @@ struct ImageSegmentation {
   std::size_t open_contours = 0;
 };
 
-/// The features an object can be grounded on: the 23 image features (image_feature_schema()) and, beyond the
+/// The features an object can be grounded on: the 24 image features (image_feature_schema()) and, beyond the
 /// thesis, "metric_area" [m², range 0 to 0.01: tabletop objects up to 10 cm × 10 cm]. That one is the thesis'
 /// "area/distance ratio" of the Token Test (7.5) made exact for a pinhole camera, whose apparent area falls with
 /// the square of the distance: a token shown at any distance keeps its size.
