@@ -11,6 +11,7 @@
 #include "ris/grounding/store.h"
 #include "ris/experiments/drawing.h"
 #include "ris/experiments/report.h"
+#include "ris/experiments/imagination_loop.h"
 #include "ris/experiments/robot_drawing.h"
 #include "ris/experiments/touch_layouts.h"
 #include "ris/experiments/actions.h"
@@ -177,6 +178,56 @@ void register_robot_drawing(CLI::App& experiment) {
                                q.drawn_shape[1], q.mental_shape[2], q.drawn_shape[2], q.within ? "within" : "OUTSIDE");
     std::cout << fmt::format("{} of {} within {:.0f} %. Report and figures: {}/report.md ({} files, {:.1f} s)\n", r.within(),
                              r.queries.size(), 100 * params.tolerance, a->out, files.size(), r.seconds);
+  });
+}
+
+struct ImaginationLoopCmd {
+  std::uint64_t seed = 1;
+  std::string out = "out/imagination_loop";
+  std::string world = "realistic";
+  std::string outline = "spline";
+  std::vector<std::string> tokens;
+  bool json = false;
+};
+
+void register_imagination_loop(CLI::App& experiment) {
+  auto a = std::make_shared<ImaginationLoopCmd>();
+  CLI::App* c = experiment.add_subcommand(
+      "imagination-loop", "Each Token Test token left out of training in turn: imagined, drawn by the arm, seen by the "
+                          "camera and ranked against the 20 descriptions");
+  c->add_option("--seed", a->seed, "Seed of the layout, the training and the imagination")->capture_default_str();
+  c->add_option("--world", a->world, "ideal or realistic (the arm calibrated hand-eye first)")
+      ->check(CLI::IsMember({"ideal", "realistic"}))
+      ->capture_default_str();
+  c->add_option("--outline", a->outline, "The mental image's outline: spline (ris) or polygon (the thesis)")
+      ->check(CLI::IsMember({"spline", "polygon"}))
+      ->capture_default_str();
+  c->add_option("--token", a->tokens, "Leave out only these tokens (sim names, e.g. black_small_disc); default all 20");
+  c->add_option("--out", a->out, "Folder for report.md, imagination_loop.png and the knowledge store")->capture_default_str();
+  c->add_flag("--json", a->json, "Print a JSON summary");
+  c->callback([a] {
+    experiments::ImaginationLoopParams params;
+    params.seed = a->seed;
+    params.world = a->world;
+    params.left_out = a->tokens;
+    params.robot.imagination.seed = a->seed;
+    params.robot.imagination.outline = reconstruction::kOutlines.parse(a->outline, "outline");
+    std::filesystem::create_directories(a->out);
+    const auto r = experiments::run_imagination_loop(params, std::filesystem::path(a->out) / "knowledge.db",
+                                                     [](const std::string& line) { std::cerr << "imagination-loop: " << line << "\n"; });
+    const auto files = experiments::write_imagination_loop_report(r, a->out);
+    if (a->json) {
+      nlohmann::json j = r.to_json();
+      j["report"] = (std::filesystem::path(a->out) / "report.md").string();
+      std::cout << j.dump(2) << "\n";
+      return;
+    }
+    for (const auto& t : r.tokens)
+      std::cout << fmt::format("{:<20} rank {:>2}  circularity {:.3f}  first: {}\n", t.token, t.rank, t.circularity,
+                               t.ranking.empty() ? "(not seen)" : t.ranking.front().first);
+    std::cout << fmt::format("own description first for {} of {}; lowest circularity of a circle {:.3f}. Report: {}/report.md "
+                             "({} files, {:.0f} s)\n",
+                             r.ranked_first(), r.tokens.size(), r.lowest_circle_circularity(), a->out, files.size(), r.seconds);
   });
 }
 
@@ -380,6 +431,7 @@ void register_experiment_commands(CLI::App& app) {
   register_drawing(*experiment);
   register_spatial3d(*experiment);
   register_robot_drawing(*experiment);
+  register_imagination_loop(*experiment);
   register_touch_layouts(*experiment);
   register_actions(*experiment);
   register_waxing(*experiment);

@@ -1,6 +1,7 @@
 #include "ris/robot/arm_drawing.h"
 #include "ris/features/names.h"
 
+#include <algorithm>
 #include <fmt/format.h>
 
 #include "ris/core/error.h"
@@ -23,6 +24,8 @@ void ArmDrawingParams::validate() const {
     throw InputError(fmt::format("drawing: pen_width_m = {} must be in (0, 0.05)", pen_width_m));
   if (capture_scale < 1 || capture_scale > 16)
     throw InputError(fmt::format("drawing: capture_scale = {} must be in 1..16", capture_scale));
+  if (!(fill_spacing_m > 0.0 && fill_spacing_m < 0.05))
+    throw InputError(fmt::format("drawing: fill_spacing_m = {} must be in (0, 0.05)", fill_spacing_m));
 }
 
 const std::vector<std::string>& drawn_shape_features() {
@@ -63,13 +66,49 @@ std::vector<Eigen::Vector2d> stroke_on_sheet(const reconstruction::Reconstructio
   return s;
 }
 
+std::vector<std::vector<Eigen::Vector2d>> fill_strokes(const std::vector<Eigen::Vector2d>& outline, double spacing_m) {
+  if (!(spacing_m > 0.0 && spacing_m < 0.05)) throw InputError(fmt::format("drawing: fill spacing {} m must be in (0, 0.05)", spacing_m));
+  std::vector<std::vector<Eigen::Vector2d>> strokes;
+  if (outline.size() < 3) return strokes;
+  double lo = outline[0].y(), hi = lo;
+  for (const auto& p : outline) lo = std::min(lo, p.y()), hi = std::max(hi, p.y());
+  std::vector<double> cuts;
+  bool forward = true, joined = false;
+  for (double y = lo + spacing_m / 2; y < hi; y += spacing_m) {
+    cuts.clear();
+    for (std::size_t i = 0; i < outline.size(); ++i) {
+      const Eigen::Vector2d& a = outline[i];
+      const Eigen::Vector2d& b = outline[(i + 1) % outline.size()];
+      if ((a.y() <= y) != (b.y() <= y)) cuts.push_back(a.x() + (y - a.y()) / (b.y() - a.y()) * (b.x() - a.x()));
+    }
+    std::sort(cuts.begin(), cuts.end());
+    const bool once = cuts.size() == 2;
+    for (std::size_t k = 0; k + 1 < cuts.size(); k += 2) {
+      Eigen::Vector2d from(cuts[k], y), to(cuts[k + 1], y);
+      if (!forward) std::swap(from, to);
+      if (!(once && joined)) strokes.emplace_back();
+      strokes.back().push_back(from);
+      strokes.back().push_back(to);
+    }
+    joined = once;
+    forward = !forward;
+  }
+  return strokes;
+}
+
 ArmDrawing draw_mental_model(sim::SimWorld& world, const reconstruction::Reconstruction& mental,
                              const ArmDrawingParams& params) {
+  params.validate();
   ArmDrawing q;
   q.mental = mental;
   world.set_ink_color(mental.fill);
-  q.drawn = world.draw({stroke_on_sheet(mental, params.sheet, params.compensate_pen ? params.pen_width_m / 2 : 0.0)},
-                       params.sheet, params.draw);
+  std::vector<std::vector<Eigen::Vector2d>> strokes = {
+      stroke_on_sheet(mental, params.sheet, params.compensate_pen ? params.pen_width_m / 2 : 0.0)};
+  if (params.fill) {
+    const std::vector<Eigen::Vector2d> inside(strokes[0].begin(), strokes[0].end() - 1);  // the stroke closes on its start
+    for (auto& s : fill_strokes(inside, params.fill_spacing_m)) strokes.push_back(std::move(s));
+  }
+  q.drawn = world.draw(strokes, params.sheet, params.draw);
   if (q.drawn.status != sim::ActionStatus::done) {
     world.move_to(world.home());
     throw InputError(fmt::format("drawing: the arm could not draw ({}): {}", sim::to_string(q.drawn.status),

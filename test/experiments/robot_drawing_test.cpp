@@ -35,6 +35,31 @@ TEST_F(RobotDrawingWorld, TheArmDrawsTheFourMentalModelsWithinTenPercentOfTheirS
   for (const auto& f : files) EXPECT_TRUE(std::filesystem::exists(f)) << f;
 }
 
+// Colouring in: lines `spacing` apart across the outline, back and forth, one stroke for a convex shape and a new
+// one wherever a line cuts the outline more than once.
+TEST(RobotDrawing, FillStrokesColourTheOutlineInLineByLine) {
+  const std::vector<Eigen::Vector2d> square = {{0, 0}, {0.04, 0}, {0.04, 0.04}, {0, 0.04}};
+  const auto lines = robot::fill_strokes(square, 0.002);
+  ASSERT_EQ(lines.size(), 1u) << "a convex shape is one stroke";
+  ASSERT_EQ(lines[0].size(), 2u * 20u) << "20 lines, 2 mm apart, across 4 cm";
+  for (std::size_t k = 0; k < lines[0].size(); k += 2) {
+    EXPECT_NEAR(lines[0][k].y(), 0.001 + 0.002 * double(k / 2), 1e-12);
+    EXPECT_NEAR(std::abs(lines[0][k + 1].x() - lines[0][k].x()), 0.04, 1e-12) << "edge to edge";
+    EXPECT_NEAR(lines[0][k].x(), (k / 2) % 2 ? 0.04 : 0.0, 1e-12) << "back and forth";
+  }
+  // A U: its lower lines cut it once, its arms twice, each arm a stroke of its own.
+  const std::vector<Eigen::Vector2d> u = {{0, 0}, {0.03, 0}, {0.03, 0.03}, {0.02, 0.03}, {0.02, 0.01}, {0.01, 0.01}, {0.01, 0.03}, {0, 0.03}};
+  const auto strokes = robot::fill_strokes(u, 0.002);
+  EXPECT_GT(strokes.size(), 2u);
+  for (const auto& s : strokes)
+    for (const auto& p : s) EXPECT_FALSE(p.x() > 0.0100001 && p.x() < 0.0199999 && p.y() > 0.0100001) << "inside the U's gap";
+  EXPECT_TRUE(robot::fill_strokes({{0, 0}, {1, 1}}, 0.002).empty());
+  RIS_EXPECT_THROW_MSG(robot::fill_strokes(square, 0.0), InputError, "fill spacing");
+  robot::ArmDrawingParams bad;
+  bad.fill_spacing_m = -1;
+  RIS_EXPECT_THROW_MSG(bad.validate(), InputError, "fill_spacing_m");
+}
+
 TEST(RobotDrawing, StrokesMapTheCanvasOntoTheSheetAndBadParamsAreNamed) {
   reconstruction::Reconstruction mental;
   mental.canvas = {100, 50};

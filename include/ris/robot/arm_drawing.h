@@ -23,13 +23,18 @@ struct ArmDrawingParams {
   /// The pen runs half its width inside the outline, so that the ink's outer edge is the outline (a plotter's
   /// tool-radius compensation); off, the drawing is a pen width wider and taller than the mental model.
   bool compensate_pen = true;
+  /// Colour the shape in after its outline, as a person draws "a red square" with a red pen: back-and-forth
+  /// lines fill_spacing_m apart inside the outline (the pen's width apart covers it). Off: the outline alone
+  /// (the thesis' drawings).
+  bool fill = false;
+  double fill_spacing_m = 0.0012;  ///< Between the filling lines [m]; within the pen's width they overlap.
   /// Throws InputError naming the bad value.
   void validate() const;
 
   template <class V>
   void fields(V& v) {
-    v("sheet", sheet)("draw", draw)("pen_width_m", pen_width_m)("capture_scale", capture_scale)("compensate_pen",
-                                                                                                  compensate_pen);
+    v("sheet", sheet)("draw", draw)("pen_width_m", pen_width_m)("capture_scale", capture_scale)(
+        "compensate_pen", compensate_pen)("fill", fill)("fill_spacing_m", fill_spacing_m);
   }
   nlohmann::json to_json() const { return config::to_json(*this); }
   static ArmDrawingParams from_json(const nlohmann::json& j, const std::string& path = "drawing") {
@@ -57,6 +62,12 @@ struct ArmDrawing {
 
 /// Draws `mental` on the sheet, returns the arm home and measures the capture. Throws InputError when the arm
 /// cannot draw (the status and its message) or the mental image shows no shape.
+/// Lines that colour in the closed outline `outline` (sheet coordinates [m], as stroke_on_sheet gives it): the
+/// horizontal chords `spacing_m` apart, back and forth, joined into one stroke while each line cuts the outline
+/// once (a convex shape is one stroke), a new stroke where it does not. Throws InputError for a spacing outside
+/// (0, 0.05) m.
+std::vector<std::vector<Eigen::Vector2d>> fill_strokes(const std::vector<Eigen::Vector2d>& outline, double spacing_m);
+
 ArmDrawing draw_mental_model(sim::SimWorld& world, const reconstruction::Reconstruction& mental,
                              const ArmDrawingParams& params);
 
