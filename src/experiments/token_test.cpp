@@ -564,7 +564,7 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
   r.combinations.predictor = r.ours.predictor;
   const sim::TabletopScene six = detail::part6_scene(r.scene);
   for (const auto& item : combinations)
-    combinations_heard.push_back(ask_acted(item, person, robot, six, full.calibration(), large, r.combinations, false, say));
+    combinations_heard.push_back(ask_acted(item, person, robot, six, full.calibration(), large, r.combinations, true, say));
   if (!combinations.empty())
     say(fmt::format("{}, new combinations: {:g}/{}", r.combinations.predictor, r.combinations.score(), combinations.size()));
   compare(params, trained, relations, items, heard, combinations, combinations_heard, full.calibration(), r, say);
@@ -857,15 +857,20 @@ std::vector<std::filesystem::path> write_token_test_report(const TokenTestResult
                       run->predictor, run->score(), run->answers.size());
     md += acted_table(*run);
   }
-  for (const auto& a : r.ours.answers)
-    if (a.item.acts() && !a.before.empty() && !a.after.empty()) {
+  // Part 6's items, and the new combinations the robot got wrong.
+  std::vector<const TokenTestAnswer*> shown;
+  for (const auto& a : r.ours.answers) shown.push_back(&a);
+  for (const auto& a : r.combinations.answers)
+    if (a.score < 1.0) shown.push_back(&a);
+  for (const TokenTestAnswer* p : shown)
+    if (const TokenTestAnswer& a = *p; a.item.acts() && !a.before.empty() && !a.after.empty()) {
       const std::string name = fmt::format("item{}.png", a.item.number);
       // At half size: averaging four pixels takes most of the sensor's noise, and the PNG is a tenth as large.
       cv::Mat both = hstack({a.before, a.after}), half;
       cv::resize(both, half, {both.cols / 2, both.rows / 2}, 0, 0, cv::INTER_AREA);
       out.image(name, half);
-      md += fmt::format("\n### Item {}: {}\n\nBefore and after (the robot's camera): {}\n\n![item {}]({})\n", a.item.number,
-                        a.item.text, a.reply, a.item.number, name);
+      md += fmt::format("\n### Item {}: {}\n\nBefore and after (the robot's camera): {}{}\n\n![item {}]({})\n", a.item.number,
+                        a.item.text, a.reply, a.wrong.empty() ? "" : " (the examiner: " + a.wrong + ")", a.item.number, name);
     }
   if (!r.enhanced_sweep.rows.empty()) {
     md += fmt::format("\n## Tables 7.5 and 7.6: the enhanced predictor over Θ_min × ω_max (the thesis' 5 features; score of "

@@ -63,6 +63,11 @@ RelationModel learn_relation(const grounding::SemanticPointCloud& relations, con
     const double sd = points.size() > 1 ? std::sqrt(sq[i] / double(points.size() - 1)) : 0.0;
     m.spread[i] = std::max(sd, params.spread_floor[std::size_t(i)]);
   }
+  // The distance and the approach say the same of where it was put, given where it was (approach = distance −
+  // the distance before): the person meant the one the demonstrations agree on ("on", "next to": the distance;
+  // "away from": how much farther). The other is where the object happened to start, and is left out.
+  const Eigen::Index distance = 2, approach = 3;
+  m.spread[m.spread[distance] <= m.spread[approach] ? approach : distance] = std::numeric_limits<double>::infinity();
   return m;
 }
 
@@ -115,16 +120,20 @@ std::optional<RelationGoal> relation_goal(const std::string& word, const Placeme
       if (table.allowed && !table.allowed(p)) continue;
       // Resting on a reference (centred on it) or clear of it; clear of everything else.
       std::optional<double> z = table.table_z + height;
+      const features::Placement* under = nullptr;  // the reference it rests on
       for (const auto& r : references) {
         const double d = (p - r.centre.head<2>()).norm();
-        if (d <= 0.25 * r.width_m) z = r.centre.z() + height;
+        if (d <= 0.25 * r.width_m) z = r.centre.z() + height, under = &r;
         else if (d < r.reach() + moved.reach() + params.clearance_m) z.reset();
         if (!z) break;
       }
       if (!z) continue;
+      // Resting on a reference, it is above whatever is no taller than that reference (centre z: the top seen).
       bool clear = true;
       for (const auto& o : table.others)
-        if ((p - o.centre.head<2>()).norm() < o.reach() + moved.reach() + params.clearance_m) clear = false;
+        if ((!under || o.centre.z() > under->centre.z() + 0.002) &&
+            (p - o.centre.head<2>()).norm() < o.reach() + moved.reach() + params.clearance_m)
+          clear = false;
       if (!clear) continue;
       RelationGoal g;
       g.centre = Eigen::Vector3d(p.x(), p.y(), *z);

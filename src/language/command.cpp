@@ -144,7 +144,7 @@ Action touch_action(const ParseNode& body, const Grammar& g) {
       a.targets.push_back(std::move(t));
     } else if (c.rule == "connective") {
       (c.has_word("and") ? saw_and : saw_or) = true;
-    } else if (c.rule == "singular") {
+    } else if (c.rule == "reference") {  // "with the red square": definite, as a relation's objects
       a.instrument = singular(c);
     }
   }

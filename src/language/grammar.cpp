@@ -18,7 +18,10 @@ const std::vector<RelationWord>& default_relations() {
 }
 
 // The templates. <description>, <plural_description>, <placement> and the lexicon's rules follow them, written
-// by Grammar from the lexicon. Commas and dashes are not words: "touch the red circle - no - the white square" is
+// by Grammar from the lexicon. What a relation puts something by and what the arm touches with are definite
+// (<reference>, "with the green square"): the recognizer hears "the" before some words as "a", which adds nothing
+// there (measured: "touch the red circle with the green square" heard as "... with a green square" on every try
+// of a seed). Commas and dashes are not words: "touch the red circle - no - the white square" is
 // heard as "touch the red circle no the white square".
 const std::string& command_templates() {
   static const std::string t =
@@ -35,7 +38,7 @@ const std::string& command_templates() {
       "<gerund> = touching <touch_body> | putting <put_body>;\n"
       "<touch> = touch <touch_body>;\n"
       "<put> = put <put_body>;\n"
-      "<touch_body> = <target> (<connective> <target>)* [with <singular>];\n"
+      "<touch_body> = <target> (<connective> <target>)* [with <reference>];\n"
       "<connective> = and | or;\n"
       "<target> = <object> [<manner>];\n"
       "<manner> = slowly | quickly;\n"

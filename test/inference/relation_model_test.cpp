@@ -125,6 +125,30 @@ TEST(RelationModel, AGoalKeepsClearOfOtherObjects) {
   EXPECT_FALSE(relation_goal("next to", moved, {red}, t, &next));
 }
 
+// Demonstrations that all start a similar way agree on how much nearer the object came as much as on where it
+// went: of distance and approach, the model keeps the one they agree on more, and a token far away is still put
+// on the reference, not at the demonstrated approach.
+TEST(RelationModel, OfDistanceAndApproachTheOneTheDemonstrationsAgreeOnIsKept) {
+  const auto cloud = demonstrations(5, 11);
+  const RelationModel on_model = model(cloud, "on"), away = model(cloud, "away from"), next = model(cloud, "next to");
+  EXPECT_TRUE(std::isinf(on_model.spread[3])) << "on: where it started says nothing";
+  EXPECT_TRUE(std::isfinite(on_model.spread[2]));
+  EXPECT_TRUE(std::isinf(next.spread[3]));
+  EXPECT_TRUE(std::isinf(away.spread[2])) << "away from: how far it ends up depends on where it started";
+  EXPECT_TRUE(std::isfinite(away.spread[3]));
+  // Every demonstration from 2.5 widths away; the token asked to move is 7 widths away.
+  grounding::SemanticPointCloud same(features::relation_schema());
+  for (int k = 0; k < 5; ++k) {
+    const Placement r = token(0.3, 0.01 * k), before = token(0.3 - 0.15, 0.01 * k);
+    same.push({"on"}, features::relation_features(before, token(0.3 + 0.001 * k, 0.01 * k, 2 * kTop), {r}));
+  }
+  const RelationModel m = model(same, "on");
+  const Placement red = token(0.5, 0.0), moved = token(0.08, 0.0);
+  const auto g = relation_goal("on", moved, {red}, table(), &m);
+  ASSERT_TRUE(g);
+  EXPECT_TRUE(on(g->centre, red)) << g->centre.transpose();
+}
+
 TEST(RelationModel, WhatWasNeverShownIsSaid) {
   const auto cloud = demonstrations(1, 5);
   EXPECT_THROW(learn_relation(cloud, "under"), UnknownWordError);

@@ -3,7 +3,8 @@
 //  - learnt (ris' default): the relation's demonstrations are points in relation features (features/
 //    relation_features.h) in a Semantic Point Cloud of their own. Their mean is the goal, and their spread says
 //    which features matter: a feature every demonstration agrees on ("distance" for "next to") weighs much, one
-//    they disagree on (the side, offset_x and offset_y) little. The goal is the free place on the table whose
+//    they disagree on (the side, offset_x and offset_y) little. Of the distance and the approach, which differ by
+//    where the object started, only the one they agree on more is kept. The goal is the free place on the table whose
 //    features are nearest the mean in that weighting, the nearest to where the object is among equals.
 //  - fixed: a geometric definition per word, for the baseline: "on" the centre of the reference; "next to" one
 //    width plus a gap from its edge, on the side the object is; "away from" three widths farther, straight out;
@@ -33,7 +34,8 @@ struct RelationParams {
   std::vector<double> spread_floor = {0.25, 0.25, 0.15, 0.25, 0.002, 0.08, 0.15};
   double grid_m = 0.004;          ///< Spacing of the candidate places [m].
   double search_widths = 8.0;     ///< Candidates within this many reference widths beyond the object, around the reference point.
-  double clearance_m = 0.008;     ///< Free table kept between the object and any other (but a reference it is put on) [m].
+  double clearance_m = 0.008;     ///< Free table kept between the object and any other [m]; put on a reference, it
+                                  ///< clears what is no taller than that reference.
   double travel_weight = 0.02;    ///< Cost per metre moved, to prefer the nearest of equally good places.
   double next_to_gap_widths = 0.3;    ///< fixed: the gap between the edges for "next to" [widths].
   double away_from_widths = 3.0;      ///< fixed: how much farther "away from" goes [widths].
@@ -56,7 +58,9 @@ struct RelationParams {
 struct RelationModel {
   std::string relation;  ///< "next to"
   std::size_t demonstrations = 0;
-  Eigen::VectorXd mean, spread;  ///< Per relation feature; spread is the standard deviation, floored.
+  /// Per relation feature; spread is the standard deviation, floored, and infinite for the one of distance and
+  /// approach left out (the one the demonstrations agree on less).
+  Eigen::VectorXd mean, spread;
   /// Σ ((f − mean) / spread)² over the features.
   double cost(const Eigen::VectorXd& features) const;
 };
