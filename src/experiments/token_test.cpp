@@ -857,6 +857,31 @@ std::vector<std::filesystem::path> write_token_test_report(const TokenTestResult
                       run->predictor, run->score(), run->answers.size());
     md += acted_table(*run);
   }
+  // Part 6 at a glance: every item's before and after at a quarter size, labelled with its number and score.
+  {
+    std::vector<cv::Mat> cells, rows;
+    for (const auto& a : r.ours.answers) {
+      if (!a.item.acts() || a.before.empty() || a.after.empty()) continue;
+      cv::Mat pair = hstack({a.before, a.after}), small;
+      cv::resize(pair, small, {pair.cols / 4, pair.rows / 4}, 0, 0, cv::INTER_AREA);
+      cv::Mat cell(small.rows + 18, small.cols, CV_8UC3, cv::Scalar(255, 255, 255));
+      small.copyTo(cell(cv::Rect(0, 18, small.cols, small.rows)));
+      cv::putText(cell, fmt::format("{}. {} ({:g})", a.item.number, a.item.text, a.score), {2, 13}, cv::FONT_HERSHEY_SIMPLEX,
+                  0.3, a.score == 1.0 ? cv::Scalar(0, 0, 0) : cv::Scalar(0, 0, 200), 1, cv::LINE_AA);
+      cells.push_back(cell);
+      if (cells.size() == 2) rows.push_back(hstack(cells)), cells.clear();
+    }
+    if (!cells.empty()) cells.push_back(cv::Mat(cells[0].size(), CV_8UC3, cv::Scalar(255, 255, 255))), rows.push_back(hstack(cells));
+    if (!rows.empty()) {
+      // 32 levels a channel: the sensor's noise is what PNG cannot compress, and the tokens' colours keep.
+      cv::Mat sheet = vstack(rows);
+      sheet.forEach<cv::Vec3b>([](cv::Vec3b& px, const int*) {
+        for (int c = 0; c < 3; ++c) px[c] = cv::saturate_cast<uchar>((px[c] / 8) * 8 + 4);
+      });
+      out.image("part6.png", sheet);
+      md += "\n## Part 6 at a glance: each item before and after\n\n![part 6](part6.png)\n";
+    }
+  }
   // Part 6's items, and the new combinations the robot got wrong.
   std::vector<const TokenTestAnswer*> shown;
   for (const auto& a : r.ours.answers) shown.push_back(&a);

@@ -167,7 +167,7 @@ TEST_F(TokenTest, ByVoiceTheRobotPassesTheTestAndImaginesTheTokenItNeverSaw) {
   ASSERT_TRUE(r.imagined);
   EXPECT_EQ(r.imagined->drawn.status, sim::ActionStatus::done);
   const auto files = write_token_test_report(r, dir.path() / "report");
-  for (const char* f : {"report.md", "scene.png", "setup.png", "training.png", "imagined.png", "token_test.json", "item24.png",
+  for (const char* f : {"report.md", "scene.png", "setup.png", "training.png", "imagined.png", "token_test.json", "part6.png", "item24.png",
                         "item36.png"})
     EXPECT_TRUE(std::filesystem::exists(dir.path() / "report" / f)) << f;
   // A store that already holds teachings is not a fresh start.
