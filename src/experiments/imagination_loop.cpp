@@ -43,7 +43,8 @@ int ImaginationLoopResult::ranked_first() const {
 double ImaginationLoopResult::lowest_circle_circularity() const {
   double low = 1.0;
   for (const auto& t : tokens)
-    if (std::find(t.words.begin(), t.words.end(), "circle") != t.words.end()) low = std::min(low, t.circularity);
+    if (!t.mental.empty() && std::find(t.words.begin(), t.words.end(), "circle") != t.words.end())
+      low = std::min(low, t.circularity);
   return low;
 }
 
@@ -237,7 +238,7 @@ std::vector<std::filesystem::path> write_imagination_loop_report(const Imaginati
       "camera and ranked against the {} descriptions.\n\n**Own description first: {} of {}**; lowest circularity of an "
       "imagined circle: {:.3f}. {:.0f} s.\n\n![loop](imagination_loop.png)\n\n"
       "| token left out | rank | nearest descriptions (distance) | circularity |\n|---|---|---|---|\n",
-      r.params.seed, r.params.world, r.tokens.empty() ? 0 : r.tokens.front().ranking.size(), r.ranked_first(),
+      r.params.seed, r.params.world, sim::token_test_layout(r.params.seed).tokens.size(), r.ranked_first(),
       r.tokens.size(), r.lowest_circle_circularity(), r.seconds);
   for (const auto& t : r.tokens) {
     std::vector<std::string> nearest;

@@ -342,8 +342,6 @@ void train(const TokenTestParams& params, Person& person, robot::SimRobot& teach
   }
 }
 
-// Test: items 1..N, spoken (or typed), confirmed, touched and scored, by `robot`, in the full scene or with the
-// small tokens removed. Returns each command as heard ("" when never understood).
 // An item that acts (part 6, or a new combination), spoken, acted and examined; `run` gets the answer. Returns
 // the command as heard.
 std::string ask_acted(const TokenTestItem& item, Person& person, robot::SimRobot& robot, const sim::TabletopScene& six,
@@ -364,6 +362,8 @@ std::string ask_acted(const TokenTestItem& item, Person& person, robot::SimRobot
   return as_heard;
 }
 
+// Test: items 1..N, spoken (or typed), confirmed, touched and scored, by `robot`, in the full scene or with the
+// small tokens removed. Returns each command as heard ("" when never understood).
 std::vector<std::string> ask(const std::vector<TokenTestItem>& items, Person& person, robot::SimRobot& robot,
                              sim::SimWorld& full, sim::SimWorld& large, TokenTestResult& r, const Say& say) {
   std::vector<std::string> heard;
@@ -563,8 +563,10 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
   std::vector<std::string> combinations_heard;
   r.combinations.predictor = r.ours.predictor;
   const sim::TabletopScene six = detail::part6_scene(r.scene);
-  for (const auto& item : combinations)
+  for (const auto& item : combinations) {
     combinations_heard.push_back(ask_acted(item, person, robot, six, full.calibration(), large, r.combinations, true, say));
+    if (TokenTestAnswer& a = r.combinations.answers.back(); a.score == 1.0) a.before.release(), a.after.release();  // only the wrong are shown
+  }
   if (!combinations.empty())
     say(fmt::format("{}, new combinations: {:g}/{}", r.combinations.predictor, r.combinations.score(), combinations.size()));
   compare(params, trained, relations, items, heard, combinations, combinations_heard, full.calibration(), r, say);

@@ -138,10 +138,13 @@ void train_relations(const TokenTestParams& params, Person& person, robot::SimRo
 
 std::vector<TokenTestItem> part6_combinations(const sim::TabletopScene& scene, int count, std::uint64_t seed) {
   if (count < 0 || count > 500) throw InputError(fmt::format("token test: combinations = {} must be in 0..500", count));
+  if (count == 0) return {};
   std::vector<sim::Token> tokens = detail::part6_scene(scene).tokens;
   if (tokens.size() < 4) throw InputError(fmt::format("token test: combinations need 4 large tokens; the layout has {}", tokens.size()));
   std::set<std::string> colours;
   for (const auto& t : tokens) colours.insert(t.color);
+  if (colours.size() < 2)
+    throw InputError(fmt::format("token test: combinations need large tokens of two colours; the layout's are all {}", *colours.begin()));
   using detail::kWidth, detail::the;
   std::mt19937_64 rng(derive_seed(seed, "part 6 combinations"));
   auto pick = [&](std::vector<const sim::Token*> not_these) {

@@ -63,11 +63,27 @@ RelationModel learn_relation(const grounding::SemanticPointCloud& relations, con
     const double sd = points.size() > 1 ? std::sqrt(sq[i] / double(points.size() - 1)) : 0.0;
     m.spread[i] = std::max(sd, params.spread_floor[std::size_t(i)]);
   }
-  // The distance and the approach say the same of where it was put, given where it was (approach = distance −
-  // the distance before): the person meant the one the demonstrations agree on ("on", "next to": the distance;
-  // "away from": how much farther). The other is where the object happened to start, and is left out.
+  // The distance and the approach say the same of where it was put, given where it started (approach = distance
+  // − the start's distance): the person meant one of them, and the other follows the start. With s the start's
+  // distance, the slope of the distance over s tells which: about 0 when the person puts it at a distance
+  // whatever the start ("on", "next to"), about 1 when they move it by an amount ("away from"). The one that
+  // follows the start is left out; when the starts did not vary (one demonstration) the data cannot tell, and the
+  // distance, where it ends, is kept.
   const Eigen::Index distance = 2, approach = 3;
-  m.spread[m.spread[distance] <= m.spread[approach] ? approach : distance] = std::numeric_limits<double>::infinity();
+  double ms = 0.0, md = 0.0;
+  for (auto p : points) {
+    const Eigen::VectorXd f = relations.features(p);
+    ms += f[distance] - f[approach], md += f[distance];
+  }
+  ms /= double(points.size()), md /= double(points.size());
+  double var_s = 0.0, cov = 0.0;
+  for (auto p : points) {
+    const Eigen::VectorXd f = relations.features(p);
+    const double s0 = f[distance] - f[approach] - ms;
+    var_s += s0 * s0, cov += s0 * (f[distance] - md);
+  }
+  const bool moved_by = var_s > 1e-6 * double(points.size()) && cov / var_s > 0.5;
+  m.spread[moved_by ? distance : approach] = std::numeric_limits<double>::infinity();
   return m;
 }
 

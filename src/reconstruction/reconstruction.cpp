@@ -1,6 +1,7 @@
 #include "ris/reconstruction/reconstruction.h"
 #include "ris/features/names.h"
 
+#include <array>
 #include <chrono>
 #include <random>
 #include <filesystem>
@@ -118,17 +119,26 @@ bool color(const std::string& name) {
                              name[0] == 'v') && name[1] == '_';
 }
 
-// Moves the shape `x` (canvas pixels) as a whole so that it lies inside the canvas, then clamps what is still
-// outside (a shape larger than the canvas).
-void fit_inside(pagmo::vector_double& x, const Canvas& canvas) {
+// How far the points `x` (canvas pixels) must move, per axis, to lie inside the canvas (as far as they fit).
+std::array<double, 2> inside_shift(const pagmo::vector_double& x, const Canvas& canvas) {
+  std::array<double, 2> shift{0.0, 0.0};
   for (int axis = 0; axis < 2; ++axis) {
     const double extent = (axis == 0 ? canvas.width : canvas.height) - 1.0;
     double lo = INFINITY, hi = -INFINITY;
     for (std::size_t i = axis; i < x.size(); i += 2) lo = std::min(lo, x[i]), hi = std::max(hi, x[i]);
-    const double shift = lo < 0.0 ? -lo : hi > extent ? extent - hi : 0.0;
-    for (std::size_t i = axis; i < x.size(); i += 2) x[i] = std::clamp(x[i] + shift, 0.0, extent);
+    shift[axis] = lo < 0.0 ? -lo : hi > extent ? extent - hi : 0.0;
   }
+  return shift;
 }
+
+// Moves `x` by `shift` and clamps what is still outside the canvas (a shape larger than it).
+void move_inside(pagmo::vector_double& x, const std::array<double, 2>& shift, const Canvas& canvas) {
+  for (std::size_t i = 0; i < x.size(); ++i)
+    x[i] = std::clamp(x[i] + shift[i % 2], 0.0, (i % 2 == 0 ? canvas.width : canvas.height) - 1.0);
+}
+
+// Moves the shape `x` as a whole so that it lies inside the canvas, then clamps what is still outside.
+void fit_inside(pagmo::vector_double& x, const Canvas& canvas) { move_inside(x, inside_shift(x, canvas), canvas); }
 
 void append_log(std::vector<evolution::GenerationLog>& log, const std::vector<evolution::GenerationLog>& more, unsigned long long evaluations,
                 double seconds) {
@@ -237,7 +247,13 @@ Reconstruction reconstruct(const ShapeTarget& target_in, const Canvas& canvas, c
 
   // The final drawing, measured with the perception code on the large canvas.
   r.outline = params.outline;
-  const pagmo::vector_double corners = simple_polygon(x), outline = outline_points(x, params.outline);
+  // A spline bulges past its points: the shape is moved as a whole so that its outline, the stroke the arm
+  // draws, lies on the canvas as the corners do (clamped there when it is larger than the canvas).
+  pagmo::vector_double outline = outline_points(x, params.outline);
+  const std::array<double, 2> shift = inside_shift(outline, canvas);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] += shift[i % 2];
+  move_inside(outline, shift, canvas);
+  const pagmo::vector_double corners = simple_polygon(x);
   for (std::size_t i = 0; i < corners.size(); i += 2) r.corners.emplace_back(corners[i], corners[i + 1]);
   for (std::size_t i = 0; i < outline.size(); i += 2) r.points.emplace_back(outline[i], outline[i + 1]);
   render_shape(x, canvas, r.fill, r.image, params.outline);

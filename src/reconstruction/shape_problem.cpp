@@ -93,10 +93,13 @@ pagmo::vector_double outline_points(const pagmo::vector_double& points, Outline 
       const Eigen::Vector2d b1 = ((t2 - t) * a1 + (t - t0) * a2) / (t2 - t0);
       const Eigen::Vector2d b2 = ((t3 - t) * a2 + (t - t1) * a3) / (t3 - t1);
       const Eigen::Vector2d c = ((t2 - t) * b1 + (t - t1) * b2) / (t2 - t1);
+      // Two corners at one place make a span of one point: it is kept once.
+      if (out.size() >= 2 && std::abs(out[out.size() - 2] - c.x()) < 1e-9 && std::abs(out.back() - c.y()) < 1e-9) continue;
       out.push_back(c.x());
       out.push_back(c.y());
     }
   }
+  if (out.size() >= 4 && std::abs(out[0] - out[out.size() - 2]) < 1e-9 && std::abs(out[1] - out.back()) < 1e-9) out.resize(out.size() - 2);
   return out;
 }
 

@@ -72,6 +72,20 @@ std::vector<std::vector<Eigen::Vector2d>> fill_strokes(const std::vector<Eigen::
   if (outline.size() < 3) return strokes;
   double lo = outline[0].y(), hi = lo;
   for (const auto& p : outline) lo = std::min(lo, p.y()), hi = std::max(hi, p.y());
+  // Whether the segment a–b crosses a side of the outline (touching one at an end does not count).
+  const auto crosses = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    const auto side = [](const Eigen::Vector2d& p, const Eigen::Vector2d& q, const Eigen::Vector2d& r) {
+      return (q.x() - p.x()) * (r.y() - p.y()) - (q.y() - p.y()) * (r.x() - p.x());
+    };
+    for (std::size_t i = 0; i < outline.size(); ++i) {
+      const Eigen::Vector2d& c = outline[i];
+      const Eigen::Vector2d& d = outline[(i + 1) % outline.size()];
+      const double d1 = side(a, b, c), d2 = side(a, b, d), d3 = side(c, d, a), d4 = side(c, d, b);
+      if (((d1 > 1e-15 && d2 < -1e-15) || (d1 < -1e-15 && d2 > 1e-15)) && ((d3 > 1e-15 && d4 < -1e-15) || (d3 < -1e-15 && d4 > 1e-15)))
+        return true;
+    }
+    return false;
+  };
   std::vector<double> cuts;
   bool forward = true, joined = false;
   for (double y = lo + spacing_m / 2; y < hi; y += spacing_m) {
@@ -86,7 +100,7 @@ std::vector<std::vector<Eigen::Vector2d>> fill_strokes(const std::vector<Eigen::
     for (std::size_t k = 0; k + 1 < cuts.size(); k += 2) {
       Eigen::Vector2d from(cuts[k], y), to(cuts[k + 1], y);
       if (!forward) std::swap(from, to);
-      if (!(once && joined)) strokes.emplace_back();
+      if (!(once && joined && !crosses(strokes.back().back(), from))) strokes.emplace_back();
       strokes.back().push_back(from);
       strokes.back().push_back(to);
     }
@@ -104,7 +118,7 @@ ArmDrawing draw_mental_model(sim::SimWorld& world, const reconstruction::Reconst
   world.set_ink_color(mental.fill);
   std::vector<std::vector<Eigen::Vector2d>> strokes = {
       stroke_on_sheet(mental, params.sheet, params.compensate_pen ? params.pen_width_m / 2 : 0.0)};
-  if (params.fill) {
+  if (params.fill && strokes[0].size() > 3) {
     const std::vector<Eigen::Vector2d> inside(strokes[0].begin(), strokes[0].end() - 1);  // the stroke closes on its start
     for (auto& s : fill_strokes(inside, params.fill_spacing_m)) strokes.push_back(std::move(s));
   }
@@ -135,15 +149,17 @@ ArmDrawing draw_mental_model(sim::SimWorld& world, const reconstruction::Reconst
   reconstruction::Canvas capture_canvas = mental.canvas;
   capture_canvas.width = cw;
   capture_canvas.height = ch;
+  // The corners scaled, outlined as the mental image was (a centripetal spline scales with its points).
   pagmo::vector_double scaled;
-  for (const auto& p : mental.points) {
+  for (const auto& p : mental.corners.empty() ? mental.points : mental.corners) {
     scaled.push_back((p.x() + 0.5) * params.capture_scale - 0.5);
     scaled.push_back((p.y() + 0.5) * params.capture_scale - 0.5);
   }
   Eigen::VectorXd m;  // empty: no shape
   if (!scaled.empty()) {
     cv::Mat mental_at_capture;
-    reconstruction::render_shape(scaled, capture_canvas, mental.fill, mental_at_capture);
+    reconstruction::render_shape(scaled, capture_canvas, mental.fill, mental_at_capture,
+                                 mental.corners.empty() ? reconstruction::Outline::polygon : mental.outline);
     m = reconstruction::measure_shape(mental_at_capture, capture_canvas);
   }
   const Eigen::VectorXd d = reconstruction::measure_shape(q.capture, capture_canvas);

@@ -238,14 +238,20 @@ void ImageSegmenter::make_mask(const Frame& frame) {
       break;
     }
     case SegmentationMethod::canny: {
-      cv::cvtColor(bgr, gray_, cv::COLOR_BGR2GRAY);
-      // The blur goes to work_ (free until the morphology), not in place: an in-place filter copies its source.
-      const cv::Mat* edges_of = &gray_;
-      if (params_.canny.blur_sigma_px > 0.0) {
-        cv::GaussianBlur(gray_, work_, cv::Size(0, 0), params_.canny.blur_sigma_px);
-        edges_of = &work_;
+      // One grey image, or each colour channel in turn with their edges joined.
+      for (int channel = 0; channel < (params_.canny.colour ? 3 : 1); ++channel) {
+        if (params_.canny.colour) cv::extractChannel(bgr, gray_, channel);
+        else cv::cvtColor(bgr, gray_, cv::COLOR_BGR2GRAY);
+        // The blur goes to work_ (free until the morphology), not in place: an in-place filter copies its source.
+        const cv::Mat* edges_of = &gray_;
+        if (params_.canny.blur_sigma_px > 0.0) {
+          cv::GaussianBlur(gray_, work_, cv::Size(0, 0), params_.canny.blur_sigma_px);
+          edges_of = &work_;
+        }
+        cv::Canny(*edges_of, channel == 0 ? mask_ : edges_, params_.canny.low_threshold, params_.canny.high_threshold,
+                  params_.canny.aperture);
+        if (channel > 0) cv::bitwise_or(mask_, edges_, mask_);
       }
-      cv::Canny(*edges_of, mask_, params_.canny.low_threshold, params_.canny.high_threshold, params_.canny.aperture);
       break;
     }
   }

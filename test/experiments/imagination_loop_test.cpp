@@ -32,7 +32,12 @@ TEST_F(ImaginationLoop, ADrawingOfATokenNeverShownIsRecognizedAsItsOwnWords) {
     EXPECT_TRUE(std::is_sorted(t.ranking.begin(), t.ranking.end(), [](const auto& a, const auto& b) { return a.second < b.second; }));
     std::cout << t.token << ": rank " << t.rank << ", circularity " << t.circularity << "\n";
   }
-  // In the layout's order.
+  // In the layout's order, not the order asked.
+  EXPECT_TRUE(std::is_sorted(r.tokens.begin(), r.tokens.end(), [&](const ImaginedToken& a, const ImaginedToken& b) {
+    const auto& all = sim::token_test_layout(p.seed).tokens;
+    const auto at = [&](const std::string& n) { return std::find_if(all.begin(), all.end(), [&](const sim::Token& t) { return t.name == n; }); };
+    return at(a.token) < at(b.token);
+  }));
   const auto of = [&](const std::string& name) {
     return *std::find_if(r.tokens.begin(), r.tokens.end(), [&](const ImaginedToken& t) { return t.token == name; });
   };
@@ -51,7 +56,7 @@ TEST(ImaginationLoopParams, BadValuesAreNamed) {
   RIS_EXPECT_THROW_MSG(p.validate(), InputError, "purple_huge_blob");
   p = {};
   p.world = "moon";
-  EXPECT_THROW(p.validate(), InputError);
+  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "moon");
   p = {};
   p.show_distance_max_m = 3;
   RIS_EXPECT_THROW_MSG(p.validate(), InputError, "show distances");

@@ -51,8 +51,11 @@ TEST(RobotDrawing, FillStrokesColourTheOutlineInLineByLine) {
   const std::vector<Eigen::Vector2d> u = {{0, 0}, {0.03, 0}, {0.03, 0.03}, {0.02, 0.03}, {0.02, 0.01}, {0.01, 0.01}, {0.01, 0.03}, {0, 0.03}};
   const auto strokes = robot::fill_strokes(u, 0.002);
   EXPECT_GT(strokes.size(), 2u);
+  // Every line and every way between two lines of a stroke stays in the U: its points and midpoints out of the gap.
   for (const auto& s : strokes)
-    for (const auto& p : s) EXPECT_FALSE(p.x() > 0.0100001 && p.x() < 0.0199999 && p.y() > 0.0100001) << "inside the U's gap";
+    for (std::size_t k = 0; k < s.size(); ++k)
+      for (const Eigen::Vector2d& p : {s[k], k + 1 < s.size() ? Eigen::Vector2d((s[k] + s[k + 1]) / 2) : s[k]})
+        EXPECT_FALSE(p.x() > 0.0100001 && p.x() < 0.0199999 && p.y() > 0.0100001) << "in the U's gap: " << p.transpose();
   EXPECT_TRUE(robot::fill_strokes({{0, 0}, {1, 1}}, 0.002).empty());
   RIS_EXPECT_THROW_MSG(robot::fill_strokes(square, 0.0), InputError, "fill spacing");
   robot::ArmDrawingParams bad;

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "ris/core/error.h"
+#include "ris/speech/grammar.h"
 #include "sim/sim_fixture.h"
 #include "support/test_util.h"
 
@@ -55,8 +56,7 @@ TEST_F(TokenTest, NewCombinationsComeFromEveryTemplateAndAreNoneOfTheItems) {
   ASSERT_EQ(made.size(), 50u);
   std::set<std::string> texts, items;
   for (const auto& item : token_test_items()) items.insert(item.text);
-  // Each template's opening words, as the 36 items have them.
-  const std::vector<std::string> openings = {"put", "touch", "if there is", "instead of", "in addition to", "touch all the"};
+  const std::vector<sim::Token> large = without_small_tokens(layout).tokens;
   std::set<std::string> relations, connectives;
   for (std::size_t k = 0; k < made.size(); ++k) {
     EXPECT_EQ(made[k].number, kItemCount + int(k) + 1);
@@ -75,10 +75,13 @@ TEST_F(TokenTest, NewCombinationsComeFromEveryTemplateAndAreNoneOfTheItems) {
       if (a.instrument) connectives.insert("with");
       if (a.targets.size() > 1) connectives.insert(a.connective == language::Connective::any_of ? "or" : "and");
     }
-    // No token asked of the layout is missing from it: every colour named is on the table (but blue, asked about).
-    for (const char* colour : {"red", "yellow", "white", "green", "black"})
-      if (made[k].text.find(colour) != std::string::npos)
-        EXPECT_TRUE(std::any_of(layout.tokens.begin(), layout.tokens.end(), [&](const sim::Token& t) { return t.color == colour; }));
+    // Every token named ("the red circle") is one of the large tokens on the table, but the blue one asked about.
+    const std::vector<std::string> w = speech::words_of(made[k].text);
+    for (std::size_t i = 0; i + 1 < w.size(); ++i)
+      if ((w[i + 1] == "circle" || w[i + 1] == "square") && w[i] != "blue")
+        EXPECT_TRUE(std::any_of(large.begin(), large.end(), [&](const sim::Token& t) {
+          return t.color == w[i] && (t.shape == sim::TokenShape::disc) == (w[i + 1] == "circle");
+        })) << made[k].text;
   }
   EXPECT_EQ(relations, (std::set<std::string>{"on", "next to", "away from", "between"}));
   EXPECT_EQ(connectives, (std::set<std::string>{"and", "or", "with"}));
@@ -105,7 +108,7 @@ TEST_F(TokenTest, ByVoiceTheRobotPassesTheTestAndImaginesTheTokenItNeverSaw) {
   // The thesis' predictor beside it at ω_max 1, where it misses some items of seed 1 on the first touch and gets
   // them on the second (19.5 of 23), so that every case of the scoring is met.
   p.config.enhanced.omega_max = 1.0;
-  p.combinations = 13;  // one of each template of part 6, with other tokens
+  p.combinations = 13;  // the templates of part 6 in turn, with other tokens
   const TokenTestResult r = run_token_test(p, dir.path() / "k.db");
   ASSERT_EQ(r.training.size(), 21u) << "all but the small black circle, and the two blue tokens";
   for (const auto& t : r.training) EXPECT_TRUE(t.taught) << t.token;

@@ -25,7 +25,8 @@ grounding::SemanticPointCloud demonstrations(int n, std::uint64_t seed) {
   std::uniform_real_distribution<double> u(-1.0, 1.0), angle(0.0, 2 * M_PI);
   for (int k = 0; k < n; ++k) {
     const Placement r = token(0.3 + 0.1 * u(rng), 0.1 * u(rng)), r2 = token(r.centre.x() + 0.2, r.centre.y() + 0.05 * u(rng));
-    const Placement before = token(r.centre.x() - 0.15, r.centre.y() + 0.15 * u(rng));
+    // The token starts anywhere 2.5 to 5 widths to the reference's left.
+    const Placement before = token(r.centre.x() - 0.15 - 0.075 * (1 + u(rng)), r.centre.y() + 0.15 * u(rng));
     // on: centred on it within 5 mm, one token higher.
     cloud.push({"on"}, features::relation_features(before, token(r.centre.x() + 0.005 * u(rng), r.centre.y() + 0.005 * u(rng), 2 * kTop), {r}));
     // next to: a gap of 0.2 to 0.6 widths, on any side.
@@ -129,13 +130,19 @@ TEST(RelationModel, AGoalKeepsClearOfOtherObjects) {
 // went: of distance and approach, the model keeps the one they agree on more, and a token far away is still put
 // on the reference, not at the demonstrated approach.
 TEST(RelationModel, OfDistanceAndApproachTheOneTheDemonstrationsAgreeOnIsKept) {
-  const auto cloud = demonstrations(5, 11);
-  const RelationModel on_model = model(cloud, "on"), away = model(cloud, "away from"), next = model(cloud, "next to");
-  EXPECT_TRUE(std::isinf(on_model.spread[3])) << "on: where it started says nothing";
-  EXPECT_TRUE(std::isfinite(on_model.spread[2]));
-  EXPECT_TRUE(std::isinf(next.spread[3]));
-  EXPECT_TRUE(std::isinf(away.spread[2])) << "away from: how far it ends up depends on where it started";
-  EXPECT_TRUE(std::isfinite(away.spread[3]));
+  // Twenty sets of five demonstrations: "on" and "next to" always keep the distance; "away from" keeps the
+  // approach but when its five starts happen to say little (the slope is a noisy estimate from five points).
+  int away_right = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const auto cloud = demonstrations(5, seed);
+    const RelationModel on_model = model(cloud, "on"), away = model(cloud, "away from"), next = model(cloud, "next to");
+    EXPECT_TRUE(std::isinf(on_model.spread[3])) << "on, seed " << seed << ": where it started says nothing";
+    EXPECT_TRUE(std::isfinite(on_model.spread[2]));
+    EXPECT_TRUE(std::isinf(next.spread[3])) << "next to, seed " << seed;
+    EXPECT_TRUE(std::isinf(away.spread[2]) != std::isinf(away.spread[3])) << "one of the two is left out";
+    away_right += std::isinf(away.spread[2]);  // where it ends follows where it started
+  }
+  EXPECT_GE(away_right, 18);
   // Every demonstration from 2.5 widths away; the token asked to move is 7 widths away.
   grounding::SemanticPointCloud same(features::relation_schema());
   for (int k = 0; k < 5; ++k) {

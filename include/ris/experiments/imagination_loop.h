@@ -37,14 +37,16 @@ struct ImaginationLoopParams {
   /// The tokens left out in turn (sim names, e.g. "black_small_disc"); empty: all 20.
   std::vector<std::string> left_out;
   double show_distance_min_m = 0.55, show_distance_max_m = 1.0;  ///< Training: camera to token [m].
-  /// How the camera finds the drawing on the table: Canny edges, the outline filled; objects of 60 px or more.
-  /// The thresholds are low, and the closing wide, for ink whose grey level is near the table's (yellow on grey).
+  /// How the camera finds the drawing on the table: Canny edges of each colour channel, the outline filled;
+  /// objects of 60 px or more. The thresholds are low, the edges in colour and the closing wide, for ink whose
+  /// grey level is near the table's (yellow or lime on grey).
   vision::SegmentationParams drawing_segmentation = [] {
     vision::SegmentationParams p;
     p.method = vision::SegmentationMethod::canny;
     p.canny.low_threshold = 20.0;
     p.canny.high_threshold = 60.0;
     p.canny.blur_sigma_px = 1.5;
+    p.canny.colour = true;
     p.kernel_percent = 2.0;  // closes the gaps of a faint outline
     p.min_area_px = 60.0;
     return p;
@@ -85,7 +87,7 @@ struct ImaginationLoopResult {
   double calibration_error_m = 0.0;  ///< Worst camera position error after calibration (realistic world) [m].
   double seconds = 0.0;
   int ranked_first() const;
-  /// The lowest circularity of the imagined circles (1 when none was imagined).
+  /// The lowest circularity of the circles imagined (a circle that could not be imagined has none; 1 when none was).
   double lowest_circle_circularity() const;
   nlohmann::json to_json() const;
 };

@@ -4,7 +4,8 @@
 //    relation_features.h) in a Semantic Point Cloud of their own. Their mean is the goal, and their spread says
 //    which features matter: a feature every demonstration agrees on ("distance" for "next to") weighs much, one
 //    they disagree on (the side, offset_x and offset_y) little. Of the distance and the approach, which differ by
-//    where the object started, only the one they agree on more is kept. The goal is the free place on the table whose
+//    where the object started, only the one that does not follow the start is kept (the distance when the starts
+//    did not vary). The goal is the free place on the table whose
 //    features are nearest the mean in that weighting, the nearest to where the object is among equals.
 //  - fixed: a geometric definition per word, for the baseline: "on" the centre of the reference; "next to" one
 //    width plus a gap from its edge, on the side the object is; "away from" three widths farther, straight out;
@@ -59,7 +60,7 @@ struct RelationModel {
   std::string relation;  ///< "next to"
   std::size_t demonstrations = 0;
   /// Per relation feature; spread is the standard deviation, floored, and infinite for the one of distance and
-  /// approach left out (the one the demonstrations agree on less).
+  /// approach left out (the one that follows where the object started).
   Eigen::VectorXd mean, spread;
   /// Σ ((f − mean) / spread)² over the features.
   double cost(const Eigen::VectorXd& features) const;

@@ -70,7 +70,7 @@ inline constexpr int kSplineSamples = 8;
 
 /// The closed outline `points` make (canvas pixels, x0, y0, ...): polygon, simple_polygon(points); spline,
 /// kSplineSamples points per span of the spline through the points of simple_polygon(points), each span's first
-/// at its point.
+/// at its point (a point repeated next to itself is kept once).
 pagmo::vector_double outline_points(const pagmo::vector_double& points, Outline outline);
 
 /// Draws the closed outline outline_points(points, outline) (canvas pixels) filled with `bgr` on `canvas`, into

@@ -60,14 +60,15 @@ struct ArmDrawing {
   Eigen::Vector3d relative_error{0, 0, 0};                       ///< |drawn − mental| / mental.
 };
 
-/// Draws `mental` on the sheet, returns the arm home and measures the capture. Throws InputError when the arm
-/// cannot draw (the status and its message) or the mental image shows no shape.
 /// Lines that colour in the closed outline `outline` (sheet coordinates [m], as stroke_on_sheet gives it): the
-/// horizontal chords `spacing_m` apart, back and forth, joined into one stroke while each line cuts the outline
-/// once (a convex shape is one stroke), a new stroke where it does not. Throws InputError for a spacing outside
-/// (0, 0.05) m.
+/// horizontal chords `spacing_m` apart, back and forth, one stroke while each line cuts the outline once and the
+/// way from one line's end to the next line's start crosses no side (a convex shape is one stroke), a new stroke
+/// where not. Throws InputError for a spacing outside (0, 0.05) m.
 std::vector<std::vector<Eigen::Vector2d>> fill_strokes(const std::vector<Eigen::Vector2d>& outline, double spacing_m);
 
+/// Draws `mental` on the sheet (coloured in when params.fill), returns the arm home and measures the capture.
+/// Throws InputError for bad params, when the arm cannot draw (the status and its message) or when the mental
+/// image shows no shape.
 ArmDrawing draw_mental_model(sim::SimWorld& world, const reconstruction::Reconstruction& mental,
                              const ArmDrawingParams& params);
 

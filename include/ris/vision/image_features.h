@@ -47,7 +47,7 @@ enum ImageFeature : std::size_t {
   kImageFeatureCount
 };
 
-/// The feature names in schema order ("centroid_x", ..., "v_std").
+/// The feature names in schema order ("centroid_x", ..., "v_std", "circularity").
 const std::array<std::string, kImageFeatureCount>& image_feature_names();
 
 /// The schema of the 24 image features (the thesis' 23 and circularity) for images of `width` × `height` pixels: units (centroid_y's is "px down",

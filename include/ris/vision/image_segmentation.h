@@ -89,10 +89,14 @@ struct CannyParams {
   double high_threshold = 150.0;
   int aperture = 3;               ///< Sobel aperture: 3, 5 or 7.
   double blur_sigma_px = 1.0;     ///< Gaussian pre-blur [px]; 0 disables it.
+  /// The edges of each of B, G and R, joined, instead of the grey image's: an edge between two colours of one
+  /// grey level (lime ink on a grey table) is found too; three times the work.
+  bool colour = false;
 
   template <class V>
   void fields(V& v) {
-    v("low_threshold", low_threshold)("high_threshold", high_threshold)("aperture", aperture)("blur_sigma_px", blur_sigma_px);
+    v("low_threshold", low_threshold)("high_threshold", high_threshold)("aperture", aperture)("blur_sigma_px", blur_sigma_px)(
+        "colour", colour);
   }
   nlohmann::json to_json() const { return config::to_json(*this); }
   static CannyParams from_json(const nlohmann::json& j, const std::string& path = "canny") {
@@ -259,7 +263,7 @@ class ImageSegmenter {
   void close_or_open(cv::Size size);
   void outline_by_colour(const cv::Mat& bgr);
   SegmentationParams params_;
-  cv::Mat mask_, work_, hsv_, gray_, region_, kernel_;
+  cv::Mat mask_, work_, hsv_, gray_, region_, kernel_, edges_;
   cv::Mat depth_m_, valid_, depth_sum_, valid_sum_;  ///< The depth method's smoothing.
   cv::Mat labels_, stats_, centroids_, object_, near_, far_, allowed_, grown_;  ///< ... and its colour outline.
   cv::Size kernel_for_;
