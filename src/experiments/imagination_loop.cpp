@@ -230,7 +230,11 @@ std::vector<std::filesystem::path> write_imagination_loop_report(const Imaginati
   }
   while (!cells.empty() && cells.size() < 4) cells.push_back(cv::Mat(150, 250, CV_8UC3, cv::Scalar(255, 255, 255)));
   if (!cells.empty()) rows.push_back(hstack(cells));
-  if (!rows.empty()) out.image("imagination_loop.png", vstack(rows));
+  if (!rows.empty()) {
+    cv::Mat sheet = vstack(rows);
+    posterize(sheet);
+    out.image("imagination_loop.png", sheet);
+  }
 
   std::string md = fmt::format(
       "# Imagination the robot recognizes, seed {}, the {} world\n\n"

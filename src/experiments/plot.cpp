@@ -113,4 +113,11 @@ cv::Mat stack(const std::vector<cv::Mat>& images, bool along_x) {
 cv::Mat hstack(const std::vector<cv::Mat>& images) { return stack(images, true); }
 cv::Mat vstack(const std::vector<cv::Mat>& images) { return stack(images, false); }
 
+void posterize(cv::Mat& bgr) {
+  if (bgr.type() != CV_8UC3) throw InputError("posterize: the image must be 8-bit BGR");
+  bgr.forEach<cv::Vec3b>([](cv::Vec3b& px, const int*) {
+    for (int c = 0; c < 3; ++c) px[c] = static_cast<uchar>((px[c] / 8) * 8 + 4);
+  });
+}
+
 }  // namespace ris::experiments

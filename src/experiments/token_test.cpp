@@ -875,11 +875,8 @@ std::vector<std::filesystem::path> write_token_test_report(const TokenTestResult
     }
     if (!cells.empty()) cells.push_back(cv::Mat(cells[0].size(), CV_8UC3, cv::Scalar(255, 255, 255))), rows.push_back(hstack(cells));
     if (!rows.empty()) {
-      // 32 levels a channel: the sensor's noise is what PNG cannot compress, and the tokens' colours keep.
       cv::Mat sheet = vstack(rows);
-      sheet.forEach<cv::Vec3b>([](cv::Vec3b& px, const int*) {
-        for (int c = 0; c < 3; ++c) px[c] = cv::saturate_cast<uchar>((px[c] / 8) * 8 + 4);
-      });
+      posterize(sheet);
       out.image("part6.png", sheet);
       md += "\n## Part 6 at a glance: each item before and after\n\n![part 6](part6.png)\n";
     }

@@ -269,5 +269,18 @@ TEST(ImageStacks, SideBySideAndStackedOnWhite) {
   }
 }
 
+TEST(Plot, PosterizeKeepsTheMiddleOfEachBandOfEight) {
+  cv::Mat m(1, 3, CV_8UC3);
+  m.at<cv::Vec3b>(0, 0) = {0, 7, 8};
+  m.at<cv::Vec3b>(0, 1) = {100, 103, 255};
+  m.at<cv::Vec3b>(0, 2) = {250, 251, 252};
+  posterize(m);
+  EXPECT_EQ(m.at<cv::Vec3b>(0, 0), cv::Vec3b(4, 4, 12));
+  EXPECT_EQ(m.at<cv::Vec3b>(0, 1), cv::Vec3b(100, 100, 252));
+  EXPECT_EQ(m.at<cv::Vec3b>(0, 2), cv::Vec3b(252, 252, 252));
+  cv::Mat grey(2, 2, CV_8UC1);
+  RIS_EXPECT_THROW_MSG(posterize(grey), InputError, "8-bit BGR");
+}
+
 }  // namespace
 }  // namespace ris::experiments

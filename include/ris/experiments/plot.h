@@ -28,4 +28,8 @@ cv::Mat line_plot(const std::vector<Series>& series, const PlotLabels& labels, i
 cv::Mat hstack(const std::vector<cv::Mat>& images);
 cv::Mat vstack(const std::vector<cv::Mat>& images);
 
+/// 32 levels a channel, each the middle of its band, in place (8-bit BGR): a camera's noise is what PNG cannot
+/// compress, and a figure of camera views keeps its colours at a third of the size.
+void posterize(cv::Mat& bgr);
+
 }  // namespace ris::experiments
