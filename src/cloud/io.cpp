@@ -85,6 +85,9 @@ std::uint64_t check_pcd_header(const std::filesystem::path& path) {
     }
     if (key == "DATA") {
       words >> data;
+      // As PCL 1.13 reads it, by prefix: "binary_compressed?" is compressed data to PCL, so it is checked as such
+      // (fuzz_pcd found a heap overflow in readBodyBinary behind "DATA binary_compressed?").
+      data = data.starts_with("binary_compressed") ? "binary_compressed" : data.starts_with("binary") ? "binary" : "ascii";
       break;
     }
   }
