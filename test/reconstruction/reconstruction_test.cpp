@@ -94,12 +94,12 @@ TEST(ShapeProblem, TheSplineOutlineIsRoundThroughItsPointsAndCircularityMeasures
   for (const double v : outline_points({40, 40, 40, 40, 160, 40, 160, 160, 40, 160}, Outline::spline)) EXPECT_TRUE(std::isfinite(v));
 }
 
-TEST(Reconstruction, TheSplineOutlineImaginesARoundDisc) {
-  // A disc's shape features and its circularity, drawn with the spline through 8 points; the polygon's stroke
-  // is its corners.
+TEST(Reconstruction, TheSplineOutlineImaginesARounderDiscThanThePolygon) {
+  // A disc's shape features and its circularity, imagined with the spline through 8 points and with the
+  // thesis' polygon of 8 corners (whose stroke is its corners).
   const Canvas canvas;
   cv::Mat disc(100, 100, CV_8UC3, cv::Scalar(0, 0, 0));
-  cv::circle(disc, {50, 50}, 20, cv::Scalar(40, 40, 200), cv::FILLED);
+  cv::circle(disc, {50, 50}, 35, cv::Scalar(40, 40, 200), cv::FILLED);
   const Eigen::VectorXd all = measure_shape(disc, canvas);
   ShapeTarget t;
   t.names = {"area", "aspect_ratio", "rectangularity", "solidity", "circularity"};
@@ -109,13 +109,14 @@ TEST(Reconstruction, TheSplineOutlineImaginesARoundDisc) {
   p.outline = Outline::spline;
   const Reconstruction r = reconstruct(t, canvas, p);
   ASSERT_EQ(r.achieved.size(), 5);
-  EXPECT_GE(r.achieved[4], 0.9) << "circularity of the imagined disc";
+  EXPECT_GE(r.achieved[4], 0.95) << "circularity of the imagined disc (an 8-point polygon is 0.948 at best)";
   EXPECT_EQ(r.corners.size(), 8u);
   EXPECT_EQ(r.points.size(), 8u * kSplineSamples) << "the stroke is the spline";
   EXPECT_EQ(r.outline, Outline::spline);
   p.outline = Outline::polygon;
   const Reconstruction polygon = reconstruct(t, canvas, p);
   std::cout << "imagined disc's circularity: spline " << r.achieved[4] << ", polygon " << polygon.achieved[4] << "\n";
+  EXPECT_GT(r.achieved[4], polygon.achieved[4] + 0.01) << "the same 8 points, joined smoothly, are rounder";
   EXPECT_EQ(polygon.points, polygon.corners);
 }
 
