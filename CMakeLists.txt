@@ -214,6 +214,7 @@ if(RIS_WITH_SPEECH)
   ris_add_component(speech
     SOURCES src/speech/audio.cpp src/speech/synthesizer.cpp src/speech/grammar.cpp src/speech/recognizer.cpp
             src/speech/endpointer.cpp src/speech/audio_device.cpp src/speech/utterances.cpp
+            src/speech/pronunciation.cpp src/speech/denoise.cpp
     DEPS ris::core
     PRIVATE_DEPS ${RIS_SPEECH_LINK_LIBRARIES} fmt::fmt)
   target_include_directories(ris_speech PRIVATE ${RIS_SPEECH_INCLUDES})

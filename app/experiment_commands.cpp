@@ -434,6 +434,7 @@ struct SpeechCmd {
   std::string recordings;
   std::vector<std::string> noises;
   std::vector<double> snrs;
+  std::vector<double> garbage_sweep;
   bool json = false;
 };
 
@@ -452,6 +453,15 @@ void register_speech(CLI::App& experiment) {
   c->add_option("--wip", a->recognizer.word_insertion_penalty, "The decoder's word insertion penalty")->capture_default_str();
   c->add_option("--vtln", a->recognizer.vtln_warp, "Warp the frequency axis by this factor (1: none)")->capture_default_str();
   c->add_flag("!--keep-noise", a->recognizer.remove_noise, "Leave PocketSphinx's noise removal off");
+  c->add_option("--garbage", a->recognizer.garbage_probability,
+                "The garbage model's probability per phone (0: none); audio it fits better than a command is rejected")
+      ->capture_default_str();
+  c->add_flag("--denoise", a->recognizer.denoise.enabled, "ris' speech enhancement (a Wiener filter) before PocketSphinx");
+  c->add_option("--noise-quantile", a->recognizer.denoise.noise_quantile, "The enhancement's noise estimate: this quantile")
+      ->capture_default_str();
+  c->add_option("--gain-floor", a->recognizer.denoise.gain_floor, "The enhancement's lowest gain")->capture_default_str();
+  c->add_option("--garbage-sweep", a->garbage_sweep,
+                "Also decode everything again with each of these garbage probabilities: the rejection curve");
   c->add_option("--out", a->out, "Folder of report.md and speech.json")->capture_default_str();
   c->add_option("--recordings", a->recordings, "Instead of the voices: recorded speech with its grammar and "
                                                "transcripts, e.g. /usr/share/pocketsphinx/test/data/cards");
@@ -480,11 +490,14 @@ void register_speech(CLI::App& experiment) {
     p.noises = a->noises;
     if (!a->snrs.empty()) p.snrs_db = a->snrs;
     p.recognizer = a->recognizer;
+    if (!a->garbage_sweep.empty()) p.garbage_sweep = a->garbage_sweep;
     const experiments::SpeechEvalResult r =
         experiments::run_speech_eval(p, [](const std::string& line) { std::cerr << line << "\n"; });
     experiments::ReportFolder out(a->out);
-    out.text("report.md", "# Hearing per voice\n\n" + r.to_markdown());
+    out.text("report.md", "# Hearing per voice\n\n" + r.to_markdown() +
+                              (r.rejection_curve().size() > 1 ? "\n![The rejection curve](rejection.png)\n" : ""));
     out.text("speech.json", r.to_json().dump(2) + "\n");
+    if (r.rejection_curve().size() > 1) out.image("rejection.png", r.rejection_figure());
     if (a->json) {
       std::cout << r.to_json().dump(2) << "\n";
       return;

@@ -78,7 +78,8 @@ Exchange VoiceSession::hear(const speech::Audio& audio) {
   switch (x.recognition.status) {
     case speech::RecognitionStatus::recognized: x.turn = machine_.hear(x.recognition.text); break;
     case speech::RecognitionStatus::rejected_audio: x.turn = machine_.rejected(x.recognition.message); break;
-    case speech::RecognitionStatus::no_match: x.turn = machine_.rejected("I heard no command I know"); break;
+    case speech::RecognitionStatus::no_match:
+    case speech::RecognitionStatus::out_of_grammar: x.turn = machine_.rejected("I heard no command I know"); break;
   }
   x.reply = say(x.turn.reply);
   return x;

@@ -13,6 +13,7 @@
 #include "ris/core/seed.h"
 #include "ris/core/text.h"
 #include "ris/dialogue/state_machine.h"
+#include "ris/experiments/plot.h"
 #include "ris/experiments/report_files.h"
 #include "ris/experiments/token_test.h"
 #include "ris/sim/tabletop_scene.h"
@@ -41,6 +42,9 @@ void SpeechEvalParams::validate() const {
     if (!(snr >= -10.0 && snr <= 60.0)) throw InputError(fmt::format("speech eval: SNR {} dB must be in [-10, 60]", snr));
   if (!noises.empty() && snrs_db.empty()) throw InputError("speech eval: noises need at least one SNR");
   if (noise_only < 0 || noise_only > 1000) throw InputError(fmt::format("speech eval: noise_only = {} must be in 0..1000", noise_only));
+  for (const double g : garbage_sweep)
+    if (!(g >= 0.0 && g <= 1.0))
+      throw InputError(fmt::format("speech eval: garbage probability {} in the sweep must be in [0, 1]", g));
 }
 
 namespace {
@@ -90,6 +94,27 @@ std::vector<double> make_noise(const std::string& kind, std::size_t n, const std
   return x;
 }
 
+// An utterance or clip kept to be decoded again for the rejection curve.
+struct Clip {
+  std::string noise;
+  double snr_db = 0.0;
+  std::string text;  // empty: no speech
+  speech::Audio audio;
+};
+
+HeardSample sample_of(const Clip& clip, double garbage_probability, const speech::Recognition& heard) {
+  HeardSample h;
+  h.noise = clip.noise, h.snr_db = clip.snr_db;
+  h.garbage_probability = garbage_probability;
+  h.accepted = heard.status == speech::RecognitionStatus::recognized;
+  const auto said = speech::words_of(clip.text), got = speech::words_of(heard.text);
+  h.speech = !said.empty();
+  h.words = int(said.size());
+  h.word_errors = h.speech ? speech::word_errors(said, got) : int(got.size());
+  h.right = h.accepted && got == said;
+  return h;
+}
+
 void count(ConditionScore& c, const std::string& text, const speech::Recognition& heard) {
   const auto said = speech::words_of(text), got = speech::words_of(heard.text);
   ++c.utterances;
@@ -134,6 +159,7 @@ SpeechEvalResult run_speech_eval(const SpeechEvalParams& params, const std::func
   speech::Synthesizer synthesizer;
   std::mt19937_64 rng(derive_seed(params.seed, "speech eval noise"));
   std::vector<speech::Audio> first_voice;  // its utterances, for the noise alone
+  std::vector<Clip> clips;
   for (const auto& voice : params.voices) {
     VoiceScore s;
     s.voice = voice;
@@ -143,6 +169,8 @@ SpeechEvalResult run_speech_eval(const SpeechEvalParams& params, const std::func
     for (std::size_t u = 0; u < utterances.size(); ++u) {
       const std::string& text = utterances[u];
       const speech::Recognition heard = session.recognize(said[u]);
+      clips.push_back({"clean", 0.0, text, said[u]});
+      r.samples.push_back(sample_of(clips.back(), params.recognizer.garbage_probability, heard));
       const auto said = speech::words_of(text), got = speech::words_of(heard.text);
       ++s.utterances;
       s.words += int(said.size());
@@ -159,8 +187,12 @@ SpeechEvalResult run_speech_eval(const SpeechEvalParams& params, const std::func
       for (const double snr : params.snrs_db) {
         ConditionScore c;
         c.noise = noise, c.snr_db = snr;
-        for (std::size_t u = 0; u < utterances.size(); ++u)  // babble: the other utterances
-          count(c, utterances[u], session.recognize(mixed(said[u], make_noise(noise, said[u].samples.size(), said, rng, u), snr)));
+        for (std::size_t u = 0; u < utterances.size(); ++u) {  // babble: the other utterances
+          clips.push_back({noise, snr, utterances[u], mixed(said[u], make_noise(noise, said[u].samples.size(), said, rng, u), snr)});
+          const speech::Recognition heard = session.recognize(clips.back().audio);
+          count(c, utterances[u], heard);
+          r.samples.push_back(sample_of(clips.back(), params.recognizer.garbage_probability, heard));
+        }
         say(fmt::format("{}@{} in {} noise at {:g} dB: {} of {} accepted, WER of the accepted {:.2f} %, {} wrong commands",
                         voice.name, voice.rate_wpm, noise, snr, c.accepted, c.utterances, 100.0 * c.accepted_wer(), c.wrong));
         s.noisy.push_back(c);
@@ -187,7 +219,10 @@ SpeechEvalResult run_speech_eval(const SpeechEvalParams& params, const std::func
         const double gain = std::sqrt(power(beside.samples) / px / std::pow(10.0, params.snrs_db.front() / 10.0));
         for (std::size_t i = 0; i < n; ++i) quiet.samples[i] = std::int16_t(std::clamp(std::lround(gain * x[i]), -32768L, 32767L));
         ++q.clips;
-        q.rejected += session.recognize(quiet).status != speech::RecognitionStatus::recognized;
+        clips.push_back({noise + " alone", 0.0, "", quiet});
+        const speech::Recognition heard = session.recognize(quiet);
+        q.rejected += heard.status != speech::RecognitionStatus::recognized;
+        r.samples.push_back(sample_of(clips.back(), params.recognizer.garbage_probability, heard));
       }
       r.noise_only.push_back(q);
     }
@@ -197,10 +232,27 @@ SpeechEvalResult run_speech_eval(const SpeechEvalParams& params, const std::func
       quiet.sample_rate = rate;
       quiet.samples.assign(n, 0);
       ++silence.clips;
-      silence.rejected += session.recognize(quiet).status != speech::RecognitionStatus::recognized;
+      clips.push_back({"silence", 0.0, "", quiet});
+      const speech::Recognition heard = session.recognize(quiet);
+      silence.rejected += heard.status != speech::RecognitionStatus::recognized;
+      r.samples.push_back(sample_of(clips.back(), params.recognizer.garbage_probability, heard));
     }
     r.noise_only.push_back(silence);
     for (const auto& q : r.noise_only) say(fmt::format("{} alone: {} of {} clips rejected", q.noise, q.rejected, q.clips));
+  }
+  // The same audio again with each other garbage probability.
+  for (const double g : params.garbage_sweep) {
+    if (g == params.recognizer.garbage_probability) continue;
+    dialogue::VoiceParams swept = vp;
+    swept.recognizer.garbage_probability = g;
+    dialogue::VoiceSession again(machine, [&known] { return known; }, swept);
+    for (const auto& clip : clips) r.samples.push_back(sample_of(clip, g, again.recognize(clip.audio)));
+    const RejectionPoint p = [&] {
+      for (const auto& q : r.rejection_curve()) if (q.garbage_probability == g) return q;
+      return RejectionPoint{};
+    }();
+    say(fmt::format("garbage probability {:g}: clean rejected {:.1f} %, at 10 dB {:.1f} % wrong accepted, noise alone {:.1f} % "
+                    "rejected", g, 100.0 * p.clean_rejected, 100.0 * p.noisy_wrong, 100.0 * p.alone_rejected));
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
@@ -258,6 +310,54 @@ RecordedScore recognize_recordings(const std::filesystem::path& dir, const speec
   return r;
 }
 
+std::vector<RejectionPoint> SpeechEvalResult::rejection_curve(double snr_db) const {
+  std::set<double> garbage;
+  for (const auto& h : samples) garbage.insert(h.garbage_probability);
+  std::vector<RejectionPoint> curve;
+  for (const double g : garbage) {
+    RejectionPoint p;
+    p.garbage_probability = g;
+    int clean = 0, noisy = 0, alone = 0, accepted_words = 0, accepted_errors = 0;
+    for (const auto& h : samples) {
+      if (h.garbage_probability != g) continue;
+      if (!h.speech) {
+        ++alone;
+        p.alone_rejected += !h.accepted;
+      } else if (h.noise == "clean") {
+        ++clean;
+        p.clean_rejected += !h.accepted;
+        p.clean_wrong += h.accepted && !h.right;
+      } else if (h.snr_db == snr_db) {
+        ++noisy;
+        p.noisy_rejected += !h.accepted;
+        p.noisy_wrong += h.accepted && !h.right;
+        if (h.accepted) accepted_words += h.words, accepted_errors += h.word_errors;
+      }
+    }
+    auto share = [](double& x, int n) { x = n ? x / n : 0.0; };
+    share(p.clean_rejected, clean), share(p.clean_wrong, clean), share(p.noisy_rejected, noisy), share(p.noisy_wrong, noisy);
+    share(p.alone_rejected, alone);
+    p.noisy_accepted_wer = accepted_words ? double(accepted_errors) / accepted_words : 0.0;
+    curve.push_back(p);
+  }
+  return curve;
+}
+
+cv::Mat SpeechEvalResult::rejection_figure(double snr_db) const {
+  Series wrong{{}, {}, {40, 40, 200}, 2, fmt::format("wrong commands accepted at {:g} dB", snr_db), true};
+  Series noise{{}, {}, {200, 120, 40}, 2, "noise alone or silence accepted", true};
+  Series clean{{}, {}, {60, 160, 60}, 2, "clean commands accepted wrong", true};
+  for (const auto& p : rejection_curve(snr_db)) {
+    const double x = 100.0 * p.clean_rejected;
+    wrong.x.push_back(x), wrong.y.push_back(100.0 * p.noisy_wrong);
+    noise.x.push_back(x), noise.y.push_back(100.0 * (1.0 - p.alone_rejected));
+    clean.x.push_back(x), clean.y.push_back(100.0 * p.clean_wrong);
+  }
+  return line_plot({wrong, noise, clean},
+                   {"Rejection by the garbage model: one point a probability", "clean commands rejected [%]", "accepted wrongly [%]"},
+                   560, 340);
+}
+
 nlohmann::json SpeechEvalResult::to_json() const {
   nlohmann::json list = nlohmann::json::array();
   for (const auto& v : voices) {
@@ -274,7 +374,13 @@ nlohmann::json SpeechEvalResult::to_json() const {
   }
   nlohmann::json alone = nlohmann::json::array();
   for (const auto& q : noise_only) alone.push_back({{"noise", q.noise}, {"clips", q.clips}, {"rejected", q.rejected}});
-  return {{"params", params.to_json()}, {"voices", list}, {"noise_only", alone}, {"seconds", seconds}};
+  nlohmann::json curve = nlohmann::json::array();
+  for (const auto& p : rejection_curve())
+    curve.push_back({{"garbage_probability", p.garbage_probability}, {"clean_rejected", p.clean_rejected}, {"clean_wrong", p.clean_wrong},
+                     {"noisy_rejected", p.noisy_rejected}, {"noisy_wrong", p.noisy_wrong},
+                     {"noisy_accepted_wer", p.noisy_accepted_wer}, {"alone_rejected", p.alone_rejected}});
+  return {{"params", params.to_json()}, {"voices", list},         {"noise_only", alone},
+          {"rejection_curve_10db", curve}, {"seconds", seconds}};
 }
 
 std::string SpeechEvalResult::to_markdown() const {
@@ -293,6 +399,15 @@ std::string SpeechEvalResult::to_markdown() const {
                           c.utterances ? 100.0 * c.wrong / c.utterances : 0.0);
     md += "\n| alone | clips | rejected |\n|---|---|---|\n";
     for (const auto& q : noise_only) md += fmt::format("| {} | {} | {} |\n", q.noise, q.clips, q.rejected);
+  }
+  if (rejection_curve().size() > 1) {
+    md += "\nRejection by the garbage model, a row per probability, noisy utterances at 10 dB:\n\n"
+          "| garbage probability | clean rejected | clean wrong | 10 dB rejected | 10 dB wrong accepted | 10 dB WER of the accepted | "
+          "noise alone and silence rejected |\n|---|---|---|---|---|---|---|\n";
+    for (const auto& p : rejection_curve())
+      md += fmt::format("| {:g} | {:.1f} % | {:.1f} % | {:.1f} % | {:.1f} % | {:.2f} % | {:.1f} % |\n", p.garbage_probability,
+                        100.0 * p.clean_rejected, 100.0 * p.clean_wrong, 100.0 * p.noisy_rejected, 100.0 * p.noisy_wrong,
+                        100.0 * p.noisy_accepted_wer, 100.0 * p.alone_rejected);
   }
   for (const auto& v : voices)
     for (const auto& [said, heard] : v.misheard)

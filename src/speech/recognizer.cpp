@@ -6,6 +6,7 @@
 #include <sphinxbase/jsgf.h>
 #include <espeak-ng/speak_lib.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fmt/format.h>
@@ -13,10 +14,12 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <sstream>
 
 #include "ris/core/error.h"
 #include "ris/speech/grammar.h"
+#include "ris/speech/pronunciation.h"
 #include "ris/speech/synthesizer.h"
 
 namespace ris::speech {
@@ -26,6 +29,7 @@ std::string to_string(RecognitionStatus s) {
     case RecognitionStatus::recognized: return "recognized";
     case RecognitionStatus::rejected_audio: return "rejected_audio";
     case RecognitionStatus::no_match: return "no_match";
+    case RecognitionStatus::out_of_grammar: return "out_of_grammar";
   }
   return "?";
 }
@@ -35,6 +39,7 @@ struct Recognizer::Impl {
   cmd_ln_t* config = nullptr;
   ps_decoder_t* ps = nullptr;
   bool has_grammar = false;
+  bool has_garbage_words = false;
   ~Impl() {
     if (ps) ps_free(ps);
     if (config) cmd_ln_free_r(config);
@@ -48,6 +53,9 @@ void RecognizerParams::validate() const {
                                     std::pair{"silence_probability", silence_probability},
                                     std::pair{"filler_probability", filler_probability}})
     if (!(value > 0.0 && value <= 1.0)) throw InputError(fmt::format("speech: {} = {} must be a probability in (0, 1]", name, value));
+  if (!(garbage_probability >= 0.0 && garbage_probability <= 1.0))
+    throw InputError(fmt::format("speech: garbage_probability = {} must be in [0, 1] (0: no garbage model)", garbage_probability));
+  denoise.validate();
   if (!(vtln_warp >= 0.8 && vtln_warp <= 1.25)) throw InputError(fmt::format("speech: vtln_warp = {} must be in [0.8, 1.25]", vtln_warp));
 }
 
@@ -78,11 +86,24 @@ Recognizer::Recognizer(RecognizerParams params) : impl_(std::make_unique<Impl>()
 
 Recognizer::~Recognizer() = default;
 
-bool Recognizer::has_word(const std::string& word) const {
+bool Recognizer::has_word(const std::string& word) const { return pronunciation(word).has_value(); }
+
+std::optional<std::string> Recognizer::pronunciation(const std::string& word) const {
   // The pronunciation is a copy the caller frees.
   char* phones = ps_lookup_word(impl_->ps, word.c_str());
+  if (!phones) return std::nullopt;
+  std::string out(phones);
   ckd_free(phones);
-  return phones != nullptr;
+  return out;
+}
+
+void Recognizer::add_words(const std::vector<std::pair<std::string, std::string>>& words) {
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    const auto& [word, phones] = words[i];
+    // The search is rebuilt after the last word only.
+    if (ps_add_word(impl_->ps, word.c_str(), phones.c_str(), i + 1 == words.size()) < 0)
+      throw InputError(fmt::format("speech: PocketSphinx refused the pronunciation '{}' of '{}'", phones, word));
+  }
 }
 
 void Recognizer::add_word(const std::string& word, const std::string& phones) {
@@ -90,7 +111,51 @@ void Recognizer::add_word(const std::string& word, const std::string& phones) {
     throw InputError(fmt::format("speech: PocketSphinx refused the pronunciation '{}' of '{}'", phones, word));
 }
 
-void Recognizer::set_grammar(const std::string& jsgf, const std::vector<std::string>& words) {
+namespace {
+
+std::string garbage_word_of(const std::string& phone) {
+  std::string w = "garbage_" + phone;
+  for (auto& c : w) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return w;
+}
+
+// The name of the grammar's first public rule ("public <command> = ..."), or empty.
+std::string public_rule_of(const std::string& jsgf) {
+  const std::size_t at = jsgf.find("public <");
+  if (at == std::string::npos) return {};
+  const std::size_t from = at + 8, to = jsgf.find('>', from);
+  return to == std::string::npos ? std::string{} : jsgf.substr(from, to - from);
+}
+
+}  // namespace
+
+bool Recognizer::garbage_word(const std::string& word) { return word.rfind("garbage_", 0) == 0; }
+
+void Recognizer::set_grammar(const std::string& jsgf_in, const std::vector<std::string>& words,
+                             const std::map<std::string, double>& word_probability_in) {
+  // The garbage model: a rule of one or more of any phone, beside the grammar's public rule.
+  std::string jsgf = jsgf_in;
+  std::map<std::string, double> word_probability = word_probability_in;
+  std::string top;
+  if (impl_->params.garbage_probability > 0.0) {
+    top = public_rule_of(jsgf);
+    if (top.empty()) throw InputError("speech: the grammar has no public rule");
+    if (!impl_->has_garbage_words) {
+      std::vector<std::pair<std::string, std::string>> phone_words;
+      for (const auto& p : model_phones()) phone_words.emplace_back(garbage_word_of(p), p);
+      add_words(phone_words);
+      impl_->has_garbage_words = true;
+    }
+    std::string phones;
+    for (const auto& p : model_phones()) {
+      phones += (phones.empty() ? "" : " | ") + garbage_word_of(p);
+      word_probability[garbage_word_of(p)] = impl_->params.garbage_probability;
+    }
+    jsgf += fmt::format(
+        "public <ris_heard> = <{}> | <ris_garbage>;\n<ris_garbage> = <ris_phone>+;\n<ris_phone> = {};\n", top, phones);
+  }
+  for (const auto& [word, p] : word_probability)
+    if (!(p > 0.0 && p <= 1.0)) throw InputError(fmt::format("speech: the probability {} of '{}' must be in (0, 1]", p, word));
   std::vector<std::string> missing;
   for (const auto& w : words)
     if (!has_word(w)) missing.push_back(w);
@@ -100,11 +165,38 @@ void Recognizer::set_grammar(const std::string& jsgf, const std::vector<std::str
   // What ps_set_jsgf_string does, but freeing the parsed grammar, which PocketSphinx 0.8 leaks on every call.
   std::unique_ptr<jsgf_t, void (*)(jsgf_t*)> grammar(jsgf_parse_string(jsgf.c_str(), nullptr), jsgf_grammar_free);
   if (!grammar) throw InputError("speech: PocketSphinx rejected the grammar");
-  jsgf_rule_t* rule = jsgf_get_public_rule(grammar.get());
+  jsgf_rule_t* rule = nullptr;
+  if (top.empty()) {
+    rule = jsgf_get_public_rule(grammar.get());
+  } else {
+    for (jsgf_rule_iter_t* it = jsgf_rule_iter(grammar.get()); it; it = jsgf_rule_iter_next(it)) {
+      const std::string name = jsgf_rule_name(jsgf_rule_iter_rule(it));  // "<grammar.rule>"
+      if (name.size() >= 12 && name.compare(name.size() - 11, 11, ".ris_heard>") == 0) {
+        rule = jsgf_rule_iter_rule(it);
+        jsgf_rule_iter_free(it);
+        break;
+      }
+    }
+  }
   if (!rule) throw InputError("speech: the grammar has no public rule");
   fsg_model_t* fsg = jsgf_build_fsg(grammar.get(), rule, ps_get_logmath(impl_->ps),
                                     cmd_ln_float32_r(impl_->config, "-lw"));
   if (!fsg) throw InputError("speech: PocketSphinx cannot build the grammar's state graph");
+  if (!word_probability.empty()) {
+    // A weight on a JSGF word is not scaled by the language weight (and one on a rule is dropped): the words'
+    // costs go on the state graph's transitions instead, as log(p) * lw like the grammar's own.
+    logmath_t* lmath = ps_get_logmath(impl_->ps);
+    const double lw = cmd_ln_float32_r(impl_->config, "-lw");
+    std::vector<int32> cost(std::size_t(fsg_model_n_word(fsg)), 0);
+    for (int32 wid = 0; wid < fsg_model_n_word(fsg); ++wid)
+      if (const auto it = word_probability.find(fsg_model_word_str(fsg, wid)); it != word_probability.end())
+        cost[std::size_t(wid)] = int32(std::lround(logmath_log(lmath, it->second) * lw));
+    for (int32 state = 0; state < fsg_model_n_state(fsg); ++state)
+      for (fsg_arciter_t* arc = fsg_model_arcs(fsg, state); arc; arc = fsg_arciter_next(arc)) {
+        fsg_link_t* link = fsg_arciter_get(arc);
+        if (link->wid >= 0) link->logs2prob += cost[std::size_t(link->wid)];
+      }
+  }
   const int set = ps_set_fsg(impl_->ps, "ris", fsg);
   fsg_model_free(fsg);  // the decoder keeps its own reference
   if (set != 0) throw InputError("speech: PocketSphinx rejected the grammar");
@@ -163,7 +255,7 @@ std::optional<std::string> Recognizer::pronounce(const std::string& word) {
   return out;
 }
 
-Recognition Recognizer::recognize(const Audio& audio) {
+Recognition Recognizer::recognize(const Audio& audio, int alternatives) {
   Recognition r;
   r.audio_seconds = audio.seconds();
   r.audio = check_audio(audio, impl_->params.audio);
@@ -174,20 +266,41 @@ Recognition Recognizer::recognize(const Audio& audio) {
   }
   if (!impl_->has_grammar) throw InputError("speech: no grammar set");
   const auto t0 = std::chrono::steady_clock::now();
-  const Audio a = resample(audio, 16000);
+  const Audio a = impl_->params.denoise.enabled ? denoise(resample(audio, 16000), impl_->params.denoise) : resample(audio, 16000);
   ps_start_utt(impl_->ps);
   ps_process_raw(impl_->ps, a.samples.data(), a.samples.size(), FALSE, TRUE);
   ps_end_utt(impl_->ps);
   int32 score = 0;
   const char* hyp = ps_get_hyp(impl_->ps, &score);
-  r.decode_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!hyp || !*hyp) {
+    r.decode_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     r.status = RecognitionStatus::no_match;
     r.message = "nothing the robot understands was heard";
     return r;
   }
-  r.status = RecognitionStatus::recognized;
   r.text = hyp;
+  if (r.text.rfind("garbage_", 0) == 0 || r.text.find(" garbage_") != std::string::npos) {
+    r.decode_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.status = RecognitionStatus::out_of_grammar;
+    r.message = "what was heard is no command the robot knows";
+    r.text.clear();
+    return r;
+  }
+  r.status = RecognitionStatus::recognized;
+  if (alternatives > 0) {
+    // The lattice's paths best first (A*): the same words by another segmentation count once. The search is
+    // bounded, since a path may repeat the ones before it many times.
+    std::set<std::string> seen = {r.text};
+    ps_nbest_t* nb = ps_nbest(impl_->ps);  // at its first path; freed by ps_nbest_next after its last
+    for (int paths = 0; nb && paths < 200 * alternatives; ++paths, nb = ps_nbest_next(nb)) {
+      int32 path_score = 0;
+      const char* text = ps_nbest_hyp(nb, &path_score);
+      if (text && *text && seen.insert(text).second) r.alternatives.emplace_back(text);
+      if (int(r.alternatives.size()) == alternatives) break;
+    }
+    if (nb) ps_nbest_free(nb);
+  }
+  r.decode_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
 

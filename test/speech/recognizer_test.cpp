@@ -125,3 +125,69 @@ TEST(Speech, AWordWithoutAPronunciationIsNamedOrGetsOneFromEspeak) {
 
 }  // namespace
 }  // namespace ris::speech
+
+namespace ris::speech {
+namespace {
+
+std::vector<std::string> grammar_words_with(std::vector<std::string> words) {
+  words.insert(words.end(), command_words().begin(), command_words().end());
+  return words;
+}
+
+TEST(Speech, TheGarbageModelRejectsNoiseAndKeepsCommands) {
+  RecognizerParams p;
+  p.garbage_probability = 0.1;
+  Recognizer recognizer(p);
+  recognizer.set_grammar(CommandGrammar{{"red", "green", "circle", "square"}, 2}.jsgf(),
+                         grammar_words_with({"red", "green", "circle", "square"}));
+  const Recognition said = recognizer.recognize(Synthesizer().speak("touch the red circle"));
+  EXPECT_EQ(said.status, RecognitionStatus::recognized) << said.message;
+  EXPECT_EQ(said.text, "touch the red circle");
+  // Speech that is no command ("the weather is nice today"): the phones fit it better.
+  const Recognition other = recognizer.recognize(Synthesizer().speak("the weather is nice today, is it not"));
+  EXPECT_EQ(other.status, RecognitionStatus::out_of_grammar) << other.text;
+  EXPECT_TRUE(other.text.empty());
+  // Without the garbage model the same grammar takes it for some command.
+  Recognizer plain;
+  plain.set_grammar(CommandGrammar{{"red", "green", "circle", "square"}, 2}.jsgf(),
+                    grammar_words_with({"red", "green", "circle", "square"}));
+  EXPECT_EQ(plain.recognize(Synthesizer().speak("the weather is nice today, is it not")).status,
+            RecognitionStatus::recognized);
+  EXPECT_FALSE(Recognizer::garbage_word("garden"));
+  EXPECT_TRUE(Recognizer::garbage_word("garbage_aa"));
+}
+
+TEST(Speech, AGarbageProbabilityOutOfRangeIsNamed) {
+  RIS_EXPECT_THROW_MSG(Recognizer(RecognizerParams{.garbage_probability = -0.1}), InputError, "garbage_probability", "-0.1");
+  RIS_EXPECT_THROW_MSG(Recognizer(RecognizerParams{.garbage_probability = 2.0}), InputError, "garbage_probability", "2");
+}
+
+TEST(Speech, TheNextBestSentencesAreDistinctAndAWeightShiftsTheChoice) {
+  Recognizer recognizer;
+  const std::vector<std::string> words = {"red", "green", "circle", "square", "bed"};
+  recognizer.set_grammar(CommandGrammar{words, 2}.jsgf(), grammar_words_with(words));
+  const Audio audio = Synthesizer().speak("touch the red circle");
+  const Recognition r = recognizer.recognize(audio, 3);
+  EXPECT_EQ(r.text, "touch the red circle");
+  ASSERT_FALSE(r.alternatives.empty());
+  std::set<std::string> all(r.alternatives.begin(), r.alternatives.end());
+  all.insert(r.text);
+  EXPECT_EQ(all.size(), r.alternatives.size() + 1);
+  // "red" made a hundred-thousandth as likely: the nearest other word takes its place.
+  recognizer.set_grammar(CommandGrammar{words, 2}.jsgf(), grammar_words_with(words), {{"red", 1e-5}});
+  EXPECT_NE(recognizer.recognize(audio).text, "touch the red circle");
+  RIS_EXPECT_THROW_MSG(recognizer.set_grammar(CommandGrammar{words, 2}.jsgf(), grammar_words_with(words), {{"red", 0.0}}),
+                       InputError, "'red'");
+}
+
+TEST(Speech, ManyWordsAreAddedAtOnce) {
+  Recognizer recognizer;
+  recognizer.add_words({{"zorb", "Z AO R B"}, {"bouba", "B UW B AH"}});
+  EXPECT_EQ(recognizer.pronunciation("zorb"), "Z AO R B");
+  EXPECT_EQ(recognizer.pronunciation("bouba"), "B UW B AH");
+  EXPECT_FALSE(recognizer.pronunciation("blicket").has_value());
+  RIS_EXPECT_THROW_MSG(recognizer.add_words({{"blicket", "B L QQ K"}}), InputError, "blicket");
+}
+
+}  // namespace
+}  // namespace ris::speech

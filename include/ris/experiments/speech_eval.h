@@ -12,6 +12,8 @@
 #include <utility>
 #include <vector>
 
+#include <opencv2/core/mat.hpp>
+
 #include "ris/core/config.h"
 #include "ris/dialogue/voice.h"
 #include "ris/speech/synthesizer.h"
@@ -36,13 +38,16 @@ struct SpeechEvalParams {
   std::vector<double> snrs_db = {20.0, 10.0, 5.0};
   int noise_only = 20;
   std::uint64_t seed = 1;  ///< The white noise, the babble's offsets.
+  /// The rejection curve: every utterance and clip decoded again with each of these garbage probabilities
+  /// (speech::RecognizerParams::garbage_probability), beside the recognizer's own.
+  std::vector<double> garbage_sweep;
   /// Throws InputError naming the bad value.
   void validate() const;
 
   template <class V>
   void fields(V& v) {
     v("voices", voices)("grammar", grammar)("recognizer", recognizer)("items", items)("noises", noises)("snrs_db", snrs_db)(
-        "noise_only", noise_only)("seed", seed);
+        "noise_only", noise_only)("seed", seed)("garbage_sweep", garbage_sweep);
   }
   nlohmann::json to_json() const { return config::to_json(*this); }
   static SpeechEvalParams from_json(const nlohmann::json& j, const std::string& path = "speech_eval") {
@@ -74,6 +79,28 @@ struct VoiceScore {
   double real_time_factor() const { return audio_seconds > 0 ? decode_seconds / audio_seconds : 0.0; }
 };
 
+/// One utterance, or one clip of noise alone, as the recognizer heard it: what the rejection curve is drawn from.
+struct HeardSample {
+  std::string noise = "clean";  ///< "clean", "white", "babble", or for clips without speech "white alone", "silence"...
+  double snr_db = 0.0;
+  bool speech = true;      ///< False for noise alone and silence: accepting it is always wrong.
+  double garbage_probability = 0.0;  ///< The recognizer's.
+  bool accepted = false;   ///< Heard as a command (not rejected).
+  bool right = false;      ///< Accepted as the words said.
+  int words = 0, word_errors = 0;
+};
+
+/// The trade-off at one garbage probability: what it rejects and what it accepts.
+struct RejectionPoint {
+  double garbage_probability = 0.0;
+  double clean_rejected = 0.0;  ///< Clean utterances rejected (false rejects) [fraction].
+  double clean_wrong = 0.0;     ///< Clean utterances accepted as other words [fraction].
+  double noisy_rejected = 0.0;  ///< In noise at the curve's ratio: rejected, ...
+  double noisy_wrong = 0.0;     ///< ... accepted as other words (false accepts) [fraction], ...
+  double noisy_accepted_wer = 0.0;  ///< ... and the word error rate of the accepted.
+  double alone_rejected = 0.0;  ///< Clips of noise alone and silence rejected [fraction].
+};
+
 struct SpeechEvalResult {
   SpeechEvalParams params;
   std::vector<VoiceScore> voices;
@@ -83,10 +110,17 @@ struct SpeechEvalResult {
     int clips = 0, rejected = 0;
   };
   std::vector<NoiseOnly> noise_only;
+  std::vector<HeardSample> samples;  ///< Every utterance and clip, as heard.
   double seconds = 0.0;
+  /// False rejects against false accepts, a row per garbage probability (lowest first), with the noisy utterances
+  /// at `snr_db`.
+  std::vector<RejectionPoint> rejection_curve(double snr_db = 10.0) const;
   nlohmann::json to_json() const;
   /// A table: a voice a row (utterances, WER, wrong, rejected, real-time factor), and what was misheard.
   std::string to_markdown() const;
+  /// The rejection curve as a figure: false rejects of clean speech against wrong commands accepted in noise
+  /// (at `snr_db`) and noise accepted, one point a garbage probability.
+  cv::Mat rejection_figure(double snr_db = 10.0) const;
 };
 
 /// Human speech: recordings with a JSGF grammar and transcripts, as pocketsphinx-testdata ships them (`cards/`:

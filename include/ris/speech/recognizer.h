@@ -3,6 +3,7 @@
 // decoding that matches nothing in the grammar is rejected too.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -10,6 +11,7 @@
 
 #include "ris/core/config.h"
 #include "ris/speech/audio.h"
+#include "ris/speech/denoise.h"
 
 namespace ris::speech {
 
@@ -26,9 +28,14 @@ struct RecognizerParams {
   double silence_probability = 0.005;
   double filler_probability = 1e-8;
   bool remove_noise = true;  ///< PocketSphinx's spectral noise removal (-remove_noise).
+  DenoiseParams denoise;      ///< ris' speech enhancement before PocketSphinx (speech/denoise.h).
   /// Vocal tract length normalization: the frequency axis warped by this factor (-warp_type inverse_linear);
   /// 1 leaves it.
   double vtln_warp = 1.0;
+  /// Rejection by a garbage model: beside the grammar's public rule, the decoder may take any string of phones,
+  /// each costing this probability (scaled by the language weight like the grammar's own); audio the phones fit
+  /// better than any command is rejected (out_of_grammar). Higher rejects more; 0 turns it off.
+  double garbage_probability = 0.0;
   /// Throws InputError naming a weight out of its range.
   void validate() const;
 
@@ -37,7 +44,7 @@ struct RecognizerParams {
     v("model_dir", model_dir)("dictionary", dictionary)("audio", audio)("dither_seed", dither_seed)(
         "language_weight", language_weight)("word_insertion_penalty", word_insertion_penalty)(
         "silence_probability", silence_probability)("filler_probability", filler_probability)("remove_noise", remove_noise)(
-        "vtln_warp", vtln_warp);
+        "vtln_warp", vtln_warp)("garbage_probability", garbage_probability)("denoise", denoise);
   }
   nlohmann::json to_json() const { return config::to_json(*this); }
   static RecognizerParams from_json(const nlohmann::json& j, const std::string& path = "recognizer") {
@@ -49,12 +56,16 @@ enum class RecognitionStatus {
   recognized,
   rejected_audio,   ///< The audio check failed (see `audio`).
   no_match,         ///< The decoder found nothing in the grammar (noise, speech out of the grammar).
+  out_of_grammar,   ///< The garbage model fit the audio better than any command (RecognizerParams::garbage_probability).
 };
 std::string to_string(RecognitionStatus s);
 
 struct Recognition {
   RecognitionStatus status = RecognitionStatus::no_match;
   std::string text;          ///< The words heard (recognized only).
+  /// The next best sentences after `text`, best first, each different (when asked for: recognize's
+  /// `alternatives`).
+  std::vector<std::string> alternatives;
   AudioCheck audio;
   double audio_seconds = 0.0;
   double decode_seconds = 0.0;  ///< Wall time of decoding [s].
@@ -72,15 +83,26 @@ class Recognizer {
 
   /// Uses `jsgf` from now on. Every word must have a pronunciation (has_word / add_word first); throws
   /// InputError naming the words that have none.
-  void set_grammar(const std::string& jsgf, const std::vector<std::string>& words);
+  /// `word_probability` weighs words (a probability each, in (0, 1]): every transition by such a word costs it,
+  /// scaled by the language weight as a language model's probability is (a phone loop's cost per phone, a new
+  /// word's prior).
+  void set_grammar(const std::string& jsgf, const std::vector<std::string>& words,
+                   const std::map<std::string, double>& word_probability = {});
   bool has_word(const std::string& word) const;
   /// Adds a pronunciation in the model's phones (e.g. "T AH CH"); throws InputError when PocketSphinx refuses it.
   void add_word(const std::string& word, const std::string& phones);
+  /// Many at once (the decoder is rebuilt once): (word, phones) pairs.
+  void add_words(const std::vector<std::pair<std::string, std::string>>& words);
+  /// The dictionary's pronunciation of `word` (its first), or nullopt.
+  std::optional<std::string> pronunciation(const std::string& word) const;
+  /// The garbage model's words, one a phone ("garbage_aa"...): a hypothesis holding one is out of the grammar.
+  static bool garbage_word(const std::string& word);
   /// A pronunciation for a word the dictionary lacks, derived from espeak-ng's phonemes mapped to the model's
   /// phones; nullopt when a phoneme has no counterpart.
   static std::optional<std::string> pronounce(const std::string& word);
 
-  Recognition recognize(const Audio& audio);
+  /// Decodes `audio` by the grammar; with `alternatives` > 0, also up to that many next best sentences.
+  Recognition recognize(const Audio& audio, int alternatives = 0);
 
  private:
   struct Impl;
