@@ -39,6 +39,7 @@ struct TokenTestCmd {
   std::string vocabulary;
   std::vector<std::string> voices;
   std::string grammar = "full";
+  double repeat_slowdown = experiments::TokenTestParams{}.repeat_slowdown;
   PredictArgs predict;
 };
 
@@ -74,6 +75,10 @@ void register_token_test(CLI::App& app) {
   c->add_option("--voice", a->voices, "The person's voice, NAME or NAME@WPM, taken in turn when repeated: espeak-ng's "
                                       "(en-us+f2), flite:NAME (slt, kal16, awb, rms) or festival:NAME (kal_diphone, "
                                       "cmu_us_slt_arctic_hts); default en-us+f2 and en-us+m6 at 150 and 175 wpm");
+  c->add_option("--repeat-slowdown", a->repeat_slowdown,
+                "A misheard command is said again this much slower per repeat (0: the same audio again)")
+      ->check(CLI::Range(0.0, 0.3))
+      ->capture_default_str();
   c->add_option("--grammar", a->grammar, "What the recognizer hears by: full (ris listen's: its default vocabulary "
                                         "and every word known) or test (only the test's words)")
       ->check(CLI::IsMember({"full", "test"}))
@@ -93,6 +98,7 @@ void register_token_test(CLI::App& app) {
     params.world = a->world;
     params.speech = !a->text;
     params.grammar = a->grammar;
+    params.repeat_slowdown = a->repeat_slowdown;
     params.confirm = !a->no_confirm;
     params.items = a->items;
     params.relation_demonstrations = a->relation_demonstrations;
@@ -258,6 +264,8 @@ struct ListenArgs {
   std::string mic;          // ALSA capture device
   bool use_mic = false;
   double seconds = 0.0;     // microphone: stop after this long (0: until interrupted)
+  double garbage = 0.0;     // the garbage model's probability per phone (0: none)
+  bool denoise = false;     // ris' speech enhancement before PocketSphinx
 };
 
 void register_listen(CLI::App& app) {
@@ -276,6 +284,11 @@ void register_listen(CLI::App& app) {
       ->default_str("default");
   c->add_option("--seconds", l->seconds, "Stop listening to the microphone after this long [s] (0: until Ctrl-C)")
       ->check(CLI::NonNegativeNumber);
+  c->add_option("--garbage", l->garbage, "Reject what is no command: the garbage model's probability per phone "
+                                         "(0: none; measured, 0.01 rejects 27 % of commands in 10 dB noise and 0.7 % of clean ones)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  c->add_flag("--denoise", l->denoise, "Enhance the speech (a Wiener filter) before recognizing it, for a noisy room");
   a->confirm = true;  // a recognizer bound to a grammar always finds its nearest sentence: check before acting
   c->add_flag("!--no-confirm", a->confirm, "Act without repeating each command and waiting for yes or no");
   c->callback([a, l, c] {
@@ -290,7 +303,14 @@ void register_listen(CLI::App& app) {
     if (l->use_mic) mic.emplace(l->mic, l->rate);  // a missing microphone is said before anything else
     const auto session = open_session(*a);
     robot::Session& s = *session;
-    dialogue::VoiceSession voice(s.machine(), [&s] { return s.store().cloud().words(); });
+    dialogue::VoiceParams vp;
+    vp.recognizer.garbage_probability = l->garbage;
+    vp.recognizer.denoise.enabled = l->denoise;
+    dialogue::VoiceSession voice(s.machine(), [&s] { return s.store().cloud().words(); }, vp, [&s] {
+      std::vector<std::pair<std::string, std::string>> kept;
+      for (const auto& p : s.store().pronunciations()) kept.emplace_back(p.word, p.phones);
+      return kept;
+    });
     std::cout << fmt::format("ris listen: the grammar has {} words{}\n", voice.grammar_words().size(),
                              voice.unpronounceable().empty()
                                  ? ""

@@ -18,8 +18,10 @@ const std::vector<std::string>& default_vocabulary() {
   return v;
 }
 
-VoiceSession::VoiceSession(StateMachine& machine, std::function<std::vector<std::string>()> known_words, VoiceParams params)
-    : machine_(machine), known_words_(std::move(known_words)), params_(std::move(params)), recognizer_(params_.recognizer) {
+VoiceSession::VoiceSession(StateMachine& machine, std::function<std::vector<std::string>()> known_words, VoiceParams params,
+                           Pronunciations pronunciations)
+    : machine_(machine), known_words_(std::move(known_words)), params_(std::move(params)),
+      pronunciations_(std::move(pronunciations)), recognizer_(params_.recognizer) {
   params_.voice.validate();
   refresh_grammar();
 }
@@ -40,6 +42,15 @@ void VoiceSession::rebuild(std::vector<std::string> known) {
   };
   grammar_words_.clear();
   unpronounceable_.clear();
+  // Kept pronunciations first, for the words the dictionary lacks; one the model cannot take is left out.
+  if (pronunciations_)
+    for (const auto& [w, phones] : pronunciations_()) {
+      if (!speech::speakable(w) || recognizer_.has_word(w)) continue;
+      try {
+        recognizer_.add_word(w, phones);
+      } catch (const InputError&) {
+      }
+    }
   language::Lexicon lexicon;
   lexicon.relations = params_.relations;
   lexicon.max_description_words = params_.max_description_words;

@@ -344,9 +344,9 @@ std::vector<RejectionPoint> SpeechEvalResult::rejection_curve(double snr_db) con
 }
 
 cv::Mat SpeechEvalResult::rejection_figure(double snr_db) const {
-  Series wrong{{}, {}, {40, 40, 200}, 2, fmt::format("wrong commands accepted at {:g} dB", snr_db), true};
-  Series noise{{}, {}, {200, 120, 40}, 2, "noise alone or silence accepted", true};
-  Series clean{{}, {}, {60, 160, 60}, 2, "clean commands accepted wrong", true};
+  Series wrong{{}, {}, {40, 40, 200}, 2, fmt::format("wrong at {:g} dB", snr_db), true};
+  Series noise{{}, {}, {200, 120, 40}, 2, "noise accepted", true};
+  Series clean{{}, {}, {60, 160, 60}, 2, "clean wrong", true};
   for (const auto& p : rejection_curve(snr_db)) {
     const double x = 100.0 * p.clean_rejected;
     wrong.x.push_back(x), wrong.y.push_back(100.0 * p.noisy_wrong);
@@ -354,7 +354,7 @@ cv::Mat SpeechEvalResult::rejection_figure(double snr_db) const {
     clean.x.push_back(x), clean.y.push_back(100.0 * p.clean_wrong);
   }
   return line_plot({wrong, noise, clean},
-                   {"Rejection by the garbage model: one point a probability", "clean commands rejected [%]", "accepted wrongly [%]"},
+                   {"", "clean commands rejected [%] (a point a garbage probability)", "accepted wrongly [%]"},
                    560, 340);
 }
 

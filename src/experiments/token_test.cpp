@@ -249,6 +249,8 @@ PersonWords PersonWords::read(const std::filesystem::path& file) {
 
 void TokenTestParams::validate() const {
   (void)sim::parse_world_kind(world);
+  if (!(repeat_slowdown >= 0.0 && repeat_slowdown <= 0.3))
+    throw InputError(fmt::format("token test: repeat_slowdown = {} must be in [0, 0.3]", repeat_slowdown));
   vocabulary.validate();
   if (grammar != "full" && grammar != "test")
     throw InputError(fmt::format("token test: grammar = '{}' must be full or test", printable(grammar)));

@@ -1,6 +1,8 @@
 // The Token Test's person and examiner, shared by its parts (token_test.cpp, token_test_part6.cpp): internal.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <fmt/format.h>
 #include <functional>
 #include <string>
@@ -27,11 +29,13 @@ class Person {
   // `english` (the templates' and the tokens' words) as the person says it, in their words and language.
   std::string said(const std::string& english) const { return language::say_in(language_, english, p_.vocabulary.words); }
 
-  // Says one utterance; returns the State Machine's turn.
-  dialogue::Turn say(const std::string& text) {
+  // Says one utterance, the `repeat`-th time (slower each time); returns the State Machine's turn.
+  dialogue::Turn say(const std::string& text, int repeat = 0) {
     const int k = r_.utterances++;
     if (!voice_) return machine_.hear(text);
-    speech::Audio audio = synth_.speak(text, p_.voices[std::size_t(k) % p_.voices.size()]);
+    speech::Voice voice = p_.voices[std::size_t(k) % p_.voices.size()];
+    voice.rate_wpm = std::max(80, int(std::lround(voice.rate_wpm * (1.0 - p_.repeat_slowdown * repeat))));
+    speech::Audio audio = synth_.speak(text, voice);
     if (!p_.audio_dir.empty()) {
       const auto path = p_.audio_dir / fmt::format("{:03d}_person.wav", k);
       speech::write_wav(path, audio);
@@ -48,8 +52,8 @@ class Person {
     return x.turn;
   }
 
-  // A command: said, confirmed with "yes" when the robot repeats it right, else "no" and said again (three
-  // tries). Returns the turn the robot acted on (acted false if it never did) and what it acted on.
+  // A command: said, confirmed with "yes" when the robot repeats it right, else "no" and said again, slower
+  // (three tries). Returns the turn the robot acted on (acted false if it never did) and what it acted on.
   // `english` is the command in the templates' English words and the tokens' words; the person says it in their
   // own (TokenTestParams::vocabulary).
   std::pair<dialogue::Turn, std::string> command(const std::string& english) {
@@ -57,7 +61,7 @@ class Person {
     const std::string expected = join_words(lowercase_words(text, "'", true));
     dialogue::Turn t;
     for (int attempt = 0; attempt < 3; ++attempt) {
-      t = say(text);
+      t = say(text, attempt);
       if (t.state == dialogue::State::confirming) {
         if (t.heard.text != expected) {
           // Heard wrong: "no", and say it again. A "no" misheard as "yes" makes the robot act on what it

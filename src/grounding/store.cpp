@@ -93,6 +93,19 @@ CREATE TABLE forgotten(
   reason TEXT NOT NULL);
 )sql";
 
+// What format version 4 adds to version 3: the words' pronunciations.
+constexpr const char* kCreatePronunciations = R"sql(
+CREATE TABLE IF NOT EXISTS pronunciations(
+  word TEXT PRIMARY KEY,
+  phones TEXT NOT NULL,
+  source TEXT NOT NULL,
+  time_utc TEXT NOT NULL,
+  checksum INTEGER NOT NULL) WITHOUT ROWID;
+)sql";
+
+// The format version of the index by word (word_index) and of a push's words in its own row.
+constexpr int kIndexedVersion = 3;
+
 [[noreturn]] void throw_store(const fs::path& path, const std::string& problem) {
   throw StoreError(fmt::format("store '{}': {}", path.string(), problem));
 }
@@ -267,6 +280,27 @@ std::int64_t push_checksum(Checksum c, const std::vector<std::string>& words) {
 
 std::int64_t push_checksum(const Push& p, std::string_view feature_bytes) {
   return push_checksum(push_checksum_head(p, feature_bytes), p.words);
+}
+
+std::int64_t pronunciation_checksum(const Pronunciation& p) {
+  Checksum c;
+  c.text(p.word);
+  c.text(p.phones);
+  c.text(p.source);
+  c.text(p.time_utc);
+  return c.value();
+}
+
+// Every row of pronunciations, in word order, each with whether it matches its checksum.
+std::vector<std::pair<Pronunciation, bool>> read_pronunciations(const Sql& sql) {
+  std::vector<std::pair<Pronunciation, bool>> rows;
+  Stmt s = sql.prepare("SELECT word, phones, source, time_utc, checksum FROM pronunciations ORDER BY word");
+  while (sql.step(s.get(), "reading the pronunciations")) {
+    Pronunciation p{column_text(s.get(), 0), column_text(s.get(), 1), column_text(s.get(), 2), column_text(s.get(), 3)};
+    const bool sound = pronunciation_checksum(p) == sqlite3_column_int64(s.get(), 4);
+    rows.emplace_back(std::move(p), sound);
+  }
+  return rows;
 }
 
 int open_flags(bool writable) { return writable ? SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE : SQLITE_OPEN_READONLY; }
@@ -845,6 +879,7 @@ void initialize(const Sql& sql) {
     sql.exec(kCreateTables);
     sql.exec(kCreateWordIndex);
     sql.exec(kCreateTablesV2);
+    sql.exec(kCreatePronunciations);
     write_totals(sql, features::FeatureSchema(), CloudTotals());
     sql.exec(fmt::format("PRAGMA application_id = {}; PRAGMA user_version = {};", Store::kApplicationId,
                          Store::kSchemaVersion)
@@ -853,14 +888,15 @@ void initialize(const Sql& sql) {
   tx.commit();
 }
 
-// Format version 1 or 2 to 3 in one transaction, so that a kill leaves the old version whole. From version 1:
+// An older format version to 4 in one transaction, so that a kill leaves the old version whole. Version 1 or 2
+// to 3 first. From version 1:
 // checksums, word counts and totals computed from the pushes (version 2). Then each push's words move from the
 // rows of push_words into its own row, and the index by word is built from them (version 3). The checksums of
 // version 2 are kept as they are: they cover the words, which do not change.
 void upgrade(const Sql& sql) {
   Transaction tx(sql, "BEGIN IMMEDIATE");
   const int version = inspect(sql);
-  if (version > 0 && version < Store::kSchemaVersion) {
+  if (version > 0 && version < kIndexedVersion) {
     const std::vector<Push> pushes = read_pushes_v2(sql, false);
     std::map<std::string, std::vector<std::int64_t>> ids;
     for (const Push& p : pushes) {
@@ -904,6 +940,9 @@ void upgrade(const Sql& sql) {
     sql.exec("DROP TABLE push_words");  // and its index
     sql.exec(kCreateWordIndex);
     WordIndex(sql).add(ids);
+  }
+  if (version > 0 && version < Store::kSchemaVersion) {
+    sql.exec(kCreatePronunciations);  // version 3 to 4
     sql.exec(fmt::format("PRAGMA user_version = {}", Store::kSchemaVersion).c_str());
   }
   tx.commit();
@@ -1022,8 +1061,9 @@ Store::Store(const fs::path& path, const StoreOptions& options) : path_(path), o
     if (options_.read_only) {
       if (version == 0) fail("an empty, uninitialized store; open it writable once to initialize it");
       db_ = std::move(ro);
-      legacy_ = version < kSchemaVersion;
+      legacy_ = version < kIndexedVersion;
       legacy_checked_ = version >= 2;
+      has_pronunciations_ = version >= 4;
       Transaction tx(sql, "BEGIN");
       if (legacy_) {
         // An older format, which is not upgraded when read-only: its whole cloud is read (version 1 keeps no
@@ -1477,6 +1517,11 @@ std::size_t Store::forget(const std::vector<std::int64_t>& ids, const std::strin
     }
     for (std::int64_t id : holding) handle(id, false);
   }
+  if (!word.empty()) {  // the word's pronunciation goes with it
+    Stmt drop = sql.prepare("DELETE FROM pronunciations WHERE word = ?1");
+    sql.bind_text(drop.get(), 1, word);
+    sql.run(drop.get(), "removing the word's pronunciation");
+  }
   if (recount) {
     recount_words(sql);
   } else {
@@ -1489,6 +1534,49 @@ std::size_t Store::forget(const std::vector<std::int64_t>& ids, const std::strin
   refresh();
   reread.commit();
   return changed;
+}
+
+void Store::set_pronunciation(const std::string& word, const std::string& phones, const std::string& source) {
+  require_writable("keep a pronunciation");
+  if (word.empty() || word.find_first_of(" \t\n") != std::string::npos)
+    throw InputError(fmt::format("store: the word '{}' of a pronunciation must be one word", printable(word)));
+  int count = 0;
+  bool good = !phones.empty() && phones.front() != ' ' && phones.back() != ' ';
+  for (std::size_t at = 0; good && at <= phones.size();) {
+    const std::size_t end = std::min(phones.find(' ', at), phones.size());
+    const std::string_view phone(phones.data() + at, end - at);
+    good = !phone.empty() && phone.size() <= 3 &&
+           std::all_of(phone.begin(), phone.end(), [](char c) { return c >= 'A' && c <= 'Z'; });
+    ++count;
+    at = end + 1;
+  }
+  if (!good || count > 64)
+    throw InputError(fmt::format("store: the pronunciation '{}' of '{}' must be 1 to 64 upper-case phone names "
+                                 "separated by single spaces",
+                                 printable(phones), printable(word)));
+  const Sql sql(db_.get(), path_);
+  Transaction tx(sql, "BEGIN IMMEDIATE");
+  const Pronunciation p{word, phones, source, utc_now()};
+  Stmt put = sql.prepare("INSERT OR REPLACE INTO pronunciations(word, phones, source, time_utc, checksum) "
+                         "VALUES (?1, ?2, ?3, ?4, ?5)");
+  sql.bind_text(put.get(), 1, p.word);
+  sql.bind_text(put.get(), 2, p.phones);
+  sql.bind_text(put.get(), 3, p.source);
+  sql.bind_text(put.get(), 4, p.time_utc);
+  sql.bind_int(put.get(), 5, pronunciation_checksum(p));
+  sql.run(put.get(), "keeping a pronunciation");
+  tx.commit();
+}
+
+std::vector<Pronunciation> Store::pronunciations() const {
+  std::vector<Pronunciation> out;
+  if (!has_pronunciations_) return out;
+  const Sql sql(db_.get(), path_);
+  for (auto& [p, sound] : read_pronunciations(sql)) {
+    if (!sound) sql.corrupt(fmt::format("the pronunciation of '{}' does not match its checksum", printable(p.word)));
+    out.push_back(std::move(p));
+  }
+  return out;
 }
 
 std::vector<ForgetRecord> Store::forgotten() const {
@@ -1584,6 +1672,9 @@ std::vector<std::string> Store::verify() const {
       problems.push_back(fmt::format("the cloud totals (of {} pushes) differ from the {} pushes stored", stored.pushes,
                                      actual.pushes));
   }
+  if (has_pronunciations_)
+    for (const auto& [p, sound] : read_pronunciations(sql))
+      if (!sound) problems.push_back(fmt::format("the pronunciation of '{}' does not match its checksum", printable(p.word)));
   try {
     cloud_from(sql, std::move(pushes), schema);
   } catch (const StoreError& e) {

@@ -4,8 +4,7 @@
 #include <array>
 #include <fmt/format.h>
 #include <fstream>
-#include <map>
-#include <mutex>
+#include <set>
 #include <sstream>
 #include <unordered_map>
 
@@ -180,15 +179,25 @@ std::vector<std::string> PronouncingDictionary::pronunciations(const std::string
   return out;
 }
 
-namespace {
-
-struct Scored {
-  double key;
+struct PronouncingDictionary::Scored {
+  double key;  // the distance, or per phone
   int length;
   std::size_t entry;
 };
 
-}  // namespace
+std::vector<WordMatch> PronouncingDictionary::first_words(const std::vector<Scored>& sorted, int n, bool per_phone) const {
+  std::vector<WordMatch> out;
+  std::set<std::string> taken;
+  for (const auto& s : sorted) {
+    const Entry& e = entries_[s.entry];
+    if (!taken.insert(e.word).second) continue;  // the word's nearer pronunciation came first
+    std::string phones;
+    for (const auto id : e.phones) phones += (phones.empty() ? "" : " ") + model_phones()[id];
+    out.push_back({e.word, phones, per_phone ? s.key * double(e.phones.size()) : s.key});
+    if (int(out.size()) == n) break;
+  }
+  return out;
+}
 
 std::vector<WordMatch> PronouncingDictionary::nearest(const std::vector<std::string>& heard, int n,
                                                       const PhoneDistanceParams& params) const {
@@ -205,18 +214,7 @@ std::vector<WordMatch> PronouncingDictionary::nearest(const std::vector<std::str
     scored.push_back({distance_ids(h, entries_[i].phones, false, params, prev, curr), 0, i});
   }
   std::stable_sort(scored.begin(), scored.end(), [](const Scored& a, const Scored& b) { return a.key < b.key; });
-  std::vector<WordMatch> out;
-  std::map<std::string, bool> taken;
-  for (const auto& s : scored) {
-    const Entry& e = entries_[s.entry];
-    if (taken.count(e.word)) continue;
-    taken[e.word] = true;
-    std::string phones;
-    for (const auto id : e.phones) phones += (phones.empty() ? "" : " ") + model_phones()[id];
-    out.push_back({e.word, phones, s.key});
-    if (int(out.size()) == n) break;
-  }
-  return out;
+  return first_words(scored, n, false);
 }
 
 std::vector<WordMatch> PronouncingDictionary::within(const std::vector<std::string>& heard, int n, int min_phones,
@@ -235,18 +233,7 @@ std::vector<WordMatch> PronouncingDictionary::within(const std::vector<std::stri
   }
   std::stable_sort(scored.begin(), scored.end(),
                    [](const Scored& a, const Scored& b) { return a.key != b.key ? a.key < b.key : a.length > b.length; });
-  std::vector<WordMatch> out;
-  std::map<std::string, bool> taken;
-  for (const auto& s : scored) {
-    const Entry& e = entries_[s.entry];
-    if (taken.count(e.word)) continue;
-    taken[e.word] = true;
-    std::string phones;
-    for (const auto id : e.phones) phones += (phones.empty() ? "" : " ") + model_phones()[id];
-    out.push_back({e.word, phones, s.key * double(e.phones.size())});
-    if (int(out.size()) == n) break;
-  }
-  return out;
+  return first_words(scored, n, true);
 }
 
 }  // namespace ris::speech

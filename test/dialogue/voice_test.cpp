@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "ris/core/error.h"
@@ -90,6 +91,47 @@ TEST(Voice, BadAudioReturnsToTheInitialStateWithAReply) {
   x = voice.hear(person.speak("yes"));
   EXPECT_TRUE(x.turn.acted);
   EXPECT_EQ(robot.calls, (Words{"touch red circle"}));
+}
+
+TEST(VoiceSession, SpeechThatIsNoCommandIsRejectedByTheGarbageModelAndNothingIsDone) {
+  Recorder robot;
+  StateMachine machine(robot, {.confirm = true});
+  VoiceParams p;
+  p.vocabulary = {"red", "green", "circle", "square"};
+  p.recognizer.garbage_probability = 0.1;
+  VoiceSession voice(machine, {}, p);
+  const speech::Synthesizer person;
+  Exchange x = voice.hear(person.speak("touch the green square"));
+  ASSERT_EQ(x.turn.state, State::confirming) << x.recognition.text;
+  // Instead of yes, talk that is no command: rejected, back to the start, said so.
+  x = voice.hear(person.speak("the weather is nice today, is it not"));
+  EXPECT_TRUE(x.recognition.status == speech::RecognitionStatus::out_of_grammar ||
+              x.recognition.status == speech::RecognitionStatus::no_match)
+      << speech::to_string(x.recognition.status) << ": " << x.recognition.text;
+  EXPECT_EQ(x.turn.state, State::initial);
+  EXPECT_NE(x.turn.reply.find("no command I know"), std::string::npos) << x.turn.reply;
+  EXPECT_FALSE(x.reply.samples.empty());  // the reply is spoken
+  EXPECT_TRUE(robot.calls.empty());
+}
+
+TEST(VoiceSession, KeptPronunciationsComeBeforeDerivedOnesAndABadOneIsLeftOut) {
+  Recorder robot;
+  StateMachine machine(robot, {.confirm = false});
+  VoiceParams p;
+  p.vocabulary = {"red", "circle"};
+  // "zorb" and "quux" are in no dictionary; "red" is, and keeps the dictionary's.
+  VoiceSession voice(machine, [] { return Words{"zorb", "quux", "red"}; }, p, [] {
+    return std::vector<std::pair<std::string, std::string>>{{"zorb", "Z AO R B"}, {"quux", "K QQ K S"}, {"red", "B L UW"}};
+  });
+  const Words& g = voice.grammar_words();
+  EXPECT_NE(std::find(g.begin(), g.end(), "zorb"), g.end());
+  EXPECT_NE(std::find(g.begin(), g.end(), "quux"), g.end()) << "its bad phones refused, espeak-ng's derived";
+  EXPECT_EQ(voice.pronunciation("zorb"), "Z AO R B");
+  EXPECT_NE(voice.pronunciation("quux"), "K QQ K S");
+  EXPECT_EQ(voice.pronunciation("red"), "R EH D");
+  const Exchange x = voice.hear(speech::Synthesizer().speak("this is the red zorb"));
+  EXPECT_EQ(x.recognition.text, "this is the red zorb");
+  EXPECT_EQ(robot.calls, (Words{"teach red zorb"}));
 }
 
 TEST(VoiceParams, JsonRoundTripsWithTheNestedRecognizerAndVoice) {

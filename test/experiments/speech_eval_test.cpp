@@ -60,6 +60,44 @@ TEST(SpeechEval, InNoiseTheAcceptedAndTheWrongAreCountedAndNoiseAloneIsTried) {
   RIS_EXPECT_THROW_MSG(bad.validate(), InputError, "SNR 90");
 }
 
+TEST(SpeechEval, TheRejectionCurveCountsEachGarbageProbabilityApart) {
+  SpeechEvalResult r;
+  auto add = [&](double g, const std::string& noise, double snr, bool speech, bool accepted, bool right, int words, int errors) {
+    HeardSample h;
+    h.garbage_probability = g, h.noise = noise, h.snr_db = snr, h.speech = speech, h.accepted = accepted, h.right = right;
+    h.words = words, h.word_errors = errors;
+    r.samples.push_back(h);
+  };
+  // Without the garbage model: clean right, 10 dB both accepted (one wrong by 2 of 4 words), noise accepted.
+  add(0.0, "clean", 0, true, true, true, 4, 0);
+  add(0.0, "clean", 0, true, true, true, 4, 0);
+  add(0.0, "white", 10, true, true, false, 4, 2);
+  add(0.0, "white", 10, true, true, true, 4, 0);
+  add(0.0, "white", 20, true, true, false, 4, 4);  // another ratio: not in the 10 dB columns
+  add(0.0, "white alone", 0, false, true, false, 0, 1);
+  // With it: one clean rejected, the wrong one at 10 dB rejected, the noise rejected.
+  add(0.1, "clean", 0, true, false, false, 4, 4);
+  add(0.1, "clean", 0, true, true, true, 4, 0);
+  add(0.1, "white", 10, true, false, false, 4, 4);
+  add(0.1, "white", 10, true, true, true, 4, 0);
+  add(0.1, "white alone", 0, false, false, false, 0, 0);
+  const auto curve = r.rejection_curve(10.0);
+  ASSERT_EQ(curve.size(), 2u);
+  EXPECT_EQ(curve[0].garbage_probability, 0.0);
+  EXPECT_EQ(curve[0].clean_rejected, 0.0);
+  EXPECT_EQ(curve[0].noisy_wrong, 0.5);
+  EXPECT_EQ(curve[0].noisy_accepted_wer, 2.0 / 8.0);
+  EXPECT_EQ(curve[0].alone_rejected, 0.0);
+  EXPECT_EQ(curve[1].garbage_probability, 0.1);
+  EXPECT_EQ(curve[1].clean_rejected, 0.5);
+  EXPECT_EQ(curve[1].noisy_rejected, 0.5);
+  EXPECT_EQ(curve[1].noisy_wrong, 0.0);
+  EXPECT_EQ(curve[1].noisy_accepted_wer, 0.0);
+  EXPECT_EQ(curve[1].alone_rejected, 1.0);
+  const cv::Mat figure = r.rejection_figure(10.0);
+  EXPECT_FALSE(figure.empty());
+}
+
 TEST(SpeechEval, HumanRecordingsAreHeardByTheirOwnGrammar) {
   // pocketsphinx-testdata's cards: five people's recordings of playing cards ("eight of spades four of clubs
   // seven of hearts"), installed by scripts/install-deps.sh.
@@ -88,6 +126,9 @@ TEST(SpeechEval, BadParametersAreNamed) {
   p = {};
   p.recognizer.vtln_warp = 2.0;
   RIS_EXPECT_THROW_MSG(p.validate(), InputError, "vtln_warp");
+  p = {};
+  p.garbage_sweep = {0.1, 3.0};
+  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "garbage probability 3");
 }
 
 }  // namespace

@@ -209,7 +209,7 @@ PRAGMA user_version = 1;
   }
   EXPECT_EQ(ris::test::read_bytes(path), v1) << "reading a version 1 store changed it";
   Store store(path);
-  EXPECT_EQ(RawDb(path).integer("PRAGMA user_version"), 3);
+  EXPECT_EQ(RawDb(path).integer("PRAGMA user_version"), Store::kSchemaVersion);
   EXPECT_TRUE(store.verify().empty());
   EXPECT_EQ(store.dictionary(),
             (std::vector<std::pair<std::string, std::size_t>>{{"blue", 1}, {"red", 1}, {"\xC0\xAF", 1}}));

@@ -271,7 +271,7 @@ TEST(Store, NewerFormatVersionIsRejectedNamingBothVersions) {
     db.exec("PRAGMA user_version = 7");
   }
   const std::string bytes = ris::test::read_bytes(path);
-  RIS_EXPECT_THROW_MSG(Store{path}, StoreError, path.string(), "newer", "version 7", "version 3");
+  RIS_EXPECT_THROW_MSG(Store{path}, StoreError, path.string(), "newer", "version 7", "version 4");
   RIS_EXPECT_THROW_MSG(Store(path, StoreOptions{.read_only = true}), StoreError, "version 7");
   EXPECT_EQ(ris::test::read_bytes(path), bytes);
 }

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,7 +53,11 @@ class VoiceSession {
  public:
   /// `known_words` gives the robot's dictionary (e.g. the knowledge store's words); it is asked again after a
   /// turn that taught. Throws InputError when the recognizer's model cannot load.
-  VoiceSession(StateMachine& machine, std::function<std::vector<std::string>()> known_words, VoiceParams params = {});
+  /// `pronunciations` gives (word, phones) pairs kept for words the recognizer's dictionary lacks (the knowledge
+  /// store's, grounding::Store::pronunciations): they are used before a pronunciation derived from espeak-ng.
+  using Pronunciations = std::function<std::vector<std::pair<std::string, std::string>>()>;
+  VoiceSession(StateMachine& machine, std::function<std::vector<std::string>()> known_words, VoiceParams params = {},
+               Pronunciations pronunciations = {});
 
   /// Recognizes `audio` and feeds the State Machine: the words heard, or a rejection.
   Exchange hear(const speech::Audio& audio);
@@ -68,12 +73,15 @@ class VoiceSession {
   /// Words left out of the grammar because no pronunciation could be found or derived.
   const std::vector<std::string>& unpronounceable() const { return unpronounceable_; }
   std::string jsgf() const { return jsgf_; }
+  /// The pronunciation the recognizer hears `word` by, or nullopt.
+  std::optional<std::string> pronunciation(const std::string& word) const { return recognizer_.pronunciation(word); }
 
  private:
   void rebuild(std::vector<std::string> known);
   StateMachine& machine_;
   std::function<std::vector<std::string>()> known_words_;
   VoiceParams params_;
+  Pronunciations pronunciations_;
   speech::Recognizer recognizer_;
   speech::Synthesizer synthesizer_;
   std::vector<std::string> known_;  // the known words the grammar was built with

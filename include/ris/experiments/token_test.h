@@ -131,6 +131,9 @@ struct TokenTestParams {
   double show_distance_min_m = 0.55, show_distance_max_m = 1.0;
   /// The person's voices, taken in turn per utterance.
   std::vector<speech::Voice> voices = speech::evaluation_voices();
+  /// A command the robot misheard is said again this much slower per repeat (0.15: 175 words a minute, then 149,
+  /// then 122), as a person would; 0 says it again with the same audio.
+  double repeat_slowdown = 0.15;
   /// When not empty, every utterance (the person's and the robot's replies) is written here as WAV.
   std::filesystem::path audio_dir;
   /// Imagine the small black circle at the end (the tokens put away) and draw it.
@@ -149,8 +152,8 @@ struct TokenTestParams {
         "relation_demonstrations", relation_demonstrations)("show_blue", show_blue)("combinations", combinations)("predictor", predictor)("config", config)(
         "robot", robot)("theta_mins", theta_mins)("omega_maxs", omega_maxs)("prior_scales", prior_scales)(
         "prior_weights", prior_weights)("threads", threads)("show_distance_min_m", show_distance_min_m)(
-        "show_distance_max_m", show_distance_max_m)("voices", voices)("audio_dir", audio_dir)("imagine", imagine)(
-        "vocabulary", vocabulary);
+        "show_distance_max_m", show_distance_max_m)("voices", voices)("repeat_slowdown", repeat_slowdown)(
+        "audio_dir", audio_dir)("imagine", imagine)("vocabulary", vocabulary);
   }
   nlohmann::json to_json() const { return config::to_json(*this); }
   static TokenTestParams from_json(const nlohmann::json& j, const std::string& path = "token_test") {

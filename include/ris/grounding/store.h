@@ -27,12 +27,13 @@
 // An empty file (0 bytes) or an SQLite database without tables is an uninitialized store: opening it
 // writable initializes it, opening it read-only throws.
 //
-// Layout (format version 3): feature_defs(position, name, unit, lo, hi, periodic);
+// Layout (format version 4): feature_defs(position, name, unit, lo, hi, periodic);
 // pushes(id, time_utc, source, image_path, features = little-endian IEEE-754 float64 BLOB, checksum, words =
 // the words joined by spaces); word_index(word, first_id, ids = the ids of up to 1024 pushes that hold the
 // word, from first_id on, as varint differences); word_counts(word, points); cloud_totals(id = 1, data =
 // CloudTotals::encode(), checksum of data and schema); forgotten(push_id, word, pushed_utc, push_source, words,
-// forgotten_utc, forgotten_by, reason). Version 2 kept the words as rows of push_words(push_id, position, word)
+// forgotten_utc, forgotten_by, reason); pronunciations(word, phones, source, time_utc, checksum), which version 3
+// did not have. Version 2 kept the words as rows of push_words(push_id, position, word)
 // with an SQLite index by word; version 1 had no checksums, counts or totals. Opening an older store writable
 // upgrades it in one transaction; read-only, it is read whole, as it is.
 #pragma once
@@ -87,6 +88,15 @@ struct ForgetRecord {
   std::string reason;         ///< Why, as given.
 };
 
+/// A word's pronunciation in the recognizer's phones, kept for a word that no pronouncing dictionary has, or as
+/// the person said it (issue 17).
+struct Pronunciation {
+  std::string word;
+  std::string phones;    ///< Upper-case phone names separated by single spaces ("K R IH M Z AH N").
+  std::string source;    ///< Who gave it: "heard", "spelled", "cli", ...
+  std::string time_utc;  ///< When it was kept.
+};
+
 /// Removes the store file at `path` and SQLite's companions (-wal, -shm), for an experiment that rewrites its own
 /// store; a missing file is not an error. Throws InputError naming the file that cannot be removed.
 void remove_store(const std::filesystem::path& path);
@@ -94,7 +104,7 @@ void remove_store(const std::filesystem::path& path);
 class Store {
  public:
   /// The store's format version, written in PRAGMA user_version.
-  static constexpr int kSchemaVersion = 3;
+  static constexpr int kSchemaVersion = 4;
   /// PRAGMA application_id of a ris store ("RIS1").
   static constexpr int kApplicationId = 0x52495331;
 
@@ -166,6 +176,14 @@ class Store {
   /// What was forgotten, oldest first.
   std::vector<ForgetRecord> forgotten() const;
 
+  /// Keeps `phones` as `word`'s pronunciation, replacing the one it had, in one transaction. InputError for a
+  /// word that is empty or holds a space, or phones that are not 1 to 64 upper-case phone names (A-Z, at most 3
+  /// letters) separated by single spaces. Forgetting the word (forget_word) removes it too.
+  void set_pronunciation(const std::string& word, const std::string& phones, const std::string& source);
+  /// Every kept pronunciation, in word order (none in a store of format version 3 or older opened read-only).
+  /// StoreError names a row that does not match its checksum.
+  std::vector<Pronunciation> pronunciations() const;
+
   /// Checks the whole store: SQLite's integrity_check, every push's checksum, the index by word, the word counts
   /// and the cloud totals. Returns the problems found (none for a sound store).
   std::vector<std::string> verify() const;
@@ -196,7 +214,8 @@ class Store {
   StoreAccess access_ = StoreAccess::shared;
   std::filesystem::path private_copy_;  // folder of the private copy, removed on close
   std::unique_ptr<sqlite3, detail::SqliteCloser> db_;
-  bool legacy_ = false;          // an older format opened read-only (version 1: no counts, totals or checksums)
+  bool legacy_ = false;          // version 1 or 2 opened read-only (version 1: no counts, totals or checksums)
+  bool has_pronunciations_ = true;  // false for version 3 or older opened read-only
   bool legacy_checked_ = false;  // ... of version 2, whose pushes have checksums
   mutable Header header_;
   mutable std::optional<SemanticPointCloud> cloud_;

@@ -68,6 +68,9 @@ class PronouncingDictionary {
     std::string word;
     std::vector<std::uint8_t> phones;
   };
+  struct Scored;
+  // The first `n` distinct words of `sorted`, with their distances (per phone in `sorted` when `per_phone`).
+  std::vector<WordMatch> first_words(const std::vector<Scored>& sorted, int n, bool per_phone) const;
   std::vector<Entry> entries_;  // in the file's order
 };
 
