@@ -1,10 +1,13 @@
 // Speech: decoding a spoken Token Test command with PocketSphinx and the generated grammar (the real-time
-// factor is the counter rtf: decoding time / audio duration), and synthesizing it with espeak-ng.
+// factor is the counter rtf: decoding time / audio duration), with and without the garbage model and the speech
+// enhancement; the enhancement alone; the CMU dictionary searched for a heard word; synthesizing with espeak-ng.
 //
 // Run: build/bench/bench_speech --benchmark_format=json
 #include <benchmark/benchmark.h>
 
+#include "ris/speech/denoise.h"
 #include "ris/speech/grammar.h"
+#include "ris/speech/pronunciation.h"
 #include "ris/speech/recognizer.h"
 #include "ris/speech/synthesizer.h"
 
@@ -14,8 +17,12 @@ using namespace ris::speech;
 
 const std::vector<std::string> kWords = {"red", "black", "yellow", "white", "green", "small", "large", "circle", "square", "token", "one"};
 
+// Arguments: the garbage model on (its probability 0.01) or off, the speech enhancement on or off.
 void BM_RecognizeCommand(benchmark::State& state) {
-  Recognizer recognizer;
+  RecognizerParams params;
+  params.garbage_probability = state.range(0) ? 0.01 : 0.0;
+  params.denoise.enabled = state.range(1) != 0;
+  Recognizer recognizer(params);
   std::vector<std::string> all = kWords;
   all.insert(all.end(), command_words().begin(), command_words().end());
   recognizer.set_grammar(CommandGrammar{kWords, 3}.jsgf(), all);
@@ -29,7 +36,29 @@ void BM_RecognizeCommand(benchmark::State& state) {
   state.counters["rtf"] = decode / (audio.seconds() * double(state.iterations()));
   state.counters["audio_s"] = audio.seconds();
 }
-BENCHMARK(BM_RecognizeCommand)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RecognizeCommand)
+    ->ArgNames({"garbage", "denoise"})
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({0, 1})
+    ->Unit(benchmark::kMillisecond);
+
+void BM_Denoise(benchmark::State& state) {
+  const Audio audio = resample(Synthesizer().speak("touch the large white circle and the small green square"), 16000);
+  const DenoiseParams params{.enabled = true};
+  for (auto _ : state) benchmark::DoNotOptimize(denoise(audio, params).samples.data());
+  state.counters["audio_s"] = audio.seconds();
+}
+BENCHMARK(BM_Denoise)->Unit(benchmark::kMillisecond);
+
+// The CMU dictionary's 20 words nearest a heard "crimson" with two phones wrong.
+void BM_NearestCmuWords(benchmark::State& state) {
+  const PronouncingDictionary& cmu = PronouncingDictionary::cmu();
+  const std::vector<std::string> heard = split_phones("K R IH M S AH M");
+  for (auto _ : state) benchmark::DoNotOptimize(cmu.nearest(heard, 20).size());
+  state.counters["pronunciations"] = double(cmu.size());
+}
+BENCHMARK(BM_NearestCmuWords)->Unit(benchmark::kMillisecond);
 
 void BM_SynthesizeCommand(benchmark::State& state) {
   Synthesizer synth;

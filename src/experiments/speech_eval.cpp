@@ -354,7 +354,7 @@ cv::Mat SpeechEvalResult::rejection_figure(double snr_db) const {
     clean.x.push_back(x), clean.y.push_back(100.0 * p.clean_wrong);
   }
   return line_plot({wrong, noise, clean},
-                   {"", "clean commands rejected [%] (a point a garbage probability)", "accepted wrongly [%]"},
+                   {"", "clean commands rejected [%]", "accepted wrongly [%]"},
                    560, 340);
 }
 

@@ -247,6 +247,12 @@ PersonWords PersonWords::read(const std::filesystem::path& file) {
   return from_json(config::read_json_file(file), file.string());
 }
 
+speech::Voice repeat_voice(const speech::Voice& voice, int repeat, double slowdown) {
+  speech::Voice v = voice;
+  v.rate_wpm = std::max(80, int(std::lround(voice.rate_wpm * (1.0 - slowdown * repeat))));
+  return v;
+}
+
 void TokenTestParams::validate() const {
   (void)sim::parse_world_kind(world);
   if (!(repeat_slowdown >= 0.0 && repeat_slowdown <= 0.3))

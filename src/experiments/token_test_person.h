@@ -1,8 +1,6 @@
 // The Token Test's person and examiner, shared by its parts (token_test.cpp, token_test_part6.cpp): internal.
 #pragma once
 
-#include <algorithm>
-#include <cmath>
 #include <fmt/format.h>
 #include <functional>
 #include <string>
@@ -33,9 +31,7 @@ class Person {
   dialogue::Turn say(const std::string& text, int repeat = 0) {
     const int k = r_.utterances++;
     if (!voice_) return machine_.hear(text);
-    speech::Voice voice = p_.voices[std::size_t(k) % p_.voices.size()];
-    voice.rate_wpm = std::max(80, int(std::lround(voice.rate_wpm * (1.0 - p_.repeat_slowdown * repeat))));
-    speech::Audio audio = synth_.speak(text, voice);
+    speech::Audio audio = synth_.speak(text, repeat_voice(p_.voices[std::size_t(k) % p_.voices.size()], repeat, p_.repeat_slowdown));
     if (!p_.audio_dir.empty()) {
       const auto path = p_.audio_dir / fmt::format("{:03d}_person.wav", k);
       speech::write_wav(path, audio);

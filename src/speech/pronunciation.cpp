@@ -201,24 +201,16 @@ std::vector<WordMatch> PronouncingDictionary::first_words(const std::vector<Scor
 
 std::vector<WordMatch> PronouncingDictionary::nearest(const std::vector<std::string>& heard, int n,
                                                       const PhoneDistanceParams& params) const {
-  check(params);
-  if (n < 1) throw InputError(fmt::format("pronouncing dictionary: asked for {} words; ask for at least 1", n));
-  const std::vector<std::uint8_t> h = ids_of(heard);
-  std::vector<double> prev, curr;
-  std::vector<Scored> scored;
-  scored.reserve(entries_.size());
-  for (std::size_t i = 0; i < entries_.size(); ++i) {
-    // A word much longer or shorter than what was heard is at least the difference away.
-    const double gap = std::abs(double(entries_[i].phones.size()) - double(h.size()));
-    if (gap > double(h.size()) + 2.0) continue;
-    scored.push_back({distance_ids(h, entries_[i].phones, false, params, prev, curr), 0, i});
-  }
-  std::stable_sort(scored.begin(), scored.end(), [](const Scored& a, const Scored& b) { return a.key < b.key; });
-  return first_words(scored, n, false);
+  return search(heard, n, false, 1, params);
 }
 
 std::vector<WordMatch> PronouncingDictionary::within(const std::vector<std::string>& heard, int n, int min_phones,
                                                      const PhoneDistanceParams& params) const {
+  return search(heard, n, true, min_phones, params);
+}
+
+std::vector<WordMatch> PronouncingDictionary::search(const std::vector<std::string>& heard, int n, bool anywhere,
+                                                     int min_phones, const PhoneDistanceParams& params) const {
   check(params);
   if (n < 1) throw InputError(fmt::format("pronouncing dictionary: asked for {} words; ask for at least 1", n));
   const std::vector<std::uint8_t> h = ids_of(heard);
@@ -227,13 +219,17 @@ std::vector<WordMatch> PronouncingDictionary::within(const std::vector<std::stri
   scored.reserve(entries_.size());
   for (std::size_t i = 0; i < entries_.size(); ++i) {
     const auto& phones = entries_[i].phones;
-    if (int(phones.size()) < min_phones || phones.size() > h.size() + 2) continue;
-    const double d = distance_ids(h, phones, true, params, prev, curr);
-    scored.push_back({d / double(phones.size()), int(phones.size()), i});
+    if (int(phones.size()) < min_phones) continue;
+    // A word much longer than what was heard is at least the difference away.
+    if (double(phones.size()) > 2.0 * double(h.size()) + 2.0 || (anywhere && phones.size() > h.size() + 2)) continue;
+    const double d = distance_ids(h, phones, anywhere, params, prev, curr);
+    // Anywhere: by edits per phone of the word, the longer first.
+    scored.push_back({anywhere ? d / double(phones.size()) : d, int(phones.size()), i});
   }
-  std::stable_sort(scored.begin(), scored.end(),
-                   [](const Scored& a, const Scored& b) { return a.key != b.key ? a.key < b.key : a.length > b.length; });
-  return first_words(scored, n, true);
+  std::stable_sort(scored.begin(), scored.end(), [anywhere](const Scored& a, const Scored& b) {
+    return a.key != b.key ? a.key < b.key : anywhere && a.length > b.length;
+  });
+  return first_words(scored, n, anywhere);
 }
 
 }  // namespace ris::speech

@@ -48,6 +48,17 @@ TEST_F(TokenTest, TheItemsHaveTheirPartsAndTheSmallTokensGoInPartsTwoFourAndSix)
   p = {};
   p.show_distance_min_m = 2;
   RIS_EXPECT_THROW_MSG(p.validate(), InputError, "show distances");
+  p = {};
+  p.repeat_slowdown = 0.5;
+  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "repeat_slowdown = 0.5");
+  // A command said again: slower each time, never below 80 words a minute.
+  const speech::Voice v{"en-us+f2", 175, 50};
+  EXPECT_EQ(repeat_voice(v, 0, 0.15).rate_wpm, 175);
+  EXPECT_EQ(repeat_voice(v, 1, 0.15).rate_wpm, 149);
+  EXPECT_EQ(repeat_voice(v, 2, 0.15).rate_wpm, 122);
+  EXPECT_EQ(repeat_voice(v, 2, 0.0).rate_wpm, 175);
+  EXPECT_EQ(repeat_voice(speech::Voice{"en-us", 100, 50}, 2, 0.3).rate_wpm, 80);
+  EXPECT_EQ(repeat_voice(v, 1, 0.15).name, "en-us+f2");
 }
 
 // New commands from part 6's templates: other tokens in every slot, none of them an item or said twice, every

@@ -91,6 +91,10 @@ sim::TabletopScene without_small_tokens(sim::TabletopScene scene);
 /// Where the relations taught beside the knowledge store `db` are kept: knowledge.db → knowledge_relations.db.
 std::filesystem::path relations_store_path(const std::filesystem::path& db);
 
+/// The voice a person says a command in the `repeat`-th time (0: the first): `slowdown` slower per repeat, at
+/// least 80 words a minute.
+speech::Voice repeat_voice(const speech::Voice& voice, int repeat, double slowdown);
+
 struct TokenTestParams {
   std::uint64_t seed = 1;
   /// "ideal" or "realistic" (sim/imperfections.h): in the realistic world the robot calibrates its camera
@@ -132,8 +136,9 @@ struct TokenTestParams {
   /// The person's voices, taken in turn per utterance.
   std::vector<speech::Voice> voices = speech::evaluation_voices();
   /// A command the robot misheard is said again this much slower per repeat (0.15: 175 words a minute, then 149,
-  /// then 122), as a person would; 0 says it again with the same audio.
-  double repeat_slowdown = 0.15;
+  /// then 122), as a person would; 0 (the default) says it again with the same audio. Slower espeak-ng speech is
+  /// heard worse (README: "Repeats").
+  double repeat_slowdown = 0.0;
   /// When not empty, every utterance (the person's and the robot's replies) is written here as WAV.
   std::filesystem::path audio_dir;
   /// Imagine the small black circle at the end (the tokens put away) and draw it.

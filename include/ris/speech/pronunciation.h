@@ -69,6 +69,8 @@ class PronouncingDictionary {
     std::vector<std::uint8_t> phones;
   };
   struct Scored;
+  std::vector<WordMatch> search(const std::vector<std::string>& heard, int n, bool anywhere, int min_phones,
+                                const PhoneDistanceParams& params) const;
   // The first `n` distinct words of `sorted`, with their distances (per phone in `sorted` when `per_phone`).
   std::vector<WordMatch> first_words(const std::vector<Scored>& sorted, int n, bool per_phone) const;
   std::vector<Entry> entries_;  // in the file's order
