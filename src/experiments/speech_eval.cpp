@@ -159,7 +159,11 @@ SpeechEvalResult run_speech_eval(const SpeechEvalParams& params, const std::func
   speech::Synthesizer synthesizer;
   std::mt19937_64 rng(derive_seed(params.seed, "speech eval noise"));
   std::vector<speech::Audio> first_voice;  // its utterances, for the noise alone
-  std::vector<Clip> clips;
+  std::vector<Clip> clips;  // kept for the sweep only
+  auto keep = [&](Clip clip, const speech::Recognition& heard) {
+    r.samples.push_back(sample_of(clip, params.recognizer.garbage_probability, heard));
+    if (!params.garbage_sweep.empty()) clips.push_back(std::move(clip));
+  };
   for (const auto& voice : params.voices) {
     VoiceScore s;
     s.voice = voice;
@@ -169,8 +173,7 @@ SpeechEvalResult run_speech_eval(const SpeechEvalParams& params, const std::func
     for (std::size_t u = 0; u < utterances.size(); ++u) {
       const std::string& text = utterances[u];
       const speech::Recognition heard = session.recognize(said[u]);
-      clips.push_back({"clean", 0.0, text, said[u]});
-      r.samples.push_back(sample_of(clips.back(), params.recognizer.garbage_probability, heard));
+      keep({"clean", 0.0, text, said[u]}, heard);
       const auto said = speech::words_of(text), got = speech::words_of(heard.text);
       ++s.utterances;
       s.words += int(said.size());
@@ -188,10 +191,10 @@ SpeechEvalResult run_speech_eval(const SpeechEvalParams& params, const std::func
         ConditionScore c;
         c.noise = noise, c.snr_db = snr;
         for (std::size_t u = 0; u < utterances.size(); ++u) {  // babble: the other utterances
-          clips.push_back({noise, snr, utterances[u], mixed(said[u], make_noise(noise, said[u].samples.size(), said, rng, u), snr)});
-          const speech::Recognition heard = session.recognize(clips.back().audio);
+          Clip clip{noise, snr, utterances[u], mixed(said[u], make_noise(noise, said[u].samples.size(), said, rng, u), snr)};
+          const speech::Recognition heard = session.recognize(clip.audio);
           count(c, utterances[u], heard);
-          r.samples.push_back(sample_of(clips.back(), params.recognizer.garbage_probability, heard));
+          keep(std::move(clip), heard);
         }
         say(fmt::format("{}@{} in {} noise at {:g} dB: {} of {} accepted, WER of the accepted {:.2f} %, {} wrong commands",
                         voice.name, voice.rate_wpm, noise, snr, c.accepted, c.utterances, 100.0 * c.accepted_wer(), c.wrong));
@@ -219,10 +222,9 @@ SpeechEvalResult run_speech_eval(const SpeechEvalParams& params, const std::func
         const double gain = std::sqrt(power(beside.samples) / px / std::pow(10.0, params.snrs_db.front() / 10.0));
         for (std::size_t i = 0; i < n; ++i) quiet.samples[i] = std::int16_t(std::clamp(std::lround(gain * x[i]), -32768L, 32767L));
         ++q.clips;
-        clips.push_back({noise + " alone", 0.0, "", quiet});
         const speech::Recognition heard = session.recognize(quiet);
         q.rejected += heard.status != speech::RecognitionStatus::recognized;
-        r.samples.push_back(sample_of(clips.back(), params.recognizer.garbage_probability, heard));
+        keep({noise + " alone", 0.0, "", quiet}, heard);
       }
       r.noise_only.push_back(q);
     }
@@ -232,10 +234,9 @@ SpeechEvalResult run_speech_eval(const SpeechEvalParams& params, const std::func
       quiet.sample_rate = rate;
       quiet.samples.assign(n, 0);
       ++silence.clips;
-      clips.push_back({"silence", 0.0, "", quiet});
       const speech::Recognition heard = session.recognize(quiet);
       silence.rejected += heard.status != speech::RecognitionStatus::recognized;
-      r.samples.push_back(sample_of(clips.back(), params.recognizer.garbage_probability, heard));
+      keep({"silence", 0.0, "", quiet}, heard);
     }
     r.noise_only.push_back(silence);
     for (const auto& q : r.noise_only) say(fmt::format("{} alone: {} of {} clips rejected", q.noise, q.rejected, q.clips));
@@ -251,8 +252,9 @@ SpeechEvalResult run_speech_eval(const SpeechEvalParams& params, const std::func
       for (const auto& q : r.rejection_curve()) if (q.garbage_probability == g) return q;
       return RejectionPoint{};
     }();
-    say(fmt::format("garbage probability {:g}: clean rejected {:.1f} %, at 10 dB {:.1f} % wrong accepted, noise alone {:.1f} % "
-                    "rejected", g, 100.0 * p.clean_rejected, 100.0 * p.noisy_wrong, 100.0 * p.alone_rejected));
+    say(fmt::format("garbage probability {:g}: clean rejected {:.1f} %, at {:g} dB {:.1f} % wrong accepted, noise alone "
+                    "{:.1f} % rejected", g, 100.0 * p.clean_rejected, r.curve_snr_db(), 100.0 * p.noisy_wrong,
+                    100.0 * p.alone_rejected));
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
@@ -310,6 +312,14 @@ RecordedScore recognize_recordings(const std::filesystem::path& dir, const speec
   return r;
 }
 
+double SpeechEvalResult::curve_snr_db() const {
+  const auto& snrs = params.snrs_db;
+  if (snrs.empty() || std::find(snrs.begin(), snrs.end(), 10.0) != snrs.end()) return 10.0;
+  return snrs.front();
+}
+
+std::vector<RejectionPoint> SpeechEvalResult::rejection_curve() const { return rejection_curve(curve_snr_db()); }
+
 std::vector<RejectionPoint> SpeechEvalResult::rejection_curve(double snr_db) const {
   std::set<double> garbage;
   for (const auto& h : samples) garbage.insert(h.garbage_probability);
@@ -342,6 +352,8 @@ std::vector<RejectionPoint> SpeechEvalResult::rejection_curve(double snr_db) con
   }
   return curve;
 }
+
+cv::Mat SpeechEvalResult::rejection_figure() const { return rejection_figure(curve_snr_db()); }
 
 cv::Mat SpeechEvalResult::rejection_figure(double snr_db) const {
   Series wrong{{}, {}, {40, 40, 200}, 2, fmt::format("wrong at {:g} dB", snr_db), true};
@@ -380,7 +392,7 @@ nlohmann::json SpeechEvalResult::to_json() const {
                      {"noisy_rejected", p.noisy_rejected}, {"noisy_wrong", p.noisy_wrong},
                      {"noisy_accepted_wer", p.noisy_accepted_wer}, {"alone_rejected", p.alone_rejected}});
   return {{"params", params.to_json()}, {"voices", list},         {"noise_only", alone},
-          {"rejection_curve_10db", curve}, {"seconds", seconds}};
+          {"rejection_curve_snr_db", curve_snr_db()}, {"rejection_curve", curve}, {"seconds", seconds}};
 }
 
 std::string SpeechEvalResult::to_markdown() const {
@@ -401,9 +413,11 @@ std::string SpeechEvalResult::to_markdown() const {
     for (const auto& q : noise_only) md += fmt::format("| {} | {} | {} |\n", q.noise, q.clips, q.rejected);
   }
   if (rejection_curve().size() > 1) {
-    md += "\nRejection by the garbage model, a row per probability, noisy utterances at 10 dB:\n\n"
-          "| garbage probability | clean rejected | clean wrong | 10 dB rejected | 10 dB wrong accepted | 10 dB WER of the accepted | "
-          "noise alone and silence rejected |\n|---|---|---|---|---|---|---|\n";
+    const double snr = curve_snr_db();
+    md += fmt::format("\nRejection by the garbage model, a row per probability, noisy utterances at {0:g} dB:\n\n"
+                      "| garbage probability | clean rejected | clean wrong | {0:g} dB rejected | {0:g} dB wrong accepted | "
+                      "{0:g} dB WER of the accepted | noise alone and silence rejected |\n|---|---|---|---|---|---|---|\n",
+                      snr);
     for (const auto& p : rejection_curve())
       md += fmt::format("| {:g} | {:.1f} % | {:.1f} % | {:.1f} % | {:.1f} % | {:.2f} % | {:.1f} % |\n", p.garbage_probability,
                         100.0 * p.clean_rejected, 100.0 * p.clean_wrong, 100.0 * p.noisy_rejected, 100.0 * p.noisy_wrong,

@@ -1428,7 +1428,20 @@ std::size_t Store::forget_word(const std::string& word, const std::string& by, c
   }
   for (const auto& [w, n] : dict)
     if (!match && printable(w, SIZE_MAX) == word) match = w;
-  if (!match) throw_unknown_word(printable(word, SIZE_MAX), words());
+  if (!match) {
+    // A word that no push holds any more may still have a pronunciation: that goes, and nothing else changes.
+    if (has_pronunciations_) {
+      const Sql sql(db_.get(), path_);
+      Transaction tx(sql, "BEGIN IMMEDIATE");
+      Stmt drop = sql.prepare("DELETE FROM pronunciations WHERE word = ?1");
+      sql.bind_text(drop.get(), 1, canonical);
+      sql.run(drop.get(), "removing the word's pronunciation");
+      const bool removed = sqlite3_changes(db_.get()) > 0;
+      tx.commit();
+      if (removed) return 0;
+    }
+    throw_unknown_word(printable(word, SIZE_MAX), words());
+  }
   return forget({}, *match, by, reason);
 }
 
@@ -1536,10 +1549,11 @@ std::size_t Store::forget(const std::vector<std::int64_t>& ids, const std::strin
   return changed;
 }
 
-void Store::set_pronunciation(const std::string& word, const std::string& phones, const std::string& source) {
+void Store::set_pronunciation(const std::string& word_as_given, const std::string& phones, const std::string& source) {
   require_writable("keep a pronunciation");
-  if (word.empty() || word.find_first_of(" \t\n") != std::string::npos)
-    throw InputError(fmt::format("store: the word '{}' of a pronunciation must be one word", printable(word)));
+  if (word_as_given.empty() || word_as_given.find_first_of(" \t\n") != std::string::npos)
+    throw InputError(fmt::format("store: the word '{}' of a pronunciation must be one word", printable(word_as_given)));
+  const std::string word = SemanticPointCloud::canonical_word(word_as_given);  // as pushes keep it ("Zorb": "zorb")
   int count = 0;
   bool good = !phones.empty() && phones.front() != ' ' && phones.back() != ' ';
   for (std::size_t at = 0; good && at <= phones.size();) {

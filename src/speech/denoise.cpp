@@ -65,7 +65,9 @@ Audio denoise(const Audio& audio, const DenoiseParams& params) {
     fft(s, false);
     for (std::size_t k = 0; k < bins; ++k) power[f * bins + k] = std::norm(s[k]);
   }
-  // The noise: each frequency's power at the quantile, over the frames.
+  // The noise: each frequency's power at the quantile, over the frames. The quantile of noise alone is below its
+  // mean (for exponentially distributed power, by -ln(1 - q): 8 dB at q = 0.15), so the filter is a gentle one;
+  // the gain floor and quantile were tuned with it so.
   std::vector<double> noise(bins), column(frames);
   const std::size_t q = std::min(frames - 1, std::size_t(params.noise_quantile * double(frames)));
   for (std::size_t k = 0; k < bins; ++k) {

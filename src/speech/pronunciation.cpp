@@ -100,9 +100,15 @@ double distance_ids(const std::vector<std::uint8_t>& heard, const std::vector<st
 }
 
 void check(const PhoneDistanceParams& p) {
-  for (const double c : {p.insertion, p.deletion, p.substitution, p.near_substitution})
-    if (!(c >= 0.0 && c <= 10.0))
-      throw InputError(fmt::format("phones: an edit cost of {} must be in [0, 10]", c));
+  for (const auto& [name, c] : {std::pair{"insertion", p.insertion}, std::pair{"deletion", p.deletion},
+                                std::pair{"substitution", p.substitution}, std::pair{"near_substitution", p.near_substitution}})
+    if (!(c >= 0.0 && c <= 10.0)) throw InputError(fmt::format("phones: the {} cost {} must be in [0, 10]", name, c));
+}
+
+std::string phones_of(const std::vector<std::uint8_t>& ids) {
+  std::string s;
+  for (const auto id : ids) s += (s.empty() ? "" : " ") + model_phones()[id];
+  return s;
 }
 
 }  // namespace
@@ -171,11 +177,7 @@ PronouncingDictionary::PronouncingDictionary(const std::string& path) {
 std::vector<std::string> PronouncingDictionary::pronunciations(const std::string& word) const {
   std::vector<std::string> out;
   for (const auto& e : entries_)
-    if (e.word == word) {
-      std::string s;
-      for (const auto id : e.phones) s += (s.empty() ? "" : " ") + model_phones()[id];
-      out.push_back(std::move(s));
-    }
+    if (e.word == word) out.push_back(phones_of(e.phones));
   return out;
 }
 
@@ -191,9 +193,7 @@ std::vector<WordMatch> PronouncingDictionary::first_words(const std::vector<Scor
   for (const auto& s : sorted) {
     const Entry& e = entries_[s.entry];
     if (!taken.insert(e.word).second) continue;  // the word's nearer pronunciation came first
-    std::string phones;
-    for (const auto id : e.phones) phones += (phones.empty() ? "" : " ") + model_phones()[id];
-    out.push_back({e.word, phones, per_phone ? s.key * double(e.phones.size()) : s.key});
+    out.push_back({e.word, phones_of(e.phones), per_phone ? s.key * double(e.phones.size()) : s.key});
     if (int(out.size()) == n) break;
   }
   return out;
@@ -220,8 +220,6 @@ std::vector<WordMatch> PronouncingDictionary::search(const std::vector<std::stri
   for (std::size_t i = 0; i < entries_.size(); ++i) {
     const auto& phones = entries_[i].phones;
     if (int(phones.size()) < min_phones) continue;
-    // A word much longer than what was heard is at least the difference away.
-    if (double(phones.size()) > 2.0 * double(h.size()) + 2.0 || (anywhere && phones.size() > h.size() + 2)) continue;
     const double d = distance_ids(h, phones, anywhere, params, prev, curr);
     // Anywhere: by edits per phone of the word, the longer first.
     scored.push_back({anywhere ? d / double(phones.size()) : d, int(phones.size()), i});

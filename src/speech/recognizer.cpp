@@ -98,6 +98,16 @@ std::optional<std::string> Recognizer::pronunciation(const std::string& word) co
 }
 
 void Recognizer::add_words(const std::vector<std::pair<std::string, std::string>>& words) {
+  // Every pronunciation checked first, so that a refused one adds none.
+  for (const auto& [word, phones] : words) {
+    std::istringstream in(phones);
+    bool any = false;
+    for (std::string p; in >> p; any = true)
+      if (!model_phone(p))
+        throw InputError(fmt::format("speech: the pronunciation '{}' of '{}' has '{}', which is no phone of the model",
+                                     phones, word, p));
+    if (!any || word.empty()) throw InputError(fmt::format("speech: the pronunciation '{}' of '{}' is empty", phones, word));
+  }
   for (std::size_t i = 0; i < words.size(); ++i) {
     const auto& [word, phones] = words[i];
     // The search is rebuilt after the last word only.
@@ -106,10 +116,7 @@ void Recognizer::add_words(const std::vector<std::pair<std::string, std::string>
   }
 }
 
-void Recognizer::add_word(const std::string& word, const std::string& phones) {
-  if (ps_add_word(impl_->ps, word.c_str(), phones.c_str(), TRUE) < 0)
-    throw InputError(fmt::format("speech: PocketSphinx refused the pronunciation '{}' of '{}'", phones, word));
-}
+void Recognizer::add_word(const std::string& word, const std::string& phones) { add_words({{word, phones}}); }
 
 namespace {
 
@@ -130,6 +137,18 @@ std::string public_rule_of(const std::string& jsgf) {
 }  // namespace
 
 bool Recognizer::garbage_word(const std::string& word) { return word.rfind("garbage_", 0) == 0; }
+
+namespace {
+
+// Whether a sentence heard went through the garbage model.
+bool through_garbage(const std::string& sentence) {
+  std::istringstream words(sentence);
+  for (std::string w; words >> w;)
+    if (Recognizer::garbage_word(w)) return true;
+  return false;
+}
+
+}  // namespace
 
 void Recognizer::set_grammar(const std::string& jsgf_in, const std::vector<std::string>& words,
                              const std::map<std::string, double>& word_probability_in) {
@@ -279,7 +298,7 @@ Recognition Recognizer::recognize(const Audio& audio, int alternatives) {
     return r;
   }
   r.text = hyp;
-  if (r.text.rfind("garbage_", 0) == 0 || r.text.find(" garbage_") != std::string::npos) {
+  if (through_garbage(r.text)) {
     r.decode_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     r.status = RecognitionStatus::out_of_grammar;
     r.message = "what was heard is no command the robot knows";
@@ -295,7 +314,7 @@ Recognition Recognizer::recognize(const Audio& audio, int alternatives) {
     for (int paths = 0; nb && paths < 200 * alternatives; ++paths, nb = ps_nbest_next(nb)) {
       int32 path_score = 0;
       const char* text = ps_nbest_hyp(nb, &path_score);
-      if (text && *text && seen.insert(text).second) r.alternatives.emplace_back(text);
+      if (text && *text && !through_garbage(text) && seen.insert(text).second) r.alternatives.emplace_back(text);
       if (int(r.alternatives.size()) == alternatives) break;
     }
     if (nb) ps_nbest_free(nb);

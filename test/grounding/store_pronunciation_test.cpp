@@ -51,7 +51,6 @@ TEST(StorePronunciations, BadWordsAndPhonesAreNamedAndNothingIsWritten) {
   for (int k = 0; k < 64; ++k) long_one += " AA";
   RIS_EXPECT_THROW_MSG(store.set_pronunciation("zorb", long_one, "heard"), InputError, "1 to 64");
   EXPECT_TRUE(store.pronunciations().empty());
-  const Store read_only(dir / "store.db", StoreOptions{.read_only = true});
   RIS_EXPECT_THROW_MSG(Store(dir / "store.db", StoreOptions{.read_only = true}).set_pronunciation("zorb", "Z AO", "cli"),
                        StoreError, "read-only");
 }
@@ -70,6 +69,15 @@ TEST(StorePronunciations, GoWithTheirForgottenWordOnly) {
   EXPECT_EQ(p[0].word, "bouba");
   store.forget_push(2, "test", "gone");  // a push forgotten leaves the pronunciation (the word may come back)
   EXPECT_EQ(store.pronunciations().size(), 1u);
+  // ... until the word is forgotten: no push holds it, so only the pronunciation goes.
+  EXPECT_EQ(store.forget_word("bouba", "test", "not a word of ours"), 0u);
+  EXPECT_TRUE(store.pronunciations().empty());
+  RIS_EXPECT_THROW_MSG(store.forget_word("bouba", "test", "again"), InputError, "bouba");
+  // Kept as pushes keep words: lower case, so "Zorb" is forgotten as "zorb".
+  store.set_pronunciation("Zorb", "Z AO R B", "heard");
+  EXPECT_EQ(store.pronunciations().at(0).word, "zorb");
+  EXPECT_EQ(store.forget_word("zorb", "test", "gone"), 0u);
+  EXPECT_TRUE(store.pronunciations().empty());
 }
 
 TEST(StorePronunciations, ARowChangedOutsideRisIsReportedNeverUsed) {

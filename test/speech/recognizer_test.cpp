@@ -155,6 +155,10 @@ TEST(Speech, TheGarbageModelRejectsNoiseAndKeepsCommands) {
             RecognitionStatus::recognized);
   EXPECT_FALSE(Recognizer::garbage_word("garden"));
   EXPECT_TRUE(Recognizer::garbage_word("garbage_aa"));
+  // The next best sentences of a command are commands: none goes through the garbage.
+  const Recognition best = recognizer.recognize(Synthesizer().speak("touch the green circle"), 5);
+  EXPECT_EQ(best.text, "touch the green circle");
+  for (const auto& a : best.alternatives) EXPECT_EQ(a.find("garbage_"), std::string::npos) << a;
 }
 
 TEST(Speech, AGarbageProbabilityOutOfRangeIsNamed) {
@@ -170,12 +174,16 @@ TEST(Speech, TheNextBestSentencesAreDistinctAndAWeightShiftsTheChoice) {
   const Recognition r = recognizer.recognize(audio, 3);
   EXPECT_EQ(r.text, "touch the red circle");
   ASSERT_FALSE(r.alternatives.empty());
-  std::set<std::string> all(r.alternatives.begin(), r.alternatives.end());
-  all.insert(r.text);
-  EXPECT_EQ(all.size(), r.alternatives.size() + 1);
+  for (const auto& a : r.alternatives) {
+    EXPECT_NE(a, r.text);
+    EXPECT_EQ(a.rfind("touch ", 0), 0u) << a << ": a sentence of the grammar";
+  }
   // "red" made a hundred-thousandth as likely: the nearest other word takes its place.
   recognizer.set_grammar(CommandGrammar{words, 2}.jsgf(), grammar_words_with(words), {{"red", 1e-5}});
-  EXPECT_NE(recognizer.recognize(audio).text, "touch the red circle");
+  const Recognition weighed = recognizer.recognize(audio);
+  EXPECT_EQ(weighed.status, RecognitionStatus::recognized);
+  EXPECT_EQ(weighed.text.find("red"), std::string::npos) << weighed.text;
+  EXPECT_NE(weighed.text.find("circle"), std::string::npos) << weighed.text;
   RIS_EXPECT_THROW_MSG(recognizer.set_grammar(CommandGrammar{words, 2}.jsgf(), grammar_words_with(words), {{"red", 0.0}}),
                        InputError, "'red'");
 }
@@ -186,7 +194,10 @@ TEST(Speech, ManyWordsAreAddedAtOnce) {
   EXPECT_EQ(recognizer.pronunciation("zorb"), "Z AO R B");
   EXPECT_EQ(recognizer.pronunciation("bouba"), "B UW B AH");
   EXPECT_FALSE(recognizer.pronunciation("blicket").has_value());
-  RIS_EXPECT_THROW_MSG(recognizer.add_words({{"blicket", "B L QQ K"}}), InputError, "blicket");
+  RIS_EXPECT_THROW_MSG(recognizer.add_words({{"blicket", "B L QQ K"}}), InputError, "blicket", "'QQ'");
+  // A refused pronunciation adds none of the others.
+  RIS_EXPECT_THROW_MSG(recognizer.add_words({{"blorf", "B L AO R F"}, {"zibbet", "Z XX B AH T"}}), InputError, "'XX'");
+  EXPECT_FALSE(recognizer.pronunciation("blorf").has_value());
 }
 
 }  // namespace

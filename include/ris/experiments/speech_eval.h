@@ -113,14 +113,18 @@ struct SpeechEvalResult {
   std::vector<HeardSample> samples;  ///< Every utterance and clip, as heard.
   double seconds = 0.0;
   /// False rejects against false accepts, a row per garbage probability (lowest first), with the noisy utterances
-  /// at `snr_db`.
-  std::vector<RejectionPoint> rejection_curve(double snr_db = 10.0) const;
+  /// at `snr_db`; without it, at curve_snr_db().
+  std::vector<RejectionPoint> rejection_curve(double snr_db) const;
+  std::vector<RejectionPoint> rejection_curve() const;
+  /// The ratio the curve takes its noisy utterances at: 10 dB when measured, else the first measured [dB].
+  double curve_snr_db() const;
   nlohmann::json to_json() const;
   /// A table: a voice a row (utterances, WER, wrong, rejected, real-time factor), and what was misheard.
   std::string to_markdown() const;
   /// The rejection curve as a figure: false rejects of clean speech against wrong commands accepted in noise
   /// (at `snr_db`) and noise accepted, one point a garbage probability.
-  cv::Mat rejection_figure(double snr_db = 10.0) const;
+  cv::Mat rejection_figure(double snr_db) const;
+  cv::Mat rejection_figure() const;
 };
 
 /// Human speech: recordings with a JSGF grammar and transcripts, as pocketsphinx-testdata ships them (`cards/`:

@@ -176,9 +176,10 @@ class Store {
   /// What was forgotten, oldest first.
   std::vector<ForgetRecord> forgotten() const;
 
-  /// Keeps `phones` as `word`'s pronunciation, replacing the one it had, in one transaction. InputError for a
-  /// word that is empty or holds a space, or phones that are not 1 to 64 upper-case phone names (A-Z, at most 3
-  /// letters) separated by single spaces. Forgetting the word (forget_word) removes it too.
+  /// Keeps `phones` as `word`'s pronunciation (the word as pushes keep it: lower case), replacing the one it had,
+  /// in one transaction. InputError for a word that is empty or holds a space, or phones that are not 1 to 64
+  /// upper-case phone names (A-Z, at most 3 letters) separated by single spaces. forget_word removes it too, also
+  /// once no push holds the word (forget_word then returns 0).
   void set_pronunciation(const std::string& word, const std::string& phones, const std::string& source);
   /// Every kept pronunciation, in word order (none in a store of format version 3 or older opened read-only).
   /// StoreError names a row that does not match its checksum.

@@ -1,7 +1,7 @@
 // Words by their sound, for teaching a word the grammar lacks (issue 17): the phones the recognizer's phone loop
 // heard over the unknown stretch, and the CMU pronouncing dictionary that pocketsphinx-en-us ships searched for
-// the pronunciations nearest them by a weighted phone edit distance. The recognizer then rescores the nearest
-// words on the audio itself (dialogue/new_words.h).
+// the pronunciations nearest them by a weighted phone edit distance, for the recognizer to rescore on the audio
+// itself.
 #pragma once
 
 #include <cstdint>
