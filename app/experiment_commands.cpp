@@ -494,10 +494,11 @@ void register_speech(CLI::App& experiment) {
     const experiments::SpeechEvalResult r =
         experiments::run_speech_eval(p, [](const std::string& line) { std::cerr << line << "\n"; });
     experiments::ReportFolder out(a->out);
+    const bool curve = r.rejection_curve().size() > 1;
     out.text("report.md", "# Hearing per voice\n\n" + r.to_markdown() +
-                              (r.rejection_curve().size() > 1 ? "\n![The rejection curve](rejection.png)\n" : ""));
+                              (curve ? "\n![The rejection curve](rejection.png)\n" : ""));
     out.text("speech.json", r.to_json().dump(2) + "\n");
-    if (r.rejection_curve().size() > 1) out.image("rejection.png", r.rejection_figure());
+    if (curve) out.image("rejection.png", r.rejection_figure());
     if (a->json) {
       std::cout << r.to_json().dump(2) << "\n";
       return;

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <fmt/format.h>
 #include <set>
+#include <sstream>
 
 #include "ris/core/error.h"
 #include "ris/language/grammar.h"
 #include "ris/speech/grammar.h"
+#include "ris/speech/pronunciation.h"
 
 namespace ris::dialogue {
 
@@ -43,14 +45,17 @@ void VoiceSession::rebuild(std::vector<std::string> known) {
   grammar_words_.clear();
   unpronounceable_.clear();
   // Kept pronunciations first, for the words the dictionary lacks; one the model cannot take is left out.
-  if (pronunciations_)
-    for (const auto& [w, phones] : pronunciations_()) {
+  if (pronunciations_) {
+    std::vector<std::pair<std::string, std::string>> kept;
+    for (auto& [w, phones] : pronunciations_()) {
       if (!speech::speakable(w) || recognizer_.has_word(w)) continue;
-      try {
-        recognizer_.add_word(w, phones);
-      } catch (const InputError&) {
-      }
+      std::istringstream in(phones);
+      bool model = true;
+      for (std::string p; model && in >> p;) model = speech::model_phone(p);
+      if (model) kept.emplace_back(std::move(w), std::move(phones));
     }
+    if (!kept.empty()) recognizer_.add_words(kept);  // the decoder rebuilt once
+  }
   language::Lexicon lexicon;
   lexicon.relations = params_.relations;
   lexicon.max_description_words = params_.max_description_words;
