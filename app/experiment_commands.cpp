@@ -13,6 +13,7 @@
 #include "ris/experiments/report.h"
 #include "ris/experiments/imagination_loop.h"
 #include "ris/experiments/report_files.h"
+#include "ris/experiments/new_words.h"
 #include "ris/experiments/speech_eval.h"
 #include "ris/experiments/robot_drawing.h"
 #include "ris/experiments/touch_layouts.h"
@@ -507,6 +508,51 @@ void register_speech(CLI::App& experiment) {
   });
 }
 
+struct NewWordsCmd {
+  std::vector<std::string> voices, words;
+  experiments::NewWordsParams params;
+  std::string out = "out/new_words";
+  bool json = false;
+};
+
+void register_new_words(CLI::App& experiment) {
+  auto a = std::make_shared<NewWordsCmd>();
+  CLI::App* c = experiment.add_subcommand(
+      "new-words", "New words by voice: a person teaches each of the 60 published words (\"this is a crimson one\"), "
+                   "answers the robot's questions and spells when asked; then commands with them");
+  c->add_option("--voice", a->voices, "A voice, NAME or NAME@WPM, repeated for several (default: ten, "
+                                      "experiments::held_out_voices)");
+  c->add_option("--word", a->words, "A word to teach, repeated (default: the 60 published)");
+  c->add_option("--proposals", a->params.session.new_words.proposals, "Sentences proposed before asking to spell")
+      ->check(CLI::Range(1, 10))
+      ->capture_default_str();
+  c->add_option("--prior-exponent", a->params.session.new_words.prior.exponent,
+                "The new words' prior: their unigram share to this power (0: all alike)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  c->add_option("--penalty", a->params.session.new_words.penalty, "Each new word's prior multiplied by this")
+      ->check(CLI::Range(1e-12, 1.0))
+      ->capture_default_str();
+  c->add_option("--out", a->out, "Folder of report.md, new_words.json and new_words.png")->capture_default_str();
+  c->add_flag("--json", a->json, "Print the JSON result");
+  c->callback([a] {
+    experiments::NewWordsParams p = a->params;
+    for (const auto& v : a->voices) p.voices.push_back(speech::Voice::parse(v));
+    if (!a->words.empty()) p.words = a->words;
+    const experiments::NewWordsResult r =
+        experiments::run_new_words(p, [](const std::string& line) { std::cerr << line << "\n"; });
+    experiments::ReportFolder out(a->out);
+    out.text("report.md", "# New words by voice\n\n" + r.to_markdown() + "\n![Learned per voice](new_words.png)\n");
+    out.text("new_words.json", r.to_json().dump(2) + "\n");
+    out.image("new_words.png", r.figure());
+    if (a->json) {
+      std::cout << r.to_json().dump(2) << "\n";
+      return;
+    }
+    std::cout << r.to_markdown() << fmt::format("\nReport: {}/report.md ({:.1f} s)\n", a->out, r.seconds);
+  });
+}
+
 }  // namespace
 
 void register_experiment_commands(CLI::App& app) {
@@ -520,6 +566,7 @@ void register_experiment_commands(CLI::App& app) {
   register_actions(*experiment);
   register_waxing(*experiment);
   register_speech(*experiment);
+  register_new_words(*experiment);
 
   auto sa = std::make_shared<SpatialCmd>();
   CLI::App* spatial = experiment->add_subcommand("spatial", "Spatial language, synthetic test (thesis 7.3.1)");

@@ -80,8 +80,9 @@ void register_token_test(CLI::App& app) {
       ->check(CLI::Range(0.0, 0.3))
       ->capture_default_str();
   c->add_option("--grammar", a->grammar, "What the recognizer hears by: full (ris listen's: its default vocabulary "
-                                        "and every word known) or test (only the test's words)")
-      ->check(CLI::IsMember({"full", "test"}))
+                                        "and every word known), test (only the test's words) or taught (ris listen's "
+                                        "without the person's words: the robot learns new ones by voice)")
+      ->check(CLI::IsMember({"full", "test", "taught"}))
       ->capture_default_str();
   c->add_flag("--no-sweep", a->no_sweep, "Skip the parameter sweeps (Tables 7.5 and 7.6)");
   c->add_flag("--no-audio", a->no_audio, "Do not keep the utterances as WAV files");

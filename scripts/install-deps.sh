@@ -17,6 +17,7 @@ packages=(
   espeak-ng libespeak-ng-dev                    # speech out
   flite festival festvox-kallpc16k festvox-us-slt-hts  # other voices, for the person in the speech figures
   pocketsphinx-testdata                         # recorded human speech with grammars and transcripts
+  wordnet-base                                  # the words a person may teach by voice (colours, shapes, sizes, materials)
   libasound2-dev                                # the sound card (ALSA): microphone in, replies out
   libsqlite3-dev sqlite3   # the knowledge store
   nlohmann-json3-dev libcli11-dev libfmt-dev

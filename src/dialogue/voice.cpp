@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <fmt/format.h>
+#include <limits>
 #include <set>
+#include <utility>
 #include <sstream>
 
 #include "ris/core/error.h"
@@ -20,12 +22,82 @@ const std::vector<std::string>& default_vocabulary() {
   return v;
 }
 
+std::string to_string(NewWordStage s) {
+  switch (s) {
+    case NewWordStage::none: return "none";
+    case NewWordStage::proposing: return "proposing";
+    case NewWordStage::spelling: return "spelling";
+    case NewWordStage::confirming: return "confirming";
+  }
+  return "?";
+}
+
+void NewWordParams::validate() const {
+  if (proposals < 1 || proposals > 10) throw InputError(fmt::format("new words: proposals = {} must be in 1..10", proposals));
+  if (max_spelled_letters < 2 || max_spelled_letters > 40)
+    throw InputError(fmt::format("new words: max_spelled_letters = {} must be in 2..40", max_spelled_letters));
+  if (!(spelling_match >= 0.0)) throw InputError(fmt::format("new words: spelling_match = {} must be >= 0 [edits]", spelling_match));
+  if (spellings < 1 || spellings > 5) throw InputError(fmt::format("new words: spellings = {} must be in 1..5", spellings));
+  if (!(penalty > 0.0 && penalty <= 1.0)) throw InputError(fmt::format("new words: penalty = {} must be in (0, 1]", penalty));
+  if (!(prior.exponent >= 0.0 && prior.exponent <= 1.0))
+    throw InputError(fmt::format("new words: prior_exponent = {} must be in [0, 1]", prior.exponent));
+}
+
+// A teaching heard with new words, while the person confirms or spells them.
+struct VoiceSession::Pending {
+  std::vector<std::string> words;            // the sentence as it now stands
+  std::vector<std::size_t> positions;        // where its new words are
+  std::vector<std::vector<std::string>> proposals;  // the sentences to propose, best first
+  std::size_t proposal = 0;                  // the one proposed
+  std::size_t spelling_at = 0;               // the new word being spelled (an index into positions)
+  int spellings = 0;                         // of that word
+  std::string spelled;                       // the word offered for the last spelling
+  std::string letters;                       // the letters heard, when a dictionary word was offered for them
+  NewWordStage stage = NewWordStage::proposing;
+};
+
 VoiceSession::VoiceSession(StateMachine& machine, std::function<std::vector<std::string>()> known_words, VoiceParams params,
                            Pronunciations pronunciations)
     : machine_(machine), known_words_(std::move(known_words)), params_(std::move(params)),
       pronunciations_(std::move(pronunciations)), recognizer_(params_.recognizer) {
   params_.voice.validate();
+  if (params_.new_words.enabled) {
+    params_.new_words.validate();
+    const speech::DomainLexicon& lexicon = params_.new_words.wordnet_dir == speech::DomainLexicon::default_dir()
+                                               ? speech::DomainLexicon::wordnet()
+                                               : speech::DomainLexicon(params_.new_words.wordnet_dir);
+    // The domain's words the dictionary pronounces, of three letters or more (not "au", "am": symbols of elements), none the templates' own.
+    std::vector<std::string> words;
+    for (const auto& w : lexicon.words())
+      if (w.size() >= 3 && recognizer_.has_word(w) && !language::reserved_word(w, params_.relations)) words.push_back(w);
+    if (!words.empty()) new_word_prior_ = speech::word_priors(words, params_.new_words.prior);
+    recognizer_.add_words(speech::letter_pronunciations());  // the spelling grammar's
+  }
   refresh_grammar();
+}
+
+VoiceSession::~VoiceSession() = default;
+
+NewWordStage VoiceSession::stage() const { return pending_ ? pending_->stage : NewWordStage::none; }
+
+std::pair<std::size_t, std::size_t> VoiceSession::spelling_word() const {
+  if (!pending_ || pending_->stage == NewWordStage::proposing) return {0, 0};
+  return {pending_->spelling_at, pending_->positions.size()};
+}
+
+std::vector<std::string> VoiceSession::proposed() const {
+  if (!pending_) return {};
+  const Pending& p = *pending_;
+  if (p.stage == NewWordStage::proposing) return p.proposals[p.proposal];
+  auto words = p.words;
+  if (p.stage == NewWordStage::confirming) {
+    const std::size_t at = p.positions[p.spelling_at];
+    words[at] = p.spelled;
+    // "a" or "an" before the spelled word, by its first letter (as the grammar's known words).
+    if (words[at - 1] == "a" || words[at - 1] == "an")
+      words[at - 1] = std::string("aeiou").find(p.spelled[0]) != std::string::npos ? "an" : "a";
+  }
+  return words;
 }
 
 void VoiceSession::refresh_grammar() { rebuild(known_words_ ? known_words_() : std::vector<std::string>{}); }
@@ -78,7 +150,74 @@ void VoiceSession::rebuild(std::vector<std::string> known) {
     all.push_back(w);
   }
   jsgf_ = grammar.jsgf();
-  recognizer_.set_grammar(jsgf_, all);
+  // The new words: a teaching may hold any of the domain's words not in the grammar, each weighed by its prior
+  // ("a" before one of a consonant sound, "an" before one of a vowel, by its first phone).
+  new_words_.clear();
+  std::map<std::string, double> weights;
+  const std::set<std::string> in_grammar(all.begin(), all.end());
+  std::vector<std::string> consonant, vowel, known_vowel;
+  // A new word that sounds like a word of the grammar (within a near phone: "wan" and "one") would be heard for it.
+  std::vector<std::vector<std::string>> grammar_phones;
+  for (const auto& w : all)
+    if (const auto phones = recognizer_.pronunciation(w)) grammar_phones.push_back(speech::split_phones(*phones));
+  auto sounds_known = [&](const std::string& phones) {
+    const auto p = speech::split_phones(phones);
+    for (const auto& g : grammar_phones)
+      if (std::abs(double(g.size()) - double(p.size())) <= 1.0 && speech::phone_distance(p, g) <= 0.5) return true;
+    return false;
+  };
+  for (const auto& [w, p] : new_word_prior_) {
+    if (in_grammar.count(w)) continue;
+    if (const auto phones = recognizer_.pronunciation(w); !phones || sounds_known(*phones)) continue;
+    new_words_.push_back(w);
+    weights[w] = p * params_.new_words.penalty;
+    const auto phones = recognizer_.pronunciation(w);
+    (std::string("AEIOU").find((*phones)[0]) != std::string::npos ? vowel : consonant).push_back(w);
+  }
+  for (const auto& w : grammar_words_)
+    if (std::string("aeiou").find(w[0]) != std::string::npos) known_vowel.push_back(w);
+  if (!new_words_.empty()) {
+    auto alternatives = [](const std::vector<std::string>& v) {
+      std::string out;
+      for (const auto& w : v) out += (out.empty() ? "" : " | ") + w;
+      return out;
+    };
+    std::string rules, an, first_c = "<word>";
+    std::vector<std::string> an_words = known_vowel;
+    if (!consonant.empty()) rules += "<ris_new_c> = " + alternatives(consonant) + ";\n", first_c += " | <ris_new_c>";
+    if (!vowel.empty()) rules += "<ris_new_v> = " + alternatives(vowel) + ";\n";
+    std::string any = "<word>" + std::string(consonant.empty() ? "" : " | <ris_new_c>") + (vowel.empty() ? "" : " | <ris_new_v>");
+    if (!known_vowel.empty() || !vowel.empty())
+      an = " | an (" + (known_vowel.empty() ? std::string() : alternatives(known_vowel) + (vowel.empty() ? "" : " | ")) +
+           (vowel.empty() ? "" : "<ris_new_v>") + ")";
+    rules += fmt::format("<ris_any> = {};\n<ris_teach_new> = this is (a ({}){} | the <ris_any>) <ris_any>* [one | token];\n",
+                         any, first_c, an);
+    const auto at = jsgf_.find("public <command>");
+    if (at == std::string::npos) throw EnvironmentError("speech: the command grammar has no public <command>");
+    jsgf_.insert(at, "public <ris_voice> = <command> | <ris_teach_new>;\n");
+    jsgf_ += rules;
+    all.insert(all.end(), new_words_.begin(), new_words_.end());
+  }
+  recognizer_.set_grammar(jsgf_, all, weights);
+  spelling_grammar_ = false;
+}
+
+void VoiceSession::use_spelling_grammar(bool spelling) {
+  if (spelling == spelling_grammar_) return;
+  if (spelling) {
+    recognizer_.set_grammar(speech::spelling_jsgf(params_.new_words.max_spelled_letters), speech::letter_words());
+    spelling_grammar_ = true;
+  } else {
+    rebuild(known_words_ ? known_words_() : std::vector<std::string>{});
+  }
+}
+
+std::vector<std::size_t> VoiceSession::new_positions(const std::vector<std::string>& words) const {
+  std::vector<std::size_t> out;
+  if (new_words_.empty() || words.size() < 3 || words[0] != "this" || words[1] != "is") return out;
+  for (std::size_t i = 2; i < words.size(); ++i)
+    if (std::binary_search(new_words_.begin(), new_words_.end(), words[i])) out.push_back(i);
+  return out;
 }
 
 speech::Recognition VoiceSession::recognize(const speech::Audio& audio) {
@@ -90,13 +229,205 @@ speech::Recognition VoiceSession::recognize(const speech::Audio& audio) {
 
 Exchange VoiceSession::hear(const speech::Audio& audio) {
   Exchange x;
+  if (pending_) {
+    x.recognition = recognizer_.recognize(audio);
+    if (x.recognition.status != speech::RecognitionStatus::recognized)
+      return give_up(std::move(x), "I could not hear that (" + x.recognition.message + ")");
+    switch (pending_->stage) {
+      case NewWordStage::proposing: return answer_proposal(std::move(x));
+      case NewWordStage::spelling: return spelled(std::move(x));
+      case NewWordStage::confirming: return answer_spelling(std::move(x));
+      case NewWordStage::none: break;
+    }
+  }
   x.recognition = recognize(audio);
   switch (x.recognition.status) {
-    case speech::RecognitionStatus::recognized: x.turn = machine_.hear(x.recognition.text); break;
+    case speech::RecognitionStatus::recognized:
+      if (!new_positions(speech::words_of(x.recognition.text)).empty()) return propose(std::move(x));
+      x.turn = machine_.hear(x.recognition.text);
+      break;
     case speech::RecognitionStatus::rejected_audio: x.turn = machine_.rejected(x.recognition.message); break;
     case speech::RecognitionStatus::no_match:
     case speech::RecognitionStatus::out_of_grammar: x.turn = machine_.rejected("I heard no command I know"); break;
   }
+  x.reply = say(x.turn.reply);
+  return x;
+}
+
+namespace {
+
+std::string joined(const std::vector<std::string>& words) {
+  std::string out;
+  for (const auto& w : words) out += (out.empty() ? "" : " ") + w;
+  return out;
+}
+
+// "c r i m s o n"
+std::string letters_of(const std::string& word) {
+  std::string out;
+  for (char c : word) out += (out.empty() ? "" : " ") + std::string(1, c);
+  return out;
+}
+
+}  // namespace
+
+Exchange VoiceSession::propose(Exchange x) {
+  auto p = std::make_unique<Pending>();
+  p->words = speech::words_of(x.recognition.text);
+  p->positions = new_positions(p->words);
+  // The proposals: the best sentence, then the next best teachings (of new words or not: a known word may have
+  // been heard as new ones), each meaning once.
+  std::set<std::vector<std::vector<std::string>>> seen;
+  auto add = [&](const std::vector<std::string>& words) {
+    const Command c = parse_command(joined(words), params_.relations, machine_.language());
+    if (c.kind != CommandKind::teach) return;
+    if (seen.insert(c.descriptions).second) p->proposals.push_back(words);
+  };
+  add(p->words);
+  const auto n = std::size_t(params_.new_words.proposals);
+  for (const auto& s : recognizer_.next_best(int(n) * 4)) {
+    if (p->proposals.size() >= n) break;
+    add(speech::words_of(s));
+  }
+  pending_ = std::move(p);
+  x.turn.heard = parse_command(x.recognition.text, params_.relations, machine_.language());
+  x.turn.state = State::confirming;
+  x.turn.reply = fmt::format("Did you say: {}?", x.recognition.text);
+  x.stage = NewWordStage::proposing;
+  x.reply = say(x.turn.reply);
+  return x;
+}
+
+Exchange VoiceSession::answer_proposal(Exchange x) {
+  Pending& p = *pending_;
+  const auto words = speech::words_of(x.recognition.text);
+  if (words == std::vector<std::string>{"yes"}) {
+    p.words = p.proposals[p.proposal];
+    p.positions = new_positions(p.words);
+    return teach_pending(std::move(x));
+  }
+  if (words != std::vector<std::string>{"no"}) return give_up(std::move(x), "I expected yes or no, and heard '" + x.recognition.text + "'");
+  if (++p.proposal < p.proposals.size()) {
+    x.turn.state = State::confirming;
+    x.turn.reply = fmt::format("Did you say: {}?", joined(p.proposals[p.proposal]));
+    x.stage = NewWordStage::proposing;
+    x.reply = say(x.turn.reply);
+    return x;
+  }
+  p.spelling_at = 0;
+  p.spellings = 0;
+  return ask_spelling(std::move(x));
+}
+
+Exchange VoiceSession::ask_spelling(Exchange x) {
+  Pending& p = *pending_;
+  p.stage = NewWordStage::spelling;
+  use_spelling_grammar(true);
+  x.turn.state = State::confirming;
+  x.turn.reply = p.positions.size() == 1 ? std::string("Please spell the new word.")
+                                          : fmt::format("Please spell new word {} of {}.", p.spelling_at + 1, p.positions.size());
+  x.stage = NewWordStage::spelling;
+  x.reply = say(x.turn.reply);
+  return x;
+}
+
+Exchange VoiceSession::spelled(Exchange x) {
+  Pending& p = *pending_;
+  // The letters heard, and the next best spellings: the dictionary word nearest any of them.
+  std::vector<std::string> heard = {speech::spelled_word(x.recognition.text)};
+  for (const auto& s : recognizer_.next_best(4)) heard.push_back(speech::spelled_word(s));
+  const auto& lexicon = new_word_prior_;
+  std::vector<std::string> domain;
+  domain.reserve(lexicon.size());
+  for (const auto& [w, prior] : lexicon) domain.push_back(w);
+  speech::SpellingMatch best{"", std::numeric_limits<double>::infinity()};
+  for (const auto& h : heard) {
+    if (h.empty()) continue;
+    auto m = speech::nearest_spelling(h, domain);
+    if (m.word.empty() || m.distance > params_.new_words.spelling_match) m = speech::nearest_spelling(h, speech::PronouncingDictionary::cmu().words());
+    if (!m.word.empty() && m.distance < best.distance) best = m;
+  }
+  const bool matched = !best.word.empty() && best.distance <= params_.new_words.spelling_match;
+  p.spelled = matched ? best.word : heard.front();
+  p.letters = matched && best.word != heard.front() ? heard.front() : std::string();
+  if (p.spelled.empty()) return give_up(std::move(x), "I heard no letters");
+  use_spelling_grammar(false);
+  return read_back(std::move(x));
+}
+
+Exchange VoiceSession::read_back(Exchange x) {
+  Pending& p = *pending_;
+  p.stage = NewWordStage::confirming;
+  x.turn.state = State::confirming;
+  x.turn.reply = fmt::format("Did you say: {}, with {} spelled {}?", joined(proposed()), p.spelled, letters_of(p.spelled));
+  x.stage = NewWordStage::confirming;
+  x.reply = say(x.turn.reply);
+  return x;
+}
+
+Exchange VoiceSession::answer_spelling(Exchange x) {
+  Pending& p = *pending_;
+  const auto words = speech::words_of(x.recognition.text);
+  if (words == std::vector<std::string>{"yes"}) {
+    p.words[p.positions[p.spelling_at]] = p.spelled;
+    if (++p.spelling_at < p.positions.size()) {
+      p.spellings = 0;
+      return ask_spelling(std::move(x));
+    }
+    return teach_pending(std::move(x));
+  }
+  if (words != std::vector<std::string>{"no"}) return give_up(std::move(x), "I expected yes or no, and heard '" + x.recognition.text + "'");
+  if (!p.letters.empty()) {  // not the dictionary's word: the letters as they were heard (a name, an invented word)
+    p.spelled = std::exchange(p.letters, std::string());
+    return read_back(std::move(x));
+  }
+  if (++p.spellings >= params_.new_words.spellings) return give_up(std::move(x), "I could not learn the new word");
+  return ask_spelling(std::move(x));
+}
+
+Exchange VoiceSession::teach_pending(Exchange x) {
+  Pending p = std::move(*pending_);
+  pending_.reset();
+  use_spelling_grammar(false);
+  // The new words' pronunciations: the dictionary's, else derived from the spelling.
+  std::vector<LearnedWord> learned;
+  std::vector<std::pair<std::string, std::string>> add;
+  for (auto i : p.positions) {
+    const auto& w = p.words[i];
+    if (auto phones = recognizer_.pronunciation(w)) {
+      learned.push_back({w, *phones, "cmudict"});
+    } else if (auto derived = speech::Recognizer::pronounce(w)) {
+      learned.push_back({w, *derived, "espeak-ng"});
+      add.emplace_back(w, *derived);
+    } else {
+      return give_up(std::move(x), "I cannot pronounce '" + w + "'");
+    }
+  }
+  if (!add.empty()) recognizer_.add_words(add);
+  // The person confirmed the sentence: the State Machine hears it, and the confirmation.
+  const std::string text = joined(p.words);
+  Turn t = machine_.hear(text);
+  if (machine_.state() == State::confirming) t = machine_.hear("yes");
+  x.turn = std::move(t);
+  if (x.turn.acted && x.turn.outcome.ok) {
+    for (const auto& l : learned)
+      if (keep_) keep_(l);
+    x.learned = std::move(learned);
+  }
+  x.stage = NewWordStage::none;
+  x.reply = say(x.turn.reply);
+  return x;
+}
+
+Exchange VoiceSession::give_up(Exchange x, const std::string& why) {
+  pending_.reset();
+  use_spelling_grammar(false);
+  // The State Machine never left its initial state: the teaching was not passed on.
+  x.turn = Turn{};
+  x.turn.heard.text = x.recognition.text;
+  x.turn.state = machine_.state();
+  x.turn.reply = why + ". Please teach it again.";
+  x.stage = NewWordStage::none;
   x.reply = say(x.turn.reply);
   return x;
 }

@@ -258,8 +258,8 @@ void TokenTestParams::validate() const {
   if (!(repeat_slowdown >= 0.0 && repeat_slowdown <= 0.3))
     throw InputError(fmt::format("token test: repeat_slowdown = {} must be in [0, 0.3]", repeat_slowdown));
   vocabulary.validate();
-  if (grammar != "full" && grammar != "test")
-    throw InputError(fmt::format("token test: grammar = '{}' must be full or test", printable(grammar)));
+  if (grammar != "full" && grammar != "test" && grammar != "taught")
+    throw InputError(fmt::format("token test: grammar = '{}' must be full, test or taught", printable(grammar)));
   if (speech && !language::language_named(vocabulary.language).is_english())
     throw InputError(fmt::format("token test: commands in '{}' are typed (speech is English): run without speech (--text)",
                                  vocabulary.language));
@@ -565,9 +565,12 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
       vp.vocabulary = {"token", "one"};
       vp.max_description_words = 3;
     }
-    for (const auto& t : r.scene.tokens)
-      for (const auto& w : sim::token_words(t)) vp.vocabulary.push_back(params.vocabulary.word(w));
-    if (params.show_blue) vp.vocabulary.push_back(params.vocabulary.word("blue"));
+    // "taught": the person's words are new to the robot, learned by voice (dialogue::NewWordParams).
+    if (params.grammar != "taught") {
+      for (const auto& t : r.scene.tokens)
+        for (const auto& w : sim::token_words(t)) vp.vocabulary.push_back(params.vocabulary.word(w));
+      if (params.show_blue) vp.vocabulary.push_back(params.vocabulary.word("blue"));
+    }
     voice.emplace(machine, [&store] { return store.cloud().words(); }, vp);
   }
   Person person(params, machine, voice ? &*voice : nullptr, r);

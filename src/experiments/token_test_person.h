@@ -2,6 +2,7 @@
 #pragma once
 
 #include <fmt/format.h>
+#include <algorithm>
 #include <functional>
 #include <string>
 #include <utility>
@@ -39,8 +40,11 @@ class Person {
     }
     const dialogue::Exchange x = voice_->hear(audio);
     const auto ref = speech::words_of(text);
+    auto got = speech::words_of(x.recognition.text);
+    for (auto& w : got)  // a spelling's letters: "letter_c" for "C"
+      if (w.size() == 8 && w.rfind("letter_", 0) == 0) w = w.substr(7);
     r_.recognized_words += int(ref.size());
-    r_.word_errors += speech::word_errors(ref, speech::words_of(x.recognition.text));
+    r_.word_errors += speech::word_errors(ref, got);
     r_.audio_seconds += x.recognition.audio_seconds;
     r_.decode_seconds += x.recognition.decode_seconds;
     if (!p_.audio_dir.empty() && !x.reply.samples.empty())
@@ -58,6 +62,12 @@ class Person {
     dialogue::Turn t;
     for (int attempt = 0; attempt < 3; ++attempt) {
       t = say(text, attempt);
+      if (voice_ && voice_->stage() != dialogue::NewWordStage::none) {  // words the robot never heard
+        std::string taught;
+        t = converse(text, taught);
+        if (t.acted) return done(attempt, t, taught);
+        continue;
+      }
       if (t.state == dialogue::State::confirming) {
         if (t.heard.text != expected) {
           // Heard wrong: "no", and say it again. A "no" misheard as "yes" makes the robot act on what it
@@ -78,6 +88,45 @@ class Person {
   }
 
  private:
+  // The robot's questions about words it has never heard: yes to the sentence meant (by what it teaches: "the disc
+  // one" is "a disc one"), no to any other, and a word's letters when asked to spell it. Returns the last turn;
+  // `taught` is the sentence said yes to.
+  dialogue::Turn converse(const std::string& text, std::string& taught) {
+    const auto meant = dialogue::parse_command(text, language::default_relations(), language_).descriptions;
+    dialogue::Turn t;
+    for (int question = 0; question < 12 && voice_->stage() != dialogue::NewWordStage::none; ++question) {
+      if (voice_->stage() == dialogue::NewWordStage::spelling) {
+        t = say(letters_of(unknown_word(text, voice_->spelling_word())));
+        continue;
+      }
+      const std::string proposed = join_words(voice_->proposed());
+      const bool right = dialogue::parse_command(proposed, language::default_relations(), language_).descriptions == meant;
+      t = say(right ? yes_ : no_);
+      if (right) taught = proposed;
+    }
+    return t;
+  }
+
+  // The `which.first`-th of the words of `text` the robot does not know (the last when it counts more new words
+  // than there are).
+  std::string unknown_word(const std::string& text, std::pair<std::size_t, std::size_t> which) const {
+    const auto& known = voice_->grammar_words();
+    std::vector<std::string> unknown;
+    for (const auto& w : speech::words_of(text))
+      if (!std::binary_search(known.begin(), known.end(), w) && !language::reserved_word(w, language::default_relations()))
+        unknown.push_back(w);
+    if (unknown.empty()) return speech::words_of(text).back();
+    return unknown[std::min(which.first, unknown.size() - 1)];
+  }
+
+  // "C, R, I, M, S, O, N": a word's letters by their names.
+  static std::string letters_of(const std::string& word) {
+    std::string out;
+    for (char c : word)
+      if (c >= 'a' && c <= 'z') out += (out.empty() ? "" : ", ") + std::string(1, char(c - 'a' + 'A'));
+    return out;
+  }
+
   // The command's outcome after `attempt` + 1 tries: every try but the first was a repeat.
   std::pair<dialogue::Turn, std::string> done(int attempt, dialogue::Turn t, std::string heard) {
     r_.repeats += attempt;

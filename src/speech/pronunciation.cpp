@@ -172,6 +172,9 @@ PronouncingDictionary::PronouncingDictionary(const std::string& path) {
     if (!e.phones.empty()) entries_.push_back(std::move(e));
   }
   if (entries_.empty()) throw InputError(fmt::format("pronouncing dictionary '{}' has no word", path));
+  std::set<std::string> seen;
+  for (const auto& e : entries_)
+    if (seen.insert(e.word).second) words_.push_back(e.word);
 }
 
 std::vector<std::string> PronouncingDictionary::pronunciations(const std::string& word) const {

@@ -40,6 +40,7 @@ struct Recognizer::Impl {
   ps_decoder_t* ps = nullptr;
   bool has_grammar = false;
   bool has_garbage_words = false;
+  std::string last_text;  // the last utterance recognized (for next_best), empty when there is none
   ~Impl() {
     if (ps) ps_free(ps);
     if (config) cmd_ln_free_r(config);
@@ -108,6 +109,7 @@ void Recognizer::add_words(const std::vector<std::pair<std::string, std::string>
                                      phones, word, p));
     if (!any || word.empty()) throw InputError(fmt::format("speech: the pronunciation '{}' of '{}' is empty", phones, word));
   }
+  impl_->last_text.clear();  // the lattice is gone with the search
   for (std::size_t i = 0; i < words.size(); ++i) {
     const auto& [word, phones] = words[i];
     // The search is rebuilt after the last word only.
@@ -152,6 +154,7 @@ bool through_garbage(const std::string& sentence) {
 
 void Recognizer::set_grammar(const std::string& jsgf_in, const std::vector<std::string>& words,
                              const std::map<std::string, double>& word_probability_in) {
+  impl_->last_text.clear();  // the lattice is gone with the search
   // The garbage model: a rule of one or more of any phone, beside the grammar's public rule.
   std::string jsgf = jsgf_in;
   std::map<std::string, double> word_probability = word_probability_in;
@@ -184,17 +187,16 @@ void Recognizer::set_grammar(const std::string& jsgf_in, const std::vector<std::
   // What ps_set_jsgf_string does, but freeing the parsed grammar, which PocketSphinx 0.8 leaks on every call.
   std::unique_ptr<jsgf_t, void (*)(jsgf_t*)> grammar(jsgf_parse_string(jsgf.c_str(), nullptr), jsgf_grammar_free);
   if (!grammar) throw InputError("speech: PocketSphinx rejected the grammar");
+  // The rule decoded by: the garbage's beside the grammar's, else the grammar's first public rule (by name: PocketSphinx's
+  // own choice among several public rules is its hash table's order).
+  const std::string wanted = "." + (top.empty() ? public_rule_of(jsgf) : std::string("ris_heard")) + ">";
   jsgf_rule_t* rule = nullptr;
-  if (top.empty()) {
-    rule = jsgf_get_public_rule(grammar.get());
-  } else {
-    for (jsgf_rule_iter_t* it = jsgf_rule_iter(grammar.get()); it; it = jsgf_rule_iter_next(it)) {
-      const std::string name = jsgf_rule_name(jsgf_rule_iter_rule(it));  // "<grammar.rule>"
-      if (name.size() >= 12 && name.compare(name.size() - 11, 11, ".ris_heard>") == 0) {
-        rule = jsgf_rule_iter_rule(it);
-        jsgf_rule_iter_free(it);
-        break;
-      }
+  for (jsgf_rule_iter_t* it = jsgf_rule_iter(grammar.get()); it; it = jsgf_rule_iter_next(it)) {
+    const std::string name = jsgf_rule_name(jsgf_rule_iter_rule(it));  // "<grammar.rule>"
+    if (wanted.size() > 2 && name.size() > wanted.size() && name.compare(name.size() - wanted.size(), wanted.size(), wanted) == 0) {
+      rule = jsgf_rule_iter_rule(it);
+      jsgf_rule_iter_free(it);
+      break;
     }
   }
   if (!rule) throw InputError("speech: the grammar has no public rule");
@@ -292,12 +294,14 @@ Recognition Recognizer::recognize(const Audio& audio, int alternatives) {
   int32 score = 0;
   const char* hyp = ps_get_hyp(impl_->ps, &score);
   if (!hyp || !*hyp) {
+    impl_->last_text.clear();
     r.decode_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     r.status = RecognitionStatus::no_match;
     r.message = "nothing the robot understands was heard";
     return r;
   }
   r.text = hyp;
+  impl_->last_text.clear();
   if (through_garbage(r.text)) {
     r.decode_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     r.status = RecognitionStatus::out_of_grammar;
@@ -306,21 +310,27 @@ Recognition Recognizer::recognize(const Audio& audio, int alternatives) {
     return r;
   }
   r.status = RecognitionStatus::recognized;
-  if (alternatives > 0) {
-    // The lattice's paths best first (A*): the same words by another segmentation count once. The search is
-    // bounded, since a path may repeat the ones before it many times.
-    std::set<std::string> seen = {r.text};
-    ps_nbest_t* nb = ps_nbest(impl_->ps);  // at its first path; freed by ps_nbest_next after its last
-    for (int paths = 0; nb && paths < 200 * alternatives; ++paths, nb = ps_nbest_next(nb)) {
-      int32 path_score = 0;
-      const char* text = ps_nbest_hyp(nb, &path_score);
-      if (text && *text && !through_garbage(text) && seen.insert(text).second) r.alternatives.emplace_back(text);
-      if (int(r.alternatives.size()) == alternatives) break;
-    }
-    if (nb) ps_nbest_free(nb);
-  }
+  impl_->last_text = r.text;
+  if (alternatives > 0) r.alternatives = next_best(alternatives);
   r.decode_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
+}
+
+std::vector<std::string> Recognizer::next_best(int n) {
+  std::vector<std::string> out;
+  if (n <= 0 || impl_->last_text.empty()) return out;
+  // The lattice's paths best first (A*): the same words by another segmentation count once. The search is
+  // bounded, since a path may repeat the ones before it many times.
+  std::set<std::string> seen = {impl_->last_text};
+  ps_nbest_t* nb = ps_nbest(impl_->ps);  // at its first path; freed by ps_nbest_next after its last
+  for (int paths = 0; nb && paths < 200 * n; ++paths, nb = ps_nbest_next(nb)) {
+    int32 path_score = 0;
+    const char* text = ps_nbest_hyp(nb, &path_score);
+    if (text && *text && !through_garbage(text) && seen.insert(text).second) out.emplace_back(text);
+    if (int(out.size()) == n) break;
+  }
+  if (nb) ps_nbest_free(nb);
+  return out;
 }
 
 }  // namespace ris::speech

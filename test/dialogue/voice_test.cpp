@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <random>
+#include <set>
 
 #include "ris/core/error.h"
 #include "support/test_util.h"
@@ -17,7 +18,11 @@ using Words = std::vector<std::string>;
 class Recorder : public Robot {
  public:
   std::vector<std::string> calls;
-  Outcome teach(const Words& w) override { return note("teach", w); }
+  std::set<std::string> taught;
+  Outcome teach(const Words& w) override {
+    taught.insert(w.begin(), w.end());
+    return note("teach", w);
+  }
   Outcome touch(const std::vector<Words>& d) override { return note("touch", d.at(0)); }
   Outcome imagine(const Words& w) override { return note("imagine", w); }
 
@@ -119,6 +124,9 @@ TEST(VoiceSession, KeptPronunciationsComeBeforeDerivedOnesAndABadOneIsLeftOut) {
   StateMachine machine(robot, {.confirm = false});
   VoiceParams p;
   p.vocabulary = {"red", "circle"};
+  // This is of the known words' pronunciations: the domain's new words, which may be heard for a known word
+  // (measured by ris experiment speech), are left out.
+  p.new_words.enabled = false;
   // "zorb" and "quux" are in no dictionary; "red" is, and keeps the dictionary's.
   VoiceSession voice(machine, [] { return Words{"zorb", "quux", "red"}; }, p, [] {
     return std::vector<std::pair<std::string, std::string>>{{"zorb", "Z AO R B"}, {"quux", "K QQ K S"}, {"red", "B L UW"}};
@@ -134,6 +142,121 @@ TEST(VoiceSession, KeptPronunciationsComeBeforeDerivedOnesAndABadOneIsLeftOut) {
   EXPECT_EQ(robot.calls, (Words{"teach red zorb"}));
 }
 
+TEST(VoiceSession, ANewWordIsProposedLearnedOnYesAndHeardAfterwards) {
+  Recorder robot;
+  StateMachine machine(robot);  // the thesis' confirmation
+  VoiceSession voice(machine, [&] { return Words(robot.taught.begin(), robot.taught.end()); });
+  std::vector<LearnedWord> kept;
+  voice.on_learned([&](const LearnedWord& l) { kept.push_back(l); });
+  EXPECT_GT(voice.new_words().size(), 1000u);
+  EXPECT_TRUE(std::binary_search(voice.new_words().begin(), voice.new_words().end(), "crimson"));
+  EXPECT_FALSE(std::binary_search(voice.new_words().begin(), voice.new_words().end(), "red")) << "in the grammar already";
+  EXPECT_FALSE(std::binary_search(voice.new_words().begin(), voice.new_words().end(), "wan")) << "sounds like 'one'";
+  const speech::Synthesizer person;
+  Exchange x = voice.hear(person.speak("this is a crimson one"));
+  ASSERT_EQ(x.stage, NewWordStage::proposing) << x.recognition.text;
+  EXPECT_EQ(x.turn.reply, "Did you say: this is a crimson one?");
+  EXPECT_EQ(voice.proposed(), (Words{"this", "is", "a", "crimson", "one"}));
+  EXPECT_EQ(machine.state(), State::initial) << "the State Machine hears it once the person confirms";
+  x = voice.hear(person.speak("yes"));
+  EXPECT_EQ(x.stage, NewWordStage::none);
+  EXPECT_TRUE(x.turn.acted);
+  EXPECT_EQ(robot.calls, (Words{"teach crimson"}));
+  ASSERT_EQ(x.learned.size(), 1u);
+  EXPECT_EQ(x.learned[0].word, "crimson");
+  EXPECT_EQ(x.learned[0].phones, "K R IH M Z AH N");
+  EXPECT_EQ(x.learned[0].source, "cmudict");
+  ASSERT_EQ(kept.size(), 1u);
+  EXPECT_EQ(kept[0].word, "crimson");
+  x = voice.hear(person.speak("touch the crimson one"));
+  EXPECT_EQ(x.turn.heard.kind, CommandKind::touch) << x.recognition.text;
+  EXPECT_EQ(x.turn.heard.descriptions, (std::vector<Words>{{"crimson"}})) << x.recognition.text;
+  EXPECT_FALSE(std::binary_search(voice.new_words().begin(), voice.new_words().end(), "crimson")) << "known now";
+  // A teaching of known words goes to the State Machine as before.
+  voice.hear(person.speak("no"));
+  x = voice.hear(person.speak("this is a red circle"));
+  EXPECT_EQ(x.stage, NewWordStage::none);
+  EXPECT_EQ(machine.state(), State::confirming);
+  EXPECT_EQ(x.turn.reply, "Did you say: this is a red circle?");
+}
+
+TEST(VoiceSession, NoGivesTheNextProposalThenSpellingAndGivingUpTeachesNothing) {
+  Recorder robot;
+  StateMachine machine(robot);
+  VoiceParams p;
+  p.new_words.proposals = 2;
+  p.new_words.spellings = 1;
+  VoiceSession voice(machine, [&] { return Words(robot.taught.begin(), robot.taught.end()); }, p);
+  const speech::Synthesizer person;
+  // The person says no to each proposal: the robot then asks for the letters.
+  Exchange x = voice.hear(person.speak("this is a crimson one"));
+  ASSERT_EQ(x.stage, NewWordStage::proposing) << x.recognition.text;
+  const Words first = voice.proposed();
+  x = voice.hear(person.speak("no"));
+  if (x.stage == NewWordStage::proposing) {  // a second proposal, another sentence
+    EXPECT_NE(voice.proposed(), first);
+    x = voice.hear(person.speak("no"));
+  }
+  ASSERT_EQ(x.stage, NewWordStage::spelling);
+  EXPECT_EQ(x.turn.reply, "Please spell the new word.");
+  x = voice.hear(person.speak("C, R, I, M, S, O, N"));
+  ASSERT_EQ(x.stage, NewWordStage::confirming) << x.recognition.text;
+  EXPECT_NE(x.turn.reply.find("spelled"), std::string::npos) << x.turn.reply;
+  // No to the dictionary's word offers the letters as heard, when they differ; no to that gives up (one spelling).
+  for (int k = 0; k < 2 && x.stage == NewWordStage::confirming; ++k) x = voice.hear(person.speak("no"));
+  EXPECT_EQ(x.stage, NewWordStage::none);
+  EXPECT_EQ(machine.state(), State::initial);
+  EXPECT_NE(x.turn.reply.find("Please teach it again"), std::string::npos) << x.turn.reply;
+  EXPECT_TRUE(robot.calls.empty()) << "nothing taught";
+  EXPECT_TRUE(x.learned.empty());
+  // The grammar is the commands' again.
+  x = voice.hear(person.speak("touch the red circle"));
+  EXPECT_EQ(x.recognition.text, "touch the red circle");
+}
+
+TEST(VoiceSession, ASpellingReadBackAndConfirmedTeachesTheSpelledWord) {
+  Recorder robot;
+  StateMachine machine(robot);
+  VoiceParams p;
+  p.new_words.proposals = 1;
+  VoiceSession voice(machine, [&] { return Words(robot.taught.begin(), robot.taught.end()); }, p);
+  const speech::Synthesizer person;
+  Exchange x = voice.hear(person.speak("this is a crimson one"));
+  ASSERT_EQ(x.stage, NewWordStage::proposing) << x.recognition.text;
+  x = voice.hear(person.speak("no"));
+  ASSERT_EQ(x.stage, NewWordStage::spelling);
+  x = voice.hear(person.speak("C, R, I, M, S, O, N"));
+  ASSERT_EQ(x.stage, NewWordStage::confirming);
+  const Words read_back = voice.proposed();
+  ASSERT_EQ(read_back.size(), 5u);
+  const std::string word = read_back[3];
+  x = voice.hear(person.speak("yes"));
+  EXPECT_EQ(x.stage, NewWordStage::none);
+  EXPECT_EQ(robot.calls, (Words{"teach " + word}));
+  ASSERT_EQ(x.learned.size(), 1u);
+  EXPECT_EQ(x.learned[0].word, word);
+  EXPECT_TRUE(x.learned[0].source == "cmudict" || x.learned[0].source == "espeak-ng") << x.learned[0].source;
+  EXPECT_EQ(voice.pronunciation(word), x.learned[0].phones);
+}
+
+TEST(NewWordParams, BadValuesAreNamed) {
+  NewWordParams p;
+  EXPECT_NO_THROW(p.validate());
+  p.proposals = 0;
+  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "proposals = 0");
+  p = {};
+  p.spelling_match = -1;
+  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "spelling_match = -1");
+  p = {};
+  p.prior.exponent = 2;
+  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "prior_exponent = 2");
+  Recorder robot;
+  StateMachine machine(robot);
+  VoiceParams vp;
+  vp.new_words.spellings = 9;
+  RIS_EXPECT_THROW_MSG(VoiceSession(machine, {}, vp), InputError, "spellings = 9");
+}
+
 TEST(VoiceParams, JsonRoundTripsWithTheNestedRecognizerAndVoice) {
   VoiceParams p;
   p.recognizer.dither_seed = 4;
@@ -141,7 +264,11 @@ TEST(VoiceParams, JsonRoundTripsWithTheNestedRecognizerAndVoice) {
   p.voice = {"en-us", 150, 40};
   p.vocabulary = {"red", "blicket"};
   p.max_description_words = 3;
+  p.new_words.proposals = 2;
+  p.new_words.prior.exponent = 0.5;
   const VoiceParams q = VoiceParams::from_json(p.to_json());
+  EXPECT_EQ(q.new_words.proposals, 2);
+  EXPECT_EQ(q.new_words.prior.exponent, 0.5);
   EXPECT_EQ(q.to_json(), p.to_json());
   EXPECT_EQ(q.recognizer.dither_seed, 4);
   EXPECT_EQ(q.recognizer.audio.min_rms, 80.0);

@@ -5,6 +5,8 @@
 #pragma once
 
 #include <functional>
+#include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,6 +15,7 @@
 #include "ris/dialogue/state_machine.h"
 #include "ris/language/grammar.h"
 #include "ris/speech/audio.h"
+#include "ris/speech/new_words.h"
 #include "ris/speech/recognizer.h"
 #include "ris/speech/synthesizer.h"
 
@@ -23,6 +26,35 @@ namespace ris::dialogue {
 /// and the Token Test's "token" and "one".
 const std::vector<std::string>& default_vocabulary();
 
+/// Teaching a word the robot has never heard (speech/new_words.h): the teaching sentence's grammar offers the
+/// domain's words (WordNet's colours, shapes, sizes and materials), each weighted by its prior; a teaching heard with
+/// one is proposed to the person ("Did you say: this is a crimson one?"), then the next best, then the person is
+/// asked to spell each new word.
+struct NewWordParams {
+  bool enabled = true;
+  std::string wordnet_dir = speech::DomainLexicon::default_dir();
+  speech::WordPriorParams prior;
+  /// Each new word's prior is multiplied by this, in (0, 1]: lower keeps the recognizer from hearing one word as
+  /// two new ones ("charcoal" as "charge fell"), or a known word as new ones. 0.1: on en-us+f2 31 of 60 first (0.01: 32),
+  /// and a known word kept ("this is the red zorb", not "... color oak" as at 1).
+  double penalty = 0.1;
+  int proposals = 3;            ///< Sentences proposed before asking to spell [count], 1..10.
+  int max_spelled_letters = 20; ///< [letters]
+  /// A spelling is read back as the dictionary word nearest it (the domain's first, then the CMU dictionary's) when
+  /// that word is within this distance [edits]; else, or when the person says no to it, as the letters heard (a
+  /// name, an invented word).
+  double spelling_match = 2.0;
+  int spellings = 2;            ///< Spellings of one word before giving up [count].
+
+  template <class V>
+  void fields(V& v) {
+    v("enabled", enabled)("wordnet_dir", wordnet_dir)("prior_exponent", prior.exponent)("penalty", penalty)("proposals", proposals)(
+        "max_spelled_letters", max_spelled_letters)("spelling_match", spelling_match)("spellings", spellings);
+  }
+  /// Throws InputError naming a value out of its range.
+  void validate() const;
+};
+
 struct VoiceParams {
   speech::RecognizerParams recognizer;
   speech::Voice voice;                                   ///< The robot's.
@@ -30,11 +62,12 @@ struct VoiceParams {
   int max_description_words = 4;                         ///< Words per description in the grammar [count].
   /// The spatial relations the grammar offers (their meaning is taught).
   std::vector<language::RelationWord> relations = language::default_relations();
+  NewWordParams new_words;
 
   template <class V>
   void fields(V& v) {
     v("recognizer", recognizer)("voice", voice)("vocabulary", vocabulary)("max_description_words", max_description_words)(
-        "relations", relations);
+        "relations", relations)("new_words", new_words);
   }
   nlohmann::json to_json() const { return config::to_json(*this); }
   static VoiceParams from_json(const nlohmann::json& j, const std::string& path = "voice_session") {
@@ -42,11 +75,28 @@ struct VoiceParams {
   }
 };
 
+/// Where a new word's dialogue is.
+enum class NewWordStage {
+  none,        ///< No new word pending.
+  proposing,   ///< "Did you say: this is a crimson one?": yes, or no for the next proposal.
+  spelling,    ///< "Please spell the new word.": letters.
+  confirming,  ///< "Did you say: this is a crimson one, crimson spelled c r i m s o n?": yes or no.
+};
+std::string to_string(NewWordStage s);
+
+/// A word learned by voice: its spelling, the phones it is heard by, and where they came from ("cmudict", the
+/// pronouncing dictionary; "espeak-ng", derived from the spelling).
+struct LearnedWord {
+  std::string word, phones, source;
+};
+
 /// One spoken exchange.
 struct Exchange {
   speech::Recognition recognition;
   Turn turn;
   speech::Audio reply;  ///< turn.reply spoken.
+  NewWordStage stage = NewWordStage::none;  ///< The new-word dialogue after this exchange.
+  std::vector<LearnedWord> learned;         ///< New words this exchange taught (the robot acted and taught).
 };
 
 class VoiceSession {
@@ -58,6 +108,16 @@ class VoiceSession {
   using Pronunciations = std::function<std::vector<std::pair<std::string, std::string>>()>;
   VoiceSession(StateMachine& machine, std::function<std::vector<std::string>()> known_words, VoiceParams params = {},
                Pronunciations pronunciations = {});
+  ~VoiceSession();
+
+  /// Called with each word learned by voice once the robot has taught it (e.g. grounding::Store::set_pronunciation).
+  void on_learned(std::function<void(const LearnedWord&)> keep) { keep_ = std::move(keep); }
+  NewWordStage stage() const;
+  /// The sentence the pending question is about, as it would be taught (empty when no new word is pending): the
+  /// proposal, or the sentence with the spelled word.
+  std::vector<std::string> proposed() const;
+  /// While spelling or reading a spelling back: which new word of the sentence, (index, count), 0-based.
+  std::pair<std::size_t, std::size_t> spelling_word() const;
 
   /// Recognizes `audio` and feeds the State Machine: the words heard, or a rejection.
   Exchange hear(const speech::Audio& audio);
@@ -70,6 +130,8 @@ class VoiceSession {
   void refresh_grammar();
   /// The words of the current grammar (descriptions only, sorted).
   const std::vector<std::string>& grammar_words() const { return grammar_words_; }
+  /// The domain's words the teaching sentence offers (those not already in the grammar), sorted.
+  const std::vector<std::string>& new_words() const { return new_words_; }
   /// Words left out of the grammar because no pronunciation could be found or derived.
   const std::vector<std::string>& unpronounceable() const { return unpronounceable_; }
   std::string jsgf() const { return jsgf_; }
@@ -78,6 +140,18 @@ class VoiceSession {
 
  private:
   void rebuild(std::vector<std::string> known);
+  struct Pending;
+  // The new-word dialogue's turns.
+  Exchange propose(Exchange x);
+  Exchange answer_proposal(Exchange x);
+  Exchange spelled(Exchange x);
+  Exchange answer_spelling(Exchange x);
+  Exchange read_back(Exchange x);
+  Exchange ask_spelling(Exchange x);
+  Exchange teach_pending(Exchange x);
+  Exchange give_up(Exchange x, const std::string& why);
+  std::vector<std::size_t> new_positions(const std::vector<std::string>& words) const;
+  void use_spelling_grammar(bool spelling);
   StateMachine& machine_;
   std::function<std::vector<std::string>()> known_words_;
   VoiceParams params_;
@@ -85,8 +159,12 @@ class VoiceSession {
   speech::Recognizer recognizer_;
   speech::Synthesizer synthesizer_;
   std::vector<std::string> known_;  // the known words the grammar was built with
-  std::vector<std::string> grammar_words_, unpronounceable_;
+  std::vector<std::string> grammar_words_, unpronounceable_, new_words_;
+  std::map<std::string, double> new_word_prior_;  // the domain's words (all of them) and their priors
   std::string jsgf_;
+  bool spelling_grammar_ = false;
+  std::unique_ptr<Pending> pending_;
+  std::function<void(const LearnedWord&)> keep_;
 };
 
 }  // namespace ris::dialogue

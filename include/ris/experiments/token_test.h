@@ -103,7 +103,9 @@ struct TokenTestParams {
   std::string world = "realistic";
   bool speech = true;        ///< espeak-ng → WAV → PocketSphinx; off: the commands go in as text.
   /// What the recognizer hears by: "full", ris listen's grammar (its default vocabulary of 31 words and every word
-  /// known), or "test", only the words the test uses (the tokens', "token" and "one"; the easier setup).
+  /// known), or "test", only the words the test uses (the tokens', "token" and "one"; the easier setup), or
+  /// "taught", ris listen's grammar without the person's words: those the robot has not heard it learns in the
+  /// training by voice (the person confirms, rejects and spells: dialogue::NewWordParams).
   std::string grammar = "full";
   bool confirm = true;       ///< The State Machine repeats each command and waits for "yes".
   int items = 36;            ///< Items 1..items are asked (23: the thesis' test).

@@ -53,6 +53,8 @@ class PronouncingDictionary {
 
   /// Pronunciations held (a word may have several).
   std::size_t size() const { return entries_.size(); }
+  /// Every word held, each once, in the file's order.
+  const std::vector<std::string>& words() const { return words_; }
   /// Every pronunciation of `word` ("K R IH M Z AH N"), none when it has none.
   std::vector<std::string> pronunciations(const std::string& word) const;
   /// The `n` words whose pronunciation is nearest `heard` (each word once, by its nearest variant), nearest first;
@@ -74,6 +76,7 @@ class PronouncingDictionary {
   // The first `n` distinct words of `sorted`, with their distances (per phone in `sorted` when `per_phone`).
   std::vector<WordMatch> first_words(const std::vector<Scored>& sorted, int n, bool per_phone) const;
   std::vector<Entry> entries_;  // in the file's order
+  std::vector<std::string> words_;
 };
 
 }  // namespace ris::speech

@@ -103,6 +103,9 @@ class Recognizer {
 
   /// Decodes `audio` by the grammar; with `alternatives` > 0, also up to that many next best sentences.
   Recognition recognize(const Audio& audio, int alternatives = 0);
+  /// The next best sentences (up to `n`, best first, each different and none the garbage's) of the last utterance
+  /// recognize() recognized; none after one it did not. Any grammar change since loses them too.
+  std::vector<std::string> next_best(int n);
 
  private:
   struct Impl;
