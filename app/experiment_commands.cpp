@@ -431,6 +431,7 @@ struct SpeechCmd {
   std::string grammar = "full";
   int items = experiments::SpeechEvalParams{}.items;
   speech::RecognizerParams recognizer;
+  dialogue::NewWordParams new_words;
   std::string out = "out/speech";
   std::string recordings;
   std::vector<std::string> noises;
@@ -461,6 +462,10 @@ void register_speech(CLI::App& experiment) {
   c->add_option("--noise-quantile", a->recognizer.denoise.noise_quantile, "The enhancement's noise estimate: this quantile")
       ->capture_default_str();
   c->add_option("--gain-floor", a->recognizer.denoise.gain_floor, "The enhancement's lowest gain")->capture_default_str();
+  c->add_flag("!--no-new-words", a->new_words.enabled, "Leave the new-word path off (ris listen --no-new-words)");
+  c->add_option("--new-word-penalty", a->new_words.penalty, "Each new word's prior multiplied by this")
+      ->check(CLI::Range(1e-12, 1.0))
+      ->capture_default_str();
   c->add_option("--garbage-sweep", a->garbage_sweep,
                 "Also decode everything again with each of these garbage probabilities: the rejection curve");
   c->add_option("--out", a->out, "Folder of report.md and speech.json")->capture_default_str();
@@ -491,6 +496,7 @@ void register_speech(CLI::App& experiment) {
     p.noises = a->noises;
     if (!a->snrs.empty()) p.snrs_db = a->snrs;
     p.recognizer = a->recognizer;
+    p.new_words = a->new_words;
     if (!a->garbage_sweep.empty()) p.garbage_sweep = a->garbage_sweep;
     const experiments::SpeechEvalResult r =
         experiments::run_speech_eval(p, [](const std::string& line) { std::cerr << line << "\n"; });

@@ -267,6 +267,7 @@ struct ListenArgs {
   double seconds = 0.0;     // microphone: stop after this long (0: until interrupted)
   double garbage = 0.0;     // the garbage model's probability per phone (0: none)
   bool denoise = false;     // ris' speech enhancement before PocketSphinx
+  bool new_words = true;    // teaching words the robot has never heard (dialogue::NewWordParams)
 };
 
 void register_listen(CLI::App& app) {
@@ -290,6 +291,8 @@ void register_listen(CLI::App& app) {
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   c->add_flag("--denoise", l->denoise, "Enhance the speech (a Wiener filter) before recognizing it, for a noisy room");
+  c->add_flag("!--no-new-words", l->new_words, "Hear only known and preset words: no colour, shape, size or material the "
+                                              "robot has never heard, proposed and spelled");
   a->confirm = true;  // a recognizer bound to a grammar always finds its nearest sentence: check before acting
   c->add_flag("!--no-confirm", a->confirm, "Act without repeating each command and waiting for yes or no");
   c->callback([a, l, c] {
@@ -307,10 +310,16 @@ void register_listen(CLI::App& app) {
     dialogue::VoiceParams vp;
     vp.recognizer.garbage_probability = l->garbage;
     vp.recognizer.denoise.enabled = l->denoise;
+    vp.new_words.enabled = l->new_words;
     dialogue::VoiceSession voice(s.machine(), [&s] { return s.store().cloud().words(); }, vp, [&s] {
       std::vector<std::pair<std::string, std::string>> kept;
       for (const auto& p : s.store().pronunciations()) kept.emplace_back(p.word, p.phones);
       return kept;
+    });
+    // A word learned by voice keeps its pronunciation in the store, beside its teaching.
+    voice.on_learned([&s](const dialogue::LearnedWord& l) {
+      s.store().set_pronunciation(l.word, l.phones, l.source);
+      std::cout << fmt::format("ris listen: learned '{}', heard as {} ({})\n", l.word, l.phones, l.source);
     });
     std::cout << fmt::format("ris listen: the grammar has {} words{}\n", voice.grammar_words().size(),
                              voice.unpronounceable().empty()

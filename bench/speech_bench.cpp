@@ -5,7 +5,9 @@
 // Run: build/bench/bench_speech --benchmark_format=json
 #include <benchmark/benchmark.h>
 
+#include "ris/dialogue/voice.h"
 #include "ris/speech/denoise.h"
+#include "ris/speech/new_words.h"
 #include "ris/speech/grammar.h"
 #include "ris/speech/pronunciation.h"
 #include "ris/speech/recognizer.h"
@@ -59,6 +61,47 @@ void BM_NearestCmuWords(benchmark::State& state) {
   state.counters["pronunciations"] = double(cmu.size());
 }
 BENCHMARK(BM_NearestCmuWords)->Unit(benchmark::kMillisecond);
+
+// ris listen's grammar (the default vocabulary and the tokens' words), with the new-word path (the domain's words
+// in the teaching sentence) off or on; a command, or a teaching of a new word.
+class Nothing : public ris::dialogue::Robot {
+ public:
+  ris::dialogue::Outcome teach(const std::vector<std::string>&) override { return {}; }
+  ris::dialogue::Outcome touch(const std::vector<std::vector<std::string>>&) override { return {}; }
+  ris::dialogue::Outcome imagine(const std::vector<std::string>&) override { return {}; }
+};
+
+void BM_RecognizeListenGrammar(benchmark::State& state) {
+  Nothing robot;
+  ris::dialogue::StateMachine machine(robot);
+  ris::dialogue::VoiceParams params;
+  params.new_words.enabled = state.range(0) != 0;
+  ris::dialogue::VoiceSession session(machine, [] { return kWords; }, params);
+  const Audio audio = Synthesizer().speak(state.range(1) ? "this is a crimson one" : "touch the large white circle and the small green square");
+  double decode = 0.0;
+  for (auto _ : state) {
+    const Recognition r = session.recognize(audio);
+    decode += r.decode_seconds;
+    benchmark::DoNotOptimize(r.text);
+  }
+  state.counters["rtf"] = decode / (audio.seconds() * double(state.iterations()));
+  state.counters["audio_s"] = audio.seconds();
+  state.counters["new_words"] = double(session.new_words().size());
+}
+BENCHMARK(BM_RecognizeListenGrammar)
+    ->ArgNames({"new_words", "teaching"})
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({1, 1})
+    ->Unit(benchmark::kMillisecond);
+
+// A heard spelling matched to the CMU dictionary's 134k words.
+void BM_NearestSpelling(benchmark::State& state) {
+  const auto& words = PronouncingDictionary::cmu().words();
+  for (auto _ : state) benchmark::DoNotOptimize(nearest_spelling("creimsen", words).word);
+  state.counters["words"] = double(words.size());
+}
+BENCHMARK(BM_NearestSpelling)->Unit(benchmark::kMillisecond);
 
 void BM_SynthesizeCommand(benchmark::State& state) {
   Synthesizer synth;

@@ -243,7 +243,12 @@ Exchange VoiceSession::hear(const speech::Audio& audio) {
   x.recognition = recognize(audio);
   switch (x.recognition.status) {
     case speech::RecognitionStatus::recognized:
-      if (!new_positions(speech::words_of(x.recognition.text)).empty()) return propose(std::move(x));
+      // A teaching of new words is proposed; so is any teaching when the State Machine confirms: on "no" the next
+      // best teaching is proposed, not the same audio asked for again.
+      if (!new_words_.empty() && (!new_positions(speech::words_of(x.recognition.text)).empty() ||
+                                  (machine_.confirms() && machine_.state() == State::initial &&
+                                   parse_command(x.recognition.text, params_.relations, machine_.language()).kind == CommandKind::teach)))
+        return propose(std::move(x));
       x.turn = machine_.hear(x.recognition.text);
       break;
     case speech::RecognitionStatus::rejected_audio: x.turn = machine_.rejected(x.recognition.message); break;
@@ -314,6 +319,7 @@ Exchange VoiceSession::answer_proposal(Exchange x) {
     x.reply = say(x.turn.reply);
     return x;
   }
+  if (p.positions.empty()) return give_up(std::move(x), "All right, I will not");  // no new word to spell
   p.spelling_at = 0;
   p.spellings = 0;
   return ask_spelling(std::move(x));

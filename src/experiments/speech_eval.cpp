@@ -151,9 +151,11 @@ SpeechEvalResult run_speech_eval(const SpeechEvalParams& params, const std::func
   dialogue::StateMachine machine(robot, {.confirm = false});
   dialogue::VoiceParams vp;
   vp.recognizer = params.recognizer;
-  if (params.grammar == "test") {
+  vp.new_words = params.new_words;
+  if (params.grammar == "test") {  // nothing but the test's words: no new word is offered either
     vp.vocabulary = {"token", "one"};
     vp.max_description_words = 3;
+    vp.new_words.enabled = false;
   }
   dialogue::VoiceSession session(machine, [&known] { return known; }, vp);
   speech::Synthesizer synthesizer;

@@ -561,9 +561,10 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
     // The grammar: "full" is ris listen's (its default vocabulary and every word known, four words a
     // description); "test" holds only what the person will say: the tokens' words, and the generic "token" and
     // "one" of items 3 to 7.
-    if (params.grammar == "test") {
+    if (params.grammar == "test") {  // nothing but the test's words: no new word is offered either
       vp.vocabulary = {"token", "one"};
       vp.max_description_words = 3;
+      vp.new_words.enabled = false;
     }
     // "taught": the person's words are new to the robot, learned by voice (dialogue::NewWordParams).
     if (params.grammar != "taught") {

@@ -172,12 +172,15 @@ TEST(VoiceSession, ANewWordIsProposedLearnedOnYesAndHeardAfterwards) {
   EXPECT_EQ(x.turn.heard.kind, CommandKind::touch) << x.recognition.text;
   EXPECT_EQ(x.turn.heard.descriptions, (std::vector<Words>{{"crimson"}})) << x.recognition.text;
   EXPECT_FALSE(std::binary_search(voice.new_words().begin(), voice.new_words().end(), "crimson")) << "known now";
-  // A teaching of known words goes to the State Machine as before.
+  // A teaching of known words is proposed the same way (a "no" gives the next best), and taught on yes.
   voice.hear(person.speak("no"));
   x = voice.hear(person.speak("this is a red circle"));
-  EXPECT_EQ(x.stage, NewWordStage::none);
-  EXPECT_EQ(machine.state(), State::confirming);
+  EXPECT_EQ(x.stage, NewWordStage::proposing);
   EXPECT_EQ(x.turn.reply, "Did you say: this is a red circle?");
+  x = voice.hear(person.speak("yes"));
+  EXPECT_TRUE(x.turn.acted);
+  EXPECT_EQ(robot.calls.back(), "teach red circle");
+  EXPECT_TRUE(x.learned.empty()) << "no new word";
 }
 
 TEST(VoiceSession, NoGivesTheNextProposalThenSpellingAndGivingUpTeachesNothing) {

@@ -101,6 +101,8 @@ class StateMachine {
   /// Audio that could not be used (silence, noise, ...): back to the initial state, with a reply saying so.
   Turn rejected(const std::string& why);
   State state() const { return state_; }
+  /// Whether it repeats a command and waits for yes or no before acting (StateMachineParams::confirm).
+  bool confirms() const { return params_.confirm; }
   const language::Language& language() const { return language_; }
 
  private:

@@ -35,9 +35,10 @@ struct NewWordParams {
   std::string wordnet_dir = speech::DomainLexicon::default_dir();
   speech::WordPriorParams prior;
   /// Each new word's prior is multiplied by this, in (0, 1]: lower keeps the recognizer from hearing one word as
-  /// two new ones ("charcoal" as "charge fell"), or a known word as new ones. 0.1: on en-us+f2 31 of 60 first (0.01: 32),
-  /// and a known word kept ("this is the red zorb", not "... color oak" as at 1).
-  double penalty = 0.1;
+  /// two new ones ("charcoal" as "charge fell"), or a known word as new ones ("circle" as "serge elm"). Chosen on
+  /// en-us+f2 (of 60 new words, first try: 31 at 0.1, 32 at 0.01, 28 at 0.001) and on the known words' WER (ris
+  /// experiment speech, flite slt: 4.69 % at 0.1, 0.78 % at 0.01 as without new words).
+  double penalty = 0.01;
   int proposals = 3;            ///< Sentences proposed before asking to spell [count], 1..10.
   int max_spelled_letters = 20; ///< [letters]
   /// A spelling is read back as the dictionary word nearest it (the domain's first, then the CMU dictionary's) when

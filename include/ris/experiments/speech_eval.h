@@ -30,6 +30,8 @@ struct SpeechEvalParams {
   /// "test" (only the test's words, three a description).
   std::string grammar = "full";
   speech::RecognizerParams recognizer;
+  /// The robot's new-word path (ris listen's: on): the domain's words offered to the teaching sentence.
+  dialogue::NewWordParams new_words;
   int items = 23;  ///< Items 1..items of the Token Test, 1..36.
   /// Every utterance also said in noise: "white" (Gaussian) and/or "babble" (four other utterances of the same
   /// voice mixed), at each signal-to-noise ratio [dB] (signal and noise power over the whole utterance). And per
@@ -46,7 +48,7 @@ struct SpeechEvalParams {
 
   template <class V>
   void fields(V& v) {
-    v("voices", voices)("grammar", grammar)("recognizer", recognizer)("items", items)("noises", noises)("snrs_db", snrs_db)(
+    v("voices", voices)("grammar", grammar)("recognizer", recognizer)("new_words", new_words)("items", items)("noises", noises)("snrs_db", snrs_db)(
         "noise_only", noise_only)("seed", seed)("garbage_sweep", garbage_sweep);
   }
   nlohmann::json to_json() const { return config::to_json(*this); }

@@ -103,7 +103,8 @@ struct TokenTestParams {
   std::string world = "realistic";
   bool speech = true;        ///< espeak-ng → WAV → PocketSphinx; off: the commands go in as text.
   /// What the recognizer hears by: "full", ris listen's grammar (its default vocabulary of 31 words and every word
-  /// known), or "test", only the words the test uses (the tokens', "token" and "one"; the easier setup), or
+  /// known), or "test", only the words the test uses (the tokens', "token" and "one", and no new word offered;
+  /// the easier setup), or
   /// "taught", ris listen's grammar without the person's words: those the robot has not heard it learns in the
   /// training by voice (the person confirms, rejects and spells: dialogue::NewWordParams).
   std::string grammar = "full";
