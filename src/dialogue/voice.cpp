@@ -296,9 +296,15 @@ Exchange VoiceSession::propose(Exchange x) {
   }
   pending_ = std::move(p);
   x.turn.heard = parse_command(x.recognition.text, params_.relations, machine_.language());
-  x.turn.state = State::confirming;
-  x.turn.reply = fmt::format("Did you say: {}?", x.recognition.text);
-  x.stage = NewWordStage::proposing;
+  std::string question = fmt::format("Did you say: {}?", x.recognition.text);  // before x is moved from
+  return ask(std::move(x), NewWordStage::proposing, std::move(question));
+}
+
+Exchange VoiceSession::ask(Exchange x, NewWordStage stage, std::string question) {
+  pending_->stage = stage;
+  x.turn.state = State::confirming;  // the State Machine waits: it has not heard the teaching yet
+  x.turn.reply = std::move(question);
+  x.stage = stage;
   x.reply = say(x.turn.reply);
   return x;
 }
@@ -312,13 +318,8 @@ Exchange VoiceSession::answer_proposal(Exchange x) {
     return teach_pending(std::move(x));
   }
   if (words != std::vector<std::string>{"no"}) return give_up(std::move(x), "I expected yes or no, and heard '" + x.recognition.text + "'");
-  if (++p.proposal < p.proposals.size()) {
-    x.turn.state = State::confirming;
-    x.turn.reply = fmt::format("Did you say: {}?", joined(p.proposals[p.proposal]));
-    x.stage = NewWordStage::proposing;
-    x.reply = say(x.turn.reply);
-    return x;
-  }
+  if (++p.proposal < p.proposals.size())
+    return ask(std::move(x), NewWordStage::proposing, fmt::format("Did you say: {}?", joined(p.proposals[p.proposal])));
   if (p.positions.empty()) return give_up(std::move(x), "All right, I will not");  // no new word to spell
   p.spelling_at = 0;
   p.spellings = 0;
@@ -326,15 +327,11 @@ Exchange VoiceSession::answer_proposal(Exchange x) {
 }
 
 Exchange VoiceSession::ask_spelling(Exchange x) {
-  Pending& p = *pending_;
-  p.stage = NewWordStage::spelling;
+  const Pending& p = *pending_;
   use_spelling_grammar(true);
-  x.turn.state = State::confirming;
-  x.turn.reply = p.positions.size() == 1 ? std::string("Please spell the new word.")
-                                          : fmt::format("Please spell new word {} of {}.", p.spelling_at + 1, p.positions.size());
-  x.stage = NewWordStage::spelling;
-  x.reply = say(x.turn.reply);
-  return x;
+  return ask(std::move(x), NewWordStage::spelling,
+             p.positions.size() == 1 ? std::string("Please spell the new word.")
+                                     : fmt::format("Please spell new word {} of {}.", p.spelling_at + 1, p.positions.size()));
 }
 
 Exchange VoiceSession::spelled(Exchange x) {
@@ -362,13 +359,10 @@ Exchange VoiceSession::spelled(Exchange x) {
 }
 
 Exchange VoiceSession::read_back(Exchange x) {
-  Pending& p = *pending_;
-  p.stage = NewWordStage::confirming;
-  x.turn.state = State::confirming;
-  x.turn.reply = fmt::format("Did you say: {}, with {} spelled {}?", joined(proposed()), p.spelled, letters_of(p.spelled));
-  x.stage = NewWordStage::confirming;
-  x.reply = say(x.turn.reply);
-  return x;
+  pending_->stage = NewWordStage::confirming;  // proposed() reads the spelled word in
+  const Pending& p = *pending_;
+  return ask(std::move(x), NewWordStage::confirming,
+             fmt::format("Did you say: {}, with {} spelled {}?", joined(proposed()), p.spelled, letters_of(p.spelled)));
 }
 
 Exchange VoiceSession::answer_spelling(Exchange x) {
@@ -425,7 +419,8 @@ Exchange VoiceSession::teach_pending(Exchange x) {
   return x;
 }
 
-Exchange VoiceSession::give_up(Exchange x, const std::string& why) {
+Exchange VoiceSession::give_up(Exchange&& heard, const std::string& why) {
+  Exchange x = std::move(heard);  // `why` may be made of it: taken by reference, moved here
   pending_.reset();
   use_spelling_grammar(false);
   // The State Machine never left its initial state: the teaching was not passed on.

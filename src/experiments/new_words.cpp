@@ -57,6 +57,12 @@ double NewWordsVoiceScore::command_wer() const {
   for (const auto& w : words) n += w.command_words, e += w.command_errors;
   return n ? double(e) / n : 0.0;
 }
+double NewWordsVoiceScore::learned_command_wer() const {
+  int n = 0, e = 0;
+  for (const auto& w : words)
+    if (w.right()) n += w.command_words, e += w.command_errors;
+  return n ? double(e) / n : 0.0;
+}
 double NewWordsVoiceScore::teach_real_time_factor() const {
   double a = 0, d = 0;
   for (const auto& w : words) a += w.teach_audio_seconds, d += w.teach_decode_seconds;
@@ -193,6 +199,7 @@ nlohmann::json NewWordsResult::to_json() const {
     jv["learned_right"] = v.learned_right();
     jv["learned_wrong"] = v.learned_wrong();
     jv["command_wer"] = v.command_wer();
+    jv["learned_command_wer"] = v.learned_command_wer();
     jv["teach_real_time_factor"] = v.teach_real_time_factor();
     for (const auto& w : v.words)
       jv["taught"].push_back({{"word", w.word},
@@ -210,15 +217,15 @@ nlohmann::json NewWordsResult::to_json() const {
 
 std::string NewWordsResult::to_markdown() const {
   std::string md =
-      "| voice | words | first try | within three | learned | learned wrong | spelled | commands WER | RTF of teaching |\n"
-      "|---|---|---|---|---|---|---|---|---|\n";
+      "| voice | words | first try | within three | learned | learned wrong | spelled | commands WER | of words learned | RTF of teaching |\n"
+      "|---|---|---|---|---|---|---|---|---|---|\n";
   auto pct = [](int k, std::size_t n) { return fmt::format("{} ({:.1f} %)", k, n ? 100.0 * k / double(n) : 0.0); };
   for (const auto& v : voices) {
     const int spelled = int(std::count_if(v.words.begin(), v.words.end(), [](const WordTeaching& w) { return w.spelled; }));
-    md += fmt::format("| {}@{} | {} | {} | {} | {} | {} | {} | {:.2f} % | {:.3f} |\n", v.voice.name, v.voice.rate_wpm,
-                      v.words.size(), pct(v.within(1), v.words.size()), pct(v.within(3), v.words.size()),
+    md += fmt::format("| {}@{} | {} | {} | {} | {} | {} | {} | {:.2f} % | {:.2f} % | {:.3f} |\n", v.voice.name,
+                      v.voice.rate_wpm, v.words.size(), pct(v.within(1), v.words.size()), pct(v.within(3), v.words.size()),
                       pct(v.learned_right(), v.words.size()), v.learned_wrong(), spelled, 100.0 * v.command_wer(),
-                      v.teach_real_time_factor());
+                      100.0 * v.learned_command_wer(), v.teach_real_time_factor());
   }
   for (const auto& v : voices) {
     std::string wrong;

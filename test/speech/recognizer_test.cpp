@@ -178,14 +178,28 @@ TEST(Speech, TheNextBestSentencesAreDistinctAndAWeightShiftsTheChoice) {
     EXPECT_NE(a, r.text);
     EXPECT_EQ(a.rfind("touch ", 0), 0u) << a << ": a sentence of the grammar";
   }
+  // The same sentences afterwards, from the last utterance's lattice; none once the grammar changes.
+  EXPECT_EQ(recognizer.next_best(3), r.alternatives);
   // "red" made a hundred-thousandth as likely: the nearest other word takes its place.
   recognizer.set_grammar(CommandGrammar{words, 2}.jsgf(), grammar_words_with(words), {{"red", 1e-5}});
+  EXPECT_TRUE(recognizer.next_best(3).empty()) << "the lattice went with the old grammar";
   const Recognition weighed = recognizer.recognize(audio);
   EXPECT_EQ(weighed.status, RecognitionStatus::recognized);
   EXPECT_EQ(weighed.text.find("red"), std::string::npos) << weighed.text;
   EXPECT_NE(weighed.text.find("circle"), std::string::npos) << weighed.text;
   RIS_EXPECT_THROW_MSG(recognizer.set_grammar(CommandGrammar{words, 2}.jsgf(), grammar_words_with(words), {{"red", 0.0}}),
                        InputError, "'red'");
+}
+
+TEST(Speech, TheFirstPublicRuleIsTheOneDecodedBy) {
+  Recognizer recognizer;
+  // Two public rules: PocketSphinx's own pick is its hash table's order; ris takes the first, by name.
+  recognizer.set_grammar("#JSGF V1.0;\ngrammar two;\npublic <first> = touch the red circle;\npublic <second> = yes | no;\n",
+                         {"touch", "the", "red", "circle", "yes", "no"});
+  const Recognition r = recognizer.recognize(Synthesizer().speak("touch the red circle"));
+  EXPECT_EQ(r.text, "touch the red circle");
+  const Recognition no = recognizer.recognize(Synthesizer().speak("no"));
+  EXPECT_NE(no.text, "no") << "the second rule is not decoded by";
 }
 
 TEST(Speech, ManyWordsAreAddedAtOnce) {

@@ -148,9 +148,11 @@ class VoiceSession {
   Exchange spelled(Exchange x);
   Exchange answer_spelling(Exchange x);
   Exchange read_back(Exchange x);
+  // Asks `question` at `stage` of the dialogue.
+  Exchange ask(Exchange x, NewWordStage stage, std::string question);
   Exchange ask_spelling(Exchange x);
   Exchange teach_pending(Exchange x);
-  Exchange give_up(Exchange x, const std::string& why);
+  Exchange give_up(Exchange&& x, const std::string& why);
   std::vector<std::size_t> new_positions(const std::vector<std::string>& words) const;
   void use_spelling_grammar(bool spelling);
   StateMachine& machine_;

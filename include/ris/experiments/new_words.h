@@ -61,6 +61,7 @@ struct NewWordsVoiceScore {
   int learned_right() const;    ///< Learned right at all.
   int learned_wrong() const;    ///< A word learned that is not the one said.
   double command_wer() const;   ///< The commands' word error rate afterwards.
+  double learned_command_wer() const;  ///< The same over the commands with a word learned right.
   double teach_real_time_factor() const;
 };
 
@@ -69,8 +70,8 @@ struct NewWordsResult {
   std::vector<NewWordsVoiceScore> voices;
   double seconds = 0.0;
   nlohmann::json to_json() const;
-  /// A voice a row: first try, within three, learned at all, learned wrong, spelled, the commands' WER, the real
-  /// time factor of teaching; then what each voice got wrong.
+  /// A voice a row: first try, within three, learned at all, learned wrong, spelled, the commands' WER (all, and
+  /// those of words learned right), the real-time factor of teaching; then what each voice got wrong.
   std::string to_markdown() const;
   /// Per voice: words learned right on the first try, within three, at all (bars), against the 90 % and 98 %
   /// goals.
