@@ -85,19 +85,29 @@ std::pair<std::size_t, std::size_t> VoiceSession::spelling_word() const {
   return {pending_->spelling_at, pending_->positions.size()};
 }
 
+namespace {
+
+// `word` put at `at` of a teaching, with "a" or "an" before it by its first letter (as the parser takes them).
+void put_word(std::vector<std::string>& words, std::size_t at, const std::string& word) {
+  words.at(at) = word;
+  if (at > 0 && (words[at - 1] == "a" || words[at - 1] == "an"))
+    words[at - 1] = !word.empty() && std::string("aeiou").find(word[0]) != std::string::npos ? "an" : "a";
+}
+
+}  // namespace
+
 std::vector<std::string> VoiceSession::proposed() const {
   if (!pending_) return {};
   const Pending& p = *pending_;
   if (p.stage == NewWordStage::proposing) return p.proposals[p.proposal];
   auto words = p.words;
-  if (p.stage == NewWordStage::confirming) {
-    const std::size_t at = p.positions[p.spelling_at];
-    words[at] = p.spelled;
-    // "a" or "an" before the spelled word, by its first letter (as the grammar's known words).
-    if (words[at - 1] == "a" || words[at - 1] == "an")
-      words[at - 1] = std::string("aeiou").find(p.spelled[0]) != std::string::npos ? "an" : "a";
-  }
+  if (p.stage == NewWordStage::confirming) put_word(words, p.positions[p.spelling_at], p.spelled);
   return words;
+}
+
+void VoiceSession::cancel() {
+  pending_.reset();
+  use_spelling_grammar(false);
 }
 
 void VoiceSession::refresh_grammar() { rebuild(known_words_ ? known_words_() : std::vector<std::string>{}); }
@@ -245,10 +255,15 @@ Exchange VoiceSession::hear(const speech::Audio& audio) {
     case speech::RecognitionStatus::recognized:
       // A teaching of new words is proposed; so is any teaching when the State Machine confirms: on "no" the next
       // best teaching is proposed, not the same audio asked for again.
-      if (!new_words_.empty() && (!new_positions(speech::words_of(x.recognition.text)).empty() ||
-                                  (machine_.confirms() && machine_.state() == State::initial &&
-                                   parse_command(x.recognition.text, params_.relations, machine_.language()).kind == CommandKind::teach)))
-        return propose(std::move(x));
+      // (Not while the State Machine waits for its own yes or no.)
+      if (!new_words_.empty() && machine_.state() == State::initial &&
+          (!new_positions(speech::words_of(x.recognition.text)).empty() ||
+           (machine_.confirms() &&
+            parse_command(x.recognition.text, params_.relations, machine_.language()).kind == CommandKind::teach))) {
+        Exchange proposed = propose(std::move(x));
+        if (pending_) return proposed;
+        x = std::move(proposed);  // nothing to propose: the State Machine hears it as it is
+      }
       x.turn = machine_.hear(x.recognition.text);
       break;
     case speech::RecognitionStatus::rejected_audio: x.turn = machine_.rejected(x.recognition.message); break;
@@ -294,9 +309,12 @@ Exchange VoiceSession::propose(Exchange x) {
     if (p->proposals.size() >= n) break;
     add(speech::words_of(s));
   }
+  if (p->proposals.empty()) return x;  // no teaching the templates parse (e.g. more words than a description holds)
+  p->words = p->proposals.front();     // what is spelled, when it comes to that
+  p->positions = new_positions(p->words);
+  std::string question = fmt::format("Did you say: {}?", joined(p->proposals.front()));
   pending_ = std::move(p);
   x.turn.heard = parse_command(x.recognition.text, params_.relations, machine_.language());
-  std::string question = fmt::format("Did you say: {}?", x.recognition.text);  // before x is moved from
   return ask(std::move(x), NewWordStage::proposing, std::move(question));
 }
 
@@ -369,7 +387,7 @@ Exchange VoiceSession::answer_spelling(Exchange x) {
   Pending& p = *pending_;
   const auto words = speech::words_of(x.recognition.text);
   if (words == std::vector<std::string>{"yes"}) {
-    p.words[p.positions[p.spelling_at]] = p.spelled;
+    put_word(p.words, p.positions[p.spelling_at], p.spelled);
     if (++p.spelling_at < p.positions.size()) {
       p.spellings = 0;
       return ask_spelling(std::move(x));

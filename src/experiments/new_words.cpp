@@ -158,8 +158,9 @@ NewWordsResult run_new_words(const NewWordsParams& params_in, const std::functio
         log(answer);
         if (yes && x.turn.acted) t.learned_on_try = t.questions;
       }
-      if (session.stage() != dialogue::NewWordStage::none || machine.state() == dialogue::State::confirming)
-        session.hear(synthesizer.speak("no", voice));  // the person gives up: nothing is taught
+      // The person gives up: nothing is taught.
+      if (session.stage() != dialogue::NewWordStage::none) session.cancel();
+      if (machine.state() == dialogue::State::confirming) session.hear(synthesizer.speak("no", voice));
       for (const auto& l : x.learned) t.learned = l.word;
       if (t.learned.empty() && t.learned_on_try > 0 && !robot.last.empty()) t.learned = robot.last.front();
       score.words.push_back(std::move(t));

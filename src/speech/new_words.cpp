@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
+#include <deque>
 #include <cmath>
 #include <fmt/format.h>
 #include <fstream>
@@ -64,7 +66,10 @@ Synsets read_data(const std::string& path) {
     if (!(f >> offset >> s.lex_file >> type >> count) || type.empty())
       throw InputError(fmt::format("wordnet: line {} of '{}' is not a synset", number, path));
     s.type = type[0];
-    const int words = std::stoi(count, nullptr, 16);
+    int words = 0;
+    if (const auto [end, ec] = std::from_chars(count.data(), count.data() + count.size(), words, 16);
+        ec != std::errc{} || end != count.data() + count.size() || words < 1)
+      throw InputError(fmt::format("wordnet: line {} of '{}' has the word count '{}', not a hexadecimal number", number, path, count));
     for (int i = 0; i < words; ++i) {
       std::string word, lex_id;
       if (!(f >> word >> lex_id)) throw InputError(fmt::format("wordnet: line {} of '{}' ends in its words", number, path));
@@ -98,14 +103,15 @@ std::vector<long> synsets_of(const Synsets& s, const std::string& word, char typ
   return out;
 }
 
-// `roots` and every noun below them by hyponymy (instances included), to `depth` levels.
+// `roots` and every noun below them by hyponymy (instances included), to `depth` levels: breadth first, so that a
+// synset with several hypernyms is taken at its shallowest.
 std::set<long> hyponyms(const Synsets& nouns, const std::vector<long>& roots, int depth = std::numeric_limits<int>::max()) {
   std::set<long> out;
-  std::vector<std::pair<long, int>> todo;
+  std::deque<std::pair<long, int>> todo;
   for (long r : roots) todo.emplace_back(r, 0);
   while (!todo.empty()) {
-    const auto [offset, d] = todo.back();
-    todo.pop_back();
+    const auto [offset, d] = todo.front();
+    todo.pop_front();
     if (!out.insert(offset).second) continue;
     const auto it = nouns.find(offset);
     if (it == nouns.end() || d >= depth) continue;

@@ -277,6 +277,7 @@ std::optional<std::string> Recognizer::pronounce(const std::string& word) {
 }
 
 Recognition Recognizer::recognize(const Audio& audio, int alternatives) {
+  impl_->last_text.clear();  // next_best: of this utterance or of none
   Recognition r;
   r.audio_seconds = audio.seconds();
   r.audio = check_audio(audio, impl_->params.audio);

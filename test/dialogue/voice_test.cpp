@@ -233,6 +233,8 @@ TEST(VoiceSession, ASpellingReadBackAndConfirmedTeachesTheSpelledWord) {
   const Words read_back = voice.proposed();
   ASSERT_EQ(read_back.size(), 5u);
   const std::string word = read_back[3];
+  EXPECT_EQ(read_back[2], std::string("aeiou").find(word[0]) != std::string::npos ? "an" : "a") << "the article follows";
+  EXPECT_EQ(voice.spelling_word(), (std::pair<std::size_t, std::size_t>{0, 1}));
   x = voice.hear(person.speak("yes"));
   EXPECT_EQ(x.stage, NewWordStage::none);
   EXPECT_EQ(robot.calls, (Words{"teach " + word}));
@@ -240,6 +242,25 @@ TEST(VoiceSession, ASpellingReadBackAndConfirmedTeachesTheSpelledWord) {
   EXPECT_EQ(x.learned[0].word, word);
   EXPECT_TRUE(x.learned[0].source == "cmudict" || x.learned[0].source == "espeak-ng") << x.learned[0].source;
   EXPECT_EQ(voice.pronunciation(word), x.learned[0].phones);
+}
+
+TEST(VoiceSession, ADialogueCancelledTeachesNothingAndTheCommandsAreHeardAgain) {
+  Recorder robot;
+  StateMachine machine(robot);
+  VoiceParams p;
+  p.new_words.proposals = 1;
+  VoiceSession voice(machine, [&] { return Words(robot.taught.begin(), robot.taught.end()); }, p);
+  const speech::Synthesizer person;
+  Exchange x = voice.hear(person.speak("this is a crimson one"));
+  ASSERT_EQ(x.stage, NewWordStage::proposing) << x.recognition.text;
+  x = voice.hear(person.speak("no"));
+  ASSERT_EQ(x.stage, NewWordStage::spelling);
+  voice.cancel();
+  EXPECT_EQ(voice.stage(), NewWordStage::none);
+  EXPECT_TRUE(voice.proposed().empty());
+  x = voice.hear(person.speak("touch the red circle"));
+  EXPECT_EQ(x.recognition.text, "touch the red circle") << "by the commands' grammar, not the letters'";
+  EXPECT_TRUE(robot.calls.empty());
 }
 
 TEST(NewWordParams, BadValuesAreNamed) {

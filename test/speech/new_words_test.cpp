@@ -41,6 +41,8 @@ TEST(DomainLexicon, AMissingOrMalformedDatabaseIsNamed) {
   std::ofstream(dir / "data.noun") << "  licence header\n00001740 03 n 01 entity 0 | gloss\n";
   std::ofstream(dir / "data.adj") << "";
   RIS_EXPECT_THROW_MSG(DomainLexicon(dir.string()), InputError, "line 2", "data.noun", "pointer count");
+  std::ofstream(dir / "data.noun") << "00001740 03 n zz entity 0 000 | gloss\n";
+  RIS_EXPECT_THROW_MSG(DomainLexicon(dir.string()), InputError, "line 1", "word count 'zz'");
   std::ofstream(dir / "data.noun") << "00001740 03 n 01 entity 0 000 | that which exists\n";
   RIS_EXPECT_THROW_MSG(DomainLexicon(dir.string()), InputError, "no colour, shape, size or material");
   std::filesystem::remove_all(dir);

@@ -117,6 +117,8 @@ class VoiceSession {
   /// The sentence the pending question is about, as it would be taught (empty when no new word is pending): the
   /// proposal, or the sentence with the spelled word.
   std::vector<std::string> proposed() const;
+  /// Ends a pending new-word dialogue with nothing taught (the person walked away); the commands' grammar is back.
+  void cancel();
   /// While spelling or reading a spelling back: which new word of the sentence, (index, count), 0-based.
   std::pair<std::size_t, std::size_t> spelling_word() const;
 

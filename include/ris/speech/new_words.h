@@ -28,7 +28,9 @@ std::string to_string(Domain d);
 ///  - materials: the nouns under "material", "fabric", "alloy", "metallic element" and (two levels) "solid", the
 ///    adjectives derived from them, those clustered around "metallic" and "woody", and the relational adjectives
 ///    glossed "made of", "made from" or "consisting of".
-/// Only one-word entries of lower-case letters (and apostrophes) are kept.
+/// Only one-word entries of letters (and apostrophes) are kept, lower-cased ("Teflon" → teflon, the symbol "Au" →
+/// au: VoiceSession offers words of three letters or more), and not the roots colour, material and solid
+/// themselves.
 class DomainLexicon {
  public:
   /// Reads the database in `wordnet_dir`. Throws EnvironmentError naming the file when it cannot be read (install
