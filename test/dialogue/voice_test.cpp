@@ -217,18 +217,30 @@ TEST(VoiceSession, NoGivesTheNextProposalThenSpellingAndGivingUpTeachesNothing) 
   EXPECT_EQ(x.recognition.text, "touch the red circle");
 }
 
-TEST(VoiceSession, ASpellingReadBackAndConfirmedTeachesTheSpelledWord) {
+// One proposal: "no" to it asks for the spelling.
+class NewWordDialogue : public ::testing::Test {
+ protected:
+  static VoiceParams one_proposal() {
+    VoiceParams p;
+    p.new_words.proposals = 1;
+    return p;
+  }
+  // "this is a crimson one", proposed, "no": the robot asks for the letters.
+  void to_spelling() {
+    Exchange x = voice.hear(person.speak("this is a crimson one"));
+    ASSERT_EQ(x.stage, NewWordStage::proposing) << x.recognition.text;
+    x = voice.hear(person.speak("no"));
+    ASSERT_EQ(x.stage, NewWordStage::spelling);
+  }
   Recorder robot;
-  StateMachine machine(robot);
-  VoiceParams p;
-  p.new_words.proposals = 1;
-  VoiceSession voice(machine, [&] { return Words(robot.taught.begin(), robot.taught.end()); }, p);
+  StateMachine machine{robot};
+  VoiceSession voice{machine, [this] { return Words(robot.taught.begin(), robot.taught.end()); }, one_proposal()};
   const speech::Synthesizer person;
-  Exchange x = voice.hear(person.speak("this is a crimson one"));
-  ASSERT_EQ(x.stage, NewWordStage::proposing) << x.recognition.text;
-  x = voice.hear(person.speak("no"));
-  ASSERT_EQ(x.stage, NewWordStage::spelling);
-  x = voice.hear(person.speak("C, R, I, M, S, O, N"));
+};
+
+TEST_F(NewWordDialogue, ASpellingReadBackAndConfirmedTeachesTheSpelledWord) {
+  ASSERT_NO_FATAL_FAILURE(to_spelling());
+  Exchange x = voice.hear(person.speak("C, R, I, M, S, O, N"));
   ASSERT_EQ(x.stage, NewWordStage::confirming);
   const Words read_back = voice.proposed();
   ASSERT_EQ(read_back.size(), 5u);
@@ -244,21 +256,12 @@ TEST(VoiceSession, ASpellingReadBackAndConfirmedTeachesTheSpelledWord) {
   EXPECT_EQ(voice.pronunciation(word), x.learned[0].phones);
 }
 
-TEST(VoiceSession, ADialogueCancelledTeachesNothingAndTheCommandsAreHeardAgain) {
-  Recorder robot;
-  StateMachine machine(robot);
-  VoiceParams p;
-  p.new_words.proposals = 1;
-  VoiceSession voice(machine, [&] { return Words(robot.taught.begin(), robot.taught.end()); }, p);
-  const speech::Synthesizer person;
-  Exchange x = voice.hear(person.speak("this is a crimson one"));
-  ASSERT_EQ(x.stage, NewWordStage::proposing) << x.recognition.text;
-  x = voice.hear(person.speak("no"));
-  ASSERT_EQ(x.stage, NewWordStage::spelling);
+TEST_F(NewWordDialogue, ADialogueCancelledTeachesNothingAndTheCommandsAreHeardAgain) {
+  ASSERT_NO_FATAL_FAILURE(to_spelling());
   voice.cancel();
   EXPECT_EQ(voice.stage(), NewWordStage::none);
   EXPECT_TRUE(voice.proposed().empty());
-  x = voice.hear(person.speak("touch the red circle"));
+  const Exchange x = voice.hear(person.speak("touch the red circle"));
   EXPECT_EQ(x.recognition.text, "touch the red circle") << "by the commands' grammar, not the letters'";
   EXPECT_TRUE(robot.calls.empty());
 }
