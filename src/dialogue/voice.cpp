@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "ris/core/error.h"
+#include "ris/core/text.h"
 #include "ris/language/grammar.h"
 #include "ris/speech/grammar.h"
 #include "ris/speech/pronunciation.h"
@@ -71,6 +72,7 @@ VoiceSession::VoiceSession(StateMachine& machine, std::function<std::vector<std:
     for (const auto& w : lexicon.words())
       if (w.size() >= 3 && recognizer_.has_word(w) && !language::reserved_word(w, params_.relations)) words.push_back(w);
     if (!words.empty()) new_word_prior_ = speech::word_priors(words, params_.new_words.prior);
+    domain_words_ = std::move(words);
     recognizer_.add_words(speech::letter_pronunciations());  // the spelling grammar's
   }
   refresh_grammar();
@@ -178,10 +180,10 @@ void VoiceSession::rebuild(std::vector<std::string> known) {
   };
   for (const auto& [w, p] : new_word_prior_) {
     if (in_grammar.count(w)) continue;
-    if (const auto phones = recognizer_.pronunciation(w); !phones || sounds_known(*phones)) continue;
+    const auto phones = recognizer_.pronunciation(w);
+    if (!phones || sounds_known(*phones)) continue;
     new_words_.push_back(w);
     weights[w] = p * params_.new_words.penalty;
-    const auto phones = recognizer_.pronunciation(w);
     (std::string("AEIOU").find((*phones)[0]) != std::string::npos ? vowel : consonant).push_back(w);
   }
   for (const auto& w : grammar_words_)
@@ -193,7 +195,6 @@ void VoiceSession::rebuild(std::vector<std::string> known) {
       return out;
     };
     std::string rules, an, first_c = "<word>";
-    std::vector<std::string> an_words = known_vowel;
     if (!consonant.empty()) rules += "<ris_new_c> = " + alternatives(consonant) + ";\n", first_c += " | <ris_new_c>";
     if (!vowel.empty()) rules += "<ris_new_v> = " + alternatives(vowel) + ";\n";
     std::string any = "<word>" + std::string(consonant.empty() ? "" : " | <ris_new_c>") + (vowel.empty() ? "" : " | <ris_new_v>");
@@ -276,12 +277,6 @@ Exchange VoiceSession::hear(const speech::Audio& audio) {
 
 namespace {
 
-std::string joined(const std::vector<std::string>& words) {
-  std::string out;
-  for (const auto& w : words) out += (out.empty() ? "" : " ") + w;
-  return out;
-}
-
 // "c r i m s o n"
 std::string letters_of(const std::string& word) {
   std::string out;
@@ -299,7 +294,7 @@ Exchange VoiceSession::propose(Exchange x) {
   // been heard as new ones), each meaning once.
   std::set<std::vector<std::vector<std::string>>> seen;
   auto add = [&](const std::vector<std::string>& words) {
-    const Command c = parse_command(joined(words), params_.relations, machine_.language());
+    const Command c = parse_command(join_words(words), params_.relations, machine_.language());
     if (c.kind != CommandKind::teach) return;
     if (seen.insert(c.descriptions).second) p->proposals.push_back(words);
   };
@@ -312,7 +307,7 @@ Exchange VoiceSession::propose(Exchange x) {
   if (p->proposals.empty()) return x;  // no teaching the templates parse (e.g. more words than a description holds)
   p->words = p->proposals.front();     // what is spelled, when it comes to that
   p->positions = new_positions(p->words);
-  std::string question = fmt::format("Did you say: {}?", joined(p->proposals.front()));
+  std::string question = fmt::format("Did you say: {}?", join_words(p->proposals.front()));
   pending_ = std::move(p);
   x.turn.heard = parse_command(x.recognition.text, params_.relations, machine_.language());
   return ask(std::move(x), NewWordStage::proposing, std::move(question));
@@ -337,7 +332,7 @@ Exchange VoiceSession::answer_proposal(Exchange x) {
   }
   if (words != std::vector<std::string>{"no"}) return give_up(std::move(x), "I expected yes or no, and heard '" + x.recognition.text + "'");
   if (++p.proposal < p.proposals.size())
-    return ask(std::move(x), NewWordStage::proposing, fmt::format("Did you say: {}?", joined(p.proposals[p.proposal])));
+    return ask(std::move(x), NewWordStage::proposing, fmt::format("Did you say: {}?", join_words(p.proposals[p.proposal])));
   if (p.positions.empty()) return give_up(std::move(x), "All right, I will not");  // no new word to spell
   p.spelling_at = 0;
   p.spellings = 0;
@@ -357,14 +352,10 @@ Exchange VoiceSession::spelled(Exchange x) {
   // The letters heard, and the next best spellings: the dictionary word nearest any of them.
   std::vector<std::string> heard = {speech::spelled_word(x.recognition.text)};
   for (const auto& s : recognizer_.next_best(4)) heard.push_back(speech::spelled_word(s));
-  const auto& lexicon = new_word_prior_;
-  std::vector<std::string> domain;
-  domain.reserve(lexicon.size());
-  for (const auto& [w, prior] : lexicon) domain.push_back(w);
   speech::SpellingMatch best{"", std::numeric_limits<double>::infinity()};
   for (const auto& h : heard) {
     if (h.empty()) continue;
-    auto m = speech::nearest_spelling(h, domain);
+    auto m = speech::nearest_spelling(h, domain_words_);
     if (m.word.empty() || m.distance > params_.new_words.spelling_match) m = speech::nearest_spelling(h, speech::PronouncingDictionary::cmu().words());
     if (!m.word.empty() && m.distance < best.distance) best = m;
   }
@@ -380,7 +371,7 @@ Exchange VoiceSession::read_back(Exchange x) {
   pending_->stage = NewWordStage::confirming;  // proposed() reads the spelled word in
   const Pending& p = *pending_;
   return ask(std::move(x), NewWordStage::confirming,
-             fmt::format("Did you say: {}, with {} spelled {}?", joined(proposed()), p.spelled, letters_of(p.spelled)));
+             fmt::format("Did you say: {}, with {} spelled {}?", join_words(proposed()), p.spelled, letters_of(p.spelled)));
 }
 
 Exchange VoiceSession::answer_spelling(Exchange x) {
@@ -423,7 +414,7 @@ Exchange VoiceSession::teach_pending(Exchange x) {
   }
   if (!add.empty()) recognizer_.add_words(add);
   // The person confirmed the sentence: the State Machine hears it, and the confirmation.
-  const std::string text = joined(p.words);
+  const std::string text = join_words(p.words);
   Turn t = machine_.hear(text);
   if (machine_.state() == State::confirming) t = machine_.hear("yes");
   x.turn = std::move(t);

@@ -12,6 +12,7 @@
 #include "ris/experiments/report_files.h"
 #include "ris/experiments/speech_eval.h"
 #include "ris/speech/grammar.h"
+#include "ris/speech/new_words.h"
 #include "ris/speech/pronunciation.h"
 
 namespace ris::experiments {
@@ -93,13 +94,6 @@ std::string article_for(const std::string& word) {
   return vowel ? "an" : "a";
 }
 
-// "C, R, I, M, S, O, N": the letters' names.
-std::string letters_said(const std::string& word) {
-  std::string out;
-  for (char c : word) out += (out.empty() ? "" : ", ") + std::string(1, char(c - 'a' + 'A'));
-  return out;
-}
-
 }  // namespace
 
 NewWordsResult run_new_words(const NewWordsParams& params_in, const std::function<void(const std::string&)>& progress) {
@@ -144,7 +138,7 @@ NewWordsResult run_new_words(const NewWordsParams& params_in, const std::functio
         bool yes = false;
         if (session.stage() == dialogue::NewWordStage::spelling) {
           t.spelled = true;
-          answer = letters_said(word);
+          answer = speech::spoken_letters(word);
         } else if (session.stage() != dialogue::NewWordStage::none || machine.state() == dialogue::State::confirming) {
           ++t.questions;
           // The person judges by what the sentence teaches: "the disc one" teaches what "a disc one" does.

@@ -96,7 +96,7 @@ class Person {
     dialogue::Turn t;
     for (int question = 0; question < 12 && voice_->stage() != dialogue::NewWordStage::none; ++question) {
       if (voice_->stage() == dialogue::NewWordStage::spelling) {
-        t = say(letters_of(unknown_word(text, voice_->spelling_word())));
+        t = say(speech::spoken_letters(unknown_word(text, voice_->spelling_word())));
         continue;
       }
       const std::string proposed = join_words(voice_->proposed());
@@ -117,14 +117,6 @@ class Person {
         unknown.push_back(w);
     if (unknown.empty()) return speech::words_of(text).back();
     return unknown[std::min(which.first, unknown.size() - 1)];
-  }
-
-  // "C, R, I, M, S, O, N": a word's letters by their names.
-  static std::string letters_of(const std::string& word) {
-    std::string out;
-    for (char c : word)
-      if (c >= 'a' && c <= 'z') out += (out.empty() ? "" : ", ") + std::string(1, char(c - 'a' + 'A'));
-    return out;
   }
 
   // The command's outcome after `attempt` + 1 tries: every try but the first was a repeat.

@@ -311,6 +311,13 @@ std::string spelled_word(const std::string& heard) {
   return out;
 }
 
+std::string spoken_letters(const std::string& word) {
+  std::string out;
+  for (char c : word)
+    if (c >= 'a' && c <= 'z') out += (out.empty() ? "" : ", ") + std::string(1, char(c - 'a' + 'A'));
+  return out;
+}
+
 namespace {
 
 // Letters whose names rhyme share a class.

@@ -70,6 +70,8 @@ TEST(Spelling, TheGrammarsLettersAreTheNamesAndTheWordIsTheirLetters) {
   EXPECT_EQ(spelled_word("letter_c letter_r letter_i letter_m"), "crim");
   EXPECT_EQ(spelled_word("letter_d yes letter_x"), "dx") << "words that are no letter skipped";
   EXPECT_EQ(spelled_word(""), "");
+  EXPECT_EQ(spoken_letters("disc"), "D, I, S, C");
+  EXPECT_EQ(spoken_letters("don't"), "D, O, N, T") << "letters only";
   const std::string g = spelling_jsgf(3);
   EXPECT_NE(g.find("public <spelling> = <letter> [<letter> [<letter>]];"), std::string::npos) << g;
   EXPECT_NE(g.find("letter_z;"), std::string::npos) << g;

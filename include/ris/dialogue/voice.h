@@ -166,6 +166,7 @@ class VoiceSession {
   std::vector<std::string> known_;  // the known words the grammar was built with
   std::vector<std::string> grammar_words_, unpronounceable_, new_words_;
   std::map<std::string, double> new_word_prior_;  // the domain's words (all of them) and their priors
+  std::vector<std::string> domain_words_;          // the same words, sorted: what a spelling is matched to first
   std::string jsgf_;
   bool spelling_grammar_ = false;
   std::unique_ptr<Pending> pending_;

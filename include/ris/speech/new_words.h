@@ -77,6 +77,10 @@ std::string spelling_jsgf(int max_letters = 20);
 /// The letters of a recognized spelling, "letter_c letter_r ..." → "cr..."; words that are no letter are skipped.
 std::string spelled_word(const std::string& heard);
 
+/// A word spelled aloud, as a person says it to the spelling grammar: "crimson" → "C, R, I, M, S, O, N" (letters
+/// a-z only).
+std::string spoken_letters(const std::string& word);
+
 /// The costs of comparing a heard spelling with a word's [edits].
 struct SpellingDistanceParams {
   double insertion = 1.0;
