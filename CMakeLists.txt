@@ -214,7 +214,7 @@ if(RIS_WITH_SPEECH)
   ris_add_component(speech
     SOURCES src/speech/audio.cpp src/speech/synthesizer.cpp src/speech/grammar.cpp src/speech/recognizer.cpp
             src/speech/endpointer.cpp src/speech/audio_device.cpp src/speech/utterances.cpp
-            src/speech/pronunciation.cpp src/speech/denoise.cpp src/speech/new_words.cpp
+            src/speech/pronunciation.cpp src/speech/denoise.cpp src/speech/new_words.cpp src/speech/adaptation.cpp
     DEPS ris::core
     PRIVATE_DEPS ${RIS_SPEECH_LINK_LIBRARIES} fmt::fmt)
   target_include_directories(ris_speech PRIVATE ${RIS_SPEECH_INCLUDES})
@@ -235,7 +235,7 @@ if(RIS_WITH_ROBOT)
             src/experiments/waxing.cpp src/experiments/report_files.cpp src/experiments/token_test.cpp
             src/experiments/touch_layouts.cpp
             src/experiments/actions.cpp src/experiments/examiner.cpp src/experiments/token_test_part6.cpp
-            src/experiments/imagination_loop.cpp src/experiments/speech_eval.cpp src/experiments/new_words.cpp
+            src/experiments/imagination_loop.cpp src/experiments/speech_eval.cpp src/experiments/new_words.cpp src/experiments/enrollment.cpp
     DEPS ris::inference ris::reconstruction ris::sim ris::execution ris::robot opencv_core
     PRIVATE_DEPS opencv_imgproc opencv_imgcodecs fmt::fmt)
 endif()

@@ -437,6 +437,7 @@ struct SpeechCmd {
   std::vector<std::string> noises;
   std::vector<double> snrs;
   std::vector<double> garbage_sweep;
+  experiments::EnrollmentParams enrollment;
   bool json = false;
 };
 
@@ -454,6 +455,13 @@ void register_speech(CLI::App& experiment) {
   c->add_option("--lw", a->recognizer.language_weight, "The decoder's language weight")->capture_default_str();
   c->add_option("--wip", a->recognizer.word_insertion_penalty, "The decoder's word insertion penalty")->capture_default_str();
   c->add_option("--vtln", a->recognizer.vtln_warp, "Warp the frequency axis by this factor (1: none)")->capture_default_str();
+  c->add_option("--acoustic-model", a->recognizer.model_dir, "The acoustic model's folder (PocketSphinx's -hmm; ris enroll's)");
+  c->add_option("--enroll", a->enrollment.prompts, "Each voice first reads this many prompts and is heard by a model adapted to it (0: none)")
+      ->check(CLI::Range(0, 10000));
+  c->add_option("--enroll-words", a->enrollment.words, "The prompts' words: commands (the robot's words) or other (none the test says)")
+      ->check(CLI::IsMember({"commands", "other"}));
+  c->add_option("--adaptation", a->enrollment.adaptation.method, "How the model is adapted: map or mllr")
+      ->check(CLI::IsMember({"map", "mllr"}));
   c->add_flag("!--keep-noise", a->recognizer.remove_noise, "Leave PocketSphinx's noise removal off");
   c->add_option("--garbage", a->recognizer.garbage_probability,
                 "The garbage model's probability per phone (0: none); audio it fits better than a command is rejected")
@@ -498,6 +506,7 @@ void register_speech(CLI::App& experiment) {
     p.recognizer = a->recognizer;
     p.new_words = a->new_words;
     if (!a->garbage_sweep.empty()) p.garbage_sweep = a->garbage_sweep;
+    p.enrollment = a->enrollment;
     const experiments::SpeechEvalResult r =
         experiments::run_speech_eval(p, [](const std::string& line) { std::cerr << line << "\n"; });
     experiments::ReportFolder out(a->out);
@@ -538,6 +547,10 @@ void register_new_words(CLI::App& experiment) {
       ->capture_default_str();
   c->add_option("--penalty", a->params.session.new_words.penalty, "Each new word's prior multiplied by this")
       ->check(CLI::Range(1e-12, 1.0))
+      ->capture_default_str();
+  c->add_option("--enroll", a->params.enrollment.prompts, "Each voice first reads this many prompts of the robot's words "
+                                                        "(never a word taught) and is heard by its adapted model (0: none)")
+      ->check(CLI::Range(0, 10000))
       ->capture_default_str();
   c->add_option("--out", a->out, "Folder of report.md, new_words.json and new_words.png")->capture_default_str();
   c->add_flag("--json", a->json, "Print the JSON result");

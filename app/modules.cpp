@@ -20,7 +20,7 @@ const std::vector<ModuleCommand>& module_commands() {
       {"teach", "perception"},  {"recognize", "perception"}, {"see", "perception"},
       {"imagine", "imagine"},   {"sim", "sim"},                {"action", "action"},
       {"experiment", "experiment"}, {"token-test", "robot"}, {"shell", "robot"},
-      {"listen", "robot"},
+      {"listen", "robot"}, {"enroll", "robot"},
   };
   return table;
 }

@@ -15,7 +15,11 @@
 #include "ris/dialogue/voice.h"
 #include "ris/experiments/token_test.h"
 #include "ris/robot/session.h"
+#include "ris/speech/adaptation.h"
 #include "ris/speech/audio.h"
+#include "ris/speech/grammar.h"
+#include "ris/speech/new_words.h"
+#include "ris/speech/pronunciation.h"
 #include "ris/speech/audio_device.h"
 #include "ris/core/text.h"
 #include "ris/language/language.h"
@@ -40,6 +44,7 @@ struct TokenTestCmd {
   std::vector<std::string> voices;
   std::string grammar = "full";
   double repeat_slowdown = experiments::TokenTestParams{}.repeat_slowdown;
+  experiments::EnrollmentParams enrollment;
   PredictArgs predict;
 };
 
@@ -85,6 +90,12 @@ void register_token_test(CLI::App& app) {
       ->check(CLI::IsMember({"full", "test", "taught"}))
       ->capture_default_str();
   c->add_flag("--no-sweep", a->no_sweep, "Skip the parameter sweeps (Tables 7.5 and 7.6)");
+  c->add_option("--enroll", a->enrollment.prompts, "The person first reads this many prompts of the robot's words "
+                                                 "(never their own) and is heard by a model adapted to them (0: none)")
+      ->check(CLI::Range(0, 10000))
+      ->capture_default_str();
+  c->add_option("--enroll-words", a->enrollment.words, "The prompts' words: commands or other (no word the test says)")
+      ->check(CLI::IsMember({"commands", "other"}));
   c->add_flag("--no-audio", a->no_audio, "Do not keep the utterances as WAV files");
   c->add_option("--out", a->out, "Folder of report.md, the figures, audio/ and knowledge.db")->capture_default_str();
   c->add_option("-a,--algorithm", a->predict.algorithm, "Who answers: contextual (ris, default), enhanced or basic")
@@ -100,6 +111,7 @@ void register_token_test(CLI::App& app) {
     params.speech = !a->text;
     params.grammar = a->grammar;
     params.repeat_slowdown = a->repeat_slowdown;
+    params.enrollment = a->enrollment;
     params.confirm = !a->no_confirm;
     params.items = a->items;
     params.relation_demonstrations = a->relation_demonstrations;
@@ -268,6 +280,7 @@ struct ListenArgs {
   double garbage = 0.0;     // the garbage model's probability per phone (0: none)
   bool denoise = false;     // ris' speech enhancement before PocketSphinx
   bool new_words = true;    // teaching words the robot has never heard (dialogue::NewWordParams)
+  std::string acoustic_model;  // ris enroll's adapted model (empty: pocketsphinx-en-us's)
 };
 
 void register_listen(CLI::App& app) {
@@ -291,6 +304,7 @@ void register_listen(CLI::App& app) {
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   c->add_flag("--denoise", l->denoise, "Enhance the speech (a Wiener filter) before recognizing it, for a noisy room");
+  c->add_option("--acoustic-model", l->acoustic_model, "Hear by this model: ris enroll's, adapted to the person's voice");
   c->add_flag("!--no-new-words", l->new_words, "Hear only known and preset words: no colour, shape, size or material the "
                                               "robot has never heard, proposed and spelled");
   a->confirm = true;  // a recognizer bound to a grammar always finds its nearest sentence: check before acting
@@ -310,6 +324,7 @@ void register_listen(CLI::App& app) {
     dialogue::VoiceParams vp;
     vp.recognizer.garbage_probability = l->garbage;
     vp.recognizer.denoise.enabled = l->denoise;
+    if (!l->acoustic_model.empty()) vp.recognizer.model_dir = l->acoustic_model;
     vp.new_words.enabled = l->new_words;
     dialogue::VoiceSession voice(s.machine(), [&s] { return s.store().cloud().words(); }, vp, [&s] {
       std::vector<std::pair<std::string, std::string>> kept;
@@ -370,10 +385,120 @@ void register_listen(CLI::App& app) {
 
 }  // namespace
 
+struct EnrollArgs {
+  std::string voice;       // a synthetic person reads the prompts
+  std::string recordings;  // or a folder of the person's recordings and their transcription
+  std::string mic;         // or the person reads them into this ALSA capture device
+  bool use_mic = false;
+  int rate = 16000;
+  int prompts = 60;
+  std::uint64_t seed = 1;
+  bool print = false;  // only print the prompts, to record them with any program
+  std::string out = "out/enroll/model";
+  speech::AdaptationParams adaptation;
+};
+
+// A folder of recordings as sphinxtrain keeps them: a transcription file of lines "[<s>] words [</s>] (id)"
+// beside id.wav.
+std::vector<speech::EnrollmentUtterance> read_recordings(const std::filesystem::path& dir) {
+  std::vector<std::filesystem::path> lists;
+  if (std::filesystem::is_directory(dir))
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+      if (e.path().extension() == ".transcription") lists.push_back(e.path());
+  if (lists.size() != 1)
+    throw InputError(fmt::format("--recordings '{}' must hold one .transcription file (it holds {})", dir.string(),
+                                 lists.size()));
+  std::ifstream in(lists.front());
+  std::vector<speech::EnrollmentUtterance> out;
+  int number = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++number;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const auto open = line.rfind('('), close = line.rfind(')');
+    if (open == std::string::npos || close == std::string::npos || close < open)
+      throw InputError(fmt::format("{}:{}: '{}' is not 'words (id)'", lists.front().string(), number, line));
+    const std::string id = line.substr(open + 1, close - open - 1);
+    std::string said = line.substr(0, open);
+    for (const std::string mark : {"</s>", "<s>"})
+      for (auto at = said.find(mark); at != std::string::npos; at = said.find(mark)) said.replace(at, mark.size(), " ");
+    const std::string text = join_words(speech::words_of(said));
+    out.push_back({speech::read_wav(dir / (id + ".wav")), text});
+  }
+  if (out.empty()) throw InputError(fmt::format("{} lists no recording", lists.front().string()));
+  return out;
+}
+
+void register_enroll(CLI::App& app) {
+  auto e = std::make_shared<EnrollArgs>();
+  CLI::App* c = app.add_subcommand("enroll", "Adapt the recognizer to a person's voice: they read prompts (or give "
+                                             "recordings), and ris writes a model for ris listen --acoustic-model");
+  c->add_option("--voice", e->voice, "A synthetic person reads the prompts: an espeak-ng, flite: or festival: voice");
+  c->add_option("--recordings", e->recordings, "A folder of the person's WAV files and one .transcription file "
+                                               "(lines 'words (id)' for id.wav), e.g. the prompts of --print read aloud");
+  c->add_option("--mic", e->mic, "The person reads each prompt into this ALSA capture device")->expected(0, 1)
+      ->default_str("default");
+  c->add_option("--rate", e->rate, "The microphone's sample rate [Hz]")->capture_default_str();
+  c->add_option("--prompts", e->prompts, "How many prompts (60 take about 80 s to read)")
+      ->check(CLI::Range(1, 10000))->capture_default_str();
+  c->add_option("--seed", e->seed, "Which prompts")->capture_default_str();
+  c->add_flag("--print", e->print, "Print the prompts as a transcription file (words (id)) and stop");
+  c->add_option("--method", e->adaptation.method, "map (the whole model; 30 prompts or more) or mllr (one transform)")
+      ->check(CLI::IsMember({"map", "mllr"}))->capture_default_str();
+  c->add_option("--base", e->adaptation.base_model, "The model adapted")->capture_default_str();
+  c->add_option("--out", e->out, "The adapted model's folder")->capture_default_str();
+  c->callback([e, c] {
+    e->use_mic = c->count("--mic") > 0;
+    if (e->mic.empty()) e->mic = "default";
+    std::vector<std::string> domain;
+    const auto& cmu = speech::PronouncingDictionary::cmu();
+    for (const auto& w : speech::DomainLexicon::wordnet().words())
+      if (w.size() >= 3 && w.find_first_not_of("abcdefghijklmnopqrstuvwxyz") == std::string::npos &&
+          !cmu.pronunciations(w).empty())
+        domain.push_back(w);
+    const std::vector<std::string> prompts =
+        speech::enrollment_prompts({e->prompts, e->seed, dialogue::default_vocabulary(), domain, {}});
+    if (e->print) {
+      for (std::size_t i = 0; i < prompts.size(); ++i) std::cout << fmt::format("{} (prompt{:04d})\n", prompts[i], i);
+      return;
+    }
+    const int sources = int(!e->voice.empty()) + int(!e->recordings.empty()) + int(e->use_mic);
+    if (sources != 1) throw InputError("ris enroll: give --voice, --recordings or --mic (one of them), or --print");
+    speech::AdaptationResult r;
+    if (!e->voice.empty()) {
+      std::cout << fmt::format("ris enroll: {} reads {} prompts\n", e->voice, prompts.size()) << std::flush;
+      r = speech::enroll_voices({speech::Voice::parse(e->voice)}, prompts, e->out, e->adaptation);
+    } else if (!e->recordings.empty()) {
+      r = speech::adapt_acoustic_model(read_recordings(e->recordings), e->out, e->adaptation);
+    } else {
+      speech::AudioInput mic(e->mic, e->rate);
+      std::vector<speech::EnrollmentUtterance> read;
+      std::cout << "Read each sentence aloud after it is shown, then pause. (Ctrl-C ends)\n";
+      std::cout << fmt::format("1/{}: {}\n", prompts.size(), prompts[0]) << std::flush;
+      const speech::SampleSource from_mic = speech::microphone_source(mic, 0.0);
+      const speech::SampleSource source = [&](std::size_t count, std::vector<std::int16_t>& out) {
+        if (read.size() < prompts.size()) from_mic(count, out);  // appending nothing ends the stream
+      };
+      speech::utterances(source, e->rate, [&](const speech::Utterance& u) {
+        if (read.size() >= prompts.size()) return;
+        read.push_back({u.audio, prompts[read.size()]});
+        if (read.size() < prompts.size())
+          std::cout << fmt::format("{}/{}: {}\n", read.size() + 1, prompts.size(), prompts[read.size()]) << std::flush;
+      });
+      r = speech::adapt_acoustic_model(read, e->out, e->adaptation);
+    }
+    std::cout << fmt::format("ris enroll: {} of {} prompts ({:.0f} s of speech) matched their text; the model adapted "
+                             "by {} in {:.1f} s is in {}\n  use it: ris listen --acoustic-model {} ...\n",
+                             r.aligned, r.utterances, r.audio_seconds, r.method, r.seconds, r.model_dir.string(),
+                             r.model_dir.string());
+    for (const auto& t : r.unaligned) std::cout << fmt::format("  not matched (not used): '{}'\n", t);
+  });
+}
+
 void register_robot_commands(CLI::App& app) {
   register_token_test(app);
   register_shell(app);
   register_listen(app);
+  register_enroll(app);
 }
 
 }  // namespace ris::app

@@ -13,15 +13,17 @@ extern char** environ;
 
 namespace ris {
 
-int run_quietly(const std::vector<std::string>& argv) {
+int run_quietly(const std::vector<std::string>& argv) { return run_logged(argv, "/dev/null"); }
+
+int run_logged(const std::vector<std::string>& argv, const std::string& log) {
   if (argv.empty() || argv[0].empty()) throw InputError("run: no program to run");
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   posix_spawn_file_actions_t quiet;
   posix_spawn_file_actions_init(&quiet);
-  posix_spawn_file_actions_addopen(&quiet, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&quiet, 2, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&quiet, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&quiet, 1, 2);
   pid_t pid = 0;
   const int spawned = posix_spawnp(&pid, args[0], &quiet, nullptr, args.data(), environ);
   posix_spawn_file_actions_destroy(&quiet);

@@ -40,6 +40,7 @@ void NewWordsParams::validate() const {
     if (!speech::speakable(w)) throw InputError(fmt::format("new words: '{}' must be lower-case letters", printable(w)));
   if (max_questions < 1 || max_questions > 20)
     throw InputError(fmt::format("new words: max_questions = {} must be in 1..20", max_questions));
+  enrollment.validate();
   session.new_words.validate();
 }
 
@@ -109,13 +110,24 @@ NewWordsResult run_new_words(const NewWordsParams& params_in, const std::functio
   for (const auto& w : params.words)
     if (std::find(vocabulary.begin(), vocabulary.end(), w) != vocabulary.end())
       throw InputError(fmt::format("new words: '{}' is in the preset vocabulary already", w));
-  for (const auto& voice : params.voices) {
+  const ScratchModels scratch;
+  for (std::size_t index = 0; index < params.voices.size(); ++index) {
+    const auto& voice = params.voices[index];
     NewWordsVoiceScore score;
     score.voice = voice;
+    // The voice enrolls on the robot's words, never on the words it will teach.
+    score.enrollment = enroll_person(params.enrollment, {voice}, vocabulary, params.words, params.words,
+                                     scratch(fmt::format("{}-{}", index, voice.name)), voice.name);
+    dialogue::VoiceParams heard_by = params.session;
+    if (score.enrollment.utterances > 0) {
+      heard_by.recognizer.model_dir = score.enrollment.model_dir.string();
+      say(fmt::format("{} enrolled: {} prompts, {} aligned, adapted by {}", voice.name, score.enrollment.utterances,
+                      score.enrollment.aligned, score.enrollment.method));
+    }
     Learner robot;
     dialogue::StateMachine machine(robot);  // the thesis' confirmation on
     dialogue::VoiceSession session(machine, [&robot] { return std::vector<std::string>(robot.taught.begin(), robot.taught.end()); },
-                                   params.session);
+                                   heard_by);
     for (const auto& word : params.words) {
       WordTeaching t;
       t.word = word;

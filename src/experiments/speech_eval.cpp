@@ -36,6 +36,7 @@ void SpeechEvalParams::validate() const {
   if (items < 1 || items > kItemCount)
     throw InputError(fmt::format("speech eval: items = {} must be in 1..{}", items, kItemCount));
   recognizer.validate();
+  enrollment.validate();
   for (const auto& n : noises)
     if (n != "white" && n != "babble") throw InputError(fmt::format("speech eval: noise '{}' must be white or babble", printable(n)));
   for (const double snr : snrs_db)
@@ -96,6 +97,7 @@ std::vector<double> make_noise(const std::string& kind, std::size_t n, const std
 
 // An utterance or clip kept to be decoded again for the rejection curve.
 struct Clip {
+  std::size_t voice = 0;  // whose model hears it
   std::string noise;
   double snr_db = 0.0;
   std::string text;  // empty: no speech
@@ -157,7 +159,20 @@ SpeechEvalResult run_speech_eval(const SpeechEvalParams& params, const std::func
     vp.max_description_words = 3;
     vp.new_words.enabled = false;
   }
-  dialogue::VoiceSession session(machine, [&known] { return known; }, vp);
+  // Each voice is heard by the model as shipped, or by the one it enrolled to.
+  const ScratchModels scratch;
+  std::vector<std::string> robot_words = vp.vocabulary;
+  robot_words.insert(robot_words.end(), known.begin(), known.end());
+  std::vector<std::string> test_words;
+  for (const auto& u : utterances)
+    for (const auto& w : speech::words_of(u)) test_words.push_back(w);
+  std::vector<std::string> models;
+  auto session_of = [&](std::size_t voice, double garbage) {
+    dialogue::VoiceParams v = vp;
+    v.recognizer.garbage_probability = garbage;
+    if (!models[voice].empty()) v.recognizer.model_dir = models[voice];
+    return std::make_unique<dialogue::VoiceSession>(machine, [&known] { return known; }, v);
+  };
   speech::Synthesizer synthesizer;
   std::mt19937_64 rng(derive_seed(params.seed, "speech eval noise"));
   std::vector<speech::Audio> first_voice;  // its utterances, for the noise alone
@@ -166,16 +181,27 @@ SpeechEvalResult run_speech_eval(const SpeechEvalParams& params, const std::func
     r.samples.push_back(sample_of(clip, params.recognizer.garbage_probability, heard));
     if (!params.garbage_sweep.empty()) clips.push_back(std::move(clip));
   };
-  for (const auto& voice : params.voices) {
+  std::unique_ptr<dialogue::VoiceSession> first_session;
+  for (std::size_t index = 0; index < params.voices.size(); ++index) {
+    const auto& voice = params.voices[index];
     VoiceScore s;
     s.voice = voice;
+    s.enrollment = enroll_person(params.enrollment, {voice}, robot_words, test_words, {},
+                                 scratch(fmt::format("{}-{}", index, voice.name)), voice.name);
+    models.push_back(s.enrollment.model_dir.string());
+    if (s.enrollment.utterances > 0)
+      say(fmt::format("{}@{} enrolled: {} prompts ({:.0f} s of speech), {} aligned, adapted by {} in {:.1f} s", voice.name,
+                      voice.rate_wpm, s.enrollment.utterances, s.enrollment.audio_seconds, s.enrollment.aligned,
+                      s.enrollment.method, s.enrollment.seconds));
+    std::unique_ptr<dialogue::VoiceSession> own = session_of(index, params.recognizer.garbage_probability);
+    dialogue::VoiceSession& session = *own;
     std::vector<speech::Audio> said;
     for (const auto& text : utterances) said.push_back(synthesizer.speak(text, voice));
     if (first_voice.empty()) first_voice = said;
     for (std::size_t u = 0; u < utterances.size(); ++u) {
       const std::string& text = utterances[u];
       const speech::Recognition heard = session.recognize(said[u]);
-      keep({"clean", 0.0, text, said[u]}, heard);
+      keep({index, "clean", 0.0, text, said[u]}, heard);
       const auto said = speech::words_of(text), got = speech::words_of(heard.text);
       ++s.utterances;
       s.words += int(said.size());
@@ -193,7 +219,7 @@ SpeechEvalResult run_speech_eval(const SpeechEvalParams& params, const std::func
         ConditionScore c;
         c.noise = noise, c.snr_db = snr;
         for (std::size_t u = 0; u < utterances.size(); ++u) {  // babble: the other utterances
-          Clip clip{noise, snr, utterances[u], mixed(said[u], make_noise(noise, said[u].samples.size(), said, rng, u), snr)};
+          Clip clip{index, noise, snr, utterances[u], mixed(said[u], make_noise(noise, said[u].samples.size(), said, rng, u), snr)};
           const speech::Recognition heard = session.recognize(clip.audio);
           count(c, utterances[u], heard);
           keep(std::move(clip), heard);
@@ -203,7 +229,9 @@ SpeechEvalResult run_speech_eval(const SpeechEvalParams& params, const std::func
         s.noisy.push_back(c);
       }
     r.voices.push_back(std::move(s));
+    if (!first_session) first_session = std::move(own);
   }
+  dialogue::VoiceSession& session = *first_session;  // the first voice's person, for the noise alone
   // Noise alone, at the level it has at the first ratio beside an utterance of the first voice, and silence.
   if (!params.noises.empty() && params.noise_only > 0) {
     const std::vector<speech::Audio>& said = first_voice;
@@ -226,7 +254,7 @@ SpeechEvalResult run_speech_eval(const SpeechEvalParams& params, const std::func
         ++q.clips;
         const speech::Recognition heard = session.recognize(quiet);
         q.rejected += heard.status != speech::RecognitionStatus::recognized;
-        keep({noise + " alone", 0.0, "", quiet}, heard);
+        keep({0, noise + " alone", 0.0, "", quiet}, heard);
       }
       r.noise_only.push_back(q);
     }
@@ -238,7 +266,7 @@ SpeechEvalResult run_speech_eval(const SpeechEvalParams& params, const std::func
       ++silence.clips;
       const speech::Recognition heard = session.recognize(quiet);
       silence.rejected += heard.status != speech::RecognitionStatus::recognized;
-      keep({"silence", 0.0, "", quiet}, heard);
+      keep({0, "silence", 0.0, "", quiet}, heard);
     }
     r.noise_only.push_back(silence);
     for (const auto& q : r.noise_only) say(fmt::format("{} alone: {} of {} clips rejected", q.noise, q.rejected, q.clips));
@@ -246,10 +274,11 @@ SpeechEvalResult run_speech_eval(const SpeechEvalParams& params, const std::func
   // The same audio again with each other garbage probability.
   for (const double g : params.garbage_sweep) {
     if (g == params.recognizer.garbage_probability) continue;
-    dialogue::VoiceParams swept = vp;
-    swept.recognizer.garbage_probability = g;
-    dialogue::VoiceSession again(machine, [&known] { return known; }, swept);
-    for (const auto& clip : clips) r.samples.push_back(sample_of(clip, g, again.recognize(clip.audio)));
+    std::vector<std::unique_ptr<dialogue::VoiceSession>> again(models.size());
+    for (const auto& clip : clips) {
+      if (!again[clip.voice]) again[clip.voice] = session_of(clip.voice, g);
+      r.samples.push_back(sample_of(clip, g, again[clip.voice]->recognize(clip.audio)));
+    }
     const RejectionPoint p = [&] {
       for (const auto& q : r.rejection_curve()) if (q.garbage_probability == g) return q;
       return RejectionPoint{};
@@ -385,6 +414,10 @@ nlohmann::json SpeechEvalResult::to_json() const {
       noisy.push_back({{"noise", c.noise}, {"snr_db", c.snr_db}, {"utterances", c.utterances}, {"accepted", c.accepted},
                        {"accepted_wer", c.accepted_wer()}, {"wrong", c.wrong}});
     list.back()["noisy"] = noisy;
+    if (v.enrollment.utterances > 0) {
+      list.back()["enrollment"] = v.enrollment.to_json();
+      list.back()["enrollment"].erase("model_dir");  // a temporary folder
+    }
   }
   nlohmann::json alone = nlohmann::json::array();
   for (const auto& q : noise_only) alone.push_back({{"noise", q.noise}, {"clips", q.clips}, {"rejected", q.rejected}});
@@ -398,9 +431,13 @@ nlohmann::json SpeechEvalResult::to_json() const {
 }
 
 std::string SpeechEvalResult::to_markdown() const {
-  std::string md = fmt::format("| voice ({} grammar) | utterances | WER | wrong | rejected | real-time factor |\n"
-                               "|---|---|---|---|---|---|\n",
-                               params.grammar);
+  std::string md;
+  if (params.enrollment.prompts > 0)
+    md += fmt::format("Each voice enrolled first: {} prompts of {} words, the model adapted by {}.\n\n",
+                      params.enrollment.prompts, params.enrollment.words, params.enrollment.adaptation.method);
+  md += fmt::format("| voice ({} grammar) | utterances | WER | wrong | rejected | real-time factor |\n"
+                    "|---|---|---|---|---|---|\n",
+                    params.grammar);
   for (const auto& v : voices)
     md += fmt::format("| {}@{} | {} | {:.2f} % ({}/{}) | {} | {} | {:.3f} |\n", v.voice.name, v.voice.rate_wpm,
                       v.utterances, 100.0 * v.wer(), v.word_errors, v.words, v.wrong, v.rejected, v.real_time_factor());

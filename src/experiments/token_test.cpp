@@ -258,6 +258,7 @@ void TokenTestParams::validate() const {
   if (!(repeat_slowdown >= 0.0 && repeat_slowdown <= 0.3))
     throw InputError(fmt::format("token test: repeat_slowdown = {} must be in [0, 0.3]", repeat_slowdown));
   vocabulary.validate();
+  enrollment.validate();
   if (grammar != "full" && grammar != "test" && grammar != "taught")
     throw InputError(fmt::format("token test: grammar = '{}' must be full, test or taught", printable(grammar)));
   if (speech && !language::language_named(vocabulary.language).is_english())
@@ -556,6 +557,7 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
   Forward acting{&teacher};
   dialogue::StateMachine machine(acting, {.confirm = params.confirm, .language = params.vocabulary.language});
   std::optional<dialogue::VoiceSession> voice;
+  const ScratchModels scratch;
   if (params.speech) {
     dialogue::VoiceParams vp;
     // The grammar: "full" is ris listen's (its default vocabulary and every word known, four words a
@@ -571,6 +573,19 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
       for (const auto& t : r.scene.tokens)
         for (const auto& w : sim::token_words(t)) vp.vocabulary.push_back(params.vocabulary.word(w));
       if (params.show_blue) vp.vocabulary.push_back(params.vocabulary.word("blue"));
+    }
+    // The person enrolls first: the robot's words, never the person's own (those a "taught" robot must learn).
+    std::vector<std::string> own;
+    for (const auto& [token_word, person_word] : params.vocabulary.words) own.push_back(person_word);
+    std::vector<std::string> said;
+    for (const auto& t : r.scene.tokens)
+      for (const auto& w : sim::token_words(t)) said.push_back(params.vocabulary.word(w));
+    const speech::AdaptationResult enrolled =
+        enroll_person(params.enrollment, params.voices, vp.vocabulary, said, own, scratch("person"), "token test");
+    if (enrolled.utterances > 0) {
+      vp.recognizer.model_dir = enrolled.model_dir.string();
+      say(fmt::format("the person enrolled: {} prompts ({:.0f} s of speech), {} aligned, the model adapted by {}",
+                      enrolled.utterances, enrolled.audio_seconds, enrolled.aligned, enrolled.method));
     }
     voice.emplace(machine, [&store] { return store.cloud().words(); }, vp);
   }

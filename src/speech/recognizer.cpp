@@ -1,5 +1,7 @@
 #include "ris/speech/recognizer.h"
 
+#include "ris/speech/adaptation.h"
+
 #include <pocketsphinx.h>
 #include <sphinxbase/ckd_alloc.h>
 #include <sphinxbase/fsg_model.h>
@@ -79,6 +81,13 @@ Recognizer::Recognizer(RecognizerParams params) : impl_(std::make_unique<Impl>()
   if (impl_->config && p.vtln_warp != 1.0) {
     cmd_ln_set_str_r(impl_->config, "-warp_type", "inverse_linear");
     cmd_ln_set_str_r(impl_->config, "-warp_params", fmt::format("{}", p.vtln_warp).c_str());
+  }
+  // An explicit transform, or the one an MLLR enrollment left in the model's folder.
+  const std::string mllr = !p.mllr.empty() ? p.mllr : model_mllr(p.model_dir).string();
+  if (impl_->config && !mllr.empty()) {
+    if (!std::filesystem::is_regular_file(mllr))
+      throw InputError(fmt::format("speech: the MLLR transform '{}' does not exist", mllr));
+    cmd_ln_set_str_r(impl_->config, "-mllr", mllr.c_str());
   }
   if (!impl_->config) throw EnvironmentError("speech: PocketSphinx refused its configuration");
   impl_->ps = ps_init(impl_->config);

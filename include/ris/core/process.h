@@ -10,5 +10,8 @@ namespace ris {
 /// Returns its exit status, 128 + the signal when a signal ended it, or -1 when it could not be started (not
 /// installed, not executable). Throws InputError for an empty `argv`.
 int run_quietly(const std::vector<std::string>& argv);
+/// The same with standard output and error written to the file `log` (created or truncated), for a program whose
+/// messages say how it went.
+int run_logged(const std::vector<std::string>& argv, const std::string& log);
 
 }  // namespace ris

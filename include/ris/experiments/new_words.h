@@ -17,6 +17,7 @@
 
 #include "ris/core/config.h"
 #include "ris/dialogue/voice.h"
+#include "ris/experiments/enrollment.h"
 #include "ris/speech/synthesizer.h"
 
 namespace ris::experiments {
@@ -29,12 +30,14 @@ struct NewWordsParams {
   std::vector<std::string> words = published_new_words();
   dialogue::VoiceParams session;      ///< The robot's hearing and its new-word dialogue.
   int max_questions = 8;              ///< A word's questions before the person gives up [count].
+  /// Each voice first enrolls (prompts of the robot's words, never one of `words`) and is heard by its model.
+  EnrollmentParams enrollment;
   /// Throws InputError naming the bad value.
   void validate() const;
 
   template <class V>
   void fields(V& v) {
-    v("voices", voices)("words", words)("session", session)("max_questions", max_questions);
+    v("voices", voices)("words", words)("session", session)("max_questions", max_questions)("enrollment", enrollment);
   }
   nlohmann::json to_json() const { return config::to_json(*this); }
 };
@@ -56,6 +59,7 @@ struct WordTeaching {
 
 struct NewWordsVoiceScore {
   speech::Voice voice;
+  speech::AdaptationResult enrollment;  ///< How the voice enrolled (no utterances: it did not).
   std::vector<WordTeaching> words;
   int within(int tries) const;  ///< Learned right on try 1..tries.
   int learned_right() const;    ///< Learned right at all.

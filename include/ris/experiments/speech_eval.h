@@ -16,6 +16,7 @@
 
 #include "ris/core/config.h"
 #include "ris/dialogue/voice.h"
+#include "ris/experiments/enrollment.h"
 #include "ris/speech/synthesizer.h"
 
 namespace ris::experiments {
@@ -43,13 +44,15 @@ struct SpeechEvalParams {
   /// The rejection curve: every utterance and clip decoded again with each of these garbage probabilities
   /// (speech::RecognizerParams::garbage_probability), beside the recognizer's own.
   std::vector<double> garbage_sweep;
+  /// Each voice first enrolls (reads this many prompts; the model is adapted to it) and is heard by its own model.
+  EnrollmentParams enrollment;
   /// Throws InputError naming the bad value.
   void validate() const;
 
   template <class V>
   void fields(V& v) {
     v("voices", voices)("grammar", grammar)("recognizer", recognizer)("new_words", new_words)("items", items)("noises", noises)("snrs_db", snrs_db)(
-        "noise_only", noise_only)("seed", seed)("garbage_sweep", garbage_sweep);
+        "noise_only", noise_only)("seed", seed)("garbage_sweep", garbage_sweep)("enrollment", enrollment);
   }
   nlohmann::json to_json() const { return config::to_json(*this); }
   static SpeechEvalParams from_json(const nlohmann::json& j, const std::string& path = "speech_eval") {
@@ -77,6 +80,7 @@ struct VoiceScore {
   int rejected = 0;  ///< Utterances heard as nothing (no match, or audio refused).
   double audio_seconds = 0.0, decode_seconds = 0.0;
   std::vector<std::pair<std::string, std::string>> misheard;  ///< (said, heard), the first 20.
+  speech::AdaptationResult enrollment;  ///< How the voice enrolled (no utterances: it did not).
   double wer() const { return words ? double(word_errors) / words : 0.0; }
   double real_time_factor() const { return audio_seconds > 0 ? decode_seconds / audio_seconds : 0.0; }
 };

@@ -24,6 +24,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include "ris/core/config.h"
+#include "ris/experiments/enrollment.h"
 #include "ris/inference/predictor_factory.h"
 #include "ris/robot/sim_robot.h"
 #include "ris/sim/tabletop_scene.h"
@@ -149,6 +150,9 @@ struct TokenTestParams {
   /// The person's words and language; English, the tokens' own words, by default. Another language is typed
   /// (speech false).
   PersonWords vocabulary;
+  /// By voice: the person first enrolls (reads this many prompts of the robot's words, never the person's own
+  /// words) and the robot hears by the model adapted to the person's voices.
+  EnrollmentParams enrollment;
   /// Throws InputError naming the bad value.
   void validate() const;
   /// No sweep tables (the thesis' predictor at params.config still answers).
@@ -161,7 +165,7 @@ struct TokenTestParams {
         "robot", robot)("theta_mins", theta_mins)("omega_maxs", omega_maxs)("prior_scales", prior_scales)(
         "prior_weights", prior_weights)("threads", threads)("show_distance_min_m", show_distance_min_m)(
         "show_distance_max_m", show_distance_max_m)("voices", voices)("repeat_slowdown", repeat_slowdown)(
-        "audio_dir", audio_dir)("imagine", imagine)("vocabulary", vocabulary);
+        "audio_dir", audio_dir)("imagine", imagine)("vocabulary", vocabulary)("enrollment", enrollment);
   }
   nlohmann::json to_json() const { return config::to_json(*this); }
   static TokenTestParams from_json(const nlohmann::json& j, const std::string& path = "token_test") {

@@ -32,6 +32,9 @@ struct RecognizerParams {
   /// Vocal tract length normalization: the frequency axis warped by this factor (-warp_type inverse_linear);
   /// 1 leaves it.
   double vtln_warp = 1.0;
+  /// Acoustic adaptation: an MLLR transform of the model's means (sphinxtrain's mllr_solve format, PocketSphinx's
+  /// -mllr), e.g. `ris adapt`'s; empty for none.
+  std::string mllr;
   /// Rejection by a garbage model: beside the grammar's public rule, the decoder may take any string of phones,
   /// each costing this probability (scaled by the language weight like the grammar's own); audio the phones fit
   /// better than any command is rejected (out_of_grammar). Higher rejects more; 0 turns it off.
@@ -44,7 +47,7 @@ struct RecognizerParams {
     v("model_dir", model_dir)("dictionary", dictionary)("audio", audio)("dither_seed", dither_seed)(
         "language_weight", language_weight)("word_insertion_penalty", word_insertion_penalty)(
         "silence_probability", silence_probability)("filler_probability", filler_probability)("remove_noise", remove_noise)(
-        "vtln_warp", vtln_warp)("garbage_probability", garbage_probability)("denoise", denoise);
+        "vtln_warp", vtln_warp)("mllr", mllr)("garbage_probability", garbage_probability)("denoise", denoise);
   }
   nlohmann::json to_json() const { return config::to_json(*this); }
   static RecognizerParams from_json(const nlohmann::json& j, const std::string& path = "recognizer") {
