@@ -18,8 +18,6 @@
 #include "ris/speech/adaptation.h"
 #include "ris/speech/audio.h"
 #include "ris/speech/grammar.h"
-#include "ris/speech/new_words.h"
-#include "ris/speech/pronunciation.h"
 #include "ris/speech/audio_device.h"
 #include "ris/core/text.h"
 #include "ris/language/language.h"
@@ -449,14 +447,8 @@ void register_enroll(CLI::App& app) {
   c->callback([e, c] {
     e->use_mic = c->count("--mic") > 0;
     if (e->mic.empty()) e->mic = "default";
-    std::vector<std::string> domain;
-    const auto& cmu = speech::PronouncingDictionary::cmu();
-    for (const auto& w : speech::DomainLexicon::wordnet().words())
-      if (w.size() >= 3 && w.find_first_not_of("abcdefghijklmnopqrstuvwxyz") == std::string::npos &&
-          !cmu.pronunciations(w).empty())
-        domain.push_back(w);
     const std::vector<std::string> prompts =
-        speech::enrollment_prompts({e->prompts, e->seed, dialogue::default_vocabulary(), domain, {}});
+        speech::enrollment_prompts({e->prompts, e->seed, dialogue::default_vocabulary(), speech::domain_prompt_words(), {}});
     if (e->print) {
       for (std::size_t i = 0; i < prompts.size(); ++i) std::cout << fmt::format("{} (prompt{:04d})\n", prompts[i], i);
       return;

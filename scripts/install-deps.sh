@@ -17,6 +17,7 @@ packages=(
   espeak-ng libespeak-ng-dev                    # speech out
   flite festival festvox-kallpc16k festvox-us-slt-hts  # other voices, for the person in the speech figures
   pocketsphinx-testdata                         # recorded human speech with grammars and transcripts
+  sphinxtrain sphinxbase-utils pocketsphinx     # enrollment: the model adapted to a voice (bw, map_adapt, sphinx_fe, mdef_convert)
   wordnet-base                                  # the words a person may teach by voice (colours, shapes, sizes, materials)
   libasound2-dev                                # the sound card (ALSA): microphone in, replies out
   libsqlite3-dev sqlite3   # the knowledge store

@@ -9,8 +9,6 @@
 
 #include "ris/core/error.h"
 #include "ris/core/seed.h"
-#include "ris/speech/new_words.h"
-#include "ris/speech/pronunciation.h"
 
 namespace ris::experiments {
 
@@ -47,18 +45,11 @@ speech::AdaptationResult enroll_person(const EnrollmentParams& params, const std
                                        const std::string& salt) {
   params.validate();
   if (params.prompts == 0) return {};
-  // The domain's words a dictionary pronounces, for the sounds the robot's words lack.
-  std::vector<std::string> domain;
-  const auto& cmu = speech::PronouncingDictionary::cmu();
-  for (const auto& w : speech::DomainLexicon::wordnet().words())
-    if (w.size() >= 3 && w.find_first_not_of("abcdefghijklmnopqrstuvwxyz") == std::string::npos &&
-        !cmu.pronunciations(w).empty())
-      domain.push_back(w);
   speech::PromptParams pp;
   pp.count = params.prompts;
   pp.seed = derive_seed(params.seed, "enrollment " + salt);
   pp.avoid = avoid;
-  pp.other_words = domain;
+  pp.other_words = speech::domain_prompt_words();
   if (params.words == "commands") {
     pp.words = robot_words;
   } else {

@@ -16,6 +16,7 @@
 
 #include "ris/core/error.h"
 #include "ris/core/process.h"
+#include "ris/speech/new_words.h"
 #include "ris/speech/pronunciation.h"
 
 namespace ris::speech {
@@ -262,17 +263,24 @@ AdaptationResult adapt_acoustic_model(const std::vector<EnrollmentUtterance>& ut
             "-eo", "mfc", "-mswav", "yes"},
            work.path / "fe.log", "sphinxbase-utils");
   const fs::path accum = work.path / "accum";
-  fs::create_directories(accum);
   const fs::path bw_log = work.path / "bw.log";
-  const std::string beam = fmt::format("{:g}", params.beam);
-  run_tool({(fs::path(params.sphinxtrain_dir) / "bw").string(), "-moddeffn", mdef_text.string(), "-ts2cbfn", ts2cb,
-            "-meanfn", (base / "means").string(), "-varfn", (base / "variances").string(), "-mixwfn", mixw.string(),
-            "-tmatfn", (base / "transition_matrices").string(), "-feat", feat_param(feat, "-feat", "1s_c_d_dd"),
-            "-svspec", feat_param(feat, "-svspec", "0-12/13-25/26-38"), "-cmn", "current", "-agc", "none", "-dictfn",
-            params.dictionary, "-fdictfn", (base / "noisedict").string(), "-ctlfn",
-            (work.path / "enroll.fileids").string(), "-lsnfn", (work.path / "enroll.transcription").string(),
-            "-cepdir", work.path.string(), "-accumdir", accum.string(), "-abeam", beam, "-bbeam", beam},
-           bw_log, "sphinxtrain");
+  // Baum-Welch at the wide beam; at bw's own when the wide one trips its assertion on a prompt (it aborts).
+  auto baum_welch = [&](const std::string& beam) {
+    fs::remove_all(accum);
+    fs::create_directories(accum);
+    return std::vector<std::string>{
+        (fs::path(params.sphinxtrain_dir) / "bw").string(), "-moddeffn", mdef_text.string(), "-ts2cbfn", ts2cb,
+        "-meanfn", (base / "means").string(), "-varfn", (base / "variances").string(), "-mixwfn", mixw.string(),
+        "-tmatfn", (base / "transition_matrices").string(), "-feat", feat_param(feat, "-feat", "1s_c_d_dd"),
+        "-svspec", feat_param(feat, "-svspec", "0-12/13-25/26-38"), "-cmn", "current", "-agc", "none", "-dictfn",
+        params.dictionary, "-fdictfn", (base / "noisedict").string(), "-ctlfn", (work.path / "enroll.fileids").string(),
+        "-lsnfn", (work.path / "enroll.transcription").string(), "-cepdir", work.path.string(), "-accumdir",
+        accum.string(), "-abeam", beam, "-bbeam", beam};
+  };
+  const std::vector<std::string> wide = baum_welch(fmt::format("{:g}", params.beam));
+  const int wide_status = run_logged(wide, bw_log.string());
+  if (wide_status == -1) throw EnvironmentError(fmt::format("adaptation: cannot run '{}' (install sphinxtrain)", wide[0]));
+  if (wide_status != 0) run_tool(baum_welch("1e-100"), bw_log, "sphinxtrain");
   // bw names the prompts it could not align ("p0003 ignored").
   const std::string log = read_text(bw_log);
   for (std::size_t i = 0; i < ids.size(); ++i)
@@ -327,6 +335,19 @@ AdaptationResult enroll_voices(const std::vector<Voice>& voices, const std::vect
   for (std::size_t i = 0; i < prompts.size(); ++i)
     read.push_back({synthesizer.speak(prompts[i], voices[i % voices.size()]), prompts[i]});
   return adapt_acoustic_model(read, out_dir, params);
+}
+
+const std::vector<std::string>& domain_prompt_words() {
+  static const std::vector<std::string> words = [] {
+    std::vector<std::string> out;
+    const auto& cmu = PronouncingDictionary::cmu();
+    for (const auto& w : DomainLexicon::wordnet().words())
+      if (w.size() >= 3 && w.find_first_not_of("abcdefghijklmnopqrstuvwxyz") == std::string::npos &&
+          !cmu.pronunciations(w).empty())
+        out.push_back(w);
+    return out;
+  }();
+  return words;
 }
 
 std::vector<std::string> enrollment_prompts(const PromptParams& params) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "support/cli_fixture.h"
@@ -43,6 +44,40 @@ TEST_F(RobotCli, TokenTestAsTextWritesItsReportAndStore) {
   EXPECT_EQ(bad.code, 1);
   EXPECT_THAT(bad.out, HasSubstr("--seed or --seeds"));
   EXPECT_EQ(ris("shell --db " + path("k.db") + " --file " + path("none.txt")).code, 1);
+}
+
+TEST_F(RobotCli, EnrollAdaptsToRecordingsOfItsPromptsAndListenHearsByTheModel) {
+  // The prompts printed as a transcription, read aloud (here by espeak-ng) into WAV files, then enrolled.
+  const Result printed = ris("enroll --print --prompts 30 --seed 4");
+  ASSERT_EQ(printed.code, 0) << printed.out;
+  std::filesystem::create_directories(path("rec"));
+  std::ofstream transcription(path("rec/prompts.transcription"));
+  std::istringstream lines(printed.out);
+  int count = 0;
+  for (std::string line; std::getline(lines, line);) {
+    const auto open = line.rfind(" (");
+    if (open == std::string::npos || line.back() != ')') continue;
+    const std::string text = line.substr(0, open), id = line.substr(open + 2, line.size() - open - 3);
+    ASSERT_EQ(std::system(("espeak-ng -v en-us+f4 -w " + path("rec/" + id + ".wav") + " '" + text + "'").c_str()), 0);
+    transcription << "<s> " << text << " </s> (" << id << ")\n";
+    ++count;
+  }
+  transcription.close();
+  ASSERT_EQ(count, 30);
+  const Result enrolled = ris("enroll --recordings " + path("rec") + " --out " + path("model"));
+  ASSERT_EQ(enrolled.code, 0) << enrolled.out;
+  EXPECT_THAT(enrolled.out, HasSubstr("of 30 prompts"));
+  EXPECT_TRUE(std::filesystem::exists(path("model/adaptation.json")));
+  ASSERT_EQ(std::system(("espeak-ng -v en-us+f4 -w " + path("touch.wav") + " 'touch the green square'").c_str()), 0);
+  const Result heard = ris("listen --no-confirm --acoustic-model " + path("model") + " --db " + db_ + " " + path("touch.wav"));
+  ASSERT_EQ(heard.code, 0) << heard.out;
+  EXPECT_THAT(heard.out, HasSubstr("heard 'touch the green square'"));
+  // No source, two sources, and a folder without a transcription are refused by name.
+  EXPECT_EQ(ris("enroll").code, 1);
+  EXPECT_EQ(ris("enroll --voice en-us --recordings " + path("rec")).code, 1);
+  const Result empty = ris("enroll --recordings " + path("model"));
+  EXPECT_EQ(empty.code, 1);
+  EXPECT_THAT(empty.out, HasSubstr(".transcription"));
 }
 
 TEST_F(RobotCli, ListenHearsWavFilesAndARawStream) {

@@ -32,7 +32,8 @@ struct AdaptationParams {
   /// Faint noise before and after each prompt [s], so that its alignment begins and ends in silence.
   double pad_s = 0.25;
   /// Baum-Welch's beams (bw -abeam, -bbeam; its default 1e-100). Wider aligns more prompts of a voice far from the
-  /// model's: en-us+m3's 60 prompts, 43 at 1e-100 and 50 at 1e-200 with the padding (1e-300 makes bw abort).
+  /// model's: en-us+m3's 60 prompts, 43 at 1e-100 and 50 at 1e-200 with the padding. When bw aborts at it (an
+  /// assertion on some prompts), the adaptation runs again at bw's own 1e-100.
   double beam = 1e-200;
   /// Throws InputError naming the bad value.
   void validate() const;
@@ -88,6 +89,10 @@ struct PromptParams {
   /// Words no prompt says (the ones a test will ask about, so that enrollment never rehearses them).
   std::vector<std::string> avoid;
 };
+
+/// The domain's words (WordNet's colours, shapes, sizes and materials) of three letters or more that the CMU
+/// dictionary pronounces: the prompts' other words. Read once per process.
+const std::vector<std::string>& domain_prompt_words();
 
 /// The sentences a person reads to enroll: commands of the robot's kinds ("this is a ...", "touch the ... [and
 /// the ...]", "imagine a ...", "yes", "no") of one to three of `words` with now and then one of `other_words`.
