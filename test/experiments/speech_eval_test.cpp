@@ -110,6 +110,27 @@ TEST(SpeechEval, HumanRecordingsAreHeardByTheirOwnGrammar) {
   RIS_EXPECT_THROW_MSG(recognize_recordings("/nonexistent/cards"), InputError, "cards.gram", "pocketsphinx-testdata");
 }
 
+TEST(SpeechEval, AnEnrolledVoiceIsHeardByItsOwnModel) {
+  // en-us+f4, the voice the shipped model hears worst, without and with 40 prompts of enrollment.
+  SpeechEvalParams p;
+  p.voices = {speech::Voice{"en-us+f4"}};
+  p.items = 5;
+  const SpeechEvalResult shipped = run_speech_eval(p);
+  p.enrollment.prompts = 40;
+  p.enrollment.seed = 3;
+  const SpeechEvalResult enrolled = run_speech_eval(p);
+  const VoiceScore& before = shipped.voices.at(0);
+  const VoiceScore& after = enrolled.voices.at(0);
+  EXPECT_EQ(before.enrollment.utterances, 0);
+  EXPECT_EQ(after.enrollment.utterances, 40);
+  EXPECT_GE(after.enrollment.aligned, 30);
+  EXPECT_LT(after.word_errors, before.word_errors);
+  EXPECT_NE(enrolled.to_markdown().find("enrolled first: 40 prompts"), std::string::npos);
+  EXPECT_EQ(enrolled.to_json()["voices"][0]["enrollment"]["utterances"], 40);
+  // The enrolled model was a temporary folder: nothing of it is named in the result.
+  EXPECT_FALSE(enrolled.to_json()["voices"][0]["enrollment"].contains("model_dir"));
+}
+
 TEST(SpeechEval, BadParametersAreNamed) {
   SpeechEvalParams p;
   p.grammar = "open";
@@ -129,6 +150,15 @@ TEST(SpeechEval, BadParametersAreNamed) {
   p = {};
   p.garbage_sweep = {0.1, 3.0};
   RIS_EXPECT_THROW_MSG(p.validate(), InputError, "garbage probability 3");
+  p = {};
+  p.enrollment.prompts = -1;
+  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "prompts = -1");
+  p = {};
+  p.enrollment.words = "all";
+  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "'all'");
+  p = {};
+  p.enrollment.adaptation.method = "vtln";
+  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "'vtln'");
 }
 
 }  // namespace
