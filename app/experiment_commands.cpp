@@ -454,6 +454,11 @@ void register_speech(CLI::App& experiment) {
   c->add_option("--items", a->items, "Items 1..N of the Token Test")->check(CLI::Range(1, 36))->capture_default_str();
   c->add_option("--lw", a->recognizer.language_weight, "The decoder's language weight")->capture_default_str();
   c->add_option("--wip", a->recognizer.word_insertion_penalty, "The decoder's word insertion penalty")->capture_default_str();
+  c->add_option("--beam", a->recognizer.beam, "The search's beam (PocketSphinx's -beam)")->capture_default_str();
+  c->add_option("--word-beam", a->recognizer.word_beam, "The search's word beam (-wbeam)")->capture_default_str();
+  c->add_option("--max-hmms", a->recognizer.max_hmms_per_frame, "At most this many HMMs a frame (-maxhmmpf; -1: no limit)")
+      ->capture_default_str();
+  c->add_option("--top-n", a->recognizer.top_n, "Gaussians scored per codebook (-topn)")->capture_default_str();
   c->add_option("--vtln", a->recognizer.vtln_warp, "Warp the frequency axis by this factor (1: none)")->capture_default_str();
   c->add_option("--acoustic-model", a->recognizer.model_dir, "The acoustic model's folder (PocketSphinx's -hmm; ris enroll's)");
   c->add_option("--enroll", a->enrollment.prompts, "Each voice first reads this many prompts and is heard by a model adapted to it (0: none)")
@@ -551,6 +556,10 @@ void register_new_words(CLI::App& experiment) {
   c->add_option("--enroll", a->params.enrollment.prompts, "Each voice first reads this many prompts of the robot's words "
                                                         "(never a word taught) and is heard by its adapted model (0: none)")
       ->check(CLI::Range(0, 10000))
+      ->capture_default_str();
+  c->add_option("--enroll-other-share", a->params.enrollment.other_share,
+                "The share of the prompts' descriptions that hold a word of the domain")
+      ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   c->add_option("--out", a->out, "Folder of report.md, new_words.json and new_words.png")->capture_default_str();
   c->add_flag("--json", a->json, "Print the JSON result");

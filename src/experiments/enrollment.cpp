@@ -50,6 +50,7 @@ speech::AdaptationResult enroll_person(const EnrollmentParams& params, const std
   pp.seed = derive_seed(params.seed, "enrollment " + salt);
   pp.avoid = avoid;
   pp.other_words = speech::domain_prompt_words();
+  pp.other_share = params.other_share;
   if (params.words == "commands") {
     pp.words = robot_words;
   } else {

@@ -353,6 +353,8 @@ const std::vector<std::string>& domain_prompt_words() {
 std::vector<std::string> enrollment_prompts(const PromptParams& params) {
   if (params.count < 1 || params.count > 10000)
     throw InputError(fmt::format("enrollment: count = {} must be in 1..10000", params.count));
+  if (!(params.other_share >= 0.0 && params.other_share <= 1.0))
+    throw InputError(fmt::format("enrollment: other_share = {} must be in [0, 1]", params.other_share));
   const std::set<std::string> avoid(params.avoid.begin(), params.avoid.end());
   std::vector<std::string> words, others;
   for (const auto& w : params.words)
@@ -369,7 +371,7 @@ std::vector<std::string> enrollment_prompts(const PromptParams& params) {
     std::vector<std::string> parts;
     const int n = std::uniform_int_distribution<int>(1, 3)(rng);
     for (int i = 0; i < n; ++i) parts.push_back(pick(words));
-    if (!others.empty() && std::uniform_int_distribution<int>(0, 3)(rng) == 0) parts.insert(parts.begin(), pick(others));
+    if (!others.empty() && std::bernoulli_distribution(params.other_share)(rng)) parts.insert(parts.begin(), pick(others));
     std::string out;
     for (const auto& p : parts) out += (out.empty() ? "" : " ") + p;
     return out;

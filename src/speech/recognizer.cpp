@@ -60,6 +60,11 @@ void RecognizerParams::validate() const {
     throw InputError(fmt::format("speech: garbage_probability = {} must be in [0, 1] (0: no garbage model)", garbage_probability));
   denoise.validate();
   if (!(vtln_warp >= 0.8 && vtln_warp <= 1.25)) throw InputError(fmt::format("speech: vtln_warp = {} must be in [0.8, 1.25]", vtln_warp));
+  if (!(beam > 0.0 && beam < 1.0)) throw InputError(fmt::format("speech: beam = {:g} must be in (0, 1)", beam));
+  if (!(word_beam > 0.0 && word_beam < 1.0)) throw InputError(fmt::format("speech: word_beam = {:g} must be in (0, 1)", word_beam));
+  if (max_hmms_per_frame != -1 && max_hmms_per_frame < 100)
+    throw InputError(fmt::format("speech: max_hmms_per_frame = {} must be -1 (no limit) or at least 100", max_hmms_per_frame));
+  if (top_n < 1 || top_n > 16) throw InputError(fmt::format("speech: top_n = {} must be in 1..16", top_n));
 }
 
 Recognizer::Recognizer(RecognizerParams params) : impl_(std::make_unique<Impl>()) {
@@ -74,10 +79,13 @@ Recognizer::Recognizer(RecognizerParams params) : impl_(std::make_unique<Impl>()
   const std::string seed = std::to_string(p.dither_seed);
   const std::string lw = fmt::format("{}", p.language_weight), wip = fmt::format("{}", p.word_insertion_penalty),
                     silprob = fmt::format("{}", p.silence_probability), fillprob = fmt::format("{}", p.filler_probability);
+  const std::string beam = fmt::format("{:g}", p.beam), wbeam = fmt::format("{:g}", p.word_beam),
+                    maxhmmpf = fmt::format("{}", p.max_hmms_per_frame), topn = fmt::format("{}", p.top_n);
   impl_->config = cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", p.model_dir.c_str(), "-dict", p.dictionary.c_str(),
                               "-logfn", "/dev/null", "-dither", "yes", "-seed", seed.c_str(), "-cmn", "current", "-lw",
                               lw.c_str(), "-wip", wip.c_str(), "-silprob", silprob.c_str(), "-fillprob", fillprob.c_str(),
-                              "-remove_noise", p.remove_noise ? "yes" : "no", nullptr);
+                              "-remove_noise", p.remove_noise ? "yes" : "no", "-beam", beam.c_str(), "-wbeam",
+                              wbeam.c_str(), "-maxhmmpf", maxhmmpf.c_str(), "-topn", topn.c_str(), nullptr);
   if (impl_->config && p.vtln_warp != 1.0) {
     cmd_ln_set_str_r(impl_->config, "-warp_type", "inverse_linear");
     cmd_ln_set_str_r(impl_->config, "-warp_params", fmt::format("{}", p.vtln_warp).c_str());

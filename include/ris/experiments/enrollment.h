@@ -23,13 +23,15 @@ struct EnrollmentParams {
   /// rehearse the test).
   std::string words = "commands";
   std::uint64_t seed = 1;
+  /// The share of the prompts' descriptions that hold a word of the domain (speech::PromptParams::other_share).
+  double other_share = 0.25;
   speech::AdaptationParams adaptation;
   /// Throws InputError naming the bad value.
   void validate() const;
 
   template <class V>
   void fields(V& v) {
-    v("prompts", prompts)("words", words)("seed", seed)("adaptation", adaptation);
+    v("prompts", prompts)("words", words)("seed", seed)("other_share", other_share)("adaptation", adaptation);
   }
   nlohmann::json to_json() const { return config::to_json(*this); }
   static EnrollmentParams from_json(const nlohmann::json& j, const std::string& path = "enrollment") {

@@ -84,10 +84,12 @@ struct PromptParams {
   /// The robot's words, said in commands ("touch the red small circle", "this is a big box").
   std::vector<std::string> words;
   /// Other words read in the prompts for the sounds the robot's words lack (e.g. the domain's words a person may
-  /// teach); a fourth of the descriptions hold one.
+  /// teach).
   std::vector<std::string> other_words;
   /// Words no prompt says (the ones a test will ask about, so that enrollment never rehearses them).
   std::vector<std::string> avoid;
+  /// The share of descriptions that hold one of `other_words` [0, 1].
+  double other_share = 0.25;
 };
 
 /// The domain's words (WordNet's colours, shapes, sizes and materials) of three letters or more that the CMU

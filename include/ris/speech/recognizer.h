@@ -39,6 +39,13 @@ struct RecognizerParams {
   /// each costing this probability (scaled by the language weight like the grammar's own); audio the phones fit
   /// better than any command is rejected (out_of_grammar). Higher rejects more; 0 turns it off.
   double garbage_probability = 0.0;
+  /// The search's pruning (PocketSphinx's -beam, -wbeam, -maxhmmpf, -topn; its defaults): hypotheses below `beam`
+  /// times the best are dropped, words ending below `word_beam` times the best; at most `max_hmms_per_frame` HMMs
+  /// are kept a frame (-1: no limit); the `top_n` best Gaussians of each codebook are scored. Tighter is faster.
+  double beam = 1e-48;
+  double word_beam = 7e-29;
+  int max_hmms_per_frame = 30000;
+  int top_n = 4;
   /// Throws InputError naming a weight out of its range.
   void validate() const;
 
@@ -47,7 +54,7 @@ struct RecognizerParams {
     v("model_dir", model_dir)("dictionary", dictionary)("audio", audio)("dither_seed", dither_seed)(
         "language_weight", language_weight)("word_insertion_penalty", word_insertion_penalty)(
         "silence_probability", silence_probability)("filler_probability", filler_probability)("remove_noise", remove_noise)(
-        "vtln_warp", vtln_warp)("mllr", mllr)("garbage_probability", garbage_probability)("denoise", denoise);
+        "vtln_warp", vtln_warp)("mllr", mllr)("beam", beam)("word_beam", word_beam)("max_hmms_per_frame", max_hmms_per_frame)("top_n", top_n)("garbage_probability", garbage_probability)("denoise", denoise);
   }
   nlohmann::json to_json() const { return config::to_json(*this); }
   static RecognizerParams from_json(const nlohmann::json& j, const std::string& path = "recognizer") {
