@@ -512,6 +512,7 @@ void register_speech(CLI::App& experiment) {
     p.new_words = a->new_words;
     if (!a->garbage_sweep.empty()) p.garbage_sweep = a->garbage_sweep;
     p.enrollment = a->enrollment;
+    p.enrollment.adaptation.base_model = a->recognizer.model_dir;  // --acoustic-model is what enrollment adapts
     const experiments::SpeechEvalResult r =
         experiments::run_speech_eval(p, [](const std::string& line) { std::cerr << line << "\n"; });
     experiments::ReportFolder out(a->out);

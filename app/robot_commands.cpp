@@ -389,7 +389,7 @@ struct EnrollArgs {
   std::string mic;         // or the person reads them into this ALSA capture device
   bool use_mic = false;
   int rate = 16000;
-  int prompts = 60;
+  int prompts = 100;
   std::uint64_t seed = 1;
   bool print = false;  // only print the prompts, to record them with any program
   std::string out = "out/enroll/model";
@@ -436,7 +436,7 @@ void register_enroll(CLI::App& app) {
   c->add_option("--mic", e->mic, "The person reads each prompt into this ALSA capture device")->expected(0, 1)
       ->default_str("default");
   c->add_option("--rate", e->rate, "The microphone's sample rate [Hz]")->capture_default_str();
-  c->add_option("--prompts", e->prompts, "How many prompts (60 take about 80 s to read)")
+  c->add_option("--prompts", e->prompts, "How many prompts (100 take two to three minutes to read)")
       ->check(CLI::Range(1, 10000))->capture_default_str();
   c->add_option("--seed", e->seed, "Which prompts")->capture_default_str();
   c->add_flag("--print", e->print, "Print the prompts as a transcription file (words (id)) and stop");
@@ -464,7 +464,7 @@ void register_enroll(CLI::App& app) {
     } else {
       speech::AudioInput mic(e->mic, e->rate);
       std::vector<speech::EnrollmentUtterance> read;
-      std::cout << "Read each sentence aloud after it is shown, then pause. (Ctrl-C ends)\n";
+      std::cout << "Read each sentence aloud after it is shown, then pause. (Ctrl-C stops without adapting)\n";
       std::cout << fmt::format("1/{}: {}\n", prompts.size(), prompts[0]) << std::flush;
       const speech::SampleSource from_mic = speech::microphone_source(mic, 0.0);
       const speech::SampleSource source = [&](std::size_t count, std::vector<std::int16_t>& out) {

@@ -17,6 +17,11 @@ int run_quietly(const std::vector<std::string>& argv) { return run_logged(argv, 
 
 int run_logged(const std::vector<std::string>& argv, const std::string& log) {
   if (argv.empty() || argv[0].empty()) throw InputError("run: no program to run");
+  // A log that cannot be written is said as such, not as a program that cannot start.
+  if (const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644); fd < 0)
+    throw EnvironmentError("run: cannot write the log '" + log + "' of '" + argv[0] + "'");
+  else
+    ::close(fd);
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);

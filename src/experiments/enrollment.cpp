@@ -9,6 +9,7 @@
 
 #include "ris/core/error.h"
 #include "ris/core/seed.h"
+#include "ris/speech/grammar.h"
 
 namespace ris::experiments {
 
@@ -40,7 +41,7 @@ fs::path ScratchModels::operator()(const std::string& name) const {
 
 speech::AdaptationResult enroll_person(const EnrollmentParams& params, const std::vector<speech::Voice>& voices,
                                        const std::vector<std::string>& robot_words,
-                                       const std::vector<std::string>& test_words,
+                                       const std::vector<std::string>& test_sentences,
                                        const std::vector<std::string>& avoid, const fs::path& dir,
                                        const std::string& salt) {
   params.validate();
@@ -49,13 +50,15 @@ speech::AdaptationResult enroll_person(const EnrollmentParams& params, const std
   pp.count = params.prompts;
   pp.seed = derive_seed(params.seed, "enrollment " + salt);
   pp.avoid = avoid;
+  pp.avoid_sentences = test_sentences;
   pp.other_words = speech::domain_prompt_words();
   pp.other_share = params.other_share;
   if (params.words == "commands") {
     pp.words = robot_words;
   } else {
     pp.avoid.insert(pp.avoid.end(), robot_words.begin(), robot_words.end());
-    pp.avoid.insert(pp.avoid.end(), test_words.begin(), test_words.end());
+    for (const auto& sentence : test_sentences)
+      for (const auto& w : speech::words_of(sentence)) pp.avoid.push_back(w);
     // yes and no are the test's too
     pp.avoid.push_back("yes");
     pp.avoid.push_back("no");

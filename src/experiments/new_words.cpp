@@ -116,7 +116,7 @@ NewWordsResult run_new_words(const NewWordsParams& params_in, const std::functio
     NewWordsVoiceScore score;
     score.voice = voice;
     // The voice enrolls on the robot's words, never on the words it will teach.
-    score.enrollment = enroll_person(params.enrollment, {voice}, vocabulary, params.words, params.words,
+    score.enrollment = enroll_person(params.enrollment, {voice}, vocabulary, {}, params.words,
                                      scratch(fmt::format("{}-{}", index, voice.name)), voice.name);
     dialogue::VoiceParams heard_by = params.session;
     if (score.enrollment.utterances > 0) {

@@ -163,9 +163,10 @@ SpeechEvalResult run_speech_eval(const SpeechEvalParams& params, const std::func
   const ScratchModels scratch;
   std::vector<std::string> robot_words = vp.vocabulary;
   robot_words.insert(robot_words.end(), known.begin(), known.end());
-  std::vector<std::string> test_words;
+  // The prompts are never the test's commands ("yes" and "no" are read, as every person says them).
+  std::vector<std::string> commands;
   for (const auto& u : utterances)
-    for (const auto& w : speech::words_of(u)) test_words.push_back(w);
+    if (u != "yes" && u != "no") commands.push_back(u);
   std::vector<std::string> models;
   auto session_of = [&](std::size_t voice, double garbage) {
     dialogue::VoiceParams v = vp;
@@ -186,7 +187,7 @@ SpeechEvalResult run_speech_eval(const SpeechEvalParams& params, const std::func
     const auto& voice = params.voices[index];
     VoiceScore s;
     s.voice = voice;
-    s.enrollment = enroll_person(params.enrollment, {voice}, robot_words, test_words, {},
+    s.enrollment = enroll_person(params.enrollment, {voice}, robot_words, commands, {},
                                  scratch(fmt::format("{}-{}", index, voice.name)), voice.name);
     models.push_back(s.enrollment.model_dir.string());
     if (s.enrollment.utterances > 0)

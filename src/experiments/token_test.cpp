@@ -577,9 +577,11 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
     // The person enrolls first: the robot's words, never the person's own (those a "taught" robot must learn).
     std::vector<std::string> own;
     for (const auto& [token_word, person_word] : params.vocabulary.words) own.push_back(person_word);
+    // ... nor the test's sentences: the teachings and the items, as the person says them.
     std::vector<std::string> said;
-    for (const auto& t : r.scene.tokens)
-      for (const auto& w : sim::token_words(t)) said.push_back(params.vocabulary.word(w));
+    for (const auto& t : r.scene.tokens) said.push_back(params.vocabulary.say("this is a " + join_words(sim::token_words(t))));
+    for (int k = 0; k < params.items && k < int(token_test_items().size()); ++k)
+      said.push_back(params.vocabulary.say(token_test_items()[std::size_t(k)].text));
     const speech::AdaptationResult enrolled =
         enroll_person(params.enrollment, params.voices, vp.vocabulary, said, own, scratch("person"), "token test");
     if (enrolled.utterances > 0) {

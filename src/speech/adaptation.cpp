@@ -104,12 +104,14 @@ void sendump_to_mixture_weights(const fs::path& sendump, const fs::path& out) {
     if (swap) v = __builtin_bswap32(v);
     return v;
   };
+  bool order_known = false;
   auto read_length = [&]() {
     std::uint32_t n = read_u32();
-    if (n > 65536) {
-      swap = !swap;
+    if (!order_known && n > 65536) {  // the title's length decides the byte order, once (as PocketSphinx does)
+      swap = true;
       n = __builtin_bswap32(n);
     }
+    order_known = true;
     if (n > 65536) throw InputError(fmt::format("adaptation: '{}' is not a sendump file", sendump.string()));
     return n;
   };
@@ -189,12 +191,21 @@ std::vector<std::string> split_words(const std::string& text) {
 
 }  // namespace
 
-AdaptationResult adapt_acoustic_model(const std::vector<EnrollmentUtterance>& utterances, const fs::path& out_dir,
+AdaptationResult adapt_acoustic_model(const std::vector<EnrollmentUtterance>& utterances, const fs::path& out_dir_in,
                                       const AdaptationParams& params) {
   params.validate();
+  // "out/model/" is the folder "out/model".
+  fs::path out_dir = out_dir_in.lexically_normal();
+  if (!out_dir.empty() && out_dir.filename().empty()) out_dir = out_dir.parent_path();
   const auto start = std::chrono::steady_clock::now();
   if (utterances.empty()) throw InputError("adaptation: no prompt was read");
   if (out_dir.empty()) throw InputError("adaptation: no folder to write the adapted model to");
+  // Only an adapted model (or an empty folder) is ever replaced: never a folder of something else.
+  if (fs::exists(out_dir) && !(fs::is_directory(out_dir) && fs::is_empty(out_dir)) &&
+      !fs::is_regular_file(out_dir / "adaptation.json"))
+    throw InputError(fmt::format("adaptation: '{}' exists and is not an adapted model (it has no adaptation.json); "
+                                 "give another folder",
+                                 out_dir.string()));
   const fs::path base = params.base_model;
   for (const char* file : {"mdef", "means", "variances", "transition_matrices", "feat.params", "noisedict"})
     if (!fs::is_regular_file(base / file))
@@ -247,6 +258,8 @@ AdaptationResult adapt_acoustic_model(const std::vector<EnrollmentUtterance>& ut
   }
   fileids.close();
   transcription.close();
+  if (!fileids || !transcription)
+    throw EnvironmentError(fmt::format("adaptation: cannot write the prompts' lists in '{}'", work.path.string()));
 
   // The model as sphinxtrain reads it: a text model definition and float mixture weights.
   const fs::path mdef_text = work.path / "mdef.txt";
@@ -268,14 +281,20 @@ AdaptationResult adapt_acoustic_model(const std::vector<EnrollmentUtterance>& ut
   auto baum_welch = [&](const std::string& beam) {
     fs::remove_all(accum);
     fs::create_directories(accum);
-    return std::vector<std::string>{
+    std::vector<std::string> args{
         (fs::path(params.sphinxtrain_dir) / "bw").string(), "-moddeffn", mdef_text.string(), "-ts2cbfn", ts2cb,
         "-meanfn", (base / "means").string(), "-varfn", (base / "variances").string(), "-mixwfn", mixw.string(),
         "-tmatfn", (base / "transition_matrices").string(), "-feat", feat_param(feat, "-feat", "1s_c_d_dd"),
-        "-svspec", feat_param(feat, "-svspec", "0-12/13-25/26-38"), "-cmn", "current", "-agc", "none", "-dictfn",
-        params.dictionary, "-fdictfn", (base / "noisedict").string(), "-ctlfn", (work.path / "enroll.fileids").string(),
-        "-lsnfn", (work.path / "enroll.transcription").string(), "-cepdir", work.path.string(), "-accumdir",
-        accum.string(), "-abeam", beam, "-bbeam", beam};
+        // the cepstral mean as the Recognizer takes it (-cmn current)
+        "-cmn", "current", "-agc", feat_param(feat, "-agc", "none"), "-varnorm", feat_param(feat, "-varnorm", "no"),
+        "-dictfn", params.dictionary, "-fdictfn", (base / "noisedict").string(), "-ctlfn",
+        (work.path / "enroll.fileids").string(), "-lsnfn", (work.path / "enroll.transcription").string(), "-cepdir",
+        work.path.string(), "-accumdir", accum.string(), "-abeam", beam, "-bbeam", beam};
+    if (const std::string sv = feat_param(feat, "-svspec", ""); !sv.empty()) {
+      args.push_back("-svspec");
+      args.push_back(sv);
+    }
+    return args;
   };
   const std::vector<std::string> wide = baum_welch(fmt::format("{:g}", params.beam));
   const int wide_status = run_logged(wide, bw_log.string());
@@ -314,15 +333,27 @@ AdaptationResult adapt_acoustic_model(const std::vector<EnrollmentUtterance>& ut
   about.erase("model_dir");
   about["base_model"] = base.string();
   about["dictionary"] = params.dictionary;
-  std::ofstream(staging.path / "adaptation.json") << about.dump(2) << "\n";
+  {
+    std::ofstream about_file(staging.path / "adaptation.json");
+    about_file << about.dump(2) << "\n";
+    about_file.close();
+    if (!about_file) throw EnvironmentError(fmt::format("adaptation: cannot write '{}'", (staging.path / "adaptation.json").string()));
+  }
 
   // The new model replaces the old one whole: the old is moved aside first and removed last.
   const fs::path old = out_dir.string() + ".old-" + tag;
+  std::error_code ignored;
+  fs::remove_all(old, ignored);  // a leftover of an earlier process of the same number
   const bool existed = fs::exists(out_dir);
   if (existed) fs::rename(out_dir, old);
-  fs::rename(staging.path, out_dir);
+  try {
+    fs::rename(staging.path, out_dir);
+  } catch (...) {
+    if (existed) fs::rename(old, out_dir, ignored);  // the old model back where it was
+    throw;
+  }
   staging.path.clear();
-  if (existed) fs::remove_all(old);
+  if (existed) fs::remove_all(old, ignored);
   result.model_dir = out_dir;
   return result;
 }
@@ -377,22 +408,27 @@ std::vector<std::string> enrollment_prompts(const PromptParams& params) {
     return out;
   };
   auto article = [](const std::string& d) { return std::string("aeiou").find(d[0]) != std::string::npos ? "an " : "a "; };
-  std::vector<std::string> prompts;
-  for (int i = 0; i < params.count; ++i) {
+  auto draw = [&]() -> std::string {
     const std::string d = description();
     switch (std::uniform_int_distribution<int>(0, 9)(rng)) {
-      case 0: case 1: case 2: prompts.push_back("this is " + std::string(article(d)) + d); break;
-      case 3: case 4: case 5: prompts.push_back("touch the " + d); break;
-      case 6: prompts.push_back("touch the " + d + " and the " + description()); break;
-      case 7: prompts.push_back("imagine " + std::string(article(d)) + d); break;
+      case 0: case 1: case 2: return "this is " + std::string(article(d)) + d;
+      case 3: case 4: case 5: return "touch the " + d;
+      case 6: return "touch the " + d + " and the " + description();
+      case 7: return "imagine " + std::string(article(d)) + d;
       case 8:
-        if (!avoid.count("yes") && !avoid.count("no")) {
-          prompts.push_back(std::uniform_int_distribution<int>(0, 1)(rng) ? "yes" : "no");
-          break;
-        }
+        if (!avoid.count("yes") && !avoid.count("no")) return std::uniform_int_distribution<int>(0, 1)(rng) ? "yes" : "no";
         [[fallthrough]];
-      default: prompts.push_back("this is the " + d); break;
+      default: return "this is the " + d;
     }
+  };
+  // A test's own sentence is drawn again.
+  const std::set<std::string> avoided(params.avoid_sentences.begin(), params.avoid_sentences.end());
+  std::vector<std::string> prompts;
+  for (int tries = 0; int(prompts.size()) < params.count;) {
+    if (++tries > 100 * params.count)
+      throw InputError("enrollment: the sentences to avoid leave too few prompts to choose from");
+    std::string prompt = draw();
+    if (!avoided.count(prompt)) prompts.push_back(std::move(prompt));
   }
   return prompts;
 }

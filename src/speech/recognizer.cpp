@@ -72,7 +72,8 @@ Recognizer::Recognizer(RecognizerParams params) : impl_(std::make_unique<Impl>()
   const auto& p = impl_->params;
   p.validate();
   if (!std::filesystem::is_directory(p.model_dir))
-    throw EnvironmentError(fmt::format("speech: the acoustic model '{}' does not exist (install pocketsphinx-en-us)", p.model_dir));
+    throw EnvironmentError(fmt::format("speech: the acoustic model '{}' does not exist{}", p.model_dir,
+                                       p.model_dir == RecognizerParams{}.model_dir ? " (install pocketsphinx-en-us)" : ""));
   if (!std::filesystem::is_regular_file(p.dictionary))
     throw EnvironmentError(fmt::format("speech: the dictionary '{}' does not exist (install pocketsphinx-en-us)", p.dictionary));
   // The dither is random noise added to the samples: seeded, so the same audio is always heard the same way.

@@ -47,22 +47,21 @@ TEST_F(RobotCli, TokenTestAsTextWritesItsReportAndStore) {
 }
 
 TEST_F(RobotCli, EnrollAdaptsToRecordingsOfItsPromptsAndListenHearsByTheModel) {
-  // The prompts printed as a transcription, read aloud (here by espeak-ng) into WAV files, then enrolled.
+  // The prompts printed as a transcription file (kept as printed), read aloud (here by espeak-ng) into WAV files
+  // named by their ids, then enrolled.
   const Result printed = ris("enroll --print --prompts 30 --seed 4");
   ASSERT_EQ(printed.code, 0) << printed.out;
   std::filesystem::create_directories(path("rec"));
-  std::ofstream transcription(path("rec/prompts.transcription"));
+  std::ofstream(path("rec/prompts.transcription")) << printed.out;
   std::istringstream lines(printed.out);
   int count = 0;
   for (std::string line; std::getline(lines, line);) {
     const auto open = line.rfind(" (");
-    if (open == std::string::npos || line.back() != ')') continue;
+    ASSERT_TRUE(open != std::string::npos && line.back() == ')') << "not 'words (id)': " << line;
     const std::string text = line.substr(0, open), id = line.substr(open + 2, line.size() - open - 3);
     ASSERT_EQ(std::system(("espeak-ng -v en-us+f4 -w " + path("rec/" + id + ".wav") + " '" + text + "'").c_str()), 0);
-    transcription << "<s> " << text << " </s> (" << id << ")\n";
     ++count;
   }
-  transcription.close();
   ASSERT_EQ(count, 30);
   const Result enrolled = ris("enroll --recordings " + path("rec") + " --out " + path("model"));
   ASSERT_EQ(enrolled.code, 0) << enrolled.out;
@@ -73,7 +72,9 @@ TEST_F(RobotCli, EnrollAdaptsToRecordingsOfItsPromptsAndListenHearsByTheModel) {
   ASSERT_EQ(heard.code, 0) << heard.out;
   EXPECT_THAT(heard.out, HasSubstr("heard 'touch the green square'"));
   // No source, two sources, and a folder without a transcription are refused by name.
-  EXPECT_EQ(ris("enroll").code, 1);
+  const Result none = ris("enroll");
+  EXPECT_EQ(none.code, 1);
+  EXPECT_THAT(none.out, HasSubstr("--voice, --recordings or --mic"));
   EXPECT_EQ(ris("enroll --voice en-us --recordings " + path("rec")).code, 1);
   const Result empty = ris("enroll --recordings " + path("model"));
   EXPECT_EQ(empty.code, 1);

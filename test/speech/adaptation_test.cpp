@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
 
 #include "ris/core/error.h"
@@ -84,6 +85,7 @@ TEST(AdaptAcousticModel, RefusesWhatItCannotUseAndKeepsTheOldModel) {
   // Texts that are not what was said: the audio of short answers under long sentences does not align.
   std::filesystem::create_directories(dir / "m");
   test::write_bytes(dir / "m" / "kept", "the old model");
+  test::write_bytes(dir / "m" / "adaptation.json", "{}");
   std::vector<EnrollmentUtterance> wrong;
   const Synthesizer synthesizer;
   for (int i = 0; i < 4; ++i)
@@ -95,6 +97,22 @@ TEST(AdaptAcousticModel, RefusesWhatItCannotUseAndKeepsTheOldModel) {
   int entries = 0;
   for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.path())) ++entries;
   EXPECT_EQ(entries, 1);
+  // A folder that is not an adapted model is never replaced.
+  std::filesystem::create_directories(dir / "documents");
+  test::write_bytes(dir / "documents" / "letter.txt", "dear");
+  RIS_EXPECT_THROW_MSG(adapt_acoustic_model(read_by(Voice{"en-us+f4"}, 2, 3), dir / "documents/"), InputError,
+                       "documents", "not an adapted model");
+  EXPECT_EQ(test::read_bytes(dir / "documents" / "letter.txt"), "dear");
+}
+
+TEST(EnrollmentPrompts, NeverATestsOwnSentence) {
+  PromptParams p{200, 2, {"red", "circle"}, {}, {}};
+  const auto free = enrollment_prompts(p);
+  p.avoid_sentences = {"touch the red circle", "yes", "no", "this is a red circle"};
+  const auto kept = enrollment_prompts(p);
+  ASSERT_EQ(kept.size(), 200u);
+  EXPECT_NE(std::find(free.begin(), free.end(), "touch the red circle"), free.end()) << "the check would be empty";
+  for (const auto& s : p.avoid_sentences) EXPECT_EQ(std::find(kept.begin(), kept.end(), s), kept.end()) << s;
 }
 
 // Word errors of `recognizer` on commands `voice` says (none of them a prompt).
@@ -146,7 +164,9 @@ TEST(AdaptAcousticModel, MllrLeavesATransformTheRecognizerApplies) {
   RecognizerParams rp;
   rp.model_dir = (dir / "m3").string();
   Recognizer recognizer(rp);  // loads the transform (a malformed one would fail here)
-  EXPECT_LE(errors_on(recognizer, Voice{"en-us+m3"}), 4);
+  Recognizer shipped;
+  const int before = errors_on(shipped, Voice{"en-us+m3"}), after = errors_on(recognizer, Voice{"en-us+m3"});
+  EXPECT_LT(after, before) << "the shipped model: " << before << " word errors, with the transform: " << after;
   const auto about = nlohmann::json::parse(test::read_bytes(dir / "m3" / "adaptation.json"));
   EXPECT_EQ(about.at("method"), "mllr");
   EXPECT_EQ(about.at("utterances"), 12);

@@ -11,7 +11,7 @@ namespace ris {
 /// installed, not executable). Throws InputError for an empty `argv`.
 int run_quietly(const std::vector<std::string>& argv);
 /// The same with standard output and error written to the file `log` (created or truncated), for a program whose
-/// messages say how it went.
+/// messages say how it went. Throws EnvironmentError naming `log` when it cannot be written.
 int run_logged(const std::vector<std::string>& argv, const std::string& log);
 
 }  // namespace ris

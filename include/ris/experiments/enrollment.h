@@ -54,11 +54,12 @@ class ScratchModels {
 };
 
 /// `voices` read params.prompts prompts (enrollment_prompts from params.seed and `salt`): made of `robot_words`
-/// and the domain's words, and never of `avoid` (nor, for "other", of `robot_words` or `test_words`). The adapted
-/// model goes to `dir`. Returns the adaptation (its model_dir empty when params.prompts is 0).
+/// and the domain's words, never one of `avoid` nor one of `test_sentences` (and for "other", no word of
+/// `robot_words` or of `test_sentences`). The adapted model goes to `dir`. Returns the adaptation (no utterances
+/// when params.prompts is 0).
 speech::AdaptationResult enroll_person(const EnrollmentParams& params, const std::vector<speech::Voice>& voices,
                                        const std::vector<std::string>& robot_words,
-                                       const std::vector<std::string>& test_words,
+                                       const std::vector<std::string>& test_sentences,
                                        const std::vector<std::string>& avoid, const std::filesystem::path& dir,
                                        const std::string& salt);
 

@@ -88,6 +88,8 @@ struct PromptParams {
   std::vector<std::string> other_words;
   /// Words no prompt says (the ones a test will ask about, so that enrollment never rehearses them).
   std::vector<std::string> avoid;
+  /// Sentences no prompt is (a test's own: enrollment reads the robot's words, never the test's sentences).
+  std::vector<std::string> avoid_sentences;
   /// The share of descriptions that hold one of `other_words` [0, 1].
   double other_share = 0.25;
 };

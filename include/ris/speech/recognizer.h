@@ -33,7 +33,8 @@ struct RecognizerParams {
   /// 1 leaves it.
   double vtln_warp = 1.0;
   /// Acoustic adaptation: an MLLR transform of the model's means (sphinxtrain's mllr_solve format, PocketSphinx's
-  /// -mllr), e.g. `ris adapt`'s; empty for none.
+  /// -mllr); empty for none. A model folder from `ris enroll --method mllr` holds its own (`mllr_matrix`), applied
+  /// without this.
   std::string mllr;
   /// Rejection by a garbage model: beside the grammar's public rule, the decoder may take any string of phones,
   /// each costing this probability (scaled by the language weight like the grammar's own); audio the phones fit
