@@ -17,7 +17,6 @@
 #include "ris/robot/session.h"
 #include "ris/speech/adaptation.h"
 #include "ris/speech/audio.h"
-#include "ris/speech/grammar.h"
 #include "ris/speech/audio_device.h"
 #include "ris/core/text.h"
 #include "ris/language/language.h"
@@ -406,23 +405,9 @@ std::vector<speech::EnrollmentUtterance> read_recordings(const std::filesystem::
   if (lists.size() != 1)
     throw InputError(fmt::format("--recordings '{}' must hold one .transcription file (it holds {})", dir.string(),
                                  lists.size()));
-  std::ifstream in(lists.front());
   std::vector<speech::EnrollmentUtterance> out;
-  int number = 0;
-  for (std::string line; std::getline(in, line);) {
-    ++number;
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    const auto open = line.rfind('('), close = line.rfind(')');
-    if (open == std::string::npos || close == std::string::npos || close < open)
-      throw InputError(fmt::format("{}:{}: '{}' is not 'words (id)'", lists.front().string(), number, line));
-    const std::string id = line.substr(open + 1, close - open - 1);
-    std::string said = line.substr(0, open);
-    for (const std::string mark : {"</s>", "<s>"})
-      for (auto at = said.find(mark); at != std::string::npos; at = said.find(mark)) said.replace(at, mark.size(), " ");
-    const std::string text = join_words(speech::words_of(said));
-    out.push_back({speech::read_wav(dir / (id + ".wav")), text});
-  }
-  if (out.empty()) throw InputError(fmt::format("{} lists no recording", lists.front().string()));
+  for (const auto& line : speech::read_transcription(lists.front()))
+    out.push_back({speech::read_wav(dir / (line.id + ".wav")), line.text});
   return out;
 }
 

@@ -17,6 +17,7 @@
 #include "ris/experiments/report_files.h"
 #include "ris/experiments/token_test.h"
 #include "ris/sim/tabletop_scene.h"
+#include "ris/speech/adaptation.h"
 #include "ris/speech/grammar.h"
 
 namespace ris::experiments {
@@ -141,7 +142,7 @@ SpeechEvalResult run_speech_eval(const SpeechEvalParams& params, const std::func
   std::set<std::string> words;
   for (const auto& t : sim::token_test_layout(1).tokens) {
     const auto w = sim::token_words(t);
-    utterances.push_back("this is a " + join_words(w));
+    utterances.push_back(teaching_of(t));
     words.insert(w.begin(), w.end());
   }
   for (int k = 0; k < params.items; ++k) utterances.push_back(token_test_items()[std::size_t(k)].text);
@@ -303,7 +304,10 @@ RecordedScore recognize_recordings(const std::filesystem::path& dir, const speec
     ss << in.rdbuf();
     return ss.str();
   };
-  const std::string gram = read(name + ".gram"), transcription = read(name + ".transcription");
+  const std::string gram = read(name + ".gram");
+  const std::filesystem::path transcription = dir / (name + ".transcription");
+  if (!std::filesystem::is_regular_file(transcription))
+    throw InputError(fmt::format("recordings: cannot read '{}' (install pocketsphinx-testdata)", transcription.string()));
   // The grammar's words: what is left of it without the header, the rule names and the operators.
   std::set<std::string> words;
   {
@@ -324,23 +328,14 @@ RecordedScore recognize_recordings(const std::filesystem::path& dir, const speec
   }
   speech::Recognizer recognizer(params);
   recognizer.set_grammar(gram, {words.begin(), words.end()});
-  std::istringstream lines(transcription);
-  std::string line;
-  while (std::getline(lines, line)) {
-    const auto open = line.rfind('('), close = line.rfind(')');
-    if (open == std::string::npos || close == std::string::npos || close < open)
-      throw InputError(fmt::format("recordings: '{}' has a line without its (id): '{}'", name + ".transcription", printable(line)));
-    const std::string id = line.substr(open + 1, close - open - 1);
-    std::vector<std::string> said;
-    for (const auto& w : speech::words_of(line.substr(0, open)))
-      if (w != "s") said.push_back(w);  // <s> and </s>
+  for (const auto& [id, text] : speech::read_transcription(transcription)) {
+    const std::vector<std::string> said = speech::words_of(text);
     const speech::Recognition heard = recognizer.recognize(speech::read_wav(dir / (id + ".wav")));
     ++r.utterances;
     r.words += int(said.size());
     r.word_errors += speech::word_errors(said, speech::words_of(heard.text));
-    r.heard.emplace_back(join_words(said), heard.text);
+    r.heard.emplace_back(text, heard.text);
   }
-  if (r.utterances == 0) throw InputError(fmt::format("recordings: '{}' lists no recording", name + ".transcription"));
   return r;
 }
 

@@ -211,6 +211,8 @@ const std::vector<TokenTestItem>& token_test_items() {
   return items;
 }
 
+std::string teaching_of(const sim::Token& token) { return "this is a " + join_words(sim::token_words(token)); }
+
 std::filesystem::path relations_store_path(const std::filesystem::path& db) {
   return db.parent_path() / (db.stem().string() + "_relations" + db.extension().string());
 }
@@ -356,7 +358,7 @@ void train(const TokenTestParams& params, Person& person, robot::SimRobot& teach
     TokenTestTraining tr;
     tr.token = t.name;
     tr.distance_m = view.camera_height - sim::Token::kThickness;
-    const std::string text = "this is a " + join_words(sim::token_words(t));
+    const std::string text = teaching_of(t);
     const auto [turn, heard] = person.command(text);
     tr.said = speech::words_of(person.said(text));
     tr.heard = speech::words_of(heard);
@@ -579,7 +581,7 @@ TokenTestResult run_token_test(const TokenTestParams& params, const std::filesys
     for (const auto& [token_word, person_word] : params.vocabulary.words) own.push_back(person_word);
     // ... nor the test's sentences: the teachings and the items, as the person says them.
     std::vector<std::string> said;
-    for (const auto& t : r.scene.tokens) said.push_back(params.vocabulary.say("this is a " + join_words(sim::token_words(t))));
+    for (const auto& t : r.scene.tokens) said.push_back(params.vocabulary.say(teaching_of(t)));
     for (int k = 0; k < params.items && k < int(token_test_items().size()); ++k)
       said.push_back(params.vocabulary.say(token_test_items()[std::size_t(k)].text));
     const speech::AdaptationResult enrolled =

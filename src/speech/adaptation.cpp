@@ -16,6 +16,8 @@
 
 #include "ris/core/error.h"
 #include "ris/core/process.h"
+#include "ris/core/text.h"
+#include "ris/speech/grammar.h"
 #include "ris/speech/new_words.h"
 #include "ris/speech/pronunciation.h"
 
@@ -37,6 +39,26 @@ nlohmann::json AdaptationResult::to_json() const {
   return {{"model_dir", model_dir.string()}, {"method", method},         {"utterances", utterances},
           {"aligned", aligned},              {"unaligned", unaligned},   {"audio_seconds", audio_seconds},
           {"seconds", seconds}};
+}
+
+std::vector<Transcribed> read_transcription(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(fmt::format("transcription: cannot read '{}'", file.string()));
+  std::vector<Transcribed> out;
+  int number = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++number;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const auto open = line.rfind('('), close = line.rfind(')');
+    if (open == std::string::npos || close == std::string::npos || close < open)
+      throw InputError(fmt::format("transcription: {}:{}: '{}' is not 'words (id)'", file.string(), number, line));
+    std::string said = line.substr(0, open);
+    for (const std::string mark : {"</s>", "<s>"})
+      for (auto at = said.find(mark); at != std::string::npos; at = said.find(mark)) said.replace(at, mark.size(), " ");
+    out.push_back({line.substr(open + 1, close - open - 1), join_words(words_of(said))});
+  }
+  if (out.empty()) throw InputError(fmt::format("transcription: '{}' lists no recording", file.string()));
+  return out;
 }
 
 fs::path model_mllr(const fs::path& model_dir) {
@@ -69,16 +91,18 @@ std::string read_text(const fs::path& path) {
   return s.str();
 }
 
-// Runs a program of the adaptation; its log names what went wrong.
-void run_tool(const std::vector<std::string>& argv, const fs::path& log, const std::string& package) {
+// Runs a program of the adaptation; its log names what went wrong. A program that cannot start is an error; one
+// that fails is too, unless `may_fail`, when its status is returned.
+int run_tool(const std::vector<std::string>& argv, const fs::path& log, const std::string& package, bool may_fail = false) {
   const int rc = run_logged(argv, log.string());
   if (rc == -1)
     throw EnvironmentError(fmt::format("adaptation: cannot run '{}' (install {})", argv[0], package));
-  if (rc != 0) {
+  if (rc != 0 && !may_fail) {
     std::string tail = read_text(log);
     if (tail.size() > 600) tail = "..." + tail.substr(tail.size() - 600);
     throw EnvironmentError(fmt::format("adaptation: '{}' failed with status {}: {}", argv[0], rc, tail));
   }
+  return rc;
 }
 
 // A value of the model's feat.params ("-model ptm" → "ptm"), or `fallback`.
@@ -296,10 +320,8 @@ AdaptationResult adapt_acoustic_model(const std::vector<EnrollmentUtterance>& ut
     }
     return args;
   };
-  const std::vector<std::string> wide = baum_welch(fmt::format("{:g}", params.beam));
-  const int wide_status = run_logged(wide, bw_log.string());
-  if (wide_status == -1) throw EnvironmentError(fmt::format("adaptation: cannot run '{}' (install sphinxtrain)", wide[0]));
-  if (wide_status != 0) run_tool(baum_welch("1e-100"), bw_log, "sphinxtrain");
+  if (run_tool(baum_welch(fmt::format("{:g}", params.beam)), bw_log, "sphinxtrain", true) != 0)
+    run_tool(baum_welch("1e-100"), bw_log, "sphinxtrain");
   // bw names the prompts it could not align ("p0003 ignored").
   const std::string log = read_text(bw_log);
   for (std::size_t i = 0; i < ids.size(); ++i)
@@ -403,9 +425,7 @@ std::vector<std::string> enrollment_prompts(const PromptParams& params) {
     const int n = std::uniform_int_distribution<int>(1, 3)(rng);
     for (int i = 0; i < n; ++i) parts.push_back(pick(words));
     if (!others.empty() && std::bernoulli_distribution(params.other_share)(rng)) parts.insert(parts.begin(), pick(others));
-    std::string out;
-    for (const auto& p : parts) out += (out.empty() ? "" : " ") + p;
-    return out;
+    return join_words(parts);
   };
   auto article = [](const std::string& d) { return std::string("aeiou").find(d[0]) != std::string::npos ? "an " : "a "; };
   auto draw = [&]() -> std::string {

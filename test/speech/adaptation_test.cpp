@@ -35,7 +35,8 @@ TEST(EnrollmentPrompts, AreTheSameForASeedAndSayOnlyTheirWords) {
       other = other || w == "crimson" || w == "granite";
     }
   EXPECT_TRUE(other) << "no prompt holds one of the other words";
-  // With yes and no avoided, no prompt is an answer.
+  // With yes and no avoided, no prompt is an answer (without, some are).
+  EXPECT_TRUE(std::find(a.begin(), a.end(), "yes") != a.end() || std::find(a.begin(), a.end(), "no") != a.end());
   p.avoid = {"yes", "no"};
   for (const auto& prompt : enrollment_prompts(p)) EXPECT_TRUE(prompt != "yes" && prompt != "no");
 }
@@ -43,6 +44,22 @@ TEST(EnrollmentPrompts, AreTheSameForASeedAndSayOnlyTheirWords) {
 TEST(EnrollmentPrompts, RefuseABadCountAndNoWords) {
   RIS_EXPECT_THROW_MSG(enrollment_prompts({0, 1, kWords, {}, {}}), InputError, "count = 0");
   RIS_EXPECT_THROW_MSG(enrollment_prompts({5, 1, {"red"}, {}, {"red"}}), InputError, "no word");
+}
+
+TEST(ReadTranscription, TakesTheWordsAndIdsWithoutTheSentenceMarks) {
+  test::TempDir dir;
+  test::write_bytes(dir / "t.transcription", "<s> Eight of Spades </s> (an4_1)\n\ntouch the red one (p0001)\n");
+  const auto lines = read_transcription(dir / "t.transcription");
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[0].id, "an4_1");
+  EXPECT_EQ(lines[0].text, "eight of spades");
+  EXPECT_EQ(lines[1].id, "p0001");
+  EXPECT_EQ(lines[1].text, "touch the red one");
+  test::write_bytes(dir / "bad.transcription", "touch the red one\n");
+  RIS_EXPECT_THROW_MSG(read_transcription(dir / "bad.transcription"), InputError, "bad.transcription:1", "(id)");
+  test::write_bytes(dir / "empty.transcription", "\n");
+  RIS_EXPECT_THROW_MSG(read_transcription(dir / "empty.transcription"), InputError, "lists no recording");
+  RIS_EXPECT_THROW_MSG(read_transcription(dir / "none.transcription"), InputError, "cannot read");
 }
 
 TEST(AdaptationParams, RefuseBadValuesByName) {

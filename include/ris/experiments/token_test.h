@@ -74,6 +74,8 @@ struct TokenTestItem {
 };
 /// Items 1 to 36 of the Shortened Token Test (the thesis asked 1 to 23).
 const std::vector<TokenTestItem>& token_test_items();
+/// How the person teaches `token` in the training, in the tokens' words: "this is a red large square".
+std::string teaching_of(const sim::Token& token);
 /// The number of items of the test.
 inline constexpr int kItemCount = 36;
 /// `count` commands made from the templates of items 24 to 36 with other tokens of `scene`'s large ones in every

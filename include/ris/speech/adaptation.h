@@ -75,6 +75,16 @@ struct AdaptationResult {
 AdaptationResult adapt_acoustic_model(const std::vector<EnrollmentUtterance>& utterances,
                                       const std::filesystem::path& out_dir, const AdaptationParams& params = {});
 
+/// A line of a transcription file as sphinxtrain and pocketsphinx-testdata keep them: "[<s>] words [</s>] (id)",
+/// the audio in id.wav beside it.
+struct Transcribed {
+  std::string id;
+  std::string text;  ///< The words, lower-cased, without <s> and </s>.
+};
+/// The lines of `file` (blank ones skipped). Throws InputError naming the file and the line when a line has no
+/// (id), or when the file cannot be read or lists nothing.
+std::vector<Transcribed> read_transcription(const std::filesystem::path& file);
+
 /// A model folder's MLLR transform (`mllr_matrix`), or empty when it has none.
 std::filesystem::path model_mllr(const std::filesystem::path& model_dir);
 
