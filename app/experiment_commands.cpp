@@ -540,12 +540,22 @@ void register_new_words(CLI::App& experiment) {
   auto a = std::make_shared<NewWordsCmd>();
   CLI::App* c = experiment.add_subcommand(
       "new-words", "New words by voice: a person teaches each of the 60 published words (\"this is a crimson one\"), "
-                   "answers the robot's questions and spells when asked; then commands with them");
+                   "answers the robot's questions, says the word alone and spells it when asked; then commands with them");
   c->add_option("--voice", a->voices, "A voice, NAME or NAME@WPM, repeated for several (default: ten, "
                                       "experiments::held_out_voices)");
   c->add_option("--word", a->words, "A word to teach, repeated (default: the 60 published)");
-  c->add_option("--proposals", a->params.session.new_words.proposals, "Sentences proposed before asking to spell")
+  c->add_option("--proposals", a->params.session.new_words.proposals, "Sentences proposed from the teaching as first heard")
       ->check(CLI::Range(1, 10))
+      ->capture_default_str();
+  c->add_option("--repeat-proposals", a->params.session.new_words.repeat_proposals,
+                "Sentences proposed after the person says the new word alone (0: ask to spell at once)")
+      ->check(CLI::Range(0, 10))
+      ->capture_default_str();
+  c->add_flag("!--no-frequent-adjectives", a->params.session.new_words.frequent_adjectives,
+             "Offer only the domain's words in a teaching, not English's frequent adjectives too");
+  c->add_option("--frequent-words", a->params.session.new_words.frequent_words,
+                "English's most frequent words a word said alone may be, beside the domain's")
+      ->check(CLI::Range(0, 100000))
       ->capture_default_str();
   c->add_option("--prior-exponent", a->params.session.new_words.prior.exponent,
                 "The new words' prior: their unigram share to this power (0: all alike)")

@@ -303,7 +303,7 @@ void register_listen(CLI::App& app) {
   c->add_flag("--denoise", l->denoise, "Enhance the speech (a Wiener filter) before recognizing it, for a noisy room");
   c->add_option("--acoustic-model", l->acoustic_model, "Hear by this model: ris enroll's, adapted to the person's voice");
   c->add_flag("!--no-new-words", l->new_words, "Hear only known and preset words: no colour, shape, size or material the "
-                                              "robot has never heard, proposed and spelled");
+                                              "robot has never heard, proposed, said alone and spelled");
   a->confirm = true;  // a recognizer bound to a grammar always finds its nearest sentence: check before acting
   c->add_flag("!--no-confirm", a->confirm, "Act without repeating each command and waiting for yes or no");
   c->callback([a, l, c] {

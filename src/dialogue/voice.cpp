@@ -27,6 +27,7 @@ std::string to_string(NewWordStage s) {
   switch (s) {
     case NewWordStage::none: return "none";
     case NewWordStage::proposing: return "proposing";
+    case NewWordStage::repeating: return "repeating";
     case NewWordStage::spelling: return "spelling";
     case NewWordStage::confirming: return "confirming";
   }
@@ -35,6 +36,14 @@ std::string to_string(NewWordStage s) {
 
 void NewWordParams::validate() const {
   if (proposals < 1 || proposals > 10) throw InputError(fmt::format("new words: proposals = {} must be in 1..10", proposals));
+  if (repeat_proposals < 0 || repeat_proposals > 10)
+    throw InputError(fmt::format("new words: repeat_proposals = {} must be in 0..10", repeat_proposals));
+  if (frequent_words < 0 || frequent_words > 100000)
+    throw InputError(fmt::format("new words: frequent_words = {} must be in 0..100000", frequent_words));
+  if (!(outside_domain > 0.0 && outside_domain <= 1.0))
+    throw InputError(fmt::format("new words: outside_domain = {} must be in (0, 1]", outside_domain));
+  if (word_alternatives < 1 || word_alternatives > 20)
+    throw InputError(fmt::format("new words: word_alternatives = {} must be in 1..20", word_alternatives));
   if (max_spelled_letters < 2 || max_spelled_letters > 40)
     throw InputError(fmt::format("new words: max_spelled_letters = {} must be in 2..40", max_spelled_letters));
   if (!(spelling_match >= 0.0)) throw InputError(fmt::format("new words: spelling_match = {} must be >= 0 [edits]", spelling_match));
@@ -50,6 +59,11 @@ struct VoiceSession::Pending {
   std::vector<std::size_t> positions;        // where its new words are
   std::vector<std::vector<std::string>> proposals;  // the sentences to propose, best first
   std::size_t proposal = 0;                  // the one proposed
+  speech::Audio audio;                       // the teaching as said, heard again after the word alone
+  std::set<std::vector<std::vector<std::string>>> rejected;  // the meanings the person said no to
+  bool repeated = false;                     // the person was asked to say the new word alone
+  std::size_t alone_words = 0;               // and said this many (as best heard)
+  speech::Audio audio_said;                  // the person's last answer
   std::size_t spelling_at = 0;               // the new word being spelled (an index into positions)
   int spellings = 0;                         // of that word
   std::string spelled;                       // the word offered for the last spelling
@@ -72,6 +86,25 @@ VoiceSession::VoiceSession(StateMachine& machine, std::function<std::vector<std:
     for (const auto& w : lexicon.words())
       if (w.size() >= 3 && recognizer_.has_word(w) && !language::reserved_word(w, params_.relations)) words.push_back(w);
     if (!words.empty()) new_word_prior_ = speech::word_priors(words, params_.new_words.prior);
+    // A word said alone: the domain's, or one of English's most frequent (weighed down).
+    if (params_.new_words.repeat_proposals > 0 || params_.new_words.word_spellings) {
+      std::set<std::string> alone(words.begin(), words.end());
+      std::set<std::string> outside;
+      if (params_.new_words.frequent_words > 0)
+        for (auto& w : speech::frequent_words(params_.new_words.frequent_words, params_.new_words.prior.language_model))
+          if (w.size() >= 3 && !alone.count(w) && recognizer_.has_word(w) && !language::reserved_word(w, params_.relations))
+            outside.insert(w);
+      alone.insert(outside.begin(), outside.end());
+      if (!alone.empty()) alone_prior_ = speech::word_priors({alone.begin(), alone.end()}, params_.new_words.prior);
+      for (const auto& w : outside) alone_prior_[w] *= params_.new_words.outside_domain;
+      // The frequent adjectives in the teaching, weighed as the domain's are (their share of the domain's mass).
+      if (params_.new_words.frequent_adjectives && !new_word_prior_.empty()) {
+        const auto& [w0, p0] = *new_word_prior_.begin();
+        const double scale = p0 / alone_prior_.at(w0);
+        for (const auto& w : outside)
+          if (lexicon.adjective(w)) new_word_prior_[w] = std::min(1.0, alone_prior_.at(w) * scale);
+      }
+    }
     domain_words_ = std::move(words);
     recognizer_.add_words(speech::letter_pronunciations());  // the spelling grammar's
   }
@@ -109,7 +142,7 @@ std::vector<std::string> VoiceSession::proposed() const {
 
 void VoiceSession::cancel() {
   pending_.reset();
-  use_spelling_grammar(false);
+  use_grammar(Grammar::commands);
 }
 
 void VoiceSession::refresh_grammar() { rebuild(known_words_ ? known_words_() : std::vector<std::string>{}); }
@@ -169,9 +202,14 @@ void VoiceSession::rebuild(std::vector<std::string> known) {
   const std::set<std::string> in_grammar(all.begin(), all.end());
   std::vector<std::string> consonant, vowel, known_vowel;
   // A new word that sounds like a word of the grammar (within a near phone: "wan" and "one") would be heard for it.
+  // Not the plurals: no teaching holds one ("bronze" is not "browns").
+  std::set<std::string> plurals;
+  for (const auto& w : grammar_words_) plurals.insert(language::plural_of(w));
+  for (const auto& w : grammar_words_) plurals.erase(w);
   std::vector<std::vector<std::string>> grammar_phones;
   for (const auto& w : all)
-    if (const auto phones = recognizer_.pronunciation(w)) grammar_phones.push_back(speech::split_phones(*phones));
+    if (const auto phones = recognizer_.pronunciation(w); phones && !plurals.count(w))
+      grammar_phones.push_back(speech::split_phones(*phones));
   auto sounds_known = [&](const std::string& phones) {
     const auto p = speech::split_phones(phones);
     for (const auto& g : grammar_phones)
@@ -210,24 +248,47 @@ void VoiceSession::rebuild(std::vector<std::string> known) {
     all.insert(all.end(), new_words_.begin(), new_words_.end());
   }
   recognizer_.set_grammar(jsgf_, all, weights);
-  spelling_grammar_ = false;
+  jsgf_words_ = std::move(all);
+  jsgf_weights_ = std::move(weights);
+  grammar_ = Grammar::commands;
 }
 
-void VoiceSession::use_spelling_grammar(bool spelling) {
-  if (spelling == spelling_grammar_) return;
-  if (spelling) {
-    recognizer_.set_grammar(speech::spelling_jsgf(params_.new_words.max_spelled_letters), speech::letter_words());
-    spelling_grammar_ = true;
-  } else {
-    rebuild(known_words_ ? known_words_() : std::vector<std::string>{});
+void VoiceSession::use_grammar(Grammar g) {
+  if (g == grammar_) return;
+  switch (g) {
+    case Grammar::commands: recognizer_.set_grammar(jsgf_, jsgf_words_, jsgf_weights_); break;
+    case Grammar::spelling:
+      recognizer_.set_grammar(speech::spelling_jsgf(params_.new_words.max_spelled_letters), speech::letter_words());
+      break;
+    case Grammar::alone: {
+      // One word, the domain's, a frequent one, or the grammar's (a grammar of several heard one word as two:
+      // "bronze" as "draw nice", "scarlet" as "dollar lead").
+      std::map<std::string, double> weights = alone_prior_;
+      double smallest = 1.0;
+      for (const auto& [w, p] : weights) smallest = std::min(smallest, p);
+      for (const auto& w : grammar_words_) weights.emplace(w, smallest);
+      std::vector<std::string> words;
+      std::string alternatives;
+      for (const auto& [w, p] : weights) {
+        words.push_back(w);
+        alternatives += (alternatives.empty() ? "" : " | ") + w;
+      }
+      recognizer_.set_grammar(fmt::format("#JSGF V1.0;\ngrammar alone;\npublic <ris_alone> = {};\n", alternatives), words, weights);
+      break;
+    }
   }
+  grammar_ = g;
 }
 
 std::vector<std::size_t> VoiceSession::new_positions(const std::vector<std::string>& words) const {
   std::vector<std::size_t> out;
   if (new_words_.empty() || words.size() < 3 || words[0] != "this" || words[1] != "is") return out;
+  // The domain's words the grammar lacks, and any other word it lacks (one said alone: "medium").
   for (std::size_t i = 2; i < words.size(); ++i)
-    if (std::binary_search(new_words_.begin(), new_words_.end(), words[i])) out.push_back(i);
+    if (std::binary_search(new_words_.begin(), new_words_.end(), words[i]) ||
+        (!std::binary_search(grammar_words_.begin(), grammar_words_.end(), words[i]) &&
+         !language::reserved_word(words[i], params_.relations)))
+      out.push_back(i);
   return out;
 }
 
@@ -242,10 +303,15 @@ Exchange VoiceSession::hear(const speech::Audio& audio) {
   Exchange x;
   if (pending_) {
     x.recognition = recognizer_.recognize(audio);
+    pending_->audio_said = audio;
+    // A word said alone that none of the words fits: on to its spelling.
+    if (pending_->stage == NewWordStage::repeating && x.recognition.status == speech::RecognitionStatus::no_match)
+      return spell_or_give_up(std::move(x));
     if (x.recognition.status != speech::RecognitionStatus::recognized)
       return give_up(std::move(x), "I could not hear that (" + x.recognition.message + ")");
     switch (pending_->stage) {
       case NewWordStage::proposing: return answer_proposal(std::move(x));
+      case NewWordStage::repeating: return repeated(std::move(x));
       case NewWordStage::spelling: return spelled(std::move(x));
       case NewWordStage::confirming: return answer_spelling(std::move(x));
       case NewWordStage::none: break;
@@ -262,7 +328,10 @@ Exchange VoiceSession::hear(const speech::Audio& audio) {
            (machine_.confirms() &&
             parse_command(x.recognition.text, params_.relations, machine_.language()).kind == CommandKind::teach))) {
         Exchange proposed = propose(std::move(x));
-        if (pending_) return proposed;
+        if (pending_) {
+          pending_->audio = audio;
+          return proposed;
+        }
         x = std::move(proposed);  // nothing to propose: the State Machine hears it as it is
       }
       x.turn = machine_.hear(x.recognition.text);
@@ -331,17 +400,111 @@ Exchange VoiceSession::answer_proposal(Exchange x) {
     return teach_pending(std::move(x));
   }
   if (words != std::vector<std::string>{"no"}) return give_up(std::move(x), "I expected yes or no, and heard '" + x.recognition.text + "'");
+  p.rejected.insert(parse_command(join_words(p.proposals[p.proposal]), params_.relations, machine_.language()).descriptions);
   if (++p.proposal < p.proposals.size())
     return ask(std::move(x), NewWordStage::proposing, fmt::format("Did you say: {}?", join_words(p.proposals[p.proposal])));
-  if (p.positions.empty()) return give_up(std::move(x), "All right, I will not");  // no new word to spell
+  if (!p.repeated && params_.new_words.repeat_proposals > 0 && !alone_prior_.empty()) {
+    p.repeated = true;
+    use_grammar(Grammar::alone);
+    return ask(std::move(x), NewWordStage::repeating, "Please say the new word alone.");
+  }
+  return spell_or_give_up(std::move(x));
+}
+
+Exchange VoiceSession::spell_or_give_up(Exchange x) {
+  Pending& p = *pending_;
+  // No new word heard (a known word heard for it: "brown" for "bronze"): the description's last word is spelled.
+  if (p.positions.empty())
+    for (std::size_t i = p.words.size(); i-- > 2;)
+      if (p.words[i] != "one" && p.words[i] != "token" && !language::reserved_word(p.words[i], params_.relations)) {
+        p.positions = {i};
+        break;
+      }
+  if (p.positions.empty()) return give_up(std::move(x), "All right, I will not");  // no word to spell
   p.spelling_at = 0;
   p.spellings = 0;
   return ask_spelling(std::move(x));
 }
 
+std::vector<std::vector<std::string>> VoiceSession::sentences_holding(const std::vector<std::string>& alternatives, std::size_t n,
+                                                                     const std::vector<std::string>& keep) {
+  const Pending& p = *pending_;
+  // The rest of the description: the grammar's words, and those to keep.
+  const auto word_rule = jsgf_.find("\n<word> = ");
+  if (word_rule == std::string::npos) throw EnvironmentError("speech: the command grammar has no <word> rule");
+  std::string rules = jsgf_.substr(word_rule + 1, jsgf_.find(";\n", word_rule) - word_rule);
+  std::set<std::string> words(grammar_words_.begin(), grammar_words_.end());
+  for (const char* w : {"this", "is", "a", "an", "the", "one", "token"}) words.insert(w);
+  std::string rest = "<word>";
+  for (const auto& k : keep) {
+    rest += " | " + k;
+    words.insert(k);
+  }
+  std::vector<std::vector<std::string>> out;
+  std::set<std::vector<std::vector<std::string>>> seen = p.rejected;
+  // For each alternative in its order, the teaching's audio heard again by sentences that hold it (costing nothing
+  // there: it was weighed where it was heard); the best of them that is a teaching of a meaning not yet said no to.
+  for (const auto& a : alternatives) {
+    if (out.size() >= n) break;
+    const auto said = speech::words_of(a);
+    if (said.empty()) continue;
+    std::set<std::string> all = words;
+    std::map<std::string, double> weights = jsgf_weights_;
+    for (const auto& w : said) {
+      all.insert(w);
+      weights.erase(w);
+    }
+    // Up to max_description_words - 1 words on either side, as optionals: PocketSphinx 0.8 finds no path through
+    // "<rest>* word <rest>*".
+    std::string around;
+    for (int i = 1; i < params_.max_description_words; ++i) around += "[<ris_rest> ";
+    around += std::string(around.empty() ? 0 : std::size_t(params_.max_description_words - 1), ']');
+    const std::string jsgf =
+        fmt::format("#JSGF V1.0;\ngrammar again;\npublic <ris_again> = this is (a | an | the) {0} {1} {0} [one | token];\n"
+                    "<ris_rest> = {2};\n{3}\n",
+                    around, a, rest, rules);
+    std::map<std::string, double> used;
+    for (const auto& w : all)
+      if (const auto it = weights.find(w); it != weights.end()) used.insert(*it);
+    recognizer_.set_grammar(jsgf, {all.begin(), all.end()}, used);
+    grammar_ = Grammar::alone;  // neither: the commands' is set again below
+    const speech::Recognition r = recognizer_.recognize(p.audio);
+    if (r.status != speech::RecognitionStatus::recognized) continue;
+    std::vector<std::string> heard = {r.text};
+    for (auto& h : recognizer_.next_best(8)) heard.push_back(std::move(h));
+    for (const auto& h : heard) {
+      const Command c = parse_command(h, params_.relations, machine_.language());
+      if (c.kind != CommandKind::teach || !seen.insert(c.descriptions).second) continue;
+      auto sentence = speech::words_of(h);
+      if (sentence.size() > 3) put_word(sentence, 3, sentence[3]);  // "a lock", as heard "an lock"
+      out.push_back(std::move(sentence));
+      break;
+    }
+  }
+  use_grammar(Grammar::commands);
+  return out;
+}
+
+Exchange VoiceSession::repeated(Exchange x) {
+  Pending& p = *pending_;
+  // The word said alone, and the next best hypotheses of it.
+  std::vector<std::string> alone = {x.recognition.text};
+  p.alone_words = speech::words_of(x.recognition.text).size();
+  for (auto& h : recognizer_.next_best(params_.new_words.word_alternatives - 1)) alone.push_back(std::move(h));
+  // The rest of the sentence from the grammar's words only: a new word heard before (the one wrong) would fit the
+  // audio where the word said alone must go, and the search, following it, finds no sentence at all.
+  auto proposals = sentences_holding(alone, std::size_t(params_.new_words.repeat_proposals));
+  if (proposals.empty()) return spell_or_give_up(std::move(x));
+  p.proposals = std::move(proposals);
+  p.proposal = 0;
+  p.words = p.proposals.front();
+  p.positions = new_positions(p.words);
+  return ask(std::move(x), NewWordStage::proposing, fmt::format("Did you say: {}?", join_words(p.proposals.front())));
+}
+
 Exchange VoiceSession::ask_spelling(Exchange x) {
   const Pending& p = *pending_;
-  use_spelling_grammar(true);
+  use_grammar(Grammar::spelling);
   return ask(std::move(x), NewWordStage::spelling,
              p.positions.size() == 1 ? std::string("Please spell the new word.")
                                      : fmt::format("Please spell new word {} of {}.", p.spelling_at + 1, p.positions.size()));
@@ -359,11 +522,41 @@ Exchange VoiceSession::spelled(Exchange x) {
     if (m.word.empty() || m.distance > params_.new_words.spelling_match) m = speech::nearest_spelling(h, speech::PronouncingDictionary::cmu().words());
     if (!m.word.empty() && m.distance < best.distance) best = m;
   }
-  const bool matched = !best.word.empty() && best.distance <= params_.new_words.spelling_match;
+  bool matched = !best.word.empty() && best.distance <= params_.new_words.spelling_match;
+  // Letters near no word: the spelling heard again by a grammar of the words' spellings (the domain's, the frequent
+  // ones): the acoustics choose among words, where the letters' edit distance found none.
+  if (params_.new_words.word_spellings && !matched && !alone_prior_.empty()) {
+    std::string alternatives;
+    for (const auto& [w, prior] : alone_prior_) {
+      if (!std::all_of(w.begin(), w.end(), [](char c) { return c >= 'a' && c <= 'z'; })) continue;
+      std::string letters;
+      for (char c : w) letters += (letters.empty() ? "letter_" : " letter_") + std::string(1, c);
+      alternatives += (alternatives.empty() ? "" : " | ") + letters;
+    }
+    recognizer_.set_grammar(
+        fmt::format("#JSGF V1.0;\ngrammar words_spelled;\npublic <ris_spelled> = {};\n", alternatives), speech::letter_words());
+    grammar_ = Grammar::alone;  // neither: the commands' is set below
+    const auto again = recognizer_.recognize(p.audio_said);
+    if (const auto w = speech::spelled_word(again.text); again.status == speech::RecognitionStatus::recognized && !w.empty()) {
+      best = {w, speech::spelling_distance(heard.front(), w)};
+      matched = true;
+    }
+  }
   p.spelled = matched ? best.word : heard.front();
   p.letters = matched && best.word != heard.front() ? heard.front() : std::string();
   if (p.spelled.empty()) return give_up(std::move(x), "I heard no letters");
-  use_spelling_grammar(false);
+  use_grammar(Grammar::commands);
+  // The sentence heard again with the word spelled, when the person said one new word alone but the sentence holds
+  // more: the rest of it may have been heard wrong around the new word ("this is a heck satin one" for "this is a
+  // hexagon one").
+  if (p.positions.size() > 1 && p.alone_words == 1 && recognizer_.has_word(p.spelled)) {
+    const auto sentences = sentences_holding({p.spelled}, 1);
+    if (!sentences.empty() && new_positions(sentences.front()).size() == 1) {
+      p.words = sentences.front();
+      p.positions = new_positions(p.words);
+      p.spelling_at = 0;
+    }
+  }
   return read_back(std::move(x));
 }
 
@@ -397,7 +590,7 @@ Exchange VoiceSession::answer_spelling(Exchange x) {
 Exchange VoiceSession::teach_pending(Exchange x) {
   Pending p = std::move(*pending_);
   pending_.reset();
-  use_spelling_grammar(false);
+  use_grammar(Grammar::commands);
   // The new words' pronunciations: the dictionary's, else derived from the spelling.
   std::vector<LearnedWord> learned;
   std::vector<std::pair<std::string, std::string>> add;
@@ -431,7 +624,7 @@ Exchange VoiceSession::teach_pending(Exchange x) {
 Exchange VoiceSession::give_up(Exchange&& heard, const std::string& why) {
   Exchange x = std::move(heard);  // `why` may be made of it: taken by reference, moved here
   pending_.reset();
-  use_spelling_grammar(false);
+  use_grammar(Grammar::commands);
   // The State Machine never left its initial state: the teaching was not passed on.
   x.turn = Turn{};
   x.turn.heard.text = x.recognition.text;

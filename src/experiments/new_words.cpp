@@ -151,6 +151,9 @@ NewWordsResult run_new_words(const NewWordsParams& params_in, const std::functio
         if (session.stage() == dialogue::NewWordStage::spelling) {
           t.spelled = true;
           answer = speech::spoken_letters(word);
+        } else if (session.stage() == dialogue::NewWordStage::repeating) {
+          t.repeated = true;
+          answer = word;
         } else if (session.stage() != dialogue::NewWordStage::none || machine.state() == dialogue::State::confirming) {
           ++t.questions;
           // The person judges by what the sentence teaches: "the disc one" teaches what "a disc one" does.
@@ -172,7 +175,8 @@ NewWordsResult run_new_words(const NewWordsParams& params_in, const std::functio
       score.words.push_back(std::move(t));
       const auto& done = score.words.back();
       say(fmt::format("{}: '{}' heard as '{}': {}", voice.name, word, done.heard,
-                      done.right() ? fmt::format("learned on try {}{}", done.learned_on_try, done.spelled ? " (spelled)" : "")
+                      done.right() ? fmt::format("learned on try {}{}{}", done.learned_on_try, done.repeated ? " (said alone)" : "",
+                                                               done.spelled ? " (spelled)" : "")
                                    : done.learned.empty() ? "not learned" : "learned as '" + done.learned + "'"));
     }
     // Commands with the words, by the grammar the session now has.
@@ -214,6 +218,7 @@ nlohmann::json NewWordsResult::to_json() const {
                               {"learned", w.learned},
                               {"learned_on_try", w.learned_on_try},
                               {"questions", w.questions},
+                              {"repeated", w.repeated},
                               {"spelled", w.spelled},
                               {"dialogue", w.dialogue},
                               {"command_heard", w.command_heard}});
@@ -224,14 +229,15 @@ nlohmann::json NewWordsResult::to_json() const {
 
 std::string NewWordsResult::to_markdown() const {
   std::string md =
-      "| voice | words | first try | within three | learned | learned wrong | spelled | commands WER | of words learned | RTF of teaching |\n"
-      "|---|---|---|---|---|---|---|---|---|---|\n";
+      "| voice | words | first try | within three | learned | learned wrong | said alone | spelled | commands WER | of words learned | RTF of teaching |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|\n";
   auto pct = [](int k, std::size_t n) { return fmt::format("{} ({:.1f} %)", k, n ? 100.0 * k / double(n) : 0.0); };
   for (const auto& v : voices) {
     const int spelled = int(std::count_if(v.words.begin(), v.words.end(), [](const WordTeaching& w) { return w.spelled; }));
-    md += fmt::format("| {}@{} | {} | {} | {} | {} | {} | {} | {:.2f} % | {:.2f} % | {:.3f} |\n", v.voice.name,
+    const int alone = int(std::count_if(v.words.begin(), v.words.end(), [](const WordTeaching& w) { return w.repeated; }));
+    md += fmt::format("| {}@{} | {} | {} | {} | {} | {} | {} | {} | {:.2f} % | {:.2f} % | {:.3f} |\n", v.voice.name,
                       v.voice.rate_wpm, v.words.size(), pct(v.within(1), v.words.size()), pct(v.within(3), v.words.size()),
-                      pct(v.learned_right(), v.words.size()), v.learned_wrong(), spelled, 100.0 * v.command_wer(),
+                      pct(v.learned_right(), v.words.size()), v.learned_wrong(), alone, spelled, 100.0 * v.command_wer(),
                       100.0 * v.learned_command_wer(), v.teach_real_time_factor());
   }
   for (const auto& v : voices) {
@@ -239,7 +245,7 @@ std::string NewWordsResult::to_markdown() const {
     for (const auto& w : v.words)
       if (!w.right() || w.learned_on_try != 1)
         wrong += fmt::format("| {} | {} | {} | {} |\n", w.word, w.heard,
-                             w.right() ? fmt::format("try {}{}", w.learned_on_try, w.spelled ? ", spelled" : "") : "not learned",
+                             w.right() ? fmt::format("try {}{}{}", w.learned_on_try, w.repeated ? ", said alone" : "", w.spelled ? ", spelled" : "") : "not learned",
                              w.command_heard);
     if (!wrong.empty())
       md += fmt::format("\n{}@{}: not learned on the first try\n\n| word | first heard | learned | command heard |\n|---|---|---|---|\n{}",

@@ -99,6 +99,10 @@ class Person {
         t = say(speech::spoken_letters(unknown_word(text, voice_->spelling_word())));
         continue;
       }
+      if (voice_->stage() == dialogue::NewWordStage::repeating) {
+        t = say(unknown_words(text).front());  // the first: "Please say the new word alone.
+        continue;
+      }
       const std::string proposed = join_words(voice_->proposed());
       const bool right = dialogue::parse_command(proposed, language::default_relations(), language_).descriptions == meant;
       t = say(right ? yes_ : no_);
@@ -110,13 +114,18 @@ class Person {
   // The `which.first`-th of the words of `text` the robot does not know (the last when it counts more new words
   // than there are).
   std::string unknown_word(const std::string& text, std::pair<std::size_t, std::size_t> which) const {
+    const auto unknown = unknown_words(text);
+    return unknown[std::min(which.first, unknown.size() - 1)];
+  }
+  // The words of `text` the robot does not know, in order; the last word when it knows them all.
+  std::vector<std::string> unknown_words(const std::string& text) const {
     const auto& known = voice_->grammar_words();
     std::vector<std::string> unknown;
     for (const auto& w : speech::words_of(text))
       if (!std::binary_search(known.begin(), known.end(), w) && !language::reserved_word(w, language::default_relations()))
         unknown.push_back(w);
-    if (unknown.empty()) return speech::words_of(text).back();
-    return unknown[std::min(which.first, unknown.size() - 1)];
+    if (unknown.empty()) unknown.push_back(speech::words_of(text).back());
+    return unknown;
   }
 
   // The command's outcome after `attempt` + 1 tries: every try but the first was a repeat.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <charconv>
+#include <cstring>
 #include <deque>
 #include <cmath>
 #include <fmt/format.h>
@@ -150,6 +151,9 @@ std::vector<long> joined(std::vector<long> a, const std::vector<long>& b) {
 DomainLexicon::DomainLexicon(const std::string& dir) {
   const Synsets nouns = read_data(dir + "/data.noun");
   const Synsets adjectives = read_data(dir + "/data.adj");
+  for (const auto& [offset, s] : adjectives)
+    for (const auto& w : s.words)
+      if (speakable(w)) adjectives_.insert(w);
   auto add = [&](const Synsets& s, const std::set<long>& synsets, Domain d) {
     for (long offset : synsets) {
       const auto it = s.find(offset);
@@ -236,19 +240,57 @@ std::vector<Domain> DomainLexicon::domains(const std::string& word) const {
   return it == domains_.end() ? std::vector<Domain>{} : it->second;
 }
 
+namespace {
+
+// A language model read quietly, freed with its log table.
+struct LanguageModel {
+  logmath_t* lmath = nullptr;
+  ngram_model_t* lm = nullptr;
+  LanguageModel(const std::string& path, const char* who) : lmath(logmath_init(1.0001, 0, 0)) {
+    FILE* log = err_get_logfp();
+    err_set_logfp(nullptr);  // the reader's progress lines, and its complaint of a missing file (ours names it)
+    lm = ngram_model_read(nullptr, path.c_str(), NGRAM_AUTO, lmath);
+    err_set_logfp(log);
+    if (!lm) {
+      logmath_free(lmath);
+      throw EnvironmentError(fmt::format("{}: cannot read the language model '{}'", who, path));
+    }
+  }
+  ~LanguageModel() {
+    ngram_model_free(lm);
+    logmath_free(lmath);
+  }
+  LanguageModel(const LanguageModel&) = delete;
+  LanguageModel& operator=(const LanguageModel&) = delete;
+};
+
+}  // namespace
+
+std::vector<std::string> frequent_words(int count, const std::string& language_model) {
+  if (count < 1) throw InputError(fmt::format("frequent words: count = {} must be at least 1", count));
+  const LanguageModel m(language_model, "frequent words");
+  const int32 n = int32(ngram_model_get_counts(m.lm)[0]);
+  std::vector<std::pair<int32, std::string>> scored;
+  for (int32 wid = 0; wid < n; ++wid) {
+    const char* w = ngram_word(m.lm, wid);
+    if (!w || !*w || !std::all_of(w, w + std::strlen(w), [](char c) { return c >= 'a' && c <= 'z'; })) continue;
+    int32 used = 0;
+    scored.emplace_back(ngram_ng_prob(m.lm, wid, nullptr, 0, &used), w);
+  }
+  std::stable_sort(scored.begin(), scored.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  if (scored.size() > std::size_t(count)) scored.resize(std::size_t(count));
+  std::vector<std::string> out;
+  for (auto& [score, w] : scored) out.push_back(std::move(w));
+  return out;
+}
+
 std::map<std::string, double> word_priors(const std::vector<std::string>& words, const WordPriorParams& params) {
   if (!(params.exponent >= 0.0 && params.exponent <= 1.0))
     throw InputError(fmt::format("word priors: exponent = {} must be in [0, 1]", params.exponent));
   if (words.empty()) throw InputError("word priors: no words to weigh");
-  logmath_t* lmath = logmath_init(1.0001, 0, 0);
-  FILE* log = err_get_logfp();
-  err_set_logfp(nullptr);  // the reader's progress lines, and its complaint of a missing file (ours names it)
-  ngram_model_t* lm = ngram_model_read(nullptr, params.language_model.c_str(), NGRAM_AUTO, lmath);
-  err_set_logfp(log);
-  if (!lm) {
-    logmath_free(lmath);
-    throw EnvironmentError(fmt::format("word priors: cannot read the language model '{}'", params.language_model));
-  }
+  const LanguageModel m(params.language_model, "word priors");
+  logmath_t* lmath = m.lmath;
+  ngram_model_t* lm = m.lm;
   // The unigrams [ln], the model's smallest for a word it lacks.
   const int32 unknown = ngram_unknown_wid(lm);
   std::vector<double> ln(words.size(), std::numeric_limits<double>::quiet_NaN());
@@ -259,8 +301,6 @@ std::map<std::string, double> word_priors(const std::vector<std::string>& words,
     ln[i] = logmath_log_to_ln(lmath, ngram_probv(lm, words[i].c_str(), nullptr));
     smallest = std::min(smallest, ln[i]);
   }
-  ngram_model_free(lm);
-  logmath_free(lmath);
   double mass = 0.0;
   for (auto& l : ln) {
     if (std::isnan(l)) l = smallest;

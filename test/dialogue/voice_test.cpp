@@ -188,6 +188,7 @@ TEST(VoiceSession, NoGivesTheNextProposalThenSpellingAndGivingUpTeachesNothing) 
   StateMachine machine(robot);
   VoiceParams p;
   p.new_words.proposals = 2;
+  p.new_words.repeat_proposals = 0;  // straight to the spelling
   p.new_words.spellings = 1;
   VoiceSession voice(machine, [&] { return Words(robot.taught.begin(), robot.taught.end()); }, p);
   const speech::Synthesizer person;
@@ -223,6 +224,7 @@ class NewWordDialogue : public ::testing::Test {
   static VoiceParams one_proposal() {
     VoiceParams p;
     p.new_words.proposals = 1;
+    p.new_words.repeat_proposals = 0;
     return p;
   }
   // "this is a crimson one", proposed, "no": the robot asks for the letters.
@@ -266,6 +268,115 @@ TEST_F(NewWordDialogue, ADialogueCancelledTeachesNothingAndTheCommandsAreHeardAg
   EXPECT_TRUE(robot.calls.empty());
 }
 
+// A person the shipped model hears well (flite's slt).
+struct Person {
+  speech::Audio speak(const std::string& text) const { return synthesizer.speak(text, {"flite:slt", 175, 50}); }
+  speech::Synthesizer synthesizer;
+};
+
+// New words so costly in the teaching that the robot proposes known words for them: the person says no, and is
+// asked for the new word alone.
+class WordAlone : public ::testing::Test {
+ protected:
+  static VoiceParams new_words_unlikely() {
+    VoiceParams p;
+    p.new_words.penalty = 1e-30;
+    return p;
+  }
+  void to_repeating(const std::string& teaching, const Words& meant) {
+    Exchange x = voice.hear(person.speak(teaching));
+    ASSERT_EQ(x.stage, NewWordStage::proposing) << x.recognition.text;
+    ASSERT_NE(voice.proposed(), meant);
+    x = voice.hear(person.speak("no"));
+    ASSERT_EQ(x.stage, NewWordStage::repeating);
+    EXPECT_EQ(x.turn.reply, "Please say the new word alone.");
+    EXPECT_EQ(machine.state(), State::initial);
+  }
+  Recorder robot;
+  StateMachine machine{robot};
+  VoiceSession voice{machine, [this] { return Words(robot.taught.begin(), robot.taught.end()); }, new_words_unlikely()};
+  const Person person;
+};
+
+TEST_F(WordAlone, PicksTheWordAndTheTeachingsAudioTheRest) {
+  const Words meant = {"this", "is", "a", "big", "scarlet", "one"};
+  ASSERT_NO_FATAL_FAILURE(to_repeating("this is a big scarlet one", meant));
+  // The sentence heard again must hold the word said alone, and keeps "big" from the teaching's audio.
+  Exchange x = voice.hear(person.speak("scarlet"));
+  ASSERT_EQ(x.stage, NewWordStage::proposing) << x.recognition.text;
+  EXPECT_EQ(voice.proposed(), meant);
+  x = voice.hear(person.speak("yes"));
+  EXPECT_TRUE(x.turn.acted);
+  EXPECT_EQ(robot.calls, (Words{"teach big scarlet"}));
+  ASSERT_EQ(x.learned.size(), 1u);
+  EXPECT_EQ(x.learned[0].word, "scarlet");
+  EXPECT_EQ(x.learned[0].source, "cmudict");
+}
+
+TEST_F(WordAlone, MayBeOneOfEnglishsFrequentWordsOutsideTheDomain) {
+  ASSERT_FALSE(speech::DomainLexicon::wordnet().contains("window"));
+  ASSERT_FALSE(std::binary_search(voice.new_words().begin(), voice.new_words().end(), "window")) << "no teaching holds it";
+  const Words meant = {"this", "is", "a", "big", "window", "one"};
+  ASSERT_NO_FATAL_FAILURE(to_repeating("this is a big window one", meant));
+  Exchange x = voice.hear(person.speak("window"));
+  ASSERT_EQ(x.stage, NewWordStage::proposing) << x.recognition.text;
+  EXPECT_EQ(voice.proposed(), meant);
+  x = voice.hear(person.speak("yes"));
+  EXPECT_EQ(robot.calls, (Words{"teach big window"}));
+}
+
+TEST_F(WordAlone, UnusableAudioEndsTheDialogueAndTeachesNothing) {
+  ASSERT_NO_FATAL_FAILURE(to_repeating("this is a big scarlet one", {"this", "is", "a", "big", "scarlet", "one"}));
+  speech::Audio quiet;
+  quiet.samples.assign(16000, 0);
+  const Exchange x = voice.hear(quiet);
+  EXPECT_EQ(x.stage, NewWordStage::none) << x.turn.reply;
+  EXPECT_NE(x.turn.reply.find("Please teach it again"), std::string::npos) << x.turn.reply;
+  EXPECT_TRUE(robot.calls.empty());
+}
+
+TEST(VoiceSession, TheTeachingOffersEnglishsFrequentAdjectivesBesideTheDomain) {
+  Recorder robot;
+  StateMachine machine(robot);
+  const auto& wordnet = speech::DomainLexicon::wordnet();
+  ASSERT_FALSE(wordnet.contains("medium")) << "WordNet files it under 'moderate'";
+  EXPECT_TRUE(wordnet.adjective("medium"));
+  EXPECT_FALSE(wordnet.adjective("window"));
+  auto offered = [](const VoiceSession& v, const std::string& w) {
+    return std::binary_search(v.new_words().begin(), v.new_words().end(), w);
+  };
+  VoiceSession with(machine, {});
+  EXPECT_TRUE(offered(with, "medium"));
+  EXPECT_TRUE(offered(with, "crimson"));
+  EXPECT_TRUE(offered(with, "bronze")) << "'browns', a plural, is in no teaching";
+  VoiceParams p;
+  p.new_words.frequent_adjectives = false;
+  VoiceSession without(machine, {}, p);
+  EXPECT_FALSE(offered(without, "medium"));
+  EXPECT_TRUE(offered(without, "crimson"));
+  EXPECT_GT(with.new_words().size(), without.new_words().size());
+}
+
+TEST(VoiceSession, AKnownWordHeardForANewOneIsSpelledInItsPlace) {
+  Recorder robot;
+  StateMachine machine(robot);
+  VoiceParams p;
+  p.new_words.repeat_proposals = 0;
+  VoiceSession voice(machine, [&] { return Words(robot.taught.begin(), robot.taught.end()); }, p);
+  const Person person;
+  // Heard as said, all known: the person meant another word, and says no.
+  Exchange x = voice.hear(person.speak("this is a red one"));
+  ASSERT_EQ(x.stage, NewWordStage::proposing) << x.recognition.text;
+  ASSERT_EQ(voice.proposed(), (Words{"this", "is", "a", "red", "one"}));
+  x = voice.hear(person.speak("no"));
+  ASSERT_EQ(x.stage, NewWordStage::spelling) << x.turn.reply;
+  x = voice.hear(person.speak("C, R, I, M, S, O, N"));
+  ASSERT_EQ(x.stage, NewWordStage::confirming) << x.recognition.text;
+  EXPECT_EQ(voice.proposed(), (Words{"this", "is", "a", "crimson", "one"})) << x.recognition.text;
+  x = voice.hear(person.speak("yes"));
+  EXPECT_EQ(robot.calls, (Words{"teach crimson"}));
+}
+
 TEST(NewWordParams, BadValuesAreNamed) {
   NewWordParams p;
   EXPECT_NO_THROW(p.validate());
@@ -277,6 +388,18 @@ TEST(NewWordParams, BadValuesAreNamed) {
   p = {};
   p.prior.exponent = 2;
   RIS_EXPECT_THROW_MSG(p.validate(), InputError, "prior_exponent = 2");
+  p = {};
+  p.repeat_proposals = 11;
+  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "repeat_proposals = 11");
+  p = {};
+  p.frequent_words = -1;
+  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "frequent_words = -1");
+  p = {};
+  p.outside_domain = 0;
+  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "outside_domain = 0");
+  p = {};
+  p.word_alternatives = 0;
+  RIS_EXPECT_THROW_MSG(p.validate(), InputError, "word_alternatives = 0");
   Recorder robot;
   StateMachine machine(robot);
   VoiceParams vp;

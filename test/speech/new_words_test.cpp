@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "ris/core/error.h"
 #include "ris/speech/pronunciation.h"
@@ -60,6 +61,19 @@ TEST(WordPriors, FrequentWordsWeighMoreAndTheExponentFlattensThem) {
   RIS_EXPECT_THROW_MSG(word_priors({}), InputError, "no words");
   RIS_EXPECT_THROW_MSG(word_priors({"silver"}, {.language_model = "/nonexistent.lm.bin"}), EnvironmentError,
                        "/nonexistent.lm.bin");
+}
+
+TEST(FrequentWords, AreTheLanguageModelsMostProbableWordsOfLetters) {
+  const auto w = frequent_words(5000);
+  ASSERT_EQ(w.size(), 5000u);
+  EXPECT_EQ(w.front(), "the");
+  EXPECT_NE(std::find(w.begin(), w.end(), "medium"), w.end());
+  for (const auto& x : w) EXPECT_TRUE(std::all_of(x.begin(), x.end(), [](char c) { return c >= 'a' && c <= 'z'; })) << x;
+  EXPECT_EQ(std::set<std::string>(w.begin(), w.end()).size(), w.size()) << "each once";
+  const auto few = frequent_words(10);
+  EXPECT_TRUE(std::equal(few.begin(), few.end(), w.begin())) << "most probable first";
+  RIS_EXPECT_THROW_MSG(frequent_words(0), InputError, "count = 0");
+  RIS_EXPECT_THROW_MSG(frequent_words(5, "/nonexistent.lm.bin"), EnvironmentError, "/nonexistent.lm.bin");
 }
 
 TEST(Spelling, TheGrammarsLettersAreTheNamesAndTheWordIsTheirLetters) {

@@ -28,8 +28,10 @@ const std::vector<std::string>& default_vocabulary();
 
 /// Teaching a word the robot has never heard (speech/new_words.h): the teaching sentence's grammar offers the
 /// domain's words (WordNet's colours, shapes, sizes and materials), each weighted by its prior; a teaching heard with
-/// one is proposed to the person ("Did you say: this is a crimson one?"), then the next best, then the person is
-/// asked to spell each new word.
+/// one is proposed to the person ("Did you say: this is a crimson one?"), then the next best. On no, the person is
+/// asked to say the new word alone: heard among the domain's and English's most frequent words, the word alone
+/// picks the sentence again from the teaching's audio (the sentence must hold one of its best hypotheses), and that
+/// sentence is proposed. Then the person is asked to spell each new word.
 struct NewWordParams {
   bool enabled = true;
   std::string wordnet_dir = speech::DomainLexicon::default_dir();
@@ -39,18 +41,34 @@ struct NewWordParams {
   /// en-us+f2 (of 60 new words, first try: 31 at 0.1, 32 at 0.01, 28 at 0.001) and on the known words' WER (ris
   /// experiment speech, flite slt: 4.69 % at 0.1, 0.78 % at 0.01 as without new words).
   double penalty = 0.01;
-  int proposals = 3;            ///< Sentences proposed before asking to spell [count], 1..10.
+  int proposals = 1;            ///< Sentences proposed from the teaching as first heard [count], 1..10.
+  /// Sentences proposed after the person said the new word alone [count], 0..10; 0 asks to spell at once.
+  int repeat_proposals = 1;
+  /// The word said alone is heard among the domain's words, the grammar's, and this many of English's most frequent
+  /// words (the language model's unigrams) [count], 0..100000.
+  int frequent_words = 5000;
+  /// A frequent word outside the domain weighs its prior times this, in (0, 1].
+  double outside_domain = 0.1;
+  int word_alternatives = 5;    ///< Hypotheses of the word said alone the sentence may hold [count], 1..20.
+  /// The teaching's new words also hold the adjectives (by WordNet) among the frequent words, outside the domain
+  /// ("medium", which WordNet files under "moderate"), each at outside_domain times its prior.
+  bool frequent_adjectives = true;
   int max_spelled_letters = 20; ///< [letters]
   /// A spelling is read back as the dictionary word nearest it (the domain's first, then the CMU dictionary's) when
   /// that word is within this distance [edits]; else, or when the person says no to it, as the letters heard (a
   /// name, an invented word).
   double spelling_match = 2.0;
   int spellings = 2;            ///< Spellings of one word before giving up [count].
+  /// A spelling that is no word's exactly is heard again by a grammar of the words' spellings (those a word said
+  /// alone may be), and the word it picks is offered first; false: the word nearest the letters by edit distance.
+  bool word_spellings = true;
 
   template <class V>
   void fields(V& v) {
     v("enabled", enabled)("wordnet_dir", wordnet_dir)("prior_exponent", prior.exponent)("penalty", penalty)("proposals", proposals)(
-        "max_spelled_letters", max_spelled_letters)("spelling_match", spelling_match)("spellings", spellings);
+        "max_spelled_letters", max_spelled_letters)("spelling_match", spelling_match)("spellings", spellings)(
+        "repeat_proposals", repeat_proposals)("frequent_words", frequent_words)("outside_domain", outside_domain)(
+        "word_alternatives", word_alternatives)("word_spellings", word_spellings)("frequent_adjectives", frequent_adjectives);
   }
   /// Throws InputError naming a value out of its range.
   void validate() const;
@@ -80,6 +98,7 @@ struct VoiceParams {
 enum class NewWordStage {
   none,        ///< No new word pending.
   proposing,   ///< "Did you say: this is a crimson one?": yes, or no for the next proposal.
+  repeating,   ///< "Please say the new word alone.": the new word (or words, in order).
   spelling,    ///< "Please spell the new word.": letters.
   confirming,  ///< "Did you say: this is a crimson one, crimson spelled c r i m s o n?": yes or no.
 };
@@ -147,6 +166,13 @@ class VoiceSession {
   // The new-word dialogue's turns.
   Exchange propose(Exchange x);
   Exchange answer_proposal(Exchange x);
+  Exchange repeated(Exchange x);
+  Exchange spell_or_give_up(Exchange x);
+  // The teaching's audio heard again by sentences that hold one of `alternatives` (words, or words in order), the
+  // rest of the description the grammar's words or `keep`: for each alternative in its order, the best such
+  // sentence, up to `n`; each a teaching, of a meaning not yet said no to.
+  std::vector<std::vector<std::string>> sentences_holding(const std::vector<std::string>& alternatives, std::size_t n,
+                                                          const std::vector<std::string>& keep = {});
   Exchange spelled(Exchange x);
   Exchange answer_spelling(Exchange x);
   Exchange read_back(Exchange x);
@@ -156,7 +182,9 @@ class VoiceSession {
   Exchange teach_pending(Exchange x);
   Exchange give_up(Exchange&& x, const std::string& why);
   std::vector<std::size_t> new_positions(const std::vector<std::string>& words) const;
-  void use_spelling_grammar(bool spelling);
+  // The grammar the recognizer decodes by: the commands', a spelling's, or a word said alone.
+  enum class Grammar { commands, spelling, alone };
+  void use_grammar(Grammar g);
   StateMachine& machine_;
   std::function<std::vector<std::string>()> known_words_;
   VoiceParams params_;
@@ -168,7 +196,10 @@ class VoiceSession {
   std::map<std::string, double> new_word_prior_;  // the domain's words (all of them) and their priors
   std::vector<std::string> domain_words_;          // the same words, sorted: what a spelling is matched to first
   std::string jsgf_;
-  bool spelling_grammar_ = false;
+  std::vector<std::string> jsgf_words_;             // every word of jsgf_
+  std::map<std::string, double> jsgf_weights_;      // and their weights
+  std::map<std::string, double> alone_prior_;       // what a word said alone may be: the domain's, the frequent words
+  Grammar grammar_ = Grammar::commands;
   std::unique_ptr<Pending> pending_;
   std::function<void(const LearnedWord&)> keep_;
 };

@@ -49,6 +49,7 @@ struct WordTeaching {
   std::string learned;     ///< The word the robot learned for it (empty: none).
   int learned_on_try = 0;  ///< The question the person said yes to, 1...; 0 when never.
   int questions = 0;       ///< Questions asked.
+  bool repeated = false;   ///< The person was asked to say it alone.
   bool spelled = false;    ///< The person was asked to spell it.
   std::vector<std::string> dialogue;  ///< "person: ... (heard: ...)", "robot: ...", in order.
   double teach_audio_seconds = 0.0, teach_decode_seconds = 0.0;  ///< The first teaching utterance.

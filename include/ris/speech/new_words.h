@@ -11,6 +11,7 @@
 #pragma once
 
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -46,9 +47,12 @@ class DomainLexicon {
   /// The domains `word` is in (a word may be in several: "olive", "copper"); none when it is in none.
   std::vector<Domain> domains(const std::string& word) const;
   bool contains(const std::string& word) const { return domains_.count(word) > 0; }
+  /// Whether WordNet has `word` as an adjective (of any domain: "medium", "happy").
+  bool adjective(const std::string& word) const { return adjectives_.count(word) > 0; }
 
  private:
   std::map<std::string, std::vector<Domain>> domains_;
+  std::set<std::string> adjectives_;
   std::vector<std::string> words_;
 };
 
@@ -65,6 +69,11 @@ struct WordPriorParams {
 /// probability in the language model (a word the model lacks gets its smallest). Throws EnvironmentError naming
 /// the model when it cannot be read, InputError for an exponent out of [0, 1] or no words.
 std::map<std::string, double> word_priors(const std::vector<std::string>& words, const WordPriorParams& params = {});
+
+/// The `count` most probable words of the language model (its unigrams), most probable first: only words of
+/// lower-case letters (no sentence marks, numbers or abbreviations). Throws EnvironmentError naming the model when it
+/// cannot be read, InputError for a count below 1.
+std::vector<std::string> frequent_words(int count, const std::string& language_model = WordPriorParams{}.language_model);
 
 /// The spelling grammar's words, one a letter: "letter_a" ... "letter_z", each pronounced as the letter's name only
 /// (the dictionary's "a" is also the article's AH).
