@@ -260,24 +260,34 @@ void VoiceSession::use_grammar(Grammar g) {
     case Grammar::spelling:
       recognizer_.set_grammar(speech::spelling_jsgf(params_.new_words.max_spelled_letters), speech::letter_words());
       break;
-    case Grammar::alone: {
-      // One word, the domain's, a frequent one, or the grammar's (a grammar of several heard one word as two:
-      // "bronze" as "draw nice", "scarlet" as "dollar lead").
-      std::map<std::string, double> weights = alone_prior_;
-      double smallest = 1.0;
-      for (const auto& [w, p] : weights) smallest = std::min(smallest, p);
-      for (const auto& w : grammar_words_) weights.emplace(w, smallest);
-      std::vector<std::string> words;
-      std::string alternatives;
-      for (const auto& [w, p] : weights) {
-        words.push_back(w);
-        alternatives += (alternatives.empty() ? "" : " | ") + w;
-      }
-      recognizer_.set_grammar(fmt::format("#JSGF V1.0;\ngrammar alone;\npublic <ris_alone> = {};\n", alternatives), words, weights);
-      break;
-    }
+    case Grammar::alone: use_alone_grammar(1); break;
   }
   grammar_ = g;
+}
+
+void VoiceSession::use_alone_grammar(std::size_t n) {
+  // 1 to n words, each the domain's, a frequent one, or the grammar's. Several words each cost the new-word penalty
+  // too: a grammar of several without it heard one word as two ("bronze" as "draw nice", "scarlet" as "dollar
+  // lead").
+  std::map<std::string, double> weights = alone_prior_;
+  double smallest = 1.0;
+  for (const auto& [w, p] : weights) smallest = std::min(smallest, p);
+  for (const auto& w : grammar_words_) weights.emplace(w, smallest);
+  if (n > 1)
+    for (auto& [w, p] : weights) p *= params_.new_words.penalty;
+  std::vector<std::string> words;
+  std::string alternatives;
+  for (const auto& [w, p] : weights) {
+    words.push_back(w);
+    alternatives += (alternatives.empty() ? "" : " | ") + w;
+  }
+  std::string sequence = "<ris_word>";
+  for (std::size_t i = 1; i < n; ++i) sequence += " [<ris_word>";
+  sequence += std::string(n - 1, ']');
+  recognizer_.set_grammar(
+      fmt::format("#JSGF V1.0;\ngrammar alone;\npublic <ris_alone> = {};\n<ris_word> = {};\n", sequence, alternatives), words,
+      weights);
+  grammar_ = Grammar::alone;
 }
 
 std::vector<std::size_t> VoiceSession::new_positions(const std::vector<std::string>& words) const {
@@ -405,8 +415,10 @@ Exchange VoiceSession::answer_proposal(Exchange x) {
     return ask(std::move(x), NewWordStage::proposing, fmt::format("Did you say: {}?", join_words(p.proposals[p.proposal])));
   if (!p.repeated && params_.new_words.repeat_proposals > 0 && !alone_prior_.empty()) {
     p.repeated = true;
-    use_grammar(Grammar::alone);
-    return ask(std::move(x), NewWordStage::repeating, "Please say the new word alone.");
+    // As many words as the sentence heard has new ones (at least one).
+    const std::size_t n = std::clamp<std::size_t>(p.positions.size(), 1, std::size_t(params_.max_description_words));
+    use_alone_grammar(n);
+    return ask(std::move(x), NewWordStage::repeating, n == 1 ? "Please say the new word alone." : "Please say the new words alone.");
   }
   return spell_or_give_up(std::move(x));
 }

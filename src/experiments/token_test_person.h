@@ -100,7 +100,7 @@ class Person {
         continue;
       }
       if (voice_->stage() == dialogue::NewWordStage::repeating) {
-        t = say(unknown_words(text).front());  // the first: "Please say the new word alone.
+        t = say(join_words(unknown_words(text)));  // "Please say the new word(s) alone."
         continue;
       }
       const std::string proposed = join_words(voice_->proposed());

@@ -98,7 +98,7 @@ struct VoiceParams {
 enum class NewWordStage {
   none,        ///< No new word pending.
   proposing,   ///< "Did you say: this is a crimson one?": yes, or no for the next proposal.
-  repeating,   ///< "Please say the new word alone.": the new word (or words, in order).
+  repeating,   ///< "Please say the new word alone." (or "words", as many as the sentence heard has): the new words.
   spelling,    ///< "Please spell the new word.": letters.
   confirming,  ///< "Did you say: this is a crimson one, crimson spelled c r i m s o n?": yes or no.
 };
@@ -185,6 +185,8 @@ class VoiceSession {
   // The grammar the recognizer decodes by: the commands', a spelling's, or a word said alone.
   enum class Grammar { commands, spelling, alone };
   void use_grammar(Grammar g);
+  // The grammar of the new word (or up to `n` new words) said alone.
+  void use_alone_grammar(std::size_t n);
   StateMachine& machine_;
   std::function<std::vector<std::string>()> known_words_;
   VoiceParams params_;
