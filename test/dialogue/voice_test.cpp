@@ -292,6 +292,14 @@ class WordAlone : public ::testing::Test {
     EXPECT_EQ(x.turn.reply, "Please say the new word alone.");
     EXPECT_EQ(machine.state(), State::initial);
   }
+  // The word said alone: the sentence proposed is the one meant, and yes teaches it.
+  void alone_and_yes(const std::string& word, const Words& meant, Exchange& x) {
+    x = voice.hear(person.speak(word));
+    ASSERT_EQ(x.stage, NewWordStage::proposing) << x.recognition.text;
+    EXPECT_EQ(voice.proposed(), meant);
+    x = voice.hear(person.speak("yes"));
+    EXPECT_TRUE(x.turn.acted);
+  }
   Recorder robot;
   StateMachine machine{robot};
   VoiceSession voice{machine, [this] { return Words(robot.taught.begin(), robot.taught.end()); }, new_words_unlikely()};
@@ -302,11 +310,8 @@ TEST_F(WordAlone, PicksTheWordAndTheTeachingsAudioTheRest) {
   const Words meant = {"this", "is", "a", "big", "scarlet", "one"};
   ASSERT_NO_FATAL_FAILURE(to_repeating("this is a big scarlet one", meant));
   // The sentence heard again must hold the word said alone, and keeps "big" from the teaching's audio.
-  Exchange x = voice.hear(person.speak("scarlet"));
-  ASSERT_EQ(x.stage, NewWordStage::proposing) << x.recognition.text;
-  EXPECT_EQ(voice.proposed(), meant);
-  x = voice.hear(person.speak("yes"));
-  EXPECT_TRUE(x.turn.acted);
+  Exchange x;
+  ASSERT_NO_FATAL_FAILURE(alone_and_yes("scarlet", meant, x));
   EXPECT_EQ(robot.calls, (Words{"teach big scarlet"}));
   ASSERT_EQ(x.learned.size(), 1u);
   EXPECT_EQ(x.learned[0].word, "scarlet");
@@ -318,10 +323,8 @@ TEST_F(WordAlone, MayBeOneOfEnglishsFrequentWordsOutsideTheDomain) {
   ASSERT_FALSE(std::binary_search(voice.new_words().begin(), voice.new_words().end(), "window")) << "no teaching holds it";
   const Words meant = {"this", "is", "a", "big", "window", "one"};
   ASSERT_NO_FATAL_FAILURE(to_repeating("this is a big window one", meant));
-  Exchange x = voice.hear(person.speak("window"));
-  ASSERT_EQ(x.stage, NewWordStage::proposing) << x.recognition.text;
-  EXPECT_EQ(voice.proposed(), meant);
-  x = voice.hear(person.speak("yes"));
+  Exchange x;
+  ASSERT_NO_FATAL_FAILURE(alone_and_yes("window", meant, x));
   EXPECT_EQ(robot.calls, (Words{"teach big window"}));
 }
 
