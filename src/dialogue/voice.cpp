@@ -438,20 +438,15 @@ Exchange VoiceSession::spell_or_give_up(Exchange x) {
   return ask_spelling(std::move(x));
 }
 
-std::vector<std::vector<std::string>> VoiceSession::sentences_holding(const std::vector<std::string>& alternatives, std::size_t n,
-                                                                     const std::vector<std::string>& keep) {
+std::vector<std::vector<std::string>> VoiceSession::sentences_holding(const std::vector<std::string>& alternatives, std::size_t n) {
   const Pending& p = *pending_;
-  // The rest of the description: the grammar's words, and those to keep.
+  // The rest of the description: the grammar's words only. A new word heard before (the one wrong) would fit the
+  // audio where the alternative must go, and the search, following it, found no sentence at all.
   const auto word_rule = jsgf_.find("\n<word> = ");
   if (word_rule == std::string::npos) throw EnvironmentError("speech: the command grammar has no <word> rule");
   std::string rules = jsgf_.substr(word_rule + 1, jsgf_.find(";\n", word_rule) - word_rule);
   std::set<std::string> words(grammar_words_.begin(), grammar_words_.end());
   for (const char* w : {"this", "is", "a", "an", "the", "one", "token"}) words.insert(w);
-  std::string rest = "<word>";
-  for (const auto& k : keep) {
-    rest += " | " + k;
-    words.insert(k);
-  }
   std::vector<std::vector<std::string>> out;
   std::set<std::vector<std::vector<std::string>>> seen = p.rejected;
   // For each alternative in its order, the teaching's audio heard again by sentences that hold it (costing nothing
@@ -466,15 +461,13 @@ std::vector<std::vector<std::string>> VoiceSession::sentences_holding(const std:
       all.insert(w);
       weights.erase(w);
     }
-    // Up to max_description_words - 1 words on either side, as optionals: PocketSphinx 0.8 finds no path through
-    // "<rest>* word <rest>*".
+    // Up to max_description_words - 1 words on either side, as a description holds.
     std::string around;
-    for (int i = 1; i < params_.max_description_words; ++i) around += "[<ris_rest> ";
+    for (int i = 1; i < params_.max_description_words; ++i) around += "[<word> ";
     around += std::string(around.empty() ? 0 : std::size_t(params_.max_description_words - 1), ']');
     const std::string jsgf =
-        fmt::format("#JSGF V1.0;\ngrammar again;\npublic <ris_again> = this is (a | an | the) {0} {1} {0} [one | token];\n"
-                    "<ris_rest> = {2};\n{3}\n",
-                    around, a, rest, rules);
+        fmt::format("#JSGF V1.0;\ngrammar again;\npublic <ris_again> = this is (a | an | the) {0} {1} {0} [one | token];\n{2}\n",
+                    around, a, rules);
     std::map<std::string, double> used;
     for (const auto& w : all)
       if (const auto it = weights.find(w); it != weights.end()) used.insert(*it);
@@ -503,8 +496,6 @@ Exchange VoiceSession::repeated(Exchange x) {
   std::vector<std::string> alone = {x.recognition.text};
   p.alone_words = speech::words_of(x.recognition.text).size();
   for (auto& h : recognizer_.next_best(params_.new_words.word_alternatives - 1)) alone.push_back(std::move(h));
-  // The rest of the sentence from the grammar's words only: a new word heard before (the one wrong) would fit the
-  // audio where the word said alone must go, and the search, following it, finds no sentence at all.
   auto proposals = sentences_holding(alone, std::size_t(params_.new_words.repeat_proposals));
   if (proposals.empty()) return spell_or_give_up(std::move(x));
   p.proposals = std::move(proposals);

@@ -168,11 +168,10 @@ class VoiceSession {
   Exchange answer_proposal(Exchange x);
   Exchange repeated(Exchange x);
   Exchange spell_or_give_up(Exchange x);
-  // The teaching's audio heard again by sentences that hold one of `alternatives` (words, or words in order), the
-  // rest of the description the grammar's words or `keep`: for each alternative in its order, the best such
-  // sentence, up to `n`; each a teaching, of a meaning not yet said no to.
-  std::vector<std::vector<std::string>> sentences_holding(const std::vector<std::string>& alternatives, std::size_t n,
-                                                          const std::vector<std::string>& keep = {});
+  // The teaching's audio heard again by sentences that hold one of `alternatives` (a word, or words in order), the
+  // rest of the description the grammar's words: for each alternative in its order, the best such sentence, up to
+  // `n`; each a teaching, of a meaning not yet said no to.
+  std::vector<std::vector<std::string>> sentences_holding(const std::vector<std::string>& alternatives, std::size_t n);
   Exchange spelled(Exchange x);
   Exchange answer_spelling(Exchange x);
   Exchange read_back(Exchange x);
