@@ -303,7 +303,7 @@ class WordAlone : public ::testing::Test {
   Recorder robot;
   StateMachine machine{robot};
   VoiceSession voice{machine, [this] { return Words(robot.taught.begin(), robot.taught.end()); }, new_words_unlikely()};
-  const Person person;
+  const Person person{};
 };
 
 TEST_F(WordAlone, PicksTheWordAndTheTeachingsAudioTheRest) {
@@ -366,7 +366,7 @@ TEST(VoiceSession, AKnownWordHeardForANewOneIsSpelledInItsPlace) {
   VoiceParams p;
   p.new_words.repeat_proposals = 0;
   VoiceSession voice(machine, [&] { return Words(robot.taught.begin(), robot.taught.end()); }, p);
-  const Person person;
+  const Person person{};
   // Heard as said, all known: the person meant another word, and says no.
   Exchange x = voice.hear(person.speak("this is a red one"));
   ASSERT_EQ(x.stage, NewWordStage::proposing) << x.recognition.text;
