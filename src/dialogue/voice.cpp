@@ -260,7 +260,7 @@ void VoiceSession::use_grammar(Grammar g) {
     case Grammar::spelling:
       recognizer_.set_grammar(speech::spelling_jsgf(params_.new_words.max_spelled_letters), speech::letter_words());
       break;
-    case Grammar::alone: use_alone_grammar(1); break;
+    case Grammar::other: return;  // a one-off grammar is set where it is used
   }
   grammar_ = g;
 }
@@ -287,7 +287,7 @@ void VoiceSession::use_alone_grammar(std::size_t n) {
   recognizer_.set_grammar(
       fmt::format("#JSGF V1.0;\ngrammar alone;\npublic <ris_alone> = {};\n<ris_word> = {};\n", sequence, alternatives), words,
       weights);
-  grammar_ = Grammar::alone;
+  grammar_ = Grammar::other;
 }
 
 std::vector<std::size_t> VoiceSession::new_positions(const std::vector<std::string>& words) const {
@@ -472,7 +472,7 @@ std::vector<std::vector<std::string>> VoiceSession::sentences_holding(const std:
     for (const auto& w : all)
       if (const auto it = weights.find(w); it != weights.end()) used.insert(*it);
     recognizer_.set_grammar(jsgf, {all.begin(), all.end()}, used);
-    grammar_ = Grammar::alone;  // neither: the commands' is set again below
+    grammar_ = Grammar::other;  // the commands' is set again below
     const speech::Recognition r = recognizer_.recognize(p.audio);
     if (r.status != speech::RecognitionStatus::recognized) continue;
     std::vector<std::string> heard = {r.text};
@@ -538,7 +538,7 @@ Exchange VoiceSession::spelled(Exchange x) {
     }
     recognizer_.set_grammar(
         fmt::format("#JSGF V1.0;\ngrammar words_spelled;\npublic <ris_spelled> = {};\n", alternatives), speech::letter_words());
-    grammar_ = Grammar::alone;  // neither: the commands' is set below
+    grammar_ = Grammar::other;  // the commands' is set below
     const auto again = recognizer_.recognize(p.audio_said);
     if (const auto w = speech::spelled_word(again.text); again.status == speech::RecognitionStatus::recognized && !w.empty()) {
       best = {w, speech::spelling_distance(heard.front(), w)};

@@ -181,8 +181,9 @@ class VoiceSession {
   Exchange teach_pending(Exchange x);
   Exchange give_up(Exchange&& x, const std::string& why);
   std::vector<std::size_t> new_positions(const std::vector<std::string>& words) const;
-  // The grammar the recognizer decodes by: the commands', a spelling's, or a word said alone.
-  enum class Grammar { commands, spelling, alone };
+  // The grammar the recognizer decodes by: the commands', a spelling's, or a one-off one (the word said alone, the
+  // teaching heard again, the words' spellings), set where it is used.
+  enum class Grammar { commands, spelling, other };
   void use_grammar(Grammar g);
   // The grammar of the new word (or up to `n` new words) said alone.
   void use_alone_grammar(std::size_t n);
