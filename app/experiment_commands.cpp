@@ -438,6 +438,7 @@ struct SpeechCmd {
   std::vector<double> snrs;
   std::vector<double> garbage_sweep;
   experiments::EnrollmentParams enrollment;
+  bool cross_check_sweep = false;
   bool json = false;
 };
 
@@ -472,6 +473,13 @@ void register_speech(CLI::App& experiment) {
                 "The garbage model's probability per phone (0: none); audio it fits better than a command is rejected")
       ->capture_default_str();
   c->add_flag("--denoise", a->recognizer.denoise.enabled, "ris' speech enhancement (a Wiener filter) before PocketSphinx");
+  c->add_flag("--cross-check", a->recognizer.cross_check,
+              "Reject what three front ends (as set, enhancement switched, noise removal switched) do not hear alike");
+  c->add_option("--background-db", a->recognizer.background_db,
+                "Reject an utterance with a word this many dB below its loudest: background speech (0: off)")
+      ->capture_default_str();
+  c->add_flag("--cross-check-sweep", a->cross_check_sweep,
+              "Also decode everything with the cross-check switched the other way, at each garbage probability");
   c->add_option("--noise-quantile", a->recognizer.denoise.noise_quantile, "The enhancement's noise estimate: this quantile")
       ->capture_default_str();
   c->add_option("--gain-floor", a->recognizer.denoise.gain_floor, "The enhancement's lowest gain")->capture_default_str();
@@ -511,6 +519,7 @@ void register_speech(CLI::App& experiment) {
     p.recognizer = a->recognizer;
     p.new_words = a->new_words;
     if (!a->garbage_sweep.empty()) p.garbage_sweep = a->garbage_sweep;
+    p.cross_check_sweep = a->cross_check_sweep;
     p.enrollment = a->enrollment;
     p.enrollment.adaptation.base_model = a->recognizer.model_dir;  // --acoustic-model is what enrollment adapts
     const experiments::SpeechEvalResult r =

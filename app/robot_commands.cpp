@@ -276,6 +276,8 @@ struct ListenArgs {
   double seconds = 0.0;     // microphone: stop after this long (0: until interrupted)
   double garbage = 0.0;     // the garbage model's probability per phone (0: none)
   bool denoise = false;     // ris' speech enhancement before PocketSphinx
+  bool cross_check = false;  // reject what three front ends do not hear alike
+  double background_db = 0.0;  // reject an utterance with a word this far below its loudest (0: off)
   bool new_words = true;    // teaching words the robot has never heard (dialogue::NewWordParams)
   std::string acoustic_model;  // ris enroll's adapted model (empty: pocketsphinx-en-us's)
 };
@@ -301,6 +303,12 @@ void register_listen(CLI::App& app) {
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   c->add_flag("--denoise", l->denoise, "Enhance the speech (a Wiener filter) before recognizing it, for a noisy room");
+  c->add_flag("--cross-check", l->cross_check, "Reject what the recognizer does not hear alike through three front ends "
+                                               "(as set, enhancement switched, noise removal switched), for a noisy room");
+  c->add_option("--background-db", l->background_db, "Reject an utterance with a word this many dB below its loudest "
+                                                     "(another talker's, a radio's; 0: off; 10 for a noisy room)")
+      ->check(CLI::Range(0.0, 60.0))
+      ->capture_default_str();
   c->add_option("--acoustic-model", l->acoustic_model, "Hear by this model: ris enroll's, adapted to the person's voice");
   c->add_flag("!--no-new-words", l->new_words, "Hear only known and preset words: no colour, shape, size or material the "
                                               "robot has never heard, proposed, said alone and spelled");
@@ -321,6 +329,8 @@ void register_listen(CLI::App& app) {
     dialogue::VoiceParams vp;
     vp.recognizer.garbage_probability = l->garbage;
     vp.recognizer.denoise.enabled = l->denoise;
+    vp.recognizer.cross_check = l->cross_check;
+    vp.recognizer.background_db = l->background_db;
     if (!l->acoustic_model.empty()) vp.recognizer.model_dir = l->acoustic_model;
     vp.new_words.enabled = l->new_words;
     dialogue::VoiceSession voice(s.machine(), [&s] { return s.store().cloud().words(); }, vp, [&s] {

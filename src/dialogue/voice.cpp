@@ -349,6 +349,7 @@ Exchange VoiceSession::hear(const speech::Audio& audio) {
     case speech::RecognitionStatus::rejected_audio: x.turn = machine_.rejected(x.recognition.message); break;
     case speech::RecognitionStatus::no_match:
     case speech::RecognitionStatus::out_of_grammar: x.turn = machine_.rejected("I heard no command I know"); break;
+    case speech::RecognitionStatus::unsure: x.turn = machine_.rejected("I am not sure what I heard"); break;
   }
   x.reply = say(x.turn.reply);
   return x;

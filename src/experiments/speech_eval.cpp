@@ -105,10 +105,11 @@ struct Clip {
   speech::Audio audio;
 };
 
-HeardSample sample_of(const Clip& clip, double garbage_probability, const speech::Recognition& heard) {
+HeardSample sample_of(const Clip& clip, const speech::RecognizerParams& by, const speech::Recognition& heard) {
   HeardSample h;
   h.noise = clip.noise, h.snr_db = clip.snr_db;
-  h.garbage_probability = garbage_probability;
+  h.garbage_probability = by.garbage_probability;
+  h.cross_check = by.cross_check;
   h.accepted = heard.status == speech::RecognitionStatus::recognized;
   const auto said = speech::words_of(clip.text), got = speech::words_of(heard.text);
   h.speech = !said.empty();
@@ -169,9 +170,10 @@ SpeechEvalResult run_speech_eval(const SpeechEvalParams& params, const std::func
   for (const auto& u : utterances)
     if (u != "yes" && u != "no") commands.push_back(u);
   std::vector<std::string> models;
-  auto session_of = [&](std::size_t voice, double garbage) {
+  auto session_of = [&](std::size_t voice, double garbage, bool cross_check) {
     dialogue::VoiceParams v = vp;
     v.recognizer.garbage_probability = garbage;
+    v.recognizer.cross_check = cross_check;
     if (!models[voice].empty()) v.recognizer.model_dir = models[voice];
     return std::make_unique<dialogue::VoiceSession>(machine, [&known] { return known; }, v);
   };
@@ -180,8 +182,8 @@ SpeechEvalResult run_speech_eval(const SpeechEvalParams& params, const std::func
   std::vector<speech::Audio> first_voice;  // its utterances, for the noise alone
   std::vector<Clip> clips;  // kept for the sweep only
   auto keep = [&](Clip clip, const speech::Recognition& heard) {
-    r.samples.push_back(sample_of(clip, params.recognizer.garbage_probability, heard));
-    if (!params.garbage_sweep.empty()) clips.push_back(std::move(clip));
+    r.samples.push_back(sample_of(clip, params.recognizer, heard));
+    if (!params.garbage_sweep.empty() || params.cross_check_sweep) clips.push_back(std::move(clip));
   };
   std::unique_ptr<dialogue::VoiceSession> first_session;
   for (std::size_t index = 0; index < params.voices.size(); ++index) {
@@ -195,7 +197,7 @@ SpeechEvalResult run_speech_eval(const SpeechEvalParams& params, const std::func
       say(fmt::format("{}@{} enrolled: {} prompts ({:.0f} s of speech), {} aligned, adapted by {} in {:.1f} s", voice.name,
                       voice.rate_wpm, s.enrollment.utterances, s.enrollment.audio_seconds, s.enrollment.aligned,
                       s.enrollment.method, s.enrollment.seconds));
-    std::unique_ptr<dialogue::VoiceSession> own = session_of(index, params.recognizer.garbage_probability);
+    std::unique_ptr<dialogue::VoiceSession> own = session_of(index, params.recognizer.garbage_probability, params.recognizer.cross_check);
     dialogue::VoiceSession& session = *own;
     std::vector<speech::Audio> said;
     for (const auto& text : utterances) said.push_back(synthesizer.speak(text, voice));
@@ -273,21 +275,31 @@ SpeechEvalResult run_speech_eval(const SpeechEvalParams& params, const std::func
     r.noise_only.push_back(silence);
     for (const auto& q : r.noise_only) say(fmt::format("{} alone: {} of {} clips rejected", q.noise, q.rejected, q.clips));
   }
-  // The same audio again with each other garbage probability.
-  for (const double g : params.garbage_sweep) {
-    if (g == params.recognizer.garbage_probability) continue;
+  // The same audio again with each other garbage probability, and with the cross-check switched.
+  std::vector<std::pair<double, bool>> settings;
+  std::set<double> garbage(params.garbage_sweep.begin(), params.garbage_sweep.end());
+  garbage.insert(params.recognizer.garbage_probability);
+  for (const bool check : {params.recognizer.cross_check, !params.recognizer.cross_check}) {
+    if (check != params.recognizer.cross_check && !params.cross_check_sweep) continue;
+    for (const double g : garbage)
+      if (g != params.recognizer.garbage_probability || check != params.recognizer.cross_check) settings.emplace_back(g, check);
+  }
+  for (const auto& [g, check] : settings) {
     std::vector<std::unique_ptr<dialogue::VoiceSession>> again(models.size());
+    speech::RecognizerParams by = params.recognizer;
+    by.garbage_probability = g, by.cross_check = check;
     for (const auto& clip : clips) {
-      if (!again[clip.voice]) again[clip.voice] = session_of(clip.voice, g);
-      r.samples.push_back(sample_of(clip, g, again[clip.voice]->recognize(clip.audio)));
+      if (!again[clip.voice]) again[clip.voice] = session_of(clip.voice, g, check);
+      r.samples.push_back(sample_of(clip, by, again[clip.voice]->recognize(clip.audio)));
     }
     const RejectionPoint p = [&] {
-      for (const auto& q : r.rejection_curve()) if (q.garbage_probability == g) return q;
+      for (const auto& q : r.rejection_curve())
+        if (q.garbage_probability == g && q.cross_check == check) return q;
       return RejectionPoint{};
     }();
-    say(fmt::format("garbage probability {:g}: clean rejected {:.1f} %, at {:g} dB {:.1f} % wrong accepted, noise alone "
-                    "{:.1f} % rejected", g, 100.0 * p.clean_rejected, r.curve_snr_db(), 100.0 * p.noisy_wrong,
-                    100.0 * p.alone_rejected));
+    say(fmt::format("garbage probability {:g}{}: clean rejected {:.1f} %, at {:g} dB {:.1f} % wrong accepted, noise alone "
+                    "{:.1f} % rejected", g, check ? ", cross-checked" : "", 100.0 * p.clean_rejected, r.curve_snr_db(),
+                    100.0 * p.noisy_wrong, 100.0 * p.alone_rejected));
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
@@ -348,15 +360,16 @@ double SpeechEvalResult::curve_snr_db() const {
 std::vector<RejectionPoint> SpeechEvalResult::rejection_curve() const { return rejection_curve(curve_snr_db()); }
 
 std::vector<RejectionPoint> SpeechEvalResult::rejection_curve(double snr_db) const {
-  std::set<double> garbage;
-  for (const auto& h : samples) garbage.insert(h.garbage_probability);
+  std::set<std::pair<bool, double>> settings;
+  for (const auto& h : samples) settings.emplace(h.cross_check, h.garbage_probability);
   std::vector<RejectionPoint> curve;
-  for (const double g : garbage) {
+  for (const auto& [check, g] : settings) {
     RejectionPoint p;
     p.garbage_probability = g;
+    p.cross_check = check;
     int clean = 0, noisy = 0, alone = 0, accepted_words = 0, accepted_errors = 0;
     for (const auto& h : samples) {
-      if (h.garbage_probability != g) continue;
+      if (h.garbage_probability != g || h.cross_check != check) continue;
       if (!h.speech) {
         ++alone;
         p.alone_rejected += !h.accepted;
@@ -383,16 +396,27 @@ std::vector<RejectionPoint> SpeechEvalResult::rejection_curve(double snr_db) con
 cv::Mat SpeechEvalResult::rejection_figure() const { return rejection_figure(curve_snr_db()); }
 
 cv::Mat SpeechEvalResult::rejection_figure(double snr_db) const {
-  Series wrong{{}, {}, {40, 40, 200}, 2, fmt::format("wrong at {:g} dB", snr_db), true};
-  Series noise{{}, {}, {200, 120, 40}, 2, "noise accepted", true};
-  Series clean{{}, {}, {60, 160, 60}, 2, "clean wrong", true};
-  for (const auto& p : rejection_curve(snr_db)) {
-    const double x = 100.0 * p.clean_rejected;
-    wrong.x.push_back(x), wrong.y.push_back(100.0 * p.noisy_wrong);
-    noise.x.push_back(x), noise.y.push_back(100.0 * (1.0 - p.alone_rejected));
-    clean.x.push_back(x), clean.y.push_back(100.0 * p.clean_wrong);
+  // A line per measure, and per cross-check (off: bright; on: dark, "checked").
+  std::vector<Series> lines;
+  const auto curve = rejection_curve(snr_db);
+  for (const bool check : {false, true}) {
+    if (std::none_of(curve.begin(), curve.end(), [&](const RejectionPoint& p) { return p.cross_check == check; })) continue;
+    const std::string tag = check ? ", checked" : "";
+    const double dim = check ? 0.5 : 1.0;
+    auto colour = [dim](double b, double g, double r) { return cv::Scalar(b * dim, g * dim, r * dim); };
+    Series wrong{{}, {}, colour(40, 40, 200), 2, fmt::format("wrong at {:g} dB{}", snr_db, tag), true};
+    Series noise{{}, {}, colour(200, 120, 40), 2, "noise accepted" + tag, true};
+    Series clean{{}, {}, colour(60, 160, 60), 2, "clean wrong" + tag, true};
+    for (const auto& p : curve) {
+      if (p.cross_check != check) continue;
+      const double x = 100.0 * p.clean_rejected;
+      wrong.x.push_back(x), wrong.y.push_back(100.0 * p.noisy_wrong);
+      noise.x.push_back(x), noise.y.push_back(100.0 * (1.0 - p.alone_rejected));
+      clean.x.push_back(x), clean.y.push_back(100.0 * p.clean_wrong);
+    }
+    lines.push_back(wrong), lines.push_back(noise), lines.push_back(clean);
   }
-  return line_plot({wrong, noise, clean},
+  return line_plot(lines,
                    {"", "clean commands rejected [%]", "accepted wrongly [%]"},
                    560, 340);
 }
@@ -419,7 +443,7 @@ nlohmann::json SpeechEvalResult::to_json() const {
   for (const auto& q : noise_only) alone.push_back({{"noise", q.noise}, {"clips", q.clips}, {"rejected", q.rejected}});
   nlohmann::json curve = nlohmann::json::array();
   for (const auto& p : rejection_curve())
-    curve.push_back({{"garbage_probability", p.garbage_probability}, {"clean_rejected", p.clean_rejected}, {"clean_wrong", p.clean_wrong},
+    curve.push_back({{"garbage_probability", p.garbage_probability}, {"cross_check", p.cross_check}, {"clean_rejected", p.clean_rejected}, {"clean_wrong", p.clean_wrong},
                      {"noisy_rejected", p.noisy_rejected}, {"noisy_wrong", p.noisy_wrong},
                      {"noisy_accepted_wer", p.noisy_accepted_wer}, {"alone_rejected", p.alone_rejected}});
   return {{"params", params.to_json()}, {"voices", list},         {"noise_only", alone},
@@ -449,13 +473,14 @@ std::string SpeechEvalResult::to_markdown() const {
   }
   if (rejection_curve().size() > 1) {
     const double snr = curve_snr_db();
-    md += fmt::format("\nRejection by the garbage model, a row per probability, noisy utterances at {0:g} dB:\n\n"
-                      "| garbage probability | clean rejected | clean wrong | {0:g} dB rejected | {0:g} dB wrong accepted | "
-                      "{0:g} dB WER of the accepted | noise alone and silence rejected |\n|---|---|---|---|---|---|---|\n",
+    md += fmt::format("\nRejection by the garbage model, a row per probability (and the cross-check), noisy utterances at "
+                      "{0:g} dB:\n\n"
+                      "| garbage probability | cross-check | clean rejected | clean wrong | {0:g} dB rejected | {0:g} dB wrong accepted | "
+                      "{0:g} dB WER of the accepted | noise alone and silence rejected |\n|---|---|---|---|---|---|---|---|\n",
                       snr);
     for (const auto& p : rejection_curve())
-      md += fmt::format("| {:g} | {:.1f} % | {:.1f} % | {:.1f} % | {:.1f} % | {:.2f} % | {:.1f} % |\n", p.garbage_probability,
-                        100.0 * p.clean_rejected, 100.0 * p.clean_wrong, 100.0 * p.noisy_rejected, 100.0 * p.noisy_wrong,
+      md += fmt::format("| {:g} | {} | {:.1f} % | {:.1f} % | {:.1f} % | {:.1f} % | {:.2f} % | {:.1f} % |\n", p.garbage_probability,
+                        p.cross_check ? "on" : "off", 100.0 * p.clean_rejected, 100.0 * p.clean_wrong, 100.0 * p.noisy_rejected, 100.0 * p.noisy_wrong,
                         100.0 * p.noisy_accepted_wer, 100.0 * p.alone_rejected);
   }
   for (const auto& v : voices)

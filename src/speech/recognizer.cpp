@@ -10,7 +10,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
+#include <future>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <map>
@@ -32,6 +34,7 @@ std::string to_string(RecognitionStatus s) {
     case RecognitionStatus::rejected_audio: return "rejected_audio";
     case RecognitionStatus::no_match: return "no_match";
     case RecognitionStatus::out_of_grammar: return "out_of_grammar";
+    case RecognitionStatus::unsure: return "unsure";
   }
   return "?";
 }
@@ -43,6 +46,7 @@ struct Recognizer::Impl {
   bool has_grammar = false;
   bool has_garbage_words = false;
   std::string last_text;  // the last utterance recognized (for next_best), empty when there is none
+  std::vector<std::unique_ptr<Recognizer>> checks;  // the other front ends (cross_check), same words and grammar
   ~Impl() {
     if (ps) ps_free(ps);
     if (config) cmd_ln_free_r(config);
@@ -56,6 +60,8 @@ void RecognizerParams::validate() const {
                                     std::pair{"silence_probability", silence_probability},
                                     std::pair{"filler_probability", filler_probability}})
     if (!(value > 0.0 && value <= 1.0)) throw InputError(fmt::format("speech: {} = {} must be a probability in (0, 1]", name, value));
+  if (!(background_db >= 0.0 && background_db <= 60.0))
+    throw InputError(fmt::format("speech: background_db = {} must be in [0, 60] dB (0: off)", background_db));
   if (!(garbage_probability >= 0.0 && garbage_probability <= 1.0))
     throw InputError(fmt::format("speech: garbage_probability = {} must be in [0, 1] (0: no garbage model)", garbage_probability));
   denoise.validate();
@@ -101,6 +107,14 @@ Recognizer::Recognizer(RecognizerParams params) : impl_(std::make_unique<Impl>()
   if (!impl_->config) throw EnvironmentError("speech: PocketSphinx refused its configuration");
   impl_->ps = ps_init(impl_->config);
   if (!impl_->ps) throw EnvironmentError(fmt::format("speech: PocketSphinx could not load '{}'", p.model_dir));
+  if (p.cross_check) {
+    RecognizerParams enhanced = p, raw = p;
+    enhanced.cross_check = raw.cross_check = false;
+    enhanced.denoise.enabled = !p.denoise.enabled;
+    raw.remove_noise = !p.remove_noise;
+    impl_->checks.push_back(std::make_unique<Recognizer>(enhanced));
+    impl_->checks.push_back(std::make_unique<Recognizer>(raw));
+  }
 }
 
 Recognizer::~Recognizer() = default;
@@ -128,6 +142,7 @@ void Recognizer::add_words(const std::vector<std::pair<std::string, std::string>
     if (!any || word.empty()) throw InputError(fmt::format("speech: the pronunciation '{}' of '{}' is empty", phones, word));
   }
   impl_->last_text.clear();  // the lattice is gone with the search
+  for (auto& check : impl_->checks) check->add_words(words);
   for (std::size_t i = 0; i < words.size(); ++i) {
     const auto& [word, phones] = words[i];
     // The search is rebuilt after the last word only.
@@ -173,6 +188,7 @@ bool through_garbage(const std::string& sentence) {
 void Recognizer::set_grammar(const std::string& jsgf_in, const std::vector<std::string>& words,
                              const std::map<std::string, double>& word_probability_in) {
   impl_->last_text.clear();  // the lattice is gone with the search
+  for (auto& check : impl_->checks) check->set_grammar(jsgf_in, words, word_probability_in);
   // The garbage model: a rule of one or more of any phone, beside the grammar's public rule.
   std::string jsgf = jsgf_in;
   std::map<std::string, double> word_probability = word_probability_in;
@@ -294,6 +310,32 @@ std::optional<std::string> Recognizer::pronounce(const std::string& word) {
   return out;
 }
 
+namespace {
+
+// The level of each word of the best path [dB against the loudest word]: its frames' RMS in `audio` (16 kHz,
+// 100 frames a second, as decoded). Silences, fillers and the sentence's ends are no words.
+std::vector<double> word_levels(ps_decoder_t* ps, const Audio& audio) {
+  std::vector<double> db;
+  constexpr std::size_t samples_per_frame = 160;
+  for (ps_seg_t* seg = ps_seg_iter(ps); seg; seg = ps_seg_next(seg)) {
+    const std::string word = ps_seg_word(seg);
+    if (word.empty() || word[0] == '<' || word[0] == '[' || word[0] == '+' || word == "(NULL)") continue;
+    int sf = 0, ef = 0;
+    ps_seg_frames(seg, &sf, &ef);
+    const std::size_t from = std::min(audio.samples.size(), std::size_t(std::max(sf, 0)) * samples_per_frame),
+                      to = std::min(audio.samples.size(), std::size_t(std::max(ef + 1, 0)) * samples_per_frame);
+    double power = 0.0;
+    for (std::size_t i = from; i < to; ++i) power += double(audio.samples[i]) * audio.samples[i];
+    db.push_back(10.0 * std::log10(std::max(power / double(std::max<std::size_t>(to - from, 1)), 1e-3)));
+  }
+  if (db.empty()) return db;
+  const double loudest = *std::max_element(db.begin(), db.end());
+  for (double& d : db) d -= loudest;
+  return db;
+}
+
+}  // namespace
+
 Recognition Recognizer::recognize(const Audio& audio, int alternatives) {
   impl_->last_text.clear();  // next_best: of this utterance or of none
   Recognition r;
@@ -306,6 +348,15 @@ Recognition Recognizer::recognize(const Audio& audio, int alternatives) {
   }
   if (!impl_->has_grammar) throw InputError("speech: no grammar set");
   const auto t0 = std::chrono::steady_clock::now();
+  // The other front ends decode beside this one (each its own decoder), and are waited for on every path out.
+  std::vector<std::future<Recognition>> checking;
+  for (auto& check : impl_->checks)
+    checking.push_back(std::async(std::launch::async, [&check, &audio] { return check->recognize(audio); }));
+  const auto checked = [&checking] {
+    std::vector<Recognition> out;
+    for (auto& f : checking) out.push_back(f.get());
+    return out;
+  };
   const Audio a = impl_->params.denoise.enabled ? denoise(resample(audio, 16000), impl_->params.denoise) : resample(audio, 16000);
   ps_start_utt(impl_->ps);
   ps_process_raw(impl_->ps, a.samples.data(), a.samples.size(), FALSE, TRUE);
@@ -314,6 +365,7 @@ Recognition Recognizer::recognize(const Audio& audio, int alternatives) {
   const char* hyp = ps_get_hyp(impl_->ps, &score);
   if (!hyp || !*hyp) {
     impl_->last_text.clear();
+    checked();
     r.decode_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     r.status = RecognitionStatus::no_match;
     r.message = "nothing the robot understands was heard";
@@ -322,13 +374,40 @@ Recognition Recognizer::recognize(const Audio& audio, int alternatives) {
   r.text = hyp;
   impl_->last_text.clear();
   if (through_garbage(r.text)) {
+    checked();
     r.decode_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     r.status = RecognitionStatus::out_of_grammar;
     r.message = "what was heard is no command the robot knows";
     r.text.clear();
     return r;
   }
+  r.word_levels_db = word_levels(impl_->ps, a);
   r.status = RecognitionStatus::recognized;
+  if (impl_->params.background_db > 0.0)
+    if (const auto quiet = std::min_element(r.word_levels_db.begin(), r.word_levels_db.end());
+        quiet != r.word_levels_db.end() && *quiet <= -impl_->params.background_db) {
+      checked();
+      r.decode_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      r.status = RecognitionStatus::unsure;
+      const auto words = words_of(r.text);
+      const auto at = std::size_t(quiet - r.word_levels_db.begin());
+      r.message = fmt::format("the robot is not sure what it heard: in '{}', '{}' is {:.0f} dB below the loudest word, "
+                              "as quiet as background speech", r.text, at < words.size() ? words[at] : "a word", -*quiet);
+      r.text.clear();
+      return r;
+    }
+  bool agree = true;
+  for (const Recognition& other : checked()) {
+    r.checks.push_back(other.status == RecognitionStatus::recognized ? other.text : std::string());
+    agree = agree && r.checks.back() == r.text;
+  }
+  if (!agree) {
+    r.decode_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.status = RecognitionStatus::unsure;
+    r.message = fmt::format("the robot is not sure what it heard: '{}', or '{}'", r.text, fmt::join(r.checks, "', or '"));
+    r.text.clear();
+    return r;
+  }
   impl_->last_text = r.text;
   if (alternatives > 0) r.alternatives = next_best(alternatives);
   r.decode_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -216,3 +216,98 @@ TEST(Speech, ManyWordsAreAddedAtOnce) {
 
 }  // namespace
 }  // namespace ris::speech
+
+namespace ris::speech {
+namespace {
+
+// `clean` with white noise (seeded) `snr_db` below it, over the whole utterance.
+Audio with_white_noise(const Audio& clean, double snr_db, unsigned seed) {
+  double ps = 0.0;
+  for (const auto s : clean.samples) ps += double(s) * s;
+  ps /= double(clean.samples.size());
+  const double sigma = std::sqrt(ps / std::pow(10.0, snr_db / 10.0));
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0.0, sigma);
+  Audio out = clean;
+  for (auto& s : out.samples) s = std::int16_t(std::clamp(std::lround(s + n(rng)), -32768L, 32767L));
+  return out;
+}
+
+TEST(Speech, TheCrossCheckKeepsCleanCommandsAndRejectsWhatTheFrontEndsHearDifferently) {
+  const std::vector<std::string> words = {"red", "green", "yellow", "black", "white", "circle", "square", "small", "large"};
+  RecognizerParams checked;
+  checked.cross_check = true;
+  Recognizer plain, check(checked);
+  plain.set_grammar(CommandGrammar{words, 3}.jsgf(), grammar_words_with(words));
+  check.set_grammar(CommandGrammar{words, 3}.jsgf(), grammar_words_with(words));
+  const Synthesizer voice;
+  int plain_wrong = 0, checked_wrong = 0, unsure = 0, clean_right = 0, clean_kept = 0;
+  const auto commands = token_test_commands();
+  for (std::size_t k = 0; k < 23; ++k) {
+    const Audio said = voice.speak(commands[k]);
+    // Clean: what the cross-check accepts is what the plain recognizer hears, all three front ends alike.
+    const Recognition clean = check.recognize(said), heard = plain.recognize(said);
+    ASSERT_EQ(clean.checks.size(), 2u) << commands[k] << ": " << clean.message;
+    if (clean.status == RecognitionStatus::recognized) {
+      EXPECT_EQ(clean.text, heard.text);
+      EXPECT_EQ(clean.checks[0], clean.text);
+      EXPECT_EQ(clean.checks[1], clean.text);
+    } else {
+      EXPECT_EQ(clean.status, RecognitionStatus::unsure);
+    }
+    clean_right += heard.text == commands[k];
+    clean_kept += heard.text == commands[k] && clean.status == RecognitionStatus::recognized;
+    // In white noise at 5 dB.
+    const Audio noisy = with_white_noise(said, 5.0, unsigned(k + 1));
+    const Recognition a = plain.recognize(noisy), b = check.recognize(noisy);
+    plain_wrong += a.status == RecognitionStatus::recognized && a.text != commands[k];
+    checked_wrong += b.status == RecognitionStatus::recognized && b.text != commands[k];
+    if (b.status == RecognitionStatus::unsure) {
+      ++unsure;
+      EXPECT_TRUE(b.text.empty());
+      EXPECT_NE(b.message.find("not sure"), std::string::npos) << b.message;
+    }
+  }
+  std::cout << "clean, 23 commands: " << clean_right << " heard right, " << clean_kept << " of them kept by the cross-check; "
+            << "5 dB white noise: wrong accepted " << plain_wrong << " plain, " << checked_wrong << " cross-checked ("
+            << unsure << " unsure)\n";
+  EXPECT_GE(clean_right, 15);
+  EXPECT_GE(clean_kept + 2, clean_right);  // few clean commands heard right are lost
+  EXPECT_GE(plain_wrong, 3);  // the noise is loud enough that the plain recognizer guesses
+  EXPECT_GT(unsure, 0);
+  EXPECT_LE(2 * checked_wrong, plain_wrong);
+}
+
+TEST(Speech, AQuietWordIsBackgroundSpeechAndRejected) {
+  const std::vector<std::string> words = {"red", "green", "circle", "square"};
+  RecognizerParams quiet_words;
+  quiet_words.background_db = 10.0;
+  Recognizer plain, check(quiet_words);
+  plain.set_grammar(CommandGrammar{words, 2}.jsgf(), grammar_words_with(words));
+  check.set_grammar(CommandGrammar{words, 2}.jsgf(), grammar_words_with(words));
+  const Synthesizer voice;
+  const Audio command = voice.speak("touch the red circle");
+  const Recognition clean = check.recognize(command);
+  EXPECT_EQ(clean.status, RecognitionStatus::recognized) << clean.message;
+  EXPECT_EQ(clean.text, "touch the red circle");
+  ASSERT_EQ(clean.word_levels_db.size(), 4u);
+  EXPECT_EQ(*std::max_element(clean.word_levels_db.begin(), clean.word_levels_db.end()), 0.0);
+  EXPECT_GT(*std::min_element(clean.word_levels_db.begin(), clean.word_levels_db.end()), -10.0);
+  // Another talker, 25 dB lower, goes on after the command.
+  Audio both = command;
+  const Audio other = voice.speak("and the green square");
+  const double gain = std::pow(10.0, -25.0 / 20.0);
+  for (const auto s : other.samples) both.samples.push_back(std::int16_t(std::lround(gain * s)));
+  const Recognition heard = plain.recognize(both);
+  EXPECT_EQ(heard.text.rfind("touch the red circle and ", 0), 0u) << heard.text;  // the other talker's words too
+  const Recognition refused = check.recognize(both);
+  EXPECT_EQ(refused.status, RecognitionStatus::unsure) << refused.text;
+  EXPECT_TRUE(refused.text.empty());
+  EXPECT_NE(refused.message.find("background speech"), std::string::npos) << refused.message;
+  RecognizerParams bad;
+  bad.background_db = -3.0;
+  RIS_EXPECT_THROW_MSG(bad.validate(), InputError, "background_db", "-3");
+}
+
+}  // namespace
+}  // namespace ris::speech

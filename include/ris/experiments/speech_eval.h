@@ -44,6 +44,9 @@ struct SpeechEvalParams {
   /// The rejection curve: every utterance and clip decoded again with each of these garbage probabilities
   /// (speech::RecognizerParams::garbage_probability), beside the recognizer's own.
   std::vector<double> garbage_sweep;
+  /// The rejection curve also with the cross-check (speech::RecognizerParams::cross_check) switched the other way
+  /// than the recognizer's, at each garbage probability: both on the same audio.
+  bool cross_check_sweep = false;
   /// Each voice first enrolls (reads this many prompts; the model is adapted to it) and is heard by its own model.
   EnrollmentParams enrollment;
   /// Throws InputError naming the bad value.
@@ -52,7 +55,8 @@ struct SpeechEvalParams {
   template <class V>
   void fields(V& v) {
     v("voices", voices)("grammar", grammar)("recognizer", recognizer)("new_words", new_words)("items", items)("noises", noises)("snrs_db", snrs_db)(
-        "noise_only", noise_only)("seed", seed)("garbage_sweep", garbage_sweep)("enrollment", enrollment);
+        "noise_only", noise_only)("seed", seed)("garbage_sweep", garbage_sweep)(
+        "cross_check_sweep", cross_check_sweep)("enrollment", enrollment);
   }
   nlohmann::json to_json() const { return config::to_json(*this); }
   static SpeechEvalParams from_json(const nlohmann::json& j, const std::string& path = "speech_eval") {
@@ -91,14 +95,16 @@ struct HeardSample {
   double snr_db = 0.0;
   bool speech = true;      ///< False for noise alone and silence: accepting it is always wrong.
   double garbage_probability = 0.0;  ///< The recognizer's.
+  bool cross_check = false;          ///< The recognizer's.
   bool accepted = false;   ///< Heard as a command (not rejected).
   bool right = false;      ///< Accepted as the words said.
   int words = 0, word_errors = 0;
 };
 
-/// The trade-off at one garbage probability: what it rejects and what it accepts.
+/// The trade-off at one garbage probability, with or without the cross-check: what it rejects and what it accepts.
 struct RejectionPoint {
   double garbage_probability = 0.0;
+  bool cross_check = false;
   double clean_rejected = 0.0;  ///< Clean utterances rejected (false rejects) [fraction].
   double clean_wrong = 0.0;     ///< Clean utterances accepted as other words [fraction].
   double noisy_rejected = 0.0;  ///< In noise at the curve's ratio: rejected, ...
@@ -118,7 +124,8 @@ struct SpeechEvalResult {
   std::vector<NoiseOnly> noise_only;
   std::vector<HeardSample> samples;  ///< Every utterance and clip, as heard.
   double seconds = 0.0;
-  /// False rejects against false accepts, a row per garbage probability (lowest first), with the noisy utterances
+  /// False rejects against false accepts, a row per garbage probability (lowest first; without the cross-check
+  /// first, then with it), with the noisy utterances
   /// at `snr_db`; without it, at curve_snr_db().
   std::vector<RejectionPoint> rejection_curve(double snr_db) const;
   std::vector<RejectionPoint> rejection_curve() const;

@@ -40,6 +40,15 @@ struct RecognizerParams {
   /// each costing this probability (scaled by the language weight like the grammar's own); audio the phones fit
   /// better than any command is rejected (out_of_grammar). Higher rejects more; 0 turns it off.
   double garbage_probability = 0.0;
+  /// Rejection by disagreement: each utterance is also decoded by two other front ends, at once in threads of
+  /// their own (ris' enhancement switched the other way; PocketSphinx's noise removal switched the other way), and
+  /// it is rejected (unsure) unless all three hear the same words. Noise makes the front ends err differently,
+  /// while clean speech they hear alike. Off by default: it takes two more decoders.
+  bool cross_check = false;
+  /// Rejection of background speech: a word whose level (its frames' RMS) is this many dB or more below the
+  /// loudest word's is taken for another talker's (babble, a radio), and the utterance is rejected (unsure).
+  /// 0 turns it off.
+  double background_db = 0.0;
   /// The search's pruning (PocketSphinx's -beam, -wbeam, -maxhmmpf, -topn; its defaults): hypotheses below `beam`
   /// times the best are dropped, words ending below `word_beam` times the best; at most `max_hmms_per_frame` HMMs
   /// are kept a frame (-1: no limit); the `top_n` best Gaussians of each codebook are scored. Tighter is faster.
@@ -55,7 +64,8 @@ struct RecognizerParams {
     v("model_dir", model_dir)("dictionary", dictionary)("audio", audio)("dither_seed", dither_seed)(
         "language_weight", language_weight)("word_insertion_penalty", word_insertion_penalty)(
         "silence_probability", silence_probability)("filler_probability", filler_probability)("remove_noise", remove_noise)(
-        "vtln_warp", vtln_warp)("mllr", mllr)("beam", beam)("word_beam", word_beam)("max_hmms_per_frame", max_hmms_per_frame)("top_n", top_n)("garbage_probability", garbage_probability)("denoise", denoise);
+        "vtln_warp", vtln_warp)("mllr", mllr)("beam", beam)("word_beam", word_beam)("max_hmms_per_frame", max_hmms_per_frame)("top_n", top_n)("garbage_probability", garbage_probability)("cross_check", cross_check)(
+        "background_db", background_db)("denoise", denoise);
   }
   nlohmann::json to_json() const { return config::to_json(*this); }
   static RecognizerParams from_json(const nlohmann::json& j, const std::string& path = "recognizer") {
@@ -68,6 +78,8 @@ enum class RecognitionStatus {
   rejected_audio,   ///< The audio check failed (see `audio`).
   no_match,         ///< The decoder found nothing in the grammar (noise, speech out of the grammar).
   out_of_grammar,   ///< The garbage model fit the audio better than any command (RecognizerParams::garbage_probability).
+  unsure,           ///< The front ends heard different words (RecognizerParams::cross_check), or a word was as
+                    ///< quiet as background speech (RecognizerParams::background_db).
 };
 std::string to_string(RecognitionStatus s);
 
@@ -82,6 +94,12 @@ struct Recognition {
   double decode_seconds = 0.0;  ///< Wall time of decoding [s].
   double real_time_factor() const { return audio_seconds > 0 ? decode_seconds / audio_seconds : 0.0; }
   std::string message;       ///< Why, when not recognized.
+  /// With RecognizerParams::cross_check: what the other front ends heard (their text, empty when they heard no
+  /// command), in the order the parameter lists them.
+  std::vector<std::string> checks;
+  /// Each word's level [dB] against the loudest word's (0 for the loudest, negative for the others), in the
+  /// order of `text` (recognized, or unsure for a quiet word).
+  std::vector<double> word_levels_db;
 };
 
 class Recognizer {
