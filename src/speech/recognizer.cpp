@@ -143,6 +143,10 @@ void Recognizer::add_words(const std::vector<std::pair<std::string, std::string>
   }
   impl_->last_text.clear();  // the lattice is gone with the search
   for (auto& check : impl_->checks) check->add_words(words);
+  add_own_words(words);
+}
+
+void Recognizer::add_own_words(const std::vector<std::pair<std::string, std::string>>& words) {
   for (std::size_t i = 0; i < words.size(); ++i) {
     const auto& [word, phones] = words[i];
     // The search is rebuilt after the last word only.
@@ -199,7 +203,7 @@ void Recognizer::set_grammar(const std::string& jsgf_in, const std::vector<std::
     if (!impl_->has_garbage_words) {
       std::vector<std::pair<std::string, std::string>> phone_words;
       for (const auto& p : model_phones()) phone_words.emplace_back(garbage_word_of(p), p);
-      add_words(phone_words);
+      add_own_words(phone_words);  // the other front ends add their own in their set_grammar
       impl_->has_garbage_words = true;
     }
     std::string phones;

@@ -272,7 +272,16 @@ TEST(Speech, TheCrossCheckKeepsCleanCommandsAndRejectsWhatTheFrontEndsHearDiffer
             << "5 dB white noise: wrong accepted " << plain_wrong << " plain, " << checked_wrong << " cross-checked ("
             << unsure << " unsure)\n";
   EXPECT_GE(clean_right, 15);
-  EXPECT_GE(clean_kept + 2, clean_right);  // few clean commands heard right are lost
+  EXPECT_GE(clean_kept + 2, clean_right);
+  // With the garbage model too: each front end has its own phone words, added once.
+  RecognizerParams both = checked;
+  both.garbage_probability = 0.1;
+  Recognizer garbage_and_check(both);
+  garbage_and_check.set_grammar(CommandGrammar{words, 3}.jsgf(), grammar_words_with(words));
+  garbage_and_check.set_grammar(CommandGrammar{words, 3}.jsgf(), grammar_words_with(words));
+  garbage_and_check.add_word("blicket", "B L IH K AH T");
+  EXPECT_EQ(garbage_and_check.recognize(voice.speak("touch the red circle")).text, "touch the red circle");
+  EXPECT_TRUE(garbage_and_check.has_word("blicket"));  // few clean commands heard right are lost
   EXPECT_GE(plain_wrong, 3);  // the noise is loud enough that the plain recognizer guesses
   EXPECT_GT(unsure, 0);
   EXPECT_LE(2 * checked_wrong, plain_wrong);

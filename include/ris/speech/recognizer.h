@@ -137,6 +137,8 @@ class Recognizer {
   std::vector<std::string> next_best(int n);
 
  private:
+  // Adds checked pronunciations to this decoder only (not to the cross-check's).
+  void add_own_words(const std::vector<std::pair<std::string, std::string>>& words);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
