@@ -306,7 +306,7 @@ void register_listen(CLI::App& app) {
   c->add_flag("--cross-check", l->cross_check, "Reject what the recognizer does not hear alike through three front ends "
                                                "(as set, enhancement switched, noise removal switched), for a noisy room");
   c->add_option("--background-db", l->background_db, "Reject an utterance with a word this many dB below its loudest "
-                                                     "(another talker's, a radio's; 0: off; 10 for a noisy room)")
+                                                     "(another talker's, a radio's; 0: off; 12 for a noisy room)")
       ->check(CLI::Range(0.0, 60.0))
       ->capture_default_str();
   c->add_option("--acoustic-model", l->acoustic_model, "Hear by this model: ris enroll's, adapted to the person's voice");

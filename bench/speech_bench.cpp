@@ -20,13 +20,13 @@ using namespace ris::speech;
 const std::vector<std::string> kWords = {"red", "black", "yellow", "white", "green", "small", "large", "circle", "square", "token", "one"};
 
 // Arguments: the garbage model on (its probability 0.01) or off, the speech enhancement on or off, the cross-check
-// of three front ends (two more decoders in threads) and the background-speech check (10 dB) on or off.
+// of three front ends (two more decoders in threads) and the background-speech check (12 dB) on or off.
 void BM_RecognizeCommand(benchmark::State& state) {
   RecognizerParams params;
   params.garbage_probability = state.range(0) ? 0.01 : 0.0;
   params.denoise.enabled = state.range(1) != 0;
   params.cross_check = state.range(2) != 0;
-  params.background_db = state.range(2) ? 10.0 : 0.0;
+  params.background_db = state.range(2) ? 12.0 : 0.0;
   Recognizer recognizer(params);
   std::vector<std::string> all = kWords;
   all.insert(all.end(), command_words().begin(), command_words().end());

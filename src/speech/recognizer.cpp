@@ -62,6 +62,8 @@ void RecognizerParams::validate() const {
     if (!(value > 0.0 && value <= 1.0)) throw InputError(fmt::format("speech: {} = {} must be a probability in (0, 1]", name, value));
   if (!(background_db >= 0.0 && background_db <= 60.0))
     throw InputError(fmt::format("speech: background_db = {} must be in [0, 60] dB (0: off)", background_db));
+  if (!(background_min_seconds >= 0.0 && background_min_seconds <= 2.0))
+    throw InputError(fmt::format("speech: background_min_seconds = {} must be in [0, 2] s", background_min_seconds));
   if (!(garbage_probability >= 0.0 && garbage_probability <= 1.0))
     throw InputError(fmt::format("speech: garbage_probability = {} must be in [0, 1] (0: no garbage model)", garbage_probability));
   denoise.validate();
@@ -316,10 +318,11 @@ std::optional<std::string> Recognizer::pronounce(const std::string& word) {
 
 namespace {
 
-// The level of each word of the best path [dB against the loudest word]: its frames' RMS in `audio` (16 kHz,
-// 100 frames a second, as decoded). Silences, fillers and the sentence's ends are no words.
-std::vector<double> word_levels(ps_decoder_t* ps, const Audio& audio) {
+// The level of each word of the best path [dB against the loudest word]: its loudest frame's RMS in `audio`
+// (16 kHz, 100 frames a second, as decoded). Silences, fillers and the sentence's ends are no words.
+std::vector<double> word_levels(ps_decoder_t* ps, const Audio& audio, std::vector<double>& seconds) {
   std::vector<double> db;
+  seconds.clear();
   constexpr std::size_t samples_per_frame = 160;
   for (ps_seg_t* seg = ps_seg_iter(ps); seg; seg = ps_seg_next(seg)) {
     const std::string word = ps_seg_word(seg);
@@ -328,9 +331,16 @@ std::vector<double> word_levels(ps_decoder_t* ps, const Audio& audio) {
     ps_seg_frames(seg, &sf, &ef);
     const std::size_t from = std::min(audio.samples.size(), std::size_t(std::max(sf, 0)) * samples_per_frame),
                       to = std::min(audio.samples.size(), std::size_t(std::max(ef + 1, 0)) * samples_per_frame);
-    double power = 0.0;
-    for (std::size_t i = from; i < to; ++i) power += double(audio.samples[i]) * audio.samples[i];
-    db.push_back(10.0 * std::log10(std::max(power / double(std::max<std::size_t>(to - from, 1)), 1e-3)));
+    // Its loudest frame: a word's vowel, which even a word of fricatives ("is") has, as loud as the talker speaks.
+    double loudest = 1e-3;
+    for (std::size_t f = from; f < to; f += samples_per_frame) {
+      double power = 0.0;
+      const std::size_t end = std::min(to, f + samples_per_frame);
+      for (std::size_t i = f; i < end; ++i) power += double(audio.samples[i]) * audio.samples[i];
+      loudest = std::max(loudest, power / double(end - f));
+    }
+    db.push_back(10.0 * std::log10(loudest));
+    seconds.push_back(double(ef - sf + 1) / 100.0);
   }
   if (db.empty()) return db;
   const double loudest = *std::max_element(db.begin(), db.end());
@@ -385,21 +395,26 @@ Recognition Recognizer::recognize(const Audio& audio, int alternatives) {
     r.text.clear();
     return r;
   }
-  r.word_levels_db = word_levels(impl_->ps, a);
+  r.word_levels_db = word_levels(impl_->ps, a, r.word_seconds);
   r.status = RecognitionStatus::recognized;
-  if (impl_->params.background_db > 0.0)
-    if (const auto quiet = std::min_element(r.word_levels_db.begin(), r.word_levels_db.end());
-        quiet != r.word_levels_db.end() && *quiet <= -impl_->params.background_db) {
-      checked();
-      r.decode_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      r.status = RecognitionStatus::unsure;
-      const auto words = words_of(r.text);
-      const auto at = std::size_t(quiet - r.word_levels_db.begin());
-      r.message = fmt::format("the robot is not sure what it heard: in '{}', '{}' is {:.0f} dB below the loudest word, "
-                              "as quiet as background speech", r.text, at < words.size() ? words[at] : "a word", -*quiet);
-      r.text.clear();
-      return r;
-    }
+  // The quietest word long enough to count.
+  std::size_t quiet = r.word_levels_db.size();
+  for (std::size_t i = 0; i < r.word_levels_db.size(); ++i)
+    if (r.word_seconds[i] >= impl_->params.background_min_seconds &&
+        (quiet == r.word_levels_db.size() || r.word_levels_db[i] < r.word_levels_db[quiet]))
+      quiet = i;
+  if (impl_->params.background_db > 0.0 && quiet < r.word_levels_db.size() &&
+      r.word_levels_db[quiet] <= -impl_->params.background_db) {
+    checked();
+    r.decode_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.status = RecognitionStatus::unsure;
+    const auto words = words_of(r.text);
+    r.message = fmt::format("the robot is not sure what it heard: in '{}', '{}' is {:.0f} dB below the loudest word, "
+                            "as quiet as background speech", r.text, quiet < words.size() ? words[quiet] : "a word",
+                            -r.word_levels_db[quiet]);
+    r.text.clear();
+    return r;
+  }
   bool agree = true;
   for (const Recognition& other : checked()) {
     r.checks.push_back(other.status == RecognitionStatus::recognized ? other.text : std::string());

@@ -96,6 +96,23 @@ TEST(SpeechEval, TheRejectionCurveCountsEachGarbageProbabilityApart) {
   EXPECT_EQ(curve[1].alone_rejected, 1.0);
   const cv::Mat figure = r.rejection_figure(10.0);
   EXPECT_FALSE(figure.empty());
+  // The same garbage probability with the cross-check is a row of its own, after those without it.
+  for (const bool accepted : {true, false}) {
+    HeardSample h;
+    h.cross_check = true, h.noise = "white", h.snr_db = 10, h.accepted = accepted, h.right = accepted, h.words = 4;
+    r.samples.push_back(h);
+  }
+  const auto both = r.rejection_curve(10.0);
+  ASSERT_EQ(both.size(), 3u);
+  EXPECT_FALSE(both[0].cross_check);
+  EXPECT_FALSE(both[1].cross_check);
+  EXPECT_TRUE(both[2].cross_check);
+  EXPECT_EQ(both[2].garbage_probability, 0.0);
+  EXPECT_EQ(both[2].noisy_rejected, 0.5);
+  EXPECT_EQ(both[2].noisy_wrong, 0.0);
+  EXPECT_EQ(both[0].noisy_wrong, 0.5);  // the row without it is unchanged
+  EXPECT_NE(r.to_markdown().find("| 0 | on |"), std::string::npos);
+  EXPECT_FALSE(r.rejection_figure(10.0).empty());
 }
 
 TEST(SpeechEval, HumanRecordingsAreHeardByTheirOwnGrammar) {

@@ -290,7 +290,7 @@ TEST(Speech, TheCrossCheckKeepsCleanCommandsAndRejectsWhatTheFrontEndsHearDiffer
 TEST(Speech, AQuietWordIsBackgroundSpeechAndRejected) {
   const std::vector<std::string> words = {"red", "green", "circle", "square"};
   RecognizerParams quiet_words;
-  quiet_words.background_db = 10.0;
+  quiet_words.background_db = 12.0;
   Recognizer plain, check(quiet_words);
   plain.set_grammar(CommandGrammar{words, 2}.jsgf(), grammar_words_with(words));
   check.set_grammar(CommandGrammar{words, 2}.jsgf(), grammar_words_with(words));
@@ -300,8 +300,10 @@ TEST(Speech, AQuietWordIsBackgroundSpeechAndRejected) {
   EXPECT_EQ(clean.status, RecognitionStatus::recognized) << clean.message;
   EXPECT_EQ(clean.text, "touch the red circle");
   ASSERT_EQ(clean.word_levels_db.size(), 4u);
+  ASSERT_EQ(clean.word_seconds.size(), 4u);
+  for (const double s : clean.word_seconds) EXPECT_GT(s, 0.0);
   EXPECT_EQ(*std::max_element(clean.word_levels_db.begin(), clean.word_levels_db.end()), 0.0);
-  EXPECT_GT(*std::min_element(clean.word_levels_db.begin(), clean.word_levels_db.end()), -10.0);
+  EXPECT_GT(*std::min_element(clean.word_levels_db.begin(), clean.word_levels_db.end()), -12.0);
   // Another talker, 25 dB lower, goes on after the command.
   Audio both = command;
   const Audio other = voice.speak("and the green square");
@@ -316,6 +318,9 @@ TEST(Speech, AQuietWordIsBackgroundSpeechAndRejected) {
   RecognizerParams bad;
   bad.background_db = -3.0;
   RIS_EXPECT_THROW_MSG(bad.validate(), InputError, "background_db", "-3");
+  bad.background_db = 12.0;
+  bad.background_min_seconds = 5.0;
+  RIS_EXPECT_THROW_MSG(bad.validate(), InputError, "background_min_seconds", "5");
 }
 
 }  // namespace

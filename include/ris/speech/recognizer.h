@@ -45,10 +45,13 @@ struct RecognizerParams {
   /// it is rejected (unsure) unless all three hear the same words. Noise makes the front ends err differently,
   /// while clean speech they hear alike. Off by default: it takes two more decoders.
   bool cross_check = false;
-  /// Rejection of background speech: a word whose level (its frames' RMS) is this many dB or more below the
+  /// Rejection of background speech: a word whose level (its loudest frame's RMS) is this many dB or more below the
   /// loudest word's is taken for another talker's (babble, a radio), and the utterance is rejected (unsure).
   /// 0 turns it off.
   double background_db = 0.0;
+  /// Only words this long count for it [s]: a reduced "a" or "the" is short, and can be far quieter than the
+  /// stressed words round it.
+  double background_min_seconds = 0.12;
   /// The search's pruning (PocketSphinx's -beam, -wbeam, -maxhmmpf, -topn; its defaults): hypotheses below `beam`
   /// times the best are dropped, words ending below `word_beam` times the best; at most `max_hmms_per_frame` HMMs
   /// are kept a frame (-1: no limit); the `top_n` best Gaussians of each codebook are scored. Tighter is faster.
@@ -65,7 +68,7 @@ struct RecognizerParams {
         "language_weight", language_weight)("word_insertion_penalty", word_insertion_penalty)(
         "silence_probability", silence_probability)("filler_probability", filler_probability)("remove_noise", remove_noise)(
         "vtln_warp", vtln_warp)("mllr", mllr)("beam", beam)("word_beam", word_beam)("max_hmms_per_frame", max_hmms_per_frame)("top_n", top_n)("garbage_probability", garbage_probability)("cross_check", cross_check)(
-        "background_db", background_db)("denoise", denoise);
+        "background_db", background_db)("background_min_seconds", background_min_seconds)("denoise", denoise);
   }
   nlohmann::json to_json() const { return config::to_json(*this); }
   static RecognizerParams from_json(const nlohmann::json& j, const std::string& path = "recognizer") {
@@ -100,6 +103,7 @@ struct Recognition {
   /// Each word's level [dB] against the loudest word's (0 for the loudest, negative for the others), in the
   /// order of `text` (recognized, or unsure for a quiet word).
   std::vector<double> word_levels_db;
+  std::vector<double> word_seconds;  ///< Each word's duration [s], in the same order.
 };
 
 class Recognizer {
