@@ -284,7 +284,9 @@ SpeechEvalResult run_speech_eval(const SpeechEvalParams& params, const std::func
     for (const double g : garbage)
       if (g != params.recognizer.garbage_probability || check != params.recognizer.cross_check) settings.emplace_back(g, check);
   }
-  for (const auto& [g, check] : settings) {
+  for (const auto& setting : settings) {
+    const double g = setting.first;
+    const bool check = setting.second;  // named, not bound: a lambda below takes both
     std::vector<std::unique_ptr<dialogue::VoiceSession>> again(models.size());
     speech::RecognizerParams by = params.recognizer;
     by.garbage_probability = g, by.cross_check = check;
