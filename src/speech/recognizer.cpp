@@ -397,12 +397,12 @@ Recognition Recognizer::recognize(const Audio& audio, int alternatives) {
   }
   r.word_levels_db = word_levels(impl_->ps, a, r.word_seconds);
   r.status = RecognitionStatus::recognized;
-  // The quietest word long enough to count.
-  std::size_t quiet = r.word_levels_db.size();
-  for (std::size_t i = 0; i < r.word_levels_db.size(); ++i)
-    if (r.word_seconds[i] >= impl_->params.background_min_seconds &&
-        (quiet == r.word_levels_db.size() || r.word_levels_db[i] < r.word_levels_db[quiet]))
-      quiet = i;
+  // The last word, when it is long enough to count: another talker heard on where the command ends. (Not every
+  // word: a voice's first or reduced words can be far quieter than its stressed ones, and a segmentation may give
+  // the first word the silence before it.)
+  const std::size_t quiet = r.word_levels_db.empty() || r.word_seconds.back() < impl_->params.background_min_seconds
+                                ? r.word_levels_db.size()
+                                : r.word_levels_db.size() - 1;
   if (impl_->params.background_db > 0.0 && quiet < r.word_levels_db.size() &&
       r.word_levels_db[quiet] <= -impl_->params.background_db) {
     checked();

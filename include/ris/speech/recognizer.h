@@ -45,12 +45,12 @@ struct RecognizerParams {
   /// it is rejected (unsure) unless all three hear the same words. Noise makes the front ends err differently,
   /// while clean speech they hear alike. Off by default: it takes two more decoders.
   bool cross_check = false;
-  /// Rejection of background speech: a word whose level (its loudest frame's RMS) is this many dB or more below the
-  /// loudest word's is taken for another talker's (babble, a radio), and the utterance is rejected (unsure).
-  /// 0 turns it off.
+  /// Rejection of background speech: when the sentence's last word (its level: its loudest frame's RMS) is this
+  /// many dB or more below the loudest word's, it is taken for another talker's (babble, a radio) heard on after
+  /// the command, and the utterance is rejected (unsure). 0 turns it off.
   double background_db = 0.0;
-  /// Only words this long count for it [s]: a reduced "a" or "the" is short, and can be far quieter than the
-  /// stressed words round it.
+  /// The last word counts only when it is this long [s]: a short one ("a", the end of a word) can be far quieter
+  /// than the stressed words before it.
   double background_min_seconds = 0.12;
   /// The search's pruning (PocketSphinx's -beam, -wbeam, -maxhmmpf, -topn; its defaults): hypotheses below `beam`
   /// times the best are dropped, words ending below `word_beam` times the best; at most `max_hmms_per_frame` HMMs
