@@ -18,6 +18,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <random>
 #include <set>
 #include <sstream>
 
@@ -47,6 +48,7 @@ struct Recognizer::Impl {
   bool has_garbage_words = false;
   std::string last_text;  // the last utterance recognized (for next_best), empty when there is none
   std::vector<std::unique_ptr<Recognizer>> checks;  // the other front ends (cross_check), same words and grammar
+  bool own_dither = false;  // ris dithers the samples, not PocketSphinx (a cross-check's decoder)
   ~Impl() {
     if (ps) ps_free(ps);
     if (config) cmd_ln_free_r(config);
@@ -75,8 +77,11 @@ void RecognizerParams::validate() const {
   if (top_n < 1 || top_n > 16) throw InputError(fmt::format("speech: top_n = {} must be in 1..16", top_n));
 }
 
-Recognizer::Recognizer(RecognizerParams params) : impl_(std::make_unique<Impl>()) {
+Recognizer::Recognizer(RecognizerParams params) : Recognizer(std::move(params), false) {}
+
+Recognizer::Recognizer(RecognizerParams params, bool own_dither) : impl_(std::make_unique<Impl>()) {
   impl_->params = std::move(params);
+  impl_->own_dither = own_dither;
   const auto& p = impl_->params;
   p.validate();
   if (!std::filesystem::is_directory(p.model_dir))
@@ -91,7 +96,7 @@ Recognizer::Recognizer(RecognizerParams params) : impl_(std::make_unique<Impl>()
   const std::string beam = fmt::format("{:g}", p.beam), wbeam = fmt::format("{:g}", p.word_beam),
                     maxhmmpf = fmt::format("{}", p.max_hmms_per_frame), topn = fmt::format("{}", p.top_n);
   impl_->config = cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", p.model_dir.c_str(), "-dict", p.dictionary.c_str(),
-                              "-logfn", "/dev/null", "-dither", "yes", "-seed", seed.c_str(), "-cmn", "current", "-lw",
+                              "-logfn", "/dev/null", "-dither", own_dither ? "no" : "yes", "-seed", seed.c_str(), "-cmn", "current", "-lw",
                               lw.c_str(), "-wip", wip.c_str(), "-silprob", silprob.c_str(), "-fillprob", fillprob.c_str(),
                               "-remove_noise", p.remove_noise ? "yes" : "no", "-beam", beam.c_str(), "-wbeam",
                               wbeam.c_str(), "-maxhmmpf", maxhmmpf.c_str(), "-topn", topn.c_str(), nullptr);
@@ -114,8 +119,8 @@ Recognizer::Recognizer(RecognizerParams params) : impl_(std::make_unique<Impl>()
     enhanced.cross_check = raw.cross_check = false;
     enhanced.denoise.enabled = !p.denoise.enabled;
     raw.remove_noise = !p.remove_noise;
-    impl_->checks.push_back(std::make_unique<Recognizer>(enhanced));
-    impl_->checks.push_back(std::make_unique<Recognizer>(raw));
+    impl_->checks.push_back(std::unique_ptr<Recognizer>(new Recognizer(enhanced, true)));
+    impl_->checks.push_back(std::unique_ptr<Recognizer>(new Recognizer(raw, true)));
   }
 }
 
@@ -371,7 +376,13 @@ Recognition Recognizer::recognize(const Audio& audio, int alternatives) {
     for (auto& f : checking) out.push_back(f.get());
     return out;
   };
-  const Audio a = impl_->params.denoise.enabled ? denoise(resample(audio, 16000), impl_->params.denoise) : resample(audio, 16000);
+  Audio a = impl_->params.denoise.enabled ? denoise(resample(audio, 16000), impl_->params.denoise) : resample(audio, 16000);
+  if (impl_->own_dither) {
+    // As PocketSphinx's dither: one in four samples up by one; seeded afresh, so the same audio is heard the same.
+    std::mt19937 rng(std::uint32_t(impl_->params.dither_seed));
+    for (auto& s : a.samples)
+      if (rng() % 4 == 0 && s < 32767) ++s;
+  }
   ps_start_utt(impl_->ps);
   ps_process_raw(impl_->ps, a.samples.data(), a.samples.size(), FALSE, TRUE);
   ps_end_utt(impl_->ps);

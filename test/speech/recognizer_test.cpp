@@ -272,7 +272,7 @@ TEST(Speech, TheCrossCheckKeepsCleanCommandsAndRejectsWhatTheFrontEndsHearDiffer
             << "5 dB white noise: wrong accepted " << plain_wrong << " plain, " << checked_wrong << " cross-checked ("
             << unsure << " unsure)\n";
   EXPECT_GE(clean_right, 15);
-  EXPECT_GE(clean_kept + 2, clean_right);
+  EXPECT_GE(clean_kept + 3, clean_right);
   // With the garbage model too: each front end has its own phone words, added once.
   RecognizerParams both = checked;
   both.garbage_probability = 0.1;

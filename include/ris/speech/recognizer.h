@@ -141,6 +141,9 @@ class Recognizer {
   std::vector<std::string> next_best(int n);
 
  private:
+  // A decoder of the cross-check: it dithers the samples itself, since PocketSphinx's dither draws from one random
+  // generator for the whole process, which decoders in several threads must not share.
+  Recognizer(RecognizerParams params, bool own_dither);
   // Adds checked pronunciations to this decoder only (not to the cross-check's).
   void add_own_words(const std::vector<std::pair<std::string, std::string>>& words);
   struct Impl;
