@@ -403,12 +403,12 @@ cv::Mat SpeechEvalResult::rejection_figure(double snr_db) const {
   const auto curve = rejection_curve(snr_db);
   for (const bool check : {false, true}) {
     if (std::none_of(curve.begin(), curve.end(), [&](const RejectionPoint& p) { return p.cross_check == check; })) continue;
-    const std::string tag = check ? ", checked" : "";
     const double dim = check ? 0.5 : 1.0;
     auto colour = [dim](double b, double g, double r) { return cv::Scalar(b * dim, g * dim, r * dim); };
-    Series wrong{{}, {}, colour(40, 40, 200), 2, fmt::format("wrong at {:g} dB{}", snr_db, tag), true};
-    Series noise{{}, {}, colour(200, 120, 40), 2, "noise accepted" + tag, true};
-    Series clean{{}, {}, colour(60, 160, 60), 2, "clean wrong" + tag, true};
+    // Short labels: the legend is narrow.
+    Series wrong{{}, {}, colour(40, 40, 200), 2, check ? fmt::format("wrong {:g} dB, checked", snr_db) : fmt::format("wrong at {:g} dB", snr_db), true};
+    Series noise{{}, {}, colour(200, 120, 40), 2, check ? "noise, checked" : "noise accepted", true};
+    Series clean{{}, {}, colour(60, 160, 60), 2, check ? "clean wrong, checked" : "clean wrong", true};
     for (const auto& p : curve) {
       if (p.cross_check != check) continue;
       const double x = 100.0 * p.clean_rejected;
