@@ -25,17 +25,6 @@ double error_db(const Audio& a, const Audio& b) {
   return 10.0 * std::log10(e / p);
 }
 
-Audio with_white_noise(const Audio& clean, double snr_db, unsigned seed) {
-  double p = 0.0;
-  for (const auto s : clean.samples) p += double(s) * s;
-  p /= double(clean.samples.size());
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> g(0.0, std::sqrt(p / std::pow(10.0, snr_db / 10.0)));
-  Audio noisy = clean;
-  for (auto& s : noisy.samples) s = std::int16_t(std::clamp(double(s) + g(rng), -32768.0, 32767.0));
-  return noisy;
-}
-
 TEST(Denoise, WhiteNoiseComesDownAroundSpeech) {
   const Audio clean = resample(Synthesizer().speak("touch the large white square and the small green circle"), 16000);
   const Audio noisy = with_white_noise(clean, 10.0, 3);

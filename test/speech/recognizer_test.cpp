@@ -220,19 +220,6 @@ TEST(Speech, ManyWordsAreAddedAtOnce) {
 namespace ris::speech {
 namespace {
 
-// `clean` with white noise (seeded) `snr_db` below it, over the whole utterance.
-Audio with_white_noise(const Audio& clean, double snr_db, unsigned seed) {
-  double ps = 0.0;
-  for (const auto s : clean.samples) ps += double(s) * s;
-  ps /= double(clean.samples.size());
-  const double sigma = std::sqrt(ps / std::pow(10.0, snr_db / 10.0));
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> n(0.0, sigma);
-  Audio out = clean;
-  for (auto& s : out.samples) s = std::int16_t(std::clamp(std::lround(s + n(rng)), -32768L, 32767L));
-  return out;
-}
-
 TEST(Speech, TheCrossCheckKeepsCleanCommandsAndRejectsWhatTheFrontEndsHearDifferently) {
   const std::vector<std::string> words = {"red", "green", "yellow", "black", "white", "circle", "square", "small", "large"};
   RecognizerParams checked;
