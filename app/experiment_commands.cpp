@@ -476,7 +476,7 @@ void register_speech(CLI::App& experiment) {
   c->add_flag("--cross-check", a->recognizer.cross_check,
               "Reject what three front ends (as set, enhancement switched, noise removal switched) do not hear alike");
   c->add_option("--background-db", a->recognizer.background_db,
-                "Reject an utterance with a word this many dB below its loudest: background speech (0: off)")
+                "Reject an utterance whose last word is this many dB below its loudest: background speech (0: off)")
       ->capture_default_str();
   c->add_flag("--cross-check-sweep", a->cross_check_sweep,
               "Also decode everything with the cross-check switched the other way, at each garbage probability");

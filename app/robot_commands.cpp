@@ -277,7 +277,7 @@ struct ListenArgs {
   double garbage = 0.0;     // the garbage model's probability per phone (0: none)
   bool denoise = false;     // ris' speech enhancement before PocketSphinx
   bool cross_check = false;  // reject what three front ends do not hear alike
-  double background_db = 0.0;  // reject an utterance with a word this far below its loudest (0: off)
+  double background_db = 0.0;  // reject an utterance whose last word is this far below its loudest (0: off)
   bool new_words = true;    // teaching words the robot has never heard (dialogue::NewWordParams)
   std::string acoustic_model;  // ris enroll's adapted model (empty: pocketsphinx-en-us's)
 };
@@ -305,7 +305,7 @@ void register_listen(CLI::App& app) {
   c->add_flag("--denoise", l->denoise, "Enhance the speech (a Wiener filter) before recognizing it, for a noisy room");
   c->add_flag("--cross-check", l->cross_check, "Reject what the recognizer does not hear alike through three front ends "
                                                "(as set, enhancement switched, noise removal switched), for a noisy room");
-  c->add_option("--background-db", l->background_db, "Reject an utterance with a word this many dB below its loudest "
+  c->add_option("--background-db", l->background_db, "Reject an utterance whose last word is this many dB below its loudest "
                                                      "(another talker's, a radio's; 0: off; 12 for a noisy room)")
       ->check(CLI::Range(0.0, 60.0))
       ->capture_default_str();

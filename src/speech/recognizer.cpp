@@ -371,10 +371,20 @@ Recognition Recognizer::recognize(const Audio& audio, int alternatives) {
   std::vector<std::future<Recognition>> checking;
   for (auto& check : impl_->checks)
     checking.push_back(std::async(std::launch::async, [&check, &audio] { return check->recognize(audio); }));
-  const auto checked = [&checking] {
-    std::vector<Recognition> out;
-    for (auto& f : checking) out.push_back(f.get());
-    return out;
+  std::vector<Recognition> others;  // what they heard, once waited for
+  const auto checked = [&checking, &others]() -> const std::vector<Recognition>& {
+    for (auto& f : checking)
+      if (f.valid()) others.push_back(f.get());
+    return others;
+  };
+  // Every way out but the one that accepts: the text dropped, why said.
+  const auto refuse = [&](RecognitionStatus status, std::string message) {
+    checked();
+    r.decode_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.status = status;
+    r.message = std::move(message);
+    r.text.clear();
+    return r;
   };
   Audio a = impl_->params.denoise.enabled ? denoise(resample(audio, 16000), impl_->params.denoise) : resample(audio, 16000);
   if (impl_->own_dither) {
@@ -388,24 +398,9 @@ Recognition Recognizer::recognize(const Audio& audio, int alternatives) {
   ps_end_utt(impl_->ps);
   int32 score = 0;
   const char* hyp = ps_get_hyp(impl_->ps, &score);
-  if (!hyp || !*hyp) {
-    impl_->last_text.clear();
-    checked();
-    r.decode_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    r.status = RecognitionStatus::no_match;
-    r.message = "nothing the robot understands was heard";
-    return r;
-  }
+  if (!hyp || !*hyp) return refuse(RecognitionStatus::no_match, "nothing the robot understands was heard");
   r.text = hyp;
-  impl_->last_text.clear();
-  if (through_garbage(r.text)) {
-    checked();
-    r.decode_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    r.status = RecognitionStatus::out_of_grammar;
-    r.message = "what was heard is no command the robot knows";
-    r.text.clear();
-    return r;
-  }
+  if (through_garbage(r.text)) return refuse(RecognitionStatus::out_of_grammar, "what was heard is no command the robot knows");
   r.word_levels_db = word_levels(impl_->ps, a, r.word_seconds);
   r.status = RecognitionStatus::recognized;
   // The last word, when it is long enough to count: another talker heard on where the command ends. (Not every
@@ -416,28 +411,20 @@ Recognition Recognizer::recognize(const Audio& audio, int alternatives) {
                                 : r.word_levels_db.size() - 1;
   if (impl_->params.background_db > 0.0 && quiet < r.word_levels_db.size() &&
       r.word_levels_db[quiet] <= -impl_->params.background_db) {
-    checked();
-    r.decode_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    r.status = RecognitionStatus::unsure;
     const auto words = words_of(r.text);
-    r.message = fmt::format("the robot is not sure what it heard: in '{}', '{}' is {:.0f} dB below the loudest word, "
-                            "as quiet as background speech", r.text, quiet < words.size() ? words[quiet] : "a word",
-                            -r.word_levels_db[quiet]);
-    r.text.clear();
-    return r;
+    return refuse(RecognitionStatus::unsure,
+                  fmt::format("the robot is not sure what it heard: in '{}', '{}' is {:.0f} dB below the loudest word, "
+                              "as quiet as background speech", r.text, quiet < words.size() ? words[quiet] : "a word",
+                              -r.word_levels_db[quiet]));
   }
   bool agree = true;
   for (const Recognition& other : checked()) {
     r.checks.push_back(other.status == RecognitionStatus::recognized ? other.text : std::string());
     agree = agree && r.checks.back() == r.text;
   }
-  if (!agree) {
-    r.decode_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    r.status = RecognitionStatus::unsure;
-    r.message = fmt::format("the robot is not sure what it heard: '{}', or '{}'", r.text, fmt::join(r.checks, "', or '"));
-    r.text.clear();
-    return r;
-  }
+  if (!agree)
+    return refuse(RecognitionStatus::unsure,
+                  fmt::format("the robot is not sure what it heard: '{}', or '{}'", r.text, fmt::join(r.checks, "', or '")));
   impl_->last_text = r.text;
   if (alternatives > 0) r.alternatives = next_best(alternatives);
   r.decode_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
